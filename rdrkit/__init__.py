@@ -1,0 +1,118 @@
+"""rdrkit: ripple-down rule knowledge bases for interactive reinforcement learning.
+
+The public API is small and loaded lazily, so that ``import rdrkit`` (and the ``check`` and
+``lint`` commands) stays fast and imports neither numpy nor gymnasium nor textual.
+
+Importing rdrkit registers its environments (``rdrkit/MountainCar-v0``,
+``rdrkit/SelfDrivingCar-v0``) with gymnasium: at once if gymnasium is already imported,
+otherwise the moment it is.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+from typing import Any
+
+__all__ = [
+    # model
+    "Case",
+    "Header",
+    "FeatureSpec",
+    "ConclusionSpec",
+    "Provenance",
+    "Node",
+    "KnowledgeBase",
+    # engine
+    "classify",
+    "add_rule",
+    "difference",
+    "Classification",
+    # syntax
+    "parse",
+    "parse_file",
+    "parse_condition",
+    "format_kb",
+    # errors
+    "RdrkitError",
+    "RdrSyntaxError",
+]
+
+_LAZY = {
+    "Case": "rdrkit.kb",
+    "Header": "rdrkit.kb",
+    "FeatureSpec": "rdrkit.kb",
+    "ConclusionSpec": "rdrkit.kb",
+    "Provenance": "rdrkit.kb",
+    "Node": "rdrkit.kb",
+    "KnowledgeBase": "rdrkit.kb",
+    "classify": "rdrkit.engine",
+    "add_rule": "rdrkit.engine",
+    "difference": "rdrkit.engine",
+    "Classification": "rdrkit.engine",
+    "parse": "rdrkit.syntax",
+    "parse_file": "rdrkit.syntax",
+    "parse_condition": "rdrkit.syntax",
+    "format_kb": "rdrkit.syntax",
+    "RdrkitError": "rdrkit.errors",
+    "RdrSyntaxError": "rdrkit.errors",
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'rdrkit' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
+
+def _register_envs() -> None:
+    from rdrkit.envs import register_envs
+
+    register_envs()
+
+
+class _RegisterWhenGymnasiumLoads:
+    """A meta-path finder that registers rdrkit's environments right after gymnasium loads.
+
+    Registering eagerly would import gymnasium (about 0.1 s, and numpy) on every
+    ``rdrkit check``; registering lazily keeps ``gymnasium.make("rdrkit/...")`` working after
+    ``import rdrkit``, in whichever order the two are imported.
+    """
+
+    def find_spec(self, fullname: str, path: Any = None, target: Any = None) -> Any:
+        if fullname != "gymnasium":
+            return None
+        sys.meta_path.remove(self)
+        from importlib.util import find_spec
+
+        spec = find_spec(fullname)
+        if spec is None or spec.loader is None:
+            return spec
+        loader = spec.loader
+        original_exec = loader.exec_module
+
+        def exec_module(module: Any) -> None:
+            original_exec(module)
+            try:
+                _register_envs()
+            except ImportError:
+                pass  # rdrkit.envs not importable (a partial install): gymnasium still works
+
+        loader.exec_module = exec_module  # type: ignore[method-assign]
+        return spec
+
+
+if "gymnasium" in sys.modules:
+    try:
+        _register_envs()
+    except ImportError:
+        pass
+elif not any(isinstance(f, _RegisterWhenGymnasiumLoads) for f in sys.meta_path):
+    sys.meta_path.insert(0, _RegisterWhenGymnasiumLoads())

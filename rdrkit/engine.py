@@ -1,0 +1,244 @@
+"""The paper's RDR algorithm: classify a case, and add a rule for a case.
+
+``classify`` is a pure function of tree and case. ``add_rule`` is the one mutation of a
+knowledge base (it returns the new one) and enforces the cornerstone requirement of
+DESIGN.md section 2.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+
+from rdrkit.conditions import Condition, evaluate, features_read
+from rdrkit.errors import CornerstoneConflictError, RdrValueError, RuleDoesNotHoldError
+from rdrkit.kb import Case, KnowledgeBase, Node, Provenance, Value
+
+__all__ = [
+    "TraceStep",
+    "Classification",
+    "Difference",
+    "Insertion",
+    "classify",
+    "difference",
+    "add_rule",
+    "remove_leaf",
+    "affected_cornerstones",
+]
+
+
+@dataclass(frozen=True)
+class TraceStep:
+    """One node evaluated on the way down: where, whether its rule held, what it read."""
+
+    path: str
+    node: Node
+    held: bool
+    values: tuple[tuple[str, Value], ...]
+
+
+@dataclass(frozen=True)
+class Classification:
+    """The result of classifying a case.
+
+    ``conclusion`` is the classification node's conclusion, or None when no rule held.
+    ``advice`` is the conclusion unless it is the no-advice conclusion (then None).
+    ``slot`` is where a new rule for this case would go under the insertion node.
+    """
+
+    conclusion: str | None
+    advice: str | None
+    classification_path: str | None
+    insertion_path: str | None
+    slot: str | None  # "true" | "false"; None for an empty tree
+    trace: tuple[TraceStep, ...]
+    kb: KnowledgeBase
+
+    @property
+    def classification_node(self) -> Node | None:
+        return None if self.classification_path is None else self.kb.node_at(self.classification_path)
+
+    @property
+    def insertion_node(self) -> Node | None:
+        return None if self.insertion_path is None else self.kb.node_at(self.insertion_path)
+
+    @property
+    def new_node_path(self) -> str:
+        """The path a rule added for this case will have."""
+        if self.insertion_path is None:
+            return ""
+        return self.insertion_path + ("T" if self.slot == "true" else "F")
+
+    @property
+    def cornerstone(self) -> Case | None:
+        node = self.classification_node
+        return None if node is None else node.cornerstone
+
+
+@dataclass(frozen=True)
+class Difference:
+    """A feature on which two cases differ (``None`` where one of them lacks the feature)."""
+
+    feature: str
+    case_value: Value | None
+    cornerstone_value: Value | None
+
+
+@dataclass(frozen=True)
+class Insertion:
+    """The outcome of ``add_rule``: the new tree and the new node's path."""
+
+    kb: KnowledgeBase
+    path: str
+    classification: Classification
+
+    @property
+    def node(self) -> Node:
+        return self.kb.node_at(self.path)
+
+
+def classify(kb: KnowledgeBase, case: Mapping[str, Value]) -> Classification:
+    """Classify ``case`` by the paper's RDR algorithm (DESIGN.md section 2)."""
+    trace: list[TraceStep] = []
+    node = kb.root
+    path = ""
+    conclusion: str | None = None
+    classification_path: str | None = None
+    while node is not None:
+        held = evaluate(node.condition, case)
+        values = tuple((f, case[f]) for f in features_read(node.condition) if f in case)
+        trace.append(TraceStep(path, node, held, values))
+        if held:
+            conclusion = node.conclusion
+            classification_path = path
+            node, path = node.true, path + "T"
+        else:
+            node, path = node.false, path + "F"
+    if not trace:
+        return Classification(None, None, None, None, None, (), kb)
+    last = trace[-1]
+    advice = None if conclusion is None or conclusion == kb.no_advice else conclusion
+    return Classification(
+        conclusion=conclusion,
+        advice=advice,
+        classification_path=classification_path,
+        insertion_path=last.path,
+        slot="true" if last.held else "false",
+        trace=tuple(trace),
+        kb=kb,
+    )
+
+
+def difference(case: Mapping[str, Value], cornerstone: Mapping[str, Value] | None) -> tuple[Difference, ...]:
+    """The features on which ``case`` and ``cornerstone`` differ, in the case's order."""
+    if cornerstone is None:
+        return ()
+    out = [
+        Difference(name, value, cornerstone.get(name))
+        for name, value in case.items()
+        if name not in cornerstone or cornerstone[name] != value
+    ]
+    out.extend(Difference(n, None, v) for n, v in cornerstone.items() if n not in case)
+    return tuple(out)
+
+
+def add_rule(
+    kb: KnowledgeBase,
+    case: Mapping[str, Value],
+    condition: Condition,
+    conclusion: str,
+    *,
+    provenance: Provenance | None = None,
+    accept_cornerstone_change: bool = False,
+) -> Insertion:
+    """Add the rule ``IF condition : conclusion`` for ``case``, as the paper inserts it.
+
+    The new node goes into the insertion node's TRUE slot if that node's rule held for the
+    case, else its FALSE slot; the case becomes its cornerstone. Refuses a rule that does not
+    hold on the case, and one that also holds on the classification node's cornerstone
+    (unless ``accept_cornerstone_change``), listing the features where they differ.
+    """
+    if not conclusion or not isinstance(conclusion, str):
+        raise RdrValueError(f"a rule needs a conclusion such as 'GO LEFT', got {conclusion!r}")
+    if not evaluate(condition, case):
+        raise RuleDoesNotHoldError(
+            f"the new rule does not hold on the case it is for ({_show_case(case)}); "
+            "a rule added for a case must be true on that case"
+        )
+    result = classify(kb, case)
+    cornerstone = result.cornerstone
+    if cornerstone is not None and not accept_cornerstone_change and _holds_on(condition, cornerstone):
+        diffs = difference(case, cornerstone)
+        where = result.classification_node
+        line = f" (line {where.line})" if where is not None and where.line else ""
+        listed = ", ".join(
+            f"{d.feature}: case {_fmt(d.case_value)} vs cornerstone {_fmt(d.cornerstone_value)}" for d in diffs
+        ) or "none: the two cases are equal, so no rule can tell them apart"
+        raise CornerstoneConflictError(
+            f"the new rule also holds on the cornerstone case of the node it refines{line}, "
+            f"so it would change that case's conclusion; test a feature where they differ: {listed}",
+            diffs,
+        )
+    node = Node(
+        condition=condition,
+        conclusion=conclusion,
+        cornerstone=case if isinstance(case, Case) else Case.of(case),
+        provenance=provenance,
+    )
+    path = result.new_node_path
+    return Insertion(kb.replace_node(path, node), path, result)
+
+
+def remove_leaf(kb: KnowledgeBase, path: str) -> KnowledgeBase:
+    """Undo an insertion: remove the leaf at ``path`` (a node with no children)."""
+    node = kb.node_at(path)
+    if node.true is not None or node.false is not None:
+        raise RdrValueError(f"the node at path {path!r} has children; only a leaf can be removed")
+    if path == "":
+        return replace(kb, root=None)
+    parent = kb.node_at(path[:-1])
+    new_parent = replace(parent, true=None) if path[-1] == "T" else replace(parent, false=None)
+    return kb.replace_node(path[:-1], new_parent)
+
+
+def affected_cornerstones(
+    kb: KnowledgeBase, case: Mapping[str, Value], condition: Condition, conclusion: str
+) -> tuple[tuple[str, Case, str | None], ...]:
+    """The stored cornerstones whose conclusion would change if the rule were added for ``case``.
+
+    Each entry is (path of the node owning the cornerstone, the cornerstone, its conclusion
+    after the change). Computed exactly, by classifying every cornerstone in the new tree.
+    """
+    try:
+        new = add_rule(kb, case, condition, conclusion, accept_cornerstone_change=True).kb
+    except RuleDoesNotHoldError:
+        return ()
+    out = []
+    for path, node in kb.nodes():
+        if node.cornerstone is None:
+            continue
+        before = classify(kb, node.cornerstone).conclusion
+        after = classify(new, node.cornerstone).conclusion
+        if before != after:
+            out.append((path, node.cornerstone, after))
+    return tuple(out)
+
+
+def _holds_on(condition: Condition, case: Mapping[str, Value]) -> bool:
+    try:
+        return evaluate(condition, case)
+    except KeyError:
+        # A cornerstone recorded before a feature existed cannot satisfy a test of it.
+        return False
+
+
+def _fmt(value: Value | None) -> str:
+    if value is None:
+        return "(absent)"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return f"{value:g}"
+
+
+def _show_case(case: Mapping[str, Value]) -> str:
+    return ", ".join(f"{k}={_fmt(v)}" for k, v in case.items())
