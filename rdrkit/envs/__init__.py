@@ -1,5 +1,67 @@
-"""The paper's environments on gymnasium (placeholder until the environments land)."""
+"""The paper's two environments on gymnasium, their feature schemas and discretisers.
+
+``rdrkit/MountainCar-v0`` is gymnasium's Mountain Car with the paper's 1000-step cap and a
+NumPy batch (``gymnasium.make_vec``); ``rdrkit/SelfDrivingCar-v0`` is the paper's pymunk car.
+Importing this package is cheap: numpy, gymnasium and pymunk load only when an environment,
+a discretiser or ``register_envs`` is used (``rdrkit.envs.schemas`` is pure Python).
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+from rdrkit.envs.schemas import ENV_IDS, MOUNTAIN_CAR_ID, SELF_DRIVING_CAR_ID, EnvSchema, schema_for
+
+__all__ = [
+    "ENV_IDS",
+    "EnvSchema",
+    "schema_for",
+    "register_envs",
+    "discretiser",
+    "Discretiser",
+    "MountainCarEnv",
+    "MountainCarVectorEnv",
+    "SelfDrivingCarEnv",
+]
+
+_LAZY = {
+    "discretiser": "rdrkit.envs.discretisers",
+    "Discretiser": "rdrkit.envs.discretisers",
+    "MountainCarEnv": "rdrkit.envs.mountain_car",
+    "MountainCarVectorEnv": "rdrkit.envs.mountain_car_vector",
+    "SelfDrivingCarEnv": "rdrkit.envs.self_driving_car",
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'rdrkit.envs' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
 
 
 def register_envs() -> None:
-    """Register rdrkit's environments with gymnasium (idempotent)."""
+    """Register rdrkit's environments with gymnasium (idempotent: a second call does nothing).
+
+    gymnasium 1.x has no entry-point plugins, so ``rdrkit/__init__.py`` calls this the moment
+    gymnasium is imported.
+    """
+    import gymnasium
+
+    if MOUNTAIN_CAR_ID not in gymnasium.registry:
+        gymnasium.register(
+            id=MOUNTAIN_CAR_ID,
+            entry_point="rdrkit.envs.mountain_car:MountainCarEnv",
+            vector_entry_point="rdrkit.envs.mountain_car_vector:MountainCarVectorEnv",
+            max_episode_steps=1000,
+            reward_threshold=-110.0,
+        )
+    if SELF_DRIVING_CAR_ID not in gymnasium.registry:
+        gymnasium.register(
+            id=SELF_DRIVING_CAR_ID,
+            entry_point="rdrkit.envs.self_driving_car:SelfDrivingCarEnv",
+            max_episode_steps=3000,
+        )
