@@ -1,0 +1,355 @@
+"""The teaching session: an agent trains in a worker thread while a person teaches it rules.
+
+The app owns the knowledge-base session (the file) and the controls; the training thread
+owns the trainer. They meet only through messages (thread -> UI) and the loop's and the
+advisor's thread-safe controls (UI -> thread).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from rich.text import Text
+from textual import on, work
+from textual.app import App, ComposeResult
+from textual.binding import Binding
+from textual.containers import Horizontal
+from textual.widgets import Footer, RichLog, Static
+from textual.worker import get_current_worker
+
+from rdrkit.errors import RdrkitError
+from rdrkit.tui.advisor import DemoAdvisor, HumanAdvisor, SessionEnded
+from rdrkit.tui.messages import AdviceRequested, RuleCommitted, TrainingStopped, TrainingUpdate
+from rdrkit.tui.recording import Recorder, ReplayAdvisor, ReplayEvent
+from rdrkit.tui.screens.choice import ChoiceScreen
+from rdrkit.tui.screens.help import HelpScreen
+from rdrkit.tui.screens.review_marks import ReviewMarksScreen
+from rdrkit.tui.screens.step_in import Decision, StepInScreen
+from rdrkit.tui.session import OutsideEditError, TeachSession
+from rdrkit.tui.training import describe, frame_of, make_advice, make_trainer, sensors_of
+from rdrkit.tui.widgets.car_view import CarView
+from rdrkit.tui.widgets.hill_view import HillView
+from rdrkit.tui.widgets.learning_curve import LearningCurve
+from rdrkit.tui.widgets.stats_panel import StatsPanel
+from rdrkit.tui.worker import SPEEDS, Snapshot, TrainingLoop
+
+__all__ = ["TeachApp"]
+
+MOUNTAIN_CAR = "rdrkit/MountainCar-v0"
+
+
+class TeachApp(App[int]):
+    """``rdrkit teach``: watch the agent, step in, add exception rules, see it follow them."""
+
+    CSS_PATH = "teach.tcss"
+    TITLE = "rdrkit teach"
+    BINDINGS = [
+        ("space", "toggle_run", "Run/pause"),
+        ("n", "single_step", "Step"),
+        ("i", "step_in", "Step in"),
+        Binding("plus,equals_sign", "faster", "Faster", key_display="+"),
+        Binding("minus", "slower", "Slower", key_display="-"),
+        ("r", "review", "Review"),
+        ("u", "undo", "Undo"),
+        Binding("ctrl+r", "reload", "Reload", show=False),
+        Binding("question_mark,f1", "help", "Help", key_display="?"),
+        ("q", "quit_session", "Quit"),
+        Binding("ctrl+c", "quit_session", "Quit", show=False, priority=True),
+    ]
+
+    def __init__(self, session: TeachSession, env_id: str, *, agent: str = "rdr", seed: int = 0,
+                 running: bool = True, speed: float | None = 100, demo_user: Any = None,
+                 recorder: Recorder | None = None, replay: tuple[ReplayEvent, ...] | None = None,
+                 trainer_factory: Callable[..., Any] | None = None) -> None:
+        super().__init__()
+        self.session = session
+        self.env_id = env_id
+        self.agent = agent
+        self.seed = seed
+        self.recorder = recorder
+        self._start_running = running
+        self._start_speed = speed
+        self._factory = trainer_factory or make_trainer
+        request = self._request_from_thread
+        if replay is not None:
+            self.advisor: HumanAdvisor = ReplayAdvisor(replay, request)
+        elif demo_user is not None:
+            self.advisor = DemoAdvisor(demo_user, request)
+        else:
+            self.advisor = HumanAdvisor(request)
+        self.loop: TrainingLoop | None = None
+        self.snapshot: Snapshot | None = None
+        self._quitting = False
+
+    # -- layout -------------------------------------------------------------------------
+    def compose(self) -> ComposeResult:
+        yield Static(self._title_text(), id="title-bar")
+        with Horizontal(id="top"):
+            yield HillView(id="env") if self.env_id == MOUNTAIN_CAR else CarView(id="env")
+            yield StatsPanel(id="stats")
+        yield LearningCurve(id="learning")
+        yield RichLog(id="events", max_lines=200, markup=False, wrap=False)
+        yield Footer()
+
+    def on_mount(self) -> None:
+        from rdrkit.envs.schemas import schema_for
+
+        self.schema = schema_for(self.env_id)
+        self.conclusions = self.schema.conclusion_names
+        self._log(f"{self.session.path}: {len(self.session.kb)} rule(s). Press i to step in, ? for help.")
+        self._refresh_stats()
+        self.set_interval(1.0, self._watch_file)
+        self._train()
+
+    # -- the training thread --------------------------------------------------------------
+    @work(thread=True, exclusive=True, name="training", exit_on_error=False)
+    def _train(self) -> None:
+        worker = get_current_worker()
+        try:
+            trainer = self._factory(self.env_id, agent=self.agent, advisor=self.advisor, seed=self.seed,
+                                    kb=self.session.kb)
+            self.loop = TrainingLoop(
+                trainer, lambda s: self.post_message(TrainingUpdate(s)), running=self._start_running,
+                speed=self._start_speed, describe=lambda: describe(self.advisor),
+                frame=lambda: frame_of(trainer) if self.env_id != MOUNTAIN_CAR else None)
+            self.loop.run(cancelled=lambda: worker.is_cancelled)
+        except SessionEnded:
+            return
+        except Exception as exc:  # noqa: BLE001 - shown in the UI, never a traceback
+            self.post_message(TrainingStopped(f"{type(exc).__name__}: {exc}"))
+            return
+        self.post_message(TrainingStopped())
+
+    def _request_from_thread(self, opportunity: Any, proposal: Any = None) -> None:
+        self.post_message(AdviceRequested(opportunity, proposal))
+
+    # -- messages -----------------------------------------------------------------------
+    def on_training_update(self, message: TrainingUpdate) -> None:
+        s = self.snapshot = message.snapshot
+        env = self.query_one("#env")
+        if isinstance(env, HillView) and s.case is not None:
+            env.position = float(s.case.get("position", 0.0))
+            env.velocity = float(s.case.get("velocity", 0.0))
+        elif isinstance(env, CarView):
+            env.frame = s.frame
+            env.sensors = sensors_of(s.case)
+        self.query_one(LearningCurve).steps = s.episode_steps
+        self._refresh_stats()
+
+    def on_training_stopped(self, message: TrainingStopped) -> None:
+        if message.error:
+            self._log(f"training stopped: {message.error}", "bold red")
+            self.notify(message.error, title="training stopped", severity="error", timeout=10)
+
+    def on_advice_requested(self, message: AdviceRequested) -> None:
+        o = message.opportunity
+        proposal = message.proposal
+        if isinstance(proposal, ReplayEvent):
+            self.advisor.answer(self._apply_replay(o, proposal))
+        elif proposal is not None:
+            self.advisor.answer(self._commit(o, proposal.condition, proposal.conclusion, by=self._demo_tag(),
+                                             accept=True, quiet_conflict=True))
+        else:
+            screen = StepInScreen(o, self.session.kb, self.conclusions, self.schema.feature_names)
+            self.push_screen(screen, lambda d: self._decided(o, d))
+
+    def on_rule_committed(self, message: RuleCommitted) -> None:
+        style = "green" if message.saved else "bold red"
+        self._log(f"rule {message.text}" + (f"  ({message.note})" if message.note else ""), style)
+
+    # -- answers ------------------------------------------------------------------------
+    def _decided(self, opportunity: Any, decision: Decision | None) -> None:
+        if decision is None or decision.condition is None:
+            self._record("agree")
+            self._log(f"agreed: {opportunity.intended_conclusion}", "dim")
+            self.advisor.answer(None)
+            return
+        self.advisor.answer(self._commit(opportunity, decision.condition, decision.conclusion,
+                                         accept=decision.accept_cornerstone_change))
+
+    def _commit(self, o: Any, condition: Any, conclusion: str | None, *, by: str | None = None,
+                accept: bool = False, quiet_conflict: bool = False) -> Any:
+        """Add the rule to the session (saving it) and return the Advice to hand the agent."""
+        from rdrkit.syntax import format_condition
+
+        assert conclusion is not None
+        action = self.schema.action_of(conclusion)
+        text = f"IF {format_condition(condition)} : {conclusion}"
+        try:
+            ins = self.session.add_rule(o.case, condition, conclusion, episode=o.episode, step=o.step, by=by,
+                                        accept_cornerstone_change=accept)
+        except OutsideEditError as err:
+            self._outside_edit(str(err))
+            self.post_message(RuleCommitted("", text, False, "kept in the session, not saved"))
+        except RdrkitError as err:
+            if not quiet_conflict:
+                self.notify(str(err), title="rule not added", severity="error", timeout=8)
+            self._log(f"rule not added: {err}", "red")
+            return make_advice(action) if action is not None else None
+        else:
+            self.post_message(RuleCommitted(ins.path, text, True, f"saved, line of {len(self.session.kb)} rules"))
+        self._record("rule", condition=format_condition(condition), conclusion=conclusion, accept=accept, by=by)
+        self._push_kb()
+        return make_advice(action, condition, conclusion)
+
+    def _apply_replay(self, o: Any, event: ReplayEvent) -> Any:
+        from rdrkit.syntax import parse, parse_condition
+
+        if event.kind == "undo":
+            self.action_undo()
+        elif event.kind == "reload" and event.text is not None:
+            self.session.kb = parse(event.text, source=str(self.session.path))
+            self._push_kb()
+        elif event.kind == "rule" and event.condition and event.conclusion:
+            return self._commit(o, parse_condition(event.condition), event.conclusion, by=event.by,
+                                accept=event.accept)
+        return None
+
+    # -- actions ------------------------------------------------------------------------
+    def action_toggle_run(self) -> None:
+        if self.loop is not None:
+            self.loop.set_running(not self.loop.running)
+            self._refresh_stats()
+
+    def action_single_step(self) -> None:
+        if self.loop is not None:
+            if self.loop.running:
+                self.loop.set_running(False)
+            self.loop.single_step()
+
+    def action_step_in(self) -> None:
+        self.advisor.step_in()
+        self._log("stepping in at the next step…", "yellow")
+        if self.loop is not None and not self.loop.running:
+            self.loop.single_step()
+
+    def action_faster(self) -> None:
+        self._change_speed(+1)
+
+    def action_slower(self) -> None:
+        self._change_speed(-1)
+
+    def action_review(self) -> None:
+        def chosen(marked: frozenset[str] | None) -> None:
+            if marked is not None:
+                self.advisor.review = set(marked)
+                self._refresh_stats()
+
+        self.push_screen(ReviewMarksScreen(self.conclusions, frozenset(self.advisor.review)), chosen)
+
+    def action_undo(self) -> None:
+        if not self.session.can_undo:
+            self.notify("nothing to undo: no rule was added in this session", severity="warning")
+            return
+        try:
+            path = self.session.undo()
+        except OutsideEditError as err:
+            self._outside_edit(str(err))
+            path = "?"
+        self._record("undo")
+        self._push_kb()
+        self._log(f"undone: the rule at node {path or 'root'}", "yellow")
+
+    def action_reload(self) -> None:
+        try:
+            self.session.reload()
+        except RdrkitError as err:
+            self.notify(str(err), title="cannot reload", severity="error", timeout=10)
+            return
+        except OSError as err:
+            self.notify(f"cannot read {self.session.path}: {err.strerror or err}", severity="error")
+            return
+        from rdrkit.syntax import format_kb
+
+        self._record("reload", text=format_kb(self.session.kb))
+        self._push_kb()
+        self._log(f"reloaded {self.session.path}: {len(self.session.kb)} rule(s)", "yellow")
+
+    def action_help(self) -> None:
+        if not isinstance(self.screen, HelpScreen):
+            self.push_screen(HelpScreen())
+
+    def action_quit_session(self) -> None:
+        if not self.session.dirty:
+            self._shutdown()
+            return
+
+        def answered(key: str | None) -> None:
+            if key == "s":
+                target = self.session.save_copy()
+                self.notify(f"saved a copy: {target}")
+                self._shutdown()
+            elif key == "d":
+                self._shutdown()
+
+        self.push_screen(ChoiceScreen(
+            "Unsaved rules",
+            f"{self.session.path} changed on disk, so the session's rules are not written to it.",
+            (("s", "Save a copy and quit"), ("d", "Discard and quit"), ("c", "Cancel"))), answered)
+
+    # -- helpers ------------------------------------------------------------------------
+    def _shutdown(self) -> None:
+        self._quitting = True
+        if self.loop is not None:
+            self.loop.stop()
+        self.advisor.end()
+        self.workers.cancel_all()
+        if self.recorder is not None:
+            self.recorder.close()
+        self.exit(0)
+
+    def _push_kb(self) -> None:
+        if self.loop is not None:
+            self.loop.set_kb(self.session.kb)
+        self._refresh_stats()
+
+    def _record(self, kind: str, **fields: Any) -> None:
+        if self.recorder is not None:
+            total = self.loop.total_steps if self.loop is not None else 0
+            self.recorder.record(kind, total, **fields)
+
+    def _change_speed(self, delta: int) -> None:
+        if self.loop is None:
+            return
+        index = SPEEDS.index(self.loop.speed) if self.loop.speed in SPEEDS else 4
+        self.loop.set_speed(SPEEDS[min(max(index + delta, 0), len(SPEEDS) - 1)])
+        self._refresh_stats()
+
+    def _watch_file(self) -> None:
+        if not self.session.dirty and self.session.stamp is not None and self.session.changed_on_disk():
+            self._outside_edit(f"{self.session.path} was changed on disk by someone else")
+
+    def _outside_edit(self, message: str) -> None:
+        self.session.dirty = True
+        self.notify(message + " - press ctrl+r to reload it (your unsaved rules are dropped) or q to quit",
+                    title="outside edit", severity="warning", timeout=12)
+        self._log(message, "bold red")
+        self._refresh_stats()
+
+    def _refresh_stats(self) -> None:
+        stats = self.query_one(StatsPanel)
+        if self.loop is not None:
+            stats.snapshot = (self.snapshot if self.snapshot is None else
+                              _with(self.snapshot, running=self.loop.running, speed=self.loop.speed))
+        stats.rules = len(self.session.kb)
+        stats.file_state = "NOT SAVED" if self.session.dirty else "saved"
+        stats.review = ", ".join(sorted(self.advisor.review))
+
+    def _log(self, line: str, style: str = "") -> None:
+        self.query_one("#events", RichLog).write(Text(line, style))
+
+    def _demo_tag(self) -> str:
+        user = getattr(self.advisor, "user", None)
+        return f"sim:{getattr(user, 'name', 'demo')}"
+
+    def _title_text(self) -> Text:
+        text = Text(" rdrkit teach ", "bold reverse")
+        text.append(f"  {self.session.path}  ·  {self.env_id}  ·  agent {self.agent}  ·  seed {self.seed}")
+        return text
+
+
+def _with(snapshot: Snapshot, **changes: Any) -> Snapshot:
+    from dataclasses import replace
+
+    return replace(snapshot, **changes)

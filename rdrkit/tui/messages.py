@@ -1,0 +1,55 @@
+"""Every custom message of the teaching session, in one place.
+
+The training thread talks to the UI only through these (posted with ``post_message``,
+which is thread-safe); the payloads are frozen values.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from textual.message import Message
+
+from rdrkit.tui.worker import Snapshot
+
+__all__ = ["TrainingUpdate", "AdviceRequested", "TrainingStopped", "RuleCommitted"]
+
+
+class TrainingUpdate(Message):
+    """Training moved on: the counters, the curve and the current case to draw."""
+
+    def __init__(self, snapshot: Snapshot) -> None:
+        super().__init__()
+        self.snapshot = snapshot
+
+
+class AdviceRequested(Message):
+    """The training thread waits for an answer on this ``Opportunity``.
+
+    ``proposal`` is the demonstration user's ``Advice`` when a simulated user gave a rule
+    (the UI commits it and answers); None when the person is to answer.
+    """
+
+    def __init__(self, opportunity: Any, proposal: Any = None) -> None:
+        super().__init__()
+        self.opportunity = opportunity
+        self.proposal = proposal
+
+
+class TrainingStopped(Message):
+    """The training thread ended; ``error`` is a one-line reason when it failed."""
+
+    def __init__(self, error: str | None = None) -> None:
+        super().__init__()
+        self.error = error
+
+
+class RuleCommitted(Message):
+    """The step-in screen committed a rule (already saved, or the save was refused)."""
+
+    def __init__(self, path: str, text: str, saved: bool, note: str | None = None) -> None:
+        super().__init__()
+        self.path = path
+        self.text = text
+        self.saved = saved
+        self.note = note

@@ -1,0 +1,133 @@
+"""Recording a teaching session to a file, and replaying it.
+
+A recording is JSON Lines: a header (env, agent, seed, the KB text at the start) and then one
+event per answer (``rule``, ``agree``), ``undo`` and ``reload``, each stamped with ``total``:
+how many environment steps had been taken when it happened. Training is deterministic for a
+seed and the same answers at the same steps, so replaying the events reproduces the session:
+the same rules, in the same places, and the same learning curve.
+
+Each event is flushed and fsynced as it is written, so a killed session keeps its recording.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from rdrkit.errors import RdrValueError
+from rdrkit.tui.advisor import _ENDED, HumanAdvisor, SessionEnded
+
+__all__ = ["Recorder", "Recording", "ReplayAdvisor", "ReplayEvent", "read_recording"]
+
+FORMAT = "rdrkit-teach-recording/1"
+
+
+@dataclass(frozen=True)
+class ReplayEvent:
+    """One recorded event: ``kind`` is ``rule``, ``agree``, ``undo`` or ``reload``."""
+
+    kind: str
+    total: int
+    condition: str | None = None
+    conclusion: str | None = None
+    accept: bool = False
+    by: str | None = None
+    text: str | None = None  # the file's text after a reload
+
+
+@dataclass(frozen=True)
+class Recording:
+    """A whole recording: where it started, and what happened."""
+
+    env: str
+    agent: str
+    seed: int
+    kb_text: str
+    events: tuple[ReplayEvent, ...]
+
+
+class Recorder:
+    """Appends events to a recording file as the session goes."""
+
+    def __init__(self, path: Path, *, env: str, agent: str, seed: int, kb_text: str) -> None:
+        self.path = Path(path)
+        self._file = open(self.path, "x", encoding="utf-8")  # never overwrite a recording
+        self._write({"format": FORMAT, "env": env, "agent": agent, "seed": seed, "kb": kb_text})
+
+    def record(self, kind: str, total: int, **fields: Any) -> None:
+        self._write({"kind": kind, "total": total, **{k: v for k, v in fields.items() if v is not None}})
+
+    def close(self) -> None:
+        self._file.close()
+
+    def _write(self, obj: dict[str, Any]) -> None:
+        self._file.write(json.dumps(obj, sort_keys=True) + "\n")
+        self._file.flush()
+        os.fsync(self._file.fileno())
+
+
+def read_recording(path: Path) -> Recording:
+    """Read a recording; a damaged one gives a located ``RdrValueError``."""
+    lines = Path(path).read_text(encoding="utf-8").splitlines()
+    try:
+        head = json.loads(lines[0]) if lines else {}
+        if head.get("format") != FORMAT:
+            raise RdrValueError(f"{path}:1: not a teaching-session recording (expected format {FORMAT!r})")
+        events = []
+        for number, line in enumerate(lines[1:], start=2):
+            if not line.strip():
+                continue
+            obj = json.loads(line)
+            try:
+                events.append(ReplayEvent(
+                    kind=str(obj["kind"]), total=int(obj["total"]), condition=obj.get("condition"),
+                    conclusion=obj.get("conclusion"), accept=bool(obj.get("accept", False)),
+                    by=obj.get("by"), text=obj.get("text")))
+            except (KeyError, TypeError, ValueError) as err:
+                raise RdrValueError(f"{path}:{number}: a recording event needs 'kind' and 'total' ({err})") from None
+    except json.JSONDecodeError as err:
+        raise RdrValueError(f"{path}: damaged recording: {err.msg} at line {err.lineno}") from None
+    return Recording(str(head.get("env", "")), str(head.get("agent", "rdr")), int(head.get("seed", 0)),
+                     str(head.get("kb", "")), tuple(events))
+
+
+class ReplayAdvisor(HumanAdvisor):
+    """Answers from a recording: at the recorded step, each event goes to the UI to be applied.
+
+    ``request(opportunity, event)`` receives each ``ReplayEvent``; the UI applies it and
+    answers with the Advice to give (None for agree/undo/reload). The person may still step in.
+    """
+
+    def __init__(self, events: tuple[ReplayEvent, ...], request: Callable[..., None]) -> None:
+        super().__init__(request)
+        self._events = list(events)
+        self._calls = 0
+
+    @property
+    def remaining(self) -> int:
+        return len(self._events)
+
+    def advise(self, opportunity: Any) -> Any:
+        index = self._calls
+        self._calls += 1
+        self.last = opportunity
+        answer = None
+        while self._events and self._events[0].total <= index:
+            event = self._events.pop(0)
+            self.waiting = True
+            try:
+                self._request(opportunity, event)
+                answer = self._answers.get()
+            finally:
+                self.waiting = False
+            if answer is _ENDED:
+                raise SessionEnded("the teaching session closed during the replay")
+            if event.kind in ("rule", "agree"):
+                return answer
+        if self.wants(opportunity):
+            return super().advise(opportunity)
+        return answer

@@ -1,0 +1,153 @@
+"""Checking a condition as it is typed, and suggesting conditions from the differences.
+
+Both are pure functions of the tree, the current case and its cornerstone, so the editor
+can call them on every keystroke and the tests can call them without a UI.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Not, Number, evaluate, features_read
+from rdrkit.engine import difference
+from rdrkit.errors import MissingFeatureError, RdrSyntaxError, did_you_mean
+from rdrkit.kb import Case, KnowledgeBase, Value
+
+__all__ = ["Check", "Suggestion", "check_condition", "suggest_conditions", "stored_cornerstones"]
+
+
+@dataclass(frozen=True)
+class Check:
+    """The verdict on a typed condition: parsed (or the error), holds on case / cornerstone."""
+
+    condition: Condition | None
+    error: str | None = None
+    column: int | None = None
+    holds_on_case: bool | None = None
+    holds_on_cornerstone: bool | None = None
+
+    @property
+    def ok(self) -> bool:
+        """Whether the rule may be committed as it stands (cornerstone review aside)."""
+        return self.condition is not None and self.holds_on_case is True and self.holds_on_cornerstone is not True
+
+
+@dataclass(frozen=True)
+class Suggestion:
+    """A condition that holds on the case and not on the cornerstone, and its ranking figure."""
+
+    text: str
+    condition: Condition
+    excludes: int  # how many stored cornerstones it does not hold on
+
+
+def check_condition(text: str, case: Case, cornerstone: Case | None, feature_names: tuple[str, ...] = ()) -> Check:
+    """Parse ``text`` and test it on the case and the cornerstone; never raises on bad input."""
+    from rdrkit.syntax import parse_condition
+
+    if not text.strip():
+        return Check(None, "type a condition, e.g. velocity > 0")
+    try:
+        condition = parse_condition(text)
+    except RdrSyntaxError as err:
+        msg = err.message + (f" (hint: {err.hint})" if err.hint else "")
+        return Check(None, msg, err.location.column)
+    known = tuple(feature_names) or tuple(case)
+    for name in features_read(condition):
+        if name not in case:
+            hint = did_you_mean(name, known)
+            msg = f"unknown feature {name!r}" + (f"; did you mean {hint!r}?" if hint else f" (features: {', '.join(known)})")
+            return Check(None, msg, text.find(name) + 1 if name in text else None)
+    try:
+        on_case = evaluate(condition, case)
+        on_corner = None if cornerstone is None else _holds(condition, cornerstone)
+    except (MissingFeatureError, TypeError, ValueError) as err:
+        return Check(None, str(err))
+    return Check(condition, None, None, on_case, on_corner)
+
+
+def _holds(condition: Condition, case: Mapping[str, Value]) -> bool:
+    try:
+        return evaluate(condition, case)
+    except KeyError:
+        return False
+
+
+def stored_cornerstones(kb: KnowledgeBase) -> tuple[Case, ...]:
+    return tuple(n.cornerstone for _, n in kb.nodes() if n.cornerstone is not None)
+
+
+def suggest_conditions(kb: KnowledgeBase, case: Case, cornerstone: Case | None, *, limit: int = 8) -> tuple[Suggestion, ...]:
+    """Conditions built from how ``case`` differs from ``cornerstone``, best first.
+
+    Each holds on the case and not on the cornerstone; they are ranked by how many stored
+    cornerstones they exclude (more is a narrower, safer rule), then by length. Without a
+    cornerstone, every feature of the case is a difference.
+    """
+    from rdrkit.syntax import format_condition
+
+    if cornerstone is None:
+        diffs = [(name, value, None) for name, value in case.items()]
+    else:
+        diffs = [(d.feature, d.case_value, d.cornerstone_value) for d in difference(case, cornerstone)
+                 if d.case_value is not None]
+    candidates: list[Condition] = []
+    for name, value, other in diffs:
+        candidates.extend(_candidates(name, value, other))
+    if len(candidates) >= 2:
+        candidates.append(And((candidates[0], candidates[2 if len(candidates) > 2 else 1])))
+    stored = stored_cornerstones(kb)
+    seen: set[str] = set()
+    out: list[Suggestion] = []
+    for cond in candidates:
+        if not _holds(cond, case) or (cornerstone is not None and _holds(cond, cornerstone)):
+            continue
+        text = format_condition(cond)
+        if text in seen:
+            continue
+        seen.add(text)
+        out.append(Suggestion(text, cond, sum(1 for c in stored if not _holds(cond, c))))
+    out.sort(key=lambda s: (-s.excludes, len(s.text)))
+    return tuple(out[:limit])
+
+
+def _candidates(name: str, value: Value, other: Value | None) -> list[Condition]:
+    if isinstance(value, bool):
+        return [FeatureTest(name) if value else Not(FeatureTest(name))]
+    v = float(value)
+    if other is None or isinstance(other, bool):
+        return [_cmp(name, ">=", _round_toward(v, down=True)), _cmp(name, "<=", _round_toward(v, down=False))]
+    o = float(other)
+    if v == o:
+        return []
+    op = ">" if v > o else "<"
+    # The roundest number strictly between the two, then the cornerstone's own value.
+    return [_cmp(name, op, _roundest_between(min(v, o), max(v, o))), _cmp(name, op, o)]
+
+
+def _cmp(name: str, op: str, threshold: float) -> Compare:
+    return Compare(Feature(name), op, Number(threshold, _num_text(threshold)))
+
+
+def _num_text(x: float) -> str:
+    text = f"{x:.10g}"
+    return "0" if text in ("-0", "0") else text
+
+
+def _roundest_between(low: float, high: float) -> float:
+    """The number with the fewest decimals in the open interval (low, high)."""
+    for digits in range(0, 12):
+        step = 10.0 ** -digits
+        candidate = round((low // step + 1) * step, digits)
+        if low < candidate < high:
+            return candidate
+    return (low + high) / 2
+
+
+def _round_toward(x: float, *, down: bool) -> float:
+    """``x`` cut to 4 significant decimals, rounded so that ``>=``/``<=`` still holds on it."""
+    import math
+
+    step = 10.0 ** (math.floor(math.log10(abs(x))) - 3) if x else 1.0
+    return round((math.floor(x / step) if down else math.ceil(x / step)) * step, 12)

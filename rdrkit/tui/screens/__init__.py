@@ -1,0 +1,1 @@
+"""The teaching session's screens, one per module."""

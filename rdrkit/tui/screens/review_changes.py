@@ -1,0 +1,74 @@
+"""Before a rule is committed: the stored cornerstones whose conclusion it would change."""
+
+from __future__ import annotations
+
+from rich.text import Text
+from textual import on
+from textual.app import ComposeResult
+from textual.containers import Horizontal, Vertical
+from textual.screen import ModalScreen
+from textual.widgets import Button, Label, SelectionList
+from textual.widgets.selection_list import Selection
+
+from rdrkit.engine import classify
+from rdrkit.kb import Case, KnowledgeBase
+from rdrkit.tui.widgets.case_table import fmt_value
+
+__all__ = ["ReviewChangesScreen"]
+
+
+class ReviewChangesScreen(ModalScreen[bool]):
+    """Each affected cornerstone is ticked to accept its change; all ticked commits, else refine."""
+
+    BINDINGS = [("escape", "refine", "Refine"), ("ctrl+s", "accept", "Accept all")]
+
+    def __init__(self, changed: tuple[tuple[str, Case, str | None], ...], kb: KnowledgeBase, conclusion: str) -> None:
+        super().__init__()
+        self.changed = changed
+        self.kb = kb
+        self.conclusion = conclusion
+
+    def compose(self) -> ComposeResult:
+        with Vertical(id="review-box"):
+            yield Label(f"This rule would change the conclusion of {len(self.changed)} stored cornerstone(s).",
+                        classes="title")
+            yield Label("Tick (space) each change you accept; refine the rule for any you do not.")
+            yield SelectionList[int](*(Selection(self._label(p, c, after), i) for i, (p, c, after) in
+                                       enumerate(self.changed)), id="changes")
+            yield Label("", id="review-note")
+            with Horizontal(id="review-buttons"):
+                yield Button("Commit", variant="primary", id="commit")
+                yield Button("Refine", id="refine")
+
+    def on_mount(self) -> None:
+        self.query_one(SelectionList).focus()
+
+    def _label(self, path: str, case: Case, after: str | None) -> Text:
+        before = classify(self.kb, case).conclusion
+        node = self.kb.node_at(path)
+        where = f"line {node.line}" if node.line else f"node {path or 'root'}"
+        text = Text(f"{where}: ")
+        text.append(", ".join(f"{k}={fmt_value(v)}" for k, v in case.items()), "bold")
+        text.append(f"   {before} → {after}", "yellow")
+        return text
+
+    def action_accept(self) -> None:
+        self.query_one(SelectionList).select_all()
+        self.dismiss(True)
+
+    def action_refine(self) -> None:
+        self.dismiss(False)
+
+    @on(Button.Pressed, "#commit")
+    def _commit(self) -> None:
+        picked = self.query_one(SelectionList).selected
+        if len(picked) < len(self.changed):
+            self.query_one("#review-note", Label).update(
+                Text(f"{len(self.changed) - len(picked)} change(s) not accepted: tick them, or refine the rule",
+                     "bold red"))
+            return
+        self.dismiss(True)
+
+    @on(Button.Pressed, "#refine")
+    def _refine(self) -> None:
+        self.dismiss(False)

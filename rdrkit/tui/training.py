@@ -1,0 +1,60 @@
+"""The trainer the session drives, and what the UI reads from it between two steps."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rdrkit.conditions import Condition
+from rdrkit.kb import Case, KnowledgeBase
+
+__all__ = ["make_trainer", "make_advice", "describe", "frame_of", "sensors_of", "make_demo_user"]
+
+
+def make_trainer(env_id: str, *, agent: str, advisor: Any, seed: int, kb: KnowledgeBase) -> Any:
+    """The agents package's ``Trainer`` for one run, advised by ``advisor``."""
+    from rdrkit.agents import Trainer
+
+    return Trainer(env_id, agent=agent, advisor=advisor, seed=seed, kb=kb)
+
+
+def make_demo_user(name: str, env_id: str, seed: int) -> Any:
+    """The simulated user of the demonstration mode, by its experiment name (``rules:mc_full``)."""
+    from rdrkit.agents import make_user
+
+    return make_user(name, env_id, seed=seed)
+
+
+def make_advice(action: int | None, condition: Condition | None = None, conclusion: str | None = None) -> Any:
+    from rdrkit.agents import Advice
+
+    return Advice(action=action, condition=condition, conclusion=conclusion)
+
+
+def describe(advisor: Any) -> tuple[Case | None, str | None, str | None]:
+    """The case the agent last saw, the action it intended and how it chose it."""
+    o = getattr(advisor, "last", None)
+    if o is None:
+        return None, None, None
+    return o.case, o.intended_conclusion, o.chosen_by
+
+
+def frame_of(trainer: Any) -> str | None:
+    """A text picture of the environment when it can draw one (the car's map), else None."""
+    env = getattr(trainer, "env", None)
+    if env is None:
+        return None
+    inner = getattr(env, "unwrapped", env)
+    render_ansi = getattr(inner, "render_ansi", None)
+    if render_ansi is None:
+        return None
+    try:
+        return render_ansi()
+    except Exception:  # noqa: BLE001 - a picture is optional; training must not stop for it
+        return None
+
+
+def sensors_of(case: Case | None) -> tuple[tuple[str, bool], ...]:
+    """The Boolean features of a case (the car's sensors), for lighting them up."""
+    if case is None:
+        return ()
+    return tuple((k, v) for k, v in case.items() if isinstance(v, bool))

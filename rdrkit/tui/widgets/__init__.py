@@ -1,0 +1,1 @@
+"""The teaching session's widgets, one per module."""

@@ -1,0 +1,64 @@
+"""The rule tree as indented lines, with the current case's path through it highlighted."""
+
+from __future__ import annotations
+
+from rich.text import Text
+from textual.widgets import Static
+
+from rdrkit.engine import Classification
+from rdrkit.kb import KnowledgeBase
+
+__all__ = ["RuleTree", "tree_text"]
+
+_MAX_LINES = 400  # a teaching view, not a dump: huge trees are cut with a note
+_MAX_INDENT = 24  # deep trees stay readable: the depth is shown as a number past this
+
+
+def tree_text(kb: KnowledgeBase, result: Classification | None) -> Text:
+    """The tree, one rule a line; rules on the path marked held (✓) or not (✗).
+
+    The classification node is bold and reversed; the slot where a new rule would go is shown
+    as a line of its own.
+    """
+    from rdrkit.syntax import format_condition
+
+    held = {} if result is None else {t.path: t.held for t in result.trace}
+    cls_path = None if result is None else result.classification_path
+    new_path = None if result is None or result.insertion_path is None else result.new_node_path
+    text = Text(no_wrap=True, overflow="ellipsis")
+    count = 0
+    new_shown = False
+    for path, node in kb.nodes():
+        count += 1
+        if count > _MAX_LINES:
+            text.append(f"… {len(kb) - _MAX_LINES} more rules\n", "dim")
+            break
+        depth = len(path)
+        indent = "  " * min(depth, _MAX_INDENT) + (f"[{depth}] " if depth > _MAX_INDENT else "")
+        slot = "" if not path else ("T " if path[-1] == "T" else "F ")
+        mark, style = "  ", "dim"
+        if path in held:
+            mark, style = ("✓ ", "green") if held[path] else ("✗ ", "red")
+        if path == cls_path:
+            style = "bold reverse green"
+        text.append(indent + slot, "dim")
+        text.append(mark, style if path in held else "dim")
+        text.append(f"IF {format_condition(node.condition)} : {node.conclusion}", style)
+        if node.line:
+            text.append(f"  (line {node.line})", "dim")
+        text.append("\n")
+        if new_path is not None and not new_shown and path == new_path[:-1]:
+            new_shown = True
+            child = "  " * min(depth + 1, _MAX_INDENT)
+            where = "TRUE" if new_path[-1] == "T" else "FALSE"
+            text.append(f"{child}{new_path[-1]} + a new rule goes here ({where} child)\n", "bold yellow")
+    if kb.root is None:
+        text.append("(empty tree)", "dim")
+    return text
+
+
+class RuleTree(Static):
+    """A scrollable view of ``tree_text`` (updated by ``show``)."""
+
+    def show(self, kb: KnowledgeBase, result: Classification | None) -> None:
+        self.update(tree_text(kb, result))

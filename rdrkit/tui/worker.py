@@ -1,0 +1,210 @@
+"""The training loop behind the teaching session: steps a trainer under pause, step and speed.
+
+It runs in a worker thread and knows nothing of Textual: it reports through a ``post``
+callable (the app's ``post_message``, which is thread-safe) and never touches a widget. It
+posts a ``Snapshot`` at a bounded rate (``max_fps``), however many environment steps it
+runs between two of them, so the UI stays responsive at full speed.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from rdrkit.kb import Case, KnowledgeBase
+
+__all__ = ["SPEEDS", "Snapshot", "TrainingLoop", "snapshot_of"]
+
+# Steps per second the speed keys cycle through; None is "as fast as the machine goes".
+SPEEDS: tuple[float | None, ...] = (1, 3, 10, 30, 100, 300, 1000, None)
+_HISTORY = 400  # episodes of the learning curve carried in each snapshot
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """What the UI shows of training at one moment: counters, curve, the current case."""
+
+    episode: int
+    episode_step: int
+    total_steps: int
+    interactions: int
+    episode_steps: tuple[int, ...]
+    episode_rewards: tuple[float, ...]
+    case: Case | None
+    last_action: str | None
+    chosen_by: str | None
+    running: bool
+    speed: float | None
+    frame: str | None = None  # a text picture of the environment, for envs that draw one
+
+
+def snapshot_of(trainer: Any, *, running: bool, speed: float | None, total_steps: int,
+                case: Case | None, last_action: str | None, chosen_by: str | None,
+                frame: str | None = None) -> Snapshot:
+    """A ``Snapshot`` of ``trainer`` (anything with the ``Trainer`` counters)."""
+    return Snapshot(
+        episode=int(getattr(trainer, "episode", 0)),
+        episode_step=int(getattr(trainer, "episode_step", 0)),
+        total_steps=total_steps,
+        interactions=int(getattr(trainer, "interactions", 0)),
+        episode_steps=tuple(int(s) for s in list(getattr(trainer, "episode_steps", ()))[-_HISTORY:]),
+        episode_rewards=tuple(float(r) for r in list(getattr(trainer, "episode_rewards", ()))[-_HISTORY:]),
+        case=case,
+        last_action=last_action,
+        chosen_by=chosen_by,
+        running=running,
+        speed=speed,
+        frame=frame,
+    )
+
+
+class TrainingLoop:
+    """Runs ``trainer.step()`` in its thread, under controls set from any other thread.
+
+    ``post(snapshot)`` is called at most ``max_fps`` times a second while running, once after
+    each single step, and once when the state changes. ``describe()`` supplies the case, the
+    last action and how it was chosen (the advisor saw them); ``frame()`` an optional picture.
+    ``set_kb`` hands the trainer a new advice model between two steps, never during one.
+    """
+
+    def __init__(
+        self,
+        trainer: Any,
+        post: Callable[[Snapshot], None],
+        *,
+        running: bool = True,
+        speed: float | None = 100,
+        max_fps: float = 20,
+        describe: Callable[[], tuple[Case | None, str | None, str | None]] | None = None,
+        frame: Callable[[], str | None] | None = None,
+        before_step: Callable[[], None] | None = None,
+    ) -> None:
+        self.trainer = trainer
+        self._post = post
+        self._running = running
+        self._speed = speed
+        self._min_interval = 1.0 / max_fps
+        self._describe = describe or (lambda: (None, None, None))
+        self._frame = frame or (lambda: None)
+        self._before_step = before_step
+        self._wake = threading.Condition()
+        self._single_steps = 0
+        self._pending_kb: KnowledgeBase | None = None
+        self._stop = False
+        self.total_steps = 0
+        self.error: BaseException | None = None
+
+    # -- controls (any thread) ---------------------------------------------------------
+    @property
+    def running(self) -> bool:
+        return self._running
+
+    @property
+    def speed(self) -> float | None:
+        return self._speed
+
+    def set_running(self, running: bool) -> None:
+        with self._wake:
+            self._running = running
+            self._wake.notify_all()
+
+    def set_speed(self, speed: float | None) -> None:
+        with self._wake:
+            self._speed = speed
+            self._wake.notify_all()
+
+    def single_step(self) -> None:
+        """Take one step (when paused; while running it is simply the next step)."""
+        with self._wake:
+            self._single_steps += 1
+            self._wake.notify_all()
+
+    def set_kb(self, kb: KnowledgeBase) -> None:
+        with self._wake:
+            self._pending_kb = kb
+            self._wake.notify_all()
+
+    def stop(self) -> None:
+        with self._wake:
+            self._stop = True
+            self._wake.notify_all()
+
+    @property
+    def stopped(self) -> bool:
+        return self._stop
+
+    # -- the loop (worker thread) ------------------------------------------------------
+    def run(self, cancelled: Callable[[], bool] = lambda: False) -> None:
+        """Step until stopped or ``cancelled()``; posts snapshots as it goes."""
+        last_post = 0.0
+        self._emit()
+        while not (self._stop or cancelled()):
+            with self._wake:
+                if not self._running and self._single_steps == 0:
+                    self._apply_kb()
+                    self._wake.wait(0.1)
+                    continue
+                single = not self._running
+                if single:
+                    self._single_steps -= 1
+                speed = self._speed
+            started = time.monotonic()
+            steps = 1 if single or speed is not None and speed <= 1 / self._min_interval else 0
+            if steps:
+                self._one_step()
+            else:
+                # Full speed (or faster than the refresh rate): a batch per refresh.
+                budget = self._min_interval if speed is None else None
+                target = None if speed is None else max(1, int(speed * self._min_interval))
+                while not (self._stop or cancelled()):
+                    self._one_step()
+                    steps += 1
+                    if target is not None and steps >= target:
+                        break
+                    if budget is not None and time.monotonic() - started >= budget:
+                        break
+                    if not self._running:
+                        break
+            now = time.monotonic()
+            if single or now - last_post >= self._min_interval:
+                self._emit()
+                last_post = now
+            if not single and speed is not None:
+                wait = steps / speed - (time.monotonic() - started)
+                if wait > 0:
+                    with self._wake:
+                        self._wake.wait(wait)
+        self._emit()
+
+    def _one_step(self) -> None:
+        with self._wake:
+            self._apply_kb()
+        if self._before_step is not None:
+            self._before_step()
+        self.trainer.step()
+        self.total_steps += 1
+        with self._wake:
+            self._apply_kb()
+
+    def _apply_kb(self) -> None:
+        if self._pending_kb is not None:
+            self.trainer.kb = self._pending_kb
+            self._pending_kb = None
+
+    def _emit(self) -> None:
+        case, action, chosen_by = self._describe()
+        self._post(
+            snapshot_of(
+                self.trainer,
+                running=self._running and not self._stop,
+                speed=self._speed,
+                total_steps=self.total_steps,
+                case=case,
+                last_action=action,
+                chosen_by=chosen_by,
+                frame=self._frame(),
+            )
+        )
