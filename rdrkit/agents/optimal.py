@@ -1,0 +1,72 @@
+"""What the simulated users know: each environment's "optimal" action and the knowledge limits.
+
+Both are written as conditions (data, like rules), so the one-run users evaluate them with
+``rdrkit.conditions.evaluate`` and the batch engine with its vectorised evaluator.
+
+* Mountain Car: the optimal action pushes in the direction of motion: ``GO RIGHT`` when
+  ``velocity > 0``, else ``GO LEFT`` (as the paper's MC-FULL knowledge base says; at rest,
+  at the start of an episode, that is left).
+* Self-driving car: the paper's users only try to avoid collisions. ``TURN LEFT`` when an
+  obstacle is on the right (``right OR right-front-close``) but none on the left, ``TURN
+  RIGHT`` in the mirror case; with obstacles on both sides, or none, a user has no advice
+  ("on the left side OR the right side, but not both", the state-based user table).
+* Knowledge limits (the paper's state-based user table): where a user gives advice at all.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Not, Number, Or, Truth, evaluate
+from rdrkit.errors import RdrValueError, did_you_mean
+from rdrkit.kb import Value
+
+from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR
+
+__all__ = ["KNOWLEDGE_LIMITS", "OPTIMAL_RULES", "knowledge_limit", "optimal_action"]
+
+
+def _cmp(feature: str, op: str, value: float) -> Compare:
+    return Compare(Feature(feature), op, Number(value))
+
+
+_OBSTACLE_RIGHT = Or((FeatureTest("right"), FeatureTest("right-front-close")))
+_OBSTACLE_LEFT = Or((FeatureTest("left"), FeatureTest("left-front-close")))
+
+#: Per environment, (condition, action) pairs; the first that holds gives the optimal action.
+OPTIMAL_RULES: dict[str, tuple[tuple[Condition, int], ...]] = {
+    MOUNTAIN_CAR: ((_cmp("velocity", ">", 0), 2), (_cmp("velocity", "<=", 0), 0)),
+    SELF_DRIVING_CAR: (
+        (And((_OBSTACLE_RIGHT, Not(_OBSTACLE_LEFT))), 2),
+        (And((_OBSTACLE_LEFT, Not(_OBSTACLE_RIGHT))), 3),
+    ),
+}
+
+#: The state-based users' knowledge limits: name -> (environment, where the user advises).
+KNOWLEDGE_LIMITS: dict[str, tuple[str, Condition]] = {
+    "MC-FULL": (MOUNTAIN_CAR, Truth(True)),
+    "MC-HALF": (MOUNTAIN_CAR, _cmp("position", "<", -0.53)),
+    "MC-QUARTER": (MOUNTAIN_CAR, And((_cmp("position", "<", -0.53), _cmp("position", ">", -0.865)))),
+    "MC-MIDDLE": (MOUNTAIN_CAR, And((_cmp("position", "<", -0.43), _cmp("position", ">", -0.63)))),
+    "SC-AVOID": (SELF_DRIVING_CAR, Or((_OBSTACLE_RIGHT, _OBSTACLE_LEFT))),
+}
+
+
+def optimal_action(env_id: str, case: Mapping[str, Value]) -> int | None:
+    """The action a fully knowledgeable user recommends for ``case``; None when it has none."""
+    for condition, action in OPTIMAL_RULES[env_id]:
+        if evaluate(condition, case):
+            return action
+    return None
+
+
+def knowledge_limit(name: str) -> tuple[str, Condition]:
+    """(environment, condition) of a knowledge limit such as ``"MC-HALF"``."""
+    try:
+        return KNOWLEDGE_LIMITS[name]
+    except KeyError:
+        hint = did_you_mean(name, tuple(KNOWLEDGE_LIMITS))
+        raise RdrValueError(
+            f"unknown state-based user {name!r}"
+            + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(KNOWLEDGE_LIMITS)})")
+        ) from None

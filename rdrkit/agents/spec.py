@@ -1,0 +1,166 @@
+"""An experiment as one frozen value, the paper's learning parameters, and its results."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from rdrkit.errors import RdrValueError, did_you_mean
+
+__all__ = [
+    "AGENTS",
+    "MOUNTAIN_CAR",
+    "SELF_DRIVING_CAR",
+    "ExperimentSpec",
+    "LearningParams",
+    "RunResults",
+    "paper_params",
+]
+
+MOUNTAIN_CAR = "rdrkit/MountainCar-v0"
+SELF_DRIVING_CAR = "rdrkit/SelfDrivingCar-v0"
+
+#: Agent kinds: unassisted, (non-)persistent evaluative/informative, PI without PPR,
+#: the state-based persistent agent of the rule study, and the rule-assisted RDR agent.
+AGENTS: tuple[str, ...] = ("q", "npe", "pe", "npi", "pi", "pi-noppr", "state", "rdr")
+
+PPR_SCHEDULES: tuple[str, ...] = ("multiplicative", "linear")
+
+
+@dataclass(frozen=True)
+class LearningParams:
+    """The Q-learning parameters of one environment (the paper's section 5) and its step cap."""
+
+    alpha: float
+    gamma: float
+    epsilon: float
+    max_steps: int
+
+
+_PAPER = {
+    MOUNTAIN_CAR: LearningParams(alpha=0.25, gamma=0.9, epsilon=0.1, max_steps=1000),
+    SELF_DRIVING_CAR: LearningParams(alpha=0.1, gamma=0.999, epsilon=0.01, max_steps=3000),
+}
+
+
+def paper_params(env: str) -> LearningParams:
+    """The paper's parameters for ``env``; an unknown id is an error naming the known ones."""
+    try:
+        return _PAPER[env]
+    except KeyError:
+        hint = did_you_mean(env, tuple(_PAPER))
+        raise RdrValueError(
+            f"unknown environment {env!r}" + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_PAPER)})")
+        ) from None
+
+
+@dataclass(frozen=True)
+class ExperimentSpec:
+    """One experiment of the paper: environment, agent, simulated user, runs and parameters.
+
+    ``None`` parameters mean the paper's value for the environment (see ``resolved``).
+    The PPR probability of episode ``e`` (0-based) is ``ppr_initial * (1 - ppr_decay) ** e``
+    ("multiplicative", the default) or ``max(0, ppr_initial - ppr_decay * e)`` ("linear");
+    docs/agents.md says why.
+    """
+
+    name: str
+    env: str
+    agent: str
+    user: str | None = None
+    runs: int = 100
+    episodes: int = 100
+    seed: int = 0
+    max_steps: int | None = None
+    alpha: float | None = None
+    gamma: float | None = None
+    epsilon: float | None = None
+    ppr_initial: float = 0.8
+    ppr_decay: float = 0.05
+    ppr_schedule: str = "multiplicative"
+
+    def __post_init__(self) -> None:
+        paper_params(self.env)
+        if self.agent not in AGENTS:
+            hint = did_you_mean(self.agent, AGENTS)
+            raise RdrValueError(
+                f"{self.name}: unknown agent {self.agent!r}"
+                + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(AGENTS)})")
+            )
+        if self.ppr_schedule not in PPR_SCHEDULES:
+            hint = did_you_mean(self.ppr_schedule, PPR_SCHEDULES)
+            raise RdrValueError(
+                f"{self.name}: ppr_schedule must be 'multiplicative' or 'linear', not {self.ppr_schedule!r}"
+                + (f"; did you mean {hint!r}?" if hint else "")
+            )
+        if (self.agent == "q") != (self.user is None):
+            raise RdrValueError(
+                f"{self.name}: agent {self.agent!r} "
+                + ("takes no user" if self.agent == "q" else "needs a user (e.g. 'informative-realistic')")
+            )
+        for field_name in ("runs", "episodes"):
+            if getattr(self, field_name) < 1:
+                raise RdrValueError(f"{self.name}: {field_name} must be at least 1")
+        if self.max_steps is not None and self.max_steps < 1:
+            raise RdrValueError(f"{self.name}: max_steps must be at least 1")
+        if not 0.0 <= self.ppr_initial <= 1.0 or not 0.0 <= self.ppr_decay <= 1.0:
+            raise RdrValueError(f"{self.name}: ppr_initial and ppr_decay must lie in [0, 1]")
+
+    def resolved(self) -> LearningParams:
+        """The learning parameters in force: the spec's, or the paper's where it has None."""
+        paper = paper_params(self.env)
+        return LearningParams(
+            alpha=paper.alpha if self.alpha is None else self.alpha,
+            gamma=paper.gamma if self.gamma is None else self.gamma,
+            epsilon=paper.epsilon if self.epsilon is None else self.epsilon,
+            max_steps=paper.max_steps if self.max_steps is None else self.max_steps,
+        )
+
+    def with_(self, **changes: object) -> ExperimentSpec:
+        """A copy with some fields changed (``spec.with_(runs=5, episodes=10)``)."""
+        return replace(self, **changes)  # type: ignore[arg-type]
+
+
+@dataclass(frozen=True, eq=False)
+class RunResults:
+    """Per-run, per-episode results: arrays of shape (runs, episodes).
+
+    ``steps`` (int64) is the number of env steps of each episode, ``reward`` (float64) the
+    environment's reward summed over it (no supplementary reward), ``interactions`` (int64)
+    the number of steps on which the user gave advice. ``runs`` are the run indices, in row
+    order.
+    """
+
+    runs: tuple[int, ...]
+    steps: np.ndarray
+    reward: np.ndarray
+    interactions: np.ndarray
+
+    def __post_init__(self) -> None:
+        shape = (len(self.runs), self.steps.shape[1] if self.steps.ndim == 2 else 0)
+        for name in ("steps", "reward", "interactions"):
+            if getattr(self, name).shape != shape:
+                raise RdrValueError(f"RunResults.{name} has shape {getattr(self, name).shape}, expected {shape}")
+
+    @classmethod
+    def concat(cls, parts: Sequence[RunResults]) -> RunResults:
+        """The rows of several results, one after the other (e.g. the two halves run on two cores)."""
+        if not parts:
+            raise RdrValueError("RunResults.concat needs at least one part")
+        return cls(
+            tuple(r for p in parts for r in p.runs),
+            np.concatenate([p.steps for p in parts]),
+            np.concatenate([p.reward for p in parts]),
+            np.concatenate([p.interactions for p in parts]),
+        )
+
+    def same_as(self, other: RunResults) -> bool:
+        """Whether both hold the same runs and bit-for-bit the same arrays."""
+        return (
+            self.runs == other.runs
+            and np.array_equal(self.steps, other.steps)
+            and np.array_equal(self.reward, other.reward)
+            and np.array_equal(self.interactions, other.interactions)
+        )

@@ -1,0 +1,241 @@
+"""The per-run learning loop: one agent, one environment, one advisor, one step at a time.
+
+This is the reference implementation: plain Python over one gymnasium environment, written
+to be obviously right. The batch engine (``rdrkit.agents.batch``) must give the same numbers
+for the same seed, and a test holds it to that. The TUI drives ``step()`` from a worker.
+
+One step (the paper's Algorithm 1 and section 3):
+
+1. Intended action: the agent's retained advice for the state (its RDR model's advice,
+   for the RDR agent) with the PPR probability, otherwise epsilon-greedy on Q.
+2. The advisor sees the ``Opportunity`` and may answer. A recommended action is taken on
+   this step, whatever PPR says; a persistent agent retains it (the RDR agent inserts the
+   rule). An evaluation is added to this step's reward; a persistent agent retains it and
+   replays it, with the PPR probability, when it takes that action in that state again.
+3. The environment steps; Q-learning updates (reward plus any supplementary reward).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rdrkit.engine import Classification, classify
+from rdrkit.envs import discretiser, register_envs, schema_for
+from rdrkit.errors import RdrValueError
+from rdrkit.kb import Case, KnowledgeBase, Provenance
+
+from rdrkit.agents.advice import Advice, Advisor, Opportunity
+from rdrkit.agents.ppr import ppr_probability
+from rdrkit.agents.qlearning import epsilon_greedy, q_update
+from rdrkit.agents.rdr_model import initial_kb, insert_rule
+from rdrkit.agents.spec import AGENTS, paper_params
+from rdrkit.agents.streams import AGENT_DRAWS, run_streams
+
+__all__ = ["ADVISOR_KIND_FOR", "PERSISTENT", "StepRecord", "Trainer"]
+
+#: Which advisor kinds each assisted agent can use.
+ADVISOR_KIND_FOR: dict[str, tuple[str, ...]] = {
+    "npe": ("evaluative",),
+    "pe": ("evaluative",),
+    "npi": ("informative",),
+    "pi": ("informative",),
+    "pi-noppr": ("informative",),
+    "state": ("informative",),
+    "rdr": ("rules", "informative"),
+}
+#: Agents that retain advice (and whose users do not repeat themselves).
+PERSISTENT = frozenset({"pe", "pi", "pi-noppr", "state", "rdr"})
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """What happened on one step, for the TUI and for tests.
+
+    ``chosen_by`` is "advice" (retained advice / the RDR model, by PPR), "greedy", "explore",
+    or "user" (the advisor's recommendation, taken on the step it was given).
+    ``supplementary`` is the evaluative reward used this step (given or replayed).
+    """
+
+    episode: int
+    step: int
+    case: Case
+    state: int
+    intended_action: int
+    action: int
+    chosen_by: str
+    reward: float
+    supplementary: float
+    advice: Advice | None
+    rule_path: str | None
+    terminated: bool
+    truncated: bool
+
+    @property
+    def done(self) -> bool:
+        return self.terminated or self.truncated
+
+
+class Trainer:
+    """One run of one agent (``AGENTS``) on ``env_id``, advised by ``advisor`` (None: nobody).
+
+    ``seed`` and ``run`` pick the run's random streams (``rdrkit.agents.streams``); the
+    learning parameters default to the paper's for the environment. ``kb`` is the RDR agent's
+    starting model (default ``IF TRUE : EXPLORE``).
+    """
+
+    def __init__(
+        self,
+        env_id: str,
+        agent: str = "rdr",
+        advisor: Advisor | None = None,
+        seed: int = 0,
+        kb: KnowledgeBase | None = None,
+        *,
+        run: int = 0,
+        alpha: float | None = None,
+        gamma: float | None = None,
+        epsilon: float | None = None,
+        max_steps: int | None = None,
+        ppr_initial: float = 0.8,
+        ppr_decay: float = 0.05,
+        ppr_schedule: str = "multiplicative",
+        on_conflict: str = "accept",
+        render_mode: str | None = None,
+    ) -> None:
+        if agent not in AGENTS:
+            raise RdrValueError(f"unknown agent {agent!r} (known: {', '.join(AGENTS)})")
+        if agent == "q" and advisor is not None:
+            raise RdrValueError("the unassisted agent 'q' takes no advisor")
+        if advisor is not None and advisor.kind not in ADVISOR_KIND_FOR[agent]:
+            raise RdrValueError(
+                f"agent {agent!r} needs a {' or '.join(ADVISOR_KIND_FOR[agent])} advisor, not {advisor.kind!r}"
+            )
+        paper = paper_params(env_id)
+        self.env_id, self.agent, self.advisor = env_id, agent, advisor
+        self.alpha = paper.alpha if alpha is None else alpha
+        self.gamma = paper.gamma if gamma is None else gamma
+        self.epsilon = paper.epsilon if epsilon is None else epsilon
+        self.max_steps = paper.max_steps if max_steps is None else max_steps
+        self.ppr = (ppr_initial, ppr_decay, ppr_schedule)
+        self.on_conflict = on_conflict
+        self.schema = schema_for(env_id)
+        self.discretiser = discretiser(env_id)
+        self.q = np.zeros((self.discretiser.n_states, self.discretiser.n_actions))
+        self.retained_action = np.full(self.discretiser.n_states, -1, dtype=np.int64)
+        self.retained_evaluation = np.full(self.q.shape, np.nan)
+        self.kb = (kb or initial_kb(env_id)) if agent == "rdr" else kb
+        streams = run_streams(seed, run)
+        self._rng, self._env_seed = streams.agent, streams.env_seed
+        register_envs()
+        import gymnasium
+
+        self.env = gymnasium.make(env_id, max_episode_steps=self.max_steps, render_mode=render_mode)
+        self.episode = 0
+        self.episode_step = 0
+        self.episode_steps: list[int] = []
+        self.episode_rewards: list[float] = []
+        self.episode_interactions: list[int] = []
+        self.interactions = 0
+        self._obs: np.ndarray | None = None
+        self._episode_reward = 0.0
+        self._episode_interactions = 0
+
+    def ppr_probability(self) -> float:
+        """The probability of reusing retained advice in the current episode."""
+        if self.agent == "pi-noppr":
+            return 1.0
+        return ppr_probability(self.episode, *self.ppr)
+
+    def step(self) -> StepRecord:
+        """One environment step, advice included; starts a new episode when none is running."""
+        if self._obs is None:
+            self._obs, _ = self.env.reset(seed=self._env_seed) if self.episode == 0 else self.env.reset()
+        obs = self._obs
+        case = self.schema.case_from_observation(obs)
+        s = int(self.discretiser.index(obs))
+        u = self._rng.random(AGENT_DRAWS)
+        classification, retained = self._retained_advice(case, s)
+        if retained is not None and u[3] < self.ppr_probability():
+            action, chosen_by = retained, "advice"
+        else:
+            action, chosen_by = epsilon_greedy(self.q[s], u, self.epsilon)
+        intended = action
+        advice = None
+        if self.advisor is not None:
+            advice = self.advisor.advise(
+                Opportunity(
+                    self.env_id, case, s, intended, self.schema.conclusion_of(intended), chosen_by,
+                    classification, self.episode, self.episode_step,
+                )
+            )
+        rule_path = None
+        supplementary = 0.0
+        if advice is not None:
+            self.interactions += 1
+            self._episode_interactions += 1
+            rule_path = self._take_rule(case, advice)
+            if advice.action is not None and self.agent not in ("npe", "pe"):
+                if advice.action != action:
+                    action, chosen_by = advice.action, "user"
+                if self.agent in ("pi", "pi-noppr", "state"):
+                    self.retained_action[s] = advice.action
+            if advice.evaluation is not None and self.agent in ("npe", "pe"):
+                supplementary = advice.evaluation
+                if self.agent == "pe":
+                    self.retained_evaluation[s, action] = advice.evaluation
+        elif self.agent == "pe":
+            stored = self.retained_evaluation[s, action]
+            if not math.isnan(stored) and u[3] < self.ppr_probability():
+                supplementary = float(stored)
+        obs2, reward, terminated, truncated, _ = self.env.step(action)
+        s2 = int(self.discretiser.index(obs2))
+        q_update(self.q, s, action, float(reward) + supplementary, s2, bool(terminated), self.alpha, self.gamma)
+        record = StepRecord(
+            self.episode, self.episode_step, case, s, intended, action, chosen_by, float(reward),
+            supplementary, advice, rule_path, bool(terminated), bool(truncated),
+        )
+        self._obs = obs2
+        self.episode_step += 1
+        self._episode_reward += float(reward)
+        if terminated or truncated or self.episode_step >= self.max_steps:
+            self._end_episode()
+        return record
+
+    def run_episode(self) -> tuple[int, float]:
+        """Step until the current (or next) episode ends; (its steps, its reward)."""
+        start = self.episode
+        while self.episode == start:
+            self.step()
+        return self.episode_steps[-1], self.episode_rewards[-1]
+
+    def _retained_advice(self, case: Case, s: int) -> tuple[Classification | None, int | None]:
+        if self.agent == "rdr":
+            assert self.kb is not None
+            result = classify(self.kb, case)
+            return result, None if result.advice is None else self.schema.action_of(result.advice)
+        if self.agent in ("pi", "pi-noppr", "state") and self.retained_action[s] >= 0:
+            return None, int(self.retained_action[s])
+        return None, None
+
+    def _take_rule(self, case: Case, advice: Advice) -> str | None:
+        if self.agent != "rdr" or advice.condition is None:
+            return None
+        assert self.kb is not None
+        by = getattr(self.advisor, "name", "advisor")
+        conclusion = advice.conclusion or self.schema.conclusion_of(advice.action)  # type: ignore[arg-type]
+        provenance = Provenance(by=by, episode=self.episode, step=self.episode_step)
+        self.kb, path = insert_rule(self.kb, case, advice.condition, conclusion, provenance, on_conflict=self.on_conflict)
+        return path
+
+    def _end_episode(self) -> None:
+        self.episode_steps.append(self.episode_step)
+        self.episode_rewards.append(self._episode_reward)
+        self.episode_interactions.append(self._episode_interactions)
+        self.episode += 1
+        self.episode_step = 0
+        self._episode_reward = 0.0
+        self._episode_interactions = 0
+        self._obs = None
