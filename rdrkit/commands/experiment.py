@@ -1,0 +1,114 @@
+"""``rdrkit experiment CONFIG --out DIR``: run the experiments of one TOML config."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+__all__ = ["HELP", "add_arguments", "add_run_arguments", "apply_overrides", "report", "run"]
+
+HELP = "run one experiment from a TOML config"
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a number of at least 1, not {value}")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"a seed is at least 0, not {value}")
+    return value
+
+
+def add_run_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options ``experiment`` and ``reproduce`` share."""
+    parser.add_argument("--out", required=True, metavar="DIR", type=Path,
+                        help="results directory; re-running into it resumes unfinished runs")
+    parser.add_argument("--quick", action="store_true",
+                        help="the smaller run and episode counts of each config's [quick] table")
+    parser.add_argument("--runs", type=_count, metavar="N", help="runs per experiment (overrides the config)")
+    parser.add_argument("--episodes", type=_count, metavar="N", help="episodes per run (overrides the config)")
+    parser.add_argument("--seed", type=_seed, metavar="N", help="base seed of every experiment")
+    parser.add_argument("--jobs", type=_count, metavar="N", help="worker processes (default: one per core)")
+    parser.add_argument("--chunk-runs", type=_count, metavar="N", default=25,
+                        help="runs per engine call and per saved chunk (default 25); results do not depend on it")
+    parser.add_argument("--force", action="store_true",
+                        help="replace different results already in DIR (matching finished runs are kept)")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """``rdrkit experiment``'s arguments."""
+    parser.add_argument("config", metavar="CONFIG", type=Path, help="experiment config (.toml)")
+    parser.add_argument("--only", metavar="NAMES", help="run only these experiments (comma-separated names)")
+    add_run_arguments(parser)
+
+
+def apply_overrides(specs: tuple[Any, ...], args: argparse.Namespace) -> tuple[Any, ...]:
+    """The specs with ``--runs``, ``--episodes`` and ``--seed`` applied."""
+    changes = {k: getattr(args, k) for k in ("runs", "episodes", "seed") if getattr(args, k) is not None}
+    return tuple(replace(spec, **changes) for spec in specs)
+
+
+def report(outcome: Any) -> None:
+    """Print the findings and where the outputs are."""
+    if outcome.findings:
+        print("The paper's findings in these results:")
+        for finding in outcome.findings:
+            print(f"  [{'x' if finding.holds else ' '}] {finding.claim} ({finding.detail})")
+    figures = [p for p in outcome.outputs if p.suffix == ".png"]
+    print(f"Results in {outcome.out}/:")
+    for path in outcome.outputs:
+        if path.suffix != ".png":
+            print(f"  {path}")
+    if figures:
+        print(f"  {figures[0].parent}/: {', '.join(p.name for p in figures)}")
+    print(f"Done in {outcome.seconds:.1f} s ({outcome.computed_runs} runs computed, "
+          f"{outcome.reused_runs} reused).")
+
+
+def _select(specs: tuple[Any, ...], only: str | None) -> tuple[Any, ...]:
+    if not only:
+        return specs
+    from rdrkit.errors import RdrValueError, did_you_mean
+
+    known = [s.name for s in specs]
+    wanted = [n.strip() for n in only.split(",") if n.strip()]
+    for name in wanted:
+        if name not in known:
+            hint = did_you_mean(name, known)
+            raise RdrValueError(f"--only: no experiment {name!r} in the config"
+                                + (f"; did you mean {hint!r}?" if hint else f" (it has: {', '.join(known)})"))
+    return tuple(s for s in specs if s.name in wanted)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Load the config, run its experiments into ``--out``, print where the results are."""
+    from rdrkit.experiments import ConfigError, load_config, run_experiments
+
+    try:
+        config = load_config(args.config)
+    except ConfigError as exc:
+        for location, message in exc.problems:
+            print(f"{location}: {message}", file=sys.stderr)
+        return 2
+    specs = config.specs
+    if args.quick:
+        quick = {k: v for k, v in (("runs", config.quick.runs), ("episodes", config.quick.episodes)) if v}
+        specs = tuple(replace(s, **quick) for s in specs)
+    specs = apply_overrides(_select(specs, args.only), args)
+    outcome = run_experiments(specs, args.out, jobs=args.jobs, force=args.force, chunk_runs=args.chunk_runs)
+    report(outcome)
+    return 0

@@ -1,0 +1,26 @@
+"""``rdrkit reproduce [--quick] --out DIR``: every experiment of the paper, its tables and figures."""
+
+from __future__ import annotations
+
+import argparse
+
+from rdrkit.commands.experiment import add_run_arguments, apply_overrides, report
+
+__all__ = ["HELP", "add_arguments", "run"]
+
+HELP = "run all of the paper's experiments and write its tables and figures"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """``rdrkit reproduce``'s arguments (the same run options as ``experiment``)."""
+    add_run_arguments(parser)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the paper's 25 experiments (each once) into ``--out``."""
+    from rdrkit.experiments import paper_specs, run_experiments
+
+    specs = apply_overrides(paper_specs(quick=args.quick), args)
+    outcome = run_experiments(specs, args.out, jobs=args.jobs, force=args.force, chunk_runs=args.chunk_runs)
+    report(outcome)
+    return 0

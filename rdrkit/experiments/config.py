@@ -1,0 +1,307 @@
+"""Experiment configs: TOML files read into ``ExperimentSpec`` values, with located errors.
+
+A config names one or more experiments, each a table under ``[experiments.NAME]``, with
+shared values in ``[defaults]`` and optional smaller ``runs``/``episodes`` in ``[quick]``::
+
+    title = "Probabilistic policy reuse"
+    [defaults]
+    env = "rdrkit/MountainCar-v0"
+    runs = 100
+    [quick]
+    runs = 10
+    episodes = 40
+    [experiments.UQL]
+    agent = "q"
+
+Every mistake (a TOML syntax error, an unknown key, a value of the wrong type or out of
+range) is reported as ``FILE:LINE:COL: message``, all of them at once, never a traceback.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+import types
+import typing
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from rdrkit.errors import RdrkitError, SourceLocation, did_you_mean
+
+__all__ = [
+    "ConfigError",
+    "ExperimentConfig",
+    "QuickSettings",
+    "load_config",
+    "parse_config",
+    "spec_fields",
+    "KNOWN_ENVS",
+    "KNOWN_AGENTS",
+    "KNOWN_USERS",
+]
+
+KNOWN_ENVS = ("rdrkit/MountainCar-v0", "rdrkit/SelfDrivingCar-v0")
+KNOWN_AGENTS = ("q", "npe", "pe", "npi", "pi", "pi-noppr", "state", "rdr")
+KNOWN_USERS = (
+    *(f"{kind}-{level}" for kind in ("evaluative", "informative")
+      for level in ("optimistic", "realistic", "pessimistic")),
+    *(f"state:{limit}" for limit in ("MC-FULL", "MC-HALF", "MC-QUARTER", "MC-MIDDLE", "SC-AVOID")),
+    *(f"rules:{kb}" for kb in ("mc_full", "mc_half", "mc_quarter", "mc_middle", "sc_avoid")),
+)
+_TOP_KEYS = ("title", "defaults", "quick", "experiments")
+_QUICK_KEYS = ("runs", "episodes")
+# The name becomes a directory under DIR/runs/, so it must be a plain file name.
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
+# Ranges that make sense whatever the engine accepts: (low, high, low inclusive).
+_RANGES: dict[str, tuple[float, float | None, bool]] = {
+    "runs": (1, None, True), "episodes": (1, None, True), "seed": (0, None, True),
+    "max_steps": (1, None, True), "alpha": (0, 1, False), "gamma": (0, 1, True),
+    "epsilon": (0, 1, True), "ppr_initial": (0, 1, True), "ppr_decay": (0, 1, True),
+}
+_CHOICES: dict[str, tuple[str, ...]] = {"env": KNOWN_ENVS, "agent": KNOWN_AGENTS, "user": KNOWN_USERS}
+
+
+class ConfigError(RdrkitError, ValueError):
+    """One or more mistakes in an experiment config, each located as ``FILE:LINE:COL``."""
+
+    def __init__(self, problems: list[tuple[SourceLocation, str]]) -> None:
+        self.problems = tuple(problems)
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        return "\n".join(f"{loc}: {msg}" for loc, msg in self.problems)
+
+
+@dataclass(frozen=True)
+class QuickSettings:
+    """The smaller run and episode counts a config uses under ``--quick``."""
+
+    runs: int | None = None
+    episodes: int | None = None
+
+
+@dataclass(frozen=True)
+class ExperimentConfig:
+    """A parsed config: where it came from, its title, its experiments in file order."""
+
+    source: str
+    title: str
+    specs: tuple[Any, ...]  # rdrkit.agents.ExperimentSpec
+    quick: QuickSettings = QuickSettings()
+
+
+def spec_fields() -> dict[str, Any]:
+    """``ExperimentSpec``'s settable fields (all but ``name``) and their resolved types."""
+    from rdrkit.agents import ExperimentSpec
+
+    hints = typing.get_type_hints(ExperimentSpec)
+    return {f.name: hints[f.name] for f in dataclasses.fields(ExperimentSpec) if f.name != "name"}
+
+
+def load_config(path: str | Path) -> ExperimentConfig:
+    """Read and check the config at ``path``; raises ``ConfigError`` (located) or ``OSError``."""
+    path = Path(path)
+    text = path.read_bytes().decode("utf-8-sig", errors="replace")
+    return parse_config(text, source=str(path))
+
+
+def parse_config(text: str, source: str = "<config>") -> ExperimentConfig:
+    """Parse config ``text``; every problem is collected and raised as one ``ConfigError``."""
+    import tomllib
+
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError([_decode_location(exc, source)]) from None
+    checker = _Checker(source, _Locator(text))
+    config = checker.config(data)
+    if checker.problems:
+        raise ConfigError(sorted(checker.problems, key=lambda p: (p[0].line, p[0].column)))
+    return config
+
+
+def _decode_location(exc: Exception, source: str) -> tuple[SourceLocation, str]:
+    message = str(exc)
+    found = re.search(r"\(at line (\d+), column (\d+)\)", message)
+    if found is None:
+        return SourceLocation(source, 1, 1), f"not valid TOML: {message}"
+    message = message[: found.start()].strip()
+    line, column = int(found.group(1)), int(found.group(2))
+    return SourceLocation(source, line, column), f"not valid TOML: {message}"
+
+
+class _Locator:
+    """Finds the line and column where a table or key was written (tomllib keeps no positions)."""
+
+    _HEADER = re.compile(r"^\s*\[\[?\s*(?P<path>[^\]]+?)\s*\]\]?\s*(#.*)?$")
+    _KEY = re.compile(r"""^(?P<indent>\s*)(?P<key>"[^"]*"|'[^']*'|[A-Za-z0-9_.\-]+)\s*=""")
+
+    def __init__(self, text: str) -> None:
+        self.places: dict[tuple[str, ...], tuple[int, int]] = {}
+        table: tuple[str, ...] = ()
+        for number, line in enumerate(text.splitlines(), start=1):
+            header = self._HEADER.match(line)
+            if header:
+                table = self._split(header.group("path"))
+                self.places.setdefault(table, (number, line.index("[") + 1))
+                continue
+            key = self._KEY.match(line)
+            if key:
+                where = (number, len(key.group("indent")) + 1)
+                self.places.setdefault(table + self._split(key.group("key")), where)
+
+    @staticmethod
+    def _split(dotted: str) -> tuple[str, ...]:
+        parts = re.findall(r'"[^"]*"|\'[^\']*\'|[^.\s]+', dotted)
+        return tuple(p.strip("\"'") for p in parts)
+
+    def find(self, source: str, *path: str) -> SourceLocation:
+        """The place of ``path``, or of its nearest written parent, or line 1."""
+        for end in range(len(path), 0, -1):
+            if path[:end] in self.places:
+                line, column = self.places[path[:end]]
+                return SourceLocation(source, line, column)
+        return SourceLocation(source, 1, 1)
+
+
+class _Checker:
+    """Walks the decoded TOML, building specs and collecting located problems."""
+
+    def __init__(self, source: str, locator: _Locator) -> None:
+        self.source = source
+        self.locator = locator
+        self.problems: list[tuple[SourceLocation, str]] = []
+        self.fields = spec_fields()
+
+    def problem(self, path: tuple[str, ...], message: str) -> None:
+        self.problems.append((self.locator.find(self.source, *path), message))
+
+    def unknown(self, path: tuple[str, ...], key: str, known: tuple[str, ...], where: str) -> None:
+        hint = did_you_mean(key, known)
+        tail = f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(known)})"
+        self.problem(path + (key,), f"unknown key {key!r} in {where}{tail}")
+
+    def table(self, data: dict, path: tuple[str, ...], what: str) -> dict:
+        value = data.get(path[-1], {})
+        if not isinstance(value, dict):
+            self.problem(path, f"{what} must be a table, found {_kind(value)}")
+            return {}
+        return value
+
+    def config(self, data: dict) -> ExperimentConfig:
+        for key in data:
+            if key not in _TOP_KEYS:
+                self.unknown((), key, _TOP_KEYS, "the config's top level")
+        title = data.get("title", "")
+        if not isinstance(title, str):
+            self.problem(("title",), f"'title' must be a string, found {_kind(title)}")
+            title = ""
+        default_table = self.table(data, ("defaults",), "[defaults]")
+        defaults = self.values(default_table, ("defaults",))
+        defaults_bad = len(defaults) != len(default_table)
+        quick = self.quick(self.table(data, ("quick",), "[quick]"))
+        experiments = self.table(data, ("experiments",), "[experiments]")
+        if not experiments and "experiments" not in data:
+            self.problem((), "the config defines no experiment; add a table such as "
+                         "[experiments.UQL] with agent = \"q\"")
+        specs = []
+        for name, body in experiments.items():
+            path = ("experiments", name)
+            if not _NAME.match(name):
+                self.problem(path, f"experiment name {name!r} must be letters, digits, '.', '_' "
+                             "or '-' (it names a directory of results)")
+            if not isinstance(body, dict):
+                self.problem(path, f"experiment {name!r} must be a table, found {_kind(body)}")
+                continue
+            values = self.values(body, path)
+            present = {*default_table, *body}
+            missing = [key for key in ("env", "agent") if key not in present]
+            for key in missing:
+                self.problem(path, f"experiment {name!r} needs {key!r} (in its table or in [defaults])")
+            if missing or defaults_bad or len(values) != len(body):
+                continue  # already reported; a spec built from the rest would only add noise
+            spec = self.spec(name, {**defaults, **values}, path)
+            if spec is not None:
+                specs.append(spec)
+        return ExperimentConfig(self.source, title, tuple(specs), quick)
+
+    def quick(self, body: dict) -> QuickSettings:
+        values = {}
+        for key, value in body.items():
+            if key not in _QUICK_KEYS:
+                self.unknown(("quick",), key, _QUICK_KEYS, "[quick]")
+            elif self.check(("quick", key), key, int, value):
+                values[key] = value
+        return QuickSettings(**values)
+
+    def values(self, body: dict, path: tuple[str, ...]) -> dict:
+        where = "[" + ".".join(path) + "]"
+        good = {}
+        for key, value in body.items():
+            if key not in self.fields:
+                known = tuple(self.fields) + (("name",) if path[0] == "experiments" else ())
+                self.unknown(path, key, known, where)
+            elif self.check(path + (key,), key, self.fields[key], value):
+                good[key] = value
+        return good
+
+    def check(self, path: tuple[str, ...], key: str, tp: Any, value: Any) -> bool:
+        """Whether ``value`` has the type and range ``key`` needs; records a problem if not."""
+        if not _accepts(tp, value):
+            self.problem(path, f"{key!r} must be {_type_name(tp)}, found {_kind(value)} {value!r}")
+            return False
+        if key in _CHOICES and value not in _CHOICES[key]:
+            hint = did_you_mean(value, _CHOICES[key])
+            tail = f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_CHOICES[key])})"
+            self.problem(path, f"unknown {key} {value!r}{tail}")
+            return False
+        if key in _RANGES:
+            low, high, inclusive = _RANGES[key]
+            if value < low or (value == low and not inclusive) or (high is not None and value > high):
+                bound = f"{'>=' if inclusive else '>'} {low}" + (f" and <= {high}" if high is not None else "")
+                self.problem(path, f"{key!r} must be {bound}, found {value!r}")
+                return False
+        return True
+
+    def spec(self, name: str, values: dict, path: tuple[str, ...]) -> Any:
+        from rdrkit.agents import ExperimentSpec
+
+        values = {k: float(v) if float in _options(self.fields[k]) else v for k, v in values.items()}
+        try:
+            return ExperimentSpec(name=name, **values)
+        except (ValueError, TypeError) as exc:  # the engine's own checks, located at the table
+            message = str(exc)
+            self.problem(path, message if message.startswith(f"{name}:") else f"{name}: {message}")
+            return None
+
+
+def _options(tp: Any) -> tuple[Any, ...]:
+    union = isinstance(tp, types.UnionType) or typing.get_origin(tp) is typing.Union
+    return typing.get_args(tp) if union else (tp,)
+
+
+def _accepts(tp: Any, value: Any) -> bool:
+    for option in _options(tp):
+        if option is type(None):
+            continue
+        if option is bool and isinstance(value, bool):
+            return True
+        if option is int and isinstance(value, int) and not isinstance(value, bool):
+            return True
+        if option is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+            return True
+        if option is str and isinstance(value, str):
+            return True
+    return False
+
+
+def _type_name(tp: Any) -> str:
+    names = {int: "an integer", float: "a number", str: "a string", bool: "true or false"}
+    return " or ".join(names.get(o, getattr(o, "__name__", str(o))) for o in _options(tp) if o is not type(None))
+
+
+def _kind(value: Any) -> str:
+    kinds = {bool: "a boolean", int: "an integer", float: "a number", str: "a string",
+             dict: "a table", list: "an array"}
+    return kinds.get(type(value), type(value).__name__)

@@ -1,0 +1,103 @@
+"""From specs to a results directory: claim DIR, compute what is missing, write every output."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from rdrkit.errors import RdrValueError
+
+from .figures import write_figures
+from .findings import Finding, check_findings
+from .progress import Progress, make_progress
+from .runner import DEFAULT_ENGINE, plan_chunks, run_chunks
+from .store import ResultStore, write_atomic_text
+from .summary import summarise, summary_document, write_episodes_csv, write_summary
+from .tables import write_tables
+
+__all__ = ["Outcome", "default_jobs", "run_experiments", "write_outputs"]
+
+DEFAULT_CHUNK_RUNS = 25
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What a run produced: the files, the findings, and how much was computed or reused."""
+
+    out: Path
+    outputs: tuple[Path, ...]
+    findings: tuple[Finding, ...]
+    computed_runs: int
+    reused_runs: int
+    seconds: float
+
+
+def default_jobs() -> int:
+    """The number of cores this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def run_experiments(
+    specs: tuple[Any, ...],
+    out: Path,
+    *,
+    jobs: int | None = None,
+    force: bool = False,
+    chunk_runs: int = DEFAULT_CHUNK_RUNS,
+    engine: str = DEFAULT_ENGINE,
+    progress: Progress | None = None,
+) -> Outcome:
+    """Compute the runs of ``specs`` not yet in ``out`` and (re)write all outputs there."""
+    if not specs:
+        raise RdrValueError("no experiment to run")
+    names = [s.name for s in specs]
+    if len(set(names)) != len(names):
+        raise RdrValueError(f"experiment names must be unique: {sorted({n for n in names if names.count(n) > 1})}")
+    jobs = default_jobs() if jobs is None else jobs
+    progress = progress or make_progress()
+    began = time.perf_counter()
+    store = ResultStore(Path(out), tuple(specs), engine)
+    store.prepare(force=force)
+    chunks, reused = plan_chunks(store, chunk_runs)
+    progress.begin(chunks, reused, jobs)
+    spent: dict[str, float] = {}
+    try:
+        for chunk, seconds in run_chunks(store, chunks, jobs=jobs, progress=progress, engine=engine):
+            spent[chunk.spec.name] = spent.get(chunk.spec.name, 0.0) + seconds
+    except KeyboardInterrupt:
+        progress.close()
+        saved = sum(1 for s in specs for _ in store.finished(s.name))
+        print(f"interrupted: {saved} finished runs are saved in {store.out / 'runs'}; "
+              "run the same command again to resume", file=sys.stderr)
+        raise
+    progress.close()
+    computed = sum(len(c.runs) for c in chunks)
+    outputs = write_outputs(store, specs)
+    seconds = time.perf_counter() - began
+    timings = {"jobs": jobs, "wall_seconds": round(seconds, 2), "computed_runs": computed,
+               "reused_runs": reused, "chunk_seconds": {k: round(v, 2) for k, v in spent.items()}}
+    write_atomic_text(store.out / "timings.json", json.dumps(timings, indent=1) + "\n")
+    findings = tuple(check_findings(json.loads(outputs[0].read_text())["experiments"]))
+    return Outcome(store.out, outputs, findings, computed, reused, seconds)
+
+
+def write_outputs(store: ResultStore, specs: tuple[Any, ...]) -> tuple[Path, ...]:
+    """summary.json, episodes.csv, tables.md and the figures, from the stored runs."""
+    results = {spec.name: store.load(spec.name) for spec in specs}
+    entries = {spec.name: summarise(spec, results[spec.name]) for spec in specs}
+    findings = check_findings(entries)
+    out = store.out
+    paths = [
+        write_summary(out, summary_document(entries, findings)),
+        write_episodes_csv(out, results),
+        write_tables(out, entries, findings),
+    ]
+    return tuple(paths + write_figures(out, entries))

@@ -1,0 +1,219 @@
+"""The results directory: finished chunks of runs on disk, and what may be reused on resume.
+
+``DIR/manifest.json`` records which experiments (and which engine) the directory belongs
+to; ``DIR/runs/<name>/runs-AAAAA-BBBBB.npz`` holds the arrays of runs AAAAA..BBBBB. Chunks
+are written atomically, so an interrupted run leaves only whole chunks, and a chunk is
+reused only when its spec hash (every field but ``runs``, plus a fingerprint of the
+engine's source) matches: results never depend on how runs were split into chunks.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import io
+import json
+import os
+import secrets
+import shutil
+from pathlib import Path
+from typing import Any
+
+from rdrkit.errors import RdrkitError
+
+__all__ = [
+    "OutputConflictError",
+    "ResultStore",
+    "engine_fingerprint",
+    "spec_hash",
+    "write_atomic_bytes",
+    "write_atomic_text",
+]
+
+FORMAT = 1
+MANIFEST = "manifest.json"
+# The code whose changes change results: hashed so that chunks of an older engine are not reused.
+_ENGINE_PARTS = ("agents", "envs", "knowledge_bases", "compiled.py", "engine.py", "kb.py", "conditions.py")
+
+
+class OutputConflictError(RdrkitError, FileExistsError):
+    """The output directory holds other results than the ones asked for (use ``--force``)."""
+
+
+def write_atomic_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` via a temporary file, fsync and rename: never a half file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.parent / f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp"
+    # os.open with 0o666 (not mkstemp's 0o600): the file gets the user's usual permissions.
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_atomic_text(path: Path, text: str) -> None:
+    """Write ``text`` (UTF-8, ``\\n`` line ends) atomically."""
+    write_atomic_bytes(path, text.encode("utf-8"))
+
+
+def engine_fingerprint(engine: str = "rdrkit.agents:run_batch") -> str:
+    """A hash of the source of everything that decides an experiment's numbers.
+
+    For rdrkit's own engine that is the agents, environments and core model; for another
+    engine function (``module:function``, as tests use) it is that module's file.
+    """
+    root = Path(__file__).resolve().parent.parent
+    digest = hashlib.sha256()
+    if engine != "rdrkit.agents:run_batch":
+        import importlib.util
+
+        spec = importlib.util.find_spec(engine.partition(":")[0])
+        origin = Path(spec.origin) if spec is not None and spec.origin else None
+        digest.update(engine.encode() + b"\0" + (origin.read_bytes() if origin and origin.is_file() else b""))
+        return digest.hexdigest()[:16]
+    for part in _ENGINE_PARTS:
+        base = root / part
+        files = sorted(p for p in base.rglob("*") if p.suffix in (".py", ".rdr")) if base.is_dir() else [base]
+        for file in files:
+            if file.is_file():
+                digest.update(file.relative_to(root).as_posix().encode() + b"\0" + file.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def spec_hash(spec: Any, engine: str) -> str:
+    """The identity of a spec's per-run results: all fields but ``runs``, and the engine."""
+    fields = {k: v for k, v in dataclasses.asdict(spec).items() if k != "runs"}
+    text = json.dumps({"format": FORMAT, "engine": engine, "spec": fields}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+class ResultStore:
+    """Chunks of one output directory for a fixed list of specs."""
+
+    def __init__(self, out: Path, specs: tuple[Any, ...], engine: str = "rdrkit.agents:run_batch") -> None:
+        self.out = Path(out)
+        self.specs = {spec.name: spec for spec in specs}
+        self.engine = engine_fingerprint(engine)
+        self.hashes = {name: spec_hash(spec, self.engine) for name, spec in self.specs.items()}
+
+    # -- the directory as a whole ---------------------------------------------------------
+    def manifest(self) -> dict[str, Any]:
+        """What ``manifest.json`` says for these specs."""
+        return {
+            "format": FORMAT,
+            "engine": self.engine,
+            "experiments": {
+                name: {"hash": self.hashes[name], "spec": dataclasses.asdict(spec)}
+                for name, spec in self.specs.items()
+            },
+        }
+
+    def prepare(self, force: bool = False) -> list[str]:
+        """Claim the directory; returns what changed. Refuses other results unless ``force``."""
+        if self.out.exists() and not self.out.is_dir():
+            raise OutputConflictError(f"{self.out} exists and is not a directory")
+        old = self._read_manifest()
+        changes: list[str] = []
+        if old is None and self.out.is_dir() and any(self.out.iterdir()):
+            changes.append(f"{self.out} is not empty and holds no rdrkit results")
+        elif old is not None:
+            changes = self._differences(old)
+        if changes and not force:
+            listing = "".join(f"\n  - {c}" for c in changes)
+            raise OutputConflictError(
+                f"{self.out} holds different results:{listing}\n"
+                "  re-run with --force to replace them (finished runs that still match are kept), "
+                "or choose another --out"
+            )
+        if old is not None:
+            for name, entry in old.get("experiments", {}).items():
+                if self.hashes.get(name) != entry.get("hash"):
+                    shutil.rmtree(self.out / "runs" / name, ignore_errors=True)
+        self.out.mkdir(parents=True, exist_ok=True)
+        write_atomic_text(self.out / MANIFEST, json.dumps(self.manifest(), indent=2, sort_keys=True) + "\n")
+        return changes
+
+    def _read_manifest(self) -> dict[str, Any] | None:
+        try:
+            data = json.loads((self.out / MANIFEST).read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return None
+        return data if isinstance(data, dict) else None
+
+    def _differences(self, old: dict[str, Any]) -> list[str]:
+        changes = []
+        if old.get("engine") != self.engine:
+            changes.append("they were computed by another version of rdrkit's engine")
+        before = old.get("experiments", {})
+        for name in before.keys() - self.specs.keys():
+            changes.append(f"{name}: not in this configuration")
+        for name, spec in self.specs.items():
+            if name not in before:
+                changes.append(f"{name}: not in the earlier configuration")
+                continue
+            was = before[name].get("spec", {})
+            for key, value in dataclasses.asdict(spec).items():
+                if was.get(key) != value:
+                    changes.append(f"{name}: {key} was {was.get(key)!r}, now {value!r}")
+        return sorted(set(changes))
+
+    # -- chunks ---------------------------------------------------------------------------
+    def chunk_path(self, name: str, runs: tuple[int, ...]) -> Path:
+        """Where the chunk of ``runs`` (contiguous) of experiment ``name`` is stored."""
+        return self.out / "runs" / name / f"runs-{runs[0]:05d}-{runs[-1]:05d}.npz"
+
+    def finished(self, name: str) -> dict[int, tuple[Path, int]]:
+        """Run index -> (chunk file, row) for every stored run of ``name`` that may be reused."""
+        import numpy as np
+
+        found: dict[int, tuple[Path, int]] = {}
+        for path in sorted((self.out / "runs" / name).glob("runs-*.npz")):
+            try:
+                with np.load(path) as data:
+                    if str(data["hash"]) != self.hashes[name]:
+                        continue
+                    runs = [int(r) for r in data["runs"]]
+            except (OSError, ValueError, KeyError):
+                continue  # unreadable: treat as not done, it will be recomputed
+            for row, run in enumerate(runs):
+                found.setdefault(run, (path, row))
+        return found
+
+    def save(self, name: str, results: Any) -> Path:
+        """Store ``results`` (a RunResults) of ``name`` atomically; returns the file."""
+        import numpy as np
+
+        buffer = io.BytesIO()
+        np.savez(buffer, hash=np.array(self.hashes[name]), runs=np.asarray(results.runs, dtype=np.int64),
+                 steps=results.steps, reward=results.reward, interactions=results.interactions)
+        path = self.chunk_path(name, tuple(results.runs))
+        write_atomic_bytes(path, buffer.getvalue())
+        return path
+
+    def load(self, name: str) -> Any:
+        """All runs of ``name`` (0..runs-1) as one RunResults; every run must be finished."""
+        import numpy as np
+
+        from rdrkit.agents import RunResults
+
+        where = self.finished(name)
+        wanted = range(self.specs[name].runs)
+        missing = [r for r in wanted if r not in where]
+        if missing:
+            raise RdrkitError(f"{name}: runs {missing[:5]} are not finished")
+        columns: dict[str, list] = {"steps": [], "reward": [], "interactions": []}
+        cache: dict[Path, Any] = {}
+        for run in wanted:
+            path, row = where[run]
+            if path not in cache:
+                with np.load(path) as data:
+                    cache[path] = {k: data[k] for k in columns}
+            for key in columns:
+                columns[key].append(cache[path][key][row])
+        return RunResults(tuple(wanted), *(np.stack(columns[k]) for k in ("steps", "reward", "interactions")))

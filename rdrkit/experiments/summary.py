@@ -1,0 +1,117 @@
+"""``summary.json`` and the tidy ``episodes.csv``: the numbers of every experiment.
+
+Definitions (docs/experiments.md gives the reasons):
+
+- ``mean_interactions``: the interactions of one run (all its episodes), averaged over runs;
+- ``interaction_pct``: 100 x all interactions / all steps, pooled over runs and episodes
+  (the paper's "% interactions / total steps");
+- ``mean_steps``, ``mean_reward``: per episode, the mean over runs;
+- ``steps_ci95`` / ``reward_ci95``: per episode, the 95% confidence interval of that mean
+  (mean +- 1.96 standard errors), the band drawn in the figures.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import io
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from .paper import PAPER_INTERACTIONS
+from .store import write_atomic_text
+
+__all__ = ["summarise", "summary_document", "write_summary", "write_episodes_csv", "REQUIRED_KEYS"]
+
+REQUIRED_KEYS = ("runs", "episodes", "mean_interactions", "interaction_pct", "mean_steps", "mean_reward")
+Z95 = 1.959963984540054
+
+
+def _round(values: Any, digits: int = 4) -> list[float]:
+    return [round(float(v), digits) for v in values]
+
+
+def _band(values: Any) -> tuple[Any, Any]:
+    """The per-episode mean and the half-width of its 95% confidence interval, over runs."""
+    import numpy as np
+
+    mean = values.mean(axis=0)
+    runs = values.shape[0]
+    if runs < 2:
+        return mean, np.zeros_like(mean)
+    return mean, Z95 * values.std(axis=0, ddof=1) / math.sqrt(runs)
+
+
+def summarise(spec: Any, results: Any) -> dict[str, Any]:
+    """The summary entry of one experiment from its RunResults (arrays of runs x episodes)."""
+    steps = results.steps.astype(float)
+    reward = results.reward.astype(float)
+    interactions = results.interactions.astype(float)
+    mean_steps, steps_half = _band(steps)
+    mean_reward, reward_half = _band(reward)
+    per_run = interactions.sum(axis=1)
+    total_steps = float(steps.sum())
+    tail = max(1, spec.episodes // 10)
+    entry: dict[str, Any] = {
+        "env": spec.env,
+        "agent": spec.agent,
+        "user": spec.user,
+        "runs": int(steps.shape[0]),
+        "episodes": int(steps.shape[1]),
+        "mean_interactions": round(float(per_run.mean()), 3),
+        "interaction_pct": round(100.0 * float(interactions.sum()) / total_steps, 5) if total_steps else 0.0,
+        "mean_steps": _round(mean_steps),
+        "mean_reward": _round(mean_reward),
+        "steps_ci95": [_round(mean_steps - steps_half), _round(mean_steps + steps_half)],
+        "reward_ci95": [_round(mean_reward - reward_half), _round(mean_reward + reward_half)],
+        "mean_interactions_per_episode": _round(interactions.mean(axis=0)),
+        "std_interactions": round(float(per_run.std(ddof=1)) if len(per_run) > 1 else 0.0, 3),
+        "mean_total_steps": round(total_steps / steps.shape[0], 3),
+        "mean_steps_last_10pct": round(float(mean_steps[-tail:].mean()), 3),
+        "mean_reward_last_10pct": round(float(mean_reward[-tail:].mean()), 3),
+        "spec": dataclasses.asdict(spec),
+    }
+    if spec.name in PAPER_INTERACTIONS:
+        count, pct = PAPER_INTERACTIONS[spec.name]
+        entry["paper"] = {"mean_interactions": count, "interaction_pct": pct}
+    return entry
+
+
+def summary_document(entries: dict[str, dict[str, Any]], findings: list[Any]) -> dict[str, Any]:
+    """The whole ``summary.json`` object (no timestamps: the same seeds give the same bytes)."""
+    return {
+        "format": 1,
+        "band": "95% confidence interval of the mean over runs (mean +- 1.96 standard errors)",
+        "experiments": entries,
+        "findings": [dataclasses.asdict(f) for f in findings],
+    }
+
+
+def write_summary(out: Path, document: dict[str, Any]) -> Path:
+    """Write ``DIR/summary.json``; returns its path."""
+    path = out / "summary.json"
+    write_atomic_text(path, json.dumps(document, indent=1) + "\n")
+    return path
+
+
+def _number(value: float) -> str:
+    return str(int(value)) if float(value).is_integer() else format(float(value), ".10g")
+
+
+def write_episodes_csv(out: Path, results: dict[str, Any]) -> Path:
+    """Write ``DIR/episodes.csv``: one row per experiment, run and episode."""
+    buffer = io.StringIO()
+    buffer.write("experiment,run,episode,steps,reward,interactions\n")
+    for name, result in results.items():
+        for row, run in enumerate(result.runs):
+            steps = result.steps[row].tolist()
+            reward = result.reward[row].tolist()
+            inter = result.interactions[row].tolist()
+            buffer.writelines(
+                f"{name},{run},{episode + 1},{steps[episode]},{_number(reward[episode])},{inter[episode]}\n"
+                for episode in range(len(steps))
+            )
+    path = out / "episodes.csv"
+    write_atomic_text(path, buffer.getvalue())
+    return path
