@@ -5,12 +5,11 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
 from gymnasium.envs.classic_control.mountain_car import MountainCarEnv as _GymMountainCarEnv
 
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID, EnvSchema, schema_for
 
-__all__ = ["MountainCarEnv", "push_with_motion"]
+__all__ = ["MountainCarEnv"]
 
 
 class MountainCarEnv(_GymMountainCarEnv):
@@ -105,12 +104,3 @@ class MountainCarEnv(_GymMountainCarEnv):
             rows[height - 1] = list(f"x={position:+.3f}  v={velocity:+.4f}".ljust(width)[:width])
         return "\n".join("".join(r).rstrip() for r in rows)
 
-
-def push_with_motion(obs: np.ndarray) -> np.ndarray | int:
-    """The reference policy: accelerate in the direction the car moves (right when still).
-
-    Works on one observation (returns an int) or a batch (an array of actions).
-    """
-    velocity = np.asarray(obs)[..., 1]
-    actions = np.where(velocity < 0, 0, 2)
-    return int(actions) if actions.ndim == 0 else actions

@@ -7,7 +7,7 @@ from gymnasium.vector import SyncVectorEnv
 
 import rdrkit  # noqa: F401  (registers the environments)
 from rdrkit.envs import MountainCarVectorEnv
-from rdrkit.envs.mountain_car import push_with_motion
+from rdrkit.envs.policies import push_with_motion
 
 ID = "rdrkit/MountainCar-v0"
 

@@ -8,7 +8,7 @@ from gymnasium.utils.env_checker import check_env
 import rdrkit  # noqa: F401  (registers the environments)
 from rdrkit.envs import ENV_IDS, register_envs, schema_for
 
-REGISTERED = ["rdrkit/MountainCar-v0"]  # the car joins when it lands
+REGISTERED = list(ENV_IDS)
 
 
 def test_register_envs_is_idempotent():
