@@ -137,6 +137,7 @@ class Header:
     Every field is optional; the paper's tables have no header at all. ``no_advice`` is the
     conclusion that means "no advice" (``EXPLORE`` unless the header names another).
     ``meta`` keeps any other ``key value`` pairs the header carries, in order.
+    ``comments`` are the comment lines above the header (the file's opening comments).
     """
 
     title: str | None = None
@@ -148,6 +149,10 @@ class Header:
     no_advice: str | None = None
     meta: tuple[tuple[str, str], ...] = ()
     comments: Comments = Comments()
+    # Comments on or above each header line (those above the first are ``comments``), by key
+    # ("title", "feature:velocity", "conclusion:GO LEFT", "meta:author", ...): the formatter
+    # writes header lines in a canonical order, and their comments move with them.
+    line_comments: tuple[tuple[str, Comments], ...] = ()
 
     @property
     def no_advice_conclusion(self) -> str:

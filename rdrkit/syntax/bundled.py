@@ -1,0 +1,51 @@
+"""The paper's knowledge bases shipped with rdrkit, by name (``bundled_kb("mc_full")``).
+
+In a wheel they are package data under ``rdrkit/knowledge_bases/``; in a checkout they are the
+repository's ``knowledge_bases/`` folder.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+from rdrkit.errors import RdrValueError, did_you_mean
+from rdrkit.kb import KnowledgeBase
+
+__all__ = ["BUNDLED", "bundled_path", "bundled_text", "bundled_kb"]
+
+# The paper's table "Rule-based simulated user knowledge bases", in its order.
+BUNDLED = ("mc_full", "mc_half", "mc_quarter", "mc_middle", "sc_avoid")
+
+
+def _name(name: str) -> str:
+    key = name.strip().lower().replace("-", "_")
+    if key.endswith(".rdr"):
+        key = key[:-4]
+    if key not in BUNDLED:
+        guess = did_you_mean(key, BUNDLED)
+        hint = f"; did you mean {guess!r}?" if guess else ""
+        raise RdrValueError(f"no bundled knowledge base {name!r} (there are {', '.join(BUNDLED)}){hint}")
+    return key
+
+
+def bundled_path(name: str):
+    """Where the bundled file ``name`` is (a ``Path`` or an importlib resource)."""
+    key = _name(name)
+    packaged = resources.files("rdrkit").joinpath("knowledge_bases", f"{key}.rdr")
+    if packaged.is_file():
+        return packaged
+    return Path(__file__).resolve().parents[2] / "knowledge_bases" / f"{key}.rdr"
+
+
+def bundled_text(name: str) -> str:
+    """The text of the bundled knowledge base ``name`` (``mc_full``, ``MC-FULL``, ...)."""
+    return bundled_path(name).read_text(encoding="utf-8")
+
+
+def bundled_kb(name: str) -> KnowledgeBase:
+    """The bundled knowledge base ``name``, parsed (its ``source`` says which file it is)."""
+    from rdrkit.syntax.parser import parse
+
+    key = _name(name)
+    return parse(bundled_text(key), f"knowledge_bases/{key}.rdr")

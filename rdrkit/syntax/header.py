@@ -1,0 +1,172 @@
+"""The meaning of header lines (``@title``, ``@feature`` ...) and ``@added`` provenance lines.
+
+The grammar fixes their shape; this module checks what the shape cannot (a feature type is
+``number`` or ``bool``, a range is low to high, nothing is given twice) and builds the
+``Header`` and ``Provenance`` values, with located errors.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+
+from lark import Token
+
+from rdrkit.errors import RdrSyntaxError, did_you_mean
+from rdrkit.kb import Comments, ConclusionSpec, FeatureSpec, Header, Provenance
+from rdrkit.conditions import Span
+from rdrkit.syntax.postlex import SourceLines
+
+__all__ = ["HeaderLine", "header_line", "build_header", "provenance_from_items", "PROVENANCE_KEYS"]
+
+PROVENANCE_KEYS = ("by", "at", "episode", "step", "note")
+_SINGLE = ("title", "description", "env", "source", "no-advice")
+# The canonical order of header lines (the formatter writes them so).
+_ORDER = {"title": 0, "description": 1, "source": 2, "env": 3, "feature": 4, "conclusion": 5, "no-advice": 6, "meta": 7}
+
+
+@dataclass(slots=True)
+class HeaderLine:
+    """One parsed header line: its key (``feature:velocity``), field, value and where it is."""
+
+    key: str
+    field: str
+    value: object
+    line: int
+    column: int
+
+
+def _fail(lines: SourceLines, message: str, tok: Token, hint: str | None = None) -> RdrSyntaxError:
+    return lines.error(message, tok.line, tok.column, tok.end_column, hint)
+
+
+def decode_string(tok: Token, lines: SourceLines) -> str:
+    """The text of a ``"..."`` token (JSON escapes: ``\\"``, ``\\\\``, ``\\n``, ``\\u00e9``)."""
+    try:
+        text = json.loads(tok.value)
+    except ValueError:
+        raise _fail(lines, "this string has an invalid escape", tok,
+                    hint='inside "...", write \\" for a quote, \\\\ for a backslash, \\n for a new line') from None
+    if any(0xD800 <= ord(ch) <= 0xDFFF for ch in text):
+        raise _fail(lines, "this string holds a lone surrogate escape", tok)
+    return text
+
+
+def _number(tok: Token, lines: SourceLines) -> float:
+    value = float(tok.value)
+    if not math.isfinite(value):
+        raise _fail(lines, f"the number {tok.value} is too large", tok)
+    return value
+
+
+def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
+    """Build the ``HeaderLine`` for one reduced header rule (its children ``c``)."""
+    at: Token = c[0]
+    if field in ("title", "description", "source"):
+        return HeaderLine(field, field, decode_string(c[1], lines), at.line, at.column)
+    if field == "env":
+        return HeaderLine(field, field, c[1].value, at.line, at.column)
+    if field == "no-advice":
+        return HeaderLine(field, field, c[1].text, at.line, at.column)
+    if field == "meta":
+        return HeaderLine(f"meta:{c[1].value}", field, (c[1].value, decode_string(c[2], lines)), at.line, at.column)
+    if field == "conclusion":
+        conclusion, _arrow, action_tok, text_tok = c[1:]
+        action = None
+        if action_tok is not None:
+            if not action_tok.value.isdigit():
+                raise _fail(lines, f"an action is a whole number 0, 1, 2, ..., not {action_tok.value}", action_tok)
+            action = int(action_tok.value)
+        description = decode_string(text_tok, lines) if text_tok is not None else None
+        span = Span(at.line, at.column, conclusion.span.end_line, conclusion.span.end_column)
+        spec = ConclusionSpec(conclusion.text, action, description, span)
+        return HeaderLine(f"conclusion:{spec.name}", field, spec, at.line, at.column)
+    assert field == "feature"
+    name, kind, rng, values, text_tok = c[1:]
+    if kind.value not in ("number", "bool"):
+        guess = did_you_mean(kind.value, ("number", "bool"))
+        raise _fail(lines, f"a feature's type is number or bool, not {kind.value}", kind,
+                    hint=f"did you mean {guess}?" if guess else "write number or bool")
+    low = high = None
+    if rng is not None:
+        low, high = _number(rng[0], lines), _number(rng[1], lines)
+        if low > high:
+            raise _fail(lines, f"the range [{rng[0].value}, {rng[1].value}] runs from high to low", rng[0],
+                        hint=f"write [{rng[1].value}, {rng[0].value}]")
+    allowed = tuple(_number(t, lines) for t in values) if values is not None else None
+    if kind.value == "bool" and (rng is not None or values is not None):
+        raise _fail(lines, f"{name.value} is a bool feature; only number features have a range or values", kind)
+    description = decode_string(text_tok, lines) if text_tok is not None else None
+    spec = FeatureSpec(name.value, kind.value, low, high, allowed, description,
+                       Span(at.line, at.column, name.end_line, name.end_column))
+    return HeaderLine(f"feature:{spec.name}", field, spec, at.line, at.column)
+
+
+def build_header(items: list[HeaderLine], comments: list[Comments], lines: SourceLines) -> Header:
+    """The ``Header`` of these lines; ``comments[i]`` are the comments of ``items[i]``."""
+    seen: dict[str, HeaderLine] = {}
+    fields: dict[str, object] = {}
+    features, conclusions, meta = [], [], []
+    line_comments: list[tuple[str, Comments]] = []
+    top = Comments()
+    for i, (item, c) in enumerate(zip(items, comments)):
+        if item.key in seen:
+            what = item.key.replace(":", " ", 1)
+            raise lines.error(f"@{what} is given twice (first on line {seen[item.key].line})", item.line, item.column)
+        seen[item.key] = item
+        if i == 0 and c.leading:
+            top, c = Comments(c.leading), Comments((), c.trailing, False)
+        if c != Comments():
+            line_comments.append((item.key, c))
+        if item.field in _SINGLE:
+            fields[item.field.replace("-", "_")] = item.value
+        elif item.field == "feature":
+            features.append(item.value)
+        elif item.field == "conclusion":
+            conclusions.append(item.value)
+        else:
+            meta.append(item.value)
+    # The line that comes first in canonical order is written right under the top comments,
+    # so its own leading comments read back as top comments: keep them there from the start.
+    first = min(range(len(items)), key=lambda i: (_ORDER[items[i].field], i)) if items else 0
+    if first:
+        kept = []
+        for key, c in line_comments:
+            if key == items[first].key:
+                top = Comments(top.leading + c.leading)
+                c = Comments((), c.trailing, False)
+            if c != Comments():
+                kept.append((key, c))
+        line_comments = kept
+    return Header(
+        features=tuple(features),
+        conclusions=tuple(conclusions),
+        meta=tuple(meta),
+        comments=top,
+        line_comments=tuple(line_comments),
+        **fields,
+    )
+
+
+def provenance_from_items(at: Token, items: list[tuple[Token, Token]], lines: SourceLines) -> Provenance:
+    """The ``Provenance`` of an ``@added key=value ...`` line."""
+    values: dict[str, object] = {}
+    for key, value in items:
+        if key.value not in PROVENANCE_KEYS:
+            guess = did_you_mean(key.value, PROVENANCE_KEYS)
+            raise _fail(lines, f"@added has no field {key.value!r} (it has {', '.join(PROVENANCE_KEYS)})", key,
+                        hint=f"did you mean {guess}?" if guess else None)
+        if key.value in values:
+            raise _fail(lines, f"@added gives {key.value} twice", key)
+        text = decode_string(value, lines) if value.type == "STRING" else value.value
+        if key.value in ("episode", "step"):
+            if not text.isdigit():
+                raise _fail(lines, f"{key.value} is a whole number, not {text!r}", value)
+            values[key.value] = int(text)
+        else:
+            values[key.value] = text
+    if "by" not in values:
+        raise lines.error("@added needs by=... (who or what added the rule: paper, user:NAME, sim:NAME)",
+                          at.line, at.column, at.end_column)
+    return Provenance(**values)

@@ -1,0 +1,108 @@
+"""Parsing ``.rdr`` text: the one lark parser per process, and the public parse functions.
+
+The grammar is read from the installed package (``rdrkit/grammars/rdr.lark``, put there by the
+wheel build) or, in a checkout, from the repository's ``grammars/`` folder. lark's cache keeps
+the analysed grammar between processes, so a command pays for the analysis once per machine.
+"""
+
+from __future__ import annotations
+
+import threading
+from importlib import resources
+from pathlib import Path
+
+from rdrkit.conditions import Condition
+from rdrkit.kb import Case, KnowledgeBase
+from rdrkit.syntax.postlex import Postlexer, SourceLines
+from rdrkit.syntax.transform import RdrTransformer
+
+__all__ = ["parse", "parse_file", "parse_condition", "parse_case", "grammar_text", "normalise_text"]
+
+_LOCK = threading.Lock()
+_PARSER: tuple | None = None
+
+
+def grammar_text() -> str:
+    """The text of ``rdr.lark``, from the installed package or from the checkout."""
+    try:
+        packaged = resources.files("rdrkit").joinpath("grammars", "rdr.lark")
+        if packaged.is_file():
+            return packaged.read_text(encoding="utf-8")
+    except (FileNotFoundError, ModuleNotFoundError, NotADirectoryError):
+        pass
+    checkout = Path(__file__).resolve().parents[2] / "grammars" / "rdr.lark"
+    return checkout.read_text(encoding="utf-8")
+
+
+def _parser() -> tuple:
+    global _PARSER
+    if _PARSER is None:
+        from lark import Lark
+
+        postlex, transformer = Postlexer(), RdrTransformer()
+        lark = Lark(
+            grammar_text(),
+            parser="lalr",
+            lexer="contextual",
+            postlex=postlex,
+            transformer=transformer,
+            start=["start", "condition_text", "case_text"],
+            maybe_placeholders=True,
+            cache=True,
+        )
+        _PARSER = (lark, postlex, transformer)
+    return _PARSER
+
+
+def normalise_text(text: str) -> str:
+    """``text`` without a byte-order mark, with LF line ends, ending in a line end."""
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    if "\r" in text:
+        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    if not text.endswith("\n"):
+        text += "\n"
+    return text
+
+
+def _run(text: str, source: str, start: str, whole_file: bool):
+    from lark.exceptions import UnexpectedInput
+
+    from rdrkit.syntax.diagnostics import diagnose
+
+    with _LOCK:
+        lark, postlex, transformer = _parser()
+        lines = SourceLines(source, text)
+        postlex.lines = transformer.lines = lines
+        postlex.whole_file = whole_file
+        transformer._depth.clear()
+        try:
+            return lark.parse(text, start=start)
+        except UnexpectedInput as err:
+            raise diagnose(err, lines, start) from None
+        finally:
+            transformer._depth.clear()
+
+
+def parse(text: str, source: str = "<string>") -> KnowledgeBase:
+    """The knowledge base written in ``text``; ``RdrSyntaxError`` (located) when it is not valid."""
+    return _run(normalise_text(text), source, "start", True)
+
+
+def parse_file(path: str | Path) -> KnowledgeBase:
+    """The knowledge base in the file at ``path`` (bytes decoded by ``rdrkit.fileio.read_source``)."""
+    from rdrkit.fileio import read_source
+
+    return parse(read_source(path), str(path))
+
+
+def parse_condition(text: str, source: str = "<condition>") -> Condition:
+    """A condition on its own (``velocity > 0 AND NOT left``), as the TUI and configs write it."""
+    return _run(normalise_text(text), source, "condition_text", False)
+
+
+def parse_case(text: str, source: str = "<case>") -> Case:
+    """A case written ``k=v, k=v`` (numbers, ``true``/``false``); an empty text is the empty case."""
+    if not text.strip():
+        return Case()
+    return _run(normalise_text(text), source, "case_text", False)

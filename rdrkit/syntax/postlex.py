@@ -1,0 +1,181 @@
+"""The postlexer: indentation levels, wrapped lines, and the record of comments and blank lines.
+
+lark's lexer gives one ``_NL`` token per line end, carrying any comment lines, blank lines and
+the next line's indentation. This module turns those into ``_INDENT``/``_DEDENT`` tokens,
+drops the ``_NL`` after a line that ends in ``AND``, ``OR``, ``NOT``, ``(`` or ``:`` (the
+paper wraps rules that way, whatever the next line's indentation), and records every comment
+and blank line in a ``SourceLines`` so the transformer can attach them to the syntax they
+belong to.
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_left, bisect_right
+from collections.abc import Iterator
+
+from lark import Token
+
+from rdrkit.errors import RdrSyntaxError, SourceLocation
+
+__all__ = ["SourceLines", "Postlexer", "CONTINUES"]
+
+# A line ending in one of these continues on the next line (the _NL is dropped).
+CONTINUES = frozenset({"_AND", "_OR", "NOT", "LPAR", "COLON"})
+
+
+class SourceLines:
+    """What one parse saw besides tokens: comments, blank lines, and the lines that hold code.
+
+    Lines only grow during a parse, so every list here is sorted and searched by bisection.
+    """
+
+    def __init__(self, source: str, text: str) -> None:
+        self.source = source
+        self.text = text
+        self.code_lines: list[int] = []
+        self.blank_lines: list[int] = []
+        self.comment_lines: list[int] = []
+        self.comment_texts: list[str] = []
+        self.comment_own: list[bool] = []  # True: a line of its own; False: after code
+
+    def code(self, line: int) -> None:
+        if not self.code_lines or self.code_lines[-1] != line:
+            self.code_lines.append(line)
+
+    def comment(self, line: int, text: str, own_line: bool) -> None:
+        self.comment_lines.append(line)
+        self.comment_texts.append(text.rstrip())
+        self.comment_own.append(own_line)
+
+    def previous_code_line(self, line: int) -> int:
+        """The last line before ``line`` that holds code (0 when there is none)."""
+        i = bisect_left(self.code_lines, line)
+        return self.code_lines[i - 1] if i else 0
+
+    def comments_between(self, first: int, last: int) -> list[tuple[int, str, bool]]:
+        """(line, text, own_line) of the comments on lines ``first``..``last`` inclusive."""
+        lo = bisect_left(self.comment_lines, first)
+        hi = bisect_right(self.comment_lines, last)
+        return [(self.comment_lines[i], self.comment_texts[i], self.comment_own[i]) for i in range(lo, hi)]
+
+    def blank_between(self, first: int, last: int) -> bool:
+        """Whether a blank line lies on lines ``first``..``last`` inclusive."""
+        i = bisect_left(self.blank_lines, first)
+        return i < len(self.blank_lines) and self.blank_lines[i] <= last
+
+    def line_text(self, line: int) -> str:
+        start = 0
+        for _ in range(line - 1):
+            start = self.text.find("\n", start) + 1
+            if start == 0:
+                return ""
+        end = self.text.find("\n", start)
+        return self.text[start:] if end < 0 else self.text[start:end]
+
+    def error(
+        self, message: str, line: int, column: int, end_column: int | None = None, hint: str | None = None
+    ) -> RdrSyntaxError:
+        location = SourceLocation(self.source, line, column, line, end_column)
+        return RdrSyntaxError(message, location, self.line_text(line), hint)
+
+
+def _token(kind: str, like: Token, line: int, column: int) -> Token:
+    return Token(kind, "", like.end_pos, line, column, line, column, like.end_pos)
+
+
+class Postlexer:
+    """lark postlexer for ``.rdr``: see the module docstring. One instance per parser.
+
+    ``lines`` and ``whole_file`` are set before each parse (under the parser's lock).
+    """
+
+    always_accept = ("_NL",)
+
+    def __init__(self) -> None:
+        self.lines = SourceLines("<string>", "")
+        self.whole_file = True
+
+    def process(self, stream: Iterator[Token]) -> Iterator[Token]:
+        lines = self.lines
+        levels = [0]
+        indent_char = ""
+        indent_line = 0
+        prev: Token | None = None
+        last: Token | None = None
+        for tok in stream:
+            last = tok
+            if tok.type != "_NL":
+                if prev is None and self.whole_file and tok.column != 1:
+                    raise lines.error(
+                        "the first line must not be indented",
+                        tok.line, 1, tok.column,
+                        hint="the root rule (and the header) start in column 1",
+                    )
+                lines.code(tok.line)
+                prev = tok
+                yield tok
+                continue
+            indent = self._record(tok, prev)
+            if not self.whole_file or (prev is not None and prev.type in CONTINUES):
+                continue  # a wrapped line: its indentation means nothing
+            line = tok.end_line
+            if indent:
+                used = "\t" if indent[0] == "\t" else " "
+                other = " " if used == "\t" else "\t"
+                if other in indent:
+                    col = indent.index(other) + 1
+                    raise lines.error(
+                        "this indentation mixes tabs and spaces", line, col, col + 1,
+                        hint="indent with spaces only (two per level is the canonical layout)",
+                    )
+                if not indent_char:
+                    indent_char, indent_line = used, line
+                elif used != indent_char:
+                    raise lines.error(
+                        f"this line is indented with {'tabs' if used == chr(9) else 'spaces'} but "
+                        f"line {indent_line} is indented with {'tabs' if indent_char == chr(9) else 'spaces'}",
+                        line, 1, len(indent) + 1,
+                        hint="do not mix tabs and spaces; indent with spaces only",
+                    )
+            if prev is None:
+                yield tok
+                if indent:
+                    raise lines.error(
+                        "the first line must not be indented", line, 1, len(indent) + 1,
+                        hint="the root rule (and the header) start in column 1",
+                    )
+                continue
+            yield tok
+            width = len(indent)
+            if width > levels[-1]:
+                levels.append(width)
+                yield _token("_INDENT", tok, line, width + 1)
+                continue
+            while width < levels[-1]:
+                levels.pop()
+                yield _token("_DEDENT", tok, line, width + 1)
+            if width != levels[-1]:
+                open_levels = ", ".join(str(w) for w in levels)
+                raise lines.error(
+                    f"this line is indented by {width}, which matches no open level ({open_levels})",
+                    line, 1, width + 1,
+                    hint="indent a child exactly one level deeper than its parent, "
+                    "and a FALSE child at the same depth as the TRUE child before it",
+                )
+        if last is not None:
+            for _ in levels[1:]:
+                yield _token("_DEDENT", last, last.end_line, 1)
+
+    def _record(self, tok: Token, prev: Token | None) -> str:
+        """Record the comments and blank lines inside one ``_NL``; return the next indentation."""
+        lines = self.lines
+        parts = tok.value.split("\n")
+        first_own = prev is None or prev.line != tok.line
+        for i, part in enumerate(parts[:-1]):
+            line = tok.line + i
+            body = part.lstrip(" \t")
+            if body.startswith("#"):
+                lines.comment(line, body[1:], own_line=first_own or i > 0)
+            elif i > 0 or first_own:
+                lines.blank_lines.append(line)
+        return parts[-1]

@@ -1,0 +1,349 @@
+"""The transformer that builds rdrkit's frozen model straight from lark's LALR reductions.
+
+It runs inline (passed to ``Lark(transformer=...)``), so no parse tree is built and nothing
+recurses: a node is made when its rule is reduced, after its children. One method per grammar
+rule, named as the rule (and as the AST class it builds, in snake case). Comments recorded by
+the postlexer are attached here, by line: see ``RdrTransformer._comments``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from lark import Token
+
+from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Number, Or, Span, Truth
+from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance
+from rdrkit.syntax.header import HeaderLine, build_header, header_line, provenance_from_items
+from rdrkit.syntax.postlex import SourceLines
+
+__all__ = ["RdrTransformer", "MAX_CONDITION_DEPTH", "KEYWORDS"]
+
+# Conditions deeper than this are refused: nothing real nests so deep, and equality and
+# evaluation of conditions recurse.
+MAX_CONDITION_DEPTH = 100
+KEYWORDS = ("IF", "AND", "OR", "NOT", "TRUE", "FALSE")
+_LOWER_KEYWORDS = {k.lower(): k for k in KEYWORDS}
+
+
+def _span(tok: Token) -> Span:
+    return Span(tok.line, tok.column, tok.end_line, tok.end_column)
+
+
+def _join(first: Span | None, last: Span | None) -> Span | None:
+    if first is None or last is None:
+        return first or last
+    return Span(first.line, first.column, last.end_line, last.end_column)
+
+
+@dataclass(slots=True)
+class _Conclusion:
+    text: str
+    span: Span
+
+
+@dataclass(slots=True)
+class _Meta:
+    kind: str  # "cornerstone" | "provenance"
+    value: object
+    line: int
+    column: int
+
+
+@dataclass(slots=True)
+class _Placeholder:
+    slot: str  # "true" | "false"
+    comments: Comments
+    line: int
+    column: int
+
+
+@dataclass(slots=True)
+class _Body:
+    cornerstone: Case | None
+    provenance: Provenance | None
+    true: Node | None
+    false: Node | None
+    true_comments: Comments
+    false_comments: Comments
+    last_meta_line: int
+
+
+class RdrTransformer:
+    """Builds ``KnowledgeBase``/``Node``/conditions/``Case`` values; ``lines`` is set per parse."""
+
+    def __init__(self) -> None:
+        self.lines = SourceLines("<string>", "")
+        self._depth: dict[int, int] = {}
+
+    # ---- helpers ----------------------------------------------------------------------
+
+    def _error(self, message: str, span: Span, hint: str | None = None) -> Exception:
+        end = span.end_column if span.end_line == span.line else None
+        return self.lines.error(message, span.line, span.column, end, hint)
+
+    def _comments(self, first: int, rule_end: int, last: int) -> Comments:
+        """The comments of a piece of syntax on lines ``first``..``last``.
+
+        Comment lines between the previous code line and ``first`` lead it; a comment at the
+        end of line ``rule_end`` trails it; comments on its other lines (a wrapped rule's
+        inner lines, its @cornerstone/@added lines) are kept as leading comments too.
+        """
+        lines = self.lines
+        prev = lines.previous_code_line(first)
+        leading: list[str] = []
+        trailing = None
+        for line, text, own in lines.comments_between(prev + 1, last):
+            if not own and line == rule_end:
+                trailing = text
+            else:
+                leading.append(text)
+        blank = prev > 0 and lines.blank_between(prev + 1, first - 1)
+        if not leading and trailing is None and not blank:
+            return _NO_COMMENTS
+        return Comments(tuple(leading), trailing, blank)
+
+    def _deep(self, made: object, span: Span | None, *parts: object) -> object:
+        depth = 1 + max((self._depth.get(id(p), 1) for p in parts), default=0)
+        if depth > MAX_CONDITION_DEPTH and span is not None:
+            raise self._error(
+                f"this condition nests more than {MAX_CONDITION_DEPTH} levels deep",
+                span,
+                hint="split it into simpler rules; nothing needs that many parentheses",
+            )
+        self._depth[id(made)] = depth
+        return made
+
+    # ---- the file ---------------------------------------------------------------------
+
+    def start(self, children: list) -> KnowledgeBase:
+        header, root = children
+        lines = self.lines
+        last_code = lines.code_lines[-1] if lines.code_lines else 0
+        trailing = tuple(t for _, t, _ in lines.comments_between(last_code + 1, 1 << 62))
+        return KnowledgeBase(root, header or _NO_HEADER, trailing, lines.source)
+
+    def header(self, children: list[HeaderLine]):
+        comments = [self._comments(item.line, item.line, item.line) for item in children]
+        return build_header(children, comments, self.lines)
+
+    def title(self, c):
+        return header_line("title", c, self.lines)
+
+    def description(self, c):
+        return header_line("description", c, self.lines)
+
+    def env(self, c):
+        return header_line("env", c, self.lines)
+
+    def source(self, c):
+        return header_line("source", c, self.lines)
+
+    def feature_spec(self, c):
+        return header_line("feature", c, self.lines)
+
+    def conclusion_spec(self, c):
+        return header_line("conclusion", c, self.lines)
+
+    def no_advice(self, c):
+        return header_line("no-advice", c, self.lines)
+
+    def meta(self, c):
+        return header_line("meta", c, self.lines)
+
+    def range(self, c):
+        return (c[1], c[3])
+
+    def values(self, c):
+        return tuple(t for t in c if t.type == "NUMBER")
+
+    # ---- nodes ------------------------------------------------------------------------
+
+    def node(self, c: list) -> Node:
+        if_tok, condition, _colon, conclusion, body = c
+        end = conclusion.span.end_line
+        last = body.last_meta_line if body is not None and body.last_meta_line else end
+        comments = self._comments(if_tok.line, end, last)
+        span = Span(if_tok.line, if_tok.column, end, conclusion.span.end_column)
+        if body is None:
+            return Node(condition, conclusion.text, comments=comments, span=span, conclusion_span=conclusion.span)
+        return Node(
+            condition,
+            conclusion.text,
+            true=body.true,
+            false=body.false,
+            cornerstone=body.cornerstone,
+            provenance=body.provenance,
+            comments=comments,
+            true_comments=body.true_comments,
+            false_comments=body.false_comments,
+            span=span,
+            conclusion_span=conclusion.span,
+        )
+
+    def body(self, items: list) -> _Body:
+        metas: dict[str, _Meta] = {}
+        children: list[Node | _Placeholder] = []
+        for item in items:
+            if isinstance(item, _Meta):
+                if item.kind in metas:
+                    raise self.lines.error(
+                        f"a rule has one @{_META_WORD[item.kind]} line; this is a second",
+                        item.line, item.column,
+                    )
+                metas[item.kind] = item
+            else:
+                children.append(item)
+        if len(children) > 2:
+            third = children[2]
+            line, column = (third.span.line, third.span.column) if isinstance(third, Node) else (third.line, third.column)
+            raise self.lines.error(
+                "a rule has at most two children (its TRUE child, then its FALSE child); this is a third",
+                line, column,
+                hint="indent this rule under one of the two children above, "
+                "or move it to a different parent",
+            )
+        slots: list[Node | None] = [None, None]
+        slot_comments = [_NO_COMMENTS, _NO_COMMENTS]
+        for i, child in enumerate(children):
+            if isinstance(child, _Placeholder):
+                want = "true" if i == 0 else "false"
+                if child.slot != want:
+                    word = "TRUE" if want == "true" else "FALSE"
+                    raise self.lines.error(
+                        f"NO {child.slot.upper()} NODE stands in the {word} child's place",
+                        child.line, child.column,
+                        hint=f"children come TRUE first, then FALSE; write NO {word} NODE here",
+                    )
+                slot_comments[i] = child.comments
+            else:
+                slots[i] = child
+        cornerstone = metas.get("cornerstone")
+        provenance = metas.get("provenance")
+        last_meta = max((m.line for m in metas.values()), default=0)
+        return _Body(
+            cornerstone.value if cornerstone else None,
+            provenance.value if provenance else None,
+            slots[0], slots[1], slot_comments[0], slot_comments[1], last_meta,
+        )
+
+    def placeholder(self, c: list[Token]) -> _Placeholder:
+        tok = c[0]
+        slot = "true" if tok.type == "NO_TRUE_NODE" else "false"
+        return _Placeholder(slot, self._comments(tok.line, tok.line, tok.line), tok.line, tok.column)
+
+    def conclusion(self, words: list[Token]) -> _Conclusion:
+        self._depth.clear()  # the rule's condition is complete
+        for w in words:
+            if w.value in KEYWORDS:
+                raise self._error(
+                    f"{w.value} is a keyword and cannot be part of a conclusion",
+                    _span(w),
+                    hint="a rule line is IF <condition>: <CONCLUSION>, e.g. IF velocity > 0: GO RIGHT",
+                )
+        return _Conclusion(" ".join(w.value for w in words), _join(_span(words[0]), _span(words[-1])))
+
+    def cornerstone(self, c: list) -> _Meta:
+        return _Meta("cornerstone", c[1], c[0].line, c[0].column)
+
+    def provenance(self, c: list) -> _Meta:
+        return _Meta("provenance", provenance_from_items(c[0], c[1:], self.lines), c[0].line, c[0].column)
+
+    def provenance_item(self, c: list[Token]):
+        return c[0], c[2]
+
+    # ---- conditions -------------------------------------------------------------------
+
+    def or_(self, c: list):
+        made = Or(tuple(c), _join(c[0].span, c[-1].span))
+        return self._deep(made, made.span, *c)
+
+    def and_(self, c: list):
+        made = And(tuple(c), _join(c[0].span, c[-1].span))
+        return self._deep(made, made.span, *c)
+
+    def not_(self, c: list):
+        tok, operand = c
+        made = Not(operand, _join(_span(tok), operand.span))
+        return self._deep(made, made.span, operand)
+
+    def group(self, c: list):
+        lpar, inner, rpar = c
+        made = Group(inner, _join(_span(lpar), _span(rpar)))
+        return self._deep(made, made.span, inner)
+
+    def truth(self, c: list[Token]) -> Truth:
+        return Truth(c[0].type == "TRUE", _span(c[0]))
+
+    def feature_test(self, c: list[Token]) -> FeatureTest:
+        return FeatureTest(self._name(c[0]), _span(c[0]))
+
+    def feature(self, c: list[Token]) -> Feature:
+        return Feature(self._name(c[0]), _span(c[0]))
+
+    def number(self, c: list[Token]) -> Number:
+        tok = c[0]
+        value = float(tok.value)
+        if not math.isfinite(value):
+            raise self._error(f"the number {tok.value} is too large", _span(tok))
+        return Number(value, tok.value, _span(tok))
+
+    def compare(self, c: list) -> Compare:
+        left, op, right = c
+        if isinstance(left, Feature) and isinstance(right, Feature):
+            raise self._error(
+                f"{left.name} {op} {right.name} compares two features; a comparison is between a "
+                "feature and a number",
+                _join(left.span, right.span),
+                hint=f"write a number on one side, e.g. {left.name} {op} 0",
+            )
+        return Compare(left, op.value, right, _join(left.span, right.span))
+
+    def _name(self, tok: Token) -> str:
+        upper = _LOWER_KEYWORDS.get(tok.value)
+        if upper is not None:
+            raise self._error(
+                f"{tok.value!r} is not a feature name here; keywords are upper case",
+                _span(tok),
+                hint=f"write {upper}",
+            )
+        return tok.value
+
+    # ---- cases ------------------------------------------------------------------------
+
+    def case(self, c: list) -> Case:
+        items = [x for x in c if not isinstance(x, Token)]
+        seen: set[str] = set()
+        for name, _value, tok in items:
+            if name in seen:
+                raise self._error(f"the case gives {name} twice", _span(tok))
+            seen.add(name)
+        return Case(tuple((n, v) for n, v, _ in items))
+
+    def case_item(self, c: list[Token]):
+        name, _eq, value = c
+        if value.type == "NUMBER":
+            number = float(value.value)
+            if not math.isfinite(number):
+                raise self._error(f"the number {value.value} is too large", _span(value))
+            return name.value, number, name
+        if value.value in ("true", "false"):
+            return name.value, value.value == "true", name
+        raise self._error(
+            f"{name.value}={value.value}: a case value is a number or true/false",
+            _span(value),
+            hint=f"write {name.value}=true, {name.value}=false or a number",
+        )
+
+    def condition_text(self, c: list):
+        self._depth.clear()
+        return c[0]
+
+    def case_text(self, c: list) -> Case:
+        return c[0]
+
+
+_NO_COMMENTS = Comments()
+_META_WORD = {"cornerstone": "cornerstone", "provenance": "added"}
+_NO_HEADER = Header()
