@@ -37,6 +37,7 @@ from rdrkit.tui.worker import SPEEDS, Snapshot, TrainingLoop
 __all__ = ["TeachApp"]
 
 MOUNTAIN_CAR = "rdrkit/MountainCar-v0"
+_TRAINING_ACTIONS = frozenset({"toggle_run", "single_step", "step_in", "faster", "slower", "review", "undo", "reload"})
 
 
 class TeachApp(App[int]):
@@ -80,7 +81,7 @@ class TeachApp(App[int]):
             self.advisor = HumanAdvisor(request)
         self.loop: TrainingLoop | None = None
         self.snapshot: Snapshot | None = None
-        self._quitting = False
+        self._conflict = False  # the file changed on disk since the session last wrote it
 
     # -- layout -------------------------------------------------------------------------
     def compose(self) -> ComposeResult:
@@ -95,9 +96,10 @@ class TeachApp(App[int]):
     def on_mount(self) -> None:
         from rdrkit.envs.schemas import schema_for
 
+        self.query_one("#env").border_title = "Mountain Car" if self.env_id == MOUNTAIN_CAR else "Self-driving car"
         self.schema = schema_for(self.env_id)
         self.conclusions = self.schema.conclusion_names
-        self._log(f"{self.session.path}: {len(self.session.kb)} rule(s). Press i to step in, ? for help.")
+        self._note(f"{self.session.path}: {len(self.session.kb)} rule(s). Press i to step in, ? for help.")
         self._refresh_stats()
         self.set_interval(1.0, self._watch_file)
         self._train()
@@ -139,7 +141,7 @@ class TeachApp(App[int]):
 
     def on_training_stopped(self, message: TrainingStopped) -> None:
         if message.error:
-            self._log(f"training stopped: {message.error}", "bold red")
+            self._note(f"training stopped: {message.error}", "bold red")
             self.notify(message.error, title="training stopped", severity="error", timeout=10)
 
     def on_advice_requested(self, message: AdviceRequested) -> None:
@@ -149,27 +151,27 @@ class TeachApp(App[int]):
             self.advisor.answer(self._apply_replay(o, proposal))
         elif proposal is not None:
             self.advisor.answer(self._commit(o, proposal.condition, proposal.conclusion, by=self._demo_tag(),
-                                             accept=True, quiet_conflict=True))
+                                             accept=True, quiet=True))
         else:
             screen = StepInScreen(o, self.session.kb, self.conclusions, self.schema.feature_names)
             self.push_screen(screen, lambda d: self._decided(o, d))
 
     def on_rule_committed(self, message: RuleCommitted) -> None:
         style = "green" if message.saved else "bold red"
-        self._log(f"rule {message.text}" + (f"  ({message.note})" if message.note else ""), style)
+        self._note(f"rule {message.text}" + (f"  ({message.note})" if message.note else ""), style)
 
     # -- answers ------------------------------------------------------------------------
     def _decided(self, opportunity: Any, decision: Decision | None) -> None:
         if decision is None or decision.condition is None:
             self._record("agree")
-            self._log(f"agreed: {opportunity.intended_conclusion}", "dim")
+            self._note(f"agreed: {opportunity.intended_conclusion}", "dim")
             self.advisor.answer(None)
             return
         self.advisor.answer(self._commit(opportunity, decision.condition, decision.conclusion,
                                          accept=decision.accept_cornerstone_change))
 
     def _commit(self, o: Any, condition: Any, conclusion: str | None, *, by: str | None = None,
-                accept: bool = False, quiet_conflict: bool = False) -> Any:
+                accept: bool = False, quiet: bool = False) -> Any:
         """Add the rule to the session (saving it) and return the Advice to hand the agent."""
         from rdrkit.syntax import format_condition
 
@@ -183,12 +185,13 @@ class TeachApp(App[int]):
             self._outside_edit(str(err))
             self.post_message(RuleCommitted("", text, False, "kept in the session, not saved"))
         except RdrkitError as err:
-            if not quiet_conflict:
+            if not quiet:
                 self.notify(str(err), title="rule not added", severity="error", timeout=8)
-            self._log(f"rule not added: {err}", "red")
+            self._note(f"rule not added: {err}", "red")
             return make_advice(action) if action is not None else None
         else:
-            self.post_message(RuleCommitted(ins.path, text, True, f"saved, line of {len(self.session.kb)} rules"))
+            line = self.session.line_of(ins.path)
+            self.post_message(RuleCommitted(ins.path, text, True, f"saved at line {line}" if line else "saved"))
         self._record("rule", condition=format_condition(condition), conclusion=conclusion, accept=accept, by=by)
         self._push_kb()
         return make_advice(action, condition, conclusion)
@@ -207,6 +210,12 @@ class TeachApp(App[int]):
         return None
 
     # -- actions ------------------------------------------------------------------------
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        # Training keys belong to the main screen; on the others they would act unseen.
+        if action in _TRAINING_ACTIONS and len(self.screen_stack) > 1:
+            return False
+        return True
+
     def action_toggle_run(self) -> None:
         if self.loop is not None:
             self.loop.set_running(not self.loop.running)
@@ -220,7 +229,7 @@ class TeachApp(App[int]):
 
     def action_step_in(self) -> None:
         self.advisor.step_in()
-        self._log("stepping in at the next step…", "yellow")
+        self._note("stepping in at the next step…", "yellow")
         if self.loop is not None and not self.loop.running:
             self.loop.single_step()
 
@@ -249,7 +258,7 @@ class TeachApp(App[int]):
             path = "?"
         self._record("undo")
         self._push_kb()
-        self._log(f"undone: the rule at node {path or 'root'}", "yellow")
+        self._note(f"undone: the rule at node {path or 'root'}", "yellow")
 
     def action_reload(self) -> None:
         try:
@@ -262,9 +271,10 @@ class TeachApp(App[int]):
             return
         from rdrkit.syntax import format_kb
 
+        self._conflict = False
         self._record("reload", text=format_kb(self.session.kb))
         self._push_kb()
-        self._log(f"reloaded {self.session.path}: {len(self.session.kb)} rule(s)", "yellow")
+        self._note(f"reloaded {self.session.path}: {len(self.session.kb)} rule(s)", "yellow")
 
     def action_help(self) -> None:
         if not isinstance(self.screen, HelpScreen):
@@ -272,16 +282,16 @@ class TeachApp(App[int]):
 
     def action_quit_session(self) -> None:
         if not self.session.dirty:
-            self._shutdown()
+            self._close_session()
             return
 
         def answered(key: str | None) -> None:
             if key == "s":
                 target = self.session.save_copy()
                 self.notify(f"saved a copy: {target}")
-                self._shutdown()
+                self._close_session()
             elif key == "d":
-                self._shutdown()
+                self._close_session()
 
         self.push_screen(ChoiceScreen(
             "Unsaved rules",
@@ -289,8 +299,7 @@ class TeachApp(App[int]):
             (("s", "Save a copy and quit"), ("d", "Discard and quit"), ("c", "Cancel"))), answered)
 
     # -- helpers ------------------------------------------------------------------------
-    def _shutdown(self) -> None:
-        self._quitting = True
+    def _close_session(self) -> None:
         if self.loop is not None:
             self.loop.stop()
         self.advisor.end()
@@ -317,15 +326,17 @@ class TeachApp(App[int]):
         self._refresh_stats()
 
     def _watch_file(self) -> None:
-        if not self.session.dirty and self.session.stamp is not None and self.session.changed_on_disk():
+        if not self._conflict and self.session.stamp is not None and self.session.changed_on_disk():
             self._outside_edit(f"{self.session.path} was changed on disk by someone else")
 
     def _outside_edit(self, message: str) -> None:
-        self.session.dirty = True
-        self.notify(message + " - press ctrl+r to reload it (your unsaved rules are dropped) or q to quit",
-                    title="outside edit", severity="warning", timeout=12)
-        self._log(message, "bold red")
+        first = not self._conflict
+        self._conflict = True
         self._refresh_stats()
+        if first or self.session.dirty:
+            self.notify(message + ". Press ctrl+r to reload it (the outside edit wins), or go on: "
+                        "the session will not overwrite it.", title="outside edit", severity="warning", timeout=12)
+            self._note(message, "bold red")
 
     def _refresh_stats(self) -> None:
         stats = self.query_one(StatsPanel)
@@ -333,15 +344,16 @@ class TeachApp(App[int]):
             stats.snapshot = (self.snapshot if self.snapshot is None else
                               _with(self.snapshot, running=self.loop.running, speed=self.loop.speed))
         stats.rules = len(self.session.kb)
-        stats.file_state = "NOT SAVED" if self.session.dirty else "saved"
+        stats.file_state = ("NOT SAVED" if self.session.dirty else "changed on disk" if self._conflict
+                            else "saved")
         stats.review = ", ".join(sorted(self.advisor.review))
 
-    def _log(self, line: str, style: str = "") -> None:
+    def _note(self, line: str, style: str = "") -> None:
         self.query_one("#events", RichLog).write(Text(line, style))
 
     def _demo_tag(self) -> str:
-        user = getattr(self.advisor, "user", None)
-        return f"sim:{getattr(user, 'name', 'demo')}"
+        name = str(getattr(getattr(self.advisor, "user", None), "name", "demo"))
+        return name if name.startswith("sim:") else f"sim:{name}"
 
     def _title_text(self) -> Text:
         text = Text(" rdrkit teach ", "bold reverse")

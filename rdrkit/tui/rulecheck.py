@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Not, Number, evaluate, features_read
 from rdrkit.engine import difference
 from rdrkit.errors import MissingFeatureError, RdrSyntaxError, did_you_mean
-from rdrkit.kb import Case, KnowledgeBase, Value
+from rdrkit.kb import Case, FeatureSpec, KnowledgeBase, Value
 
 __all__ = ["Check", "Suggestion", "check_condition", "suggest_conditions", "stored_cornerstones"]
 
@@ -78,12 +78,14 @@ def stored_cornerstones(kb: KnowledgeBase) -> tuple[Case, ...]:
     return tuple(n.cornerstone for _, n in kb.nodes() if n.cornerstone is not None)
 
 
-def suggest_conditions(kb: KnowledgeBase, case: Case, cornerstone: Case | None, *, limit: int = 8) -> tuple[Suggestion, ...]:
+def suggest_conditions(kb: KnowledgeBase, case: Case, cornerstone: Case | None,
+                       features: tuple[FeatureSpec, ...] = (), *, limit: int = 8) -> tuple[Suggestion, ...]:
     """Conditions built from how ``case`` differs from ``cornerstone``, best first.
 
     Each holds on the case and not on the cornerstone; they are ranked by how many stored
     cornerstones they exclude (more is a narrower, safer rule), then by length. Without a
-    cornerstone, every feature of the case is a difference.
+    cornerstone, every feature of the case is a difference, and a number is cut at the
+    roundest value between it and the ends of the feature's range (``velocity < 0``).
     """
     from rdrkit.syntax import format_condition
 
@@ -92,11 +94,16 @@ def suggest_conditions(kb: KnowledgeBase, case: Case, cornerstone: Case | None, 
     else:
         diffs = [(d.feature, d.case_value, d.cornerstone_value) for d in difference(case, cornerstone)
                  if d.case_value is not None]
-    candidates: list[Condition] = []
+    per_feature: list[list[Condition]] = []
     for name, value, other in diffs:
-        candidates.extend(_candidates(name, value, other))
-    if len(candidates) >= 2:
-        candidates.append(And((candidates[0], candidates[2 if len(candidates) > 2 else 1])))
+        spec = next((f for f in features if f.name == name), None)
+        found = _candidates(name, value, other, spec)
+        if found:
+            per_feature.append(found)
+    candidates = [c for found in per_feature for c in found]
+    if len(per_feature) >= 2:
+        # Two differences at once: narrower than either, for when one alone is not enough.
+        candidates.append(And((per_feature[0][0], per_feature[1][0])))
     stored = stored_cornerstones(kb)
     seen: set[str] = set()
     out: list[Suggestion] = []
@@ -112,12 +119,19 @@ def suggest_conditions(kb: KnowledgeBase, case: Case, cornerstone: Case | None, 
     return tuple(out[:limit])
 
 
-def _candidates(name: str, value: Value, other: Value | None) -> list[Condition]:
+def _candidates(name: str, value: Value, other: Value | None, spec: FeatureSpec | None) -> list[Condition]:
     if isinstance(value, bool):
         return [FeatureTest(name) if value else Not(FeatureTest(name))]
     v = float(value)
     if other is None or isinstance(other, bool):
-        return [_cmp(name, ">=", _round_toward(v, down=True)), _cmp(name, "<=", _round_toward(v, down=False))]
+        out: list[Condition] = []
+        low = spec.low if spec is not None and spec.low is not None else None
+        high = spec.high if spec is not None and spec.high is not None else None
+        if high is not None and v < high:
+            out.append(_cmp(name, "<", _roundest_between(v, high)))
+        if low is not None and low < v:
+            out.append(_cmp(name, ">", _roundest_between(low, v)))
+        return out + [_cmp(name, ">=", _round_toward(v, down=True)), _cmp(name, "<=", _round_toward(v, down=False))]
     o = float(other)
     if v == o:
         return []

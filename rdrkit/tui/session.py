@@ -146,6 +146,15 @@ class TeachSession:
         self.stamp = stamp_of(self.path)
         self.dirty = False
 
+    def line_of(self, path: str) -> int | None:
+        """The line the node at ``path`` stands on in the saved file (None if unknown)."""
+        from rdrkit.syntax import parse_file
+
+        try:
+            return parse_file(self.path).node_at(path).line
+        except (RdrkitError, OSError, KeyError):
+            return None
+
     def save_copy(self) -> Path:
         """Write the session's KB beside the file, under a name not taken; returns it."""
         from rdrkit.fileio import write_atomic

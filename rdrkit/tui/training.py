@@ -12,20 +12,24 @@ __all__ = ["make_trainer", "make_advice", "describe", "frame_of", "sensors_of", 
 
 def make_trainer(env_id: str, *, agent: str, advisor: Any, seed: int, kb: KnowledgeBase) -> Any:
     """The agents package's ``Trainer`` for one run, advised by ``advisor``."""
-    from rdrkit.agents import Trainer
+    from rdrkit.agents.trainer import Trainer
 
-    return Trainer(env_id, agent=agent, advisor=advisor, seed=seed, kb=kb)
+    # The car draws its map as text only in "ansi" mode; Mountain Car is drawn by the UI.
+    render_mode = "ansi" if env_id != "rdrkit/MountainCar-v0" else None
+    return Trainer(env_id, agent=agent, advisor=advisor, seed=seed, kb=kb, render_mode=render_mode)
 
 
 def make_demo_user(name: str, env_id: str, seed: int) -> Any:
     """The simulated user of the demonstration mode, by its experiment name (``rules:mc_full``)."""
-    from rdrkit.agents import make_user
+    import numpy as np
 
-    return make_user(name, env_id, seed=seed)
+    from rdrkit.agents.users import make_user
+
+    return make_user(name, env_id, persistent=True, rng=np.random.default_rng(seed))
 
 
 def make_advice(action: int | None, condition: Condition | None = None, conclusion: str | None = None) -> Any:
-    from rdrkit.agents import Advice
+    from rdrkit.agents.advice import Advice
 
     return Advice(action=action, condition=condition, conclusion=conclusion)
 
@@ -41,16 +45,13 @@ def describe(advisor: Any) -> tuple[Case | None, str | None, str | None]:
 def frame_of(trainer: Any) -> str | None:
     """A text picture of the environment when it can draw one (the car's map), else None."""
     env = getattr(trainer, "env", None)
-    if env is None:
-        return None
-    inner = getattr(env, "unwrapped", env)
-    render_ansi = getattr(inner, "render_ansi", None)
-    if render_ansi is None:
+    if env is None or getattr(env, "render_mode", None) != "ansi":
         return None
     try:
-        return render_ansi()
+        frame = env.render()
     except Exception:  # noqa: BLE001 - a picture is optional; training must not stop for it
         return None
+    return frame if isinstance(frame, str) else None
 
 
 def sensors_of(case: Case | None) -> tuple[tuple[str, bool], ...]:

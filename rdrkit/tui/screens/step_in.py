@@ -60,7 +60,7 @@ class StepInScreen(Screen[Decision]):
         self.case = opportunity.case
         self.result: Classification = classify(kb, self.case)
         self.cornerstone = self.result.cornerstone
-        self.suggestions = suggest_conditions(kb, self.case, self.cornerstone)
+        self.suggestions = suggest_conditions(kb, self.case, self.cornerstone, kb.header.features)
         self._check: Check | None = None
 
     def compose(self) -> ComposeResult:
@@ -69,8 +69,7 @@ class StepInScreen(Screen[Decision]):
             with Vertical(id="step-left"):
                 yield Label(self._cornerstone_title(), classes="title")
                 yield CaseTable(self.case, self.cornerstone, id="case-table")
-                yield Label("rule tree (✓ held, ✗ did not, highlighted: the rule that classified this case)",
-                            classes="title")
+                yield Label("rule tree (✓ held, ✗ did not)", classes="title")
                 with VerticalScroll(id="tree-scroll"):
                     yield RuleTree(id="rule-tree")
             with Vertical(id="step-right"):
@@ -188,12 +187,12 @@ class StepInScreen(Screen[Decision]):
 
     def _cornerstone_title(self) -> str:
         if self.cornerstone is None:
-            return "this case (the rule that classified it has no cornerstone)"
-        return "this case vs the cornerstone of the rule that classified it (≠ differs)"
+            return "this case (no cornerstone to compare with yet)"
+        return "this case vs the cornerstone (≠ differs)"
 
     def _suggestion_title(self) -> str:
         n = sum(1 for _, node in self.kb.nodes() if node.cornerstone is not None)
-        return f"suggestions (ctrl+g) - ranked by stored cornerstones excluded, of {n}"
+        return f"suggestions (ctrl+g), by cornerstones excluded of {n}"
 
     @staticmethod
     def _suggestion_label(s: Any) -> Text:

@@ -29,14 +29,14 @@ class CaseTable(Widget):
         self.cornerstone = cornerstone
 
     def render(self) -> Table:
-        table = Table(expand=True, box=None, padding=(0, 1), header_style="bold")
+        table = Table(expand=False, box=None, padding=(0, 1), header_style="bold")
         table.add_column(" ", width=1, no_wrap=True)
         table.add_column("feature", no_wrap=True)
         table.add_column("this case", no_wrap=True, justify="right")
         if self.cornerstone is None:
             for name, value in self.case.items():
                 table.add_row("", name, fmt_value(value))
-            table.caption = "no cornerstone: this is the first rule on this path"
+            table.caption = "no cornerstone yet on this path"
             return table
         table.add_column("cornerstone", no_wrap=True, justify="right")
         differing = {d.feature for d in difference(self.case, self.cornerstone)}
