@@ -1,0 +1,147 @@
+"""Which rules run and what fails the run: ``[tool.rdrkit.lint]`` and the command line.
+
+The configuration of a file is the ``[tool.rdrkit.lint]`` table of the nearest
+``pyproject.toml`` above it that has a ``[tool.rdrkit]`` table (as ruff finds its own).
+Keys: ``select``, ``extend-select``, ``ignore`` (lists of codes, code prefixes, names,
+categories or ``ALL``), ``fail-level`` (``info``, ``warning``, ``error``) and
+``per-file-ignores`` (glob relative to the pyproject -> list). Command-line options override.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from rdrkit.errors import RdrValueError, did_you_mean
+from rdrkit.lint.finding import SEVERITIES
+from rdrkit.lint.rule import Rule
+from rdrkit.lint.rules import RULES
+
+__all__ = ["LintConfig", "load_config", "find_config", "check_selectors"]
+
+_KEYS = ("select", "extend-select", "ignore", "fail-level", "per-file-ignores")
+
+
+@dataclass(frozen=True)
+class LintConfig:
+    """Rule selection and failure threshold. ``select`` None means the default rule set."""
+
+    select: tuple[str, ...] | None = None
+    extend_select: tuple[str, ...] = ()
+    ignore: tuple[str, ...] = ()
+    fail_level: str = "info"
+    per_file_ignores: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    root: Path | None = field(default=None, compare=False)  # the pyproject's folder
+    source: str | None = field(default=None, compare=False)
+
+    def enabled(self, rule: Rule, file: str | None = None) -> bool:
+        """Whether ``rule`` runs on ``file``."""
+        if self.select is None:
+            on = rule.default
+        else:
+            on = any(rule.selected_by(t) for t in self.select)
+        on = on or any(rule.selected_by(t) for t in self.extend_select)
+        ignored = list(self.ignore)
+        if file is not None and self.per_file_ignores:
+            rel = self._relative(file)
+            for pattern, tokens in self.per_file_ignores:
+                if fnmatch.fnmatch(rel, pattern) or fnmatch.fnmatch(Path(rel).name, pattern):
+                    ignored.extend(tokens)
+        return on and not any(rule.selected_by(t) for t in ignored)
+
+    def _relative(self, file: str) -> str:
+        p = Path(file).resolve()
+        if self.root is not None:
+            try:
+                return p.relative_to(self.root.resolve()).as_posix()
+            except ValueError:
+                pass
+        return p.as_posix()
+
+    def fails(self, severity: str) -> bool:
+        return SEVERITIES.index(severity) >= SEVERITIES.index(self.fail_level)
+
+    def override(self, **changes) -> LintConfig:
+        """This configuration with the command line's options (None: keep)."""
+        return replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+
+def check_selectors(tokens: tuple[str, ...], where: str) -> None:
+    """Refuse a selector that names no rule (with did-you-mean)."""
+    names = [r.name for r in RULES] + [r.code for r in RULES]
+    for t in tokens:
+        if not any(r.selected_by(t) for r in RULES):
+            hint = did_you_mean(t, names)
+            raise RdrValueError(f"{where}: unknown rule selector {t!r}" + (f"; did you mean {hint!r}?" if hint else "")
+                                + " (use a code such as RDR104, a prefix such as RDR1, a name, or ALL)")
+
+
+def _strings(value: object, key: str, where: str) -> tuple[str, ...]:
+    if isinstance(value, str):
+        value = [value]
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise RdrValueError(f"{where}: {key} must be a list of strings, got {value!r}")
+    return tuple(value)
+
+
+def load_config(path: Path) -> LintConfig | None:
+    """The lint configuration in ``path`` (a pyproject.toml); None when it has no ``[tool.rdrkit]``."""
+    import tomllib
+
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise RdrValueError(f"{path}: not valid TOML: {exc}") from None
+    tool = data.get("tool", {}).get("rdrkit")
+    if tool is None:
+        return None
+    table = tool.get("lint", {})
+    where = f"{path} [tool.rdrkit.lint]"
+    if not isinstance(table, dict):
+        raise RdrValueError(f"{where}: must be a table")
+    for key in table:
+        if key not in _KEYS:
+            hint = did_you_mean(key, _KEYS)
+            raise RdrValueError(f"{where}: unknown key {key!r}" + (f"; did you mean {hint!r}?" if hint else "")
+                                + f" (known: {', '.join(_KEYS)})")
+    cfg = LintConfig(root=path.parent, source=str(path))
+    if "select" in table:
+        cfg = replace(cfg, select=_strings(table["select"], "select", where))
+    if "extend-select" in table:
+        cfg = replace(cfg, extend_select=_strings(table["extend-select"], "extend-select", where))
+    if "ignore" in table:
+        cfg = replace(cfg, ignore=_strings(table["ignore"], "ignore", where))
+    if "fail-level" in table:
+        level = table["fail-level"]
+        if level not in SEVERITIES:
+            raise RdrValueError(f"{where}: fail-level must be one of {', '.join(SEVERITIES)}, got {level!r}")
+        cfg = replace(cfg, fail_level=level)
+    if "per-file-ignores" in table:
+        pfi = table["per-file-ignores"]
+        if not isinstance(pfi, dict):
+            raise RdrValueError(f"{where}: per-file-ignores must be a table of glob = [selectors]")
+        cfg = replace(cfg, per_file_ignores=tuple((g, _strings(v, f"per-file-ignores.{g}", where)) for g, v in pfi.items()))
+    for tokens in (cfg.select or (), cfg.extend_select, cfg.ignore, *(t for _, t in cfg.per_file_ignores)):
+        check_selectors(tuple(tokens), where)
+    return cfg
+
+
+_CACHE: dict[Path, LintConfig] = {}
+
+
+def find_config(file: str) -> LintConfig:
+    """The configuration for ``file``: the nearest pyproject.toml with ``[tool.rdrkit]`` above it."""
+    start = Path(file).resolve().parent if file not in ("-", "<stdin>") else Path.cwd()
+    if start in _CACHE:
+        return _CACHE[start]
+    found = LintConfig()
+    for folder in (start, *start.parents):
+        candidate = folder / "pyproject.toml"
+        if candidate.is_file():
+            cfg = load_config(candidate)
+            if cfg is not None:
+                found = cfg
+                break
+    _CACHE[start] = found
+    return found

@@ -1,0 +1,57 @@
+"""Where each node's cornerstone case goes when classified: the facts the cornerstone rules use.
+
+A node's cornerstone is the case it was added for. It must reach the node (every rule on the
+path holds or fails as the path says) and satisfy the node's rule; and no exception added
+later may hold on it unless its author accepted that change (DESIGN.md section 2).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from rdrkit.conditions import evaluate
+from rdrkit.errors import MissingFeatureError
+from rdrkit.kb import Node
+from rdrkit.lint.paths import NodeFacts, TreeAnalysis
+
+__all__ = ["CornerstoneRoute", "route"]
+
+
+@dataclass(frozen=True)
+class CornerstoneRoute:
+    """How a node's cornerstone is classified.
+
+    ``status``: ``"ok"`` (reaches the node, its rule holds, no exception takes it),
+    ``"diverges"`` (``at`` is the ancestor where it leaves the path; ``held`` what that rule
+    did), ``"fails"`` (reaches the node but the rule does not hold), ``"taken"`` (``by`` is the
+    exception that holds on it), ``"missing"`` (it lacks ``feature``, read on the way).
+    """
+
+    status: str
+    at: NodeFacts | None = None
+    held: bool | None = None
+    by: Node | None = None
+    feature: str | None = None
+
+
+def route(analysis: TreeAnalysis, f: NodeFacts) -> CornerstoneRoute | None:
+    """The route of ``f``'s cornerstone (None when the node records none)."""
+    case = f.node.cornerstone
+    if case is None:
+        return None
+    try:
+        for anc in f.ancestors():
+            want = f.path[len(anc.path)] == "T"
+            held = evaluate(anc.node.condition, case)
+            if held != want:
+                return CornerstoneRoute("diverges", at=anc, held=held)
+        if not evaluate(f.node.condition, case):
+            return CornerstoneRoute("fails")
+        n = f.node.true
+        while n is not None:
+            if evaluate(n.condition, case):
+                return CornerstoneRoute("taken", by=n)
+            n = n.false
+    except MissingFeatureError as exc:
+        return CornerstoneRoute("missing", feature=exc.feature)
+    return CornerstoneRoute("ok")

@@ -1,0 +1,301 @@
+"""Exact reasoning over rule conditions: satisfiability, implication and witness cases.
+
+Every comparison in the language tests one feature against a constant, so a condition is a
+Boolean combination of *atoms* "feature lies in region" (``rdrkit.lint.regions``). A
+condition is compiled to negation normal form, atoms on the same feature inside one AND/OR
+are merged into one region (so one-feature conditions never branch), and satisfiability is
+decided by a complete DPLL-style search over the remaining ORs, narrowing a *box* (one
+region per feature). Boolean features are the region ``{0, 1}`` and a bare test ``f`` is
+``f != 0``: exactly how ``rdrkit.conditions.evaluate`` treats them.
+
+A ``Context`` is the conjunction of what is known on the way to a node: the parent rules
+that held (TRUE steps) and the negation of those that failed (FALSE steps). Contexts are
+persistent, so a walk over a tree shares each parent's context with both children, and each
+remembers a solution box that its children try first (most children need no search at all).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+
+from rdrkit.conditions import And, Compare, Condition, FeatureTest, Group, Not, Or, Truth, evaluate
+from rdrkit.kb import Case, FeatureSpec, Value
+from rdrkit.lint import regions as rg
+from rdrkit.lint.regions import EVERYTHING, Region
+
+__all__ = ["Domain", "Context", "compile_condition", "is_satisfiable", "implies", "witness"]
+
+# Formulas in negation normal form, as tuples for speed:
+#   ("t",) true, ("f",) false, ("a", feature, region), ("&", parts), ("|", parts)
+TRUE = ("t",)
+FALSE = ("f",)
+Formula = tuple
+Box = dict  # feature -> Region; a feature absent from the box ranges over its domain
+
+
+class Domain:
+    """The values each feature can take: number ranges, finite value sets, Booleans.
+
+    Features the domain does not know range over all numbers (or over ``{0, 1}`` when
+    listed in ``booleans``).
+    """
+
+    def __init__(self, regions: Mapping[str, Region] | None = None, booleans: Iterable[str] = ()) -> None:
+        self.regions: dict[str, Region] = dict(regions or {})
+        self.booleans = frozenset(booleans)
+        for name in self.booleans:
+            self.regions.setdefault(name, rg.BOOLEAN)
+
+    @classmethod
+    def from_specs(cls, specs: Iterable[FeatureSpec], booleans: Iterable[str] = ()) -> Domain:
+        """The domain a schema declares (ranges and value sets of numbers, Booleans)."""
+        regions: dict[str, Region] = {}
+        bools = set(booleans)
+        for spec in specs:
+            regions[spec.name] = region_of_spec(spec)
+            if spec.type == "bool":
+                bools.add(spec.name)
+        return cls(regions, bools)
+
+    def region(self, feature: str) -> Region:
+        return self.regions.get(feature, EVERYTHING)
+
+    def top(self) -> Context:
+        """The context that knows nothing yet (the root of a tree is reached by every case)."""
+        return Context(self, {}, None)
+
+
+def region_of_spec(spec: FeatureSpec) -> Region:
+    """The region a feature declaration allows."""
+    if spec.type == "bool":
+        return rg.BOOLEAN
+    low = -rg.INF if spec.low is None else spec.low
+    high = rg.INF if spec.high is None else spec.high
+    bounds = rg.interval(low, high)
+    return rg.intersect(rg.points(spec.values), bounds) if spec.values else bounds
+
+
+def compile_condition(condition: Condition, positive: bool = True) -> Formula:
+    """The condition (or its negation) in negation normal form, atoms merged per feature."""
+    c = condition
+    while isinstance(c, Group):
+        c = c.inner
+    if isinstance(c, Not):
+        return compile_condition(c.operand, not positive)
+    if isinstance(c, Truth):
+        return TRUE if c.value == positive else FALSE
+    if isinstance(c, Compare):
+        feature, op, k = c.normalised()
+        if feature is None:
+            return TRUE if evaluate(c, {}) == positive else FALSE
+        region = rg.compare_region(op, k)
+        return ("a", feature, region if positive else rg.complement(region))
+    if isinstance(c, FeatureTest):
+        region = rg.compare_region("!=", 0.0)
+        return ("a", c.name, region if positive else rg.complement(region))
+    if isinstance(c, (And, Or)):
+        conj = isinstance(c, And) == positive
+        parts = tuple(compile_condition(o, positive) for o in c.operands)
+        return _combine("&" if conj else "|", parts)
+    raise TypeError(f"not a condition: {c!r}")
+
+
+def _combine(kind: str, parts: Iterable[Formula]) -> Formula:
+    """AND or OR of parts, flattened, constants folded and atoms on one feature merged."""
+    unit, zero = (TRUE, FALSE) if kind == "&" else (FALSE, TRUE)
+    merge = rg.intersect if kind == "&" else rg.union
+    atoms: dict[str, Region] = {}
+    rest: list[Formula] = []
+    stack = list(parts)
+    while stack:
+        p = stack.pop()
+        if p == zero:
+            return zero
+        if p == unit:
+            continue
+        if p[0] == kind:
+            stack.extend(p[1])
+        elif p[0] == "a":
+            atoms[p[1]] = merge(atoms[p[1]], p[2]) if p[1] in atoms else p[2]
+        else:
+            rest.append(p)
+    for feature, region in atoms.items():
+        if kind == "&" and not region:
+            return FALSE
+        if kind == "|" and region == EVERYTHING:
+            return TRUE
+        rest.append(("a", feature, region))
+    if not rest:
+        return unit
+    return rest[0] if len(rest) == 1 else (kind, tuple(rest))
+
+
+def _simplify(f: Formula, box: Box, domain: Domain) -> Formula:
+    """``f`` restricted to the box: atoms that always or never hold there become constants."""
+    kind = f[0]
+    if kind == "a":
+        have = box.get(f[1]) or domain.region(f[1])
+        meet = rg.intersect(have, f[2])
+        if not meet:
+            return FALSE
+        return TRUE if meet == have else f
+    if kind in "&|":
+        return _combine(kind, (_simplify(p, box, domain) for p in f[1]))
+    return f
+
+
+def _solve(box: Box, goals: list[Formula], domain: Domain) -> Box | None:
+    """A box in which every point satisfies all ``goals`` (None: there is none). Complete."""
+    stack: list[tuple[Box, list[Formula]]] = [(box, goals)]
+    while stack:
+        box, work = stack.pop()
+        box = dict(box)
+        clauses: list[Formula] = []
+        failed = False
+        while work and not failed:
+            narrowed = False
+            for f in work:
+                s = _simplify(f, box, domain)
+                if s == TRUE:
+                    continue
+                if s == FALSE:
+                    failed = True
+                    break
+                if s[0] == "a":
+                    box[s[1]] = rg.intersect(box.get(s[1]) or domain.region(s[1]), s[2])
+                    narrowed = True
+                elif s[0] == "&":
+                    clauses.extend(s[1])
+                    narrowed = True
+                else:
+                    clauses.append(s)
+            work, clauses = (clauses, []) if narrowed else ([], clauses)
+        if failed:
+            continue
+        if not clauses:
+            return box
+        pick = min(range(len(clauses)), key=lambda i: len(clauses[i][1]))
+        rest = clauses[:pick] + clauses[pick + 1 :]
+        for alt in reversed(clauses[pick][1]):
+            stack.append((box, rest + [alt]))
+    return None
+
+
+class Context:
+    """What holds on the way to a node: a box of per-feature regions plus residual ORs.
+
+    Immutable; ``assume`` returns a new context. ``satisfiable`` and ``witness`` are exact.
+    """
+
+    __slots__ = ("domain", "box", "clauses", "_parent", "_added", "_solution")
+
+    def __init__(self, domain: Domain, box: Box, clauses: tuple | None, parent: Context | None = None,
+                 added: Formula | None = None) -> None:
+        self.domain = domain
+        self.box = box
+        self.clauses = clauses  # a cons list (formula, rest) of ORs, or None
+        self._parent = parent
+        self._added = added
+        self._solution: Box | None | bool = False  # False: not solved yet
+
+    def assume(self, condition: Condition, held: bool = True) -> Context:
+        """This context and ``condition`` (held) or its negation (not held)."""
+        return self.conjoin(compile_condition(condition, held))
+
+    def conjoin(self, f: Formula) -> Context:
+        """This context and the formula ``f``."""
+        if self.box is None:
+            return self
+        f = _simplify(f, self.box, self.domain)
+        if f == TRUE:
+            return self
+        box, clauses = dict(self.box), self.clauses
+        pending = [f]
+        while pending:
+            p = pending.pop()
+            if p == FALSE:
+                return Context(self.domain, None, None)  # no case satisfies it
+            if p[0] == "a":
+                box[p[1]] = rg.intersect(box.get(p[1]) or self.domain.region(p[1]), p[2])
+                if not box[p[1]]:
+                    return Context(self.domain, None, None)
+            elif p[0] == "&":
+                pending.extend(p[1])
+            elif p != TRUE:
+                clauses = (p, clauses)
+        return Context(self.domain, box, clauses, self, f)
+
+    @property
+    def satisfiable(self) -> bool:
+        return self.solution() is not None
+
+    def solution(self) -> Box | None:
+        """A box of cases that all satisfy this context, or None when no case does."""
+        if self._solution is not False:
+            return self._solution  # type: ignore[return-value]
+        if self.box is None:
+            self._solution = None
+            return None
+        parent = self._parent
+        result = None
+        if parent is not None and isinstance(parent._solution, dict) and self._added is not None:
+            # Try to stay inside the parent's solution: its residual ORs hold there already.
+            base = dict(parent._solution)
+            for feature, region in self.box.items():
+                base[feature] = rg.intersect(base.get(feature) or self.domain.region(feature), region)
+            if all(base.values()):
+                result = _solve(base, [self._added], self.domain)
+        if result is None:
+            goals = []
+            node = self.clauses
+            while node is not None:
+                goals.append(node[0])
+                node = node[1]
+            result = _solve(self.box, goals, self.domain)
+        self._solution = result
+        return result
+
+    def region(self, feature: str) -> Region:
+        """The values ``feature`` can still take in this context (ignoring residual ORs)."""
+        if self.box is None:
+            return ()
+        return self.box.get(feature) or self.domain.region(feature)
+
+    def witness(self, features: Iterable[str] = ()) -> Case | None:
+        """A concrete case satisfying this context: the domain's features, then ``features``."""
+        box = self.solution()
+        if box is None:
+            return None
+        names = dict.fromkeys([*self.domain.regions, *features, *box])
+        values: dict[str, Value] = {}
+        for name in names:
+            x = rg.nice_point(box.get(name) or self.domain.region(name))
+            if x is None:
+                return None
+            values[name] = bool(x) if name in self.domain.booleans else x
+        return Case.of(values)
+
+
+def _context(context: Iterable[tuple[Condition, bool]], domain: Domain | None) -> Context:
+    ctx = (domain or Domain()).top()
+    for cond, held in context:
+        ctx = ctx.assume(cond, held)
+    return ctx
+
+
+def is_satisfiable(condition: Condition, context: Iterable[tuple[Condition, bool]] = (),
+                   domain: Domain | None = None) -> bool:
+    """Whether some case satisfies ``condition`` and every (condition, held) step of ``context``."""
+    return _context(context, domain).assume(condition).satisfiable
+
+
+def implies(a: Condition, b: Condition, context: Iterable[tuple[Condition, bool]] = (),
+            domain: Domain | None = None) -> bool:
+    """Whether every case satisfying ``a`` (and the context) satisfies ``b``."""
+    return not _context(context, domain).assume(a).assume(b, False).satisfiable
+
+
+def witness(condition: Condition, context: Iterable[tuple[Condition, bool]] = (),
+            domain: Domain | None = None) -> Case | None:
+    """A concrete case satisfying ``condition`` and the context (None when there is none)."""
+    return _context(context, domain).assume(condition).witness()

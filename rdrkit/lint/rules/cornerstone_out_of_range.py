@@ -1,0 +1,97 @@
+"""Flags a cornerstone whose values the schema does not allow, or that lacks a feature.
+
+## What it does
+Checks each recorded cornerstone against the schema: every feature must be declared, have a
+value of the declared type, lie in the declared range and value set; and every declared
+feature (or, without a schema, every feature the rules on its path read) must have a value.
+
+## Why is this bad?
+A cornerstone the environment could never produce is not evidence for anything: replaying it
+proves nothing, and comparing new rules against it protects no real case. A missing value
+makes classifying it fail.
+
+## Example
+```rdr
+@env rdrkit/MountainCar-v0
+IF 1==1 : EXPLORE
+  IF velocity > 0 : GO RIGHT
+    @cornerstone position=-0.5, velocity=0.5
+```
+
+Use instead:
+```rdr
+@env rdrkit/MountainCar-v0
+IF 1==1 : EXPLORE
+  IF velocity > 0 : GO RIGHT
+    @cornerstone position=-0.5, velocity=0.05
+```
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+from rdrkit.errors import did_you_mean
+from rdrkit.lint import regions as rg
+from rdrkit.lint.context import LintContext
+from rdrkit.lint.finding import Finding
+from rdrkit.lint.reasoning import region_of_spec
+from rdrkit.lint.rule import Rule, Sample
+from rdrkit.lint.show import show_value
+
+__all__ = ["RULE"]
+
+
+def _problems(ctx: LintContext, path: str, case) -> Iterator[str]:
+    declared = ctx.schema.features
+    if declared is None:
+        r = ctx.routes.get(path)
+        if r is not None and r.status == "missing":
+            yield f"it has no value for '{r.feature}', which the rules on its path read"
+        return
+    for name, value in case.items():
+        spec = declared.get(name)
+        if spec is None:
+            hint = did_you_mean(name, tuple(declared))
+            yield f"unknown feature '{name}'" + (f" (did you mean '{hint}'?)" if hint else "")
+        elif spec.type == "bool" and not isinstance(value, bool):
+            yield f"'{name}' is Boolean, but the cornerstone gives it the number {show_value(value)}"
+        elif spec.type == "number" and isinstance(value, bool):
+            yield f"'{name}' is a number, but the cornerstone gives it {show_value(value)}"
+        elif spec.type == "number" and not rg.contains(region_of_spec(spec), float(value)):
+            yield f"{name}={show_value(value)} is outside {rg.describe(region_of_spec(spec))} ({ctx.schema.origin})"
+    missing = [n for n in declared if n not in case]
+    if missing:
+        yield "it has no value for " + ", ".join(f"'{n}'" for n in missing)
+
+
+def check(ctx: LintContext) -> Iterator[Finding]:
+    for path, node in ctx.nodes:
+        if node.cornerstone is None:
+            continue
+        problems = list(_problems(ctx, path, node.cornerstone))
+        if problems:
+            yield Finding.at(
+                RULE, ctx.file, ctx.cornerstone_span(node),
+                "cornerstone the environment cannot produce: " + "; ".join(problems),
+                help="record the case exactly as the environment gave it",
+            )
+
+
+RULE = Rule(
+    code="RDR304",
+    name="cornerstone-out-of-range",
+    severity="error",
+    summary="a cornerstone with unknown, mistyped, out-of-range or missing values",
+    doc=__doc__,
+    check=check,
+    samples=(
+        Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"
+               "    @cornerstone position=-0.5, velocity=0.5\n", (4,)),
+        Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"
+               "    @cornerstone position=-0.5, velocity=0.05\n"),
+        Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    @cornerstone position=-0.5\n", (3,)),
+        Sample("IF 1==1 : EXPLORE\n  IF front : DECELERATE\n    @cornerstone front=true, velocity=2, fron=true\n",
+               (3,), env="rdrkit/SelfDrivingCar-v0"),
+    ),
+)

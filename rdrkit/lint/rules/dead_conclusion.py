@@ -1,0 +1,85 @@
+"""Flags a rule whose conclusion is never the answer, because an exception always overrides it.
+
+## What it does
+For each rule with exceptions, decides exactly whether some case makes the rule fire while
+none of its exceptions (its TRUE child and that child's FALSE alternatives) does. When no
+such case exists, the rule's own conclusion can never be the classification.
+
+A rule concluding the no-advice conclusion (`EXPLORE` unless the header says otherwise) is
+not reported: that its exceptions cover every case only means the knowledge base always
+gives advice there, as the paper's `IF 1==1 : EXPLORE` roots intend.
+
+## Why is this bad?
+The conclusion reads as advice the agent will get, but it never is; usually an exception is
+wider than meant (an always-true exception), or the rule should be split.
+
+## Example
+```rdr
+IF 1==1 : EXPLORE
+  IF position < -0.5 : GO RIGHT
+    IF position < 0 : GO LEFT
+```
+
+Use instead:
+```rdr
+IF 1==1 : EXPLORE
+  IF position < -0.5 : GO RIGHT
+    IF position < -1 : GO LEFT
+```
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+from rdrkit.lint.context import LintContext
+from rdrkit.lint.finding import Finding
+from rdrkit.lint.paths import exception_chain
+from rdrkit.lint.rule import Rule, Sample
+
+__all__ = ["RULE"]
+
+
+def check(ctx: LintContext) -> Iterator[Finding]:
+    analysis = ctx.analysis
+    for f in analysis.facts:
+        node = f.node
+        if node.true is None or node.conclusion == ctx.schema.no_advice or not f.fires.satisfiable:
+            continue
+        chain = exception_chain(node)
+        last = analysis.by_path[f.path + "T" + "F" * (len(chain) - 1)]
+        if last.falls.satisfiable:
+            continue
+        lines = ", ".join(str(n.line) for n in chain if n.line)
+        which = f"its exception at line {lines}" if len(chain) == 1 else f"one of its exceptions (lines {lines})"
+        yield Finding.at(
+            RULE, ctx.file, node.conclusion_span or node.span,
+            f"'{node.conclusion}' is never the answer: whenever this rule holds, {which} holds too",
+            witness=f.fires.witness(ctx.usage),
+            help="narrow the exceptions so that some case keeps this conclusion, or give the rule "
+            "the conclusion its exceptions give",
+        )
+
+
+RULE = Rule(
+    code="RDR103",
+    name="dead-conclusion",
+    severity="warning",
+    summary="a rule whose conclusion is never the answer because its exceptions always fire",
+    doc=__doc__,
+    check=check,
+    samples=(
+        Sample("IF 1==1 : EXPLORE\n  IF position < -0.5 : GO RIGHT\n    IF position < 0 : GO LEFT\n", (2,)),
+        Sample("IF 1==1 : EXPLORE\n  IF position < -0.5 : GO RIGHT\n    IF position < -1 : GO LEFT\n"),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF position < -0.5 : GO RIGHT\n    IF velocity > 0 : GO LEFT\n"
+            "      NO TRUE NODE\n      IF velocity <= 0 : DO NOTHING\n",
+            (2,), note="two exceptions that together cover the rule",
+        ),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    NO TRUE NODE\n    IF velocity <= 0 : GO LEFT\n",
+            note="MC-FULL: the no-advice root is always refined, which is the point",
+        ),
+        Sample("IF 1==1 : EXPLORE\n  IF position < -0.5 : GO RIGHT\n    IF 1==1 : GO LEFT\n", (2,)),
+    ),
+)

@@ -1,0 +1,105 @@
+"""Flags a Boolean feature compared with a number, or a number feature tested bare.
+
+## What it does
+Checks each use of a feature against its declared type: a Boolean (`@feature front bool`)
+is tested bare (`front`, `NOT front`); a number is compared (`velocity > 0`). Without a
+declaration, a feature used both ways in one file is reported where it departs from its
+first use. A comparison of a Boolean with a number gets the equivalent Boolean test as fix.
+
+## Why is this bad?
+`velocity` alone is true for every non-zero velocity, which is rarely what was meant;
+`front > 0.5` works only by accident of how true and false compare with numbers. Both hide
+the author's intent from the reader and from the checks that reason about types.
+
+## Example
+```rdr
+@env rdrkit/SelfDrivingCar-v0
+IF 1==1 : EXPLORE
+  IF front == 1 : DECELERATE
+```
+
+Use instead:
+```rdr
+@env rdrkit/SelfDrivingCar-v0
+IF 1==1 : EXPLORE
+  IF front : DECELERATE
+```
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+from rdrkit.conditions import Compare, Feature, FeatureTest, walk
+from rdrkit.lint import regions as rg
+from rdrkit.lint.context import LintContext
+from rdrkit.lint.finding import Edit, Finding, Fix
+from rdrkit.lint.rule import Rule, Sample
+
+__all__ = ["RULE"]
+
+
+def _boolean_form(c: Compare, name: str) -> str:
+    _, op, k = c.normalised()
+    meet = rg.intersect(rg.BOOLEAN, rg.compare_region(op, k))
+    if meet == rg.BOOLEAN:
+        return "TRUE"
+    if not meet:
+        return "FALSE"
+    return name if rg.contains(meet, 1.0) else f"NOT {name}"
+
+
+def _uses(ctx: LintContext) -> Iterator[tuple[str, str, object]]:
+    """(feature, "number" | "bool", the syntax that uses it) in file order."""
+    for _, node in ctx.nodes:
+        for c in walk(node.condition):
+            if isinstance(c, FeatureTest):
+                yield c.name, "bool", c
+            elif isinstance(c, Compare):
+                for side in (c.left, c.right):
+                    if isinstance(side, Feature):
+                        yield side.name, "number", c
+
+
+def check(ctx: LintContext) -> Iterator[Finding]:
+    declared = ctx.schema.features or {}
+    first_use: dict[str, str] = {}
+    for name, kind, syntax in _uses(ctx):
+        spec = declared.get(name)
+        expected = spec.type if spec is not None else first_use.setdefault(name, kind)
+        if kind == expected:
+            continue
+        where = f"declared a {spec.type} by {ctx.schema.origin}" if spec else "used as a " + (
+            "Boolean" if expected == "bool" else "number") + " earlier in this file"
+        if kind == "number":
+            better = _boolean_form(syntax, name)
+            s = syntax.span
+            fix = Fix(f"write it as `{better}`", (Edit(s.line, s.column, s.end_line, s.end_column, better),)) if s else None
+            yield Finding.at(
+                RULE, ctx.file, syntax.span,
+                f"'{name}' is Boolean ({where}) but is compared with a number",
+                fix=fix, help=f"test a Boolean bare or negated: `{better}`",
+            )
+        else:
+            yield Finding.at(
+                RULE, ctx.file, syntax.span,
+                f"'{name}' is a number ({where}) but is tested as a Boolean",
+                help=f"a bare name tests a Boolean; compare the number instead, e.g. `{name} > 0`",
+            )
+
+
+RULE = Rule(
+    code="RDR203",
+    name="type-mismatch",
+    severity="error",
+    summary="a Boolean compared with a number, or a number tested as a Boolean",
+    doc=__doc__,
+    check=check,
+    samples=(
+        Sample("@env rdrkit/SelfDrivingCar-v0\nIF 1==1 : EXPLORE\n  IF front == 1 : DECELERATE\n", (3,)),
+        Sample("@env rdrkit/SelfDrivingCar-v0\nIF 1==1 : EXPLORE\n  IF front : DECELERATE\n"),
+        Sample("IF 1==1 : EXPLORE\n  IF velocity : GO RIGHT\n", (2,), env="rdrkit/MountainCar-v0"),
+        Sample("IF 1==1 : EXPLORE\n  IF wet : GO LEFT\n    IF wet > 0 : GO RIGHT\n", (3,)),
+        Sample("IF 1==1 : EXPLORE\n  IF wet : GO LEFT\n    IF NOT wet : GO RIGHT\n"),
+    ),
+)

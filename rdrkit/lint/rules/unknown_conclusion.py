@@ -1,0 +1,77 @@
+"""Flags a conclusion that the schema does not declare, with the closest declared one.
+
+## What it does
+Checks each rule's conclusion against the conclusions the header declares
+(`@conclusion`), the environment the header names, or the live environment
+(`rdrkit validate --env ID`). The no-advice conclusion is always allowed.
+
+## Why is this bad?
+A conclusion that names no action cannot be turned into advice: the agent either crashes or
+silently ignores the rule. Usually a typo (`GO RIHGT`) or a conclusion of another environment.
+
+## Example
+```rdr
+@env rdrkit/MountainCar-v0
+IF 1==1 : EXPLORE
+  IF velocity > 0 : GO RIHGT
+```
+
+Use instead:
+```rdr
+@env rdrkit/MountainCar-v0
+IF 1==1 : EXPLORE
+  IF velocity > 0 : GO RIGHT
+```
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+from rdrkit.errors import did_you_mean
+from rdrkit.lint.context import LintContext
+from rdrkit.lint.finding import Edit, Finding, Fix
+from rdrkit.lint.rule import Rule, Sample
+
+__all__ = ["RULE"]
+
+
+def check(ctx: LintContext) -> Iterator[Finding]:
+    declared = ctx.schema.conclusions
+    if declared is None:
+        return
+    names = tuple(dict.fromkeys([*declared, ctx.schema.no_advice]))
+    for _, node in ctx.nodes:
+        if node.conclusion in names:
+            continue
+        hint = did_you_mean(node.conclusion, names)
+        span = node.conclusion_span or node.span
+        fix = None
+        if hint and node.conclusion_span is not None:
+            s = node.conclusion_span
+            fix = Fix(f"replace with '{hint}'", (Edit(s.line, s.column, s.end_line, s.end_column, hint),))
+        yield Finding.at(
+            RULE, ctx.file, span,
+            f"unknown conclusion '{node.conclusion}'" + (f"; did you mean '{hint}'?" if hint else ""),
+            fix=fix,
+            help=f"{ctx.schema.origin} declares: {', '.join(names)}",
+        )
+
+
+RULE = Rule(
+    code="RDR202",
+    name="unknown-conclusion",
+    severity="error",
+    summary="a conclusion the schema does not declare (with did-you-mean)",
+    doc=__doc__,
+    check=check,
+    samples=(
+        Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIHGT\n", (3,)),
+        Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"),
+        Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : TURN LEFT\n", (2,), env="rdrkit/MountainCar-v0"),
+        Sample(
+            "@conclusion JUMP -> 0\n@no-advice WAIT\nIF 1==1 : WAIT\n  IF x > 0 : JUMP\n    IF x > 1 : EXPLORE\n",
+            (5,), note="the header renamed the no-advice conclusion",
+        ),
+    ),
+)

@@ -1,0 +1,88 @@
+"""Flags a feature that the schema does not declare, with the closest declared name.
+
+## What it does
+Checks every feature a rule reads against the schema: the features the file's header
+declares (`@feature`), the environment the header names (`@env`), or, under
+`rdrkit validate --env ID`, the live environment's feature space. Suggests the closest
+known name ("did you mean").
+
+## Why is this bad?
+A case from the environment never has a value for an unknown feature, so the rule fails with
+a missing-feature error at run time, or, worse, never fires. It is usually a typo
+(`velocty`) or a name from another environment.
+
+## Example
+```rdr
+@env rdrkit/MountainCar-v0
+IF 1==1 : EXPLORE
+  IF velocty > 0 : GO RIGHT
+```
+
+Use instead:
+```rdr
+@env rdrkit/MountainCar-v0
+IF 1==1 : EXPLORE
+  IF velocity > 0 : GO RIGHT
+```
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+from rdrkit.conditions import Compare, Feature, FeatureTest, walk
+from rdrkit.errors import did_you_mean
+from rdrkit.lint.context import LintContext
+from rdrkit.lint.finding import Edit, Finding, Fix
+from rdrkit.lint.rule import Rule, Sample
+
+__all__ = ["RULE"]
+
+
+def _feature_uses(condition):
+    for c in walk(condition):
+        if isinstance(c, FeatureTest):
+            yield c
+        elif isinstance(c, Compare):
+            yield from (s for s in (c.left, c.right) if isinstance(s, Feature))
+
+
+def check(ctx: LintContext) -> Iterator[Finding]:
+    known = ctx.schema.features
+    if known is None:
+        return
+    names = tuple(known)
+    for _, node in ctx.nodes:
+        for use in _feature_uses(node.condition):
+            if use.name in known:
+                continue
+            hint = did_you_mean(use.name, names)
+            fix = None
+            if hint and use.span is not None:
+                s = use.span
+                fix = Fix(f"replace with '{hint}'", (Edit(s.line, s.column, s.end_line, s.end_column, hint),))
+            yield Finding.at(
+                RULE, ctx.file, use.span or node.span,
+                f"unknown feature '{use.name}'" + (f"; did you mean '{hint}'?" if hint else ""),
+                fix=fix,
+                help=f"{ctx.schema.origin} declares: {', '.join(names)}",
+            )
+
+
+RULE = Rule(
+    code="RDR201",
+    name="unknown-feature",
+    severity="error",
+    summary="a feature the schema does not declare (with did-you-mean)",
+    doc=__doc__,
+    check=check,
+    samples=(
+        Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocty > 0 : GO RIGHT\n", (3,)),
+        Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"),
+        Sample(
+            '@feature speed number [0, 1]\nIF 1==1 : EXPLORE\n  IF speed > 0 AND 0 < sped : GO RIGHT\n', (3,),
+        ),
+        Sample("IF 1==1 : EXPLORE\n  IF anything > 0 : GO RIGHT\n", note="no schema: nothing to check against"),
+        Sample("IF 1==1 : EXPLORE\n  IF rigth : TURN LEFT\n", (2,), env="rdrkit/SelfDrivingCar-v0"),
+    ),
+)
