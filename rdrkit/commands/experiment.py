@@ -8,6 +8,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from rdrkit.experiments.runner import DEFAULT_CHUNK_RUNS
+
 __all__ = ["HELP", "add_arguments", "add_run_arguments", "apply_overrides", "report", "run"]
 
 HELP = "run one experiment from a TOML config"
@@ -43,8 +45,9 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--episodes", type=_count, metavar="N", help="episodes per run (overrides the config)")
     parser.add_argument("--seed", type=_seed, metavar="N", help="base seed of every experiment")
     parser.add_argument("--jobs", type=_count, metavar="N", help="worker processes (default: one per core)")
-    parser.add_argument("--chunk-runs", type=_count, metavar="N", default=25,
-                        help="runs per engine call and per saved chunk (default 25); results do not depend on it")
+    parser.add_argument("--chunk-runs", type=_count, metavar="N", default=DEFAULT_CHUNK_RUNS,
+                        help=f"runs per engine call and per saved chunk (default {DEFAULT_CHUNK_RUNS}); "
+                        "results do not depend on it")
     parser.add_argument("--force", action="store_true",
                         help="replace different results already in DIR (matching finished runs are kept)")
 

@@ -15,14 +15,13 @@ from rdrkit.errors import RdrValueError
 from .figures import write_figures
 from .findings import Finding, check_findings
 from .progress import Progress, make_progress
-from .runner import DEFAULT_ENGINE, plan_chunks, run_chunks
+from .runner import DEFAULT_CHUNK_RUNS, DEFAULT_ENGINE, plan_chunks, run_chunks
 from .store import ResultStore, write_atomic_text
 from .summary import summarise, summary_document, write_episodes_csv, write_summary
 from .tables import write_tables
 
 __all__ = ["Outcome", "default_jobs", "run_experiments", "write_outputs"]
 
-DEFAULT_CHUNK_RUNS = 25
 
 
 @dataclass(frozen=True)

@@ -21,9 +21,12 @@ from rdrkit.errors import RdrkitError, RdrValueError
 from .progress import Progress
 from .store import ResultStore
 
-__all__ = ["Chunk", "DEFAULT_ENGINE", "plan_chunks", "run_chunks"]
+__all__ = ["Chunk", "DEFAULT_CHUNK_RUNS", "DEFAULT_ENGINE", "plan_chunks", "run_chunks"]
 
 DEFAULT_ENGINE = "rdrkit.agents:run_batch"
+# Runs stepped together per engine call: larger batches are faster (NumPy across runs),
+# smaller ones lose less to an interruption.
+DEFAULT_CHUNK_RUNS = 50
 _CAPS = {"rdrkit/MountainCar-v0": 1000, "rdrkit/SelfDrivingCar-v0": 3000}
 
 

@@ -20,21 +20,6 @@ def calls(path) -> list[str]:
     return path.read_text().splitlines() if path.exists() else []
 
 
-def _expose_spec_until_agents_package_lands() -> None:
-    # rdrkit.agents' __init__ (ExperimentSpec, RunResults, run_batch) is being written in
-    # parallel; until it is there, expose the spec module's names the contract promises.
-    import rdrkit.agents
-
-    if not hasattr(rdrkit.agents, "ExperimentSpec"):
-        from rdrkit.agents import spec
-
-        rdrkit.agents.ExperimentSpec = spec.ExperimentSpec
-        rdrkit.agents.RunResults = spec.RunResults
-
-
-_expose_spec_until_agents_package_lands()
-
-
 def tiny_specs(runs: int = 4, episodes: int = 5, names=("UQL", "PI-R", "MCRDR-FULL")):
     """A few small specs (the fake engine ignores what the agents would do)."""
     from rdrkit.agents.spec import ExperimentSpec
