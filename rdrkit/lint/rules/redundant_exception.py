@@ -76,6 +76,14 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             continue
         if not f.fires.satisfiable or _shields(f):
             continue
+        notes = ()
+        sibling = f.parent.node.false if f.parent is not None and f.path.endswith("T") else None
+        if sibling is not None and sibling.conclusion != node.conclusion and not (
+            ctx.domain.top().assume(node.condition).assume(sibling.condition).satisfiable
+        ):
+            # The paper's multi-exception layout: the second "exception" is really the FALSE child.
+            notes = (f"line {sibling.line} is the FALSE alternative of line {f.parent.line} (tried where that rule "
+                     "fails), not a second exception of it, although it is written like one",)
         how = "the rule it refines" if f.parent is refined else "the rule whose conclusion stands when it is tried"
         yield Finding.at(
             RULE, ctx.file, node.span,
@@ -83,6 +91,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             "so it changes no answer",
             witness=f.fires.witness(ctx.usage),
             fix=_fix(ctx, f),
+            notes=notes,
             help=f"delete it: the cases it covers get '{node.conclusion}' from line {refined.line} anyway",
         )
 
