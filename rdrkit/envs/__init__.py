@@ -23,6 +23,8 @@ __all__ = [
     "MountainCarEnv",
     "MountainCarVectorEnv",
     "SelfDrivingCarEnv",
+    "SelfDrivingCarBatch",
+    "SelfDrivingCarVectorEnv",
 ]
 
 _LAZY = {
@@ -31,6 +33,8 @@ _LAZY = {
     "MountainCarEnv": "rdrkit.envs.mountain_car",
     "MountainCarVectorEnv": "rdrkit.envs.mountain_car_vector",
     "SelfDrivingCarEnv": "rdrkit.envs.self_driving_car",
+    "SelfDrivingCarBatch": "rdrkit.envs.car_batch",
+    "SelfDrivingCarVectorEnv": "rdrkit.envs.car_vector",
 }
 
 
@@ -63,5 +67,6 @@ def register_envs() -> None:
         gymnasium.register(
             id=SELF_DRIVING_CAR_ID,
             entry_point="rdrkit.envs.self_driving_car:SelfDrivingCarEnv",
+            vector_entry_point="rdrkit.envs.car_vector:SelfDrivingCarVectorEnv",
             max_episode_steps=3000,
         )

@@ -165,19 +165,23 @@ class Track:
         return limit if hit is None else hit.alpha * limit
 
     def free_distances(
-        self, x: float, y: float, cos: np.ndarray, sin: np.ndarray, limit: float
+        self, x: float | np.ndarray, y: float | np.ndarray, cos: np.ndarray, sin: np.ndarray, limit: float
     ) -> np.ndarray:
         """``free_distance`` for many rays at once (the slab test on the rectangles, in NumPy).
 
-        Resets cast 72 rays; pymunk's segment query costs 4 us a ray, this 0.3 us. A test
-        checks the two agree.
+        ``cos``/``sin`` give the ray directions; ``x``/``y`` one origin (the result has one
+        distance per ray) or ``n`` origins (the result is ``(rays, n)``). Resets cast 72
+        rays: pymunk's segment query costs 4 us a ray, this 0.3 us. A test checks they agree.
         """
-        x0, y0, x1, y1 = (self._bounds[:, k, None] for k in range(4))
+        single = np.ndim(x) == 0
+        ox, oy = np.atleast_1d(x), np.atleast_1d(y)  # (n,)
+        c, s = np.asarray(cos)[:, None], np.asarray(sin)[:, None]  # (rays, 1)
+        x0, y0, x1, y1 = (self._bounds[:, k, None, None] for k in range(4))  # (m, 1, 1)
         with np.errstate(divide="ignore", invalid="ignore"):
-            tx0, tx1 = (x0 - x) / cos, (x1 - x) / cos
-            ty0, ty1 = (y0 - y) / sin, (y1 - y) / sin
+            tx0, tx1 = (x0 - ox) / c, (x1 - ox) / c  # (m, rays, n)
+            ty0, ty1 = (y0 - oy) / s, (y1 - oy) / s
         near = np.maximum(np.minimum(tx0, tx1), np.minimum(ty0, ty1))
         far = np.minimum(np.maximum(tx0, tx1), np.maximum(ty0, ty1))
         hit = (near <= far) & (far >= 0)
-        dist = np.where(hit, np.maximum(near, 0.0), np.inf).min(axis=0)
-        return np.minimum(dist, limit)
+        dist = np.minimum(np.where(hit, np.maximum(near, 0.0), np.inf).min(axis=0), limit)
+        return dist[:, 0] if single else dist

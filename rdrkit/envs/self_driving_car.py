@@ -200,23 +200,36 @@ class SelfDrivingCarEnv(gym.Env):
 
     def _restart(self) -> None:
         """Put the car at a random safe start facing its longest free direction."""
-        track, rng = self.track, self.np_random
+        self.x, self.y, self.heading, self.velocity = self.draw_start(self.np_random)
+        self.crashed = False
+        self.lit = self.track.read_sensors(self.x, self.y, self._cos[self.heading], self._sin[self.heading])
+
+    def draw_start(self, rng: np.random.Generator) -> tuple[float, float, int, float]:
+        """A start ``(x, y, heading, velocity)`` drawn from ``rng``."""
+        x, y = self.draw_position(rng)
+        heading = int(self.start_headings(np.array([x]), np.array([y]))[0])
+        return x, y, heading, self.draw_velocity(rng)
+
+    def draw_position(self, rng: np.random.Generator) -> tuple[float, float]:
+        """A uniformly random point at least ``safe_distance`` from every obstacle."""
         width, height = self.size
-        limit = math.hypot(width, height)
         for _ in range(10_000):
             x, y = float(rng.uniform(0.0, width)), float(rng.uniform(0.0, height))
-            if track.clearance(x, y, self.safe_distance) >= self.safe_distance:
-                break
-        else:
-            raise RdrValueError(f"no point {self.safe_distance} m from every obstacle found")
-        free = track.free_distances(x, y, self._cos_array, self._sin_array, limit)
-        self.x, self.y, self.heading = x, y, int(np.argmax(free))  # argmax: the first maximum
+            if self.track.clearance(x, y, self.safe_distance) >= self.safe_distance:
+                return x, y
+        raise RdrValueError(f"no point {self.safe_distance} m from every obstacle found")
+
+    def start_headings(self, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """For each start point, the heading step whose ray runs furthest (ties: the smallest)."""
+        limit = math.hypot(*self.size)
+        free = self.track.free_distances(xs, ys, self._cos_array, self._sin_array, limit)
+        return np.argmax(free, axis=0)
+
+    def draw_velocity(self, rng: np.random.Generator) -> float:
+        """``start_velocity``, or one of the nine velocities drawn from ``rng`` when it is None."""
         if self.start_velocity is None:
-            self.velocity = CAR_VELOCITIES[int(rng.integers(len(CAR_VELOCITIES)))]
-        else:
-            self.velocity = self.start_velocity
-        self.crashed = False
-        self.lit = track.read_sensors(x, y, self._cos[self.heading], self._sin[self.heading])
+            return CAR_VELOCITIES[int(rng.integers(len(CAR_VELOCITIES)))]
+        return self.start_velocity
 
     def _observe(self) -> np.ndarray:
         return np.array([*self.lit, self.velocity], dtype=np.float32)

@@ -1,0 +1,176 @@
+"""Many self-driving cars stepped at once with NumPy, equal to the pymunk env car for car.
+
+The geometry here is closed-form because every obstacle is an axis-aligned rectangle: the
+car box against a rectangle is a separating-axis test on four axes, a sensor disc against
+one is the distance to the rectangle. The moves are the pymunk env's float64 operations in
+the same order, the starts are drawn by the pymunk env's own ``draw_start``, so a car here
+and a ``SelfDrivingCarEnv`` given the same seed and actions see the same observations,
+rewards and flags (a test holds them equal over many thousands of steps). They could only
+part where a sensor or the car touches an obstacle to within rounding (1e-15 m).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium.utils import seeding
+
+from rdrkit.envs.schemas import CAR_VELOCITIES
+from rdrkit.envs.self_driving_car import ACCELERATE, DECELERATE, TURN_LEFT, TURN_RIGHT, SelfDrivingCarEnv
+from rdrkit.errors import RdrValueError
+
+__all__ = ["SelfDrivingCarBatch"]
+
+
+class SelfDrivingCarBatch:
+    """``n`` cars as arrays: ``reset``, ``step``, ``reset_done``, ``compact`` (drop finished runs).
+
+    ``env_seeds[i]`` seeds car ``i``'s generator on the first ``reset`` (as
+    ``SelfDrivingCarEnv.reset(seed=...)`` does); ``max_steps`` is each car's step cap
+    (truncation). Keyword arguments are ``SelfDrivingCarEnv``'s (map, sensors, dt, ...).
+    Steps do not reset finished cars: call ``reset_done``.
+    """
+
+    def __init__(
+        self,
+        env_seeds: Sequence[int | None],
+        max_steps: Sequence[int] | int = 3000,
+        **env_kwargs: Any,
+    ) -> None:
+        self.spec_env = SelfDrivingCarEnv(**env_kwargs)  # the parameters and the start rule
+        env = self.spec_env
+        n = len(env_seeds)
+        self.seeds = list(env_seeds)
+        self.rngs: list[np.random.Generator] | None = None
+        caps = np.full(n, max_steps) if np.isscalar(max_steps) else np.asarray(max_steps)
+        self.max_steps = caps.astype(np.int64)
+        self.x, self.y = np.zeros(n), np.zeros(n)
+        self.heading = np.zeros(n, dtype=np.int64)
+        self.velocity = np.full(n, CAR_VELOCITIES[0])
+        self.steps = np.zeros(n, dtype=np.int64)
+        self.crashed = np.zeros(n, dtype=np.bool_)
+        self.lit = np.zeros((n, len(env.track.sensors)), dtype=np.bool_)
+        self._cos, self._sin = env._cos_array, env._sin_array
+        b = np.array([(r.x0, r.y0, r.x1, r.y1) for r in env.track.obstacles])
+        self._x0, self._y0, self._x1, self._y1 = (b[:, k, None, None] for k in range(4))  # (m, 1, 1)
+        self._cx, self._cy = (b[:, 0, None] + b[:, 2, None]) / 2, (b[:, 1, None] + b[:, 3, None]) / 2
+        self._hx, self._hy = (b[:, 2, None] - b[:, 0, None]) / 2, (b[:, 3, None] - b[:, 1, None]) / 2
+        s = env.track.sensors
+        self._fwd = np.array([q.forward for q in s])[:, None]  # (s, 1)
+        self._left = np.array([q.left for q in s])[:, None]
+        self._radius2 = np.array([q.radius**2 for q in s])[:, None]
+
+    @property
+    def n(self) -> int:
+        return self.x.size
+
+    def reset(self) -> np.ndarray:
+        """Restart every car (seeding the generators on the first call); the observations."""
+        if self.rngs is None:
+            self.rngs = [seeding.np_random(s)[0] for s in self.seeds]
+        self._restart(np.ones(self.n, dtype=np.bool_))
+        return self.observe()
+
+    def reset_done(self, obs: np.ndarray | None, done: np.ndarray) -> np.ndarray:
+        """Restart the cars in ``done``; every car's observation."""
+        self._restart(np.asarray(done, dtype=np.bool_))
+        return self.observe()
+
+    def step(
+        self, actions: Any, active: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(observations, rewards, terminated, truncated) after each car's action.
+
+        Cars outside ``active`` (all by default) stand still: their action is ignored.
+        """
+        a = np.asarray(actions)
+        if a.shape != (self.n,) or (a.size and (a.min() < 0 or a.max() > 4)):
+            raise RdrValueError(f"expected {self.n} actions in 0..4, got {a!r}")
+        env = self.spec_env
+        moving = np.ones(self.n, dtype=np.bool_) if active is None else np.asarray(active, dtype=np.bool_)
+        v = self.velocity
+        v = np.where(a == ACCELERATE, np.minimum(v + 0.5, CAR_VELOCITIES[-1]), v)
+        v = np.where(a == DECELERATE, np.maximum(v - 0.5, CAR_VELOCITIES[0]), v)
+        k = (self.heading + (a == TURN_LEFT) - (a == TURN_RIGHT)) % env.n_headings
+        cos, sin = self._cos[k], self._sin[k]
+        self.x = np.where(moving, self.x + v * env.dt * cos, self.x)
+        self.y = np.where(moving, self.y + v * env.dt * sin, self.y)
+        self.velocity = np.where(moving, v, self.velocity)
+        self.heading = np.where(moving, k, self.heading)
+        self.steps += moving
+        self._sense(moving)
+        crashed = self.crashed & moving
+        reward = np.where(crashed, env.collision_reward, self.velocity)
+        terminated = crashed if env.terminate_on_collision else np.zeros(self.n, dtype=np.bool_)
+        if not env.terminate_on_collision and crashed.any():
+            steps = self.steps.copy()
+            self._restart(crashed)  # the paper's rule: a crash restarts the car, the episode goes on
+            self.steps = steps
+        return self.observe(), reward, terminated, self.steps >= self.max_steps
+
+    def compact(self, keep: np.ndarray) -> None:
+        """Keep only the cars in ``keep`` (a Boolean mask)."""
+        keep = np.asarray(keep, dtype=np.bool_)
+        if self.rngs is not None:
+            self.rngs = [g for g, k in zip(self.rngs, keep) if k]
+        self.seeds = [s for s, k in zip(self.seeds, keep) if k]
+        for name in ("x", "y", "heading", "velocity", "steps", "crashed", "lit", "max_steps"):
+            setattr(self, name, getattr(self, name)[keep])
+
+    def close(self) -> None:
+        pass
+
+    def observe(self) -> np.ndarray:
+        obs = np.empty((self.n, self.lit.shape[1] + 1), dtype=np.float32)
+        obs[:, :-1] = self.lit
+        obs[:, -1] = self.velocity
+        return obs
+
+    def _restart(self, mask: np.ndarray) -> None:
+        if self.rngs is None:
+            raise RdrValueError("call reset() before step()")
+        env, index = self.spec_env, np.flatnonzero(mask)
+        # per car, in the order the pymunk env draws: position, (heading: no draw), velocity
+        for i in index:
+            self.x[i], self.y[i] = env.draw_position(self.rngs[i])
+        self.heading[index] = env.start_headings(self.x[index], self.y[index])
+        for i in index:
+            self.velocity[i] = env.draw_velocity(self.rngs[i])
+        self.steps[mask] = 0
+        self._sense(mask)
+        self.crashed[mask] = False
+
+    def _sense(self, mask: np.ndarray) -> None:
+        """Collision and sensors of the cars in ``mask`` at their current poses.
+
+        Arrays are laid out (obstacle, sensor, car) so NumPy's inner loops run over cars.
+        """
+        sel = slice(None) if mask.all() else np.flatnonzero(mask)
+        x, y, k = self.x[sel], self.y[sel], self.heading[sel]
+        cos, sin = self._cos[k], self._sin[k]
+        length, breadth = self.spec_env.track.car_size
+        cx, cy, hx, hy = self._cx, self._cy, self._hx, self._hy  # (m, 1) each
+        # separating axes: the map's x and y, the car's forward and left (touching collides)
+        dx, dy = cx - x, cy - y  # (m, n)
+        ac, as_ = np.abs(cos), np.abs(sin)
+        hit = np.abs(dx) <= hx + (length / 2 * ac + breadth / 2 * as_)
+        hit &= np.abs(dy) <= hy + (length / 2 * as_ + breadth / 2 * ac)
+        hit &= np.abs(dx * cos + dy * sin) <= length / 2 + hx * ac + hy * as_
+        hit &= np.abs(dy * cos - dx * sin) <= breadth / 2 + hx * as_ + hy * ac
+        self.crashed[sel] = hit.any(axis=0)
+        # sensor centres exactly as the pymunk env computes them, then disc vs rectangle:
+        # lit when the squared distance to a rectangle is below the squared radius
+        px = x + self._fwd * cos - self._left * sin  # (s, n)
+        py = y + self._fwd * sin + self._left * cos
+        ox = self._x0 - px  # (m, s, n)
+        np.maximum(ox, px - self._x1, out=ox)
+        np.maximum(ox, 0.0, out=ox)
+        oy = self._y0 - py
+        np.maximum(oy, py - self._y1, out=oy)
+        np.maximum(oy, 0.0, out=oy)
+        ox *= ox
+        oy *= oy
+        ox += oy
+        self.lit[sel] = (ox < self._radius2).any(axis=0).T
