@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 
-from rdrkit.conditions import And, Compare, Condition, FeatureTest, Group, Not, Or, Truth, evaluate
+from rdrkit.conditions import And, Compare, Condition, FeatureTest, Group, Not, Or, Truth, evaluate, features_read
 from rdrkit.kb import Case, FeatureSpec, Value
 from rdrkit.lint import regions as rg
 from rdrkit.lint.regions import EVERYTHING, Region
@@ -297,5 +297,10 @@ def implies(a: Condition, b: Condition, context: Iterable[tuple[Condition, bool]
 
 def witness(condition: Condition, context: Iterable[tuple[Condition, bool]] = (),
             domain: Domain | None = None) -> Case | None:
-    """A concrete case satisfying ``condition`` and the context (None when there is none)."""
-    return _context(context, domain).assume(condition).witness()
+    """A concrete case satisfying ``condition`` and the context (None when there is none).
+
+    It gives a value to every feature the domain knows and every feature the conditions read.
+    """
+    steps = list(context)
+    names = [n for c in (condition, *(c for c, _ in steps)) for n in features_read(c)]
+    return _context(steps, domain).assume(condition).witness(names)

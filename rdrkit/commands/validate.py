@@ -1,0 +1,77 @@
+"""``rdrkit validate FILE... --env ID``: lint against an environment's live feature space, with coverage.
+
+The rules run against the environment's schema (its features, types, ranges and
+conclusions, whatever the header says; ``schema-mismatch`` reports where the header
+disagrees), and each file that parses gets a coverage report over states sampled from the
+live environment with a seeded random policy. Exit codes as ``rdrkit lint``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from rdrkit.commands.lint import add_lint_options, lint_paths, report
+
+__all__ = ["HELP", "add_arguments", "run"]
+
+HELP = "lint against an environment's live feature space, with a coverage report"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_lint_options(parser)
+    parser.add_argument("--env", required=True, metavar="ID", help="environment id, e.g. rdrkit/MountainCar-v0")
+    parser.add_argument("--states", type=int, default=2000, metavar="N",
+                        help="states to sample for the coverage report (default 2000; 0: no report)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the sampling rollout (default 0)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from rdrkit.envs.schemas import schema_for
+
+    schema_for(args.env)  # an unknown id is a usage error (exit 2, with did-you-mean)
+    if args.states < 0:
+        print("rdrkit validate: --states must be 0 or more", file=sys.stderr)
+        return 2
+    findings, sources, configs, errors = lint_paths(args, env_id=args.env)
+    reports = _coverage(args, sources, findings) if args.states else {}
+    if args.format == "json":
+        from rdrkit.lint.output import render_json
+
+        data = {"findings": json.loads(render_json(findings)), "coverage": {f: c.to_dict() for f, c in reports.items()}}
+        sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
+        code = 2 if errors else (1 if any(configs[f.file].fails(f.severity) for f in findings) else 0)
+        return code
+    if args.format == "sarif":
+        from rdrkit.cli import _version
+        from rdrkit.lint.sarif import to_sarif
+
+        log = to_sarif(findings, _version())
+        log["runs"][0]["properties"] = {"coverage": {f: c.to_dict() for f, c in reports.items()}}
+        sys.stdout.write(json.dumps(log, indent=2, ensure_ascii=False) + "\n")
+        return 2 if errors else (1 if any(configs[f.file].fails(f.severity) for f in findings) else 0)
+    code = report(args, findings, sources, configs, errors)
+    for file, cov in reports.items():
+        if args.format == "github":
+            print(f"::notice file={file}::{cov.advised} of {cov.states} sampled states of {cov.env_id} "
+                  f"get advice ({100 * cov.advice_share:.1f}%)")
+        else:
+            from rdrkit.lint.coverage import render_coverage
+
+            sys.stdout.write("\n" + render_coverage(cov, file))
+    return code
+
+
+def _coverage(args: argparse.Namespace, sources: dict, findings) -> dict:
+    from rdrkit.lint.coverage import coverage
+    from rdrkit.syntax import parse
+
+    broken = {f.file for f in findings if f.code == "RDR001"}
+    out = {}
+    for file, lines in sources.items():
+        if file in broken:
+            continue
+        kb = parse("\n".join(lines) + "\n", source=file)
+        out[file] = coverage(kb, args.env, args.states, args.seed)
+    return out

@@ -1,0 +1,164 @@
+"""How a knowledge base behaves on states an environment really reaches (``validate --env``).
+
+Rolls the live gymnasium environment out with a seeded uniformly random policy, classifies
+every visited state, and counts per rule how often it was evaluated, fired (its condition
+held) and gave the answer; the distribution of conclusions; and the share of states that get
+advice. Also compares the environment's observation space with the schema the rules are
+checked against. Imports gymnasium (and so numpy): only ``validate`` comes here.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+from rdrkit.errors import MissingFeatureError
+from rdrkit.kb import Case, KnowledgeBase
+
+__all__ = ["RuleCoverage", "Coverage", "sample_states", "live_mismatches", "coverage", "render_coverage"]
+
+
+@dataclass(frozen=True)
+class RuleCoverage:
+    """One rule's counts over the sample: evaluated, fired (held), answered (classification node)."""
+
+    path: str
+    line: int | None
+    conclusion: str
+    evaluated: int
+    fired: int
+    answered: int
+
+
+@dataclass(frozen=True)
+class Coverage:
+    """The coverage report of one knowledge base on one environment."""
+
+    env_id: str
+    seed: int
+    states: int
+    rules: tuple[RuleCoverage, ...]
+    conclusions: tuple[tuple[str, int], ...]
+    advised: int
+    failed: int = 0
+    failure: str | None = None
+    live: tuple[str, ...] = field(default=())
+
+    @property
+    def advice_share(self) -> float:
+        return self.advised / self.states if self.states else 0.0
+
+    def to_dict(self) -> dict:
+        return {
+            "env": self.env_id, "seed": self.seed, "states": self.states, "policy": "uniform random",
+            "advised": self.advised, "advice_share": self.advice_share,
+            "unclassifiable": self.failed, "unclassifiable_reason": self.failure,
+            "conclusions": dict(self.conclusions),
+            "rules": [r.__dict__ for r in self.rules],
+            "observation_space_mismatches": list(self.live),
+        }
+
+
+def _make(env_id: str):
+    import gymnasium
+
+    import rdrkit  # noqa: F401  (registers rdrkit's environments when gymnasium loads)
+    from rdrkit.envs import register_envs
+
+    register_envs()
+    return gymnasium.make(env_id)
+
+
+def sample_states(env_id: str, n: int, seed: int = 0) -> list[Case]:
+    """``n`` states visited by a uniformly random policy, seeded (the same seed, the same states)."""
+    from rdrkit.envs.schemas import schema_for
+
+    schema = schema_for(env_id)
+    env = _make(env_id)
+    try:
+        env.action_space.seed(seed)
+        obs, _ = env.reset(seed=seed)
+        out: list[Case] = []
+        while len(out) < n:
+            out.append(schema.case_from_observation([float(x) for x in obs]))
+            obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
+            if terminated or truncated:
+                obs, _ = env.reset()
+        return out
+    finally:
+        env.close()
+
+
+def live_mismatches(env_id: str) -> tuple[str, ...]:
+    """Where the live observation space disagrees with the schema's features and ranges."""
+    from rdrkit.envs.schemas import schema_for
+
+    schema = schema_for(env_id)
+    env = _make(env_id)
+    try:
+        space = env.observation_space
+        low, high = [float(x) for x in space.low.ravel()], [float(x) for x in space.high.ravel()]
+    finally:
+        env.close()
+    if len(low) != len(schema.features):
+        return (f"the observation has {len(low)} values, the schema {len(schema.features)} features",)
+    out = []
+    for spec, lo, hi in zip(schema.features, low, high):
+        want = (0.0, 1.0) if spec.type == "bool" else (spec.low, spec.high)
+        if want[0] is not None and want[1] is not None and (abs(want[0] - lo) > 1e-6 or abs(want[1] - hi) > 1e-6):
+            out.append(f"{spec.name}: observation space [{lo:g}, {hi:g}], schema [{want[0]:g}, {want[1]:g}]")
+    return tuple(out)
+
+
+def coverage(kb: KnowledgeBase, env_id: str, states: int = 2000, seed: int = 0) -> Coverage:
+    """The coverage report of ``kb`` on ``states`` sampled states of ``env_id``."""
+    from rdrkit.engine import classify
+
+    paths = {id(node): path for path, node in kb.nodes()}
+    evaluated: Counter[str] = Counter()
+    fired: Counter[str] = Counter()
+    answered: Counter[str] = Counter()
+    conclusions: Counter[str] = Counter()
+    advised = failed = 0
+    failure = None
+    for case in sample_states(env_id, states, seed):
+        try:
+            result = classify(kb, case)
+        except MissingFeatureError as exc:
+            failed += 1
+            failure = failure or str(exc)
+            continue
+        for step in result.trace:
+            evaluated[step.path] += 1
+            fired[step.path] += step.held
+        if result.classification_path is not None:
+            answered[result.classification_path] += 1
+        conclusions[result.conclusion or "(no rule held)"] += 1
+        advised += result.advice is not None
+    rules = tuple(
+        RuleCoverage(path, node.line, node.conclusion, evaluated[path], fired[path], answered[path])
+        for path, node in kb.nodes()
+    )
+    del paths
+    return Coverage(env_id, seed, states, rules, tuple(conclusions.most_common()), advised, failed, failure,
+                    live_mismatches(env_id))
+
+
+def render_coverage(cov: Coverage, file: str) -> str:
+    """The coverage report as a few aligned text tables."""
+    n = cov.states or 1
+    lines = [f"coverage of {file} on {cov.env_id}: {cov.states} states, uniform random policy, seed {cov.seed}"]
+    for problem in cov.live:
+        lines.append(f"  observation space differs from the schema: {problem}")
+    lines.append(f"  states with advice: {cov.advised} ({100 * cov.advised / n:.1f}%)")
+    if cov.failed:
+        lines.append(f"  states that could not be classified: {cov.failed} ({cov.failure})")
+    lines.append("  conclusions:")
+    for name, count in cov.conclusions:
+        lines.append(f"    {name:<16} {count:>7}  {100 * count / n:5.1f}%")
+    lines.append("  rules:        line  conclusion        evaluated     fired  answered")
+    for r in cov.rules:
+        flag = "  never fired" if r.fired == 0 else ""
+        lines.append(f"    {r.path or '(root)':<10} {r.line or '-':>4}  {r.conclusion:<16} {r.evaluated:>9} "
+                     f"{r.fired:>9} {r.answered:>9}{flag}")
+    return "\n".join(lines) + "\n"
