@@ -1,12 +1,15 @@
-"""``run_batch``: every run of an experiment stepped together with NumPy.
+"""``run_batch``/``run_batches``: every run of one or more experiments stepped together.
 
 Runs advance in lockstep, one env step each per iteration; a run whose episode ends starts
-its next one at once, and a run that has done all its episodes idles until the slowest is
-done. Q-tables are one array (runs, states, actions). Each run draws from its own streams
-exactly what ``Trainer`` draws (``rdrkit.agents.streams``), and every decision below is
+its next one at once, and a run that has done all its episodes is dropped from the arrays
+(``_compact``) once enough have finished, so stragglers do not pay for finished runs.
+Q-tables are one array (runs, states, actions). Each run draws from its own streams exactly
+what ``Trainer`` draws (``rdrkit.agents.streams``), and every decision below is
 ``Trainer.step``'s, element-wise, so the arrays equal ``run_reference``'s bit for bit.
-Rule insertions are rare (a user gives each rule once) and go through the same
-``insert_rule`` as the reference, one run at a time.
+Runs of different experiments on the same environment share one batch, each with its own
+agent, user and parameters: per-step costs are a fixed number of array operations, so a
+large batch is what makes this fast. Rule insertions are rare (a user gives each rule once)
+and go through the same ``insert_rule`` as the reference, one run at a time.
 """
 
 from __future__ import annotations
@@ -17,156 +20,198 @@ import numpy as np
 
 from rdrkit.conditions import Truth
 from rdrkit.envs import discretiser, schema_for
-from rdrkit.kb import KnowledgeBase, Provenance
+from rdrkit.errors import RdrValueError
+from rdrkit.kb import Provenance
 
 from rdrkit.agents.batch_env import make_batch_env
-from rdrkit.agents.batch_users import BatchRuleUsers, BatchSimulatedUsers, Responses
+from rdrkit.agents.batch_users import BatchUsers
 from rdrkit.agents.ppr import ppr_schedule
 from rdrkit.agents.qlearning import epsilon_greedy_batch, q_update_batch
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import ExperimentSpec, RunResults
 from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, UniformBlocks, run_streams
 from rdrkit.agents.trainer import PERSISTENT
-from rdrkit.agents.users import load_user_kb, user_profile
-from rdrkit.agents.vectorised import ConditionSet, feature_columns, tree_table
+from rdrkit.agents.vectorised import ConditionSet, action_table, feature_columns
 
-__all__ = ["run_batch"]
+__all__ = ["run_batch", "run_batches"]
 
-_RETAINS_ACTIONS = ("pi", "pi-noppr", "state")
+Job = tuple[ExperimentSpec, Sequence[int]]
 
-
-class _RdrModels:
-    """The RDR agents' trees (real ``KnowledgeBase``s) and, per run, its pattern -> action table."""
-
-    def __init__(self, env_id: str, conditions: ConditionSet, n_runs: int) -> None:
-        self.schema = schema_for(env_id)
-        self.conditions = conditions
-        self.kbs = [initial_kb(env_id)] * n_runs
-        self.table = np.stack([self._table(kb) for kb in self.kbs])
-
-    def _table(self, kb: KnowledgeBase) -> np.ndarray:
-        _, conclusions = tree_table(kb, self.conditions)
-        return np.array(
-            [-1 if c is None or c == kb.no_advice else self.schema.action_of(c) for c in conclusions], dtype=np.int64
-        )
-
-    def insert(self, run: int, case, condition, conclusion, provenance: Provenance) -> None:
-        self.kbs[run], _ = insert_rule(self.kbs[run], case, condition, conclusion, provenance)
-        self.table[run] = self._table(self.kbs[run])
+# Drop finished runs from the arrays once they are this fraction of the batch.
+_COMPACT_AT = 0.3
 
 
 def run_batch(spec: ExperimentSpec, runs: Sequence[int]) -> RunResults:
     """Runs ``runs`` of ``spec``, together; row ``i`` equals ``run_reference(spec, runs[i])``."""
-    runs = tuple(int(r) for r in runs)
-    n, episodes, agent = len(runs), spec.episodes, spec.agent
-    params = spec.resolved()
-    schema, disc = schema_for(spec.env), discretiser(spec.env)
-    streams = [run_streams(spec.seed, r) for r in runs]
-    agent_draws = UniformBlocks([s.agent for s in streams], AGENT_DRAWS)
-    env = make_batch_env(spec.env, [s.env_seed for s in streams], params.max_steps)
+    return run_batches([(spec, runs)])[0]
 
-    ppr = np.ones(episodes) if agent == "pi-noppr" else ppr_schedule(episodes, spec.ppr_initial, spec.ppr_decay, spec.ppr_schedule)
-    ppr = np.append(ppr, 0.0)  # finished runs look up episode == episodes
-    q = np.zeros((n, disc.n_states, disc.n_actions))
-    retained = np.full((n, disc.n_states), -1, dtype=np.int64)
-    retained_eval = np.full(q.shape, np.nan)
 
-    users: BatchSimulatedUsers | BatchRuleUsers | None = None
+def run_batches(jobs: Sequence[Job]) -> list[RunResults]:
+    """Several experiments' runs in shared batches (one per environment); results in job order."""
+    out: list[RunResults | None] = [None] * len(jobs)
+    for env in dict.fromkeys(spec.env for spec, _ in jobs):
+        picked = [i for i, (spec, _) in enumerate(jobs) if spec.env == env]
+        for i, result in zip(picked, _run_env([jobs[i] for i in picked])):
+            out[i] = result
+    return out  # type: ignore[return-value]
+
+
+def _per_run(jobs: Sequence[Job]) -> dict[str, np.ndarray]:
+    """The per-run parameter arrays of a batch, from each run's spec."""
+    cols: dict[str, list] = {k: [] for k in ("alpha", "gamma", "epsilon", "max_steps", "episodes", "agent")}
+    for spec, runs in jobs:
+        p = spec.resolved()
+        for _ in runs:
+            for key, value in (("alpha", p.alpha), ("gamma", p.gamma), ("epsilon", p.epsilon),
+                               ("max_steps", p.max_steps), ("episodes", spec.episodes), ("agent", spec.agent)):
+                cols[key].append(value)
+    arrays = {k: np.array(v) for k, v in cols.items()}
+    agent = arrays.pop("agent")
+    arrays["retains"] = np.isin(agent, ("pi", "pi-noppr", "state"))
+    arrays["rdr"] = agent == "rdr"
+    arrays["evaluative"] = np.isin(agent, ("npe", "pe"))
+    arrays["pe"] = agent == "pe"
+    arrays["persistent"] = np.isin(agent, tuple(PERSISTENT))
+    longest = int(arrays["episodes"].max())
+    table = []
+    for spec, runs in jobs:
+        if spec.agent == "pi-noppr":
+            row = np.ones(spec.episodes)
+        else:
+            row = ppr_schedule(spec.episodes, spec.ppr_initial, spec.ppr_decay, spec.ppr_schedule)
+        table += [np.concatenate([row, np.zeros(longest + 1 - spec.episodes)])] * len(runs)
+    arrays["ppr"] = np.array(table)
+    return arrays
+
+
+def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
+    env_id = jobs[0][0].env
+    job_runs = [tuple(int(r) for r in runs) for _, runs in jobs]
+    if any(len(set(r)) != len(r) for r in job_runs):
+        raise RdrValueError("run indices must be distinct within an experiment")
+    schema, disc = schema_for(env_id), discretiser(env_id)
+    streams = [run_streams(spec.seed, r) for (spec, _), runs in zip(jobs, job_runs) for r in runs]
+    n = len(streams)
+    par = _per_run(jobs)
+    par["row"] = np.arange(n)
+    users_of = [spec.user for (spec, _), runs in zip(jobs, job_runs) for _ in runs]
+
     conditions = ConditionSet([Truth(True)])
-    models: _RdrModels | None = None
-    if spec.user is not None and spec.user.startswith("rules:"):
-        kb_name = spec.user[len("rules:"):]
-        users = BatchRuleUsers(load_user_kb(kb_name), spec.env, conditions, n, kb_name.upper().replace("_", "-"))
-    elif spec.user is not None:
-        users = BatchSimulatedUsers(
-            user_profile(spec.user, spec.env),
-            spec.env,
-            persistent=agent in PERSISTENT,
+    users = None
+    if any(u is not None for u in users_of):
+        users = BatchUsers(
+            users_of, env_id, persistent=par["persistent"], conditions=conditions, n_states=disc.n_states,
             blocks=UniformBlocks([s.user for s in streams], USER_DRAWS),
-            n_runs=n,
-            n_states=disc.n_states,
         )
-    if agent == "rdr":
-        models = _RdrModels(spec.env, conditions, n)
+    rdr_runs = np.flatnonzero(par["rdr"])
+    kbs = {int(r): initial_kb(env_id) for r in rdr_runs}
+    any_rdr = bool(kbs)
+    need_patterns = any_rdr or (users is not None and users.any_rules)
+    table = None
+    if any_rdr:
+        start = action_table(initial_kb(env_id), conditions, schema)
+        table = np.tile(start, (n, 1))
+    agent_draws = UniformBlocks([s.agent for s in streams], AGENT_DRAWS)
+    env = make_batch_env(env_id, [s.env_seed for s in streams], par["max_steps"])
 
-    steps_out = np.zeros((n, episodes), dtype=np.int64)
-    reward_out = np.zeros((n, episodes))
-    inter_out = np.zeros((n, episodes), dtype=np.int64)
-    episode = np.zeros(n, dtype=np.int64)
-    ep_step = np.zeros(n, dtype=np.int64)
-    ep_reward = np.zeros(n)
-    ep_inter = np.zeros(n, dtype=np.int64)
-    active = np.ones(n, dtype=bool)
-    idx = np.arange(n)
+    longest = int(par["episodes"].max())
+    steps_out = np.zeros((n, longest), dtype=np.int64)
+    reward_out = np.zeros((n, longest))
+    inter_out = np.zeros((n, longest), dtype=np.int64)
+    state = {
+        "q": np.zeros((n, disc.n_states, disc.n_actions)),
+        "retained": np.full((n, disc.n_states), -1, dtype=np.int64),
+        "episode": np.zeros(n, dtype=np.int64),
+        "ep_step": np.zeros(n, dtype=np.int64),
+        "ep_reward": np.zeros(n),
+        "ep_inter": np.zeros(n, dtype=np.int64),
+    }
+    if par["pe"].any():
+        state["retained_eval"] = np.full((n, disc.n_states, disc.n_actions), np.nan)
+    if table is not None:
+        state["table"] = table
+    state.update(par)
 
+    n_states, n_actions = disc.n_states, disc.n_actions
+    any_retains, any_evaluative = bool(par["retains"].any()), bool(par["evaluative"].any())
     obs = env.reset()
     s = disc.index(obs)
-    while active.any():
+    active = np.ones(n, dtype=bool)
+    while True:
+        st = state
+        episode, idx = st["episode"], np.arange(len(s))
+        q = st["q"].reshape(-1, n_actions)  # row run * n_states + state
+        base = idx * n_states + s
         u = agent_draws.next()
-        p = ppr[episode]
-        needs_cols = users is not None or models is not None
-        cols = feature_columns(schema, obs) if needs_cols else None
-        patterns = conditions.patterns(cols, n) if models is not None or isinstance(users, BatchRuleUsers) else None
-        if models is not None:
-            advice = models.table[idx, patterns]
-        elif agent in _RETAINS_ACTIONS:
-            advice = retained[idx, s]
-        else:
-            advice = None
-        action, _ = epsilon_greedy_batch(q[idx, s], u, params.epsilon)
-        if advice is not None:
+        p = st["ppr"][idx, episode]
+        cols = feature_columns(schema, obs) if (users is not None or any_rdr) else None
+        patterns = conditions.patterns(cols, len(s)) if need_patterns else None
+        action, _ = epsilon_greedy_batch(q[base], u, st["epsilon"])
+        if any_retains or any_rdr:
+            advice = np.where(st["retains"], st["retained"].ravel()[base], -1) if any_retains else np.full(len(s), -1)
+            if any_rdr:
+                advice = np.where(st["rdr"], st["table"][idx, patterns], advice)
             action = np.where((advice >= 0) & (u[:, 3] < p), advice, action)
-        supplementary = np.zeros(n)
+        supplementary = 0.0
         if users is not None:
-            if isinstance(users, BatchRuleUsers):
-                resp = users.respond(patterns, action, active)
-            else:
-                resp = users.respond(cols, s, action)
-            given = resp.given & active
-            ep_inter += given
-            if models is not None and isinstance(users, BatchRuleUsers):
-                for r in np.flatnonzero(given):
-                    _, condition, conclusion = users.rule_for(patterns, r)
-                    case = schema.case_from_observation(obs[r])
-                    prov = Provenance(by=users.name, episode=int(episode[r]), step=int(ep_step[r]))
-                    models.insert(r, case, condition, conclusion, prov)
-            action, supplementary = _apply(agent, resp, given, action, s, idx, retained, retained_eval, u, p)
+            resp = users.respond(cols, patterns, base, action, active)
+            given = resp.given
+            st["ep_inter"] += given
+            for r in np.flatnonzero(resp.rule & st["rdr"]):
+                name, condition, conclusion = users.rule_for(r)
+                row = int(st["row"][r])
+                prov = Provenance(by=f"sim:{name}", episode=int(episode[r]), step=int(st["ep_step"][r]))
+                kbs[row], _ = insert_rule(kbs[row], schema.case_from_observation(obs[r]), condition, conclusion, prov)
+                st["table"][r] = action_table(kbs[row], conditions, schema)
+            if any_retains:
+                keep = given & st["retains"] & (resp.action >= 0)
+                st["retained"].ravel()[base[keep]] = resp.action[keep]
+            action = np.where(given & (resp.action >= 0) & ~st["evaluative"], resp.action, action)
+            if any_evaluative:
+                supplementary = np.where(given & st["evaluative"], resp.evaluation, 0.0)
+            if "retained_eval" in st:
+                flat = base * n_actions + action
+                stored_now = given & st["pe"]
+                evals = st["retained_eval"].ravel()
+                evals[flat[stored_now]] = resp.evaluation[stored_now]
+                stored = evals[flat]
+                replay = st["pe"] & ~given & ~np.isnan(stored) & (u[:, 3] < p)
+                supplementary = np.where(replay, stored, supplementary)
         obs2, reward, terminated, truncated = env.step(action)
         s2 = disc.index(obs2)
-        q_update_batch(q, s, action, reward + supplementary, s2, terminated, params.alpha, params.gamma)
-        ep_step += 1
-        ep_reward += reward
-        done = terminated | truncated | (ep_step >= params.max_steps)
-        finished = done & active
-        if finished.any():
-            rows, cols_ = idx[finished], episode[finished]
-            steps_out[rows, cols_] = ep_step[finished]
-            reward_out[rows, cols_] = ep_reward[finished]
-            inter_out[rows, cols_] = ep_inter[finished]
-            episode[finished] += 1
-            active &= episode < episodes
+        q_update_batch(q, base, action, reward + supplementary, idx * n_states + s2, terminated, st["alpha"], st["gamma"])
+        st["ep_step"] += 1
+        st["ep_reward"] += reward
+        done = terminated | truncated | (st["ep_step"] >= st["max_steps"])
         if done.any():
-            ep_step[done] = 0
-            ep_reward[done] = 0.0
-            ep_inter[done] = 0
+            finished = done & active
+            rows, eps = st["row"][finished], episode[finished]
+            steps_out[rows, eps] = st["ep_step"][finished]
+            reward_out[rows, eps] = st["ep_reward"][finished]
+            inter_out[rows, eps] = st["ep_inter"][finished]
+            episode[finished] += 1
+            active &= episode < st["episodes"]
+            st["ep_step"][done] = 0
+            st["ep_reward"][done] = 0.0
+            st["ep_inter"][done] = 0
             obs2 = env.reset_done(obs2, done)
             s2 = disc.index(obs2)
         obs, s = obs2, s2
+        if not active.any():
+            break
+        if (~active).sum() >= _COMPACT_AT * len(active):
+            keep = active
+            state = {k: v[keep] for k, v in st.items()}
+            obs, s, active = obs[keep], s[keep], active[keep]
+            env.compact(keep)
+            agent_draws.compact(keep)
+            if users is not None:
+                users.compact(keep)
     env.close()
-    return RunResults(runs, steps_out, reward_out, inter_out)
-
-
-def _apply(agent, resp: Responses, given, action, s, idx, retained, retained_eval, u, p):
-    """The user's responses applied as ``Trainer.step`` applies one: (actions, supplementary rewards)."""
-    if agent in ("npe", "pe"):
-        supplementary = np.where(given, resp.evaluation, 0.0)
-        if agent == "pe":
-            retained_eval[idx[given], s[given], action[given]] = resp.evaluation[given]
-            stored = retained_eval[idx, s, action]
-            replay = ~given & ~np.isnan(stored) & (u[:, 3] < p)
-            supplementary = np.where(replay, stored, supplementary)
-        return action, supplementary
-    recommended = given & (resp.action >= 0)
-    if agent in _RETAINS_ACTIONS:
-        retained[idx[recommended], s[recommended]] = resp.action[recommended]
-    return np.where(recommended, resp.action, action), np.zeros(len(action))
+    results, start = [], 0
+    for (spec, _), runs in zip(jobs, job_runs):
+        rows = slice(start, start + len(runs))
+        start += len(runs)
+        e = spec.episodes
+        results.append(RunResults(runs, steps_out[rows, :e].copy(), reward_out[rows, :e].copy(), inter_out[rows, :e].copy()))
+    return results

@@ -1,105 +1,170 @@
 """The simulated users of ``rdrkit.agents.users``, answering for every run of a batch at once.
 
-Each class mirrors its one-run twin decision for decision and draw for draw (a test runs
-both on the same seeds); see ``users.py`` for what the users do and why.
+One ``BatchUsers`` serves all runs of a batch, whatever user each run has (state-based with
+its accuracy, availability and knowledge limit, rule-based with its tree, or none), so a
+step costs the same handful of array operations however many experiments share the batch.
+Each decision mirrors the one-run user's, and the state-based users draw their three
+uniforms per step as the one-run user does (a run without such a user draws too, from a
+stream nobody else reads, so nothing changes).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from rdrkit.conditions import Condition, Truth
 from rdrkit.envs.schemas import schema_for
 from rdrkit.kb import KnowledgeBase
 
 from rdrkit.agents.optimal import OPTIMAL_RULES
-from rdrkit.agents.streams import USER_DRAWS, UniformBlocks
-from rdrkit.agents.users import EVALUATION, UserProfile
-from rdrkit.agents.vectorised import Columns, ConditionSet, evaluate_batch, tree_table
+from rdrkit.agents.streams import UniformBlocks
+from rdrkit.agents.users import EVALUATION, load_user_kb, rule_user_name, user_profile
+from rdrkit.agents.vectorised import Columns, ConditionSet, compile_condition, tree_table
 
-__all__ = ["BatchRuleUsers", "BatchSimulatedUsers", "Responses"]
+__all__ = ["BatchUsers", "Responses"]
 
 
 @dataclass(frozen=True)
 class Responses:
-    """Per run: whether the user advised, the recommended action (-1: none), the evaluation."""
+    """Per run: advised?, recommended action (-1: none), evaluation (0: none), rule handed over?"""
 
     given: np.ndarray
     action: np.ndarray
     evaluation: np.ndarray
+    rule: np.ndarray
 
 
-class BatchSimulatedUsers:
-    """``SimulatedUser`` for every run: accuracy, availability, knowledge limit, memory."""
+class BatchUsers:
+    """Every run's simulated user; ``users[i]`` is run ``i``'s ``ExperimentSpec.user``."""
 
     def __init__(
-        self, profile: UserProfile, env_id: str, *, persistent: bool, blocks: UniformBlocks, n_runs: int, n_states: int
+        self,
+        users: Sequence[str | None],
+        env_id: str,
+        *,
+        persistent: np.ndarray,
+        blocks: UniformBlocks,
+        conditions: ConditionSet,
+        n_states: int,
     ) -> None:
-        self.profile, self.env_id, self.persistent = profile, env_id, persistent
-        self.kind = profile.kind
+        n = len(users)
+        self.env_id = env_id
+        self._schema = schema_for(env_id)
+        n_actions = self._schema.n_actions
         self._blocks = blocks
-        n_actions = schema_for(env_id).n_actions
-        shape = (n_runs, n_states) if self.kind == "informative" else (n_runs, n_states, n_actions)
-        self._advised = np.zeros(shape, dtype=bool)
-        # wrong[o, k]: the k-th action other than o, in increasing order (as the one-run user lists them)
+        self.persistent = np.asarray(persistent, dtype=bool)
+        # state-based users: per-run accuracy, availability, kind and knowledge limit
+        self.state_based = np.array([u is not None and not u.startswith("rules:") for u in users])
+        self.evaluative = np.zeros(n, dtype=bool)
+        self.accuracy = np.zeros(n)
+        self.availability = np.zeros(n)
+        self._limits: list[Condition] = []
+        self.limit_id = np.zeros(n, dtype=np.int64)
+        for i, name in enumerate(users):
+            if self.state_based[i]:
+                profile = user_profile(name, env_id)  # type: ignore[arg-type]
+                self.evaluative[i] = profile.kind == "evaluative"
+                self.accuracy[i], self.availability[i] = profile.accuracy, profile.availability
+                if profile.limit not in self._limits:
+                    self._limits.append(profile.limit)
+                self.limit_id[i] = self._limits.index(profile.limit)
+        self._optimal = [(compile_condition(c), a) for c, a in reversed(OPTIMAL_RULES[env_id])]
+        self._limit_tests = [compile_condition(c) for c in self._limits]
+        self._limit_masks = np.stack([self.limit_id == j for j in range(len(self._limits))]) if self._limits else None
+        self._n_actions = n_actions
+        self._advised_state = np.zeros((n, n_states), dtype=bool)
+        self._advised_pair = np.zeros((n, n_states, n_actions), dtype=bool) if self.evaluative.any() else None
         self._wrong = np.array([[a for a in range(n_actions) if a != o] for o in range(n_actions)])
-        self._runs = np.arange(n_runs)
-
-    def respond(self, cols: Columns, states: np.ndarray, intended: np.ndarray) -> Responses:
-        n = states.shape[0]
-        u = self._blocks.next()
-        optimal = np.full(n, -1, dtype=np.int64)
-        for condition, action in reversed(OPTIMAL_RULES[self.env_id]):  # the first rule that holds wins
-            optimal[evaluate_batch(condition, cols, n)] = action
-        key = (self._runs, states) if self.kind == "informative" else (self._runs, states, intended)
-        given = (optimal >= 0) & evaluate_batch(self.profile.limit, cols, n) & (u[:, 0] < self.profile.availability)
-        if self.persistent:
-            given &= ~self._advised[key]
-        n_wrong = self._wrong.shape[1]
-        k = np.minimum((u[:, 2] * n_wrong).astype(np.int64), n_wrong - 1)
-        safe = np.maximum(optimal, 0)
-        target = np.where(u[:, 1] < self.profile.accuracy, optimal, self._wrong[safe, k])
-        if self.persistent:
-            self._advised[key] |= given
-        if self.kind == "informative":
-            return Responses(given, np.where(given, target, -1), np.zeros(n))
-        evaluation = np.where(intended == target, EVALUATION, -EVALUATION)
-        return Responses(given, np.full(n, -1), np.where(given, evaluation, 0.0))
-
-
-class BatchRuleUsers:
-    """``RuleUser`` for every run: one tree, and per run the set of rules handed over."""
-
-    kind = "rules"
-
-    def __init__(self, kb: KnowledgeBase, env_id: str, conditions: ConditionSet, n_runs: int, name: str) -> None:
-        self.kb = kb
-        self.name = f"sim:{name}"
-        schema = schema_for(env_id)
-        self.paths = [p for p, _ in kb.nodes()]
-        node_of = {p: i for i, p in enumerate(self.paths)}
-        for _, node in kb.nodes():
-            conditions.add(node.condition)
+        # rule-based users: one tree per distinct user, a pattern -> node table for each
+        names = sorted({u for u in users if u is not None and u.startswith("rules:")})
+        self.kbs: list[KnowledgeBase] = [load_user_kb(u[len("rules:"):]) for u in names]
+        self.names = [rule_user_name(u[len("rules:"):]) for u in names]
+        for kb in self.kbs:
+            for _, node in kb.nodes():
+                conditions.add(node.condition)
         self._conditions = conditions
-        self._n_patterns = 1 << len(conditions.conditions)
-        paths, conclusions = tree_table(kb, conditions)
-        self._node = np.array([-1 if p is None else node_of[p] for p in paths], dtype=np.int64)
-        self._action = np.array(
-            [-1 if c is None or c == kb.no_advice else schema.action_of(c) for c in conclusions], dtype=np.int64
-        )
-        self._given = np.zeros((n_runs, len(self.paths) + 1), dtype=bool)  # last column: "no node"
-        self._runs = np.arange(n_runs)
+        self.rule_user = np.array([names.index(u) if u in names else len(names) for u in users], dtype=np.int64)
+        self._paths: list[list[str]] = []
+        n_patterns = 1 << len(conditions.conditions)
+        width = max([len(kb) for kb in self.kbs], default=0) + 1  # last column: "no node"
+        self._node = np.full((len(names) + 1, n_patterns), width - 1, dtype=np.int64)
+        self._action = np.full((len(names) + 1, n_patterns), -1, dtype=np.int64)
+        for k, kb in enumerate(self.kbs):
+            paths, node = tree_table(kb, conditions)
+            self._paths.append(paths)
+            concl = [kb.node_at(p).conclusion for p in paths]
+            acts = np.array([-1 if c == kb.no_advice else self._schema.action_of(c) for c in concl] + [-1])
+            self._node[k] = np.where(node >= 0, node, width - 1)
+            self._action[k] = acts[node]
+        self._given_rules = np.zeros((n, width), dtype=bool)
+        self._last_node = np.zeros(n, dtype=np.int64)
+        self.any_rules = bool(self.kbs)
+        self.any_state_based = bool(self.state_based.any())
 
-    def respond(self, patterns: np.ndarray, intended: np.ndarray, active: np.ndarray) -> Responses:
-        node = self._node[patterns]
-        action = self._action[patterns]
-        given = (action >= 0) & (action != intended) & ~self._given[self._runs, node] & active
-        self._given[self._runs[given], node[given]] = True
-        return Responses(given, np.where(given, action, -1), np.zeros(patterns.shape[0]))
+    def respond(
+        self, cols: Columns, patterns: np.ndarray | None, flat_state: np.ndarray, intended: np.ndarray,
+        active: np.ndarray,
+    ) -> Responses:
+        """This step's answers; ``flat_state`` is ``run * n_states + state`` for every run."""
+        n = flat_state.shape[0]
+        u = self._blocks.next()
+        given = np.zeros(n, dtype=bool)
+        action = np.full(n, -1, dtype=np.int64)
+        evaluation = np.zeros(n)
+        if self.any_state_based:
+            optimal = np.full(n, -1, dtype=np.int64)
+            for test, act in self._optimal:  # reversed: the first rule that holds is written last
+                optimal = np.where(test(cols), act, optimal)
+            assert self._limit_masks is not None
+            known = np.zeros(n, dtype=bool)
+            for mask, limit, test in zip(self._limit_masks, self._limits, self._limit_tests):
+                known |= mask if limit == Truth(True) else mask & test(cols)
+            # availability is 0 for runs without a state-based user, so they never answer here
+            given = known & (u[:, 0] < self.availability) & (optimal >= 0) & active
+            seen = self._advised_state.ravel()[flat_state]
+            pair = flat_state * self._n_actions + intended
+            if self._advised_pair is not None:
+                seen = np.where(self.evaluative, self._advised_pair.ravel()[pair], seen)
+            given &= ~(self.persistent & seen)
+            n_wrong = self._wrong.shape[1]
+            k = np.minimum((u[:, 2] * n_wrong).astype(np.int64), n_wrong - 1)
+            target = np.where(u[:, 1] < self.accuracy, optimal, self._wrong[np.maximum(optimal, 0), k])
+            informative = given & ~self.evaluative
+            self._advised_state.ravel()[flat_state[informative]] = True
+            action = np.where(informative, target, -1)
+            if self._advised_pair is not None:
+                judged = given & self.evaluative
+                self._advised_pair.ravel()[pair[judged]] = True
+                evaluation = np.where(judged, np.where(intended == target, EVALUATION, -EVALUATION), 0.0)
+        rule = np.zeros(n, dtype=bool)
+        if self.any_rules:
+            assert patterns is not None
+            runs = np.arange(n)
+            node = self._node[self.rule_user, patterns]
+            ract = self._action[self.rule_user, patterns]
+            rule = (ract >= 0) & (ract != intended) & ~self._given_rules[runs, node] & active
+            self._given_rules[runs[rule], node[rule]] = True
+            self._last_node = node
+            given |= rule
+            action = np.where(rule, ract, action)
+        return Responses(given, action, evaluation, rule)
 
-    def rule_for(self, patterns: np.ndarray, run: int) -> tuple[str, object, str]:
-        """(path, condition, conclusion) of the rule run ``run`` was just handed."""
-        path = self.paths[int(self._node[patterns[run]])]
-        node = self.kb.node_at(path)
-        return path, node.condition, node.conclusion
+    def rule_for(self, run: int) -> tuple[str, Condition, str]:
+        """(the user's name, condition, conclusion) of the rule handed to ``run`` this step."""
+        k = int(self.rule_user[run])
+        node = self.kbs[k].node_at(self._paths[k][int(self._last_node[run])])
+        return self.names[k], node.condition, node.conclusion
+
+    def compact(self, keep: np.ndarray) -> None:
+        """Keep only the runs in ``keep``."""
+        for name in ("persistent", "state_based", "evaluative", "accuracy", "availability", "limit_id",
+                     "_advised_state", "rule_user", "_given_rules", "_last_node"):
+            setattr(self, name, getattr(self, name)[keep])
+        if self._advised_pair is not None:
+            self._advised_pair = self._advised_pair[keep]
+        if self._limit_masks is not None:
+            self._limit_masks = self._limit_masks[:, keep]
+        self._blocks.compact(keep)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["epsilon_greedy", "epsilon_greedy_batch", "q_update", "q_update_batch"]
+__all__ = ["epsilon_greedy", "epsilon_greedy_batch", "q_update", "q_update_batch", "row_max"]
 
 
 def epsilon_greedy(q_row: np.ndarray, u: np.ndarray, epsilon: float) -> tuple[int, str]:
@@ -22,15 +22,32 @@ def epsilon_greedy(q_row: np.ndarray, u: np.ndarray, epsilon: float) -> tuple[in
     return int(ties[min(int(u[2] * len(ties)), len(ties) - 1)]), "greedy"
 
 
-def epsilon_greedy_batch(q_rows: np.ndarray, u: np.ndarray, epsilon: float) -> tuple[np.ndarray, np.ndarray]:
-    """(actions, explored) for Q-rows (runs, actions) and draws (runs, >= 3)."""
+def row_max(rows: np.ndarray) -> np.ndarray:
+    """The maximum of each row of a (runs, actions) array.
+
+    Column by column: with a handful of actions this is several times faster than
+    ``rows.max(axis=1)``, and a maximum is exact either way.
+    """
+    out = rows[:, 0]
+    for j in range(1, rows.shape[1]):
+        out = np.maximum(out, rows[:, j])
+    return out
+
+
+def epsilon_greedy_batch(q_rows: np.ndarray, u: np.ndarray, epsilon: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+    """(actions, explored) for Q-rows (runs, actions) and draws (runs, >= 3); as ``epsilon_greedy``."""
     n = q_rows.shape[1]
     explored = u[:, 0] < epsilon
     random_action = np.minimum((u[:, 1] * n).astype(np.int64), n - 1)
-    tied = q_rows == q_rows.max(axis=1, keepdims=True)
-    count = tied.sum(axis=1)
-    k = np.minimum((u[:, 2] * count).astype(np.int64), count - 1)
-    greedy = np.argmax(np.cumsum(tied, axis=1) > k[:, None], axis=1)
+    best = row_max(q_rows)
+    tied = [q_rows[:, j] == best for j in range(n)]
+    count = np.sum(tied, axis=0)
+    k = np.minimum((u[:, 2] * count).astype(np.int64), count - 1)  # take the k-th tied action
+    greedy = np.zeros(len(k), dtype=np.int64)
+    seen = np.zeros(len(k), dtype=np.int64)
+    for j in range(1, n):
+        seen += tied[j - 1]
+        greedy[tied[j] & (seen == k)] = j
     return np.where(explored, random_action, greedy), explored
 
 
@@ -44,16 +61,22 @@ def q_update(
 
 def q_update_batch(
     q: np.ndarray,
-    s: np.ndarray,
+    rows: np.ndarray,
     a: np.ndarray,
     reward: np.ndarray,
-    s2: np.ndarray,
+    rows2: np.ndarray,
     terminated: np.ndarray,
-    alpha: float,
-    gamma: float,
+    alpha: np.ndarray | float,
+    gamma: np.ndarray | float,
 ) -> None:
-    """``q_update`` for every run at once; ``q`` has shape (runs, states, actions)."""
-    runs = np.arange(q.shape[0])
-    target = np.where(terminated, reward, reward + gamma * q[runs, s2].max(axis=1))
-    current = q[runs, s, a]
-    q[runs, s, a] = current + alpha * (target - current)
+    """``q_update`` for every run at once.
+
+    ``q`` is every run's table stacked as rows (runs * states, actions): run ``i``'s state
+    ``s`` is row ``i * states + s``; ``rows``/``rows2`` are the rows of each run's state
+    before and after its step. ``alpha``/``gamma`` may differ per run.
+    """
+    target = np.where(terminated, reward, reward + gamma * row_max(q[rows2]))
+    flat = q.reshape(-1)
+    i = rows * q.shape[1] + a
+    current = flat[i]
+    flat[i] = current + alpha * (target - current)

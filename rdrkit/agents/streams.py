@@ -58,6 +58,11 @@ class UniformBlocks:
         self._buffer = np.empty((len(self._generators), 0, width))
         self._row = 0
 
+    def compact(self, keep: np.ndarray) -> None:
+        """Keep only the runs in ``keep`` (their unread rows stay where they were)."""
+        self._generators = [g for g, k in zip(self._generators, keep) if k]
+        self._buffer = self._buffer[keep]
+
     def next(self) -> np.ndarray:
         if self._row == self._buffer.shape[1]:
             self._buffer = np.stack([g.random((self._block, self._width)) for g in self._generators])

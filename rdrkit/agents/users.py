@@ -28,7 +28,17 @@ from rdrkit.agents.advice import Advice, Opportunity
 from rdrkit.agents.optimal import knowledge_limit, optimal_action
 from rdrkit.agents.streams import USER_DRAWS
 
-__all__ = ["EVALUATION", "USER_LEVELS", "RuleUser", "SimulatedUser", "UserProfile", "make_user", "user_profile"]
+__all__ = [
+    "EVALUATION",
+    "USER_LEVELS",
+    "RuleUser",
+    "SimulatedUser",
+    "UserProfile",
+    "load_user_kb",
+    "make_user",
+    "rule_user_name",
+    "user_profile",
+]
 
 #: The supplementary reward an evaluative user gives (its sign says right or wrong).
 EVALUATION = 1.0
@@ -139,11 +149,18 @@ def load_user_kb(name: str) -> KnowledgeBase:
     return parse_file(name) if name.endswith(".rdr") else bundled_kb(name)
 
 
+def rule_user_name(kb_name: str) -> str:
+    """The name a rule-based user goes by (``mc_full`` -> ``MC-FULL``), for provenance."""
+    from pathlib import PurePath
+
+    return PurePath(kb_name).stem.upper().replace("_", "-")
+
+
 def make_user(
     name: str, env_id: str, *, persistent: bool, rng: np.random.Generator
 ) -> SimulatedUser | RuleUser:
     """A simulated user by its spec name (``ExperimentSpec.user``)."""
     if name.startswith("rules:"):
         kb_name = name[len("rules:"):]
-        return RuleUser(load_user_kb(kb_name), env_id, kb_name.upper().replace("_", "-"))
+        return RuleUser(load_user_kb(kb_name), env_id, rule_user_name(kb_name))
     return SimulatedUser(user_profile(name, env_id), env_id, persistent=persistent, rng=rng)

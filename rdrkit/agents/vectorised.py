@@ -12,7 +12,7 @@ handful of nodes, so the tables are tiny.
 from __future__ import annotations
 
 import operator
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -21,10 +21,18 @@ from rdrkit.envs.schemas import EnvSchema
 from rdrkit.errors import MissingFeatureError, RdrValueError
 from rdrkit.kb import KnowledgeBase
 
-__all__ = ["ConditionSet", "MAX_CONDITIONS", "evaluate_batch", "feature_columns", "tree_table"]
+__all__ = [
+    "ConditionSet",
+    "MAX_CONDITIONS",
+    "action_table",
+    "compile_condition",
+    "evaluate_batch",
+    "feature_columns",
+    "tree_table",
+]
 
 #: Patterns are 2**k table rows; beyond this many distinct conditions the tables get large.
-MAX_CONDITIONS = 16
+MAX_CONDITIONS = 14
 
 _OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge, "==": operator.eq, "!=": operator.ne}
 
@@ -46,25 +54,51 @@ def _column(cols: Columns, name: str) -> np.ndarray:
         raise MissingFeatureError(name, tuple(cols)) from None
 
 
-def evaluate_batch(condition: Condition, cols: Columns, n: int) -> np.ndarray:
-    """``rdrkit.conditions.evaluate`` on ``n`` cases at once: a Boolean array."""
+Compiled = Callable[[Columns], "np.ndarray | np.bool_"]
+
+
+def compile_condition(condition: Condition) -> Compiled:
+    """A function of the columns that evaluates ``condition`` (a constant gives a NumPy scalar).
+
+    Done once per condition, so a step pays for NumPy operations only, not for dispatching on
+    the condition's structure.
+    """
     c = condition
     while isinstance(c, Group):
         c = c.inner
     if isinstance(c, Compare):
-        left = c.left.value if isinstance(c.left, Number) else _column(cols, c.left.name)
-        right = c.right.value if isinstance(c.right, Number) else _column(cols, c.right.name)
-        return np.broadcast_to(_OPS[c.op](left, right), (n,))
+        op = _OPS[c.op]
+        left, right = c.left, c.right
+        if isinstance(left, Number) and isinstance(right, Number):
+            value = np.bool_(op(left.value, right.value))
+            return lambda cols: value
+        if isinstance(left, Feature) and isinstance(right, Number):
+            name, number = left.name, right.value
+            return lambda cols: op(_column(cols, name), number)
+        if isinstance(left, Number) and isinstance(right, Feature):
+            name, number = right.name, left.value
+            return lambda cols: op(number, _column(cols, name))
+        lname, rname = left.name, right.name  # type: ignore[union-attr]
+        return lambda cols: op(_column(cols, lname), _column(cols, rname))
     if isinstance(c, FeatureTest):
-        return _column(cols, c.name).astype(bool)
+        name = c.name
+        return lambda cols: _column(cols, name).astype(bool)
     if isinstance(c, Truth):
-        return np.full(n, c.value)
+        value = np.bool_(c.value)
+        return lambda cols: value
     if isinstance(c, Not):
-        return ~evaluate_batch(c.operand, cols, n)
+        inner = compile_condition(c.operand)
+        return lambda cols: ~inner(cols)
     if isinstance(c, (And, Or)):
-        parts = [evaluate_batch(o, cols, n) for o in c.operands]
-        return np.logical_and.reduce(parts) if isinstance(c, And) else np.logical_or.reduce(parts)
+        parts = [compile_condition(o) for o in c.operands]
+        combine = np.logical_and.reduce if isinstance(c, And) else np.logical_or.reduce
+        return lambda cols: combine([part(cols) for part in parts])
     raise TypeError(f"not a condition: {c!r}")
+
+
+def evaluate_batch(condition: Condition, cols: Columns, n: int) -> np.ndarray:
+    """``rdrkit.conditions.evaluate`` on ``n`` cases at once: a Boolean array."""
+    return np.broadcast_to(compile_condition(condition)(cols), (n,))
 
 
 class ConditionSet:
@@ -73,6 +107,7 @@ class ConditionSet:
     def __init__(self, conditions: Sequence[Condition]) -> None:
         self.conditions: list[Condition] = []
         self.index: dict[Condition, int] = {}
+        self._compiled: list[Compiled] = []
         for c in conditions:
             self.add(c)
 
@@ -82,29 +117,38 @@ class ConditionSet:
                 raise RdrValueError(f"the batch engine handles trees of at most {MAX_CONDITIONS} distinct rules")
             self.index[condition] = len(self.conditions)
             self.conditions.append(condition)
+            self._compiled.append(compile_condition(condition))
         return self.index[condition]
 
     def patterns(self, cols: Columns, n: int) -> np.ndarray:
         out = np.zeros(n, dtype=np.int64)
-        for j, c in enumerate(self.conditions):
-            out |= evaluate_batch(c, cols, n).astype(np.int64) << j
+        for j, compiled in enumerate(self._compiled):
+            out |= compiled(cols).astype(np.int64) << j
         return out
 
 
-def tree_table(kb: KnowledgeBase, conditions: ConditionSet) -> tuple[list[str | None], list[str | None]]:
-    """For every pattern: (classification path, conclusion) of ``kb``, by the paper's walk."""
-    paths: list[str | None] = []
-    conclusions: list[str | None] = []
-    for pattern in range(1 << len(conditions.conditions)):
-        node, path = kb.root, ""
-        found_path: str | None = None
-        found: str | None = None
-        while node is not None:
-            if pattern >> conditions.index[node.condition] & 1:
-                found_path, found = path, node.conclusion
-                node, path = node.true, path + "T"
-            else:
-                node, path = node.false, path + "F"
-        paths.append(found_path)
-        conclusions.append(found)
-    return paths, conclusions
+def tree_table(kb: KnowledgeBase, conditions: ConditionSet) -> tuple[list[str], np.ndarray]:
+    """(node paths, the classification node's index in them for every pattern; -1: none held).
+
+    The paper's walk, done for all patterns at once: each node sees the patterns that reach
+    it, sends those where its rule holds to its TRUE child and the rest to its FALSE child.
+    Parents come before children in ``kb.nodes()``, so the deepest rule that held wins.
+    """
+    patterns = np.arange(1 << len(conditions.conditions))
+    out = np.full(patterns.size, -1, dtype=np.int64)
+    reach = {"": np.ones(patterns.size, dtype=bool)}
+    paths: list[str] = []
+    for i, (path, node) in enumerate(kb.nodes()):
+        paths.append(path)
+        here = reach.pop(path)
+        held = here & ((patterns >> conditions.index[node.condition]) & 1).astype(bool)
+        out[held] = i
+        reach[path + "T"], reach[path + "F"] = held, here & ~held
+    return paths, out
+
+
+def action_table(kb: KnowledgeBase, conditions: ConditionSet, schema: EnvSchema) -> np.ndarray:
+    """For every pattern, the action ``kb`` advises (-1: no advice), as int8."""
+    paths, node = tree_table(kb, conditions)
+    actions = [-1 if c == kb.no_advice else schema.action_of(c) for c in (kb.node_at(p).conclusion for p in paths)]
+    return np.append(np.array(actions, dtype=np.int8), np.int8(-1))[node]

@@ -48,3 +48,11 @@ def test_same_seed_same_arrays_and_other_seed_differs() -> None:
     assert run_batch(spec, range(3)).same_as(run_batch(spec, range(3)))
     other = run_batch(spec.with_(seed=12), range(3))
     assert not np.array_equal(run_batch(spec, range(3)).interactions, other.interactions)
+
+
+@pytest.mark.parametrize("user", ["rules:mc_full", "rules:mc_half", "rules:mc_middle"])
+def test_rdr_agent_batch_equals_reference(paper_kbs: None, user: str) -> None:
+    spec = ExperimentSpec("T", MC, "rdr", user, runs=4, episodes=3, seed=5, max_steps=300)
+    batch = run_batch(spec, range(4))
+    assert batch.same_as(_reference(spec, list(range(4))))
+    assert 0 < batch.interactions.sum(axis=1).max() <= 3
