@@ -7,8 +7,8 @@ Mountain Car is stepped here as NumPy arrays, with gymnasium's constants and its
 float64 operations (a test holds it equal to ``Trainer`` on gymnasium's env). rdrkit's
 ``MountainCarVectorEnv`` computes the same thing; this one exists because the engine drops
 finished runs from its arrays (``compact``) and resets cars one by one without spending a
-step on it, neither of which a gymnasium vector env can do. Any other env (the pymunk car)
-is a list of gymnasium envs.
+step on it, neither of which a gymnasium vector env can do. The self-driving car
+uses rdrkit's NumPy car batch; any other env is a list of gymnasium envs.
 """
 
 from __future__ import annotations
@@ -16,11 +16,12 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
 from rdrkit.envs import register_envs
-from rdrkit.envs.schemas import MOUNTAIN_CAR_ID
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID, SELF_DRIVING_CAR_ID
 
 __all__ = ["ListBatchEnv", "MountainCarBatch", "make_batch_env"]
 
@@ -126,9 +127,17 @@ class MountainCarBatch:
         pass
 
 
-def make_batch_env(env_id: str, env_seeds: Sequence[int], max_steps: Sequence[int]) -> MountainCarBatch | ListBatchEnv:
-    """The batch of ``env_id`` for these runs (seeds and step caps, one per run)."""
+def make_batch_env(env_id: str, env_seeds: Sequence[int], max_steps: Sequence[int]) -> Any:
+    """The batch of ``env_id`` for these runs (seeds and step caps, one per run).
+
+    The car uses rdrkit's ``SelfDrivingCarBatch`` (NumPy, equal to the pymunk env car for
+    car, with this same interface).
+    """
     register_envs()
     if env_id == MOUNTAIN_CAR_ID:
         return MountainCarBatch(env_seeds, max_steps)
+    if env_id == SELF_DRIVING_CAR_ID:
+        from rdrkit.envs.car_batch import SelfDrivingCarBatch
+
+        return SelfDrivingCarBatch([int(s) for s in env_seeds], np.asarray(max_steps, dtype=np.int64))
     return ListBatchEnv(env_id, env_seeds, max_steps)
