@@ -127,21 +127,21 @@ def load_config(path: Path) -> LintConfig | None:
     return cfg
 
 
-_CACHE: dict[Path, LintConfig] = {}
+_CACHE: dict[tuple[Path, int, int], LintConfig | None] = {}
 
 
 def find_config(file: str) -> LintConfig:
     """The configuration for ``file``: the nearest pyproject.toml with ``[tool.rdrkit]`` above it."""
     start = Path(file).resolve().parent if file not in ("-", "<stdin>") else Path.cwd()
-    if start in _CACHE:
-        return _CACHE[start]
-    found = LintConfig()
     for folder in (start, *start.parents):
         candidate = folder / "pyproject.toml"
-        if candidate.is_file():
-            cfg = load_config(candidate)
-            if cfg is not None:
-                found = cfg
-                break
-    _CACHE[start] = found
-    return found
+        try:
+            st = candidate.stat()
+        except OSError:
+            continue
+        key = (candidate, st.st_mtime_ns, st.st_size)  # re-read a file that changed
+        if key not in _CACHE:
+            _CACHE[key] = load_config(candidate)
+        if _CACHE[key] is not None:
+            return _CACHE[key]
+    return LintConfig()
