@@ -101,10 +101,16 @@ class Track:
             self.space.add(pymunk.Poly(self.space.static_body, box))
         self.body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self._car = pymunk.Poly.create_box(self.body, car_size)
-        self._offsets = [(s.forward, s.left, s.radius) for s in sensors]
-        self._hits = self._public_hits
-        self._bind_fast_hits()
+        # a sensor can only be lit when an obstacle is nearer the car's centre than the sensor's
+        # far edge; the box can only collide when one is nearer than its half diagonal
+        # (1e-6 m of slack keeps rounding on the safe side: then the exact query decides)
+        self._offsets = [(s.forward, s.left, s.radius, math.hypot(s.forward, s.left) + s.radius + 1e-6)
+                         for s in sensors]
+        self._half_diagonal = math.hypot(*car_size) / 2 + 1e-6
+        self._reach = max([self._half_diagonal] + [o[3] for o in self._offsets])
         self._filter = pymunk.ShapeFilter()
+        self._hits, self._nearest = self._public_hits, self._public_nearest
+        self._bind_fast_queries()
         self._bounds = np.array([(r.x0, r.y0, r.x1, r.y1) for r in obstacles], dtype=np.float64)
 
     def place(self, x: float, y: float, angle: float) -> None:
@@ -123,25 +129,49 @@ class Track:
         nearest-point query per sensor.
         """
         hits = self._hits
-        return [
-            hits((x + f * cos - l * sin, y + f * sin + l * cos), r) for f, l, r in self._offsets
+        return [hits((x + f * cos - l * sin, y + f * sin + l * cos), r) for f, l, r, _ in self._offsets]
+
+    def probe(self, x: float, y: float, angle: float, cos: float, sin: float) -> tuple[bool, list[bool]]:
+        """``(collides, read_sensors)`` for a car at ``(x, y)`` facing ``angle`` = (cos, sin).
+
+        The same answers as ``place`` + ``collides`` and ``read_sensors``, but one query for
+        the nearest obstacle first skips the ones that cannot be true (a car in the open sees
+        nothing and costs one query instead of nine).
+        """
+        near = self._nearest((x, y), self._reach)
+        if near >= self._reach:
+            return False, [False] * len(self._offsets)
+        crashed = False
+        if near < self._half_diagonal:
+            self.place(x, y, angle)
+            crashed = self.collides()
+        hits = self._hits
+        lit = [
+            near < reach and hits((x + f * cos - l * sin, y + f * sin + l * cos), r)
+            for f, l, r, reach in self._offsets
         ]
+        return crashed, lit
 
     def _public_hits(self, point: tuple[float, float], radius: float) -> bool:
         return self.space.point_query_nearest(point, radius, self._filter) is not None
 
-    def _bind_fast_hits(self) -> None:
+    def _public_nearest(self, point: tuple[float, float], limit: float) -> float:
+        hit = self.space.point_query_nearest(point, limit, self._filter)
+        return limit if hit is None else hit.distance
+
+    def _bind_fast_queries(self) -> None:
         """Use Chipmunk's point query through pymunk's cffi binding when it is there.
 
         pymunk's public query builds a result object per call (2-3 us when a sensor is lit);
         the raw call answers the same question in 0.5 us, which is most of a step's cost.
-        A test checks that both give the same answer.
+        A test checks that both give the same answers.
         """
         try:
             from pymunk._chipmunk import ffi, lib  # private: fall back to the public API
 
             query, space = lib.cpSpacePointQueryNearest, self.space._space
             everything = ffi.new("cpShapeFilter *", (0, 0xFFFFFFFF, 0xFFFFFFFF))[0]
+            info = ffi.new("cpPointQueryInfo *")
             null = ffi.NULL
         except (ImportError, AttributeError):  # pragma: no cover - another pymunk build
             return
@@ -149,7 +179,10 @@ class Track:
         def hits(point: tuple[float, float], radius: float) -> bool:
             return query(space, point, radius, everything, null) != null
 
-        self._hits = hits
+        def nearest(point: tuple[float, float], limit: float) -> float:
+            return limit if query(space, point, limit, everything, info) == null else info.distance
+
+        self._hits, self._nearest = hits, nearest
 
     def clearance(self, x: float, y: float, limit: float) -> float:
         """Distance from ``(x, y)`` to the nearest obstacle, or ``limit`` if none is nearer."""

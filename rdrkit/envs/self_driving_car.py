@@ -172,10 +172,7 @@ class SelfDrivingCarEnv(gym.Env):
         cos, sin = self._cos[k], self._sin[k]
         self.x += v * self.dt * cos
         self.y += v * self.dt * sin
-        track = self.track
-        track.place(self.x, self.y, self.angles[k])
-        self.crashed = track.collides()
-        self.lit = track.read_sensors(self.x, self.y, cos, sin)
+        self.crashed, self.lit = self.track.probe(self.x, self.y, self.angles[k], cos, sin)
         if not self.crashed:
             return self._observe(), v, False, False, {}
         if not self.terminate_on_collision:

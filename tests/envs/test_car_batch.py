@@ -12,7 +12,10 @@ ID = "rdrkit/SelfDrivingCar-v0"
 
 
 def test_geometry_equals_pymunk_on_random_poses():
-    """Collision and all eight sensors, at 20,000 poses over the whole map (walls included)."""
+    """Collision and all eight sensors, at 20,000 poses over the whole map (walls included).
+
+    Also pymunk's own two ways: separate queries, and ``probe``'s nearest-obstacle shortcut.
+    """
     rng = np.random.default_rng(0)
     n = 20_000
     batch = SelfDrivingCarBatch([0] * n)
@@ -28,6 +31,8 @@ def test_geometry_equals_pymunk_on_random_poses():
         assert env.track.collides() == batch.crashed[i]
         sensors = env.track.read_sensors(batch.x[i], batch.y[i], env._cos[k], env._sin[k])
         assert sensors == batch.lit[i].tolist()
+        probed = env.track.probe(batch.x[i], batch.y[i], env.angles[k], env._cos[k], env._sin[k])
+        assert probed == (batch.crashed[i], sensors)  # the shortcut the pymunk env steps with
         crashed += batch.crashed[i]
         lit += sum(sensors)
     assert 0.2 * n < crashed < 0.8 * n and lit > n  # both outcomes well represented
@@ -109,3 +114,26 @@ def test_batch_rejects_bad_actions_and_step_before_reset():
     batch.reset()
     with pytest.raises(ValueError, match="actions in 0..4"):
         batch.step(np.array([0, 5]))
+
+
+def _circle_fits(velocity: float) -> bool:
+    """Whether some start (on a 0.5 m grid) lets the car turn left a full circle unharmed."""
+    xs, ys = np.meshgrid(np.arange(1.0, 79.0, 0.5), np.arange(1.0, 49.0, 0.5))
+    n = xs.size
+    batch = SelfDrivingCarBatch([0] * n)
+    batch.rngs = []  # poses are set by hand: no start is drawn
+    batch.x, batch.y = xs.ravel().copy(), ys.ravel().copy()
+    batch.heading[:] = 0
+    batch.velocity[:] = velocity
+    ever = np.zeros(n, dtype=bool)
+    turn_left = np.full(n, 2)
+    for _ in range(72):
+        _, _, terminated, _ = batch.step(turn_left)
+        ever |= terminated
+    return not ever.all()
+
+
+@pytest.mark.parametrize("velocity, fits", [(2.5, True), (3.0, False), (5.0, False)])
+def test_an_unobstructed_circle_exists_only_at_low_speed(velocity, fits):
+    """The paper's map property: circling is safe in the open areas, but only slowly."""
+    assert _circle_fits(velocity) == fits

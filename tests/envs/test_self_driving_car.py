@@ -111,6 +111,7 @@ def test_fast_sensor_query_equals_pymunks_public_query():
         x, y = rng.uniform(-2, 82), rng.uniform(-2, 52)
         r = float(rng.choice([0.0, 0.3, 1.0]))
         assert track._hits((x, y), r) == track._public_hits((x, y), r)
+        assert track._nearest((x, y), 5.0) == pytest.approx(track._public_nearest((x, y), 5.0), abs=1e-12)
 
 
 def test_batched_ray_casts_equal_pymunks_segment_queries():
