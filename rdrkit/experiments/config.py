@@ -173,6 +173,7 @@ class _Checker:
         self.locator = locator
         self.problems: list[tuple[SourceLocation, str]] = []
         self.fields = spec_fields()
+        self.resolved: dict[tuple[str, ...], str] = {}  # key path -> value made absolute
 
     def problem(self, path: tuple[str, ...], message: str) -> None:
         self.problems.append((self.locator.find(self.source, *path), message))
@@ -243,7 +244,7 @@ class _Checker:
                 known = tuple(self.fields) + (("name",) if path[0] == "experiments" else ())
                 self.unknown(path, key, known, where)
             elif self.check(path + (key,), key, self.fields[key], value):
-                good[key] = value
+                good[key] = self.resolved.get(path + (key,), value)
         return good
 
     def check(self, path: tuple[str, ...], key: str, tp: Any, value: Any) -> bool:
@@ -251,6 +252,8 @@ class _Checker:
         if not _accepts(tp, value):
             self.problem(path, f"{key!r} must be {_type_name(tp)}, found {_kind(value)} {value!r}")
             return False
+        if key == "user" and value.startswith("rules:") and value.endswith(".rdr"):
+            return self.kb_path(path, value)
         if key in _CHOICES and value not in _CHOICES[key]:
             hint = did_you_mean(value, _CHOICES[key])
             tail = f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_CHOICES[key])})"
@@ -262,6 +265,17 @@ class _Checker:
                 bound = f"{'>=' if inclusive else '>'} {low}" + (f" and <= {high}" if high is not None else "")
                 self.problem(path, f"{key!r} must be {bound}, found {value!r}")
                 return False
+        return True
+
+    def kb_path(self, path: tuple[str, ...], value: str) -> bool:
+        """A user's own knowledge base, ``rules:FILE.rdr``: relative to the config, must exist."""
+        file = Path(value[len("rules:"):]).expanduser()
+        if not file.is_absolute():
+            file = Path(self.source).parent / file
+        if not file.is_file():
+            self.problem(path, f"user {value!r}: no knowledge base at {file}")
+            return False
+        self.resolved[path] = f"rules:{file.resolve()}"
         return True
 
     def spec(self, name: str, values: dict, path: tuple[str, ...]) -> Any:

@@ -54,8 +54,9 @@ def _panel(ax: Any, title: str, metric: str, names: tuple[str, ...], entries: di
         top = max(max(entries[n]["steps_ci95"][1]) for n in drawn)
         ax.set_ylim(0, min(cap, top) * 1.05 + 1)
     if drawn:
-        ax.set_xlim(1, max(len(entries[n]["mean_steps"]) for n in drawn))
-        ax.legend(loc="upper right", fontsize=9, frameon=False)
+        last = max(len(entries[n]["mean_steps"]) for n in drawn)
+        ax.set_xlim(1, last) if last > 1 else ax.set_xlim(0.5, 1.5)
+        ax.legend(loc="best", fontsize=9, framealpha=0.85)
     ax.grid(True, alpha=0.3, linewidth=0.6)
     ax.spines[["top", "right"]].set_visible(False)
 

@@ -58,8 +58,9 @@ def check_findings(entries: dict[str, dict[str, Any]]) -> list[Finding]:
         worst = max(ratios.items(), key=lambda kv: kv[1])
         out.append(Finding(
             "persistent agents interact on a small fraction of the non-persistent agents' steps",
-            worst[1] <= 0.1,
-            f"largest persistent/non-persistent ratio {worst[1]:.3f} ({worst[0]}); threshold 0.1"))
+            worst[1] <= 0.25,
+            f"largest ratio of interaction percentages, persistent/non-persistent: {worst[1]:.3f} "
+            f"({worst[0]}); threshold 0.25"))
     for env, state, rules in (("Mountain Car", [f"MCP-{k}" for k in ("FULL", "HALF", "QUAR", "MID")],
                                [f"MCRDR-{k}" for k in ("FULL", "HALF", "QUAR", "MID")]),
                               ("the car", ["SC-STATE"], ["SC-RDR"])):

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import sys
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -68,6 +70,7 @@ def run_experiments(
     chunks, reused = plan_chunks(store, chunk_runs)
     progress.begin(chunks, reused, jobs)
     spent: dict[str, float] = {}
+    previous = _interrupt_on_sigterm()
     try:
         for chunk, seconds in run_chunks(store, chunks, jobs=jobs, progress=progress, engine=engine):
             spent[chunk.spec.name] = spent.get(chunk.spec.name, 0.0) + seconds
@@ -77,6 +80,9 @@ def run_experiments(
         print(f"interrupted: {saved} finished runs are saved in {store.out / 'runs'}; "
               "run the same command again to resume", file=sys.stderr)
         raise
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     progress.close()
     computed = sum(len(c.runs) for c in chunks)
     outputs = write_outputs(store, specs)
@@ -86,6 +92,17 @@ def run_experiments(
     write_atomic_text(store.out / "timings.json", json.dumps(timings, indent=1) + "\n")
     findings = tuple(check_findings(json.loads(outputs[0].read_text())["experiments"]))
     return Outcome(store.out, outputs, findings, computed, reused, seconds)
+
+
+def _interrupt_on_sigterm() -> Any:
+    """Treat SIGTERM (a killed job, a closed CI step) like Ctrl-C, so the same clean-up runs."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def interrupt(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    return signal.signal(signal.SIGTERM, interrupt)
 
 
 def write_outputs(store: ResultStore, specs: tuple[Any, ...]) -> tuple[Path, ...]:

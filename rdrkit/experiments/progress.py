@@ -100,7 +100,10 @@ class RichProgress:
 
     def close(self) -> None:
         if self.task is not None:
+            if self.runs_done == self.runs_total:
+                self.bar.update(self.task, description="done".ljust(26))
             self.bar.stop()
+            self.task = None
 
 
 def make_progress(stream: TextIO | None = None) -> Progress:

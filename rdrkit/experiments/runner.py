@@ -26,7 +26,7 @@ __all__ = ["Chunk", "DEFAULT_CHUNK_RUNS", "DEFAULT_ENGINE", "plan_chunks", "run_
 DEFAULT_ENGINE = "rdrkit.agents:run_batch"
 # Runs stepped together per engine call: larger batches are faster (NumPy across runs),
 # smaller ones lose less to an interruption.
-DEFAULT_CHUNK_RUNS = 50
+DEFAULT_CHUNK_RUNS = 100
 _CAPS = {"rdrkit/MountainCar-v0": 1000, "rdrkit/SelfDrivingCar-v0": 3000}
 
 
@@ -131,7 +131,16 @@ def run_chunks(
         except BrokenProcessPool:
             raise RdrkitError("a worker process stopped unexpectedly (out of memory, or killed); "
                               "the finished chunks are saved: run the same command again to resume") from None
-        except BaseException:
+        except BaseException as exc:
             for future in pending:
                 future.cancel()
+            if isinstance(exc, KeyboardInterrupt):
+                _stop_workers(pool)
             raise
+
+
+def _stop_workers(pool: ProcessPoolExecutor) -> None:
+    """End the workers at once: a chunk cut short is not saved, and waiting for it helps nobody."""
+    for process in list(getattr(pool, "_processes", {}).values()):  # no public way to do this
+        if process.is_alive():
+            process.terminate()

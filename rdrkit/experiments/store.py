@@ -89,7 +89,11 @@ def engine_fingerprint(engine: str = "rdrkit.agents:run_batch") -> str:
 def spec_hash(spec: Any, engine: str) -> str:
     """The identity of a spec's per-run results: all fields but ``runs``, and the engine."""
     fields = {k: v for k, v in dataclasses.asdict(spec).items() if k != "runs"}
-    text = json.dumps({"format": FORMAT, "engine": engine, "spec": fields}, sort_keys=True)
+    user = spec.user or ""
+    kb = Path(user[len("rules:"):]) if user.startswith("rules:") and user.endswith(".rdr") else None
+    # A user's own knowledge base decides the numbers too: an edited file makes new chunks.
+    kb_digest = hashlib.sha256(kb.read_bytes()).hexdigest() if kb is not None and kb.is_file() else None
+    text = json.dumps({"format": FORMAT, "engine": engine, "spec": fields, "kb": kb_digest}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

@@ -1,0 +1,65 @@
+"""``rdrkit experiment`` and ``rdrkit reproduce`` end to end, on rdrkit's real engine."""
+
+from __future__ import annotations
+
+import json
+
+import jsonschema
+
+from rdrkit.cli import main
+from tests.experiments.test_pipeline import summary_schema
+
+TINY = """\
+[defaults]
+env = "rdrkit/MountainCar-v0"
+runs = 3
+episodes = 2
+[quick]
+runs = 2
+episodes = 1
+[experiments.UQL]
+agent = "q"
+[experiments.PI-R]
+agent = "pi"
+user = "informative-realistic"
+[experiments.MCRDR-FULL]
+agent = "rdr"
+user = "rules:mc_full"
+"""
+
+
+def test_reproduce_quick_writes_every_output_and_says_where(tmp_path, capsys):
+    out = tmp_path / "results"
+    assert main(["reproduce", "--quick", "--runs", "2", "--episodes", "1", "--jobs", "1", "--out", str(out)]) == 0
+    stdout = capsys.readouterr().out
+    assert f"Results in {out}/" in stdout and "tables.md" in stdout and "sc_rules.png" in stdout
+    summary = json.loads((out / "summary.json").read_text())
+    jsonschema.validate(summary, summary_schema(runs=2, episodes=1))
+    rdr = summary["experiments"]["MCRDR-FULL"]
+    assert 1 <= rdr["mean_interactions"] <= 2  # the MC-FULL user has two rules to give
+    assert summary["experiments"]["UQL"]["mean_interactions"] == 0
+    assert len((out / "episodes.csv").read_text().splitlines()) == 1 + 25 * 2
+
+
+def test_experiment_results_do_not_depend_on_jobs_or_chunks(tmp_path, capsys):
+    config = tmp_path / "tiny.toml"
+    config.write_text(TINY)
+    assert main(["experiment", str(config), "--jobs", "1", "--out", str(tmp_path / "a")]) == 0
+    assert main(["experiment", str(config), "--jobs", "2", "--chunk-runs", "1", "--out", str(tmp_path / "b")]) == 0
+    for name in ("summary.json", "episodes.csv", "tables.md"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
+    capsys.readouterr()
+    # the same command again resumes: nothing left to compute
+    assert main(["experiment", str(config), "--jobs", "2", "--out", str(tmp_path / "b")]) == 0
+    assert "(0 runs computed, 9 reused)" in capsys.readouterr().out
+
+
+def test_quick_and_overrides_change_the_specs(tmp_path, capsys):
+    config = tmp_path / "tiny.toml"
+    config.write_text(TINY)
+    out = tmp_path / "q"
+    assert main(["experiment", str(config), "--quick", "--only", "UQL", "--seed", "7", "--out", str(out)]) == 0
+    entry = json.loads((out / "summary.json").read_text())["experiments"]["UQL"]
+    assert (entry["runs"], entry["episodes"], entry["spec"]["seed"]) == (2, 1, 7)
+    assert main(["experiment", str(config), "--out", str(out)]) == 2  # other results: refused
+    assert "--force" in capsys.readouterr().err
