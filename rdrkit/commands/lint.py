@@ -125,4 +125,12 @@ def report(args: argparse.Namespace, findings, sources, configs, errors: int) ->
 
 
 def run(args: argparse.Namespace) -> int:
-    return report(args, *lint_paths(args))
+    import gc
+
+    # A lint run is short and builds large acyclic trees; the cyclic collector only slows it
+    # (by about a third on a 16,000-rule file). The process exits right after.
+    gc.disable()
+    try:
+        return report(args, *lint_paths(args))
+    finally:
+        gc.enable()

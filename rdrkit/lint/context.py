@@ -89,17 +89,30 @@ class LintContext:
         return self.lines[number - 1] if 0 < number <= len(self.lines) else ""
 
     @cached_property
-    def usage(self) -> dict[str, set[str]]:
-        """How each feature is used in the tree: ``"number"`` (compared) and/or ``"bool"`` (tested)."""
-        out: dict[str, set[str]] = {}
+    def uses(self) -> list[tuple]:
+        """Every use of a feature, in file order: (node, syntax, named, name, kind).
+
+        ``kind`` is ``"bool"`` for a bare test (``syntax`` and ``named`` the ``FeatureTest``)
+        or ``"number"`` for a comparison (``syntax`` the ``Compare``, ``named`` its ``Feature``).
+        Collected once: several rules read it.
+        """
+        out: list[tuple] = []
         for _, node in self.nodes:
             for c in walk(node.condition):
                 if isinstance(c, FeatureTest):
-                    out.setdefault(c.name, set()).add("bool")
+                    out.append((node, c, c, c.name, "bool"))
                 elif isinstance(c, Compare):
                     for side in (c.left, c.right):
                         if isinstance(side, Feature):
-                            out.setdefault(side.name, set()).add("number")
+                            out.append((node, c, side, side.name, "number"))
+        return out
+
+    @cached_property
+    def usage(self) -> dict[str, set[str]]:
+        """How each feature is used in the tree: ``"number"`` (compared) and/or ``"bool"`` (tested)."""
+        out: dict[str, set[str]] = {}
+        for *_, name, kind in self.uses:
+            out.setdefault(name, set()).add(kind)
         return out
 
     @cached_property
@@ -144,20 +157,17 @@ class LintContext:
 
     def constant_comparisons(self, condition: Condition) -> list[tuple[Compare, bool]]:
         """The comparisons of a declared number feature that its range makes always true or false."""
-        out: list[tuple[Compare, bool]] = []
-        features = self.schema.features or {}
-        for c in walk(condition):
-            if not isinstance(c, Compare):
-                continue
-            name, op, k = c.normalised()
-            spec = features.get(name) if name else None
-            if spec is None or spec.type != "number" or (spec.low is None and spec.high is None and not spec.values):
-                continue
-            have = self.domain.region(name)
-            meet = rg.intersect(have, rg.compare_region(op, k))
-            if not meet or meet == have:
-                out.append((c, bool(meet)))
-        return out
+        return [(c, t) for c in walk(condition) if isinstance(c, Compare) and (t := self._constant(c)) is not None]
+
+    def _constant(self, c: Compare) -> bool | None:
+        """True/False when ``c`` is always true/false over its feature's declared range; else None."""
+        name, op, k = c.normalised()
+        spec = (self.schema.features or {}).get(name) if name else None
+        if spec is None or spec.type != "number" or (spec.low is None and spec.high is None and not spec.values):
+            return None
+        have = self.domain.region(name)
+        meet = rg.intersect(have, rg.compare_region(op, k))
+        return bool(meet) if (not meet or meet == have) else None
 
     def unsat_core(self, condition: Condition) -> list[Condition]:
         """A minimal set of the condition's top-level AND parts that together cannot hold."""

@@ -40,13 +40,12 @@ def route(analysis: TreeAnalysis, f: NodeFacts) -> CornerstoneRoute | None:
     if case is None:
         return None
     try:
-        for anc in f.ancestors():
-            want = f.path[len(anc.path)] == "T"
-            held = evaluate(anc.node.condition, case)
-            if held != want:
-                return CornerstoneRoute("diverges", at=anc, held=held)
-        if not evaluate(f.node.condition, case):
-            return CornerstoneRoute("fails")
+        # The context check is cheap and settles the usual case (the cornerstone does reach);
+        # only otherwise walk the path to find where it leaves it.
+        if not f.fires.holds_on(case):
+            left = _divergence(f, case)
+            if left is not None:
+                return left
         n = f.node.true
         while n is not None:
             if evaluate(n.condition, case):
@@ -55,3 +54,18 @@ def route(analysis: TreeAnalysis, f: NodeFacts) -> CornerstoneRoute | None:
     except MissingFeatureError as exc:
         return CornerstoneRoute("missing", feature=exc.feature)
     return CornerstoneRoute("ok")
+
+
+def _divergence(f: NodeFacts, case) -> CornerstoneRoute | None:
+    """Where a cornerstone leaves the path to its node; None when it does reach and fire it.
+
+    (None happens for a case outside the declared domain, which the context check refuses.)
+    """
+    for anc in f.ancestors():
+        want = f.path[len(anc.path)] == "T"
+        held = evaluate(anc.node.condition, case)
+        if held != want:
+            return CornerstoneRoute("diverges", at=anc, held=held)
+    if not evaluate(f.node.condition, case):
+        return CornerstoneRoute("fails")
+    return None

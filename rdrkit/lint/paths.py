@@ -7,7 +7,8 @@ thousands deep) and shares each parent's reasoning context with both children.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from functools import cached_property
 
 from rdrkit.conditions import Condition
 from rdrkit.kb import KnowledgeBase, Node
@@ -31,12 +32,14 @@ class NodeFacts:
     parent: NodeFacts | None
     entry: Context
     refines: NodeFacts | None
-    fires: Context = field(init=False)
-    falls: Context = field(init=False)
 
-    def __post_init__(self) -> None:
-        self.fires = self.entry.assume(self.node.condition, True)
-        self.falls = self.entry.assume(self.node.condition, False)
+    @cached_property
+    def fires(self) -> Context:
+        return self.entry.assume(self.node.condition, True)
+
+    @cached_property
+    def falls(self) -> Context:
+        return self.entry.assume(self.node.condition, False)
 
     @property
     def line(self) -> int | None:

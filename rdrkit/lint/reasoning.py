@@ -77,6 +77,23 @@ def region_of_spec(spec: FeatureSpec) -> Region:
 
 def compile_condition(condition: Condition, positive: bool = True) -> Formula:
     """The condition (or its negation) in negation normal form, atoms merged per feature."""
+    key = (id(condition), positive)
+    hit = _COMPILED.get(key)
+    if hit is not None and hit[0] is condition:
+        return hit[1]
+    formula = _compile(condition, True) if positive else _negate(compile_condition(condition, True))
+    if len(_COMPILED) > 100_000:
+        _COMPILED.clear()
+    _COMPILED[key] = (condition, formula)  # keeps the condition alive, so its id stays its own
+    return formula
+
+
+# Each node's condition is compiled for its TRUE and FALSE sides and again by several rules;
+# keyed by identity because hashing a condition tree costs as much as compiling it.
+_COMPILED: dict[tuple[int, bool], tuple[Condition, Formula]] = {}
+
+
+def _compile(condition: Condition, positive: bool) -> Formula:
     c = condition
     while isinstance(c, Group):
         c = c.inner
@@ -98,6 +115,18 @@ def compile_condition(condition: Condition, positive: bool = True) -> Formula:
         parts = tuple(compile_condition(o, positive) for o in c.operands)
         return _combine("&" if conj else "|", parts)
     raise TypeError(f"not a condition: {c!r}")
+
+
+def _negate(f: Formula) -> Formula:
+    """The negation of a formula in negation normal form (De Morgan; atoms get the complement)."""
+    kind = f[0]
+    if kind == "a":
+        return ("a", f[1], rg.complement(f[2]))
+    if kind == "t":
+        return FALSE
+    if kind == "f":
+        return TRUE
+    return _combine("|" if kind == "&" else "&", [_negate(p) for p in f[1]])
 
 
 def _combine(kind: str, parts: Iterable[Formula]) -> Formula:
@@ -181,6 +210,17 @@ def _solve(box: Box, goals: list[Formula], domain: Domain) -> Box | None:
     return None
 
 
+def _holds(f: Formula, case: Mapping[str, Value]) -> bool:
+    kind = f[0]
+    if kind == "a":
+        return f[1] in case and rg.contains(f[2], float(case[f[1]]))
+    if kind == "&":
+        return all(_holds(p, case) for p in f[1])
+    if kind == "|":
+        return any(_holds(p, case) for p in f[1])
+    return kind == "t"
+
+
 class Context:
     """What holds on the way to a node: a box of per-feature regions plus residual ORs.
 
@@ -254,6 +294,23 @@ class Context:
             result = _solve(self.box, goals, self.domain)
         self._solution = result
         return result
+
+    def holds_on(self, case: Mapping[str, Value]) -> bool:
+        """Whether ``case`` (taken as lying in the domain) satisfies this context. Cheap: no search.
+
+        False also when the case lacks a feature the context constrains.
+        """
+        if self.box is None:
+            return False
+        for feature, region in self.box.items():
+            if feature not in case or not rg.contains(region, float(case[feature])):
+                return False
+        node = self.clauses
+        while node is not None:
+            if not _holds(node[0], case):
+                return False
+            node = node[1]
+        return True
 
     def region(self, feature: str) -> Region:
         """The values ``feature`` can still take in this context (ignoring residual ORs)."""

@@ -39,8 +39,9 @@ __all__ = ["RULE"]
 
 
 def check(ctx: LintContext) -> Iterator[Finding]:
-    for _, node in ctx.nodes:
-        for c, truth in ctx.constant_comparisons(node.condition):
+    for node, c, _, _, kind in ctx.uses:
+        truth = ctx._constant(c) if kind == "number" else None
+        if truth is not None:
             name, _, _ = c.normalised()
             region = ctx.domain.region(name)
             kind = "values" if all(lo == hi for lo, _, hi, _ in region) else "range"

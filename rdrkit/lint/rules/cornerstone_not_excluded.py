@@ -34,7 +34,6 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from rdrkit.engine import classify
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Finding
 from rdrkit.lint.rule import Rule, Sample
@@ -48,11 +47,12 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         if r.status != "taken":
             continue
         owner = ctx.analysis.by_path[path].node
-        now = classify(ctx.kb, owner.cornerstone).conclusion
+        # Not a full classify per finding: a chain of such rules would make that quadratic.
         yield Finding.at(
             RULE, ctx.file, r.by.condition.span or r.by.span,
             f"this rule also holds on the cornerstone of the rule at line {owner.line} "
-            f"({show_case(owner.cornerstone)}), so that case is concluded '{now}' instead of '{owner.conclusion}'",
+            f"({show_case(owner.cornerstone)}), so that case no longer gets '{owner.conclusion}' from it "
+            f"(this rule concludes '{r.by.conclusion}')",
             witness=owner.cornerstone,
             help="test a feature on which this rule's case and that cornerstone differ, "
             "or suppress this finding if the change was intended",

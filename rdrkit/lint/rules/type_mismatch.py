@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from rdrkit.conditions import Compare, Feature, FeatureTest, walk
+from rdrkit.conditions import Compare
 from rdrkit.lint import regions as rg
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Edit, Finding, Fix
@@ -49,22 +49,10 @@ def _boolean_form(c: Compare, name: str) -> str:
     return name if rg.contains(meet, 1.0) else f"NOT {name}"
 
 
-def _uses(ctx: LintContext) -> Iterator[tuple[str, str, object]]:
-    """(feature, "number" | "bool", the syntax that uses it) in file order."""
-    for _, node in ctx.nodes:
-        for c in walk(node.condition):
-            if isinstance(c, FeatureTest):
-                yield c.name, "bool", c
-            elif isinstance(c, Compare):
-                for side in (c.left, c.right):
-                    if isinstance(side, Feature):
-                        yield side.name, "number", c
-
-
 def check(ctx: LintContext) -> Iterator[Finding]:
     declared = ctx.schema.features or {}
     first_use: dict[str, str] = {}
-    for name, kind, syntax in _uses(ctx):
+    for _, syntax, _, name, kind in ctx.uses:
         spec = declared.get(name)
         expected = spec.type if spec is not None else first_use.setdefault(name, kind)
         if kind == expected:

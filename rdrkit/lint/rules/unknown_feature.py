@@ -30,7 +30,6 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from rdrkit.conditions import Compare, Feature, FeatureTest, walk
 from rdrkit.errors import did_you_mean
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Edit, Finding, Fix
@@ -39,23 +38,13 @@ from rdrkit.lint.rule import Rule, Sample
 __all__ = ["RULE"]
 
 
-def _feature_uses(condition):
-    for c in walk(condition):
-        if isinstance(c, FeatureTest):
-            yield c
-        elif isinstance(c, Compare):
-            yield from (s for s in (c.left, c.right) if isinstance(s, Feature))
-
-
 def check(ctx: LintContext) -> Iterator[Finding]:
     known = ctx.schema.features
     if known is None:
         return
     names = tuple(known)
-    for _, node in ctx.nodes:
-        for use in _feature_uses(node.condition):
-            if use.name in known:
-                continue
+    for node, _, use, name, _ in ctx.uses:
+        if name not in known:
             hint = did_you_mean(use.name, names)
             fix = None
             if hint and use.span is not None:

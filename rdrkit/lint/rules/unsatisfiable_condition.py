@@ -35,9 +35,9 @@ __all__ = ["RULE"]
 
 
 def check(ctx: LintContext) -> Iterator[Finding]:
-    for _, node in ctx.nodes:
-        cond = node.condition
-        if ctx.domain.top().assume(cond).satisfiable:
+    for f in ctx.analysis.facts:
+        node, cond = f.node, f.node.condition
+        if f.fires.satisfiable or ctx.domain.top().assume(cond).satisfiable:
             continue
         if ctx.type_domain.top().assume(cond).satisfiable and ctx.constant_comparisons(cond):
             continue  # only a declared range rules it out: constant-out-of-range names the comparison

@@ -1,0 +1,78 @@
+"""Benchmark ``rdrkit lint``: a paper-sized file (target <= 0.25 s wall) and a 16,000-rule file (<= 3 s).
+
+    python benchmarks/bench_lint.py [--repeat 5] [--nodes 16000]
+
+Each figure is the best of ``--repeat`` runs of the real command in a fresh process, so it
+includes interpreter start-up and imports, as a user or a pre-commit hook pays them (with
+byte-compiled modules, as after an install: ``PYTHONDONTWRITEBYTECODE`` is dropped). Beside
+it, measured in the same run: the bare interpreter (``python -c pass``) and ``rdrkit check``
+on the same file (parse only), so the ratios show what lint itself adds on a machine of any
+speed or load. The 16,000-rule file comes from ``benchmarks/make_big_kb.py`` (balanced, and a
+3,000-deep chain); its random cornerstones make most rules a ``cornerstone-not-reaching-node``
+finding, so the run also measures reporting ~16,000 findings.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = ROOT / "knowledge_bases" / "mc_half.rdr"
+
+
+def best(cmd: list[str], repeat: int) -> float:
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    # As installed: byte-compiled modules (a first, untimed run writes them).
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT, env=env)
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT, env=env)
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def make(nodes: int, shape: str, folder: Path) -> Path:
+    out = folder / f"big-{shape}-{nodes}.rdr"
+    subprocess.run([sys.executable, str(ROOT / "benchmarks" / "make_big_kb.py"), "--nodes", str(nodes),
+                    "--shape", shape, "--out", str(out)], check=True, stdout=subprocess.DEVNULL,
+                   env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    return out
+
+
+def row(name: str, seconds: float, target: float | None, baseline: float, parse: float | None) -> str:
+    verdict = "" if target is None else ("  ok" if seconds <= target else f"  OVER {target:g} s")
+    parse_part = f"  check (parse only) {parse:6.3f} s, lint/check {seconds / parse:4.2f}" if parse else ""
+    return f"{name:<34} {seconds:6.3f} s  x{seconds / baseline:5.1f} python start-up{parse_part}{verdict}"
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--nodes", type=int, default=16000)
+    args = ap.parse_args()
+    py = sys.executable
+    base = best([py, "-c", "pass"], args.repeat)
+    print(f"python -c pass                     {base:6.3f} s  (baseline; load average {os.getloadavg()[0]:.1f})")
+    lint = best([py, "-m", "rdrkit", "lint", str(PAPER)], args.repeat)
+    check = best([py, "-m", "rdrkit", "check", str(PAPER)], args.repeat)
+    print(row(f"lint {PAPER.name}", lint, 0.25, base, check))
+    with tempfile.TemporaryDirectory() as tmp:
+        for nodes, shape, target in ((args.nodes, "balanced", 3.0), (3000, "chain", None)):
+            path = make(nodes, shape, Path(tmp))
+            repeat = max(1, args.repeat // 2)
+            lint = best([py, "-m", "rdrkit", "lint", str(path), "--format", "json"], repeat)
+            check = best([py, "-m", "rdrkit", "check", str(path)], repeat)
+            print(row(f"lint {nodes} rules ({shape})", lint, target, base, check))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
