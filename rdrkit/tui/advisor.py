@@ -34,6 +34,8 @@ class HumanAdvisor:
         self.review: set[str] = set(review)
         self.last: Any = None  # the last Opportunity seen (what the UI draws)
         self.waiting = False
+        # Set by the owner of the training thread: whether that thread was cancelled.
+        self.cancelled: Callable[[], bool] = lambda: False
 
     def step_in(self) -> None:
         """Ask to be shown the next step (any thread)."""
@@ -56,10 +58,21 @@ class HumanAdvisor:
         if not self.wants(opportunity):
             return None
         self._step_in.clear()
+        return self._ask(opportunity)
+
+    def _ask(self, opportunity: Any, *extra: Any) -> Any:
+        """Hand ``opportunity`` to the UI and wait for its answer, or for the session to end."""
         self.waiting = True
         try:
-            self._request(opportunity)
-            answer = self._answers.get()
+            self._request(opportunity, *extra)
+            while True:
+                try:
+                    answer = self._answers.get(timeout=0.1)
+                    break
+                except queue.Empty:
+                    if self.cancelled():
+                        answer = _ENDED
+                        break
         finally:
             self.waiting = False
         if answer is _ENDED:
@@ -93,12 +106,4 @@ class DemoAdvisor(HumanAdvisor):
         advice = self.user.advise(opportunity)
         if advice is None or getattr(advice, "condition", None) is None:
             return advice
-        self.waiting = True
-        try:
-            self._request(opportunity, advice)
-            answer = self._answers.get()
-        finally:
-            self.waiting = False
-        if answer is _ENDED:
-            raise SessionEnded("the teaching session closed while waiting for advice")
-        return answer
+        return self._ask(opportunity, advice)

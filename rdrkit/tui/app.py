@@ -108,6 +108,7 @@ class TeachApp(App[int]):
     @work(thread=True, exclusive=True, name="training", exit_on_error=False)
     def _train(self) -> None:
         worker = get_current_worker()
+        self.advisor.cancelled = lambda: worker.is_cancelled
         try:
             trainer = self._factory(self.env_id, agent=self.agent, advisor=self.advisor, seed=self.seed,
                                     kb=self.session.kb)
@@ -279,6 +280,15 @@ class TeachApp(App[int]):
     def action_help(self) -> None:
         if not isinstance(self.screen, HelpScreen):
             self.push_screen(HelpScreen())
+
+    async def action_quit(self) -> None:  # the command palette's "Quit" comes here too
+        self.action_quit_session()
+
+    def on_unmount(self) -> None:
+        # However the app ends, release the training thread (it may wait for an answer).
+        if self.loop is not None:
+            self.loop.stop()
+        self.advisor.end()
 
     def action_quit_session(self) -> None:
         if not self.session.dirty:

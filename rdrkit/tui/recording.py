@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from rdrkit.errors import RdrValueError
-from rdrkit.tui.advisor import _ENDED, HumanAdvisor, SessionEnded
+from rdrkit.tui.advisor import HumanAdvisor
 
 __all__ = ["Recorder", "Recording", "ReplayAdvisor", "ReplayEvent", "read_recording"]
 
@@ -118,14 +118,7 @@ class ReplayAdvisor(HumanAdvisor):
         answer = None
         while self._events and self._events[0].total <= index:
             event = self._events.pop(0)
-            self.waiting = True
-            try:
-                self._request(opportunity, event)
-                answer = self._answers.get()
-            finally:
-                self.waiting = False
-            if answer is _ENDED:
-                raise SessionEnded("the teaching session closed during the replay")
+            answer = self._ask(opportunity, event)
             if event.kind in ("rule", "agree"):
                 return answer
         if self.wants(opportunity):

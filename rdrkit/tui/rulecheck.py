@@ -10,7 +10,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Not, Number, evaluate, features_read
-from rdrkit.engine import difference
+from rdrkit.engine import classify, difference
 from rdrkit.errors import MissingFeatureError, RdrSyntaxError, did_you_mean
 from rdrkit.kb import Case, FeatureSpec, KnowledgeBase, Value
 
@@ -105,7 +105,8 @@ def suggest_conditions(kb: KnowledgeBase, case: Case, cornerstone: Case | None,
         # Two differences at once: narrower than either, for when one alone is not enough.
         candidates.append(And((per_feature[0][0], per_feature[1][0])))
     stored = stored_cornerstones(kb)
-    seen: set[str] = set()
+    # A rule that already held on the way down adds nothing as an exception to itself.
+    seen: set[str] = {format_condition(t.node.condition) for t in classify(kb, case).trace if t.held}
     out: list[Suggestion] = []
     for cond in candidates:
         if not _holds(cond, case) or (cornerstone is not None and _holds(cond, cornerstone)):
@@ -141,7 +142,10 @@ def _candidates(name: str, value: Value, other: Value | None, spec: FeatureSpec 
 
 
 def _cmp(name: str, op: str, threshold: float) -> Compare:
-    return Compare(Feature(name), op, Number(threshold, _num_text(threshold)))
+    # The value is what the text says, so that the rule committed is the rule shown; the
+    # caller re-checks it on the case and the cornerstone after this rounding.
+    text = _num_text(threshold)
+    return Compare(Feature(name), op, Number(float(text), text))
 
 
 def _num_text(x: float) -> str:

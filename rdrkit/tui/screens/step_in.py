@@ -188,6 +188,8 @@ class StepInScreen(Screen[Decision]):
     def _cornerstone_title(self) -> str:
         if self.cornerstone is None:
             return "this case (no cornerstone to compare with yet)"
+        if dict(self.cornerstone) == dict(self.case):
+            return "this case equals the cornerstone: no rule can tell them apart"
         return "this case vs the cornerstone (≠ differs)"
 
     def _suggestion_title(self) -> str:

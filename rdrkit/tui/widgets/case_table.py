@@ -36,7 +36,6 @@ class CaseTable(Widget):
         if self.cornerstone is None:
             for name, value in self.case.items():
                 table.add_row("", name, fmt_value(value))
-            table.caption = "no cornerstone yet on this path"
             return table
         table.add_column("cornerstone", no_wrap=True, justify="right")
         differing = {d.feature for d in difference(self.case, self.cornerstone)}
@@ -48,6 +47,4 @@ class CaseTable(Widget):
                               Text(fmt_value(there), "bold"))
             else:
                 table.add_row("", Text(name, "dim"), Text(fmt_value(here), "dim"), Text(fmt_value(there), "dim"))
-        if not differing:
-            table.caption = "the cases are equal: no rule can tell them apart"
         return table

@@ -1,34 +1,46 @@
-"""The learning curve: steps per finished episode, as a sparkline with its last and best."""
+"""The learning curve: steps per finished episode as bars, one column per episode."""
 
 from __future__ import annotations
 
-from textual.app import ComposeResult
+from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
-from textual.widgets import Label, Sparkline
 
-__all__ = ["LearningCurve"]
+__all__ = ["LearningCurve", "curve_text"]
+
+_BLOCKS = " ▁▂▃▄▅▆▇█"
+
+
+def curve_text(values: tuple[float, ...], width: int, rows: int) -> Text:
+    """The last ``width`` values as bars ``rows`` high, scaled from 0 to the largest value.
+
+    Scaling from zero (not from the minimum) keeps 156 and 158 steps looking alike.
+    """
+    shown = values[-max(width, 1):]
+    top = max((abs(v) for v in shown), default=0.0) or 1.0
+    levels = [round(abs(v) / top * rows * 8) for v in shown]
+    text = Text()
+    for row in range(rows, 0, -1):
+        base = (row - 1) * 8
+        text.append("".join(_BLOCKS[min(max(level - base, 0), 8)] for level in levels), "cyan")
+        if row > 1:
+            text.append("\n")
+    return text
 
 
 class LearningCurve(Widget):
-    """Steps per episode (fewer is better in Mountain Car) or reward per episode."""
+    """Steps per episode (fewer is better in Mountain Car), with the last, best and mean."""
 
     steps: reactive[tuple[int, ...]] = reactive(())
 
-    def compose(self) -> ComposeResult:
-        yield Label("learning curve: no episode finished yet", id="curve-label")
-        yield Sparkline([], id="curve")
-
-    def watch_steps(self, steps: tuple[int, ...]) -> None:
-        label = self.query_one("#curve-label", Label)
-        spark = self.query_one("#curve", Sparkline)
+    def render(self) -> Text:
+        steps = self.steps
         if not steps:
-            label.update("learning curve: no episode finished yet")
-            spark.data = []
-            return
-        label.update(
-            f"steps per episode: last {steps[-1]}, best {min(steps)}, "
-            f"mean of last 10 {sum(steps[-10:]) / len(steps[-10:]):.0f} ({len(steps)} episodes)"
+            return Text("learning curve: steps per episode appear here as episodes finish", "dim")
+        recent = steps[-10:]
+        text = Text(
+            f"steps per episode: last {steps[-1]}, best {min(steps)}, mean of last {len(recent)} "
+            f"{sum(recent) / len(recent):.0f}  ({len(steps)} episodes, max {max(steps[-self.size.width:])})\n"
         )
-        # Sparkline bins to its width itself; keep the recent history only.
-        spark.data = list(steps[-200:])
+        text.append_text(curve_text(steps, self.size.width, max(self.size.height - 1, 1)))
+        return text

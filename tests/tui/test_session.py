@@ -1,0 +1,59 @@
+"""The KB file under a teaching session: saved per rule, undo, outside edits, no overwrite."""
+
+from __future__ import annotations
+
+import pytest
+
+from rdrkit.kb import Case
+from rdrkit.syntax import parse_condition, parse_file
+from rdrkit.tui.session import OutsideEditError, TeachSession
+
+MC = "rdrkit/MountainCar-v0"
+CASE = Case.of(position=-0.5, velocity=0.01)
+
+
+def test_create_writes_header_and_root_and_refuses_an_existing_file(tmp_path):
+    path = tmp_path / "new.rdr"
+    session = TeachSession.create(path, MC, user="ann")
+    kb = parse_file(path)
+    assert kb.header.env == MC and kb.root.conclusion == "EXPLORE"
+    assert session.kb == kb and not session.dirty
+    with pytest.raises(OutsideEditError):
+        TeachSession.create(path, MC)
+
+
+def test_each_rule_is_saved_with_provenance_and_undo_saves_too(tmp_path):
+    path = tmp_path / "kb.rdr"
+    session = TeachSession.create(path, MC, user="ann")
+    ins = session.add_rule(CASE, parse_condition("velocity > 0"), "GO RIGHT", episode=2, step=40)
+    node = parse_file(path).node_at(ins.path)
+    assert node.conclusion == "GO RIGHT" and dict(node.cornerstone) == dict(CASE)
+    assert (node.provenance.by, node.provenance.episode, node.provenance.step) == ("user:ann", 2, 40)
+    assert session.line_of(ins.path) == node.line
+    session.undo()
+    assert len(parse_file(path)) == 1 and not session.can_undo
+
+
+def test_an_outside_edit_is_never_overwritten(tmp_path):
+    path = tmp_path / "kb.rdr"
+    session = TeachSession.create(path, MC)
+    path.write_text(path.read_text() + "# someone else\n")
+    assert session.changed_on_disk()
+    with pytest.raises(OutsideEditError):
+        session.add_rule(CASE, parse_condition("velocity > 0"), "GO RIGHT")
+    assert path.read_text().endswith("# someone else\n")
+    assert session.dirty and len(session.kb) == 2  # the rule is kept in the session
+    copy = session.save_copy()
+    assert len(parse_file(copy)) == 2
+    session.reload()
+    assert len(session.kb) == 1 and not session.dirty
+
+
+def test_a_touch_without_change_is_not_an_outside_edit(tmp_path):
+    import os
+
+    path = tmp_path / "kb.rdr"
+    session = TeachSession.create(path, MC)
+    st = path.stat()
+    os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns + 5_000_000_000))
+    assert not session.changed_on_disk()

@@ -1,0 +1,67 @@
+"""SVG snapshots of the main screens (fixed seed, training paused, a relative file name).
+
+Update them with ``pytest tests/tui/test_snapshots.py --snapshot-update`` after a deliberate
+change of the layout, and look at the report it writes before committing.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from .helpers import make_app, new_kb_file, step_in, steps, until, write_rule
+
+
+@pytest.fixture
+def app(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # the file name shown is "teach.rdr" wherever the test runs
+    return make_app(new_kb_file(Path(".")))
+
+
+async def _with_a_rule(app, pilot):
+    from rdrkit.tui.screens.step_in import StepInScreen
+
+    await steps(app, pilot, 3)
+    await step_in(app, pilot)
+    await write_rule(app, pilot, "GO RIGHT", "velocity > -1")
+    await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
+    await steps(app, pilot, 4)
+
+
+@pytest.mark.parametrize("size", [(100, 32), (80, 24)])
+def test_main_screen(snap_compare, app, size):
+    async def run_before(pilot):
+        await steps(app, pilot, 5)
+
+    assert snap_compare(app, terminal_size=size, run_before=run_before)
+
+
+@pytest.mark.parametrize("size", [(100, 32), (80, 24)])
+def test_step_in_screen_with_cornerstone(snap_compare, app, size):
+    async def run_before(pilot):
+        await _with_a_rule(app, pilot)
+        await step_in(app, pilot)
+
+    assert snap_compare(app, terminal_size=size, run_before=run_before)
+
+
+def test_review_of_changed_cornerstones(snap_compare, app):
+    async def run_before(pilot):
+        from rdrkit.tui.screens.review_changes import ReviewChangesScreen
+
+        await _with_a_rule(app, pilot)
+        await step_in(app, pilot)
+        await write_rule(app, pilot, "GO LEFT", "position < 1")
+        await until(pilot, lambda: isinstance(app.screen, ReviewChangesScreen))
+
+    assert snap_compare(app, terminal_size=(100, 32), run_before=run_before)
+
+
+def test_help_screen(snap_compare, app):
+    async def run_before(pilot):
+        await until(pilot, lambda: app.loop is not None)
+        await pilot.press("question_mark")
+        await pilot.pause()
+
+    assert snap_compare(app, terminal_size=(100, 32), run_before=run_before)
