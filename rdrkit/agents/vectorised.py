@@ -90,9 +90,16 @@ def compile_condition(condition: Condition) -> Compiled:
         inner = compile_condition(c.operand)
         return lambda cols: ~inner(cols)
     if isinstance(c, (And, Or)):
-        parts = [compile_condition(o) for o in c.operands]
-        combine = np.logical_and.reduce if isinstance(c, And) else np.logical_or.reduce
-        return lambda cols: combine([part(cols) for part in parts])
+        first, *rest = [compile_condition(o) for o in c.operands]
+        join = operator.and_ if isinstance(c, And) else operator.or_
+
+        def combined(cols: Columns) -> np.ndarray | np.bool_:
+            out = first(cols)
+            for part in rest:
+                out = join(out, part(cols))
+            return out
+
+        return combined
     raise TypeError(f"not a condition: {c!r}")
 
 
