@@ -15,24 +15,23 @@ __all__ = ["HELP", "add_arguments", "add_run_arguments", "apply_overrides", "rep
 HELP = "run one experiment from a TOML config"
 
 
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a number of at least 1, not {value}")
-    return value
+def _at_least(low: int, what: str):
+    """An argparse type: a whole number >= ``low``, with a one-line message otherwise."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"{what} is at least {low}, not {value}")
+        return value
+
+    return parse
 
 
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"a seed is at least 0, not {value}")
-    return value
+_count = _at_least(1, "a count")
+_seed = _at_least(0, "a seed")
 
 
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:

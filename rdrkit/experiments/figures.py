@@ -67,7 +67,7 @@ def _draw(figure: FigureSpec, entries: dict[str, Any]) -> bytes:
 
     columns = figure.columns
     rows = -(-len(figure.panels) // columns)
-    fig = Figure(figsize=(6.4 * columns, 3.9 * rows), layout="constrained")
+    fig = Figure(figsize=(figure.width * columns, 3.9 * rows), layout="constrained")
     FigureCanvasAgg(fig)
     axes = fig.subplots(rows, columns, squeeze=False)
     for ax, (title, metric, names) in zip(axes.flat, figure.panels):

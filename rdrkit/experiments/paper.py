@@ -48,6 +48,7 @@ class FigureSpec:
     caption: str
     panels: tuple[tuple[str, str, tuple[str, ...]], ...]  # (title, metric, experiment names)
     columns: int = 1
+    width: float = 6.4            # inches per column
 
 
 @dataclass(frozen=True)
@@ -171,5 +172,5 @@ FIGURES: tuple[FigureSpec, ...] = (
                columns=2),
     FigureSpec("sc_rules", "Figure 7: steps and reward per episode (self-driving car)",
                (("(a) Steps per episode", "steps", ("SC-UQL", "SC-STATE", "SC-RDR")),
-                ("(b) Reward per episode", "reward", ("SC-UQL", "SC-STATE", "SC-RDR")))),
+                ("(b) Reward per episode", "reward", ("SC-UQL", "SC-STATE", "SC-RDR"))), width=8.5),
 )

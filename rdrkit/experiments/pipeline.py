@@ -69,11 +69,13 @@ def run_experiments(
     store.prepare(force=force)
     chunks, reused = plan_chunks(store, chunk_runs)
     progress.begin(chunks, reused, jobs)
-    spent: dict[str, float] = {}
+    spent: dict[str, list[float]] = {}  # name -> [wall, cpu] seconds
     previous = _interrupt_on_sigterm()
     try:
         for chunk, seconds in run_chunks(store, chunks, jobs=jobs, progress=progress, engine=engine):
-            spent[chunk.spec.name] = spent.get(chunk.spec.name, 0.0) + seconds
+            total = spent.setdefault(chunk.spec.name, [0.0, 0.0])
+            total[0] += seconds[0]
+            total[1] += seconds[1]
     except KeyboardInterrupt:
         progress.close()
         saved = sum(1 for s in specs for _ in store.finished(s.name))
@@ -88,7 +90,10 @@ def run_experiments(
     outputs = write_outputs(store, specs)
     seconds = time.perf_counter() - began
     timings = {"jobs": jobs, "wall_seconds": round(seconds, 2), "computed_runs": computed,
-               "reused_runs": reused, "chunk_seconds": {k: round(v, 2) for k, v in spent.items()}}
+               "reused_runs": reused,
+               "cpu_seconds": round(sum(v[1] for v in spent.values()), 2),
+               "chunk_seconds": {k: round(v[0], 2) for k, v in spent.items()},
+               "chunk_cpu_seconds": {k: round(v[1], 2) for k, v in spent.items()}}
     write_atomic_text(store.out / "timings.json", json.dumps(timings, indent=1) + "\n")
     findings = tuple(check_findings(json.loads(outputs[0].read_text())["experiments"]))
     return Outcome(store.out, outputs, findings, computed, reused, seconds)

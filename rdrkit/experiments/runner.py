@@ -80,12 +80,12 @@ def _engine(path: str) -> Callable[..., Any]:
     return getattr(importlib.import_module(module), function)
 
 
-def _compute(engine: str, store: ResultStore, chunk: Chunk) -> float:
-    """Run one chunk and save it; returns the seconds it took. Runs in a worker process."""
-    began = time.perf_counter()
+def _compute(engine: str, store: ResultStore, chunk: Chunk) -> tuple[float, float]:
+    """Run one chunk and save it; returns its wall and CPU seconds. Runs in a worker process."""
+    began, cpu = time.perf_counter(), time.process_time()
     results = _engine(engine)(chunk.spec, list(chunk.runs))
     store.save(chunk.spec.name, results)
-    return time.perf_counter() - began
+    return time.perf_counter() - began, time.process_time() - cpu
 
 
 def run_chunks(
@@ -95,10 +95,10 @@ def run_chunks(
     jobs: int,
     progress: Progress,
     engine: str = DEFAULT_ENGINE,
-) -> Iterator[tuple[Chunk, float]]:
+) -> Iterator[tuple[Chunk, tuple[float, float]]]:
     """Compute ``chunks`` on ``jobs`` processes (1: in this process), saving each as it ends.
 
-    Yields each chunk with the seconds it took, in the order they finish.
+    Yields each chunk with the (wall, CPU) seconds it took, in the order they finish.
     """
     if jobs < 1:
         raise RdrValueError(f"--jobs must be at least 1, not {jobs}")
@@ -106,7 +106,7 @@ def run_chunks(
         for chunk in chunks:
             progress.started(chunk)
             seconds = _compute(engine, store, chunk)
-            progress.finished(chunk, seconds)
+            progress.finished(chunk, seconds[0])
             yield chunk, seconds
         return
     import multiprocessing
@@ -126,7 +126,7 @@ def run_chunks(
                 for future in done:
                     chunk = pending.pop(future)
                     seconds = future.result()
-                    progress.finished(chunk, seconds)
+                    progress.finished(chunk, seconds[0])
                     yield chunk, seconds
         except BrokenProcessPool:
             raise RdrkitError("a worker process stopped unexpectedly (out of memory, or killed); "
