@@ -169,7 +169,25 @@ def _simplify(f: Formula, box: Box, domain: Domain) -> Formula:
             return FALSE
         return TRUE if meet == have else f
     if kind in "&|":
-        return _combine(kind, (_simplify(p, box, domain) for p in f[1]))
+        # Parts were merged per feature when compiled, so nothing needs merging again: keep
+        # the parts that stay open, and the formula itself when none changed (the usual case).
+        absorbing, neutral = (FALSE, TRUE) if kind == "&" else (TRUE, FALSE)
+        kept: list[Formula] = []
+        changed = False
+        for p in f[1]:
+            s = _simplify(p, box, domain)
+            if s == absorbing:
+                return absorbing
+            if s == neutral:
+                changed = True
+                continue
+            changed = changed or s is not p
+            kept.append(s)
+        if not kept:
+            return neutral
+        if not changed:
+            return f
+        return kept[0] if len(kept) == 1 else _combine(kind, kept)
     return f
 
 
@@ -203,11 +221,32 @@ def _solve(box: Box, goals: list[Formula], domain: Domain) -> Box | None:
             continue
         if not clauses:
             return box
-        pick = min(range(len(clauses)), key=lambda i: len(clauses[i][1]))
+        pick, order = _branch(clauses)
         rest = clauses[:pick] + clauses[pick + 1 :]
-        for alt in reversed(clauses[pick][1]):
+        for alt in reversed(order):
             stack.append((box, rest + [alt]))
     return None
+
+
+def _branch(clauses: list[Formula]) -> tuple[int, list[Formula]]:
+    """Which OR to split, and its alternatives in the order to try them.
+
+    The alternative shared by the most ORs goes first (it satisfies them all at once: along a
+    FALSE chain of boxes, ``y <= 0`` may close thousands of ORs in one step); ties go to the
+    shortest OR, as few alternatives fail fastest.
+    """
+    counts: dict[Formula, int] = {}
+    for c in clauses:
+        for alt in c[1]:
+            counts[alt] = counts.get(alt, 0) + 1
+    best = max(counts, key=counts.__getitem__)
+    if counts[best] > 1:
+        pick = min((i for i, c in enumerate(clauses) if best in c[1]), key=lambda i: len(clauses[i][1]))
+    else:
+        pick = min(range(len(clauses)), key=lambda i: len(clauses[i][1]))
+    alts = list(clauses[pick][1])
+    alts.sort(key=lambda a: -counts[a])
+    return pick, alts
 
 
 def _holds(f: Formula, case: Mapping[str, Value]) -> bool:

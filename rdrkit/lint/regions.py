@@ -94,6 +94,9 @@ def intersect(a: Region, b: Region) -> Region:
         return b
     if b == EVERYTHING:
         return a
+    if len(a) == 1 and len(b) == 1:  # the usual case, without the sweep
+        m = _meet(a[0], b[0])
+        return (m,) if _nonempty(m) else ()
     out: list[Interval] = []
     i = j = 0
     while i < len(a) and j < len(b):
