@@ -54,7 +54,7 @@ class TeachApp(App[int]):
         ("r", "review", "Review"),
         ("u", "undo", "Undo"),
         Binding("ctrl+r", "reload", "Reload", show=False),
-        Binding("question_mark,f1", "help", "Help", key_display="?"),
+        Binding("question_mark,f1", "help", "Help", key_display="?/f1"),
         ("q", "quit_session", "Quit"),
         Binding("ctrl+c", "quit_session", "Quit", show=False, priority=True),
     ]
@@ -96,7 +96,9 @@ class TeachApp(App[int]):
     def on_mount(self) -> None:
         from rdrkit.envs.schemas import schema_for
 
-        self.query_one("#env").border_title = "Mountain Car" if self.env_id == MOUNTAIN_CAR else "Self-driving car"
+        self._env_view = self.query_one("#env")
+        self._env_view.border_title = "Mountain Car" if self.env_id == MOUNTAIN_CAR else "Self-driving car"
+        self.query_one("#learning").border_title = "learning curve"
         self.schema = schema_for(self.env_id)
         self.conclusions = self.schema.conclusion_names
         self._note(f"{self.session.path}: {len(self.session.kb)} rule(s). Press i to step in, ? for help.")
@@ -115,7 +117,7 @@ class TeachApp(App[int]):
             self.loop = TrainingLoop(
                 trainer, lambda s: self.post_message(TrainingUpdate(s)), running=self._start_running,
                 speed=self._start_speed, describe=lambda: describe(self.advisor),
-                frame=lambda: frame_of(trainer) if self.env_id != MOUNTAIN_CAR else None)
+                frame=lambda: frame_of(trainer, self._map_size()) if self.env_id != MOUNTAIN_CAR else None)
             self.loop.run(cancelled=lambda: worker.is_cancelled)
         except SessionEnded:
             return
@@ -291,6 +293,15 @@ class TeachApp(App[int]):
         self.advisor.end()
 
     def action_quit_session(self) -> None:
+        screen = self.screen
+        if isinstance(screen, StepInScreen) and screen.has_draft:
+            def leave(key: str | None) -> None:
+                if key == "d":
+                    self._close_session()
+
+            self.push_screen(ChoiceScreen("A rule is being written", "Quit and drop the rule not yet committed?",
+                                          (("d", "Drop it and quit"), ("c", "Cancel"))), leave)
+            return
         if not self.session.dirty:
             self._close_session()
             return
@@ -317,6 +328,11 @@ class TeachApp(App[int]):
         if self.recorder is not None:
             self.recorder.close()
         self.exit(0)
+
+    def _map_size(self) -> tuple[int, int]:
+        # Read from the training thread: a size is an immutable tuple, safe to read anywhere.
+        size = self._env_view.size
+        return max(size.width, 20), max(size.height - 3, 6)
 
     def _push_kb(self) -> None:
         if self.loop is not None:

@@ -42,16 +42,17 @@ def describe(advisor: Any) -> tuple[Case | None, str | None, str | None]:
     return o.case, o.intended_conclusion, o.chosen_by
 
 
-def frame_of(trainer: Any) -> str | None:
-    """A text picture of the environment when it can draw one (the car's map), else None."""
+def frame_of(trainer: Any, size: tuple[int, int] = (60, 20)) -> str | None:
+    """A ``size`` (columns, rows) text picture of the environment (the car's map), else None."""
     env = getattr(trainer, "env", None)
     if env is None or getattr(env, "render_mode", None) != "ansi":
         return None
     try:
-        frame = env.render()
+        from rdrkit.envs.car_render import render_ansi
+
+        return render_ansi(env.unwrapped, *size)
     except Exception:  # noqa: BLE001 - a picture is optional; training must not stop for it
         return None
-    return frame if isinstance(frame, str) else None
 
 
 def sensors_of(case: Case | None) -> tuple[tuple[str, bool], ...]:

@@ -47,7 +47,6 @@ class StepInScreen(Screen[Decision]):
         Binding("escape", "agree", "Agree", priority=True),
         Binding("ctrl+s", "commit", "Commit rule", priority=True),
         Binding("ctrl+g", "suggest", "Use suggestion", priority=True),
-        ("f1", "app.help", "Help"),
     ]
 
     def __init__(self, opportunity: Any, kb: KnowledgeBase, conclusions: tuple[str, ...],
@@ -91,6 +90,11 @@ class StepInScreen(Screen[Decision]):
         picker.highlighted = start
         picker.focus()
         self._recheck()
+
+    @property
+    def has_draft(self) -> bool:
+        """Whether a condition has been typed that would be lost on leaving."""
+        return bool(self.query_one(ConditionEditor).value.strip())
 
     # -- actions ----------------------------------------------------------------------
     def action_agree(self) -> None:
@@ -199,5 +203,6 @@ class StepInScreen(Screen[Decision]):
     @staticmethod
     def _suggestion_label(s: Any) -> Text:
         text = Text(s.text, "green")
-        text.append(f"   excludes {s.excludes}", "dim")
+        if s.excludes:
+            text.append(f"   excludes {s.excludes}", "dim")
         return text

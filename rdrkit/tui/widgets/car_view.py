@@ -25,7 +25,7 @@ class CarView(Widget):
         if self.frame:
             lines = self.frame.splitlines()
             room = max(self.size.height - (1 if self.sensors else 0), 1)
-            text.append_text(Text.from_ansi("\n".join(lines[:room])))
+            text.append("\n".join(line[: self.size.width] for line in lines[-room:]))
         elif not self.sensors:
             text.append("(waiting for the first step)", "dim")
         return text

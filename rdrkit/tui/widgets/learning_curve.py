@@ -36,11 +36,12 @@ class LearningCurve(Widget):
     def render(self) -> Text:
         steps = self.steps
         if not steps:
-            return Text("learning curve: steps per episode appear here as episodes finish", "dim")
+            return Text("steps per episode appear here as episodes finish", "dim")
         recent = steps[-10:]
         text = Text(
-            f"steps per episode: last {steps[-1]}, best {min(steps)}, mean of last {len(recent)} "
-            f"{sum(recent) / len(recent):.0f}  ({len(steps)} episodes, max {max(steps[-self.size.width:])})\n"
+            f"steps/episode  last {steps[-1]}  best {min(steps)}  mean of {len(recent)} "
+            f"{sum(recent) / len(recent):.0f}  episodes {len(steps)}\n",
+            no_wrap=True, overflow="ellipsis",
         )
         text.append_text(curve_text(steps, self.size.width, max(self.size.height - 1, 1)))
         return text

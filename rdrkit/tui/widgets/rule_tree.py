@@ -41,15 +41,14 @@ def tree_text(kb: KnowledgeBase, result: Classification | None) -> Text:
             mark, style = ("✓ ", "green") if held[path] else ("✗ ", "red")
         if path == cls_path:
             style = "bold reverse green"
+        text.append(f"{node.line or '':>4} ", "dim")  # a gutter, as in an editor
         text.append(indent + slot, "dim")
         text.append(mark, style if path in held else "dim")
         text.append(f"IF {format_condition(node.condition)} : {node.conclusion}", style)
-        if node.line:
-            text.append(f"  (line {node.line})", "dim")
         text.append("\n")
         if new_path is not None and not new_shown and path == new_path[:-1]:
             new_shown = True
-            child = "  " * min(depth + 1, _MAX_INDENT)
+            child = "     " + "  " * min(depth + 1, _MAX_INDENT)
             where = "TRUE" if new_path[-1] == "T" else "FALSE"
             text.append(f"{child}{new_path[-1]} + a new rule goes here ({where} child)\n", "bold yellow")
     if kb.root is None:
