@@ -50,6 +50,14 @@ class Fix:
     description: str
     edits: tuple[Edit, ...] = ()
 
+    @classmethod
+    def replacing(cls, span: Span | None, text: str, description: str | None = None) -> Fix | None:
+        """The fix that puts ``text`` where ``span`` is (None when the syntax has no span)."""
+        if span is None:
+            return None
+        edit = Edit(span.line, span.column, span.end_line, span.end_column, text)
+        return cls(description or f"replace with '{text}'", (edit,))
+
     def to_dict(self) -> dict[str, Any]:
         return {"description": self.description, "edits": [e.to_dict() for e in self.edits]}
 

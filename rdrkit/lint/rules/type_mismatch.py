@@ -33,7 +33,7 @@ from collections.abc import Iterator
 from rdrkit.conditions import Compare
 from rdrkit.lint import regions as rg
 from rdrkit.lint.context import LintContext
-from rdrkit.lint.finding import Edit, Finding, Fix
+from rdrkit.lint.finding import Finding, Fix
 from rdrkit.lint.rule import Rule, Sample
 
 __all__ = ["RULE"]
@@ -61,8 +61,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             "Boolean" if expected == "bool" else "number") + " earlier in this file"
         if kind == "number":
             better = _boolean_form(syntax, name)
-            s = syntax.span
-            fix = Fix(f"write it as `{better}`", (Edit(s.line, s.column, s.end_line, s.end_column, better),)) if s else None
+            fix = Fix.replacing(syntax.span, better, f"write it as `{better}`")
             yield Finding.at(
                 RULE, ctx.file, syntax.span,
                 f"'{name}' is Boolean ({where}) but is compared with a number",

@@ -30,7 +30,7 @@ from collections.abc import Iterator
 
 from rdrkit.errors import did_you_mean
 from rdrkit.lint.context import LintContext
-from rdrkit.lint.finding import Edit, Finding, Fix
+from rdrkit.lint.finding import Finding, Fix
 from rdrkit.lint.rule import Rule, Sample
 
 __all__ = ["RULE"]
@@ -46,10 +46,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             continue
         hint = did_you_mean(node.conclusion, names)
         span = node.conclusion_span or node.span
-        fix = None
-        if hint and node.conclusion_span is not None:
-            s = node.conclusion_span
-            fix = Fix(f"replace with '{hint}'", (Edit(s.line, s.column, s.end_line, s.end_column, hint),))
+        fix = Fix.replacing(node.conclusion_span, hint) if hint else None
         yield Finding.at(
             RULE, ctx.file, span,
             f"unknown conclusion '{node.conclusion}'" + (f"; did you mean '{hint}'?" if hint else ""),

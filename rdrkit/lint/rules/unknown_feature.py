@@ -32,7 +32,7 @@ from collections.abc import Iterator
 
 from rdrkit.errors import did_you_mean
 from rdrkit.lint.context import LintContext
-from rdrkit.lint.finding import Edit, Finding, Fix
+from rdrkit.lint.finding import Finding, Fix
 from rdrkit.lint.rule import Rule, Sample
 
 __all__ = ["RULE"]
@@ -46,10 +46,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
     for node, _, use, name, _ in ctx.uses:
         if name not in known:
             hint = did_you_mean(use.name, names)
-            fix = None
-            if hint and use.span is not None:
-                s = use.span
-                fix = Fix(f"replace with '{hint}'", (Edit(s.line, s.column, s.end_line, s.end_column, hint),))
+            fix = Fix.replacing(use.span, hint) if hint else None
             yield Finding.at(
                 RULE, ctx.file, use.span or node.span,
                 f"unknown feature '{use.name}'" + (f"; did you mean '{hint}'?" if hint else ""),
