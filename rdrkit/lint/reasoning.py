@@ -18,20 +18,13 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 
-from rdrkit.conditions import And, Compare, Condition, FeatureTest, Group, Not, Or, Truth, evaluate, features_read
+from rdrkit.conditions import Condition, features_read
 from rdrkit.kb import Case, FeatureSpec, Value
 from rdrkit.lint import regions as rg
+from rdrkit.lint.formulas import FALSE, TRUE, Box, Formula, compile_condition, holds, simplify
 from rdrkit.lint.regions import EVERYTHING, Region
 
 __all__ = ["Domain", "Context", "compile_condition", "is_satisfiable", "implies", "witness"]
-
-# Formulas in negation normal form, as tuples for speed:
-#   ("t",) true, ("f",) false, ("a", feature, region), ("&", parts), ("|", parts)
-TRUE = ("t",)
-FALSE = ("f",)
-Formula = tuple
-Box = dict  # feature -> Region; a feature absent from the box ranges over its domain
-
 
 class Domain:
     """The values each feature can take: number ranges, finite value sets, Booleans.
@@ -75,122 +68,6 @@ def region_of_spec(spec: FeatureSpec) -> Region:
     return rg.intersect(rg.points(spec.values), bounds) if spec.values else bounds
 
 
-def compile_condition(condition: Condition, positive: bool = True) -> Formula:
-    """The condition (or its negation) in negation normal form, atoms merged per feature."""
-    key = (id(condition), positive)
-    hit = _COMPILED.get(key)
-    if hit is not None and hit[0] is condition:
-        return hit[1]
-    formula = _compile(condition, True) if positive else _negate(compile_condition(condition, True))
-    if len(_COMPILED) > 100_000:
-        _COMPILED.clear()
-    _COMPILED[key] = (condition, formula)  # keeps the condition alive, so its id stays its own
-    return formula
-
-
-# Each node's condition is compiled for its TRUE and FALSE sides and again by several rules;
-# keyed by identity because hashing a condition tree costs as much as compiling it.
-_COMPILED: dict[tuple[int, bool], tuple[Condition, Formula]] = {}
-
-
-def _compile(condition: Condition, positive: bool) -> Formula:
-    c = condition
-    while isinstance(c, Group):
-        c = c.inner
-    if isinstance(c, Not):
-        return compile_condition(c.operand, not positive)
-    if isinstance(c, Truth):
-        return TRUE if c.value == positive else FALSE
-    if isinstance(c, Compare):
-        feature, op, k = c.normalised()
-        if feature is None:
-            return TRUE if evaluate(c, {}) == positive else FALSE
-        region = rg.compare_region(op, k)
-        return ("a", feature, region if positive else rg.complement(region))
-    if isinstance(c, FeatureTest):
-        region = rg.compare_region("!=", 0.0)
-        return ("a", c.name, region if positive else rg.complement(region))
-    if isinstance(c, (And, Or)):
-        conj = isinstance(c, And) == positive
-        parts = tuple(compile_condition(o, positive) for o in c.operands)
-        return _combine("&" if conj else "|", parts)
-    raise TypeError(f"not a condition: {c!r}")
-
-
-def _negate(f: Formula) -> Formula:
-    """The negation of a formula in negation normal form (De Morgan; atoms get the complement)."""
-    kind = f[0]
-    if kind == "a":
-        return ("a", f[1], rg.complement(f[2]))
-    if kind == "t":
-        return FALSE
-    if kind == "f":
-        return TRUE
-    return _combine("|" if kind == "&" else "&", [_negate(p) for p in f[1]])
-
-
-def _combine(kind: str, parts: Iterable[Formula]) -> Formula:
-    """AND or OR of parts, flattened, constants folded and atoms on one feature merged."""
-    unit, zero = (TRUE, FALSE) if kind == "&" else (FALSE, TRUE)
-    merge = rg.intersect if kind == "&" else rg.union
-    atoms: dict[str, Region] = {}
-    rest: list[Formula] = []
-    stack = list(parts)
-    while stack:
-        p = stack.pop()
-        if p == zero:
-            return zero
-        if p == unit:
-            continue
-        if p[0] == kind:
-            stack.extend(p[1])
-        elif p[0] == "a":
-            atoms[p[1]] = merge(atoms[p[1]], p[2]) if p[1] in atoms else p[2]
-        else:
-            rest.append(p)
-    for feature, region in atoms.items():
-        if kind == "&" and not region:
-            return FALSE
-        if kind == "|" and region == EVERYTHING:
-            return TRUE
-        rest.append(("a", feature, region))
-    if not rest:
-        return unit
-    return rest[0] if len(rest) == 1 else (kind, tuple(rest))
-
-
-def _simplify(f: Formula, box: Box, domain: Domain) -> Formula:
-    """``f`` restricted to the box: atoms that always or never hold there become constants."""
-    kind = f[0]
-    if kind == "a":
-        have = box.get(f[1]) or domain.region(f[1])
-        meet = rg.intersect(have, f[2])
-        if not meet:
-            return FALSE
-        return TRUE if meet == have else f
-    if kind in "&|":
-        # Parts were merged per feature when compiled, so nothing needs merging again: keep
-        # the parts that stay open, and the formula itself when none changed (the usual case).
-        absorbing, neutral = (FALSE, TRUE) if kind == "&" else (TRUE, FALSE)
-        kept: list[Formula] = []
-        changed = False
-        for p in f[1]:
-            s = _simplify(p, box, domain)
-            if s == absorbing:
-                return absorbing
-            if s == neutral:
-                changed = True
-                continue
-            changed = changed or s is not p
-            kept.append(s)
-        if not kept:
-            return neutral
-        if not changed:
-            return f
-        return kept[0] if len(kept) == 1 else _combine(kind, kept)
-    return f
-
-
 def _solve(box: Box, goals: list[Formula], domain: Domain) -> Box | None:
     """A box in which every point satisfies all ``goals`` (None: there is none). Complete."""
     stack: list[tuple[Box, list[Formula]]] = [(box, goals)]
@@ -202,7 +79,7 @@ def _solve(box: Box, goals: list[Formula], domain: Domain) -> Box | None:
         while work and not failed:
             narrowed = False
             for f in work:
-                s = _simplify(f, box, domain)
+                s = simplify(f, box, domain)
                 if s == TRUE:
                     continue
                 if s == FALSE:
@@ -249,17 +126,6 @@ def _branch(clauses: list[Formula]) -> tuple[int, list[Formula]]:
     return pick, alts
 
 
-def _holds(f: Formula, case: Mapping[str, Value]) -> bool:
-    kind = f[0]
-    if kind == "a":
-        return f[1] in case and rg.contains(f[2], float(case[f[1]]))
-    if kind == "&":
-        return all(_holds(p, case) for p in f[1])
-    if kind == "|":
-        return any(_holds(p, case) for p in f[1])
-    return kind == "t"
-
-
 class Context:
     """What holds on the way to a node: a box of per-feature regions plus residual ORs.
 
@@ -285,7 +151,7 @@ class Context:
         """This context and the formula ``f``."""
         if self.box is None:
             return self
-        f = _simplify(f, self.box, self.domain)
+        f = simplify(f, self.box, self.domain)
         if f == TRUE:
             return self
         box, clauses = dict(self.box), self.clauses
@@ -346,7 +212,7 @@ class Context:
                 return False
         node = self.clauses
         while node is not None:
-            if not _holds(node[0], case):
+            if not holds(node[0], case):
                 return False
             node = node[1]
         return True
