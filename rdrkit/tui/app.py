@@ -117,6 +117,7 @@ class TeachApp(App[int]):
             self.loop = TrainingLoop(
                 trainer, lambda s: self.post_message(TrainingUpdate(s)), running=self._start_running,
                 speed=self._start_speed, describe=lambda: describe(self.advisor),
+                before_step=self.advisor.before_step if isinstance(self.advisor, ReplayAdvisor) else None,
                 frame=lambda: frame_of(trainer, self._map_size()) if self.env_id != MOUNTAIN_CAR else None)
             self.loop.run(cancelled=lambda: worker.is_cancelled)
         except SessionEnded:

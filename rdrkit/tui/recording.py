@@ -24,6 +24,8 @@ from rdrkit.tui.advisor import HumanAdvisor
 __all__ = ["Recorder", "Recording", "ReplayAdvisor", "ReplayEvent", "read_recording"]
 
 FORMAT = "rdrkit-teach-recording/1"
+# Events that happen between two steps (the rest answer the step they are recorded at).
+_BETWEEN_STEPS = ("undo", "reload")
 
 
 @dataclass(frozen=True)
@@ -110,6 +112,11 @@ class ReplayAdvisor(HumanAdvisor):
     @property
     def remaining(self) -> int:
         return len(self._events)
+
+    def before_step(self, index: int) -> None:
+        """Apply the undo and reload events recorded before step ``index`` (training thread)."""
+        while self._events and self._events[0].kind in _BETWEEN_STEPS and self._events[0].total <= index:
+            self._ask(self.last, self._events.pop(0))
 
     def advise(self, opportunity: Any) -> Any:
         index = self._calls

@@ -68,6 +68,7 @@ class TrainingLoop:
     each single step, and once when the state changes. ``describe()`` supplies the case, the
     last action and how it was chosen (the advisor saw them); ``frame()`` an optional picture.
     ``set_kb`` hands the trainer a new advice model between two steps, never during one.
+    ``before_step(n)`` runs before step ``n`` (counted from 0), in the training thread.
     """
 
     def __init__(
@@ -80,7 +81,7 @@ class TrainingLoop:
         max_fps: float = 20,
         describe: Callable[[], tuple[Case | None, str | None, str | None]] | None = None,
         frame: Callable[[], str | None] | None = None,
-        before_step: Callable[[], None] | None = None,
+        before_step: Callable[[int], None] | None = None,
     ) -> None:
         self.trainer = trainer
         self._post = post
@@ -180,10 +181,10 @@ class TrainingLoop:
         self._emit()
 
     def _one_step(self) -> None:
+        if self._before_step is not None:
+            self._before_step(self.total_steps)  # may change the model: applied just below
         with self._wake:
             self._apply_kb()
-        if self._before_step is not None:
-            self._before_step()
         self.trainer.step()
         self.total_steps += 1
         with self._wake:

@@ -1,0 +1,62 @@
+"""Demonstration mode (a simulated user answers) and recording/replaying a session."""
+
+from __future__ import annotations
+
+from rdrkit.agents.users import RuleUser
+from rdrkit.syntax import bundled_kb, format_condition, parse_file
+from rdrkit.tui.recording import Recorder, read_recording
+from rdrkit.tui.screens.step_in import StepInScreen
+
+from .helpers import MC, make_app, new_kb_file, step_in, steps, sync, until, write_rule
+
+
+def _rules(path):
+    return [(p, format_condition(n.condition), n.conclusion, dict(n.cornerstone or {}))
+            for p, n in parse_file(path).nodes()]
+
+
+@sync
+async def test_demo_user_rules_are_committed_with_its_provenance(tmp_path):
+    path = new_kb_file(tmp_path)
+    app = make_app(path, demo_user=RuleUser(bundled_kb("mc_full"), MC, "MC-FULL"))
+    async with app.run_test(size=(100, 32)) as pilot:
+        await steps(app, pilot, 30)
+    kb = parse_file(path)
+    added = [n for p, n in kb.nodes() if p]
+    assert added, "the simulated user gave no rule in 30 steps"
+    assert {n.provenance.by for n in added} == {"sim:MC-FULL"}
+    assert {format_condition(n.condition) for n in added} <= {"velocity > 0", "velocity <= 0"}
+
+
+@sync
+async def test_a_recorded_session_replays_to_the_same_rules(tmp_path):
+    first = new_kb_file(tmp_path)
+    record = tmp_path / "session.jsonl"
+    recorder = Recorder(record, env=MC, agent="rdr", seed=0, kb_text=first.read_text())
+    app = make_app(first, recorder=recorder)
+    async with app.run_test(size=(100, 32)) as pilot:
+        await steps(app, pilot, 3)
+        await step_in(app, pilot)
+        await write_rule(app, pilot, "GO RIGHT", "velocity > -1")
+        await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
+        await steps(app, pilot, 2)
+        await pilot.press("u")
+        await steps(app, pilot, 2)
+        await step_in(app, pilot)
+        await write_rule(app, pilot, "GO LEFT", "position < 0")
+        await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
+        await steps(app, pilot, 2)
+        await pilot.press("q")
+    recording = read_recording(record)
+    assert [e.kind for e in recording.events] == ["rule", "undo", "rule"]
+
+    second_dir = tmp_path / "replay"
+    second_dir.mkdir()
+    second = second_dir / "teach.rdr"
+    second.write_text(recording.kb_text)
+    app = make_app(second, replay=recording.events)
+    async with app.run_test(size=(100, 32)) as pilot:
+        await steps(app, pilot, 12)
+        assert app.advisor.remaining == 0
+    assert _rules(second) == _rules(first)
+    assert len(_rules(second)) == 2
