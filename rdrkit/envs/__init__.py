@@ -55,18 +55,18 @@ def register_envs() -> None:
     """
     import gymnasium
 
-    if MOUNTAIN_CAR_ID not in gymnasium.registry:
-        gymnasium.register(
-            id=MOUNTAIN_CAR_ID,
-            entry_point="rdrkit.envs.mountain_car:MountainCarEnv",
-            vector_entry_point="rdrkit.envs.mountain_car_vector:MountainCarVectorEnv",
-            max_episode_steps=1000,
-            reward_threshold=-110.0,
-        )
-    if SELF_DRIVING_CAR_ID not in gymnasium.registry:
-        gymnasium.register(
-            id=SELF_DRIVING_CAR_ID,
-            entry_point="rdrkit.envs.self_driving_car:SelfDrivingCarEnv",
-            vector_entry_point="rdrkit.envs.car_vector:SelfDrivingCarVectorEnv",
-            max_episode_steps=3000,
-        )
+    for env_id, module, cls, vector_module, vector_cls, cap in _REGISTRATIONS:
+        if env_id not in gymnasium.registry:
+            gymnasium.register(
+                id=env_id,
+                entry_point=f"rdrkit.envs.{module}:{cls}",
+                vector_entry_point=f"rdrkit.envs.{vector_module}:{vector_cls}",
+                max_episode_steps=cap,
+            )
+
+
+# id, env module and class, vector env module and class, step cap
+_REGISTRATIONS = (
+    (MOUNTAIN_CAR_ID, "mountain_car", "MountainCarEnv", "mountain_car_vector", "MountainCarVectorEnv", 1000),
+    (SELF_DRIVING_CAR_ID, "self_driving_car", "SelfDrivingCarEnv", "car_vector", "SelfDrivingCarVectorEnv", 3000),
+)

@@ -5,12 +5,12 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from rdrkit.envs.car_batch import SelfDrivingCarBatch
 from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID, EnvSchema, schema_for
+from rdrkit.envs.vector_seeding import reset_mask, seed_generators
 from rdrkit.errors import RdrValueError
 
 __all__ = ["SelfDrivingCarVectorEnv"]
@@ -54,18 +54,9 @@ class SelfDrivingCarVectorEnv(VectorEnv):
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
-        n, batch = self.num_envs, self.batch
-        seeds = [seed + i for i in range(n)] if isinstance(seed, int) else seed or [None] * n
-        if len(seeds) != n:
-            raise RdrValueError(f"expected {n} seeds, got {len(seeds)}")
-        mask = (options or {}).get("reset_mask")
-        mask = np.ones(n, dtype=np.bool_) if mask is None else np.asarray(mask, dtype=np.bool_)
-        if batch.rngs is None:
-            batch.rngs = [seeding.np_random(s)[0] for s in seeds]
-        else:
-            for i, s in enumerate(seeds):
-                if s is not None and mask[i]:
-                    batch.rngs[i] = seeding.np_random(s)[0]
+        batch = self.batch
+        mask = reset_mask(options, self.num_envs)
+        batch.rngs = seed_generators(batch.rngs, seed, mask)
         self._np_random = batch.rngs[0]
         self.prev_done[mask] = False
         return batch.reset_done(None, mask), {}

@@ -10,14 +10,16 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.envs.classic_control import utils
 from gymnasium.envs.classic_control.mountain_car import MountainCarEnv as _GymMountainCarEnv
-from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID, EnvSchema, schema_for
+from rdrkit.envs.vector_seeding import reset_mask, seed_generators
 from rdrkit.errors import RdrValueError
 
 __all__ = ["MountainCarVectorEnv"]
+
+_START = (-0.6, -0.4)  # gymnasium's start positions
 
 
 @functools.cache
@@ -86,27 +88,17 @@ class MountainCarVectorEnv(VectorEnv):
         self.steps = np.zeros(num_envs, dtype=np.int64)
         self.prev_done = np.zeros(num_envs, dtype=np.bool_)
         self._rngs: list[np.random.Generator] | None = None
-        self._bounds = (-0.6, -0.4)
 
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
-        n = self.num_envs
-        seeds = [seed + i for i in range(n)] if isinstance(seed, int) else seed or [None] * n
-        if len(seeds) != n:
-            raise RdrValueError(f"expected {n} seeds, got {len(seeds)}")
         options = dict(options or {})
-        mask = options.pop("reset_mask", None)
-        mask = np.ones(n, dtype=np.bool_) if mask is None else np.asarray(mask, dtype=np.bool_)
-        self._bounds = utils.maybe_parse_reset_bounds(options, -0.6, -0.4)
-        if self._rngs is None:
-            self._rngs = [seeding.np_random(s)[0] for s in seeds]
-        else:
-            for i, s in enumerate(seeds):
-                if s is not None and mask[i]:
-                    self._rngs[i] = seeding.np_random(s)[0]
+        mask = reset_mask(options, self.num_envs)
+        options.pop("reset_mask", None)
+        bounds = utils.maybe_parse_reset_bounds(options, *_START)
+        self._rngs = seed_generators(self._rngs, seed, mask)
         self._np_random = self._rngs[0]
-        self._restart(mask)
+        self._restart(mask, bounds)
         self.prev_done[mask] = False
         return self._observe(), {}
 
@@ -137,17 +129,17 @@ class MountainCarVectorEnv(VectorEnv):
 
         done = self.prev_done
         if done.any():
-            self._restart(done)
+            self._restart(done, _START)  # gymnasium autoresets without options
             reward[done] = 0.0
             terminated[done] = False
             truncated[done] = False
         self.prev_done = terminated | truncated
         return self._observe(), reward, terminated, truncated, {}
 
-    def _restart(self, mask: np.ndarray) -> None:
-        """Put the cars in ``mask`` at gymnasium's start, each drawn from its own generator."""
+    def _restart(self, mask: np.ndarray, bounds: tuple[float, float]) -> None:
+        """Put the cars in ``mask`` at a start in ``bounds``, each drawn from its own generator."""
         assert self._rngs is not None
-        low, high = self._bounds
+        low, high = bounds
         for i in np.flatnonzero(mask):
             self.position[i] = self._rngs[i].uniform(low=low, high=high)
         self.velocity[mask] = 0.0

@@ -75,7 +75,8 @@ class SelfDrivingCarEnv(gym.Env):
     A uniformly random position at least ``safe_distance`` (3 m) from every obstacle,
     facing whichever of the 72 headings has the longest free ray (ties: the smallest
     angle), at ``start_velocity`` (1 m/s, the paper's lower limit; ``None`` draws one of
-    the nine velocities).
+    the nine velocities). With the default map (5 m corridors) every start lies in one of
+    the two open areas.
 
     ## Episode end
 
@@ -91,6 +92,10 @@ class SelfDrivingCarEnv(gym.Env):
     car_size=(2, 1), start_velocity=1.0, safe_distance=3.0, collision_reward=-100.0,
     terminate_on_collision=True)``. ``render_mode`` is ``"rgb_array"`` (a NumPy image,
     no pygame) or ``"ansi"`` (a text map; ``render_ansi(width, height)`` for other sizes).
+
+    The NumPy batch ``rdrkit.envs.SelfDrivingCarBatch`` (and ``gymnasium.make_vec``) gives
+    the same episodes for the same seeds and actions; ``docs/environments.md`` explains
+    the choices made where the paper is silent.
 
     ## Version history
 

@@ -69,11 +69,15 @@ def test_batch_equals_gymnasium_step_for_step(max_steps):
 
 def test_batch_reset_options_match_gymnasium():
     n = 5
-    ours, theirs = gym.make_vec(ID, num_envs=n), _gym_batch(n, 1000)
+    ours, theirs = gym.make_vec(ID, num_envs=n, max_episode_steps=4), _gym_batch(n, 4)
     opts = {"low": -1.0, "high": 0.0}
     o1, _ = ours.reset(seed=[3, 1, 4, 1, 5], options=dict(opts))
     o2, _ = theirs.reset(seed=[3, 1, 4, 1, 5], options=dict(opts))
-    assert o1.tobytes() == o2.tobytes()
+    assert o1.tobytes() == o2.tobytes() and (o1[:, 0] > -0.4).any()
+    for _ in range(10):  # autoresets go back to gymnasium's default start range
+        o1, *_ = ours.step(np.ones(n, dtype=np.int64))
+        o2, *_ = theirs.step(np.ones(n, dtype=np.int64))
+        assert o1.tobytes() == o2.tobytes()
     mask = np.array([True, False, True, False, False])
     o1, _ = ours.reset(options={"reset_mask": mask})
     o2, _ = theirs.reset(options={"reset_mask": mask.copy()})
