@@ -18,13 +18,14 @@ from rdrkit.syntax.formatter import (
     format_kb,
     format_provenance,
 )
-from rdrkit.syntax.parser import parse, parse_case, parse_condition, parse_file
+from rdrkit.syntax.parser import parse, parse_case, parse_condition, parse_counting_comments, parse_file
 
 __all__ = [
     "parse",
     "parse_file",
     "parse_condition",
     "parse_case",
+    "parse_counting_comments",
     "format_kb",
     "format_condition",
     "format_case",

@@ -19,7 +19,8 @@ __all__ = ["diagnose", "render_syntax_error", "WORDS", "AT_KEYS"]
 WORDS = {
     "IF": "IF", "_AND": "AND", "_OR": "OR", "NOT": "NOT", "TRUE": "TRUE", "FALSE": "FALSE",
     "NO_TRUE_NODE": "NO TRUE NODE", "NO_FALSE_NODE": "NO FALSE NODE",
-    "NAME": "a feature name", "CWORD": "a conclusion (upper-case words such as GO LEFT)",
+    "NAME": "a feature name", "CONCLUSION": "a conclusion (upper-case words such as GO LEFT)",
+    "COMPARISON": "a comparison such as velocity > 0",
     "NUMBER": "a number", "COMPARE_OP": "a comparison (<, <=, >, >=, ==, !=)",
     "STRING": 'a quoted string ("...")', "ENV_ID": "an environment id such as rdrkit/MountainCar-v0",
     "BARE": "a value", "COLON": "':'", "COMMA": "','", "EQUALS": "'='", "ARROW": "'->'",
@@ -33,11 +34,12 @@ AT_KEYS = {
     "AT_META": "@meta", "AT_CORNERSTONE": "@cornerstone", "AT_ADDED": "@added",
 }
 WORDS.update(AT_KEYS)
-_CONDITION_START = {"NAME", "NUMBER", "LPAR", "NOT", "TRUE", "FALSE"}
+_CONDITION_START = {"NAME", "NUMBER", "LPAR", "NOT", "TRUE", "FALSE", "COMPARISON"}
 _HEADER_KEYS = {"AT_TITLE", "AT_DESCRIPTION", "AT_ENV", "AT_SOURCE", "AT_FEATURE", "AT_CONCLUSION",
                 "AT_NO_ADVICE", "AT_META"}
 _LOWER_KEYWORDS = {"and": "AND", "or": "OR", "not": "NOT", "if": "IF", "true": "TRUE", "false": "FALSE"}
-_PYTHON = re.compile(r"__|\blambda\b|\bimport\b|\bdef\b|[A-Za-z_]\w*\s*\(\s*['\"\w]|[a-z)\]]\.[a-z_]|['\[\];]|\+\+|\*\*")
+_PYTHON = re.compile(r"__|\blambda\b|\bimport\b|\bdef\b|\b[a-z_][\w.]*\(|[a-z)\]]\.[a-z_]|['\[\];]|\*\*")
+_STRONG_PYTHON = re.compile(r"__|\blambda\b|\bimport\b|\bdef\b|\b[a-z_][\w.]*\(")
 _CONDITION_HINT = (
     "conditions are data, not Python: compare a feature with a number (velocity > 0), "
     "test a Boolean feature by name (left), combine with AND, OR, NOT and parentheses"
@@ -48,7 +50,7 @@ def expected_words(names: set[str] | frozenset[str]) -> str:
     """``names`` (lark terminal names) as an English list, never lark's internal names."""
     names = set(names)
     words: list[str] = []
-    if _CONDITION_START <= names:
+    if _CONDITION_START - {"COMPARISON"} <= names:
         names -= _CONDITION_START
         words.append("a condition (a feature, a number, TRUE, FALSE, NOT or '(')")
     if len(names & _HEADER_KEYS) > 2:
@@ -62,11 +64,14 @@ def expected_words(names: set[str] | frozenset[str]) -> str:
     return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " or " + words[-1]
 
 
+_FOUND = {"_NL": "end of line", "$END": "end of file", "_INDENT": "indentation", "_DEDENT": "dedent"}
+
+
 def _found(err: UnexpectedInput, line_text: str, column: int) -> str:
-    if isinstance(err, UnexpectedToken) and err.token.type in ("_NL", "$END", "_INDENT", "_DEDENT"):
-        return WORDS[err.token.type]
+    if isinstance(err, UnexpectedToken) and err.token.type in _FOUND:
+        return _FOUND[err.token.type]
     if isinstance(err, UnexpectedCharacters) and not err.char.isprintable():
-        return f"the character {err.char!r}" if err.char != "\x00" else "a NUL byte"
+        return f"character {err.char!r}" if err.char != "\x00" else "NUL byte"
     piece = re.match(r"\S{1,24}", line_text[column - 1:])
     return repr(piece.group(0)) if piece else "a space"
 
@@ -100,19 +105,22 @@ def _hint(err: UnexpectedInput, line_text: str, column: int, expected: set[str])
         return "a knowledge base has one root rule; this is a second rule at the top level", "indent it under the root to make it a child"
     if kind == "_INDENT":
         return "unexpected indentation", "only a rule's children (and its @cornerstone/@added lines) are indented, one level deeper than the rule"
-    if kind in ("_NL", "$END", "_INDENT", "_DEDENT") and "CWORD" in expected:
-        if "RPAR" in expected:
+    if _STRONG_PYTHON.search(line_text):
+        return None, _CONDITION_HINT
+    if "RPAR" in expected and _open_parens(line_text, column) > 0 and kind != "RPAR":
+        if kind in ("_NL", "$END", "COLON", "CONCLUSION", "_DEDENT", "_INDENT"):
             return "a '(' is not closed", "add the missing ')'"
+    if kind in ("_NL", "$END", "_INDENT", "_DEDENT") and "CONCLUSION" in expected:
         return "this rule has no conclusion", "a rule line is IF <condition>: <CONCLUSION>; to continue on the next line, end this one with ':'"
     if kind == "NAME" and token.value in _LOWER_KEYWORDS:
         return None, f"keywords are upper case: write {_LOWER_KEYWORDS[token.value]}"
-    if kind == "NAME" and expected == {"CWORD"} | (expected & {"CWORD"}):
+    if kind == "NAME" and "CONCLUSION" in expected and "COMPARE_OP" not in expected:
         return None, "conclusions are upper-case words (GO RIGHT, TURN LEFT)"
     if kind == "RPAR":
         return "this ')' has no matching '('", None
-    if "IF" in expected and kind in ("NAME", "CWORD", "NUMBER"):
+    if "IF" in expected and kind in ("NAME", "CONCLUSION", "NUMBER"):
         return None, "a rule line starts with IF: IF <condition>: <CONCLUSION>"
-    if here[:1] in "-+*/%" and "NUMBER" not in expected:
+    if here[:1] and here[:1] in "-+*/%" and "NUMBER" not in expected:
         return None, "conditions have no arithmetic; compare a feature with a number"
     if here[:1] == "\u00a0":
         return "a non-breaking space", "replace it with an ordinary space"
@@ -121,22 +129,90 @@ def _hint(err: UnexpectedInput, line_text: str, column: int, expected: set[str])
     return None, None
 
 
+def _open_parens(line_text: str, column: int) -> int:
+    before = line_text[: column - 1]
+    return before.count("(") - before.count(")")
+
+
+def _state_expects(err: UnexpectedInput) -> set[str] | None:
+    """The terminals the parser would take where a lexer error happened (lark's own list also
+    holds the terminals every state's lexer accepts, such as the line end)."""
+    state = getattr(err, "state", None)
+    try:
+        actions = state.parse_conf.parse_table.states[state.position]
+    except AttributeError:
+        return None
+    return {name for name in actions if name.isupper() or name.startswith("$")}
+
+
+def _bad_meta_line(lines: SourceLines, line: int, line_text: str) -> RdrSyntaxError | None:
+    """What is wrong with a malformed ``@cornerstone``/``@added`` line, or None if not one."""
+    body = line_text.lstrip(" \t")
+    indent = len(line_text) - len(body)
+    if body.startswith("@cornerstone"):
+        from rdrkit.syntax.parser import parse_case
+
+        rest = body[len("@cornerstone"):]
+        try:
+            parse_case(rest, lines.source)
+        except RdrSyntaxError as inner:
+            column = indent + len("@cornerstone") + inner.location.column
+            end = inner.location.end_column
+            message = inner.message.replace("end of file", "end of line").replace("the end of the file", "the end of the line")
+            return RdrSyntaxError(
+                f"in @cornerstone: {message}",
+                _location(lines.source, line, column, None if end is None else end + column - inner.location.column),
+                line_text, inner.hint or "a cornerstone is written @cornerstone name=value, name=value",
+            )
+        return None
+    if body.startswith("@added"):
+        pair = re.compile(r'[ \t]+[a-z][a-z0-9_]*(?:-[a-z0-9_]+)*=(?:"(?:[^"\\\n]|\\.)*"|[^\s"#=]+)')
+        pos = len("@added")
+        while (m := pair.match(body, pos)) is not None:
+            pos = m.end()
+        if not body[pos:].strip() or body[pos:].lstrip().startswith("#"):
+            return None
+        return RdrSyntaxError(
+            "in @added: expected key=value pairs (by=..., at=..., episode=..., step=..., note=\"...\")",
+            _location(lines.source, line, indent + pos + 1 + (len(body[pos:]) - len(body[pos:].lstrip())), None),
+            line_text, 'write values with spaces or quotes inside "..."',
+        )
+    return None
+
+
 def diagnose(err: UnexpectedInput, lines: SourceLines, start: str = "start") -> RdrSyntaxError:
     """The located ``RdrSyntaxError`` for a lark error raised while parsing ``lines.text``."""
+    expected = _state_expects(err)
     if isinstance(err, UnexpectedToken):
-        expected = set(err.expected) - {"WS"}
+        if expected is None:
+            expected = set(err.expected) - {"WS"}
         tok = err.token
         line, column = tok.line or 1, tok.column or 1
         end = tok.end_column if tok.end_line == tok.line and tok.type not in ("_NL",) else None
         if tok.type == "$END":
             line, column, end = _end_of_text(lines.text)
     elif isinstance(err, UnexpectedCharacters):
-        expected = set(err.allowed or ()) - {"WS"}
+        if expected is None:
+            expected = set(err.allowed or ()) - {"WS"}
         line, column, end = err.line, err.column, None
     else:  # UnexpectedEOF and friends
-        expected = set(getattr(err, "expected", ()) or ())
+        expected = expected or set(getattr(err, "expected", ()) or ())
         line, column, end = _end_of_text(lines.text)
     line_text = lines.line_text(line)
+    if start == "start":
+        meta = _bad_meta_line(lines, line, line_text)
+        if meta is not None:
+            return meta
+    # The entry points share the condition grammar's states, so each sees the others' followers.
+    if start == "start":
+        if "CONCLUSION" in expected:
+            expected.discard("$END")
+    else:
+        expected -= {"CONCLUSION", "COLON", "_NL"}
+    if _open_parens(line_text, column) <= 0:
+        expected.discard("RPAR")  # LALR merges states: ')' may be listed where none is open
+    if not line_text[: column - 1].strip():
+        expected.discard("_NL")  # at the start of a line, "the end of the line" helps nobody
     message, hint = _hint(err, line_text, column, expected)
     found = _found(err, line_text, column)
     if message is None:

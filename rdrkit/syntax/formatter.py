@@ -185,7 +185,7 @@ def _format_nodes(root: Node, out: list[str]) -> None:
         _emit(out, indent, node.comments, f"{indent}IF {format_condition(node.condition)}: {node.conclusion}")
         inner = indent + INDENT
         if node.cornerstone is not None:
-            out.append(f"{inner}@cornerstone {format_case(node.cornerstone)}")
+            out.append(f"{inner}@cornerstone {format_case(node.cornerstone)}".rstrip())
         if node.provenance is not None:
             out.append(f"{inner}@added {format_provenance(node.provenance)}")
         depth = item[0] + 1
@@ -221,7 +221,10 @@ def format_checked(kb: KnowledgeBase, source_comments: int | None = None) -> str
     have = count_comments(kb)
     if source_comments is not None and have != source_comments:
         raise FormatCheckError(f"{kb.source}: {source_comments - have} comment(s) would be lost; not formatting")
-    again = parse(text, kb.source)
+    try:
+        again = parse(text, kb.source)
+    except RdrkitError as err:
+        raise FormatCheckError(f"{kb.source}: the formatted text would not parse ({err}); not formatting") from None
     if again != kb:
         raise FormatCheckError(f"{kb.source}: the formatted text would read back as a different tree; not formatting")
     if count_comments(again) != have or format_kb(again) != text:

@@ -149,24 +149,31 @@ def build_header(items: list[HeaderLine], comments: list[Comments], lines: Sourc
     )
 
 
-def provenance_from_items(at: Token, items: list[tuple[Token, Token]], lines: SourceLines) -> Provenance:
-    """The ``Provenance`` of an ``@added key=value ...`` line."""
+def provenance_from_items(at: Token, pairs: list[tuple[str, int, str, int]], lines: SourceLines) -> Provenance:
+    """The ``Provenance`` of an ``@added key=value ...`` line.
+
+    ``pairs`` holds (key, its column, the value as written, its column); a value in quotes is
+    a JSON string.
+    """
     values: dict[str, object] = {}
-    for key, value in items:
-        if key.value not in PROVENANCE_KEYS:
-            guess = did_you_mean(key.value, PROVENANCE_KEYS)
-            raise _fail(lines, f"@added has no field {key.value!r} (it has {', '.join(PROVENANCE_KEYS)})", key,
-                        hint=f"did you mean {guess}?" if guess else None)
-        if key.value in values:
-            raise _fail(lines, f"@added gives {key.value} twice", key)
-        text = decode_string(value, lines) if value.type == "STRING" else value.value
-        if key.value in ("episode", "step"):
-            if not text.isdigit():
-                raise _fail(lines, f"{key.value} is a whole number, not {text!r}", value)
-            values[key.value] = int(text)
+    for key, key_col, raw, raw_col in pairs:
+        if key not in PROVENANCE_KEYS:
+            guess = did_you_mean(key, PROVENANCE_KEYS)
+            raise lines.error(f"@added has no field {key!r} (it has {', '.join(PROVENANCE_KEYS)})",
+                              at.line, key_col, key_col + len(key), f"did you mean {guess}?" if guess else None)
+        if key in values:
+            raise lines.error(f"@added gives {key} twice", at.line, key_col, key_col + len(key))
+        if raw.startswith('"'):
+            text = decode_string(Token("STRING", raw, None, at.line, raw_col, at.line, raw_col + len(raw)), lines)
         else:
-            values[key.value] = text
+            text = raw
+        if key in ("episode", "step"):
+            if not text.isdigit():
+                raise lines.error(f"{key} is a whole number, not {text!r}", at.line, raw_col, raw_col + len(raw))
+            values[key] = int(text)
+        else:
+            values[key] = text
     if "by" not in values:
-        raise lines.error("@added needs by=... (who or what added the rule: paper, user:NAME, sim:NAME)",
-                          at.line, at.column, at.end_column)
+        raise lines.error("@added needs by=... (who or what added the rule: paper, user:alice, sim:MC-FULL)",
+                          at.line, at.column, at.column + len("@added"))
     return Provenance(**values)

@@ -7,6 +7,8 @@ the analysed grammar between processes, so a command pays for the analysis once 
 
 from __future__ import annotations
 
+import gc
+import sys
 import threading
 from importlib import resources
 from pathlib import Path
@@ -16,9 +18,17 @@ from rdrkit.kb import Case, KnowledgeBase
 from rdrkit.syntax.postlex import Postlexer, SourceLines
 from rdrkit.syntax.transform import RdrTransformer
 
-__all__ = ["parse", "parse_file", "parse_condition", "parse_case", "grammar_text", "normalise_text"]
+__all__ = [
+    "parse",
+    "parse_file",
+    "parse_condition",
+    "parse_case",
+    "parse_counting_comments",
+    "grammar_text",
+    "normalise_text",
+]
 
-_LOCK = threading.Lock()
+_LOCK = threading.RLock()  # re-entrant: explaining an error may parse a piece again
 _PARSER: tuple | None = None
 
 
@@ -37,13 +47,23 @@ def grammar_text() -> str:
 def _parser() -> tuple:
     global _PARSER
     if _PARSER is None:
+        if "lark" not in sys.modules and "regex" not in sys.modules:
+            # lark imports the third-party regex module when it is installed, but uses it only
+            # when asked (regex=True); hiding it while lark loads saves a tenth of `rdrkit check`.
+            sys.modules["regex"] = None  # type: ignore[assignment]
+            try:
+                import lark  # noqa: F401
+            finally:
+                del sys.modules["regex"]
         from lark import Lark
+
+        from rdrkit.syntax.lexer import RdrLexer
 
         postlex, transformer = Postlexer(), RdrTransformer()
         lark = Lark(
             grammar_text(),
             parser="lalr",
-            lexer="contextual",
+            lexer=RdrLexer,
             postlex=postlex,
             transformer=transformer,
             start=["start", "condition_text", "case_text"],
@@ -65,7 +85,7 @@ def normalise_text(text: str) -> str:
     return text
 
 
-def _run(text: str, source: str, start: str, whole_file: bool):
+def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int] | None = None):
     from lark.exceptions import UnexpectedInput
 
     from rdrkit.syntax.diagnostics import diagnose
@@ -76,17 +96,31 @@ def _run(text: str, source: str, start: str, whole_file: bool):
         postlex.lines = transformer.lines = lines
         postlex.whole_file = whole_file
         transformer._depth.clear()
+        collect = gc.isenabled()
+        gc.disable()  # a parse makes many objects and no cycles: collections would only cost time
         try:
-            return lark.parse(text, start=start)
+            result = lark.parse(text, start=start)
+            if counts is not None:
+                counts.append(len(lines.comment_lines))
+            return result
         except UnexpectedInput as err:
             raise diagnose(err, lines, start) from None
         finally:
             transformer._depth.clear()
+            if collect:
+                gc.enable()
 
 
 def parse(text: str, source: str = "<string>") -> KnowledgeBase:
     """The knowledge base written in ``text``; ``RdrSyntaxError`` (located) when it is not valid."""
     return _run(normalise_text(text), source, "start", True)
+
+
+def parse_counting_comments(text: str, source: str = "<string>") -> tuple[KnowledgeBase, int]:
+    """``parse(text, source)`` and the number of comments in ``text`` (for the checked format run)."""
+    counts: list[int] = []
+    kb = _run(normalise_text(text), source, "start", True, counts)
+    return kb, counts[0]
 
 
 def parse_file(path: str | Path) -> KnowledgeBase:

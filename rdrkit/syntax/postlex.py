@@ -151,17 +151,19 @@ class Postlexer:
                 levels.append(width)
                 yield _token("_INDENT", tok, line, width + 1)
                 continue
-            while width < levels[-1]:
-                levels.pop()
-                yield _token("_DEDENT", tok, line, width + 1)
-            if width != levels[-1]:
-                open_levels = ", ".join(str(w) for w in levels)
+            if width < levels[-1] and width not in levels:
+                below = max(w for w in levels if w < width)
+                above = min(w for w in levels if w > width)
                 raise lines.error(
-                    f"this line is indented by {width}, which matches no open level ({open_levels})",
+                    f"this line is indented by {width}, which matches no open level "
+                    f"(the nearest are {below} and {above})",
                     line, 1, width + 1,
                     hint="indent a child exactly one level deeper than its parent, "
                     "and a FALSE child at the same depth as the TRUE child before it",
                 )
+            while width < levels[-1]:
+                levels.pop()
+                yield _token("_DEDENT", tok, line, width + 1)
         if last is not None:
             for _ in levels[1:]:
                 yield _token("_DEDENT", last, last.end_line, 1)

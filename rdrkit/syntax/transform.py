@@ -9,6 +9,7 @@ the postlexer are attached here, by line: see ``RdrTransformer._comments``.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 
 from lark import Token
@@ -25,16 +26,33 @@ __all__ = ["RdrTransformer", "MAX_CONDITION_DEPTH", "KEYWORDS"]
 MAX_CONDITION_DEPTH = 100
 KEYWORDS = ("IF", "AND", "OR", "NOT", "TRUE", "FALSE")
 _LOWER_KEYWORDS = {k.lower(): k for k in KEYWORDS}
+# The pieces of a CORNERSTONE_LINE / PROVENANCE_LINE token, whose shape the grammar checked.
+_NAME = r"[a-z][a-z0-9_]*(?:-[a-z0-9_]+)*"
+_COMPARISON = re.compile(r"(\S+?)[ \t]*(<=|>=|==|!=|<|>)[ \t]*(\S+)")
+_CASE_PAIR = re.compile(rf"({_NAME})[ \t]*=[ \t]*([^,\s]+)")
+_PROVENANCE_PAIR = re.compile(rf'({_NAME})=("(?:[^"\\\n]|\\.)*"|[^\s"#=]+)')
+
+
+# A large file makes hundreds of thousands of these frozen values, and a frozen dataclass's
+# __init__ sets each field through object.__setattr__: filling __dict__ directly is 2-3x
+# faster. Only for classes without __post_init__, always with every field given.
+_new = object.__new__
+
+
+def _make(cls, **fields):
+    made = _new(cls)
+    made.__dict__.update(fields)
+    return made
 
 
 def _span(tok: Token) -> Span:
-    return Span(tok.line, tok.column, tok.end_line, tok.end_column)
+    return _make(Span, line=tok.line, column=tok.column, end_line=tok.end_line, end_column=tok.end_column)
 
 
 def _join(first: Span | None, last: Span | None) -> Span | None:
     if first is None or last is None:
         return first or last
-    return Span(first.line, first.column, last.end_line, last.end_column)
+    return _make(Span, line=first.line, column=first.column, end_line=last.end_line, end_column=last.end_column)
 
 
 @dataclass(slots=True)
@@ -165,12 +183,14 @@ class RdrTransformer:
         end = conclusion.span.end_line
         last = body.last_meta_line if body is not None and body.last_meta_line else end
         comments = self._comments(if_tok.line, end, last)
-        span = Span(if_tok.line, if_tok.column, end, conclusion.span.end_column)
+        span = _make(Span, line=if_tok.line, column=if_tok.column, end_line=end,
+                     end_column=conclusion.span.end_column)
         if body is None:
-            return Node(condition, conclusion.text, comments=comments, span=span, conclusion_span=conclusion.span)
-        return Node(
-            condition,
-            conclusion.text,
+            body = _NO_BODY
+        return _make(
+            Node,
+            condition=condition,
+            conclusion=conclusion.text,
             true=body.true,
             false=body.false,
             cornerstone=body.cornerstone,
@@ -233,25 +253,33 @@ class RdrTransformer:
         slot = "true" if tok.type == "NO_TRUE_NODE" else "false"
         return _Placeholder(slot, self._comments(tok.line, tok.line, tok.line), tok.line, tok.column)
 
-    def conclusion(self, words: list[Token]) -> _Conclusion:
+    def conclusion(self, c: list[Token]) -> _Conclusion:
         self._depth.clear()  # the rule's condition is complete
-        for w in words:
-            if w.value in KEYWORDS:
-                raise self._error(
-                    f"{w.value} is a keyword and cannot be part of a conclusion",
-                    _span(w),
-                    hint="a rule line is IF <condition>: <CONCLUSION>, e.g. IF velocity > 0: GO RIGHT",
-                )
-        return _Conclusion(" ".join(w.value for w in words), _join(_span(words[0]), _span(words[-1])))
+        tok = c[0]
+        text = tok.value if " " not in tok.value and "\t" not in tok.value else " ".join(tok.value.split())
+        return _Conclusion(text, _span(tok))
 
-    def cornerstone(self, c: list) -> _Meta:
-        return _Meta("cornerstone", c[1], c[0].line, c[0].column)
+    def cornerstone(self, c: list[Token]) -> _Meta:
+        tok = c[0]
+        values: dict[str, object] = {}
+        for m in _CASE_PAIR.finditer(tok.value, len("@cornerstone")):
+            name, raw = m.group(1, 2)
+            if raw == "true" or raw == "false":
+                value: object = raw == "true"
+            else:
+                value = float(raw)
+                if not math.isfinite(value):
+                    raise self.lines.error(f"the number {raw} is too large", tok.line, tok.column + m.start(2))
+            if name in values:
+                raise self.lines.error(f"the case gives {name} twice", tok.line, tok.column + m.start(1))
+            values[name] = value
+        return _Meta("cornerstone", Case(tuple(values.items())), tok.line, tok.column)
 
-    def provenance(self, c: list) -> _Meta:
-        return _Meta("provenance", provenance_from_items(c[0], c[1:], self.lines), c[0].line, c[0].column)
-
-    def provenance_item(self, c: list[Token]):
-        return c[0], c[2]
+    def provenance(self, c: list[Token]) -> _Meta:
+        tok = c[0]
+        pairs = [(m.group(1), tok.column + m.start(1), m.group(2), tok.column + m.start(2))
+                 for m in _PROVENANCE_PAIR.finditer(tok.value, len("@added"))]
+        return _Meta("provenance", provenance_from_items(tok, pairs, self.lines), tok.line, tok.column)
 
     # ---- conditions -------------------------------------------------------------------
 
@@ -280,25 +308,57 @@ class RdrTransformer:
         return FeatureTest(self._name(c[0]), _span(c[0]))
 
     def feature(self, c: list[Token]) -> Feature:
-        return Feature(self._name(c[0]), _span(c[0]))
+        return _make(Feature, name=self._name(c[0]), span=_span(c[0]))
 
     def number(self, c: list[Token]) -> Number:
         tok = c[0]
         value = float(tok.value)
         if not math.isfinite(value):
             raise self._error(f"the number {tok.value} is too large", _span(tok))
-        return Number(value, tok.value, _span(tok))
+        return _make(Number, value=value, text=tok.value, span=_span(tok))
 
     def compare(self, c: list) -> Compare:
+        if len(c) == 1:
+            return self._comparison(c[0])
         left, op, right = c
+        left = self.feature([left]) if left.type == "NAME" else self.number([left])
+        right = self.feature([right]) if right.type == "NAME" else self.number([right])
         if isinstance(left, Feature) and isinstance(right, Feature):
-            raise self._error(
-                f"{left.name} {op} {right.name} compares two features; a comparison is between a "
-                "feature and a number",
-                _join(left.span, right.span),
-                hint=f"write a number on one side, e.g. {left.name} {op} 0",
-            )
-        return Compare(left, op.value, right, _join(left.span, right.span))
+            raise self._two_features(left, op.value, right)
+        return _make(Compare, left=left, op=op.value, right=right, span=_join(left.span, right.span))
+
+    def _comparison(self, tok: Token) -> Compare:
+        """The ``Compare`` of one COMPARISON token (``velocity <= 0``, ``1==1``)."""
+        m = _COMPARISON.match(tok.value)
+        line, col = tok.line, tok.column
+        sides = []
+        for group in (1, 3):
+            text = m.group(group)
+            start = col + m.start(group)
+            span = _make(Span, line=line, column=start, end_line=line, end_column=start + len(text))
+            if text[0].isalpha():
+                if text in _LOWER_KEYWORDS:
+                    raise self._error(f"{text!r} is not a feature name here; keywords are upper case", span,
+                                      hint=f"write {_LOWER_KEYWORDS[text]}")
+                sides.append(_make(Feature, name=text, span=span))
+            else:
+                value = float(text)
+                if not math.isfinite(value):
+                    raise self._error(f"the number {text} is too large", span)
+                sides.append(_make(Number, value=value, text=text, span=span))
+        left, right = sides
+        if isinstance(left, Feature) and isinstance(right, Feature):
+            raise self._two_features(left, m.group(2), right)
+        span = _make(Span, line=line, column=col, end_line=line, end_column=tok.end_column)
+        return _make(Compare, left=left, op=m.group(2), right=right, span=span)
+
+    def _two_features(self, left: Feature, op: str, right: Feature) -> Exception:
+        return self._error(
+            f"{left.name} {op} {right.name} compares two features; a comparison is between a "
+            "feature and a number",
+            _join(left.span, right.span),
+            hint=f"write a number on one side, e.g. {left.name} {op} 0",
+        )
 
     def _name(self, tok: Token) -> str:
         upper = _LOWER_KEYWORDS.get(tok.value)
@@ -347,3 +407,4 @@ class RdrTransformer:
 _NO_COMMENTS = Comments()
 _META_WORD = {"cornerstone": "cornerstone", "provenance": "added"}
 _NO_HEADER = Header()
+_NO_BODY = _Body(None, None, None, None, _NO_COMMENTS, _NO_COMMENTS, 0)

@@ -1,0 +1,138 @@
+"""``rdrkit classify FILE --case k=v,... [--json]``: classify one case, show the trace.
+
+The text output gives the conclusion, every rule evaluated (held or not, and the case values
+it read) and where a new rule for this case would go. ``--json`` prints one object with
+``conclusion``, ``advice``, ``classification_line``, ``insertion_line``, ``slot`` and
+``trace`` (and the paths of those nodes). Exit 0, 1 for an invalid file, 2 for a bad case.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from rdrkit.commands.check import read_kb, report_error, use_color
+from rdrkit.errors import RdrkitError, RdrValueError, did_you_mean
+from rdrkit.kb import Case, KnowledgeBase
+
+__all__ = ["HELP", "add_arguments", "run", "case_for", "classification_json"]
+
+HELP = "classify one case and show the trace through the tree"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="FILE", help=".rdr file (- for standard input)")
+    parser.add_argument("--case", required=True, metavar="K=V,...",
+                        help="the case: feature=value pairs (numbers; true/false or 1/0 for Booleans)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
+                        help="colour the error messages (default: when writing to a terminal)")
+
+
+def case_for(kb: KnowledgeBase, text: str) -> Case:
+    """The case ``text`` as the knowledge base's header types it (1/0 for Booleans)."""
+    from rdrkit.syntax import parse_case
+
+    case = parse_case(text, "--case")
+    features = kb.header.features
+    if not features:
+        return case
+    known = tuple(f.name for f in features)
+    values = []
+    for name, value in case.items():
+        spec = kb.header.feature(name)
+        if spec is None:
+            guess = did_you_mean(name, known)
+            hint = f"; did you mean {guess!r}?" if guess else f" (it has {', '.join(known)})"
+            raise RdrValueError(f"--case: {kb.source} has no feature {name!r}{hint}")
+        if spec.type == "bool" and not isinstance(value, bool):
+            if value not in (0, 1):
+                raise RdrValueError(f"--case: {name} is a Boolean feature: write true/false or 1/0, not {value:g}")
+            value = bool(value)
+        elif spec.type == "number" and isinstance(value, bool):
+            raise RdrValueError(f"--case: {name} is a number feature, not true/false")
+        values.append((name, value))
+    return Case(tuple(values))
+
+
+def _value(v):
+    return v if isinstance(v, bool) else float(v)
+
+
+def classification_json(kb: KnowledgeBase, case: Case, result) -> dict:
+    """The ``--json`` object for ``result = classify(kb, case)``."""
+    from rdrkit.syntax import format_condition
+
+    def line(path):
+        return None if path is None else kb.node_at(path).line
+
+    return {
+        "file": kb.source,
+        "case": {k: _value(v) for k, v in case.items()},
+        "conclusion": result.conclusion,
+        "advice": result.advice,
+        "classification_line": line(result.classification_path),
+        "classification_path": result.classification_path,
+        "insertion_line": line(result.insertion_path),
+        "insertion_path": result.insertion_path,
+        "slot": result.slot,
+        "new_node_path": result.new_node_path,
+        "trace": [
+            {
+                "path": step.path,
+                "line": step.node.line,
+                "condition": format_condition(step.node.condition),
+                "conclusion": step.node.conclusion,
+                "held": step.held,
+                "values": {k: _value(v) for k, v in step.values},
+            }
+            for step in result.trace
+        ],
+    }
+
+
+def _text(kb: KnowledgeBase, result) -> list[str]:
+    from rdrkit.syntax import format_condition
+
+    if not result.trace:
+        return ["the knowledge base has no rules: no conclusion", "a new rule for this case would be the root"]
+    if result.conclusion is None:
+        out = ["conclusion: none (no rule held)"]
+    else:
+        node = result.classification_node
+        advice = "no advice" if result.advice is None else f"advice {result.advice}"
+        out = [f"conclusion: {result.conclusion}  ({advice}; rule on line {node.line})"]
+    out.append("trace:")
+    width = max(len(format_condition(s.node.condition)) for s in result.trace)
+    for step in result.trace:
+        read = ", ".join(f"{k}={_shown(v)}" for k, v in step.values)
+        mark = "held  " if step.held else "failed"
+        cond = format_condition(step.node.condition).ljust(width)
+        out.append(f"  line {step.node.line or '?':>4}  IF {cond}  {mark}  {read}".rstrip())
+    ins = result.insertion_node
+    out.append(f"a new rule for this case would be the {result.slot.upper()} child of the rule on line {ins.line}")
+    return out
+
+
+def _shown(v) -> str:
+    return ("true" if v else "false") if isinstance(v, bool) else f"{v:g}"
+
+
+def run(args: argparse.Namespace) -> int:
+    from rdrkit.engine import classify
+
+    kb, code = read_kb(args.file, use_color(args, sys.stderr))
+    if kb is None:
+        return code
+    try:
+        case = case_for(kb, args.case)
+        result = classify(kb, case)
+    except RdrkitError as err:
+        report_error(err, use_color(args, sys.stderr))
+        return 2
+    if args.json:
+        print(json.dumps(classification_json(kb, case, result), indent=2))
+    else:
+        print("\n".join(_text(kb, result)))
+    return 0

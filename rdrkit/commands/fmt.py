@@ -1,0 +1,76 @@
+"""``rdrkit fmt [--check|--diff] FILE...``: rewrite rule files in the canonical layout.
+
+A file is rewritten (atomically) only when its text changes, and only after the formatted
+text has been parsed back and found to be the same tree with every comment
+(``format_checked``). ``-`` reads standard input and writes standard output.
+Exit 0 when done (or, with --check/--diff, nothing would change), 1 when a file is invalid
+or would change, 2 when a file cannot be read or written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import difflib
+import sys
+
+from rdrkit.commands.check import read_bytes, report_error, use_color
+from rdrkit.errors import RdrkitError
+
+__all__ = ["HELP", "add_arguments", "run"]
+
+HELP = "rewrite .rdr files in the canonical layout (--check, --diff, - for stdin)"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("files", nargs="+", metavar="FILE", help=".rdr files (- for standard input)")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--check", action="store_true", help="write nothing; exit 1 if a file would change")
+    mode.add_argument("--diff", action="store_true", help="write nothing; print the changes as a diff")
+    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
+                        help="colour the error messages (default: when writing to a terminal)")
+
+
+def _format(path: str, args: argparse.Namespace, color: bool) -> int:
+    from rdrkit.fileio import decode_source, write_atomic
+    from rdrkit.syntax import format_checked, parse_counting_comments
+
+    name = "<stdin>" if path == "-" else path
+    try:
+        data = read_bytes(path)
+    except OSError as exc:
+        print(f"{name}: cannot read: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    try:
+        original = decode_source(data, name)
+        kb, comments = parse_counting_comments(original, name)
+        text = format_checked(kb, comments)
+    except RdrkitError as err:
+        report_error(err, color)
+        return 1
+    changed = text.encode("utf-8") != data
+    if args.diff:
+        if changed:
+            sys.stdout.writelines(difflib.unified_diff(
+                original.splitlines(keepends=True), text.splitlines(keepends=True),
+                fromfile=f"{name} (original)", tofile=f"{name} (formatted)"))
+        return 1 if changed else 0
+    if args.check:
+        if changed:
+            print(f"would reformat {name}", file=sys.stderr)
+        return 1 if changed else 0
+    if path == "-":
+        sys.stdout.write(text)
+        return 0
+    if changed:
+        try:
+            write_atomic(path, text)
+        except OSError as exc:
+            print(f"{name}: cannot write: {exc.strerror or exc}", file=sys.stderr)
+            return 2
+        print(f"reformatted {name}", file=sys.stderr)
+    return 0
+
+
+def run(args: argparse.Namespace) -> int:
+    color = use_color(args, sys.stderr)
+    return max(_format(path, args, color) for path in args.files)

@@ -1,0 +1,69 @@
+"""``rdrkit show FILE``: a knowledge base as a readable tree (one rule a line, with its line).
+
+Each rule shows which slot of its parent it fills (TRUE: the exception, tried when the parent
+held; FALSE: the alternative), its condition, its conclusion, and its cornerstone case when
+it has one. Drawn with box characters, or ASCII where the terminal cannot show them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from rdrkit.commands.check import read_kb, use_color
+from rdrkit.kb import KnowledgeBase
+
+__all__ = ["HELP", "add_arguments", "run", "render_tree"]
+
+HELP = "print a knowledge base as a readable tree"
+_BOX = ("├─ ", "└─ ", "│  ", "   ", "→")
+_ASCII = ("|- ", "`- ", "|  ", "   ", "->")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="FILE", help=".rdr file (- for standard input)")
+    parser.add_argument("--ascii", action="store_true", help="draw with ASCII characters only")
+    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
+                        help="colour the error messages (default: when writing to a terminal)")
+
+
+def render_tree(kb: KnowledgeBase, ascii_only: bool = False) -> list[str]:
+    """The lines ``rdrkit show`` prints for ``kb`` (iterative: any depth)."""
+    from rdrkit.syntax import format_case, format_condition
+
+    tee, elbow, pipe, space, arrow = _ASCII if ascii_only else _BOX
+    h = kb.header
+    about = [x for x in (h.env, f"{len(kb)} rules", f"depth {kb.depth()}") if x]
+    out = [f"{h.title or kb.source}  ({', '.join(about)})"]
+    if kb.root is None:
+        out.append("(no rules)")
+        return out
+    # (node, prefix for its own line, prefix for its children, slot label)
+    stack = [(kb.root, "", "", "")]
+    while stack:
+        node, lead, rest, label = stack.pop()
+        where = f"  [line {node.line}]" if node.line else ""
+        out.append(f"{lead}{label}IF {format_condition(node.condition)} {arrow} {node.conclusion}{where}")
+        children = [(s, c) for s, c in (("TRUE  ", node.true), ("FALSE ", node.false)) if c is not None]
+        if node.cornerstone is not None:
+            bar = pipe if children else space
+            out.append(f"{rest}{bar}  cornerstone: {format_case(node.cornerstone)}")
+        for i in reversed(range(len(children))):
+            slot, child = children[i]
+            last = i == len(children) - 1
+            stack.append((child, rest + (elbow if last else tee), rest + (space if last else pipe), slot))
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    kb, code = read_kb(args.file, use_color(args, sys.stderr))
+    if kb is None:
+        return code
+    ascii_only = args.ascii
+    if not ascii_only:
+        try:
+            "".join(_BOX).encode(sys.stdout.encoding or "ascii")
+        except (UnicodeEncodeError, LookupError):
+            ascii_only = True
+    sys.stdout.write("\n".join(render_tree(kb, ascii_only)) + "\n")
+    return 0
