@@ -43,7 +43,7 @@ def route(analysis: TreeAnalysis, f: NodeFacts) -> CornerstoneRoute | None:
         # The context check is cheap and settles the usual case (the cornerstone does reach);
         # only otherwise walk the path to find where it leaves it.
         if not f.fires.holds_on(case):
-            left = _divergence(f, case)
+            left = _divergence(analysis, f, case)
             if left is not None:
                 return left
         n = f.node.true
@@ -56,16 +56,19 @@ def route(analysis: TreeAnalysis, f: NodeFacts) -> CornerstoneRoute | None:
     return CornerstoneRoute("ok")
 
 
-def _divergence(f: NodeFacts, case) -> CornerstoneRoute | None:
+def _divergence(analysis: TreeAnalysis, f: NodeFacts, case) -> CornerstoneRoute | None:
     """Where a cornerstone leaves the path to its node; None when it does reach and fire it.
 
     (None happens for a case outside the declared domain, which the context check refuses.)
+    Walks down from the root and stops where the case leaves: a case that leaves early costs
+    little even at the bottom of a deep tree.
     """
-    for anc in f.ancestors():
-        want = f.path[len(anc.path)] == "T"
-        held = evaluate(anc.node.condition, case)
-        if held != want:
-            return CornerstoneRoute("diverges", at=anc, held=held)
+    node = analysis.facts[0].node
+    for i, step in enumerate(f.path):
+        held = evaluate(node.condition, case)
+        if held != (step == "T"):
+            return CornerstoneRoute("diverges", at=analysis.by_path[f.path[:i]], held=held)
+        node = node.true if step == "T" else node.false
     if not evaluate(f.node.condition, case):
         return CornerstoneRoute("fails")
     return None
