@@ -19,7 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from rdrkit.conditions import Truth
-from rdrkit.envs import discretiser, schema_for
+from rdrkit.envs import Discretiser, discretiser, schema_for
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Provenance
 
@@ -31,6 +31,7 @@ from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import ExperimentSpec, RunResults
 from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, UniformBlocks, run_streams
 from rdrkit.agents.trainer import PERSISTENT
+from rdrkit.agents.users import EVALUATION
 from rdrkit.agents.vectorised import ConditionSet, action_table, feature_columns
 
 __all__ = ["run_batch", "run_batches"]
@@ -84,19 +85,39 @@ def _per_run(jobs: Sequence[Job]) -> dict[str, np.ndarray]:
     return arrays
 
 
+class _StateIndex:
+    """``Discretiser.index`` for a batch, with its constants held as floats.
+
+    The same float64 operations as ``Discretiser.index`` (subtract, divide, floor, clip,
+    mixed radix), column by column, without rebuilding the constant arrays on every call.
+    """
+
+    def __init__(self, disc: Discretiser) -> None:
+        self.columns = list(zip(disc.lows, disc.widths, disc.radices))
+
+    def __call__(self, values: np.ndarray) -> np.ndarray:
+        """State indices of float64 observations (one row per run)."""
+        index = np.zeros(values.shape[0], dtype=np.int64)
+        for k, (low, width, radix) in enumerate(self.columns):
+            bins = np.minimum(np.maximum(np.floor((values[:, k] - low) / width), 0), radix - 1)
+            index = index * radix + bins.astype(np.int64)
+        return index
+
+
 def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
     env_id = jobs[0][0].env
     job_runs = [tuple(int(r) for r in runs) for _, runs in jobs]
     if any(len(set(r)) != len(r) for r in job_runs):
         raise RdrValueError("run indices must be distinct within an experiment")
     schema, disc = schema_for(env_id), discretiser(env_id)
+    state_index = _StateIndex(disc)
     streams = [run_streams(spec.seed, r) for (spec, _), runs in zip(jobs, job_runs) for r in runs]
     n = len(streams)
     par = _per_run(jobs)
     par["row"] = np.arange(n)
     users_of = [spec.user for (spec, _), runs in zip(jobs, job_runs) for _ in runs]
 
-    conditions = ConditionSet([Truth(True)])
+    conditions = ConditionSet([Truth(True)], schema.feature_names)
     users = None
     if any(u is not None for u in users_of):
         users = BatchUsers(
@@ -120,37 +141,42 @@ def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
     inter_out = np.zeros((n, longest), dtype=np.int64)
     state = {
         "q": np.zeros((n, disc.n_states, disc.n_actions)),
-        "retained": np.full((n, disc.n_states), -1, dtype=np.int64),
+        "retained": np.full((n, disc.n_states), -1, dtype=np.int8),  # small: gathered at random
         "episode": np.zeros(n, dtype=np.int64),
         "ep_step": np.zeros(n, dtype=np.int64),
         "ep_reward": np.zeros(n),
         "ep_inter": np.zeros(n, dtype=np.int64),
     }
     if par["pe"].any():
-        state["retained_eval"] = np.full((n, disc.n_states, disc.n_actions), np.nan)
+        # the sign of each retained evaluation (0: none); simulated users give +-EVALUATION only
+        state["retained_eval"] = np.zeros((n, disc.n_states, disc.n_actions), dtype=np.int8)
     if table is not None:
         state["table"] = table
     state.update(par)
 
     n_states, n_actions = disc.n_states, disc.n_actions
     any_retains, any_evaluative = bool(par["retains"].any()), bool(par["evaluative"].any())
-    obs = env.reset()
-    s = disc.index(obs)
+    uses_ppr = any_retains or any_rdr or bool(par["pe"].any())
+    ppr_width, n_patterns = par["ppr"].shape[1], 1 << len(conditions.conditions)
+    obs = env.reset().astype(np.float64)  # exact: what the reference's Case holds
+    s = state_index(obs)
     active = np.ones(n, dtype=bool)
+    n_active = n
     while True:
         st = state
         episode, idx = st["episode"], np.arange(len(s))
         q = st["q"].reshape(-1, n_actions)  # row run * n_states + state
         base = idx * n_states + s
         u = agent_draws.next()
-        p = st["ppr"][idx, episode]
+        p = st["ppr"].ravel()[idx * ppr_width + episode] if uses_ppr else None
         cols = feature_columns(schema, obs) if (users is not None or any_rdr) else None
         patterns = conditions.patterns(cols, len(s)) if need_patterns else None
-        action, _ = epsilon_greedy_batch(q[base], u, st["epsilon"])
+        q_rows = q[base]
+        action, _ = epsilon_greedy_batch(q_rows, u, st["epsilon"])
         if any_retains or any_rdr:
             advice = np.where(st["retains"], st["retained"].ravel()[base], -1) if any_retains else np.full(len(s), -1)
             if any_rdr:
-                advice = np.where(st["rdr"], st["table"][idx, patterns], advice)
+                advice = np.where(st["rdr"], st["table"].ravel()[idx * n_patterns + patterns], advice)
             action = np.where((advice >= 0) & (u[:, 3] < p), advice, action)
         supplementary = 0.0
         if users is not None:
@@ -172,14 +198,16 @@ def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
             if "retained_eval" in st:
                 flat = base * n_actions + action
                 stored_now = given & st["pe"]
-                evals = st["retained_eval"].ravel()
-                evals[flat[stored_now]] = resp.evaluation[stored_now]
-                stored = evals[flat]
-                replay = st["pe"] & ~given & ~np.isnan(stored) & (u[:, 3] < p)
-                supplementary = np.where(replay, stored, supplementary)
+                signs = st["retained_eval"].ravel()
+                signs[flat[stored_now]] = np.sign(resp.evaluation[stored_now])
+                stored = signs[flat]
+                replay = st["pe"] & ~given & (stored != 0) & (u[:, 3] < p)
+                supplementary = np.where(replay, stored * EVALUATION, supplementary)
         obs2, reward, terminated, truncated = env.step(action)
-        s2 = disc.index(obs2)
-        q_update_batch(q, base, action, reward + supplementary, idx * n_states + s2, terminated, st["alpha"], st["gamma"])
+        obs2 = obs2.astype(np.float64)
+        s2 = state_index(obs2)
+        q_update_batch(q, base, action, reward + supplementary, idx * n_states + s2, terminated, st["alpha"], st["gamma"],
+                       q_rows[idx, action])
         st["ep_step"] += 1
         st["ep_reward"] += reward
         done = terminated | truncated | (st["ep_step"] >= st["max_steps"])
@@ -191,15 +219,16 @@ def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
             inter_out[rows, eps] = st["ep_inter"][finished]
             episode[finished] += 1
             active &= episode < st["episodes"]
+            n_active = int(active.sum())
             st["ep_step"][done] = 0
             st["ep_reward"][done] = 0.0
             st["ep_inter"][done] = 0
-            obs2 = env.reset_done(obs2, done)
-            s2 = disc.index(obs2)
+            obs2 = env.reset_done(obs2, done).astype(np.float64)
+            s2 = state_index(obs2)
         obs, s = obs2, s2
-        if not active.any():
+        if n_active == 0:
             break
-        if (~active).sum() >= _COMPACT_AT * len(active):
+        if len(active) - n_active >= _COMPACT_AT * len(active):
             keep = active
             state = {k: v[keep] for k, v in st.items()}
             obs, s, active = obs[keep], s[keep], active[keep]

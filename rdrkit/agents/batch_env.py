@@ -106,8 +106,9 @@ class MountainCarBatch:
             (math.cos(3 * x) for x in self.position), float, self.position.size
         )
         velocity = self.velocity + ((actions - 1) * p.force + cos * (-p.gravity))
-        velocity = np.clip(velocity, -p.max_speed, p.max_speed)
-        position = np.clip(self.position + velocity, p.min_position, p.max_position)
+        # np.clip's result, without its per-call overhead
+        velocity = np.minimum(np.maximum(velocity, -p.max_speed), p.max_speed)
+        position = np.minimum(np.maximum(self.position + velocity, p.min_position), p.max_position)
         velocity[(position == p.min_position) & (velocity < 0)] = 0.0
         self.position, self.velocity = position, velocity
         self.steps += 1

@@ -41,7 +41,9 @@ def epsilon_greedy_batch(q_rows: np.ndarray, u: np.ndarray, epsilon: np.ndarray 
     random_action = np.minimum((u[:, 1] * n).astype(np.int64), n - 1)
     best = row_max(q_rows)
     tied = [q_rows[:, j] == best for j in range(n)]
-    count = np.sum(tied, axis=0)
+    count = tied[0].astype(np.int64)
+    for t in tied[1:]:
+        count += t
     k = np.minimum((u[:, 2] * count).astype(np.int64), count - 1)  # take the k-th tied action
     greedy = np.zeros(len(k), dtype=np.int64)
     seen = np.zeros(len(k), dtype=np.int64)
@@ -68,15 +70,18 @@ def q_update_batch(
     terminated: np.ndarray,
     alpha: np.ndarray | float,
     gamma: np.ndarray | float,
+    current: np.ndarray | None = None,
 ) -> None:
     """``q_update`` for every run at once.
 
     ``q`` is every run's table stacked as rows (runs * states, actions): run ``i``'s state
     ``s`` is row ``i * states + s``; ``rows``/``rows2`` are the rows of each run's state
-    before and after its step. ``alpha``/``gamma`` may differ per run.
+    before and after its step. ``alpha``/``gamma`` may differ per run. ``current`` is
+    ``q[rows, a]`` when the caller has it already (saves a gather from a large table).
     """
     target = np.where(terminated, reward, reward + gamma * row_max(q[rows2]))
     flat = q.reshape(-1)
     i = rows * q.shape[1] + a
-    current = flat[i]
+    if current is None:
+        current = flat[i]
     flat[i] = current + alpha * (target - current)

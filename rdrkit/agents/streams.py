@@ -51,12 +51,10 @@ class UniformBlocks:
     which is what each run's reference loop would have drawn on that step.
     """
 
-    def __init__(self, generators: Sequence[np.random.Generator], width: int, block: int = 512) -> None:
+    def __init__(self, generators: Sequence[np.random.Generator], width: int, block: int = 256) -> None:
         self._generators = list(generators)
-        self._width = width
-        self._block = block
-        self._buffer = np.empty((len(self._generators), 0, width))
-        self._row = 0
+        self._buffer = np.empty((len(self._generators), block, width))
+        self._row = block
 
     def compact(self, keep: np.ndarray) -> None:
         """Keep only the runs in ``keep`` (their unread rows stay where they were)."""
@@ -65,7 +63,8 @@ class UniformBlocks:
 
     def next(self) -> np.ndarray:
         if self._row == self._buffer.shape[1]:
-            self._buffer = np.stack([g.random((self._block, self._width)) for g in self._generators])
+            for g, rows in zip(self._generators, self._buffer):
+                g.random(out=rows)
             self._row = 0
         row = self._buffer[:, self._row, :]
         self._row += 1

@@ -12,11 +12,11 @@ handful of nodes, so the tables are tiny.
 from __future__ import annotations
 
 import operator
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Collection, Sequence
 
 import numpy as np
 
-from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Not, Number, Or, Truth
+from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Not, Number, Or, Truth, features_read
 from rdrkit.envs.schemas import EnvSchema
 from rdrkit.errors import MissingFeatureError, RdrValueError
 from rdrkit.kb import KnowledgeBase
@@ -47,22 +47,20 @@ def feature_columns(schema: EnvSchema, obs: np.ndarray) -> Columns:
     }
 
 
-def _column(cols: Columns, name: str) -> np.ndarray:
-    try:
-        return cols[name]
-    except KeyError:
-        raise MissingFeatureError(name, tuple(cols)) from None
-
-
 Compiled = Callable[[Columns], "np.ndarray | np.bool_"]
 
 
-def compile_condition(condition: Condition) -> Compiled:
+def compile_condition(condition: Condition, features: Collection[str] | None = None) -> Compiled:
     """A function of the columns that evaluates ``condition`` (a constant gives a NumPy scalar).
 
     Done once per condition, so a step pays for NumPy operations only, not for dispatching on
-    the condition's structure.
+    the condition's structure. With ``features``, a feature the columns will not have is an
+    error now rather than a KeyError mid-run.
     """
+    if features is not None:
+        for name in features_read(condition):
+            if name not in features:
+                raise MissingFeatureError(name, tuple(features))
     c = condition
     while isinstance(c, Group):
         c = c.inner
@@ -74,15 +72,15 @@ def compile_condition(condition: Condition) -> Compiled:
             return lambda cols: value
         if isinstance(left, Feature) and isinstance(right, Number):
             name, number = left.name, right.value
-            return lambda cols: op(_column(cols, name), number)
+            return lambda cols: op(cols[name], number)
         if isinstance(left, Number) and isinstance(right, Feature):
             name, number = right.name, left.value
-            return lambda cols: op(number, _column(cols, name))
+            return lambda cols: op(number, cols[name])
         lname, rname = left.name, right.name  # type: ignore[union-attr]
-        return lambda cols: op(_column(cols, lname), _column(cols, rname))
+        return lambda cols: op(cols[lname], cols[rname])
     if isinstance(c, FeatureTest):
         name = c.name
-        return lambda cols: _column(cols, name).astype(bool)
+        return lambda cols: cols[name] != 0  # bool(value), for Boolean and number columns alike
     if isinstance(c, Truth):
         value = np.bool_(c.value)
         return lambda cols: value
@@ -111,7 +109,8 @@ def evaluate_batch(condition: Condition, cols: Columns, n: int) -> np.ndarray:
 class ConditionSet:
     """Distinct conditions, evaluated together into one pattern (bit ``j``: condition ``j`` held)."""
 
-    def __init__(self, conditions: Sequence[Condition]) -> None:
+    def __init__(self, conditions: Sequence[Condition], features: Collection[str] | None = None) -> None:
+        self.features = features
         self.conditions: list[Condition] = []
         self.index: dict[Condition, int] = {}
         self._compiled: list[Compiled] = []
@@ -124,13 +123,13 @@ class ConditionSet:
                 raise RdrValueError(f"the batch engine handles trees of at most {MAX_CONDITIONS} distinct rules")
             self.index[condition] = len(self.conditions)
             self.conditions.append(condition)
-            self._compiled.append(compile_condition(condition))
+            self._compiled.append(compile_condition(condition, self.features))
         return self.index[condition]
 
     def patterns(self, cols: Columns, n: int) -> np.ndarray:
         out = np.zeros(n, dtype=np.int64)
         for j, compiled in enumerate(self._compiled):
-            out |= compiled(cols).astype(np.int64) << j
+            out |= np.left_shift(compiled(cols), j, dtype=np.int64)
         return out
 
 
