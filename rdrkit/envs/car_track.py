@@ -186,10 +186,7 @@ class Track:
 
     def clearance(self, x: float, y: float, limit: float) -> float:
         """Distance from ``(x, y)`` to the nearest obstacle, or ``limit`` if none is nearer."""
-        hit = self.space.point_query_nearest((x, y), limit, self._filter)
-        if hit is None:
-            return limit
-        return max(hit.distance, 0.0)
+        return max(self._nearest((x, y), limit), 0.0)
 
     def free_distance(self, x: float, y: float, angle: float, limit: float) -> float:
         """How far a ray from ``(x, y)`` along ``angle`` goes before an obstacle (at most ``limit``)."""

@@ -8,7 +8,7 @@ from gymnasium.utils.env_checker import check_env
 import rdrkit  # noqa: F401  (registers the environments)
 from rdrkit.envs import ENV_IDS, register_envs, schema_for
 
-REGISTERED = list(ENV_IDS)
+REGISTERED = sorted(k for k in gym.registry if k.startswith("rdrkit/"))
 
 
 def test_register_envs_is_idempotent():
@@ -16,7 +16,7 @@ def test_register_envs_is_idempotent():
     register_envs()
     register_envs()
     after = {k: v for k, v in gym.registry.items() if k.startswith("rdrkit/")}
-    assert after == before and set(REGISTERED) <= set(after)
+    assert after == before and set(REGISTERED) == set(ENV_IDS)
 
 
 @pytest.mark.parametrize("env_id", REGISTERED)
