@@ -84,6 +84,9 @@ def _abbreviation(name: str) -> str:
 def render_ansi(env: SelfDrivingCarEnv, width: int = 60, height: int = 20) -> str:
     """A ``width`` x ``height`` text map: walls ``█``, the car as an arrow, sensors ``·``/``●``.
 
+    A cell is a wall when a quarter of it is covered; a clear sensor is drawn only on a free
+    cell, a lit one always.
+
     The last line is a status line: velocity, heading and the names of lit sensors.
     """
     cols, rows = max(width, 10), max(height, 4) - 1
@@ -99,8 +102,8 @@ def render_ansi(env: SelfDrivingCarEnv, width: int = 60, height: int = 20) -> st
     marks = sorted(zip(env.track.sensors, env.lit), key=lambda pair: pair[1])  # lit drawn last
     for sensor, lit in marks:
         at = cell(env.x + sensor.forward * c - sensor.left * s, env.y + sensor.forward * s + sensor.left * c)
-        if at is not None:
-            grid[at[0]][at[1]] = "●" if lit else "·"
+        if at is not None and (lit or grid[at[0]][at[1]] == " "):
+            grid[at[0]][at[1]] = "●" if lit else "·"  # a clear sensor never hides a wall
     at = cell(env.x, env.y)
     if at is not None:
         octant = int(((math.degrees(env.angle) + 22.5) % 360) // 45)
