@@ -81,7 +81,7 @@ class MountainCarEnv(_GymMountainCarEnv):
             return self.render_ansi()
         return super().render()
 
-    def render_ansi(self, width: int = 60, height: int = 12) -> str:
+    def render_ansi(self, width: int = 60, height: int = 20) -> str:
         """The valley as text: the track, the flag at the goal and the car (``@``)."""
         width, height = max(width, 12), max(height, 4)
         rows = [[" "] * width for _ in range(height)]
