@@ -35,6 +35,8 @@ def add_lint_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fail-level", choices=("info", "warning", "error"),
                         help="lowest severity that makes the exit code 1 (default: info, any finding)")
     parser.add_argument("--no-config", action="store_true", help="ignore [tool.rdrkit.lint] in pyproject.toml")
+    parser.add_argument("--fix", action="store_true", help="apply the safe fixes to the files, then report what is left")
+    parser.add_argument("--unsafe-fixes", action="store_true", help="with --fix: also apply guesses (did-you-mean names)")
     parser.add_argument("--stdin-filename", metavar="NAME", help="the name to report for standard input")
     parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
                         help="colour the text output (default: on a terminal, unless NO_COLOR is set)")
@@ -87,6 +89,8 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
                 result = lint_text(text, name, env_id=env_id, config=config, error=found)
             else:
                 text, result = lint_file(path, env_id=env_id, config=config)
+                if getattr(args, "fix", False) and any(f.fix is not None for f in result):
+                    text, result = _fix(path, text, result, env_id, config, args.unsafe_fixes)
         except OSError as exc:
             print(f"rdrkit: cannot read {name}: {exc.strerror or exc}", file=sys.stderr)
             errors += 1
@@ -95,6 +99,21 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
         sources[name] = text.splitlines()
         configs[name] = config
     return findings, sources, configs, errors
+
+
+def _fix(path: str, text: str, result, env_id, config, unsafe: bool):
+    """Apply the fixes to ``path`` (atomically, only when something changed): (text, findings)."""
+    if any(f.code == "RDR001" for f in result):
+        return text, result  # never rewrite a file that does not parse
+    from rdrkit.fileio import write_atomic
+    from rdrkit.lint.fixes import fix_text
+    from rdrkit.lint.runner import lint_text
+
+    new, applied, remaining = fix_text(text, lambda t: lint_text(t, path, env_id=env_id, config=config), unsafe=unsafe)
+    if applied and new != text:
+        write_atomic(path, new)
+        print(f"rdrkit: {path}: applied {applied} fix{'es' if applied != 1 else ''}", file=sys.stderr)
+    return new, remaining
 
 
 def _color(args: argparse.Namespace) -> bool:

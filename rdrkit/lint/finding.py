@@ -45,21 +45,27 @@ class Edit:
 
 @dataclass(frozen=True)
 class Fix:
-    """A suggested repair: what it does, and the text edits that do it (none: advice only)."""
+    """A suggested repair: what it does, and the text edits that do it (none: advice only).
+
+    ``safe`` fixes keep the meaning the author evidently intended (``rdrkit lint --fix``
+    applies them); unsafe ones are guesses, such as a did-you-mean name (``--unsafe-fixes``).
+    """
 
     description: str
     edits: tuple[Edit, ...] = ()
+    safe: bool = True
 
     @classmethod
-    def replacing(cls, span: Span | None, text: str, description: str | None = None) -> Fix | None:
+    def replacing(cls, span: Span | None, text: str, description: str | None = None,
+                  safe: bool = True) -> Fix | None:
         """The fix that puts ``text`` where ``span`` is (None when the syntax has no span)."""
         if span is None:
             return None
         edit = Edit(span.line, span.column, span.end_line, span.end_column, text)
-        return cls(description or f"replace with '{text}'", (edit,))
+        return cls(description or f"replace with '{text}'", (edit,), safe)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"description": self.description, "edits": [e.to_dict() for e in self.edits]}
+        return {"description": self.description, "safe": self.safe, "edits": [e.to_dict() for e in self.edits]}
 
 
 @dataclass(frozen=True)

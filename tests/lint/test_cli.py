@@ -230,3 +230,24 @@ def test_real_process_exit_codes_and_no_traceback(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "rdrkit", "lint", str(tmp_path / "missing.rdr")],
                           capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr and "cannot read" in proc.stderr
+
+
+def test_fix_applies_safe_fixes_only(capsys, tmp_path):
+    p = tmp_path / "kb.rdr"
+    p.write_text("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n\tIF velocty > 0 : GO RIGHT\n"
+                 "\t\tIF position < 0 : GO RIGHT\n")
+    code, out, err = run(capsys, "lint", str(p), "--fix", "--format", "json")
+    assert "applied 3 fixes" in err  # two tab lines, then (next round) the redundant exception
+    assert p.read_text() == ("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocty > 0 : GO RIGHT\n")
+    assert code == 1 and [f["code"] for f in json.loads(out)] == ["RDR201"]  # a guess: not applied
+    code, out, err = run(capsys, "lint", str(p), "--fix", "--unsafe-fixes")
+    assert code == 0 and "velocity > 0" in p.read_text()
+
+
+def test_fix_leaves_clean_and_broken_files_alone(capsys, tmp_path):
+    clean, broken = tmp_path / "clean.rdr", tmp_path / "broken.rdr"
+    clean.write_text("IF 1==1 : EXPLORE\n")
+    broken.write_text("\tIF 1==1 EXPLORE :\n")
+    before = clean.stat().st_mtime_ns
+    assert run(capsys, "lint", str(clean), str(broken), "--fix")[0] == 1
+    assert clean.stat().st_mtime_ns == before and broken.read_text() == "\tIF 1==1 EXPLORE :\n"

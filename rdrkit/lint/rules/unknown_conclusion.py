@@ -46,7 +46,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             continue
         hint = did_you_mean(node.conclusion, names)
         span = node.conclusion_span or node.span
-        fix = Fix.replacing(node.conclusion_span, hint) if hint else None
+        fix = Fix.replacing(node.conclusion_span, hint, safe=False) if hint else None
         yield Finding.at(
             RULE, ctx.file, span,
             f"unknown conclusion '{node.conclusion}'" + (f"; did you mean '{hint}'?" if hint else ""),
