@@ -10,7 +10,7 @@ import numpy as np
 from gymnasium import spaces
 
 from rdrkit.envs.car_track import DEFAULT_OBSTACLES, DEFAULT_SENSORS, DEFAULT_SIZE, Rect, Sensor, Track
-from rdrkit.envs.schemas import CAR_VELOCITIES, SELF_DRIVING_CAR_ID, EnvSchema, schema_for
+from rdrkit.envs.schemas import CAR_VELOCITIES, SELF_DRIVING_CAR_ID, SENSOR_NAMES, EnvSchema, schema_for
 from rdrkit.errors import RdrValueError
 
 __all__ = ["SelfDrivingCarEnv", "ACCELERATE", "DECELERATE", "TURN_LEFT", "TURN_RIGHT", "DO_NOTHING"]
@@ -124,6 +124,9 @@ class SelfDrivingCarEnv(gym.Env):
         n_headings = 360.0 / turn_degrees
         if n_headings != int(n_headings):
             raise RdrValueError(f"turn_degrees must divide 360, got {turn_degrees}")
+        if tuple(s.name for s in sensors) != SENSOR_NAMES:
+            # the schema, the discretiser and the rules name these eight, in this order
+            raise RdrValueError(f"sensors must be named {', '.join(SENSOR_NAMES)} in that order")
         if start_velocity is not None and start_velocity not in CAR_VELOCITIES:
             raise RdrValueError(f"start_velocity must be one of {CAR_VELOCITIES} or None")
         self.render_mode = render_mode

@@ -9,7 +9,7 @@ from gymnasium.utils.env_checker import check_env
 
 import rdrkit  # noqa: F401  (registers the environments)
 from rdrkit.envs import SelfDrivingCarEnv
-from rdrkit.envs.car_track import DEFAULT_SENSORS, Rect, Track
+from rdrkit.envs.car_track import DEFAULT_SENSORS, Rect, Sensor, Track
 from rdrkit.envs.policies import avoid_obstacles
 from rdrkit.envs.self_driving_car import ACCELERATE, DECELERATE, DO_NOTHING, TURN_LEFT, TURN_RIGHT
 
@@ -208,12 +208,20 @@ def test_rejects_bad_arguments():
         SelfDrivingCarEnv(start_velocity=1.2)
     with pytest.raises(ValueError, match="render_mode"):
         SelfDrivingCarEnv(render_mode="human")
+    with pytest.raises(ValueError, match="sensors must be named front, front-close"):
+        SelfDrivingCarEnv(sensors=DEFAULT_SENSORS[::-1])
 
 
 def test_layout_is_data():
     names = [s.name for s in DEFAULT_SENSORS]
     assert names == list(SelfDrivingCarEnv.schema.feature_names[:8])
-    env = SelfDrivingCarEnv(obstacles=(Rect(-10, -10, 90, 1), Rect(-10, 49, 90, 60),
-                                       Rect(-10, -10, 1, 60), Rect(79, -10, 90, 60)))
-    obs, _ = env.reset(seed=0)
-    assert env.track.clearance(env.x, env.y, 3.0) == 3.0
+    walls = (Rect(-10, -10, 90, 1), Rect(-10, 49, 90, 60), Rect(-10, -10, 1, 60), Rect(79, -10, 90, 60))
+    wide = tuple(Sensor(s.name, s.forward, 2 * s.left, s.radius) for s in DEFAULT_SENSORS)
+    readings = []
+    for sensors in (DEFAULT_SENSORS, wide):
+        env = SelfDrivingCarEnv(obstacles=walls, sensors=sensors)
+        env.reset(seed=0)
+        _place(env, 40.0 - 0.3, 3.2, 0)  # 2.2 m above the bottom wall's face, facing +x
+        obs, *_ = env.step(DO_NOTHING)
+        readings.append(obs[7])  # "right": 1.25 m out by default, 2.5 m in the wide layout
+    assert readings == [0.0, 1.0]
