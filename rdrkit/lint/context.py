@@ -56,7 +56,7 @@ def schema_of(kb: KnowledgeBase, env_id: str | None = None) -> LintSchema:
             {f.name: f for f in env.features},
             {c.name: c for c in env.conclusions},
             env.no_advice,
-            f"environment {env.env_id}",
+            f"the live {env.env_id}",
             env.env_id,
         )
     features = {f.name: f for f in header.features} or None
@@ -64,7 +64,7 @@ def schema_of(kb: KnowledgeBase, env_id: str | None = None) -> LintSchema:
     named = _env_schema(header.env)
     origin = "the header"
     if named is not None and features is None:
-        features, origin = {f.name: f for f in named.features}, f"environment {named.env_id} (named in the header)"
+        features, origin = {f.name: f for f in named.features}, f"{named.env_id} (@env)"
     if named is not None and conclusions is None:
         conclusions = {c.name: c for c in named.conclusions}
     return LintSchema(features, conclusions, header.no_advice_conclusion, origin, header.env)

@@ -48,7 +48,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             yield Finding.at(
                 RULE, ctx.file, c.span or node.span,
                 f"`{ctx.source_of(c)}` is always {'true' if truth else 'false'}: "
-                f"{name} lies in {rg.describe(region)} ({kind} from {ctx.schema.origin})",
+                f"{name} lies in {rg.describe(region)}, the {kind} of {ctx.schema.origin}",
                 help="check the bound's sign, decimal point and unit" + (
                     "; the comparison can be dropped" if truth else "; as written the rule can never fire"),
             )

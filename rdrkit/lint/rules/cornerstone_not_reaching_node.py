@@ -34,7 +34,6 @@ from collections.abc import Iterator
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Finding
 from rdrkit.lint.rule import Rule, Sample
-from rdrkit.lint.show import show_case
 
 __all__ = ["RULE"]
 
@@ -53,8 +52,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         yield Finding.at(
             RULE, ctx.file, ctx.cornerstone_span(node), message,
             witness=node.cornerstone,
-            help=f"the cornerstone is {show_case(node.cornerstone)}; restore the rule it was added for, "
-            "or record the case the rule now stands for",
+            help="restore the rule the cornerstone was added for, or record the case the rule now stands for",
         )
 
 

@@ -59,7 +59,7 @@ def _problems(ctx: LintContext, path: str, case) -> Iterator[str]:
         elif spec.type == "number" and isinstance(value, bool):
             yield f"'{name}' is a number, but the cornerstone gives it {show_value(value)}"
         elif spec.type == "number" and not rg.contains(region_of_spec(spec), float(value)):
-            yield f"{name}={show_value(value)} is outside {rg.describe(region_of_spec(spec))} ({ctx.schema.origin})"
+            yield f"{name}={show_value(value)} is outside {rg.describe(region_of_spec(spec))}, the range of {ctx.schema.origin}"
     missing = [n for n in declared if n not in case]
     if missing:
         yield "it has no value for " + ", ".join(f"'{n}'" for n in missing)

@@ -57,20 +57,19 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         expected = spec.type if spec is not None else first_use.setdefault(name, kind)
         if kind == expected:
             continue
-        where = f"declared a {spec.type} by {ctx.schema.origin}" if spec else "used as a " + (
-            "Boolean" if expected == "bool" else "number") + " earlier in this file"
+        where = f"in {ctx.schema.origin}" if spec else "by its first use in this file"
         if kind == "number":
             better = _boolean_form(syntax, name)
             fix = Fix.replacing(syntax.span, better, f"write it as `{better}`")
             yield Finding.at(
                 RULE, ctx.file, syntax.span,
-                f"'{name}' is Boolean ({where}) but is compared with a number",
+                f"'{name}' is compared with a number, but it is Boolean {where}",
                 fix=fix, help=f"test a Boolean bare or negated: `{better}`",
             )
         else:
             yield Finding.at(
                 RULE, ctx.file, syntax.span,
-                f"'{name}' is a number ({where}) but is tested as a Boolean",
+                f"'{name}' is tested as a Boolean, but it is a number {where}",
                 help=f"a bare name tests a Boolean; compare the number instead, e.g. `{name} > 0`",
             )
 
