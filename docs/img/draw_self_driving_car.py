@@ -21,15 +21,16 @@ OUT = Path(__file__).with_name("self_driving_car.png")
 def main() -> None:
     env = SelfDrivingCarEnv(render_mode="rgb_array")
     env.reset(seed=0)
-    env.x, env.y, env.heading, env.velocity = 14.0, 46.5, 0, 2.0
+    env.x, env.y, env.heading, env.velocity = 14.0, 47.2, 0, 2.0  # left-front lit (red)
     env.step(4)
     fig, (ax_map, ax_car) = plt.subplots(1, 2, figsize=(13, 5), gridspec_kw={"width_ratios": [1.7, 1]})
     width, height = env.size
     ax_map.imshow(env.render(), extent=(0, width, 0, height))
     ax_map.set_title("rdrkit/SelfDrivingCar-v0: the map (metres)")
-    for x, y, text in [(14, 38, "open area"), (14, 12, "open area"), (51, 46.5, "top corridor (5 m)"),
-                       (76.5, 25, "right\ncorridor"), (51, 3.5, "bottom corridor (5 m)")]:
-        ax_map.text(x, y, text, color="orange", ha="center", va="center", fontsize=9)
+    labels = [(14, 38, "open area", 0), (14, 12, "open area", 0), (51, 46.5, "top corridor (5 m)", 0),
+              (76.5, 25, "right corridor (5 m)", 90), (51, 3.5, "bottom corridor (5 m)", 0)]
+    for x, y, text, rotation in labels:
+        ax_map.text(x, y, text, color="orange", ha="center", va="center", fontsize=9, rotation=rotation)
     ax_car.set_title("sensors in the car's frame (forward, left) m")
     length, breadth = env.track.car_size
     ax_car.add_patch(Rectangle((-length / 2, -breadth / 2), length, breadth, color="#285ae6"))
