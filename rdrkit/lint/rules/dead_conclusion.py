@@ -6,8 +6,10 @@ none of its exceptions (its TRUE child and that child's FALSE alternatives) does
 such case exists, the rule's own conclusion can never be the classification.
 
 A rule concluding the no-advice conclusion (`EXPLORE` unless the header says otherwise) is
-not reported: that its exceptions cover every case only means the knowledge base always
-gives advice there, as the paper's `IF 1==1 : EXPLORE` roots intend.
+reported only when its first exception alone always fires: that several exceptions together
+cover every case only means the knowledge base always gives advice there, which is what the
+paper's MC-FULL root (`IF 1==1 : EXPLORE` refined by `velocity > 0` or else `velocity <= 0`)
+intends.
 
 ## Why is this bad?
 The conclusion reads as advice the agent will get, but it never is; usually an exception is
@@ -44,9 +46,11 @@ def check(ctx: LintContext) -> Iterator[Finding]:
     analysis = ctx.analysis
     for f in analysis.facts:
         node = f.node
-        if node.true is None or node.conclusion == ctx.schema.no_advice or not f.fires.satisfiable:
+        if node.true is None or not f.fires.satisfiable:
             continue
         chain = exception_chain(node)
+        if node.conclusion == ctx.schema.no_advice:
+            chain = chain[:1]  # only an always-true first exception (see the docstring)
         last = analysis.by_path[f.path + "T" + "F" * (len(chain) - 1)]
         if last.falls.satisfiable:
             continue
@@ -81,5 +85,7 @@ RULE = Rule(
             note="MC-FULL: the no-advice root is always refined, which is the point",
         ),
         Sample("IF 1==1 : EXPLORE\n  IF position < -0.5 : GO RIGHT\n    IF 1==1 : GO LEFT\n", (2,)),
+        Sample("IF 1==1 : EXPLORE\n  IF velocity > -1 OR velocity <= -1 : GO LEFT\n", (1,),
+               note="a no-advice rule whose first exception always fires"),
     ),
 )
