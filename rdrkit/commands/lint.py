@@ -74,7 +74,10 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
     from rdrkit.lint.runner import lint_file, lint_text
 
     findings, sources, configs, errors = [], {}, {}, 0
-    for path in expand(args.files):
+    paths = expand(args.files)
+    if not paths:
+        print("rdrkit: warning: no .rdr files found in " + ", ".join(args.files), file=sys.stderr)
+    for path in paths:
         name = (args.stdin_filename or "<stdin>") if path == "-" else path
         config = _config(args, name if path == "-" else path)
         try:
@@ -135,7 +138,7 @@ def report(args: argparse.Namespace, findings, sources, configs, errors: int) ->
         sys.stdout.write(render_sarif(findings, _version()))
     elif args.format == "github":
         sys.stdout.write(output.render_github(findings))
-    elif findings or not errors:
+    elif findings or (sources and not errors):
         sys.stdout.write(output.render_text(findings, sources, color=_color(args), n_files=len(sources)))
     if errors:
         return 2

@@ -2,7 +2,7 @@
 
 Every comparison in the language tests one feature against a constant, so a condition is a
 Boolean combination of *atoms* "feature lies in region" (``rdrkit.lint.regions``). A
-condition is compiled to negation normal form, atoms on the same feature inside one AND/OR
+condition is compiled to negation normal form (``rdrkit.lint.formulas``), atoms on the same feature inside one AND/OR
 are merged into one region (so one-feature conditions never branch), and satisfiability is
 decided by a complete DPLL-style search over the remaining ORs, narrowing a *box* (one
 region per feature). Boolean features are the region ``{0, 1}`` and a bare test ``f`` is
