@@ -113,6 +113,10 @@ class Track:
         self._bind_fast_queries()
         self._bounds = np.array([(r.x0, r.y0, r.x1, r.y1) for r in obstacles], dtype=np.float64)
 
+    def __reduce__(self) -> tuple:
+        # rebuilt from its data: the bound Chipmunk queries cannot be pickled or shared
+        return (Track, (self.obstacles, self.sensors, self.car_size))
+
     def place(self, x: float, y: float, angle: float) -> None:
         """Put the car at ``(x, y)`` facing ``angle`` radians (0: along +x, counter-clockwise)."""
         self.body.position = (x, y)

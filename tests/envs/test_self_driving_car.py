@@ -225,3 +225,17 @@ def test_layout_is_data():
         obs, *_ = env.step(DO_NOTHING)
         readings.append(obs[7])  # "right": 1.25 m out by default, 2.5 m in the wide layout
     assert readings == [0.0, 1.0]
+
+
+@pytest.mark.parametrize("clone", ["pickle", "deepcopy"])
+def test_env_can_be_pickled_and_copied(clone):
+    import copy
+    import pickle
+
+    env = SelfDrivingCarEnv()
+    env.reset(seed=4)
+    twin = pickle.loads(pickle.dumps(env)) if clone == "pickle" else copy.deepcopy(env)
+    assert twin.track.space is not env.track.space
+    for action in [0, 0, 2, 2, 4, 3, 1] * 10:
+        (o1, *rest1), (o2, *rest2) = env.step(action)[:4], twin.step(action)[:4]
+        assert o1.tobytes() == o2.tobytes() and rest1 == rest2
