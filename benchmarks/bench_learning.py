@@ -73,9 +73,9 @@ def paper_mc_jobs(runs: int, episodes: int) -> list:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=50, help="runs per experiment (default 50: one core's half)")
-    parser.add_argument("--episodes", type=int, default=3, help="episodes per run (default 3)")
+    parser.add_argument("--episodes", type=int, default=10, help="episodes per run (default 10)")
     parser.add_argument("--naive-steps", type=int, default=30_000)
-    parser.add_argument("--repeat", type=int, default=3, help="best of this many timings (default 3)")
+    parser.add_argument("--repeat", type=int, default=2, help="best of this many timings (default 2)")
     parser.add_argument("--no-rules", action="store_true", help="leave out the rule-based users (no parser needed)")
     args = parser.parse_args()
     from rdrkit.agents.batch import run_batches

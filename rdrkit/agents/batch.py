@@ -86,22 +86,22 @@ def _per_run(jobs: Sequence[Job]) -> dict[str, np.ndarray]:
 
 
 class _StateIndex:
-    """``Discretiser.index`` for a batch, with its constants held as floats.
+    """``Discretiser.index`` for a batch, with its constants held as arrays.
 
-    The same float64 operations as ``Discretiser.index`` (subtract, divide, floor, clip,
-    mixed radix), column by column, without rebuilding the constant arrays on every call.
+    The same float64 operations as ``Discretiser.index`` (subtract, divide, floor, clip), then
+    the mixed-radix sum as one integer product with the place values (exact in int64).
     """
 
     def __init__(self, disc: Discretiser) -> None:
-        self.columns = list(zip(disc.lows, disc.widths, disc.radices))
+        self.lows, self.widths = np.array(disc.lows), np.array(disc.widths)
+        self.top = np.array(disc.radices) - 1
+        places = np.cumprod((disc.radices[1:] + (1,))[::-1])[::-1]
+        self.places = places.astype(np.int64)
 
     def __call__(self, values: np.ndarray) -> np.ndarray:
         """State indices of float64 observations (one row per run)."""
-        index = np.zeros(values.shape[0], dtype=np.int64)
-        for k, (low, width, radix) in enumerate(self.columns):
-            bins = np.minimum(np.maximum(np.floor((values[:, k] - low) / width), 0), radix - 1)
-            index = index * radix + bins.astype(np.int64)
-        return index
+        bins = np.minimum(np.maximum(np.floor((values - self.lows) / self.widths), 0), self.top)
+        return bins.astype(np.int64) @ self.places
 
 
 def _run_env(jobs: Sequence[Job]) -> list[RunResults]:

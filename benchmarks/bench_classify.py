@@ -1,0 +1,155 @@
+"""How fast classification is: compiled single cases against hand-written if/else for the
+same trees, and NumPy batches against the engine, all measured in the same run.
+
+    python benchmarks/bench_classify.py [--quick]
+
+Targets (issue 2): single-case classification within 2x of a hand-written ``if``/``else``
+function for the same tree; batch classification >= 5M cases/s for a depth-15 tree.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+import numpy as np  # noqa: E402
+
+from make_big_kb import build  # noqa: E402
+from rdrkit.compiled import BatchClassifier, compile_kb  # noqa: E402
+from rdrkit.engine import classify  # noqa: E402
+from rdrkit.syntax import bundled_kb  # noqa: E402
+
+
+# Hand-written equivalents of the paper's trees, testing what the tree tests, in its order.
+def mc_full_by_hand(case):
+    if case["velocity"] > 0:
+        return "GO RIGHT"
+    if case["velocity"] <= 0:
+        return "GO LEFT"
+    return "EXPLORE"
+
+
+def mc_half_by_hand(case):
+    if case["position"] < -0.53:
+        if case["velocity"] >= 0:
+            return "GO RIGHT"
+        return "GO RIGHT"
+    if case["velocity"] < 0:
+        return "GO LEFT"
+    return "EXPLORE"
+
+
+def mc_quarter_by_hand(case):
+    if case["position"] < -0.53 and case["position"] > -0.86:
+        if case["velocity"] >= 0:
+            return "GO RIGHT"
+        return "GO RIGHT"
+    if case["velocity"] < 0:
+        return "GO LEFT"
+    return "EXPLORE"
+
+
+def sc_avoid_by_hand(case):
+    if case["right"] or case["right-front-close"]:
+        return "TURN LEFT"
+    if case["left"] or case["left-front-close"]:
+        return "TURN RIGHT"
+    return "EXPLORE"
+
+
+SC = ["front", "front-close", "left-front", "left-front-close", "right-front", "right-front-close", "left", "right"]
+
+
+def _cases(name: str, n: int, rng) -> list[dict]:
+    if name == "sc_avoid":
+        bits = rng.integers(0, 2, size=(n, 8)).astype(bool)
+        return [dict(zip(SC, map(bool, row)), velocity=2.0) for row in bits]
+    pos, vel = rng.uniform(-1.2, 0.6, n), rng.uniform(-0.07, 0.07, n)
+    return [{"position": float(p), "velocity": float(v)} for p, v in zip(pos, vel)]
+
+
+def _per_call(fn, cases, repeat: int) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for c in cases:
+            fn(c)
+        best = min(best, time.perf_counter() - start)
+    return best / len(cases)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true")
+    args = ap.parse_args(argv)
+    rng = np.random.default_rng(0)
+    n_single = 20_000 if args.quick else 100_000
+    repeat = 3 if args.quick else 7
+    print("single case (best of runs; ns per case):")
+    for name, hand in [("mc_full", mc_full_by_hand), ("mc_half", mc_half_by_hand),
+                       ("mc_quarter", mc_quarter_by_hand), ("sc_avoid", sc_avoid_by_hand)]:
+        kb = bundled_kb(name)
+        compiled = compile_kb(kb)
+        cases = _cases(name, n_single, rng)
+        assert all(compiled.conclusion(c) == hand(c) == classify(kb, c).conclusion for c in cases[:2000])
+        t_hand = _per_call(hand, cases, repeat)
+        t_comp = _per_call(compiled.conclusion, cases, repeat)
+        t_engine = _per_call(lambda c: classify(kb, c), cases[:5000], 1)
+        print(f"  {name:10s} hand-written {t_hand * 1e9:6.0f}  compiled {t_comp * 1e9:6.0f}  "
+              f"({t_comp / t_hand:.2f}x hand-written, target <= 2x)  engine.classify {t_engine * 1e9:7.0f}")
+
+    n = 1_000_000 if args.quick else 4_000_000
+    X = np.column_stack([rng.uniform(-1.2, 0.6, n), rng.uniform(-0.07, 0.07, n)])
+    print(f"batch of {n:,} cases (best of runs):")
+    for label, kb in [("depth-15, 200 rules", _sparse_depth15(rng)),
+                      ("depth-15, complete (32,767 rules)", build(2**15 - 1))]:
+        assert kb.depth() == 15
+        batch = BatchClassifier(kb, ["position", "velocity"])
+        compiled = compile_kb(kb)
+        sample = [{"position": float(p), "velocity": float(v)} for p, v in X[:20000]]
+        got = batch.classify(X[:20000])
+        want = [compiled.conclusion(c) for c in sample]
+        assert [batch.conclusions[i] if i >= 0 else None for i in got] == want
+        best = float("inf")
+        for _ in range(2 if args.quick else 3):
+            start = time.perf_counter()
+            batch.classify(X)
+            best = min(best, time.perf_counter() - start)
+        t_single = _per_call(compiled.conclusion, sample, 1)
+        rate = n / best
+        print(f"  {label:34s} {rate / 1e6:6.2f}M cases/s (target >= 5M)  "
+              f"{rate * t_single:5.1f}x the compiled single-case loop")
+    return 0
+
+
+def _sparse_depth15(rng) -> "object":
+    """A tree of 200 rules grown by add_rule-like random insertion, kept to depth 15."""
+    from rdrkit.conditions import And, Compare, Feature, Number
+    from rdrkit.kb import KnowledgeBase, Node
+
+    def rule():
+        return And((Compare(Feature("position"), str(rng.choice(["<", ">="])), Number(round(float(rng.uniform(-1.2, 0.6)), 3))),
+                    Compare(Feature("velocity"), str(rng.choice(["<", ">"])), Number(round(float(rng.uniform(-0.07, 0.07)), 4)))))
+
+    kb = KnowledgeBase(Node(Compare(Number(1), "==", Number(1)), "EXPLORE"))
+    # a spine of depth 15 first, then random leaves that keep the depth
+    path = ""
+    for i in range(14):
+        kb = kb.replace_node(path + "T", Node(rule(), ["GO LEFT", "GO RIGHT", "DO NOTHING"][i % 3]))
+        path += "T"
+    while len(kb) < 200:
+        free = [p + s for p, node in kb.nodes() for s, child in (("T", node.true), ("F", node.false))
+                if child is None and len(p) < 14]
+        spot = free[int(rng.integers(len(free)))]
+        kb = kb.replace_node(spot, Node(rule(), ["GO LEFT", "GO RIGHT", "DO NOTHING"][len(kb) % 3]))
+    return kb
+
+
+if __name__ == "__main__":
+    sys.exit(main())
