@@ -3,6 +3,8 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from gymnasium.vector import SyncVectorEnv
 
 import rdrkit  # noqa: F401  (registers the environments)
@@ -137,3 +139,22 @@ def _circle_fits(velocity: float) -> bool:
 def test_an_unobstructed_circle_exists_only_at_low_speed(velocity, fits):
     """The paper's map property: circling is safe in the open areas, but only slowly."""
     assert _circle_fits(velocity) == fits
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    actions=st.lists(st.integers(0, 4), min_size=1, max_size=400),
+    random_start=st.booleans(),
+)
+def test_one_car_batch_equals_the_pymunk_env_for_any_actions(seed, actions, random_start):
+    kwargs = {"start_velocity": None} if random_start else {}
+    env = SelfDrivingCarEnv(**kwargs)
+    batch = SelfDrivingCarBatch([seed], **kwargs)
+    assert env.reset(seed=seed)[0].tobytes() == batch.reset()[0].tobytes()
+    for a in actions:
+        obs, reward, terminated, _, _ = env.step(a)
+        b_obs, b_reward, b_terminated, _ = batch.step(np.array([a]))
+        assert (obs.tobytes(), reward, terminated) == (b_obs[0].tobytes(), b_reward[0], b_terminated[0])
+        if terminated:
+            assert env.reset()[0].tobytes() == batch.reset_done(b_obs, b_terminated)[0].tobytes()
