@@ -84,6 +84,16 @@ def _per_call(fn, cases, repeat: int) -> float:
     return best / len(cases)
 
 
+def _interleaved(fns, cases, repeat: int) -> list[float]:
+    """Best time per call of each function, the runs interleaved so a busy moment of the
+    (shared) machine does not fall on one side only."""
+    best = [float("inf")] * len(fns)
+    for _ in range(repeat):
+        for i, fn in enumerate(fns):
+            best[i] = min(best[i], _per_call(fn, cases, 1))
+    return best
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
@@ -98,8 +108,7 @@ def main(argv: list[str] | None = None) -> int:
         compiled = compile_kb(kb)
         cases = _cases(name, n_single, rng)
         assert all(compiled.conclusion(c) == hand(c) == classify(kb, c).conclusion for c in cases[:2000])
-        t_hand = _per_call(hand, cases, repeat)
-        t_comp = _per_call(compiled.conclusion, cases, repeat)
+        t_hand, t_comp = _interleaved([hand, compiled.conclusion], cases, repeat)
         t_engine = _per_call(lambda c: classify(kb, c), cases[:5000], 1)
         print(f"  {name:10s} hand-written {t_hand * 1e9:6.0f}  compiled {t_comp * 1e9:6.0f}  "
               f"({t_comp / t_hand:.2f}x hand-written, target <= 2x)  engine.classify {t_engine * 1e9:7.0f}")

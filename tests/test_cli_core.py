@@ -1,0 +1,152 @@
+"""rdrkit check / fmt / show / classify, as DESIGN.md section 3 fixes them."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from rdrkit.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+KBS = ROOT / "knowledge_bases"
+MESSY = "IF 1==1 :EXPLORE\n  IF velocity>0 GO RIGHT   # right\n    NO TRUE NODE\n    IF velocity <=0 GO LEFT\n"
+CANON = "IF 1 == 1: EXPLORE\n  IF velocity > 0: GO RIGHT  # right\n    NO TRUE NODE\n    IF velocity <= 0: GO LEFT\n"
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_check_valid_files(capsys):
+    code, out, err = run(capsys, "check", *(str(p) for p in sorted(KBS.glob("*.rdr"))))
+    assert code == 0 and err == ""
+    assert out.count(": ok (") == 5
+
+
+def test_check_invalid_file_is_located_and_exit_1(tmp_path, capsys):
+    bad = tmp_path / "bad.rdr"
+    bad.write_text("IF 1==1: A\n  IF velocity => 0: B\n")
+    good = tmp_path / "good.rdr"
+    good.write_text("IF 1==1: A\n")
+    code, out, err = run(capsys, "check", str(good), str(bad))
+    assert code == 1
+    assert f"{good}: ok" in out
+    lines = err.splitlines()
+    assert lines[0].startswith(f"{bad}:2:15: ")
+    assert lines[1] == "    IF velocity => 0: B" and lines[2].strip() == "^"
+    assert lines[3] == "hint: did you mean >=?"
+
+
+def test_check_missing_file_is_exit_2(tmp_path, capsys):
+    code, _, err = run(capsys, "check", str(tmp_path / "nope.rdr"))
+    assert code == 2 and "cannot read" in err
+
+
+def test_check_binary_file_is_a_located_error(tmp_path, capsys):
+    f = tmp_path / "bin.rdr"
+    f.write_bytes(b"IF a: A\n\x00\x01\x02")
+    code, _, err = run(capsys, "check", str(f))
+    assert code == 1 and err.startswith(f"{f}:2:1: ") and "NUL" in err
+
+
+def test_fmt_in_place_check_and_diff(tmp_path, capsys):
+    f = tmp_path / "kb.rdr"
+    f.write_text(MESSY)
+    os.chmod(f, 0o640)
+    code, _, err = run(capsys, "fmt", "--check", str(f))
+    assert code == 1 and "would reformat" in err and f.read_text() == MESSY
+    code, out, _ = run(capsys, "fmt", "--diff", str(f))
+    assert code == 1 and "-IF 1==1 :EXPLORE" in out and "+IF 1 == 1: EXPLORE" in out and f.read_text() == MESSY
+    code, _, err = run(capsys, "fmt", str(f))
+    assert code == 0 and "reformatted" in err
+    assert f.read_text() == CANON
+    assert os.stat(f).st_mode & 0o777 == 0o640  # the file keeps its mode
+    assert [p.name for p in tmp_path.iterdir()] == ["kb.rdr"]  # no temporary file left
+    code, _, err = run(capsys, "fmt", "--check", str(f))
+    assert code == 0 and err == ""
+
+
+def test_fmt_leaves_an_invalid_file_alone(tmp_path, capsys):
+    f = tmp_path / "kb.rdr"
+    f.write_text("IF a: A\n  IF b\n")
+    code, _, err = run(capsys, "fmt", str(f))
+    assert code == 1 and "no conclusion" in err
+    assert f.read_text() == "IF a: A\n  IF b\n"
+
+
+def test_fmt_stdin_to_stdout():
+    done = subprocess.run([sys.executable, "-m", "rdrkit", "fmt", "-"], input=MESSY, capture_output=True,
+                          text=True, cwd=ROOT, timeout=60)
+    assert done.returncode == 0 and done.stdout == CANON
+
+
+def test_show_draws_the_tree(capsys):
+    code, out, _ = run(capsys, "show", "--ascii", str(KBS / "mc_half.rdr"))
+    assert code == 0
+    lines = out.splitlines()
+    assert lines[0] == "MC-HALF  (rdrkit/MountainCar-v0, 4 rules, depth 3)"
+    assert lines[1].startswith("IF 1 == 1 -> EXPLORE")
+    assert lines[2].startswith("`- TRUE  IF position < -0.53 -> GO RIGHT")
+    assert lines[3].startswith("   |- TRUE  IF velocity >= 0 -> GO RIGHT")
+    assert lines[4].startswith("   `- FALSE IF velocity < 0 -> GO LEFT")
+
+
+def test_classify_text(capsys):
+    code, out, _ = run(capsys, "classify", str(KBS / "mc_half.rdr"), "--case", "position=-0.2,velocity=-0.01")
+    assert code == 0
+    assert out.splitlines()[0].startswith("conclusion: GO LEFT")
+    assert "failed" in out and "position=-0.2" in out
+
+
+def test_classify_json(capsys):
+    code, out, _ = run(capsys, "classify", str(KBS / "sc_avoid.rdr"), "--json", "--case",
+                       "left=1,right=0,right-front-close=false,left-front-close=0")
+    assert code == 0
+    data = json.loads(out)
+    assert data["conclusion"] == "TURN RIGHT" and data["advice"] == "TURN RIGHT"
+    assert data["classification_line"] == data["insertion_line"]
+    assert data["slot"] == "true"
+    assert [(s["path"], s["held"]) for s in data["trace"]] == [("", True), ("T", False), ("TF", True)]
+    assert data["trace"][1]["values"] == {"right": False, "right-front-close": False}
+    assert data["case"]["left"] is True  # 1 read as true: the header says left is bool
+
+
+def test_classify_no_advice_and_false_slot(capsys):
+    code, out, _ = run(capsys, "classify", str(KBS / "mc_half.rdr"), "--json", "--case", "position=0,velocity=0.01")
+    data = json.loads(out)
+    assert data["conclusion"] == "EXPLORE" and data["advice"] is None
+    assert data["slot"] == "false" and data["insertion_line"] == 24
+
+
+def test_classify_bad_case_is_exit_2(capsys):
+    code, _, err = run(capsys, "classify", str(KBS / "mc_half.rdr"), "--case", "positon=0,velocity=0")
+    assert code == 2 and "did you mean 'position'" in err
+    code, _, err = run(capsys, "classify", str(KBS / "mc_half.rdr"), "--case", "position=")
+    assert code == 2 and "--case:1:" in err
+
+
+def test_no_traceback_whatever_the_input(tmp_path):
+    f = tmp_path / "x.rdr"
+    f.write_bytes(b"\xff\xfe\x00garbage(((\n\t  IF")
+    for cmd in (["check"], ["fmt"], ["show"], ["classify", "--case", "a=1"]):
+        done = subprocess.run([sys.executable, "-m", "rdrkit", *cmd, str(f)], capture_output=True, text=True,
+                              cwd=ROOT, timeout=60)
+        assert done.returncode in (1, 2)
+        assert "Traceback" not in done.stderr and "internal error" not in done.stderr
+
+
+@pytest.mark.parametrize("command", ["check", "fmt --check", "show", "classify --case position=0,velocity=0"])
+def test_core_commands_import_no_heavy_modules(command):
+    code = (
+        "import sys; from rdrkit.cli import main; main(sys.argv[1:]);"
+        "print(sorted(m for m in ('numpy', 'gymnasium', 'textual') if m in sys.modules), file=sys.stderr)"
+    )
+    args = command.split()
+    done = subprocess.run([sys.executable, "-c", code, args[0], str(KBS / "mc_full.rdr"), *args[1:]],
+                          capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert done.stderr.strip().splitlines()[-1] == "[]"
