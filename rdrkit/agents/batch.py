@@ -24,7 +24,7 @@ from rdrkit.errors import RdrValueError
 from rdrkit.kb import Provenance
 
 from rdrkit.agents.batch_env import make_batch_env
-from rdrkit.agents.batch_users import BatchUsers
+from rdrkit.agents.batch_users import BatchUsers, Kinds
 from rdrkit.agents.ppr import ppr_schedule
 from rdrkit.agents.qlearning import epsilon_greedy_batch, q_update_batch
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
@@ -40,6 +40,8 @@ Job = tuple[ExperimentSpec, Sequence[int]]
 
 # Drop finished runs from the arrays once they are this fraction of the batch.
 _COMPACT_AT = 0.3
+# Runs are kept in this order, so each kind of advice works on contiguous rows.
+_RANK = {"q": 0, "npe": 1, "pe": 2, "npi": 3, "pi": 3, "pi-noppr": 3, "state": 3, "rdr": 4}
 
 
 def run_batch(spec: ExperimentSpec, runs: Sequence[int]) -> RunResults:
@@ -73,6 +75,7 @@ def _per_run(jobs: Sequence[Job]) -> dict[str, np.ndarray]:
     arrays["evaluative"] = np.isin(agent, ("npe", "pe"))
     arrays["pe"] = agent == "pe"
     arrays["persistent"] = np.isin(agent, tuple(PERSISTENT))
+    arrays["rank"] = np.array([_RANK[a] for a in agent], dtype=np.int64)
     longest = int(arrays["episodes"].max())
     table = []
     for spec, runs in jobs:
@@ -104,7 +107,36 @@ class _StateIndex:
         return bins.astype(np.int64) @ self.places
 
 
+def _kinds(rank: np.ndarray) -> Kinds:
+    """Where each kind of run sits in a batch sorted by ``_RANK``."""
+    b = np.searchsorted(rank, np.arange(1, 6))
+    return Kinds(slice(b[0], b[2]), slice(b[1], b[2]), slice(b[2], b[3]), slice(b[3], b[4]))
+
+
+def _check_pairing(spec: ExperimentSpec) -> None:
+    """The batch engine's agent/user pairs (the Trainer also lets a person advise an RDR agent)."""
+    user, agent = spec.user, spec.agent
+    if user is None:
+        return
+    kind = "rules" if user.startswith("rules:") else "informative" if user.startswith("state:") else user.split("-")[0]
+    wanted = {"npe": "evaluative", "pe": "evaluative", "rdr": "rules"}.get(agent, "informative")
+    if kind != wanted:
+        raise RdrValueError(f"{spec.name}: agent {agent!r} needs a {wanted} user, not {user!r}")
+
+
 def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
+    """The jobs of one env in one batch; runs sorted by kind so that each kind's rows are contiguous."""
+    for spec, _ in jobs:
+        _check_pairing(spec)
+    order = sorted(range(len(jobs)), key=lambda i: _RANK[jobs[i][0].agent])
+    results = _run_sorted([jobs[i] for i in order])
+    out: list[RunResults] = [results[0]] * len(jobs)
+    for position, i in enumerate(order):
+        out[i] = results[position]
+    return out
+
+
+def _run_sorted(jobs: Sequence[Job]) -> list[RunResults]:
     env_id = jobs[0][0].env
     job_runs = [tuple(int(r) for r in runs) for _, runs in jobs]
     if any(len(set(r)) != len(r) for r in job_runs):
@@ -127,7 +159,6 @@ def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
     rdr_runs = np.flatnonzero(par["rdr"])
     kbs = {int(r): initial_kb(env_id) for r in rdr_runs}
     any_rdr = bool(kbs)
-    need_patterns = any_rdr or (users is not None and users.any_rules)
     table = None
     if any_rdr:
         start = action_table(initial_kb(env_id), conditions, schema)
@@ -155,54 +186,59 @@ def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
     state.update(par)
 
     n_states, n_actions = disc.n_states, disc.n_actions
-    any_retains, any_evaluative = bool(par["retains"].any()), bool(par["evaluative"].any())
-    uses_ppr = any_retains or any_rdr or bool(par["pe"].any())
     ppr_width, n_patterns = par["ppr"].shape[1], 1 << len(conditions.conditions)
     obs = env.reset().astype(np.float64)  # exact: what the reference's Case holds
     s = state_index(obs)
     active = np.ones(n, dtype=bool)
     n_active = n
+    kinds = _kinds(par["rank"])
     while True:
         st = state
         episode, idx = st["episode"], np.arange(len(s))
         q = st["q"].reshape(-1, n_actions)  # row run * n_states + state
         base = idx * n_states + s
         u = agent_draws.next()
-        p = st["ppr"].ravel()[idx * ppr_width + episode] if uses_ppr else None
-        cols = feature_columns(schema, obs) if (users is not None or any_rdr) else None
-        patterns = conditions.patterns(cols, len(s)) if need_patterns else None
+        p = st["ppr"].ravel()[idx * ppr_width + episode]
         q_rows = q[base]
         action, _ = epsilon_greedy_batch(q_rows, u, st["epsilon"])
-        if any_retains or any_rdr:
-            advice = np.where(st["retains"], st["retained"].ravel()[base], -1) if any_retains else np.full(len(s), -1)
-            if any_rdr:
-                advice = np.where(st["rdr"], st["table"].ravel()[idx * n_patterns + patterns], advice)
-            action = np.where((advice >= 0) & (u[:, 3] < p), advice, action)
+        inf, rules, ev, pe = kinds.informative, kinds.rules, kinds.evaluative, kinds.persistent_evaluative
+        if inf.start != inf.stop:  # retained advice, reused with the PPR probability
+            advice = st["retained"].ravel()[base[inf]]
+            action[inf] = np.where((advice >= 0) & (u[inf, 3] < p[inf]), advice, action[inf])
+        cols = feature_columns(schema, obs) if users is not None else None
+        rule_patterns = None
+        if rules.start != rules.stop:  # the RDR model's advice, with the PPR probability
+            rule_patterns = conditions.patterns({k: v[rules] for k, v in cols.items()}, rules.stop - rules.start)
+            advice = st["table"][rules].ravel()[np.arange(rules.stop - rules.start) * n_patterns + rule_patterns]
+            action[rules] = np.where((advice >= 0) & (u[rules, 3] < p[rules]), advice, action[rules])
         supplementary = 0.0
         if users is not None:
-            resp = users.respond(cols, patterns, base, action, active)
+            resp = users.respond(cols, rule_patterns, base, action, active, kinds)
             given = resp.given
             st["ep_inter"] += given
-            for r in np.flatnonzero(resp.rule & st["rdr"]):
+            for r in np.flatnonzero(resp.rule):
                 name, condition, conclusion = users.rule_for(r)
                 row = int(st["row"][r])
                 prov = Provenance(by=f"sim:{name}", episode=int(episode[r]), step=int(st["ep_step"][r]))
                 kbs[row], _ = insert_rule(kbs[row], schema.case_from_observation(obs[r]), condition, conclusion, prov)
                 st["table"][r] = action_table(kbs[row], conditions, schema)
-            if any_retains:
-                keep = given & st["retains"] & (resp.action >= 0)
-                st["retained"].ravel()[base[keep]] = resp.action[keep]
-            action = np.where(given & (resp.action >= 0) & ~st["evaluative"], resp.action, action)
-            if any_evaluative:
-                supplementary = np.where(given & st["evaluative"], resp.evaluation, 0.0)
-            if "retained_eval" in st:
-                flat = base * n_actions + action
-                stored_now = given & st["pe"]
+            for rows in (inf, rules):  # a recommendation is taken on the step it is given
+                told = given[rows] & (resp.action[rows] >= 0)
+                action[rows] = np.where(told, resp.action[rows], action[rows])
+            if inf.start != inf.stop:
+                keep = given[inf] & st["retains"][inf] & (resp.action[inf] >= 0)
+                st["retained"].ravel()[base[inf][keep]] = resp.action[inf][keep]
+            if ev.start != ev.stop:
+                supplementary = np.zeros(len(s))
+                supplementary[ev] = np.where(given[ev], resp.evaluation[ev], 0.0)
+            if pe.start != pe.stop:  # retain evaluations; replay them with the PPR probability
+                flat = base[pe] * n_actions + action[pe]
+                now = given[pe]
                 signs = st["retained_eval"].ravel()
-                signs[flat[stored_now]] = np.sign(resp.evaluation[stored_now])
+                signs[flat[now]] = np.sign(resp.evaluation[pe][now])
                 stored = signs[flat]
-                replay = st["pe"] & ~given & (stored != 0) & (u[:, 3] < p)
-                supplementary = np.where(replay, stored * EVALUATION, supplementary)
+                replay = ~now & (stored != 0) & (u[pe, 3] < p[pe])
+                supplementary[pe] = np.where(replay, stored * EVALUATION, supplementary[pe])
         obs2, reward, terminated, truncated = env.step(action)
         obs2 = obs2.astype(np.float64)
         s2 = state_index(obs2)
@@ -232,6 +268,7 @@ def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
             keep = active
             state = {k: v[keep] for k, v in st.items()}
             obs, s, active = obs[keep], s[keep], active[keep]
+            kinds = _kinds(state["rank"])
             env.compact(keep)
             agent_draws.compact(keep)
             if users is not None:

@@ -24,7 +24,17 @@ from rdrkit.agents.streams import UniformBlocks
 from rdrkit.agents.users import EVALUATION, load_user_kb, rule_user_name, user_profile
 from rdrkit.agents.vectorised import Columns, ConditionSet, compile_condition, tree_table
 
-__all__ = ["BatchUsers", "Responses"]
+__all__ = ["BatchUsers", "Kinds", "Responses"]
+
+
+@dataclass(frozen=True)
+class Kinds:
+    """The contiguous rows of a batch's runs by the advice they get."""
+
+    evaluative: slice
+    persistent_evaluative: slice
+    informative: slice
+    rules: slice
 
 
 @dataclass(frozen=True)
@@ -76,7 +86,7 @@ class BatchUsers:
         self._limit_masks = np.stack([self.limit_id == j for j in range(len(self._limits))]) if self._limits else None
         self._n_actions = n_actions
         self._advised_state = np.zeros((n, n_states), dtype=bool)
-        self._advised_pair = np.zeros((n, n_states, n_actions), dtype=bool) if self.evaluative.any() else None
+        self._advised_pair = np.zeros((n, n_states, n_actions), dtype=bool)
         self._wrong = np.array([[a for a in range(n_actions) if a != o] for o in range(n_actions)])
         # rule-based users: one tree per distinct user, a pattern -> node table for each
         names = sorted({u for u in users if u is not None and u.startswith("rules:")})
@@ -105,51 +115,65 @@ class BatchUsers:
         self.any_state_based = bool(self.state_based.any())
 
     def respond(
-        self, cols: Columns, patterns: np.ndarray | None, flat_state: np.ndarray, intended: np.ndarray,
+        self,
+        cols: Columns,
+        rule_patterns: np.ndarray | None,
+        flat_state: np.ndarray,
+        intended: np.ndarray,
         active: np.ndarray,
+        kinds: Kinds,
     ) -> Responses:
-        """This step's answers; ``flat_state`` is ``run * n_states + state`` for every run."""
+        """This step's answers for every run.
+
+        ``flat_state`` is ``run * n_states + state``; ``kinds`` says which contiguous rows hold
+        evaluative, informative and rule-advised runs (the batch keeps runs sorted by kind, so
+        each kind's work touches its own rows only); ``rule_patterns`` are the condition
+        patterns of the rule-advised rows.
+        """
         n = flat_state.shape[0]
         u = self._blocks.next()
         given = np.zeros(n, dtype=bool)
         action = np.full(n, -1, dtype=np.int64)
         evaluation = np.zeros(n)
-        if self.any_state_based:
-            optimal = np.full(n, -1, dtype=np.int64)
+        for rows, evaluative in ((kinds.informative, False), (kinds.evaluative, True)):
+            if rows.start == rows.stop:
+                continue
+            here = {name: column[rows] for name, column in cols.items()}
+            m = rows.stop - rows.start
+            optimal = np.full(m, -1, dtype=np.int64)
             for test, act in self._optimal:  # reversed: the first rule that holds is written last
-                optimal = np.where(test(cols), act, optimal)
+                optimal = np.where(test(here), act, optimal)
             assert self._limit_masks is not None
-            known = np.zeros(n, dtype=bool)
-            for mask, limit, test in zip(self._limit_masks, self._limits, self._limit_tests):
-                known |= mask if limit == Truth(True) else mask & test(cols)
-            # availability is 0 for runs without a state-based user, so they never answer here
-            given = known & (u[:, 0] < self.availability) & (optimal >= 0) & active
-            seen = self._advised_state.ravel()[flat_state]
-            pair = flat_state * self._n_actions + intended
-            if self._advised_pair is not None:
-                seen = np.where(self.evaluative, self._advised_pair.ravel()[pair], seen)
-            given &= ~(self.persistent & seen)
+            known = np.zeros(m, dtype=bool)
+            for mask, limit, test in zip(self._limit_masks[:, rows], self._limits, self._limit_tests):
+                known |= mask if limit == Truth(True) else mask & test(here)
+            ask = known & (u[rows, 0] < self.availability[rows]) & (optimal >= 0) & active[rows]
+            key = flat_state[rows] * self._n_actions + intended[rows] if evaluative else flat_state[rows]
+            memory = self._advised_pair if evaluative else self._advised_state
+            assert memory is not None
+            ask &= ~(self.persistent[rows] & memory.ravel()[key])
             n_wrong = self._wrong.shape[1]
-            k = np.minimum((u[:, 2] * n_wrong).astype(np.int64), n_wrong - 1)
-            target = np.where(u[:, 1] < self.accuracy, optimal, self._wrong[np.maximum(optimal, 0), k])
-            informative = given & ~self.evaluative
-            self._advised_state.ravel()[flat_state[informative]] = True
-            action = np.where(informative, target, -1)
-            if self._advised_pair is not None:
-                judged = given & self.evaluative
-                self._advised_pair.ravel()[pair[judged]] = True
-                evaluation = np.where(judged, np.where(intended == target, EVALUATION, -EVALUATION), 0.0)
+            k = np.minimum((u[rows, 2] * n_wrong).astype(np.int64), n_wrong - 1)
+            target = np.where(u[rows, 1] < self.accuracy[rows], optimal, self._wrong[np.maximum(optimal, 0), k])
+            memory.ravel()[key[ask]] = True
+            given[rows] = ask
+            if evaluative:
+                evaluation[rows] = np.where(ask, np.where(intended[rows] == target, EVALUATION, -EVALUATION), 0.0)
+            else:
+                action[rows] = np.where(ask, target, -1)
+        rows = kinds.rules
         rule = np.zeros(n, dtype=bool)
-        if self.any_rules:
-            assert patterns is not None
-            runs = np.arange(n)
-            node = self._node[self.rule_user, patterns]
-            ract = self._action[self.rule_user, patterns]
-            rule = (ract >= 0) & (ract != intended) & ~self._given_rules[runs, node] & active
-            self._given_rules[runs[rule], node[rule]] = True
-            self._last_node = node
-            given |= rule
-            action = np.where(rule, ract, action)
+        if rows.start != rows.stop:
+            assert rule_patterns is not None
+            node = self._node[self.rule_user[rows], rule_patterns]
+            ract = self._action[self.rule_user[rows], rule_patterns]
+            answer = (ract >= 0) & (ract != intended[rows]) & ~self._given_rules[rows][np.arange(len(node)), node]
+            answer &= active[rows]
+            self._given_rules[rows][np.flatnonzero(answer), node[answer]] = True
+            self._last_node[rows] = node
+            rule[rows] = answer
+            given[rows] = answer
+            action[rows] = np.where(answer, ract, -1)
         return Responses(given, action, evaluation, rule)
 
     def rule_for(self, run: int) -> tuple[str, Condition, str]:
@@ -163,8 +187,7 @@ class BatchUsers:
         for name in ("persistent", "state_based", "evaluative", "accuracy", "availability", "limit_id",
                      "_advised_state", "rule_user", "_given_rules", "_last_node"):
             setattr(self, name, getattr(self, name)[keep])
-        if self._advised_pair is not None:
-            self._advised_pair = self._advised_pair[keep]
+        self._advised_pair = self._advised_pair[keep]
         if self._limit_masks is not None:
             self._limit_masks = self._limit_masks[:, keep]
         self._blocks.compact(keep)
