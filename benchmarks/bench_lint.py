@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -26,17 +27,21 @@ ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "knowledge_bases" / "mc_half.rdr"
 
 
-def best(cmd: list[str], repeat: int) -> float:
+def best(cmd: list[str], repeat: int) -> tuple[float, float]:
+    """(best wall time, best CPU time) of ``cmd`` in fresh processes; CPU is steadier under load."""
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     # As installed: byte-compiled modules (a first, untimed run writes them).
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT, env=env)
-    times = []
+    walls, cpus = [], []
     for _ in range(repeat):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t = time.perf_counter()
         subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT, env=env)
-        times.append(time.perf_counter() - t)
-    return min(times)
+        walls.append(time.perf_counter() - t)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return min(walls), min(cpus)
 
 
 def make(nodes: int, shape: str, folder: Path) -> Path:
@@ -47,10 +52,13 @@ def make(nodes: int, shape: str, folder: Path) -> Path:
     return out
 
 
-def row(name: str, seconds: float, target: float | None, baseline: float, parse: float | None) -> str:
-    verdict = "" if target is None else ("  ok" if seconds <= target else f"  OVER {target:g} s")
-    parse_part = f"  check (parse only) {parse:6.3f} s, lint/check {seconds / parse:4.2f}" if parse else ""
-    return f"{name:<34} {seconds:6.3f} s  x{seconds / baseline:5.1f} python start-up{parse_part}{verdict}"
+def row(name: str, lint: tuple[float, float], target: float | None, baseline: tuple[float, float],
+        check: tuple[float, float]) -> str:
+    (wall, cpu), (check_wall, check_cpu) = lint, check
+    verdict = "" if target is None else ("  ok" if wall <= target else f"  OVER {target:g} s")
+    return (f"{name:<30} wall {wall:6.3f} s cpu {cpu:6.3f} s  x{wall / baseline[0]:5.1f} start-up  "
+            f"check (parse only) wall {check_wall:6.3f} s cpu {check_cpu:6.3f} s  lint/check cpu "
+            f"{cpu / max(check_cpu, 1e-9):4.2f}{verdict}")
 
 
 def main() -> int:
@@ -60,7 +68,8 @@ def main() -> int:
     args = ap.parse_args()
     py = sys.executable
     base = best([py, "-c", "pass"], args.repeat)
-    print(f"python -c pass                     {base:6.3f} s  (baseline; load average {os.getloadavg()[0]:.1f})")
+    print(f"python -c pass                 wall {base[0]:6.3f} s cpu {base[1]:6.3f} s  "
+          f"(baseline; load average {os.getloadavg()[0]:.1f})")
     lint = best([py, "-m", "rdrkit", "lint", str(PAPER)], args.repeat)
     check = best([py, "-m", "rdrkit", "check", str(PAPER)], args.repeat)
     print(row(f"lint {PAPER.name}", lint, 0.25, base, check))

@@ -24,22 +24,24 @@ Formula = tuple
 Box = dict  # feature -> Region; a feature absent from the box ranges over its domain
 
 
-def compile_condition(condition: Condition, positive: bool = True) -> Formula:
-    """The condition (or its negation) in negation normal form, atoms merged per feature."""
+def compile_condition(condition: Condition, positive: bool = True, cache: dict | None = None) -> Formula:
+    """The condition (or its negation) in negation normal form, atoms merged per feature.
+
+    ``cache`` (owned by the caller, e.g. one ``Domain`` per lint run) remembers results by the
+    condition's identity: each node's condition is compiled for both of its sides and again by
+    several rules, and hashing a condition tree costs as much as compiling it. The entry keeps
+    the condition alive, so its id stays its own; the cache dies with its owner (a module-level
+    one would keep every tree alive until exit, and cost a second at shutdown on big files).
+    """
+    if cache is None:
+        return _compile(condition, True) if positive else negate(_compile(condition, True))
     key = (id(condition), positive)
-    hit = _COMPILED.get(key)
+    hit = cache.get(key)
     if hit is not None and hit[0] is condition:
         return hit[1]
-    formula = _compile(condition, True) if positive else negate(compile_condition(condition, True))
-    if len(_COMPILED) > 100_000:
-        _COMPILED.clear()
-    _COMPILED[key] = (condition, formula)  # keeps the condition alive, so its id stays its own
+    formula = _compile(condition, True) if positive else negate(compile_condition(condition, True, cache))
+    cache[key] = (condition, formula)
     return formula
-
-
-# Each node's condition is compiled for its TRUE and FALSE sides and again by several rules;
-# keyed by identity because hashing a condition tree costs as much as compiling it.
-_COMPILED: dict[tuple[int, bool], tuple[Condition, Formula]] = {}
 
 
 def _compile(condition: Condition, positive: bool) -> Formula:

@@ -36,6 +36,7 @@ class Domain:
     def __init__(self, regions: Mapping[str, Region] | None = None, booleans: Iterable[str] = ()) -> None:
         self.regions: dict[str, Region] = dict(regions or {})
         self.booleans = frozenset(booleans)
+        self.compiled: dict = {}  # compile_condition's cache for the conditions reasoned about here
         for name in self.booleans:
             self.regions.setdefault(name, rg.BOOLEAN)
 
@@ -145,7 +146,7 @@ class Context:
 
     def assume(self, condition: Condition, held: bool = True) -> Context:
         """This context and ``condition`` (held) or its negation (not held)."""
-        return self.conjoin(compile_condition(condition, held))
+        return self.conjoin(compile_condition(condition, held, self.domain.compiled))
 
     def conjoin(self, f: Formula) -> Context:
         """This context and the formula ``f``."""
