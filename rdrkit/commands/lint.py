@@ -17,7 +17,7 @@ __all__ = ["HELP", "add_arguments", "run", "add_lint_options", "lint_paths", "re
 
 HELP = "find mistakes in rule bases (unreachable rules, unknown features, ...)"
 
-FORMATS = ("text", "json", "sarif", "github")
+FORMATS = ("text", "concise", "json", "sarif", "github")
 
 
 def _selectors(text: str) -> tuple[str, ...]:
@@ -27,7 +27,9 @@ def _selectors(text: str) -> tuple[str, ...]:
 def add_lint_options(parser: argparse.ArgumentParser) -> None:
     """The options lint and validate share."""
     parser.add_argument("files", nargs="+", metavar="FILE", help=".rdr files or folders (- for standard input)")
-    parser.add_argument("--format", choices=FORMATS, default="text", help="output format (default: text)")
+    parser.add_argument("--format", choices=FORMATS, default="text",
+                        help="text (with source lines), concise (one line each), json, sarif or github")
+    parser.add_argument("--statistics", action="store_true", help="print how many findings each rule gave, not the findings")
     parser.add_argument("--select", type=_selectors, metavar="RULES",
                         help="comma-separated codes, prefixes (RDR1), names or ALL: run only these")
     parser.add_argument("--extend-select", type=_selectors, metavar="RULES", help="run these as well")
@@ -129,7 +131,9 @@ def report(args: argparse.Namespace, findings, sources, configs, errors: int) ->
     """Print the findings in the chosen format; the exit code."""
     from rdrkit.lint import output
 
-    if args.format == "json":
+    if args.statistics:
+        sys.stdout.write(output.render_statistics(findings))
+    elif args.format == "json":
         sys.stdout.write(output.render_json(findings))
     elif args.format == "sarif":
         from rdrkit.cli import _version
@@ -138,6 +142,8 @@ def report(args: argparse.Namespace, findings, sources, configs, errors: int) ->
         sys.stdout.write(render_sarif(findings, _version()))
     elif args.format == "github":
         sys.stdout.write(output.render_github(findings))
+    elif args.format == "concise":
+        sys.stdout.write(output.render_concise(findings))
     elif findings or (sources and not errors):
         sys.stdout.write(output.render_text(findings, sources, color=_color(args), n_files=len(sources)))
     if errors:

@@ -14,7 +14,7 @@ from rdrkit.errors import caret_line
 from rdrkit.lint.finding import Finding
 from rdrkit.lint.show import show_case
 
-__all__ = ["render_text", "render_json", "render_github", "summary_line"]
+__all__ = ["render_text", "render_concise", "render_json", "render_github", "render_statistics", "summary_line"]
 
 _COLORS = {"error": "\x1b[1;31m", "warning": "\x1b[1;33m", "info": "\x1b[1;36m"}
 _BLUE, _BOLD, _RESET = "\x1b[1;34m", "\x1b[1m", "\x1b[0m"
@@ -67,6 +67,17 @@ def render_text(findings: Sequence[Finding], sources: Mapping[str, Sequence[str]
     blocks = [_one(f, sources.get(f.file, ()), color) for f in findings]
     blocks.append(summary_line(findings, n_files))
     return "\n\n".join(blocks) + "\n"
+
+
+def render_concise(findings: Sequence[Finding]) -> str:
+    """One line per finding, ``FILE:LINE:COL: CODE name: message`` (for editors' error parsers)."""
+    return "".join(f"{f.file}:{f.line}:{f.column}: {f.code} {f.name}: {f.message}\n" for f in findings)
+
+
+def render_statistics(findings: Sequence[Finding]) -> str:
+    """How many findings each rule gave, most first."""
+    counts = Counter((f.code, f.name) for f in findings)
+    return "".join(f"{n:>6}  {code}  {name}\n" for (code, name), n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))
 
 
 def render_json(findings: Sequence[Finding]) -> str:

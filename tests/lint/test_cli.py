@@ -251,3 +251,15 @@ def test_fix_leaves_clean_and_broken_files_alone(capsys, tmp_path):
     before = clean.stat().st_mtime_ns
     assert run(capsys, "lint", str(clean), str(broken), "--fix")[0] == 1
     assert clean.stat().st_mtime_ns == before and broken.read_text() == "\tIF 1==1 EXPLORE :\n"
+
+
+def test_concise_and_statistics(capsys, bad):
+    code, out, _ = run(capsys, "lint", HALF, bad, "--format", "concise")
+    assert code == 1 and out.splitlines() == [
+        f"{HALF}:23:5: RDR104 redundant-exception: this exception concludes 'GO RIGHT', the same as the rule it "
+        "refines (line 22), so it changes no answer",
+        f"{bad}:2:6: RDR101 unsatisfiable-condition: no case satisfies `velocity > 0 AND velocity < -0.01`, "
+        "so this rule never fires",
+    ]
+    code, out, _ = run(capsys, "lint", str(KBS), "--statistics")
+    assert code == 1 and out == "     3  RDR104  redundant-exception\n"
