@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from rdrkit.experiments.runner import DEFAULT_CHUNK_RUNS
+from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
 __all__ = ["HELP", "add_arguments", "add_run_arguments", "apply_overrides", "report", "run"]
 
@@ -45,7 +45,10 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=_seed, metavar="N", help="base seed of every experiment")
     parser.add_argument("--jobs", type=_count, metavar="N", help="worker processes (default: one per core)")
     parser.add_argument("--chunk-runs", type=_count, metavar="N", default=DEFAULT_CHUNK_RUNS,
-                        help=f"runs per engine call and per saved chunk (default {DEFAULT_CHUNK_RUNS}); "
+                        help=f"runs per saved chunk, the unit of resume (default {DEFAULT_CHUNK_RUNS}); "
+                        "results do not depend on it")
+    parser.add_argument("--batch-runs", type=_count, metavar="N", default=DEFAULT_BATCH_RUNS,
+                        help=f"runs stepped together at most, across experiments (default {DEFAULT_BATCH_RUNS}); "
                         "results do not depend on it")
     parser.add_argument("--force", action="store_true",
                         help="replace different results already in DIR (matching finished runs are kept)")
@@ -111,6 +114,7 @@ def run(args: argparse.Namespace) -> int:
         quick = {k: v for k, v in (("runs", config.quick.runs), ("episodes", config.quick.episodes)) if v}
         specs = tuple(replace(s, **quick) for s in specs)
     specs = apply_overrides(_select(specs, args.only), args)
-    outcome = run_experiments(specs, args.out, jobs=args.jobs, force=args.force, chunk_runs=args.chunk_runs)
+    outcome = run_experiments(specs, args.out, jobs=args.jobs, force=args.force, chunk_runs=args.chunk_runs,
+                              batch_runs=args.batch_runs)
     report(outcome)
     return 0

@@ -17,7 +17,7 @@ from rdrkit.errors import RdrValueError
 from .figures import write_figures
 from .findings import Finding, check_findings
 from .progress import Progress, make_progress
-from .runner import DEFAULT_CHUNK_RUNS, DEFAULT_ENGINE, plan_chunks, run_chunks
+from .runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS, DEFAULT_ENGINE, group_tasks, plan_chunks, run_tasks
 from .store import ResultStore, write_atomic_text
 from .summary import summarise, summary_document, write_episodes_csv, write_summary
 from .tables import write_tables
@@ -53,6 +53,7 @@ def run_experiments(
     jobs: int | None = None,
     force: bool = False,
     chunk_runs: int = DEFAULT_CHUNK_RUNS,
+    batch_runs: int = DEFAULT_BATCH_RUNS,
     engine: str = DEFAULT_ENGINE,
     progress: Progress | None = None,
 ) -> Outcome:
@@ -68,12 +69,14 @@ def run_experiments(
     store = ResultStore(Path(out), tuple(specs), engine)
     store.prepare(force=force)
     chunks, reused = plan_chunks(store, chunk_runs)
-    progress.begin(chunks, reused, jobs)
+    tasks = group_tasks(chunks, jobs, batch_runs)
+    progress.begin(tasks, reused, jobs)
     spent: dict[str, list[float]] = {}  # name -> [wall, cpu] seconds
     previous = _interrupt_on_sigterm()
     try:
-        for chunk, seconds in run_chunks(store, chunks, jobs=jobs, progress=progress, engine=engine):
-            total = spent.setdefault(chunk.spec.name, [0.0, 0.0])
+        for task, seconds in run_tasks(store, tasks, jobs=jobs, progress=progress, engine=engine):
+            label = " + ".join(task.names)
+            total = spent.setdefault(label, [0.0, 0.0])
             total[0] += seconds[0]
             total[1] += seconds[1]
     except KeyboardInterrupt:
@@ -92,8 +95,8 @@ def run_experiments(
     timings = {"jobs": jobs, "wall_seconds": round(seconds, 2), "computed_runs": computed,
                "reused_runs": reused,
                "cpu_seconds": round(sum(v[1] for v in spent.values()), 2),
-               "chunk_seconds": {k: round(v[0], 2) for k, v in spent.items()},
-               "chunk_cpu_seconds": {k: round(v[1], 2) for k, v in spent.items()}}
+               "batch_seconds": {k: round(v[0], 2) for k, v in spent.items()},
+               "batch_cpu_seconds": {k: round(v[1], 2) for k, v in spent.items()}}
     write_atomic_text(store.out / "timings.json", json.dumps(timings, indent=1) + "\n")
     findings = tuple(check_findings(json.loads(outputs[0].read_text())["experiments"]))
     return Outcome(store.out, outputs, findings, computed, reused, seconds)

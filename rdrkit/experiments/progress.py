@@ -10,24 +10,28 @@ __all__ = ["Progress", "PlainProgress", "RichProgress", "make_progress"]
 
 
 class Progress(Protocol):
-    """What the runner reports: the plan, each chunk as it starts and as it finishes."""
+    """What the runner reports: the plan, each task as it starts and as it finishes.
 
-    def begin(self, chunks: list[Any], reused_runs: int, jobs: int) -> None: ...
-    def started(self, chunk: Any) -> None: ...
-    def finished(self, chunk: Any, seconds: float) -> None: ...
+    A task (``rdrkit.experiments.runner.Task``) has ``runs``, ``names``, ``cost``, ``label()``.
+    """
+
+    def begin(self, tasks: list[Any], reused_runs: int, jobs: int) -> None: ...
+    def started(self, task: Any) -> None: ...
+    def finished(self, task: Any, seconds: float) -> None: ...
     def close(self) -> None: ...
 
 
-def _plan_line(chunks: list[Any], reused_runs: int, jobs: int) -> str:
-    runs = sum(len(c.runs) for c in chunks)
-    names = len({c.spec.name for c in chunks})
+def _plan_line(tasks: list[Any], reused_runs: int, jobs: int) -> str:
+    runs = sum(t.runs for t in tasks)
+    names = len({n for t in tasks for n in t.names})
     where = "1 process" if jobs == 1 else f"{jobs} processes"
-    line = f"computing {runs} runs of {names} experiments in {len(chunks)} chunks on {where}"
+    batches = "1 batch" if len(tasks) == 1 else f"{len(tasks)} batches"
+    line = f"computing {runs} runs of {names} experiments in {batches} on {where}"
     return line + (f"; {reused_runs} finished runs reused" if reused_runs else "")
 
 
 class PlainProgress:
-    """One line per finished chunk, for logs and pipes (no control characters)."""
+    """One line per finished task, for logs and pipes (no control characters)."""
 
     def __init__(self, stream: TextIO | None = None) -> None:
         self.stream = stream or sys.stderr
@@ -35,20 +39,20 @@ class PlainProgress:
         self.done = 0
         self.began = time.perf_counter()
 
-    def begin(self, chunks: list[Any], reused_runs: int, jobs: int) -> None:
-        self.total = len(chunks)
+    def begin(self, tasks: list[Any], reused_runs: int, jobs: int) -> None:
+        self.total = len(tasks)
         self.began = time.perf_counter()
-        if chunks:
-            print(_plan_line(chunks, reused_runs, jobs), file=self.stream, flush=True)
+        if tasks:
+            print(_plan_line(tasks, reused_runs, jobs), file=self.stream, flush=True)
 
-    def started(self, chunk: Any) -> None:
+    def started(self, task: Any) -> None:
         pass
 
-    def finished(self, chunk: Any, seconds: float) -> None:
+    def finished(self, task: Any, seconds: float) -> None:
         self.done += 1
         elapsed = time.perf_counter() - self.began
         width = len(str(self.total))
-        print(f"[{self.done:{width}d}/{self.total} {elapsed:6.1f} s] {chunk.label()} ({seconds:.1f} s)",
+        print(f"[{self.done:{width}d}/{self.total} {elapsed:6.1f} s] {task.label()} ({seconds:.1f} s)",
               file=self.stream, flush=True)
 
     def close(self) -> None:
@@ -56,14 +60,14 @@ class PlainProgress:
 
 
 class RichProgress:
-    """A live bar weighted by each chunk's step budget, so the time left is a fair guess."""
+    """A live bar weighted by each task's step budget, so the time left is a fair guess."""
 
     def __init__(self) -> None:
         from rich.console import Console
-        from rich.progress import (BarColumn, Progress as Bar, TaskProgressColumn, TextColumn,
+        from rich.progress import (BarColumn, Progress as Bar, SpinnerColumn, TaskProgressColumn, TextColumn,
                                    TimeElapsedColumn, TimeRemainingColumn)
 
-        self.bar = Bar(TextColumn("{task.description}"), BarColumn(), TaskProgressColumn(),
+        self.bar = Bar(SpinnerColumn(), TextColumn("{task.description}"), BarColumn(), TaskProgressColumn(),
                        TextColumn("{task.fields[runs]}"), TimeElapsedColumn(), TextColumn("left"),
                        TimeRemainingColumn(), console=Console(stderr=True), transient=False)
         self.task: Any = None
@@ -71,26 +75,27 @@ class RichProgress:
         self.runs_total = 0
         self.runs_done = 0
 
-    def begin(self, chunks: list[Any], reused_runs: int, jobs: int) -> None:
-        if not chunks:
+    def begin(self, tasks: list[Any], reused_runs: int, jobs: int) -> None:
+        if not tasks:
             return
-        self.bar.console.print(_plan_line(chunks, reused_runs, jobs))
-        self.runs_total = sum(len(c.runs) for c in chunks)
+        self.bar.console.print(_plan_line(tasks, reused_runs, jobs))
+        self.runs_total = sum(t.runs for t in tasks)
         self.bar.start()
-        self.task = self.bar.add_task("starting", total=sum(c.cost for c in chunks), runs=self._runs())
+        self.task = self.bar.add_task("starting", total=sum(t.cost for t in tasks), runs=self._runs())
 
     def _runs(self) -> str:
         return f"{self.runs_done}/{self.runs_total} runs"
 
-    def started(self, chunk: Any) -> None:
-        self.running.append(chunk.spec.name)
+    def started(self, task: Any) -> None:
+        self.running += task.names
         self._describe()
 
-    def finished(self, chunk: Any, seconds: float) -> None:
-        if chunk.spec.name in self.running:
-            self.running.remove(chunk.spec.name)
-        self.runs_done += len(chunk.runs)
-        self.bar.update(self.task, advance=chunk.cost, runs=self._runs())
+    def finished(self, task: Any, seconds: float) -> None:
+        for name in task.names:
+            if name in self.running:
+                self.running.remove(name)
+        self.runs_done += task.runs
+        self.bar.update(self.task, advance=task.cost, runs=self._runs())
         self._describe()
 
     def _describe(self) -> None:

@@ -1,16 +1,23 @@
 """Running experiments in chunks of runs on worker processes, resuming finished chunks.
 
-Runs are seeded by (seed, run index) inside the engine, so splitting them into chunks, and
-chunks over processes, changes nothing in the numbers: ``--jobs 1`` and ``--jobs 2`` give the
-same bytes. Chunks are aligned to multiples of the chunk size, so a chunk lost to an
+A *chunk* is a contiguous block of runs of one experiment: the unit saved to disk and so the
+unit of resume. A *task* is the chunks one engine call steps together: runs of several
+experiments of the same environment share one lockstep batch (``run_batches``), because a
+batch step costs about the same for ten runs as for a thousand. Each environment's chunks
+are dealt into tasks of balanced size, at least one per worker.
+
+Runs are seeded by (seed, run index) inside the engine, so neither the chunks, nor the
+tasks, nor the number of processes change the numbers: ``--jobs 1`` and ``--jobs 2`` give
+the same bytes. Chunks are aligned to multiples of the chunk size, so a chunk lost to an
 interruption is recomputed as exactly the same runs.
 """
 
 from __future__ import annotations
 
 import importlib
+import math
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
@@ -21,25 +28,27 @@ from rdrkit.errors import RdrkitError, RdrValueError
 from .progress import Progress
 from .store import ResultStore
 
-__all__ = ["Chunk", "DEFAULT_CHUNK_RUNS", "DEFAULT_ENGINE", "plan_chunks", "run_chunks"]
+__all__ = ["Chunk", "Task", "DEFAULT_BATCH_RUNS", "DEFAULT_CHUNK_RUNS", "DEFAULT_ENGINE",
+           "group_tasks", "plan_chunks", "run_tasks"]
 
-DEFAULT_ENGINE = "rdrkit.agents:run_batch"
-# Runs stepped together per engine call: larger batches are faster (NumPy across runs),
-# smaller ones lose less to an interruption.
+DEFAULT_ENGINE = "rdrkit.agents"
+# Runs saved per chunk file: what an interruption can lose of one experiment.
 DEFAULT_CHUNK_RUNS = 100
+# Runs stepped together at most: bounds memory and what an interruption loses.
+DEFAULT_BATCH_RUNS = 600
 _CAPS = {"rdrkit/MountainCar-v0": 1000, "rdrkit/SelfDrivingCar-v0": 3000}
 
 
 @dataclass(frozen=True)
 class Chunk:
-    """A contiguous block of run indices of one experiment, computed by one engine call."""
+    """A contiguous block of run indices of one experiment, saved as one file."""
 
     spec: Any
     runs: tuple[int, ...]
 
     @property
     def cost(self) -> float:
-        """A rough size (the step budget), so that the largest chunks are started first."""
+        """A rough size (the step budget), so that the largest work is started first."""
         cap = self.spec.max_steps or _CAPS.get(self.spec.env, 1000)
         return float(len(self.runs) * self.spec.episodes * cap)
 
@@ -48,8 +57,35 @@ class Chunk:
         return f"{self.spec.name} runs {self.runs[0]}-{self.runs[-1]}"
 
 
+@dataclass(frozen=True)
+class Task:
+    """Chunks of one environment computed by one engine call."""
+
+    chunks: tuple[Chunk, ...]
+
+    @property
+    def cost(self) -> float:
+        return sum(c.cost for c in self.chunks)
+
+    @property
+    def runs(self) -> int:
+        return sum(len(c.runs) for c in self.chunks)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(c.spec.name for c in self.chunks))
+
+    def label(self) -> str:
+        """The first chunk, or a count of experiments and runs, for progress lines."""
+        if len(self.chunks) == 1:
+            return self.chunks[0].label()
+        names = self.names
+        shown = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+        return f"{shown} ({self.runs} runs)"
+
+
 def plan_chunks(store: ResultStore, chunk_runs: int) -> tuple[list[Chunk], int]:
-    """The chunks still to compute (largest first) and how many runs are already finished."""
+    """The chunks still to compute and how many runs are already finished."""
     if chunk_runs < 1:
         raise RdrValueError(f"--chunk-runs must be at least 1, not {chunk_runs}")
     chunks: list[Chunk] = []
@@ -62,8 +98,43 @@ def plan_chunks(store: ResultStore, chunk_runs: int) -> tuple[list[Chunk], int]:
             reused += len(block) - len(todo)
             for run_range in _contiguous(todo):
                 chunks.append(Chunk(spec, run_range))
-    chunks.sort(key=lambda c: -c.cost)  # stable: file order among equals
     return chunks, reused
+
+
+def group_tasks(chunks: list[Chunk], jobs: int, batch_runs: int) -> list[Task]:
+    """Deal each environment's chunks into balanced tasks (largest first), a multiple of ``jobs``."""
+    if batch_runs < 1:
+        raise RdrValueError(f"--batch-runs must be at least 1, not {batch_runs}")
+    tasks: list[Task] = []
+    for env in dict.fromkeys(c.spec.env for c in chunks):
+        mine = [c for c in chunks if c.spec.env == env]
+        runs = sum(len(c.runs) for c in mine)
+        count = jobs * math.ceil(math.ceil(runs / batch_runs) / jobs)
+        if jobs > 1:
+            mine = _split_for_balance(mine, 2 * count)
+        count = min(count, len(mine))
+        bins: list[list[Chunk]] = [[] for _ in range(count)]
+        loads = [0.0] * count
+        for chunk in mine:  # longest-processing-time first: each to the lightest task so far
+            lightest = loads.index(min(loads))
+            bins[lightest].append(chunk)
+            loads[lightest] += chunk.cost
+        tasks += [Task(tuple(b)) for b in bins]
+    tasks.sort(key=lambda t: -t.cost)
+    return tasks
+
+
+def _split_for_balance(chunks: list[Chunk], wanted: int) -> list[Chunk]:
+    """Halve the largest chunks until there are ``wanted`` (three equal chunks on two workers
+    would leave one idle for a third of the time); largest first. Resume works on any split:
+    it looks at finished runs, not at file names."""
+    chunks = sorted(chunks, key=lambda c: -c.cost)
+    while len(chunks) < wanted and len(chunks[0].runs) > 1:
+        big = chunks.pop(0)
+        half = len(big.runs) // 2
+        chunks += [Chunk(big.spec, big.runs[:half]), Chunk(big.spec, big.runs[half:])]
+        chunks.sort(key=lambda c: -c.cost)
+    return chunks
 
 
 def _contiguous(runs: tuple[int, ...]) -> Iterator[tuple[int, ...]]:
@@ -75,59 +146,58 @@ def _contiguous(runs: tuple[int, ...]) -> Iterator[tuple[int, ...]]:
             start = i
 
 
-def _engine(path: str) -> Callable[..., Any]:
-    module, _, function = path.partition(":")
-    return getattr(importlib.import_module(module), function)
-
-
-def _compute(engine: str, store: ResultStore, chunk: Chunk) -> tuple[float, float]:
-    """Run one chunk and save it; returns its wall and CPU seconds. Runs in a worker process."""
+def _compute(engine: str, store: ResultStore, task: Task) -> tuple[float, float]:
+    """Run one task and save its chunks; returns wall and CPU seconds. Runs in a worker."""
     began, cpu = time.perf_counter(), time.process_time()
-    results = _engine(engine)(chunk.spec, list(chunk.runs))
-    store.save(chunk.spec.name, results)
+    module = importlib.import_module(engine)
+    jobs = [(chunk.spec, list(chunk.runs)) for chunk in task.chunks]
+    batches = getattr(module, "run_batches", None)
+    results = batches(jobs) if batches is not None else [module.run_batch(s, r) for s, r in jobs]
+    for chunk, result in zip(task.chunks, results):
+        store.save(chunk.spec.name, result)
     return time.perf_counter() - began, time.process_time() - cpu
 
 
-def run_chunks(
+def run_tasks(
     store: ResultStore,
-    chunks: list[Chunk],
+    tasks: list[Task],
     *,
     jobs: int,
     progress: Progress,
     engine: str = DEFAULT_ENGINE,
 ) -> Iterator[tuple[Chunk, tuple[float, float]]]:
-    """Compute ``chunks`` on ``jobs`` processes (1: in this process), saving each as it ends.
+    """Compute ``tasks`` on ``jobs`` processes (1: in this process), saving each as it ends.
 
-    Yields each chunk with the (wall, CPU) seconds it took, in the order they finish.
+    Yields each task with the (wall, CPU) seconds it took, in the order they finish.
     """
     if jobs < 1:
         raise RdrValueError(f"--jobs must be at least 1, not {jobs}")
-    if jobs == 1 or len(chunks) <= 1:
-        for chunk in chunks:
-            progress.started(chunk)
-            seconds = _compute(engine, store, chunk)
-            progress.finished(chunk, seconds[0])
-            yield chunk, seconds
+    if jobs == 1 or len(tasks) <= 1:
+        for task in tasks:
+            progress.started(task)
+            seconds = _compute(engine, store, task)
+            progress.finished(task, seconds[0])
+            yield task, seconds
         return
     import multiprocessing
 
     # spawn: the workers start clean (no forked locks or threads), the same on every platform.
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(jobs, len(chunks)), mp_context=context) as pool:
-        pending: dict[Future, Chunk] = {}
-        queue = list(chunks)
+    with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context) as pool:
+        pending: dict[Future, Task] = {}
+        queue = list(tasks)
         try:
             while queue or pending:
-                while queue and len(pending) < jobs * 2:  # keep every worker fed, no more
-                    chunk = queue.pop(0)
-                    pending[pool.submit(_compute, engine, store, chunk)] = chunk
-                    progress.started(chunk)
+                while queue and len(pending) < jobs:  # one each: "started" means running
+                    task = queue.pop(0)
+                    pending[pool.submit(_compute, engine, store, task)] = task
+                    progress.started(task)
                 done, _ = wait(pending, return_when=FIRST_COMPLETED)
                 for future in done:
-                    chunk = pending.pop(future)
+                    task = pending.pop(future)
                     seconds = future.result()
-                    progress.finished(chunk, seconds[0])
-                    yield chunk, seconds
+                    progress.finished(task, seconds[0])
+                    yield task, seconds
         except BrokenProcessPool:
             raise RdrkitError("a worker process stopped unexpectedly (out of memory, or killed); "
                               "the finished chunks are saved: run the same command again to resume") from None

@@ -62,18 +62,18 @@ def write_atomic_text(path: Path, text: str) -> None:
     write_atomic_bytes(path, text.encode("utf-8"))
 
 
-def engine_fingerprint(engine: str = "rdrkit.agents:run_batch") -> str:
+def engine_fingerprint(engine: str = "rdrkit.agents") -> str:
     """A hash of the source of everything that decides an experiment's numbers.
 
     For rdrkit's own engine that is the agents, environments and core model; for another
-    engine function (``module:function``, as tests use) it is that module's file.
+    engine module (as tests use) it is that module's file.
     """
     root = Path(__file__).resolve().parent.parent
     digest = hashlib.sha256()
-    if engine != "rdrkit.agents:run_batch":
+    if engine != "rdrkit.agents":
         import importlib.util
 
-        spec = importlib.util.find_spec(engine.partition(":")[0])
+        spec = importlib.util.find_spec(engine)
         origin = Path(spec.origin) if spec is not None and spec.origin else None
         digest.update(engine.encode() + b"\0" + (origin.read_bytes() if origin and origin.is_file() else b""))
         return digest.hexdigest()[:16]
@@ -100,7 +100,7 @@ def spec_hash(spec: Any, engine: str) -> str:
 class ResultStore:
     """Chunks of one output directory for a fixed list of specs."""
 
-    def __init__(self, out: Path, specs: tuple[Any, ...], engine: str = "rdrkit.agents:run_batch") -> None:
+    def __init__(self, out: Path, specs: tuple[Any, ...], engine: str = "rdrkit.agents") -> None:
         self.out = Path(out)
         self.specs = {spec.name: spec for spec in specs}
         self.engine = engine_fingerprint(engine)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-FAKE_ENGINE = "tests.experiments.fake_engine:run_batch"
+FAKE_ENGINE = "tests.experiments.fake_engine"
 
 
 @pytest.fixture

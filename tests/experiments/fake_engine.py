@@ -1,4 +1,4 @@
-"""A tiny stand-in for ``rdrkit.agents.run_batch``: seeded by (seed, run), instant, countable.
+"""A tiny stand-in for the engine ``rdrkit.agents`` (``run_batch`` only): seeded by (seed, run), instant, countable.
 
 Each call appends ``NAME first-last`` to the file named by ``RDRKIT_FAKE_ENGINE_LOG`` (when
 set), so tests can see which chunks were computed, also in worker processes.

@@ -46,8 +46,10 @@ def test_experiment_results_do_not_depend_on_jobs_or_chunks(tmp_path, capsys):
     config.write_text(TINY)
     assert main(["experiment", str(config), "--jobs", "1", "--out", str(tmp_path / "a")]) == 0
     assert main(["experiment", str(config), "--jobs", "2", "--chunk-runs", "1", "--out", str(tmp_path / "b")]) == 0
+    assert main(["experiment", str(config), "--jobs", "1", "--batch-runs", "2", "--out", str(tmp_path / "c")]) == 0
     for name in ("summary.json", "episodes.csv", "tables.md"):
-        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
+        first = (tmp_path / "a" / name).read_bytes()
+        assert first == (tmp_path / "b" / name).read_bytes() == (tmp_path / "c" / name).read_bytes(), name
     capsys.readouterr()
     # the same command again resumes: nothing left to compute
     assert main(["experiment", str(config), "--jobs", "2", "--out", str(tmp_path / "b")]) == 0

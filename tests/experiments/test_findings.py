@@ -6,7 +6,7 @@ import io
 
 from rdrkit.experiments import check_findings
 from rdrkit.experiments.progress import PlainProgress
-from rdrkit.experiments.runner import Chunk
+from rdrkit.experiments.runner import Chunk, Task
 from tests.experiments.conftest import tiny_specs
 
 
@@ -50,16 +50,17 @@ def test_car_reward_finding():
     assert claims({"SC-UQL": entry(reward=(30, 40)), "SC-RDR": entry(reward=(10, 20))})[key] is False
 
 
-def test_plain_progress_prints_one_line_per_chunk():
+def test_plain_progress_prints_one_line_per_task():
     stream = io.StringIO()
     progress = PlainProgress(stream)
-    spec = tiny_specs(runs=4)[0]
-    chunks = [Chunk(spec, (0, 1)), Chunk(spec, (2, 3))]
-    progress.begin(chunks, reused_runs=3, jobs=2)
-    for chunk in chunks:
-        progress.started(chunk)
-        progress.finished(chunk, 0.25)
+    uql, pir, rdr = tiny_specs(runs=4)
+    tasks = [Task((Chunk(uql, (0, 1)),)), Task((Chunk(uql, (2, 3)), Chunk(pir, (0, 1, 2, 3)), Chunk(rdr, (0,))))]
+    progress.begin(tasks, reused_runs=3, jobs=2)
+    for task in tasks:
+        progress.started(task)
+        progress.finished(task, 0.5)
     lines = stream.getvalue().splitlines()
-    assert lines[0] == "computing 4 runs of 1 experiments in 2 chunks on 2 processes; 3 finished runs reused"
-    assert lines[1].startswith("[1/2") and lines[1].endswith("UQL runs 0-1 (0.2 s)")
+    assert lines[0] == "computing 9 runs of 3 experiments in 2 batches on 2 processes; 3 finished runs reused"
+    assert lines[1].startswith("[1/2") and lines[1].endswith("UQL runs 0-1 (0.5 s)")
+    assert lines[2].endswith("UQL, PI-R, MCRDR-FULL (7 runs) (0.5 s)")
     assert "\x1b" not in stream.getvalue()

@@ -46,7 +46,7 @@ def test_an_interrupted_run_resumes_with_only_the_unfinished_chunks(tmp_path, en
     out = tmp_path / "out"
     monkeypatch.setenv("RDRKIT_FAKE_ENGINE_INTERRUPT_AT", "MCRDR-FULL")
     with pytest.raises(KeyboardInterrupt):
-        _run(specs, out)
+        _run(specs, out, batch_runs=2)  # one chunk per engine call: some finish before the stop
     assert not (out / "summary.json").exists()
     assert calls(engine_log)[-1] == "MCRDR-FULL 0-1"  # the chunk the interruption hit
     assert not list((out / "runs" / "MCRDR-FULL").glob("*.npz"))
@@ -126,3 +126,32 @@ def test_out_that_is_a_file_is_refused(tmp_path, engine_log):
     (tmp_path / "file").write_text("x")
     with pytest.raises(OutputConflictError, match="not a directory"):
         _run(tiny_specs(), tmp_path / "file")
+
+
+def test_chunks_are_dealt_into_balanced_tasks_per_environment(tmp_path):
+    from rdrkit.experiments import ResultStore
+    from rdrkit.experiments.runner import group_tasks, plan_chunks
+
+    specs = tiny_specs(runs=10, names=("UQL", "PI-R", "MCRDR-FULL", "NPI-R", "SC-UQL"))
+    store = ResultStore(tmp_path / "out", specs, FAKE_ENGINE)
+    chunks, reused = plan_chunks(store, chunk_runs=4)
+    assert reused == 0 and [len(c.runs) for c in chunks[:3]] == [4, 4, 2]
+    tasks = group_tasks(chunks, jobs=2, batch_runs=15)
+    planned = sorted((c.spec.name, r) for c in chunks for r in c.runs)
+    dealt = sorted((c.spec.name, r) for t in tasks for c in t.chunks for r in c.runs)
+    assert dealt == planned  # every run exactly once (chunks may be halved for balance)
+    assert all(len({c.spec.env for c in t.chunks}) == 1 for t in tasks)
+    mc = [t for t in tasks if t.chunks[0].spec.env == "rdrkit/MountainCar-v0"]
+    assert len(mc) == 4 and max(t.runs for t in mc) - min(t.runs for t in mc) <= 4  # 40 runs, balanced
+    assert [t.cost for t in tasks] == sorted((t.cost for t in tasks), reverse=True)
+
+
+def test_few_large_chunks_are_halved_so_both_workers_stay_busy(tmp_path):
+    from rdrkit.experiments import ResultStore
+    from rdrkit.experiments.runner import group_tasks, plan_chunks
+
+    specs = tiny_specs(runs=100, names=("UQL", "PI-R", "MCRDR-FULL"))  # three equal experiments
+    chunks, _ = plan_chunks(ResultStore(tmp_path / "out", specs, FAKE_ENGINE), chunk_runs=100)
+    two = group_tasks(chunks, jobs=2, batch_runs=600)
+    assert [t.runs for t in two] == [150, 150]
+    assert [t.runs for t in group_tasks(chunks, jobs=1, batch_runs=600)] == [300]
