@@ -72,7 +72,6 @@ def _per_run(jobs: Sequence[Job]) -> dict[str, np.ndarray]:
     agent = arrays.pop("agent")
     arrays["retains"] = np.isin(agent, ("pi", "pi-noppr", "state"))
     arrays["rdr"] = agent == "rdr"
-    arrays["evaluative"] = np.isin(agent, ("npe", "pe"))
     arrays["pe"] = agent == "pe"
     arrays["persistent"] = np.isin(agent, tuple(PERSISTENT))
     arrays["rank"] = np.array([_RANK[a] for a in agent], dtype=np.int64)

@@ -51,7 +51,7 @@ class UniformBlocks:
     which is what each run's reference loop would have drawn on that step.
     """
 
-    def __init__(self, generators: Sequence[np.random.Generator], width: int, block: int = 256) -> None:
+    def __init__(self, generators: Sequence[np.random.Generator], width: int, block: int = 512) -> None:
         self._generators = list(generators)
         self._buffer = np.empty((len(self._generators), block, width))
         self._row = block

@@ -126,7 +126,7 @@ class Trainer:
         self.q = np.zeros((self.discretiser.n_states, self.discretiser.n_actions))
         self.retained_action = np.full(self.discretiser.n_states, -1, dtype=np.int64)
         self.retained_evaluation = np.full(self.q.shape, np.nan)
-        self.kb = (kb or initial_kb(env_id)) if agent == "rdr" else kb
+        self.kb = (initial_kb(env_id) if kb is None else kb) if agent == "rdr" else kb
         streams = run_streams(seed, run)
         self._rng, self._env_seed = streams.agent, streams.env_seed
         register_envs()
