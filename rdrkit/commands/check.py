@@ -14,7 +14,7 @@ from typing import TextIO
 from rdrkit.errors import RdrkitError, RdrSyntaxError
 from rdrkit.kb import KnowledgeBase
 
-__all__ = ["HELP", "add_arguments", "run", "read_bytes", "read_kb", "report_error", "use_color"]
+__all__ = ["HELP", "add_arguments", "run", "read_bytes", "read_kb", "report_error", "settle", "use_color"]
 
 HELP = "parse and build .rdr files; report every error with its location"
 
@@ -60,10 +60,24 @@ def read_kb(path: str, color: bool = False) -> tuple[KnowledgeBase | None, int]:
         print(f"{name}: cannot read: {exc.strerror or exc}", file=sys.stderr)
         return None, 2
     try:
-        return parse(decode_source(data, name), name), 0
+        kb = parse(decode_source(data, name), name)
     except RdrkitError as err:
         report_error(err, color)
         return None, 1
+    settle()
+    return kb, 0
+
+
+def settle() -> None:
+    """Exempt what exists now from garbage collection, for the rest of this (short) process.
+
+    A large knowledge base is a million objects with no cycles; without this, the collector
+    would walk them all a few times while the command runs (a third of ``check``'s time on
+    16,000 rules).
+    """
+    import gc
+
+    gc.freeze()
 
 
 def run(args: argparse.Namespace) -> int:

@@ -13,7 +13,7 @@ import argparse
 import difflib
 import sys
 
-from rdrkit.commands.check import read_bytes, report_error, use_color
+from rdrkit.commands.check import read_bytes, report_error, settle, use_color
 from rdrkit.errors import RdrkitError
 
 __all__ = ["HELP", "add_arguments", "run"]
@@ -43,6 +43,7 @@ def _format(path: str, args: argparse.Namespace, color: bool) -> int:
     try:
         original = decode_source(data, name)
         kb, comments = parse_counting_comments(original, name)
+        settle()
         text = format_checked(kb, comments)
     except RdrkitError as err:
         report_error(err, color)

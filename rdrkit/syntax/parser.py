@@ -70,7 +70,9 @@ def _parser() -> tuple:
             maybe_placeholders=True,
             cache=True,
         )
-        _PARSER = (lark, postlex, transformer)
+        from rdrkit.syntax.driver import Driver
+
+        _PARSER = (lark, postlex, transformer, Driver(lark))
     return _PARSER
 
 
@@ -91,7 +93,7 @@ def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int]
     from rdrkit.syntax.diagnostics import diagnose
 
     with _LOCK:
-        lark, postlex, transformer = _parser()
+        _lark, postlex, transformer, driver = _parser()
         lines = SourceLines(source, text)
         postlex.lines = transformer.lines = lines
         postlex.whole_file = whole_file
@@ -99,7 +101,7 @@ def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int]
         collect = gc.isenabled()
         gc.disable()  # a parse makes many objects and no cycles: collections would only cost time
         try:
-            result = lark.parse(text, start=start)
+            result = driver.parse(text, start)
             if counts is not None:
                 counts.append(len(lines.comment_lines))
             return result

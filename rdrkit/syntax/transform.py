@@ -319,7 +319,10 @@ class RdrTransformer:
 
     def compare(self, c: list) -> Compare:
         if len(c) == 1:
-            return self._comparison(c[0])
+            made = self._comparison(c[0])
+            if made.left.__class__ is Feature and made.right.__class__ is Feature:
+                raise self._two_features(made.left, made.op, made.right)
+            return made
         left, op, right = c
         left = self.feature([left]) if left.type == "NAME" else self.number([left])
         right = self.feature([right]) if right.type == "NAME" else self.number([right])
@@ -331,26 +334,27 @@ class RdrTransformer:
         """The ``Compare`` of one COMPARISON token (``velocity <= 0``, ``1==1``)."""
         m = _COMPARISON.match(tok.value)
         line, col = tok.line, tok.column
-        sides = []
-        for group in (1, 3):
-            text = m.group(group)
-            start = col + m.start(group)
-            span = _make(Span, line=line, column=start, end_line=line, end_column=start + len(text))
-            if text[0].isalpha():
-                if text in _LOWER_KEYWORDS:
-                    raise self._error(f"{text!r} is not a feature name here; keywords are upper case", span,
-                                      hint=f"write {_LOWER_KEYWORDS[text]}")
-                sides.append(_make(Feature, name=text, span=span))
-            else:
-                value = float(text)
-                if not math.isfinite(value):
-                    raise self._error(f"the number {text} is too large", span)
-                sides.append(_make(Number, value=value, text=text, span=span))
-        left, right = sides
-        if isinstance(left, Feature) and isinstance(right, Feature):
-            raise self._two_features(left, m.group(2), right)
-        span = _make(Span, line=line, column=col, end_line=line, end_column=tok.end_column)
-        return _make(Compare, left=left, op=m.group(2), right=right, span=span)
+        left, op, right = m.group(1, 2, 3)
+        start = col + m.start(3)
+        return _make(
+            Compare,
+            left=self._operand(left, line, col),
+            op=op,
+            right=self._operand(right, line, start),
+            span=_make(Span, line=line, column=col, end_line=line, end_column=start + len(right)),
+        )
+
+    def _operand(self, text: str, line: int, column: int) -> Feature | Number:
+        span = _make(Span, line=line, column=column, end_line=line, end_column=column + len(text))
+        if text[0].isalpha():
+            if text in _LOWER_KEYWORDS:
+                raise self._error(f"{text!r} is not a feature name here; keywords are upper case", span,
+                                  hint=f"write {_LOWER_KEYWORDS[text]}")
+            return _make(Feature, name=text, span=span)
+        value = float(text)
+        if value - value != 0:  # inf or nan: 1e999
+            raise self._error(f"the number {text} is too large", span)
+        return _make(Number, value=value, text=text, span=span)
 
     def _two_features(self, left: Feature, op: str, right: Feature) -> Exception:
         return self._error(
