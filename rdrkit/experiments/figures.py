@@ -46,6 +46,9 @@ def _panel(ax: Any, title: str, metric: str, names: tuple[str, ...], entries: di
         color = color_of(name, index)
         ax.fill_between(episodes, low, high, color=color, alpha=0.18, linewidth=0)
         ax.plot(episodes, mean, color=color, linewidth=1.4, label=name)
+    from matplotlib.ticker import MaxNLocator
+
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))  # episodes are whole numbers
     ax.set_title(title, fontsize=11, loc="left")
     ax.set_xlabel("Episode")
     ax.set_ylabel("Steps" if metric == "steps" else "Reward")

@@ -80,19 +80,19 @@ GROUPS: tuple[Group, ...] = (
           {"UQL": {"agent": "q"},
            "PI-R": _STATE_BASED["PI-R"],
            "PI-R-NOPPR": {"agent": "pi-noppr", "user": "informative-realistic"}},
-          quick_runs=30, quick_episodes=25),
+          quick_runs=30, quick_episodes=20),
     Group("state_based", "Non-persistent and state-based persistent advice (Mountain Car)",
           {"env": MC, "runs": 100, "episodes": 100, "seed": 0}, _STATE_BASED,
-          quick_runs=30, quick_episodes=25),
+          quick_runs=30, quick_episodes=20),
     Group("mc_rules", "State-based against rule-based persistent advice (Mountain Car)",
           {"env": MC, "runs": 100, "episodes": 100, "seed": 0}, _MC_RULES,
-          quick_runs=30, quick_episodes=25),
+          quick_runs=30, quick_episodes=20),
     Group("sc_rules", "State-based against rule-based persistent advice (self-driving car)",
           {"env": CAR, "runs": 100, "episodes": 100, "seed": 0},
           {"SC-UQL": {"agent": "q"},
            "SC-STATE": {"agent": "state", "user": "state:SC-AVOID"},
            "SC-RDR": {"agent": "rdr", "user": "rules:sc_avoid"}},
-          quick_runs=20, quick_episodes=25),
+          quick_runs=20, quick_episodes=20),
 )
 
 
