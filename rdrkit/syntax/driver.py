@@ -47,18 +47,17 @@ class Driver:
     def parse(self, text: str, start: str):
         from types import SimpleNamespace
 
-        tokens: Iterator[Token] = self.postlexer.process(self.lexer.lex(SimpleNamespace(text=SimpleNamespace(text=text)), None))
+        tokens = _with_end(self.postlexer.process(self.lexer.lex(SimpleNamespace(text=SimpleNamespace(text=text)), None)))
         actions = self.actions
         states = [self.start_states[start]]
         values: list = []
         end_state = self.end_states[start]
-        token: Token | None = None
         try:
             for token in tokens:
                 kind = token.type
                 while True:
                     act = actions[states[-1]].get(kind)
-                    if act is None:
+                    if act is None or (act.__class__ is int and kind == "$END"):
                         raise UnexpectedToken(token, self.expected(states[-1]))
                     if act.__class__ is int:
                         states.append(act)
@@ -73,22 +72,17 @@ class Driver:
                         args = []
                     values.append(callback(args))
                     states.append(actions[states[-1]][origin])
+                    if kind == "$END" and states[-1] == end_state:
+                        return values[-1]
         except UnexpectedCharacters as err:
             err.allowed = self.expected(states[-1])
             raise
-        end = Token("$END", "", 0, 1, 1) if token is None else Token.new_borrow_pos("$END", "", token)
-        while True:
-            act = actions[states[-1]].get("$END")
-            if act is None or act.__class__ is int:
-                raise UnexpectedToken(end, self.expected(states[-1]))
-            callback, size, origin = act
-            if size:
-                args = values[-size:]
-                del values[-size:]
-                del states[-size:]
-            else:
-                args = []
-            values.append(callback(args))
-            states.append(actions[states[-1]][origin])
-            if states[-1] == end_state:
-                return values[-1]
+        raise AssertionError("the parse table accepted no end of input")  # pragma: no cover
+
+
+def _with_end(tokens: Iterator[Token]) -> Iterator[Token]:
+    """The tokens, then lark's end-of-input token at the last one's place."""
+    last = None
+    for last in tokens:
+        yield last
+    yield Token("$END", "", 0, 1, 1) if last is None else Token.new_borrow_pos("$END", "", last)
