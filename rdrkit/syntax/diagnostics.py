@@ -37,6 +37,7 @@ WORDS.update(AT_KEYS)
 _CONDITION_START = {"NAME", "NUMBER", "LPAR", "NOT", "TRUE", "FALSE", "COMPARISON"}
 _HEADER_KEYS = {"AT_TITLE", "AT_DESCRIPTION", "AT_ENV", "AT_SOURCE", "AT_FEATURE", "AT_CONCLUSION",
                 "AT_NO_ADVICE", "AT_META"}
+_KEYWORD_TOKENS = {"IF", "_AND", "_OR", "NOT", "TRUE", "FALSE"}
 _LOWER_KEYWORDS = {"and": "AND", "or": "OR", "not": "NOT", "if": "IF", "true": "TRUE", "false": "FALSE"}
 _PYTHON = re.compile(r"__|\blambda\b|\bimport\b|\bdef\b|\b[a-z_][\w.]*\(|[a-z)\]]\.[a-z_]|['\[\];]|\*\*")
 _STRONG_PYTHON = re.compile(r"__|\blambda\b|\bimport\b|\bdef\b|\b[a-z_][\w.]*\(")
@@ -105,6 +106,8 @@ def _hint(err: UnexpectedInput, line_text: str, column: int, expected: set[str])
         return "a knowledge base has one root rule; this is a second rule at the top level", "indent it under the root to make it a child"
     if kind == "_INDENT":
         return "unexpected indentation", "only a rule's children (and its @cornerstone/@added lines) are indented, one level deeper than the rule"
+    if kind in _KEYWORD_TOKENS and (expected <= {"_NL"} or "CONCLUSION" in expected):
+        return None, "a conclusion is upper-case words that are not keywords (IF, AND, OR, NOT, TRUE, FALSE)"
     if _STRONG_PYTHON.search(line_text):
         return None, _CONDITION_HINT
     if "RPAR" in expected and _open_parens(line_text, column) > 0 and kind != "RPAR":
@@ -207,6 +210,8 @@ def diagnose(err: UnexpectedInput, lines: SourceLines, start: str = "start") -> 
     if start == "start":
         if "CONCLUSION" in expected:
             expected.discard("$END")
+        if line_text.lstrip().startswith("IF"):  # what follows a header line's conclusion
+            expected -= {"ARROW", "STRING"}
     else:
         expected -= {"CONCLUSION", "COLON", "_NL"}
     if _open_parens(line_text, column) <= 0:
