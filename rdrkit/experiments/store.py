@@ -33,7 +33,9 @@ __all__ = [
 FORMAT = 1
 MANIFEST = "manifest.json"
 # The code whose changes change results: hashed so that chunks of an older engine are not reused.
-_ENGINE_PARTS = ("agents", "envs", "knowledge_bases", "compiled.py", "engine.py", "kb.py", "conditions.py")
+# The knowledge bases and the grammar are rdrkit/NAME in a wheel, ../NAME in a checkout.
+_ENGINE_PARTS = ("agents", "envs", "syntax", "knowledge_bases", "../knowledge_bases", "grammars", "../grammars",
+                 "compiled.py", "engine.py", "kb.py", "conditions.py")
 
 
 class OutputConflictError(RdrkitError, FileExistsError):
@@ -58,8 +60,11 @@ def write_atomic_bytes(path: Path, data: bytes) -> None:
 
 
 def write_atomic_text(path: Path, text: str) -> None:
-    """Write ``text`` (UTF-8, ``\\n`` line ends) atomically."""
-    write_atomic_bytes(path, text.encode("utf-8"))
+    """Write ``text`` (UTF-8, ``\\n`` line ends) atomically, making its directory if need be."""
+    from rdrkit.fileio import write_atomic
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomic(path, text)
 
 
 def engine_fingerprint(engine: str = "rdrkit.agents") -> str:
@@ -79,10 +84,12 @@ def engine_fingerprint(engine: str = "rdrkit.agents") -> str:
         return digest.hexdigest()[:16]
     for part in _ENGINE_PARTS:
         base = root / part
-        files = sorted(p for p in base.rglob("*") if p.suffix in (".py", ".rdr")) if base.is_dir() else [base]
+        files = sorted(p for p in base.rglob("*") if p.suffix in (".py", ".rdr", ".lark")) if base.is_dir() else [base]
         for file in files:
             if file.is_file():
-                digest.update(file.relative_to(root).as_posix().encode() + b"\0" + file.read_bytes())
+                # named relative to its part, so a checkout and a wheel give the same hash
+                name = f"{Path(part).name}/{file.relative_to(base).as_posix()}" if base.is_dir() else part
+                digest.update(name.encode() + b"\0" + file.read_bytes())
     return digest.hexdigest()[:16]
 
 
