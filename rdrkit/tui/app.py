@@ -8,35 +8,33 @@ advisor's thread-safe controls (UI -> thread).
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 from rich.text import Text
-from textual import on, work
-from textual.app import App, ComposeResult
+from textual import work
+from textual.app import App
 from textual.binding import Binding
-from textual.containers import Horizontal
-from textual.widgets import Footer, RichLog, Static
 from textual.worker import get_current_worker
+
+from rdrkit.envs.schemas import schema_for
 
 from rdrkit.errors import RdrkitError
 from rdrkit.tui.advisor import DemoAdvisor, HumanAdvisor, SessionEnded
-from rdrkit.tui.messages import AdviceRequested, RuleCommitted, TrainingStopped, TrainingUpdate
+from rdrkit.tui.messages import AdviceRequested, MainScreenReady, RuleCommitted, TrainingStopped, TrainingUpdate
 from rdrkit.tui.recording import Recorder, ReplayAdvisor, ReplayEvent
 from rdrkit.tui.screens.choice import ChoiceScreen
 from rdrkit.tui.screens.help import HelpScreen
 from rdrkit.tui.screens.review_marks import ReviewMarksScreen
 from rdrkit.tui.screens.step_in import Decision, StepInScreen
-from rdrkit.tui.session import OutsideEditError, TeachSession
-from rdrkit.tui.training import describe, frame_of, make_advice, make_trainer, sensors_of
-from rdrkit.tui.widgets.car_view import CarView
-from rdrkit.tui.widgets.hill_view import HillView
-from rdrkit.tui.widgets.learning_curve import LearningCurve
-from rdrkit.tui.widgets.stats_panel import StatsPanel
+from rdrkit.tui.session import TeachSession
+from rdrkit.tui.teaching import Outcome, Teacher
+from rdrkit.tui.screens.training import MOUNTAIN_CAR, TrainingScreen
+from rdrkit.tui.training import describe, frame_of, make_trainer
 from rdrkit.tui.worker import SPEEDS, Snapshot, TrainingLoop
 
 __all__ = ["TeachApp"]
 
-MOUNTAIN_CAR = "rdrkit/MountainCar-v0"
 _TRAINING_ACTIONS = frozenset({"toggle_run", "single_step", "step_in", "faster", "slower", "review", "undo", "reload"})
 
 
@@ -69,6 +67,9 @@ class TeachApp(App[int]):
         self.agent = agent
         self.seed = seed
         self.recorder = recorder
+        self.schema = schema_for(env_id)
+        self.conclusions = self.schema.conclusion_names
+        self.teacher = Teacher(session, self.schema, recorder, lambda: self.loop.total_steps if self.loop else 0)
         self._start_running = running
         self._start_speed = speed
         self._factory = trainer_factory or make_trainer
@@ -82,25 +83,14 @@ class TeachApp(App[int]):
         self.loop: TrainingLoop | None = None
         self.snapshot: Snapshot | None = None
         self._conflict = False  # the file changed on disk since the session last wrote it
+        self._ending = False
 
     # -- layout -------------------------------------------------------------------------
-    def compose(self) -> ComposeResult:
-        yield Static(self._title_text(), id="title-bar")
-        with Horizontal(id="top"):
-            yield HillView(id="env") if self.env_id == MOUNTAIN_CAR else CarView(id="env")
-            yield StatsPanel(id="stats")
-        yield LearningCurve(id="learning")
-        yield RichLog(id="events", max_lines=200, markup=False, wrap=False)
-        yield Footer()
+    def get_default_screen(self) -> TrainingScreen:
+        self.main = TrainingScreen(self.env_id, self._title_text())
+        return self.main
 
-    def on_mount(self) -> None:
-        from rdrkit.envs.schemas import schema_for
-
-        self._env_view = self.query_one("#env")
-        self._env_view.border_title = "Mountain Car" if self.env_id == MOUNTAIN_CAR else "Self-driving car"
-        self.query_one("#learning").border_title = "learning curve"
-        self.schema = schema_for(self.env_id)
-        self.conclusions = self.schema.conclusion_names
+    def on_main_screen_ready(self) -> None:
         self._note(f"{self.session.path}: {len(self.session.kb)} rule(s). Press i to step in, ? for help.")
         self._refresh_stats()
         self.set_interval(1.0, self._watch_file)
@@ -118,7 +108,7 @@ class TeachApp(App[int]):
                 trainer, lambda s: self.post_message(TrainingUpdate(s)), running=self._start_running,
                 speed=self._start_speed, describe=lambda: describe(self.advisor),
                 before_step=self.advisor.before_step if isinstance(self.advisor, ReplayAdvisor) else None,
-                frame=lambda: frame_of(trainer, self._map_size()) if self.env_id != MOUNTAIN_CAR else None)
+                frame=lambda: frame_of(trainer, self.main.map_size) if self.env_id != MOUNTAIN_CAR else None)
             self.loop.run(cancelled=lambda: worker.is_cancelled)
         except SessionEnded:
             return
@@ -132,15 +122,10 @@ class TeachApp(App[int]):
 
     # -- messages -----------------------------------------------------------------------
     def on_training_update(self, message: TrainingUpdate) -> None:
-        s = self.snapshot = message.snapshot
-        env = self.query_one("#env")
-        if isinstance(env, HillView) and s.case is not None:
-            env.position = float(s.case.get("position", 0.0))
-            env.velocity = float(s.case.get("velocity", 0.0))
-        elif isinstance(env, CarView):
-            env.frame = s.frame
-            env.sensors = sensors_of(s.case)
-        self.query_one(LearningCurve).steps = s.episode_steps
+        self.snapshot = message.snapshot
+        if self._ending:
+            return  # the last snapshots may arrive while the screens are being taken down
+        self.main.show(message.snapshot)
         self._refresh_stats()
 
     def on_training_stopped(self, message: TrainingStopped) -> None:
@@ -149,13 +134,16 @@ class TeachApp(App[int]):
             self.notify(message.error, title="training stopped", severity="error", timeout=10)
 
     def on_advice_requested(self, message: AdviceRequested) -> None:
-        o = message.opportunity
-        proposal = message.proposal
+        o, proposal = message.opportunity, message.proposal
         if isinstance(proposal, ReplayEvent):
-            self.advisor.answer(self._apply_replay(o, proposal))
-        elif proposal is not None:
-            self.advisor.answer(self._commit(o, proposal.condition, proposal.conclusion, by=self._demo_tag(),
-                                             accept=True, quiet=True))
+            outcome = self.teacher.replay(o, proposal)
+            self._show(outcome)
+            self.advisor.answer(None if outcome is None else outcome.advice)
+        elif proposal is not None:  # the demonstration's simulated user gave a rule
+            outcome = self.teacher.commit(o, proposal.condition, proposal.conclusion, by=self._demo_tag(),
+                                          accept=True)
+            self._show(outcome, quiet=True)
+            self.advisor.answer(outcome.advice)
         else:
             screen = StepInScreen(o, self.session.kb, self.conclusions, self.schema.feature_names)
             self.push_screen(screen, lambda d: self._decided(o, d))
@@ -166,52 +154,33 @@ class TeachApp(App[int]):
 
     # -- answers ------------------------------------------------------------------------
     def _decided(self, opportunity: Any, decision: Decision | None) -> None:
-        if decision is None or decision.condition is None:
-            self._record("agree")
+        if decision is None or decision.condition is None or decision.conclusion is None:
+            self.teacher.agree()
             self._note(f"agreed: {opportunity.intended_conclusion}", "dim")
             self.advisor.answer(None)
             return
-        self.advisor.answer(self._commit(opportunity, decision.condition, decision.conclusion,
-                                         accept=decision.accept_cornerstone_change))
+        outcome = self.teacher.commit(opportunity, decision.condition, decision.conclusion,
+                                      accept=decision.accept_cornerstone_change)
+        self._show(outcome)
+        self.advisor.answer(outcome.advice)
 
-    def _commit(self, o: Any, condition: Any, conclusion: str | None, *, by: str | None = None,
-                accept: bool = False, quiet: bool = False) -> Any:
-        """Add the rule to the session (saving it) and return the Advice to hand the agent."""
-        from rdrkit.syntax import format_condition
-
-        assert conclusion is not None
-        action = self.schema.action_of(conclusion)
-        text = f"IF {format_condition(condition)} : {conclusion}"
-        try:
-            ins = self.session.add_rule(o.case, condition, conclusion, episode=o.episode, step=o.step, by=by,
-                                        accept_cornerstone_change=accept)
-        except OutsideEditError as err:
-            self._outside_edit(str(err))
-            self.post_message(RuleCommitted("", text, False, "kept in the session, not saved"))
-        except RdrkitError as err:
-            if not quiet:
-                self.notify(str(err), title="rule not added", severity="error", timeout=8)
-            self._note(f"rule not added: {err}", "red")
-            return make_advice(action) if action is not None else None
-        else:
-            line = self.session.line_of(ins.path)
-            self.post_message(RuleCommitted(ins.path, text, True, f"saved at line {line}" if line else "saved"))
-        self._record("rule", condition=format_condition(condition), conclusion=conclusion, accept=accept, by=by)
-        self._push_kb()
-        return make_advice(action, condition, conclusion)
-
-    def _apply_replay(self, o: Any, event: ReplayEvent) -> Any:
-        from rdrkit.syntax import parse, parse_condition
-
-        if event.kind == "undo":
-            self.action_undo()
-        elif event.kind == "reload" and event.text is not None:
-            self.session.kb = parse(event.text, source=str(self.session.path))
+    def _show(self, outcome: Outcome | None, *, quiet: bool = False) -> None:
+        """Tell the person what became of an answer, and hand the agent the new model."""
+        if outcome is None:
             self._push_kb()
-        elif event.kind == "rule" and event.condition and event.conclusion:
-            return self._commit(o, parse_condition(event.condition), event.conclusion, by=event.by,
-                                accept=event.accept)
-        return None
+            return
+        if outcome.error is not None:
+            if not quiet:
+                self.notify(outcome.error, title="rule not added", severity="error", timeout=8)
+            self._note(f"rule not added: {outcome.error}", "red")
+            return
+        if outcome.outside_edit is not None:
+            self._outside_edit(outcome.outside_edit)
+        if outcome.text:
+            note = (f"saved at line {outcome.line}" if outcome.line else "saved") if outcome.saved else \
+                "kept in the session, not saved"
+            self.post_message(RuleCommitted("", outcome.text, outcome.saved, note))
+        self._push_kb()
 
     # -- actions ------------------------------------------------------------------------
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
@@ -255,28 +224,19 @@ class TeachApp(App[int]):
         if not self.session.can_undo:
             self.notify("nothing to undo: no rule was added in this session", severity="warning")
             return
-        try:
-            path = self.session.undo()
-        except OutsideEditError as err:
-            self._outside_edit(str(err))
-            path = "?"
-        self._record("undo")
-        self._push_kb()
-        self._note(f"undone: the rule at node {path or 'root'}", "yellow")
+        self._show(self.teacher.undo())
+        self._note("undone: the last rule added", "yellow")
 
     def action_reload(self) -> None:
         try:
-            self.session.reload()
+            self.teacher.reload()
         except RdrkitError as err:
             self.notify(str(err), title="cannot reload", severity="error", timeout=10)
             return
         except OSError as err:
             self.notify(f"cannot read {self.session.path}: {err.strerror or err}", severity="error")
             return
-        from rdrkit.syntax import format_kb
-
         self._conflict = False
-        self._record("reload", text=format_kb(self.session.kb))
         self._push_kb()
         self._note(f"reloaded {self.session.path}: {len(self.session.kb)} rule(s)", "yellow")
 
@@ -289,6 +249,7 @@ class TeachApp(App[int]):
 
     def on_unmount(self) -> None:
         # However the app ends, release the training thread (it may wait for an answer).
+        self._ending = True
         if self.loop is not None:
             self.loop.stop()
         self.advisor.end()
@@ -322,6 +283,7 @@ class TeachApp(App[int]):
 
     # -- helpers ------------------------------------------------------------------------
     def _close_session(self) -> None:
+        self._ending = True
         if self.loop is not None:
             self.loop.stop()
         self.advisor.end()
@@ -330,20 +292,10 @@ class TeachApp(App[int]):
             self.recorder.close()
         self.exit(0)
 
-    def _map_size(self) -> tuple[int, int]:
-        # Read from the training thread: a size is an immutable tuple, safe to read anywhere.
-        size = self._env_view.size
-        return max(size.width, 20), max(size.height - 3, 6)
-
     def _push_kb(self) -> None:
         if self.loop is not None:
             self.loop.set_kb(self.session.kb)
         self._refresh_stats()
-
-    def _record(self, kind: str, **fields: Any) -> None:
-        if self.recorder is not None:
-            total = self.loop.total_steps if self.loop is not None else 0
-            self.recorder.record(kind, total, **fields)
 
     def _change_speed(self, delta: int) -> None:
         if self.loop is None:
@@ -366,17 +318,14 @@ class TeachApp(App[int]):
             self._note(message, "bold red")
 
     def _refresh_stats(self) -> None:
-        stats = self.query_one(StatsPanel)
-        if self.loop is not None:
-            stats.snapshot = (self.snapshot if self.snapshot is None else
-                              _with(self.snapshot, running=self.loop.running, speed=self.loop.speed))
-        stats.rules = len(self.session.kb)
-        stats.file_state = ("NOT SAVED" if self.session.dirty else "changed on disk" if self._conflict
-                            else "saved")
-        stats.review = ", ".join(sorted(self.advisor.review))
+        if self.loop is not None and self.snapshot is not None:
+            self.main.show(replace(self.snapshot, running=self.loop.running, speed=self.loop.speed))
+        file_state = "NOT SAVED" if self.session.dirty else "changed on disk" if self._conflict else "saved"
+        self.main.show_state(rules=len(self.session.kb), file_state=file_state,
+                             review=", ".join(sorted(self.advisor.review)))
 
     def _note(self, line: str, style: str = "") -> None:
-        self.query_one("#events", RichLog).write(Text(line, style))
+        self.main.note(line, style)
 
     def _demo_tag(self) -> str:
         name = str(getattr(getattr(self.advisor, "user", None), "name", "demo"))
@@ -387,8 +336,3 @@ class TeachApp(App[int]):
         text.append(f"  {self.session.path}  ·  {self.env_id}  ·  agent {self.agent}  ·  seed {self.seed}")
         return text
 
-
-def _with(snapshot: Snapshot, **changes: Any) -> Snapshot:
-    from dataclasses import replace
-
-    return replace(snapshot, **changes)

@@ -12,7 +12,7 @@ from textual.message import Message
 
 from rdrkit.tui.worker import Snapshot
 
-__all__ = ["TrainingUpdate", "AdviceRequested", "TrainingStopped", "RuleCommitted"]
+__all__ = ["MainScreenReady", "TrainingUpdate", "AdviceRequested", "TrainingStopped", "RuleCommitted"]
 
 
 class TrainingUpdate(Message):
@@ -53,3 +53,7 @@ class RuleCommitted(Message):
         self.text = text
         self.saved = saved
         self.note = note
+
+
+class MainScreenReady(Message):
+    """The main screen is composed: the app may start training and write to it."""
