@@ -80,6 +80,8 @@ class TreeAnalysis:
         while stack:
             path, node, parent, entry, refines = stack.pop()
             f = NodeFacts(path, node, parent, entry, refines)
+            if node.cornerstone is not None and f.fires.seed(node.cornerstone):
+                f.entry.seed(node.cornerstone)  # the case a rule was added for proves it fires
             self.facts.append(f)
             self.by_path[path] = f
             if node.false is not None:

@@ -218,6 +218,28 @@ class Context:
             node = node[1]
         return True
 
+    def seed(self, case: Mapping[str, Value]) -> bool:
+        """Take ``case`` as this context's solution if it satisfies it (a known case saves a search).
+
+        The case must give every feature the context or the domain constrains a value, all of
+        them inside the domain; then the solution is the single point of the case (and so the
+        witness is the case itself).
+        """
+        if self._solution is not False or self.box is None:
+            return self._solution is not None and self._solution is not False
+        point: Box = {}
+        for feature in {*self.domain.regions, *self.box, *case}:
+            if feature not in case:
+                return False
+            x = float(case[feature])
+            if not rg.contains(self.domain.region(feature), x):
+                return False
+            point[feature] = ((x, True, x, True),)
+        if not self.holds_on(case):
+            return False
+        self._solution = point
+        return True
+
     def region(self, feature: str) -> Region:
         """The values ``feature`` can still take in this context (ignoring residual ORs)."""
         if self.box is None:

@@ -118,3 +118,16 @@ def test_a_long_false_chain_stays_fast_and_exact():
         ctx = ctx.assume(box, False)
     assert ctx.assume(cmp("x", ">=", 0)).satisfiable  # y <= 0 is still open
     assert not ctx.assume(And((cmp("x", ">=", 0), cmp("x", "<", 600), cmp("y", ">", 0)))).satisfiable
+
+
+@settings(max_examples=150, deadline=None)
+@given(conditions, conditions, st.sampled_from(POINTS), st.sampled_from(POINTS), st.booleans())
+def test_a_seeded_case_is_used_only_when_it_satisfies_the_context(cond, step, x, y, b):
+    case = {"x": x, "y": y, "b": b}
+    ctx = DOMAIN.top().assume(step, False).assume(cond)
+    took = ctx.seed(case)
+    assert took == (evaluate(cond, case) and not evaluate(step, case))
+    assert ctx.satisfiable == brute_force([(cond, True), (step, False)])
+    if took:
+        w = ctx.witness(["x", "y"])
+        assert (w["x"], w["y"], w["b"]) == (x, y, b)  # the witness is the known case itself
