@@ -55,6 +55,17 @@ def new_kb(env_id: str) -> KnowledgeBase:
     return KnowledgeBase(root=root, header=header)
 
 
+def _with_lines(kb: KnowledgeBase, text: str, path: Path) -> KnowledgeBase:
+    """The same tree read back from the text written, so every node knows its line."""
+    from rdrkit.syntax import parse
+
+    try:
+        again = parse(text, source=str(path))
+    except RdrkitError:
+        return kb
+    return again if again == kb else kb
+
+
 def _now() -> str:
     return datetime.now(timezone.utc).replace(microsecond=0).isoformat().replace("+00:00", "Z")
 
@@ -142,17 +153,17 @@ class TeachSession:
                     f"{self.path} was changed on disk by someone else; your rules are kept in the "
                     "session but not written (reload, or save a copy)"
                 )
-        write_atomic(self.path, format_kb(self.kb))
+        text = format_kb(self.kb)
+        write_atomic(self.path, text)
         self.stamp = stamp_of(self.path)
         self.dirty = False
+        self.kb = _with_lines(self.kb, text, self.path)
 
     def line_of(self, path: str) -> int | None:
         """The line the node at ``path`` stands on in the saved file (None if unknown)."""
-        from rdrkit.syntax import parse_file
-
         try:
-            return parse_file(self.path).node_at(path).line
-        except (RdrkitError, OSError, KeyError):
+            return self.kb.node_at(path).line
+        except KeyError:
             return None
 
     def save_copy(self) -> Path:

@@ -34,12 +34,17 @@ def make_advice(action: int | None, condition: Condition | None = None, conclusi
     return Advice(action=action, condition=condition, conclusion=conclusion)
 
 
-def describe(advisor: Any) -> tuple[Case | None, str | None, str | None]:
-    """The case the agent last saw, the action it intended and how it chose it."""
+def describe(advisor: Any) -> tuple[Case | None, str | None, str | None, str | None]:
+    """The case the agent last saw, the action it intended, how it chose it, and its model's say."""
     o = getattr(advisor, "last", None)
     if o is None:
-        return None, None, None
-    return o.case, o.intended_conclusion, o.chosen_by
+        return None, None, None, None
+    c = o.classification
+    model = None
+    if c is not None and c.conclusion is not None:
+        node = c.classification_node
+        model = c.conclusion + (f" (line {node.line})" if node is not None and node.line else " (new rule)")
+    return o.case, o.intended_conclusion, o.chosen_by, model
 
 
 def frame_of(trainer: Any, size: tuple[int, int] = (60, 20)) -> str | None:

@@ -39,11 +39,12 @@ class Snapshot:
     running: bool
     speed: float | None
     frame: str | None = None  # a text picture of the environment, for envs that draw one
+    model: str | None = None  # what the advice model concluded on the case, and the rule's line
 
 
 def snapshot_of(trainer: Any, *, running: bool, speed: float | None, total_steps: int,
                 case: Case | None, last_action: str | None, chosen_by: str | None,
-                frame: str | None = None) -> Snapshot:
+                frame: str | None = None, model: str | None = None) -> Snapshot:
     """A ``Snapshot`` of ``trainer`` (anything with the ``Trainer`` counters)."""
     return Snapshot(
         episode=int(getattr(trainer, "episode", 0)),
@@ -58,6 +59,7 @@ def snapshot_of(trainer: Any, *, running: bool, speed: float | None, total_steps
         running=running,
         speed=speed,
         frame=frame,
+        model=model,
     )
 
 
@@ -66,7 +68,8 @@ class TrainingLoop:
 
     ``post(snapshot)`` is called at most ``max_fps`` times a second while running, once after
     each single step, and once when the state changes. ``describe()`` supplies the case, the
-    last action and how it was chosen (the advisor saw them); ``frame()`` an optional picture.
+    last action, how it was chosen and the advice model's verdict (the advisor saw them);
+    ``frame()`` an optional picture.
     ``set_kb`` hands the trainer a new advice model between two steps, never during one.
     ``before_step(n)`` runs before step ``n`` (counted from 0), in the training thread.
     """
@@ -79,7 +82,7 @@ class TrainingLoop:
         running: bool = True,
         speed: float | None = 100,
         max_fps: float = 20,
-        describe: Callable[[], tuple[Case | None, str | None, str | None]] | None = None,
+        describe: Callable[[], tuple[Case | None, str | None, str | None, str | None]] | None = None,
         frame: Callable[[], str | None] | None = None,
         before_step: Callable[[int], None] | None = None,
     ) -> None:
@@ -88,7 +91,7 @@ class TrainingLoop:
         self._running = running
         self._speed = speed
         self._min_interval = 1.0 / max_fps
-        self._describe = describe or (lambda: (None, None, None))
+        self._describe = describe or (lambda: (None, None, None, None))
         self._frame = frame or (lambda: None)
         self._before_step = before_step
         self._wake = threading.Condition()
@@ -196,7 +199,7 @@ class TrainingLoop:
             self._pending_kb = None
 
     def _emit(self) -> None:
-        case, action, chosen_by = self._describe()
+        case, action, chosen_by, model = self._describe()
         self._post(
             snapshot_of(
                 self.trainer,
@@ -207,5 +210,6 @@ class TrainingLoop:
                 last_action=action,
                 chosen_by=chosen_by,
                 frame=self._frame(),
+                model=model,
             )
         )

@@ -35,10 +35,12 @@ class StatsPanel(Widget):
             table.add_row("episode", str(s.episode + 1))
             table.add_row("step", str(s.episode_step))
             table.add_row("total", str(s.total_steps))
-            table.add_row("advice", str(s.interactions))
+            table.add_row("advice", f"{s.interactions} interactions")
             table.add_row("speed", _speed(s.speed))
             if s.last_action:
                 table.add_row("action", f"{s.last_action} ({s.chosen_by})")
+            if s.model:
+                table.add_row("model", s.model)
         table.add_row("rules", str(self.rules))
         style = "green" if self.file_state == "saved" else "bold red"
         table.add_row("file", Text(self.file_state, style))
