@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rdrkit.agents import ExperimentSpec, RunResults, run_batch, run_reference
 from rdrkit.agents.batch import run_batches
@@ -68,3 +70,24 @@ def test_same_seed_same_arrays_and_other_seed_differs() -> None:
     first = run_batch(spec, range(3))
     assert first.same_as(run_batch(spec, range(3)))
     assert not np.array_equal(first.interactions, run_batch(spec.with_(seed=12), range(3)).interactions)
+
+
+PAIRS = [(a, u) for _, a, u in CASES if _ == MC]
+
+
+@settings(max_examples=12, deadline=None)
+@given(
+    pair=st.sampled_from(PAIRS),
+    seed=st.integers(0, 2**31),
+    alpha=st.sampled_from([None, 0.1, 0.6]),
+    gamma=st.sampled_from([None, 0.5, 0.99]),
+    epsilon=st.sampled_from([None, 0.0, 0.3]),
+    schedule=st.sampled_from(["multiplicative", "linear"]),
+    decay=st.sampled_from([0.05, 0.3]),
+    max_steps=st.integers(20, 200),
+)
+def test_batch_equals_reference_for_any_parameters(pair, seed, alpha, gamma, epsilon, schedule, decay, max_steps) -> None:
+    agent, user = pair
+    spec = ExperimentSpec("P", MC, agent, user, runs=2, episodes=3, seed=seed, alpha=alpha, gamma=gamma,
+                          epsilon=epsilon, ppr_schedule=schedule, ppr_decay=decay, max_steps=max_steps)
+    assert run_batch(spec, [0, 1]).same_as(_reference(spec, [0, 1]))
