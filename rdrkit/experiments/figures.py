@@ -99,11 +99,12 @@ def _leftovers(entries: dict[str, Any], drawn: list[FigureSpec]) -> FigureSpec |
 
 
 def write_figures(out: Path, entries: dict[str, Any]) -> list[Path]:
-    """Draw every paper figure that has at least one of its agents in ``entries``, plus leftovers."""
+    """Draw each paper figure that has at least half of its assisted agents in ``entries``,
+    and one more figure for the experiments none of those shows."""
     wanted = []
     for figure in FIGURES:
-        names = [n for _, _, panel in figure.panels for n in panel]
-        if any(n in entries for n in names if n not in ("UQL", "SC-UQL")):
+        assisted = {n for _, _, panel in figure.panels for n in panel if n not in ("UQL", "SC-UQL")}
+        if 2 * len(assisted & entries.keys()) >= len(assisted):
             wanted.append(figure)
     extra = _leftovers(entries, wanted)
     if extra is not None:

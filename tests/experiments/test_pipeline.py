@@ -110,7 +110,7 @@ def test_figures_are_pngs_of_the_paper_figures_present(tmp_path):
 def test_a_custom_config_gets_only_its_figures(tmp_path):
     specs = tiny_specs(runs=2, episodes=3, names=("UQL", "PI-R"))
     _run(specs, tmp_path / "paper")
-    assert sorted(p.name for p in (tmp_path / "paper" / "figures").iterdir()) == ["ppr_compare.png", "state_based.png"]
+    assert sorted(p.name for p in (tmp_path / "paper" / "figures").iterdir()) == ["ppr_compare.png"]
     mine = tuple(replace(s, name=f"my-{s.name}") for s in specs)
     _run(mine, tmp_path / "mine")
     assert [p.name for p in (tmp_path / "mine" / "figures").iterdir()] == ["experiments.png"]
