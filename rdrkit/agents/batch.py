@@ -127,7 +127,7 @@ def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
     """The jobs of one env in one batch; runs sorted by kind so that each kind's rows are contiguous."""
     for spec, _ in jobs:
         _check_pairing(spec)
-    order = sorted(range(len(jobs)), key=lambda i: _RANK[jobs[i][0].agent])
+    order = sorted(range(len(jobs)), key=lambda i: (_RANK[jobs[i][0].agent], jobs[i][0].user or ""))
     results = _run_sorted([jobs[i] for i in order])
     out: list[RunResults] = [results[0]] * len(jobs)
     for position, i in enumerate(order):

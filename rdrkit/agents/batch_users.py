@@ -83,7 +83,7 @@ class BatchUsers:
                 self.limit_id[i] = self._limits.index(profile.limit)
         self._optimal = [(compile_condition(c), a) for c, a in reversed(OPTIMAL_RULES[env_id])]
         self._limit_tests = [compile_condition(c) for c in self._limits]
-        self._limit_masks = np.stack([self.limit_id == j for j in range(len(self._limits))]) if self._limits else None
+        self._segments = self._limited_segments()
         self._n_actions = n_actions
         self._advised_state = np.zeros((n, n_states), dtype=bool)
         self._advised_pair = np.zeros((n, n_states, n_actions), dtype=bool)
@@ -114,6 +114,17 @@ class BatchUsers:
         self.any_rules = bool(self.kbs)
         self.any_state_based = bool(self.state_based.any())
 
+    def _limited_segments(self) -> list[tuple[int, int, int]]:
+        """(start, stop, limit) of each stretch of runs whose user knows only part of the space.
+
+        The batch sorts runs by user, so a stretch is usually one experiment's runs and a
+        knowledge limit is evaluated on those rows only.
+        """
+        limited = [j for j, c in enumerate(self._limits) if c != Truth(True)]
+        ids = np.where(self.state_based & np.isin(self.limit_id, limited), self.limit_id, -1)
+        edges = np.flatnonzero(np.diff(ids, prepend=-2, append=-2)) if len(ids) else np.zeros(1, dtype=np.int64)
+        return [(int(a), int(b), int(ids[a])) for a, b in zip(edges[:-1], edges[1:]) if ids[a] >= 0]
+
     def respond(
         self,
         cols: Columns,
@@ -135,6 +146,9 @@ class BatchUsers:
         given = np.zeros(n, dtype=bool)
         action = np.full(n, -1, dtype=np.int64)
         evaluation = np.zeros(n)
+        known_all = self.state_based.copy()  # where each run's user gives advice
+        for a, b, j in self._segments:
+            known_all[a:b] = self._limit_tests[j]({name: column[a:b] for name, column in cols.items()})
         for rows, evaluative in ((kinds.informative, False), (kinds.evaluative, True)):
             if rows.start == rows.stop:
                 continue
@@ -143,11 +157,7 @@ class BatchUsers:
             optimal = np.full(m, -1, dtype=np.int64)
             for test, act in self._optimal:  # reversed: the first rule that holds is written last
                 optimal = np.where(test(here), act, optimal)
-            assert self._limit_masks is not None
-            known = np.zeros(m, dtype=bool)
-            for mask, limit, test in zip(self._limit_masks[:, rows], self._limits, self._limit_tests):
-                known |= mask if limit == Truth(True) else mask & test(here)
-            ask = known & (u[rows, 0] < self.availability[rows]) & (optimal >= 0) & active[rows]
+            ask = known_all[rows] & (u[rows, 0] < self.availability[rows]) & (optimal >= 0) & active[rows]
             key = flat_state[rows] * self._n_actions + intended[rows] if evaluative else flat_state[rows]
             memory = self._advised_pair if evaluative else self._advised_state
             assert memory is not None
@@ -188,6 +198,5 @@ class BatchUsers:
                      "_advised_state", "rule_user", "_given_rules", "_last_node"):
             setattr(self, name, getattr(self, name)[keep])
         self._advised_pair = self._advised_pair[keep]
-        if self._limit_masks is not None:
-            self._limit_masks = self._limit_masks[:, keep]
         self._blocks.compact(keep)
+        self._segments = self._limited_segments()
