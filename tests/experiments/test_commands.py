@@ -25,6 +25,11 @@ user = "informative-realistic"
 [experiments.MCRDR-FULL]
 agent = "rdr"
 user = "rules:mc_full"
+[experiments.SC-RDR]
+env = "rdrkit/SelfDrivingCar-v0"
+agent = "rdr"
+user = "rules:sc_avoid"
+runs = 2
 """
 
 
@@ -53,7 +58,7 @@ def test_experiment_results_do_not_depend_on_jobs_or_chunks(tmp_path, capsys):
     capsys.readouterr()
     # the same command again resumes: nothing left to compute
     assert main(["experiment", str(config), "--jobs", "2", "--out", str(tmp_path / "b")]) == 0
-    assert "(0 runs computed, 9 reused)" in capsys.readouterr().out
+    assert "(0 runs computed, 11 reused)" in capsys.readouterr().out
 
 
 def test_quick_and_overrides_change_the_specs(tmp_path, capsys):
