@@ -71,14 +71,12 @@ def run_experiments(
     chunks, reused = plan_chunks(store, chunk_runs)
     tasks = group_tasks(chunks, jobs, batch_runs)
     progress.begin(tasks, reused, jobs)
-    spent: dict[str, list[float]] = {}  # name -> [wall, cpu] seconds
+    batches: list[dict[str, Any]] = []
     previous = _interrupt_on_sigterm()
     try:
         for task, seconds in run_tasks(store, tasks, jobs=jobs, progress=progress, engine=engine):
-            label = " + ".join(task.names)
-            total = spent.setdefault(label, [0.0, 0.0])
-            total[0] += seconds[0]
-            total[1] += seconds[1]
+            batches.append({"batch": task.label(), "experiments": list(task.names), "runs": task.runs,
+                            "wall_seconds": round(seconds[0], 2), "cpu_seconds": round(seconds[1], 2)})
     except KeyboardInterrupt:
         progress.close()
         saved = sum(1 for s in specs for _ in store.finished(s.name))
@@ -94,9 +92,7 @@ def run_experiments(
     seconds = time.perf_counter() - began
     timings = {"jobs": jobs, "wall_seconds": round(seconds, 2), "computed_runs": computed,
                "reused_runs": reused,
-               "cpu_seconds": round(sum(v[1] for v in spent.values()), 2),
-               "batch_seconds": {k: round(v[0], 2) for k, v in spent.items()},
-               "batch_cpu_seconds": {k: round(v[1], 2) for k, v in spent.items()}}
+               "cpu_seconds": round(sum(b["cpu_seconds"] for b in batches), 2), "batches": batches}
     write_atomic_text(store.out / "timings.json", json.dumps(timings, indent=1) + "\n")
     findings = tuple(check_findings(json.loads(outputs[0].read_text())["experiments"]))
     return Outcome(store.out, outputs, findings, computed, reused, seconds)

@@ -3,8 +3,8 @@
 A *chunk* is a contiguous block of runs of one experiment: the unit saved to disk and so the
 unit of resume. A *task* is the chunks one engine call steps together: runs of several
 experiments of the same environment share one lockstep batch (``run_batches``), because a
-batch step costs about the same for ten runs as for a thousand. Each environment's chunks
-are dealt into tasks of balanced size, at least one per worker.
+batch step costs about the same for ten runs as for a thousand. Each environment's runs are
+split into tasks of the same mix of experiments, at least one per worker.
 
 Runs are seeded by (seed, run index) inside the engine, so neither the chunks, nor the
 tasks, nor the number of processes change the numbers: ``--jobs 1`` and ``--jobs 2`` give
@@ -35,7 +35,7 @@ DEFAULT_ENGINE = "rdrkit.agents"
 # Runs saved per chunk file: what an interruption can lose of one experiment.
 DEFAULT_CHUNK_RUNS = 100
 # Runs stepped together at most: bounds memory and what an interruption loses.
-DEFAULT_BATCH_RUNS = 600
+DEFAULT_BATCH_RUNS = 1200
 _CAPS = {"rdrkit/MountainCar-v0": 1000, "rdrkit/SelfDrivingCar-v0": 3000}
 
 
@@ -81,7 +81,9 @@ class Task:
             return self.chunks[0].label()
         names = self.names
         shown = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
-        return f"{shown} ({self.runs} runs)"
+        spans = {(c.runs[0], c.runs[-1]) for c in self.chunks}
+        span = f" runs {min(spans)[0]}-{max(spans)[1]}" if len(spans) == 1 else ""
+        return f"{shown}{span} ({self.runs} runs)"
 
 
 def plan_chunks(store: ResultStore, chunk_runs: int) -> tuple[list[Chunk], int]:
@@ -102,39 +104,42 @@ def plan_chunks(store: ResultStore, chunk_runs: int) -> tuple[list[Chunk], int]:
 
 
 def group_tasks(chunks: list[Chunk], jobs: int, batch_runs: int) -> list[Task]:
-    """Deal each environment's chunks into balanced tasks (largest first), a multiple of ``jobs``."""
+    """Split each environment's runs into balanced tasks, a multiple of ``jobs`` of them.
+
+    Every chunk is cut by runs into one piece per task (runs 0-49 of every experiment in one
+    task, 50-99 in the other), so the tasks hold the same mix of experiments and take about
+    the same time; pieces go to the lightest task so far, largest first.
+    """
     if batch_runs < 1:
         raise RdrValueError(f"--batch-runs must be at least 1, not {batch_runs}")
     tasks: list[Task] = []
     for env in dict.fromkeys(c.spec.env for c in chunks):
         mine = [c for c in chunks if c.spec.env == env]
-        runs = sum(len(c.runs) for c in mine)
-        count = jobs * math.ceil(math.ceil(runs / batch_runs) / jobs)
+        count = math.ceil(sum(len(c.runs) for c in mine) / batch_runs)
         if jobs > 1:
-            mine = _split_for_balance(mine, 2 * count)
-        count = min(count, len(mine))
+            count = jobs * math.ceil(count / jobs)
         bins: list[list[Chunk]] = [[] for _ in range(count)]
         loads = [0.0] * count
-        for chunk in mine:  # longest-processing-time first: each to the lightest task so far
+        pieces = [piece for chunk in mine for piece in _cut(chunk, count)]
+        for piece in sorted(pieces, key=lambda c: -c.cost):  # stable: plan order among equals
             lightest = loads.index(min(loads))
-            bins[lightest].append(chunk)
-            loads[lightest] += chunk.cost
-        tasks += [Task(tuple(b)) for b in bins]
+            bins[lightest].append(piece)
+            loads[lightest] += piece.cost
+        tasks += [Task(tuple(b)) for b in bins if b]
     tasks.sort(key=lambda t: -t.cost)
     return tasks
 
 
-def _split_for_balance(chunks: list[Chunk], wanted: int) -> list[Chunk]:
-    """Halve the largest chunks until there are ``wanted`` (three equal chunks on two workers
-    would leave one idle for a third of the time); largest first. Resume works on any split:
-    it looks at finished runs, not at file names."""
-    chunks = sorted(chunks, key=lambda c: -c.cost)
-    while len(chunks) < wanted and len(chunks[0].runs) > 1:
-        big = chunks.pop(0)
-        half = len(big.runs) // 2
-        chunks += [Chunk(big.spec, big.runs[:half]), Chunk(big.spec, big.runs[half:])]
-        chunks.sort(key=lambda c: -c.cost)
-    return chunks
+def _cut(chunk: Chunk, parts: int) -> list[Chunk]:
+    """``chunk`` as up to ``parts`` contiguous pieces whose sizes differ by one at most."""
+    parts = max(1, min(parts, len(chunk.runs)))
+    size, extra = divmod(len(chunk.runs), parts)
+    pieces, start = [], 0
+    for i in range(parts):
+        end = start + size + (1 if i < extra else 0)
+        pieces.append(Chunk(chunk.spec, chunk.runs[start:end]))
+        start = end
+    return pieces
 
 
 def _contiguous(runs: tuple[int, ...]) -> Iterator[tuple[int, ...]]:

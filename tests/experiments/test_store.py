@@ -41,20 +41,33 @@ def test_a_missing_chunk_is_recomputed_alone_and_gives_the_same_results(tmp_path
     assert ((out / "summary.json").read_bytes(), (out / "episodes.csv").read_bytes()) == before
 
 
+def _computed(log) -> set[tuple[str, int]]:
+    """The (experiment, run) pairs the fake engine computed, from its log."""
+    out = set()
+    for line in calls(log):
+        name, span = line.rsplit(" ", 1)
+        first, last = map(int, span.split("-"))
+        out |= {(name, r) for r in range(first, last + 1)}
+    return out
+
+
 def test_an_interrupted_run_resumes_with_only_the_unfinished_chunks(tmp_path, engine_log, monkeypatch):
+    from rdrkit.experiments import ResultStore
+
     specs = tiny_specs()
     out = tmp_path / "out"
     monkeypatch.setenv("RDRKIT_FAKE_ENGINE_INTERRUPT_AT", "MCRDR-FULL")
     with pytest.raises(KeyboardInterrupt):
-        _run(specs, out, batch_runs=2)  # one chunk per engine call: some finish before the stop
+        _run(specs, out, batch_runs=2)  # small engine calls: some finish before the stop
     assert not (out / "summary.json").exists()
-    assert calls(engine_log)[-1] == "MCRDR-FULL 0-1"  # the chunk the interruption hit
-    assert not list((out / "runs" / "MCRDR-FULL").glob("*.npz"))
-    assert len(list((out / "runs").glob("*/*.npz"))) == 4
+    store = ResultStore(out, specs, FAKE_ENGINE)
+    saved = {(s.name, r) for s in specs for r in store.finished(s.name)}
+    assert saved and not any(name == "MCRDR-FULL" for name, _ in saved)
     monkeypatch.delenv("RDRKIT_FAKE_ENGINE_INTERRUPT_AT")
     engine_log.unlink()
     _run(specs, out)
-    assert sorted(calls(engine_log)) == ["MCRDR-FULL 0-1", "MCRDR-FULL 2-3"]
+    everything = {(s.name, r) for s in specs for r in range(s.runs)}
+    assert _computed(engine_log) == everything - saved
     fresh = tmp_path / "fresh"
     _run(specs, fresh)
     assert (out / "summary.json").read_bytes() == (fresh / "summary.json").read_bytes()
@@ -146,12 +159,14 @@ def test_chunks_are_dealt_into_balanced_tasks_per_environment(tmp_path):
     assert [t.cost for t in tasks] == sorted((t.cost for t in tasks), reverse=True)
 
 
-def test_few_large_chunks_are_halved_so_both_workers_stay_busy(tmp_path):
+def test_tasks_hold_the_same_mix_of_experiments(tmp_path):
     from rdrkit.experiments import ResultStore
     from rdrkit.experiments.runner import group_tasks, plan_chunks
 
-    specs = tiny_specs(runs=100, names=("UQL", "PI-R", "MCRDR-FULL"))  # three equal experiments
+    specs = tiny_specs(runs=100, names=("UQL", "PI-R", "MCRDR-FULL"))
     chunks, _ = plan_chunks(ResultStore(tmp_path / "out", specs, FAKE_ENGINE), chunk_runs=100)
-    two = group_tasks(chunks, jobs=2, batch_runs=600)
+    two = group_tasks(chunks, jobs=2, batch_runs=1200)
     assert [t.runs for t in two] == [150, 150]
-    assert [t.runs for t in group_tasks(chunks, jobs=1, batch_runs=600)] == [300]
+    assert all(t.names == ("UQL", "PI-R", "MCRDR-FULL") for t in two)
+    assert {c.runs[0] for t in two for c in t.chunks} == {0, 50}  # runs 0-49 in one, 50-99 in the other
+    assert [t.runs for t in group_tasks(chunks, jobs=1, batch_runs=1200)] == [300]
