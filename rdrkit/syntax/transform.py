@@ -14,45 +14,18 @@ from dataclasses import dataclass
 
 from lark import Token
 
-from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Number, Or, Span, Truth
+from rdrkit.conditions import Span
 from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance
+from rdrkit.syntax.build_conditions import ConditionBuilder, make, token_span
 from rdrkit.syntax.header import HeaderLine, build_header, header_line, provenance_from_items
 from rdrkit.syntax.postlex import SourceLines
 
-__all__ = ["RdrTransformer", "MAX_CONDITION_DEPTH", "KEYWORDS"]
+__all__ = ["RdrTransformer"]
 
-# Conditions deeper than this are refused: nothing real nests so deep, and equality and
-# evaluation of conditions recurse.
-MAX_CONDITION_DEPTH = 100
-KEYWORDS = ("IF", "AND", "OR", "NOT", "TRUE", "FALSE")
-_LOWER_KEYWORDS = {k.lower(): k for k in KEYWORDS}
 # The pieces of a CORNERSTONE_LINE / PROVENANCE_LINE token, whose shape the grammar checked.
 _NAME = r"[a-z][a-z0-9_]*(?:-[a-z0-9_]+)*"
-_COMPARISON = re.compile(r"(\S+?)[ \t]*(<=|>=|==|!=|<|>)[ \t]*(\S+)")
 _CASE_PAIR = re.compile(rf"({_NAME})[ \t]*=[ \t]*([^,\s]+)")
 _PROVENANCE_PAIR = re.compile(rf'({_NAME})=("(?:[^"\\\n]|\\.)*"|[^\s"#=]+)')
-
-
-# A large file makes hundreds of thousands of these frozen values, and a frozen dataclass's
-# __init__ sets each field through object.__setattr__: filling __dict__ directly is 2-3x
-# faster. Only for classes without __post_init__, always with every field given.
-_new = object.__new__
-
-
-def _make(cls, **fields):
-    made = _new(cls)
-    made.__dict__.update(fields)
-    return made
-
-
-def _span(tok: Token) -> Span:
-    return _make(Span, line=tok.line, column=tok.column, end_line=tok.end_line, end_column=tok.end_column)
-
-
-def _join(first: Span | None, last: Span | None) -> Span | None:
-    if first is None or last is None:
-        return first or last
-    return _make(Span, line=first.line, column=first.column, end_line=last.end_line, end_column=last.end_column)
 
 
 @dataclass(slots=True)
@@ -88,7 +61,7 @@ class _Body:
     last_meta_line: int
 
 
-class RdrTransformer:
+class RdrTransformer(ConditionBuilder):
     """Builds ``KnowledgeBase``/``Node``/conditions/``Case`` values; ``lines`` is set per parse."""
 
     def __init__(self) -> None:
@@ -121,17 +94,6 @@ class RdrTransformer:
         if not leading and trailing is None and not blank:
             return _NO_COMMENTS
         return Comments(tuple(leading), trailing, blank)
-
-    def _deep(self, made: object, span: Span | None, *parts: object) -> object:
-        depth = 1 + max((self._depth.get(id(p), 1) for p in parts), default=0)
-        if depth > MAX_CONDITION_DEPTH and span is not None:
-            raise self._error(
-                f"this condition nests more than {MAX_CONDITION_DEPTH} levels deep",
-                span,
-                hint="split it into simpler rules; nothing needs that many parentheses",
-            )
-        self._depth[id(made)] = depth
-        return made
 
     # ---- the file ---------------------------------------------------------------------
 
@@ -183,11 +145,11 @@ class RdrTransformer:
         end = conclusion.span.end_line
         last = body.last_meta_line if body is not None and body.last_meta_line else end
         comments = self._comments(if_tok.line, end, last)
-        span = _make(Span, line=if_tok.line, column=if_tok.column, end_line=end,
+        span = make(Span, line=if_tok.line, column=if_tok.column, end_line=end,
                      end_column=conclusion.span.end_column)
         if body is None:
             body = _NO_BODY
-        return _make(
+        return make(
             Node,
             condition=condition,
             conclusion=conclusion.text,
@@ -257,7 +219,7 @@ class RdrTransformer:
         self._depth.clear()  # the rule's condition is complete
         tok = c[0]
         text = tok.value if " " not in tok.value and "\t" not in tok.value else " ".join(tok.value.split())
-        return _Conclusion(text, _span(tok))
+        return _Conclusion(text, token_span(tok))
 
     def cornerstone(self, c: list[Token]) -> _Meta:
         tok = c[0]
@@ -281,99 +243,6 @@ class RdrTransformer:
                  for m in _PROVENANCE_PAIR.finditer(tok.value, len("@added"))]
         return _Meta("provenance", provenance_from_items(tok, pairs, self.lines), tok.line, tok.column)
 
-    # ---- conditions -------------------------------------------------------------------
-
-    def or_(self, c: list):
-        made = Or(tuple(c), _join(c[0].span, c[-1].span))
-        return self._deep(made, made.span, *c)
-
-    def and_(self, c: list):
-        made = And(tuple(c), _join(c[0].span, c[-1].span))
-        return self._deep(made, made.span, *c)
-
-    def not_(self, c: list):
-        tok, operand = c
-        made = Not(operand, _join(_span(tok), operand.span))
-        return self._deep(made, made.span, operand)
-
-    def group(self, c: list):
-        lpar, inner, rpar = c
-        made = Group(inner, _join(_span(lpar), _span(rpar)))
-        return self._deep(made, made.span, inner)
-
-    def truth(self, c: list[Token]) -> Truth:
-        return Truth(c[0].type == "TRUE", _span(c[0]))
-
-    def feature_test(self, c: list[Token]) -> FeatureTest:
-        return FeatureTest(self._name(c[0]), _span(c[0]))
-
-    def feature(self, c: list[Token]) -> Feature:
-        return _make(Feature, name=self._name(c[0]), span=_span(c[0]))
-
-    def number(self, c: list[Token]) -> Number:
-        tok = c[0]
-        value = float(tok.value)
-        if not math.isfinite(value):
-            raise self._error(f"the number {tok.value} is too large", _span(tok))
-        return _make(Number, value=value, text=tok.value, span=_span(tok))
-
-    def compare(self, c: list) -> Compare:
-        if len(c) == 1:
-            made = self._comparison(c[0])
-            if made.left.__class__ is Feature and made.right.__class__ is Feature:
-                raise self._two_features(made.left, made.op, made.right)
-            return made
-        left, op, right = c
-        left = self.feature([left]) if left.type == "NAME" else self.number([left])
-        right = self.feature([right]) if right.type == "NAME" else self.number([right])
-        if isinstance(left, Feature) and isinstance(right, Feature):
-            raise self._two_features(left, op.value, right)
-        return _make(Compare, left=left, op=op.value, right=right, span=_join(left.span, right.span))
-
-    def _comparison(self, tok: Token) -> Compare:
-        """The ``Compare`` of one COMPARISON token (``velocity <= 0``, ``1==1``)."""
-        m = _COMPARISON.match(tok.value)
-        line, col = tok.line, tok.column
-        left, op, right = m.group(1, 2, 3)
-        start = col + m.start(3)
-        return _make(
-            Compare,
-            left=self._operand(left, line, col),
-            op=op,
-            right=self._operand(right, line, start),
-            span=_make(Span, line=line, column=col, end_line=line, end_column=start + len(right)),
-        )
-
-    def _operand(self, text: str, line: int, column: int) -> Feature | Number:
-        span = _make(Span, line=line, column=column, end_line=line, end_column=column + len(text))
-        if text[0].isalpha():
-            if text in _LOWER_KEYWORDS:
-                raise self._error(f"{text!r} is not a feature name here; keywords are upper case", span,
-                                  hint=f"write {_LOWER_KEYWORDS[text]}")
-            return _make(Feature, name=text, span=span)
-        value = float(text)
-        if value - value != 0:  # inf or nan: 1e999
-            raise self._error(f"the number {text} is too large", span)
-        return _make(Number, value=value, text=text, span=span)
-
-    def _two_features(self, left: Feature, op: str, right: Feature) -> Exception:
-        return self._error(
-            f"{left.name} {op} {right.name} compares two features; a comparison is between a "
-            "feature and a number",
-            _join(left.span, right.span),
-            hint=f"write a number on one side, e.g. {left.name} {op} 0",
-        )
-
-    def _name(self, tok: Token) -> str:
-        upper = _LOWER_KEYWORDS.get(tok.value)
-        if upper is not None:
-            raise self._error(
-                f"{tok.value!r} is not a feature name here; keywords are upper case",
-                _span(tok),
-                hint=f"write {upper}",
-            )
-        return tok.value
-
     # ---- cases ------------------------------------------------------------------------
 
     def case(self, c: list) -> Case:
@@ -381,7 +250,7 @@ class RdrTransformer:
         seen: set[str] = set()
         for name, _value, tok in items:
             if name in seen:
-                raise self._error(f"the case gives {name} twice", _span(tok))
+                raise self._error(f"the case gives {name} twice", token_span(tok))
             seen.add(name)
         return Case(tuple((n, v) for n, v, _ in items))
 
@@ -390,19 +259,15 @@ class RdrTransformer:
         if value.type == "NUMBER":
             number = float(value.value)
             if not math.isfinite(number):
-                raise self._error(f"the number {value.value} is too large", _span(value))
+                raise self._error(f"the number {value.value} is too large", token_span(value))
             return name.value, number, name
         if value.value in ("true", "false"):
             return name.value, value.value == "true", name
         raise self._error(
             f"{name.value}={value.value}: a case value is a number or true/false",
-            _span(value),
+            token_span(value),
             hint=f"write {name.value}=true, {name.value}=false or a number",
         )
-
-    def condition_text(self, c: list):
-        self._depth.clear()
-        return c[0]
 
     def case_text(self, c: list) -> Case:
         return c[0]

@@ -1,0 +1,159 @@
+"""The transformer methods that build conditions (``Compare``, ``And``, ``Not`` ...).
+
+A mixin of ``RdrTransformer``: one method per grammar rule, named as the rule and the AST
+class. Also the fast constructors of frozen values that the whole transformer uses.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+from lark import Token
+
+from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Number, Or, Span, Truth
+
+__all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "KEYWORDS", "make", "token_span", "join_spans"]
+
+# Conditions deeper than this are refused: nothing real nests so deep, and equality and
+# evaluation of conditions recurse.
+MAX_CONDITION_DEPTH = 100
+KEYWORDS = ("IF", "AND", "OR", "NOT", "TRUE", "FALSE")
+_LOWER_KEYWORDS = {k.lower(): k for k in KEYWORDS}
+# The parts of a COMPARISON token, whose shape the grammar checked.
+_COMPARISON = re.compile(r"(\S+?)[ \t]*(<=|>=|==|!=|<|>)[ \t]*(\S+)")
+
+# A large file makes hundreds of thousands of these frozen values, and a frozen dataclass's
+# __init__ sets each field through object.__setattr__: filling __dict__ directly is 2-3x
+# faster. Only for classes without __post_init__, always with every field given.
+_new = object.__new__
+
+
+def make(cls, **fields):
+    made = _new(cls)
+    made.__dict__.update(fields)
+    return made
+
+
+def token_span(tok: Token) -> Span:
+    return make(Span, line=tok.line, column=tok.column, end_line=tok.end_line, end_column=tok.end_column)
+
+
+def join_spans(first: Span | None, last: Span | None) -> Span | None:
+    if first is None or last is None:
+        return first or last
+    return make(Span, line=first.line, column=first.column, end_line=last.end_line, end_column=last.end_column)
+
+
+
+
+
+class ConditionBuilder:
+    """Transformer methods for conditions; the host provides ``_error`` and ``_depth``."""
+
+    def _deep(self, made: object, span: Span | None, *parts: object) -> object:
+        depth = 1 + max((self._depth.get(id(p), 1) for p in parts), default=0)
+        if depth > MAX_CONDITION_DEPTH and span is not None:
+            raise self._error(
+                f"this condition nests more than {MAX_CONDITION_DEPTH} levels deep",
+                span,
+                hint="split it into simpler rules; nothing needs that many parentheses",
+            )
+        self._depth[id(made)] = depth
+        return made
+
+
+    def or_(self, c: list):
+        made = Or(tuple(c), join_spans(c[0].span, c[-1].span))
+        return self._deep(made, made.span, *c)
+
+    def and_(self, c: list):
+        made = And(tuple(c), join_spans(c[0].span, c[-1].span))
+        return self._deep(made, made.span, *c)
+
+    def not_(self, c: list):
+        tok, operand = c
+        made = Not(operand, join_spans(token_span(tok), operand.span))
+        return self._deep(made, made.span, operand)
+
+    def group(self, c: list):
+        lpar, inner, rpar = c
+        made = Group(inner, join_spans(token_span(lpar), token_span(rpar)))
+        return self._deep(made, made.span, inner)
+
+    def truth(self, c: list[Token]) -> Truth:
+        return Truth(c[0].type == "TRUE", token_span(c[0]))
+
+    def feature_test(self, c: list[Token]) -> FeatureTest:
+        return FeatureTest(self._name(c[0]), token_span(c[0]))
+
+    def feature(self, c: list[Token]) -> Feature:
+        return make(Feature, name=self._name(c[0]), span=token_span(c[0]))
+
+    def number(self, c: list[Token]) -> Number:
+        tok = c[0]
+        value = float(tok.value)
+        if not math.isfinite(value):
+            raise self._error(f"the number {tok.value} is too large", token_span(tok))
+        return make(Number, value=value, text=tok.value, span=token_span(tok))
+
+    def compare(self, c: list) -> Compare:
+        if len(c) == 1:
+            made = self._comparison(c[0])
+            if made.left.__class__ is Feature and made.right.__class__ is Feature:
+                raise self._two_features(made.left, made.op, made.right)
+            return made
+        left, op, right = c
+        left = self.feature([left]) if left.type == "NAME" else self.number([left])
+        right = self.feature([right]) if right.type == "NAME" else self.number([right])
+        if isinstance(left, Feature) and isinstance(right, Feature):
+            raise self._two_features(left, op.value, right)
+        return make(Compare, left=left, op=op.value, right=right, span=join_spans(left.span, right.span))
+
+    def _comparison(self, tok: Token) -> Compare:
+        """The ``Compare`` of one COMPARISON token (``velocity <= 0``, ``1==1``)."""
+        m = _COMPARISON.match(tok.value)
+        line, col = tok.line, tok.column
+        left, op, right = m.group(1, 2, 3)
+        start = col + m.start(3)
+        return make(
+            Compare,
+            left=self._operand(left, line, col),
+            op=op,
+            right=self._operand(right, line, start),
+            span=make(Span, line=line, column=col, end_line=line, end_column=start + len(right)),
+        )
+
+    def _operand(self, text: str, line: int, column: int) -> Feature | Number:
+        span = make(Span, line=line, column=column, end_line=line, end_column=column + len(text))
+        if text[0].isalpha():
+            if text in _LOWER_KEYWORDS:
+                raise self._error(f"{text!r} is not a feature name here; keywords are upper case", span,
+                                  hint=f"write {_LOWER_KEYWORDS[text]}")
+            return make(Feature, name=text, span=span)
+        value = float(text)
+        if value - value != 0:  # inf or nan: 1e999
+            raise self._error(f"the number {text} is too large", span)
+        return make(Number, value=value, text=text, span=span)
+
+    def _two_features(self, left: Feature, op: str, right: Feature) -> Exception:
+        return self._error(
+            f"{left.name} {op} {right.name} compares two features; a comparison is between a "
+            "feature and a number",
+            join_spans(left.span, right.span),
+            hint=f"write a number on one side, e.g. {left.name} {op} 0",
+        )
+
+    def _name(self, tok: Token) -> str:
+        upper = _LOWER_KEYWORDS.get(tok.value)
+        if upper is not None:
+            raise self._error(
+                f"{tok.value!r} is not a feature name here; keywords are upper case",
+                token_span(tok),
+                hint=f"write {upper}",
+            )
+        return tok.value
+
+    def condition_text(self, c: list):
+        self._depth.clear()
+        return c[0]
