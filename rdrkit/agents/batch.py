@@ -2,7 +2,7 @@
 
 Runs advance in lockstep, one env step each per iteration; a run whose episode ends starts
 its next one at once, and a run that has done all its episodes is dropped from the arrays
-(``_compact``) once enough have finished, so stragglers do not pay for finished runs.
+once enough have finished, so stragglers do not pay for finished runs.
 Q-tables are one array (runs, states, actions). Each run draws from its own streams exactly
 what ``Trainer`` draws (``rdrkit.agents.streams``), and every decision below is
 ``Trainer.step``'s, element-wise, so the arrays equal ``run_reference``'s bit for bit.
@@ -19,29 +19,24 @@ from collections.abc import Sequence
 import numpy as np
 
 from rdrkit.conditions import Truth
-from rdrkit.envs import Discretiser, discretiser, schema_for
+from rdrkit.envs import discretiser, schema_for
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Provenance
 
 from rdrkit.agents.batch_env import make_batch_env
-from rdrkit.agents.batch_users import BatchUsers, Kinds
-from rdrkit.agents.ppr import ppr_schedule
+from rdrkit.agents.batch_layout import RANK, Job, StateIndex, check_pairing, kinds_of, per_run
+from rdrkit.agents.batch_users import BatchUsers
 from rdrkit.agents.qlearning import epsilon_greedy_batch, q_update_batch
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import ExperimentSpec, RunResults
 from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, UniformBlocks, run_streams
-from rdrkit.agents.trainer import PERSISTENT
 from rdrkit.agents.users import EVALUATION
 from rdrkit.agents.vectorised import ConditionSet, action_table, feature_columns
 
 __all__ = ["run_batch", "run_batches"]
 
-Job = tuple[ExperimentSpec, Sequence[int]]
-
 # Drop finished runs from the arrays once they are this fraction of the batch.
 _COMPACT_AT = 0.3
-# Runs are kept in this order, so each kind of advice works on contiguous rows.
-_RANK = {"q": 0, "npe": 1, "pe": 2, "npi": 3, "pi": 3, "pi-noppr": 3, "state": 3, "rdr": 4}
 
 
 def run_batch(spec: ExperimentSpec, runs: Sequence[int]) -> RunResults:
@@ -59,75 +54,11 @@ def run_batches(jobs: Sequence[Job]) -> list[RunResults]:
     return out  # type: ignore[return-value]
 
 
-def _per_run(jobs: Sequence[Job]) -> dict[str, np.ndarray]:
-    """The per-run parameter arrays of a batch, from each run's spec."""
-    cols: dict[str, list] = {k: [] for k in ("alpha", "gamma", "epsilon", "max_steps", "episodes", "agent")}
-    for spec, runs in jobs:
-        p = spec.resolved()
-        for _ in runs:
-            for key, value in (("alpha", p.alpha), ("gamma", p.gamma), ("epsilon", p.epsilon),
-                               ("max_steps", p.max_steps), ("episodes", spec.episodes), ("agent", spec.agent)):
-                cols[key].append(value)
-    arrays = {k: np.array(v) for k, v in cols.items()}
-    agent = arrays.pop("agent")
-    arrays["retains"] = np.isin(agent, ("pi", "pi-noppr", "state"))
-    arrays["rdr"] = agent == "rdr"
-    arrays["pe"] = agent == "pe"
-    arrays["persistent"] = np.isin(agent, tuple(PERSISTENT))
-    arrays["rank"] = np.array([_RANK[a] for a in agent], dtype=np.int64)
-    longest = int(arrays["episodes"].max())
-    table = []
-    for spec, runs in jobs:
-        if spec.agent == "pi-noppr":
-            row = np.ones(spec.episodes)
-        else:
-            row = ppr_schedule(spec.episodes, spec.ppr_initial, spec.ppr_decay, spec.ppr_schedule)
-        table += [np.concatenate([row, np.zeros(longest + 1 - spec.episodes)])] * len(runs)
-    arrays["ppr"] = np.array(table)
-    return arrays
-
-
-class _StateIndex:
-    """``Discretiser.index`` for a batch, with its constants held as arrays.
-
-    The same float64 operations as ``Discretiser.index`` (subtract, divide, floor, clip), then
-    the mixed-radix sum as one integer product with the place values (exact in int64).
-    """
-
-    def __init__(self, disc: Discretiser) -> None:
-        self.lows, self.widths = np.array(disc.lows), np.array(disc.widths)
-        self.top = np.array(disc.radices) - 1
-        places = np.cumprod((disc.radices[1:] + (1,))[::-1])[::-1]
-        self.places = places.astype(np.int64)
-
-    def __call__(self, values: np.ndarray) -> np.ndarray:
-        """State indices of float64 observations (one row per run)."""
-        bins = np.minimum(np.maximum(np.floor((values - self.lows) / self.widths), 0), self.top)
-        return bins.astype(np.int64) @ self.places
-
-
-def _kinds(rank: np.ndarray) -> Kinds:
-    """Where each kind of run sits in a batch sorted by ``_RANK``."""
-    b = np.searchsorted(rank, np.arange(1, 6))
-    return Kinds(slice(b[0], b[2]), slice(b[1], b[2]), slice(b[2], b[3]), slice(b[3], b[4]))
-
-
-def _check_pairing(spec: ExperimentSpec) -> None:
-    """The batch engine's agent/user pairs (the Trainer also lets a person advise an RDR agent)."""
-    user, agent = spec.user, spec.agent
-    if user is None:
-        return
-    kind = "rules" if user.startswith("rules:") else "informative" if user.startswith("state:") else user.split("-")[0]
-    wanted = {"npe": "evaluative", "pe": "evaluative", "rdr": "rules"}.get(agent, "informative")
-    if kind != wanted:
-        raise RdrValueError(f"{spec.name}: agent {agent!r} needs a {wanted} user, not {user!r}")
-
-
 def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
     """The jobs of one env in one batch; runs sorted by kind so that each kind's rows are contiguous."""
     for spec, _ in jobs:
-        _check_pairing(spec)
-    order = sorted(range(len(jobs)), key=lambda i: (_RANK[jobs[i][0].agent], jobs[i][0].user or ""))
+        check_pairing(spec)
+    order = sorted(range(len(jobs)), key=lambda i: (RANK[jobs[i][0].agent], jobs[i][0].user or ""))
     results = _run_sorted([jobs[i] for i in order])
     out: list[RunResults] = [results[0]] * len(jobs)
     for position, i in enumerate(order):
@@ -141,10 +72,10 @@ def _run_sorted(jobs: Sequence[Job]) -> list[RunResults]:
     if any(len(set(r)) != len(r) for r in job_runs):
         raise RdrValueError("run indices must be distinct within an experiment")
     schema, disc = schema_for(env_id), discretiser(env_id)
-    state_index = _StateIndex(disc)
+    state_index = StateIndex(disc)
     streams = [run_streams(spec.seed, r) for (spec, _), runs in zip(jobs, job_runs) for r in runs]
     n = len(streams)
-    par = _per_run(jobs)
+    par = per_run(jobs)
     par["row"] = np.arange(n)
     users_of = [spec.user for (spec, _), runs in zip(jobs, job_runs) for _ in runs]
 
@@ -190,7 +121,7 @@ def _run_sorted(jobs: Sequence[Job]) -> list[RunResults]:
     s = state_index(obs)
     active = np.ones(n, dtype=bool)
     n_active = n
-    kinds = _kinds(par["rank"])
+    kinds = kinds_of(par["rank"])
     while True:
         st = state
         episode, idx = st["episode"], np.arange(len(s))
@@ -267,7 +198,7 @@ def _run_sorted(jobs: Sequence[Job]) -> list[RunResults]:
             keep = active
             state = {k: v[keep] for k, v in st.items()}
             obs, s, active = obs[keep], s[keep], active[keep]
-            kinds = _kinds(state["rank"])
+            kinds = kinds_of(state["rank"])
             env.compact(keep)
             agent_draws.compact(keep)
             if users is not None:

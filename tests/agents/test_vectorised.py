@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rdrkit.agents.batch import _StateIndex
+from rdrkit.agents.batch_layout import StateIndex
 from rdrkit.agents.optimal import KNOWLEDGE_LIMITS, OPTIMAL_RULES
 from rdrkit.agents.vectorised import ConditionSet, evaluate_batch, feature_columns, tree_table
 from rdrkit.conditions import evaluate
@@ -60,4 +60,4 @@ def test_a_condition_on_an_unknown_feature_is_refused_when_compiled() -> None:
 def test_state_index_equals_the_discretiser(env: str) -> None:
     disc = discretiser(env)
     obs = _observations(env, 5000, seed=1)
-    assert np.array_equal(_StateIndex(disc)(obs), disc.index(obs))
+    assert np.array_equal(StateIndex(disc)(obs), disc.index(obs))
