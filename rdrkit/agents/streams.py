@@ -53,23 +53,19 @@ class UniformBlocks:
 
     def __init__(self, generators: Sequence[np.random.Generator], width: int, block: int = 512) -> None:
         self._generators = list(generators)
-        self._width, self._block = width, block
-        self._buffer = np.empty((0, len(self._generators), width))  # (step, run, draw)
-        self._row = 0
+        self._buffer = np.empty((len(self._generators), block, width))
+        self._row = block
 
     def compact(self, keep: np.ndarray) -> None:
         """Keep only the runs in ``keep`` (their unread rows stay where they were)."""
         self._generators = [g for g, k in zip(self._generators, keep) if k]
-        self._buffer = self._buffer[:, keep]
+        self._buffer = self._buffer[keep]
 
     def next(self) -> np.ndarray:
-        if self._row == self._buffer.shape[0]:
-            fresh = np.empty((len(self._generators), self._block, self._width))
-            for g, rows in zip(self._generators, fresh):
+        if self._row == self._buffer.shape[1]:
+            for g, rows in zip(self._generators, self._buffer):
                 g.random(out=rows)
-            # stored step-major, so that each step reads one contiguous block
-            self._buffer = np.ascontiguousarray(fresh.transpose(1, 0, 2))
             self._row = 0
-        row = self._buffer[self._row]
+        row = self._buffer[:, self._row, :]
         self._row += 1
         return row
