@@ -105,7 +105,7 @@ class TeachApp(App[int]):
             trainer = self._factory(self.env_id, agent=self.agent, advisor=self.advisor, seed=self.seed,
                                     kb=self.session.kb)
             self.loop = TrainingLoop(
-                trainer, lambda s: self.post_message(TrainingUpdate(s)), running=self._start_running,
+                trainer, lambda s: self.post_message(TrainingUpdate(s)), running=self._start_running, max_fps=10,
                 speed=self._start_speed, describe=lambda: describe(self.advisor),
                 before_step=self.advisor.before_step if isinstance(self.advisor, ReplayAdvisor) else None,
                 frame=lambda: frame_of(trainer, self.main.map_size) if self.env_id != MOUNTAIN_CAR else None)

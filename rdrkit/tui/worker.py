@@ -21,6 +21,7 @@ __all__ = ["SPEEDS", "Snapshot", "TrainingLoop", "snapshot_of"]
 # Steps per second the speed keys cycle through; None is "as fast as the machine goes".
 SPEEDS: tuple[float | None, ...] = (1, 3, 10, 30, 100, 300, 1000, None)
 _HISTORY = 400  # episodes of the learning curve carried in each snapshot
+_MAX_BATCH = 0.04  # seconds of stepping at full speed before the loop rests (a key waits at most this)
 
 
 @dataclass(frozen=True)
@@ -72,6 +73,8 @@ class TrainingLoop:
     ``frame()`` an optional picture.
     ``set_kb`` hands the trainer a new advice model between two steps, never during one.
     ``before_step(n)`` runs before step ``n`` (counted from 0), in the training thread.
+    At full speed the loop rests ``rest`` times as long as each batch took, leaving the UI
+    thread that share of the time (see docs/teaching.md for the figures).
     """
 
     def __init__(
@@ -85,12 +88,14 @@ class TrainingLoop:
         describe: Callable[[], tuple[Case | None, str | None, str | None, str | None]] | None = None,
         frame: Callable[[], str | None] | None = None,
         before_step: Callable[[int], None] | None = None,
+        rest: float = 1.0,
     ) -> None:
         self.trainer = trainer
         self._post = post
         self._running = running
         self._speed = speed
         self._min_interval = 1.0 / max_fps
+        self._rest = rest
         self._describe = describe or (lambda: (None, None, None, None))
         self._frame = frame or (lambda: None)
         self._before_step = before_step
@@ -161,7 +166,7 @@ class TrainingLoop:
                 self._one_step()
             else:
                 # Full speed (or faster than the refresh rate): a batch per refresh.
-                budget = self._min_interval if speed is None else None
+                budget = min(self._min_interval, _MAX_BATCH) if speed is None else None
                 target = None if speed is None else max(1, int(speed * self._min_interval))
                 while not (self._stop or cancelled()):
                     self._one_step()
@@ -176,8 +181,11 @@ class TrainingLoop:
             if single or now - last_post >= self._min_interval:
                 self._emit()
                 last_post = now
-            if not single and speed is not None:
-                wait = steps / speed - (time.monotonic() - started)
+            if not single:
+                spent = time.monotonic() - started
+                # At full speed, rest a while after each batch: the UI thread needs the GIL
+                # for whole frames, and a thread that never blocks starves it.
+                wait = spent * self._rest if speed is None else steps / speed - spent
                 if wait > 0:
                     with self._wake:
                         self._wake.wait(wait)

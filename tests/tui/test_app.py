@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from rdrkit.syntax import format_condition, parse_file
 from rdrkit.tui.screens.choice import ChoiceScreen
+from rdrkit.tui.screens.help import HelpScreen
 from rdrkit.tui.screens.review_changes import ReviewChangesScreen
 from rdrkit.tui.screens.step_in import StepInScreen
 from rdrkit.tui.widgets.stats_panel import StatsPanel
@@ -189,7 +190,7 @@ async def test_training_keys_run_pause_and_speed(tmp_path):
         assert not app.loop.running
         await pilot.press("question_mark")
         await pilot.pause()
-        assert "Teaching an agent" in str(app.screen.query_one("Markdown").source)
+        assert isinstance(app.screen, HelpScreen) and "Teaching an agent" in app.screen.query_one("#help-text").content.markup
         await pilot.press("space")  # training keys do nothing under the help
         assert not app.loop.running
         await pilot.press("escape")

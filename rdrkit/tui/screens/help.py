@@ -5,7 +5,8 @@ from __future__ import annotations
 from textual.app import ComposeResult
 from textual.containers import VerticalScroll
 from textual.screen import ModalScreen
-from textual.widgets import Markdown
+from rich.markdown import Markdown
+from textual.widgets import Static
 
 __all__ = ["HelpScreen", "HELP_TEXT"]
 
@@ -57,7 +58,8 @@ class HelpScreen(ModalScreen[None]):
 
     def compose(self) -> ComposeResult:
         with VerticalScroll(id="help-box"):
-            yield Markdown(HELP_TEXT)
+            # Rich's Markdown in a Static: a fraction of the Markdown widget's cost to open.
+            yield Static(Markdown(HELP_TEXT), id="help-text")
 
     def action_close(self) -> None:
         self.dismiss(None)

@@ -69,13 +69,14 @@ class StepInScreen(Screen[Decision]):
                 yield Label(self._cornerstone_title(), classes="title")
                 yield CaseTable(self.case, self.cornerstone, id="case-table")
                 yield Label("rule tree (✓ held, ✗ did not)", classes="title")
-                with VerticalScroll(id="tree-scroll"):
+                # Not focusable: tab moves between the three things one answers with.
+                with VerticalScroll(id="tree-scroll", can_focus=False):
                     yield RuleTree(id="rule-tree")
             with Vertical(id="step-right"):
-                yield Label("new exception rule:  IF", classes="title")
-                yield ConditionEditor(id="editor")
-                yield Label("THEN", classes="title")
+                yield Label("1. the agent should (THEN):  ↑↓ enter", id="then-label", classes="title")
                 yield OptionList(*(Option(c, id=c) for c in self.conclusions), id="conclusions")
+                yield Label("2. when (IF):  enter commits the rule", classes="title")
+                yield ConditionEditor(id="editor")
                 yield Label(self._suggestion_title(), classes="title")
                 yield OptionList(*(Option(self._suggestion_label(s), id=str(i)) for i, s in enumerate(self.suggestions)),
                                  id="suggestions")
@@ -140,6 +141,10 @@ class StepInScreen(Screen[Decision]):
     @on(Input.Submitted, "#condition")
     def _submitted(self) -> None:
         self.action_commit()
+
+    @on(OptionList.OptionHighlighted, "#conclusions")
+    def _highlighted(self, event: OptionList.OptionHighlighted) -> None:
+        self.query_one("#then-label", Label).update(f"1. the agent should (THEN): {event.option.id}")
 
     @on(OptionList.OptionSelected, "#conclusions")
     def _picked(self) -> None:

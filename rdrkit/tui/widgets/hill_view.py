@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 from rich.text import Text
 from textual.reactive import reactive
@@ -23,9 +24,9 @@ def _cell_of(x: float, width: int, height: int) -> tuple[int, int]:
     return min(max(px // 2, 0), width - 1), min(max(py // 4, 0), height - 1)
 
 
-def draw_hill(position: float | None, velocity: float | None, width: int, height: int) -> Text:
-    """The picture for a car at ``position`` (None: no car) on a ``width`` x ``height`` canvas."""
-    width, height = max(width, 8), max(height, 3)
+@lru_cache(maxsize=8)
+def _hill_rows(width: int, height: int) -> tuple[str, ...]:
+    """The hill alone, as rows of braille characters (drawn once per canvas size)."""
     cells = [[0] * width for _ in range(height)]
     last_py = None
     for px in range(2 * width):
@@ -36,24 +37,26 @@ def draw_hill(position: float | None, velocity: float | None, width: int, height
         for y in span:
             cells[y // 4][px // 2] |= _DOTS[px % 2][y % 4]
         last_py = py
-    rows = [[chr(0x2800 + bits) for bits in row] for row in cells]
-    styles: dict[tuple[int, int], str] = {}
+    return tuple("".join(chr(0x2800 + bits) for bits in row) for row in cells)
+
+
+def draw_hill(position: float | None, velocity: float | None, width: int, height: int) -> Text:
+    """The picture for a car at ``position`` (None: no car) on a ``width`` x ``height`` canvas."""
+    width, height = max(width, 8), max(height, 3)
+    rows = [list(row) for row in _hill_rows(width, height)]
+    marks: list[tuple[int, int, str]] = []
     gx, gy = _cell_of(_GOAL, width, height)
-    flag_row = max(gy - 1, 0)
-    rows[flag_row][gx] = "⚑"
-    styles[(gx, flag_row)] = "bold green"
+    rows[max(gy - 1, 0)][gx] = "⚑"
+    marks.append((gx, max(gy - 1, 0), "bold green"))
     if position is not None:
         cx, cy = _cell_of(min(max(position, _LOW), _HIGH), width, height)
-        car_row = max(cy - 1, 0)
         arrow = "◀" if velocity is not None and velocity < 0 else "▶" if velocity else "■"
-        rows[car_row][cx] = arrow
-        styles[(cx, car_row)] = "bold red"
-    text = Text()
-    for y, row in enumerate(rows):
-        for x, ch in enumerate(row):
-            text.append(ch, styles.get((x, y), "blue" if ch != "\u2800" else ""))
-        if y < len(rows) - 1:
-            text.append("\n")
+        rows[max(cy - 1, 0)][cx] = arrow
+        marks.append((cx, max(cy - 1, 0), "bold red"))
+    text = Text("\n".join("".join(row) for row in rows), "blue")
+    for x, y, style in marks:
+        offset = y * (width + 1) + x
+        text.stylize(style, offset, offset + 1)
     return text
 
 

@@ -35,7 +35,7 @@ class StatsPanel(Widget):
             table.add_row("episode", str(s.episode + 1))
             table.add_row("step", str(s.episode_step))
             table.add_row("total", str(s.total_steps))
-            table.add_row("advice", f"{s.interactions} interactions")
+            table.add_row("advised", f"{s.interactions} times")
             table.add_row("speed", _speed(s.speed))
             if s.last_action:
                 table.add_row("action", f"{s.last_action} ({s.chosen_by})")
