@@ -91,7 +91,7 @@ def summary_document(entries: dict[str, dict[str, Any]], findings: list[Any]) ->
 def write_summary(out: Path, document: dict[str, Any]) -> Path:
     """Write ``DIR/summary.json``; returns its path."""
     path = out / "summary.json"
-    write_atomic_text(path, json.dumps(document, indent=1) + "\n")
+    write_atomic_text(path, json.dumps(document, indent=1, allow_nan=False) + "\n")  # strict JSON
     return path
 
 
