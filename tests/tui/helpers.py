@@ -98,3 +98,12 @@ def sync(coroutine_function):
         return asyncio.run(coroutine_function(*args, **kwargs))
 
     return wrapper
+
+
+async def commit_rule(app, pilot, conclusion: str, condition: str) -> None:
+    """Step in, write the rule, and wait until the session is back to training."""
+    from rdrkit.tui.screens.step_in import StepInScreen
+
+    await step_in(app, pilot)
+    await write_rule(app, pilot, conclusion, condition)
+    await until(pilot, lambda: not isinstance(app.screen, StepInScreen))

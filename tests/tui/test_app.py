@@ -10,7 +10,7 @@ from rdrkit.tui.screens.step_in import StepInScreen
 from rdrkit.tui.widgets.stats_panel import StatsPanel
 from textual.widgets import Input, Static
 
-from .helpers import sync, make_app, new_kb_file, step_in, steps, until, write_rule
+from .helpers import commit_rule, sync, make_app, new_kb_file, step_in, steps, until, write_rule
 
 SIZE = (100, 32)
 
@@ -107,9 +107,7 @@ async def test_an_outside_edit_is_detected_and_not_overwritten(tmp_path):
         app._watch_file()  # the 1-second timer's check, without waiting for it
         await pilot.pause()
         assert app.query_one(StatsPanel).file_state == "changed on disk"
-        await step_in(app, pilot)
-        await write_rule(app, pilot, "GO RIGHT", "velocity > -1")
-        await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
+        await commit_rule(app, pilot, "GO RIGHT", "velocity > -1")
         assert path.read_text() == edited  # the session did not overwrite it
         assert app.session.dirty and app.query_one(StatsPanel).file_state == "NOT SAVED"
         await pilot.press("q")  # something is unsaved: quitting asks
@@ -140,9 +138,7 @@ async def test_a_rule_that_changes_a_cornerstone_is_reviewed_before_it_is_commit
     app = make_app(path)
     async with app.run_test(size=SIZE) as pilot:
         await steps(app, pilot, 1)
-        await step_in(app, pilot)
-        await write_rule(app, pilot, "GO RIGHT", "velocity > -1")
-        await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
+        await commit_rule(app, pilot, "GO RIGHT", "velocity > -1")
         await steps(app, pilot, 2)
         screen = await step_in(app, pilot)
         assert screen.cornerstone is not None  # the first rule's case

@@ -7,7 +7,7 @@ from rdrkit.syntax import bundled_kb, format_condition, parse_file
 from rdrkit.tui.recording import Recorder, read_recording
 from rdrkit.tui.screens.step_in import StepInScreen
 
-from .helpers import MC, make_app, new_kb_file, step_in, steps, sync, until, write_rule
+from .helpers import commit_rule, MC, make_app, new_kb_file, step_in, steps, sync, until, write_rule
 
 
 def _rules(path):
@@ -36,15 +36,11 @@ async def test_a_recorded_session_replays_to_the_same_rules(tmp_path):
     app = make_app(first, recorder=recorder)
     async with app.run_test(size=(100, 32)) as pilot:
         await steps(app, pilot, 3)
-        await step_in(app, pilot)
-        await write_rule(app, pilot, "GO RIGHT", "velocity > -1")
-        await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
+        await commit_rule(app, pilot, "GO RIGHT", "velocity > -1")
         await steps(app, pilot, 2)
         await pilot.press("u")
         await steps(app, pilot, 2)
-        await step_in(app, pilot)
-        await write_rule(app, pilot, "GO LEFT", "position < 0")
-        await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
+        await commit_rule(app, pilot, "GO LEFT", "position < 0")
         await steps(app, pilot, 2)
         await pilot.press("q")
     recording = read_recording(record)

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from .helpers import make_app, new_kb_file, step_in, steps, until, write_rule
+from .helpers import commit_rule, make_app, new_kb_file, step_in, steps, until, write_rule
 
 
 @pytest.fixture
@@ -23,9 +23,7 @@ async def _with_a_rule(app, pilot):
     from rdrkit.tui.screens.step_in import StepInScreen
 
     await steps(app, pilot, 3)
-    await step_in(app, pilot)
-    await write_rule(app, pilot, "GO RIGHT", "velocity > -1")
-    await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
+    await commit_rule(app, pilot, "GO RIGHT", "velocity > -1")
     await steps(app, pilot, 4)
 
 
