@@ -29,6 +29,8 @@ from typing import Any
 
 from rdrkit.errors import RdrkitError, SourceLocation, did_you_mean
 
+from .locate import Locator, decode_error_location
+
 __all__ = [
     "ConfigError",
     "ExperimentConfig",
@@ -113,62 +115,18 @@ def parse_config(text: str, source: str = "<config>") -> ExperimentConfig:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError([_decode_location(exc, source)]) from None
-    checker = _Checker(source, _Locator(text))
+        raise ConfigError([decode_error_location(exc, source)]) from None
+    checker = _Checker(source, Locator(text))
     config = checker.config(data)
     if checker.problems:
         raise ConfigError(sorted(checker.problems, key=lambda p: (p[0].line, p[0].column)))
     return config
 
 
-def _decode_location(exc: Exception, source: str) -> tuple[SourceLocation, str]:
-    message = str(exc)
-    found = re.search(r"\(at line (\d+), column (\d+)\)", message)
-    if found is None:
-        return SourceLocation(source, 1, 1), f"not valid TOML: {message}"
-    message = message[: found.start()].strip()
-    line, column = int(found.group(1)), int(found.group(2))
-    return SourceLocation(source, line, column), f"not valid TOML: {message}"
-
-
-class _Locator:
-    """Finds the line and column where a table or key was written (tomllib keeps no positions)."""
-
-    _HEADER = re.compile(r"^\s*\[\[?\s*(?P<path>[^\]]+?)\s*\]\]?\s*(#.*)?$")
-    _KEY = re.compile(r"""^(?P<indent>\s*)(?P<key>"[^"]*"|'[^']*'|[A-Za-z0-9_.\-]+)\s*=""")
-
-    def __init__(self, text: str) -> None:
-        self.places: dict[tuple[str, ...], tuple[int, int]] = {}
-        table: tuple[str, ...] = ()
-        for number, line in enumerate(text.splitlines(), start=1):
-            header = self._HEADER.match(line)
-            if header:
-                table = self._split(header.group("path"))
-                self.places.setdefault(table, (number, line.index("[") + 1))
-                continue
-            key = self._KEY.match(line)
-            if key:
-                where = (number, len(key.group("indent")) + 1)
-                self.places.setdefault(table + self._split(key.group("key")), where)
-
-    @staticmethod
-    def _split(dotted: str) -> tuple[str, ...]:
-        parts = re.findall(r'"[^"]*"|\'[^\']*\'|[^.\s]+', dotted)
-        return tuple(p.strip("\"'") for p in parts)
-
-    def find(self, source: str, *path: str) -> SourceLocation:
-        """The place of ``path``, or of its nearest written parent, or line 1."""
-        for end in range(len(path), 0, -1):
-            if path[:end] in self.places:
-                line, column = self.places[path[:end]]
-                return SourceLocation(source, line, column)
-        return SourceLocation(source, 1, 1)
-
-
 class _Checker:
     """Walks the decoded TOML, building specs and collecting located problems."""
 
-    def __init__(self, source: str, locator: _Locator) -> None:
+    def __init__(self, source: str, locator: Locator) -> None:
         self.source = source
         self.locator = locator
         self.problems: list[tuple[SourceLocation, str]] = []
