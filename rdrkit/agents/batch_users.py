@@ -149,28 +149,32 @@ class BatchUsers:
         known_all = self.state_based.copy()  # where each run's user gives advice
         for a, b, j in self._segments:
             known_all[a:b] = self._limit_tests[j]({name: column[a:b] for name, column in cols.items()})
-        for rows, evaluative in ((kinds.informative, False), (kinds.evaluative, True)):
-            if rows.start == rows.stop:
-                continue
+        # evaluative then informative rows are adjacent: the user's side is computed once
+        rows = slice(kinds.evaluative.start, kinds.informative.stop)
+        if rows.start != rows.stop:
             here = {name: column[rows] for name, column in cols.items()}
-            m = rows.stop - rows.start
-            optimal = np.full(m, -1, dtype=np.int64)
+            optimal = np.full(rows.stop - rows.start, -1, dtype=np.int64)
             for test, act in self._optimal:  # reversed: the first rule that holds is written last
                 optimal = np.where(test(here), act, optimal)
             ask = known_all[rows] & (u[rows, 0] < self.availability[rows]) & (optimal >= 0) & active[rows]
-            key = flat_state[rows] * self._n_actions + intended[rows] if evaluative else flat_state[rows]
-            memory = self._advised_pair if evaluative else self._advised_state
-            assert memory is not None
-            ask &= ~(self.persistent[rows] & memory.ravel()[key])
             n_wrong = self._wrong.shape[1]
             k = np.minimum((u[rows, 2] * n_wrong).astype(np.int64), n_wrong - 1)
             target = np.where(u[rows, 1] < self.accuracy[rows], optimal, self._wrong[np.maximum(optimal, 0), k])
-            memory.ravel()[key[ask]] = True
-            given[rows] = ask
-            if evaluative:
-                evaluation[rows] = np.where(ask, np.where(intended[rows] == target, EVALUATION, -EVALUATION), 0.0)
-            else:
-                action[rows] = np.where(ask, target, -1)
+            for here_rows, evaluative in ((kinds.evaluative, True), (kinds.informative, False)):
+                part = slice(here_rows.start - rows.start, here_rows.stop - rows.start)  # within ``rows``
+                if here_rows.start == here_rows.stop:
+                    continue
+                flat = flat_state[here_rows]
+                key = flat * self._n_actions + intended[here_rows] if evaluative else flat
+                memory = self._advised_pair if evaluative else self._advised_state
+                answer = ask[part] & ~(self.persistent[here_rows] & memory.ravel()[key])
+                memory.ravel()[key[answer]] = True
+                given[here_rows] = answer
+                if evaluative:
+                    right = intended[here_rows] == target[part]
+                    evaluation[here_rows] = np.where(answer, np.where(right, EVALUATION, -EVALUATION), 0.0)
+                else:
+                    action[here_rows] = np.where(answer, target[part], -1)
         rows = kinds.rules
         rule = np.zeros(n, dtype=bool)
         if rows.start != rows.stop:
