@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import operator
 from collections.abc import Callable, Mapping, Sequence
-from functools import partial
 
 from rdrkit.conditions import And, Compare, Condition, FeatureTest, Group, Not, Or, Truth
 from rdrkit.errors import MissingFeatureError, RdrValueError
@@ -27,7 +26,7 @@ __all__ = ["CompiledKB", "compile_kb", "BatchClassifier"]
 
 Case = Mapping[str, float | bool]
 Test = Callable[[Case], object]
-Run = Callable[["str | None", Case], "str | None"]
+Run = Callable[..., "str | None"]  # (case, current=default) -> conclusion
 
 # Longest path classified by chained calls; deeper trees use the loop (Python's stack).
 _MAX_CHAIN = 200
@@ -82,7 +81,7 @@ def compile_condition(c: Condition) -> Test:
     raise TypeError(f"not a condition: {c!r}")
 
 
-def _keep(current: str | None, case: Case) -> str | None:
+def _keep(case: Case, current: str | None = None) -> str | None:
     return current
 
 
@@ -97,45 +96,45 @@ def _never(case: Case) -> bool:
 # One closure per comparison operator and per shape of the children (none, TRUE only, FALSE
 # only, both), so that a rule on the path costs one call with its test inlined: that is what
 # keeps a compiled tree near a hand-written if/else. ``current`` is the conclusion so far.
-def _compare_node(name: str, op: str, v: float, c: str, t: Run, f: Run) -> Run:
+def _compare_node(name: str, op: str, v: float, c: str, t: Run, f: Run, d: str | None) -> Run:
     shape = (t is not _keep) * 2 + (f is not _keep)
     if op == "<":
-        return (lambda current, case: c if case[name] < v else current,
-                lambda current, case: c if case[name] < v else f(current, case),
-                lambda current, case: t(c, case) if case[name] < v else current,
-                lambda current, case: t(c, case) if case[name] < v else f(current, case))[shape]
+        return (lambda case, current=d: c if case[name] < v else current,
+                lambda case, current=d: c if case[name] < v else f(case, current),
+                lambda case, current=d: t(case, c) if case[name] < v else current,
+                lambda case, current=d: t(case, c) if case[name] < v else f(case, current))[shape]
     if op == "<=":
-        return (lambda current, case: c if case[name] <= v else current,
-                lambda current, case: c if case[name] <= v else f(current, case),
-                lambda current, case: t(c, case) if case[name] <= v else current,
-                lambda current, case: t(c, case) if case[name] <= v else f(current, case))[shape]
+        return (lambda case, current=d: c if case[name] <= v else current,
+                lambda case, current=d: c if case[name] <= v else f(case, current),
+                lambda case, current=d: t(case, c) if case[name] <= v else current,
+                lambda case, current=d: t(case, c) if case[name] <= v else f(case, current))[shape]
     if op == ">":
-        return (lambda current, case: c if case[name] > v else current,
-                lambda current, case: c if case[name] > v else f(current, case),
-                lambda current, case: t(c, case) if case[name] > v else current,
-                lambda current, case: t(c, case) if case[name] > v else f(current, case))[shape]
+        return (lambda case, current=d: c if case[name] > v else current,
+                lambda case, current=d: c if case[name] > v else f(case, current),
+                lambda case, current=d: t(case, c) if case[name] > v else current,
+                lambda case, current=d: t(case, c) if case[name] > v else f(case, current))[shape]
     if op == ">=":
-        return (lambda current, case: c if case[name] >= v else current,
-                lambda current, case: c if case[name] >= v else f(current, case),
-                lambda current, case: t(c, case) if case[name] >= v else current,
-                lambda current, case: t(c, case) if case[name] >= v else f(current, case))[shape]
+        return (lambda case, current=d: c if case[name] >= v else current,
+                lambda case, current=d: c if case[name] >= v else f(case, current),
+                lambda case, current=d: t(case, c) if case[name] >= v else current,
+                lambda case, current=d: t(case, c) if case[name] >= v else f(case, current))[shape]
     if op == "==":
-        return (lambda current, case: c if case[name] == v else current,
-                lambda current, case: c if case[name] == v else f(current, case),
-                lambda current, case: t(c, case) if case[name] == v else current,
-                lambda current, case: t(c, case) if case[name] == v else f(current, case))[shape]
-    return (lambda current, case: c if case[name] != v else current,
-            lambda current, case: c if case[name] != v else f(current, case),
-            lambda current, case: t(c, case) if case[name] != v else current,
-            lambda current, case: t(c, case) if case[name] != v else f(current, case))[shape]
+        return (lambda case, current=d: c if case[name] == v else current,
+                lambda case, current=d: c if case[name] == v else f(case, current),
+                lambda case, current=d: t(case, c) if case[name] == v else current,
+                lambda case, current=d: t(case, c) if case[name] == v else f(case, current))[shape]
+    return (lambda case, current=d: c if case[name] != v else current,
+            lambda case, current=d: c if case[name] != v else f(case, current),
+            lambda case, current=d: t(case, c) if case[name] != v else current,
+            lambda case, current=d: t(case, c) if case[name] != v else f(case, current))[shape]
 
 
-def _test_node(test: Test, c: str, t: Run, f: Run) -> Run:
+def _test_node(test: Test, c: str, t: Run, f: Run, d: str | None) -> Run:
     shape = (t is not _keep) * 2 + (f is not _keep)
-    return (lambda current, case: c if test(case) else current,
-            lambda current, case: c if test(case) else f(current, case),
-            lambda current, case: t(c, case) if test(case) else current,
-            lambda current, case: t(c, case) if test(case) else f(current, case))[shape]
+    return (lambda case, current=d: c if test(case) else current,
+            lambda case, current=d: c if test(case) else f(case, current),
+            lambda case, current=d: t(case, c) if test(case) else current,
+            lambda case, current=d: t(case, c) if test(case) else f(case, current))[shape]
 
 
 _OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge, "==": operator.eq, "!=": operator.ne}
@@ -152,7 +151,7 @@ def _literal(c: Condition) -> tuple[str, Callable, float] | None:
     return None
 
 
-def _two_literal_node(cond: And | Or, c: str, t: Run, f: Run) -> Run | None:
+def _two_literal_node(cond: And | Or, c: str, t: Run, f: Run, d: str | None) -> Run | None:
     """A rule ``a AND b`` / ``a OR b`` of two literals (MC-QUARTER's region, SC-AVOID's
     sides), its test inlined as well; None for any other condition."""
     if not isinstance(cond, (And, Or)) or len(cond.operands) != 2:
@@ -162,45 +161,45 @@ def _two_literal_node(cond: And | Or, c: str, t: Run, f: Run) -> Run | None:
     if isinstance(x, FeatureTest) and isinstance(y, FeatureTest):
         n1, n2 = x.name, y.name
         if isinstance(cond, Or):
-            return (lambda current, case: c if case[n1] or case[n2] else current,
-                    lambda current, case: c if case[n1] or case[n2] else f(current, case),
-                    lambda current, case: t(c, case) if case[n1] or case[n2] else current,
-                    lambda current, case: t(c, case) if case[n1] or case[n2] else f(current, case))[shape]
-        return (lambda current, case: c if case[n1] and case[n2] else current,
-                lambda current, case: c if case[n1] and case[n2] else f(current, case),
-                lambda current, case: t(c, case) if case[n1] and case[n2] else current,
-                lambda current, case: t(c, case) if case[n1] and case[n2] else f(current, case))[shape]
+            return (lambda case, current=d: c if case[n1] or case[n2] else current,
+                    lambda case, current=d: c if case[n1] or case[n2] else f(case, current),
+                    lambda case, current=d: t(case, c) if case[n1] or case[n2] else current,
+                    lambda case, current=d: t(case, c) if case[n1] or case[n2] else f(case, current))[shape]
+        return (lambda case, current=d: c if case[n1] and case[n2] else current,
+                lambda case, current=d: c if case[n1] and case[n2] else f(case, current),
+                lambda case, current=d: t(case, c) if case[n1] and case[n2] else current,
+                lambda case, current=d: t(case, c) if case[n1] and case[n2] else f(case, current))[shape]
     a, b = _literal(x), _literal(y)
     if a is None or b is None:
         return None
     (n1, o1, v1), (n2, o2, v2) = a, b
     if isinstance(cond, And):
-        return (lambda current, case: c if o1(case[n1], v1) and o2(case[n2], v2) else current,
-                lambda current, case: c if o1(case[n1], v1) and o2(case[n2], v2) else f(current, case),
-                lambda current, case: t(c, case) if o1(case[n1], v1) and o2(case[n2], v2) else current,
-                lambda current, case: t(c, case) if o1(case[n1], v1) and o2(case[n2], v2) else f(current, case))[shape]
-    return (lambda current, case: c if o1(case[n1], v1) or o2(case[n2], v2) else current,
-            lambda current, case: c if o1(case[n1], v1) or o2(case[n2], v2) else f(current, case),
-            lambda current, case: t(c, case) if o1(case[n1], v1) or o2(case[n2], v2) else current,
-            lambda current, case: t(c, case) if o1(case[n1], v1) or o2(case[n2], v2) else f(current, case))[shape]
+        return (lambda case, current=d: c if o1(case[n1], v1) and o2(case[n2], v2) else current,
+                lambda case, current=d: c if o1(case[n1], v1) and o2(case[n2], v2) else f(case, current),
+                lambda case, current=d: t(case, c) if o1(case[n1], v1) and o2(case[n2], v2) else current,
+                lambda case, current=d: t(case, c) if o1(case[n1], v1) and o2(case[n2], v2) else f(case, current))[shape]
+    return (lambda case, current=d: c if o1(case[n1], v1) or o2(case[n2], v2) else current,
+            lambda case, current=d: c if o1(case[n1], v1) or o2(case[n2], v2) else f(case, current),
+            lambda case, current=d: t(case, c) if o1(case[n1], v1) or o2(case[n2], v2) else current,
+            lambda case, current=d: t(case, c) if o1(case[n1], v1) or o2(case[n2], v2) else f(case, current))[shape]
 
 
-def _chain(condition: Condition, c: str, t: Run, f: Run) -> Run:
+def _chain(condition: Condition, c: str, t: Run, f: Run, d: str | None = None) -> Run:
     """The closure of one rule: its test, then the TRUE or the FALSE child's closure."""
     cond = _strip(condition)
     lit = _literal(cond)
     if lit is not None and not isinstance(cond, FeatureTest):
         name, op, v = cond.normalised()
-        return _compare_node(name, op, v, c, t, f)
-    two = _two_literal_node(cond, c, t, f)
+        return _compare_node(name, op, v, c, t, f, d)
+    two = _two_literal_node(cond, c, t, f, d)
     if two is not None:
         return two
     test = compile_condition(cond)
     if test is _always:  # 1==1, the paper's roots: no test at all
-        return (lambda current, case: c) if t is _keep else (lambda current, case: t(c, case))
+        return (lambda case, current=d: c) if t is _keep else (lambda case, current=d: t(case, c))
     if test is _never:
-        return f
-    return _test_node(test, c, t, f)
+        return f if d is None else (lambda case, current=d: f(case, current))
+    return _test_node(test, c, t, f, d)
 
 
 class CompiledKB:
@@ -215,17 +214,20 @@ class CompiledKB:
         self.no_advice = kb.no_advice
         nodes = list(kb.nodes())
         if kb.depth() <= _MAX_CHAIN:
+            # ``conclusion`` is the root's closure itself ("no conclusion yet" is the default of
+            # its ``current``); a root that always holds (1==1) is skipped, and its TRUE child
+            # is made with the root's conclusion as that default instead.
+            root = kb.root
+            skip_root = root is not None and compile_condition(root.condition) is _always
             runs: dict[str, Run] = {}
             for path, node in reversed(nodes):  # children before parents
+                default = root.conclusion if skip_root and path == "T" else None
                 runs[path] = _chain(node.condition, node.conclusion,
-                                    runs.get(path + "T", _keep), runs.get(path + "F", _keep))
-            # ``conclusion`` is the root's closure itself, with "no conclusion yet" bound; a root
-            # that always holds (1==1) is skipped, its conclusion bound instead.
-            root = kb.root
-            if root is not None and compile_condition(root.condition) is _always:
-                self.conclusion = partial(runs.get("T", _keep), root.conclusion)
+                                    runs.get(path + "T", _keep), runs.get(path + "F", _keep), default)
+            if skip_root:
+                self.conclusion = runs.get("T") or (lambda case, c=root.conclusion: c)
             else:
-                self.conclusion = partial(runs.get("", _keep), None)
+                self.conclusion = runs.get("", _keep)
         else:
             table = {p: [compile_condition(n.condition), n.conclusion, None, None] for p, n in nodes}
             for path, entry in table.items():
@@ -318,7 +320,7 @@ class BatchClassifier:
     rule, so each row costs one test per rule on its path.
     """
 
-    def __init__(self, kb: KnowledgeBase, features: Sequence[str], block: int = 1 << 15) -> None:
+    def __init__(self, kb: KnowledgeBase, features: Sequence[str], block: int = 1 << 17) -> None:
         import numpy as np
 
         self._np = np
