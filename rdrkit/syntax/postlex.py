@@ -102,19 +102,24 @@ class Postlexer:
         indent_line = 0
         prev: Token | None = None
         last: Token | None = None
+        code_lines = lines.code_lines
+        line_start = True  # the next token is the first of its line
         for tok in stream:
             last = tok
             if tok.type != "_NL":
-                if prev is None and self.whole_file and tok.column != 1:
-                    raise lines.error(
-                        "the first line must not be indented",
-                        tok.line, 1, tok.column,
-                        hint="the root rule (and the header) start in column 1",
-                    )
-                lines.code(tok.line)
+                if line_start:
+                    if prev is None and self.whole_file and tok.column != 1:
+                        raise lines.error(
+                            "the first line must not be indented",
+                            tok.line, 1, tok.column,
+                            hint="the root rule (and the header) start in column 1",
+                        )
+                    code_lines.append(tok.line)
+                    line_start = False
                 prev = tok
                 yield tok
                 continue
+            line_start = True
             indent = self._record(tok, prev)
             if not self.whole_file or (prev is not None and prev.type in CONTINUES):
                 continue  # a wrapped line: its indentation means nothing
