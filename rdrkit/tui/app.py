@@ -12,7 +12,7 @@ from dataclasses import replace
 from typing import Any
 
 from rich.text import Text
-from textual import work
+from textual import events, work
 from textual.app import App
 from textual.binding import Binding
 from textual.worker import get_current_worker
@@ -95,6 +95,13 @@ class TeachApp(App[int]):
         self._refresh_stats()
         self.set_interval(1.0, self._watch_file)
         self._train()
+
+    async def on_event(self, event: events.Event) -> None:
+        # A person at the keys gets the GIL first: training rests longer for a moment.
+        if isinstance(event, (events.Key, events.MouseDown, events.MouseScrollUp, events.MouseScrollDown)):
+            if self.loop is not None:
+                self.loop.hold()
+        await super().on_event(event)
 
     # -- the training thread --------------------------------------------------------------
     @work(thread=True, exclusive=True, name="training", exit_on_error=False)

@@ -73,8 +73,9 @@ class TrainingLoop:
     ``frame()`` an optional picture.
     ``set_kb`` hands the trainer a new advice model between two steps, never during one.
     ``before_step(n)`` runs before step ``n`` (counted from 0), in the training thread.
-    At full speed the loop rests ``rest`` times as long as each batch took, leaving the UI
-    thread that share of the time (see docs/teaching.md for the figures).
+    At full speed the loop rests ``rest`` times as long as each batch took, and
+    ``rest_interactive`` times as long for a second after ``hold()`` (the app calls it on
+    every key and click), leaving the UI thread the GIL (docs/teaching.md has the figures).
     """
 
     def __init__(
@@ -88,7 +89,8 @@ class TrainingLoop:
         describe: Callable[[], tuple[Case | None, str | None, str | None, str | None]] | None = None,
         frame: Callable[[], str | None] | None = None,
         before_step: Callable[[int], None] | None = None,
-        rest: float = 1.0,
+        rest: float = 0.25,
+        rest_interactive: float = 2.0,
     ) -> None:
         self.trainer = trainer
         self._post = post
@@ -96,6 +98,8 @@ class TrainingLoop:
         self._speed = speed
         self._min_interval = 1.0 / max_fps
         self._rest = rest
+        self._rest_interactive = rest_interactive
+        self._hold_until = 0.0
         self._describe = describe or (lambda: (None, None, None, None))
         self._frame = frame or (lambda: None)
         self._before_step = before_step
@@ -135,6 +139,10 @@ class TrainingLoop:
         with self._wake:
             self._pending_kb = kb
             self._wake.notify_all()
+
+    def hold(self, seconds: float = 1.0) -> None:
+        """The person is using the UI: rest longer between batches for ``seconds``."""
+        self._hold_until = time.monotonic() + seconds
 
     def stop(self) -> None:
         with self._wake:
@@ -185,7 +193,8 @@ class TrainingLoop:
                 spent = time.monotonic() - started
                 # At full speed, rest a while after each batch: the UI thread needs the GIL
                 # for whole frames, and a thread that never blocks starves it.
-                wait = spent * self._rest if speed is None else steps / speed - spent
+                rest = self._rest_interactive if time.monotonic() < self._hold_until else self._rest
+                wait = spent * rest if speed is None else steps / speed - spent
                 if wait > 0:
                     with self._wake:
                         self._wake.wait(wait)
