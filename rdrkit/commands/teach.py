@@ -13,7 +13,8 @@ HELP = "open the interactive teaching session (Textual TUI)"
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("kb", metavar="KB.rdr", help="the knowledge base to teach (created, after asking, if missing)")
     p.add_argument("--env", metavar="ID", help="environment id (default: the KB header's env)")
-    p.add_argument("--agent", default="rdr", choices=["rdr"], help="learning agent: rdr, Q-learning with the KB as its advice model")
+    p.add_argument("--agent", default="rdr", choices=["rdr"],
+                   help="learning agent: rdr, Q-learning with the KB as its advice model")
     p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     p.add_argument("--demo", metavar="USER", help="let a simulated user answer, e.g. rules:mc_full")
     p.add_argument("--record", metavar="FILE", help="record the session's answers to FILE (a new file)")

@@ -21,7 +21,7 @@ from rdrkit.envs.schemas import schema_for
 
 from rdrkit.errors import RdrkitError
 from rdrkit.tui.advisor import DemoAdvisor, HumanAdvisor, SessionEnded
-from rdrkit.tui.messages import AdviceRequested, MainScreenReady, RuleCommitted, TrainingStopped, TrainingUpdate
+from rdrkit.tui.messages import AdviceRequested, RuleCommitted, TrainingStopped, TrainingUpdate
 from rdrkit.tui.recording import Recorder, ReplayAdvisor, ReplayEvent
 from rdrkit.tui.screens.choice import ChoiceScreen
 from rdrkit.tui.screens.help import HelpScreen

@@ -57,7 +57,8 @@ def check_condition(text: str, case: Case, cornerstone: Case | None, feature_nam
     for name in features_read(condition):
         if name not in case:
             hint = did_you_mean(name, known)
-            msg = f"unknown feature {name!r}" + (f"; did you mean {hint!r}?" if hint else f" (features: {', '.join(known)})")
+            msg = f"unknown feature {name!r}"
+            msg += f"; did you mean {hint!r}?" if hint else f" (features: {', '.join(known)})"
             return Check(None, msg, text.find(name) + 1 if name in text else None)
     try:
         on_case = evaluate(condition, case)

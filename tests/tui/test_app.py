@@ -186,7 +186,8 @@ async def test_training_keys_run_pause_and_speed(tmp_path):
         assert not app.loop.running
         await pilot.press("question_mark")
         await pilot.pause()
-        assert isinstance(app.screen, HelpScreen) and "Teaching an agent" in app.screen.query_one("#help-text").content.markup
+        assert isinstance(app.screen, HelpScreen)
+        assert "Teaching an agent" in app.screen.query_one("#help-text").content.markup
         await pilot.press("space")  # training keys do nothing under the help
         assert not app.loop.running
         await pilot.press("escape")

@@ -20,7 +20,6 @@ def app(tmp_path, monkeypatch):
 
 
 async def _with_a_rule(app, pilot):
-    from rdrkit.tui.screens.step_in import StepInScreen
 
     await steps(app, pilot, 3)
     await commit_rule(app, pilot, "GO RIGHT", "velocity > -1")

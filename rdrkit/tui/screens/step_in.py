@@ -78,8 +78,8 @@ class StepInScreen(Screen[Decision]):
                 yield Label("2. when (IF):  enter commits the rule", classes="title")
                 yield ConditionEditor(id="editor")
                 yield Label(self._suggestion_title(), classes="title")
-                yield OptionList(*(Option(self._suggestion_label(s), id=str(i)) for i, s in enumerate(self.suggestions)),
-                                 id="suggestions")
+                options = [Option(self._suggestion_label(s), id=str(i)) for i, s in enumerate(self.suggestions)]
+                yield OptionList(*options, id="suggestions")
         yield Footer()
 
     def on_mount(self) -> None:
