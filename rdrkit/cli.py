@@ -58,13 +58,21 @@ def _build_parser(command: str | None) -> argparse.ArgumentParser:
         prog="rdrkit",
         description="Ripple-down rules for interactive reinforcement learning.",
     )
-    parser.add_argument("--version", action="version", version=f"rdrkit {_version()}")
+    parser.add_argument("--version", action=_VersionAction, nargs=0, help="show rdrkit's version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, summary in SUMMARIES.items():
         p = sub.add_parser(name, help=summary, description=summary)
         if name == command:
             _module(name).add_arguments(p)
     return parser
+
+
+class _VersionAction(argparse.Action):
+    """``--version``, looked up only when asked for (importlib.metadata costs ~10 ms a start)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):  # noqa: ANN001
+        print(f"rdrkit {_version()}")
+        parser.exit(0)
 
 
 def _module(name: str):
