@@ -191,3 +191,17 @@ async def test_training_keys_run_pause_and_speed(tmp_path):
         await pilot.press("space")  # training keys do nothing under the help
         assert not app.loop.running
         await pilot.press("escape")
+
+
+@sync
+async def test_typing_after_picking_a_conclusion_replaces_the_offered_suggestion(tmp_path):
+    path = new_kb_file(tmp_path)
+    app = make_app(path)
+    async with app.run_test(size=SIZE) as pilot:
+        await steps(app, pilot, 2)
+        screen = await step_in(app, pilot)
+        await pilot.press("home", "enter")  # pick the first conclusion: the editor offers a suggestion
+        field = screen.query_one("#condition", Input)
+        assert field.has_focus and field.value == screen.suggestions[0].text
+        await pilot.press("T", "R", "U", "E")
+        assert field.value == "TRUE"

@@ -149,9 +149,13 @@ class StepInScreen(Screen[Decision]):
     @on(OptionList.OptionSelected, "#conclusions")
     def _picked(self) -> None:
         editor = self.query_one(ConditionEditor)
+        field = self.query_one("#condition", Input)
+        field.focus()
         if not editor.value.strip() and self.suggestions:
+            # Offer the best suggestion, selected, so that typing replaces it rather than
+            # appending to it (a person who types their own rule should not have to clear it).
             editor.value = self.suggestions[0].text
-        self.query_one("#condition", Input).focus()
+            field.select_all()
 
     @on(OptionList.OptionSelected, "#suggestions")
     def _suggestion_picked(self, event: OptionList.OptionSelected) -> None:
