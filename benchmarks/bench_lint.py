@@ -9,7 +9,9 @@ it, measured in the same run: the bare interpreter (``python -c pass``) and ``rd
 on the same file (parse only), so the ratios show what lint itself adds on a machine of any
 speed or load. The 16,000-rule file comes from ``benchmarks/make_big_kb.py`` (balanced, and a
 3,000-deep chain); its random cornerstones make most rules a ``cornerstone-not-reaching-node``
-finding, so the run also measures reporting ~16,000 findings.
+finding, so the run also measures reporting ~16,000 findings. A "taught" file grows the way
+teaching grows one (a box rule for each random state the tree gets wrong, by ``add_rule``),
+with and without its cornerstones (a cornerstone that reaches its rule spares the search).
 """
 
 from __future__ import annotations
@@ -52,6 +54,46 @@ def make(nodes: int, shape: str, folder: Path) -> Path:
     return out
 
 
+def make_taught(rules: int, folder: Path) -> tuple[Path, Path]:
+    """A knowledge base grown the way teaching grows one: a rule (a box around the case) for each
+    random Mountain Car state the tree gets wrong, added by ``add_rule`` (seeded)."""
+    sys.path.insert(0, str(ROOT))
+    import random
+
+    from rdrkit.conditions import And, Compare, Feature, Number
+    from rdrkit.engine import add_rule, classify
+    from rdrkit.errors import CornerstoneConflictError
+    from rdrkit.kb import Case, KnowledgeBase, Node
+    from rdrkit.syntax import bundled_kb, format_kb
+
+    rng = random.Random(1)
+    kb = KnowledgeBase(Node(Compare(Number(1), "==", Number(1)), "EXPLORE"), bundled_kb("mc_full").header)
+    added = 0
+    while added < rules:
+        p, v = round(rng.uniform(-1.2, 0.6), 3), round(rng.uniform(-0.07, 0.07), 4)
+        w, wv = rng.uniform(0.05, 0.3), rng.uniform(0.005, 0.02)
+        cond = And((Compare(Feature("position"), ">", Number(round(p - w, 3))),
+                    Compare(Feature("position"), "<", Number(round(p + w, 3))),
+                    Compare(Feature("velocity"), ">", Number(round(v - wv, 4))),
+                    Compare(Feature("velocity"), "<", Number(round(v + wv, 4)))))
+        conclusion = rng.choice(("GO LEFT", "GO RIGHT", "DO NOTHING"))
+        case = Case.of(position=p, velocity=v)
+        if classify(kb, case).conclusion == conclusion:
+            continue
+        try:
+            kb = add_rule(kb, case, cond, conclusion).kb
+        except CornerstoneConflictError:
+            continue
+        added += 1
+    text = format_kb(kb)
+    full, bare = folder / f"taught-{rules}.rdr", folder / f"taught-{rules}-bare.rdr"
+    full.write_text(text, encoding="utf-8")
+    # The same tree with its cornerstone lines dropped.
+    bare.write_text("".join(line for line in text.splitlines(keepends=True)
+                            if not line.lstrip().startswith("@cornerstone")), encoding="utf-8")
+    return full, bare
+
+
 def row(name: str, lint: tuple[float, float], target: float | None, baseline: tuple[float, float],
         check: tuple[float, float]) -> str:
     (wall, cpu), (check_wall, check_cpu) = lint, check
@@ -80,6 +122,11 @@ def main() -> int:
             lint = best([py, "-m", "rdrkit", "lint", str(path), "--format", "json"], repeat)
             check = best([py, "-m", "rdrkit", "check", str(path)], repeat)
             print(row(f"lint {nodes} rules ({shape})", lint, target, base, check))
+        for cornerstones, path in zip((True, False), make_taught(2000, Path(tmp))):
+            lint = best([py, "-m", "rdrkit", "lint", str(path), "--format", "json"], max(1, args.repeat // 2))
+            check = best([py, "-m", "rdrkit", "check", str(path)], max(1, args.repeat // 2))
+            label = "taught 2000 rules" + ("" if cornerstones else ", no cornerstones")
+            print(row(label, lint, None, base, check))
     return 0
 
 
