@@ -97,7 +97,8 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
                 if getattr(args, "fix", False) and any(f.fix is not None for f in result):
                     text, result = _fix(path, text, result, env_id, config, args.unsafe_fixes)
         except OSError as exc:
-            print(f"rdrkit: cannot read {name}: {exc.strerror or exc}", file=sys.stderr)
+            verb = "write" if getattr(args, "fix", False) and os.path.isfile(path) else "read"
+            print(f"rdrkit: cannot {verb} {name}: {exc.strerror or exc}", file=sys.stderr)
             errors += 1
             continue
         findings.extend(result)
