@@ -67,6 +67,9 @@ class Case(Mapping[str, Value]):
     def as_dict(self) -> dict[str, Value]:
         return dict(self.items_)
 
+    def __repr__(self) -> str:
+        return "Case(" + ", ".join(f"{k}={v!r}" for k, v in self.items_) + ")"
+
 
 @dataclass(frozen=True)
 class Provenance:
