@@ -10,9 +10,10 @@ otherwise the moment it is.
 
 from __future__ import annotations
 
-import importlib
 import sys
 from typing import Any
+
+from rdrkit._lazy import lazy_exports
 
 __all__ = [
     # model
@@ -38,6 +39,7 @@ __all__ = [
     "RdrSyntaxError",
 ]
 
+
 _LAZY = {
     "Case": "rdrkit.kb",
     "Header": "rdrkit.kb",
@@ -59,17 +61,8 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'rdrkit' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
+__getattr__, __dir__ = lazy_exports("rdrkit", globals(), _LAZY)
 
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
 
 
 def _register_envs() -> None:

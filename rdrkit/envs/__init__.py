@@ -8,9 +8,8 @@ a discretiser or ``register_envs`` is used (``rdrkit.envs.schemas`` is pure Pyth
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
 
+from rdrkit._lazy import lazy_exports
 from rdrkit.envs.schemas import ENV_IDS, MOUNTAIN_CAR_ID, SELF_DRIVING_CAR_ID, EnvSchema, schema_for
 
 __all__ = [
@@ -27,6 +26,7 @@ __all__ = [
     "SelfDrivingCarVectorEnv",
 ]
 
+
 _LAZY = {
     "discretiser": "rdrkit.envs.discretisers",
     "Discretiser": "rdrkit.envs.discretisers",
@@ -38,13 +38,7 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'rdrkit.envs' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
+__getattr__, __dir__ = lazy_exports("rdrkit.envs", globals(), _LAZY)
 
 
 def register_envs() -> None:

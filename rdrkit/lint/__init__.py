@@ -13,8 +13,8 @@ gymnasium.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+
+from rdrkit._lazy import lazy_exports
 
 __all__ = [
     "lint_text",
@@ -30,6 +30,7 @@ __all__ = [
     "implies",
     "witness",
 ]
+
 
 _LAZY = {
     "lint_text": "rdrkit.lint.runner",
@@ -47,14 +48,5 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'rdrkit.lint' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
+__getattr__, __dir__ = lazy_exports("rdrkit.lint", globals(), _LAZY)
 
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
