@@ -114,7 +114,6 @@ def coverage(kb: KnowledgeBase, env_id: str, states: int = 2000, seed: int = 0) 
     """The coverage report of ``kb`` on ``states`` sampled states of ``env_id``."""
     from rdrkit.engine import classify
 
-    paths = {id(node): path for path, node in kb.nodes()}
     evaluated: Counter[str] = Counter()
     fired: Counter[str] = Counter()
     answered: Counter[str] = Counter()
@@ -139,7 +138,6 @@ def coverage(kb: KnowledgeBase, env_id: str, states: int = 2000, seed: int = 0) 
         RuleCoverage(path, node.line, node.conclusion, evaluated[path], fired[path], answered[path])
         for path, node in kb.nodes()
     )
-    del paths
     return Coverage(env_id, seed, states, rules, tuple(conclusions.most_common()), advised, failed, failure,
                     live_mismatches(env_id))
 
