@@ -19,8 +19,8 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import numpy as np  # noqa: E402
-
 from make_big_kb import build  # noqa: E402
+
 from rdrkit.compiled import BatchClassifier, compile_kb  # noqa: E402
 from rdrkit.engine import classify  # noqa: E402
 from rdrkit.syntax import bundled_kb  # noqa: E402
@@ -63,15 +63,24 @@ def sc_avoid_by_hand(case):
     return "EXPLORE"
 
 
-SC = ["front", "front-close", "left-front", "left-front-close", "right-front", "right-front-close", "left", "right"]
+SC = [
+    "front",
+    "front-close",
+    "left-front",
+    "left-front-close",
+    "right-front",
+    "right-front-close",
+    "left",
+    "right",
+]
 
 
 def _cases(name: str, n: int, rng) -> list[dict]:
     if name == "sc_avoid":
         bits = rng.integers(0, 2, size=(n, 8)).astype(bool)
-        return [dict(zip(SC, map(bool, row)), velocity=2.0) for row in bits]
+        return [dict(zip(SC, map(bool, row), strict=False), velocity=2.0) for row in bits]
     pos, vel = rng.uniform(-1.2, 0.6, n), rng.uniform(-0.07, 0.07, n)
-    return [{"position": float(p), "velocity": float(v)} for p, v in zip(pos, vel)]
+    return [{"position": float(p), "velocity": float(v)} for p, v in zip(pos, vel, strict=False)]
 
 
 def _per_call(fn, cases, repeat: int) -> float:
@@ -102,22 +111,30 @@ def main(argv: list[str] | None = None) -> int:
     n_single = 20_000 if args.quick else 100_000
     repeat = 3 if args.quick else 7
     print("single case (best of runs; ns per case):")
-    for name, hand in [("mc_full", mc_full_by_hand), ("mc_half", mc_half_by_hand),
-                       ("mc_quarter", mc_quarter_by_hand), ("sc_avoid", sc_avoid_by_hand)]:
+    for name, hand in [
+        ("mc_full", mc_full_by_hand),
+        ("mc_half", mc_half_by_hand),
+        ("mc_quarter", mc_quarter_by_hand),
+        ("sc_avoid", sc_avoid_by_hand),
+    ]:
         kb = bundled_kb(name)
         compiled = compile_kb(kb)
         cases = _cases(name, n_single, rng)
         assert all(compiled.conclusion(c) == hand(c) == classify(kb, c).conclusion for c in cases[:2000])
         t_hand, t_comp = _interleaved([hand, compiled.conclusion], cases, repeat)
         t_engine = _per_call(lambda c: classify(kb, c), cases[:5000], 1)
-        print(f"  {name:10s} hand-written {t_hand * 1e9:6.0f}  compiled {t_comp * 1e9:6.0f}  "
-              f"({t_comp / t_hand:.2f}x hand-written, target <= 2x)  engine.classify {t_engine * 1e9:7.0f}")
+        print(
+            f"  {name:10s} hand-written {t_hand * 1e9:6.0f}  compiled {t_comp * 1e9:6.0f}  "
+            f"({t_comp / t_hand:.2f}x hand-written, target <= 2x)  engine.classify {t_engine * 1e9:7.0f}"
+        )
 
     n = 1_000_000 if args.quick else 4_000_000
     X = np.column_stack([rng.uniform(-1.2, 0.6, n), rng.uniform(-0.07, 0.07, n)])
     print(f"batch of {n:,} cases (best of runs):")
-    for label, kb in [("depth-15, 200 rules", _sparse_depth15(rng)),
-                      ("depth-15, complete (32,767 rules)", build(2**15 - 1))]:
+    for label, kb in [
+        ("depth-15, 200 rules", _sparse_depth15(rng)),
+        ("depth-15, complete (32,767 rules)", build(2**15 - 1)),
+    ]:
         assert kb.depth() == 15
         batch = BatchClassifier(kb, ["position", "velocity"])
         compiled = compile_kb(kb)
@@ -132,19 +149,33 @@ def main(argv: list[str] | None = None) -> int:
             best = min(best, time.perf_counter() - start)
         t_single = _per_call(compiled.conclusion, sample, 1)
         rate = n / best
-        print(f"  {label:34s} {rate / 1e6:6.2f}M cases/s (target >= 5M)  "
-              f"{rate * t_single:5.1f}x the compiled single-case loop")
+        print(
+            f"  {label:34s} {rate / 1e6:6.2f}M cases/s (target >= 5M)  "
+            f"{rate * t_single:5.1f}x the compiled single-case loop"
+        )
     return 0
 
 
-def _sparse_depth15(rng) -> "object":
+def _sparse_depth15(rng) -> object:
     """A tree of 200 rules grown by add_rule-like random insertion, kept to depth 15."""
     from rdrkit.conditions import And, Compare, Feature, Number
     from rdrkit.kb import KnowledgeBase, Node
 
     def rule():
-        return And((Compare(Feature("position"), str(rng.choice(["<", ">="])), Number(round(float(rng.uniform(-1.2, 0.6)), 3))),
-                    Compare(Feature("velocity"), str(rng.choice(["<", ">"])), Number(round(float(rng.uniform(-0.07, 0.07)), 4)))))
+        return And(
+            (
+                Compare(
+                    Feature("position"),
+                    str(rng.choice(["<", ">="])),
+                    Number(round(float(rng.uniform(-1.2, 0.6)), 3)),
+                ),
+                Compare(
+                    Feature("velocity"),
+                    str(rng.choice(["<", ">"])),
+                    Number(round(float(rng.uniform(-0.07, 0.07)), 4)),
+                ),
+            )
+        )
 
     kb = KnowledgeBase(Node(Compare(Number(1), "==", Number(1)), "EXPLORE"))
     # a spine of depth 15 first, then random leaves that keep the depth
@@ -153,8 +184,12 @@ def _sparse_depth15(rng) -> "object":
         kb = kb.replace_node(path + "T", Node(rule(), ["GO LEFT", "GO RIGHT", "DO NOTHING"][i % 3]))
         path += "T"
     while len(kb) < 200:
-        free = [p + s for p, node in kb.nodes() for s, child in (("T", node.true), ("F", node.false))
-                if child is None and len(p) < 14]
+        free = [
+            p + s
+            for p, node in kb.nodes()
+            for s, child in (("T", node.true), ("F", node.false))
+            if child is None and len(p) < 14
+        ]
         spot = free[int(rng.integers(len(free)))]
         kb = kb.replace_node(spot, Node(rule(), ["GO LEFT", "GO RIGHT", "DO NOTHING"][len(kb) % 3]))
     return kb

@@ -25,9 +25,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout, no install needed
 
-import gymnasium  # noqa: E402
+import gymnasium
 
-import rdrkit  # noqa: E402,F401  (registers the environments)
+import rdrkit  # noqa: F401  (registers the environments)
 
 MC, CAR = "rdrkit/MountainCar-v0", "rdrkit/SelfDrivingCar-v0"
 
@@ -42,7 +42,9 @@ def best_rate(run: Callable[[], int], repeat: int) -> float:
     return best
 
 
-def loop_over_envs(make: Callable[[], gymnasium.Env], n: int, rounds: int, n_actions: int) -> Callable[[], int]:
+def loop_over_envs(
+    make: Callable[[], gymnasium.Env], n: int, rounds: int, n_actions: int
+) -> Callable[[], int]:
     """A Python loop stepping ``n`` single envs ``rounds`` times with random actions."""
     envs = [make() for _ in range(n)]
     for i, env in enumerate(envs):
@@ -51,7 +53,7 @@ def loop_over_envs(make: Callable[[], gymnasium.Env], n: int, rounds: int, n_act
 
     def run() -> int:
         for row in actions:
-            for env, a in zip(envs, row):
+            for env, a in zip(envs, row, strict=False):
                 _, _, terminated, truncated, _ = env.step(a)
                 if terminated or truncated:
                     env.reset()
@@ -84,7 +86,8 @@ def main() -> int:
 
     print(f"Mountain Car, {n} cars, random actions")
     gym_loop = best_rate(
-        loop_over_envs(lambda: gymnasium.make("MountainCar-v0", max_episode_steps=1000), n, 5 * k, 3), args.repeat
+        loop_over_envs(lambda: gymnasium.make("MountainCar-v0", max_episode_steps=1000), n, 5 * k, 3),
+        args.repeat,
     )
     batch = best_rate(vector(MC, n, 250 * k, 3), args.repeat)
     print(f"  {'gymnasium MountainCar-v0, Python loop':<39}: {gym_loop:12,.0f} env-steps/s")

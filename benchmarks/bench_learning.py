@@ -61,7 +61,12 @@ def paper_mc_jobs(runs: int, episodes: int) -> list:
 
     specs = [ExperimentSpec("UQL", MC, "q")]
     for level in ("optimistic", "realistic", "pessimistic"):
-        for agent, kind in (("npe", "evaluative"), ("pe", "evaluative"), ("npi", "informative"), ("pi", "informative")):
+        for agent, kind in (
+            ("npe", "evaluative"),
+            ("pe", "evaluative"),
+            ("npi", "informative"),
+            ("pi", "informative"),
+        ):
             specs.append(ExperimentSpec(f"{agent.upper()}-{level[0].upper()}", MC, agent, f"{kind}-{level}"))
     specs.append(ExperimentSpec("PI-R-NOPPR", MC, "pi-noppr", "informative-realistic"))
     for limit in ("FULL", "HALF", "QUARTER", "MIDDLE"):
@@ -72,11 +77,15 @@ def paper_mc_jobs(runs: int, episodes: int) -> list:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=50, help="runs per experiment (default 50: one core's half)")
+    parser.add_argument(
+        "--runs", type=int, default=50, help="runs per experiment (default 50: one core's half)"
+    )
     parser.add_argument("--episodes", type=int, default=10, help="episodes per run (default 10)")
     parser.add_argument("--naive-steps", type=int, default=30_000)
     parser.add_argument("--repeat", type=int, default=2, help="best of this many timings (default 2)")
-    parser.add_argument("--no-rules", action="store_true", help="leave out the rule-based users (no parser needed)")
+    parser.add_argument(
+        "--no-rules", action="store_true", help="leave out the rule-based users (no parser needed)"
+    )
     args = parser.parse_args()
     from rdrkit.agents.batch import run_batches
 
@@ -95,10 +104,14 @@ def main() -> None:
     episodes = sum(r.steps.size for r in results)
     batched = steps / elapsed
     print(f"naive loop (gymnasium MountainCar-v0 + NumPy Q-table): {naive:12,.0f} steps/s")
-    print(f"batched ({len(jobs)} experiments x {args.runs} runs x {args.episodes} episodes, advice included):")
+    print(
+        f"batched ({len(jobs)} experiments x {args.runs} runs x {args.episodes} episodes, advice included):"
+    )
     print(f"  {steps:,} steps in {elapsed:.2f} s = {batched:12,.0f} steps/s")
     print(f"ratio: {batched / naive:.1f}x")
-    print(f"cost: {elapsed / episodes * 1e3:.3f} ms per episode, {elapsed / steps * 1e6:.3f} us per step (one core)")
+    print(
+        f"cost: {elapsed / episodes * 1e3:.3f} ms per episode, {elapsed / steps * 1e6:.3f} us per step (one core)"
+    )
 
 
 if __name__ == "__main__":

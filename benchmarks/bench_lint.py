@@ -48,9 +48,21 @@ def best(cmd: list[str], repeat: int) -> tuple[float, float]:
 
 def make(nodes: int, shape: str, folder: Path) -> Path:
     out = folder / f"big-{shape}-{nodes}.rdr"
-    subprocess.run([sys.executable, str(ROOT / "benchmarks" / "make_big_kb.py"), "--nodes", str(nodes),
-                    "--shape", shape, "--out", str(out)], check=True, stdout=subprocess.DEVNULL,
-                   env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "benchmarks" / "make_big_kb.py"),
+            "--nodes",
+            str(nodes),
+            "--shape",
+            shape,
+            "--out",
+            str(out),
+        ],
+        check=True,
+        stdout=subprocess.DEVNULL,
+        env=dict(os.environ, PYTHONPATH=str(ROOT)),
+    )
     return out
 
 
@@ -72,10 +84,14 @@ def make_taught(rules: int, folder: Path) -> tuple[Path, Path]:
     while added < rules:
         p, v = round(rng.uniform(-1.2, 0.6), 3), round(rng.uniform(-0.07, 0.07), 4)
         w, wv = rng.uniform(0.05, 0.3), rng.uniform(0.005, 0.02)
-        cond = And((Compare(Feature("position"), ">", Number(round(p - w, 3))),
-                    Compare(Feature("position"), "<", Number(round(p + w, 3))),
-                    Compare(Feature("velocity"), ">", Number(round(v - wv, 4))),
-                    Compare(Feature("velocity"), "<", Number(round(v + wv, 4)))))
+        cond = And(
+            (
+                Compare(Feature("position"), ">", Number(round(p - w, 3))),
+                Compare(Feature("position"), "<", Number(round(p + w, 3))),
+                Compare(Feature("velocity"), ">", Number(round(v - wv, 4))),
+                Compare(Feature("velocity"), "<", Number(round(v + wv, 4))),
+            )
+        )
         conclusion = rng.choice(("GO LEFT", "GO RIGHT", "DO NOTHING"))
         case = Case.of(position=p, velocity=v)
         if classify(kb, case).conclusion == conclusion:
@@ -89,18 +105,29 @@ def make_taught(rules: int, folder: Path) -> tuple[Path, Path]:
     full, bare = folder / f"taught-{rules}.rdr", folder / f"taught-{rules}-bare.rdr"
     full.write_text(text, encoding="utf-8")
     # The same tree with its cornerstone lines dropped.
-    bare.write_text("".join(line for line in text.splitlines(keepends=True)
-                            if not line.lstrip().startswith("@cornerstone")), encoding="utf-8")
+    bare.write_text(
+        "".join(
+            line for line in text.splitlines(keepends=True) if not line.lstrip().startswith("@cornerstone")
+        ),
+        encoding="utf-8",
+    )
     return full, bare
 
 
-def row(name: str, lint: tuple[float, float], target: float | None, baseline: tuple[float, float],
-        check: tuple[float, float]) -> str:
+def row(
+    name: str,
+    lint: tuple[float, float],
+    target: float | None,
+    baseline: tuple[float, float],
+    check: tuple[float, float],
+) -> str:
     (wall, cpu), (check_wall, check_cpu) = lint, check
     verdict = "" if target is None else ("  ok" if wall <= target else f"  OVER {target:g} s")
-    return (f"{name:<30} wall {wall:6.3f} s cpu {cpu:6.3f} s  x{wall / baseline[0]:5.1f} start-up  "
-            f"check (parse only) wall {check_wall:6.3f} s cpu {check_cpu:6.3f} s  lint/check cpu "
-            f"{cpu / max(check_cpu, 1e-9):4.2f}{verdict}")
+    return (
+        f"{name:<30} wall {wall:6.3f} s cpu {cpu:6.3f} s  x{wall / baseline[0]:5.1f} start-up  "
+        f"check (parse only) wall {check_wall:6.3f} s cpu {check_cpu:6.3f} s  lint/check cpu "
+        f"{cpu / max(check_cpu, 1e-9):4.2f}{verdict}"
+    )
 
 
 def main() -> int:
@@ -110,8 +137,10 @@ def main() -> int:
     args = ap.parse_args()
     py = sys.executable
     base = best([py, "-c", "pass"], args.repeat)
-    print(f"python -c pass                 wall {base[0]:6.3f} s cpu {base[1]:6.3f} s  "
-          f"(baseline; load average {os.getloadavg()[0]:.1f})")
+    print(
+        f"python -c pass                 wall {base[0]:6.3f} s cpu {base[1]:6.3f} s  "
+        f"(baseline; load average {os.getloadavg()[0]:.1f})"
+    )
     lint = best([py, "-m", "rdrkit", "lint", str(PAPER)], args.repeat)
     check = best([py, "-m", "rdrkit", "check", str(PAPER)], args.repeat)
     print(row(f"lint {PAPER.name}", lint, 0.25, base, check))
@@ -122,7 +151,7 @@ def main() -> int:
             lint = best([py, "-m", "rdrkit", "lint", str(path), "--format", "json"], repeat)
             check = best([py, "-m", "rdrkit", "check", str(path)], repeat)
             print(row(f"lint {nodes} rules ({shape})", lint, target, base, check))
-        for cornerstones, path in zip((True, False), make_taught(2000, Path(tmp))):
+        for cornerstones, path in zip((True, False), make_taught(2000, Path(tmp)), strict=False):
             lint = best([py, "-m", "rdrkit", "lint", str(path), "--format", "json"], max(1, args.repeat // 2))
             check = best([py, "-m", "rdrkit", "check", str(path)], max(1, args.repeat // 2))
             label = "taught 2000 rules" + ("" if cornerstones else ", no cornerstones")

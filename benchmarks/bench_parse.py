@@ -56,8 +56,12 @@ def _heavy_modules(path: Path) -> list[str]:
         "import sys; from rdrkit.cli import main; main(['check', '-q', sys.argv[1]]);"
         "print(','.join(m for m in ('numpy', 'gymnasium', 'textual') if m in sys.modules))"
     )
-    out = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True, text=True,
-                         env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(path)],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, PYTHONPATH=str(ROOT)),
+    )
     return [m for m in out.stdout.strip().split(",") if m]
 
 
@@ -69,6 +73,7 @@ def main(argv: list[str] | None = None) -> int:
     repeat = 3 if args.quick else 7
 
     from make_big_kb import build
+
     from rdrkit.syntax import format_kb, parse
 
     paper = ROOT / "knowledge_bases" / "sc_avoid.rdr"
@@ -81,8 +86,16 @@ def main(argv: list[str] | None = None) -> int:
         base, base_cpu = _best_wall(py + ["-c", "pass"], repeat)
         print(f"baseline: python -c pass                 {base:7.3f} s wall  {base_cpu:6.3f} s cpu")
         rows = [
-            ("rdrkit check  paper file (sc_avoid.rdr)", py + ["-m", "rdrkit", "check", "-q", str(paper)], 0.25),
-            ("rdrkit fmt --check paper file", py + ["-m", "rdrkit", "fmt", "--check", str(ROOT / "knowledge_bases" / "mc_half.rdr")], 0.25),
+            (
+                "rdrkit check  paper file (sc_avoid.rdr)",
+                py + ["-m", "rdrkit", "check", "-q", str(paper)],
+                0.25,
+            ),
+            (
+                "rdrkit fmt --check paper file",
+                py + ["-m", "rdrkit", "fmt", "--check", str(ROOT / "knowledge_bases" / "mc_half.rdr")],
+                0.25,
+            ),
             (f"rdrkit check  {args.nodes}-node file", py + ["-m", "rdrkit", "check", "-q", str(big)], 2.0),
             ("rdrkit check  2000-deep chain", py + ["-m", "rdrkit", "check", "-q", str(deep)], None),
         ]
@@ -100,10 +113,14 @@ def main(argv: list[str] | None = None) -> int:
         kb = parse(text)
         t_fmt = _best_cpu(lambda: format_kb(kb), max(2, repeat // 2))
         size = len(text) / 1e6
-        print(f"in-process parse of {args.nodes} nodes ({size:.1f} MB)    {t_parse:7.3f} s cpu  "
-              f"({t_parse / split:,.0f}x str.split into lines, {args.nodes / t_parse:,.0f} rules/s)")
-        print(f"in-process format_kb of {args.nodes} nodes         {t_fmt:7.3f} s cpu  "
-              f"({t_fmt / split:,.0f}x str.split into lines)")
+        print(
+            f"in-process parse of {args.nodes} nodes ({size:.1f} MB)    {t_parse:7.3f} s cpu  "
+            f"({t_parse / split:,.0f}x str.split into lines, {args.nodes / t_parse:,.0f} rules/s)"
+        )
+        print(
+            f"in-process format_kb of {args.nodes} nodes         {t_fmt:7.3f} s cpu  "
+            f"({t_fmt / split:,.0f}x str.split into lines)"
+        )
         heavy = _heavy_modules(paper)
         print(f"heavy modules imported by check: {', '.join(heavy) or 'none'}")
     return 0

@@ -18,9 +18,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from rdrkit.conditions import And, Compare, Feature, Number  # noqa: E402
-from rdrkit.kb import Case, KnowledgeBase, Node, Provenance  # noqa: E402
-from rdrkit.syntax import bundled_kb, format_kb  # noqa: E402
+from rdrkit.conditions import And, Compare, Feature, Number
+from rdrkit.kb import Case, KnowledgeBase, Node, Provenance
+from rdrkit.syntax import bundled_kb, format_kb
 
 CONCLUSIONS = ("GO LEFT", "DO NOTHING", "GO RIGHT", "EXPLORE")
 
@@ -28,8 +28,12 @@ CONCLUSIONS = ("GO LEFT", "DO NOTHING", "GO RIGHT", "EXPLORE")
 def _rule(rng: random.Random, i: int) -> tuple:
     p = round(rng.uniform(-1.2, 0.6), 3)
     v = round(rng.uniform(-0.07, 0.07), 4)
-    cond = And((Compare(Feature("position"), rng.choice(("<", ">=")), Number(p)),
-                Compare(Feature("velocity"), rng.choice(("<", ">")), Number(v))))
+    cond = And(
+        (
+            Compare(Feature("position"), rng.choice(("<", ">=")), Number(p)),
+            Compare(Feature("velocity"), rng.choice(("<", ">")), Number(v)),
+        )
+    )
     case = Case.of(position=round(rng.uniform(-1.2, 0.6), 4), velocity=round(rng.uniform(-0.07, 0.07), 5))
     prov = Provenance("sim:MC-FULL", f"2026-12-13T10:{i // 60 % 60:02d}:{i % 60:02d}Z", i // 200, i % 200)
     return cond, rng.choice(CONCLUSIONS), case, prov

@@ -27,12 +27,18 @@ MC = "rdrkit/MountainCar-v0"
 _src = inspect.getsource(batch._run_sorted)
 _patches = [
     # Q initialisation
-    ('"q": np.zeros((n, disc.n_states, disc.n_actions)),',
-     '"q": np.full((n, disc.n_states, disc.n_actions), _Q0),'),
+    (
+        '"q": np.zeros((n, disc.n_states, disc.n_actions)),',
+        '"q": np.full((n, disc.n_states, disc.n_actions), _Q0),',
+    ),
     # reuse probability and branch (informative rows only; PI-R-NOPPR rows have p = 1 throughout)
-    ('action[inf] = np.where((advice >= 0) & (u[inf, 3] < p[inf]), advice, action[inf])',
-     ('action[inf] = np.where((advice >= 0) & (u[inf, 3] < _p_reuse(p[inf], st["ep_step"][inf]))'
-      ' & _branch_ok(u[inf, 0], st["epsilon"][inf], p[inf]), advice, action[inf])')),
+    (
+        "action[inf] = np.where((advice >= 0) & (u[inf, 3] < p[inf]), advice, action[inf])",
+        (
+            'action[inf] = np.where((advice >= 0) & (u[inf, 3] < _p_reuse(p[inf], st["ep_step"][inf]))'
+            ' & _branch_ok(u[inf, 0], st["epsilon"][inf], p[inf]), advice, action[inf])'
+        ),
+    ),
 ]
 for old, new in _patches:
     assert _src.count(old) == 1, old
@@ -47,7 +53,7 @@ def _p_reuse(p, ep_step):
     # per-step reading (Fernandez & Veloso's pi-reuse): p0 * 0.95**t within each episode, reset
     # at each episode's start; PI-R-NOPPR (p == 1) keeps 1.
     if _ns["_STEP_DECAY"]:
-        return np.where(p < 1.0, 0.8 * 0.95 ** ep_step, p)
+        return np.where(p < 1.0, 0.8 * 0.95**ep_step, p)
     return p
 
 
@@ -59,7 +65,7 @@ def _branch_ok(u0, eps, p):
 
 
 _ns["_p_reuse"], _ns["_branch_ok"] = _p_reuse, _branch_ok
-exec(compile(_src, batch.__file__, "exec"), _ns)  # noqa: S102 -- our own patched copy of the engine loop
+exec(compile(_src, batch.__file__, "exec"), _ns)
 batch._run_sorted = _ns["_run_sorted"]
 
 # -- the readings -----------------------------------------------------------------------------
@@ -88,8 +94,10 @@ def run_reading(episodes, schedule, step_decay, explore_only, q0, runs):
     ]
     results = run_batches([(s, range(runs)) for s in specs])
     # mean over the last 10 episodes, and the standard error of that mean over runs
-    last = [(float(r.steps[:, -10:].mean()), float(r.steps[:, -10:].mean(axis=1).std(ddof=1) / np.sqrt(runs)))
-            for r in results]
+    last = [
+        (float(r.steps[:, -10:].mean()), float(r.steps[:, -10:].mean(axis=1).std(ddof=1) / np.sqrt(runs)))
+        for r in results
+    ]
     return last, [float(r.steps[:, :10].mean()) for r in results]
 
 
@@ -98,7 +106,9 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=20)
     ap.add_argument("--only", type=int, nargs="*", help="indices of READINGS to run (default: all)")
     args = ap.parse_args()
-    print("| reading | PI-R, last 10 | PI-R-NOPPR, last 10 | UQL, last 10 | PI-R, first 10 | runs | episodes |")
+    print(
+        "| reading | PI-R, last 10 | PI-R-NOPPR, last 10 | UQL, last 10 | PI-R, first 10 | runs | episodes |"
+    )
     print("|---|---|---|---|---|---|---|")
     for i, (label, episodes, schedule, step_decay, explore_only, q0) in enumerate(READINGS):
         if args.only is not None and i not in args.only:

@@ -64,7 +64,6 @@ _LAZY = {
 __getattr__, __dir__ = lazy_exports("rdrkit", globals(), _LAZY)
 
 
-
 def _register_envs() -> None:
     from rdrkit.envs import register_envs
 

@@ -70,7 +70,7 @@ def _build_parser(command: str | None) -> argparse.ArgumentParser:
 class _VersionAction(argparse.Action):
     """``--version``, looked up only when asked for (importlib.metadata costs ~10 ms a start)."""
 
-    def __call__(self, parser, namespace, values, option_string=None):  # noqa: ANN001
+    def __call__(self, parser, namespace, values, option_string=None):
         print(f"rdrkit {_version()}")
         parser.exit(0)
 
@@ -117,9 +117,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"rdrkit {args.command}: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:
-        print(f"rdrkit {args.command}: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
+        print(
+            f"rdrkit {args.command}: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "),
+            file=sys.stderr,
+        )
         return 2
-    except Exception as exc:  # noqa: BLE001 - the promise is: never a traceback
+    except Exception as exc:
         if os.environ.get("RDRKIT_DEBUG"):
             raise
         print(

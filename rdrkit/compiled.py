@@ -74,7 +74,11 @@ def compile_condition(c: Condition) -> Test:
         parts = tuple(compile_condition(o) for o in c.operands)
         if len(parts) == 2:
             a, b = parts
-            return (lambda case: a(case) and b(case)) if isinstance(c, And) else (lambda case: a(case) or b(case))
+            return (
+                (lambda case: a(case) and b(case))
+                if isinstance(c, And)
+                else (lambda case: a(case) or b(case))
+            )
         if isinstance(c, And):
             return lambda case: all(p(case) for p in parts)
         return lambda case: any(p(case) for p in parts)
@@ -99,45 +103,66 @@ def _never(case: Case) -> bool:
 def _compare_node(name: str, op: str, v: float, c: str, t: Run, f: Run, d: str | None) -> Run:
     shape = (t is not _keep) * 2 + (f is not _keep)
     if op == "<":
-        return (lambda case, current=d: c if case[name] < v else current,
-                lambda case, current=d: c if case[name] < v else f(case, current),
-                lambda case, current=d: t(case, c) if case[name] < v else current,
-                lambda case, current=d: t(case, c) if case[name] < v else f(case, current))[shape]
+        return (
+            lambda case, current=d: c if case[name] < v else current,
+            lambda case, current=d: c if case[name] < v else f(case, current),
+            lambda case, current=d: t(case, c) if case[name] < v else current,
+            lambda case, current=d: t(case, c) if case[name] < v else f(case, current),
+        )[shape]
     if op == "<=":
-        return (lambda case, current=d: c if case[name] <= v else current,
-                lambda case, current=d: c if case[name] <= v else f(case, current),
-                lambda case, current=d: t(case, c) if case[name] <= v else current,
-                lambda case, current=d: t(case, c) if case[name] <= v else f(case, current))[shape]
+        return (
+            lambda case, current=d: c if case[name] <= v else current,
+            lambda case, current=d: c if case[name] <= v else f(case, current),
+            lambda case, current=d: t(case, c) if case[name] <= v else current,
+            lambda case, current=d: t(case, c) if case[name] <= v else f(case, current),
+        )[shape]
     if op == ">":
-        return (lambda case, current=d: c if case[name] > v else current,
-                lambda case, current=d: c if case[name] > v else f(case, current),
-                lambda case, current=d: t(case, c) if case[name] > v else current,
-                lambda case, current=d: t(case, c) if case[name] > v else f(case, current))[shape]
+        return (
+            lambda case, current=d: c if case[name] > v else current,
+            lambda case, current=d: c if case[name] > v else f(case, current),
+            lambda case, current=d: t(case, c) if case[name] > v else current,
+            lambda case, current=d: t(case, c) if case[name] > v else f(case, current),
+        )[shape]
     if op == ">=":
-        return (lambda case, current=d: c if case[name] >= v else current,
-                lambda case, current=d: c if case[name] >= v else f(case, current),
-                lambda case, current=d: t(case, c) if case[name] >= v else current,
-                lambda case, current=d: t(case, c) if case[name] >= v else f(case, current))[shape]
+        return (
+            lambda case, current=d: c if case[name] >= v else current,
+            lambda case, current=d: c if case[name] >= v else f(case, current),
+            lambda case, current=d: t(case, c) if case[name] >= v else current,
+            lambda case, current=d: t(case, c) if case[name] >= v else f(case, current),
+        )[shape]
     if op == "==":
-        return (lambda case, current=d: c if case[name] == v else current,
-                lambda case, current=d: c if case[name] == v else f(case, current),
-                lambda case, current=d: t(case, c) if case[name] == v else current,
-                lambda case, current=d: t(case, c) if case[name] == v else f(case, current))[shape]
-    return (lambda case, current=d: c if case[name] != v else current,
-            lambda case, current=d: c if case[name] != v else f(case, current),
-            lambda case, current=d: t(case, c) if case[name] != v else current,
-            lambda case, current=d: t(case, c) if case[name] != v else f(case, current))[shape]
+        return (
+            lambda case, current=d: c if case[name] == v else current,
+            lambda case, current=d: c if case[name] == v else f(case, current),
+            lambda case, current=d: t(case, c) if case[name] == v else current,
+            lambda case, current=d: t(case, c) if case[name] == v else f(case, current),
+        )[shape]
+    return (
+        lambda case, current=d: c if case[name] != v else current,
+        lambda case, current=d: c if case[name] != v else f(case, current),
+        lambda case, current=d: t(case, c) if case[name] != v else current,
+        lambda case, current=d: t(case, c) if case[name] != v else f(case, current),
+    )[shape]
 
 
 def _test_node(test: Test, c: str, t: Run, f: Run, d: str | None) -> Run:
     shape = (t is not _keep) * 2 + (f is not _keep)
-    return (lambda case, current=d: c if test(case) else current,
-            lambda case, current=d: c if test(case) else f(case, current),
-            lambda case, current=d: t(case, c) if test(case) else current,
-            lambda case, current=d: t(case, c) if test(case) else f(case, current))[shape]
+    return (
+        lambda case, current=d: c if test(case) else current,
+        lambda case, current=d: c if test(case) else f(case, current),
+        lambda case, current=d: t(case, c) if test(case) else current,
+        lambda case, current=d: t(case, c) if test(case) else f(case, current),
+    )[shape]
 
 
-_OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge, "==": operator.eq, "!=": operator.ne}
+_OPS = {
+    "<": operator.lt,
+    "<=": operator.le,
+    ">": operator.gt,
+    ">=": operator.ge,
+    "==": operator.eq,
+    "!=": operator.ne,
+}
 
 
 def _literal(c: Condition) -> tuple[str, Callable, float] | None:
@@ -161,27 +186,35 @@ def _two_literal_node(cond: And | Or, c: str, t: Run, f: Run, d: str | None) -> 
     if isinstance(x, FeatureTest) and isinstance(y, FeatureTest):
         n1, n2 = x.name, y.name
         if isinstance(cond, Or):
-            return (lambda case, current=d: c if case[n1] or case[n2] else current,
-                    lambda case, current=d: c if case[n1] or case[n2] else f(case, current),
-                    lambda case, current=d: t(case, c) if case[n1] or case[n2] else current,
-                    lambda case, current=d: t(case, c) if case[n1] or case[n2] else f(case, current))[shape]
-        return (lambda case, current=d: c if case[n1] and case[n2] else current,
-                lambda case, current=d: c if case[n1] and case[n2] else f(case, current),
-                lambda case, current=d: t(case, c) if case[n1] and case[n2] else current,
-                lambda case, current=d: t(case, c) if case[n1] and case[n2] else f(case, current))[shape]
+            return (
+                lambda case, current=d: c if case[n1] or case[n2] else current,
+                lambda case, current=d: c if case[n1] or case[n2] else f(case, current),
+                lambda case, current=d: t(case, c) if case[n1] or case[n2] else current,
+                lambda case, current=d: t(case, c) if case[n1] or case[n2] else f(case, current),
+            )[shape]
+        return (
+            lambda case, current=d: c if case[n1] and case[n2] else current,
+            lambda case, current=d: c if case[n1] and case[n2] else f(case, current),
+            lambda case, current=d: t(case, c) if case[n1] and case[n2] else current,
+            lambda case, current=d: t(case, c) if case[n1] and case[n2] else f(case, current),
+        )[shape]
     a, b = _literal(x), _literal(y)
     if a is None or b is None:
         return None
     (n1, o1, v1), (n2, o2, v2) = a, b
     if isinstance(cond, And):
-        return (lambda case, current=d: c if o1(case[n1], v1) and o2(case[n2], v2) else current,
-                lambda case, current=d: c if o1(case[n1], v1) and o2(case[n2], v2) else f(case, current),
-                lambda case, current=d: t(case, c) if o1(case[n1], v1) and o2(case[n2], v2) else current,
-                lambda case, current=d: t(case, c) if o1(case[n1], v1) and o2(case[n2], v2) else f(case, current))[shape]
-    return (lambda case, current=d: c if o1(case[n1], v1) or o2(case[n2], v2) else current,
-            lambda case, current=d: c if o1(case[n1], v1) or o2(case[n2], v2) else f(case, current),
-            lambda case, current=d: t(case, c) if o1(case[n1], v1) or o2(case[n2], v2) else current,
-            lambda case, current=d: t(case, c) if o1(case[n1], v1) or o2(case[n2], v2) else f(case, current))[shape]
+        return (
+            lambda case, current=d: c if o1(case[n1], v1) and o2(case[n2], v2) else current,
+            lambda case, current=d: c if o1(case[n1], v1) and o2(case[n2], v2) else f(case, current),
+            lambda case, current=d: t(case, c) if o1(case[n1], v1) and o2(case[n2], v2) else current,
+            lambda case, current=d: t(case, c) if o1(case[n1], v1) and o2(case[n2], v2) else f(case, current),
+        )[shape]
+    return (
+        lambda case, current=d: c if o1(case[n1], v1) or o2(case[n2], v2) else current,
+        lambda case, current=d: c if o1(case[n1], v1) or o2(case[n2], v2) else f(case, current),
+        lambda case, current=d: t(case, c) if o1(case[n1], v1) or o2(case[n2], v2) else current,
+        lambda case, current=d: t(case, c) if o1(case[n1], v1) or o2(case[n2], v2) else f(case, current),
+    )[shape]
 
 
 def _chain(condition: Condition, c: str, t: Run, f: Run, d: str | None = None) -> Run:
@@ -222,8 +255,13 @@ class CompiledKB:
             runs: dict[str, Run] = {}
             for path, node in reversed(nodes):  # children before parents
                 default = root.conclusion if skip_root and path == "T" else None
-                runs[path] = _chain(node.condition, node.conclusion,
-                                    runs.get(path + "T", _keep), runs.get(path + "F", _keep), default)
+                runs[path] = _chain(
+                    node.condition,
+                    node.conclusion,
+                    runs.get(path + "T", _keep),
+                    runs.get(path + "F", _keep),
+                    default,
+                )
             if skip_root:
                 self.conclusion = runs.get("T") or (lambda case, c=root.conclusion: c)
             else:
@@ -277,8 +315,14 @@ def _vector_condition(c: Condition, column: Mapping[str, int], np) -> VectorTest
             const = evaluate(c, {})
             return lambda cols, rows: np.full(len(rows), const)
         j = _column(name, column)
-        ufunc = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal,
-                 "==": np.equal, "!=": np.not_equal}[op]
+        ufunc = {
+            "<": np.less,
+            "<=": np.less_equal,
+            ">": np.greater,
+            ">=": np.greater_equal,
+            "==": np.equal,
+            "!=": np.not_equal,
+        }[op]
         return lambda cols, rows: ufunc(cols[j].take(rows), v)
     if isinstance(c, FeatureTest):
         j = _column(c.name, column)
@@ -333,7 +377,9 @@ class BatchClassifier:
         self.conclusions = kb.conclusions()
         where = {p: i for i, p in enumerate(self.paths)}
         # The last entry answers for -1 (no rule held).
-        self._conclusion_of = np.array([self.conclusions.index(n.conclusion) for _, n in nodes] + [-1], dtype=np.int32)
+        self._conclusion_of = np.array(
+            [self.conclusions.index(n.conclusion) for _, n in nodes] + [-1], dtype=np.int32
+        )
         self._program = [
             (_vector_condition(n.condition, column, np), where.get(p + "T", -1), where.get(p + "F", -1))
             for p, n in nodes
@@ -345,15 +391,17 @@ class BatchClassifier:
         np = self._np
         X = np.asarray(X, dtype=np.float64)
         if X.ndim != 2 or X.shape[1] != len(self.features):
-            raise RdrValueError(f"expected an array of shape (n, {len(self.features)}) for features "
-                                f"{', '.join(self.features)}, got shape {X.shape}")
+            raise RdrValueError(
+                f"expected an array of shape (n, {len(self.features)}) for features "
+                f"{', '.join(self.features)}, got shape {X.shape}"
+            )
         out = np.full(len(X), -1, dtype=np.int32)
         if not self._program:
             return out
         program = self._program
         for start in range(0, len(X), self.block):
-            cols = np.ascontiguousarray(X[start:start + self.block].T)
-            res = out[start:start + self.block]
+            cols = np.ascontiguousarray(X[start : start + self.block].T)
+            res = out[start : start + self.block]
             stack = [(0, np.arange(cols.shape[1]))]
             while stack:
                 i, rows = stack.pop()

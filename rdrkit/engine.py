@@ -171,9 +171,13 @@ def add_rule(
         diffs = difference(case, cornerstone)
         where = result.classification_node
         line = f" (line {where.line})" if where is not None and where.line else ""
-        listed = ", ".join(
-            f"{d.feature}: case {_fmt(d.case_value)} vs cornerstone {_fmt(d.cornerstone_value)}" for d in diffs
-        ) or "none: the two cases are equal, so no rule can tell them apart"
+        listed = (
+            ", ".join(
+                f"{d.feature}: case {_fmt(d.case_value)} vs cornerstone {_fmt(d.cornerstone_value)}"
+                for d in diffs
+            )
+            or "none: the two cases are equal, so no rule can tell them apart"
+        )
         raise CornerstoneConflictError(
             f"the new rule also holds on the cornerstone case of the node it refines{line}, "
             f"so it would change that case's conclusion; test a feature where they differ: {listed}",

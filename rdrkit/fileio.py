@@ -32,19 +32,30 @@ def _located(data: bytes, pos: int, source: str, message: str, hint: str | None 
 def decode_source(data: bytes, source: str = "<bytes>") -> str:
     """The text of a rule file's bytes (see the module docstring); LF line ends, no BOM."""
     if data.startswith((b"\xff\xfe", b"\xfe\xff")):
-        raise _located(data, 0, source, "this file is UTF-16 text; rdrkit reads UTF-8",
-                       hint="save the file as UTF-8")
+        raise _located(
+            data, 0, source, "this file is UTF-16 text; rdrkit reads UTF-8", hint="save the file as UTF-8"
+        )
     if data.startswith(_BOM):
-        data = data[len(_BOM):]
+        data = data[len(_BOM) :]
     nul = data.find(b"\x00")
     if nul >= 0:
-        raise _located(data, nul, source, "the file contains a NUL byte; a .rdr file is text",
-                       hint="is this a binary file? rule files are UTF-8 text")
+        raise _located(
+            data,
+            nul,
+            source,
+            "the file contains a NUL byte; a .rdr file is text",
+            hint="is this a binary file? rule files are UTF-8 text",
+        )
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as err:
-        raise _located(data, err.start, source, f"invalid UTF-8: byte 0x{data[err.start]:02x} cannot start a character here",
-                       hint="save the file as UTF-8") from None
+        raise _located(
+            data,
+            err.start,
+            source,
+            f"invalid UTF-8: byte 0x{data[err.start]:02x} cannot start a character here",
+            hint="save the file as UTF-8",
+        ) from None
     if "\r" in text:
         text = text.replace("\r\n", "\n").replace("\r", "\n")
     return text

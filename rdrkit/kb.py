@@ -295,6 +295,6 @@ class KnowledgeBase:
             chain.append(node)
             node = node.true if step == "T" else node.false
         # ``node`` may be None here: that is how a leaf is added into an empty slot.
-        for parent, step in zip(reversed(chain), reversed(path)):
+        for parent, step in zip(reversed(chain), reversed(path), strict=False):
             new = replace(parent, true=new) if step == "T" else replace(parent, false=new)
         return replace(self, root=new)

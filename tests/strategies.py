@@ -33,7 +33,9 @@ _LOWER = {k.lower() for k in _KEYWORDS}
 feature_names = st.from_regex(r"[a-z][a-z0-9_]{0,5}(-[a-z0-9_]{1,4}){0,2}", fullmatch=True).filter(
     lambda n: n not in _LOWER
 )
-_word = st.from_regex(r"[A-Z][A-Z0-9_]{0,5}(-[A-Z0-9_]{1,3})?", fullmatch=True).filter(lambda w: w not in _KEYWORDS)
+_word = st.from_regex(r"[A-Z][A-Z0-9_]{0,5}(-[A-Z0-9_]{1,3})?", fullmatch=True).filter(
+    lambda w: w not in _KEYWORDS
+)
 conclusions = st.lists(_word, min_size=1, max_size=3).map(" ".join)
 _finite = st.floats(allow_nan=False, allow_infinity=False)
 
@@ -41,8 +43,13 @@ _finite = st.floats(allow_nan=False, allow_infinity=False)
 @st.composite
 def numbers(draw) -> Number:
     """A number literal, spelt canonically or as an author might (``.5``, ``1e-3``, ``+2``)."""
-    value = draw(st.one_of(_finite, st.integers(-10**6, 10**6).map(float),
-                           st.sampled_from([0.5, -0.53, 0.001, 1e-3, 2.5e10])))
+    value = draw(
+        st.one_of(
+            _finite,
+            st.integers(-(10**6), 10**6).map(float),
+            st.sampled_from([0.5, -0.53, 0.001, 1e-3, 2.5e10]),
+        )
+    )
     spelling = draw(st.sampled_from(["canonical", "repr", "exp", "plus"]))
     if spelling == "repr":
         text = repr(value)
@@ -142,7 +149,8 @@ def headers(draw) -> Header:
         source=draw(st.none() | _free_text),
         features=tuple(draw(_feature_spec(n)) for n in names),
         conclusions=tuple(
-            ConclusionSpec(c, draw(st.none() | st.integers(0, 20)), draw(st.none() | _free_text)) for c in concl
+            ConclusionSpec(c, draw(st.none() | st.integers(0, 20)), draw(st.none() | _free_text))
+            for c in concl
         ),
         no_advice=draw(st.none() | conclusions),
         meta=tuple((k, draw(_free_text)) for k in meta_keys),

@@ -12,7 +12,9 @@ from rdrkit.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 KBS = ROOT / "knowledge_bases"
-MESSY = "IF 1==1 :EXPLORE\n  IF velocity>0 GO RIGHT   # right\n    NO TRUE NODE\n    IF velocity <=0 GO LEFT\n"
+MESSY = (
+    "IF 1==1 :EXPLORE\n  IF velocity>0 GO RIGHT   # right\n    NO TRUE NODE\n    IF velocity <=0 GO LEFT\n"
+)
 CANON = "IF 1 == 1: EXPLORE\n  IF velocity > 0: GO RIGHT  # right\n    NO TRUE NODE\n    IF velocity <= 0: GO LEFT\n"
 
 
@@ -61,7 +63,9 @@ def test_fmt_in_place_check_and_diff(tmp_path, capsys):
     code, _, err = run(capsys, "fmt", "--check", str(f))
     assert code == 1 and "would reformat" in err and f.read_text() == MESSY
     code, out, _ = run(capsys, "fmt", "--diff", str(f))
-    assert code == 1 and "-IF 1==1 :EXPLORE" in out and "+IF 1 == 1: EXPLORE" in out and f.read_text() == MESSY
+    assert (
+        code == 1 and "-IF 1==1 :EXPLORE" in out and "+IF 1 == 1: EXPLORE" in out and f.read_text() == MESSY
+    )
     code, _, err = run(capsys, "fmt", str(f))
     assert code == 0 and "reformatted" in err
     assert f.read_text() == CANON
@@ -80,8 +84,14 @@ def test_fmt_leaves_an_invalid_file_alone(tmp_path, capsys):
 
 
 def test_fmt_stdin_to_stdout():
-    done = subprocess.run([sys.executable, "-m", "rdrkit", "fmt", "-"], input=MESSY, capture_output=True,
-                          text=True, cwd=ROOT, timeout=60)
+    done = subprocess.run(
+        [sys.executable, "-m", "rdrkit", "fmt", "-"],
+        input=MESSY,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=60,
+    )
     assert done.returncode == 0 and done.stdout == CANON
 
 
@@ -104,8 +114,14 @@ def test_classify_text(capsys):
 
 
 def test_classify_json(capsys):
-    code, out, _ = run(capsys, "classify", str(KBS / "sc_avoid.rdr"), "--json", "--case",
-                       "left=1,right=0,right-front-close=false,left-front-close=0")
+    code, out, _ = run(
+        capsys,
+        "classify",
+        str(KBS / "sc_avoid.rdr"),
+        "--json",
+        "--case",
+        "left=1,right=0,right-front-close=false,left-front-close=0",
+    )
     assert code == 0
     data = json.loads(out)
     assert data["conclusion"] == "TURN RIGHT" and data["advice"] == "TURN RIGHT"
@@ -117,7 +133,9 @@ def test_classify_json(capsys):
 
 
 def test_classify_no_advice_and_false_slot(capsys):
-    code, out, _ = run(capsys, "classify", str(KBS / "mc_half.rdr"), "--json", "--case", "position=0,velocity=0.01")
+    code, out, _ = run(
+        capsys, "classify", str(KBS / "mc_half.rdr"), "--json", "--case", "position=0,velocity=0.01"
+    )
     data = json.loads(out)
     assert data["conclusion"] == "EXPLORE" and data["advice"] is None
     assert data["slot"] == "false" and data["insertion_line"] == 24
@@ -134,8 +152,13 @@ def test_no_traceback_whatever_the_input(tmp_path):
     f = tmp_path / "x.rdr"
     f.write_bytes(b"\xff\xfe\x00garbage(((\n\t  IF")
     for cmd in (["check"], ["fmt"], ["show"], ["classify", "--case", "a=1"]):
-        done = subprocess.run([sys.executable, "-m", "rdrkit", *cmd, str(f)], capture_output=True, text=True,
-                              cwd=ROOT, timeout=60)
+        done = subprocess.run(
+            [sys.executable, "-m", "rdrkit", *cmd, str(f)],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+            timeout=60,
+        )
         assert done.returncode in (1, 2)
         assert "Traceback" not in done.stderr and "internal error" not in done.stderr
 
@@ -147,6 +170,11 @@ def test_core_commands_import_no_heavy_modules(command):
         "print(sorted(m for m in ('numpy', 'gymnasium', 'textual') if m in sys.modules), file=sys.stderr)"
     )
     args = command.split()
-    done = subprocess.run([sys.executable, "-c", code, args[0], str(KBS / "mc_full.rdr"), *args[1:]],
-                          capture_output=True, text=True, cwd=ROOT, timeout=60)
+    done = subprocess.run(
+        [sys.executable, "-c", code, args[0], str(KBS / "mc_full.rdr"), *args[1:]],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=60,
+    )
     assert done.stderr.strip().splitlines()[-1] == "[]"

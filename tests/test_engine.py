@@ -3,7 +3,7 @@
 import pytest
 
 from rdrkit.conditions import Compare, Feature, Number, Truth
-from rdrkit.engine import add_rule, classify, difference, remove_leaf, affected_cornerstones
+from rdrkit.engine import add_rule, affected_cornerstones, classify, difference, remove_leaf
 from rdrkit.errors import CornerstoneConflictError, RuleDoesNotHoldError
 from rdrkit.kb import Case, KnowledgeBase, Node
 
@@ -60,15 +60,22 @@ def test_add_rule_refuses_rule_false_on_case():
 
 
 def test_add_rule_refuses_rule_true_on_cornerstone_and_lists_differences():
-    first = add_rule(MC_FULL, Case.of(position=-1.0, velocity=-0.01), cmp("position", "<", -0.9), "GO RIGHT").kb
+    first = add_rule(
+        MC_FULL, Case.of(position=-1.0, velocity=-0.01), cmp("position", "<", -0.9), "GO RIGHT"
+    ).kb
     with pytest.raises(CornerstoneConflictError) as err:
         add_rule(first, Case.of(position=-1.1, velocity=-0.01), cmp("position", "<", -0.95), "GO LEFT")
     assert [d.feature for d in err.value.differences] == ["position"]
     accepted = add_rule(
-        first, Case.of(position=-1.1, velocity=-0.01), cmp("position", "<", -0.95), "GO LEFT",
+        first,
+        Case.of(position=-1.1, velocity=-0.01),
+        cmp("position", "<", -0.95),
+        "GO LEFT",
         accept_cornerstone_change=True,
     )
-    assert affected_cornerstones(first, Case.of(position=-1.1, velocity=-0.01), cmp("position", "<", -0.95), "GO LEFT")
+    assert affected_cornerstones(
+        first, Case.of(position=-1.1, velocity=-0.01), cmp("position", "<", -0.95), "GO LEFT"
+    )
     assert classify(accepted.kb, Case.of(position=-1.0, velocity=-0.01)).conclusion == "GO LEFT"
 
 
@@ -85,7 +92,7 @@ def test_remove_leaf_undoes_add_rule():
 def test_deep_chain_equality_and_classification_do_not_recurse():
     node = None
     for i in range(5000):
-        node = Node(cmp("x", ">", i), f"C", true=node)
+        node = Node(cmp("x", ">", i), "C", true=node)
     kb = KnowledgeBase(node)
     assert kb == KnowledgeBase(node)
     assert len(kb) == 5000

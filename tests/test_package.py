@@ -20,16 +20,14 @@ def test_import_rdrkit_is_light():
 
 def test_envs_registered_when_gymnasium_imported_after_rdrkit():
     ids = _run(
-        "import rdrkit, gymnasium;"
-        "print(sorted(k for k in gymnasium.registry if k.startswith('rdrkit/')))"
+        "import rdrkit, gymnasium;print(sorted(k for k in gymnasium.registry if k.startswith('rdrkit/')))"
     )
     assert "rdrkit/MountainCar-v0" in ids and "rdrkit/SelfDrivingCar-v0" in ids
 
 
 def test_envs_registered_when_gymnasium_imported_before_rdrkit():
     ids = _run(
-        "import gymnasium, rdrkit;"
-        "print(sorted(k for k in gymnasium.registry if k.startswith('rdrkit/')))"
+        "import gymnasium, rdrkit;print(sorted(k for k in gymnasium.registry if k.startswith('rdrkit/')))"
     )
     assert "rdrkit/MountainCar-v0" in ids and "rdrkit/SelfDrivingCar-v0" in ids
 
@@ -41,5 +39,7 @@ def test_cli_without_command_prints_help_and_exits_2():
 
 
 def test_cli_unknown_option_is_a_usage_error():
-    out = subprocess.run([sys.executable, "-m", "rdrkit", "--bogus"], capture_output=True, text=True, timeout=60)
+    out = subprocess.run(
+        [sys.executable, "-m", "rdrkit", "--bogus"], capture_output=True, text=True, timeout=60
+    )
     assert out.returncode == 2 and "error" in out.stderr and "Traceback" not in out.stderr

@@ -5,6 +5,7 @@ installed); skipped, with the reason, when the wheel cannot be built here."""
 
 import subprocess
 import sys
+import sysconfig
 import textwrap
 import venv
 from pathlib import Path
@@ -36,17 +37,34 @@ def test_wheel_installs_and_parses_outside_the_checkout(tmp_path):
     dist = tmp_path / "dist"
     build = subprocess.run(
         [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(dist), str(ROOT)],
-        capture_output=True, text=True, timeout=180,
+        capture_output=True,
+        text=True,
+        timeout=180,
     )
     if build.returncode != 0:
-        pytest.skip(f"cannot build the wheel here (no hatchling, no package index?): {build.stderr.strip()[-300:]}")
+        pytest.skip(
+            f"cannot build the wheel here (no hatchling, no package index?): {build.stderr.strip()[-300:]}"
+        )
     (wheel,) = dist.glob("rdrkit-*.whl")
     env_dir = tmp_path / "venv"
-    venv.create(env_dir, system_site_packages=True, with_pip=False)
+    # Not system_site_packages: inside a venv that inherits the *base* interpreter's packages,
+    # not this environment's. The dependencies come from this interpreter's site-packages
+    # through a .pth file instead; rdrkit itself only from the wheel.
+    venv.create(env_dir, with_pip=False)
     python = env_dir / "bin" / "python"
+    site = subprocess.run(
+        [str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
+    ours = {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}
+    Path(site, "_rdrkit_test_deps.pth").write_text("\n".join(sorted(ours)) + "\n")
     install = subprocess.run(
         [sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "-q", str(wheel)],
-        capture_output=True, text=True, timeout=180,
+        capture_output=True,
+        text=True,
+        timeout=180,
     )
     assert install.returncode == 0, install.stderr
     outside = tmp_path / "elsewhere"
@@ -54,6 +72,11 @@ def test_wheel_installs_and_parses_outside_the_checkout(tmp_path):
     run = subprocess.run([str(python), "-c", CHECK], capture_output=True, text=True, cwd=outside, timeout=120)
     assert run.returncode == 0, run.stderr
     assert run.stdout.strip() == "[3, 4, 4, 4, 3] 2"
-    cli = subprocess.run([str(python), "-m", "rdrkit", "check", str(ROOT / "knowledge_bases" / "mc_half.rdr")],
-                         capture_output=True, text=True, cwd=outside, timeout=120)
+    cli = subprocess.run(
+        [str(python), "-m", "rdrkit", "check", str(ROOT / "knowledge_bases" / "mc_half.rdr")],
+        capture_output=True,
+        text=True,
+        cwd=outside,
+        timeout=120,
+    )
     assert cli.returncode == 0 and ": ok (4 rules" in cli.stdout, cli.stderr

@@ -9,11 +9,11 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle, Rectangle  # noqa: E402
+import matplotlib.pyplot as plt
+from matplotlib.patches import Circle, Rectangle
 
-from rdrkit.envs import SelfDrivingCarEnv  # noqa: E402
-from rdrkit.envs.car_track import DEFAULT_SENSORS  # noqa: E402
+from rdrkit.envs import SelfDrivingCarEnv
+from rdrkit.envs.car_track import DEFAULT_SENSORS
 
 OUT = Path(__file__).with_name("self_driving_car.png")
 
@@ -27,8 +27,13 @@ def main() -> None:
     width, height = env.size
     ax_map.imshow(env.render(), extent=(0, width, 0, height))
     ax_map.set_title("rdrkit/SelfDrivingCar-v0: the map (metres)")
-    labels = [(14, 38, "open area", 0), (14, 12, "open area", 0), (51, 46.5, "top corridor (5 m)", 0),
-              (76.5, 25, "right corridor (5 m)", 90), (51, 3.5, "bottom corridor (5 m)", 0)]
+    labels = [
+        (14, 38, "open area", 0),
+        (14, 12, "open area", 0),
+        (51, 46.5, "top corridor (5 m)", 0),
+        (76.5, 25, "right corridor (5 m)", 90),
+        (51, 3.5, "bottom corridor (5 m)", 0),
+    ]
     for x, y, text, rotation in labels:
         ax_map.text(x, y, text, color="orange", ha="center", va="center", fontsize=9, rotation=rotation)
     ax_car.set_title("sensors in the car's frame (forward, left) m")
@@ -38,8 +43,14 @@ def main() -> None:
     for s in DEFAULT_SENSORS:
         ax_car.add_patch(Circle((s.forward, s.left), s.radius, color="#3cc85a"))
         dy = 0.45 if s.left >= 0 else -0.45
-        ax_car.text(s.forward, s.left + dy, f"{s.name}\n({s.forward:g}, {s.left:g})",
-                    ha="center", va="bottom" if dy > 0 else "top", fontsize=8)
+        ax_car.text(
+            s.forward,
+            s.left + dy,
+            f"{s.name}\n({s.forward:g}, {s.left:g})",
+            ha="center",
+            va="bottom" if dy > 0 else "top",
+            fontsize=8,
+        )
     ax_car.set_xlim(-2, 7.5)
     ax_car.set_ylim(-3.6, 3.6)
     ax_car.set_aspect("equal")

@@ -18,11 +18,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from rdrkit.conditions import Truth
-from rdrkit.envs import discretiser, schema_for
-from rdrkit.errors import RdrValueError
-from rdrkit.kb import Provenance
-
 from rdrkit.agents.batch_env import make_batch_env
 from rdrkit.agents.batch_layout import RANK, Job, StateIndex, check_pairing, kinds_of, per_run
 from rdrkit.agents.batch_users import BatchUsers
@@ -32,6 +27,10 @@ from rdrkit.agents.spec import ExperimentSpec, RunResults
 from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, UniformBlocks, run_streams
 from rdrkit.agents.users import EVALUATION
 from rdrkit.agents.vectorised import ConditionSet, action_table, feature_columns
+from rdrkit.conditions import Truth
+from rdrkit.envs import discretiser, schema_for
+from rdrkit.errors import RdrValueError
+from rdrkit.kb import Provenance
 
 __all__ = ["run_batch", "run_batches"]
 
@@ -49,7 +48,7 @@ def run_batches(jobs: Sequence[Job]) -> list[RunResults]:
     out: list[RunResults | None] = [None] * len(jobs)
     for env in dict.fromkeys(spec.env for spec, _ in jobs):
         picked = [i for i, (spec, _) in enumerate(jobs) if spec.env == env]
-        for i, result in zip(picked, _run_env([jobs[i] for i in picked])):
+        for i, result in zip(picked, _run_env([jobs[i] for i in picked]), strict=False):
             out[i] = result
     return out  # type: ignore[return-value]
 
@@ -73,17 +72,21 @@ def _run_sorted(jobs: Sequence[Job]) -> list[RunResults]:
         raise RdrValueError("run indices must be distinct within an experiment")
     schema, disc = schema_for(env_id), discretiser(env_id)
     state_index = StateIndex(disc)
-    streams = [run_streams(spec.seed, r) for (spec, _), runs in zip(jobs, job_runs) for r in runs]
+    streams = [run_streams(spec.seed, r) for (spec, _), runs in zip(jobs, job_runs, strict=False) for r in runs]
     n = len(streams)
     par = per_run(jobs)
     par["row"] = np.arange(n)
-    users_of = [spec.user for (spec, _), runs in zip(jobs, job_runs) for _ in runs]
+    users_of = [spec.user for (spec, _), runs in zip(jobs, job_runs, strict=False) for _ in runs]
 
     conditions = ConditionSet([Truth(True)], schema.feature_names)
     users = None
     if any(u is not None for u in users_of):
         users = BatchUsers(
-            users_of, env_id, persistent=par["persistent"], conditions=conditions, n_states=disc.n_states,
+            users_of,
+            env_id,
+            persistent=par["persistent"],
+            conditions=conditions,
+            n_states=disc.n_states,
             blocks=UniformBlocks([s.user for s in streams], USER_DRAWS),
         )
     rdr_runs = np.flatnonzero(par["rdr"])
@@ -138,8 +141,12 @@ def _run_sorted(jobs: Sequence[Job]) -> list[RunResults]:
         cols = feature_columns(schema, obs) if users is not None else None
         rule_patterns = None
         if rules.start != rules.stop:  # the RDR model's advice, with the PPR probability
-            rule_patterns = conditions.patterns({k: v[rules] for k, v in cols.items()}, rules.stop - rules.start)
-            advice = st["table"][rules].ravel()[np.arange(rules.stop - rules.start) * n_patterns + rule_patterns]
+            rule_patterns = conditions.patterns(
+                {k: v[rules] for k, v in cols.items()}, rules.stop - rules.start
+            )
+            advice = st["table"][rules].ravel()[
+                np.arange(rules.stop - rules.start) * n_patterns + rule_patterns
+            ]
             action[rules] = np.where((advice >= 0) & (u[rules, 3] < p[rules]), advice, action[rules])
         supplementary = 0.0
         if users is not None:
@@ -150,7 +157,9 @@ def _run_sorted(jobs: Sequence[Job]) -> list[RunResults]:
                 name, condition, conclusion = users.rule_for(r)
                 row = int(st["row"][r])
                 prov = Provenance(by=f"sim:{name}", episode=int(episode[r]), step=int(st["ep_step"][r]))
-                kbs[row], _ = insert_rule(kbs[row], schema.case_from_observation(obs[r]), condition, conclusion, prov)
+                kbs[row], _ = insert_rule(
+                    kbs[row], schema.case_from_observation(obs[r]), condition, conclusion, prov
+                )
                 st["table"][r] = action_table(kbs[row], conditions, schema)
             for rows in (inf, rules):  # a recommendation is taken on the step it is given
                 told = given[rows] & (resp.action[rows] >= 0)
@@ -172,8 +181,17 @@ def _run_sorted(jobs: Sequence[Job]) -> list[RunResults]:
         obs2, reward, terminated, truncated = env.step(action)
         obs2 = obs2.astype(np.float64)
         s2 = state_index(obs2)
-        q_update_batch(q, base, action, reward + supplementary, idx * n_states + s2, terminated, st["alpha"], st["gamma"],
-                       q_rows[idx, action])
+        q_update_batch(
+            q,
+            base,
+            action,
+            reward + supplementary,
+            idx * n_states + s2,
+            terminated,
+            st["alpha"],
+            st["gamma"],
+            q_rows[idx, action],
+        )
         st["ep_step"] += 1
         st["ep_reward"] += reward
         done = terminated | truncated | (st["ep_step"] >= st["max_steps"])
@@ -205,9 +223,13 @@ def _run_sorted(jobs: Sequence[Job]) -> list[RunResults]:
                 users.compact(keep)
     env.close()
     results, start = [], 0
-    for (spec, _), runs in zip(jobs, job_runs):
+    for (spec, _), runs in zip(jobs, job_runs, strict=False):
         rows = slice(start, start + len(runs))
         start += len(runs)
         e = spec.episodes
-        results.append(RunResults(runs, steps_out[rows, :e].copy(), reward_out[rows, :e].copy(), inter_out[rows, :e].copy()))
+        results.append(
+            RunResults(
+                runs, steps_out[rows, :e].copy(), reward_out[rows, :e].copy(), inter_out[rows, :e].copy()
+            )
+        )
     return results

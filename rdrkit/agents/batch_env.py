@@ -37,12 +37,12 @@ class ListBatchEnv:
 
     def reset(self) -> np.ndarray:
         """The first observation of every run."""
-        return np.stack([env.reset(seed=s)[0] for env, s in zip(self._envs, self._seeds)])
+        return np.stack([env.reset(seed=s)[0] for env, s in zip(self._envs, self._seeds, strict=False)])
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(observations, rewards, terminated, truncated) after each run's action."""
-        out = [env.step(int(a))[:4] for env, a in zip(self._envs, actions)]
-        obs, reward, terminated, truncated = zip(*out)
+        out = [env.step(int(a))[:4] for env, a in zip(self._envs, actions, strict=False)]
+        obs, reward, terminated, truncated = zip(*out, strict=False)
         return np.stack(obs), np.array(reward, dtype=np.float64), np.array(terminated), np.array(truncated)
 
     def reset_done(self, obs: np.ndarray, done: np.ndarray) -> np.ndarray:
@@ -56,7 +56,7 @@ class ListBatchEnv:
         """Keep only the runs in ``keep`` (a Boolean mask)."""
         for i in np.flatnonzero(~keep):
             self._envs[i].close()
-        self._envs = [e for e, k in zip(self._envs, keep) if k]
+        self._envs = [e for e, k in zip(self._envs, keep, strict=False) if k]
 
     def close(self) -> None:
         for env in self._envs:
@@ -102,8 +102,10 @@ class MountainCarBatch:
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         p = self._physics
-        cos = np.cos(3 * self.position) if _numpy_cos_is_math_cos() else np.fromiter(
-            (math.cos(3 * x) for x in self.position), float, self.position.size
+        cos = (
+            np.cos(3 * self.position)
+            if _numpy_cos_is_math_cos()
+            else np.fromiter((math.cos(3 * x) for x in self.position), float, self.position.size)
         )
         velocity = self.velocity + ((actions - 1) * p.force + cos * (-p.gravity))
         # np.clip's result, without its per-call overhead
@@ -120,7 +122,7 @@ class MountainCarBatch:
         return self._observe()
 
     def compact(self, keep: np.ndarray) -> None:
-        self._rngs = [g for g, k in zip(self._rngs, keep) if k]
+        self._rngs = [g for g, k in zip(self._rngs, keep, strict=False) if k]
         self.position, self.velocity, self.steps = self.position[keep], self.velocity[keep], self.steps[keep]
         self.max_steps = self.max_steps[keep]
 

@@ -11,13 +11,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from rdrkit.envs import Discretiser
-from rdrkit.errors import RdrValueError
-
 from rdrkit.agents.batch_users import Kinds
 from rdrkit.agents.ppr import ppr_schedule
 from rdrkit.agents.spec import ExperimentSpec
 from rdrkit.agents.trainer import PERSISTENT
+from rdrkit.envs import Discretiser
+from rdrkit.errors import RdrValueError
 
 __all__ = ["RANK", "Job", "StateIndex", "check_pairing", "kinds_of", "per_run"]
 
@@ -33,8 +32,14 @@ def per_run(jobs: Sequence[Job]) -> dict[str, np.ndarray]:
     for spec, runs in jobs:
         p = spec.resolved()
         for _ in runs:
-            for key, value in (("alpha", p.alpha), ("gamma", p.gamma), ("epsilon", p.epsilon),
-                               ("max_steps", p.max_steps), ("episodes", spec.episodes), ("agent", spec.agent)):
+            for key, value in (
+                ("alpha", p.alpha),
+                ("gamma", p.gamma),
+                ("epsilon", p.epsilon),
+                ("max_steps", p.max_steps),
+                ("episodes", spec.episodes),
+                ("agent", spec.agent),
+            ):
                 cols[key].append(value)
     arrays = {k: np.array(v) for k, v in cols.items()}
     agent = arrays.pop("agent")
@@ -85,7 +90,13 @@ def check_pairing(spec: ExperimentSpec) -> None:
     user, agent = spec.user, spec.agent
     if user is None:
         return
-    kind = "rules" if user.startswith("rules:") else "informative" if user.startswith("state:") else user.split("-")[0]
+    kind = (
+        "rules"
+        if user.startswith("rules:")
+        else "informative"
+        if user.startswith("state:")
+        else user.split("-")[0]
+    )
     wanted = {"npe": "evaluative", "pe": "evaluative", "rdr": "rules"}.get(agent, "informative")
     if kind != wanted:
         raise RdrValueError(f"{spec.name}: agent {agent!r} needs a {wanted} user, not {user!r}")

@@ -15,14 +15,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rdrkit.conditions import Condition, Truth
-from rdrkit.envs.schemas import schema_for
-from rdrkit.kb import KnowledgeBase
-
 from rdrkit.agents.optimal import OPTIMAL_RULES
 from rdrkit.agents.streams import UniformBlocks
 from rdrkit.agents.users import EVALUATION, load_user_kb, rule_user_name, user_profile
 from rdrkit.agents.vectorised import Columns, ConditionSet, compile_condition, tree_table
+from rdrkit.conditions import Condition, Truth
+from rdrkit.envs.schemas import schema_for
+from rdrkit.kb import KnowledgeBase
 
 __all__ = ["BatchUsers", "Kinds", "Responses"]
 
@@ -90,13 +89,15 @@ class BatchUsers:
         self._wrong = np.array([[a for a in range(n_actions) if a != o] for o in range(n_actions)])
         # rule-based users: one tree per distinct user, a pattern -> node table for each
         names = sorted({u for u in users if u is not None and u.startswith("rules:")})
-        self.kbs: list[KnowledgeBase] = [load_user_kb(u[len("rules:"):]) for u in names]
-        self.names = [rule_user_name(u[len("rules:"):]) for u in names]
+        self.kbs: list[KnowledgeBase] = [load_user_kb(u[len("rules:") :]) for u in names]
+        self.names = [rule_user_name(u[len("rules:") :]) for u in names]
         for kb in self.kbs:
             for _, node in kb.nodes():
                 conditions.add(node.condition)
         self._conditions = conditions
-        self.rule_user = np.array([names.index(u) if u in names else len(names) for u in users], dtype=np.int64)
+        self.rule_user = np.array(
+            [names.index(u) if u in names else len(names) for u in users], dtype=np.int64
+        )
         self._paths: list[list[str]] = []
         n_patterns = 1 << len(conditions.conditions)
         width = max([len(kb) for kb in self.kbs], default=0) + 1  # last column: "no node"
@@ -122,8 +123,10 @@ class BatchUsers:
         """
         limited = [j for j, c in enumerate(self._limits) if c != Truth(True)]
         ids = np.where(self.state_based & np.isin(self.limit_id, limited), self.limit_id, -1)
-        edges = np.flatnonzero(np.diff(ids, prepend=-2, append=-2)) if len(ids) else np.zeros(1, dtype=np.int64)
-        return [(int(a), int(b), int(ids[a])) for a, b in zip(edges[:-1], edges[1:]) if ids[a] >= 0]
+        edges = (
+            np.flatnonzero(np.diff(ids, prepend=-2, append=-2)) if len(ids) else np.zeros(1, dtype=np.int64)
+        )
+        return [(int(a), int(b), int(ids[a])) for a, b in zip(edges[:-1], edges[1:], strict=False) if ids[a] >= 0]
 
     def respond(
         self,
@@ -159,7 +162,9 @@ class BatchUsers:
             ask = known_all[rows] & (u[rows, 0] < self.availability[rows]) & (optimal >= 0) & active[rows]
             n_wrong = self._wrong.shape[1]
             k = np.minimum((u[rows, 2] * n_wrong).astype(np.int64), n_wrong - 1)
-            target = np.where(u[rows, 1] < self.accuracy[rows], optimal, self._wrong[np.maximum(optimal, 0), k])
+            target = np.where(
+                u[rows, 1] < self.accuracy[rows], optimal, self._wrong[np.maximum(optimal, 0), k]
+            )
             for here_rows, evaluative in ((kinds.evaluative, True), (kinds.informative, False)):
                 part = slice(here_rows.start - rows.start, here_rows.stop - rows.start)  # within ``rows``
                 if here_rows.start == here_rows.stop:
@@ -181,7 +186,9 @@ class BatchUsers:
             assert rule_patterns is not None
             node = self._node[self.rule_user[rows], rule_patterns]
             ract = self._action[self.rule_user[rows], rule_patterns]
-            answer = (ract >= 0) & (ract != intended[rows]) & ~self._given_rules[rows][np.arange(len(node)), node]
+            answer = (
+                (ract >= 0) & (ract != intended[rows]) & ~self._given_rules[rows][np.arange(len(node)), node]
+            )
             answer &= active[rows]
             self._given_rules[rows][np.flatnonzero(answer), node[answer]] = True
             self._last_node[rows] = node
@@ -198,8 +205,18 @@ class BatchUsers:
 
     def compact(self, keep: np.ndarray) -> None:
         """Keep only the runs in ``keep``."""
-        for name in ("persistent", "state_based", "evaluative", "accuracy", "availability", "limit_id",
-                     "_advised_state", "rule_user", "_given_rules", "_last_node"):
+        for name in (
+            "persistent",
+            "state_based",
+            "evaluative",
+            "accuracy",
+            "availability",
+            "limit_id",
+            "_advised_state",
+            "rule_user",
+            "_given_rules",
+            "_last_node",
+        ):
             setattr(self, name, getattr(self, name)[keep])
         self._advised_pair = self._advised_pair[keep]
         self._blocks.compact(keep)

@@ -17,11 +17,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR
 from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Not, Number, Or, Truth, evaluate
 from rdrkit.errors import RdrValueError, did_you_mean
 from rdrkit.kb import Value
-
-from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR
 
 __all__ = ["KNOWLEDGE_LIMITS", "OPTIMAL_RULES", "knowledge_limit", "optimal_action"]
 

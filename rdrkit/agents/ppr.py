@@ -16,7 +16,9 @@ from rdrkit.errors import RdrValueError
 __all__ = ["ppr_probability", "ppr_schedule"]
 
 
-def ppr_probability(episode: int, initial: float = 0.8, decay: float = 0.05, schedule: str = "multiplicative") -> float:
+def ppr_probability(
+    episode: int, initial: float = 0.8, decay: float = 0.05, schedule: str = "multiplicative"
+) -> float:
     """The probability of reusing retained advice during ``episode`` (0-based)."""
     if schedule == "multiplicative":
         return initial * (1.0 - decay) ** episode
@@ -25,6 +27,8 @@ def ppr_probability(episode: int, initial: float = 0.8, decay: float = 0.05, sch
     raise RdrValueError(f"ppr_schedule must be 'multiplicative' or 'linear', not {schedule!r}")
 
 
-def ppr_schedule(episodes: int, initial: float = 0.8, decay: float = 0.05, schedule: str = "multiplicative") -> np.ndarray:
+def ppr_schedule(
+    episodes: int, initial: float = 0.8, decay: float = 0.05, schedule: str = "multiplicative"
+) -> np.ndarray:
     """``ppr_probability`` for episodes ``0 .. episodes - 1``, as one array (the batch engine's table)."""
     return np.array([ppr_probability(e, initial, decay, schedule) for e in range(episodes)], dtype=np.float64)

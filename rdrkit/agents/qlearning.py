@@ -34,7 +34,9 @@ def row_max(rows: np.ndarray) -> np.ndarray:
     return out
 
 
-def epsilon_greedy_batch(q_rows: np.ndarray, u: np.ndarray, epsilon: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+def epsilon_greedy_batch(
+    q_rows: np.ndarray, u: np.ndarray, epsilon: np.ndarray | float
+) -> tuple[np.ndarray, np.ndarray]:
     """(actions, explored) for Q-rows (runs, actions) and draws (runs, >= 3); as ``epsilon_greedy``."""
     n = q_rows.shape[1]
     explored = u[:, 0] < epsilon

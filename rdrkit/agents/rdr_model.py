@@ -48,5 +48,7 @@ def insert_rule(
         if on_conflict == "raise":
             raise
         noted = Provenance(provenance.by, provenance.at, provenance.episode, provenance.step, CONFLICT_NOTE)
-        insertion = add_rule(kb, case, condition, conclusion, provenance=noted, accept_cornerstone_change=True)
+        insertion = add_rule(
+            kb, case, condition, conclusion, provenance=noted, accept_cornerstone_change=True
+        )
     return insertion.kb, insertion.path

@@ -16,7 +16,9 @@ def make_trainer(spec: ExperimentSpec, run: int) -> Trainer:
     """The ``Trainer`` of run ``run`` of ``spec``, with its simulated user."""
     advisor = None
     if spec.user is not None:
-        advisor = make_user(spec.user, spec.env, persistent=spec.agent in PERSISTENT, rng=run_streams(spec.seed, run).user)
+        advisor = make_user(
+            spec.user, spec.env, persistent=spec.agent in PERSISTENT, rng=run_streams(spec.seed, run).user
+        )
     return Trainer(
         spec.env,
         spec.agent,

@@ -52,7 +52,8 @@ def paper_params(env: str) -> LearningParams:
     except KeyError:
         hint = did_you_mean(env, tuple(_PAPER))
         raise RdrValueError(
-            f"unknown environment {env!r}" + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_PAPER)})")
+            f"unknown environment {env!r}"
+            + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_PAPER)})")
         ) from None
 
 
@@ -142,7 +143,9 @@ class RunResults:
         shape = (len(self.runs), self.steps.shape[1] if self.steps.ndim == 2 else 0)
         for name in ("steps", "reward", "interactions"):
             if getattr(self, name).shape != shape:
-                raise RdrValueError(f"RunResults.{name} has shape {getattr(self, name).shape}, expected {shape}")
+                raise RdrValueError(
+                    f"RunResults.{name} has shape {getattr(self, name).shape}, expected {shape}"
+                )
 
     @classmethod
     def concat(cls, parts: Sequence[RunResults]) -> RunResults:

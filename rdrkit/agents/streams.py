@@ -58,12 +58,12 @@ class UniformBlocks:
 
     def compact(self, keep: np.ndarray) -> None:
         """Keep only the runs in ``keep`` (their unread rows stay where they were)."""
-        self._generators = [g for g, k in zip(self._generators, keep) if k]
+        self._generators = [g for g, k in zip(self._generators, keep, strict=False) if k]
         self._buffer = self._buffer[keep]
 
     def next(self) -> np.ndarray:
         if self._row == self._buffer.shape[1]:
-            for g, rows in zip(self._generators, self._buffer):
+            for g, rows in zip(self._generators, self._buffer, strict=False):
                 g.random(out=rows)
             self._row = 0
         row = self._buffer[:, self._row, :]

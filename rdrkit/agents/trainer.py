@@ -22,17 +22,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rdrkit.engine import Classification, classify
-from rdrkit.envs import discretiser, register_envs, schema_for
-from rdrkit.errors import RdrValueError
-from rdrkit.kb import Case, KnowledgeBase, Provenance
-
 from rdrkit.agents.advice import Advice, Advisor, Opportunity
 from rdrkit.agents.ppr import ppr_probability
 from rdrkit.agents.qlearning import epsilon_greedy, q_update
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import AGENTS, paper_params
 from rdrkit.agents.streams import AGENT_DRAWS, run_streams
+from rdrkit.engine import Classification, classify
+from rdrkit.envs import discretiser, register_envs, schema_for
+from rdrkit.errors import RdrValueError
+from rdrkit.kb import Case, KnowledgeBase, Provenance
 
 __all__ = ["ADVISOR_KIND_FOR", "PERSISTENT", "StepRecord", "Trainer"]
 
@@ -167,8 +166,15 @@ class Trainer:
         if self.advisor is not None:
             advice = self.advisor.advise(
                 Opportunity(
-                    self.env_id, case, s, intended, self.schema.conclusion_of(intended), chosen_by,
-                    classification, self.episode, self.episode_step,
+                    self.env_id,
+                    case,
+                    s,
+                    intended,
+                    self.schema.conclusion_of(intended),
+                    chosen_by,
+                    classification,
+                    self.episode,
+                    self.episode_step,
                 )
             )
         rule_path = None
@@ -192,10 +198,23 @@ class Trainer:
                 supplementary = float(stored)
         obs2, reward, terminated, truncated, _ = self.env.step(action)
         s2 = int(self.discretiser.index(obs2))
-        q_update(self.q, s, action, float(reward) + supplementary, s2, bool(terminated), self.alpha, self.gamma)
+        q_update(
+            self.q, s, action, float(reward) + supplementary, s2, bool(terminated), self.alpha, self.gamma
+        )
         record = StepRecord(
-            self.episode, self.episode_step, case, s, intended, action, chosen_by, float(reward),
-            supplementary, advice, rule_path, bool(terminated), bool(truncated),
+            self.episode,
+            self.episode_step,
+            case,
+            s,
+            intended,
+            action,
+            chosen_by,
+            float(reward),
+            supplementary,
+            advice,
+            rule_path,
+            bool(terminated),
+            bool(truncated),
         )
         self._obs = obs2
         self.episode_step += 1
@@ -227,7 +246,9 @@ class Trainer:
         by = getattr(self.advisor, "name", "advisor")
         conclusion = advice.conclusion or self.schema.conclusion_of(advice.action)  # type: ignore[arg-type]
         provenance = Provenance(by=by, episode=self.episode, step=self.episode_step)
-        self.kb, path = insert_rule(self.kb, case, advice.condition, conclusion, provenance, on_conflict=self.on_conflict)
+        self.kb, path = insert_rule(
+            self.kb, case, advice.condition, conclusion, provenance, on_conflict=self.on_conflict
+        )
         return path
 
     def _end_episode(self) -> None:

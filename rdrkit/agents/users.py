@@ -18,15 +18,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rdrkit.agents.advice import Advice, Opportunity
+from rdrkit.agents.optimal import knowledge_limit, optimal_action
+from rdrkit.agents.streams import USER_DRAWS
 from rdrkit.conditions import Condition, Truth, evaluate
 from rdrkit.engine import classify
 from rdrkit.envs.schemas import schema_for
 from rdrkit.errors import RdrValueError, did_you_mean
 from rdrkit.kb import KnowledgeBase
-
-from rdrkit.agents.advice import Advice, Opportunity
-from rdrkit.agents.optimal import knowledge_limit, optimal_action
-from rdrkit.agents.streams import USER_DRAWS
 
 __all__ = [
     "EVALUATION",
@@ -68,12 +67,12 @@ class UserProfile:
 def user_profile(name: str, env_id: str) -> UserProfile:
     """The profile of a state-based user name: ``"informative-realistic"``, ``"state:MC-HALF"``."""
     if name.startswith("state:"):
-        limit_env, limit = knowledge_limit(name[len("state:"):])
+        limit_env, limit = knowledge_limit(name[len("state:") :])
         if limit_env != env_id:
             raise RdrValueError(f"user {name!r} is for {limit_env}, not {env_id}")
         # The rule study's state-based users are as available and accurate as its rule-based
         # ones (which answer whenever a rule applies): the paper compares the two on equal terms.
-        return UserProfile(name[len("state:"):], "informative", 1.0, 1.0, limit)
+        return UserProfile(name[len("state:") :], "informative", 1.0, 1.0, limit)
     if name in USER_LEVELS:
         accuracy, availability = USER_LEVELS[name]
         return UserProfile(name, name.split("-")[0], accuracy, availability)
@@ -85,7 +84,9 @@ def user_profile(name: str, env_id: str) -> UserProfile:
 class SimulatedUser:
     """A state-based simulated user (informative or evaluative); see the module docstring."""
 
-    def __init__(self, profile: UserProfile, env_id: str, *, persistent: bool, rng: np.random.Generator) -> None:
+    def __init__(
+        self, profile: UserProfile, env_id: str, *, persistent: bool, rng: np.random.Generator
+    ) -> None:
         self.profile = profile
         self.kind = profile.kind
         self.name = f"sim:{profile.name}"
@@ -100,7 +101,11 @@ class SimulatedUser:
         optimal = optimal_action(self.env_id, opportunity.case)
         if optimal is None or not evaluate(self.profile.limit, opportunity.case):
             return None
-        key = opportunity.state if self.kind == "informative" else (opportunity.state, opportunity.intended_action)
+        key = (
+            opportunity.state
+            if self.kind == "informative"
+            else (opportunity.state, opportunity.intended_action)
+        )
         if self.persistent and key in self._advised:
             return None
         if not u[0] < self.profile.availability:
@@ -161,6 +166,6 @@ def make_user(
 ) -> SimulatedUser | RuleUser:
     """A simulated user by its spec name (``ExperimentSpec.user``)."""
     if name.startswith("rules:"):
-        kb_name = name[len("rules:"):]
+        kb_name = name[len("rules:") :]
         return RuleUser(load_user_kb(kb_name), env_id, rule_user_name(kb_name))
     return SimulatedUser(user_profile(name, env_id), env_id, persistent=persistent, rng=rng)

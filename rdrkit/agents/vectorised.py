@@ -16,7 +16,19 @@ from collections.abc import Callable, Collection, Sequence
 
 import numpy as np
 
-from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Not, Number, Or, Truth, features_read
+from rdrkit.conditions import (
+    And,
+    Compare,
+    Condition,
+    Feature,
+    FeatureTest,
+    Group,
+    Not,
+    Number,
+    Or,
+    Truth,
+    features_read,
+)
 from rdrkit.envs.schemas import EnvSchema
 from rdrkit.errors import MissingFeatureError, RdrValueError
 from rdrkit.kb import KnowledgeBase
@@ -34,7 +46,14 @@ __all__ = [
 #: Patterns are 2**k table rows; beyond this many distinct conditions the tables get large.
 MAX_CONDITIONS = 14
 
-_OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge, "==": operator.eq, "!=": operator.ne}
+_OPS = {
+    "<": operator.lt,
+    "<=": operator.le,
+    ">": operator.gt,
+    ">=": operator.ge,
+    "==": operator.eq,
+    "!=": operator.ne,
+}
 
 Columns = dict[str, np.ndarray]
 
@@ -43,7 +62,8 @@ def feature_columns(schema: EnvSchema, obs: np.ndarray) -> Columns:
     """Each feature as a column, valued as ``EnvSchema.case_from_observation`` values it."""
     values = np.asarray(obs, dtype=np.float64)
     return {
-        f.name: values[:, i] >= 0.5 if f.type == "bool" else values[:, i] for i, f in enumerate(schema.features)
+        f.name: values[:, i] >= 0.5 if f.type == "bool" else values[:, i]
+        for i, f in enumerate(schema.features)
     }
 
 
@@ -120,7 +140,9 @@ class ConditionSet:
     def add(self, condition: Condition) -> int:
         if condition not in self.index:
             if len(self.conditions) == MAX_CONDITIONS:
-                raise RdrValueError(f"the batch engine handles trees of at most {MAX_CONDITIONS} distinct rules")
+                raise RdrValueError(
+                    f"the batch engine handles trees of at most {MAX_CONDITIONS} distinct rules"
+                )
             self.index[condition] = len(self.conditions)
             self.conditions.append(condition)
             self._compiled.append(compile_condition(condition, self.features))
@@ -156,5 +178,7 @@ def tree_table(kb: KnowledgeBase, conditions: ConditionSet) -> tuple[list[str], 
 def action_table(kb: KnowledgeBase, conditions: ConditionSet, schema: EnvSchema) -> np.ndarray:
     """For every pattern, the action ``kb`` advises (-1: no advice), as int8."""
     paths, node = tree_table(kb, conditions)
-    actions = [-1 if c == kb.no_advice else schema.action_of(c) for c in (kb.node_at(p).conclusion for p in paths)]
+    actions = [
+        -1 if c == kb.no_advice else schema.action_of(c) for c in (kb.node_at(p).conclusion for p in paths)
+    ]
     return np.append(np.array(actions, dtype=np.int8), np.int8(-1))[node]

@@ -22,8 +22,12 @@ HELP = "parse and build .rdr files; report every error with its location"
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("files", nargs="+", metavar="FILE", help=".rdr files (- for standard input)")
     parser.add_argument("-q", "--quiet", action="store_true", help="print nothing for valid files")
-    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
-                        help="colour the error messages (default: when writing to a terminal)")
+    parser.add_argument(
+        "--color",
+        choices=("auto", "always", "never"),
+        default="auto",
+        help="colour the error messages (default: when writing to a terminal)",
+    )
 
 
 def use_color(args: argparse.Namespace, stream: TextIO) -> bool:

@@ -23,11 +23,19 @@ HELP = "classify one case and show the trace through the tree"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="FILE", help=".rdr file (- for standard input)")
-    parser.add_argument("--case", required=True, metavar="K=V,...",
-                        help="the case: feature=value pairs (numbers; true/false or 1/0 for Booleans)")
+    parser.add_argument(
+        "--case",
+        required=True,
+        metavar="K=V,...",
+        help="the case: feature=value pairs (numbers; true/false or 1/0 for Booleans)",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
-                        help="colour the error messages (default: when writing to a terminal)")
+    parser.add_argument(
+        "--color",
+        choices=("auto", "always", "never"),
+        default="auto",
+        help="colour the error messages (default: when writing to a terminal)",
+    )
 
 
 def case_for(kb: KnowledgeBase, text: str) -> Case:
@@ -48,7 +56,9 @@ def case_for(kb: KnowledgeBase, text: str) -> Case:
             raise RdrValueError(f"--case: {kb.source} has no feature {name!r}{hint}")
         if spec.type == "bool" and not isinstance(value, bool):
             if value not in (0, 1):
-                raise RdrValueError(f"--case: {name} is a Boolean feature: write true/false or 1/0, not {value:g}")
+                raise RdrValueError(
+                    f"--case: {name} is a Boolean feature: write true/false or 1/0, not {value:g}"
+                )
             value = bool(value)
         elif spec.type == "number" and isinstance(value, bool):
             raise RdrValueError(f"--case: {name} is a number feature, not true/false")
@@ -96,7 +106,10 @@ def _text(kb: KnowledgeBase, result) -> list[str]:
     from rdrkit.syntax import format_condition
 
     if not result.trace:
-        return ["the knowledge base has no rules: no conclusion", "a new rule for this case would be the root"]
+        return [
+            "the knowledge base has no rules: no conclusion",
+            "a new rule for this case would be the root",
+        ]
     if result.conclusion is None:
         out = ["conclusion: none (no rule held)"]
     else:
@@ -111,7 +124,9 @@ def _text(kb: KnowledgeBase, result) -> list[str]:
         cond = format_condition(step.node.condition).ljust(width)
         out.append(f"  line {step.node.line or '?':>4}  IF {cond}  {mark}  {read}".rstrip())
     ins = result.insertion_node
-    out.append(f"a new rule for this case would be the {result.slot.upper()} child of the rule on line {ins.line}")
+    out.append(
+        f"a new rule for this case would be the {result.slot.upper()} child of the rule on line {ins.line}"
+    )
     return out
 
 

@@ -36,22 +36,45 @@ _seed = _at_least(0, "a seed")
 
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     """The options ``experiment`` and ``reproduce`` share."""
-    parser.add_argument("--out", required=True, metavar="DIR", type=Path,
-                        help="results directory; re-running into it resumes unfinished runs")
-    parser.add_argument("--quick", action="store_true",
-                        help="the smaller run and episode counts of each config's [quick] table")
+    parser.add_argument(
+        "--out",
+        required=True,
+        metavar="DIR",
+        type=Path,
+        help="results directory; re-running into it resumes unfinished runs",
+    )
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="the smaller run and episode counts of each config's [quick] table",
+    )
     parser.add_argument("--runs", type=_count, metavar="N", help="runs per experiment (overrides the config)")
-    parser.add_argument("--episodes", type=_count, metavar="N", help="episodes per run (overrides the config)")
+    parser.add_argument(
+        "--episodes", type=_count, metavar="N", help="episodes per run (overrides the config)"
+    )
     parser.add_argument("--seed", type=_seed, metavar="N", help="base seed of every experiment")
     parser.add_argument("--jobs", type=_count, metavar="N", help="worker processes (default: one per core)")
-    parser.add_argument("--chunk-runs", type=_count, metavar="N", default=DEFAULT_CHUNK_RUNS,
-                        help=f"runs per saved chunk, the unit of resume (default {DEFAULT_CHUNK_RUNS}); "
-                        "results do not depend on it")
-    parser.add_argument("--batch-runs", type=_count, metavar="N", default=DEFAULT_BATCH_RUNS,
-                        help=f"runs stepped together at most, across experiments (default {DEFAULT_BATCH_RUNS}); "
-                        "results do not depend on it")
-    parser.add_argument("--force", action="store_true",
-                        help="replace different results already in DIR (matching finished runs are kept)")
+    parser.add_argument(
+        "--chunk-runs",
+        type=_count,
+        metavar="N",
+        default=DEFAULT_CHUNK_RUNS,
+        help=f"runs per saved chunk, the unit of resume (default {DEFAULT_CHUNK_RUNS}); "
+        "results do not depend on it",
+    )
+    parser.add_argument(
+        "--batch-runs",
+        type=_count,
+        metavar="N",
+        default=DEFAULT_BATCH_RUNS,
+        help=f"runs stepped together at most, across experiments (default {DEFAULT_BATCH_RUNS}); "
+        "results do not depend on it",
+    )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="replace different results already in DIR (matching finished runs are kept)",
+    )
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -80,8 +103,10 @@ def report(outcome: Any) -> None:
             print(f"  {path}")
     if figures:
         print(f"  {figures[0].parent}/: {', '.join(p.name for p in figures)}")
-    print(f"Done in {outcome.seconds:.1f} s ({outcome.computed_runs} runs computed, "
-          f"{outcome.reused_runs} reused).")
+    print(
+        f"Done in {outcome.seconds:.1f} s ({outcome.computed_runs} runs computed, "
+        f"{outcome.reused_runs} reused)."
+    )
 
 
 def _select(specs: tuple[Any, ...], only: str | None) -> tuple[Any, ...]:
@@ -94,8 +119,10 @@ def _select(specs: tuple[Any, ...], only: str | None) -> tuple[Any, ...]:
     for name in wanted:
         if name not in known:
             hint = did_you_mean(name, known)
-            raise RdrValueError(f"--only: no experiment {name!r} in the config"
-                                + (f"; did you mean {hint!r}?" if hint else f" (it has: {', '.join(known)})"))
+            raise RdrValueError(
+                f"--only: no experiment {name!r} in the config"
+                + (f"; did you mean {hint!r}?" if hint else f" (it has: {', '.join(known)})")
+            )
     return tuple(s for s in specs if s.name in wanted)
 
 
@@ -114,7 +141,13 @@ def run(args: argparse.Namespace) -> int:
         quick = {k: v for k, v in (("runs", config.quick.runs), ("episodes", config.quick.episodes)) if v}
         specs = tuple(replace(s, **quick) for s in specs)
     specs = apply_overrides(_select(specs, args.only), args)
-    outcome = run_experiments(specs, args.out, jobs=args.jobs, force=args.force, chunk_runs=args.chunk_runs,
-                              batch_runs=args.batch_runs)
+    outcome = run_experiments(
+        specs,
+        args.out,
+        jobs=args.jobs,
+        force=args.force,
+        chunk_runs=args.chunk_runs,
+        batch_runs=args.batch_runs,
+    )
     report(outcome)
     return 0

@@ -26,8 +26,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--check", action="store_true", help="write nothing; exit 1 if a file would change")
     mode.add_argument("--diff", action="store_true", help="write nothing; print the changes as a diff")
-    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
-                        help="colour the error messages (default: when writing to a terminal)")
+    parser.add_argument(
+        "--color",
+        choices=("auto", "always", "never"),
+        default="auto",
+        help="colour the error messages (default: when writing to a terminal)",
+    )
 
 
 def _format(path: str, args: argparse.Namespace, color: bool) -> int:
@@ -51,9 +55,14 @@ def _format(path: str, args: argparse.Namespace, color: bool) -> int:
     changed = text.encode("utf-8") != data
     if args.diff:
         if changed:
-            sys.stdout.writelines(difflib.unified_diff(
-                original.splitlines(keepends=True), text.splitlines(keepends=True),
-                fromfile=f"{name} (original)", tofile=f"{name} (formatted)"))
+            sys.stdout.writelines(
+                difflib.unified_diff(
+                    original.splitlines(keepends=True),
+                    text.splitlines(keepends=True),
+                    fromfile=f"{name} (original)",
+                    tofile=f"{name} (formatted)",
+                )
+            )
         return 1 if changed else 0
     if args.check:
         if changed:

@@ -26,22 +26,47 @@ def _selectors(text: str) -> tuple[str, ...]:
 
 def add_lint_options(parser: argparse.ArgumentParser) -> None:
     """The options lint and validate share."""
-    parser.add_argument("files", nargs="+", metavar="FILE", help=".rdr files or folders (- for standard input)")
-    parser.add_argument("--format", choices=FORMATS, default="text",
-                        help="text (with source lines), concise (one line each), json, sarif or github")
-    parser.add_argument("--statistics", action="store_true", help="print how many findings each rule gave, not the findings")
-    parser.add_argument("--select", type=_selectors, metavar="RULES",
-                        help="comma-separated codes, prefixes (RDR1), names or ALL: run only these")
+    parser.add_argument(
+        "files", nargs="+", metavar="FILE", help=".rdr files or folders (- for standard input)"
+    )
+    parser.add_argument(
+        "--format",
+        choices=FORMATS,
+        default="text",
+        help="text (with source lines), concise (one line each), json, sarif or github",
+    )
+    parser.add_argument(
+        "--statistics", action="store_true", help="print how many findings each rule gave, not the findings"
+    )
+    parser.add_argument(
+        "--select",
+        type=_selectors,
+        metavar="RULES",
+        help="comma-separated codes, prefixes (RDR1), names or ALL: run only these",
+    )
     parser.add_argument("--extend-select", type=_selectors, metavar="RULES", help="run these as well")
     parser.add_argument("--ignore", type=_selectors, metavar="RULES", help="do not run these")
-    parser.add_argument("--fail-level", choices=("info", "warning", "error"),
-                        help="lowest severity that makes the exit code 1 (default: info, any finding)")
-    parser.add_argument("--no-config", action="store_true", help="ignore [tool.rdrkit.lint] in pyproject.toml")
-    parser.add_argument("--fix", action="store_true", help="apply the safe fixes to the files, then report what is left")
-    parser.add_argument("--unsafe-fixes", action="store_true", help="with --fix: also apply guesses (did-you-mean names)")
+    parser.add_argument(
+        "--fail-level",
+        choices=("info", "warning", "error"),
+        help="lowest severity that makes the exit code 1 (default: info, any finding)",
+    )
+    parser.add_argument(
+        "--no-config", action="store_true", help="ignore [tool.rdrkit.lint] in pyproject.toml"
+    )
+    parser.add_argument(
+        "--fix", action="store_true", help="apply the safe fixes to the files, then report what is left"
+    )
+    parser.add_argument(
+        "--unsafe-fixes", action="store_true", help="with --fix: also apply guesses (did-you-mean names)"
+    )
     parser.add_argument("--stdin-filename", metavar="NAME", help="the name to report for standard input")
-    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
-                        help="colour the text output (default: on a terminal, unless NO_COLOR is set)")
+    parser.add_argument(
+        "--color",
+        choices=("auto", "always", "never"),
+        default="auto",
+        help="colour the text output (default: on a terminal, unless NO_COLOR is set)",
+    )
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -67,7 +92,9 @@ def _config(args: argparse.Namespace, file: str):
         if getattr(args, option):
             check_selectors(getattr(args, option), f"--{option.replace('_', '-')}")
     extend = (base.extend_select + args.extend_select) if args.extend_select else None
-    return base.override(select=args.select, extend_select=extend, ignore=args.ignore, fail_level=args.fail_level)
+    return base.override(
+        select=args.select, extend_select=extend, ignore=args.ignore, fail_level=args.fail_level
+    )
 
 
 def lint_paths(args: argparse.Namespace, env_id: str | None = None):
@@ -115,7 +142,9 @@ def _fix(path: str, text: str, result, env_id, config, unsafe: bool):
     from rdrkit.lint.fixes import fix_text
     from rdrkit.lint.runner import lint_text
 
-    new, applied, remaining = fix_text(text, lambda t: lint_text(t, path, env_id=env_id, config=config), unsafe=unsafe)
+    new, applied, remaining = fix_text(
+        text, lambda t: lint_text(t, path, env_id=env_id, config=config), unsafe=unsafe
+    )
     if applied and new != text:
         write_atomic(path, new)
         print(f"rdrkit: {path}: applied {applied} fix{'es' if applied != 1 else ''}", file=sys.stderr)

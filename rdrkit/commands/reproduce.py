@@ -21,7 +21,13 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.experiments import paper_specs, run_experiments
 
     specs = apply_overrides(paper_specs(quick=args.quick), args)
-    outcome = run_experiments(specs, args.out, jobs=args.jobs, force=args.force, chunk_runs=args.chunk_runs,
-                              batch_runs=args.batch_runs)
+    outcome = run_experiments(
+        specs,
+        args.out,
+        jobs=args.jobs,
+        force=args.force,
+        chunk_runs=args.chunk_runs,
+        batch_runs=args.batch_runs,
+    )
     report(outcome)
     return 0

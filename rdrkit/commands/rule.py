@@ -11,7 +11,9 @@ HELP = "print the documentation of a lint rule"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("name", nargs="?", metavar="NAME", help="a rule code (RDR104) or name (redundant-exception)")
+    parser.add_argument(
+        "name", nargs="?", metavar="NAME", help="a rule code (RDR104) or name (redundant-exception)"
+    )
     parser.add_argument("--list", action="store_true", help="list every rule: code, name, severity, summary")
 
 

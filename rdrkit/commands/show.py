@@ -23,8 +23,12 @@ _ASCII = ("|- ", "`- ", "|  ", "   ", "->")
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="FILE", help=".rdr file (- for standard input)")
     parser.add_argument("--ascii", action="store_true", help="draw with ASCII characters only")
-    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
-                        help="colour the error messages (default: when writing to a terminal)")
+    parser.add_argument(
+        "--color",
+        choices=("auto", "always", "never"),
+        default="auto",
+        help="colour the error messages (default: when writing to a terminal)",
+    )
 
 
 def render_tree(kb: KnowledgeBase, ascii_only: bool = False) -> list[str]:

@@ -11,10 +11,16 @@ HELP = "open the interactive teaching session (Textual TUI)"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("kb", metavar="KB.rdr", help="the knowledge base to teach (created, after asking, if missing)")
+    p.add_argument(
+        "kb", metavar="KB.rdr", help="the knowledge base to teach (created, after asking, if missing)"
+    )
     p.add_argument("--env", metavar="ID", help="environment id (default: the KB header's env)")
-    p.add_argument("--agent", default="rdr", choices=["rdr"],
-                   help="learning agent: rdr, Q-learning with the KB as its advice model")
+    p.add_argument(
+        "--agent",
+        default="rdr",
+        choices=["rdr"],
+        help="learning agent: rdr, Q-learning with the KB as its advice model",
+    )
     p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     p.add_argument("--demo", metavar="USER", help="let a simulated user answer, e.g. rules:mc_full")
     p.add_argument("--record", metavar="FILE", help="record the session's answers to FILE (a new file)")
@@ -56,8 +62,10 @@ def run(args: argparse.Namespace) -> int:
             if env != recording.env:
                 return _fail(f"the recording is for {recording.env}, not {env}")
             if path.exists() and path.read_text(encoding="utf-8") != recording.kb_text:
-                return _fail(f"{path} differs from the KB the recording started from; "
-                             "replay into a new file name (it will be created) so nothing is overwritten")
+                return _fail(
+                    f"{path} differs from the KB the recording started from; "
+                    "replay into a new file name (it will be created) so nothing is overwritten"
+                )
             if not path.exists():
                 from rdrkit.fileio import write_atomic
 
@@ -89,20 +97,34 @@ def run(args: argparse.Namespace) -> int:
         demo_user = make_demo_user(args.demo, env, args.seed)
     recorder = None
     if args.record:
-
         if Path(args.record).exists():
             return _fail(f"{args.record} exists; give a new file name for the recording")
-        recorder = Recorder(Path(args.record), env=env, agent=args.agent, seed=args.seed,
-                            kb_text=path.read_text(encoding="utf-8"))
+        recorder = Recorder(
+            Path(args.record),
+            env=env,
+            agent=args.agent,
+            seed=args.seed,
+            kb_text=path.read_text(encoding="utf-8"),
+        )
     from rdrkit.tui.app import TeachApp
 
-    app = TeachApp(session, env, agent=recording.agent if recording else args.agent,
-                   seed=recording.seed if recording else args.seed, running=not args.paused,
-                   speed=None if args.speed <= 0 else args.speed, demo_user=demo_user, recorder=recorder,
-                   replay=recording.events if recording else None)
+    app = TeachApp(
+        session,
+        env,
+        agent=recording.agent if recording else args.agent,
+        seed=recording.seed if recording else args.seed,
+        running=not args.paused,
+        speed=None if args.speed <= 0 else args.speed,
+        demo_user=demo_user,
+        recorder=recorder,
+        replay=recording.events if recording else None,
+    )
     code = app.run()
     if session.dirty:
-        print(f"rdrkit teach: {path} was not written to (changed on disk); see the messages above", file=sys.stderr)
+        print(
+            f"rdrkit teach: {path} was not written to (changed on disk); see the messages above",
+            file=sys.stderr,
+        )
     print(f"{path}: {len(session.kb)} rule(s), {session.committed} added in this session", file=sys.stderr)
     return int(code or 0)
 
@@ -110,5 +132,5 @@ def run(args: argparse.Namespace) -> int:
 def _login() -> str:
     try:
         return getpass.getuser()
-    except Exception:  # noqa: BLE001 - no login name (a container): a neutral default
+    except Exception:
         return "teacher"

@@ -21,9 +21,16 @@ HELP = "lint against an environment's live feature space, with a coverage report
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_lint_options(parser)
-    parser.add_argument("--env", required=True, metavar="ID", help="environment id, e.g. rdrkit/MountainCar-v0")
-    parser.add_argument("--states", type=int, default=2000, metavar="N",
-                        help="states to sample for the coverage report (default 2000; 0: no report)")
+    parser.add_argument(
+        "--env", required=True, metavar="ID", help="environment id, e.g. rdrkit/MountainCar-v0"
+    )
+    parser.add_argument(
+        "--states",
+        type=int,
+        default=2000,
+        metavar="N",
+        help="states to sample for the coverage report (default 2000; 0: no report)",
+    )
     parser.add_argument("--seed", type=int, default=0, help="seed of the sampling rollout (default 0)")
 
 
@@ -39,7 +46,10 @@ def run(args: argparse.Namespace) -> int:
     if args.format == "json":
         from rdrkit.lint.output import render_json
 
-        data = {"findings": json.loads(render_json(findings)), "coverage": {f: c.to_dict() for f, c in reports.items()}}
+        data = {
+            "findings": json.loads(render_json(findings)),
+            "coverage": {f: c.to_dict() for f, c in reports.items()},
+        }
         sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
         code = 2 if errors else (1 if any(configs[f.file].fails(f.severity) for f in findings) else 0)
         return code
@@ -54,8 +64,10 @@ def run(args: argparse.Namespace) -> int:
     code = report(args, findings, sources, configs, errors)
     for file, cov in reports.items():
         if args.format == "github":
-            print(f"::notice file={file}::{cov.advised} of {cov.states} sampled states of {cov.env_id} "
-                  f"get advice ({100 * cov.advice_share:.1f}%)")
+            print(
+                f"::notice file={file}::{cov.advised} of {cov.states} sampled states of {cov.env_id} "
+                f"get advice ({100 * cov.advice_share:.1f}%)"
+            )
         else:
             from rdrkit.lint.coverage import render_coverage
 

@@ -8,7 +8,6 @@ a discretiser or ``register_envs`` is used (``rdrkit.envs.schemas`` is pure Pyth
 
 from __future__ import annotations
 
-
 from rdrkit._lazy import lazy_exports
 from rdrkit.envs.schemas import ENV_IDS, MOUNTAIN_CAR_ID, SELF_DRIVING_CAR_ID, EnvSchema, schema_for
 
@@ -62,5 +61,12 @@ def register_envs() -> None:
 # id, env module and class, vector env module and class, step cap
 _REGISTRATIONS = (
     (MOUNTAIN_CAR_ID, "mountain_car", "MountainCarEnv", "mountain_car_vector", "MountainCarVectorEnv", 1000),
-    (SELF_DRIVING_CAR_ID, "self_driving_car", "SelfDrivingCarEnv", "car_vector", "SelfDrivingCarVectorEnv", 3000),
+    (
+        SELF_DRIVING_CAR_ID,
+        "self_driving_car",
+        "SelfDrivingCarEnv",
+        "car_vector",
+        "SelfDrivingCarVectorEnv",
+        3000,
+    ),
 )

@@ -114,8 +114,8 @@ class SelfDrivingCarBatch:
         """Keep only the cars in ``keep`` (a Boolean mask)."""
         keep = np.asarray(keep, dtype=np.bool_)
         if self.rngs is not None:
-            self.rngs = [g for g, k in zip(self.rngs, keep) if k]
-        self.seeds = [s for s, k in zip(self.seeds, keep) if k]
+            self.rngs = [g for g, k in zip(self.rngs, keep, strict=False) if k]
+        self.seeds = [s for s, k in zip(self.seeds, keep, strict=False) if k]
         for name in ("x", "y", "heading", "velocity", "steps", "crashed", "lit", "max_steps"):
             setattr(self, name, getattr(self, name)[keep])
 

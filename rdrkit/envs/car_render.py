@@ -52,7 +52,7 @@ def render_rgb(env: SelfDrivingCarEnv, scale: int = 8) -> np.ndarray:
     length, breadth = env.track.car_size
     img[(np.abs(fwd) <= length / 2) & (np.abs(left) <= breadth / 2)] = CAR
     img[(fwd >= 0) & (fwd <= length / 2) & (np.abs(left) <= 0.12)] = HEADING
-    for sensor, lit in zip(env.track.sensors, env.lit):
+    for sensor, lit in zip(env.track.sensors, env.lit, strict=False):
         disc = (fwd - sensor.forward) ** 2 + (left - sensor.left) ** 2 <= sensor.radius**2
         img[disc] = SENSOR_ON if lit else SENSOR_OFF
     segments = int(round((env.velocity - 1.0) / 0.5)) + 1
@@ -99,7 +99,7 @@ def render_ansi(env: SelfDrivingCarEnv, width: int = 60, height: int = 20) -> st
         return (r, c) if 0 <= c < cols and 0 <= r < rows else None
 
     c, s = math.cos(env.angle), math.sin(env.angle)
-    marks = sorted(zip(env.track.sensors, env.lit), key=lambda pair: pair[1])  # lit drawn last
+    marks = sorted(zip(env.track.sensors, env.lit, strict=False), key=lambda pair: pair[1])  # lit drawn last
     for sensor, lit in marks:
         at = cell(env.x + sensor.forward * c - sensor.left * s, env.y + sensor.forward * s + sensor.left * c)
         if at is not None and (lit or grid[at[0]][at[1]] == " "):
@@ -108,7 +108,7 @@ def render_ansi(env: SelfDrivingCarEnv, width: int = 60, height: int = 20) -> st
     if at is not None:
         octant = int(((math.degrees(env.angle) + 22.5) % 360) // 45)
         grid[at[0]][at[1]] = "✖" if env.crashed else ARROWS[octant]
-    lit_names = [sn.name for sn, lit in zip(env.track.sensors, env.lit) if lit]
+    lit_names = [sn.name for sn, lit in zip(env.track.sensors, env.lit, strict=False) if lit]
     status = f"v {env.velocity:.1f} m/s  heading {math.degrees(env.angle):3.0f}°"
     status += "  CRASH" if env.crashed else ""
     lit = ", ".join(lit_names) if lit_names else "none"

@@ -104,8 +104,9 @@ class Track:
         # a sensor can only be lit when an obstacle is nearer the car's centre than the sensor's
         # far edge; the box can only collide when one is nearer than its half diagonal
         # (1e-6 m of slack keeps rounding on the safe side: then the exact query decides)
-        self._offsets = [(s.forward, s.left, s.radius, math.hypot(s.forward, s.left) + s.radius + 1e-6)
-                         for s in sensors]
+        self._offsets = [
+            (s.forward, s.left, s.radius, math.hypot(s.forward, s.left) + s.radius + 1e-6) for s in sensors
+        ]
         self._half_diagonal = math.hypot(*car_size) / 2 + 1e-6
         self._reach = max([self._half_diagonal] + [o[3] for o in self._offsets])
         self._filter = pymunk.ShapeFilter()

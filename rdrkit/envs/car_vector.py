@@ -61,9 +61,7 @@ class SelfDrivingCarVectorEnv(VectorEnv):
         self.prev_done[mask] = False
         return batch.reset_done(None, mask), {}
 
-    def step(
-        self, actions: Any
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         batch, done = self.batch, self.prev_done
         obs, reward, terminated, truncated = batch.step(actions, active=~done)
         if done.any():

@@ -103,4 +103,3 @@ class MountainCarEnv(_GymMountainCarEnv):
             rows[max(row(position) - 1, 0)][column(position)] = "@"
             rows[height - 1] = list(f"x={position:+.3f}  v={velocity:+.4f}".ljust(width)[:width])
         return "\n".join("".join(r).rstrip() for r in rows)
-

@@ -102,16 +102,13 @@ class MountainCarVectorEnv(VectorEnv):
         self.prev_done[mask] = False
         return self._observe(), {}
 
-    def step(
-        self, actions: Any
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         if self._rngs is None:
             raise RdrValueError("call reset() before step()")
         actions = np.asarray(actions)
         if actions.shape != (self.num_envs,) or actions.dtype.kind not in "iu":
             raise RdrValueError(
-                f"expected {self.num_envs} integer actions, got shape {actions.shape} "
-                f"of {actions.dtype}"
+                f"expected {self.num_envs} integer actions, got shape {actions.shape} of {actions.dtype}"
             )
         if actions.min() < 0 or actions.max() > 2:
             raise RdrValueError(f"actions must be 0, 1 or 2, got {actions}")

@@ -90,7 +90,7 @@ class EnvSchema:
                 f"({', '.join(self.feature_names)}), got {len(values)}"
             )
         items: list[tuple[str, Value]] = []
-        for spec, value in zip(self.features, values):
+        for spec, value in zip(self.features, values, strict=False):
             items.append((spec.name, bool(value >= 0.5) if spec.type == "bool" else float(value)))
         return Case(tuple(items))
 
@@ -112,9 +112,7 @@ class EnvSchema:
         for spec in self.conclusions:
             if spec.action == action:
                 return spec.name
-        raise RdrValueError(
-            f"{self.env_id}: action {action!r} is not one of 0..{len(self.conclusions) - 1}"
-        )
+        raise RdrValueError(f"{self.env_id}: action {action!r} is not one of 0..{len(self.conclusions) - 1}")
 
 
 _MOUNTAIN_CAR = EnvSchema(
@@ -134,14 +132,9 @@ _MOUNTAIN_CAR = EnvSchema(
 _SELF_DRIVING_CAR = EnvSchema(
     env_id=SELF_DRIVING_CAR_ID,
     features=tuple(
-        FeatureSpec(name, "bool", description=f"an obstacle at the {name} sensor")
-        for name in SENSOR_NAMES
+        FeatureSpec(name, "bool", description=f"an obstacle at the {name} sensor") for name in SENSOR_NAMES
     )
-    + (
-        FeatureSpec(
-            "velocity", "number", 1.0, 5.0, CAR_VELOCITIES, description="speed in m/s"
-        ),
-    ),
+    + (FeatureSpec("velocity", "number", 1.0, 5.0, CAR_VELOCITIES, description="speed in m/s"),),
     conclusions=(
         ConclusionSpec("ACCELERATE", 0, "velocity + 0.5 m/s (at most 5)"),
         ConclusionSpec("DECELERATE", 1, "velocity - 0.5 m/s (at least 1)"),

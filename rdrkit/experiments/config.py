@@ -46,8 +46,11 @@ __all__ = [
 KNOWN_ENVS = ("rdrkit/MountainCar-v0", "rdrkit/SelfDrivingCar-v0")
 KNOWN_AGENTS = ("q", "npe", "pe", "npi", "pi", "pi-noppr", "state", "rdr")
 KNOWN_USERS = (
-    *(f"{kind}-{level}" for kind in ("evaluative", "informative")
-      for level in ("optimistic", "realistic", "pessimistic")),
+    *(
+        f"{kind}-{level}"
+        for kind in ("evaluative", "informative")
+        for level in ("optimistic", "realistic", "pessimistic")
+    ),
     *(f"state:{limit}" for limit in ("MC-FULL", "MC-HALF", "MC-QUARTER", "MC-MIDDLE", "SC-AVOID")),
     *(f"rules:{kb}" for kb in ("mc_full", "mc_half", "mc_quarter", "mc_middle", "sc_avoid")),
 )
@@ -57,9 +60,15 @@ _QUICK_KEYS = ("runs", "episodes")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 # Ranges that make sense whatever the engine accepts: (low, high, low inclusive).
 _RANGES: dict[str, tuple[float, float | None, bool]] = {
-    "runs": (1, None, True), "episodes": (1, None, True), "seed": (0, None, True),
-    "max_steps": (1, None, True), "alpha": (0, 1, False), "gamma": (0, 1, True),
-    "epsilon": (0, 1, True), "ppr_initial": (0, 1, True), "ppr_decay": (0, 1, True),
+    "runs": (1, None, True),
+    "episodes": (1, None, True),
+    "seed": (0, None, True),
+    "max_steps": (1, None, True),
+    "alpha": (0, 1, False),
+    "gamma": (0, 1, True),
+    "epsilon": (0, 1, True),
+    "ppr_initial": (0, 1, True),
+    "ppr_decay": (0, 1, True),
 }
 _CHOICES: dict[str, tuple[str, ...]] = {"env": KNOWN_ENVS, "agent": KNOWN_AGENTS, "user": KNOWN_USERS}
 
@@ -162,14 +171,18 @@ class _Checker:
         quick = self.quick(self.table(data, ("quick",), "[quick]"))
         experiments = self.table(data, ("experiments",), "[experiments]")
         if not experiments and "experiments" not in data:
-            self.problem((), "the config defines no experiment; add a table such as "
-                         "[experiments.UQL] with agent = \"q\"")
+            self.problem(
+                (), 'the config defines no experiment; add a table such as [experiments.UQL] with agent = "q"'
+            )
         specs = []
         for name, body in experiments.items():
             path = ("experiments", name)
             if not _NAME.match(name):
-                self.problem(path, f"experiment name {name!r} must be letters, digits, '.', '_' "
-                             "or '-' (it names a directory of results)")
+                self.problem(
+                    path,
+                    f"experiment name {name!r} must be letters, digits, '.', '_' "
+                    "or '-' (it names a directory of results)",
+                )
             if not isinstance(body, dict):
                 self.problem(path, f"experiment {name!r} must be a table, found {_kind(body)}")
                 continue
@@ -220,14 +233,16 @@ class _Checker:
         if key in _RANGES:
             low, high, inclusive = _RANGES[key]
             if value < low or (value == low and not inclusive) or (high is not None and value > high):
-                bound = f"{'>=' if inclusive else '>'} {low}" + (f" and <= {high}" if high is not None else "")
+                bound = f"{'>=' if inclusive else '>'} {low}" + (
+                    f" and <= {high}" if high is not None else ""
+                )
                 self.problem(path, f"{key!r} must be {bound}, found {value!r}")
                 return False
         return True
 
     def kb_path(self, path: tuple[str, ...], value: str) -> bool:
         """A user's own knowledge base, ``rules:FILE.rdr``: relative to the config, must exist."""
-        file = Path(value[len("rules:"):]).expanduser()
+        file = Path(value[len("rules:") :]).expanduser()
         if not file.is_absolute():
             file = Path(self.source).parent / file
         if not file.is_file():
@@ -270,10 +285,18 @@ def _accepts(tp: Any, value: Any) -> bool:
 
 def _type_name(tp: Any) -> str:
     names = {int: "an integer", float: "a number", str: "a string", bool: "true or false"}
-    return " or ".join(names.get(o, getattr(o, "__name__", str(o))) for o in _options(tp) if o is not type(None))
+    return " or ".join(
+        names.get(o, getattr(o, "__name__", str(o))) for o in _options(tp) if o is not type(None)
+    )
 
 
 def _kind(value: Any) -> str:
-    kinds = {bool: "a boolean", int: "an integer", float: "a number", str: "a string",
-             dict: "a table", list: "an array"}
+    kinds = {
+        bool: "a boolean",
+        int: "an integer",
+        float: "a number",
+        str: "a string",
+        dict: "a table",
+        list: "an array",
+    }
     return kinds.get(type(value), type(value).__name__)

@@ -17,10 +17,22 @@ from .store import write_atomic_bytes
 __all__ = ["write_figures", "color_of"]
 
 _CAPS = {"rdrkit/MountainCar-v0": 1000, "rdrkit/SelfDrivingCar-v0": 3000}
-_FIXED = {"UQL": "tab:blue", "SC-UQL": "tab:blue", "PI-R-NOPPR": "tab:red",
-          "SC-STATE": "tab:orange", "SC-RDR": "tab:green"}
-_SUFFIX = {"-O": "tab:green", "-R": "tab:orange", "-P": "tab:red", "-FULL": "tab:green",
-           "-HALF": "tab:orange", "-QUAR": "tab:purple", "-MID": "tab:red"}
+_FIXED = {
+    "UQL": "tab:blue",
+    "SC-UQL": "tab:blue",
+    "PI-R-NOPPR": "tab:red",
+    "SC-STATE": "tab:orange",
+    "SC-RDR": "tab:green",
+}
+_SUFFIX = {
+    "-O": "tab:green",
+    "-R": "tab:orange",
+    "-P": "tab:red",
+    "-FULL": "tab:green",
+    "-HALF": "tab:orange",
+    "-QUAR": "tab:purple",
+    "-MID": "tab:red",
+}
 _OTHERS = ("tab:brown", "tab:pink", "tab:gray", "tab:olive", "tab:cyan", "tab:purple")
 
 
@@ -73,11 +85,12 @@ def _draw(figure: FigureSpec, entries: dict[str, Any]) -> bytes:
     fig = Figure(figsize=(figure.width * columns, 3.9 * rows), layout="constrained")
     FigureCanvasAgg(fig)
     axes = fig.subplots(rows, columns, squeeze=False)
-    for ax, (title, metric, names) in zip(axes.flat, figure.panels):
+    for ax, (title, metric, names) in zip(axes.flat, figure.panels, strict=False):
         _panel(ax, title, metric, names, entries)
     runs = sorted({entries[n]["runs"] for _, _, names in figure.panels for n in names if n in entries})
-    fig.suptitle(f"{figure.caption}\nmean over {'/'.join(map(str, runs))} runs; band: 95% CI of the mean",
-                 fontsize=10)
+    fig.suptitle(
+        f"{figure.caption}\nmean over {'/'.join(map(str, runs))} runs; band: 95% CI of the mean", fontsize=10
+    )
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=120)
     return buffer.getvalue()

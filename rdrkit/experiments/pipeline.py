@@ -17,13 +17,19 @@ from rdrkit.errors import RdrValueError
 from .figures import write_figures
 from .findings import Finding, check_findings
 from .progress import Progress, make_progress
-from .runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS, DEFAULT_ENGINE, group_tasks, plan_chunks, run_tasks
+from .runner import (
+    DEFAULT_BATCH_RUNS,
+    DEFAULT_CHUNK_RUNS,
+    DEFAULT_ENGINE,
+    group_tasks,
+    plan_chunks,
+    run_tasks,
+)
 from .store import ResultStore, write_atomic_text
 from .summary import summarise, summary_document, write_episodes_csv, write_summary
 from .tables import write_tables
 
 __all__ = ["Outcome", "default_jobs", "run_experiments", "write_outputs"]
-
 
 
 @dataclass(frozen=True)
@@ -62,7 +68,9 @@ def run_experiments(
         raise RdrValueError("no experiment to run")
     names = [s.name for s in specs]
     if len(set(names)) != len(names):
-        raise RdrValueError(f"experiment names must be unique: {sorted({n for n in names if names.count(n) > 1})}")
+        raise RdrValueError(
+            f"experiment names must be unique: {sorted({n for n in names if names.count(n) > 1})}"
+        )
     jobs = default_jobs() if jobs is None else jobs
     progress = progress or make_progress()
     began = time.perf_counter()
@@ -75,13 +83,23 @@ def run_experiments(
     previous = _interrupt_on_sigterm()
     try:
         for task, seconds in run_tasks(store, tasks, jobs=jobs, progress=progress, engine=engine):
-            batches.append({"batch": task.label(), "experiments": list(task.names), "runs": task.runs,
-                            "wall_seconds": round(seconds[0], 2), "cpu_seconds": round(seconds[1], 2)})
+            batches.append(
+                {
+                    "batch": task.label(),
+                    "experiments": list(task.names),
+                    "runs": task.runs,
+                    "wall_seconds": round(seconds[0], 2),
+                    "cpu_seconds": round(seconds[1], 2),
+                }
+            )
     except KeyboardInterrupt:
         progress.close()
         saved = sum(1 for s in specs for _ in store.finished(s.name))
-        print(f"interrupted: {saved} finished runs are saved in {store.out / 'runs'}; "
-              "run the same command again to resume", file=sys.stderr)
+        print(
+            f"interrupted: {saved} finished runs are saved in {store.out / 'runs'}; "
+            "run the same command again to resume",
+            file=sys.stderr,
+        )
         raise
     finally:
         if previous is not None:
@@ -90,9 +108,14 @@ def run_experiments(
     computed = sum(len(c.runs) for c in chunks)
     outputs = write_outputs(store, specs)
     seconds = time.perf_counter() - began
-    timings = {"jobs": jobs, "wall_seconds": round(seconds, 2), "computed_runs": computed,
-               "reused_runs": reused,
-               "cpu_seconds": round(sum(b["cpu_seconds"] for b in batches), 2), "batches": batches}
+    timings = {
+        "jobs": jobs,
+        "wall_seconds": round(seconds, 2),
+        "computed_runs": computed,
+        "reused_runs": reused,
+        "cpu_seconds": round(sum(b["cpu_seconds"] for b in batches), 2),
+        "batches": batches,
+    }
     write_atomic_text(store.out / "timings.json", json.dumps(timings, indent=1) + "\n")
     findings = tuple(check_findings(json.loads(outputs[0].read_text())["experiments"]))
     return Outcome(store.out, outputs, findings, computed, reused, seconds)

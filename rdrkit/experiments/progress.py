@@ -52,8 +52,11 @@ class PlainProgress:
         self.done += 1
         elapsed = time.perf_counter() - self.began
         width = len(str(self.total))
-        print(f"[{self.done:{width}d}/{self.total} {elapsed:6.1f} s] {task.label()} ({seconds:.1f} s)",
-              file=self.stream, flush=True)
+        print(
+            f"[{self.done:{width}d}/{self.total} {elapsed:6.1f} s] {task.label()} ({seconds:.1f} s)",
+            file=self.stream,
+            flush=True,
+        )
 
     def close(self) -> None:
         pass
@@ -64,12 +67,28 @@ class RichProgress:
 
     def __init__(self) -> None:
         from rich.console import Console
-        from rich.progress import (BarColumn, Progress as Bar, SpinnerColumn, TaskProgressColumn, TextColumn,
-                                   TimeElapsedColumn, TimeRemainingColumn)
+        from rich.progress import (
+            BarColumn,
+            SpinnerColumn,
+            TaskProgressColumn,
+            TextColumn,
+            TimeElapsedColumn,
+            TimeRemainingColumn,
+        )
+        from rich.progress import Progress as Bar
 
-        self.bar = Bar(SpinnerColumn(), TextColumn("{task.description}"), BarColumn(), TaskProgressColumn(),
-                       TextColumn("{task.fields[runs]}"), TimeElapsedColumn(), TextColumn("left"),
-                       TimeRemainingColumn(), console=Console(stderr=True), transient=False)
+        self.bar = Bar(
+            SpinnerColumn(),
+            TextColumn("{task.description}"),
+            BarColumn(),
+            TaskProgressColumn(),
+            TextColumn("{task.fields[runs]}"),
+            TimeElapsedColumn(),
+            TextColumn("left"),
+            TimeRemainingColumn(),
+            console=Console(stderr=True),
+            transient=False,
+        )
         self.task: Any = None
         self.running: list[str] = []
         self.runs_total = 0

@@ -28,8 +28,16 @@ from rdrkit.errors import RdrkitError, RdrValueError
 from .progress import Progress
 from .store import ResultStore
 
-__all__ = ["Chunk", "Task", "DEFAULT_BATCH_RUNS", "DEFAULT_CHUNK_RUNS", "DEFAULT_ENGINE",
-           "group_tasks", "plan_chunks", "run_tasks"]
+__all__ = [
+    "Chunk",
+    "Task",
+    "DEFAULT_BATCH_RUNS",
+    "DEFAULT_CHUNK_RUNS",
+    "DEFAULT_ENGINE",
+    "group_tasks",
+    "plan_chunks",
+    "run_tasks",
+]
 
 DEFAULT_ENGINE = "rdrkit.agents"
 # Runs saved per chunk file: what an interruption can lose of one experiment.
@@ -158,7 +166,7 @@ def _compute(engine: str, store: ResultStore, task: Task) -> tuple[float, float]
     jobs = [(chunk.spec, list(chunk.runs)) for chunk in task.chunks]
     batches = getattr(module, "run_batches", None)
     results = batches(jobs) if batches is not None else [module.run_batch(s, r) for s, r in jobs]
-    for chunk, result in zip(task.chunks, results):
+    for chunk, result in zip(task.chunks, results, strict=False):
         store.save(chunk.spec.name, result)
     return time.perf_counter() - began, time.process_time() - cpu
 
@@ -204,8 +212,10 @@ def run_tasks(
                     progress.finished(task, seconds[0])
                     yield task, seconds
         except BrokenProcessPool:
-            raise RdrkitError("a worker process stopped unexpectedly (out of memory, or killed); "
-                              "the finished chunks are saved: run the same command again to resume") from None
+            raise RdrkitError(
+                "a worker process stopped unexpectedly (out of memory, or killed); "
+                "the finished chunks are saved: run the same command again to resume"
+            ) from None
         except BaseException as exc:
             for future in pending:
                 future.cancel()

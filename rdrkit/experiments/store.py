@@ -34,8 +34,19 @@ FORMAT = 1
 MANIFEST = "manifest.json"
 # The code whose changes change results: hashed so that chunks of an older engine are not reused.
 # The knowledge bases and the grammar are rdrkit/NAME in a wheel, ../NAME in a checkout.
-_ENGINE_PARTS = ("agents", "envs", "syntax", "knowledge_bases", "../knowledge_bases", "grammars", "../grammars",
-                 "compiled.py", "engine.py", "kb.py", "conditions.py")
+_ENGINE_PARTS = (
+    "agents",
+    "envs",
+    "syntax",
+    "knowledge_bases",
+    "../knowledge_bases",
+    "grammars",
+    "../grammars",
+    "compiled.py",
+    "engine.py",
+    "kb.py",
+    "conditions.py",
+)
 
 
 class OutputConflictError(RdrkitError, FileExistsError):
@@ -84,7 +95,11 @@ def engine_fingerprint(engine: str = "rdrkit.agents") -> str:
         return digest.hexdigest()[:16]
     for part in _ENGINE_PARTS:
         base = root / part
-        files = sorted(p for p in base.rglob("*") if p.suffix in (".py", ".rdr", ".lark")) if base.is_dir() else [base]
+        files = (
+            sorted(p for p in base.rglob("*") if p.suffix in (".py", ".rdr", ".lark"))
+            if base.is_dir()
+            else [base]
+        )
         for file in files:
             if file.is_file():
                 # named relative to its part, so a checkout and a wheel give the same hash
@@ -97,7 +112,7 @@ def spec_hash(spec: Any, engine: str) -> str:
     """The identity of a spec's per-run results: all fields but ``runs``, and the engine."""
     fields = {k: v for k, v in dataclasses.asdict(spec).items() if k != "runs"}
     user = spec.user or ""
-    kb = Path(user[len("rules:"):]) if user.startswith("rules:") and user.endswith(".rdr") else None
+    kb = Path(user[len("rules:") :]) if user.startswith("rules:") and user.endswith(".rdr") else None
     # A user's own knowledge base decides the numbers too: an edited file makes new chunks.
     kb_digest = hashlib.sha256(kb.read_bytes()).hexdigest() if kb is not None and kb.is_file() else None
     text = json.dumps({"format": FORMAT, "engine": engine, "spec": fields, "kb": kb_digest}, sort_keys=True)
@@ -201,8 +216,14 @@ class ResultStore:
         import numpy as np
 
         buffer = io.BytesIO()
-        np.savez(buffer, hash=np.array(self.hashes[name]), runs=np.asarray(results.runs, dtype=np.int64),
-                 steps=results.steps, reward=results.reward, interactions=results.interactions)
+        np.savez(
+            buffer,
+            hash=np.array(self.hashes[name]),
+            runs=np.asarray(results.runs, dtype=np.int64),
+            steps=results.steps,
+            reward=results.reward,
+            interactions=results.interactions,
+        )
         path = self.chunk_path(name, tuple(results.runs))
         write_atomic_bytes(path, buffer.getvalue())
         return path

@@ -48,17 +48,38 @@ def _paper_table(title: str, columns: tuple[str, ...], rows: Any, entries: dict[
 
 
 def _all_table(entries: dict[str, Any]) -> list[str]:
-    head = ["Experiment", "agent", "user", "runs", "episodes", "steps, first 10%", "steps, last 10%",
-            "reward, last 10%", "interactions (ours)", "interactions (paper)"]
+    head = [
+        "Experiment",
+        "agent",
+        "user",
+        "runs",
+        "episodes",
+        "steps, first 10%",
+        "steps, last 10%",
+        "reward, last 10%",
+        "interactions (ours)",
+        "interactions (paper)",
+    ]
     lines = ["## Every experiment", "", _row(head), _row(["---"] * len(head))]
     for name, e in entries.items():
         steps = e["mean_steps"]
         head_n = max(1, len(steps) // 10)
-        lines.append(_row([
-            name, e["agent"], e["user"] or "-", str(e["runs"]), str(e["episodes"]),
-            f"{sum(steps[:head_n]) / head_n:.1f}", f"{e['mean_steps_last_10pct']:.1f}",
-            f"{e['mean_reward_last_10pct']:.1f}", _ours(entries, name), _paper(name),
-        ]))
+        lines.append(
+            _row(
+                [
+                    name,
+                    e["agent"],
+                    e["user"] or "-",
+                    str(e["runs"]),
+                    str(e["episodes"]),
+                    f"{sum(steps[:head_n]) / head_n:.1f}",
+                    f"{e['mean_steps_last_10pct']:.1f}",
+                    f"{e['mean_reward_last_10pct']:.1f}",
+                    _ours(entries, name),
+                    _paper(name),
+                ]
+            )
+        )
     return lines + [""]
 
 

@@ -13,7 +13,6 @@ gymnasium.
 
 from __future__ import annotations
 
-
 from rdrkit._lazy import lazy_exports
 
 __all__ = [
@@ -49,4 +48,3 @@ _LAZY = {
 
 
 __getattr__, __dir__ = lazy_exports("rdrkit.lint", globals(), _LAZY)
-

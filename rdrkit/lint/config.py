@@ -73,8 +73,11 @@ def check_selectors(tokens: tuple[str, ...], where: str) -> None:
     for t in tokens:
         if not any(r.selected_by(t) for r in RULES):
             hint = did_you_mean(t, names)
-            raise RdrValueError(f"{where}: unknown rule selector {t!r}" + (f"; did you mean {hint!r}?" if hint else "")
-                                + " (use a code such as RDR104, a prefix such as RDR1, a name, or ALL)")
+            raise RdrValueError(
+                f"{where}: unknown rule selector {t!r}"
+                + (f"; did you mean {hint!r}?" if hint else "")
+                + " (use a code such as RDR104, a prefix such as RDR1, a name, or ALL)"
+            )
 
 
 def _strings(value: object, key: str, where: str) -> tuple[str, ...]:
@@ -103,8 +106,11 @@ def load_config(path: Path) -> LintConfig | None:
     for key in table:
         if key not in _KEYS:
             hint = did_you_mean(key, _KEYS)
-            raise RdrValueError(f"{where}: unknown key {key!r}" + (f"; did you mean {hint!r}?" if hint else "")
-                                + f" (known: {', '.join(_KEYS)})")
+            raise RdrValueError(
+                f"{where}: unknown key {key!r}"
+                + (f"; did you mean {hint!r}?" if hint else "")
+                + f" (known: {', '.join(_KEYS)})"
+            )
     cfg = LintConfig(root=path.parent, source=str(path))
     if "select" in table:
         cfg = replace(cfg, select=_strings(table["select"], "select", where))
@@ -121,7 +127,10 @@ def load_config(path: Path) -> LintConfig | None:
         pfi = table["per-file-ignores"]
         if not isinstance(pfi, dict):
             raise RdrValueError(f"{where}: per-file-ignores must be a table of glob = [selectors]")
-        cfg = replace(cfg, per_file_ignores=tuple((g, _strings(v, f"per-file-ignores.{g}", where)) for g, v in pfi.items()))
+        cfg = replace(
+            cfg,
+            per_file_ignores=tuple((g, _strings(v, f"per-file-ignores.{g}", where)) for g, v in pfi.items()),
+        )
     for tokens in (cfg.select or (), cfg.extend_select, cfg.ignore, *(t for _, t in cfg.per_file_ignores)):
         check_selectors(tuple(tokens), where)
     return cfg

@@ -126,7 +126,11 @@ class LintContext:
         An undeclared feature that is only ever tested bare is taken to be Boolean.
         """
         declared = list((self.schema.features or {}).values())
-        inferred = [n for n, kinds in self.usage.items() if kinds == {"bool"} and n not in (self.schema.features or {})]
+        inferred = [
+            n
+            for n, kinds in self.usage.items()
+            if kinds == {"bool"} and n not in (self.schema.features or {})
+        ]
         return Domain.from_specs(declared, inferred)
 
     @cached_property
@@ -157,13 +161,19 @@ class LintContext:
 
     def constant_comparisons(self, condition: Condition) -> list[tuple[Compare, bool]]:
         """The comparisons of a declared number feature that its range makes always true or false."""
-        return [(c, t) for c in walk(condition) if isinstance(c, Compare) and (t := self._constant(c)) is not None]
+        return [
+            (c, t) for c in walk(condition) if isinstance(c, Compare) and (t := self._constant(c)) is not None
+        ]
 
     def _constant(self, c: Compare) -> bool | None:
         """True/False when ``c`` is always true/false over its feature's declared range; else None."""
         name, op, k = c.normalised()
         spec = (self.schema.features or {}).get(name) if name else None
-        if spec is None or spec.type != "number" or (spec.low is None and spec.high is None and not spec.values):
+        if (
+            spec is None
+            or spec.type != "number"
+            or (spec.low is None and spec.high is None and not spec.values)
+        ):
             return None
         have = self.domain.region(name)
         meet = rg.intersect(have, rg.compare_region(op, k))

@@ -50,9 +50,14 @@ class Coverage:
 
     def to_dict(self) -> dict:
         return {
-            "env": self.env_id, "seed": self.seed, "states": self.states, "policy": "uniform random",
-            "advised": self.advised, "advice_share": self.advice_share,
-            "unclassifiable": self.failed, "unclassifiable_reason": self.failure,
+            "env": self.env_id,
+            "seed": self.seed,
+            "states": self.states,
+            "policy": "uniform random",
+            "advised": self.advised,
+            "advice_share": self.advice_share,
+            "unclassifiable": self.failed,
+            "unclassifiable_reason": self.failure,
             "conclusions": dict(self.conclusions),
             "rules": [r.__dict__ for r in self.rules],
             "observation_space_mismatches": list(self.live),
@@ -103,9 +108,13 @@ def live_mismatches(env_id: str) -> tuple[str, ...]:
     if len(low) != len(schema.features):
         return (f"the observation has {len(low)} values, the schema {len(schema.features)} features",)
     out = []
-    for spec, lo, hi in zip(schema.features, low, high):
+    for spec, lo, hi in zip(schema.features, low, high, strict=False):
         want = (0.0, 1.0) if spec.type == "bool" else (spec.low, spec.high)
-        if want[0] is not None and want[1] is not None and (abs(want[0] - lo) > 1e-6 or abs(want[1] - hi) > 1e-6):
+        if (
+            want[0] is not None
+            and want[1] is not None
+            and (abs(want[0] - lo) > 1e-6 or abs(want[1] - hi) > 1e-6)
+        ):
             out.append(f"{spec.name}: observation space [{lo:g}, {hi:g}], schema [{want[0]:g}, {want[1]:g}]")
     return tuple(out)
 
@@ -138,14 +147,25 @@ def coverage(kb: KnowledgeBase, env_id: str, states: int = 2000, seed: int = 0) 
         RuleCoverage(path, node.line, node.conclusion, evaluated[path], fired[path], answered[path])
         for path, node in kb.nodes()
     )
-    return Coverage(env_id, seed, states, rules, tuple(conclusions.most_common()), advised, failed, failure,
-                    live_mismatches(env_id))
+    return Coverage(
+        env_id,
+        seed,
+        states,
+        rules,
+        tuple(conclusions.most_common()),
+        advised,
+        failed,
+        failure,
+        live_mismatches(env_id),
+    )
 
 
 def render_coverage(cov: Coverage, file: str) -> str:
     """The coverage report as a few aligned text tables."""
     n = cov.states or 1
-    lines = [f"coverage of {file} on {cov.env_id}: {cov.states} states, uniform random policy, seed {cov.seed}"]
+    lines = [
+        f"coverage of {file} on {cov.env_id}: {cov.states} states, uniform random policy, seed {cov.seed}"
+    ]
     for problem in cov.live:
         lines.append(f"  observation space differs from the schema: {problem}")
     lines.append(f"  states with advice: {cov.advised} ({100 * cov.advised / n:.1f}%)")
@@ -157,6 +177,8 @@ def render_coverage(cov: Coverage, file: str) -> str:
     lines.append("  rules:        line  conclusion        evaluated     fired  answered")
     for r in cov.rules:
         flag = "  never fired" if r.fired == 0 else ""
-        lines.append(f"    {r.path or '(root)':<10} {r.line or '-':>4}  {r.conclusion:<16} {r.evaluated:>9} "
-                     f"{r.fired:>9} {r.answered:>9}{flag}")
+        lines.append(
+            f"    {r.path or '(root)':<10} {r.line or '-':>4}  {r.conclusion:<16} {r.evaluated:>9} "
+            f"{r.fired:>9} {r.answered:>9}{flag}"
+        )
     return "\n".join(lines) + "\n"

@@ -56,8 +56,9 @@ class Fix:
     safe: bool = True
 
     @classmethod
-    def replacing(cls, span: Span | None, text: str, description: str | None = None,
-                  safe: bool = True) -> Fix | None:
+    def replacing(
+        cls, span: Span | None, text: str, description: str | None = None, safe: bool = True
+    ) -> Fix | None:
         """The fix that puts ``text`` where ``span`` is (None when the syntax has no span)."""
         if span is None:
             return None
@@ -65,7 +66,11 @@ class Fix:
         return cls(description or f"replace with '{text}'", (edit,), safe)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"description": self.description, "safe": self.safe, "edits": [e.to_dict() for e in self.edits]}
+        return {
+            "description": self.description,
+            "safe": self.safe,
+            "edits": [e.to_dict() for e in self.edits],
+        }
 
 
 @dataclass(frozen=True)
@@ -90,8 +95,18 @@ class Finding:
     def at(cls, rule: Any, file: str, span: Span | None, message: str, **kw: Any) -> Finding:
         """A finding of ``rule`` at ``span`` (line 1, column 1 when the syntax has no span)."""
         s = span or Span(1, 1, 1, 1)
-        return cls(rule.code, rule.name, kw.pop("severity", rule.severity), file, s.line, s.column,
-                   s.end_line, s.end_column, message, **kw)
+        return cls(
+            rule.code,
+            rule.name,
+            kw.pop("severity", rule.severity),
+            file,
+            s.line,
+            s.column,
+            s.end_line,
+            s.end_column,
+            message,
+            **kw,
+        )
 
     @property
     def sort_key(self) -> tuple:

@@ -27,7 +27,10 @@ def apply_edits(text: str, edits: Sequence[Edit]) -> tuple[str, int]:
         if ch == "\n":
             starts.append(i + 1)
     spans = sorted(
-        ((_offset(starts, text, e.line, e.column), _offset(starts, text, e.end_line, e.end_column), e) for e in edits),
+        (
+            (_offset(starts, text, e.line, e.column), _offset(starts, text, e.end_line, e.end_column), e)
+            for e in edits
+        ),
         key=lambda t: (t[0], t[1]),
     )
     out, pos, applied = [], 0, 0
@@ -42,8 +45,9 @@ def apply_edits(text: str, edits: Sequence[Edit]) -> tuple[str, int]:
     return "".join(out), applied
 
 
-def fix_text(text: str, lint: Callable[[str], list[Finding]], *, unsafe: bool = False,
-             rounds: int = 8) -> tuple[str, int, list[Finding]]:
+def fix_text(
+    text: str, lint: Callable[[str], list[Finding]], *, unsafe: bool = False, rounds: int = 8
+) -> tuple[str, int, list[Finding]]:
     """Apply fixes until none applies: (new text, fixes applied, findings on the new text)."""
     total = 0
     findings = lint(text)

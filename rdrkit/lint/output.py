@@ -14,7 +14,14 @@ from rdrkit.errors import caret_line
 from rdrkit.lint.finding import Finding
 from rdrkit.lint.show import show_case
 
-__all__ = ["render_text", "render_concise", "render_json", "render_github", "render_statistics", "summary_line"]
+__all__ = [
+    "render_text",
+    "render_concise",
+    "render_json",
+    "render_github",
+    "render_statistics",
+    "summary_line",
+]
 
 _COLORS = {"error": "\x1b[1;31m", "warning": "\x1b[1;33m", "info": "\x1b[1;36m"}
 _BLUE, _BOLD, _RESET = "\x1b[1;34m", "\x1b[1m", "\x1b[0m"
@@ -26,7 +33,9 @@ def _paint(text: str, code: str, color: bool) -> str:
 
 def _one(f: Finding, lines: Sequence[str], color: bool) -> str:
     sev = _COLORS[f.severity]
-    head = _paint(f"{f.severity}[{f.code}]", sev, color) + " " + _paint(f"{f.name}: {f.message}", _BOLD, color)
+    head = (
+        _paint(f"{f.severity}[{f.code}]", sev, color) + " " + _paint(f"{f.name}: {f.message}", _BOLD, color)
+    )
     width = len(str(f.end_line if f.end_line >= f.line else f.line))
     bar = _paint(" " * width + " |", _BLUE, color)
     out = [head, _paint(" " * width + "--> ", _BLUE, color) + f"{f.file}:{f.line}:{f.column}"]
@@ -34,7 +43,11 @@ def _one(f: Finding, lines: Sequence[str], color: bool) -> str:
     if source is not None:
         end = f.end_column if f.end_line == f.line else len(source) + 1
         carets = caret_line(source, f.column, end)
-        out += [bar, _paint(f"{f.line:>{width}} |", _BLUE, color) + f" {source}", bar + " " + _paint(carets, sev, color)]
+        out += [
+            bar,
+            _paint(f"{f.line:>{width}} |", _BLUE, color) + f" {source}",
+            bar + " " + _paint(carets, sev, color),
+        ]
     notes = []
     if f.witness is not None:
         notes.append(("witness", show_case(f.witness)))
@@ -55,14 +68,23 @@ def summary_line(findings: Sequence[Finding], n_files: int) -> str:
     if not findings:
         return "All checks passed!"
     counts = Counter(f.severity for f in findings)
-    parts = ", ".join(f"{counts[s]} {s}{'s' if counts[s] != 1 else ''}" for s in ("error", "warning", "info") if counts[s])
+    parts = ", ".join(
+        f"{counts[s]} {s}{'s' if counts[s] != 1 else ''}" for s in ("error", "warning", "info") if counts[s]
+    )
     files = len({f.file for f in findings})
     plural = "finding" if len(findings) == 1 else "findings"
-    return f"Found {len(findings)} {plural} ({parts}) in {files} of {n_files} file{'s' if n_files != 1 else ''}."
+    return (
+        f"Found {len(findings)} {plural} ({parts}) in {files} of {n_files} file{'s' if n_files != 1 else ''}."
+    )
 
 
-def render_text(findings: Sequence[Finding], sources: Mapping[str, Sequence[str]], *, color: bool = False,
-                n_files: int = 1) -> str:
+def render_text(
+    findings: Sequence[Finding],
+    sources: Mapping[str, Sequence[str]],
+    *,
+    color: bool = False,
+    n_files: int = 1,
+) -> str:
     """Every finding with its source line and carets, then a summary line."""
     blocks = [_one(f, sources.get(f.file, ()), color) for f in findings]
     blocks.append(summary_line(findings, n_files))
@@ -77,7 +99,10 @@ def render_concise(findings: Sequence[Finding]) -> str:
 def render_statistics(findings: Sequence[Finding]) -> str:
     """How many findings each rule gave, most first."""
     counts = Counter((f.code, f.name) for f in findings)
-    return "".join(f"{n:>6}  {code}  {name}\n" for (code, name), n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))
+    return "".join(
+        f"{n:>6}  {code}  {name}\n"
+        for (code, name), n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))
+    )
 
 
 def render_json(findings: Sequence[Finding]) -> str:
@@ -104,8 +129,12 @@ def render_github(findings: Sequence[Finding]) -> str:
     level = {"error": "error", "warning": "warning", "info": "notice"}
     out = []
     for f in findings:
-        props = (f"file={_escape_property(f.file)},line={f.line},col={f.column},endLine={f.end_line},"
-                 f"endColumn={f.end_column},title={_escape_property(f'{f.code} {f.name}')}")
-        message = f"{f.code} {f.name}: {f.message}" + (f" (witness: {show_case(f.witness)})" if f.witness else "")
+        props = (
+            f"file={_escape_property(f.file)},line={f.line},col={f.column},endLine={f.end_line},"
+            f"endColumn={f.end_column},title={_escape_property(f'{f.code} {f.name}')}"
+        )
+        message = f"{f.code} {f.name}: {f.message}" + (
+            f" (witness: {show_case(f.witness)})" if f.witness else ""
+        )
         out.append(f"::{level[f.severity]} {props}::{_escape_data(message)}")
     return "".join(line + "\n" for line in out)

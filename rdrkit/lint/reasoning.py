@@ -26,6 +26,7 @@ from rdrkit.lint.regions import EVERYTHING, Region
 
 __all__ = ["Domain", "Context", "compile_condition", "is_satisfiable", "implies", "witness"]
 
+
 class Domain:
     """The values each feature can take: number ranges, finite value sets, Booleans.
 
@@ -133,16 +134,22 @@ class Context:
     Immutable; ``assume`` returns a new context. ``satisfiable`` and ``witness`` are exact.
     """
 
-    __slots__ = ("domain", "box", "clauses", "_parent", "_added", "_solution")
+    __slots__ = ("_added", "_parent", "_solution", "box", "clauses", "domain")
 
-    def __init__(self, domain: Domain, box: Box, clauses: tuple | None, parent: Context | None = None,
-                 added: Formula | None = None) -> None:
+    def __init__(
+        self,
+        domain: Domain,
+        box: Box,
+        clauses: tuple | None,
+        parent: Context | None = None,
+        added: Formula | None = None,
+    ) -> None:
         self.domain = domain
         self.box = box
         self.clauses = clauses  # a cons list (formula, rest) of ORs, or None
         self._parent = parent
         self._added = added
-        self._solution: Box | None | bool = False  # False: not solved yet
+        self._solution: Box | bool | None = False  # False: not solved yet
 
     def assume(self, condition: Condition, held: bool = True) -> Context:
         """This context and ``condition`` (held) or its negation (not held)."""
@@ -268,20 +275,23 @@ def _context(context: Iterable[tuple[Condition, bool]], domain: Domain | None) -
     return ctx
 
 
-def is_satisfiable(condition: Condition, context: Iterable[tuple[Condition, bool]] = (),
-                   domain: Domain | None = None) -> bool:
+def is_satisfiable(
+    condition: Condition, context: Iterable[tuple[Condition, bool]] = (), domain: Domain | None = None
+) -> bool:
     """Whether some case satisfies ``condition`` and every (condition, held) step of ``context``."""
     return _context(context, domain).assume(condition).satisfiable
 
 
-def implies(a: Condition, b: Condition, context: Iterable[tuple[Condition, bool]] = (),
-            domain: Domain | None = None) -> bool:
+def implies(
+    a: Condition, b: Condition, context: Iterable[tuple[Condition, bool]] = (), domain: Domain | None = None
+) -> bool:
     """Whether every case satisfying ``a`` (and the context) satisfies ``b``."""
     return not _context(context, domain).assume(a).assume(b, False).satisfiable
 
 
-def witness(condition: Condition, context: Iterable[tuple[Condition, bool]] = (),
-            domain: Domain | None = None) -> Case | None:
+def witness(
+    condition: Condition, context: Iterable[tuple[Condition, bool]] = (), domain: Domain | None = None
+) -> Case | None:
     """A concrete case satisfying ``condition`` and the context (None when there is none).
 
     It gives a value to every feature the domain knows and every feature the conditions read.

@@ -12,8 +12,9 @@ from rdrkit.lint.suppress import suppressions_of
 __all__ = ["lint_text", "lint_file", "context_for"]
 
 
-def context_for(text: str, file: str = "<string>", env_id: str | None = None,
-                error: RdrSyntaxError | None = None) -> LintContext:
+def context_for(
+    text: str, file: str = "<string>", env_id: str | None = None, error: RdrSyntaxError | None = None
+) -> LintContext:
     """Parse ``text`` and build what the rules see (a syntax error is kept, not raised)."""
     from rdrkit.syntax import parse
 
@@ -27,8 +28,14 @@ def context_for(text: str, file: str = "<string>", env_id: str | None = None,
     return LintContext(file=file, text=text, kb=kb, schema=schema, env_id=env_id, syntax_error=error)
 
 
-def lint_text(text: str, file: str = "<string>", *, env_id: str | None = None,
-              config: LintConfig | None = None, error: RdrSyntaxError | None = None) -> list[Finding]:
+def lint_text(
+    text: str,
+    file: str = "<string>",
+    *,
+    env_id: str | None = None,
+    config: LintConfig | None = None,
+    error: RdrSyntaxError | None = None,
+) -> list[Finding]:
     """The findings of the enabled rules on ``text``, suppressions applied, in file order."""
     config = config or LintConfig()
     ctx = context_for(text, file, env_id, error)
@@ -40,7 +47,9 @@ def lint_text(text: str, file: str = "<string>", *, env_id: str | None = None,
     return sorted((f for f in findings if not quiet.silences(f)), key=lambda f: f.sort_key)
 
 
-def lint_file(path: str, *, env_id: str | None = None, config: LintConfig | None = None) -> tuple[str, list[Finding]]:
+def lint_file(
+    path: str, *, env_id: str | None = None, config: LintConfig | None = None
+) -> tuple[str, list[Finding]]:
     """(text, findings) of the file at ``path``. OSError when it cannot be read.
 
     Bytes that are not text (invalid UTF-8, NUL) are reported as a syntax-error finding.

@@ -44,16 +44,24 @@ def _result(f: Finding, index: dict[str, int]) -> dict:
     if f.fix is not None and f.fix.edits:
         replacements = [
             {
-                "deletedRegion": {"startLine": e.line, "startColumn": e.column, "endLine": e.end_line,
-                                  "endColumn": e.end_column},
+                "deletedRegion": {
+                    "startLine": e.line,
+                    "startColumn": e.column,
+                    "endLine": e.end_line,
+                    "endColumn": e.end_column,
+                },
                 "insertedContent": {"text": e.replacement},
             }
             for e in f.fix.edits
         ]
-        result["fixes"] = [{
-            "description": {"text": f.fix.description},
-            "artifactChanges": [{"artifactLocation": {"uri": _uri(f.file)}, "replacements": replacements}],
-        }]
+        result["fixes"] = [
+            {
+                "description": {"text": f.fix.description},
+                "artifactChanges": [
+                    {"artifactLocation": {"uri": _uri(f.file)}, "replacements": replacements}
+                ],
+            }
+        ]
     return result
 
 
@@ -75,12 +83,20 @@ def to_sarif(findings: Sequence[Finding], version: str = "0") -> dict:
     return {
         "$schema": SARIF_SCHEMA,
         "version": "2.1.0",
-        "runs": [{
-            "tool": {"driver": {"name": "rdrkit", "version": version, "informationUri": "https://pypi.org/project/rdrkit/",
-                                "rules": rules}},
-            "columnKind": "unicodeCodePoints",
-            "results": [_result(f, index) for f in findings],
-        }],
+        "runs": [
+            {
+                "tool": {
+                    "driver": {
+                        "name": "rdrkit",
+                        "version": version,
+                        "informationUri": "https://pypi.org/project/rdrkit/",
+                        "rules": rules,
+                    }
+                },
+                "columnKind": "unicodeCodePoints",
+                "results": [_result(f, index) for f in findings],
+            }
+        ],
     }
 
 

@@ -43,7 +43,9 @@ def suppressions_of(lines: list[str]) -> Suppressions:
         if "rdrkit:" not in text:
             continue
         for m in _COMMENT.finditer(text):
-            tokens: set[str | None] = {t.strip() for t in (m.group(2) or "").split(",") if t.strip()} or {None}
+            tokens: set[str | None] = {t.strip() for t in (m.group(2) or "").split(",") if t.strip()} or {
+                None
+            }
             if m.group(1) == "ignore-file":
                 whole |= tokens
             else:

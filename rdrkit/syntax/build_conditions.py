@@ -42,10 +42,9 @@ def token_span(tok: Token) -> Span:
 def join_spans(first: Span | None, last: Span | None) -> Span | None:
     if first is None or last is None:
         return first or last
-    return make(Span, line=first.line, column=first.column, end_line=last.end_line, end_column=last.end_column)
-
-
-
+    return make(
+        Span, line=first.line, column=first.column, end_line=last.end_line, end_column=last.end_column
+    )
 
 
 class ConditionBuilder:
@@ -61,7 +60,6 @@ class ConditionBuilder:
             )
         self._depth[id(made)] = depth
         return made
-
 
     def or_(self, c: list):
         made = Or(tuple(c), join_spans(c[0].span, c[-1].span))
@@ -128,8 +126,11 @@ class ConditionBuilder:
         span = make(Span, line=line, column=column, end_line=line, end_column=column + len(text))
         if text[0].isalpha():
             if text in _LOWER_KEYWORDS:
-                raise self._error(f"{text!r} is not a feature name here; keywords are upper case", span,
-                                  hint=f"write {_LOWER_KEYWORDS[text]}")
+                raise self._error(
+                    f"{text!r} is not a feature name here; keywords are upper case",
+                    span,
+                    hint=f"write {_LOWER_KEYWORDS[text]}",
+                )
             return make(Feature, name=text, span=span)
         value = float(text)
         if value - value != 0:  # inf or nan: 1e999

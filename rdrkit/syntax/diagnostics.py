@@ -17,26 +17,61 @@ from rdrkit.syntax.postlex import SourceLines
 __all__ = ["diagnose", "render_syntax_error", "WORDS", "AT_KEYS"]
 
 WORDS = {
-    "IF": "IF", "_AND": "AND", "_OR": "OR", "NOT": "NOT", "TRUE": "TRUE", "FALSE": "FALSE",
-    "NO_TRUE_NODE": "NO TRUE NODE", "NO_FALSE_NODE": "NO FALSE NODE",
-    "NAME": "a feature name", "CONCLUSION": "a conclusion (upper-case words such as GO LEFT)",
+    "IF": "IF",
+    "_AND": "AND",
+    "_OR": "OR",
+    "NOT": "NOT",
+    "TRUE": "TRUE",
+    "FALSE": "FALSE",
+    "NO_TRUE_NODE": "NO TRUE NODE",
+    "NO_FALSE_NODE": "NO FALSE NODE",
+    "NAME": "a feature name",
+    "CONCLUSION": "a conclusion (upper-case words such as GO LEFT)",
     "COMPARISON": "a comparison such as velocity > 0",
-    "NUMBER": "a number", "COMPARE_OP": "a comparison (<, <=, >, >=, ==, !=)",
-    "STRING": 'a quoted string ("...")', "ENV_ID": "an environment id such as rdrkit/MountainCar-v0",
-    "BARE": "a value", "COLON": "':'", "COMMA": "','", "EQUALS": "'='", "ARROW": "'->'",
-    "LPAR": "'('", "RPAR": "')'", "LSQB": "'['", "RSQB": "']'", "LBRACE": "'{'", "RBRACE": "'}'",
-    "_NL": "the end of the line", "_INDENT": "an indented line", "_DEDENT": "a less indented line",
+    "NUMBER": "a number",
+    "COMPARE_OP": "a comparison (<, <=, >, >=, ==, !=)",
+    "STRING": 'a quoted string ("...")',
+    "ENV_ID": "an environment id such as rdrkit/MountainCar-v0",
+    "BARE": "a value",
+    "COLON": "':'",
+    "COMMA": "','",
+    "EQUALS": "'='",
+    "ARROW": "'->'",
+    "LPAR": "'('",
+    "RPAR": "')'",
+    "LSQB": "'['",
+    "RSQB": "']'",
+    "LBRACE": "'{'",
+    "RBRACE": "'}'",
+    "_NL": "the end of the line",
+    "_INDENT": "an indented line",
+    "_DEDENT": "a less indented line",
     "$END": "the end of the file",
 }
 AT_KEYS = {
-    "AT_TITLE": "@title", "AT_DESCRIPTION": "@description", "AT_ENV": "@env", "AT_SOURCE": "@source",
-    "AT_FEATURE": "@feature", "AT_CONCLUSION": "@conclusion", "AT_NO_ADVICE": "@no-advice",
-    "AT_META": "@meta", "AT_CORNERSTONE": "@cornerstone", "AT_ADDED": "@added",
+    "AT_TITLE": "@title",
+    "AT_DESCRIPTION": "@description",
+    "AT_ENV": "@env",
+    "AT_SOURCE": "@source",
+    "AT_FEATURE": "@feature",
+    "AT_CONCLUSION": "@conclusion",
+    "AT_NO_ADVICE": "@no-advice",
+    "AT_META": "@meta",
+    "AT_CORNERSTONE": "@cornerstone",
+    "AT_ADDED": "@added",
 }
 WORDS.update(AT_KEYS)
 _CONDITION_START = {"NAME", "NUMBER", "LPAR", "NOT", "TRUE", "FALSE", "COMPARISON"}
-_HEADER_KEYS = {"AT_TITLE", "AT_DESCRIPTION", "AT_ENV", "AT_SOURCE", "AT_FEATURE", "AT_CONCLUSION",
-                "AT_NO_ADVICE", "AT_META"}
+_HEADER_KEYS = {
+    "AT_TITLE",
+    "AT_DESCRIPTION",
+    "AT_ENV",
+    "AT_SOURCE",
+    "AT_FEATURE",
+    "AT_CONCLUSION",
+    "AT_NO_ADVICE",
+    "AT_META",
+}
 _KEYWORD_TOKENS = {"IF", "_AND", "_OR", "NOT", "TRUE", "FALSE"}
 _LOWER_KEYWORDS = {"and": "AND", "or": "OR", "not": "NOT", "if": "IF", "true": "TRUE", "false": "FALSE"}
 _PYTHON = re.compile(r"__|\blambda\b|\bimport\b|\bdef\b|\b[a-z_][\w.]*\(|[a-z)\]]\.[a-z_]|['\[\];]|\*\*")
@@ -73,13 +108,15 @@ def _found(err: UnexpectedInput, line_text: str, column: int) -> str:
         return _FOUND[err.token.type]
     if isinstance(err, UnexpectedCharacters) and not err.char.isprintable():
         return f"character {err.char!r}" if err.char != "\x00" else "NUL byte"
-    piece = re.match(r"\S{1,24}", line_text[column - 1:])
+    piece = re.match(r"\S{1,24}", line_text[column - 1 :])
     return repr(piece.group(0)) if piece else "a space"
 
 
-def _hint(err: UnexpectedInput, line_text: str, column: int, expected: set[str]) -> tuple[str | None, str | None]:
+def _hint(
+    err: UnexpectedInput, line_text: str, column: int, expected: set[str]
+) -> tuple[str | None, str | None]:
     """(a better message, a hint) for the common slips; either may be None."""
-    here = line_text[column - 1:]
+    here = line_text[column - 1 :]
     stripped = line_text.strip()
     token = err.token if isinstance(err, UnexpectedToken) else None
     kind = token.type if token is not None else None
@@ -95,17 +132,31 @@ def _hint(err: UnexpectedInput, line_text: str, column: int, expected: set[str])
         known = list(AT_KEYS.values())
         if word not in known:
             guess = did_you_mean(word, known)
-            return f"unknown line {word}", (f"did you mean {guess}?" if guess else "header lines are " + ", ".join(known[:8]))
+            return f"unknown line {word}", (
+                f"did you mean {guess}?" if guess else "header lines are " + ", ".join(known[:8])
+            )
         if word in ("@cornerstone", "@added"):
-            return f"{word} belongs under its rule", f"write {word} one level deeper than the rule, before its children"
+            return (
+                f"{word} belongs under its rule",
+                f"write {word} one level deeper than the rule, before its children",
+            )
         if column == 1 or kind in AT_KEYS:
             return f"{word} is a header line", "header lines go at the top of the file, before the root rule"
     if kind in ("NO_TRUE_NODE", "NO_FALSE_NODE") and "IF" in expected and "_DEDENT" not in expected:
-        return "a placeholder cannot stand here", "NO TRUE NODE / NO FALSE NODE hold an empty child slot; the root is a rule such as IF 1==1: EXPLORE"
+        return (
+            "a placeholder cannot stand here",
+            "NO TRUE NODE / NO FALSE NODE hold an empty child slot; the root is a rule such as IF 1==1: EXPLORE",
+        )
     if kind == "IF" and expected <= {"$END"}:
-        return "a knowledge base has one root rule; this is a second rule at the top level", "indent it under the root to make it a child"
+        return (
+            "a knowledge base has one root rule; this is a second rule at the top level",
+            "indent it under the root to make it a child",
+        )
     if kind == "_INDENT":
-        return "unexpected indentation", "only a rule's children (and its @cornerstone/@added lines) are indented, one level deeper than the rule"
+        return (
+            "unexpected indentation",
+            "only a rule's children (and its @cornerstone/@added lines) are indented, one level deeper than the rule",
+        )
     if kind in _KEYWORD_TOKENS and (expected <= {"_NL"} or "CONCLUSION" in expected):
         return None, "a conclusion is upper-case words that are not keywords (IF, AND, OR, NOT, TRUE, FALSE)"
     if _STRONG_PYTHON.search(line_text):
@@ -114,7 +165,10 @@ def _hint(err: UnexpectedInput, line_text: str, column: int, expected: set[str])
         if kind in ("_NL", "$END", "COLON", "CONCLUSION", "_DEDENT", "_INDENT"):
             return "a '(' is not closed", "add the missing ')'"
     if kind in ("_NL", "$END", "_INDENT", "_DEDENT") and "CONCLUSION" in expected:
-        return "this rule has no conclusion", "a rule line is IF <condition>: <CONCLUSION>; to continue on the next line, end this one with ':'"
+        return (
+            "this rule has no conclusion",
+            "a rule line is IF <condition>: <CONCLUSION>; to continue on the next line, end this one with ':'",
+        )
     if kind == "NAME" and token.value in _LOWER_KEYWORDS:
         return None, f"keywords are upper case: write {_LOWER_KEYWORDS[token.value]}"
     if kind == "NAME" and "CONCLUSION" in expected and "COMPARE_OP" not in expected:
@@ -155,17 +209,22 @@ def _bad_meta_line(lines: SourceLines, line: int, line_text: str) -> RdrSyntaxEr
     if body.startswith("@cornerstone"):
         from rdrkit.syntax.parser import parse_case
 
-        rest = body[len("@cornerstone"):]
+        rest = body[len("@cornerstone") :]
         try:
             parse_case(rest, lines.source)
         except RdrSyntaxError as inner:
             column = indent + len("@cornerstone") + inner.location.column
             end = inner.location.end_column
-            message = inner.message.replace("end of file", "end of line").replace("the end of the file", "the end of the line")
+            message = inner.message.replace("end of file", "end of line").replace(
+                "the end of the file", "the end of the line"
+            )
             return RdrSyntaxError(
                 f"in @cornerstone: {message}",
-                _location(lines.source, line, column, None if end is None else end + column - inner.location.column),
-                line_text, inner.hint or "a cornerstone is written @cornerstone name=value, name=value",
+                _location(
+                    lines.source, line, column, None if end is None else end + column - inner.location.column
+                ),
+                line_text,
+                inner.hint or "a cornerstone is written @cornerstone name=value, name=value",
             )
         return None
     if body.startswith("@added"):
@@ -176,9 +235,12 @@ def _bad_meta_line(lines: SourceLines, line: int, line_text: str) -> RdrSyntaxEr
         if not body[pos:].strip() or body[pos:].lstrip().startswith("#"):
             return None
         return RdrSyntaxError(
-            "in @added: expected key=value pairs (by=..., at=..., episode=..., step=..., note=\"...\")",
-            _location(lines.source, line, indent + pos + 1 + (len(body[pos:]) - len(body[pos:].lstrip())), None),
-            line_text, 'write values with spaces or quotes inside "..."',
+            'in @added: expected key=value pairs (by=..., at=..., episode=..., step=..., note="...")',
+            _location(
+                lines.source, line, indent + pos + 1 + (len(body[pos:]) - len(body[pos:].lstrip())), None
+            ),
+            line_text,
+            'write values with spaces or quotes inside "..."',
         )
     return None
 
@@ -249,7 +311,11 @@ def render_syntax_error(err: RdrSyntaxError, *, color: bool = False) -> str:
     end = loc.end_column
     if len(text) > _WINDOW:  # a megabyte line: show the part around the error
         lo = max(0, column - 1 - _WINDOW // 2)
-        text = ("..." if lo else "") + text[lo:lo + _WINDOW] + ("..." if lo + _WINDOW < len(err.source_line) else "")
+        text = (
+            ("..." if lo else "")
+            + text[lo : lo + _WINDOW]
+            + ("..." if lo + _WINDOW < len(err.source_line) else "")
+        )
         shift = lo - (3 if lo else 0)
         column -= shift
         end = None if end is None else end - shift

@@ -47,7 +47,9 @@ class Driver:
     def parse(self, text: str, start: str):
         from types import SimpleNamespace
 
-        tokens = _with_end(self.postlexer.process(self.lexer.lex(SimpleNamespace(text=SimpleNamespace(text=text)), None)))
+        tokens = _with_end(
+            self.postlexer.process(self.lexer.lex(SimpleNamespace(text=SimpleNamespace(text=text)), None))
+        )
         actions = self.actions
         states = [self.start_states[start]]
         values: list = []

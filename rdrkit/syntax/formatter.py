@@ -40,6 +40,7 @@ class FormatCheckError(RdrkitError, RuntimeError):
 
 # ---- values -----------------------------------------------------------------------------
 
+
 def _number(value: float) -> str:
     if isinstance(value, bool) or not math.isfinite(value):
         raise RdrValueError(f"cannot write {value!r} as a number in a .rdr file")
@@ -58,7 +59,9 @@ def _bare_or_string(text: str) -> str:
 
 def format_case(case: Case) -> str:
     """``position=-0.52, velocity=0.0031`` (Booleans ``true``/``false``); reads back exactly."""
-    return ", ".join(f"{k}={('true' if v else 'false') if isinstance(v, bool) else _number(v)}" for k, v in case.items())
+    return ", ".join(
+        f"{k}={('true' if v else 'false') if isinstance(v, bool) else _number(v)}" for k, v in case.items()
+    )
 
 
 def format_provenance(p: Provenance) -> str:
@@ -76,6 +79,7 @@ def format_provenance(p: Provenance) -> str:
 
 
 # ---- conditions -------------------------------------------------------------------------
+
 
 def _operand(o: Feature | Number) -> str:
     return o.name if isinstance(o, Feature) else (o.text or _number(o.value))
@@ -110,6 +114,7 @@ def format_condition(c: Condition) -> str:
 
 
 # ---- the file ---------------------------------------------------------------------------
+
 
 def _emit(out: list[str], indent: str, comments: Comments, line: str) -> None:
     if comments.blank_before and out:
@@ -192,13 +197,16 @@ def _format_nodes(root: Node, out: list[str]) -> None:
         write_false = node.false is not None or node.false_comments != _NONE
         write_true = node.true is not None or node.true_comments != _NONE or write_false
         if write_false:
-            stack.append((depth, node.false) if node.false is not None else (depth, "FALSE", node.false_comments))
+            stack.append(
+                (depth, node.false) if node.false is not None else (depth, "FALSE", node.false_comments)
+            )
         if write_true:
             stack.append((depth, node.true) if node.true is not None else (depth, "TRUE", node.true_comments))
 
 
 def count_comments(kb: KnowledgeBase) -> int:
     """How many comments ``kb`` holds (the checked format run compares it with the source's)."""
+
     def n(c: Comments) -> int:
         return len(c.leading) + (c.trailing is not None)
 
@@ -220,13 +228,19 @@ def format_checked(kb: KnowledgeBase, source_comments: int | None = None) -> str
     text = format_kb(kb)
     have = count_comments(kb)
     if source_comments is not None and have != source_comments:
-        raise FormatCheckError(f"{kb.source}: {source_comments - have} comment(s) would be lost; not formatting")
+        raise FormatCheckError(
+            f"{kb.source}: {source_comments - have} comment(s) would be lost; not formatting"
+        )
     try:
         again = parse(text, kb.source)
     except RdrkitError as err:
-        raise FormatCheckError(f"{kb.source}: the formatted text would not parse ({err}); not formatting") from None
+        raise FormatCheckError(
+            f"{kb.source}: the formatted text would not parse ({err}); not formatting"
+        ) from None
     if again != kb:
-        raise FormatCheckError(f"{kb.source}: the formatted text would read back as a different tree; not formatting")
+        raise FormatCheckError(
+            f"{kb.source}: the formatted text would read back as a different tree; not formatting"
+        )
     if count_comments(again) != have or format_kb(again) != text:
         raise FormatCheckError(f"{kb.source}: formatting is not stable for this file; not formatting")
     return text

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 from lark import Token
 
+from rdrkit.conditions import Span
 from rdrkit.errors import RdrSyntaxError, did_you_mean
 from rdrkit.kb import Comments, ConclusionSpec, FeatureSpec, Header, Provenance
-from rdrkit.conditions import Span
 from rdrkit.syntax.postlex import SourceLines
 
 __all__ = ["HeaderLine", "header_line", "build_header", "provenance_from_items", "PROVENANCE_KEYS"]
@@ -23,7 +23,16 @@ __all__ = ["HeaderLine", "header_line", "build_header", "provenance_from_items",
 PROVENANCE_KEYS = ("by", "at", "episode", "step", "note")
 _SINGLE = ("title", "description", "env", "source", "no-advice")
 # The canonical order of header lines (the formatter writes them so).
-_ORDER = {"title": 0, "description": 1, "source": 2, "env": 3, "feature": 4, "conclusion": 5, "no-advice": 6, "meta": 7}
+_ORDER = {
+    "title": 0,
+    "description": 1,
+    "source": 2,
+    "env": 3,
+    "feature": 4,
+    "conclusion": 5,
+    "no-advice": 6,
+    "meta": 7,
+}
 
 
 @dataclass(slots=True)
@@ -46,8 +55,12 @@ def decode_string(tok: Token, lines: SourceLines) -> str:
     try:
         text = json.loads(tok.value)
     except ValueError:
-        raise _fail(lines, "this string has an invalid escape", tok,
-                    hint='inside "...", write \\" for a quote, \\\\ for a backslash, \\n for a new line') from None
+        raise _fail(
+            lines,
+            "this string has an invalid escape",
+            tok,
+            hint='inside "...", write \\" for a quote, \\\\ for a backslash, \\n for a new line',
+        ) from None
     if any(0xD800 <= ord(ch) <= 0xDFFF for ch in text):
         raise _fail(lines, "this string holds a lone surrogate escape", tok)
     return text
@@ -70,13 +83,17 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
     if field == "no-advice":
         return HeaderLine(field, field, c[1].text, at.line, at.column)
     if field == "meta":
-        return HeaderLine(f"meta:{c[1].value}", field, (c[1].value, decode_string(c[2], lines)), at.line, at.column)
+        return HeaderLine(
+            f"meta:{c[1].value}", field, (c[1].value, decode_string(c[2], lines)), at.line, at.column
+        )
     if field == "conclusion":
         conclusion, _arrow, action_tok, text_tok = c[1:]
         action = None
         if action_tok is not None:
             if not action_tok.value.isdigit():
-                raise _fail(lines, f"an action is a whole number 0, 1, 2, ..., not {action_tok.value}", action_tok)
+                raise _fail(
+                    lines, f"an action is a whole number 0, 1, 2, ..., not {action_tok.value}", action_tok
+                )
             action = int(action_tok.value)
         description = decode_string(text_tok, lines) if text_tok is not None else None
         span = Span(at.line, at.column, conclusion.span.end_line, conclusion.span.end_column)
@@ -86,20 +103,37 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
     name, kind, rng, values, text_tok = c[1:]
     if kind.value not in ("number", "bool"):
         guess = did_you_mean(kind.value, ("number", "bool"))
-        raise _fail(lines, f"a feature's type is number or bool, not {kind.value}", kind,
-                    hint=f"did you mean {guess}?" if guess else "write number or bool")
+        raise _fail(
+            lines,
+            f"a feature's type is number or bool, not {kind.value}",
+            kind,
+            hint=f"did you mean {guess}?" if guess else "write number or bool",
+        )
     low = high = None
     if rng is not None:
         low, high = _number(rng[0], lines), _number(rng[1], lines)
         if low > high:
-            raise _fail(lines, f"the range [{rng[0].value}, {rng[1].value}] runs from high to low", rng[0],
-                        hint=f"write [{rng[1].value}, {rng[0].value}]")
+            raise _fail(
+                lines,
+                f"the range [{rng[0].value}, {rng[1].value}] runs from high to low",
+                rng[0],
+                hint=f"write [{rng[1].value}, {rng[0].value}]",
+            )
     allowed = tuple(_number(t, lines) for t in values) if values is not None else None
     if kind.value == "bool" and (rng is not None or values is not None):
-        raise _fail(lines, f"{name.value} is a bool feature; only number features have a range or values", kind)
+        raise _fail(
+            lines, f"{name.value} is a bool feature; only number features have a range or values", kind
+        )
     description = decode_string(text_tok, lines) if text_tok is not None else None
-    spec = FeatureSpec(name.value, kind.value, low, high, allowed, description,
-                       Span(at.line, at.column, name.end_line, name.end_column))
+    spec = FeatureSpec(
+        name.value,
+        kind.value,
+        low,
+        high,
+        allowed,
+        description,
+        Span(at.line, at.column, name.end_line, name.end_column),
+    )
     return HeaderLine(f"feature:{spec.name}", field, spec, at.line, at.column)
 
 
@@ -110,10 +144,12 @@ def build_header(items: list[HeaderLine], comments: list[Comments], lines: Sourc
     features, conclusions, meta = [], [], []
     line_comments: list[tuple[str, Comments]] = []
     top = Comments()
-    for i, (item, c) in enumerate(zip(items, comments)):
+    for i, (item, c) in enumerate(zip(items, comments, strict=False)):
         if item.key in seen:
             what = item.key.replace(":", " ", 1)
-            raise lines.error(f"@{what} is given twice (first on line {seen[item.key].line})", item.line, item.column)
+            raise lines.error(
+                f"@{what} is given twice (first on line {seen[item.key].line})", item.line, item.column
+            )
         seen[item.key] = item
         if i == 0 and c.leading:
             top, c = Comments(c.leading), Comments((), c.trailing, False)
@@ -149,7 +185,9 @@ def build_header(items: list[HeaderLine], comments: list[Comments], lines: Sourc
     )
 
 
-def provenance_from_items(at: Token, pairs: list[tuple[str, int, str, int]], lines: SourceLines) -> Provenance:
+def provenance_from_items(
+    at: Token, pairs: list[tuple[str, int, str, int]], lines: SourceLines
+) -> Provenance:
     """The ``Provenance`` of an ``@added key=value ...`` line.
 
     ``pairs`` holds (key, its column, the value as written, its column); a value in quotes is
@@ -159,21 +197,34 @@ def provenance_from_items(at: Token, pairs: list[tuple[str, int, str, int]], lin
     for key, key_col, raw, raw_col in pairs:
         if key not in PROVENANCE_KEYS:
             guess = did_you_mean(key, PROVENANCE_KEYS)
-            raise lines.error(f"@added has no field {key!r} (it has {', '.join(PROVENANCE_KEYS)})",
-                              at.line, key_col, key_col + len(key), f"did you mean {guess}?" if guess else None)
+            raise lines.error(
+                f"@added has no field {key!r} (it has {', '.join(PROVENANCE_KEYS)})",
+                at.line,
+                key_col,
+                key_col + len(key),
+                f"did you mean {guess}?" if guess else None,
+            )
         if key in values:
             raise lines.error(f"@added gives {key} twice", at.line, key_col, key_col + len(key))
         if raw.startswith('"'):
-            text = decode_string(Token("STRING", raw, None, at.line, raw_col, at.line, raw_col + len(raw)), lines)
+            text = decode_string(
+                Token("STRING", raw, None, at.line, raw_col, at.line, raw_col + len(raw)), lines
+            )
         else:
             text = raw
         if key in ("episode", "step"):
             if not text.isdigit():
-                raise lines.error(f"{key} is a whole number, not {text!r}", at.line, raw_col, raw_col + len(raw))
+                raise lines.error(
+                    f"{key} is a whole number, not {text!r}", at.line, raw_col, raw_col + len(raw)
+                )
             values[key] = int(text)
         else:
             values[key] = text
     if "by" not in values:
-        raise lines.error("@added needs by=... (who or what added the rule: paper, user:alice, sim:MC-FULL)",
-                          at.line, at.column, at.column + len("@added"))
+        raise lines.error(
+            "@added needs by=... (who or what added the rule: paper, user:alice, sim:MC-FULL)",
+            at.line,
+            at.column,
+            at.column + len("@added"),
+        )
     return Provenance(**values)

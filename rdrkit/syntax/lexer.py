@@ -66,8 +66,13 @@ class RdrLexer(Lexer):
                 if at >= end:
                     return
                 raise UnexpectedCharacters(
-                    text, at, line, at - line_start + 1, allowed=self.names,
-                    state=parser_state, terminals_by_name=self.terminals_by_name,
+                    text,
+                    at,
+                    line,
+                    at - line_start + 1,
+                    allowed=self.names,
+                    state=parser_state,
+                    terminals_by_name=self.terminals_by_name,
                 )
             kind = m.lastgroup
             start = m.start(kind)

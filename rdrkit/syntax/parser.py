@@ -52,7 +52,7 @@ def _parser() -> tuple:
             # when asked (regex=True); hiding it while lark loads saves a tenth of `rdrkit check`.
             sys.modules["regex"] = None  # type: ignore[assignment]
             try:
-                import lark  # noqa: F401
+                import lark
             finally:
                 del sys.modules["regex"]
         from lark import Lark

@@ -111,7 +111,9 @@ class Postlexer:
                     if prev is None and self.whole_file and tok.column != 1:
                         raise lines.error(
                             "the first line must not be indented",
-                            tok.line, 1, tok.column,
+                            tok.line,
+                            1,
+                            tok.column,
                             hint="the root rule (and the header) start in column 1",
                         )
                     code_lines.append(tok.line)
@@ -130,7 +132,10 @@ class Postlexer:
                 if other in indent:
                     col = indent.index(other) + 1
                     raise lines.error(
-                        "this indentation mixes tabs and spaces", line, col, col + 1,
+                        "this indentation mixes tabs and spaces",
+                        line,
+                        col,
+                        col + 1,
                         hint="indent with spaces only (two per level is the canonical layout)",
                     )
                 if not indent_char:
@@ -139,14 +144,19 @@ class Postlexer:
                     raise lines.error(
                         f"this line is indented with {'tabs' if used == chr(9) else 'spaces'} but "
                         f"line {indent_line} is indented with {'tabs' if indent_char == chr(9) else 'spaces'}",
-                        line, 1, len(indent) + 1,
+                        line,
+                        1,
+                        len(indent) + 1,
                         hint="do not mix tabs and spaces; indent with spaces only",
                     )
             if prev is None:
                 yield tok
                 if indent:
                     raise lines.error(
-                        "the first line must not be indented", line, 1, len(indent) + 1,
+                        "the first line must not be indented",
+                        line,
+                        1,
+                        len(indent) + 1,
                         hint="the root rule (and the header) start in column 1",
                     )
                 continue
@@ -162,7 +172,9 @@ class Postlexer:
                 raise lines.error(
                     f"this line is indented by {width}, which matches no open level "
                     f"(the nearest are {below} and {above})",
-                    line, 1, width + 1,
+                    line,
+                    1,
+                    width + 1,
                     hint="indent a child exactly one level deeper than its parent, "
                     "and a FALSE child at the same depth as the TRUE child before it",
                 )

@@ -145,8 +145,9 @@ class RdrTransformer(ConditionBuilder):
         end = conclusion.span.end_line
         last = body.last_meta_line if body is not None and body.last_meta_line else end
         comments = self._comments(if_tok.line, end, last)
-        span = make(Span, line=if_tok.line, column=if_tok.column, end_line=end,
-                     end_column=conclusion.span.end_column)
+        span = make(
+            Span, line=if_tok.line, column=if_tok.column, end_line=end, end_column=conclusion.span.end_column
+        )
         if body is None:
             body = _NO_BODY
         return make(
@@ -172,19 +173,24 @@ class RdrTransformer(ConditionBuilder):
                 if item.kind in metas:
                     raise self.lines.error(
                         f"a rule has one @{_META_WORD[item.kind]} line; this is a second",
-                        item.line, item.column,
+                        item.line,
+                        item.column,
                     )
                 metas[item.kind] = item
             else:
                 children.append(item)
         if len(children) > 2:
             third = children[2]
-            line, column = (third.span.line, third.span.column) if isinstance(third, Node) else (third.line, third.column)
+            line, column = (
+                (third.span.line, third.span.column)
+                if isinstance(third, Node)
+                else (third.line, third.column)
+            )
             raise self.lines.error(
                 "a rule has at most two children (its TRUE child, then its FALSE child); this is a third",
-                line, column,
-                hint="indent this rule under one of the two children above, "
-                "or move it to a different parent",
+                line,
+                column,
+                hint="indent this rule under one of the two children above, or move it to a different parent",
             )
         slots: list[Node | None] = [None, None]
         slot_comments = [_NO_COMMENTS, _NO_COMMENTS]
@@ -195,7 +201,8 @@ class RdrTransformer(ConditionBuilder):
                     word = "TRUE" if want == "true" else "FALSE"
                     raise self.lines.error(
                         f"NO {child.slot.upper()} NODE stands in the {word} child's place",
-                        child.line, child.column,
+                        child.line,
+                        child.column,
                         hint=f"children come TRUE first, then FALSE; write NO {word} NODE here",
                     )
                 slot_comments[i] = child.comments
@@ -207,7 +214,11 @@ class RdrTransformer(ConditionBuilder):
         return _Body(
             cornerstone.value if cornerstone else None,
             provenance.value if provenance else None,
-            slots[0], slots[1], slot_comments[0], slot_comments[1], last_meta,
+            slots[0],
+            slots[1],
+            slot_comments[0],
+            slot_comments[1],
+            last_meta,
         )
 
     def placeholder(self, c: list[Token]) -> _Placeholder:
@@ -231,7 +242,9 @@ class RdrTransformer(ConditionBuilder):
             else:
                 value = float(raw)
                 if not math.isfinite(value):
-                    raise self.lines.error(f"the number {raw} is too large", tok.line, tok.column + m.start(2))
+                    raise self.lines.error(
+                        f"the number {raw} is too large", tok.line, tok.column + m.start(2)
+                    )
             if name in values:
                 raise self.lines.error(f"the case gives {name} twice", tok.line, tok.column + m.start(1))
             values[name] = value
@@ -239,8 +252,10 @@ class RdrTransformer(ConditionBuilder):
 
     def provenance(self, c: list[Token]) -> _Meta:
         tok = c[0]
-        pairs = [(m.group(1), tok.column + m.start(1), m.group(2), tok.column + m.start(2))
-                 for m in _PROVENANCE_PAIR.finditer(tok.value, len("@added"))]
+        pairs = [
+            (m.group(1), tok.column + m.start(1), m.group(2), tok.column + m.start(2))
+            for m in _PROVENANCE_PAIR.finditer(tok.value, len("@added"))
+        ]
         return _Meta("provenance", provenance_from_items(tok, pairs, self.lines), tok.line, tok.column)
 
     # ---- cases ------------------------------------------------------------------------

@@ -18,7 +18,6 @@ from textual.binding import Binding
 from textual.worker import get_current_worker
 
 from rdrkit.envs.schemas import schema_for
-
 from rdrkit.errors import RdrkitError
 from rdrkit.tui.advisor import DemoAdvisor, HumanAdvisor, SessionEnded
 from rdrkit.tui.messages import AdviceRequested, RuleCommitted, TrainingStopped, TrainingUpdate
@@ -27,15 +26,17 @@ from rdrkit.tui.screens.choice import ChoiceScreen
 from rdrkit.tui.screens.help import HelpScreen
 from rdrkit.tui.screens.review_marks import ReviewMarksScreen
 from rdrkit.tui.screens.step_in import Decision, StepInScreen
+from rdrkit.tui.screens.training import MOUNTAIN_CAR, TrainingScreen
 from rdrkit.tui.session import TeachSession
 from rdrkit.tui.teaching import Outcome, Teacher
-from rdrkit.tui.screens.training import MOUNTAIN_CAR, TrainingScreen
 from rdrkit.tui.training import describe, frame_of, make_trainer
 from rdrkit.tui.worker import SPEEDS, Snapshot, TrainingLoop
 
 __all__ = ["TeachApp"]
 
-_TRAINING_ACTIONS = frozenset({"toggle_run", "single_step", "step_in", "faster", "slower", "review", "undo", "reload"})
+_TRAINING_ACTIONS = frozenset(
+    {"toggle_run", "single_step", "step_in", "faster", "slower", "review", "undo", "reload"}
+)
 
 
 class TeachApp(App[int]):
@@ -57,10 +58,20 @@ class TeachApp(App[int]):
         Binding("ctrl+c", "quit_session", "Quit", show=False, priority=True),
     ]
 
-    def __init__(self, session: TeachSession, env_id: str, *, agent: str = "rdr", seed: int = 0,
-                 running: bool = True, speed: float | None = 100, demo_user: Any = None,
-                 recorder: Recorder | None = None, replay: tuple[ReplayEvent, ...] | None = None,
-                 trainer_factory: Callable[..., Any] | None = None) -> None:
+    def __init__(
+        self,
+        session: TeachSession,
+        env_id: str,
+        *,
+        agent: str = "rdr",
+        seed: int = 0,
+        running: bool = True,
+        speed: float | None = 100,
+        demo_user: Any = None,
+        recorder: Recorder | None = None,
+        replay: tuple[ReplayEvent, ...] | None = None,
+        trainer_factory: Callable[..., Any] | None = None,
+    ) -> None:
         super().__init__()
         self.session = session
         self.env_id = env_id
@@ -69,7 +80,9 @@ class TeachApp(App[int]):
         self.recorder = recorder
         self.schema = schema_for(env_id)
         self.conclusions = self.schema.conclusion_names
-        self.teacher = Teacher(session, self.schema, recorder, lambda: self.loop.total_steps if self.loop else 0)
+        self.teacher = Teacher(
+            session, self.schema, recorder, lambda: self.loop.total_steps if self.loop else 0
+        )
         self._start_running = running
         self._start_speed = speed
         self._factory = trainer_factory or make_trainer
@@ -109,17 +122,23 @@ class TeachApp(App[int]):
         worker = get_current_worker()
         self.advisor.cancelled = lambda: worker.is_cancelled
         try:
-            trainer = self._factory(self.env_id, agent=self.agent, advisor=self.advisor, seed=self.seed,
-                                    kb=self.session.kb)
+            trainer = self._factory(
+                self.env_id, agent=self.agent, advisor=self.advisor, seed=self.seed, kb=self.session.kb
+            )
             self.loop = TrainingLoop(
-                trainer, lambda s: self.post_message(TrainingUpdate(s)), running=self._start_running, max_fps=10,
-                speed=self._start_speed, describe=lambda: describe(self.advisor),
+                trainer,
+                lambda s: self.post_message(TrainingUpdate(s)),
+                running=self._start_running,
+                max_fps=10,
+                speed=self._start_speed,
+                describe=lambda: describe(self.advisor),
                 before_step=self.advisor.before_step if isinstance(self.advisor, ReplayAdvisor) else None,
-                frame=lambda: frame_of(trainer, self.main.map_size) if self.env_id != MOUNTAIN_CAR else None)
+                frame=lambda: frame_of(trainer, self.main.map_size) if self.env_id != MOUNTAIN_CAR else None,
+            )
             self.loop.run(cancelled=lambda: worker.is_cancelled)
         except SessionEnded:
             return
-        except Exception as exc:  # noqa: BLE001 - shown in the UI, never a traceback
+        except Exception as exc:
             self.post_message(TrainingStopped(f"{type(exc).__name__}: {exc}"))
             return
         self.post_message(TrainingStopped())
@@ -147,8 +166,9 @@ class TeachApp(App[int]):
             self._show(outcome)
             self.advisor.answer(None if outcome is None else outcome.advice)
         elif proposal is not None:  # the demonstration's simulated user gave a rule
-            outcome = self.teacher.commit(o, proposal.condition, proposal.conclusion, by=self._demo_tag(),
-                                          accept=True)
+            outcome = self.teacher.commit(
+                o, proposal.condition, proposal.conclusion, by=self._demo_tag(), accept=True
+            )
             self._show(outcome, quiet=True)
             self.advisor.answer(outcome.advice)
         else:
@@ -166,8 +186,9 @@ class TeachApp(App[int]):
             self._note(f"agreed: {opportunity.intended_conclusion}", "dim")
             self.advisor.answer(None)
             return
-        outcome = self.teacher.commit(opportunity, decision.condition, decision.conclusion,
-                                      accept=decision.accept_cornerstone_change)
+        outcome = self.teacher.commit(
+            opportunity, decision.condition, decision.conclusion, accept=decision.accept_cornerstone_change
+        )
         self._show(outcome)
         self.advisor.answer(outcome.advice)
 
@@ -184,8 +205,11 @@ class TeachApp(App[int]):
         if outcome.outside_edit is not None:
             self._outside_edit(outcome.outside_edit)
         if outcome.text:
-            note = (f"saved at line {outcome.line}" if outcome.line else "saved") if outcome.saved else \
-                "kept in the session, not saved"
+            note = (
+                (f"saved at line {outcome.line}" if outcome.line else "saved")
+                if outcome.saved
+                else "kept in the session, not saved"
+            )
             self.post_message(RuleCommitted("", outcome.text, outcome.saved, note))
         self._push_kb()
 
@@ -264,12 +288,19 @@ class TeachApp(App[int]):
     def action_quit_session(self) -> None:
         screen = self.screen
         if isinstance(screen, StepInScreen) and screen.has_draft:
+
             def leave(key: str | None) -> None:
                 if key == "d":
                     self._close_session()
 
-            self.push_screen(ChoiceScreen("A rule is being written", "Quit and drop the rule not yet committed?",
-                                          (("d", "Drop it and quit"), ("c", "Cancel"))), leave)
+            self.push_screen(
+                ChoiceScreen(
+                    "A rule is being written",
+                    "Quit and drop the rule not yet committed?",
+                    (("d", "Drop it and quit"), ("c", "Cancel")),
+                ),
+                leave,
+            )
             return
         if not self.session.dirty:
             self._close_session()
@@ -283,10 +314,14 @@ class TeachApp(App[int]):
             elif key == "d":
                 self._close_session()
 
-        self.push_screen(ChoiceScreen(
-            "Unsaved rules",
-            f"{self.session.path} changed on disk, so the session's rules are not written to it.",
-            (("s", "Save a copy and quit"), ("d", "Discard and quit"), ("c", "Cancel"))), answered)
+        self.push_screen(
+            ChoiceScreen(
+                "Unsaved rules",
+                f"{self.session.path} changed on disk, so the session's rules are not written to it.",
+                (("s", "Save a copy and quit"), ("d", "Discard and quit"), ("c", "Cancel")),
+            ),
+            answered,
+        )
 
     # -- helpers ------------------------------------------------------------------------
     def _close_session(self) -> None:
@@ -320,16 +355,22 @@ class TeachApp(App[int]):
         self._conflict = True
         self._refresh_stats()
         if first or self.session.dirty:
-            self.notify(message + ". Press ctrl+r to reload it (the outside edit wins), or go on: "
-                        "the session will not overwrite it.", title="outside edit", severity="warning", timeout=12)
+            self.notify(
+                message + ". Press ctrl+r to reload it (the outside edit wins), or go on: "
+                "the session will not overwrite it.",
+                title="outside edit",
+                severity="warning",
+                timeout=12,
+            )
             self._note(message, "bold red")
 
     def _refresh_stats(self) -> None:
         if self.loop is not None and self.snapshot is not None:
             self.main.show(replace(self.snapshot, running=self.loop.running, speed=self.loop.speed))
         file_state = "NOT SAVED" if self.session.dirty else "changed on disk" if self._conflict else "saved"
-        self.main.show_state(rules=len(self.session.kb), file_state=file_state,
-                             review=", ".join(sorted(self.advisor.review)))
+        self.main.show_state(
+            rules=len(self.session.kb), file_state=file_state, review=", ".join(sorted(self.advisor.review))
+        )
 
     def _note(self, line: str, style: str = "") -> None:
         self.main.note(line, style)
@@ -342,4 +383,3 @@ class TeachApp(App[int]):
         text = Text(" rdrkit teach ", "bold reverse")
         text.append(f"  {self.session.path}  ·  {self.env_id}  ·  agent {self.agent}  ·  seed {self.seed}")
         return text
-

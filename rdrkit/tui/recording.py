@@ -85,16 +85,30 @@ def read_recording(path: Path) -> Recording:
                 continue
             obj = json.loads(line)
             try:
-                events.append(ReplayEvent(
-                    kind=str(obj["kind"]), total=int(obj["total"]), condition=obj.get("condition"),
-                    conclusion=obj.get("conclusion"), accept=bool(obj.get("accept", False)),
-                    by=obj.get("by"), text=obj.get("text")))
+                events.append(
+                    ReplayEvent(
+                        kind=str(obj["kind"]),
+                        total=int(obj["total"]),
+                        condition=obj.get("condition"),
+                        conclusion=obj.get("conclusion"),
+                        accept=bool(obj.get("accept", False)),
+                        by=obj.get("by"),
+                        text=obj.get("text"),
+                    )
+                )
             except (KeyError, TypeError, ValueError) as err:
-                raise RdrValueError(f"{path}:{number}: a recording event needs 'kind' and 'total' ({err})") from None
+                raise RdrValueError(
+                    f"{path}:{number}: a recording event needs 'kind' and 'total' ({err})"
+                ) from None
     except json.JSONDecodeError as err:
         raise RdrValueError(f"{path}: damaged recording: {err.msg} at line {err.lineno}") from None
-    return Recording(str(head.get("env", "")), str(head.get("agent", "rdr")), int(head.get("seed", 0)),
-                     str(head.get("kb", "")), tuple(events))
+    return Recording(
+        str(head.get("env", "")),
+        str(head.get("agent", "rdr")),
+        int(head.get("seed", 0)),
+        str(head.get("kb", "")),
+        tuple(events),
+    )
 
 
 class ReplayAdvisor(HumanAdvisor):

@@ -9,7 +9,17 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Not, Number, evaluate, features_read
+from rdrkit.conditions import (
+    And,
+    Compare,
+    Condition,
+    Feature,
+    FeatureTest,
+    Not,
+    Number,
+    evaluate,
+    features_read,
+)
 from rdrkit.engine import classify, difference
 from rdrkit.errors import MissingFeatureError, RdrSyntaxError, did_you_mean
 from rdrkit.kb import Case, FeatureSpec, KnowledgeBase, Value
@@ -30,7 +40,11 @@ class Check:
     @property
     def ok(self) -> bool:
         """Whether the rule may be committed as it stands (cornerstone review aside)."""
-        return self.condition is not None and self.holds_on_case is True and self.holds_on_cornerstone is not True
+        return (
+            self.condition is not None
+            and self.holds_on_case is True
+            and self.holds_on_cornerstone is not True
+        )
 
 
 @dataclass(frozen=True)
@@ -42,7 +56,9 @@ class Suggestion:
     excludes: int  # how many stored cornerstones it does not hold on
 
 
-def check_condition(text: str, case: Case, cornerstone: Case | None, feature_names: tuple[str, ...] = ()) -> Check:
+def check_condition(
+    text: str, case: Case, cornerstone: Case | None, feature_names: tuple[str, ...] = ()
+) -> Check:
     """Parse ``text`` and test it on the case and the cornerstone; never raises on bad input."""
     from rdrkit.syntax import parse_condition
 
@@ -79,8 +95,14 @@ def stored_cornerstones(kb: KnowledgeBase) -> tuple[Case, ...]:
     return tuple(n.cornerstone for _, n in kb.nodes() if n.cornerstone is not None)
 
 
-def suggest_conditions(kb: KnowledgeBase, case: Case, cornerstone: Case | None,
-                       features: tuple[FeatureSpec, ...] = (), *, limit: int = 8) -> tuple[Suggestion, ...]:
+def suggest_conditions(
+    kb: KnowledgeBase,
+    case: Case,
+    cornerstone: Case | None,
+    features: tuple[FeatureSpec, ...] = (),
+    *,
+    limit: int = 8,
+) -> tuple[Suggestion, ...]:
     """Conditions built from how ``case`` differs from ``cornerstone``, best first.
 
     Each holds on the case and not on the cornerstone; they are ranked by how many stored
@@ -93,8 +115,11 @@ def suggest_conditions(kb: KnowledgeBase, case: Case, cornerstone: Case | None,
     if cornerstone is None:
         diffs = [(name, value, None) for name, value in case.items()]
     else:
-        diffs = [(d.feature, d.case_value, d.cornerstone_value) for d in difference(case, cornerstone)
-                 if d.case_value is not None]
+        diffs = [
+            (d.feature, d.case_value, d.cornerstone_value)
+            for d in difference(case, cornerstone)
+            if d.case_value is not None
+        ]
     per_feature: list[list[Condition]] = []
     for name, value, other in diffs:
         spec = next((f for f in features if f.name == name), None)
@@ -133,7 +158,10 @@ def _candidates(name: str, value: Value, other: Value | None, spec: FeatureSpec 
             out.append(_cmp(name, "<", _roundest_between(v, high)))
         if low is not None and low < v:
             out.append(_cmp(name, ">", _roundest_between(low, v)))
-        return out + [_cmp(name, ">=", _round_toward(v, down=True)), _cmp(name, "<=", _round_toward(v, down=False))]
+        return out + [
+            _cmp(name, ">=", _round_toward(v, down=True)),
+            _cmp(name, "<=", _round_toward(v, down=False)),
+        ]
     o = float(other)
     if v == o:
         return []
@@ -157,7 +185,7 @@ def _num_text(x: float) -> str:
 def _roundest_between(low: float, high: float) -> float:
     """The number with the fewest decimals in the open interval (low, high)."""
     for digits in range(0, 12):
-        step = 10.0 ** -digits
+        step = 10.0**-digits
         candidate = round((low // step + 1) * step, digits)
         if low < candidate < high:
             return candidate

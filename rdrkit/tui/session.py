@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 from rdrkit.conditions import Condition, Truth
@@ -50,8 +50,11 @@ def new_kb(env_id: str) -> KnowledgeBase:
 
     schema = schema_for(env_id)
     header = schema.header()
-    root = Node(Truth(True), header.no_advice_conclusion,
-                provenance=Provenance(by="rdrkit teach", at=_now(), note="new knowledge base"))
+    root = Node(
+        Truth(True),
+        header.no_advice_conclusion,
+        provenance=Provenance(by="rdrkit teach", at=_now(), note="new knowledge base"),
+    )
     return KnowledgeBase(root=root, header=header)
 
 
@@ -67,7 +70,7 @@ def _with_lines(kb: KnowledgeBase, text: str, path: Path) -> KnowledgeBase:
 
 
 def _now() -> str:
-    return datetime.now(timezone.utc).replace(microsecond=0).isoformat().replace("+00:00", "Z")
+    return datetime.now(UTC).replace(microsecond=0).isoformat().replace("+00:00", "Z")
 
 
 class TeachSession:
@@ -96,12 +99,27 @@ class TeachSession:
         return session
 
     # -- edits ------------------------------------------------------------------------
-    def add_rule(self, case: Case, condition: Condition, conclusion: str, *, episode: int | None = None,
-                 step: int | None = None, by: str | None = None, accept_cornerstone_change: bool = False) -> Insertion:
+    def add_rule(
+        self,
+        case: Case,
+        condition: Condition,
+        conclusion: str,
+        *,
+        episode: int | None = None,
+        step: int | None = None,
+        by: str | None = None,
+        accept_cornerstone_change: bool = False,
+    ) -> Insertion:
         """Add and save the rule (raises the engine's errors unchanged; saves even if not)."""
         prov = Provenance(by=by or f"user:{self.user}", at=_now(), episode=episode, step=step)
-        ins = add_rule(self.kb, case, condition, conclusion, provenance=prov,
-                       accept_cornerstone_change=accept_cornerstone_change)
+        ins = add_rule(
+            self.kb,
+            case,
+            condition,
+            conclusion,
+            provenance=prov,
+            accept_cornerstone_change=accept_cornerstone_change,
+        )
         self._undo.append((self.kb, ins.path))
         self.kb = ins.kb
         self.committed += 1

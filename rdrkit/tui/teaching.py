@@ -39,30 +39,47 @@ class Outcome:
 class Teacher:
     """Commits rules to the session, undoes and reloads, and records each of these."""
 
-    def __init__(self, session: TeachSession, schema: Any, recorder: Recorder | None = None,
-                 total_steps: Callable[[], int] = lambda: 0) -> None:
+    def __init__(
+        self,
+        session: TeachSession,
+        schema: Any,
+        recorder: Recorder | None = None,
+        total_steps: Callable[[], int] = lambda: 0,
+    ) -> None:
         self.session = session
         self.schema = schema
         self.recorder = recorder
         self._total = total_steps
 
-    def commit(self, o: Any, condition: Condition, conclusion: str, *, by: str | None = None,
-               accept: bool = False) -> Outcome:
+    def commit(
+        self, o: Any, condition: Condition, conclusion: str, *, by: str | None = None, accept: bool = False
+    ) -> Outcome:
         """Add ``IF condition : conclusion`` for the opportunity's case, save it, record it."""
         from rdrkit.syntax import format_condition
 
         action = self.schema.action_of(conclusion)
         text = f"IF {format_condition(condition)} : {conclusion}"
         try:
-            ins = self.session.add_rule(o.case, condition, conclusion, episode=o.episode, step=o.step, by=by,
-                                        accept_cornerstone_change=accept)
+            ins = self.session.add_rule(
+                o.case,
+                condition,
+                conclusion,
+                episode=o.episode,
+                step=o.step,
+                by=by,
+                accept_cornerstone_change=accept,
+            )
         except OutsideEditError as err:
             outcome = Outcome(make_advice(action, condition, conclusion), text, False, None, None, str(err))
         except RdrkitError as err:
             return Outcome(make_advice(action) if action is not None else None, text, error=str(err))
         else:
-            outcome = Outcome(make_advice(action, condition, conclusion), text, True, self.session.line_of(ins.path))
-        self._record("rule", condition=format_condition(condition), conclusion=conclusion, accept=accept, by=by)
+            outcome = Outcome(
+                make_advice(action, condition, conclusion), text, True, self.session.line_of(ins.path)
+            )
+        self._record(
+            "rule", condition=format_condition(condition), conclusion=conclusion, accept=accept, by=by
+        )
         return outcome
 
     def agree(self) -> None:
@@ -96,8 +113,9 @@ class Teacher:
             self.session.save()  # the replay's own file takes what the recorded one had
             self._record("reload", text=event.text)
         elif event.kind == "rule" and event.condition and event.conclusion:
-            return self.commit(o, parse_condition(event.condition), event.conclusion, by=event.by,
-                               accept=event.accept)
+            return self.commit(
+                o, parse_condition(event.condition), event.conclusion, by=event.by, accept=event.accept
+            )
         elif event.kind == "agree":
             self.agree()
         return None

@@ -56,7 +56,7 @@ def frame_of(trainer: Any, size: tuple[int, int] = (60, 20)) -> str | None:
         from rdrkit.envs.car_render import render_ansi
 
         return render_ansi(env.unwrapped, *size)
-    except Exception:  # noqa: BLE001 - a picture is optional; training must not stop for it
+    except Exception:
         return None
 
 

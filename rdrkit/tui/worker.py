@@ -43,9 +43,18 @@ class Snapshot:
     model: str | None = None  # what the advice model concluded on the case, and the rule's line
 
 
-def snapshot_of(trainer: Any, *, running: bool, speed: float | None, total_steps: int,
-                case: Case | None, last_action: str | None, chosen_by: str | None,
-                frame: str | None = None, model: str | None = None) -> Snapshot:
+def snapshot_of(
+    trainer: Any,
+    *,
+    running: bool,
+    speed: float | None,
+    total_steps: int,
+    case: Case | None,
+    last_action: str | None,
+    chosen_by: str | None,
+    frame: str | None = None,
+    model: str | None = None,
+) -> Snapshot:
     """A ``Snapshot`` of ``trainer`` (anything with the ``Trainer`` counters)."""
     return Snapshot(
         episode=int(getattr(trainer, "episode", 0)),
@@ -169,7 +178,7 @@ class TrainingLoop:
                     self._single_steps -= 1
                 speed = self._speed
             started = time.monotonic()
-            steps = 1 if single or speed is not None and speed <= 1 / self._min_interval else 0
+            steps = 1 if single or (speed is not None and speed <= 1 / self._min_interval) else 0
             if steps:
                 self._one_step()
             else:

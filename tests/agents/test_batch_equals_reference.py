@@ -52,7 +52,7 @@ def test_experiments_sharing_a_batch_equal_each_alone() -> None:
         ExperimentSpec("D", MC, "state", "state:MC-MIDDLE", episodes=3, alpha=0.5, epsilon=0.2),
     ]
     together = run_batches([(s, range(3)) for s in specs])
-    for spec, result in zip(specs, together):
+    for spec, result in zip(specs, together, strict=False):
         assert result.same_as(run_batch(spec, range(3)))
         assert result.steps.shape == (3, spec.episodes)
 
@@ -86,8 +86,23 @@ PAIRS = [(a, u) for _, a, u in CASES if _ == MC]
     decay=st.sampled_from([0.05, 0.3]),
     max_steps=st.integers(20, 200),
 )
-def test_batch_equals_reference_for_any_parameters(pair, seed, alpha, gamma, epsilon, schedule, decay, max_steps) -> None:
+def test_batch_equals_reference_for_any_parameters(
+    pair, seed, alpha, gamma, epsilon, schedule, decay, max_steps
+) -> None:
     agent, user = pair
-    spec = ExperimentSpec("P", MC, agent, user, runs=2, episodes=3, seed=seed, alpha=alpha, gamma=gamma,
-                          epsilon=epsilon, ppr_schedule=schedule, ppr_decay=decay, max_steps=max_steps)
+    spec = ExperimentSpec(
+        "P",
+        MC,
+        agent,
+        user,
+        runs=2,
+        episodes=3,
+        seed=seed,
+        alpha=alpha,
+        gamma=gamma,
+        epsilon=epsilon,
+        ppr_schedule=schedule,
+        ppr_decay=decay,
+        max_steps=max_steps,
+    )
     assert run_batch(spec, [0, 1]).same_as(_reference(spec, [0, 1]))

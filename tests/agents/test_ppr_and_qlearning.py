@@ -16,7 +16,7 @@ def test_multiplicative_ppr_loses_five_percent_of_itself_each_episode() -> None:
     assert ppr_probability(1) == pytest.approx(0.76)
     assert ppr_probability(2) == pytest.approx(0.722)
     assert ppr_probability(99) == pytest.approx(0.8 * 0.95**99)
-    assert all(a > b > 0 for a, b in zip(ppr_schedule(100), ppr_schedule(100)[1:]))
+    assert all(a > b > 0 for a, b in zip(ppr_schedule(100), ppr_schedule(100)[1:], strict=False))
 
 
 def test_linear_ppr_loses_five_points_each_episode_and_stops_at_zero() -> None:
@@ -68,6 +68,14 @@ def test_q_update_bootstraps_except_from_a_terminal_state() -> None:
     assert q[0, 0] == -0.5
     many = np.zeros((2 * 2, 2))  # two runs, two states, stacked as rows
     many[[1, 3]] = [3.0, 5.0]
-    q_update_batch(many, np.array([0, 2]), np.array([1, 0]), np.array([-1.0, -1.0]), np.array([1, 3]),
-                   np.array([False, True]), 0.5, 0.9)
+    q_update_batch(
+        many,
+        np.array([0, 2]),
+        np.array([1, 0]),
+        np.array([-1.0, -1.0]),
+        np.array([1, 3]),
+        np.array([False, True]),
+        0.5,
+        0.9,
+    )
     assert many[0, 1] == q[0, 1] and many[2, 0] == -0.5

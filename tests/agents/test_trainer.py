@@ -26,7 +26,10 @@ def steps(t: Trainer, n: int):
 
 
 def test_non_persistent_agents_interact_at_the_users_availability() -> None:
-    for agent, user, availability in (("npi", "informative-realistic", 0.47316), ("npe", "evaluative-pessimistic", 0.1343)):
+    for agent, user, availability in (
+        ("npi", "informative-realistic", 0.47316),
+        ("npe", "evaluative-pessimistic", 0.1343),
+    ):
         records = steps(trainer(agent, user, max_steps=500), 3000)
         share = sum(r.advice is not None for r in records) / len(records)
         assert share == pytest.approx(availability, abs=0.03)
@@ -44,7 +47,11 @@ def test_persistent_agents_interact_on_a_small_fraction_of_steps() -> None:
 
 
 def test_a_recommended_action_is_taken_on_the_step_it_is_given() -> None:
-    for agent, user in (("npi", "informative-pessimistic"), ("pi", "informative-realistic"), ("rdr", "rules:mc_half")):
+    for agent, user in (
+        ("npi", "informative-pessimistic"),
+        ("pi", "informative-realistic"),
+        ("rdr", "rules:mc_half"),
+    ):
         advised = [r for r in steps(trainer(agent, user), 2000) if r.advice is not None]
         assert advised and all(r.action == r.advice.action for r in advised)
         assert any(r.chosen_by == "user" for r in advised)
@@ -86,7 +93,10 @@ def test_rdr_agent_grows_its_tree_by_the_papers_insertion() -> None:
     for r in added:
         node = t.kb.node_at(r.rule_path)
         assert node.cornerstone == r.case  # the case it was added for
-        assert node.provenance.by == "sim:MC-FULL" and (node.provenance.episode, node.provenance.step) == (r.episode, r.step)
+        assert node.provenance.by == "sim:MC-FULL" and (node.provenance.episode, node.provenance.step) == (
+            r.episode,
+            r.step,
+        )
         assert classify(t.kb, r.case).classification_path == r.rule_path
     if len(added) == 2:  # both rules handed over: the agent now advises as its user does
         user = bundled_kb("mc_full")

@@ -17,7 +17,9 @@ CAR = "rdrkit/SelfDrivingCar-v0"
 
 
 def opp(position: float, velocity: float, intended: int = 1, state: int = 0) -> Opportunity:
-    return Opportunity(MC, Case.of(position=position, velocity=velocity), state, intended, "X", "greedy", None, 0, 0)
+    return Opportunity(
+        MC, Case.of(position=position, velocity=velocity), state, intended, "X", "greedy", None, 0, 0
+    )
 
 
 def user(name: str, persistent: bool = False, seed: int = 0) -> SimulatedUser:
@@ -60,7 +62,9 @@ def test_realistic_and_pessimistic_users_match_the_paper_table(name: str) -> Non
 
 
 def test_wrong_advice_is_a_non_optimal_action() -> None:
-    wrong = SimulatedUser(UserProfile("W", "informative", 0.0, 1.0), MC, persistent=False, rng=np.random.default_rng(0))
+    wrong = SimulatedUser(
+        UserProfile("W", "informative", 0.0, 1.0), MC, persistent=False, rng=np.random.default_rng(0)
+    )
     actions = {wrong.advise(opp(-0.5, 0.02)).action for _ in range(200)}
     assert actions == {0, 1}
 
@@ -91,8 +95,19 @@ def test_knowledge_limits(name: str, inside: float, outside: float) -> None:
 
 def test_car_avoid_user_turns_away_from_an_obstacle_on_one_side_only() -> None:
     u = make_user("state:SC-AVOID", CAR, persistent=False, rng=np.random.default_rng(0))
-    sensors = dict.fromkeys(("front", "front-close", "left-front", "left-front-close", "right-front",
-                             "right-front-close", "left", "right"), False)
+    sensors = dict.fromkeys(
+        (
+            "front",
+            "front-close",
+            "left-front",
+            "left-front-close",
+            "right-front",
+            "right-front-close",
+            "left",
+            "right",
+        ),
+        False,
+    )
 
     def ask(**on: bool):
         case = Case.of({**sensors, **on, "velocity": 2.0})

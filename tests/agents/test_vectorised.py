@@ -28,7 +28,9 @@ def _observations(env: str, n: int, seed: int = 0) -> np.ndarray:
     return obs.astype(np.float32).astype(np.float64)
 
 
-@pytest.mark.parametrize(("env", "kbs"), [(MC, ("mc_full", "mc_half", "mc_quarter", "mc_middle")), (CAR, ("sc_avoid",))])
+@pytest.mark.parametrize(
+    ("env", "kbs"), [(MC, ("mc_full", "mc_half", "mc_quarter", "mc_middle")), (CAR, ("sc_avoid",))]
+)
 def test_conditions_and_trees_evaluate_as_one_case_at_a_time(env: str, kbs: tuple[str, ...]) -> None:
     schema = schema_for(env)
     obs = _observations(env, 400)
@@ -47,7 +49,7 @@ def test_conditions_and_trees_evaluate_as_one_case_at_a_time(env: str, kbs: tupl
     patterns = conditions.patterns(cols, len(cases))
     for kb in trees:
         paths, node = tree_table(kb, conditions)
-        for case, p in zip(cases, patterns):
+        for case, p in zip(cases, patterns, strict=False):
             assert (paths[node[p]] if node[p] >= 0 else None) == classify(kb, case).classification_path
 
 

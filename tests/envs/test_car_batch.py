@@ -3,9 +3,9 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from gymnasium.vector import SyncVectorEnv
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from gymnasium.vector import SyncVectorEnv
 
 import rdrkit  # noqa: F401  (registers the environments)
 from rdrkit.envs import SelfDrivingCarBatch, SelfDrivingCarEnv, SelfDrivingCarVectorEnv
@@ -40,9 +40,7 @@ def test_geometry_equals_pymunk_on_random_poses():
     assert 0.2 * n < crashed < 0.8 * n and lit > n  # both outcomes well represented
 
 
-@pytest.mark.parametrize(
-    "kwargs", [{}, {"start_velocity": None}, {"terminate_on_collision": False}]
-)
+@pytest.mark.parametrize("kwargs", [{}, {"start_velocity": None}, {"terminate_on_collision": False}])
 def test_vector_env_equals_sync_vector_env_over_pymunk(kwargs):
     n, cap = 24, 400
     ours = gym.make_vec(ID, num_envs=n, max_episode_steps=cap, **kwargs)
@@ -86,7 +84,7 @@ def test_batch_compaction_keeps_each_car_its_own_episode():
     batch = SelfDrivingCarBatch(seeds, max_steps=[50, 60, 70, 80, 90])
     envs = [SelfDrivingCarEnv() for _ in seeds]
     obs = batch.reset()
-    for e, s, o in zip(envs, seeds, obs):
+    for e, s, o in zip(envs, seeds, obs, strict=False):
         assert e.reset(seed=s)[0].tobytes() == o.tobytes()
     rng = np.random.default_rng(4)
     alive = list(range(len(seeds)))
@@ -100,7 +98,7 @@ def test_batch_compaction_keeps_each_car_its_own_episode():
         if t == 20:  # the second and fourth runs end early: drop them
             keep = np.array([True, False, True, False, True])
             batch.compact(keep)
-            alive = [i for i, k in zip(alive, keep) if k]
+            alive = [i for i, k in zip(alive, keep, strict=False) if k]
             done = done[keep]
         if done.any():
             obs = batch.reset_done(obs, done)

@@ -30,9 +30,7 @@ def test_single_env_is_gymnasiums_with_1000_step_cap():
 
 
 def _gym_batch(n, max_steps):
-    return SyncVectorEnv(
-        [lambda: gym.make("MountainCar-v0", max_episode_steps=max_steps) for _ in range(n)]
-    )
+    return SyncVectorEnv([lambda: gym.make("MountainCar-v0", max_episode_steps=max_steps) for _ in range(n)])
 
 
 @pytest.mark.parametrize("max_steps", [1000, 120])

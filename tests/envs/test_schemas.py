@@ -38,10 +38,15 @@ def test_car_names_and_actions():
     assert all(f.type == "bool" for f in s.features[:8])
     assert s.features[8].values == (1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0)
     assert s.conclusion_names == (
-        "ACCELERATE", "DECELERATE", "TURN LEFT", "TURN RIGHT", "DO NOTHING", "EXPLORE",
+        "ACCELERATE",
+        "DECELERATE",
+        "TURN LEFT",
+        "TURN RIGHT",
+        "DO NOTHING",
+        "EXPLORE",
     )
     # 2^8 sensor patterns x 9 velocities x 5 actions, as the paper counts
-    assert 2 ** 8 * len(s.features[8].values) * s.n_actions == 11520
+    assert 2**8 * len(s.features[8].values) * s.n_actions == 11520
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

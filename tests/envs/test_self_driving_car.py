@@ -80,7 +80,7 @@ def test_sensors_see_a_wall_ahead_at_their_distance():
         _place(env, x + 0.3, 38.0, 180)  # facing -x; the step moves it 0.3 m to x
         obs, reward, terminated, *_ = env.step(DO_NOTHING)
         assert env.x == pytest.approx(x)
-        for name, value in zip(env.schema.feature_names, obs[:8]):
+        for name, value in zip(env.schema.feature_names, obs[:8], strict=False):
             if value and name not in lit_at:
                 lit_at[name] = x - 1.0  # the car's distance from the wall
     # a sensor lights when the wall is within its reach: its offset + its 0.3 m radius

@@ -24,9 +24,23 @@ def tiny_specs(runs: int = 4, episodes: int = 5, names=("UQL", "PI-R", "MCRDR-FU
     """A few small specs (the fake engine ignores what the agents would do)."""
     from rdrkit.agents.spec import ExperimentSpec
 
-    users = {"UQL": None, "PI-R": "informative-realistic", "MCRDR-FULL": "rules:mc_full",
-             "NPI-R": "informative-realistic", "SC-UQL": None}
+    users = {
+        "UQL": None,
+        "PI-R": "informative-realistic",
+        "MCRDR-FULL": "rules:mc_full",
+        "NPI-R": "informative-realistic",
+        "SC-UQL": None,
+    }
     agents = {"UQL": "q", "PI-R": "pi", "MCRDR-FULL": "rdr", "NPI-R": "npi", "SC-UQL": "q"}
     env = {"SC-UQL": "rdrkit/SelfDrivingCar-v0"}
-    return tuple(ExperimentSpec(name=n, env=env.get(n, "rdrkit/MountainCar-v0"), agent=agents[n],
-                                user=users[n], runs=runs, episodes=episodes) for n in names)
+    return tuple(
+        ExperimentSpec(
+            name=n,
+            env=env.get(n, "rdrkit/MountainCar-v0"),
+            agent=agents[n],
+            user=users[n],
+            runs=runs,
+            episodes=episodes,
+        )
+        for n in names
+    )

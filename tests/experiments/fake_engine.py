@@ -26,7 +26,9 @@ def run_batch(spec, runs):
     rows = []
     for run in runs:
         rng = np.random.default_rng([spec.seed, run, len(spec.name)])
-        steps = np.minimum(cap, (cap / (1 + np.arange(spec.episodes) / 5) + rng.integers(0, 50, spec.episodes)))
+        steps = np.minimum(
+            cap, (cap / (1 + np.arange(spec.episodes) / 5) + rng.integers(0, 50, spec.episodes))
+        )
         steps = steps.astype(np.int64)
         p = 0.0 if spec.user is None else (0.5 if spec.agent.startswith("np") else 0.001)
         inter = rng.binomial(steps, p).astype(np.int64)

@@ -35,7 +35,10 @@ runs = 2
 
 def test_reproduce_quick_writes_every_output_and_says_where(tmp_path, capsys):
     out = tmp_path / "results"
-    assert main(["reproduce", "--quick", "--runs", "2", "--episodes", "1", "--jobs", "1", "--out", str(out)]) == 0
+    assert (
+        main(["reproduce", "--quick", "--runs", "2", "--episodes", "1", "--jobs", "1", "--out", str(out)])
+        == 0
+    )
     stdout = capsys.readouterr().out
     assert f"Results in {out}/" in stdout and "tables.md" in stdout and "sc_rules.png" in stdout
     summary = json.loads((out / "summary.json").read_text())
@@ -50,8 +53,14 @@ def test_experiment_results_do_not_depend_on_jobs_or_chunks(tmp_path, capsys):
     config = tmp_path / "tiny.toml"
     config.write_text(TINY)
     assert main(["experiment", str(config), "--jobs", "1", "--out", str(tmp_path / "a")]) == 0
-    assert main(["experiment", str(config), "--jobs", "2", "--chunk-runs", "1", "--out", str(tmp_path / "b")]) == 0
-    assert main(["experiment", str(config), "--jobs", "1", "--batch-runs", "2", "--out", str(tmp_path / "c")]) == 0
+    assert (
+        main(["experiment", str(config), "--jobs", "2", "--chunk-runs", "1", "--out", str(tmp_path / "b")])
+        == 0
+    )
+    assert (
+        main(["experiment", str(config), "--jobs", "1", "--batch-runs", "2", "--out", str(tmp_path / "c")])
+        == 0
+    )
     for name in ("summary.json", "episodes.csv", "tables.md"):
         first = (tmp_path / "a" / name).read_bytes()
         assert first == (tmp_path / "b" / name).read_bytes() == (tmp_path / "c" / name).read_bytes(), name
@@ -65,7 +74,9 @@ def test_quick_and_overrides_change_the_specs(tmp_path, capsys):
     config = tmp_path / "tiny.toml"
     config.write_text(TINY)
     out = tmp_path / "q"
-    assert main(["experiment", str(config), "--quick", "--only", "UQL", "--seed", "7", "--out", str(out)]) == 0
+    assert (
+        main(["experiment", str(config), "--quick", "--only", "UQL", "--seed", "7", "--out", str(out)]) == 0
+    )
     entry = json.loads((out / "summary.json").read_text())["experiments"]["UQL"]
     assert (entry["runs"], entry["episodes"], entry["spec"]["seed"]) == (2, 1, 7)
     assert main(["experiment", str(config), "--out", str(out)]) == 2  # other results: refused

@@ -61,36 +61,62 @@ def test_the_config_checker_knows_the_engines_agents():
 
 
 BAD = [
-    ("[defaults]\nenv = \"rdrkit/MountainCar-v0\"\nepisodez = 3\n[experiments.U]\nagent = \"q\"\n",
-     "bad.toml:3:1: unknown key 'episodez' in [defaults]; did you mean 'episodes'?"),
-    ("[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"q\"\n  runs = \"10\"\n",
-     "bad.toml:4:3: 'runs' must be an integer, found a string '10'"),
-    ("[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"qq\"\n",
-     "bad.toml:3:1: unknown agent 'qq'; did you mean 'q'?"),
-    ("[experiments.U]\nenv = \"rdrkit/MountainCr-v0\"\nagent = \"q\"\n",
-     "bad.toml:2:1: unknown env 'rdrkit/MountainCr-v0'; did you mean 'rdrkit/MountainCar-v0'?"),
-    ("[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"pi\"\nuser = \"informative-realist\"\n",
-     "bad.toml:4:1: unknown user 'informative-realist'; did you mean 'informative-realistic'?"),
-    ("[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"q\"\nalpha = 2\n",
-     "bad.toml:4:1: 'alpha' must be > 0 and <= 1, found 2"),
-    ("[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"q\"\nruns = 0\n",
-     "bad.toml:4:1: 'runs' must be >= 1, found 0"),
-    ("[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"q\"\nseed = true\n",
-     "bad.toml:4:1: 'seed' must be an integer, found a boolean True"),
-    ("[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\n", "bad.toml:1:1: experiment 'U' needs 'agent'"),
-    ("[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"q\"\nuser = \"informative-realistic\"\n",
-     "bad.toml:1:1: U: agent 'q' takes no user"),
-    ("[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"q\"\nppr_schedule = \"linar\"\n",
-     "bad.toml:1:1: U: ppr_schedule must be 'multiplicative' or 'linear', not 'linar'; did you mean 'linear'?"),
-    ("titel = \"x\"\n[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"q\"\n",
-     "bad.toml:1:1: unknown key 'titel' in the config's top level; did you mean 'title'?"),
-    ("[quick]\nepisodes = 2.5\n[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"q\"\n",
-     "bad.toml:2:1: 'episodes' must be an integer, found a number 2.5"),
-    ("[experiments.\"a b\"]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"q\"\n",
-     "bad.toml:1:1: experiment name 'a b' must be letters"),
+    (
+        '[defaults]\nenv = "rdrkit/MountainCar-v0"\nepisodez = 3\n[experiments.U]\nagent = "q"\n',
+        "bad.toml:3:1: unknown key 'episodez' in [defaults]; did you mean 'episodes'?",
+    ),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\n  runs = "10"\n',
+        "bad.toml:4:3: 'runs' must be an integer, found a string '10'",
+    ),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "qq"\n',
+        "bad.toml:3:1: unknown agent 'qq'; did you mean 'q'?",
+    ),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCr-v0"\nagent = "q"\n',
+        "bad.toml:2:1: unknown env 'rdrkit/MountainCr-v0'; did you mean 'rdrkit/MountainCar-v0'?",
+    ),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "pi"\nuser = "informative-realist"\n',
+        "bad.toml:4:1: unknown user 'informative-realist'; did you mean 'informative-realistic'?",
+    ),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nalpha = 2\n',
+        "bad.toml:4:1: 'alpha' must be > 0 and <= 1, found 2",
+    ),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nruns = 0\n',
+        "bad.toml:4:1: 'runs' must be >= 1, found 0",
+    ),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nseed = true\n',
+        "bad.toml:4:1: 'seed' must be an integer, found a boolean True",
+    ),
+    ('[experiments.U]\nenv = "rdrkit/MountainCar-v0"\n', "bad.toml:1:1: experiment 'U' needs 'agent'"),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nuser = "informative-realistic"\n',
+        "bad.toml:1:1: U: agent 'q' takes no user",
+    ),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nppr_schedule = "linar"\n',
+        "bad.toml:1:1: U: ppr_schedule must be 'multiplicative' or 'linear', not 'linar'; did you mean 'linear'?",
+    ),
+    (
+        'titel = "x"\n[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\n',
+        "bad.toml:1:1: unknown key 'titel' in the config's top level; did you mean 'title'?",
+    ),
+    (
+        '[quick]\nepisodes = 2.5\n[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\n',
+        "bad.toml:2:1: 'episodes' must be an integer, found a number 2.5",
+    ),
+    (
+        '[experiments."a b"]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\n',
+        "bad.toml:1:1: experiment name 'a b' must be letters",
+    ),
     ("experiments = 3\n", "bad.toml:1:1: [experiments] must be a table, found an integer"),
-    ("title = \"x\"\n", "the config defines no experiment"),
-    ("[experiments.U]\nenv = \"rdrkit/MountainCar-v0\nagent = \"q\"\n", "bad.toml:2:"),
+    ('title = "x"\n', "the config defines no experiment"),
+    ('[experiments.U]\nenv = "rdrkit/MountainCar-v0\nagent = "q"\n', "bad.toml:2:"),
 ]
 
 
@@ -103,8 +129,10 @@ def test_bad_config_is_a_located_readable_error(text, expected):
 
 
 def test_every_problem_is_reported_at_once_in_line_order():
-    text = "[defaults]\nenv = \"rdrkit/MountainCar-v0\"\n[experiments.A]\nagent = \"q\"\nrunz = 1\n" \
-           "[experiments.B]\nagent = \"pi\"\nuser = \"nobody\"\n"
+    text = (
+        '[defaults]\nenv = "rdrkit/MountainCar-v0"\n[experiments.A]\nagent = "q"\nrunz = 1\n'
+        '[experiments.B]\nagent = "pi"\nuser = "nobody"\n'
+    )
     with pytest.raises(ConfigError) as info:
         parse_config(text, "bad.toml")
     lines = [p[0].line for p in info.value.problems]
@@ -113,7 +141,7 @@ def test_every_problem_is_reported_at_once_in_line_order():
 
 def test_cli_reports_a_bad_config_without_a_traceback(tmp_path, capsys):
     bad = tmp_path / "bad.toml"
-    bad.write_text("[experiments.U]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"q\"\nepsilom = 0.1\n")
+    bad.write_text('[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nepsilom = 0.1\n')
     assert main(["experiment", str(bad), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert f"{bad}:4:1: unknown key 'epsilom'" in err and "did you mean 'epsilon'?" in err
@@ -137,7 +165,7 @@ def test_cli_only_with_an_unknown_name_suggests_one(tmp_path, capsys):
 def test_a_users_own_knowledge_base_is_found_relative_to_the_config(tmp_path):
     (tmp_path / "kbs").mkdir()
     (tmp_path / "kbs" / "mine.rdr").write_text("whatever the parser says later\n")
-    text = "[experiments.R]\nenv = \"rdrkit/MountainCar-v0\"\nagent = \"rdr\"\nuser = \"rules:kbs/{}\"\n"
+    text = '[experiments.R]\nenv = "rdrkit/MountainCar-v0"\nagent = "rdr"\nuser = "rules:kbs/{}"\n'
     config = parse_config(text.format("mine.rdr"), str(tmp_path / "c.toml"))
     assert config.specs[0].user == f"rules:{(tmp_path / 'kbs' / 'mine.rdr').resolve()}"
     with pytest.raises(ConfigError, match=r"c.toml:4:1: user 'rules:kbs/nope.rdr': no knowledge base at"):

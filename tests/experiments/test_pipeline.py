@@ -15,9 +15,33 @@ from rdrkit.experiments.progress import PlainProgress
 from rdrkit.experiments.summary import REQUIRED_KEYS
 from tests.experiments.conftest import FAKE_ENGINE, tiny_specs
 
-NAMES = ("UQL", "NPE-O", "NPE-R", "NPE-P", "NPI-O", "NPI-R", "NPI-P", "PE-O", "PE-R", "PE-P", "PI-O", "PI-R",
-         "PI-P", "PI-R-NOPPR", "MCP-FULL", "MCP-HALF", "MCP-QUAR", "MCP-MID", "MCRDR-FULL", "MCRDR-HALF",
-         "MCRDR-QUAR", "MCRDR-MID", "SC-UQL", "SC-STATE", "SC-RDR")
+NAMES = (
+    "UQL",
+    "NPE-O",
+    "NPE-R",
+    "NPE-P",
+    "NPI-O",
+    "NPI-R",
+    "NPI-P",
+    "PE-O",
+    "PE-R",
+    "PE-P",
+    "PI-O",
+    "PI-R",
+    "PI-P",
+    "PI-R-NOPPR",
+    "MCP-FULL",
+    "MCP-HALF",
+    "MCP-QUAR",
+    "MCP-MID",
+    "MCRDR-FULL",
+    "MCRDR-HALF",
+    "MCRDR-QUAR",
+    "MCRDR-MID",
+    "SC-UQL",
+    "SC-STATE",
+    "SC-RDR",
+)
 
 
 def summary_schema(runs: int, episodes: int) -> dict:
@@ -27,15 +51,26 @@ def summary_schema(runs: int, episodes: int) -> dict:
         "type": "object",
         "required": list(REQUIRED_KEYS),
         "properties": {
-            "runs": {"const": runs}, "episodes": {"const": episodes},
+            "runs": {"const": runs},
+            "episodes": {"const": episodes},
             "mean_interactions": {"type": "number", "minimum": 0},
             "interaction_pct": {"type": "number", "minimum": 0, "maximum": 100},
-            "mean_steps": per_episode, "mean_reward": per_episode,
+            "mean_steps": per_episode,
+            "mean_reward": per_episode,
         },
     }
-    return {"type": "object", "required": ["experiments"],
-            "properties": {"experiments": {"type": "object", "required": list(NAMES),
-                                           "additionalProperties": entry, "properties": {n: entry for n in NAMES}}}}
+    return {
+        "type": "object",
+        "required": ["experiments"],
+        "properties": {
+            "experiments": {
+                "type": "object",
+                "required": list(NAMES),
+                "additionalProperties": entry,
+                "properties": {n: entry for n in NAMES},
+            }
+        },
+    }
 
 
 def _run(specs, out, **kw):
@@ -63,7 +98,7 @@ def test_summary_numbers_follow_their_definitions(tmp_path):
     assert entry["mean_interactions"] == round(float(raw.interactions.sum(axis=1).mean()), 3)
     assert entry["interaction_pct"] == round(100 * raw.interactions.sum() / raw.steps.sum(), 5)
     low, high = entry["steps_ci95"]
-    assert all(lo <= m <= hi for lo, m, hi in zip(low, entry["mean_steps"], high))
+    assert all(lo <= m <= hi for lo, m, hi in zip(low, entry["mean_steps"], high, strict=False))
 
 
 def test_results_do_not_depend_on_jobs_or_chunking(tmp_path):
@@ -91,7 +126,9 @@ def test_tables_put_our_numbers_beside_the_papers(tmp_path):
     tables = (tmp_path / "tables.md").read_text()
     summary = json.loads((tmp_path / "summary.json").read_text())["experiments"]
     assert "## Table 5" in tables and "## Table 6" in tables and "## Table 7" in tables
-    row = next(line for line in tables.splitlines() if line.startswith("| Informative agent / Realistic user"))
+    row = next(
+        line for line in tables.splitlines() if line.startswith("| Informative agent / Realistic user")
+    )
     ours = f"{summary['NPI-R']['mean_interactions']:,.0f} ({summary['NPI-R']['interaction_pct']:.2f}%)"
     assert ours in row and "134,590 (47.31%)" in row and "255 (0.01%)" in row
     for name, (count, _) in PAPER_INTERACTIONS.items():

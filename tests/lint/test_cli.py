@@ -61,14 +61,22 @@ def test_json_is_a_list_of_findings(capsys):
     data = json.loads(out)
     assert code == 1 and isinstance(data, list) and len(data) == 1
     f = data[0]
-    assert (f["code"], f["name"], f["severity"], f["line"], f["column"]) == ("RDR104", "redundant-exception", "warning", 23, 5)
+    assert (f["code"], f["name"], f["severity"], f["line"], f["column"]) == (
+        "RDR104",
+        "redundant-exception",
+        "warning",
+        23,
+        5,
+    )
     assert f["witness"] == {"position": -1.0, "velocity": 0.0}
     assert f["fix"]["edits"][0]["replacement"].strip() == "NO TRUE NODE"
 
 
 def test_github_annotations(capsys):
     _, out, _ = run(capsys, "lint", HALF, "--format", "github")
-    assert out.startswith(f"::warning file={HALF},line=23,col=5,endLine=23,endColumn=31,title=RDR104 redundant-exception::")
+    assert out.startswith(
+        f"::warning file={HALF},line=23,col=5,endLine=23,endColumn=31,title=RDR104 redundant-exception::"
+    )
 
 
 def _sarif_validators():
@@ -157,7 +165,8 @@ def test_pyproject_configuration_is_found_walking_up(capsys, tmp_path):
 
 def test_per_file_ignores_and_fail_level_in_config(capsys, tmp_path):
     (tmp_path / "pyproject.toml").write_text(
-        '[tool.rdrkit.lint]\nfail-level = "error"\n[tool.rdrkit.lint.per-file-ignores]\n"legacy/*.rdr" = ["RDR101"]\n')
+        '[tool.rdrkit.lint]\nfail-level = "error"\n[tool.rdrkit.lint.per-file-ignores]\n"legacy/*.rdr" = ["RDR101"]\n'
+    )
     (tmp_path / "legacy").mkdir()
     (tmp_path / "legacy" / "old.rdr").write_text(BAD)
     (tmp_path / "new.rdr").write_text(BAD)
@@ -188,16 +197,29 @@ def test_rule_command(capsys):
 
 
 def test_validate_reports_coverage(capsys):
-    code, out, _ = run(capsys, "validate", str(KBS / "mc_full.rdr"), "--env", "rdrkit/MountainCar-v0", "--states", "300")
+    code, out, _ = run(
+        capsys, "validate", str(KBS / "mc_full.rdr"), "--env", "rdrkit/MountainCar-v0", "--states", "300"
+    )
     assert code == 0
     assert "300 states, uniform random policy, seed 0" in out and "states with advice: 300 (100.0%)" in out
-    code, out2, _ = run(capsys, "validate", str(KBS / "mc_full.rdr"), "--env", "rdrkit/MountainCar-v0", "--states", "300")
+    code, out2, _ = run(
+        capsys, "validate", str(KBS / "mc_full.rdr"), "--env", "rdrkit/MountainCar-v0", "--states", "300"
+    )
     assert out2 == out  # seeded: the same report
 
 
 def test_validate_json_and_live_schema(capsys):
-    code, out, _ = run(capsys, "validate", str(KBS / "sc_avoid.rdr"), "--env", "rdrkit/SelfDrivingCar-v0",
-                       "--states", "200", "--format", "json")
+    code, out, _ = run(
+        capsys,
+        "validate",
+        str(KBS / "sc_avoid.rdr"),
+        "--env",
+        "rdrkit/SelfDrivingCar-v0",
+        "--states",
+        "200",
+        "--format",
+        "json",
+    )
     data = json.loads(out)
     assert code == 0 and data["findings"] == []
     cov = data["coverage"][str(KBS / "sc_avoid.rdr")]
@@ -220,22 +242,30 @@ print(code, heavy)
 """
 
 
-@pytest.mark.parametrize("argv", [["lint", HALF], ["lint", HALF, "--format", "sarif"], ["rule", "unreachable-node"]])
+@pytest.mark.parametrize(
+    "argv", [["lint", HALF], ["lint", HALF, "--format", "sarif"], ["rule", "unreachable-node"]]
+)
 def test_lint_and_rule_import_nothing_heavy(argv):
     proc = subprocess.run([sys.executable, "-c", LIGHT, *argv], capture_output=True, text=True, cwd=ROOT)
     assert proc.stdout.strip().splitlines()[-1].endswith("[]"), proc.stdout + proc.stderr
 
 
 def test_real_process_exit_codes_and_no_traceback(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "rdrkit", "lint", str(tmp_path / "missing.rdr")],
-                          capture_output=True, text=True, cwd=ROOT)
+    proc = subprocess.run(
+        [sys.executable, "-m", "rdrkit", "lint", str(tmp_path / "missing.rdr")],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert proc.returncode == 2 and "Traceback" not in proc.stderr and "cannot read" in proc.stderr
 
 
 def test_fix_applies_safe_fixes_only(capsys, tmp_path):
     p = tmp_path / "kb.rdr"
-    p.write_text("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n\tIF velocty > 0 : GO RIGHT\n"
-                 "\t\tIF position < 0 : GO RIGHT\n")
+    p.write_text(
+        "@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n\tIF velocty > 0 : GO RIGHT\n"
+        "\t\tIF position < 0 : GO RIGHT\n"
+    )
     code, out, err = run(capsys, "lint", str(p), "--fix", "--format", "json")
     assert "applied 3 fixes" in err  # two tab lines, then (next round) the redundant exception
     assert p.read_text() == ("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocty > 0 : GO RIGHT\n")

@@ -27,9 +27,16 @@ BROKEN = "IF 1==1 : EXPLORE\n  IF velocity > 0 AND velocity < -0.01 : GO RIGHT\n
 
 
 def git(repo: Path, *args: str) -> str:
-    env = dict(os.environ, GIT_AUTHOR_NAME="t", GIT_AUTHOR_EMAIL="t@example.org",
-               GIT_COMMITTER_NAME="t", GIT_COMMITTER_EMAIL="t@example.org")
-    return subprocess.run(["git", *args], cwd=repo, check=True, capture_output=True, text=True, env=env).stdout
+    env = dict(
+        os.environ,
+        GIT_AUTHOR_NAME="t",
+        GIT_AUTHOR_EMAIL="t@example.org",
+        GIT_COMMITTER_NAME="t",
+        GIT_COMMITTER_EMAIL="t@example.org",
+    )
+    return subprocess.run(
+        ["git", *args], cwd=repo, check=True, capture_output=True, text=True, env=env
+    ).stdout
 
 
 @pytest.fixture
@@ -50,8 +57,13 @@ def run_hook(repo: Path, hook_id: str) -> tuple[int, bool, str]:
     argv = shlex.split(hook["entry"])
     assert argv[0] == "rdrkit"  # the console script; here run as the module, from this checkout
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.run([sys.executable, "-m", "rdrkit", *argv[1:], *hook.get("args", []), *files],
-                          cwd=repo, capture_output=True, text=True, env=env)
+    proc = subprocess.run(
+        [sys.executable, "-m", "rdrkit", *argv[1:], *hook.get("args", []), *files],
+        cwd=repo,
+        capture_output=True,
+        text=True,
+        env=env,
+    )
     changed = any((repo / f).read_bytes() != b for f, b in before.items())
     return proc.returncode, changed, proc.stdout + proc.stderr
 
@@ -78,15 +90,30 @@ def test_hooks_on_a_scratch_repository(repo):
 
 @pytest.mark.skipif(shutil.which("pre-commit") is None, reason="pre-commit is not installed")
 def test_with_the_real_pre_commit_tool(repo):
-    config = {"repos": [{"repo": "local", "hooks": [
-        {**HOOKS["rdrkit-lint"], "language": "system", "entry": f"{sys.executable} -m rdrkit lint"},
-    ]}]}
+    config = {
+        "repos": [
+            {
+                "repo": "local",
+                "hooks": [
+                    {
+                        **HOOKS["rdrkit-lint"],
+                        "language": "system",
+                        "entry": f"{sys.executable} -m rdrkit lint",
+                    },
+                ],
+            }
+        ]
+    }
     (repo / ".pre-commit-config.yaml").write_text(yaml.safe_dump(config))
     git(repo, "add", ".")
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    ok = subprocess.run(["pre-commit", "run", "--all-files"], cwd=repo, capture_output=True, text=True, env=env)
+    ok = subprocess.run(
+        ["pre-commit", "run", "--all-files"], cwd=repo, capture_output=True, text=True, env=env
+    )
     assert ok.returncode == 0, ok.stdout + ok.stderr
     (repo / "kb" / "bad.rdr").write_text(BROKEN)
     git(repo, "add", ".")
-    bad = subprocess.run(["pre-commit", "run", "--all-files"], cwd=repo, capture_output=True, text=True, env=env)
+    bad = subprocess.run(
+        ["pre-commit", "run", "--all-files"], cwd=repo, capture_output=True, text=True, env=env
+    )
     assert bad.returncode == 1 and "unsatisfiable-condition" in bad.stdout

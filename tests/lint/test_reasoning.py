@@ -23,8 +23,13 @@ def cmp(name, op, value):
 
 
 atoms = st.one_of(
-    st.builds(lambda f, op, k, flip: Compare(Number(k), op, Feature(f)) if flip else cmp(f, op, k),
-              st.sampled_from(("x", "y")), st.sampled_from(OPS), st.sampled_from(CONSTANTS), st.booleans()),
+    st.builds(
+        lambda f, op, k, flip: Compare(Number(k), op, Feature(f)) if flip else cmp(f, op, k),
+        st.sampled_from(("x", "y")),
+        st.sampled_from(OPS),
+        st.sampled_from(CONSTANTS),
+        st.booleans(),
+    ),
     st.builds(FeatureTest, st.just("b")),
     st.builds(Truth, st.booleans()),
 )
@@ -79,10 +84,12 @@ def test_implies_is_the_absence_of_a_counterexample(a, b):
 
 
 def test_ranges_and_value_sets_are_part_of_the_domain():
-    d = Domain.from_specs([
-        FeatureSpec("velocity", "number", -0.07, 0.07),
-        FeatureSpec("speed", "number", 1, 5, values=(1, 1.5, 2)),
-    ])
+    d = Domain.from_specs(
+        [
+            FeatureSpec("velocity", "number", -0.07, 0.07),
+            FeatureSpec("speed", "number", 1, 5, values=(1, 1.5, 2)),
+        ]
+    )
     assert not is_satisfiable(cmp("velocity", ">", 0.1), domain=d)
     assert is_satisfiable(cmp("velocity", ">", 0.1))
     assert not is_satisfiable(And((cmp("speed", ">", 1), cmp("speed", "<", 1.5))), domain=d)
@@ -95,7 +102,9 @@ def test_open_and_closed_bounds_are_exact():
     assert not is_satisfiable(And((x_gt_0, x_le_0)))
     assert is_satisfiable(And((cmp("x", ">=", 0), x_le_0)))
     assert witness(And((cmp("x", ">=", 0), x_le_0)))["x"] == 0
-    assert not is_satisfiable(Truth(True), [(x_gt_0, False), (x_le_0, False)])  # the idiomatic else covers all
+    assert not is_satisfiable(
+        Truth(True), [(x_gt_0, False), (x_le_0, False)]
+    )  # the idiomatic else covers all
 
 
 def test_regions_algebra():

@@ -11,10 +11,44 @@ from rdrkit.lint.runner import lint_text
 from rdrkit.syntax import parse
 
 ALL = LintConfig(select=("ALL",))
-TOKENS = ["IF ", "velocity", "position", "front", " > ", " <= ", " == ", " != ", "0", "-0.5", "1e-3", " AND ",
-          " OR ", "NOT ", "(", ")", ":", " GO LEFT", " GO RIGHT", " EXPLORE", "NO TRUE NODE", "NO FALSE NODE",
-          "\n", "\n  ", "\n    ", "\n\t", "# rdrkit: ignore[RDR1]", "@cornerstone velocity=0", "@env rdrkit/MountainCar-v0",
-          "@feature velocity number [-0.07, 0.07]", "TRUE", "FALSE", "1==1", "\r\n", "\ufeff", "x"]
+TOKENS = [
+    "IF ",
+    "velocity",
+    "position",
+    "front",
+    " > ",
+    " <= ",
+    " == ",
+    " != ",
+    "0",
+    "-0.5",
+    "1e-3",
+    " AND ",
+    " OR ",
+    "NOT ",
+    "(",
+    ")",
+    ":",
+    " GO LEFT",
+    " GO RIGHT",
+    " EXPLORE",
+    "NO TRUE NODE",
+    "NO FALSE NODE",
+    "\n",
+    "\n  ",
+    "\n    ",
+    "\n\t",
+    "# rdrkit: ignore[RDR1]",
+    "@cornerstone velocity=0",
+    "@env rdrkit/MountainCar-v0",
+    "@feature velocity number [-0.07, 0.07]",
+    "TRUE",
+    "FALSE",
+    "1==1",
+    "\r\n",
+    "\ufeff",
+    "x",
+]
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -24,8 +58,17 @@ def test_any_text_gives_findings_not_exceptions(tokens):
         assert f.line >= 1 and f.column >= 1 and f.code.startswith("RDR")
 
 
-LEAVES = ["velocity > 0", "velocity <= 0", "position < -0.5", "position >= -0.5", "velocity > 0.01",
-          "velocity < 0 AND position > 0", "1==1", "NOT velocity > 0", "position < -0.5 OR velocity > 0"]
+LEAVES = [
+    "velocity > 0",
+    "velocity <= 0",
+    "position < -0.5",
+    "position >= -0.5",
+    "velocity > 0.01",
+    "velocity < 0 AND position > 0",
+    "1==1",
+    "NOT velocity > 0",
+    "position < -0.5 OR velocity > 0",
+]
 CONCLUSIONS = ["GO LEFT", "GO RIGHT", "DO NOTHING", "EXPLORE"]
 
 
@@ -41,13 +84,18 @@ def trees(draw):
         i = draw(st.sampled_from(choices))
         depth = open_nodes[i][0] + 1
         open_nodes[i][1] += 1
-        lines.append("  " * depth + f"IF {draw(st.sampled_from(LEAVES))} : {draw(st.sampled_from(CONCLUSIONS))}")
+        lines.append(
+            "  " * depth + f"IF {draw(st.sampled_from(LEAVES))} : {draw(st.sampled_from(CONCLUSIONS))}"
+        )
         open_nodes = open_nodes[: i + 1] + [[depth, 0]]
     return "\n".join(lines) + "\n"
 
 
-GRID = [{"position": p, "velocity": v} for p in (-1.2, -0.6, -0.5, -0.4, 0.0, 0.3)
-        for v in (-0.07, -0.01, 0.0, 0.005, 0.01, 0.02)]
+GRID = [
+    {"position": p, "velocity": v}
+    for p in (-1.2, -0.6, -0.5, -0.4, 0.0, 0.3)
+    for v in (-0.07, -0.01, 0.0, 0.005, 0.01, 0.02)
+]
 
 
 @settings(max_examples=150, deadline=None)

@@ -9,8 +9,8 @@ import pytest
 
 from rdrkit.lint.config import LintConfig
 from rdrkit.lint.docs import rule_markdown
-from rdrkit.lint.runner import lint_text
 from rdrkit.lint.rules import RULES, rule_by
+from rdrkit.lint.runner import lint_text
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "rules"
 
@@ -44,7 +44,9 @@ def test_codes_and_names_are_unique_and_well_formed():
         assert re.fullmatch(r"RDR\d{3}", rule.code)
         assert re.fullmatch(r"[a-z]+(-[a-z]+)*", rule.name)
         assert rule.severity in ("info", "warning", "error")
-        assert rule_by(rule.code) is rule and rule_by(rule.name) is rule and rule_by(rule.code.lower()) is rule
+        assert (
+            rule_by(rule.code) is rule and rule_by(rule.name) is rule and rule_by(rule.code.lower()) is rule
+        )
 
 
 def test_every_rule_module_is_registered():
@@ -59,7 +61,9 @@ def test_rule_is_documented(rule):
         assert heading in rule.doc, (rule.name, heading)
     page = DOCS / f"{rule.name}.md"
     assert page.is_file(), f"missing {page}; run python -m rdrkit.lint.docs"
-    assert page.read_text(encoding="utf-8") == rule_markdown(rule), f"{page} is stale; run python -m rdrkit.lint.docs"
+    assert page.read_text(encoding="utf-8") == rule_markdown(rule), (
+        f"{page} is stale; run python -m rdrkit.lint.docs"
+    )
 
 
 @pytest.mark.parametrize("rule", RULES, ids=lambda r: r.name)

@@ -31,13 +31,17 @@ def _features(kb):
 def test_compiled_and_batch_agree_with_the_engine(root, data):
     kb = KnowledgeBase(root)
     features = _features(kb)
-    rows = data.draw(st.lists(st.tuples(*[_values] * len(features)), min_size=1, max_size=20)) if features else [()] * 3
+    rows = (
+        data.draw(st.lists(st.tuples(*[_values] * len(features)), min_size=1, max_size=20))
+        if features
+        else [()] * 3
+    )
     compiled = compile_kb(kb)
     batch = BatchClassifier(kb, features)
     X = np.array([[float(v) for v in row] for row in rows], dtype=float).reshape(len(rows), len(features))
     got_concl, got_node = batch.classify(X), batch.node_index(X)
     for i, row in enumerate(rows):
-        case = dict(zip(features, row))
+        case = dict(zip(features, row, strict=False))
         want = classify(kb, case)
         assert compiled.conclusion(case) == want.conclusion
         assert (batch.conclusions[got_concl[i]] if got_concl[i] >= 0 else None) == want.conclusion
@@ -52,11 +56,15 @@ def test_paper_kbs_on_a_grid(name):
     rng = np.random.default_rng(1)
     X = rng.uniform(-1.2, 0.6, size=(500, len(features)))
     if name == "sc_avoid":
-        X = np.column_stack([rng.integers(0, 2, size=(500, 8)), rng.choice(np.arange(1, 5.5, 0.5), 500)]).astype(float)
+        X = np.column_stack(
+            [rng.integers(0, 2, size=(500, 8)), rng.choice(np.arange(1, 5.5, 0.5), 500)]
+        ).astype(float)
     batch = BatchClassifier(kb, features)
     got = batch.classify(X)
-    for row, g in zip(X, got):
-        case = {f: (bool(v) if kb.header.feature(f).type == "bool" else float(v)) for f, v in zip(features, row)}
+    for row, g in zip(X, got, strict=False):
+        case = {
+            f: (bool(v) if kb.header.feature(f).type == "bool" else float(v)) for f, v in zip(features, row, strict=False)
+        }
         want = classify(kb, case)
         assert compiled.conclusion(case) == want.conclusion == batch.conclusions[g]
         assert compiled.advice(case) == want.advice

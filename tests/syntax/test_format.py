@@ -86,11 +86,14 @@ def test_header_lines_in_canonical_order_with_their_comments():
 
 
 def test_metadata_lines():
-    kb = KnowledgeBase(Node(
-        Compare(Feature("v"), ">", Number(0)), "GO RIGHT",
-        cornerstone=Case.of(position=-0.52, velocity=0.0031, left=True),
-        provenance=Provenance("user:ann lee", "2026-12-13T10:00:00Z", 3, 120, 'said "go"'),
-    ))
+    kb = KnowledgeBase(
+        Node(
+            Compare(Feature("v"), ">", Number(0)),
+            "GO RIGHT",
+            cornerstone=Case.of(position=-0.52, velocity=0.0031, left=True),
+            provenance=Provenance("user:ann lee", "2026-12-13T10:00:00Z", 3, 120, 'said "go"'),
+        )
+    )
     assert format_kb(kb) == (
         "IF v > 0: GO RIGHT\n"
         "  @cornerstone position=-0.52, velocity=0.0031, left=true\n"

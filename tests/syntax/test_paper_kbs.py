@@ -32,8 +32,12 @@ def test_mc_quarter_wraps_its_region_rule_over_two_lines():
     text = bundled_text("mc_quarter")
     assert "IF position < -0.53 AND\n    position > -0.86: GO RIGHT" in text
     region = bundled_kb("mc_quarter").node_at("T").condition
-    assert region == And((Compare(Feature("position"), "<", Number(-0.53, "-0.53")),
-                          Compare(Feature("position"), ">", Number(-0.86, "-0.86"))))
+    assert region == And(
+        (
+            Compare(Feature("position"), "<", Number(-0.53, "-0.53")),
+            Compare(Feature("position"), ">", Number(-0.86, "-0.86")),
+        )
+    )
 
 
 def test_sc_avoid_wraps_after_the_colon():
@@ -63,8 +67,16 @@ def test_mc_full_advises_everywhere():
 
 
 def sensors(**on):
-    names = ["front", "front-close", "left-front", "left-front-close",
-             "right-front", "right-front-close", "left", "right"]
+    names = [
+        "front",
+        "front-close",
+        "left-front",
+        "left-front-close",
+        "right-front",
+        "right-front-close",
+        "left",
+        "right",
+    ]
     return {n: on.get(n.replace("-", "_"), False) for n in names} | {"velocity": 2.0}
 
 
@@ -104,14 +116,26 @@ def _features(node):
 
 def test_mc_schema_matches_the_architecture():
     h = bundled_kb("mc_full").header
-    assert [(c.name, c.action) for c in h.conclusions[:3]] == [("GO LEFT", 0), ("DO NOTHING", 1), ("GO RIGHT", 2)]
+    assert [(c.name, c.action) for c in h.conclusions[:3]] == [
+        ("GO LEFT", 0),
+        ("DO NOTHING", 1),
+        ("GO RIGHT", 2),
+    ]
     pos = h.feature("position")
     assert (pos.type, pos.low, pos.high) == ("number", -1.2, 0.6)
 
 
 def test_sc_schema_matches_the_architecture():
     h = bundled_kb("sc_avoid").header
-    assert [f.name for f in h.features][:8] == ["front", "front-close", "left-front", "left-front-close",
-                                                 "right-front", "right-front-close", "left", "right"]
+    assert [f.name for f in h.features][:8] == [
+        "front",
+        "front-close",
+        "left-front",
+        "left-front-close",
+        "right-front",
+        "right-front-close",
+        "left",
+        "right",
+    ]
     assert h.feature("velocity").values == tuple(1 + 0.5 * i for i in range(9))
     assert [c.action for c in h.conclusions[:5]] == [0, 1, 2, 3, 4]

@@ -160,12 +160,20 @@ def test_header():
         "IF 1==1: EXPLORE\n"
     )
     h = kb.header
-    assert (h.title, h.description, h.env, h.source) == ("MC", 'one line "quoted"', "rdrkit/MountainCar-v0", "paper")
+    assert (h.title, h.description, h.env, h.source) == (
+        "MC",
+        'one line "quoted"',
+        "rdrkit/MountainCar-v0",
+        "paper",
+    )
     pos = h.feature("position")
     assert (pos.type, pos.low, pos.high, pos.description) == ("number", -1.2, 0.6, "metres")
     assert h.feature("speed").values == (1.0, 1.5, 2.0)
     assert h.feature("left").type == "bool"
-    assert [(c.name, c.action, c.description) for c in h.conclusions] == [("GO LEFT", 0, None), ("EXPLORE", None, "no advice")]
+    assert [(c.name, c.action, c.description) for c in h.conclusions] == [
+        ("GO LEFT", 0, None),
+        ("EXPLORE", None, "no advice"),
+    ]
     assert h.no_advice == "EXPLORE" and kb.no_advice == "EXPLORE"
     assert h.meta == (("author", "ann"),)
 

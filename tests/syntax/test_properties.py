@@ -74,12 +74,49 @@ def test_any_text_gives_a_tree_or_an_rdrkit_error(text):
     _parses_or_rdrkit_error(text)
 
 
-_pieces = st.sampled_from([
-    "IF ", "NO TRUE NODE", "NO FALSE NODE", " AND ", " OR ", "NOT ", "(", ")", ":", " ", "  ", "\t", "\n",
-    "\n  ", "\n    ", "x", "right-front-close", " > ", "<=", "==", "=>", "-0.53", "1e9", ".5", "GO LEFT",
-    "EXPLORE", "TRUE", "#c", '"s"', "@title ", "@env a/b", "@feature x number [0, 1]", "@conclusion A -> 1",
-    "@cornerstone x=1", "@added by=me", "\r\n", "\ufeff", "\x00", "é",
-])
+_pieces = st.sampled_from(
+    [
+        "IF ",
+        "NO TRUE NODE",
+        "NO FALSE NODE",
+        " AND ",
+        " OR ",
+        "NOT ",
+        "(",
+        ")",
+        ":",
+        " ",
+        "  ",
+        "\t",
+        "\n",
+        "\n  ",
+        "\n    ",
+        "x",
+        "right-front-close",
+        " > ",
+        "<=",
+        "==",
+        "=>",
+        "-0.53",
+        "1e9",
+        ".5",
+        "GO LEFT",
+        "EXPLORE",
+        "TRUE",
+        "#c",
+        '"s"',
+        "@title ",
+        "@env a/b",
+        "@feature x number [0, 1]",
+        "@conclusion A -> 1",
+        "@cornerstone x=1",
+        "@added by=me",
+        "\r\n",
+        "\ufeff",
+        "\x00",
+        "é",
+    ]
+)
 
 
 @settings(max_examples=400, deadline=None)

@@ -64,16 +64,28 @@ class FakeTrainer:
         else:
             action, how = max(range(3), key=lambda a: q[a]), "greedy"
         if self.advisor is not None:
-            advice = self.advisor.advise(Opportunity(self.env_id, case, s[0] * 20 + s[1], action, NAMES[action], how,
-                                                     result, self.episode, self.episode_step))
+            advice = self.advisor.advise(
+                Opportunity(
+                    self.env_id,
+                    case,
+                    s[0] * 20 + s[1],
+                    action,
+                    NAMES[action],
+                    how,
+                    result,
+                    self.episode,
+                    self.episode_step,
+                )
+            )
             if advice is not None:
                 self.interactions += 1
                 if advice.action is not None:
                     action = advice.action
                 if advice.condition is not None and self.kb is not None:
                     try:
-                        self.kb = add_rule(self.kb, case, advice.condition, advice.conclusion,
-                                           accept_cornerstone_change=True).kb
+                        self.kb = add_rule(
+                            self.kb, case, advice.condition, advice.conclusion, accept_cornerstone_change=True
+                        ).kb
                     except RdrkitError:
                         pass
         self.velocity += (action - 1) * 0.001 - 0.0025 * math.cos(3 * self.position)

@@ -36,8 +36,17 @@ async def until(pilot, predicate, timeout: float = 5.0) -> None:
         waited += 0.02
 
 
-_KEYS = {" ": "space", ">": "greater_than_sign", "<": "less_than_sign", "=": "equals_sign", "-": "minus",
-         ".": "full_stop", "!": "exclamation_mark", "(": "left_parenthesis", ")": "right_parenthesis"}
+_KEYS = {
+    " ": "space",
+    ">": "greater_than_sign",
+    "<": "less_than_sign",
+    "=": "equals_sign",
+    "-": "minus",
+    ".": "full_stop",
+    "!": "exclamation_mark",
+    "(": "left_parenthesis",
+    ")": "right_parenthesis",
+}
 
 
 async def type_text(pilot, text: str) -> None:
@@ -49,8 +58,14 @@ async def steps(app, pilot, n: int) -> None:
     start = app.loop.total_steps
     for _ in range(n):
         await pilot.press("n")
-    await until(pilot, lambda: app.loop.total_steps == start + n and app.snapshot is not None
-                and app.snapshot.total_steps == start + n)
+    await until(
+        pilot,
+        lambda: (
+            app.loop.total_steps == start + n
+            and app.snapshot is not None
+            and app.snapshot.total_steps == start + n
+        ),
+    )
 
 
 async def step_in(app, pilot):

@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
+from textual.widgets import Input, Static
+
 from rdrkit.syntax import format_condition, parse_file
 from rdrkit.tui.screens.choice import ChoiceScreen
 from rdrkit.tui.screens.help import HelpScreen
 from rdrkit.tui.screens.review_changes import ReviewChangesScreen
 from rdrkit.tui.screens.step_in import StepInScreen
 from rdrkit.tui.widgets.stats_panel import StatsPanel
-from textual.widgets import Input, Static
 
-from .helpers import commit_rule, sync, make_app, new_kb_file, step_in, steps, until, write_rule
+from .helpers import commit_rule, make_app, new_kb_file, step_in, steps, sync, until, write_rule
 
 SIZE = (100, 32)
 
@@ -33,7 +34,10 @@ async def test_add_a_rule_through_the_ui_and_find_it_in_the_file(tmp_path):
         await steps(app, pilot, 1)  # the agent goes on, with the rule in its model
         assert app.loop.trainer.kb == app.session.kb
     rules = _rules(path)
-    assert [(p, c, k) for p, c, k, _ in rules] == [("", "TRUE", "EXPLORE"), ("T", "velocity > -1", "GO RIGHT")]
+    assert [(p, c, k) for p, c, k, _ in rules] == [
+        ("", "TRUE", "EXPLORE"),
+        ("T", "velocity > -1", "GO RIGHT"),
+    ]
     node = rules[1][3]
     assert dict(node.cornerstone) == dict(case)
     assert node.provenance.by == "user:tester"

@@ -6,12 +6,14 @@ from rdrkit.agents.users import RuleUser
 from rdrkit.syntax import bundled_kb, format_condition, parse_file
 from rdrkit.tui.recording import Recorder, read_recording
 
-from .helpers import commit_rule, MC, make_app, new_kb_file, steps, sync
+from .helpers import MC, commit_rule, make_app, new_kb_file, steps, sync
 
 
 def _rules(path):
-    return [(p, format_condition(n.condition), n.conclusion, dict(n.cornerstone or {}))
-            for p, n in parse_file(path).nodes()]
+    return [
+        (p, format_condition(n.condition), n.conclusion, dict(n.cornerstone or {}))
+        for p, n in parse_file(path).nodes()
+    ]
 
 
 @sync

@@ -47,12 +47,17 @@ def test_empty_text_asks_for_a_condition():
 
 def test_suggestions_without_cornerstone_cut_at_round_numbers_in_the_range():
     kb = KnowledgeBase(root=Node(Truth(True), "EXPLORE"), header=MC.header())
-    texts = [s.text for s in suggest_conditions(kb, Case.of(position=-0.47, velocity=-0.0123), None, FEATURES)]
+    texts = [
+        s.text for s in suggest_conditions(kb, Case.of(position=-0.47, velocity=-0.0123), None, FEATURES)
+    ]
     assert "velocity < 0" in texts and "position < 0" in texts
 
 
-cases = st.builds(lambda p, v: Case.of(position=p, velocity=v),
-                  st.floats(-1.2, 0.6, allow_nan=False), st.floats(-0.07, 0.07, allow_nan=False))
+cases = st.builds(
+    lambda p, v: Case.of(position=p, velocity=v),
+    st.floats(-1.2, 0.6, allow_nan=False),
+    st.floats(-0.07, 0.07, allow_nan=False),
+)
 
 
 @settings(max_examples=60, deadline=None)

@@ -24,7 +24,9 @@ def _kb() -> KnowledgeBase:
 def _loop(advisor=None, **kw):
     posts = []
     trainer = FakeTrainer(MC, advisor=advisor, seed=1, kb=_kb(), max_steps=50)
-    loop = TrainingLoop(trainer, posts.append, describe=(lambda: describe(advisor)) if advisor else None, **kw)
+    loop = TrainingLoop(
+        trainer, posts.append, describe=(lambda: describe(advisor)) if advisor else None, **kw
+    )
     return loop, trainer, posts
 
 

@@ -46,11 +46,13 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             region = ctx.domain.region(name)
             kind = "values" if all(lo == hi for lo, _, hi, _ in region) else "range"
             yield Finding.at(
-                RULE, ctx.file, c.span or node.span,
+                RULE,
+                ctx.file,
+                c.span or node.span,
                 f"`{ctx.source_of(c)}` is always {'true' if truth else 'false'}: "
                 f"{name} lies in {rg.describe(region)}, the {kind} of {ctx.schema.origin}",
-                help="check the bound's sign, decimal point and unit" + (
-                    "; the comparison can be dropped" if truth else "; as written the rule can never fire"),
+                help="check the bound's sign, decimal point and unit"
+                + ("; the comparison can be dropped" if truth else "; as written the rule can never fire"),
             )
 
 
@@ -64,9 +66,15 @@ RULE = Rule(
     samples=(
         Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0.7 : GO RIGHT\n", (3,)),
         Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0.007 : GO RIGHT\n"),
-        Sample("IF 1==1 : EXPLORE\n  IF position > -2 AND velocity > 0 : GO RIGHT\n", (2,), env="rdrkit/MountainCar-v0"),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF position > -2 AND velocity > 0 : GO RIGHT\n",
+            (2,),
+            env="rdrkit/MountainCar-v0",
+        ),
         Sample("@feature speed number [0, 10]\nIF 1==1 : EXPLORE\n  IF 11 <= speed : GO RIGHT\n", (3,)),
-        Sample("IF 1==1 : EXPLORE\n  IF velocity == 1.2 : ACCELERATE\n", (2,), env="rdrkit/SelfDrivingCar-v0"),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF velocity == 1.2 : ACCELERATE\n", (2,), env="rdrkit/SelfDrivingCar-v0"
+        ),
         Sample("IF 1==1 : EXPLORE\n  IF velocity == 1.5 : ACCELERATE\n", (), env="rdrkit/SelfDrivingCar-v0"),
         Sample("IF 1==1 : EXPLORE\n  IF speed > 1000 : GO RIGHT\n", note="no declared range"),
     ),

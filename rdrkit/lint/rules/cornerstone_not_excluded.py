@@ -49,7 +49,9 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         owner = ctx.analysis.by_path[path].node
         # Not a full classify per finding: a chain of such rules would make that quadratic.
         yield Finding.at(
-            RULE, ctx.file, r.by.condition.span or r.by.span,
+            RULE,
+            ctx.file,
+            r.by.condition.span or r.by.span,
             f"this rule also holds on the cornerstone of the rule at line {owner.line} "
             f"({show_case(owner.cornerstone)}), so that case no longer gets '{owner.conclusion}' from it "
             f"(this rule concludes '{r.by.conclusion}')",
@@ -79,7 +81,8 @@ RULE = Rule(
         Sample(
             "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    @cornerstone position=-0.5, velocity=0.01\n"
             "    IF position > 0 : GO LEFT\n      NO TRUE NODE\n      IF position < 0 : DO NOTHING\n",
-            (6,), note="the second exception in the chain takes it",
+            (6,),
+            note="the second exception in the chain takes it",
         ),
     ),
 )

@@ -45,12 +45,17 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             message = "this rule does not hold on its own cornerstone"
         elif r.status == "diverges":
             did = "holds" if r.held else "fails"
-            message = (f"the cornerstone does not reach this rule: the rule at line {r.at.line} {did} on it, "
-                       f"so it goes to that rule's {'TRUE' if r.held else 'FALSE'} slot instead")
+            message = (
+                f"the cornerstone does not reach this rule: the rule at line {r.at.line} {did} on it, "
+                f"so it goes to that rule's {'TRUE' if r.held else 'FALSE'} slot instead"
+            )
         else:
             continue
         yield Finding.at(
-            RULE, ctx.file, ctx.cornerstone_span(node), message,
+            RULE,
+            ctx.file,
+            ctx.cornerstone_span(node),
+            message,
             witness=node.cornerstone,
             help="restore the rule the cornerstone was added for, or record the case the rule now stands for",
         )
@@ -64,12 +69,18 @@ RULE = Rule(
     doc=__doc__,
     check=check,
     samples=(
-        Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    @cornerstone position=-0.5, velocity=-0.01\n", (3,)),
-        Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    @cornerstone position=-0.5, velocity=0.01\n"),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    @cornerstone position=-0.5, velocity=-0.01\n",
+            (3,),
+        ),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    @cornerstone position=-0.5, velocity=0.01\n"
+        ),
         Sample(
             "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    IF position > 0 : GO LEFT\n"
             "      @cornerstone position=0.1, velocity=-0.01\n",
-            (4,), note="the parent's rule fails on it",
+            (4,),
+            note="the parent's rule fails on it",
         ),
     ),
 )

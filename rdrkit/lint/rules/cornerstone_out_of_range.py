@@ -72,7 +72,9 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         problems = list(_problems(ctx, path, node.cornerstone))
         if problems:
             yield Finding.at(
-                RULE, ctx.file, ctx.cornerstone_span(node),
+                RULE,
+                ctx.file,
+                ctx.cornerstone_span(node),
                 "cornerstone the environment cannot produce: " + "; ".join(problems),
                 help="record the case exactly as the environment gave it",
             )
@@ -86,12 +88,20 @@ RULE = Rule(
     doc=__doc__,
     check=check,
     samples=(
-        Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"
-               "    @cornerstone position=-0.5, velocity=0.5\n", (4,)),
-        Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"
-               "    @cornerstone position=-0.5, velocity=0.05\n"),
+        Sample(
+            "@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"
+            "    @cornerstone position=-0.5, velocity=0.5\n",
+            (4,),
+        ),
+        Sample(
+            "@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"
+            "    @cornerstone position=-0.5, velocity=0.05\n"
+        ),
         Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    @cornerstone position=-0.5\n", (3,)),
-        Sample("IF 1==1 : EXPLORE\n  IF front : DECELERATE\n    @cornerstone front=true, velocity=2, fron=true\n",
-               (3,), env="rdrkit/SelfDrivingCar-v0"),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF front : DECELERATE\n    @cornerstone front=true, velocity=2, fron=true\n",
+            (3,),
+            env="rdrkit/SelfDrivingCar-v0",
+        ),
     ),
 )

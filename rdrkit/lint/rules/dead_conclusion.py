@@ -55,9 +55,13 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         if last.falls.satisfiable:
             continue
         lines = ", ".join(str(n.line) for n in chain if n.line)
-        which = f"its exception at line {lines}" if len(chain) == 1 else f"one of its exceptions (lines {lines})"
+        which = (
+            f"its exception at line {lines}" if len(chain) == 1 else f"one of its exceptions (lines {lines})"
+        )
         yield Finding.at(
-            RULE, ctx.file, node.conclusion_span or node.span,
+            RULE,
+            ctx.file,
+            node.conclusion_span or node.span,
             f"'{node.conclusion}' is never the answer: whenever this rule holds, {which} holds too",
             witness=f.fires.witness(ctx.usage),
             help="narrow the exceptions so that some case keeps this conclusion, or give the rule "
@@ -78,14 +82,18 @@ RULE = Rule(
         Sample(
             "IF 1==1 : EXPLORE\n  IF position < -0.5 : GO RIGHT\n    IF velocity > 0 : GO LEFT\n"
             "      NO TRUE NODE\n      IF velocity <= 0 : DO NOTHING\n",
-            (2,), note="two exceptions that together cover the rule",
+            (2,),
+            note="two exceptions that together cover the rule",
         ),
         Sample(
             "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    NO TRUE NODE\n    IF velocity <= 0 : GO LEFT\n",
             note="MC-FULL: the no-advice root is always refined, which is the point",
         ),
         Sample("IF 1==1 : EXPLORE\n  IF position < -0.5 : GO RIGHT\n    IF 1==1 : GO LEFT\n", (2,)),
-        Sample("IF 1==1 : EXPLORE\n  IF velocity > -1 OR velocity <= -1 : GO LEFT\n", (1,),
-               note="a no-advice rule whose first exception always fires"),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF velocity > -1 OR velocity <= -1 : GO LEFT\n",
+            (1,),
+            note="a no-advice rule whose first exception always fires",
+        ),
     ),
 )

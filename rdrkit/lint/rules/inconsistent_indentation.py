@@ -62,13 +62,17 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         if m is None:
             continue
         w = len(m.group(1))
-        owner = next((node_lines[k] for k in range(n - 1, 0, -1) if k in node_lines and node_lines[k][0] < w), None)
+        owner = next(
+            (node_lines[k] for k in range(n - 1, 0, -1) if k in node_lines and node_lines[k][0] < w), None
+        )
         if owner is not None:
             rows.append((n, w, owner[1] + 1))
     for line, width, depth in sorted(rows):
         if width != depth * step:
             yield Finding.at(
-                RULE, ctx.file, Span(line, 1, line, width + 1),
+                RULE,
+                ctx.file,
+                Span(line, 1, line, width + 1),
                 f"indented {width} spaces; at depth {depth} with this file's step of {step} "
                 f"it should be {depth * step}",
                 help="indent every level by the same step (`rdrkit fmt` uses two spaces)",
@@ -85,11 +89,17 @@ RULE = Rule(
     samples=(
         Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n     IF position > 0 : GO LEFT\n", (3,)),
         Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    IF position > 0 : GO LEFT\n"),
-        Sample("IF 1==1 : EXPLORE\n    IF velocity > 0 : GO RIGHT\n        IF position > 0 : GO LEFT\n",
-               note="consistent four-space steps: non-canonical-format's business"),
-        Sample("IF 1==1 : EXPLORE\n  IF position < -0.53 AND\n        position > -0.86 : GO RIGHT\n",
-               note="a wrapped line may be indented freely"),
-        Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n     NO TRUE NODE\n     IF position > 0 : GO LEFT\n",
-               (3, 4)),
+        Sample(
+            "IF 1==1 : EXPLORE\n    IF velocity > 0 : GO RIGHT\n        IF position > 0 : GO LEFT\n",
+            note="consistent four-space steps: non-canonical-format's business",
+        ),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF position < -0.53 AND\n        position > -0.86 : GO RIGHT\n",
+            note="a wrapped line may be indented freely",
+        ),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n     NO TRUE NODE\n     IF position > 0 : GO LEFT\n",
+            (3, 4),
+        ),
     ),
 )

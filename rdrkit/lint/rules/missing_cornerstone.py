@@ -46,7 +46,9 @@ def check(ctx: LintContext) -> Iterator[Finding]:
     for path, node in ctx.nodes:
         if path and node.cornerstone is None:
             yield Finding.at(
-                RULE, ctx.file, node.span,
+                RULE,
+                ctx.file,
+                node.span,
                 "this rule records no cornerstone, unlike the other rules of this file",
                 help="add the case it was written for: `@cornerstone feature=value, ...` on the line after it",
             )
@@ -69,6 +71,8 @@ RULE = Rule(
             "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    @cornerstone position=-0.5, velocity=0.01\n"
             "    NO TRUE NODE\n    IF velocity <= 0 : GO LEFT\n      @cornerstone position=-0.5, velocity=-0.01\n",
         ),
-        Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n", note="a file that records no cornerstones"),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n", note="a file that records no cornerstones"
+        ),
     ),
 )

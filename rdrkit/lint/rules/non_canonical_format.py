@@ -49,11 +49,13 @@ def check(ctx: LintContext) -> Iterator[Finding]:
     if canonical == text:
         return
     got, want = text.splitlines(), canonical.splitlines()
-    n = next((i for i, (a, b) in enumerate(zip(got, want)) if a != b), min(len(got), len(want)))
+    n = next((i for i, (a, b) in enumerate(zip(got, want, strict=False)) if a != b), min(len(got), len(want)))
     line = n + 1
     expected = want[n] if n < len(want) else "(end of file)"
     yield Finding.at(
-        RULE, ctx.file, Span(line, 1, line, len(ctx.line(line)) + 1),
+        RULE,
+        ctx.file,
+        Span(line, 1, line, len(ctx.line(line)) + 1),
         f"not in canonical format from here on; `rdrkit fmt` writes this line as: {expected.strip()}",
         fix=Fix("reformat the file (rdrkit fmt)", (Edit(1, 1, len(got) + 1, 1, canonical),)),
         help=f"run `rdrkit fmt {ctx.file}`",

@@ -44,7 +44,9 @@ def _shields(f: NodeFacts) -> bool:
     alternatives = [f.node.false] + _false_chain(f.node.false) if f.node.false else []
     if not alternatives:
         return False
-    cond = alternatives[0].condition if len(alternatives) == 1 else Or(tuple(n.condition for n in alternatives))
+    cond = (
+        alternatives[0].condition if len(alternatives) == 1 else Or(tuple(n.condition for n in alternatives))
+    )
     return f.fires.assume(cond).satisfiable
 
 
@@ -78,15 +80,25 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             continue
         notes = ()
         sibling = f.parent.node.false if f.parent is not None and f.path.endswith("T") else None
-        if sibling is not None and sibling.conclusion != node.conclusion and not (
-            ctx.domain.top().assume(node.condition).assume(sibling.condition).satisfiable
+        if (
+            sibling is not None
+            and sibling.conclusion != node.conclusion
+            and not (ctx.domain.top().assume(node.condition).assume(sibling.condition).satisfiable)
         ):
             # The paper's multi-exception layout: the second "exception" is really the FALSE child.
-            notes = (f"line {sibling.line} is the FALSE alternative of line {f.parent.line} (tried where that rule "
-                     "fails), not a second exception of it, although it is written like one",)
-        how = "the rule it refines" if f.parent is refined else "the rule whose conclusion stands when it is tried"
+            notes = (
+                f"line {sibling.line} is the FALSE alternative of line {f.parent.line} (tried where that rule "
+                "fails), not a second exception of it, although it is written like one",
+            )
+        how = (
+            "the rule it refines"
+            if f.parent is refined
+            else "the rule whose conclusion stands when it is tried"
+        )
         yield Finding.at(
-            RULE, ctx.file, node.span,
+            RULE,
+            ctx.file,
+            node.span,
             f"this exception concludes '{node.conclusion}', the same as {how} (line {refined.line}), "
             "so it changes no answer",
             witness=f.fires.witness(ctx.usage),
@@ -104,12 +116,15 @@ RULE = Rule(
     doc=__doc__,
     check=check,
     samples=(
-        Sample("IF 1==1 : EXPLORE\n  IF position < -0.53 : GO RIGHT\n    IF velocity >= 0 : GO RIGHT\n", (3,)),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF position < -0.53 : GO RIGHT\n    IF velocity >= 0 : GO RIGHT\n", (3,)
+        ),
         Sample("IF 1==1 : EXPLORE\n  IF position < -0.53 : GO RIGHT\n"),
         Sample(
             "IF 1==1 : EXPLORE\n  IF position < -0.53 : GO RIGHT\n    IF velocity >= 0 : GO RIGHT\n"
             "    IF velocity < 0 : GO LEFT\n  NO FALSE NODE\n",
-            (3,), note="the paper's MC-HALF, read literally",
+            (3,),
+            note="the paper's MC-HALF, read literally",
         ),
         Sample(
             "IF 1==1 : EXPLORE\n  IF position < -0.53 : GO RIGHT\n    IF velocity >= 0 : GO RIGHT\n"

@@ -58,8 +58,13 @@ def check(ctx: LintContext) -> Iterator[Finding]:
     env_line = _header_line(ctx, "@env")
     if header.env and header.env not in ENV_IDS:
         hint = did_you_mean(header.env, ENV_IDS)
-        yield Finding.at(RULE, ctx.file, env_line, f"unknown environment '{header.env}'"
-                         + (f"; did you mean '{hint}'?" if hint else ""), help=f"known: {', '.join(ENV_IDS)}")
+        yield Finding.at(
+            RULE,
+            ctx.file,
+            env_line,
+            f"unknown environment '{header.env}'" + (f"; did you mean '{hint}'?" if hint else ""),
+            help=f"known: {', '.join(ENV_IDS)}",
+        )
     env_id = ctx.env_id or (header.env if header.env in ENV_IDS else None)
     if env_id is None:
         return
@@ -68,8 +73,12 @@ def check(ctx: LintContext) -> Iterator[Finding]:
     except RdrValueError:
         return
     if ctx.env_id and header.env and header.env != ctx.env_id:
-        yield Finding.at(RULE, ctx.file, env_line,
-                         f"the header says this file is for '{header.env}', but it is validated against '{env_id}'")
+        yield Finding.at(
+            RULE,
+            ctx.file,
+            env_line,
+            f"the header says this file is for '{header.env}', but it is validated against '{env_id}'",
+        )
     features = {f.name: f for f in env.features}
     for spec in header.features:
         live = features.get(spec.name)
@@ -80,8 +89,10 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         elif live.type != spec.type:
             problem = f"'{spec.name}' is a {live.type} in {env_id}, not a {spec.type}"
         elif region_of_spec(live) != region_of_spec(spec):
-            problem = (f"'{spec.name}' ranges over {rg.describe(region_of_spec(live))} in {env_id}, "
-                       f"but the header declares {rg.describe(region_of_spec(spec))}")
+            problem = (
+                f"'{spec.name}' ranges over {rg.describe(region_of_spec(live))} in {env_id}, "
+                f"but the header declares {rg.describe(region_of_spec(spec))}"
+            )
         if problem:
             yield Finding.at(RULE, ctx.file, spec.span, problem)
     actions = {c.name: c.action for c in env.conclusions}
@@ -90,14 +101,27 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             continue
         if spec.name not in actions:
             hint = did_you_mean(spec.name, tuple(actions))
-            yield Finding.at(RULE, ctx.file, spec.span, f"{env_id} has no conclusion '{spec.name}'"
-                             + (f"; did you mean '{hint}'?" if hint else ""))
+            yield Finding.at(
+                RULE,
+                ctx.file,
+                spec.span,
+                f"{env_id} has no conclusion '{spec.name}'" + (f"; did you mean '{hint}'?" if hint else ""),
+            )
         elif spec.action is not None and spec.action != actions[spec.name]:
-            yield Finding.at(RULE, ctx.file, spec.span, f"'{spec.name}' is action {actions[spec.name]} in "
-                             f"{env_id}, but the header maps it to {spec.action}")
+            yield Finding.at(
+                RULE,
+                ctx.file,
+                spec.span,
+                f"'{spec.name}' is action {actions[spec.name]} in "
+                f"{env_id}, but the header maps it to {spec.action}",
+            )
     if header.no_advice and header.no_advice != env.no_advice:
-        yield Finding.at(RULE, ctx.file, _header_line(ctx, "@no-advice"),
-                         f"the no-advice conclusion of {env_id} is '{env.no_advice}', not '{header.no_advice}'")
+        yield Finding.at(
+            RULE,
+            ctx.file,
+            _header_line(ctx, "@no-advice"),
+            f"the no-advice conclusion of {env_id} is '{env.no_advice}', not '{header.no_advice}'",
+        )
 
 
 RULE = Rule(

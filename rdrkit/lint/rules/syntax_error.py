@@ -38,8 +38,15 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         return
     loc = error.location
     yield Finding(
-        RULE.code, RULE.name, RULE.severity, ctx.file, loc.line, loc.column,
-        loc.end_line or loc.line, loc.end_column or loc.column + 1, error.message,
+        RULE.code,
+        RULE.name,
+        RULE.severity,
+        ctx.file,
+        loc.line,
+        loc.column,
+        loc.end_line or loc.line,
+        loc.end_column or loc.column + 1,
+        error.message,
         help=error.hint or "see `rdrkit check` for the full error",
     )
 

@@ -12,7 +12,7 @@ builds; and diffs mix the two.
 ## Example
 ```rdr
 IF 1==1 : EXPLORE
-	IF velocity > 0 : GO RIGHT
+        IF velocity > 0 : GO RIGHT
 ```
 
 Use instead:
@@ -41,7 +41,9 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             continue
         spaces = indent.replace("\t", "  ")
         yield Finding.at(
-            RULE, ctx.file, Span(n, 1, n, len(indent) + 1),
+            RULE,
+            ctx.file,
+            Span(n, 1, n, len(indent) + 1),
             "indentation contains a tab",
             fix=Fix("indent with spaces", (Edit(n, 1, n, len(indent) + 1, spaces),)),
             help="indent with two spaces per level (`rdrkit fmt` does it for the whole file)",

@@ -62,13 +62,18 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             better = _boolean_form(syntax, name)
             fix = Fix.replacing(syntax.span, better, f"write it as `{better}`")
             yield Finding.at(
-                RULE, ctx.file, syntax.span,
+                RULE,
+                ctx.file,
+                syntax.span,
                 f"'{name}' is compared with a number, but it is Boolean {where}",
-                fix=fix, help=f"test a Boolean bare or negated: `{better}`",
+                fix=fix,
+                help=f"test a Boolean bare or negated: `{better}`",
             )
         else:
             yield Finding.at(
-                RULE, ctx.file, syntax.span,
+                RULE,
+                ctx.file,
+                syntax.span,
                 f"'{name}' is tested as a Boolean, but it is a number {where}",
                 help=f"a bare name tests a Boolean; compare the number instead, e.g. `{name} > 0`",
             )

@@ -48,7 +48,9 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         span = node.conclusion_span or node.span
         fix = Fix.replacing(node.conclusion_span, hint, safe=False) if hint else None
         yield Finding.at(
-            RULE, ctx.file, span,
+            RULE,
+            ctx.file,
+            span,
             f"unknown conclusion '{node.conclusion}'" + (f"; did you mean '{hint}'?" if hint else ""),
             fix=fix,
             help=f"{ctx.schema.origin} declares: {', '.join(names)}",
@@ -68,7 +70,8 @@ RULE = Rule(
         Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : TURN LEFT\n", (2,), env="rdrkit/MountainCar-v0"),
         Sample(
             "@conclusion JUMP -> 0\n@no-advice WAIT\nIF 1==1 : WAIT\n  IF x > 0 : JUMP\n    IF x > 1 : EXPLORE\n",
-            (5,), note="the header renamed the no-advice conclusion",
+            (5,),
+            note="the header renamed the no-advice conclusion",
         ),
     ),
 )

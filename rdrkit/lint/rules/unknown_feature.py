@@ -48,7 +48,9 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             hint = did_you_mean(use.name, names)
             fix = Fix.replacing(use.span, hint, safe=False) if hint else None
             yield Finding.at(
-                RULE, ctx.file, use.span or node.span,
+                RULE,
+                ctx.file,
+                use.span or node.span,
                 f"unknown feature '{use.name}'" + (f"; did you mean '{hint}'?" if hint else ""),
                 fix=fix,
                 help=f"{ctx.schema.origin} declares: {', '.join(names)}",
@@ -66,9 +68,12 @@ RULE = Rule(
         Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocty > 0 : GO RIGHT\n", (3,)),
         Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"),
         Sample(
-            '@feature speed number [0, 1]\nIF 1==1 : EXPLORE\n  IF speed > 0 AND 0 < sped : GO RIGHT\n', (3,),
+            "@feature speed number [0, 1]\nIF 1==1 : EXPLORE\n  IF speed > 0 AND 0 < sped : GO RIGHT\n",
+            (3,),
         ),
-        Sample("IF 1==1 : EXPLORE\n  IF anything > 0 : GO RIGHT\n", note="no schema: nothing to check against"),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF anything > 0 : GO RIGHT\n", note="no schema: nothing to check against"
+        ),
         Sample("IF 1==1 : EXPLORE\n  IF rigth : TURN LEFT\n", (2,), env="rdrkit/SelfDrivingCar-v0"),
     ),
 )

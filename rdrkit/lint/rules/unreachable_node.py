@@ -52,7 +52,9 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             # Report only where reachability is lost: a FALSE child of a rule that always holds.
             if parent is not None and parent.entry.satisfiable and f.path[-1] == "F":
                 yield Finding.at(
-                    RULE, ctx.file, f.node.span,
+                    RULE,
+                    ctx.file,
+                    f.node.span,
                     "this rule is never evaluated: the rule it is the alternative to "
                     f"(line {parent.line}) holds on every case that reaches it",
                     help="a FALSE child is tried only when its parent's rule fails; move this rule "
@@ -70,15 +72,19 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             if anc is parent and held:
                 why = f": it contradicts the rule it is an exception to (line {anc.line})"
             elif anc is parent:
-                why = (f": it implies the rule it is the alternative to (line {anc.line}), "
-                       "which has failed whenever this one is tried")
+                why = (
+                    f": it implies the rule it is the alternative to (line {anc.line}), "
+                    "which has failed whenever this one is tried"
+                )
             elif held:
                 why = f": it contradicts the rule at line {anc.line}, which holds on the way here"
             else:
                 why = f": it implies the rule at line {anc.line}, which has failed on the way here"
         w = ctx.domain.top().assume(f.node.condition).witness(ctx.usage)
         yield Finding.at(
-            RULE, ctx.file, f.node.condition.span or f.node.span,
+            RULE,
+            ctx.file,
+            f.node.condition.span or f.node.span,
             f"no case that reaches this rule satisfies it{why}",
             witness=w,
             help="the witness satisfies the rule but takes another path through the tree; "
@@ -95,30 +101,37 @@ RULE = Rule(
     check=check,
     samples=(
         Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    IF velocity < 0 : GO LEFT\n", (3,)),
-        Sample("IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    NO TRUE NODE\n    IF velocity < 0 : GO LEFT\n"),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    NO TRUE NODE\n    IF velocity < 0 : GO LEFT\n"
+        ),
         Sample(
             "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    NO TRUE NODE\n    IF velocity <= 0 : GO LEFT\n",
             note="the idiomatic else: an always-true FALSE child",
         ),
         Sample(
             "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    NO TRUE NODE\n    IF velocity > 0.01 : GO LEFT\n",
-            (4,), note="a FALSE child whose rule implies its parent's",
+            (4,),
+            note="a FALSE child whose rule implies its parent's",
         ),
         Sample("IF 1==1 : EXPLORE\n  NO TRUE NODE\n  IF velocity > 0 : GO RIGHT\n", (3,)),
         Sample(
             "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    IF velocity < 0 : GO LEFT\n"
             "      IF position < 0 : DO NOTHING\n",
-            (3,), note="only the topmost unreachable rule is reported",
+            (3,),
+            note="only the topmost unreachable rule is reported",
         ),
         Sample(
             "IF 1==1 : EXPLORE\n  IF position < -0.5 : GO RIGHT\n    IF velocity > 0 : GO RIGHT\n"
             "      IF position > 0 : GO LEFT\n",
-            (4,), note="contradicts a grandparent",
+            (4,),
+            note="contradicts a grandparent",
         ),
         Sample(
             "IF 1==1 : EXPLORE\n  IF right OR left : TURN LEFT\n    NO TRUE NODE\n    IF right : TURN RIGHT\n",
             (4,),
         ),
-        Sample("IF 1==1 : EXPLORE\n  IF right OR left : TURN LEFT\n    NO TRUE NODE\n    IF front : TURN RIGHT\n"),
+        Sample(
+            "IF 1==1 : EXPLORE\n  IF right OR left : TURN LEFT\n    NO TRUE NODE\n    IF front : TURN RIGHT\n"
+        ),
     ),
 )

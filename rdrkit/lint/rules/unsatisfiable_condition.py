@@ -46,7 +46,9 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         if len(core) > 1:
             help_ = "these parts cannot hold together: " + ", ".join(f"`{ctx.source_of(c)}`" for c in core)
         yield Finding.at(
-            RULE, ctx.file, cond.span or node.span,
+            RULE,
+            ctx.file,
+            cond.span or node.span,
             f"no case satisfies `{ctx.source_of(cond)}`, so this rule never fires",
             help=help_ or "the rule can never fire; correct the comparison or delete the rule",
         )
@@ -69,12 +71,15 @@ RULE = Rule(
         Sample("IF 1==1 : EXPLORE\n  IF (x > 1 OR y > 1) AND x < 0 : GO LEFT\n"),
         Sample(
             "IF 1==1 : EXPLORE\n  IF velocity > 1.1 AND velocity < 1.4 : ACCELERATE\n",
-            (2,), env="rdrkit/SelfDrivingCar-v0",
+            (2,),
+            env="rdrkit/SelfDrivingCar-v0",
             note="no car velocity lies strictly between 1 and 1.5",
         ),
         Sample(
             "IF 1==1 : EXPLORE\n  IF velocity > 0.1 : GO RIGHT\n",
-            (), env="rdrkit/MountainCar-v0", note="constant-out-of-range reports this one",
+            (),
+            env="rdrkit/MountainCar-v0",
+            note="constant-out-of-range reports this one",
         ),
     ),
 )

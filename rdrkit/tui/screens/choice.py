@@ -29,7 +29,9 @@ class ChoiceScreen(ModalScreen[str]):
             yield Static(self.question, id="choice-question")
             with Horizontal(id="choice-buttons"):
                 for i, (key, label) in enumerate(self.answers):
-                    yield Button(f"{label} [{key}]", id=f"answer-{key}", variant="primary" if i == 0 else "default")
+                    yield Button(
+                        f"{label} [{key}]", id=f"answer-{key}", variant="primary" if i == 0 else "default"
+                    )
 
     def action_answer(self, key: str) -> None:
         self.dismiss(key)
@@ -37,5 +39,3 @@ class ChoiceScreen(ModalScreen[str]):
     @on(Button.Pressed)
     def _pressed(self, event: Button.Pressed) -> None:
         self.dismiss((event.button.id or "").removeprefix("answer-"))
-
-

@@ -22,7 +22,9 @@ class ReviewChangesScreen(ModalScreen[bool]):
 
     BINDINGS = [("escape", "refine", "Refine"), ("ctrl+s", "accept", "Accept all")]
 
-    def __init__(self, changed: tuple[tuple[str, Case, str | None], ...], kb: KnowledgeBase, conclusion: str) -> None:
+    def __init__(
+        self, changed: tuple[tuple[str, Case, str | None], ...], kb: KnowledgeBase, conclusion: str
+    ) -> None:
         super().__init__()
         self.changed = changed
         self.kb = kb
@@ -30,11 +32,15 @@ class ReviewChangesScreen(ModalScreen[bool]):
 
     def compose(self) -> ComposeResult:
         with Vertical(id="review-box"):
-            yield Label(f"This rule would change the conclusion of {len(self.changed)} stored cornerstone(s).",
-                        classes="title")
+            yield Label(
+                f"This rule would change the conclusion of {len(self.changed)} stored cornerstone(s).",
+                classes="title",
+            )
             yield Label("Tick (space) each change you accept; refine the rule for any you do not.")
-            yield SelectionList[int](*(Selection(self._label(p, c, after), i) for i, (p, c, after) in
-                                       enumerate(self.changed)), id="changes")
+            yield SelectionList[int](
+                *(Selection(self._label(p, c, after), i) for i, (p, c, after) in enumerate(self.changed)),
+                id="changes",
+            )
             yield Label("", id="review-note")
             with Horizontal(id="review-buttons"):
                 yield Button("Commit", variant="primary", id="commit")
@@ -64,8 +70,11 @@ class ReviewChangesScreen(ModalScreen[bool]):
         picked = self.query_one(SelectionList).selected
         if len(picked) < len(self.changed):
             self.query_one("#review-note", Label).update(
-                Text(f"{len(self.changed) - len(picked)} change(s) not accepted: tick them, or refine the rule",
-                     "bold red"))
+                Text(
+                    f"{len(self.changed) - len(picked)} change(s) not accepted: tick them, or refine the rule",
+                    "bold red",
+                )
+            )
             return
         self.dismiss(True)
 

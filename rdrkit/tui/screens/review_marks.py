@@ -24,7 +24,9 @@ class ReviewMarksScreen(ModalScreen[frozenset[str]]):
     def compose(self) -> ComposeResult:
         with Vertical(id="marks-box"):
             yield Label("Step in automatically when the advice model concludes:", classes="title")
-            yield SelectionList[str](*(Selection(c, c, c in self.marked) for c in self.conclusions), id="marks")
+            yield SelectionList[str](
+                *(Selection(c, c, c in self.marked) for c in self.conclusions), id="marks"
+            )
             yield Label("space ticks, enter or escape closes", classes="dim")
 
     def on_mount(self) -> None:

@@ -28,7 +28,11 @@ from rdrkit.tui.widgets.rule_tree import RuleTree
 
 __all__ = ["Decision", "StepInScreen"]
 
-_HOW = {"advice": "following its advice model", "greedy": "greedy on its Q-values", "explore": "exploring at random"}
+_HOW = {
+    "advice": "following its advice model",
+    "greedy": "greedy on its Q-values",
+    "explore": "exploring at random",
+}
 
 
 @dataclass(frozen=True)
@@ -49,8 +53,13 @@ class StepInScreen(Screen[Decision]):
         Binding("ctrl+g", "suggest", "Use suggestion", priority=True),
     ]
 
-    def __init__(self, opportunity: Any, kb: KnowledgeBase, conclusions: tuple[str, ...],
-                 feature_names: tuple[str, ...] = ()) -> None:
+    def __init__(
+        self,
+        opportunity: Any,
+        kb: KnowledgeBase,
+        conclusions: tuple[str, ...],
+        feature_names: tuple[str, ...] = (),
+    ) -> None:
         super().__init__()
         self.opportunity = opportunity
         self.kb = kb
@@ -78,7 +87,9 @@ class StepInScreen(Screen[Decision]):
                 yield Label("2. when (IF):  enter commits the rule", classes="title")
                 yield ConditionEditor(id="editor")
                 yield Label(self._suggestion_title(), classes="title")
-                options = [Option(self._suggestion_label(s), id=str(i)) for i, s in enumerate(self.suggestions)]
+                options = [
+                    Option(self._suggestion_label(s), id=str(i)) for i, s in enumerate(self.suggestions)
+                ]
                 yield OptionList(*options, id="suggestions")
         yield Footer()
 

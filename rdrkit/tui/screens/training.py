@@ -39,7 +39,9 @@ class TrainingScreen(Screen[None]):
         yield Footer()
 
     def on_mount(self) -> None:
-        self.query_one("#env").border_title = "Mountain Car" if self.env_id == MOUNTAIN_CAR else "Self-driving car"
+        self.query_one("#env").border_title = (
+            "Mountain Car" if self.env_id == MOUNTAIN_CAR else "Self-driving car"
+        )
         self.query_one("#learning").border_title = "learning curve"
         self.post_message(MainScreenReady())
 

@@ -43,8 +43,14 @@ class CaseTable(Widget):
         for name in sorted(names, key=lambda n: n not in differing):  # stable: differences first
             here, there = self.case.get(name), self.cornerstone.get(name)
             if name in differing:
-                table.add_row(Text("≠", "bold red"), Text(name, "bold"), Text(fmt_value(here), "bold"),
-                              Text(fmt_value(there), "bold"))
+                table.add_row(
+                    Text("≠", "bold red"),
+                    Text(name, "bold"),
+                    Text(fmt_value(here), "bold"),
+                    Text(fmt_value(there), "bold"),
+                )
             else:
-                table.add_row("", Text(name, "dim"), Text(fmt_value(here), "dim"), Text(fmt_value(there), "dim"))
+                table.add_row(
+                    "", Text(name, "dim"), Text(fmt_value(here), "dim"), Text(fmt_value(there), "dim")
+                )
         return table

@@ -29,8 +29,11 @@ def check_text(check: Check, has_cornerstone: bool) -> Text:
     if has_cornerstone:
         text.append("  ")
         text.append_text(
-            _flag(not check.holds_on_cornerstone, "excludes the cornerstone",
-                  "also holds on the cornerstone (its conclusion would change)")
+            _flag(
+                not check.holds_on_cornerstone,
+                "excludes the cornerstone",
+                "also holds on the cornerstone (its conclusion would change)",
+            )
         )
     return text
 
@@ -43,8 +46,13 @@ class ConditionEditor(Vertical):
         self._value = value
 
     def compose(self) -> ComposeResult:
-        yield Input(self._value, placeholder="condition, e.g. velocity > 0", highlighter=RdrHighlighter(),
-                    id="condition", select_on_focus=False)
+        yield Input(
+            self._value,
+            placeholder="condition, e.g. velocity > 0",
+            highlighter=RdrHighlighter(),
+            id="condition",
+            select_on_focus=False,
+        )
         yield Static("", id="check")
 
     @property

@@ -16,7 +16,7 @@ def curve_text(values: tuple[float, ...], width: int, rows: int) -> Text:
 
     Scaling from zero (not from the minimum) keeps 156 and 158 steps looking alike.
     """
-    shown = values[-max(width, 1):]
+    shown = values[-max(width, 1) :]
     top = max((abs(v) for v in shown), default=0.0) or 1.0
     levels = [round(abs(v) / top * rows * 8) for v in shown]
     text = Text()
@@ -41,7 +41,8 @@ class LearningCurve(Widget):
         text = Text(
             f"steps/episode  last {steps[-1]}  best {min(steps)}  mean of {len(recent)} "
             f"{sum(recent) / len(recent):.0f}  episodes {len(steps)}\n",
-            no_wrap=True, overflow="ellipsis",
+            no_wrap=True,
+            overflow="ellipsis",
         )
         text.append_text(curve_text(steps, self.size.width, max(self.size.height - 1, 1)))
         return text

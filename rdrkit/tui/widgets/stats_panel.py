@@ -29,7 +29,9 @@ class StatsPanel(Widget):
         table = Table.grid(padding=(0, 1))
         table.add_column(style="bold", no_wrap=True)
         table.add_column(no_wrap=True)
-        state = Text("running", "bold green") if s is not None and s.running else Text("paused", "bold yellow")
+        state = (
+            Text("running", "bold green") if s is not None and s.running else Text("paused", "bold yellow")
+        )
         table.add_row("state", state)
         if s is not None:
             table.add_row("episode", str(s.episode + 1))
