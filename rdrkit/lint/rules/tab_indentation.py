@@ -12,7 +12,7 @@ builds; and diffs mix the two.
 ## Example
 ```rdr
 IF 1==1 : EXPLORE
-        IF velocity > 0 : GO RIGHT
+\tIF velocity > 0 : GO RIGHT
 ```
 
 Use instead:
