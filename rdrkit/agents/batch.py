@@ -19,7 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from rdrkit.agents.batch_env import make_batch_env
-from rdrkit.agents.batch_layout import RANK, Job, StateIndex, check_pairing, kinds_of, per_run
+from rdrkit.agents.batch_layout import Job, StateIndex, kinds_of, per_run, sort_key
 from rdrkit.agents.batch_users import BatchUsers
 from rdrkit.agents.qlearning import epsilon_greedy_batch, q_update_batch
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
@@ -56,8 +56,8 @@ def run_batches(jobs: Sequence[Job]) -> list[RunResults]:
 def _run_env(jobs: Sequence[Job]) -> list[RunResults]:
     """The jobs of one env in one batch; runs sorted by kind so that each kind's rows are contiguous."""
     for spec, _ in jobs:
-        check_pairing(spec)
-    order = sorted(range(len(jobs)), key=lambda i: (RANK[jobs[i][0].agent], jobs[i][0].user or ""))
+        spec.check_pairing()
+    order = sorted(range(len(jobs)), key=lambda i: sort_key(jobs[i][0]))
     results = _run_sorted([jobs[i] for i in order])
     out: list[RunResults] = [results[0]] * len(jobs)
     for position, i in enumerate(order):
@@ -72,7 +72,9 @@ def _run_sorted(jobs: Sequence[Job]) -> list[RunResults]:
         raise RdrValueError("run indices must be distinct within an experiment")
     schema, disc = schema_for(env_id), discretiser(env_id)
     state_index = StateIndex(disc)
-    streams = [run_streams(spec.seed, r) for (spec, _), runs in zip(jobs, job_runs, strict=False) for r in runs]
+    streams = [
+        run_streams(spec.seed, r) for (spec, _), runs in zip(jobs, job_runs, strict=False) for r in runs
+    ]
     n = len(streams)
     par = per_run(jobs)
     par["row"] = np.arange(n)

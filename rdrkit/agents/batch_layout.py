@@ -1,6 +1,6 @@
 """How a batch is laid out: per-run parameter arrays, the order of runs, the state index.
 
-The batch engine keeps its runs sorted by kind of advice (``RANK``) and then by user, so
+The batch engine keeps its runs sorted by kind of advice (``AgentKind.batch_rank``) and then by user, so
 each kind's work, and each knowledge limit, touches contiguous rows only (slices cost
 nothing; masks and fancy indexing cost per row).
 """
@@ -12,18 +12,19 @@ from collections.abc import Sequence
 import numpy as np
 
 from rdrkit.agents.batch_users import Kinds
+from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.ppr import ppr_schedule
 from rdrkit.agents.spec import ExperimentSpec
-from rdrkit.agents.trainer import PERSISTENT
 from rdrkit.envs import Discretiser
-from rdrkit.errors import RdrValueError
 
-__all__ = ["RANK", "Job", "StateIndex", "check_pairing", "kinds_of", "per_run"]
+__all__ = ["Job", "StateIndex", "kinds_of", "per_run", "sort_key"]
 
 Job = tuple[ExperimentSpec, Sequence[int]]
 
-#: Runs are kept in this order, so each kind of advice works on contiguous rows.
-RANK = {"q": 0, "npe": 1, "pe": 2, "npi": 3, "pi": 3, "pi-noppr": 3, "state": 3, "rdr": 4}
+
+def sort_key(spec: ExperimentSpec) -> tuple[int, str]:
+    """Runs are kept in this order, so each kind of advice works on contiguous rows."""
+    return agent_kind(spec.agent).batch_rank, spec.user or ""
 
 
 def per_run(jobs: Sequence[Job]) -> dict[str, np.ndarray]:
@@ -42,16 +43,16 @@ def per_run(jobs: Sequence[Job]) -> dict[str, np.ndarray]:
             ):
                 cols[key].append(value)
     arrays = {k: np.array(v) for k, v in cols.items()}
-    agent = arrays.pop("agent")
-    arrays["retains"] = np.isin(agent, ("pi", "pi-noppr", "state"))
-    arrays["rdr"] = agent == "rdr"
-    arrays["pe"] = agent == "pe"
-    arrays["persistent"] = np.isin(agent, tuple(PERSISTENT))
-    arrays["rank"] = np.array([RANK[a] for a in agent], dtype=np.int64)
+    kinds = [agent_kind(a) for a in arrays.pop("agent")]
+    arrays["retains"] = np.array([k.retains_action for k in kinds], dtype=bool)
+    arrays["rdr"] = np.array([k.rdr_model for k in kinds], dtype=bool)
+    arrays["pe"] = np.array([k.retains_evaluation for k in kinds], dtype=bool)
+    arrays["persistent"] = np.array([k.persistent for k in kinds], dtype=bool)
+    arrays["rank"] = np.array([k.batch_rank for k in kinds], dtype=np.int64)
     longest = int(arrays["episodes"].max())
     table = []
     for spec, runs in jobs:
-        if spec.agent == "pi-noppr":
+        if not agent_kind(spec.agent).uses_ppr:
             row = np.ones(spec.episodes)
         else:
             row = ppr_schedule(spec.episodes, spec.ppr_initial, spec.ppr_decay, spec.ppr_schedule)
@@ -80,23 +81,6 @@ class StateIndex:
 
 
 def kinds_of(rank: np.ndarray) -> Kinds:
-    """Where each kind of run sits in a batch sorted by ``RANK``."""
+    """Where each kind of run sits in a batch sorted by ``AgentKind.batch_rank``."""
     b = np.searchsorted(rank, np.arange(1, 6))
     return Kinds(slice(b[0], b[2]), slice(b[1], b[2]), slice(b[2], b[3]), slice(b[3], b[4]))
-
-
-def check_pairing(spec: ExperimentSpec) -> None:
-    """The batch engine's agent/user pairs (the Trainer also lets a person advise an RDR agent)."""
-    user, agent = spec.user, spec.agent
-    if user is None:
-        return
-    kind = (
-        "rules"
-        if user.startswith("rules:")
-        else "informative"
-        if user.startswith("state:")
-        else user.split("-")[0]
-    )
-    wanted = {"npe": "evaluative", "pe": "evaluative", "rdr": "rules"}.get(agent, "informative")
-    if kind != wanted:
-        raise RdrValueError(f"{spec.name}: agent {agent!r} needs a {wanted} user, not {user!r}")

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.spec import ExperimentSpec, RunResults
 from rdrkit.agents.streams import run_streams
-from rdrkit.agents.trainer import PERSISTENT, Trainer
+from rdrkit.agents.trainer import Trainer
 from rdrkit.agents.users import make_user
 
 __all__ = ["make_trainer", "run_reference"]
@@ -17,7 +18,10 @@ def make_trainer(spec: ExperimentSpec, run: int) -> Trainer:
     advisor = None
     if spec.user is not None:
         advisor = make_user(
-            spec.user, spec.env, persistent=spec.agent in PERSISTENT, rng=run_streams(spec.seed, run).user
+            spec.user,
+            spec.env,
+            persistent=agent_kind(spec.agent).persistent,
+            rng=run_streams(spec.seed, run).user,
         )
     return Trainer(
         spec.env,

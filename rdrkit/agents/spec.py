@@ -7,6 +7,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from rdrkit.agents.kinds import AGENTS, agent_kind, user_kind
 from rdrkit.errors import RdrValueError, did_you_mean
 
 __all__ = [
@@ -22,9 +23,6 @@ __all__ = [
 MOUNTAIN_CAR = "rdrkit/MountainCar-v0"
 SELF_DRIVING_CAR = "rdrkit/SelfDrivingCar-v0"
 
-#: Agent kinds: unassisted, (non-)persistent evaluative/informative, PI without PPR,
-#: the state-based persistent agent of the rule study, and the rule-assisted RDR agent.
-AGENTS: tuple[str, ...] = ("q", "npe", "pe", "npi", "pi", "pi-noppr", "state", "rdr")
 
 PPR_SCHEDULES: tuple[str, ...] = ("multiplicative", "linear")
 
@@ -96,10 +94,11 @@ class ExperimentSpec:
                 f"{self.name}: ppr_schedule must be 'multiplicative' or 'linear', not {self.ppr_schedule!r}"
                 + (f"; did you mean {hint!r}?" if hint else "")
             )
-        if (self.agent == "q") != (self.user is None):
+        kind = agent_kind(self.agent)
+        if (kind.advice is None) != (self.user is None):
             raise RdrValueError(
                 f"{self.name}: agent {self.agent!r} "
-                + ("takes no user" if self.agent == "q" else "needs a user (e.g. 'informative-realistic')")
+                + ("takes no user" if kind.advice is None else "needs a user (e.g. 'informative-realistic')")
             )
         for field_name in ("runs", "episodes"):
             if getattr(self, field_name) < 1:
@@ -108,6 +107,15 @@ class ExperimentSpec:
             raise RdrValueError(f"{self.name}: max_steps must be at least 1")
         if not 0.0 <= self.ppr_initial <= 1.0 or not 0.0 <= self.ppr_decay <= 1.0:
             raise RdrValueError(f"{self.name}: ppr_initial and ppr_decay must lie in [0, 1]")
+
+    def check_pairing(self) -> None:
+        """That the batch engine pairs this agent with this user (the Trainer also lets a
+        person advise an RDR agent with plain actions): the kind's first advisor kind."""
+        if self.user is None:
+            return
+        wanted, got = agent_kind(self.agent).advisor_kinds[0], user_kind(self.user)
+        if got != wanted:
+            raise RdrValueError(f"{self.name}: agent {self.agent!r} needs a {wanted} user, not {self.user!r}")
 
     def resolved(self) -> LearningParams:
         """The learning parameters in force: the spec's, or the paper's where it has None."""

@@ -23,30 +23,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from rdrkit.agents.advice import Advice, Advisor, Opportunity
+from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.ppr import ppr_probability
 from rdrkit.agents.qlearning import epsilon_greedy, q_update
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
-from rdrkit.agents.spec import AGENTS, paper_params
+from rdrkit.agents.spec import paper_params
 from rdrkit.agents.streams import AGENT_DRAWS, run_streams
 from rdrkit.engine import Classification, classify
 from rdrkit.envs import discretiser, register_envs, schema_for
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Case, KnowledgeBase, Provenance
 
-__all__ = ["ADVISOR_KIND_FOR", "PERSISTENT", "StepRecord", "Trainer"]
-
-#: Which advisor kinds each assisted agent can use.
-ADVISOR_KIND_FOR: dict[str, tuple[str, ...]] = {
-    "npe": ("evaluative",),
-    "pe": ("evaluative",),
-    "npi": ("informative",),
-    "pi": ("informative",),
-    "pi-noppr": ("informative",),
-    "state": ("informative",),
-    "rdr": ("rules", "informative"),
-}
-#: Agents that retain advice (and whose users do not repeat themselves).
-PERSISTENT = frozenset({"pe", "pi", "pi-noppr", "state", "rdr"})
+__all__ = ["StepRecord", "Trainer"]
 
 
 @dataclass(frozen=True)
@@ -78,7 +66,7 @@ class StepRecord:
 
 
 class Trainer:
-    """One run of one agent (``AGENTS``) on ``env_id``, advised by ``advisor`` (None: nobody).
+    """One run of one agent (a name in ``rdrkit.agents.kinds.KINDS``) on ``env_id``, advised by ``advisor`` (None: nobody).
 
     ``seed`` and ``run`` pick the run's random streams (``rdrkit.agents.streams``); the
     learning parameters default to the paper's for the environment. ``kb`` is the RDR agent's
@@ -104,16 +92,16 @@ class Trainer:
         on_conflict: str = "accept",
         render_mode: str | None = None,
     ) -> None:
-        if agent not in AGENTS:
-            raise RdrValueError(f"unknown agent {agent!r} (known: {', '.join(AGENTS)})")
-        if agent == "q" and advisor is not None:
-            raise RdrValueError("the unassisted agent 'q' takes no advisor")
-        if advisor is not None and advisor.kind not in ADVISOR_KIND_FOR[agent]:
+        kind = agent_kind(agent)
+        if kind.advice is None and advisor is not None:
+            raise RdrValueError(f"the unassisted agent {agent!r} takes no advisor")
+        if advisor is not None and advisor.kind not in kind.advisor_kinds:
             raise RdrValueError(
-                f"agent {agent!r} needs a {' or '.join(ADVISOR_KIND_FOR[agent])} advisor, not {advisor.kind!r}"
+                f"agent {agent!r} needs a {' or '.join(kind.advisor_kinds)} advisor, not {advisor.kind!r}"
             )
         paper = paper_params(env_id)
         self.env_id, self.agent, self.advisor = env_id, agent, advisor
+        self.kind = kind
         self.alpha = paper.alpha if alpha is None else alpha
         self.gamma = paper.gamma if gamma is None else gamma
         self.epsilon = paper.epsilon if epsilon is None else epsilon
@@ -125,7 +113,7 @@ class Trainer:
         self.q = np.zeros((self.discretiser.n_states, self.discretiser.n_actions))
         self.retained_action = np.full(self.discretiser.n_states, -1, dtype=np.int64)
         self.retained_evaluation = np.full(self.q.shape, np.nan)
-        self.kb = (initial_kb(env_id) if kb is None else kb) if agent == "rdr" else kb
+        self.kb = (initial_kb(env_id) if kb is None else kb) if kind.rdr_model else kb
         streams = run_streams(seed, run)
         self._rng, self._env_seed = streams.agent, streams.env_seed
         register_envs()
@@ -144,7 +132,7 @@ class Trainer:
 
     def ppr_probability(self) -> float:
         """The probability of reusing retained advice in the current episode."""
-        if self.agent == "pi-noppr":
+        if not self.kind.uses_ppr:
             return 1.0
         return ppr_probability(self.episode, *self.ppr)
 
@@ -183,16 +171,17 @@ class Trainer:
             self.interactions += 1
             self._episode_interactions += 1
             rule_path = self._take_rule(case, advice)
-            if advice.action is not None and self.agent not in ("npe", "pe"):
+            evaluative = self.kind.advice == "evaluative"
+            if advice.action is not None and not evaluative:
                 if advice.action != action:
                     action, chosen_by = advice.action, "user"
-                if self.agent in ("pi", "pi-noppr", "state"):
+                if self.kind.retains_action:
                     self.retained_action[s] = advice.action
-            if advice.evaluation is not None and self.agent in ("npe", "pe"):
+            if advice.evaluation is not None and evaluative:
                 supplementary = advice.evaluation
-                if self.agent == "pe":
+                if self.kind.retains_evaluation:
                     self.retained_evaluation[s, action] = advice.evaluation
-        elif self.agent == "pe":
+        elif self.kind.retains_evaluation:
             stored = self.retained_evaluation[s, action]
             if not math.isnan(stored) and u[3] < self.ppr_probability():
                 supplementary = float(stored)
@@ -231,16 +220,16 @@ class Trainer:
         return self.episode_steps[-1], self.episode_rewards[-1]
 
     def _retained_advice(self, case: Case, s: int) -> tuple[Classification | None, int | None]:
-        if self.agent == "rdr":
+        if self.kind.rdr_model:
             assert self.kb is not None
             result = classify(self.kb, case)
             return result, None if result.advice is None else self.schema.action_of(result.advice)
-        if self.agent in ("pi", "pi-noppr", "state") and self.retained_action[s] >= 0:
+        if self.kind.retains_action and self.retained_action[s] >= 0:
             return None, int(self.retained_action[s])
         return None, None
 
     def _take_rule(self, case: Case, advice: Advice) -> str | None:
-        if self.agent != "rdr" or advice.condition is None:
+        if not self.kind.rdr_model or advice.condition is None:
             return None
         assert self.kb is not None
         by = getattr(self.advisor, "name", "advisor")
