@@ -19,7 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from rdrkit.agents.batch_env import make_batch_env
-from rdrkit.agents.batch_layout import Job, StateIndex, kinds_of, per_run, sort_key
+from rdrkit.agents.batch_layout import Job, kinds_of, per_run, sort_key
 from rdrkit.agents.batch_users import BatchUsers
 from rdrkit.agents.qlearning import epsilon_greedy_batch, q_update_batch
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
@@ -71,7 +71,7 @@ def _run_sorted(jobs: Sequence[Job]) -> list[RunResults]:
     if any(len(set(r)) != len(r) for r in job_runs):
         raise RdrValueError("run indices must be distinct within an experiment")
     schema, disc = schema_for(env_id), discretiser(env_id)
-    state_index = StateIndex(disc)
+    state_index = disc.index
     streams = [
         run_streams(spec.seed, r) for (spec, _), runs in zip(jobs, job_runs, strict=False) for r in runs
     ]

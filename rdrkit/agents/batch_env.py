@@ -3,9 +3,9 @@
 Run ``i``'s env is seeded with ``env_seeds[i]`` on its first reset and then draws from its
 own generator, as ``Trainer``'s one env does, so episodes start in the same places.
 
-Mountain Car is stepped here as NumPy arrays, with gymnasium's constants and its order of
-float64 operations (a test holds it equal to ``Trainer`` on gymnasium's env). rdrkit's
-``MountainCarVectorEnv`` computes the same thing; this one exists because the engine drops
+Mountain Car is stepped by ``rdrkit.envs.mountain_car_physics.mountain_car_step``, the
+kernel rdrkit's ``MountainCarVectorEnv`` steps too (a test holds it equal to ``Trainer`` on
+gymnasium's env); this wrapper exists because the engine drops
 finished runs from its arrays (``compact``) and resets cars one by one without spending a
 step on it, neither of which a gymnasium vector env can do. The self-driving car
 uses rdrkit's NumPy car batch; any other env is a list of gymnasium envs.
@@ -13,14 +13,13 @@ uses rdrkit's NumPy car batch; any other env is a list of gymnasium envs.
 
 from __future__ import annotations
 
-import functools
-import math
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from rdrkit.envs import register_envs
+from rdrkit.envs.mountain_car_physics import GYMNASIUM_START, mountain_car_physics, mountain_car_step
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID, SELF_DRIVING_CAR_ID
 
 __all__ = ["ListBatchEnv", "MountainCarBatch", "make_batch_env"]
@@ -63,21 +62,13 @@ class ListBatchEnv:
             env.close()
 
 
-@functools.cache
-def _numpy_cos_is_math_cos() -> bool:
-    # gymnasium uses math.cos; a SIMD np.cos could differ in the last bit on some CPUs.
-    xs = np.linspace(-3.6, 1.8, 20001)
-    return bool(np.array_equal(np.cos(xs), np.fromiter(map(math.cos, xs), float, xs.size)))
-
-
 class MountainCarBatch:
     """Gymnasium's Mountain Car for every run, as arrays."""
 
     def __init__(self, env_seeds: Sequence[int], max_steps: Sequence[int]) -> None:
-        from gymnasium.envs.classic_control.mountain_car import MountainCarEnv
         from gymnasium.utils import seeding
 
-        self._physics = MountainCarEnv()
+        self._physics = mountain_car_physics()
         self._rngs = [seeding.np_random(int(s))[0] for s in env_seeds]
         self.max_steps = np.asarray(max_steps, dtype=np.int64)
         n = len(self._rngs)
@@ -87,7 +78,7 @@ class MountainCarBatch:
 
     def _restart(self, mask: np.ndarray) -> None:
         for i in np.flatnonzero(mask):
-            self.position[i] = self._rngs[i].uniform(low=-0.6, high=-0.4)
+            self.position[i] = self._rngs[i].uniform(low=GYMNASIUM_START[0], high=GYMNASIUM_START[1])
         self.velocity[mask] = 0.0
         self.steps[mask] = 0
 
@@ -101,21 +92,11 @@ class MountainCarBatch:
         return self._observe()
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        p = self._physics
-        cos = (
-            np.cos(3 * self.position)
-            if _numpy_cos_is_math_cos()
-            else np.fromiter((math.cos(3 * x) for x in self.position), float, self.position.size)
+        self.position, self.velocity, terminated = mountain_car_step(
+            self._physics, self.position, self.velocity, actions
         )
-        velocity = self.velocity + ((actions - 1) * p.force + cos * (-p.gravity))
-        # np.clip's result, without its per-call overhead
-        velocity = np.minimum(np.maximum(velocity, -p.max_speed), p.max_speed)
-        position = np.minimum(np.maximum(self.position + velocity, p.min_position), p.max_position)
-        velocity[(position == p.min_position) & (velocity < 0)] = 0.0
-        self.position, self.velocity = position, velocity
         self.steps += 1
-        terminated = (position >= p.goal_position) & (velocity >= p.goal_velocity)
-        return self._observe(), np.full(position.size, -1.0), terminated, self.steps >= self.max_steps
+        return self._observe(), np.full(self.position.size, -1.0), terminated, self.steps >= self.max_steps
 
     def reset_done(self, obs: np.ndarray, done: np.ndarray) -> np.ndarray:
         self._restart(done)

@@ -1,4 +1,4 @@
-"""How a batch is laid out: per-run parameter arrays, the order of runs, the state index.
+"""How a batch is laid out: per-run parameter arrays and the order of runs.
 
 The batch engine keeps its runs sorted by kind of advice (``AgentKind.batch_rank``) and then by user, so
 each kind's work, and each knowledge limit, touches contiguous rows only (slices cost
@@ -15,9 +15,8 @@ from rdrkit.agents.batch_users import Kinds
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.ppr import ppr_schedule
 from rdrkit.agents.spec import ExperimentSpec
-from rdrkit.envs import Discretiser
 
-__all__ = ["Job", "StateIndex", "kinds_of", "per_run", "sort_key"]
+__all__ = ["Job", "kinds_of", "per_run", "sort_key"]
 
 Job = tuple[ExperimentSpec, Sequence[int]]
 
@@ -59,25 +58,6 @@ def per_run(jobs: Sequence[Job]) -> dict[str, np.ndarray]:
         table += [np.concatenate([row, np.zeros(longest + 1 - spec.episodes)])] * len(runs)
     arrays["ppr"] = np.array(table)
     return arrays
-
-
-class StateIndex:
-    """``Discretiser.index`` for a batch, with its constants held as arrays.
-
-    The same float64 operations as ``Discretiser.index`` (subtract, divide, floor, clip), then
-    the mixed-radix sum as one integer product with the place values (exact in int64).
-    """
-
-    def __init__(self, disc: Discretiser) -> None:
-        self.lows, self.widths = np.array(disc.lows), np.array(disc.widths)
-        self.top = np.array(disc.radices) - 1
-        places = np.cumprod((disc.radices[1:] + (1,))[::-1])[::-1]
-        self.places = places.astype(np.int64)
-
-    def __call__(self, values: np.ndarray) -> np.ndarray:
-        """State indices of float64 observations (one row per run)."""
-        bins = np.minimum(np.maximum(np.floor((values - self.lows) / self.widths), 0), self.top)
-        return bins.astype(np.int64) @ self.places
 
 
 def kinds_of(rank: np.ndarray) -> Kinds:

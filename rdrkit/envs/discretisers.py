@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -39,18 +40,24 @@ class Discretiser:
     def n_states(self) -> int:
         return int(np.prod(self.radices))
 
+    @cached_property
+    def _arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(lows, widths, top bins, place values) as arrays, made once: the batch engine
+        calls ``index`` twice a step, and building them each time cost as much as the work."""
+        places = np.cumprod((self.radices[1:] + (1,))[::-1])[::-1].astype(np.int64)
+        return np.array(self.lows), np.array(self.widths), np.array(self.radices) - 1, places
+
     def index(self, obs: np.ndarray) -> np.ndarray | int:
-        """State indices for a batch ``(n, obs_dim)`` (an int for a single observation)."""
+        """State indices for a batch ``(n, obs_dim)`` (an int for a single observation).
+
+        Float64 subtract, divide, floor and clip, then the mixed-radix sum as one integer
+        product with the place values (exact in int64).
+        """
         arr = np.asarray(obs, dtype=np.float64)
-        single = arr.ndim == 1
-        arr = np.atleast_2d(arr)
-        radices = np.asarray(self.radices)
-        bins = np.floor((arr - np.asarray(self.lows)) / np.asarray(self.widths))
-        bins = np.clip(bins, 0, radices - 1).astype(np.int64)
-        index = np.zeros(arr.shape[0], dtype=np.int64)
-        for k, radix in enumerate(self.radices):
-            index = index * radix + bins[:, k]
-        return int(index[0]) if single else index
+        lows, widths, top, places = self._arrays
+        bins = np.minimum(np.maximum(np.floor((arr - lows) / widths), 0), top).astype(np.int64)
+        index = bins @ places
+        return int(index) if arr.ndim == 1 else index
 
 
 def discretiser(env_id: str, bins: int = 20) -> Discretiser:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import functools
-import math
 from typing import Any
 
 import numpy as np
@@ -13,30 +11,14 @@ from gymnasium.envs.classic_control.mountain_car import MountainCarEnv as _GymMo
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from rdrkit.envs.mountain_car_physics import GYMNASIUM_START, mountain_car_physics, mountain_car_step
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID, EnvSchema, schema_for
 from rdrkit.envs.vector_seeding import reset_mask, seed_generators
 from rdrkit.errors import RdrValueError
 
 __all__ = ["MountainCarVectorEnv"]
 
-_START = (-0.6, -0.4)  # gymnasium's start positions
-
-
-@functools.cache
-def _numpy_cos_is_libm() -> bool:
-    """Whether ``np.cos`` gives the same float64 bits as ``math.cos`` here.
-
-    Gymnasium's step uses ``math.cos``. NumPy may use its own SIMD cosine on some CPUs
-    (AVX-512 builds), whose last bit can differ; exactness matters more than speed.
-    """
-    xs = np.linspace(-3.6, 1.8, 20001)  # 3 * position over the whole track
-    return bool(np.array_equal(np.cos(xs), np.fromiter(map(math.cos, xs), float, xs.size)))
-
-
-def _cos(x: np.ndarray) -> np.ndarray:
-    if _numpy_cos_is_libm():
-        return np.cos(x)
-    return np.fromiter(map(math.cos, x), float, x.size)
+_START = GYMNASIUM_START
 
 
 class MountainCarVectorEnv(VectorEnv):
@@ -75,7 +57,8 @@ class MountainCarVectorEnv(VectorEnv):
             raise RdrValueError(f"the Mountain Car batch cannot render (got {render_mode!r})")
         if num_envs < 1:
             raise RdrValueError(f"num_envs must be at least 1, got {num_envs}")
-        self.physics = _GymMountainCarEnv(goal_velocity=goal_velocity)  # constants only
+        self.physics = _GymMountainCarEnv(goal_velocity=goal_velocity)  # the spaces
+        self.kernel = mountain_car_physics(float(goal_velocity))
         self.num_envs = num_envs
         self.max_episode_steps = max_episode_steps
         self.render_mode = None
@@ -112,14 +95,9 @@ class MountainCarVectorEnv(VectorEnv):
             )
         if actions.min() < 0 or actions.max() > 2:
             raise RdrValueError(f"actions must be 0, 1 or 2, got {actions}")
-        p = self.physics
-        # gymnasium's step, element-wise and in the same order of float64 operations
-        velocity = self.velocity + ((actions - 1) * p.force + _cos(3 * self.position) * (-p.gravity))
-        velocity = np.clip(velocity, -p.max_speed, p.max_speed)
-        position = np.clip(self.position + velocity, p.min_position, p.max_position)
-        velocity[(position == p.min_position) & (velocity < 0)] = 0.0
-        self.position, self.velocity = position, velocity
-        terminated = (position >= p.goal_position) & (velocity >= p.goal_velocity)
+        self.position, self.velocity, terminated = mountain_car_step(
+            self.kernel, self.position, self.velocity, actions
+        )
         self.steps += 1
         truncated = self.steps >= self.max_episode_steps
         reward = np.full(self.num_envs, -1.0)

@@ -5,12 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rdrkit.agents.batch_layout import StateIndex
 from rdrkit.agents.optimal import KNOWLEDGE_LIMITS, OPTIMAL_RULES
 from rdrkit.agents.vectorised import ConditionSet, evaluate_batch, feature_columns, tree_table
 from rdrkit.conditions import evaluate
 from rdrkit.engine import classify
-from rdrkit.envs import discretiser, schema_for
+from rdrkit.envs import schema_for
 from rdrkit.errors import MissingFeatureError
 from rdrkit.syntax import bundled_kb, parse_condition
 
@@ -37,7 +36,7 @@ def test_conditions_and_trees_evaluate_as_one_case_at_a_time(env: str, kbs: tupl
     cols = feature_columns(schema, obs)
     cases = [schema.case_from_observation(o) for o in obs]
     conditions = ConditionSet([c for c, _ in OPTIMAL_RULES[env]], schema.feature_names)
-    for name, (limit_env, limit) in KNOWLEDGE_LIMITS.items():
+    for limit_env, limit in KNOWLEDGE_LIMITS.values():
         if limit_env == env:
             conditions.add(limit)
     trees = [bundled_kb(k) for k in kbs]
@@ -56,10 +55,3 @@ def test_conditions_and_trees_evaluate_as_one_case_at_a_time(env: str, kbs: tupl
 def test_a_condition_on_an_unknown_feature_is_refused_when_compiled() -> None:
     with pytest.raises(MissingFeatureError):
         ConditionSet([parse_condition("speed > 3")], schema_for(MC).feature_names)
-
-
-@pytest.mark.parametrize("env", [MC, CAR])
-def test_state_index_equals_the_discretiser(env: str) -> None:
-    disc = discretiser(env)
-    obs = _observations(env, 5000, seed=1)
-    assert np.array_equal(StateIndex(disc)(obs), disc.index(obs))
