@@ -65,11 +65,17 @@ class ListBatchEnv:
 class MountainCarBatch:
     """Gymnasium's Mountain Car for every run, as arrays."""
 
-    def __init__(self, env_seeds: Sequence[int], max_steps: Sequence[int]) -> None:
+    def __init__(
+        self,
+        env_seeds: Sequence[int],
+        max_steps: Sequence[int],
+        starts: Sequence[tuple[float, float]] | None = None,
+    ) -> None:
         from gymnasium.utils import seeding
 
         self._physics = mountain_car_physics()
         self._rngs = [seeding.np_random(int(s))[0] for s in env_seeds]
+        self._starts = list(starts) if starts is not None else [GYMNASIUM_START] * len(self._rngs)
         self.max_steps = np.asarray(max_steps, dtype=np.int64)
         n = len(self._rngs)
         self.position = np.zeros(n)
@@ -78,7 +84,8 @@ class MountainCarBatch:
 
     def _restart(self, mask: np.ndarray) -> None:
         for i in np.flatnonzero(mask):
-            self.position[i] = self._rngs[i].uniform(low=GYMNASIUM_START[0], high=GYMNASIUM_START[1])
+            low, high = self._starts[i]
+            self.position[i] = self._rngs[i].uniform(low=low, high=high)
         self.velocity[mask] = 0.0
         self.steps[mask] = 0
 
@@ -104,6 +111,7 @@ class MountainCarBatch:
 
     def compact(self, keep: np.ndarray) -> None:
         self._rngs = [g for g, k in zip(self._rngs, keep, strict=False) if k]
+        self._starts = [b for b, k in zip(self._starts, keep, strict=False) if k]
         self.position, self.velocity, self.steps = self.position[keep], self.velocity[keep], self.steps[keep]
         self.max_steps = self.max_steps[keep]
 
@@ -111,17 +119,29 @@ class MountainCarBatch:
         pass
 
 
-def make_batch_env(env_id: str, env_seeds: Sequence[int], max_steps: Sequence[int]) -> Any:
+def make_batch_env(
+    env_id: str,
+    env_seeds: Sequence[int],
+    max_steps: Sequence[int],
+    *,
+    mc_starts: Sequence[tuple[float, float]] | None = None,
+    car_start_velocity: str = "fixed",
+) -> Any:
     """The batch of ``env_id`` for these runs (seeds and step caps, one per run).
 
-    The car uses rdrkit's ``SelfDrivingCarBatch`` (NumPy, equal to the pymunk env car for
-    car, with this same interface).
+    ``mc_starts`` are Mountain Car's start ranges, one per run; ``car_start_velocity`` is
+    the car's knob for the whole batch ("random": ``start_velocity=None``). The car uses
+    rdrkit's ``SelfDrivingCarBatch`` (NumPy, equal to the pymunk env car for car, with this
+    same interface).
     """
     register_envs()
     if env_id == MOUNTAIN_CAR_ID:
-        return MountainCarBatch(env_seeds, max_steps)
+        return MountainCarBatch(env_seeds, max_steps, mc_starts)
     if env_id == SELF_DRIVING_CAR_ID:
         from rdrkit.envs.car_batch import SelfDrivingCarBatch
 
-        return SelfDrivingCarBatch([int(s) for s in env_seeds], np.asarray(max_steps, dtype=np.int64))
+        kwargs = {"start_velocity": None} if car_start_velocity == "random" else {}
+        return SelfDrivingCarBatch(
+            [int(s) for s in env_seeds], np.asarray(max_steps, dtype=np.int64), **kwargs
+        )
     return ListBatchEnv(env_id, env_seeds, max_steps)

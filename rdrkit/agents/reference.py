@@ -33,9 +33,7 @@ def make_trainer(spec: ExperimentSpec, run: int) -> Trainer:
         gamma=spec.gamma,
         epsilon=spec.epsilon,
         max_steps=spec.max_steps,
-        ppr_initial=spec.ppr_initial,
-        ppr_decay=spec.ppr_decay,
-        ppr_schedule=spec.ppr_schedule,
+        knobs=spec.knobs(),
     )
 
 

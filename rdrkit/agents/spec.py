@@ -8,6 +8,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rdrkit.agents.kinds import AGENTS, agent_kind, user_kind
+from rdrkit.agents.knobs import Knobs
 from rdrkit.errors import RdrValueError, did_you_mean
 
 __all__ = [
@@ -25,6 +26,11 @@ SELF_DRIVING_CAR = "rdrkit/SelfDrivingCar-v0"
 
 
 PPR_SCHEDULES: tuple[str, ...] = ("multiplicative", "linear")
+EPSILON_SCHEDULES: tuple[str, ...] = ("constant", "decaying")
+MC_STARTS: tuple[str, ...] = ("gymnasium", "paper")
+CAR_START_VELOCITIES: tuple[str, ...] = ("fixed", "random")
+#: Advice-retention strategies: the paper's PPR, and three kept beside it (docs/agents.md).
+RETENTIONS: tuple[str, ...] = ("ppr", "floor", "q-init", "per-visit")
 
 
 @dataclass(frozen=True)
@@ -63,6 +69,16 @@ class ExperimentSpec:
     The PPR probability of episode ``e`` (0-based) is ``ppr_initial * (1 - ppr_decay) ** e``
     ("multiplicative", the default) or ``max(0, ppr_initial - ppr_decay * e)`` ("linear");
     docs/agents.md says why.
+
+    The engine's knobs (docs/agents.md, "Knobs"), whose defaults are today's engine:
+    ``q_init`` (every Q-value's start), ``epsilon_schedule`` ("constant", or "decaying":
+    ``epsilon * (1 - epsilon_decay) ** e``), ``goal_reward`` (Mountain Car's reward on the
+    step that reaches the goal: gymnasium's -1, the paper's 0), ``mc_start`` ("gymnasium":
+    positions in [-0.6, -0.4], "paper": the paper's literal [-0.6, 0.4]),
+    ``car_start_velocity`` ("fixed": 1 m/s, "random": one of the nine), and ``retention``
+    ("ppr", the paper's; "floor": PPR never below ``reuse_floor``; "q-init": Q-values raised
+    from the advice model by ``retention_bonus``; "per-visit": PPR decays per visit of the
+    state instead of per episode).
     """
 
     name: str
@@ -79,9 +95,38 @@ class ExperimentSpec:
     ppr_initial: float = 0.8
     ppr_decay: float = 0.05
     ppr_schedule: str = "multiplicative"
+    q_init: float = 0.0
+    epsilon_schedule: str = "constant"
+    epsilon_decay: float = 0.05
+    goal_reward: float = -1.0
+    mc_start: str = "gymnasium"
+    car_start_velocity: str = "fixed"
+    retention: str = "ppr"
+    reuse_floor: float = 0.2
+    retention_bonus: float = 1.0
 
     def __post_init__(self) -> None:
         paper_params(self.env)
+        for field_name, known in (
+            ("epsilon_schedule", EPSILON_SCHEDULES),
+            ("mc_start", MC_STARTS),
+            ("car_start_velocity", CAR_START_VELOCITIES),
+            ("retention", RETENTIONS),
+        ):
+            value = getattr(self, field_name)
+            if value not in known:
+                hint = did_you_mean(str(value), known)
+                raise RdrValueError(
+                    f"{self.name}: {field_name} must be one of {', '.join(map(repr, known))}, not {value!r}"
+                    + (f"; did you mean {hint!r}?" if hint else "")
+                )
+        if self.env != MOUNTAIN_CAR and (self.goal_reward != -1.0 or self.mc_start != "gymnasium"):
+            raise RdrValueError(f"{self.name}: goal_reward and mc_start are Mountain Car's knobs")
+        if self.env != SELF_DRIVING_CAR and self.car_start_velocity != "fixed":
+            raise RdrValueError(f"{self.name}: car_start_velocity is the self-driving car's knob")
+        for field_name in ("epsilon_decay", "reuse_floor"):
+            if not 0.0 <= getattr(self, field_name) <= 1.0:
+                raise RdrValueError(f"{self.name}: {field_name} must lie in [0, 1]")
         if self.agent not in AGENTS:
             hint = did_you_mean(self.agent, AGENTS)
             raise RdrValueError(
@@ -125,6 +170,23 @@ class ExperimentSpec:
             gamma=paper.gamma if self.gamma is None else self.gamma,
             epsilon=paper.epsilon if self.epsilon is None else self.epsilon,
             max_steps=paper.max_steps if self.max_steps is None else self.max_steps,
+        )
+
+    def knobs(self) -> Knobs:
+        """The engine's knobs of this spec, as the Trainer and the batch engine take them."""
+        return Knobs(
+            ppr_initial=self.ppr_initial,
+            ppr_decay=self.ppr_decay,
+            ppr_schedule=self.ppr_schedule,
+            q_init=self.q_init,
+            epsilon_schedule=self.epsilon_schedule,
+            epsilon_decay=self.epsilon_decay,
+            goal_reward=self.goal_reward,
+            mc_start=self.mc_start,
+            car_start_velocity=self.car_start_velocity,
+            retention=self.retention,
+            reuse_floor=self.reuse_floor,
+            retention_bonus=self.retention_bonus,
         )
 
     def with_(self, **changes: object) -> ExperimentSpec:

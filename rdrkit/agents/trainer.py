@@ -24,10 +24,10 @@ import numpy as np
 
 from rdrkit.agents.advice import Advice, Advisor, Opportunity
 from rdrkit.agents.kinds import agent_kind
-from rdrkit.agents.ppr import ppr_probability
+from rdrkit.agents.knobs import Knobs, epsilon_at, mc_start_bounds, reuse_probability
 from rdrkit.agents.qlearning import epsilon_greedy, q_update
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
-from rdrkit.agents.spec import paper_params
+from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, paper_params
 from rdrkit.agents.streams import AGENT_DRAWS, run_streams
 from rdrkit.engine import Classification, classify
 from rdrkit.envs import discretiser, register_envs, schema_for
@@ -70,7 +70,8 @@ class Trainer:
 
     ``seed`` and ``run`` pick the run's random streams (``rdrkit.agents.streams``); the
     learning parameters default to the paper's for the environment. ``kb`` is the RDR agent's
-    starting model (default ``IF TRUE : EXPLORE``).
+    starting model (default ``IF TRUE : EXPLORE``). ``knobs`` are the engine's knobs
+    (``rdrkit.agents.knobs``; default: the paper's PPR and today's engine).
     """
 
     def __init__(
@@ -86,9 +87,7 @@ class Trainer:
         gamma: float | None = None,
         epsilon: float | None = None,
         max_steps: int | None = None,
-        ppr_initial: float = 0.8,
-        ppr_decay: float = 0.05,
-        ppr_schedule: str = "multiplicative",
+        knobs: Knobs | None = None,
         on_conflict: str = "accept",
         render_mode: str | None = None,
     ) -> None:
@@ -106,11 +105,13 @@ class Trainer:
         self.gamma = paper.gamma if gamma is None else gamma
         self.epsilon = paper.epsilon if epsilon is None else epsilon
         self.max_steps = paper.max_steps if max_steps is None else max_steps
-        self.ppr = (ppr_initial, ppr_decay, ppr_schedule)
+        self.knobs = Knobs() if knobs is None else knobs
         self.on_conflict = on_conflict
         self.schema = schema_for(env_id)
         self.discretiser = discretiser(env_id)
-        self.q = np.zeros((self.discretiser.n_states, self.discretiser.n_actions))
+        self.q = np.full((self.discretiser.n_states, self.discretiser.n_actions), self.knobs.q_init)
+        self.visits = np.zeros(self.discretiser.n_states, dtype=np.int64)
+        self._q_initialised = np.zeros(self.discretiser.n_states, dtype=bool)
         self.retained_action = np.full(self.discretiser.n_states, -1, dtype=np.int64)
         self.retained_evaluation = np.full(self.q.shape, np.nan)
         self.kb = (initial_kb(env_id) if kb is None else kb) if kind.rdr_model else kb
@@ -119,7 +120,16 @@ class Trainer:
         register_envs()
         import gymnasium
 
-        self.env = gymnasium.make(env_id, max_episode_steps=self.max_steps, render_mode=render_mode)
+        env_kwargs = {}
+        if env_id == SELF_DRIVING_CAR and self.knobs.car_start_velocity == "random":
+            env_kwargs["start_velocity"] = None
+        self.env = gymnasium.make(
+            env_id, max_episode_steps=self.max_steps, render_mode=render_mode, **env_kwargs
+        )
+        self._reset_options = None
+        if env_id == MOUNTAIN_CAR:
+            low, high = mc_start_bounds(self.knobs)
+            self._reset_options = {"low": low, "high": high}
         self.episode = 0
         self.episode_step = 0
         self.episode_steps: list[int] = []
@@ -130,25 +140,35 @@ class Trainer:
         self._episode_reward = 0.0
         self._episode_interactions = 0
 
-    def ppr_probability(self) -> float:
-        """The probability of reusing retained advice in the current episode."""
-        if not self.kind.uses_ppr:
-            return 1.0
-        return ppr_probability(self.episode, *self.ppr)
+    def ppr_probability(self, state: int | None = None) -> float:
+        """The probability of reusing kept advice now (in ``state``, for per-visit retention)."""
+        visits = 0 if state is None else int(self.visits[state])
+        return reuse_probability(self.kind, self.knobs, self.episode, visits)
+
+    def exploration_rate(self) -> float:
+        """Epsilon in the current episode."""
+        return epsilon_at(self.epsilon, self.knobs, self.episode)
 
     def step(self) -> StepRecord:
         """One environment step, advice included; starts a new episode when none is running."""
         if self._obs is None:
-            self._obs, _ = self.env.reset(seed=self._env_seed) if self.episode == 0 else self.env.reset()
+            seed = self._env_seed if self.episode == 0 else None
+            self._obs, _ = self.env.reset(seed=seed, options=self._reset_options)
         obs = self._obs
         case = self.schema.case_from_observation(obs)
         s = int(self.discretiser.index(obs))
         u = self._rng.random(AGENT_DRAWS)
+        p = self.ppr_probability(s)
+        self.visits[s] += 1
         classification, retained = self._retained_advice(case, s)
-        if retained is not None and u[3] < self.ppr_probability():
+        if retained is not None and self.knobs.retention == "q-init" and not self._q_initialised[s]:
+            # the first visit of a state the advice model covers: its advice becomes greedy
+            self.q[s, retained] = self.q[s].max() + self.knobs.retention_bonus
+            self._q_initialised[s] = True
+        if retained is not None and u[3] < p:
             action, chosen_by = retained, "advice"
         else:
-            action, chosen_by = epsilon_greedy(self.q[s], u, self.epsilon)
+            action, chosen_by = epsilon_greedy(self.q[s], u, self.exploration_rate())
         intended = action
         advice = None
         if self.advisor is not None:
@@ -183,9 +203,11 @@ class Trainer:
                     self.retained_evaluation[s, action] = advice.evaluation
         elif self.kind.retains_evaluation:
             stored = self.retained_evaluation[s, action]
-            if not math.isnan(stored) and u[3] < self.ppr_probability():
+            if not math.isnan(stored) and u[3] < p:
                 supplementary = float(stored)
         obs2, reward, terminated, truncated, _ = self.env.step(action)
+        if terminated and self.env_id == MOUNTAIN_CAR:
+            reward = self.knobs.goal_reward  # the goal step's reward (gymnasium: -1)
         s2 = int(self.discretiser.index(obs2))
         q_update(
             self.q, s, action, float(reward) + supplementary, s2, bool(terminated), self.alpha, self.gamma

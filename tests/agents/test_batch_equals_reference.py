@@ -106,3 +106,60 @@ def test_batch_equals_reference_for_any_parameters(
         max_steps=max_steps,
     )
     assert run_batch(spec, [0, 1]).same_as(_reference(spec, [0, 1]))
+
+
+KNOB_CASES = [
+    (MC, "pi", "informative-realistic", {"q_init": -10.0}),
+    (
+        MC,
+        "npi",
+        "informative-optimistic",
+        {"goal_reward": 0.0, "epsilon_schedule": "decaying", "epsilon_decay": 0.3},
+    ),
+    (MC, "state", "state:MC-HALF", {"mc_start": "paper"}),
+    (MC, "pi", "informative-realistic", {"retention": "floor", "reuse_floor": 0.9}),
+    (MC, "pe", "evaluative-optimistic", {"retention": "floor", "reuse_floor": 0.9}),
+    (MC, "pi", "informative-realistic", {"retention": "q-init"}),
+    (MC, "rdr", "rules:mc_full", {"retention": "q-init", "retention_bonus": 0.5}),
+    (MC, "pi", "informative-optimistic", {"retention": "per-visit", "ppr_decay": 0.2}),
+    (MC, "pe", "evaluative-realistic", {"retention": "per-visit", "ppr_schedule": "linear"}),
+    (MC, "rdr", "rules:mc_half", {"retention": "per-visit"}),
+    (CAR, "rdr", "rules:sc_avoid", {"car_start_velocity": "random", "retention": "q-init"}),
+]
+
+
+@pytest.mark.parametrize(("env", "agent", "user", "knobs"), KNOB_CASES)
+def test_batch_equals_reference_for_every_knob(env: str, agent: str, user: str, knobs: dict) -> None:
+    spec = ExperimentSpec("K", env, agent, user, runs=2, episodes=3, seed=5, max_steps=200, **knobs)
+    batch = run_batch(spec, [0, 1])
+    assert batch.same_as(_reference(spec, [0, 1]))
+    default = run_batch(
+        ExperimentSpec("D", env, agent, user, runs=2, episodes=3, seed=5, max_steps=200), [0, 1]
+    )
+    assert not batch.same_as(default)  # the knob does something here
+
+
+def test_knobs_sharing_a_batch_equal_each_alone() -> None:
+    specs = [
+        ExperimentSpec(f"S{i}", MC, a, u, episodes=2, max_steps=200, **k)
+        for i, (_, a, u, k) in enumerate(KNOB_CASES)
+        if _ == MC
+    ]
+    together = run_batches([(s, range(2)) for s in specs])
+    for spec, result in zip(specs, together, strict=True):
+        assert result.same_as(run_batch(spec, range(2)))
+
+
+def test_goal_reward_counts_in_the_episode_reward() -> None:
+    spec = ExperimentSpec("G", MC, "npi", "informative-optimistic", episodes=2, seed=1)
+    paper = run_batch(spec.with_(goal_reward=0.0), [0])
+    today = run_batch(spec, [0])
+    assert np.array_equal(paper.steps, today.steps)
+    assert np.array_equal(paper.reward, today.reward + (today.steps < 1000))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("env", "agent", "user", "knobs"), KNOB_CASES)
+def test_batch_equals_reference_for_every_knob_longer(env: str, agent: str, user: str, knobs: dict) -> None:
+    spec = ExperimentSpec("K", env, agent, user, runs=4, episodes=12, seed=9, **knobs)
+    assert run_batch(spec, range(4)).same_as(_reference(spec, list(range(4))))

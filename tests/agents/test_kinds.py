@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from rdrkit.agents import AGENTS, ExperimentSpec, Trainer
-from rdrkit.agents.batch_layout import per_run, sort_key
+from rdrkit.agents.batch_layout import run_params, sort_key
 from rdrkit.agents.kinds import KINDS, agent_kind, user_kind
 from rdrkit.errors import RdrValueError
 
@@ -54,8 +55,9 @@ def test_batch_layout_reads_the_table() -> None:
         ExperimentSpec(a, MC, a, None if a == "q" else u)
         for a, u in [("pi-noppr", "informative-realistic"), ("pe", "evaluative-realistic"), ("q", None)]
     ]
-    arrays = per_run([(s, [0]) for s in specs])
-    assert arrays["retains"].tolist() == [True, False, False]
-    assert arrays["pe"].tolist() == [False, True, False]
-    assert arrays["ppr"][0, :3].tolist() == [1.0, 1.0, 1.0]
+    par, schedules, _ = run_params([(s, [0]) for s in specs])
+    assert par.retains_action.tolist() == [True, False, False]
+    assert par.retains_evaluation.tolist() == [False, True, False]
+    assert schedules.reuse[par.reuse_at[0] + np.arange(3)].tolist() == [1.0, 1.0, 1.0]
+    assert schedules.reuse[par.reuse_at[1] + 1] == 0.8 * 0.95
     assert sorted(specs, key=sort_key)[0].agent == "q"
