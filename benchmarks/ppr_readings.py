@@ -15,28 +15,25 @@ from __future__ import annotations
 import argparse
 import inspect
 import sys
+import textwrap
 import time
 
 import numpy as np
 
-from rdrkit.agents import ExperimentSpec, batch, run_batches
+from rdrkit.agents import ExperimentSpec, batch
+from rdrkit.agents.batch import run_batches  # the NumPy engine: its select phase is patched below
 
 MC = "rdrkit/MountainCar-v0"
 
 # -- a patched copy of the engine's loop: module globals pick the reading --------------------
-_src = inspect.getsource(batch._run_sorted)
+_src = textwrap.dedent(inspect.getsource(batch._Batch.select))
 _patches = [
-    # Q initialisation
+    # reuse probability and branch (PI-R-NOPPR rows have p = 1 throughout)
     (
-        '"q": np.zeros((n, disc.n_states, disc.n_actions)),',
-        '"q": np.full((n, disc.n_states, disc.n_actions), _Q0),',
-    ),
-    # reuse probability and branch (informative rows only; PI-R-NOPPR rows have p = 1 throughout)
-    (
-        "action[inf] = np.where((advice >= 0) & (u[inf, 3] < p[inf]), advice, action[inf])",
+        "(advice[rows] >= 0) & (u[rows, 3] < p[rows])",
         (
-            'action[inf] = np.where((advice >= 0) & (u[inf, 3] < _p_reuse(p[inf], st["ep_step"][inf]))'
-            ' & _branch_ok(u[inf, 0], st["epsilon"][inf], p[inf]), advice, action[inf])'
+            "(advice[rows] >= 0) & (u[rows, 3] < _p_reuse(p[rows], st.ep_step[rows]))"
+            " & _branch_ok(u[rows, 0], eps[rows], p[rows])"
         ),
     ),
 ]
@@ -44,7 +41,6 @@ for old, new in _patches:
     assert _src.count(old) == 1, old
     _src = _src.replace(old, new)
 _ns = dict(vars(batch))
-_ns["_Q0"] = 0.0
 _ns["_STEP_DECAY"] = False
 _ns["_EXPLORE_ONLY"] = False
 
@@ -66,7 +62,7 @@ def _branch_ok(u0, eps, p):
 
 _ns["_p_reuse"], _ns["_branch_ok"] = _p_reuse, _branch_ok
 exec(compile(_src, batch.__file__, "exec"), _ns)
-batch._run_sorted = _ns["_run_sorted"]
+batch._Batch.select = _ns["select"]
 
 # -- the readings -----------------------------------------------------------------------------
 READINGS = [
@@ -85,12 +81,14 @@ READINGS = [
 
 
 def run_reading(episodes, schedule, step_decay, explore_only, q0, runs):
-    _ns["_Q0"], _ns["_STEP_DECAY"], _ns["_EXPLORE_ONLY"] = q0, step_decay, explore_only
+    _ns["_STEP_DECAY"], _ns["_EXPLORE_ONLY"] = step_decay, explore_only
     user = "informative-realistic"
     specs = [
-        ExperimentSpec("PI-R", MC, "pi", user, runs=runs, episodes=episodes, ppr_schedule=schedule),
-        ExperimentSpec("PI-R-NOPPR", MC, "pi-noppr", user, runs=runs, episodes=episodes),
-        ExperimentSpec("UQL", MC, "q", runs=runs, episodes=episodes),
+        ExperimentSpec(
+            "PI-R", MC, "pi", user, runs=runs, episodes=episodes, ppr_schedule=schedule, q_init=q0
+        ),
+        ExperimentSpec("PI-R-NOPPR", MC, "pi-noppr", user, runs=runs, episodes=episodes, q_init=q0),
+        ExperimentSpec("UQL", MC, "q", runs=runs, episodes=episodes, q_init=q0),
     ]
     results = run_batches([(s, range(runs)) for s in specs])
     # mean over the last 10 episodes, and the standard error of that mean over runs

@@ -4,12 +4,17 @@ The public surface (docs/architecture.md, "Agents and users"; docs/agents.md): t
 interface (``Opportunity``, ``Advice``, ``Advisor``), ``Trainer``/``StepRecord``, the
 simulated users, ``ExperimentSpec``/``RunResults``, and ``run_batch``/``run_batches``/
 ``run_reference``. Importing it loads numpy, not gymnasium (that loads when an env is made).
+
+``run_batch``/``run_batches`` here are the compiled engine's (``rdrkit.agents.fast``, numba,
+the ``fast`` extra) when numba is installed, and the NumPy engine's
+(``rdrkit.agents.batch``, the reference they are tested equal to) otherwise; both give the
+same numbers bit for bit.
 """
 
 from __future__ import annotations
 
 from rdrkit.agents.advice import Advice, Advisor, Opportunity
-from rdrkit.agents.batch import run_batch, run_batches
+from rdrkit.agents.fast import run_batch, run_batches
 from rdrkit.agents.ppr import ppr_probability
 from rdrkit.agents.rdr_model import initial_kb
 from rdrkit.agents.reference import make_trainer, run_reference

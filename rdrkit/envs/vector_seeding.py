@@ -40,4 +40,7 @@ def seed_generators(
         raise RdrValueError(f"expected {n} seeds, got {len(seeds)}")
     if rngs is None:
         return [seeding.np_random(s)[0] for s in seeds]
-    return [seeding.np_random(s)[0] if s is not None and m else rng for rng, s, m in zip(rngs, seeds, mask, strict=False)]
+    return [
+        seeding.np_random(s)[0] if s is not None and m else rng
+        for rng, s, m in zip(rngs, seeds, mask, strict=False)
+    ]

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rdrkit.agents import ExperimentSpec, RunResults, run_batch, run_reference
-from rdrkit.agents.batch import run_batches
+from rdrkit.agents import ExperimentSpec, RunResults, run_reference
+from rdrkit.agents.batch import run_batch, run_batches
 
 MC = "rdrkit/MountainCar-v0"
 CAR = "rdrkit/SelfDrivingCar-v0"

@@ -1,0 +1,300 @@
+"""The compiled engine: ``run_batches`` for Mountain Car and the car, in numba, run by run.
+
+The NumPy batch engine (``rdrkit.agents.batch``) is bounded by Python dispatch: ~150 NumPy
+calls per lockstep step (docs/agents.md, "What one step costs"). Here each run is stepped
+in compiled code (``rdrkit.agents.fast_kernel``) from its own blocks of random numbers, and
+Python only refills the blocks, inserts the rules users hand over, and sets up. Everything
+a run draws is drawn as the reference ``Trainer`` draws it (the env's starts are drawn
+ahead, one per episode, from the env's own generator), so results equal the NumPy engine's
+and the reference's bit for bit (``tests/agents/test_fast_equals_batch.py``).
+
+The NumPy engine stays the reference and the fallback: without numba, or for any other
+environment, ``run_batches`` here hands the jobs to it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from rdrkit.agents.batch_layout import Job, run_params
+from rdrkit.agents.fast_programs import compile_programs
+from rdrkit.agents.kinds import agent_kind
+from rdrkit.agents.optimal import OPTIMAL_RULES
+from rdrkit.agents.rdr_model import initial_kb, insert_rule
+from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
+from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, run_streams
+from rdrkit.agents.users import load_user_kb, rule_user_name, user_profile
+from rdrkit.agents.vectorised import ConditionSet, action_table, tree_table
+from rdrkit.conditions import Truth
+from rdrkit.envs import discretiser, schema_for
+from rdrkit.errors import RdrValueError
+from rdrkit.kb import Provenance
+
+__all__ = ["available", "run_batch", "run_batches"]
+
+_BLOCK = 1024  # random rows per run per refill
+
+
+def available() -> bool:
+    """Whether numba is installed (the extra ``rdrkit[fast]``)."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def run_batch(spec: ExperimentSpec, runs: Sequence[int]) -> RunResults:
+    """Runs ``runs`` of ``spec``, together; row ``i`` equals ``run_reference(spec, runs[i])``."""
+    return run_batches([(spec, runs)])[0]
+
+
+def run_batches(jobs: Sequence[Job]) -> list[RunResults]:
+    """``rdrkit.agents.batch.run_batches``, compiled; the same results, bit for bit."""
+    from rdrkit.agents import batch
+
+    if not available():
+        return batch.run_batches(jobs)
+    out: list[RunResults | None] = [None] * len(jobs)
+    groups = dict.fromkeys((spec.env, spec.car_start_velocity) for spec, _ in jobs)
+    for key in groups:
+        picked = [i for i, (spec, _) in enumerate(jobs) if (spec.env, spec.car_start_velocity) == key]
+        group = [jobs[i] for i in picked]
+        results = (
+            _FastBatch(group).run()
+            if key[0] in (MOUNTAIN_CAR, SELF_DRIVING_CAR)
+            else batch.run_batches(group)
+        )
+        for i, result in zip(picked, results, strict=True):
+            out[i] = result
+    return out  # type: ignore[return-value]
+
+
+class _FastBatch:
+    """The runs of one env: their arrays, built once, then stepped by the kernel."""
+
+    def __init__(self, jobs: Sequence[Job]) -> None:
+        from rdrkit.agents import fast_kernel as fk
+
+        self.fk = fk
+        self.jobs = [(spec, tuple(int(r) for r in runs)) for spec, runs in jobs]
+        for spec, runs in self.jobs:
+            spec.check_pairing()
+            if len(set(runs)) != len(runs):
+                raise RdrValueError(f"{spec.name}: run indices must be distinct within an experiment")
+        env_id = self.jobs[0][0].env
+        self.env_id, self.schema, disc = env_id, schema_for(env_id), discretiser(env_id)
+        streams = [run_streams(spec.seed, r) for spec, runs in self.jobs for r in runs]
+        self.agent_gen = [s.agent for s in streams]
+        self.user_gen = [s.user for s in streams]
+        n, n_states, n_actions = len(streams), disc.n_states, disc.n_actions
+        self.par, self.schedules, mc_starts = run_params(self.jobs)
+        kinds = [agent_kind(spec.agent) for spec, runs in self.jobs for _ in runs]
+        users = [spec.user for spec, runs in self.jobs for _ in runs]
+        lows, widths, top, places = disc._arrays
+        self.disc = (lows, widths, top.astype(np.float64), places)
+        self._users(users, n, n_states, n_actions)
+        self.rdr = np.array([k.rdr_model for k in kinds])
+        self.kbs = {i: initial_kb(env_id) for i in np.flatnonzero(self.rdr)}
+        start = action_table(initial_kb(env_id), self.conditions, self.schema)
+        self.table = np.tile(start, (n, 1))
+        q_init = np.array([spec.q_init for spec, runs in self.jobs for _ in runs])
+        self.q = np.zeros((n, n_states, n_actions))  # untouched pages stay unallocated
+        if q_init.any():
+            self.q += q_init[:, None, None]
+        self.retained = np.full((n, n_states), -1, dtype=np.int8)
+        self.retained_eval = np.zeros((n, n_states, n_actions), dtype=np.int8)
+        self.visits = np.zeros((n, n_states), dtype=np.int64)
+        self.q_initialised = np.zeros((n, n_states), dtype=np.bool_)
+        self.episode = np.zeros(n, dtype=np.int64)
+        self.ep_step = np.zeros(n, dtype=np.int64)
+        self.ep_reward = np.zeros(n)
+        self.ep_inter = np.zeros(n, dtype=np.int64)
+        longest = int(self.par.episodes.max())
+        self.steps_out = np.zeros((n, longest), dtype=np.int64)
+        self.reward_out = np.zeros((n, longest))
+        self.inter_out = np.zeros((n, longest), dtype=np.int64)
+        self._env([s.env_seed for s in streams], mc_starts, longest)
+        self.agent_u = np.empty((n, _BLOCK, AGENT_DRAWS))
+        self.agent_row = np.full(n, _BLOCK, dtype=np.int64)
+        self.user_u = np.empty((n, _BLOCK, USER_DRAWS))
+        self.user_row = np.full(n, _BLOCK, dtype=np.int64)
+        self.status = np.zeros(n, dtype=np.int64)
+        self.rule_obs = np.zeros((n, len(self.schema.features)))
+        self.rule_when = np.zeros((n, 2), dtype=np.int64)
+
+    def _users(self, users: list[str | None], n: int, n_states: int, n_actions: int) -> None:
+        """The simulated users as arrays: what ``BatchUsers`` holds, for one run at a time."""
+        self.user_kind = np.zeros(n, dtype=np.int64)  # 0 none, 1 evaluative, 2 informative, 3 rules
+        self.accuracy, self.availability = np.zeros(n), np.zeros(n)
+        limits: list = []
+        limit_of = np.full(n, -1, dtype=np.int64)
+        for i, name in enumerate(users):
+            if name is None or name.startswith("rules:"):
+                continue
+            profile = user_profile(name, self.env_id)
+            self.user_kind[i] = 1 if profile.kind == "evaluative" else 2
+            self.accuracy[i], self.availability[i] = profile.accuracy, profile.availability
+            if profile.limit != Truth(True):
+                if profile.limit not in limits:
+                    limits.append(profile.limit)
+                limit_of[i] = limits.index(profile.limit)
+        names = sorted({u for u in users if u is not None and u.startswith("rules:")})
+        self.user_kbs = [load_user_kb(u[len("rules:") :]) for u in names]
+        self.user_names = [rule_user_name(u[len("rules:") :]) for u in names]
+        self.conditions = ConditionSet([Truth(True)], self.schema.feature_names)
+        for kb in self.user_kbs:
+            for _, node in kb.nodes():
+                self.conditions.add(node.condition)
+        self.rule_user = np.array(
+            [names.index(u) if u in names else len(names) for u in users], dtype=np.int64
+        )
+        self.user_kind[self.rule_user < len(names)] = 3
+        n_patterns = 1 << len(self.conditions.conditions)
+        width = max([len(kb) for kb in self.user_kbs], default=0) + 1  # last column: "no node"
+        self.user_node = np.full((len(names) + 1, n_patterns), width - 1, dtype=np.int64)
+        self.user_action = np.full((len(names) + 1, n_patterns), -1, dtype=np.int64)
+        self.user_paths: list[list[str]] = []
+        for k, kb in enumerate(self.user_kbs):
+            paths, node = tree_table(kb, self.conditions)
+            self.user_paths.append(paths)
+            concl = [kb.node_at(p).conclusion for p in paths]
+            acts = np.array([-1 if c == kb.no_advice else self.schema.action_of(c) for c in concl] + [-1])
+            self.user_node[k] = np.where(node >= 0, node, width - 1)
+            self.user_action[k] = acts[node]
+        self.given_rules = np.zeros((n, width), dtype=np.bool_)
+        self.last_node = np.zeros(n, dtype=np.int64)
+        self.advised_state = np.zeros((n, n_states), dtype=np.bool_)
+        self.advised_pair = np.zeros((n, n_states, n_actions), dtype=np.bool_)
+        self.wrong = np.array(
+            [[a for a in range(n_actions) if a != o] for o in range(n_actions)], dtype=np.int64
+        )
+        # one program set: the pattern conditions, then the optimal rules, then the limits
+        optimal = OPTIMAL_RULES[self.env_id]
+        every = list(self.conditions.conditions) + [c for c, _ in optimal] + limits
+        programs = compile_programs(every, self.schema.feature_names)
+        self.code, self.consts, self.cstart = programs.code, programs.consts, programs.start
+        k = len(self.conditions.conditions)
+        self.pattern_ids = np.arange(k, dtype=np.int64)
+        self.optimal_ids = np.arange(k, k + len(optimal), dtype=np.int64)
+        self.optimal_actions = np.array([a for _, a in optimal], dtype=np.int64)
+        self.limit_id = np.where(limit_of >= 0, limit_of + k + len(optimal), -1)
+
+    def _env(self, env_seeds: list[int], mc_starts: list[tuple[float, float]], longest: int) -> None:
+        """Each run's starts, one per episode, drawn ahead from its env's own generator."""
+        from gymnasium.utils import seeding
+
+        n = len(env_seeds)
+        rngs = [seeding.np_random(int(s))[0] for s in env_seeds]
+        episodes = self.par.episodes
+        self.lit = np.zeros((n, 8), dtype=np.bool_)
+        self.cos_t = self.sin_t = np.zeros(1)
+        self.boxes, self.sensors = np.zeros((0, 4)), np.zeros((0, 3))
+        self.car_size, self.dt, self.collision_reward = np.zeros(2), 0.0, 0.0
+        if self.env_id == MOUNTAIN_CAR:
+            self.env_kind = self.fk.MC
+            self.starts = np.zeros((n, longest, 2))
+            for i, (rng, (low, high)) in enumerate(zip(rngs, mc_starts, strict=True)):
+                self.starts[i, : episodes[i], 0] = [
+                    rng.uniform(low=low, high=high) for _ in range(episodes[i])
+                ]
+            self.env_state = self.starts[:, 0, :].copy()
+            return
+        from rdrkit.envs.self_driving_car import SelfDrivingCarEnv
+
+        self.env_kind = self.fk.CAR
+        velocity = self.jobs[0][0].car_start_velocity
+        env = SelfDrivingCarEnv(**({"start_velocity": None} if velocity == "random" else {}))
+        if not env.terminate_on_collision:  # pragma: no cover - the registered env terminates
+            raise RdrValueError("the compiled engine needs terminate_on_collision=True")
+        self.starts = np.zeros((n, longest, 4))
+        for i, rng in enumerate(rngs):
+            for e in range(episodes[i]):  # the order the env draws in: position, then velocity
+                x, y = env.draw_position(rng)
+                self.starts[i, e, 0], self.starts[i, e, 1] = x, y
+                self.starts[i, e, 3] = env.draw_velocity(rng)
+        flat = self.starts.reshape(-1, 4)
+        flat[:, 2] = env.start_headings(flat[:, 0], flat[:, 1])
+        self.cos_t, self.sin_t = env._cos_array, env._sin_array
+        self.boxes = np.array([(r.x0, r.y0, r.x1, r.y1) for r in env.track.obstacles], dtype=np.float64)
+        self.sensors = np.array(
+            [(q.forward, q.left, q.radius**2) for q in env.track.sensors], dtype=np.float64
+        )
+        self.car_size = np.array(env.track.car_size, dtype=np.float64)
+        self.dt, self.collision_reward = float(env.dt), float(env.collision_reward)
+        self.lit = np.zeros((n, len(env.track.sensors)), dtype=np.bool_)
+        self.env_state = self.starts[:, 0, :].copy()
+        for i in range(n):
+            k = int(self.env_state[i, 2])
+            self.fk._car_sense(
+                self.env_state[i, 0], self.env_state[i, 1], k, self.cos_t, self.sin_t, self.boxes,
+                self.sensors, self.car_size, self.lit[i],
+            )  # fmt: skip
+
+    def run(self) -> list[RunResults]:
+        todo = np.arange(len(self.agent_gen), dtype=np.int64)
+        for i in todo:
+            self._refill_agent(int(i))
+            if self.user_kind[i] in (1, 2):
+                self._refill_user(int(i))
+        fk, par = self.fk, self.par
+        while todo.size:
+            fk.advance(
+                self.env_kind, todo, par.alpha.astype(np.float64), par.gamma.astype(np.float64),
+                par.max_steps.astype(np.int64), par.episodes.astype(np.int64), par.persistent,
+                par.retains_action, par.retains_evaluation, self.rdr, self.schedules.epsilon,
+                par.epsilon_at.astype(np.int64), self.schedules.reuse, par.reuse_at.astype(np.int64),
+                par.per_visit, par.q_init_from_advice, par.retention_bonus.astype(np.float64),
+                par.goal_reward.astype(np.float64), *self.disc, self.q, self.retained,
+                self.retained_eval, self.table, self.visits, self.q_initialised, self.episode,
+                self.ep_step, self.ep_reward, self.ep_inter, self.env_state, self.lit, self.starts,
+                self.agent_u, self.agent_row, self.user_u, self.user_row, self.user_kind,
+                self.accuracy, self.availability, self.limit_id, self.advised_state,
+                self.advised_pair, self.wrong, self.rule_user, self.user_node, self.user_action,
+                self.given_rules, self.last_node, self.code, self.consts, self.cstart,
+                self.optimal_ids, self.optimal_actions, self.pattern_ids, self.cos_t, self.sin_t,
+                self.boxes, self.sensors, self.car_size, self.dt, self.collision_reward,
+                self.steps_out, self.reward_out, self.inter_out, self.status, self.rule_obs,
+                self.rule_when,
+            )  # fmt: skip
+            status = self.status[todo]
+            for i in todo[status == fk.NEED_AGENT_DRAWS]:
+                self._refill_agent(int(i))
+            for i in todo[status == fk.NEED_USER_DRAWS]:
+                self._refill_user(int(i))
+            for i in todo[status == fk.RULE_GIVEN]:
+                self._insert_rule(int(i))
+            todo = todo[status != fk.FINISHED]
+        return self._results()
+
+    def _refill_agent(self, i: int) -> None:
+        self.agent_gen[i].random(out=self.agent_u[i])
+        self.agent_row[i] = 0
+
+    def _refill_user(self, i: int) -> None:
+        self.user_gen[i].random(out=self.user_u[i])
+        self.user_row[i] = 0
+
+    def _insert_rule(self, i: int) -> None:
+        """Run ``i``'s user handed over a rule on its last step: into its RDR model it goes."""
+        k = int(self.rule_user[i])
+        node = self.user_kbs[k].node_at(self.user_paths[k][int(self.last_node[i])])
+        episode, step = (int(v) for v in self.rule_when[i])
+        prov = Provenance(by=f"sim:{self.user_names[k]}", episode=episode, step=step)
+        case = self.schema.case_from_observation(self.rule_obs[i])
+        self.kbs[i], _ = insert_rule(self.kbs[i], case, node.condition, node.conclusion, prov)
+        self.table[i] = action_table(self.kbs[i], self.conditions, self.schema)
+
+    def _results(self) -> list[RunResults]:
+        out, start = [], 0
+        for spec, runs in self.jobs:
+            rows = slice(start, start + len(runs))
+            start += len(runs)
+            e = spec.episodes
+            steps, reward, inter = (
+                a[rows, :e].copy() for a in (self.steps_out, self.reward_out, self.inter_out)
+            )
+            out.append(RunResults(runs, steps, reward, inter))
+        return out
