@@ -14,6 +14,7 @@ environment, ``run_batches`` here hands the jobs to it.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -192,7 +193,7 @@ class _FastBatch:
         self.lit = np.zeros((n, 8), dtype=np.bool_)
         self.cos_t = self.sin_t = np.zeros(1)
         self.boxes, self.sensors = np.zeros((0, 4)), np.zeros((0, 3))
-        self.car_size, self.dt, self.collision_reward = np.zeros(2), 0.0, 0.0
+        self.car_size, self.dt, self.collision_reward, self.reach = np.zeros(2), 0.0, 0.0, 0.0
         if self.env_id == MOUNTAIN_CAR:
             self.env_kind = self.fk.MC
             self.starts = np.zeros((n, longest, 2))
@@ -216,13 +217,20 @@ class _FastBatch:
                 self.starts[i, e, 0], self.starts[i, e, 1] = x, y
                 self.starts[i, e, 3] = env.draw_velocity(rng)
         flat = self.starts.reshape(-1, 4)
-        flat[:, 2] = env.start_headings(flat[:, 0], flat[:, 1])
+        limit = math.hypot(*env.size)
+        flat[:, 2] = self.fk.start_headings(
+            flat[:, 0].copy(), flat[:, 1].copy(), env._cos_array, env._sin_array, env.track._bounds, limit
+        )
         self.cos_t, self.sin_t = env._cos_array, env._sin_array
         self.boxes = np.array([(r.x0, r.y0, r.x1, r.y1) for r in env.track.obstacles], dtype=np.float64)
         self.sensors = np.array(
             [(q.forward, q.left, q.radius**2) for q in env.track.sensors], dtype=np.float64
         )
         self.car_size = np.array(env.track.car_size, dtype=np.float64)
+        corner = math.hypot(*self.car_size) / 2
+        self.reach = (
+            max([math.hypot(q.forward, q.left) + q.radius for q in env.track.sensors] + [corner]) + 1.0
+        )
         self.dt, self.collision_reward = float(env.dt), float(env.collision_reward)
         self.lit = np.zeros((n, len(env.track.sensors)), dtype=np.bool_)
         self.env_state = self.starts[:, 0, :].copy()
@@ -230,7 +238,7 @@ class _FastBatch:
             k = int(self.env_state[i, 2])
             self.fk._car_sense(
                 self.env_state[i, 0], self.env_state[i, 1], k, self.cos_t, self.sin_t, self.boxes,
-                self.sensors, self.car_size, self.lit[i],
+                self.sensors, self.car_size, self.reach, self.lit[i],
             )  # fmt: skip
 
     def run(self) -> list[RunResults]:
@@ -255,7 +263,7 @@ class _FastBatch:
                 self.advised_pair, self.wrong, self.rule_user, self.user_node, self.user_action,
                 self.given_rules, self.last_node, self.code, self.consts, self.cstart,
                 self.optimal_ids, self.optimal_actions, self.pattern_ids, self.cos_t, self.sin_t,
-                self.boxes, self.sensors, self.car_size, self.dt, self.collision_reward,
+                self.boxes, self.sensors, self.car_size, self.reach, self.dt, self.collision_reward,
                 self.steps_out, self.reward_out, self.inter_out, self.status, self.rule_obs,
                 self.rule_when,
             )  # fmt: skip

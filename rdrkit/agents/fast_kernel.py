@@ -101,14 +101,23 @@ def _state(f, lows, widths, top, places) -> int:
 
 
 @nb.njit(cache=True)
-def _car_sense(x, y, k, cos_t, sin_t, boxes, sensors, car_size, lit) -> bool:
-    """Crashed?, and each sensor's reading into ``lit``: ``SelfDrivingCarBatch._sense`` for one car."""
+def _car_sense(x, y, k, cos_t, sin_t, boxes, sensors, car_size, reach, lit) -> bool:
+    """Crashed?, and each sensor's reading into ``lit``: ``SelfDrivingCarBatch._sense`` for one car.
+
+    An obstacle further than ``reach`` (beyond every sensor disc and the car's corners, with
+    a metre to spare) from the car's centre along x or y can neither be hit nor lit: it is
+    skipped, which changes no result.
+    """
     cos, sin = cos_t[k], sin_t[k]
     length, breadth = car_size[0], car_size[1]
     ac, as_ = abs(cos), abs(sin)
     crashed = False
+    for q in range(sensors.shape[0]):
+        lit[q] = False
     for m in range(boxes.shape[0]):
         x0, y0, x1, y1 = boxes[m, 0], boxes[m, 1], boxes[m, 2], boxes[m, 3]
+        if x0 - x > reach or x - x1 > reach or y0 - y > reach or y - y1 > reach:
+            continue
         cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
         hx, hy = (x1 - x0) / 2, (y1 - y0) / 2
         dx, dy = cx - x, cy - y
@@ -119,18 +128,57 @@ def _car_sense(x, y, k, cos_t, sin_t, boxes, sensors, car_size, lit) -> bool:
             and abs(dy * cos - dx * sin) <= breadth / 2 + hx * as_ + hy * ac
         ):
             crashed = True
-    for q in range(sensors.shape[0]):
-        fwd, left, r2 = sensors[q, 0], sensors[q, 1], sensors[q, 2]
-        px = x + fwd * cos - left * sin
-        py = y + fwd * sin + left * cos
-        on = False
-        for m in range(boxes.shape[0]):
-            ox = max(max(boxes[m, 0] - px, px - boxes[m, 2]), 0.0)
-            oy = max(max(boxes[m, 1] - py, py - boxes[m, 3]), 0.0)
+        for q in range(sensors.shape[0]):
+            if lit[q]:
+                continue
+            fwd, left, r2 = sensors[q, 0], sensors[q, 1], sensors[q, 2]
+            px = x + fwd * cos - left * sin
+            py = y + fwd * sin + left * cos
+            ox = max(max(x0 - px, px - x1), 0.0)
+            oy = max(max(y0 - py, py - y1), 0.0)
             if ox * ox + oy * oy < r2:
-                on = True
-        lit[q] = on
+                lit[q] = True
     return crashed
+
+
+@nb.njit(cache=True)
+def _nan_max(a: float, b: float) -> float:
+    """``np.maximum`` of two floats (a NaN wins)."""
+    if a != a or b != b:
+        return np.nan
+    return a if a >= b else b
+
+
+@nb.njit(cache=True)
+def _nan_min(a: float, b: float) -> float:
+    """``np.minimum`` of two floats (a NaN wins)."""
+    if a != a or b != b:
+        return np.nan
+    return a if a <= b else b
+
+
+@nb.njit(cache=True, error_model="numpy")  # x / 0.0 is +-inf or NaN, as in NumPy
+def start_headings(xs, ys, cos_t, sin_t, bounds, limit):
+    """``SelfDrivingCarEnv.start_headings``: for each point, the ray that runs furthest (ties:
+    the first), by ``Track.free_distances``' slab test with its float64 operations."""
+    out = np.zeros(xs.shape[0], dtype=np.int64)
+    for n in range(xs.shape[0]):
+        ox, oy = xs[n], ys[n]
+        best = -1.0
+        for r in range(cos_t.shape[0]):
+            c, s = cos_t[r], sin_t[r]
+            d = np.inf
+            for m in range(bounds.shape[0]):
+                tx0, tx1 = (bounds[m, 0] - ox) / c, (bounds[m, 2] - ox) / c
+                ty0, ty1 = (bounds[m, 1] - oy) / s, (bounds[m, 3] - oy) / s
+                near = _nan_max(_nan_min(tx0, tx1), _nan_min(ty0, ty1))
+                far = _nan_min(_nan_max(tx0, tx1), _nan_max(ty0, ty1))
+                if near <= far and far >= 0:
+                    d = min(d, _nan_max(near, 0.0))
+            d = min(d, limit)
+            if d > best:
+                best, out[n] = d, r
+    return out
 
 
 @nb.njit(cache=True)
@@ -204,6 +252,7 @@ def advance(
     boxes,
     sensors,
     car_size,
+    reach,
     dt,
     collision_reward,
     # out
@@ -364,7 +413,7 @@ def advance(
                 env_state[i, 1] = env_state[i, 1] + v * dt * sin_t[h]
                 env_state[i, 2], env_state[i, 3] = h, v
                 terminated = _car_sense(
-                    env_state[i, 0], env_state[i, 1], h, cos_t, sin_t, boxes, sensors, car_size, lit[i]
+                    env_state[i, 0], env_state[i, 1], h, cos_t, sin_t, boxes, sensors, car_size, reach, lit[i]
                 )
                 reward = collision_reward if terminated else v
                 _observe(env_kind, env_state, lit, i, f2)
@@ -405,6 +454,7 @@ def advance(
                             boxes,
                             sensors,
                             car_size,
+                            reach,
                             lit[i],
                         )
             if rule_given:
