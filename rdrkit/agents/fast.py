@@ -30,6 +30,7 @@ from rdrkit.agents.users import load_user_kb, rule_user_name, user_profile
 from rdrkit.agents.vectorised import ConditionSet, action_table, tree_table
 from rdrkit.conditions import Truth
 from rdrkit.envs import discretiser, schema_for
+from rdrkit.envs.mountain_car_physics import mountain_car_physics
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Provenance
 
@@ -194,6 +195,18 @@ class _FastBatch:
         self.cos_t = self.sin_t = np.zeros(1)
         self.boxes, self.sensors = np.zeros((0, 4)), np.zeros((0, 3))
         self.car_size, self.dt, self.collision_reward, self.reach = np.zeros(2), 0.0, 0.0, 0.0
+        p = mountain_car_physics()
+        self.mc = np.array(
+            [
+                p.force,
+                p.gravity,
+                p.max_speed,
+                p.min_position,
+                p.max_position,
+                p.goal_position,
+                p.goal_velocity,
+            ]
+        )
         if self.env_id == MOUNTAIN_CAR:
             self.env_kind = self.fk.MC
             self.starts = np.zeros((n, longest, 2))
@@ -262,7 +275,7 @@ class _FastBatch:
                 self.accuracy, self.availability, self.limit_id, self.advised_state,
                 self.advised_pair, self.wrong, self.rule_user, self.user_node, self.user_action,
                 self.given_rules, self.last_node, self.code, self.consts, self.cstart,
-                self.optimal_ids, self.optimal_actions, self.pattern_ids, self.cos_t, self.sin_t,
+                self.optimal_ids, self.optimal_actions, self.pattern_ids, self.mc, self.cos_t, self.sin_t,
                 self.boxes, self.sensors, self.car_size, self.reach, self.dt, self.collision_reward,
                 self.steps_out, self.reward_out, self.inter_out, self.status, self.rule_obs,
                 self.rule_when,

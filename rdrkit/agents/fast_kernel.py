@@ -246,7 +246,8 @@ def advance(
     optimal_ids,
     optimal_actions,
     pattern_ids,
-    # the car
+    # the envs: Mountain Car's constants, the car's
+    mc,
     cos_t,
     sin_t,
     boxes,
@@ -388,13 +389,23 @@ def advance(
             current = q[i, s, action]
             if env_kind == MC:
                 position, velocity = env_state[i, 0], env_state[i, 1]
-                velocity = velocity + ((action - 1) * 0.001 + math.cos(3 * position) * (-0.0025))
-                velocity = min(max(velocity, -0.07), 0.07)
-                position = min(max(position + velocity, -1.2), 0.6)
-                if position == -1.2 and velocity < 0:
+                # rdrkit.envs.mountain_car_physics.mountain_car_step, for one car
+                force, gravity, max_speed, low, high, goal, goal_v = (
+                    mc[0],
+                    mc[1],
+                    mc[2],
+                    mc[3],
+                    mc[4],
+                    mc[5],
+                    mc[6],
+                )
+                velocity = velocity + ((action - 1) * force + math.cos(3 * position) * (-gravity))
+                velocity = min(max(velocity, -max_speed), max_speed)
+                position = min(max(position + velocity, low), high)
+                if position == low and velocity < 0:
                     velocity = 0.0
                 env_state[i, 0], env_state[i, 1] = position, velocity
-                terminated = position >= 0.5 and velocity >= 0.0
+                terminated = position >= goal and velocity >= goal_v
                 reward = goal_reward[i] if terminated else -1.0
                 _observe(env_kind, env_state, lit, i, f2)
             else:
