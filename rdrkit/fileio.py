@@ -1,22 +1,114 @@
-"""Reading rule files as text, and writing any file atomically.
+"""Reading rule files as text (bounded), and writing any file atomically without losing anything.
 
 ``read_source`` turns a file's bytes into the text the parser reads: a UTF-8 byte-order mark
 is dropped, CRLF becomes LF, and bytes that are not text (invalid UTF-8, a NUL, UTF-16) are a
-located ``RdrSyntaxError``, not a crash. ``write_atomic`` never leaves a half-written file:
-it writes a temporary file beside the target, syncs it, and renames it over the target.
+located ``RdrSyntaxError``, not a crash. Only regular files are read (``/dev/zero``, a FIFO or
+a folder is an ``InputRefused`` error before a byte is read), and at most ``max_input_bytes()``
+of them: 64 MiB unless ``RDRKIT_MAX_INPUT_BYTES`` says otherwise (a number of bytes, with an
+optional ``k``/``M``/``G`` suffix; ``0`` means no limit). Standard input is bounded the same way.
+
+``write_atomic``/``write_atomic_bytes`` never leave a half-written file: they write a
+temporary ``.NAME.<pid>.<random>.tmp`` beside the target, sync it, and rename it over the
+target. The new file keeps the old one's owner, group and permission bits where the OS allows
+(setuid and setgid are never carried over). A writer killed mid-write leaves its temporary
+file; the next write into the same folder removes every such file whose writer is gone (it
+holds an ``flock`` on it while it lives). A symbolic link is followed, not replaced. A file
+with several hard links gets a new inode: the other names keep the old text.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
-import tempfile
+import secrets
+import stat
+import sys
+import time
 from pathlib import Path
+from typing import BinaryIO
 
-from rdrkit.errors import RdrSyntaxError, SourceLocation
+from rdrkit.errors import RdrkitError, RdrSyntaxError, SourceLocation
 
-__all__ = ["read_source", "decode_source", "write_atomic"]
+__all__ = [
+    "InputRefused",
+    "max_input_bytes",
+    "read_bytes",
+    "read_source",
+    "decode_source",
+    "write_atomic",
+    "write_atomic_bytes",
+    "clean_stale_temporaries",
+]
 
 _BOM = b"\xef\xbb\xbf"
+DEFAULT_MAX_INPUT_BYTES = 64 * 1024 * 1024
+_SUFFIXES = {"": 1, "k": 1024, "m": 1024**2, "g": 1024**3}
+
+
+class InputRefused(RdrkitError, OSError):
+    """An input rdrkit will not read: not a regular file, or larger than the size limit."""
+
+
+def max_input_bytes() -> int | None:
+    """The largest input read (None: no limit), from ``RDRKIT_MAX_INPUT_BYTES`` or 64 MiB."""
+    raw = os.environ.get("RDRKIT_MAX_INPUT_BYTES", "").strip().lower().removesuffix("b")
+    if not raw:
+        return DEFAULT_MAX_INPUT_BYTES
+    unit = raw[-1] if raw[-1] in _SUFFIXES and not raw[-1].isdigit() else ""
+    try:
+        value = float(raw[: len(raw) - len(unit)]) * _SUFFIXES[unit]
+    except ValueError:
+        raise InputRefused(
+            f"RDRKIT_MAX_INPUT_BYTES={os.environ['RDRKIT_MAX_INPUT_BYTES']!r} is not a size "
+            "(write bytes, e.g. 1000000, 500k, 64M or 0 for no limit)"
+        ) from None
+    if value < 0 or value != value:
+        raise InputRefused("RDRKIT_MAX_INPUT_BYTES must be 0 (no limit) or more")
+    return None if value == 0 else int(value)
+
+
+def _too_big(name: str, limit: int) -> InputRefused:
+    return InputRefused(
+        f"{name}: larger than the input limit of {limit} bytes "
+        "(set RDRKIT_MAX_INPUT_BYTES to raise it, 0 for no limit)"
+    )
+
+
+def _read_bounded(f: BinaryIO, name: str, limit: int | None) -> bytes:
+    if limit is None:
+        return f.read()
+    data = f.read(limit + 1)
+    if len(data) > limit:
+        raise _too_big(name, limit)
+    return data
+
+
+def read_bytes(path: str | os.PathLike[str]) -> bytes:
+    """The bytes of the regular file ``path`` (``-``: standard input), within the size limit.
+
+    ``InputRefused`` for a device, FIFO, socket or folder, or a file over the limit; OSError
+    when it cannot be read.
+    """
+    limit = max_input_bytes()
+    if str(path) == "-":
+        return _read_bounded(sys.stdin.buffer, "<stdin>", limit)
+    # O_NONBLOCK: opening a FIFO must not wait for a writer; the mode check refuses it anyway.
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
+            raise InputRefused(f"{path}: {kind}; rdrkit reads regular files (or - for standard input)")
+        if limit is not None and st.st_size > limit:
+            raise _too_big(str(path), limit)
+        if hasattr(os, "set_blocking"):
+            os.set_blocking(fd, True)
+        with os.fdopen(fd, "rb") as f:
+            fd = -1
+            return _read_bounded(f, str(path), limit)
+    finally:
+        if fd >= 0:
+            os.close(fd)
 
 
 def _located(data: bytes, pos: int, source: str, message: str, hint: str | None = None) -> RdrSyntaxError:
@@ -62,40 +154,95 @@ def decode_source(data: bytes, source: str = "<bytes>") -> str:
 
 
 def read_source(path: str | os.PathLike[str]) -> str:
-    """The text of the rule file at ``path``; OSError when it cannot be read."""
-    with open(path, "rb") as f:
-        data = f.read()
-    return decode_source(data, str(path))
+    """The text of the rule file at ``path``; OSError (``InputRefused`` too) when it cannot be read."""
+    return decode_source(read_bytes(path), str(path))
 
 
-def write_atomic(path: str | os.PathLike[str], text: str) -> None:
-    """Write ``text`` (UTF-8, as given) to ``path`` so that readers see the old or the new file.
+def _lock(fd: int, blocking: bool) -> bool:
+    try:
+        import fcntl
+    except ImportError:  # no flock here: stale files are recognised by age alone
+        return True
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | (0 if blocking else fcntl.LOCK_NB))
+        return True
+    except OSError:
+        return False
 
-    The temporary file lives in the target's directory (a rename is atomic only within one
-    file system), is synced before the rename, and gets the old file's permission bits (a new
-    file gets the usual ones for the umask). A symbolic link is followed, not replaced.
+
+def clean_stale_temporaries(target: str | os.PathLike[str], min_age: float = 2.0) -> int:
+    """Remove ``.NAME.*.tmp`` files of writers that died (no lock held, older than ``min_age`` s)."""
+    target = Path(target)
+    removed = 0
+    try:
+        entries = list(os.scandir(target.parent))
+    except OSError:
+        return 0
+    prefix = f".{target.name}."
+    now = time.time()
+    for entry in entries:
+        if not (entry.name.startswith(prefix) and entry.name.endswith(".tmp")):
+            continue
+        try:
+            if not entry.is_file(follow_symlinks=False) or now - entry.stat().st_mtime < min_age:
+                continue
+            fd = os.open(entry.path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+        except OSError:
+            continue
+        try:
+            if _lock(fd, blocking=False):
+                os.unlink(entry.path)
+                removed += 1
+        except OSError:
+            pass
+        finally:
+            os.close(fd)
+    return removed
+
+
+def _keep_owner_and_mode(fd: int, old: os.stat_result | None) -> None:
+    if old is None:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.fchmod(fd, 0o666 & ~umask)
+        return
+    if hasattr(os, "fchown"):
+        try:
+            os.fchown(fd, old.st_uid, old.st_gid)
+        except OSError:
+            with contextlib.suppress(OSError):  # cannot give it away: keep the group, if ours
+                os.fchown(fd, -1, old.st_gid)
+    os.fchmod(fd, stat.S_IMODE(old.st_mode) & ~(stat.S_ISUID | stat.S_ISGID))
+
+
+def write_atomic_bytes(path: str | os.PathLike[str], data: bytes) -> None:
+    """Write ``data`` to ``path`` so that readers see the old file or the new one, never a mix.
+
+    See the module docstring for what is kept (owner, group, mode) and cleaned (temporary
+    files of killed writers).
     """
     target = Path(os.path.realpath(path))
     try:
-        mode = target.stat().st_mode & 0o7777
+        old: os.stat_result | None = target.stat()
     except FileNotFoundError:
-        umask = os.umask(0)
-        os.umask(umask)
-        mode = 0o666 & ~umask
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+        old = None
+    clean_stale_temporaries(target)
+    tmp = target.parent / f".{target.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp"
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0), 0o600)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
+        _lock(fd, blocking=True)  # held until the process ends: a cleaner can tell we live
+        with os.fdopen(fd, "wb", closefd=False) as f:
+            f.write(data)
             f.flush()
             os.fsync(f.fileno())
-        os.chmod(tmp, mode)
+        _keep_owner_and_mode(fd, old)
         os.replace(tmp, target)
     except BaseException:
-        try:
+        with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
-        except FileNotFoundError:
-            pass
         raise
+    finally:
+        os.close(fd)
     try:  # make the rename itself durable; not every platform can open a directory
         dir_fd = os.open(target.parent, os.O_RDONLY)
     except OSError:
@@ -106,3 +253,8 @@ def write_atomic(path: str | os.PathLike[str], text: str) -> None:
         pass
     finally:
         os.close(dir_fd)
+
+
+def write_atomic(path: str | os.PathLike[str], text: str) -> None:
+    """Write ``text`` (UTF-8, line ends as given) atomically; see ``write_atomic_bytes``."""
+    write_atomic_bytes(path, text.encode("utf-8"))

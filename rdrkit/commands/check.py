@@ -14,7 +14,17 @@ from typing import TextIO
 from rdrkit.errors import RdrkitError, RdrSyntaxError
 from rdrkit.kb import KnowledgeBase
 
-__all__ = ["HELP", "add_arguments", "run", "read_bytes", "read_kb", "report_error", "settle", "use_color"]
+__all__ = [
+    "HELP",
+    "add_arguments",
+    "run",
+    "read_bytes",
+    "report_read_error",
+    "read_kb",
+    "report_error",
+    "settle",
+    "use_color",
+]
 
 HELP = "parse and build .rdr files; report every error with its location"
 
@@ -36,11 +46,23 @@ def use_color(args: argparse.Namespace, stream: TextIO) -> bool:
 
 
 def read_bytes(path: str) -> bytes:
-    """The bytes of ``path``, or of standard input for ``-`` (OSError when unreadable)."""
-    if path == "-":
-        return sys.stdin.buffer.read()
-    with open(path, "rb") as f:
-        return f.read()
+    """The bytes of ``path``, or of standard input for ``-`` (OSError when unreadable).
+
+    Regular files only, within the input size limit (``rdrkit.fileio.read_bytes``).
+    """
+    from rdrkit.fileio import read_bytes as bounded
+
+    return bounded(path)
+
+
+def report_read_error(name: str, exc: OSError) -> None:
+    """``rdrkit: error: cannot read NAME: why`` (one style for every command)."""
+    from rdrkit.fileio import InputRefused
+
+    if isinstance(exc, InputRefused):
+        print(f"rdrkit: error: {exc}", file=sys.stderr)
+    else:
+        print(f"rdrkit: error: cannot read {name}: {exc.strerror or exc}", file=sys.stderr)
 
 
 def report_error(err: RdrkitError, color: bool = False) -> None:
@@ -61,7 +83,7 @@ def read_kb(path: str, color: bool = False) -> tuple[KnowledgeBase | None, int]:
     try:
         data = read_bytes(path)
     except OSError as exc:
-        print(f"{name}: cannot read: {exc.strerror or exc}", file=sys.stderr)
+        report_read_error(name, exc)
         return None, 2
     try:
         kb = parse(decode_source(data, name), name)

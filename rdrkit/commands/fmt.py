@@ -1,10 +1,11 @@
 """``rdrkit fmt [--check|--diff] FILE...``: rewrite rule files in the canonical layout.
 
-A file is rewritten (atomically) only when its text changes, and only after the formatted
-text has been parsed back and found to be the same tree with every comment
-(``format_checked``). ``-`` reads standard input and writes standard output.
+A file is rewritten (atomically, by ``rdrkit.rewrite.write_verified``) only when its bytes
+change, and only after the formatted text has been parsed back and found to be the same tree
+with every comment (``format_checked``). Line ends (CRLF stays CRLF) and a byte-order mark
+are kept. ``-`` reads standard input and writes standard output.
 Exit 0 when done (or, with --check/--diff, nothing would change), 1 when a file is invalid
-or would change, 2 when a file cannot be read or written.
+or would change, 2 when a file cannot be read or written, or the rewrite is refused.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import argparse
 import difflib
 import sys
 
-from rdrkit.commands.check import read_bytes, report_error, settle, use_color
+from rdrkit.commands.check import read_bytes, report_error, report_read_error, settle, use_color
 from rdrkit.errors import RdrkitError
 
 __all__ = ["HELP", "add_arguments", "run"]
@@ -35,14 +36,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _format(path: str, args: argparse.Namespace, color: bool) -> int:
-    from rdrkit.fileio import decode_source, write_atomic
+    from rdrkit.fileio import decode_source
+    from rdrkit.rewrite import RewriteRefused, encode_like, write_verified
     from rdrkit.syntax import format_checked, parse_counting_comments
 
     name = "<stdin>" if path == "-" else path
     try:
         data = read_bytes(path)
     except OSError as exc:
-        print(f"{name}: cannot read: {exc.strerror or exc}", file=sys.stderr)
+        report_read_error(name, exc)
         return 2
     try:
         original = decode_source(data, name)
@@ -52,7 +54,7 @@ def _format(path: str, args: argparse.Namespace, color: bool) -> int:
     except RdrkitError as err:
         report_error(err, color)
         return 1
-    changed = text.encode("utf-8") != data
+    changed = encode_like(text, data) != data
     if args.diff:
         if changed:
             sys.stdout.writelines(
@@ -69,13 +71,17 @@ def _format(path: str, args: argparse.Namespace, color: bool) -> int:
             print(f"would reformat {name}", file=sys.stderr)
         return 1 if changed else 0
     if path == "-":
-        sys.stdout.write(text)
+        sys.stdout.buffer.write(encode_like(text, data))
+        sys.stdout.flush()
         return 0
     if changed:
         try:
-            write_atomic(path, text)
+            write_verified(path, text, original=data, expect=kb)
+        except RewriteRefused as err:
+            print(f"rdrkit: error: {err}", file=sys.stderr)
+            return 2
         except OSError as exc:
-            print(f"{name}: cannot write: {exc.strerror or exc}", file=sys.stderr)
+            print(f"rdrkit: error: cannot write {name}: {exc.strerror or exc}", file=sys.stderr)
             return 2
         print(f"reformatted {name}", file=sys.stderr)
     return 0

@@ -11,9 +11,18 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from pathlib import Path
 
-__all__ = ["HELP", "add_arguments", "run", "add_lint_options", "lint_paths", "report", "expand"]
+__all__ = [
+    "HELP",
+    "add_arguments",
+    "run",
+    "add_lint_options",
+    "lint_paths",
+    "report",
+    "expand",
+    "check_options",
+    "fixable_line",
+]
 
 HELP = "find mistakes in rule bases (unreachable rules, unknown features, ...)"
 
@@ -74,11 +83,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def expand(paths: list[str]) -> list[str]:
-    """Files to lint: each argument, or every ``*.rdr`` below a folder (sorted)."""
+    """Files to lint: each argument, or every ``*.rdr`` below a folder (sorted).
+
+    Symbolic links to folders are not followed (a link loop cannot trap the walk); links to
+    files are linted as the files they name.
+    """
     out: list[str] = []
     for p in paths:
         if p != "-" and os.path.isdir(p):
-            out.extend(sorted(str(f) for f in Path(p).rglob("*.rdr")))
+            found: list[str] = []
+            for folder, dirs, files in os.walk(p, followlinks=False):
+                dirs.sort()
+                found.extend(os.path.join(folder, f) for f in files if f.endswith(".rdr"))
+            out.extend(sorted(f for f in found if os.path.isfile(f)))
         else:
             out.append(p)
     return out
@@ -97,11 +114,22 @@ def _config(args: argparse.Namespace, file: str):
     )
 
 
+def check_options(args: argparse.Namespace) -> None:
+    """Refuse option combinations that would be ignored (before anything is read or written)."""
+    from rdrkit.errors import RdrValueError
+
+    if getattr(args, "unsafe_fixes", False) and not getattr(args, "fix", False):
+        raise RdrValueError("--unsafe-fixes only takes effect with --fix (add --fix, or drop it)")
+    if getattr(args, "fix", False) and args.files.count("-") > 1:
+        raise RdrValueError("- (standard input) can be given once")
+
+
 def lint_paths(args: argparse.Namespace, env_id: str | None = None):
     """Lint every file: (findings, {file: lines}, configs by file, number of I/O errors)."""
     from rdrkit.errors import RdrSyntaxError
     from rdrkit.lint.runner import lint_file, lint_text
 
+    check_options(args)
     findings, sources, configs, errors = [], {}, {}, 0
     paths = expand(args.files)
     if not paths:
@@ -111,21 +139,35 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
         config = _config(args, name if path == "-" else path)
         try:
             if path == "-":
-                from rdrkit.fileio import decode_source
+                from rdrkit.fileio import decode_source, read_bytes
 
-                data = sys.stdin.buffer.read()
+                data = read_bytes("-")
                 try:
                     text, found = decode_source(data, name), None
                 except RdrSyntaxError as exc:
                     text, found = data.decode("utf-8", errors="replace"), exc
                 result = lint_text(text, name, env_id=env_id, config=config, error=found)
+                if getattr(args, "fix", False):
+                    text, result, code = _fix(name, text, result, env_id, config, args.unsafe_fixes, data)
+                    errors += code
+                    if not code:
+                        from rdrkit.rewrite import encode_like
+
+                        sys.stdout.buffer.write(encode_like(text, data))
+                        sys.stdout.flush()
             else:
                 text, result = lint_file(path, env_id=env_id, config=config)
                 if getattr(args, "fix", False) and any(f.fix is not None for f in result):
-                    text, result = _fix(path, text, result, env_id, config, args.unsafe_fixes)
+                    text, result, code = _fix(path, text, result, env_id, config, args.unsafe_fixes)
+                    errors += code
         except OSError as exc:
+            from rdrkit.fileio import InputRefused
+
             verb = "write" if getattr(args, "fix", False) and os.path.isfile(path) else "read"
-            print(f"rdrkit: cannot {verb} {name}: {exc.strerror or exc}", file=sys.stderr)
+            why = (
+                str(exc) if isinstance(exc, InputRefused) else f"cannot {verb} {name}: {exc.strerror or exc}"
+            )
+            print(f"rdrkit: error: {why}", file=sys.stderr)
             errors += 1
             continue
         findings.extend(result)
@@ -134,27 +176,72 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
     return findings, sources, configs, errors
 
 
-def _fix(path: str, text: str, result, env_id, config, unsafe: bool):
-    """Apply the fixes to ``path`` (atomically, only when something changed): (text, findings)."""
-    if any(f.code == "RDR001" for f in result):
-        return text, result  # never rewrite a file that does not parse
-    from rdrkit.fileio import write_atomic
-    from rdrkit.lint.fixes import fix_text
-    from rdrkit.lint.runner import lint_text
+def _fix(path: str, text: str, result, env_id, config, unsafe: bool, data: bytes | None = None):
+    """Apply the fixes, verified, to ``path`` (``-``: only computed): (text, findings, errors 0/1).
 
-    new, applied, remaining = fix_text(
-        text, lambda t: lint_text(t, path, env_id=env_id, config=config), unsafe=unsafe
-    )
-    if applied and new != text:
-        write_atomic(path, new)
-        print(f"rdrkit: {path}: applied {applied} fix{'es' if applied != 1 else ''}", file=sys.stderr)
-    return new, remaining
+    The fixed text is written only by ``rdrkit.rewrite.write_verified``: it must parse, keep
+    every comment and the header, and answer every case as before, up to the names and
+    Boolean readings the applied fixes declare. Otherwise nothing is written (exit 2).
+    """
+    if any(f.code == "RDR001" for f in result):
+        return text, result, 0  # never rewrite a file that does not parse
+    import hashlib
+
+    from rdrkit.fileio import decode_source, read_bytes
+    from rdrkit.lint.fixes import fix_outcome
+    from rdrkit.lint.runner import context_for, lint_text
+    from rdrkit.rewrite import RewriteRefused, verify, with_booleans, write_verified
+
+    stdin = data is not None
+    if data is None:
+        data = read_bytes(path)
+        if decode_source(data, path) != text:
+            print(f"rdrkit: error: {path} changed while it was linted; not fixing it", file=sys.stderr)
+            return text, result, 1
+    out = fix_outcome(text, lambda t: lint_text(t, path, env_id=env_id, config=config), unsafe=unsafe)
+    if not out.applied or out.text == text:
+        return text, result, 0
+    ctx = context_for(text, path, env_id)
+    checks = {
+        "same_answers_as": ctx.kb,
+        "domain": with_booleans(ctx.domain, out.booleans),
+        "renames": out.renames,
+    }
+    try:
+        if stdin:
+            verify(out.text, path, **checks)
+        else:
+            write_verified(
+                path, out.text, original=data, expected_sha256=hashlib.sha256(data).hexdigest(), **checks
+            )
+    except RewriteRefused as err:
+        print(f"rdrkit: error: {err} (the fixes were not applied)", file=sys.stderr)
+        return text, result, 1
+    n = len(out.applied)
+    print(f"rdrkit: {path}: applied {n} fix{'es' if n != 1 else ''}", file=sys.stderr)
+    return out.text, out.remaining, 0
 
 
 def _color(args: argparse.Namespace) -> bool:
     if args.color == "always":
         return True
     return args.color == "auto" and sys.stdout.isatty() and not os.environ.get("NO_COLOR")
+
+
+def fixable_line(findings, unsafe: bool = False) -> str:
+    """``[*] 2 fixable with the --fix option (1 hidden fix can be enabled with --unsafe-fixes).``"""
+    from rdrkit.lint.fixes import fix_counts
+
+    safe, hidden = fix_counts(findings)
+    if unsafe:
+        safe, hidden = safe + hidden, 0
+    if not safe and not hidden:
+        return ""
+    hide = f"{hidden} hidden fix{'es' if hidden != 1 else ''} can be enabled with the --unsafe-fixes option"
+    if not safe:
+        return f"No fixes available ({hide}).\n"
+    line = f"[*] {safe} fixable with the --fix option"
+    return line + (f" ({hide}).\n" if hidden else ".\n")
 
 
 def report(args: argparse.Namespace, findings, sources, configs, errors: int) -> int:
@@ -175,7 +262,9 @@ def report(args: argparse.Namespace, findings, sources, configs, errors: int) ->
     elif args.format == "concise":
         sys.stdout.write(output.render_concise(findings))
     elif findings or (sources and not errors):
-        sys.stdout.write(output.render_text(findings, sources, color=_color(args), n_files=len(sources)))
+        text = output.render_text(findings, sources, color=_color(args), n_files=len(sources))
+        stream = sys.stderr if getattr(args, "fix", False) and "-" in args.files else sys.stdout
+        stream.write(text + fixable_line(findings, unsafe=getattr(args, "unsafe_fixes", False)))
     if errors:
         return 2
     failing = any(configs[f.file].fails(f.severity) for f in findings if f.file in configs)

@@ -54,16 +54,26 @@ class Fix:
     description: str
     edits: tuple[Edit, ...] = ()
     safe: bool = True
+    # What the fix declares it changes, for the verified writer (``rdrkit.rewrite``): names it
+    # replaces (old -> new, features or conclusions) and features it takes to be Boolean.
+    # Everything else must answer every case as before.
+    renames: tuple[tuple[str, str], ...] = ()
+    booleans: tuple[str, ...] = ()
 
     @classmethod
     def replacing(
-        cls, span: Span | None, text: str, description: str | None = None, safe: bool = True
+        cls,
+        span: Span | None,
+        text: str,
+        description: str | None = None,
+        safe: bool = True,
+        **declared: tuple,
     ) -> Fix | None:
         """The fix that puts ``text`` where ``span`` is (None when the syntax has no span)."""
         if span is None:
             return None
         edit = Edit(span.line, span.column, span.end_line, span.end_column, text)
-        return cls(description or f"replace with '{text}'", (edit,), safe)
+        return cls(description or f"replace with '{text}'", (edit,), safe, **declared)
 
     def to_dict(self) -> dict[str, Any]:
         return {

@@ -52,13 +52,15 @@ def lint_file(
 ) -> tuple[str, list[Finding]]:
     """(text, findings) of the file at ``path``. OSError when it cannot be read.
 
-    Bytes that are not text (invalid UTF-8, NUL) are reported as a syntax-error finding.
+    Bytes that are not text (invalid UTF-8, NUL) are reported as a syntax-error finding; a
+    file that is not a regular file, or is over the input limit, is ``InputRefused``.
     """
-    from rdrkit.fileio import read_source
+    from rdrkit.fileio import decode_source, read_bytes
 
+    data = read_bytes(path)  # regular files only, within the input size limit
     try:
-        text = read_source(path)
+        text = decode_source(data, path)
     except RdrSyntaxError as exc:
-        raw = open(path, "rb").read().decode("utf-8", errors="replace")
+        raw = data.decode("utf-8", errors="replace")
         return raw, lint_text(raw, path, env_id=env_id, config=config, error=exc)
     return text, lint_text(text, path, env_id=env_id, config=config)

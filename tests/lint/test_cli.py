@@ -69,7 +69,11 @@ def test_json_is_a_list_of_findings(capsys):
         5,
     )
     assert f["witness"] == {"position": -1.0, "velocity": 0.0}
-    assert f["fix"]["edits"][0]["replacement"].strip() == "NO TRUE NODE"
+    # The rule's line comment is kept, as a line of its own above the placeholder.
+    assert f["fix"]["edits"][0]["replacement"].splitlines() == [
+        "    # redundant: refines GO RIGHT to GO RIGHT",
+        "    NO TRUE NODE",
+    ]
 
 
 def test_github_annotations(capsys):

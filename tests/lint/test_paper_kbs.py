@@ -50,7 +50,7 @@ def test_redundant_exception_in_mc_half_explains_the_false_sibling():
     (f,) = findings
     assert f.witness is not None and f.witness["position"] < -0.53
     assert any("FALSE alternative" in n for n in f.notes)
-    assert f.fix is not None and f.fix.edits[0].replacement.strip() == "NO TRUE NODE"
+    assert f.fix is not None and f.fix.edits[0].replacement.splitlines()[-1].strip() == "NO TRUE NODE"
 
 
 def test_applying_the_fix_leaves_every_answer_unchanged_and_lints_clean():

@@ -59,16 +59,61 @@ def _false_chain(node):
     return out
 
 
+def _indent(text: str) -> int:
+    return len(text) - len(text.lstrip(" \t"))
+
+
+def _significant(text: str) -> bool:
+    stripped = text.strip()
+    return bool(stripped) and not stripped.startswith("#")
+
+
 def _fix(ctx: LintContext, f: NodeFacts) -> Fix | None:
+    """Delete the rule's lines, keeping what stands for its slot and every comment.
+
+    The block is the rule (wrapped lines included), its ``@`` lines and any placeholder lines
+    below it (``NO TRUE NODE``/``NO FALSE NODE`` it may carry). When the rule is a TRUE child
+    and its parent has a second child line after it (a FALSE child or ``NO FALSE NODE``), it
+    becomes ``NO TRUE NODE``, or that line would move into the TRUE slot. Comments in the
+    block stay, as lines of their own at the rule's indentation.
+    """
     node = f.node
-    if node.span is None or node.false is not None:
+    if node.span is None or node.false is not None or node.true is not None:
         return None
     first, last = ctx.block_lines(node)
-    indent = ctx.line(first)[: len(ctx.line(first)) - len(ctx.line(first).lstrip())]
-    keeps_slot = f.path.endswith("T") and f.parent is not None and f.parent.node.false is not None
-    replacement = f"{indent}NO TRUE NODE\n" if keeps_slot else ""
+    own = _indent(ctx.line(first))
+    n = last + 1
+    while n <= len(ctx.lines) and (not _significant(ctx.line(n)) or _indent(ctx.line(n)) > own):
+        n += 1
+    # Trailing comment-only and blank lines belong to what follows: leave them in place.
+    last = n - 1
+    while last > first and not _significant(ctx.line(last)):
+        last -= 1
+    follower = ctx.line(n) if n <= len(ctx.lines) else ""
+    keeps_slot = f.path.endswith("T") and _significant(follower) and _indent(follower) == own
+    indent = ctx.line(first)[:own]
+    comments = (_comment_of(ctx.line(k)) for k in range(first, last + 1))
+    kept = [f"{indent}#{c}" for c in comments if c is not None]
+    replacement = "".join(line + "\n" for line in kept)
+    if keeps_slot:
+        replacement += f"{indent}NO TRUE NODE\n"
     what = "replace it with NO TRUE NODE" if keeps_slot else "delete it"
     return Fix(f"{what} (no answer changes)", (Edit(first, 1, last + 1, 1, replacement),))
+
+
+def _comment_of(line: str) -> str | None:
+    """The comment on ``line`` (text after ``#``), skipping ``#`` inside double-quoted values."""
+    quoted = escaped = False
+    for i, ch in enumerate(line):
+        if escaped:
+            escaped = False
+        elif ch == "\\" and quoted:
+            escaped = True
+        elif ch == '"':
+            quoted = not quoted
+        elif ch == "#" and not quoted:
+            return line[i + 1 :]
+    return None
 
 
 def check(ctx: LintContext) -> Iterator[Finding]:

@@ -60,7 +60,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         where = f"in {ctx.schema.origin}" if spec else "by its first use in this file"
         if kind == "number":
             better = _boolean_form(syntax, name)
-            fix = Fix.replacing(syntax.span, better, f"write it as `{better}`")
+            fix = Fix.replacing(syntax.span, better, f"write it as `{better}`", booleans=(name,))
             yield Finding.at(
                 RULE,
                 ctx.file,

@@ -46,7 +46,11 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             continue
         hint = did_you_mean(node.conclusion, names)
         span = node.conclusion_span or node.span
-        fix = Fix.replacing(node.conclusion_span, hint, safe=False) if hint else None
+        fix = (
+            Fix.replacing(node.conclusion_span, hint, safe=False, renames=((node.conclusion, hint),))
+            if hint
+            else None
+        )
         yield Finding.at(
             RULE,
             ctx.file,

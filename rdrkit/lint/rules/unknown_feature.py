@@ -46,7 +46,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
     for node, _, use, name, _ in ctx.uses:
         if name not in known:
             hint = did_you_mean(use.name, names)
-            fix = Fix.replacing(use.span, hint, safe=False) if hint else None
+            fix = Fix.replacing(use.span, hint, safe=False, renames=((use.name, hint),)) if hint else None
             yield Finding.at(
                 RULE,
                 ctx.file,

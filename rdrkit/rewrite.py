@@ -1,0 +1,355 @@
+"""The one verified writer: every rewrite of a rule file goes through ``write_verified``.
+
+``rdrkit fmt``, ``rdrkit lint --fix``, the teaching session's saves and ``fit`` all change
+files that people wrote by hand, so none of them may write a text that does not parse, that
+answers differently from what the change declares, or that loses a comment. The writer
+checks the new text *before* anything touches the disk and raises ``RewriteRefused``
+(commands exit 2 and write nothing) when a check fails.
+
+API (all keyword arguments optional unless said)::
+
+    write_verified(path, text, *, original=None, expect=None, same_answers_as=None,
+                   domain=None, renames=(), booleans=(), expected_sha256=None) -> bool
+
+- ``text``: the new file as rdrkit's text model has it (LF line ends, no byte-order mark).
+- ``original``: the file's bytes as read (default: read now). The new bytes get the
+  original's line ends (CRLF stays CRLF) and its UTF-8 byte-order mark (``encode_like``).
+- ``expect``: the knowledge base the text must read back as, exactly (tree, header and every
+  comment in its place). Use it for saves of a tree built in memory (teach, ``fit``) and fmt.
+- ``same_answers_as``: the knowledge base the text must *answer* like: every case in the
+  domain gets the same conclusion, after ``renames`` (old name -> new name, features and
+  conclusions) are applied to it; ``booleans`` are features the change takes to be Boolean;
+  ``domain`` overrides the reasoning domain (default: the header's or ``@env``'s features).
+  The comments, as a multiset, must be the ones of ``same_answers_as``.
+- ``expected_sha256``: the hash of the bytes the caller read; when the file on disk no longer
+  has it (an outside edit, even one that keeps size and mtime), the write is refused.
+
+Returns False (and writes nothing) when the bytes would not change. The check of answers is
+exact (``rdrkit.lint.reasoning``) up to a work budget; beyond it, dense random and boundary
+cases are compared instead (``answer_difference``). ``verify`` runs the checks alone.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from collections import Counter
+from collections.abc import Iterable
+from dataclasses import replace
+
+from rdrkit.errors import RdrkitError
+from rdrkit.kb import Case, Comments, KnowledgeBase
+
+__all__ = [
+    "RewriteRefused",
+    "write_verified",
+    "verify",
+    "encode_like",
+    "comments_of",
+    "renamed",
+    "answer_difference",
+    "default_domain",
+    "with_booleans",
+    "sampled_difference",
+    "sha256_of",
+]
+
+_BOM = b"\xef\xbb\xbf"
+
+
+class RewriteRefused(RdrkitError, ValueError):
+    """A rewrite that would break the file or change it beyond what was declared; nothing was written."""
+
+
+def encode_like(text: str, original: bytes | None) -> bytes:
+    """``text`` (LF, no BOM) as bytes with ``original``'s line ends and byte-order mark."""
+    data = text
+    if original:
+        crlf = original.count(b"\r\n")
+        if crlf and crlf * 2 >= original.count(b"\n"):
+            data = data.replace("\n", "\r\n")
+        elif b"\n" not in original and b"\r" in original:
+            data = data.replace("\n", "\r")
+    out = data.encode("utf-8")
+    if original and original.startswith(_BOM) and not out.startswith(_BOM):
+        out = _BOM + out
+    return out
+
+
+def comments_of(kb: KnowledgeBase) -> Counter[str]:
+    """Every comment of ``kb``, as a multiset of their texts (stripped)."""
+    found: list[str] = []
+
+    def add(c: Comments) -> None:
+        found.extend(c.leading)
+        if c.trailing is not None:
+            found.append(c.trailing)
+
+    add(kb.header.comments)
+    for _, c in kb.header.line_comments:
+        add(c)
+    found.extend(kb.trailing_comments)
+    for _, node in kb.nodes():
+        add(node.comments)
+        add(node.true_comments)
+        add(node.false_comments)
+    return Counter(t.strip() for t in found)
+
+
+def _rename_condition(c, names: dict[str, str]):
+    from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Or
+
+    if isinstance(c, FeatureTest):
+        return replace(c, name=names.get(c.name, c.name))
+    if isinstance(c, Compare):
+        sides = [
+            replace(s, name=names.get(s.name, s.name)) if isinstance(s, Feature) else s
+            for s in (c.left, c.right)
+        ]
+        return replace(c, left=sides[0], right=sides[1])
+    if isinstance(c, Not):
+        return replace(c, operand=_rename_condition(c.operand, names))
+    if isinstance(c, Group):
+        return replace(c, inner=_rename_condition(c.inner, names))
+    if isinstance(c, (And, Or)):
+        return replace(c, operands=tuple(_rename_condition(o, names) for o in c.operands))
+    return c
+
+
+def renamed(kb: KnowledgeBase, renames: Iterable[tuple[str, str]]) -> KnowledgeBase:
+    """``kb`` with features and conclusions renamed (old -> new); iterative over nodes."""
+    names = dict(renames)
+    if not names or kb.root is None:
+        return kb
+    order = list(kb.nodes())
+    built: dict[str, object] = {}
+    for path, node in reversed(order):  # children before their parents
+        built[path] = replace(
+            node,
+            condition=_rename_condition(node.condition, names),
+            conclusion=names.get(node.conclusion, node.conclusion),
+            true=built.get(path + "T"),
+            false=built.get(path + "F"),
+        )
+    return replace(kb, root=built[""])  # type: ignore[arg-type]
+
+
+def with_booleans(domain, booleans: Iterable[str] = ()):
+    """``domain`` with ``booleans`` taken to be Boolean features (a fix's declaration)."""
+    from rdrkit.lint.reasoning import Domain
+
+    extra = set(booleans) - domain.booleans
+    if not extra:
+        return domain
+    return Domain({k: v for k, v in domain.regions.items() if k not in extra}, domain.booleans | extra)
+
+
+def default_domain(kb: KnowledgeBase, booleans: Iterable[str] = ()):
+    """The cases a knowledge base is for: its header's (or ``@env``'s) features, Booleans inferred."""
+    from rdrkit.lint.context import LintContext, schema_of
+
+    return with_booleans(LintContext(kb.source, "", kb, schema_of(kb)).domain, booleans)
+
+
+class _Budget(Exception):
+    pass
+
+
+def _terminals(kb: KnowledgeBase, start, spent: list[int], limit: int):
+    """(context, conclusion) of every satisfiable way a case can leave ``kb``'s tree from ``start``."""
+    stack = [(kb.root, start, None)]
+    while stack:
+        node, ctx, concl = stack.pop()
+        if node is None:
+            yield ctx, concl
+            continue
+        spent[0] += 1
+        if spent[0] > limit:
+            raise _Budget
+        falls = ctx.assume(node.condition, False)
+        if falls.satisfiable:
+            stack.append((node.false, falls, concl))
+        fires = ctx.assume(node.condition, True)
+        if fires.satisfiable:
+            stack.append((node.true, fires, node.conclusion))
+
+
+def _features(kb: KnowledgeBase) -> list[str]:
+    from rdrkit.conditions import features_read
+
+    seen: dict[str, None] = {}
+    for _, node in kb.nodes():
+        seen.update(dict.fromkeys(features_read(node.condition)))
+    return list(seen)
+
+
+def answer_difference(
+    old: KnowledgeBase, new: KnowledgeBase, domain, *, budget: int = 40_000, samples: int = 3000
+) -> Case | None:
+    """A case of ``domain`` on which the two trees conclude differently, or None when none does.
+
+    Exact while the product walk of the two trees stays within ``budget`` node visits; then
+    ``samples`` seeded random cases plus every boundary value of every comparison decide.
+    """
+    spent = [0]
+    features = sorted(set(_features(old)) | set(_features(new)))
+    try:
+        for ctx, c1 in _terminals(old, domain.top(), spent, budget):
+            for ctx2, c2 in _terminals(new, ctx, spent, budget):
+                if c2 != c1:
+                    return ctx2.witness(features)
+        return None
+    except _Budget:
+        return sampled_difference(old, new, domain, features, samples)
+
+
+def _candidates(kb_list, domain, feature: str) -> list[float]:
+    """Boundary values of ``feature``: each constant it is compared with, and its neighbours."""
+    import math
+
+    from rdrkit.conditions import Compare, walk
+    from rdrkit.lint import regions as rg
+
+    out: set[float] = set()
+    for kb in kb_list:
+        for _, node in kb.nodes():
+            for c in walk(node.condition):
+                if isinstance(c, Compare):
+                    name, _, k = c.normalised()
+                    if name == feature and math.isfinite(k):
+                        out.update((k, math.nextafter(k, -math.inf), math.nextafter(k, math.inf)))
+    for lo, _, hi, _ in domain.region(feature):
+        out.update(x for x in (lo, hi) if math.isfinite(x))
+    region = domain.region(feature)
+    return sorted(x for x in out if rg.contains(region, x))
+
+
+def sampled_difference(old: KnowledgeBase, new: KnowledgeBase, domain, features, samples: int) -> Case | None:
+    """A differing case among seeded random and boundary cases of ``domain`` (None: none found)."""
+    import random
+
+    from rdrkit.engine import classify
+    from rdrkit.lint import regions as rg
+
+    rnd = random.Random(0)
+    names = sorted(set(features) | set(domain.regions))
+    bounds = {n: _candidates((old, new), domain, n) for n in names}
+
+    def draw(name: str) -> float | bool:
+        if name in domain.booleans:
+            return rnd.random() < 0.5
+        region = domain.region(name)
+        if bounds[name] and rnd.random() < 0.6:
+            return rnd.choice(bounds[name])
+        lo, _, hi, _ = rnd.choice(region)
+        lo, hi = max(lo, -1e6), min(hi, 1e6)
+        x = lo if lo == hi else rnd.uniform(lo, hi)
+        return x if rg.contains(region, x) else rg.nice_point(region) or 0.0
+
+    for _ in range(samples):
+        case = Case.of({n: draw(n) for n in names})
+        if classify(old, case).conclusion != classify(new, case).conclusion:
+            return case
+    return None
+
+
+def _located(what: str, source: str) -> str:
+    return f"{source}: {what}; nothing was written"
+
+
+def verify(
+    text: str,
+    source: str,
+    *,
+    expect: KnowledgeBase | None = None,
+    same_answers_as: KnowledgeBase | None = None,
+    domain=None,
+    renames: Iterable[tuple[str, str]] = (),
+    booleans: Iterable[str] = (),
+) -> KnowledgeBase:
+    """The knowledge base ``text`` reads as, after the checks of ``write_verified``; else ``RewriteRefused``."""
+    from rdrkit.syntax import parse
+
+    try:
+        kb = parse(text, source)
+    except RdrkitError as err:
+        raise RewriteRefused(_located(f"the new text would not parse ({err})", source)) from None
+    if expect is not None and kb != expect:
+        raise RewriteRefused(_located("the new text would not read back as the intended tree", source))
+    if same_answers_as is not None:
+        renames = tuple(renames)
+        old = renamed(same_answers_as, renames)
+        strip = {"comments": Comments(), "line_comments": ()}
+        if replace(kb.header, **strip) != replace(old.header, **strip):
+            raise RewriteRefused(_located("the change would alter the header", source))
+        lost = comments_of(same_answers_as) - comments_of(kb)
+        if lost:
+            raise RewriteRefused(
+                _located(f"{sum(lost.values())} comment(s) would be lost (#{next(iter(lost))})", source)
+            )
+        dom = domain if domain is not None else default_domain(old, booleans)
+        case = answer_difference(old, kb, dom)
+        if case is not None:
+            from rdrkit.engine import classify
+            from rdrkit.syntax import format_case
+
+            before, after = classify(old, case).conclusion, classify(kb, case).conclusion
+            raise RewriteRefused(
+                _located(
+                    f"the change would alter an answer: the case {format_case(case)} "
+                    f"would get {after or 'no conclusion'} instead of {before or 'no conclusion'}",
+                    source,
+                )
+            )
+    return kb
+
+
+def sha256_of(path: str | os.PathLike[str]) -> str | None:
+    """The SHA-256 of the file's bytes (None when it does not exist)."""
+    try:
+        with open(path, "rb") as f:
+            return hashlib.sha256(f.read()).hexdigest()
+    except FileNotFoundError:
+        return None
+
+
+def write_verified(
+    path: str | os.PathLike[str],
+    text: str,
+    *,
+    original: bytes | None = None,
+    expect: KnowledgeBase | None = None,
+    same_answers_as: KnowledgeBase | None = None,
+    domain=None,
+    renames: Iterable[tuple[str, str]] = (),
+    booleans: Iterable[str] = (),
+    expected_sha256: str | None = None,
+) -> bool:
+    """Check ``text`` (see the module docstring), then write it atomically; False when unchanged."""
+    from rdrkit.fileio import write_atomic_bytes
+
+    source = str(path)
+    if original is None:
+        try:
+            with open(path, "rb") as f:
+                original = f.read()
+        except FileNotFoundError:
+            original = None
+    if expected_sha256 is not None:
+        now = sha256_of(path)
+        if now != expected_sha256:
+            raise RewriteRefused(_located("the file was changed on disk since it was read", source))
+    verify(
+        text,
+        source,
+        expect=expect,
+        same_answers_as=same_answers_as,
+        domain=domain,
+        renames=renames,
+        booleans=booleans,
+    )
+    data = encode_like(text, original)
+    if original is not None and data == original:
+        return False
+    write_atomic_bytes(path, data)
+    return True
