@@ -27,7 +27,7 @@ def test_refuses_text_that_does_not_parse(tmp_path):
 def test_refuses_a_changed_answer_and_names_the_case(tmp_path):
     p = _file(tmp_path, MC)
     changed = MC.replace("velocity > 0", "velocity > 0.01")
-    with pytest.raises(RewriteRefused, match="would alter an answer: the case .*velocity=") as err:
+    with pytest.raises(RewriteRefused, match=r"would alter an answer: the case .*velocity=") as err:
         write_verified(p, changed, same_answers_as=parse(MC))
     assert "nothing was written" in str(err.value)
     assert p.read_text() == MC
