@@ -171,7 +171,12 @@ def _lock(fd: int, blocking: bool) -> bool:
 
 
 def clean_stale_temporaries(target: str | os.PathLike[str], min_age: float = 2.0) -> int:
-    """Remove ``.NAME.*.tmp`` files of writers that died (no lock held, older than ``min_age`` s)."""
+    """Remove ``.NAME.*.tmp`` files of writers that died (no lock held); returns how many.
+
+    A live writer holds an ``flock`` on its file from just after creating it until it renames
+    it; an empty file younger than ``min_age`` seconds is left alone, in case its writer is
+    between the two steps.
+    """
     target = Path(target)
     removed = 0
     try:
@@ -184,7 +189,9 @@ def clean_stale_temporaries(target: str | os.PathLike[str], min_age: float = 2.0
         if not (entry.name.startswith(prefix) and entry.name.endswith(".tmp")):
             continue
         try:
-            if not entry.is_file(follow_symlinks=False) or now - entry.stat().st_mtime < min_age:
+            st = entry.stat(follow_symlinks=False)
+            # An empty, brand-new file may be a live writer's, between creating and locking it.
+            if not entry.is_file(follow_symlinks=False) or (st.st_size == 0 and now - st.st_mtime < min_age):
                 continue
             fd = os.open(entry.path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
         except OSError:
