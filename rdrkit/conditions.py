@@ -37,7 +37,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Span:
     """Where a piece of syntax stands in its file: 1-based lines and columns, end exclusive."""
 
@@ -50,7 +50,7 @@ class Span:
 _NO_SPAN = field(default=None, compare=False, repr=False)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Feature:
     """A feature named in a comparison (``velocity`` in ``velocity > 0``)."""
 
@@ -58,7 +58,7 @@ class Feature:
     span: Span | None = _NO_SPAN
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Number:
     """A number literal; ``text`` keeps the spelling so formatting does not rewrite it."""
 
@@ -78,7 +78,7 @@ COMPARISON_OPS = ("<", "<=", ">", ">=", "==", "!=")
 FLIPPED_OP = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Compare:
     """``left op right`` between a feature and a number (either side), or two numbers (``1==1``)."""
 
@@ -97,7 +97,7 @@ class Compare:
         return None, self.op, self.left.value
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Truth:
     """The constants ``TRUE`` and ``FALSE``."""
 
@@ -105,7 +105,7 @@ class Truth:
     span: Span | None = _NO_SPAN
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class FeatureTest:
     """A bare feature name: holds when the (Boolean) feature is true."""
 
@@ -113,7 +113,7 @@ class FeatureTest:
     span: Span | None = _NO_SPAN
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Not:
     """``NOT operand``."""
 
@@ -121,7 +121,7 @@ class Not:
     span: Span | None = _NO_SPAN
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class And:
     """``a AND b AND ...``: two or more operands, kept flat."""
 
@@ -129,7 +129,7 @@ class And:
     span: Span | None = _NO_SPAN
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Or:
     """``a OR b OR ...``: two or more operands, kept flat."""
 
@@ -137,7 +137,7 @@ class Or:
     span: Span | None = _NO_SPAN
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Group:
     """A parenthesised condition, kept so that formatting keeps the author's parentheses."""
 

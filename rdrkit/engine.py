@@ -27,7 +27,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class TraceStep:
     """One node evaluated on the way down: where, whether its rule held, what it read."""
 
@@ -37,7 +37,7 @@ class TraceStep:
     values: tuple[tuple[str, Value], ...]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Classification:
     """The result of classifying a case.
 
@@ -75,7 +75,7 @@ class Classification:
         return None if node is None else node.cornerstone
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Difference:
     """A feature on which two cases differ (``None`` where one of them lacks the feature)."""
 
@@ -84,7 +84,7 @@ class Difference:
     cornerstone_value: Value | None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Insertion:
     """The outcome of ``add_rule``: the new tree and the new node's path."""
 

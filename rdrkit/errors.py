@@ -25,7 +25,7 @@ class RdrkitError(Exception):
     """Root of every error rdrkit raises on purpose."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class SourceLocation:
     """Where in a source text something is: 1-based line and column, optional end."""
 

@@ -36,7 +36,7 @@ DEFAULT_NO_ADVICE = "EXPLORE"
 Value = float | bool
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Case(Mapping[str, Value]):
     """One case (a state seen as named feature values), in a fixed feature order.
 
@@ -71,7 +71,7 @@ class Case(Mapping[str, Value]):
         return "Case(" + ", ".join(f"{k}={v!r}" for k, v in self.items_) + ")"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Provenance:
     """Who or what added a node, and when.
 
@@ -86,7 +86,7 @@ class Provenance:
     note: str | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class FeatureSpec:
     """A feature of the schema: its name, type (``"number"`` or ``"bool"``) and domain.
 
@@ -107,7 +107,7 @@ class FeatureSpec:
             raise RdrValueError(f"feature {self.name!r}: type must be 'number' or 'bool', not {self.type!r}")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class ConclusionSpec:
     """A conclusion the tree may give, and the environment action it means (None: no action)."""
 
@@ -117,7 +117,7 @@ class ConclusionSpec:
     span: Span | None = field(default=None, compare=False, repr=False)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Comments:
     """Comments attached to a piece of syntax: whole lines above it and one at its line end.
 
@@ -133,7 +133,7 @@ class Comments:
         return bool(self.leading) or self.trailing is not None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Header:
     """The optional file header: schema, environment and description of the knowledge base.
 
@@ -172,14 +172,15 @@ class Header:
         return self == Header()
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, slots=True, eq=False)
 class Node:
     """One rule of the tree with its two child slots, its cornerstone case and provenance.
 
     ``span`` is where the rule stands in its file (None for a node added at run time);
     ``conclusion_span`` where its conclusion does. ``true_comments``/``false_comments`` keep
     comments written on a ``NO TRUE NODE`` / ``NO FALSE NODE`` placeholder line.
-    Equality ignores spans and is iterative, so it works on trees of any depth.
+    Equality ignores spans and is iterative, so it works on trees of any depth; the hash
+    agrees with it.
     """
 
     condition: Condition
@@ -223,7 +224,10 @@ class Node:
                 stack.append((a.false, b.false))
         return True
 
-    __hash__ = object.__hash__
+    def __hash__(self) -> int:
+        # This node's own fields and which child slots are filled: equal nodes hash equal,
+        # and hashing never walks the subtree (trees can be thousands of nodes deep).
+        return hash(self._own())
 
     @property
     def line(self) -> int | None:
@@ -233,7 +237,7 @@ class Node:
         return f"Node({self.condition!r}, {self.conclusion!r}, line={self.line})"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class KnowledgeBase:
     """A whole ``.rdr`` file: header, the tree's root (None for an empty tree), trailing comments.
 

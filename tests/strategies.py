@@ -8,6 +8,8 @@ inside an ``And``, only inside a ``Group``).
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from hypothesis import strategies as st
 
 from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Number, Or, Truth
@@ -168,7 +170,7 @@ def headers(draw) -> Header:
         if c != Comments():
             line_comments.append((key, c))
     top = Comments(tuple(draw(st.lists(comment_texts, max_size=2))))
-    return Header(**{**h.__dict__, "comments": top, "line_comments": tuple(line_comments)})
+    return replace(h, comments=top, line_comments=tuple(line_comments))
 
 
 @st.composite

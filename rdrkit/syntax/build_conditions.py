@@ -13,7 +13,7 @@ from lark import Token
 
 from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Number, Or, Span, Truth
 
-__all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "KEYWORDS", "make", "token_span", "join_spans"]
+__all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "KEYWORDS", "token_span", "join_spans"]
 
 # Conditions deeper than this are refused: nothing real nests so deep, and equality and
 # evaluation of conditions recurse.
@@ -23,28 +23,15 @@ _LOWER_KEYWORDS = {k.lower(): k for k in KEYWORDS}
 # The parts of a COMPARISON token, whose shape the grammar checked.
 _COMPARISON = re.compile(r"(\S+?)[ \t]*(<=|>=|==|!=|<|>)[ \t]*(\S+)")
 
-# A large file makes hundreds of thousands of these frozen values, and a frozen dataclass's
-# __init__ sets each field through object.__setattr__: filling __dict__ directly is 2-3x
-# faster. Only for classes without __post_init__, always with every field given.
-_new = object.__new__
-
-
-def make(cls, **fields):
-    made = _new(cls)
-    made.__dict__.update(fields)
-    return made
-
 
 def token_span(tok: Token) -> Span:
-    return make(Span, line=tok.line, column=tok.column, end_line=tok.end_line, end_column=tok.end_column)
+    return Span(tok.line, tok.column, tok.end_line, tok.end_column)
 
 
 def join_spans(first: Span | None, last: Span | None) -> Span | None:
     if first is None or last is None:
         return first or last
-    return make(
-        Span, line=first.line, column=first.column, end_line=last.end_line, end_column=last.end_column
-    )
+    return Span(first.line, first.column, last.end_line, last.end_column)
 
 
 class ConditionBuilder:
@@ -86,14 +73,14 @@ class ConditionBuilder:
         return FeatureTest(self._name(c[0]), token_span(c[0]))
 
     def feature(self, c: list[Token]) -> Feature:
-        return make(Feature, name=self._name(c[0]), span=token_span(c[0]))
+        return Feature(self._name(c[0]), token_span(c[0]))
 
     def number(self, c: list[Token]) -> Number:
         tok = c[0]
         value = float(tok.value)
         if not math.isfinite(value):
             raise self._error(f"the number {tok.value} is too large", token_span(tok))
-        return make(Number, value=value, text=tok.value, span=token_span(tok))
+        return Number(value, tok.value, token_span(tok))
 
     def compare(self, c: list) -> Compare:
         if len(c) == 1:
@@ -106,7 +93,7 @@ class ConditionBuilder:
         right = self.feature([right]) if right.type == "NAME" else self.number([right])
         if isinstance(left, Feature) and isinstance(right, Feature):
             raise self._two_features(left, op.value, right)
-        return make(Compare, left=left, op=op.value, right=right, span=join_spans(left.span, right.span))
+        return Compare(left, op.value, right, join_spans(left.span, right.span))
 
     def _comparison(self, tok: Token) -> Compare:
         """The ``Compare`` of one COMPARISON token (``velocity <= 0``, ``1==1``)."""
@@ -114,16 +101,15 @@ class ConditionBuilder:
         line, col = tok.line, tok.column
         left, op, right = m.group(1, 2, 3)
         start = col + m.start(3)
-        return make(
-            Compare,
-            left=self._operand(left, line, col),
-            op=op,
-            right=self._operand(right, line, start),
-            span=make(Span, line=line, column=col, end_line=line, end_column=start + len(right)),
+        return Compare(
+            self._operand(left, line, col),
+            op,
+            self._operand(right, line, start),
+            Span(line, col, line, start + len(right)),
         )
 
     def _operand(self, text: str, line: int, column: int) -> Feature | Number:
-        span = make(Span, line=line, column=column, end_line=line, end_column=column + len(text))
+        span = Span(line, column, line, column + len(text))
         if text[0].isalpha():
             if text in _LOWER_KEYWORDS:
                 raise self._error(
@@ -131,11 +117,11 @@ class ConditionBuilder:
                     span,
                     hint=f"write {_LOWER_KEYWORDS[text]}",
                 )
-            return make(Feature, name=text, span=span)
+            return Feature(text, span)
         value = float(text)
         if value - value != 0:  # inf or nan: 1e999
             raise self._error(f"the number {text} is too large", span)
-        return make(Number, value=value, text=text, span=span)
+        return Number(value, text, span)
 
     def _two_features(self, left: Feature, op: str, right: Feature) -> Exception:
         return self._error(

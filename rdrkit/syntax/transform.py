@@ -16,7 +16,7 @@ from lark import Token
 
 from rdrkit.conditions import Span
 from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance
-from rdrkit.syntax.build_conditions import ConditionBuilder, make, token_span
+from rdrkit.syntax.build_conditions import ConditionBuilder, token_span
 from rdrkit.syntax.header import HeaderLine, build_header, header_line, provenance_from_items
 from rdrkit.syntax.postlex import SourceLines
 
@@ -145,24 +145,21 @@ class RdrTransformer(ConditionBuilder):
         end = conclusion.span.end_line
         last = body.last_meta_line if body is not None and body.last_meta_line else end
         comments = self._comments(if_tok.line, end, last)
-        span = make(
-            Span, line=if_tok.line, column=if_tok.column, end_line=end, end_column=conclusion.span.end_column
-        )
+        span = Span(if_tok.line, if_tok.column, end, conclusion.span.end_column)
         if body is None:
             body = _NO_BODY
-        return make(
-            Node,
-            condition=condition,
-            conclusion=conclusion.text,
-            true=body.true,
-            false=body.false,
-            cornerstone=body.cornerstone,
-            provenance=body.provenance,
-            comments=comments,
-            true_comments=body.true_comments,
-            false_comments=body.false_comments,
-            span=span,
-            conclusion_span=conclusion.span,
+        return Node(
+            condition,
+            conclusion.text,
+            body.true,
+            body.false,
+            body.cornerstone,
+            body.provenance,
+            comments,
+            body.true_comments,
+            body.false_comments,
+            span,
+            conclusion.span,
         )
 
     def body(self, items: list) -> _Body:
