@@ -91,7 +91,8 @@ class FeatureSpec:
     """A feature of the schema: its name, type (``"number"`` or ``"bool"``) and domain.
 
     A number feature has an optional closed range ``[low, high]`` and optionally a finite set
-    of allowed ``values`` (the self-driving car's velocity: 1, 1.5, ..., 5).
+    of allowed ``values`` (the self-driving car's velocity: 1, 1.5, ..., 5). ``bins`` is how
+    many equal-width bins the tabular agents cut its range into (None: their default).
     """
 
     name: str
@@ -101,6 +102,7 @@ class FeatureSpec:
     values: tuple[float, ...] | None = None
     description: str | None = None
     span: Span | None = field(default=None, compare=False, repr=False)
+    bins: int | None = None
 
     def __post_init__(self) -> None:
         if self.type not in ("number", "bool"):

@@ -140,6 +140,8 @@ def _header_lines(h: Header) -> list[tuple[str, str]]:
             text += f" [{_number(f.low if f.low is not None else -math.inf)}, {_number(f.high if f.high is not None else math.inf)}]"
         if f.values is not None:
             text += " {" + ", ".join(_number(v) for v in f.values) + "}"
+        if f.bins is not None:
+            text += f" bins={f.bins}"
         if f.description is not None:
             text += f" {_string(f.description)}"
         lines.append((f"feature:{f.name}", text))

@@ -100,7 +100,7 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
         spec = ConclusionSpec(conclusion.text, action, description, span)
         return HeaderLine(f"conclusion:{spec.name}", field, spec, at.line, at.column)
     assert field == "feature"
-    name, kind, rng, values, text_tok = c[1:]
+    name, kind, rng, values, bins_item, text_tok = c[1:]
     if kind.value not in ("number", "bool"):
         guess = did_you_mean(kind.value, ("number", "bool"))
         raise _fail(
@@ -124,6 +124,7 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
         raise _fail(
             lines, f"{name.value} is a bool feature; only number features have a range or values", kind
         )
+    bins = _bins(bins_item, name.value, kind.value, lines) if bins_item is not None else None
     description = decode_string(text_tok, lines) if text_tok is not None else None
     spec = FeatureSpec(
         name.value,
@@ -133,8 +134,27 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
         allowed,
         description,
         Span(at.line, at.column, name.end_line, name.end_column),
+        bins,
     )
     return HeaderLine(f"feature:{spec.name}", field, spec, at.line, at.column)
+
+
+def _bins(item: tuple[Token, Token], feature: str, kind: str, lines: SourceLines) -> int:
+    """The ``bins=N`` of a feature line: a whole number of bins >= 1, for a number feature."""
+    key, count = item
+    if key.value != "bins":
+        guess = did_you_mean(key.value, ("bins",))
+        raise _fail(
+            lines,
+            f"a feature line takes bins=N here, not {key.value}=",
+            key,
+            hint="did you mean bins?" if guess else "write bins=N (how many bins the tabular agents use)",
+        )
+    if not count.value.isdigit() or int(count.value) < 1:
+        raise _fail(lines, f"bins is a whole number 1, 2, 3, ..., not {count.value}", count)
+    if kind == "bool":
+        raise _fail(lines, f"{feature} is a bool feature; only number features have bins", key)
+    return int(count.value)
 
 
 def build_header(items: list[HeaderLine], comments: list[Comments], lines: SourceLines) -> Header:

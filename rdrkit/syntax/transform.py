@@ -138,6 +138,9 @@ class RdrTransformer(ConditionBuilder):
     def values(self, c):
         return tuple(t for t in c if t.type == "NUMBER")
 
+    def bins(self, c):
+        return (c[0], c[2])
+
     # ---- nodes ------------------------------------------------------------------------
 
     def node(self, c: list) -> Node:
