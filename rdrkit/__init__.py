@@ -34,6 +34,8 @@ __all__ = [
     "parse_file",
     "parse_condition",
     "format_kb",
+    # authoring
+    "Expert",
     # errors
     "RdrkitError",
     "RdrSyntaxError",
@@ -56,6 +58,7 @@ _LAZY = {
     "parse_file": "rdrkit.syntax",
     "parse_condition": "rdrkit.syntax",
     "format_kb": "rdrkit.syntax",
+    "Expert": "rdrkit.authoring.expert",
     "RdrkitError": "rdrkit.errors",
     "RdrSyntaxError": "rdrkit.errors",
 }

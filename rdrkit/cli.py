@@ -30,6 +30,9 @@ COMMANDS: dict[str, str] = {
     "teach": "teach",
     "experiment": "experiment",
     "reproduce": "reproduce",
+    "test": "test",
+    "diff": "diff",
+    "fit": "fit",
 }
 
 # One-line help per command, kept here so that ``rdrkit --help`` imports no command module.
@@ -44,6 +47,9 @@ SUMMARIES: dict[str, str] = {
     "teach": "open the interactive teaching session (Textual TUI)",
     "experiment": "run one experiment from a TOML config",
     "reproduce": "run all of the paper's experiments and write its tables and figures",
+    "test": "run a knowledge base's cornerstones and case files as tests",
+    "diff": "show where two knowledge bases classify differently, with a witness case each",
+    "fit": "build or extend a knowledge base from labelled cases, the RDR way",
 }
 
 

@@ -1,5 +1,8 @@
 """``rdrkit show FILE``: a knowledge base as a readable tree (one rule a line, with its line).
 
+``--format dot`` writes Graphviz (TRUE/FALSE edges labelled; ``--case k=v,...`` colours the
+path that case takes); ``--format json`` the tree as nested data.
+
 Each rule shows which slot of its parent it fills (TRUE: the exception, tried when the parent
 held; FALSE: the alternative), its condition, its conclusion, and its cornerstone case when
 it has one. Drawn with box characters, or ASCII where the terminal cannot show them.
@@ -23,6 +26,12 @@ _ASCII = ("|- ", "`- ", "|  ", "   ", "->")
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="FILE", help=".rdr file (- for standard input)")
     parser.add_argument("--ascii", action="store_true", help="draw with ASCII characters only")
+    parser.add_argument(
+        "--format", choices=("text", "dot", "json"), default="text", help="output format (default: text)"
+    )
+    parser.add_argument(
+        "--case", metavar="K=V,...", help="with --format dot: colour the path this case takes"
+    )
     parser.add_argument(
         "--color",
         choices=("auto", "always", "never"),
@@ -63,6 +72,9 @@ def run(args: argparse.Namespace) -> int:
     kb, code = read_kb(args.file, use_color(args, sys.stderr))
     if kb is None:
         return code
+    fmt = getattr(args, "format", "text")
+    if fmt != "text" or getattr(args, "case", None):
+        return _picture(kb, fmt, getattr(args, "case", None), use_color(args, sys.stderr))
     ascii_only = args.ascii
     if not ascii_only:
         try:
@@ -70,4 +82,30 @@ def run(args: argparse.Namespace) -> int:
         except (UnicodeEncodeError, LookupError):
             ascii_only = True
     sys.stdout.write("\n".join(render_tree(kb, ascii_only)) + "\n")
+    return 0
+
+
+def _picture(kb: KnowledgeBase, fmt: str, case_text: str | None, color: bool) -> int:
+    from rdrkit.authoring.picture import to_dot, to_json
+
+    if case_text and fmt != "dot":
+        print("rdrkit show: error: --case colours the path in --format dot only", file=sys.stderr)
+        return 2
+    if fmt == "json":
+        sys.stdout.write(to_json(kb))
+        return 0
+    result = case = None
+    if case_text:
+        from rdrkit.commands.check import report_error
+        from rdrkit.commands.classify import case_for
+        from rdrkit.engine import classify
+        from rdrkit.errors import RdrkitError
+
+        try:
+            case = case_for(kb, case_text)
+            result = classify(kb, case)
+        except RdrkitError as err:
+            report_error(err, color)
+            return 2
+    sys.stdout.write(to_dot(kb, result, case))
     return 0

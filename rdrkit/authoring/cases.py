@@ -1,0 +1,240 @@
+"""Labelled case files: CSV with a header of feature names, ``expected`` and optional ``name``.
+
+``rdrkit test`` and ``rdrkit fit`` read them. Every cell is typed by the schema (the knowledge
+base's header, or ``--env``): Booleans are ``true``/``false``/``1``/``0``, numbers are finite
+decimals. Anything else is an ``RdrSyntaxError`` located at ``FILE:LINE:COL``, so the CLI shows
+the row, a caret under the cell and a hint, like every other input error.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import re
+from dataclasses import dataclass
+
+from rdrkit.errors import RdrSyntaxError, SourceLocation, did_you_mean
+from rdrkit.kb import Case, FeatureSpec, Value
+
+__all__ = ["LabelledCase", "read_cases", "parse_cases"]
+
+_CONCLUSION = re.compile(r"[A-Z][A-Z0-9_-]*( [A-Z][A-Z0-9_-]*)*")
+_KEYWORDS = {"IF", "AND", "OR", "NOT", "TRUE", "FALSE"}
+_TRUE = {"true", "1"}
+_FALSE = {"false", "0"}
+
+
+@dataclass(frozen=True)
+class LabelledCase:
+    """One row of a case file: where it is, its case, and the conclusion it must get."""
+
+    source: str
+    line: int
+    case: Case
+    expected: str
+    name: str | None = None
+
+    @property
+    def where(self) -> str:
+        return f"{self.source}:{self.line}"
+
+
+def read_cases(
+    path: str, features: tuple[FeatureSpec, ...], conclusions: tuple[str, ...] = ()
+) -> list[LabelledCase]:
+    """The labelled cases of the CSV file at ``path`` (OSError when it cannot be read)."""
+    from rdrkit.fileio import decode_source
+
+    with open(path, "rb") as f:
+        data = f.read()
+    return parse_cases(decode_source(data, path), path, features, conclusions)
+
+
+def _error(
+    source: str, line: int, column: int, raw: str, message: str, hint: str | None = None
+) -> RdrSyntaxError:
+    return RdrSyntaxError(message, SourceLocation(source, line, column), raw, hint)
+
+
+def _columns(raw: str) -> list[int]:
+    """The 1-based column where each cell of a CSV line starts (exact for unquoted cells)."""
+    starts, quoted = [1], False
+    for i, ch in enumerate(raw):
+        if ch == '"':
+            quoted = not quoted
+        elif ch == "," and not quoted:
+            starts.append(i + 2)
+    return starts
+
+
+def parse_cases(
+    text: str, source: str, features: tuple[FeatureSpec, ...], conclusions: tuple[str, ...] = ()
+) -> list[LabelledCase]:
+    """The labelled cases of CSV ``text``; ``features`` type the columns (empty: all numbers).
+
+    ``conclusions``, when given, are the conclusions an ``expected`` cell may name.
+    """
+    lines = text.split("\n")
+    rows = csv.reader(io.StringIO(text))
+    try:
+        header = next(rows)
+    except StopIteration:
+        raise _error(
+            source,
+            1,
+            1,
+            "",
+            "the case file is empty",
+            "the first line names the columns, e.g. position,velocity,expected",
+        ) from None
+    header = [h.strip() for h in header]
+    starts = _columns(lines[0])
+    if "expected" not in header:
+        raise _error(
+            source,
+            1,
+            1,
+            lines[0],
+            "the header has no 'expected' column",
+            "add a column 'expected' with the conclusion each case must get (EXPLORE for no advice)",
+        )
+    known = {f.name: f for f in features}
+    for i, name in enumerate(header):
+        if name in ("expected", "name"):
+            continue
+        col = starts[i] if i < len(starts) else 1
+        if not name:
+            raise _error(
+                source,
+                1,
+                col,
+                lines[0],
+                "an empty column name",
+                "every column names a feature, 'expected' or 'name'",
+            )
+        if header.count(name) > 1:
+            raise _error(source, 1, col, lines[0], f"the column {name!r} appears twice")
+        if known and name not in known:
+            guess = did_you_mean(name, tuple(known))
+            hint = f"did you mean {guess!r}?" if guess else f"the schema's features are: {', '.join(known)}"
+            raise _error(source, 1, col, lines[0], f"unknown feature {name!r}", hint)
+    if known:
+        missing = [n for n in known if n not in header]
+        if missing:
+            raise _error(
+                source,
+                1,
+                1,
+                lines[0],
+                f"the header lacks the feature(s) {', '.join(missing)}",
+                "every case gives every feature of the schema a value",
+            )
+    out: list[LabelledCase] = []
+    previous_line = 1
+    for cells in rows:
+        first = previous_line + 1
+        previous_line = rows.line_num
+        if not cells or all(not c.strip() for c in cells):
+            continue
+        raw = lines[first - 1] if first - 1 < len(lines) else ""
+        starts = _columns(raw)
+        if len(cells) != len(header):
+            raise _error(
+                source,
+                first,
+                1,
+                raw,
+                f"this row has {len(cells)} cells, the header {len(header)}",
+                "one cell per column of the header",
+            )
+        values: list[tuple[str, Value]] = []
+        expected, name = "", None
+        for i, (column, cell) in enumerate(zip(header, cells, strict=True)):
+            cell = cell.strip()
+            col = starts[i] if i < len(starts) else 1
+            if column == "expected":
+                expected = _conclusion(cell, conclusions, source, first, col, raw)
+            elif column == "name":
+                name = cell or None
+            else:
+                values.append((column, _value(cell, known.get(column), source, first, col, raw)))
+        out.append(LabelledCase(source, first, Case(tuple(values)), expected, name))
+    return out
+
+
+def _value(cell: str, spec: FeatureSpec | None, source: str, line: int, col: int, raw: str) -> Value:
+    if spec is not None and spec.type == "bool":
+        if cell.lower() in _TRUE:
+            return True
+        if cell.lower() in _FALSE:
+            return False
+        raise _error(
+            source,
+            line,
+            col,
+            raw,
+            f"{spec.name} is a Boolean feature, not {cell!r}",
+            "write true/false or 1/0",
+        )
+    what = spec.name if spec is not None else "this cell"
+    try:
+        x = float(cell)
+    except ValueError:
+        raise _error(
+            source,
+            line,
+            col,
+            raw,
+            f"{what}: {cell!r} is not a number" if cell else f"{what}: the cell is empty",
+            "write a decimal number such as -0.52 or 1e-3",
+        ) from None
+    if not math.isfinite(x):
+        raise _error(
+            source, line, col, raw, f"{what}: {cell!r} is not a finite number", "write a decimal number"
+        )
+    if spec is not None:
+        low = -math.inf if spec.low is None else spec.low
+        high = math.inf if spec.high is None else spec.high
+        if not low <= x <= high or (spec.values and x not in spec.values):
+            allowed = (
+                f"[{spec.low:g}, {spec.high:g}]"
+                if spec.low is not None and spec.high is not None
+                else "the declared values"
+            )
+            raise _error(
+                source,
+                line,
+                col,
+                raw,
+                f"{spec.name} = {cell} is outside {allowed}",
+                "the header declares the feature's range",
+            )
+    return x
+
+
+def _conclusion(cell: str, conclusions: tuple[str, ...], source: str, line: int, col: int, raw: str) -> str:
+    text = " ".join(cell.split())
+    if not text:
+        raise _error(
+            source,
+            line,
+            col,
+            raw,
+            "the 'expected' cell is empty",
+            "write the conclusion the case must get, e.g. GO LEFT (EXPLORE for no advice)",
+        )
+    if conclusions and text not in conclusions:
+        guess = did_you_mean(text, conclusions)
+        hint = f"did you mean {guess!r}?" if guess else f"the conclusions are: {', '.join(conclusions)}"
+        raise _error(source, line, col, raw, f"unknown conclusion {text!r}", hint)
+    if not _CONCLUSION.fullmatch(text) or set(text.split()) & _KEYWORDS:
+        raise _error(
+            source,
+            line,
+            col,
+            raw,
+            f"{text!r} is not a conclusion",
+            "a conclusion is upper-case words such as GO LEFT",
+        )
+    return text

@@ -1,0 +1,104 @@
+"""A knowledge base as a picture (Graphviz dot) and as data (JSON), for ``rdrkit show``.
+
+In dot, each rule is a box with its line, condition and conclusion; edges to children are
+labelled TRUE (the exception, tried when the rule held) and FALSE (the alternative). With a
+case, the rules evaluated are coloured (green held, red failed), the edges taken are bold,
+and the rule that concluded has a double border.
+"""
+
+from __future__ import annotations
+
+import json
+
+from rdrkit.engine import Classification
+from rdrkit.kb import Case, KnowledgeBase
+
+__all__ = ["to_dot", "to_json"]
+
+
+def _quote(text: str) -> str:
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+
+def _id(path: str) -> str:
+    return "n_" + (path or "root")
+
+
+def to_dot(kb: KnowledgeBase, result: Classification | None = None, case: Case | None = None) -> str:
+    """The dot text of ``kb``; with ``result`` (the classification of ``case``), its path coloured."""
+    from rdrkit.syntax import format_case, format_condition
+
+    held = {s.path: s.held for s in result.trace} if result else {}
+    title = kb.header.title or kb.source
+    out = [
+        "digraph rdr {",
+        f"  label={_quote(title + (f'  (case {format_case(case)})' if case is not None else ''))};",
+        '  labelloc="t";',
+        '  node [shape=box, style="rounded,filled", fillcolor="white", fontname="Helvetica"];',
+        '  edge [fontname="Helvetica", fontsize=10];',
+    ]
+    for path, node in kb.nodes():
+        where = f"line {node.line}: " if node.line else ""
+        label = f"{where}IF {format_condition(node.condition)}\n{node.conclusion}"
+        attrs = [f"label={_quote(label)}"]
+        if path in held:
+            attrs.append(f'fillcolor="{"palegreen" if held[path] else "mistyrose"}"')
+        if result is not None and path == result.classification_path:
+            attrs.append("peripheries=2")
+        out.append(f"  {_id(path)} [{', '.join(attrs)}];")
+        for slot, child in (("T", node.true), ("F", node.false)):
+            if child is None:
+                continue
+            taken = path in held and path + slot in held
+            attrs = [f'label="{"TRUE" if slot == "T" else "FALSE"}"']
+            attrs.append('color="darkgreen"' if slot == "T" else 'color="firebrick", style="dashed"')
+            if taken:
+                attrs.append("penwidth=3")
+            out.append(f"  {_id(path)} -> {_id(path + slot)} [{', '.join(attrs)}];")
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
+def to_json(kb: KnowledgeBase) -> str:
+    """The tree as nested JSON: each rule with its path, line, condition, conclusion, children."""
+    from rdrkit.syntax import format_case, format_condition, format_provenance
+
+    def one(path: str, node) -> dict:
+        return {
+            "path": path,
+            "line": node.line,
+            "condition": format_condition(node.condition),
+            "conclusion": node.conclusion,
+            "cornerstone": None if node.cornerstone is None else format_case(node.cornerstone),
+            "added": None if node.provenance is None else format_provenance(node.provenance),
+            "true": None,
+            "false": None,
+        }
+
+    # Built top-down without recursion (trees can be thousands deep); emitted by json.
+    objects: dict[str, dict] = {}
+    for path, node in kb.nodes():
+        objects[path] = one(path, node)
+        if path:
+            objects[path[:-1]]["true" if path[-1] == "T" else "false"] = objects[path]
+    h = kb.header
+    doc = {
+        "file": kb.source,
+        "title": h.title,
+        "env": h.env,
+        "rules": len(kb),
+        "depth": kb.depth(),
+        "root": objects.get(""),
+    }
+    return _dumps_deep(doc)
+
+
+def _dumps_deep(doc: dict) -> str:
+    import sys
+
+    limit = sys.getrecursionlimit()
+    try:
+        sys.setrecursionlimit(max(limit, 4 * doc["depth"] + 1000))
+        return json.dumps(doc, indent=2) + "\n"
+    finally:
+        sys.setrecursionlimit(limit)

@@ -1,0 +1,85 @@
+"""Regions and formulas of the reasoning engine written back as ``.rdr`` conditions.
+
+``rdrkit diff`` shows each region where two trees disagree as a condition a person can read
+and paste into a rule: bounds that the feature's domain already imposes are left out, a
+Boolean region is ``left`` or ``NOT left``, a set of allowed values is ``v == 1 OR v == 1.5``.
+Every text parses with ``rdrkit.syntax.parse_condition`` and means exactly the region within
+the domain.
+"""
+
+from __future__ import annotations
+
+from rdrkit.lint import regions as rg
+from rdrkit.lint.reasoning import Domain
+
+__all__ = ["region_text", "formula_text", "number_text"]
+
+
+def number_text(x: float) -> str:
+    """The shortest spelling that reads back as ``x``."""
+    if x == int(x) and abs(x) < 1e15:
+        return str(int(x))
+    return repr(float(x))
+
+
+def _interval_text(feature: str, iv: rg.Interval, dom: rg.Region) -> list[str]:
+    lo, lc, hi, hc = iv
+    if lo == hi:
+        return [f"{feature} == {number_text(lo)}"]
+    dom_lo = dom[0][0] if dom else -rg.INF
+    dom_hi = dom[-1][2] if dom else rg.INF
+    parts = []
+    # A bound is needed unless the domain imposes it already.
+    if lo != -rg.INF and not (lo == dom_lo and rg.is_subset(((lo, lc, hi, hc),), dom) and _same_low(iv, dom)):
+        parts.append(f"{feature} {'>=' if lc else '>'} {number_text(lo)}")
+    if hi != rg.INF and not (hi == dom_hi and _same_high(iv, dom)):
+        parts.append(f"{feature} {'<=' if hc else '<'} {number_text(hi)}")
+    return parts
+
+
+def _same_low(iv: rg.Interval, dom: rg.Region) -> bool:
+    return bool(dom) and dom[0][0] == iv[0] and dom[0][1] == iv[1]
+
+
+def _same_high(iv: rg.Interval, dom: rg.Region) -> bool:
+    return bool(dom) and dom[-1][2] == iv[2] and dom[-1][3] == iv[3]
+
+
+def region_text(feature: str, region: rg.Region, domain: Domain, nested: bool = False) -> str:
+    """``feature`` lies in ``region`` (within its domain), as a condition."""
+    dom = domain.region(feature)
+    region = rg.intersect(region, dom)
+    if not region:
+        return "FALSE"
+    if region == dom:
+        return "TRUE"
+    if feature in domain.booleans:
+        return feature if rg.contains(region, 1.0) else f"NOT {feature}"
+    dom_points = all(lo == hi for lo, _, hi, _ in dom)
+    if dom_points and len(region) > len(dom) / 2:
+        # Fewer words to say which allowed values are excluded.
+        gone = [lo for lo, _, hi, _ in dom if not rg.contains(region, lo)]
+        text = " AND ".join(f"{feature} != {number_text(x)}" for x in gone)
+        return f"({text})" if nested and len(gone) > 1 else text
+    alternatives = []
+    for iv in region:
+        parts = _interval_text(feature, iv, dom) or ["TRUE"]
+        alternatives.append(" AND ".join(parts))
+    if len(alternatives) == 1:
+        return alternatives[0]  # an AND inside an AND needs no parentheses
+    inner = " OR ".join(f"({a})" if " AND " in a else a for a in alternatives)
+    return f"({inner})" if nested else inner
+
+
+def formula_text(f: tuple, domain: Domain, nested: bool = False) -> str:
+    """A negation-normal-form formula (``rdrkit.lint.formulas``) as a condition."""
+    kind = f[0]
+    if kind == "t":
+        return "TRUE"
+    if kind == "f":
+        return "FALSE"
+    if kind == "a":
+        return region_text(f[1], f[2], domain, nested=True)
+    parts = [formula_text(p, domain, nested=True) for p in f[1]]
+    joined = (" AND " if kind == "&" else " OR ").join(parts)
+    return f"({joined})" if nested else joined

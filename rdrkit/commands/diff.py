@@ -1,0 +1,173 @@
+"""``rdrkit diff OLD NEW``: what changes in behaviour between two knowledge bases, not in text.
+
+Exact over the feature space (the schema of the headers, or ``--env``): each region where the
+two trees conclude differently, as a condition, with a witness case, the old and the new
+conclusion and the rule lines responsible. Exit 0 when they classify every case alike, 1 when
+they differ, 2 on errors. ``--git PATH OLD OHEX OMODE NEW NHEX NMODE`` is git's external diff
+driver form: it prints the text diff, then the semantic one, and always exits 0 (git stops at
+an external diff that fails).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from rdrkit.commands.check import report_error, use_color
+from rdrkit.errors import RdrkitError
+from rdrkit.kb import KnowledgeBase
+
+__all__ = ["HELP", "add_arguments", "run", "changes_json", "changes_text"]
+
+HELP = "show where two knowledge bases classify differently, with a witness case each"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("old", metavar="OLD", help="the old .rdr file (- for standard input)")
+    parser.add_argument("new", metavar="NEW", help="the new .rdr file (- for standard input)")
+    parser.add_argument("rest", nargs="*", metavar="ARG", help=argparse.SUPPRESS)
+    parser.add_argument(
+        "--env", metavar="ID", help="reason over this environment's feature space instead of the headers'"
+    )
+    parser.add_argument(
+        "--format", choices=("text", "json"), default="text", help="output format (default: text)"
+    )
+    parser.add_argument(
+        "--git", action="store_true", help="act as a git external diff driver (see docs/authoring.md)"
+    )
+    parser.add_argument(
+        "--color", choices=("auto", "always", "never"), default="auto", help="colour the error messages"
+    )
+
+
+def _load(path: str, label: str | None = None) -> KnowledgeBase:
+    from rdrkit.commands.check import read_bytes
+    from rdrkit.fileio import decode_source
+    from rdrkit.syntax import parse
+
+    name = label or ("<stdin>" if path == "-" else path)
+    if path == "/dev/null":
+        return KnowledgeBase(source=name)
+    try:
+        data = read_bytes(path)
+    except OSError as exc:
+        raise _Unreadable(f"{name}: cannot read: {exc.strerror or exc}") from None
+    return parse(decode_source(data, name), name)
+
+
+class _Unreadable(Exception):
+    pass
+
+
+def _shown(v: float | bool) -> str:
+    return ("true" if v else "false") if isinstance(v, bool) else f"{v:g}"
+
+
+def changes_json(changes: list) -> dict:
+    return {
+        "equivalent": not changes,
+        "changes": [
+            {
+                "region": c.region,
+                "witness": {k: v if isinstance(v, bool) else float(v) for k, v in c.witness.items()},
+                "old": c.old,
+                "new": c.new,
+                "old_line": c.old_line,
+                "new_line": c.new_line,
+            }
+            for c in changes
+        ],
+    }
+
+
+def changes_text(old: KnowledgeBase, new: KnowledgeBase, changes: list) -> list[str]:
+    if not changes:
+        return [f"{old.source} and {new.source} are equivalent: they classify every case alike"]
+    n = len(changes)
+    out = [f"{old.source} -> {new.source}: {n} region{'s' if n != 1 else ''} classified differently"]
+    for c in changes:
+        o = f"{old.source}:{c.old_line}" if c.old_line else "no rule held"
+        w = f"{new.source}:{c.new_line}" if c.new_line else "no rule held"
+        out.append(f"  where {c.region}")
+        out.append(f"    old {c.old} ({o}), new {c.new} ({w})")
+        out.append(f"    e.g. {', '.join(f'{k}={_shown(v)}' for k, v in c.witness.items())}")
+    return out
+
+
+def _git(args: argparse.Namespace) -> int:
+    import difflib
+
+    from rdrkit.authoring.schema import schema_of
+    from rdrkit.authoring.semdiff import semantic_diff
+
+    files = [args.old, args.new, *args.rest]
+    if len(files) != 7:
+        print(
+            "rdrkit diff: error: --git takes git's 7 arguments (PATH OLD OHEX OMODE NEW NHEX NMODE), "
+            f"got {len(files)}",
+            file=sys.stderr,
+        )
+        return 2
+    path, old_file, _, _, new_file, _, _ = files
+    texts = []
+    for f in (old_file, new_file):
+        try:
+            with open(f, "rb") as fh:
+                texts.append(fh.read().decode("utf-8", errors="replace"))
+        except OSError:
+            texts.append("")
+    a = "/dev/null" if old_file == "/dev/null" else f"a/{path}"
+    b = "/dev/null" if new_file == "/dev/null" else f"b/{path}"
+    sys.stdout.write(f"diff --rdrkit {a} {b}\n")
+    sys.stdout.writelines(difflib.unified_diff(texts[0].splitlines(True), texts[1].splitlines(True), a, b))
+    if texts[1] and not texts[1].endswith("\n"):
+        sys.stdout.write("\n\\ No newline at end of file\n")
+    try:
+        old = _load(old_file, f"a/{path}")
+        new = _load(new_file, f"b/{path}")
+        changes = semantic_diff(old, new, schema_of(None, args.env).features if args.env else ())
+    except (RdrkitError, _Unreadable) as err:
+        from rdrkit.errors import RdrSyntaxError
+        from rdrkit.syntax import render_syntax_error
+
+        text = render_syntax_error(err) if isinstance(err, RdrSyntaxError) else str(err)
+        sys.stdout.write(f"semantic diff: not computed: {text}\n")
+        return 0
+    sys.stdout.write("semantic diff: " + "\n".join(changes_text(old, new, changes)) + "\n")
+    return 0
+
+
+def run(args: argparse.Namespace) -> int:
+    from rdrkit.authoring.semdiff import semantic_diff
+
+    if args.git:
+        return _git(args)
+    color = use_color(args, sys.stderr)
+    if args.rest:
+        print(f"rdrkit diff: error: give two files, OLD and NEW (got {2 + len(args.rest)})", file=sys.stderr)
+        print("hint: as a git diff driver, pass --git and git's 7 arguments", file=sys.stderr)
+        return 2
+    if args.old == args.new == "-":
+        print("rdrkit diff: error: only one of OLD and NEW can be standard input", file=sys.stderr)
+        return 2
+    try:
+        old = _load(args.old)
+        new = _load(args.new)
+        features = ()
+        if args.env:
+            from rdrkit.authoring.schema import schema_of
+
+            features = schema_of(None, args.env).features
+        changes = semantic_diff(old, new, features)
+    except _Unreadable as err:
+        print(err, file=sys.stderr)
+        return 2
+    except RdrkitError as err:
+        report_error(err, color)
+        return 2
+    if args.format == "json":
+        print(json.dumps(changes_json(changes), indent=2))
+    else:
+        print("\n".join(changes_text(old, new, changes)))
+    return 1 if changes else 0

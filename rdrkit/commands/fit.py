@@ -1,0 +1,147 @@
+"""``rdrkit fit KB --cases CASES.csv``: build or extend a knowledge base from labelled cases.
+
+Each case the tree gets wrong goes to an expert (``--expert``: ``auto``, the built-in one, by
+default; ``rules:mc_full`` or a simulated user's name), whose rule is added the RDR way with
+``@added`` provenance. Reports rules added, accuracy on the cases and the tree's depth. The
+rules are written into the file's own text (every other line unchanged); a new file gets the
+``--env`` schema as its header. Exit 0 when every case is right, 1 when some are still
+wrong, 2 on usage or input errors.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+from rdrkit.commands.check import report_error, use_color
+from rdrkit.errors import RdrkitError
+
+__all__ = ["HELP", "add_arguments", "run", "encode_like"]
+
+HELP = "build or extend a knowledge base from labelled cases, the RDR way"
+_BOM = b"\xef\xbb\xbf"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="KB", help=".rdr file to extend (created when it does not exist)")
+    parser.add_argument(
+        "--cases", required=True, metavar="CASES.csv", help="labelled cases: feature columns and 'expected'"
+    )
+    parser.add_argument(
+        "--expert",
+        default="auto",
+        metavar="ORACLE",
+        help="auto (default), rules:NAME|PATH.rdr, or a simulated user's name",
+    )
+    parser.add_argument(
+        "--env", metavar="ID", help="the environment's schema (for a new file, or to type the cases)"
+    )
+    parser.add_argument(
+        "--seed", type=int, default=0, help="seed of a state-based simulated user's draws (default 0)"
+    )
+    parser.add_argument(
+        "--max-passes", type=int, default=20, metavar="N", help="passes over the cases at most (default 20)"
+    )
+    parser.add_argument(
+        "--output", "-o", metavar="FILE", help="write the result to FILE and leave KB unchanged"
+    )
+    parser.add_argument("--dry-run", action="store_true", help="report, write nothing")
+    parser.add_argument(
+        "--color", choices=("auto", "always", "never"), default="auto", help="colour the error messages"
+    )
+
+
+def encode_like(text: str, original: bytes) -> bytes:
+    """``text`` (LF) encoded with the original file's BOM and line ends (CRLF if it used them)."""
+    body = original[len(_BOM) :] if original.startswith(_BOM) else original
+    if b"\r\n" in body:
+        text = text.replace("\n", "\r\n")
+    return (_BOM if original.startswith(_BOM) else b"") + text.encode("utf-8")
+
+
+def _new_text(old_kb, new_kb, source: str | None) -> str:
+    from rdrkit.authoring.splice import splice_rules
+    from rdrkit.syntax import format_checked
+
+    if source is not None:
+        spliced = splice_rules(source, old_kb, new_kb)
+        if spliced is not None:
+            return spliced
+        print(
+            f"{old_kb.source}: note: the new rules could not be placed in the file's own layout; writing the canonical layout (rdrkit fmt)",
+            file=sys.stderr,
+        )
+    return format_checked(new_kb)
+
+
+def run(args: argparse.Namespace) -> int:
+    from rdrkit.authoring.cases import read_cases
+    from rdrkit.authoring.fit import fit
+    from rdrkit.authoring.schema import schema_of
+    from rdrkit.authoring.simulated import expert_for
+    from rdrkit.fileio import decode_source
+    from rdrkit.kb import KnowledgeBase
+    from rdrkit.syntax import parse
+
+    color = use_color(args, sys.stderr)
+    if args.max_passes < 1:
+        print("rdrkit fit: error: --max-passes must be at least 1", file=sys.stderr)
+        return 2
+    if args.file == "-":
+        print("rdrkit fit: error: fit rewrites KB, so it must be a file, not standard input", file=sys.stderr)
+        print("hint: use --output FILE to write the result elsewhere", file=sys.stderr)
+        return 2
+    original: bytes | None = None
+    source: str | None = None
+    try:
+        if os.path.exists(args.file):
+            with open(args.file, "rb") as f:
+                original = f.read()
+            source = decode_source(original, args.file)
+            kb = parse(source, args.file)
+        else:
+            header = schema_of(None, args.env).header if args.env else None
+            kb = KnowledgeBase(header=header, source=args.file) if header else KnowledgeBase(source=args.file)
+        schema = schema_of(kb, args.env)
+        cases = read_cases(args.cases, schema.features, schema.conclusions)
+        expert = expert_for(args.expert, schema.env or kb.header.env, args.seed)
+    except RdrkitError as err:
+        report_error(err, color)
+        return 2
+    except OSError as exc:
+        print(f"{exc.filename}: cannot read: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    if not cases:
+        print(f"{args.cases}: error: the case file has a header but no cases", file=sys.stderr)
+        return 2
+    report = fit(kb, cases, expert, features=schema.features, max_passes=args.max_passes)
+    print(
+        f"{args.file}: added {report.added} rule{'s' if report.added != 1 else ''} "
+        f"({report.passes} pass{'es' if report.passes != 1 else ''}, expert {expert.name}); "
+        f"accuracy {report.correct}/{report.total} ({100 * report.accuracy:.2f}%) on {args.cases}; "
+        f"depth {report.kb.depth()} (was {kb.depth()}), {len(report.kb)} rules"
+    )
+    for lc, why in report.wrong[:10]:
+        print(f"{lc.where}: still wrong: {why}")
+    if len(report.wrong) > 10:
+        print(f"... and {len(report.wrong) - 10} more")
+    if not args.dry_run and report.added:
+        from rdrkit.fileio import write_atomic
+
+        target = args.output or args.file
+        try:
+            text = _new_text(kb, report.kb, source)
+            data = encode_like(text, original) if original is not None else text.encode("utf-8")
+            if parse(decode_source(data, target), target).root != report.kb.root:
+                raise RdrkitError(
+                    f"{target}: internal check failed: the text would not read back as the new tree; nothing written"
+                )
+            write_atomic(target, data.decode("utf-8"))
+        except RdrkitError as err:
+            report_error(err, color)
+            return 2
+        except OSError as exc:
+            print(f"{target}: cannot write: {exc.strerror or exc}", file=sys.stderr)
+            return 2
+    return 0 if not report.wrong else 1
