@@ -1,5 +1,6 @@
-"""How fast classification is: compiled single cases against hand-written if/else for the
-same trees, and NumPy batches against the engine, all measured in the same run.
+"""How fast classification is (``rdrkit.classifier``): compiled single cases against
+hand-written if/else for the same trees, and NumPy batches (each row's classification node
+and every rule's evaluated/fired counts) against the single-case loop, all in the same run.
 
     python benchmarks/bench_classify.py [--quick]
 
@@ -21,7 +22,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 import numpy as np  # noqa: E402
 from make_big_kb import build  # noqa: E402
 
-from rdrkit.compiled import BatchClassifier, compile_kb  # noqa: E402
+from rdrkit.classifier import BatchClassifier, compile_kb  # noqa: E402
 from rdrkit.engine import classify  # noqa: E402
 from rdrkit.syntax import bundled_kb  # noqa: E402
 
@@ -122,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
         cases = _cases(name, n_single, rng)
         assert all(compiled.conclusion(c) == hand(c) == classify(kb, c).conclusion for c in cases[:2000])
         t_hand, t_comp = _interleaved([hand, compiled.conclusion], cases, repeat)
-        t_engine = _per_call(lambda c: classify(kb, c), cases[:5000], 1)
+        t_engine = _per_call(lambda c, kb=kb: classify(kb, c), cases[:5000], 1)
         print(
             f"  {name:10s} hand-written {t_hand * 1e9:6.0f}  compiled {t_comp * 1e9:6.0f}  "
             f"({t_comp / t_hand:.2f}x hand-written, target <= 2x)  engine.classify {t_engine * 1e9:7.0f}"
@@ -145,8 +146,9 @@ def main(argv: list[str] | None = None) -> int:
         best = float("inf")
         for _ in range(2 if args.quick else 3):
             start = time.perf_counter()
-            batch.classify(X)
+            routing = batch.route(X)  # nodes and per-rule counts; classify() is this and a lookup
             best = min(best, time.perf_counter() - start)
+        assert routing.evaluated[0] == n and routing.answered.sum() == (routing.node >= 0).sum()
         t_single = _per_call(compiled.conclusion, sample, 1)
         rate = n / best
         print(

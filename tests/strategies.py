@@ -8,6 +8,8 @@ inside an ``And``, only inside a ``Group``).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from hypothesis import strategies as st
 
 from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Number, Or, Truth
@@ -25,6 +27,7 @@ __all__ = [
     "headers",
     "trees",
     "knowledge_bases",
+    "conditions_on",
 ]
 
 _KEYWORDS = {"IF", "AND", "OR", "NOT", "TRUE", "FALSE"}
@@ -171,9 +174,28 @@ def headers(draw) -> Header:
     return Header(**{**h.__dict__, "comments": top, "line_comments": tuple(line_comments)})
 
 
+def conditions_on(names: Sequence[str], values: Sequence[float]) -> st.SearchStrategy:
+    """Conditions over a few features and numbers only, so that cases drawn from the same
+    values often satisfy them and reach deep rules (for the classifiers' tests)."""
+    feature = st.sampled_from(tuple(names)).map(Feature)
+    number = st.sampled_from(tuple(values)).map(Number)
+    leaves = st.one_of(
+        st.builds(Compare, feature, _ops, number),
+        st.builds(Compare, number, _ops, feature),
+        st.builds(Compare, number, _ops, number),
+        st.booleans().map(Truth),
+        st.sampled_from(tuple(names)).map(FeatureTest),
+    )
+    return st.recursive(leaves, _extend, max_leaves=4)
+
+
 @st.composite
-def trees(draw, max_nodes: int = 6, blank_root: bool = True) -> Node | None:
-    """A tree of up to ``max_nodes`` rules, grown by filling random empty slots."""
+def trees(
+    draw, max_nodes: int = 6, blank_root: bool = True, condition: st.SearchStrategy | None = None
+) -> Node | None:
+    """A tree of up to ``max_nodes`` rules, grown by filling random empty slots.
+
+    ``condition`` draws the rules' conditions (default: ``conditions``)."""
     n = draw(st.integers(0, max_nodes))
     if n == 0:
         return None
@@ -193,7 +215,7 @@ def trees(draw, max_nodes: int = 6, blank_root: bool = True) -> Node | None:
         true = made.pop(kids["true"]) if "true" in kids else None
         false = made.pop(kids["false"]) if "false" in kids else None
         made[i] = Node(
-            draw(conditions),
+            draw(conditions if condition is None else condition),
             draw(conclusions),
             true,
             false,

@@ -1,36 +1,27 @@
-"""Conditions and small RDR trees evaluated on a whole batch of cases with NumPy.
+"""Conditions and small RDR trees evaluated on a whole batch of runs with NumPy.
 
-The batch engine turns observations into feature columns (float64, so comparisons with a
-rule's numbers are exactly the one-case comparisons), evaluates every distinct condition
-once per step, and packs the results into one integer per case: its *pattern*. A tree whose
+The batch engine turns observations into feature columns (``feature_columns``), evaluates
+every distinct condition once per step (compiled by ``rdrkit.classifier``'s one condition
+compiler), and packs the results into one integer per case: its *pattern*. A tree whose
 conditions are all in the set is then a lookup table from pattern to classification, built
-once per tree by walking the tree with the pattern's truth values. The trees involved here
-(a simulated user's, and the RDR agent's, which only ever holds the user's rules) have a
-handful of nodes, so the tables are tiny.
+once per tree by the one batch classifier's walk (``rdrkit.classifier.route``) over all the
+patterns, each rule's test reading its condition's bit. The trees involved here (a simulated
+user's, and the RDR agent's, which only ever holds the user's rules) have a handful of
+nodes, so the tables are tiny.
 """
 
 from __future__ import annotations
 
-import operator
-from collections.abc import Callable, Collection, Sequence
+from collections.abc import Collection, Sequence
 
 import numpy as np
 
-from rdrkit.conditions import (
-    And,
-    Compare,
-    Condition,
-    Feature,
-    FeatureTest,
-    Group,
-    Not,
-    Number,
-    Or,
-    Truth,
-    features_read,
-)
+from rdrkit.classifier.batch import Step, route
+from rdrkit.classifier.batch import feature_columns as _feature_columns
+from rdrkit.classifier.conditions import Columns, Test, compile_condition
+from rdrkit.conditions import Condition
 from rdrkit.envs.schemas import EnvSchema
-from rdrkit.errors import MissingFeatureError, RdrValueError
+from rdrkit.errors import RdrValueError
 from rdrkit.kb import KnowledgeBase
 
 __all__ = [
@@ -46,79 +37,10 @@ __all__ = [
 #: Patterns are 2**k table rows; beyond this many distinct conditions the tables get large.
 MAX_CONDITIONS = 14
 
-_OPS = {
-    "<": operator.lt,
-    "<=": operator.le,
-    ">": operator.gt,
-    ">=": operator.ge,
-    "==": operator.eq,
-    "!=": operator.ne,
-}
 
-Columns = dict[str, np.ndarray]
-
-
-def feature_columns(schema: EnvSchema, obs: np.ndarray) -> Columns:
+def feature_columns(schema: EnvSchema, obs: np.ndarray) -> dict[str, np.ndarray]:
     """Each feature as a column, valued as ``EnvSchema.case_from_observation`` values it."""
-    values = np.asarray(obs, dtype=np.float64)
-    return {
-        f.name: values[:, i] >= 0.5 if f.type == "bool" else values[:, i]
-        for i, f in enumerate(schema.features)
-    }
-
-
-Compiled = Callable[[Columns], "np.ndarray | np.bool_"]
-
-
-def compile_condition(condition: Condition, features: Collection[str] | None = None) -> Compiled:
-    """A function of the columns that evaluates ``condition`` (a constant gives a NumPy scalar).
-
-    Done once per condition, so a step pays for NumPy operations only, not for dispatching on
-    the condition's structure. With ``features``, a feature the columns will not have is an
-    error now rather than a KeyError mid-run.
-    """
-    if features is not None:
-        for name in features_read(condition):
-            if name not in features:
-                raise MissingFeatureError(name, tuple(features))
-    c = condition
-    while isinstance(c, Group):
-        c = c.inner
-    if isinstance(c, Compare):
-        op = _OPS[c.op]
-        left, right = c.left, c.right
-        if isinstance(left, Number) and isinstance(right, Number):
-            value = np.bool_(op(left.value, right.value))
-            return lambda cols: value
-        if isinstance(left, Feature) and isinstance(right, Number):
-            name, number = left.name, right.value
-            return lambda cols: op(cols[name], number)
-        if isinstance(left, Number) and isinstance(right, Feature):
-            name, number = right.name, left.value
-            return lambda cols: op(number, cols[name])
-        lname, rname = left.name, right.name  # type: ignore[union-attr]
-        return lambda cols: op(cols[lname], cols[rname])
-    if isinstance(c, FeatureTest):
-        name = c.name
-        return lambda cols: cols[name] != 0  # bool(value), for Boolean and number columns alike
-    if isinstance(c, Truth):
-        value = np.bool_(c.value)
-        return lambda cols: value
-    if isinstance(c, Not):
-        inner = compile_condition(c.operand)
-        return lambda cols: ~inner(cols)
-    if isinstance(c, (And, Or)):
-        first, *rest = [compile_condition(o) for o in c.operands]
-        join = operator.and_ if isinstance(c, And) else operator.or_
-
-        def combined(cols: Columns) -> np.ndarray | np.bool_:
-            out = first(cols)
-            for part in rest:
-                out = join(out, part(cols))
-            return out
-
-        return combined
-    raise TypeError(f"not a condition: {c!r}")
+    return _feature_columns(schema.features, obs)
 
 
 def evaluate_batch(condition: Condition, cols: Columns, n: int) -> np.ndarray:
@@ -133,7 +55,7 @@ class ConditionSet:
         self.features = features
         self.conditions: list[Condition] = []
         self.index: dict[Condition, int] = {}
-        self._compiled: list[Compiled] = []
+        self._compiled: list[Test] = []
         for c in conditions:
             self.add(c)
 
@@ -158,21 +80,24 @@ class ConditionSet:
 def tree_table(kb: KnowledgeBase, conditions: ConditionSet) -> tuple[list[str], np.ndarray]:
     """(node paths, the classification node's index in them for every pattern; -1: none held).
 
-    The paper's walk, done for all patterns at once: each node sees the patterns that reach
-    it, sends those where its rule holds to its TRUE child and the rest to its FALSE child.
-    Parents come before children in ``kb.nodes()``, so the deepest rule that held wins.
+    The paper's walk, done for all patterns at once by the batch classifier: each rule sees
+    the patterns that reach it and sends those with its condition's bit set to its TRUE child,
+    the rest to its FALSE child, so the deepest rule that held wins.
     """
-    patterns = np.arange(1 << len(conditions.conditions))
-    out = np.full(patterns.size, -1, dtype=np.int64)
-    reach = {"": np.ones(patterns.size, dtype=bool)}
-    paths: list[str] = []
-    for i, (path, node) in enumerate(kb.nodes()):
-        paths.append(path)
-        here = reach.pop(path)
-        held = here & ((patterns >> conditions.index[node.condition]) & 1).astype(bool)
-        out[held] = i
-        reach[path + "T"], reach[path + "F"] = held, here & ~held
-    return paths, out
+    n = 1 << len(conditions.conditions)
+    patterns = np.arange(n)
+    bits = {f"#{j}": ((patterns >> j) & 1).astype(bool) for j in range(len(conditions.conditions))}
+    nodes = list(kb.nodes())
+    where = {p: i for i, (p, _) in enumerate(nodes)}
+    steps = []
+    for path, node in nodes:
+        bit = f"#{conditions.index[node.condition]}"
+        steps.append(Step(_column(bit), (bit,), where.get(path + "T", -1), where.get(path + "F", -1)))
+    return [p for p, _ in nodes], route(steps, bits, n).node.astype(np.int64)
+
+
+def _column(name: str) -> Test:
+    return lambda cols: cols[name]
 
 
 def action_table(kb: KnowledgeBase, conditions: ConditionSet, schema: EnvSchema) -> np.ndarray:

@@ -42,7 +42,7 @@ _ENGINE_PARTS = (
     "../knowledge_bases",
     "grammars",
     "../grammars",
-    "compiled.py",
+    "classifier",
     "engine.py",
     "kb.py",
     "conditions.py",

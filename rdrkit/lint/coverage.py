@@ -5,17 +5,38 @@ every visited state, and counts per rule how often it was evaluated, fired (its 
 held) and gave the answer; the distribution of conclusions; and the share of states that get
 advice. Also compares the environment's observation space with the schema the rules are
 checked against. Imports gymnasium (and so numpy): only ``validate`` comes here.
+
+The states are classified together by the batch classifier (``rdrkit.classifier``), whose
+walk yields the per-rule counts. A tree that reads a feature the environment lacks goes
+through ``rdrkit.engine.classify`` state by state instead: which states such a rule makes
+unclassifiable depends on what the engine reads before it stops, and the engine is the
+reference for that.
 """
 
 from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
+from rdrkit.conditions import features_read
 from rdrkit.errors import MissingFeatureError
 from rdrkit.kb import Case, KnowledgeBase
 
-__all__ = ["RuleCoverage", "Coverage", "sample_states", "live_mismatches", "coverage", "render_coverage"]
+if TYPE_CHECKING:
+    import numpy as np
+
+    from rdrkit.envs.schemas import EnvSchema
+
+__all__ = [
+    "RuleCoverage",
+    "Coverage",
+    "sample_states",
+    "sample_observations",
+    "live_mismatches",
+    "coverage",
+    "render_coverage",
+]
 
 
 @dataclass(frozen=True)
@@ -74,24 +95,31 @@ def _make(env_id: str):
     return gymnasium.make(env_id)
 
 
+def sample_observations(env_id: str, n: int, seed: int = 0) -> np.ndarray:
+    """``n`` observations (rows) visited by a uniformly random policy, seeded."""
+    import numpy as np
+
+    env = _make(env_id)
+    try:
+        env.action_space.seed(seed)
+        obs, _ = env.reset(seed=seed)
+        out: list[list[float]] = []
+        while len(out) < n:
+            out.append([float(x) for x in obs])
+            obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
+            if terminated or truncated:
+                obs, _ = env.reset()
+        return np.array(out, dtype=np.float64).reshape(n, np.size(obs))
+    finally:
+        env.close()
+
+
 def sample_states(env_id: str, n: int, seed: int = 0) -> list[Case]:
     """``n`` states visited by a uniformly random policy, seeded (the same seed, the same states)."""
     from rdrkit.envs.schemas import schema_for
 
     schema = schema_for(env_id)
-    env = _make(env_id)
-    try:
-        env.action_space.seed(seed)
-        obs, _ = env.reset(seed=seed)
-        out: list[Case] = []
-        while len(out) < n:
-            out.append(schema.case_from_observation([float(x) for x in obs]))
-            obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
-            if terminated or truncated:
-                obs, _ = env.reset()
-        return out
-    finally:
-        env.close()
+    return [schema.case_from_observation(row) for row in sample_observations(env_id, n, seed).tolist()]
 
 
 def live_mismatches(env_id: str) -> tuple[str, ...]:
@@ -119,32 +147,41 @@ def live_mismatches(env_id: str) -> tuple[str, ...]:
     return tuple(out)
 
 
+@dataclass
+class _Counts:
+    """Per-path counts and the conclusions' distribution, as the two classifiers fill them."""
+
+    evaluated: Counter[str] = field(default_factory=Counter)
+    fired: Counter[str] = field(default_factory=Counter)
+    answered: Counter[str] = field(default_factory=Counter)
+    conclusions: Counter[str] = field(default_factory=Counter)
+    advised: int = 0
+    failed: int = 0
+    failure: str | None = None
+
+
 def coverage(kb: KnowledgeBase, env_id: str, states: int = 2000, seed: int = 0) -> Coverage:
     """The coverage report of ``kb`` on ``states`` sampled states of ``env_id``."""
-    from rdrkit.engine import classify
+    from rdrkit.envs.schemas import schema_for
 
-    evaluated: Counter[str] = Counter()
-    fired: Counter[str] = Counter()
-    answered: Counter[str] = Counter()
-    conclusions: Counter[str] = Counter()
-    advised = failed = 0
-    failure = None
-    for case in sample_states(env_id, states, seed):
-        try:
-            result = classify(kb, case)
-        except MissingFeatureError as exc:
-            failed += 1
-            failure = failure or str(exc)
-            continue
-        for step in result.trace:
-            evaluated[step.path] += 1
-            fired[step.path] += step.held
-        if result.classification_path is not None:
-            answered[result.classification_path] += 1
-        conclusions[result.conclusion or "(no rule held)"] += 1
-        advised += result.advice is not None
+    schema = schema_for(env_id)
+    obs = sample_observations(env_id, states, seed)
+    if obs.shape[1] != len(schema.features):
+        schema.case_from_observation(obs[0])  # raises the schema's own, clear error
+    reads = {f for _, node in kb.nodes() for f in features_read(node.condition)}
+    if reads <= set(schema.feature_names):
+        counts = _by_batch(kb, schema, obs)
+    else:
+        counts = _by_engine(kb, [schema.case_from_observation(row) for row in obs.tolist()])
     rules = tuple(
-        RuleCoverage(path, node.line, node.conclusion, evaluated[path], fired[path], answered[path])
+        RuleCoverage(
+            path,
+            node.line,
+            node.conclusion,
+            counts.evaluated[path],
+            counts.fired[path],
+            counts.answered[path],
+        )
         for path, node in kb.nodes()
     )
     return Coverage(
@@ -152,12 +189,57 @@ def coverage(kb: KnowledgeBase, env_id: str, states: int = 2000, seed: int = 0) 
         seed,
         states,
         rules,
-        tuple(conclusions.most_common()),
-        advised,
-        failed,
-        failure,
+        tuple(counts.conclusions.most_common()),
+        counts.advised,
+        counts.failed,
+        counts.failure,
         live_mismatches(env_id),
     )
+
+
+def _by_batch(kb: KnowledgeBase, schema: EnvSchema, obs: np.ndarray) -> _Counts:
+    import numpy as np
+
+    from rdrkit.classifier import BatchClassifier, feature_columns
+
+    batch = BatchClassifier(kb, schema.feature_names)
+    routing = batch.route(feature_columns(schema.features, obs))
+    counts = _Counts()
+    answered = routing.answered
+    for i, path in enumerate(batch.paths):
+        counts.evaluated[path] = int(routing.evaluated[i])
+        counts.fired[path] = int(routing.fired[i])
+        if answered[i]:
+            counts.answered[path] = int(answered[i])
+    labels = [kb.node_at(p).conclusion for p in batch.paths] + ["(no rule held)"]
+    # In order of first appearance, as counting state by state would list ties.
+    kinds, first, n = np.unique(routing.node, return_index=True, return_counts=True)
+    for k, _, m in sorted(zip(kinds.tolist(), first.tolist(), n.tolist(), strict=True), key=lambda t: t[1]):
+        counts.conclusions[labels[k]] += m
+        if k >= 0 and labels[k] != kb.no_advice:
+            counts.advised += m
+    return counts
+
+
+def _by_engine(kb: KnowledgeBase, cases: list[Case]) -> _Counts:
+    from rdrkit.engine import classify
+
+    counts = _Counts()
+    for case in cases:
+        try:
+            result = classify(kb, case)
+        except MissingFeatureError as exc:
+            counts.failed += 1
+            counts.failure = counts.failure or str(exc)
+            continue
+        for step in result.trace:
+            counts.evaluated[step.path] += 1
+            counts.fired[step.path] += step.held
+        if result.classification_path is not None:
+            counts.answered[result.classification_path] += 1
+        counts.conclusions[result.conclusion or "(no rule held)"] += 1
+        counts.advised += result.advice is not None
+    return counts
 
 
 def render_coverage(cov: Coverage, file: str) -> str:
