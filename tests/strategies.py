@@ -9,6 +9,7 @@ inside an ``And``, only inside a ``Group``).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 from hypothesis import strategies as st
 
@@ -171,7 +172,7 @@ def headers(draw) -> Header:
         if c != Comments():
             line_comments.append((key, c))
     top = Comments(tuple(draw(st.lists(comment_texts, max_size=2))))
-    return Header(**{**h.__dict__, "comments": top, "line_comments": tuple(line_comments)})
+    return replace(h, comments=top, line_comments=tuple(line_comments))
 
 
 def conditions_on(names: Sequence[str], values: Sequence[float]) -> st.SearchStrategy:
