@@ -96,7 +96,7 @@ def test_fmt_stdin_to_stdout():
 
 
 def test_show_draws_the_tree(capsys):
-    code, out, _ = run(capsys, "show", "--ascii", str(KBS / "mc_half.rdr"))
+    code, out, _ = run(capsys, "show", "--ascii", str(KBS / "typeset" / "mc_half.rdr"))
     assert code == 0
     lines = out.splitlines()
     assert lines[0] == "MC-HALF  (rdrkit/MountainCar-v0, 4 rules, depth 3)"
@@ -107,7 +107,7 @@ def test_show_draws_the_tree(capsys):
 
 
 def test_classify_text(capsys):
-    code, out, _ = run(capsys, "classify", str(KBS / "mc_half.rdr"), "--case", "position=-0.2,velocity=-0.01")
+    code, out, _ = run(capsys, "classify", str(KBS / "typeset" / "mc_half.rdr"), "--case", "position=-0.2,velocity=-0.01")
     assert code == 0
     assert out.splitlines()[0].startswith("conclusion: GO LEFT")
     assert "failed" in out and "position=-0.2" in out
@@ -134,7 +134,7 @@ def test_classify_json(capsys):
 
 def test_classify_no_advice_and_false_slot(capsys):
     code, out, _ = run(
-        capsys, "classify", str(KBS / "mc_half.rdr"), "--json", "--case", "position=0,velocity=0.01"
+        capsys, "classify", str(KBS / "typeset" / "mc_half.rdr"), "--json", "--case", "position=0,velocity=0.01"
     )
     data = json.loads(out)
     assert data["conclusion"] == "EXPLORE" and data["advice"] is None
@@ -142,9 +142,9 @@ def test_classify_no_advice_and_false_slot(capsys):
 
 
 def test_classify_bad_case_is_exit_2(capsys):
-    code, _, err = run(capsys, "classify", str(KBS / "mc_half.rdr"), "--case", "positon=0,velocity=0")
+    code, _, err = run(capsys, "classify", str(KBS / "typeset" / "mc_half.rdr"), "--case", "positon=0,velocity=0")
     assert code == 2 and "did you mean 'position'" in err
-    code, _, err = run(capsys, "classify", str(KBS / "mc_half.rdr"), "--case", "position=")
+    code, _, err = run(capsys, "classify", str(KBS / "typeset" / "mc_half.rdr"), "--case", "position=")
     assert code == 2 and "--case:1:" in err
 
 

@@ -10,16 +10,18 @@ stream nobody else reads, so nothing changes).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from rdrkit.agents.handoff import handed_rules, held_chain
 from rdrkit.agents.optimal import OPTIMAL_RULES
 from rdrkit.agents.streams import UniformBlocks
-from rdrkit.agents.users import EVALUATION, load_user_kb, rule_user_name, user_profile
+from rdrkit.agents.users import EVALUATION, handoff_of, load_user_kb, parse_user, rule_user_name, user_profile
 from rdrkit.agents.vectorised import Columns, ConditionSet, compile_condition, tree_table
-from rdrkit.conditions import Condition, Truth
+from rdrkit.conditions import Condition, Truth, evaluate, features_read
 from rdrkit.envs.schemas import schema_for
 from rdrkit.kb import KnowledgeBase
 
@@ -44,6 +46,17 @@ class Responses:
     action: np.ndarray
     evaluation: np.ndarray
     rule: np.ndarray
+
+
+def _constant_root(kb: KnowledgeBase) -> KnowledgeBase:
+    """``kb`` with a root that holds on every case (the paper's ``1==1``) written ``TRUE``.
+
+    The same tree, one distinct condition fewer: the batch's condition patterns are limited.
+    """
+    root = kb.root
+    if root is not None and not features_read(root.condition) and evaluate(root.condition, {}):
+        return replace(kb, root=replace(root, condition=Truth(True)))
+    return kb
 
 
 class BatchUsers:
@@ -72,9 +85,11 @@ class BatchUsers:
         self.availability = np.zeros(n)
         self._limits: list[Condition] = []
         self.limit_id = np.zeros(n, dtype=np.int64)
+        self.repeats = np.zeros(n, dtype=bool)
         for i, name in enumerate(users):
             if self.state_based[i]:
                 profile = user_profile(name, env_id)  # type: ignore[arg-type]
+                self.repeats[i] = profile.repeats
                 self.evaluative[i] = profile.kind == "evaluative"
                 self.accuracy[i], self.availability[i] = profile.accuracy, profile.availability
                 if profile.limit not in self._limits:
@@ -87,13 +102,19 @@ class BatchUsers:
         self._advised_state = np.zeros((n, n_states), dtype=bool)
         self._advised_pair = np.zeros((n, n_states, n_actions), dtype=bool)
         self._wrong = np.array([[a for a in range(n_actions) if a != o] for o in range(n_actions)])
-        # rule-based users: one tree per distinct user, a pattern -> node table for each
+        # rule-based users: one tree per distinct user (options included), a pattern -> node
+        # table for each, and what the user hands over for each node (rdrkit.agents.handoff)
         names = sorted({u for u in users if u is not None and u.startswith("rules:")})
-        self.kbs: list[KnowledgeBase] = [load_user_kb(u[len("rules:") :]) for u in names]
-        self.names = [rule_user_name(u[len("rules:") :]) for u in names]
-        for kb in self.kbs:
+        bases = [parse_user(u)[0][len("rules:") :] for u in names]
+        self.kbs: list[KnowledgeBase] = [_constant_root(load_user_kb(b)) for b in bases]
+        self.names = [rule_user_name(b) for b in bases]
+        handoffs = [handoff_of(u) for u in names]
+        self._handed = [handed_rules(kb, h) for kb, h in zip(self.kbs, handoffs, strict=True)]
+        for kb, handed in zip(self.kbs, self._handed, strict=True):
             for _, node in kb.nodes():
                 conditions.add(node.condition)
+            for rule in handed.values():  # the agent's tree will hold these
+                conditions.add(rule.condition)
         self._conditions = conditions
         self.rule_user = np.array(
             [names.index(u) if u in names else len(names) for u in users], dtype=np.int64
@@ -103,14 +124,22 @@ class BatchUsers:
         width = max([len(kb) for kb in self.kbs], default=0) + 1  # last column: "no node"
         self._node = np.full((len(names) + 1, n_patterns), width - 1, dtype=np.int64)
         self._action = np.full((len(names) + 1, n_patterns), -1, dtype=np.int64)
+        depth = max([len(p) for kb in self.kbs for p, _ in kb.nodes()], default=0) + 1
+        # per user and node: the nodes it hands over for a case classified there, in order
+        # ("no node" pads; that column counts as handed, so a padded slot is never chosen)
+        self._chain = np.full((len(names) + 1, width, depth), width - 1, dtype=np.int64)
         for k, kb in enumerate(self.kbs):
             paths, node = tree_table(kb, conditions)
             self._paths.append(paths)
+            for i, path in enumerate(paths):
+                chain = held_chain(path) if handoffs[k] == "path" else ([path] if path else [])
+                self._chain[k, i, : len(chain)] = [paths.index(c) for c in chain]
             concl = [kb.node_at(p).conclusion for p in paths]
             acts = np.array([-1 if c == kb.no_advice else self._schema.action_of(c) for c in concl] + [-1])
             self._node[k] = np.where(node >= 0, node, width - 1)
             self._action[k] = acts[node]
         self._given_rules = np.zeros((n, width), dtype=bool)
+        self._given_rules[:, width - 1] = True
         self._last_node = np.zeros(n, dtype=np.int64)
         self.any_rules = bool(self.kbs)
         self.any_state_based = bool(self.state_based.any())
@@ -126,7 +155,7 @@ class BatchUsers:
         edges = (
             np.flatnonzero(np.diff(ids, prepend=-2, append=-2)) if len(ids) else np.zeros(1, dtype=np.int64)
         )
-        return [(int(a), int(b), int(ids[a])) for a, b in zip(edges[:-1], edges[1:], strict=False) if ids[a] >= 0]
+        return [(int(a), int(b), int(ids[a])) for a, b in itertools.pairwise(edges) if ids[a] >= 0]
 
     def respond(
         self,
@@ -172,7 +201,8 @@ class BatchUsers:
                 flat = flat_state[here_rows]
                 key = flat * self._n_actions + intended[here_rows] if evaluative else flat
                 memory = self._advised_pair if evaluative else self._advised_state
-                answer = ask[part] & ~(self.persistent[here_rows] & memory.ravel()[key])
+                once = self.persistent[here_rows] & ~self.repeats[here_rows]
+                answer = ask[part] & ~(once & memory.ravel()[key])
                 memory.ravel()[key[answer]] = True
                 given[here_rows] = answer
                 if evaluative:
@@ -184,14 +214,16 @@ class BatchUsers:
         rule = np.zeros(n, dtype=bool)
         if rows.start != rows.stop:
             assert rule_patterns is not None
-            node = self._node[self.rule_user[rows], rule_patterns]
-            ract = self._action[self.rule_user[rows], rule_patterns]
-            answer = (
-                (ract >= 0) & (ract != intended[rows]) & ~self._given_rules[rows][np.arange(len(node)), node]
-            )
-            answer &= active[rows]
-            self._given_rules[rows][np.flatnonzero(answer), node[answer]] = True
-            self._last_node[rows] = node
+            who = self.rule_user[rows]
+            node = self._node[who, rule_patterns]
+            ract = self._action[who, rule_patterns]
+            chain = self._chain[who, node]  # (rows, depth): what it would hand over, in order
+            here = np.arange(len(node))
+            handed = self._given_rules[rows][here[:, None], chain]
+            first = chain[here, np.argmin(handed, axis=1)]  # the first not yet handed over
+            answer = (ract >= 0) & (ract != intended[rows]) & ~handed.all(axis=1) & active[rows]
+            self._given_rules[rows][here[answer], first[answer]] = True
+            self._last_node[rows] = first
             rule[rows] = answer
             given[rows] = answer
             action[rows] = np.where(answer, ract, -1)
@@ -200,8 +232,8 @@ class BatchUsers:
     def rule_for(self, run: int) -> tuple[str, Condition, str]:
         """(the user's name, condition, conclusion) of the rule handed to ``run`` this step."""
         k = int(self.rule_user[run])
-        node = self.kbs[k].node_at(self._paths[k][int(self._last_node[run])])
-        return self.names[k], node.condition, node.conclusion
+        rule = self._handed[k][self._paths[k][int(self._last_node[run])]]
+        return self.names[k], rule.condition, rule.conclusion
 
     def compact(self, keep: np.ndarray) -> None:
         """Keep only the runs in ``keep``."""
@@ -212,6 +244,7 @@ class BatchUsers:
             "accuracy",
             "availability",
             "limit_id",
+            "repeats",
             "_advised_state",
             "rule_user",
             "_given_rules",

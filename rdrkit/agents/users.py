@@ -5,20 +5,27 @@
   an accuracy, an availability and a knowledge limit. On each opportunity it draws three
   uniforms: available? accurate? which wrong action? Wrong advice is a non-optimal action
   chosen uniformly. Advising a persistent agent, it never advises the same state
-  (informative) or state-action (evaluative) twice.
+  (informative) or state-action (evaluative) twice, unless it is a ``+repeat`` user
+  (``informative-realistic+repeat``): then it may advise a state again, and the agent
+  replaces what it retained with the new advice, so wrong retained actions can accumulate.
 * ``RuleUser``: backed by an RDR tree (a ``.rdr`` file). It answers when its tree's
-  classification node for the case gives advice that differs from the agent's intended
-  action and it has not handed over that rule before; it hands over that node's condition
-  and conclusion with the recommendation.
+  classification for the case gives advice that differs from the agent's intended action
+  and it still has a rule to hand over for the case; what it hands over is chosen by its
+  handoff (``rdrkit.agents.handoff``: ``path`` by default, ``rules:NAME+scoped`` or
+  ``+leaf`` otherwise). The step's recommendation is the tree's own conclusion.
+
+User names carry their options after ``+`` (``rules:mc_half+leaf``); ``parse_user`` splits
+them, so an option is part of ``ExperimentSpec.user`` and of the results' hash.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from rdrkit.agents.advice import Advice, Opportunity
+from rdrkit.agents.handoff import HANDOFFS, handed_rules, held_chain
 from rdrkit.agents.optimal import knowledge_limit, optimal_action
 from rdrkit.agents.streams import USER_DRAWS
 from rdrkit.conditions import Condition, Truth, evaluate
@@ -35,9 +42,39 @@ __all__ = [
     "UserProfile",
     "load_user_kb",
     "make_user",
+    "parse_user",
     "rule_user_name",
     "user_profile",
 ]
+
+#: Options of a state-based user: ``repeat`` (advise a state again; the advice replaces).
+STATE_OPTIONS = ("repeat",)
+
+
+def parse_user(name: str) -> tuple[str, tuple[str, ...]]:
+    """(the user's base name, its options): ``"rules:mc_half+leaf"`` -> ``("rules:mc_half", ("leaf",))``.
+
+    Unknown or misplaced options are an error with a did-you-mean.
+    """
+    base, *options = name.split("+")
+    known = HANDOFFS if base.startswith("rules:") else STATE_OPTIONS
+    for option in options:
+        if option not in known:
+            hint = did_you_mean(option, known)
+            raise RdrValueError(
+                f"user {name!r}: unknown option {option!r}"
+                + (f"; did you mean {hint!r}?" if hint else f" (known for this user: {', '.join(known)})")
+            )
+    if base.startswith("rules:") and len(options) > 1:
+        raise RdrValueError(f"user {name!r}: give at most one handoff ({', '.join(HANDOFFS)})")
+    return base, tuple(options)
+
+
+def handoff_of(name: str) -> str:
+    """The handoff of a rule-based user name (``path`` unless it says otherwise)."""
+    _, options = parse_user(name)
+    return options[0] if options else "path"
+
 
 #: The supplementary reward an evaluative user gives (its sign says right or wrong).
 EVALUATION = 1.0
@@ -61,11 +98,15 @@ class UserProfile:
     kind: str  # "informative" | "evaluative"
     accuracy: float
     availability: float
-    limit: Condition = Truth(True)
+    limit: Condition = Truth(True)  # noqa: RUF009 (a frozen value, safe to share)
+    repeats: bool = False  # may advise a state (state-action) it advised before
 
 
 def user_profile(name: str, env_id: str) -> UserProfile:
     """The profile of a state-based user name: ``"informative-realistic"``, ``"state:MC-HALF"``."""
+    base, options = parse_user(name)
+    if options:
+        return replace(user_profile(base, env_id), repeats="repeat" in options)
     if name.startswith("state:"):
         limit_env, limit = knowledge_limit(name[len("state:") :])
         if limit_env != env_id:
@@ -106,7 +147,7 @@ class SimulatedUser:
             if self.kind == "informative"
             else (opportunity.state, opportunity.intended_action)
         )
-        if self.persistent and key in self._advised:
+        if self.persistent and key in self._advised and not self.profile.repeats:
             return None
         if not u[0] < self.profile.availability:
             return None
@@ -127,24 +168,30 @@ class RuleUser:
 
     kind = "rules"
 
-    def __init__(self, kb: KnowledgeBase, env_id: str, name: str = "rules") -> None:
+    def __init__(self, kb: KnowledgeBase, env_id: str, name: str = "rules", *, handoff: str = "path") -> None:
         self.kb = kb
         self.env_id = env_id
         self.name = f"sim:{name}"
+        self.handoff = handoff
         self._schema = schema_for(env_id)
+        self._handed = handed_rules(kb, handoff)
         self.given: set[str] = set()  # paths of the rules handed over
 
     def advise(self, opportunity: Opportunity) -> Advice | None:
         result = classify(self.kb, opportunity.case)
-        if result.advice is None or result.classification_path in self.given:
+        if result.advice is None or not result.classification_path:
             return None
         action = self._schema.action_of(result.advice)
         if action == opportunity.intended_action:
             return None
-        node = result.classification_node
-        assert node is not None and result.classification_path is not None
-        self.given.add(result.classification_path)
-        return Advice(action=action, condition=node.condition, conclusion=node.conclusion)
+        path = result.classification_path
+        chain = held_chain(path) if self.handoff == "path" else [path]
+        todo = [p for p in chain if p not in self.given]
+        if not todo:
+            return None
+        rule = self._handed[todo[0]]
+        self.given.add(rule.path)
+        return Advice(action=action, condition=rule.condition, conclusion=rule.conclusion)
 
 
 def load_user_kb(name: str) -> KnowledgeBase:
@@ -158,7 +205,8 @@ def rule_user_name(kb_name: str) -> str:
     """The name a rule-based user goes by (``mc_full`` -> ``MC-FULL``), for provenance."""
     from pathlib import PurePath
 
-    return PurePath(kb_name).stem.upper().replace("_", "-")
+    typeset = kb_name.startswith("typeset/")
+    return PurePath(kb_name).stem.upper().replace("_", "-") + ("-TYPESET" if typeset else "")
 
 
 def make_user(
@@ -166,6 +214,7 @@ def make_user(
 ) -> SimulatedUser | RuleUser:
     """A simulated user by its spec name (``ExperimentSpec.user``)."""
     if name.startswith("rules:"):
-        kb_name = name[len("rules:") :]
-        return RuleUser(load_user_kb(kb_name), env_id, rule_user_name(kb_name))
+        base, _ = parse_user(name)
+        kb_name = base[len("rules:") :]
+        return RuleUser(load_user_kb(kb_name), env_id, rule_user_name(kb_name), handoff=handoff_of(name))
     return SimulatedUser(user_profile(name, env_id), env_id, persistent=persistent, rng=rng)

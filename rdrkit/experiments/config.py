@@ -53,6 +53,7 @@ KNOWN_USERS = (
     ),
     *(f"state:{limit}" for limit in ("MC-FULL", "MC-HALF", "MC-QUARTER", "MC-MIDDLE", "SC-AVOID")),
     *(f"rules:{kb}" for kb in ("mc_full", "mc_half", "mc_quarter", "mc_middle", "sc_avoid")),
+    *(f"rules:typeset/{kb}" for kb in ("mc_half", "mc_quarter", "mc_middle")),
 )
 _TOP_KEYS = ("title", "defaults", "quick", "experiments")
 _QUICK_KEYS = ("runs", "episodes")
@@ -223,8 +224,20 @@ class _Checker:
         if not _accepts(tp, value):
             self.problem(path, f"{key!r} must be {_type_name(tp)}, found {_kind(value)} {value!r}")
             return False
-        if key == "user" and value.startswith("rules:") and value.endswith(".rdr"):
-            return self.kb_path(path, value)
+        if key == "user":
+            from rdrkit.agents.users import parse_user
+
+            try:
+                base, options = parse_user(value)
+            except ValueError as exc:
+                self.problem(path, str(exc))
+                return False
+            if base.startswith("rules:") and base.endswith(".rdr"):
+                if not self.kb_path(path, base):
+                    return False
+                self.resolved[path] = "+".join((self.resolved[path], *options))
+                return True
+            value = base
         if key in _CHOICES and value not in _CHOICES[key]:
             hint = did_you_mean(value, _CHOICES[key])
             tail = f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_CHOICES[key])})"

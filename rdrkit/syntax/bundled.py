@@ -12,30 +12,36 @@ from pathlib import Path
 from rdrkit.errors import RdrValueError, did_you_mean
 from rdrkit.kb import KnowledgeBase
 
-__all__ = ["BUNDLED", "bundled_path", "bundled_text", "bundled_kb"]
+__all__ = ["BUNDLED", "TYPESET", "bundled_path", "bundled_text", "bundled_kb"]
 
 # The paper's table "Rule-based simulated user knowledge bases", in its order.
 BUNDLED = ("mc_full", "mc_half", "mc_quarter", "mc_middle", "sc_avoid")
+# The three partial users as the paper typesets them (knowledge_bases/typeset/): read
+# literally, they advise outside their regions; the bundled ones are what its text describes.
+TYPESET = ("typeset/mc_half", "typeset/mc_quarter", "typeset/mc_middle")
 
 
 def _name(name: str) -> str:
     key = name.strip().lower().replace("-", "_")
     if key.endswith(".rdr"):
         key = key[:-4]
-    if key not in BUNDLED:
-        guess = did_you_mean(key, BUNDLED)
+    if key not in BUNDLED + TYPESET:
+        guess = did_you_mean(key, BUNDLED + TYPESET)
         hint = f"; did you mean {guess!r}?" if guess else ""
-        raise RdrValueError(f"no bundled knowledge base {name!r} (there are {', '.join(BUNDLED)}){hint}")
+        raise RdrValueError(
+            f"no bundled knowledge base {name!r} (there are {', '.join(BUNDLED + TYPESET)}){hint}"
+        )
     return key
 
 
 def bundled_path(name: str):
     """Where the bundled file ``name`` is (a ``Path`` or an importlib resource)."""
     key = _name(name)
-    packaged = resources.files("rdrkit").joinpath("knowledge_bases", f"{key}.rdr")
+    parts = f"{key}.rdr".split("/")
+    packaged = resources.files("rdrkit").joinpath("knowledge_bases", *parts)
     if packaged.is_file():
         return packaged
-    return Path(__file__).resolve().parents[2] / "knowledge_bases" / f"{key}.rdr"
+    return Path(__file__).resolve().parents[2].joinpath("knowledge_bases", *parts)
 
 
 def bundled_text(name: str) -> str:

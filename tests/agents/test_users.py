@@ -140,3 +140,110 @@ def test_users_are_advisors_and_unknown_names_are_errors() -> None:
         user("informative-realistik")
     with pytest.raises(RdrValueError, match="is for rdrkit/SelfDrivingCar-v0"):
         user("state:SC-AVOID")
+
+
+# -- the intended rule users, the handoffs, and the repeat option ------------------------------
+
+GRID = [(p, v) for p in np.linspace(-1.2, 0.6, 37) for v in (-0.05, -0.001, 0.0, 0.001, 0.05)]
+REGIONS = {
+    "mc_half": lambda p: p < -0.53,
+    "mc_quarter": lambda p: -0.86 < p < -0.53,
+    "mc_middle": lambda p: -0.63 < p < -0.43,
+}
+
+
+@pytest.mark.parametrize("name", sorted(REGIONS))
+def test_intended_users_push_with_the_motion_inside_their_region_only(name: str) -> None:
+    from rdrkit.engine import classify
+
+    kb = bundled_kb(name)
+    for p, v in GRID:
+        expected = ("GO RIGHT" if v >= 0 else "GO LEFT") if REGIONS[name](p) else None
+        assert classify(kb, {"position": p, "velocity": v}).advice == expected, (p, v)
+
+
+@pytest.mark.parametrize("name", sorted(REGIONS))
+def test_typeset_users_advise_outside_their_region(name: str) -> None:
+    from rdrkit.engine import classify
+
+    kb = bundled_kb(f"typeset/{name}")
+    outside = [(p, v) for p, v in GRID if not REGIONS[name](p) and v < 0]
+    assert all(classify(kb, {"position": p, "velocity": v}).advice == "GO LEFT" for p, v in outside)
+    assert make_user(f"rules:typeset/{name}", MC, persistent=True, rng=None).name.endswith("-TYPESET")
+
+
+def teach(name: str, episodes: int = 8) -> tuple[int, object]:
+    """Run an RDR agent with user ``name`` and return (interactions, its final tree)."""
+    from rdrkit.agents import Trainer
+
+    advisor = make_user(name, MC, persistent=True, rng=np.random.default_rng(0))
+    trainer = Trainer(MC, "rdr", advisor, seed=3, max_steps=300)
+    for _ in range(episodes):
+        trainer.run_episode()
+    return trainer.interactions, trainer.kb
+
+
+@pytest.mark.parametrize(
+    ("handoff", "count"), [("", 3), ("+scoped", 2)]
+)  # the path handoff gives the paper's 3, region rule included
+def test_handed_rules_never_advise_outside_the_users_region(handoff: str, count: int) -> None:
+    from rdrkit.engine import classify
+
+    interactions, kb = teach(f"rules:mc_half{handoff}")
+    assert interactions == count
+    for p, v in GRID:
+        if not REGIONS["mc_half"](p):
+            assert classify(kb, {"position": p, "velocity": v}).advice is None, (p, v)
+
+
+def test_the_leaf_handoff_leaks_the_users_advice_outside_its_region() -> None:
+    from rdrkit.engine import classify
+
+    _, kb = teach("rules:mc_half+leaf")
+    leaked = [
+        p
+        for p, v in GRID
+        if not REGIONS["mc_half"](p) and classify(kb, {"position": p, "velocity": v}).advice
+    ]
+    assert leaked
+
+
+def test_path_handoff_hands_the_region_rule_first_but_recommends_its_own_conclusion() -> None:
+    u = make_user("rules:mc_half", MC, persistent=True, rng=None)
+    first = u.advise(opp(-0.7, -0.01, intended=1))
+    assert first is not None and first.action == 0  # GO LEFT: what its tree says here
+    assert first.conclusion == "GO RIGHT" and first.condition == bundled_kb("mc_half").node_at("T").condition
+    second = u.advise(opp(-0.7, -0.01, intended=1))
+    assert second is not None and second.conclusion == "GO LEFT"
+    assert u.advise(opp(-0.7, -0.01, intended=1)) is None  # nothing new to hand over here
+    assert u.given == {"T", "TTF"}
+
+
+def test_a_repeating_user_advises_a_state_again_and_options_are_checked() -> None:
+    again = user("informative-optimistic+repeat", persistent=True)
+    assert all(again.advise(opp(-0.5, 0.02, state=7)) is not None for _ in range(3))
+    with pytest.raises(RdrValueError, match="did you mean 'repeat'"):
+        user("informative-optimistic+repaet")
+    with pytest.raises(RdrValueError, match="did you mean 'leaf'"):
+        make_user("rules:mc_half+lef", MC, persistent=True, rng=None)
+
+
+@pytest.mark.parametrize(
+    ("agent", "name"),
+    [
+        ("rdr", "rules:mc_half+leaf"),
+        ("rdr", "rules:mc_quarter+scoped"),
+        ("rdr", "rules:typeset/mc_middle"),
+        ("rdr", "rules:sc_avoid"),
+        ("pi", "informative-realistic+repeat"),
+        ("pe", "evaluative-realistic+repeat"),
+    ],
+)
+def test_the_batch_engine_gives_the_reference_numbers_for_every_user_option(agent: str, name: str) -> None:
+    from rdrkit.agents import ExperimentSpec, RunResults, run_batch, run_reference
+
+    env = CAR if "sc_" in name else MC
+    spec = ExperimentSpec("T", env, agent, name, runs=2, episodes=3, seed=5, max_steps=250)
+    batch = run_batch(spec, [0, 1])
+    assert batch.same_as(RunResults.concat([run_reference(spec, r) for r in (0, 1)]))
+    assert batch.interactions.sum() > 0

@@ -14,7 +14,7 @@ from rdrkit.cli import main
 ROOT = Path(__file__).resolve().parents[2]
 KBS = ROOT / "knowledge_bases"
 BAD = "IF 1==1 : EXPLORE\n  IF velocity > 0 AND velocity < -0.01 : GO RIGHT\n"
-HALF = str(KBS / "mc_half.rdr")
+HALF = str(KBS / "typeset" / "mc_half.rdr")
 
 
 @pytest.fixture

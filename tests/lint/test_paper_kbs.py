@@ -18,9 +18,13 @@ KBS = Path(__file__).resolve().parents[2] / "knowledge_bases"
 EXPECTED = {
     "mc_full.rdr": [],
     "sc_avoid.rdr": [],
-    "mc_half.rdr": [("RDR104", "    IF velocity >= 0: GO RIGHT")],
-    "mc_quarter.rdr": [("RDR104", "    IF velocity >= 0: GO RIGHT")],
-    "mc_middle.rdr": [("RDR104", "    IF velocity >= 0: GO RIGHT")],
+    "typeset/mc_half.rdr": [("RDR104", "    IF velocity >= 0: GO RIGHT")],
+    "typeset/mc_quarter.rdr": [("RDR104", "    IF velocity >= 0: GO RIGHT")],
+    "typeset/mc_middle.rdr": [("RDR104", "    IF velocity >= 0: GO RIGHT")],
+    # the intended users keep the paper's three rules; their two findings are silenced in place
+    "mc_half.rdr": [],
+    "mc_quarter.rdr": [],
+    "mc_middle.rdr": [],
 }
 
 
@@ -46,7 +50,7 @@ def test_paper_kbs_against_their_live_env(name, env):
 
 
 def test_redundant_exception_in_mc_half_explains_the_false_sibling():
-    _, findings = lint_file(str(KBS / "mc_half.rdr"), config=LintConfig())
+    _, findings = lint_file(str(KBS / "typeset" / "mc_half.rdr"), config=LintConfig())
     (f,) = findings
     assert f.witness is not None and f.witness["position"] < -0.53
     assert any("FALSE alternative" in n for n in f.notes)
@@ -58,7 +62,7 @@ def test_applying_the_fix_leaves_every_answer_unchanged_and_lints_clean():
     from rdrkit.syntax import parse
 
     for name in ("mc_half.rdr", "mc_quarter.rdr", "mc_middle.rdr"):
-        text, (f,) = lint_file(str(KBS / name), config=LintConfig())
+        text, (f,) = lint_file(str(KBS / "typeset" / name), config=LintConfig())
         lines = text.splitlines(keepends=True)
         e = f.fix.edits[0]
         fixed = "".join(lines[: e.line - 1]) + e.replacement + "".join(lines[e.end_line - 1 :])

@@ -22,16 +22,16 @@ def test_mc_full_is_the_tree_the_paper_draws():
 
 @pytest.mark.parametrize("name", ["mc_half", "mc_quarter", "mc_middle"])
 def test_partial_mc_users_keep_the_papers_layout(name):
-    kb = bundled_kb(name)
+    kb = bundled_kb(f"typeset/{name}")
     # velocity >= 0 is the TRUE child, velocity < 0 the FALSE child of the region rule
     assert shape(kb) == [("", "EXPLORE"), ("T", "GO RIGHT"), ("TT", "GO RIGHT"), ("TF", "GO LEFT")]
     assert kb.root.false is None
 
 
 def test_mc_quarter_wraps_its_region_rule_over_two_lines():
-    text = bundled_text("mc_quarter")
+    text = bundled_text("typeset/mc_quarter")
     assert "IF position < -0.53 AND\n    position > -0.86: GO RIGHT" in text
-    region = bundled_kb("mc_quarter").node_at("T").condition
+    region = bundled_kb("typeset/mc_quarter").node_at("T").condition
     assert region == And(
         (
             Compare(Feature("position"), "<", Number(-0.53, "-0.53")),
@@ -57,7 +57,7 @@ def test_sc_avoid_wraps_after_the_colon():
     ],
 )
 def test_mc_half_classifies_by_the_literal_layout(case, expected):
-    assert classify(bundled_kb("mc_half"), case).conclusion == expected
+    assert classify(bundled_kb("typeset/mc_half"), case).conclusion == expected
 
 
 def test_mc_full_advises_everywhere():
