@@ -91,11 +91,13 @@ def apply_overrides(specs: tuple[Any, ...], args: argparse.Namespace) -> tuple[A
 
 
 def report(outcome: Any) -> None:
-    """Print the findings and where the outputs are."""
-    if outcome.findings:
-        print("The paper's findings in these results:")
-        for finding in outcome.findings:
-            print(f"  [{'x' if finding.holds else ' '}] {finding.claim} ({finding.detail})")
+    """Print the claims checked, how many hold, and where the outputs are."""
+    from rdrkit.experiments.tables import claims_lines
+
+    if outcome.claims:
+        print("The paper's claims in these results:")
+        for claim in outcome.claims:
+            print(f"  [{'x' if claim.holds else ' '}] {claim.id}: {claim.detail()}")
     figures = [p for p in outcome.outputs if p.suffix == ".png"]
     print(f"Results in {outcome.out}/:")
     for path in outcome.outputs:
@@ -107,6 +109,9 @@ def report(outcome: Any) -> None:
         f"Done in {outcome.seconds:.1f} s ({outcome.computed_runs} runs computed, "
         f"{outcome.reused_runs} reused)."
     )
+    if outcome.claims:
+        for line in claims_lines(list(outcome.claims)):
+            print(line)
 
 
 def _select(specs: tuple[Any, ...], only: str | None) -> tuple[Any, ...]:
@@ -150,4 +155,4 @@ def run(args: argparse.Namespace) -> int:
         batch_runs=args.batch_runs,
     )
     report(outcome)
-    return 0
+    return 1 if any(not c.holds for c in outcome.claims) else 0

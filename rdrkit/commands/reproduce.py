@@ -17,7 +17,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the paper's 25 experiments (each once) into ``--out``."""
+    """Run the paper's 25 experiments (each once) into ``--out``; 1 if a claim does not hold."""
     from rdrkit.experiments import paper_specs, run_experiments
 
     specs = apply_overrides(paper_specs(quick=args.quick), args)
@@ -30,4 +30,4 @@ def run(args: argparse.Namespace) -> int:
         batch_runs=args.batch_runs,
     )
     report(outcome)
-    return 0
+    return 1 if any(not c.holds for c in outcome.claims) else 0

@@ -14,8 +14,8 @@ from typing import Any
 
 from rdrkit.errors import RdrValueError
 
+from .claims import Claim, check_claims
 from .figures import write_figures
-from .findings import Finding, check_findings
 from .progress import Progress, make_progress
 from .runner import (
     DEFAULT_BATCH_RUNS,
@@ -34,11 +34,11 @@ __all__ = ["Outcome", "default_jobs", "run_experiments", "write_outputs"]
 
 @dataclass(frozen=True)
 class Outcome:
-    """What a run produced: the files, the findings, and how much was computed or reused."""
+    """What a run produced: the files, the paper's claims checked, how much was computed or reused."""
 
     out: Path
     outputs: tuple[Path, ...]
-    findings: tuple[Finding, ...]
+    claims: tuple[Claim, ...]
     computed_runs: int
     reused_runs: int
     seconds: float
@@ -117,8 +117,8 @@ def run_experiments(
         "batches": batches,
     }
     write_atomic_text(store.out / "timings.json", json.dumps(timings, indent=1) + "\n")
-    findings = tuple(check_findings(json.loads(outputs[0].read_text())["experiments"]))
-    return Outcome(store.out, outputs, findings, computed, reused, seconds)
+    claims = tuple(check_claims(json.loads(outputs[0].read_text())["experiments"]))
+    return Outcome(store.out, outputs, claims, computed, reused, seconds)
 
 
 def _interrupt_on_sigterm() -> Any:
@@ -136,11 +136,11 @@ def write_outputs(store: ResultStore, specs: tuple[Any, ...]) -> tuple[Path, ...
     """summary.json, episodes.csv, tables.md and the figures, from the stored runs."""
     results = {spec.name: store.load(spec.name) for spec in specs}
     entries = {spec.name: summarise(spec, results[spec.name]) for spec in specs}
-    findings = check_findings(entries)
+    claims = check_claims(entries)
     out = store.out
     paths = [
-        write_summary(out, summary_document(entries, findings)),
+        write_summary(out, summary_document(entries, claims)),
         write_episodes_csv(out, results),
-        write_tables(out, entries, findings),
+        write_tables(out, entries, claims),
     ]
     return tuple(paths + write_figures(out, entries))

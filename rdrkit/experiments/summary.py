@@ -70,6 +70,9 @@ def summarise(spec: Any, results: Any) -> dict[str, Any]:
         "mean_total_steps": round(total_steps / steps.shape[0], 3),
         "mean_steps_last_10pct": round(float(mean_steps[-tail:].mean()), 3),
         "mean_reward_last_10pct": round(float(mean_reward[-tail:].mean()), 3),
+        "run_mean_steps_se": round(float(steps.mean(axis=1).std(ddof=1) / math.sqrt(steps.shape[0])), 3)
+        if steps.shape[0] > 1
+        else 0.0,
         "spec": dataclasses.asdict(spec),
     }
     if spec.name in PAPER_INTERACTIONS:
@@ -78,13 +81,14 @@ def summarise(spec: Any, results: Any) -> dict[str, Any]:
     return entry
 
 
-def summary_document(entries: dict[str, dict[str, Any]], findings: list[Any]) -> dict[str, Any]:
+def summary_document(entries: dict[str, dict[str, Any]], claims: list[Any]) -> dict[str, Any]:
     """The whole ``summary.json`` object (no timestamps: the same seeds give the same bytes)."""
     return {
         "format": 1,
         "band": "95% confidence interval of the mean over runs (mean +- 1.96 standard errors)",
         "experiments": entries,
-        "findings": [dataclasses.asdict(f) for f in findings],
+        "claims": [dataclasses.asdict(c) for c in claims],
+        "claims_hold": f"{sum(c.holds for c in claims)} of {len(claims)}",
     }
 
 

@@ -8,7 +8,7 @@ from typing import Any
 from .paper import PAPER_INTERACTIONS, TABLES
 from .store import write_atomic_text
 
-__all__ = ["render_tables", "write_tables", "format_interactions"]
+__all__ = ["claims_lines", "render_tables", "write_tables", "format_interactions"]
 
 
 def format_interactions(count: float, pct: float) -> str:
@@ -83,8 +83,17 @@ def _all_table(entries: dict[str, Any]) -> list[str]:
     return lines + [""]
 
 
-def render_tables(entries: dict[str, Any], findings: list[Any]) -> str:
-    """The Markdown of ``tables.md``: paper tables first, then every experiment, then findings."""
+def claims_lines(claims: list[Any]) -> list[str]:
+    """How many of the paper's claims hold, the ones that do not, then every claim checked."""
+    failing = [c.id for c in claims if not c.holds]
+    lines = [f"{sum(c.holds for c in claims)} of {len(claims)} claims hold."]
+    if failing:
+        lines.append(f"Not holding: {', '.join(failing)}. REPRODUCTION.md explains each.")
+    return lines
+
+
+def render_tables(entries: dict[str, Any], claims: list[Any]) -> str:
+    """The Markdown of ``tables.md``: paper tables first, then every experiment, then claims."""
     lines = [
         "# Results beside the paper's",
         "",
@@ -96,15 +105,15 @@ def render_tables(entries: dict[str, Any], findings: list[Any]) -> str:
         if any(name in entries for row in rows for name in row.names):
             lines += _paper_table(title, columns, rows, entries)
     lines += _all_table(entries)
-    if findings:
-        lines += ["## The paper's findings in these results", ""]
-        lines += [f"- [{'x' if f.holds else ' '}] {f.claim}: {f.detail}" for f in findings]
+    if claims:
+        lines += ["## The paper's claims in these results", "", *claims_lines(claims), ""]
+        lines += [f"- [{'x' if c.holds else ' '}] `{c.id}`: {c.text}. {c.detail()}" for c in claims]
         lines.append("")
     return "\n".join(lines)
 
 
-def write_tables(out: Path, entries: dict[str, Any], findings: list[Any]) -> Path:
+def write_tables(out: Path, entries: dict[str, Any], claims: list[Any]) -> Path:
     """Write ``DIR/tables.md``; returns its path."""
     path = out / "tables.md"
-    write_atomic_text(path, render_tables(entries, findings))
+    write_atomic_text(path, render_tables(entries, claims))
     return path
