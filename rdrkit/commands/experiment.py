@@ -146,13 +146,19 @@ def run(args: argparse.Namespace) -> int:
         quick = {k: v for k, v in (("runs", config.quick.runs), ("episodes", config.quick.episodes)) if v}
         specs = tuple(replace(s, **quick) for s in specs)
     specs = apply_overrides(_select(specs, args.only), args)
-    outcome = run_experiments(
-        specs,
-        args.out,
-        jobs=args.jobs,
-        force=args.force,
-        chunk_runs=args.chunk_runs,
-        batch_runs=args.batch_runs,
-    )
+    from rdrkit.experiments.store import ManifestError
+
+    try:
+        outcome = run_experiments(
+            specs,
+            args.out,
+            jobs=args.jobs,
+            force=args.force,
+            chunk_runs=args.chunk_runs,
+            batch_runs=args.batch_runs,
+        )
+    except ManifestError as exc:  # FILE:LINE:COL: error: ..., as every located error
+        print(exc, file=sys.stderr)
+        return 2
     report(outcome)
     return 1 if any(not c.holds for c in outcome.claims) else 0

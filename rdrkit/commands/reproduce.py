@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from rdrkit.commands.experiment import add_run_arguments, apply_overrides, report
 
@@ -21,13 +22,19 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.experiments import paper_specs, run_experiments
 
     specs = apply_overrides(paper_specs(quick=args.quick), args)
-    outcome = run_experiments(
-        specs,
-        args.out,
-        jobs=args.jobs,
-        force=args.force,
-        chunk_runs=args.chunk_runs,
-        batch_runs=args.batch_runs,
-    )
+    from rdrkit.experiments.store import ManifestError
+
+    try:
+        outcome = run_experiments(
+            specs,
+            args.out,
+            jobs=args.jobs,
+            force=args.force,
+            chunk_runs=args.chunk_runs,
+            batch_runs=args.batch_runs,
+        )
+    except ManifestError as exc:  # FILE:LINE:COL: error: ..., as every located error
+        print(exc, file=sys.stderr)
+        return 2
     report(outcome)
     return 1 if any(not c.holds for c in outcome.claims) else 0

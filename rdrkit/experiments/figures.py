@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from .paper import FIGURES, FigureSpec
-from .store import write_atomic_bytes
+from .store import inside, write_atomic_bytes
 
 __all__ = ["write_figures", "color_of"]
 
@@ -124,7 +124,7 @@ def write_figures(out: Path, entries: dict[str, Any]) -> list[Path]:
         wanted.append(extra)
     paths = []
     for figure in wanted:
-        path = out / "figures" / f"{figure.key}.png"
+        path = inside(out, "figures", f"{figure.key}.png")
         write_atomic_bytes(path, _draw(figure, entries))
         paths.append(path)
     return paths

@@ -25,7 +25,7 @@ from .runner import (
     plan_chunks,
     run_tasks,
 )
-from .store import ResultStore, write_atomic_text
+from .store import ResultStore, inside, write_atomic_text
 from .summary import summarise, summary_document, write_episodes_csv, write_summary
 from .tables import write_tables
 
@@ -116,7 +116,7 @@ def run_experiments(
         "cpu_seconds": round(sum(b["cpu_seconds"] for b in batches), 2),
         "batches": batches,
     }
-    write_atomic_text(store.out / "timings.json", json.dumps(timings, indent=1) + "\n")
+    write_atomic_text(inside(store.out, "timings.json"), json.dumps(timings, indent=1) + "\n")
     claims = tuple(check_claims(json.loads(outputs[0].read_text())["experiments"]))
     return Outcome(store.out, outputs, claims, computed, reused, seconds)
 

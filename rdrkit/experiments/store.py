@@ -14,6 +14,7 @@ import hashlib
 import io
 import json
 import os
+import re
 import secrets
 import shutil
 from pathlib import Path
@@ -22,8 +23,11 @@ from typing import Any
 from rdrkit.errors import RdrkitError
 
 __all__ = [
+    "ManifestError",
     "OutputConflictError",
     "ResultStore",
+    "check_name",
+    "inside",
     "engine_fingerprint",
     "spec_hash",
     "write_atomic_bytes",
@@ -51,6 +55,55 @@ _ENGINE_PARTS = (
 
 class OutputConflictError(RdrkitError, FileExistsError):
     """The output directory holds other results than the ones asked for (use ``--force``)."""
+
+
+class ManifestError(RdrkitError, ValueError):
+    """A results directory's manifest that cannot be trusted, located as ``FILE:LINE:COL``."""
+
+    def __init__(self, file: Path, line: int, column: int, message: str) -> None:
+        self.location = f"{file}:{line}:{column}"
+        super().__init__(f"{self.location}: error: {message}")
+
+
+# A name read back from a results directory becomes a path under it: a plain file name only.
+_PLAIN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,127}$")
+
+
+def check_name(name: object, file: Path, text: str = "") -> str:
+    """``name`` if it is a plain file name (no ``/``, ``..``, absolute path); else a located error."""
+    if isinstance(name, str) and _PLAIN.match(name) and ".." not in name:
+        return name
+    line, column = _find(text, json.dumps(name) if isinstance(name, str) else repr(name))
+    raise ManifestError(
+        file,
+        line,
+        column,
+        f"{name!r} is not a plain name (letters, digits, '.', '_', '-'); rdrkit reads and writes "
+        "only inside the results directory, so it refuses this one: delete the file or choose another --out",
+    )
+
+
+def _find(text: str, needle: str) -> tuple[int, int]:
+    at = text.find(needle)
+    if at < 0:
+        return 1, 1
+    line = text.count("\n", 0, at) + 1
+    return line, at - (text.rfind("\n", 0, at) + 1) + 1
+
+
+def inside(out: Path, *parts: str) -> Path:
+    """``out/parts...``, refusing a symbolic link on the way (it could lead out of ``out``)."""
+    path = Path(out)
+    for part in parts:
+        if part in ("", ".", "..") or "/" in part or "\\" in part:
+            raise OutputConflictError(f"{part!r} is not a plain name under {out}")
+        path = path / part
+        if path.is_symlink():
+            raise OutputConflictError(
+                f"{path} is a symbolic link; rdrkit writes only inside {out} and does not follow "
+                "links out of it: remove the link or choose another --out"
+            )
+    return path
 
 
 def write_atomic_bytes(path: Path, data: bytes) -> None:
@@ -160,17 +213,43 @@ class ResultStore:
         if old is not None:
             for name, entry in old.get("experiments", {}).items():
                 if self.hashes.get(name) != entry.get("hash"):
-                    shutil.rmtree(self.out / "runs" / name, ignore_errors=True)
+                    stale = inside(self.out, "runs", name)
+                    if stale.is_dir():
+                        shutil.rmtree(stale)
         self.out.mkdir(parents=True, exist_ok=True)
-        write_atomic_text(self.out / MANIFEST, json.dumps(self.manifest(), indent=2, sort_keys=True) + "\n")
+        write_atomic_text(
+            inside(self.out, MANIFEST), json.dumps(self.manifest(), indent=2, sort_keys=True) + "\n"
+        )
         return changes
 
     def _read_manifest(self) -> dict[str, Any] | None:
+        """The manifest, checked: every name a plain name, every entry a table with a hash."""
+        path = inside(self.out, MANIFEST)
         try:
-            data = json.loads((self.out / MANIFEST).read_text(encoding="utf-8"))
-        except (OSError, ValueError):
+            text = path.read_bytes().decode("utf-8")
+        except FileNotFoundError:
             return None
-        return data if isinstance(data, dict) else None
+        except UnicodeDecodeError as exc:
+            raise ManifestError(path, 1, exc.start + 1, "not UTF-8 text") from None
+        try:
+            data = json.loads(text)
+        except ValueError as exc:
+            line, column = getattr(exc, "lineno", 1), getattr(exc, "colno", 1)
+            raise ManifestError(path, line, column, f"not valid JSON: {getattr(exc, 'msg', exc)}") from None
+        experiments = data.get("experiments") if isinstance(data, dict) else None
+        if not isinstance(experiments, dict):
+            raise ManifestError(path, 1, 1, 'expected an object with an "experiments" object')
+        for name, entry in experiments.items():
+            check_name(name, path, text)
+            if not isinstance(entry, dict) or not isinstance(entry.get("hash"), str):
+                line, column = _find(text, json.dumps(name))
+                raise ManifestError(
+                    path, line, column, f'experiment {name!r}: expected an object with a "hash"'
+                )
+            if not isinstance(entry.get("spec", {}), dict):
+                line, column = _find(text, json.dumps(name))
+                raise ManifestError(path, line, column, f'experiment {name!r}: "spec" must be an object')
+        return data
 
     def _differences(self, old: dict[str, Any]) -> list[str]:
         changes = []
@@ -192,14 +271,16 @@ class ResultStore:
     # -- chunks ---------------------------------------------------------------------------
     def chunk_path(self, name: str, runs: tuple[int, ...]) -> Path:
         """Where the chunk of ``runs`` (contiguous) of experiment ``name`` is stored."""
-        return self.out / "runs" / name / f"runs-{runs[0]:05d}-{runs[-1]:05d}.npz"
+        return inside(self.out, "runs", name, f"runs-{runs[0]:05d}-{runs[-1]:05d}.npz")
 
     def finished(self, name: str) -> dict[int, tuple[Path, int]]:
         """Run index -> (chunk file, row) for every stored run of ``name`` that may be reused."""
         import numpy as np
 
         found: dict[int, tuple[Path, int]] = {}
-        for path in sorted((self.out / "runs" / name).glob("runs-*.npz")):
+        for path in sorted(inside(self.out, "runs", name).glob("runs-*.npz")):
+            if path.is_symlink():
+                continue  # not ours: never read through a link
             try:
                 with np.load(path) as data:
                     if str(data["hash"]) != self.hashes[name]:

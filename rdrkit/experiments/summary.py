@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from .paper import PAPER_INTERACTIONS
-from .store import write_atomic_text
+from .store import inside, write_atomic_text
 
 __all__ = ["summarise", "summary_document", "write_summary", "write_episodes_csv", "REQUIRED_KEYS"]
 
@@ -94,7 +94,7 @@ def summary_document(entries: dict[str, dict[str, Any]], claims: list[Any]) -> d
 
 def write_summary(out: Path, document: dict[str, Any]) -> Path:
     """Write ``DIR/summary.json``; returns its path."""
-    path = out / "summary.json"
+    path = inside(out, "summary.json")
     write_atomic_text(path, json.dumps(document, indent=1, allow_nan=False) + "\n")  # strict JSON
     return path
 
@@ -116,6 +116,6 @@ def write_episodes_csv(out: Path, results: dict[str, Any]) -> Path:
                 f"{name},{run},{episode + 1},{steps[episode]},{_number(reward[episode])},{inter[episode]}\n"
                 for episode in range(len(steps))
             )
-    path = out / "episodes.csv"
+    path = inside(out, "episodes.csv")
     write_atomic_text(path, buffer.getvalue())
     return path

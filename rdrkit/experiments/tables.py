@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Any
 
 from .paper import PAPER_INTERACTIONS, TABLES
-from .store import write_atomic_text
+from .store import inside, write_atomic_text
 
 __all__ = ["claims_lines", "render_tables", "write_tables", "format_interactions"]
 
@@ -114,6 +114,6 @@ def render_tables(entries: dict[str, Any], claims: list[Any]) -> str:
 
 def write_tables(out: Path, entries: dict[str, Any], claims: list[Any]) -> Path:
     """Write ``DIR/tables.md``; returns its path."""
-    path = out / "tables.md"
+    path = inside(out, "tables.md")
     write_atomic_text(path, render_tables(entries, claims))
     return path
