@@ -60,6 +60,67 @@ class Expert(Protocol):
     def rule_for(self, query: Query) -> Answer | None: ...
 
 
+def _excluded(condition: Condition, cornerstone: Case | None) -> bool:
+    """Whether the condition holds on the cornerstone (so it may not be used)."""
+    return cornerstone is not None and _holds(condition, cornerstone)
+
+
+def best_cuts(query: Query) -> list[Condition]:
+    """Per differing number feature, the threshold between case and cornerstone that does best.
+
+    Sweeps the neighbours sorted by the feature: each gap between two neighbour values that
+    lies between the case's value and the cornerstone's (or the range's end) is a cut; its
+    score is the neighbours it would fix minus those it would break; the widest gap wins ties
+    (the cut farthest from the cases on both sides). The threshold is the roundest number in
+    the gap, as the suggestions round theirs.
+    """
+    from rdrkit.tui.rulecheck import _cmp, _roundest_between
+
+    out: list[Condition] = []
+    weights = [(1 if e == query.expected else -1 if e == query.got else 0) for _, e in query.neighbours]
+    for name, value in query.case.items():
+        if isinstance(value, bool):
+            continue
+        v = float(value)
+        other = None if query.cornerstone is None else query.cornerstone.get(name)
+        if isinstance(other, bool) or other == v:
+            continue
+        points = sorted(
+            (float(c[name]), w)
+            for (c, _), w in zip(query.neighbours, weights, strict=True)
+            if name in c and not isinstance(c[name], bool)
+        )
+        for op in (">", "<"):
+            if other is not None and (op == ">") != (v > float(other)):
+                continue
+            # Walk from the case's side outwards: the condition holds on the values passed.
+            seq = [p for p in points if (p[0] <= v if op == ">" else p[0] >= v)]
+            seq.sort(key=lambda p: -p[0] if op == ">" else p[0])
+            limit = float(other) if other is not None else None
+            best, best_key, total, i = None, None, 0, 0
+            while i < len(seq):
+                x = seq[i][0]
+                while i < len(seq) and seq[i][0] == x:
+                    total += seq[i][1]
+                    i += 1
+                nxt = (
+                    seq[i][0]
+                    if i < len(seq)
+                    else (limit if limit is not None else x - 1 if op == ">" else x + 1)
+                )
+                lo, hi = (nxt, x) if op == ">" else (x, nxt)
+                if limit is not None:
+                    lo, hi = (max(lo, limit), hi) if op == ">" else (lo, min(hi, limit))
+                if lo >= hi:
+                    break
+                key = (total, hi - lo)
+                if best_key is None or key > best_key:
+                    best_key, best = key, _roundest_between(lo, hi)
+            if best is not None:
+                out.append(_cmp(name, op, best))
+    return out
+
+
 def _holds(condition: Condition, case: Case) -> bool:
     try:
         return evaluate(condition, case)
@@ -80,6 +141,8 @@ class AutoExpert:
     """
 
     name = "auto"
+    # The data-driven cut per feature (``best_cuts``) is offered after the suggestions, so
+    # it wins only when it does strictly better on the neighbours.
 
     def __init__(self, limit: int = 64) -> None:
         self.limit = limit
@@ -87,14 +150,23 @@ class AutoExpert:
     def rule_for(self, query: Query) -> Answer | None:
         from rdrkit.tui.rulecheck import suggest_conditions
 
-        found = suggest_conditions(query.kb, query.case, query.cornerstone, query.features, limit=self.limit)
+        found = [
+            s.condition
+            for s in suggest_conditions(
+                query.kb, query.case, query.cornerstone, query.features, limit=self.limit
+            )
+        ]
+        if query.neighbours:
+            found += [
+                c for c in best_cuts(query) if _holds(c, query.case) and not _excluded(c, query.cornerstone)
+            ]
         if not found:
             return None
         best = found[0]
         if query.neighbours:
-            scores = [self._score(s.condition, query) for s in found]
+            scores = [self._score(c, query) for c in found]
             best = found[max(range(len(found)), key=lambda i: (scores[i], -i))]
-        return Answer(best.condition, query.expected)
+        return Answer(best, query.expected)
 
     @staticmethod
     def _score(condition: Condition, query: Query) -> int:
