@@ -158,12 +158,16 @@ def parse_cases(
             elif column == "name":
                 name = cell or None
             else:
-                values.append((column, _value(cell, known.get(column), source, first, col, raw)))
+                values.append((column, _value(cell, column, known.get(column), source, first, col, raw)))
         out.append(LabelledCase(source, first, Case(tuple(values)), expected, name))
     return out
 
 
-def _value(cell: str, spec: FeatureSpec | None, source: str, line: int, col: int, raw: str) -> Value:
+def _value(
+    cell: str, column: str, spec: FeatureSpec | None, source: str, line: int, col: int, raw: str
+) -> Value:
+    if spec is None and cell.lower() in ("true", "false"):
+        return cell.lower() == "true"  # no schema: the spelling says it is a Boolean
     if spec is not None and spec.type == "bool":
         if cell.lower() in _TRUE:
             return True
@@ -177,7 +181,7 @@ def _value(cell: str, spec: FeatureSpec | None, source: str, line: int, col: int
             f"{spec.name} is a Boolean feature, not {cell!r}",
             "write true/false or 1/0",
         )
-    what = spec.name if spec is not None else "this cell"
+    what = column
     try:
         x = float(cell)
     except ValueError:

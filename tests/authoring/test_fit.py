@@ -147,3 +147,19 @@ def test_fit_5000_mountain_car_states_generalises(tmp_path, capsys):
     accuracy = sum(o.passed for o in cases) / len(cases)
     print(f"held-out accuracy {accuracy:.4f}")
     assert accuracy >= 0.99
+
+
+@pytest.mark.parametrize("name", ["mc_full", "mc_half", "mc_quarter", "mc_middle"])
+def test_rules_go_into_the_papers_layouts_without_reformatting(tmp_path, capsys, name):
+    kb = tmp_path / f"{name}.rdr"
+    kb.write_bytes((KBS / f"{name}.rdr").read_bytes())
+    label = lambda p, v: "DO NOTHING" if p > 0.3 else ("GO LEFT" if v < 0 else "GO RIGHT")  # noqa: E731
+    cases = write_csv(tmp_path / "c.csv", mc_cases(300, 5, label))
+    assert main(["fit", str(kb), "--cases", cases]) == 0
+    _, err = capsys.readouterr()
+    assert "canonical layout" not in err
+    # Every line stays, in order, except a placeholder whose slot a new rule now fills.
+    old_lines = [ln for ln in (KBS / f"{name}.rdr").read_text().splitlines() if "NO TRUE NODE" not in ln]
+    it = iter(kb.read_text().splitlines())
+    assert all(line in it for line in old_lines)
+    assert main(["test", str(kb), cases]) == 0
