@@ -44,10 +44,10 @@ def read_cases(
     path: str, features: tuple[FeatureSpec, ...], conclusions: tuple[str, ...] = ()
 ) -> list[LabelledCase]:
     """The labelled cases of the CSV file at ``path`` (OSError when it cannot be read)."""
+    from rdrkit.authoring.inputs import read_input
     from rdrkit.fileio import decode_source
 
-    with open(path, "rb") as f:
-        data = f.read()
+    data = read_input(path)
     return parse_cases(decode_source(data, path), path, features, conclusions)
 
 

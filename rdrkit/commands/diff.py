@@ -42,7 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _load(path: str, label: str | None = None) -> KnowledgeBase:
-    from rdrkit.commands.check import read_bytes
+    from rdrkit.authoring.inputs import read_input
     from rdrkit.fileio import decode_source
     from rdrkit.syntax import parse
 
@@ -50,14 +50,24 @@ def _load(path: str, label: str | None = None) -> KnowledgeBase:
     if path == "/dev/null":
         return KnowledgeBase(source=name)
     try:
-        data = read_bytes(path)
+        data = read_input(path)
     except OSError as exc:
-        raise _Unreadable(f"{name}: cannot read: {exc.strerror or exc}") from None
+        raise _Unreadable(name, exc) from None
     return parse(decode_source(data, name), name)
 
 
 class _Unreadable(Exception):
-    pass
+    def __init__(self, name: str, exc: OSError) -> None:
+        super().__init__(name)
+        self.name, self.exc = name, exc
+
+    def report(self) -> None:
+        from rdrkit.commands.check import report_read_error
+
+        report_read_error(self.name, self.exc)
+
+    def __str__(self) -> str:
+        return f"cannot read {self.name}: {self.exc.strerror or self.exc}"
 
 
 def _shown(v: float | bool) -> str:
@@ -161,7 +171,7 @@ def run(args: argparse.Namespace) -> int:
             features = schema_of(None, args.env).features
         changes = semantic_diff(old, new, features)
     except _Unreadable as err:
-        print(err, file=sys.stderr)
+        err.report()
         return 2
     except RdrkitError as err:
         report_error(err, color)

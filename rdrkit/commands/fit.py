@@ -3,8 +3,10 @@
 Each case the tree gets wrong goes to an expert (``--expert``: ``auto``, the built-in one, by
 default; ``rules:mc_full`` or a simulated user's name), whose rule is added the RDR way with
 ``@added`` provenance. Reports rules added, accuracy on the cases and the tree's depth. The
-rules are written into the file's own text (every other line unchanged); a new file gets the
-``--env`` schema as its header. Exit 0 when every case is right, 1 when some are still
+rules are written into the file's own text (every other line unchanged) through the verified
+writer (``rdrkit.rewrite.write_verified``: it must read back as the new tree, keeps line ends
+and byte-order mark, refuses when the file changed meanwhile); a new file gets the ``--env``
+schema as its header. Exit 0 when every case is right, 1 when some are still
 wrong, 2 on usage or input errors.
 """
 
@@ -17,10 +19,9 @@ import sys
 from rdrkit.commands.check import report_error, use_color
 from rdrkit.errors import RdrkitError
 
-__all__ = ["HELP", "add_arguments", "run", "encode_like"]
+__all__ = ["HELP", "add_arguments", "run"]
 
 HELP = "build or extend a knowledge base from labelled cases, the RDR way"
-_BOM = b"\xef\xbb\xbf"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -52,14 +53,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def encode_like(text: str, original: bytes) -> bytes:
-    """``text`` (LF) encoded with the original file's BOM and line ends (CRLF if it used them)."""
-    body = original[len(_BOM) :] if original.startswith(_BOM) else original
-    if b"\r\n" in body:
-        text = text.replace("\n", "\r\n")
-    return (_BOM if original.startswith(_BOM) else b"") + text.encode("utf-8")
-
-
 def _new_text(old_kb, new_kb, source: str | None) -> str:
     from rdrkit.authoring.splice import splice_rules
     from rdrkit.syntax import format_checked
@@ -78,6 +71,7 @@ def _new_text(old_kb, new_kb, source: str | None) -> str:
 def run(args: argparse.Namespace) -> int:
     from rdrkit.authoring.cases import read_cases
     from rdrkit.authoring.fit import fit
+    from rdrkit.authoring.inputs import read_input
     from rdrkit.authoring.schema import schema_of
     from rdrkit.authoring.simulated import expert_for
     from rdrkit.fileio import decode_source
@@ -96,8 +90,7 @@ def run(args: argparse.Namespace) -> int:
     source: str | None = None
     try:
         if os.path.exists(args.file):
-            with open(args.file, "rb") as f:
-                original = f.read()
+            original = read_input(args.file)
             source = decode_source(original, args.file)
             kb = parse(source, args.file)
         else:
@@ -106,11 +99,13 @@ def run(args: argparse.Namespace) -> int:
         schema = schema_of(kb, args.env)
         cases = read_cases(args.cases, schema.features, schema.conclusions)
         expert = expert_for(args.expert, schema.env or kb.header.env, args.seed)
+    except OSError as exc:
+        from rdrkit.commands.check import report_read_error
+
+        report_read_error(str(exc.filename or args.file), exc)
+        return 2
     except RdrkitError as err:
         report_error(err, color)
-        return 2
-    except OSError as exc:
-        print(f"{exc.filename}: cannot read: {exc.strerror or exc}", file=sys.stderr)
         return 2
     if not cases:
         print(f"{args.cases}: error: the case file has a header but no cases", file=sys.stderr)
@@ -127,17 +122,24 @@ def run(args: argparse.Namespace) -> int:
     if len(report.wrong) > 10:
         print(f"... and {len(report.wrong) - 10} more")
     if not args.dry_run and report.added:
-        from rdrkit.fileio import write_atomic
+        import hashlib
+
+        from rdrkit.rewrite import write_verified
 
         target = args.output or args.file
         try:
             text = _new_text(kb, report.kb, source)
-            data = encode_like(text, original) if original is not None else text.encode("utf-8")
-            if parse(decode_source(data, target), target).root != report.kb.root:
-                raise RdrkitError(
-                    f"{target}: internal check failed: the text would not read back as the new tree; nothing written"
-                )
-            write_atomic(target, data.decode("utf-8"))
+            same_file = target == args.file
+            write_verified(
+                target,
+                text,
+                original=original,
+                expect=report.kb,
+                # Refuse when someone changed the file on disk while fit was running.
+                expected_sha256=hashlib.sha256(original).hexdigest()
+                if same_file and original is not None
+                else None,
+            )
         except RdrkitError as err:
             report_error(err, color)
             return 2

@@ -59,11 +59,13 @@ def run(args: argparse.Namespace) -> int:
         cases = []
         for path in args.cases:
             cases.extend(read_cases(path, schema.features, schema.conclusions))
+    except OSError as exc:
+        from rdrkit.commands.check import report_read_error
+
+        report_read_error(str(exc.filename or path), exc)
+        return 2
     except RdrkitError as err:
         report_error(err, color)
-        return 2
-    except OSError as exc:
-        print(f"{exc.filename}: cannot read: {exc.strerror or exc}", file=sys.stderr)
         return 2
     outcomes = run_tests(kb, cases)
     if args.format == "json":

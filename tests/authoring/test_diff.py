@@ -206,3 +206,13 @@ def test_git_external_diff_driver_in_a_real_repository(tmp_path):
     # A reformat: the text differs, the behaviour does not.
     (repo / "kb.rdr").write_text(format_kb(parse((KBS / "mc_full.rdr").read_text())))
     assert "are equivalent" in _git(repo, "diff")
+
+
+@pytest.mark.skipif(shutil.which("bash") is None, reason="needs bash")
+def test_process_substitution_as_in_the_issue():
+    kb = KBS / "mc_full.rdr"
+    rdrkit = f"{sys.executable} -m rdrkit"
+    shell = f"{rdrkit} diff {kb} <({rdrkit} fmt - < {kb})"
+    done = subprocess.run(["bash", "-c", shell], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "are equivalent" in done.stdout
