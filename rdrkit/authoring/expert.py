@@ -121,6 +121,25 @@ def best_cuts(query: Query) -> list[Condition]:
     return out
 
 
+def exact_cuts(query: Query) -> list[Condition]:
+    """Per differing number feature, a cut at the exact value (its shortest exact spelling)."""
+    from rdrkit.authoring.regiontext import number_text
+    from rdrkit.conditions import Compare, Feature, Number
+
+    out: list[Condition] = []
+    for name, value in query.case.items():
+        if isinstance(value, bool):
+            continue
+        v = float(value)
+        other = None if query.cornerstone is None else query.cornerstone.get(name)
+        if other is None:
+            out += [Compare(Feature(name), op, Number(v, number_text(v))) for op in (">=", "<=")]
+        elif not isinstance(other, bool) and float(other) != v:
+            o = float(other)
+            out.append(Compare(Feature(name), ">" if v > o else "<", Number(o, number_text(o))))
+    return out
+
+
 def _holds(condition: Condition, case: Case) -> bool:
     try:
         return evaluate(condition, case)
@@ -159,6 +178,12 @@ class AutoExpert:
         if query.neighbours:
             found += [
                 c for c in best_cuts(query) if _holds(c, query.case) and not _excluded(c, query.cornerstone)
+            ]
+        if not found:
+            # Two values too close for a rounded threshold (-2 and -1.9999999999999998):
+            # cut exactly at the cornerstone's value, or at the case's own.
+            found = [
+                c for c in exact_cuts(query) if _holds(c, query.case) and not _excluded(c, query.cornerstone)
             ]
         if not found:
             return None

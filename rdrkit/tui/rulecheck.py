@@ -197,4 +197,6 @@ def _round_toward(x: float, *, down: bool) -> float:
     import math
 
     step = 10.0 ** (math.floor(math.log10(abs(x))) - 3) if x else 1.0
+    if step == 0.0:  # a subnormal x: the step underflows, and x itself is as round as it gets
+        return x
     return round((math.floor(x / step) if down else math.ceil(x / step)) * step, 12)
