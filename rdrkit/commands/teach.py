@@ -29,6 +29,30 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--new", action="store_true", help="create a missing KB without asking")
     p.add_argument("--paused", action="store_true", help="start with training paused")
     p.add_argument("--speed", type=float, default=100, help="steps per second (0: as fast as possible)")
+    p.add_argument(
+        "--break",
+        dest="breaks",
+        metavar="COND",
+        action="append",
+        default=[],
+        help="pause into step-in when COND holds (a .rdr condition, 'line N', 'crash', 'steps N'); repeatable",
+    )
+    p.add_argument(
+        "--demo-speed",
+        type=float,
+        default=1.0,
+        help="pace of the demonstration's step-ins (2: twice as fast)",
+    )
+    p.add_argument(
+        "--baseline", action="store_true", help="also train the same seed without rules, for the curve"
+    )
+    p.add_argument(
+        "--serve", action="store_true", help="serve the session to a web browser (needs rdrkit[serve])"
+    )
+    p.add_argument(
+        "--host", default="127.0.0.1", help="with --serve: the address to listen on (default: 127.0.0.1)"
+    )
+    p.add_argument("--port", type=int, default=8000, help="with --serve: the port (default: 8000)")
 
 
 def _fail(message: str) -> int:
@@ -46,11 +70,16 @@ def _ask_create(path: Path, env: str) -> bool:
 def run(args: argparse.Namespace) -> int:
     from rdrkit.envs import register_envs
     from rdrkit.envs.schemas import schema_for
-    from rdrkit.errors import RdrSyntaxError
+    from rdrkit.errors import RdrkitError, RdrSyntaxError
     from rdrkit.syntax import parse, render_syntax_error
+    from rdrkit.tui.breakpoints import parse_breakpoint
     from rdrkit.tui.recording import Recorder, read_recording
     from rdrkit.tui.session import TeachSession
 
+    if args.serve:
+        from rdrkit.tui.serve import serve
+
+        return serve(args)
     register_envs()
     path = Path(args.kb)
     user = args.user or _login()
@@ -86,13 +115,23 @@ def run(args: argparse.Namespace) -> int:
             if not (args.new or _ask_create(path, env)):
                 return _fail(f"{path} does not exist (use --new to create it without asking)")
             session = TeachSession.create(path, env, user=user)
-            print(f"created {path}: IF TRUE : {session.kb.no_advice}", file=sys.stderr)
+            print(f"created {path}: IF TRUE: {session.kb.no_advice}", file=sys.stderr)
     except RdrSyntaxError as err:
         print(render_syntax_error(err, color=sys.stderr.isatty()), file=sys.stderr)
         return 1
+    except RdrkitError as err:
+        return _fail(str(err))
+    except OSError as err:
+        return _fail(f"cannot open {path}: {err.strerror or err}")
+    breakpoints = []
+    for text in args.breaks:
+        parsed = parse_breakpoint(text, schema_for(env).feature_names)
+        if isinstance(parsed, str):
+            return _fail(f"--break {text!r}: {parsed}")
+        breakpoints.append(parsed)
     demo_user = None
     if args.demo:
-        from rdrkit.tui.training import make_demo_user
+        from rdrkit.tui.trainer_factory import make_demo_user
 
         demo_user = make_demo_user(args.demo, env, args.seed)
     recorder = None
@@ -118,14 +157,20 @@ def run(args: argparse.Namespace) -> int:
         demo_user=demo_user,
         recorder=recorder,
         replay=recording.events if recording else None,
+        breakpoints=tuple(breakpoints),
+        demo_speed=args.demo_speed,
+        baseline=args.baseline,
     )
     code = app.run()
     if session.dirty:
-        print(
-            f"rdrkit teach: {path} was not written to (changed on disk); see the messages above",
-            file=sys.stderr,
-        )
-    print(f"{path}: {len(session.kb)} rule(s), {session.committed} added in this session", file=sys.stderr)
+        why = session.save_error or "it changed on disk"
+        print(f"rdrkit teach: the session's last changes are not in {session.path} ({why})", file=sys.stderr)
+        code = code or 1
+    n = len(session.kb)
+    print(
+        f"{session.path}: {n} rule{'s' if n != 1 else ''}, {session.committed} added in this session",
+        file=sys.stderr,
+    )
     return int(code or 0)
 
 

@@ -2,12 +2,12 @@
 
 The app owns the knowledge-base session (the file) and the controls; the training thread
 owns the trainer. They meet only through messages (thread -> UI) and the loop's and the
-advisor's thread-safe controls (UI -> thread).
+advisor's thread-safe controls (UI -> thread). What reaches the disk is ``FileGuard``'s
+(``app_files.py``).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
 
@@ -18,43 +18,49 @@ from textual.binding import Binding
 from textual.worker import get_current_worker
 
 from rdrkit.envs.schemas import schema_for
-from rdrkit.errors import RdrkitError
 from rdrkit.tui.advisor import DemoAdvisor, HumanAdvisor, SessionEnded
+from rdrkit.tui.app_files import FileGuard
+from rdrkit.tui.breakpoints import Breakpoint
+from rdrkit.tui.env_views import MOUNTAIN_CAR, frame_of
 from rdrkit.tui.messages import AdviceRequested, RuleCommitted, TrainingStopped, TrainingUpdate
 from rdrkit.tui.recording import Recorder, ReplayAdvisor, ReplayEvent
-from rdrkit.tui.screens.choice import ChoiceScreen
 from rdrkit.tui.screens.help import HelpScreen
+from rdrkit.tui.screens.main import MainScreen
 from rdrkit.tui.screens.review_marks import ReviewMarksScreen
 from rdrkit.tui.screens.step_in import Decision, StepInScreen
-from rdrkit.tui.screens.training import MOUNTAIN_CAR, TrainingScreen
 from rdrkit.tui.session import TeachSession
-from rdrkit.tui.teaching import Outcome, Teacher
-from rdrkit.tui.training import describe, frame_of, make_trainer
-from rdrkit.tui.worker import SPEEDS, Snapshot, TrainingLoop
+from rdrkit.tui.teacher import Outcome, Teacher
+from rdrkit.tui.telemetry import Telemetry
+from rdrkit.tui.trainer_factory import TrainerFactory, describe, make_advice, make_trainer
+from rdrkit.tui.training_loop import SPEEDS, Snapshot, TrainingLoop
 
 __all__ = ["TeachApp"]
 
 _TRAINING_ACTIONS = frozenset(
-    {"toggle_run", "single_step", "step_in", "faster", "slower", "review", "undo", "reload"}
+    {"toggle_run", "single_step", "step_in", "faster", "slower", "review", "undo", "redo", "reload"}
 )
 
 
-class TeachApp(App[int]):
+class TeachApp(FileGuard, App[int]):
     """``rdrkit teach``: watch the agent, step in, add exception rules, see it follow them."""
 
     CSS_PATH = "teach.tcss"
     TITLE = "rdrkit teach"
+    # Help and Quit first: the footer drops what does not fit, from the end.
     BINDINGS = [
+        Binding("question_mark,f1", "help", "Help", key_display="?"),
+        ("q", "quit_session", "Quit"),
         ("space", "toggle_run", "Run/pause"),
-        ("n", "single_step", "Step"),
         ("i", "step_in", "Step in"),
+        ("b", "breakpoints", "Breaks"),
+        ("t", "rules", "Rules"),
+        ("n", "single_step", "Step"),
         Binding("plus,equals_sign", "faster", "Faster", key_display="+"),
         Binding("minus", "slower", "Slower", key_display="-"),
         ("r", "review", "Review"),
         ("u", "undo", "Undo"),
+        Binding("y", "redo", "Redo", show=False),
         Binding("ctrl+r", "reload", "Reload", show=False),
-        Binding("question_mark,f1", "help", "Help", key_display="?/f1"),
-        ("q", "quit_session", "Quit"),
         Binding("ctrl+c", "quit_session", "Quit", show=False, priority=True),
     ]
 
@@ -68,9 +74,12 @@ class TeachApp(App[int]):
         running: bool = True,
         speed: float | None = 100,
         demo_user: Any = None,
+        demo_speed: float = 1.0,
         recorder: Recorder | None = None,
         replay: tuple[ReplayEvent, ...] | None = None,
-        trainer_factory: Callable[..., Any] | None = None,
+        trainer_factory: TrainerFactory | None = None,
+        breakpoints: tuple[Breakpoint, ...] = (),
+        baseline: bool = False,
     ) -> None:
         super().__init__()
         self.session = session
@@ -83,9 +92,12 @@ class TeachApp(App[int]):
         self.teacher = Teacher(
             session, self.schema, recorder, lambda: self.loop.total_steps if self.loop else 0
         )
+        self.telemetry = Telemetry()
+        self.demo_speed = demo_speed
         self._start_running = running
         self._start_speed = speed
-        self._factory = trainer_factory or make_trainer
+        self._factory: TrainerFactory = trainer_factory or make_trainer
+        self._baseline = baseline
         request = self._request_from_thread
         if replay is not None:
             self.advisor: HumanAdvisor = ReplayAdvisor(replay, request)
@@ -93,18 +105,21 @@ class TeachApp(App[int]):
             self.advisor = DemoAdvisor(demo_user, request)
         else:
             self.advisor = HumanAdvisor(request)
+        self.advisor.breakpoints = tuple(breakpoints)
         self.loop: TrainingLoop | None = None
         self.snapshot: Snapshot | None = None
-        self._conflict = False  # the file changed on disk since the session last wrote it
         self._ending = False
 
     # -- layout -------------------------------------------------------------------------
-    def get_default_screen(self) -> TrainingScreen:
-        self.main = TrainingScreen(self.env_id, self._title_text())
+    def get_default_screen(self) -> MainScreen:
+        self.main = MainScreen(self.env_id, self._title_text())
         return self.main
 
     def on_main_screen_ready(self) -> None:
-        self._note(f"{self.session.path}: {len(self.session.kb)} rule(s). Press i to step in, ? for help.")
+        n = len(self.session.kb)
+        self._note(f"{self.session.path}: {n} rule{'s' if n != 1 else ''}. Press i to step in, ? for help.")
+        for b in self.advisor.breakpoints:
+            self._note(f"breakpoint: {b.describe()}", "yellow")
         self._refresh_stats()
         self.set_interval(1.0, self._watch_file)
         self._train()
@@ -125,6 +140,13 @@ class TeachApp(App[int]):
             trainer = self._factory(
                 self.env_id, agent=self.agent, advisor=self.advisor, seed=self.seed, kb=self.session.kb
             )
+            baseline = None
+            if self._baseline:
+                from rdrkit.tui.session import new_kb
+
+                baseline = self._factory(
+                    self.env_id, agent=self.agent, advisor=None, seed=self.seed, kb=new_kb(self.env_id)
+                )
             self.loop = TrainingLoop(
                 trainer,
                 lambda s: self.post_message(TrainingUpdate(s)),
@@ -133,7 +155,9 @@ class TeachApp(App[int]):
                 speed=self._start_speed,
                 describe=lambda: describe(self.advisor),
                 before_step=self.advisor.before_step if isinstance(self.advisor, ReplayAdvisor) else None,
+                after_step=lambda record: self._after_step(trainer, record),
                 frame=lambda: frame_of(trainer, self.main.map_size) if self.env_id != MOUNTAIN_CAR else None,
+                baseline=baseline,
             )
             self.loop.run(cancelled=lambda: worker.is_cancelled)
         except SessionEnded:
@@ -143,6 +167,18 @@ class TeachApp(App[int]):
             return
         self.post_message(TrainingStopped())
 
+    def _after_step(self, trainer: Any, record: Any) -> None:
+        """Per-step bookkeeping in the training thread: telemetry, the crash breakpoint."""
+        over = getattr(trainer, "episode", 0) != getattr(record, "episode", 0)
+        o = self.advisor.last
+        if o is not None:
+            followed = getattr(record, "chosen_by", None) == "advice"
+            self.telemetry.on_step(
+                o, followed, float(getattr(record, "reward", 0.0)), over, self.session.kb.no_advice
+            )
+        env = getattr(trainer, "env", None)
+        self.advisor.after_step(bool(getattr(getattr(env, "unwrapped", None), "crashed", False)))
+
     def _request_from_thread(self, opportunity: Any, proposal: Any = None) -> None:
         self.post_message(AdviceRequested(opportunity, proposal))
 
@@ -151,8 +187,13 @@ class TeachApp(App[int]):
         self.snapshot = message.snapshot
         if self._ending:
             return  # the last snapshots may arrive while the screens are being taken down
+        self.main.marks = tuple(self.telemetry.marks)
         self.main.show(message.snapshot)
         self._refresh_stats()
+        from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
+
+        if isinstance(self.screen, RuleBrowserScreen):
+            self.screen.show_figures(self.telemetry.figures())
 
     def on_training_stopped(self, message: TrainingStopped) -> None:
         if message.error:
@@ -165,32 +206,58 @@ class TeachApp(App[int]):
             outcome = self.teacher.replay(o, proposal)
             self._show(outcome)
             self.advisor.answer(None if outcome is None else outcome.advice)
-        elif proposal is not None:  # the demonstration's simulated user gave a rule
-            outcome = self.teacher.commit(
-                o, proposal.condition, proposal.conclusion, by=self._demo_tag(), accept=True
-            )
-            self._show(outcome, quiet=True)
-            self.advisor.answer(outcome.advice)
-        else:
-            screen = StepInScreen(o, self.session.kb, self.conclusions, self.schema.feature_names)
-            self.push_screen(screen, lambda d: self._decided(o, d))
+            return
+        screen = StepInScreen(
+            o,
+            self.session.kb,
+            self.conclusions,
+            self.schema.feature_names,
+            history=tuple(self.advisor.history),
+            reason=self.advisor.reason,
+            demo=proposal,
+            demo_speed=self.demo_speed,
+        )
+        self.push_screen(screen, lambda d: self._decided(o, d, demo=proposal is not None))
 
     def on_rule_committed(self, message: RuleCommitted) -> None:
         style = "green" if message.saved else "bold red"
         self._note(f"rule {message.text}" + (f"  ({message.note})" if message.note else ""), style)
 
     # -- answers ------------------------------------------------------------------------
-    def _decided(self, opportunity: Any, decision: Decision | None) -> None:
+    def _decided(self, current: Any, decision: Decision | None, *, demo: bool = False) -> None:
+        if decision is not None and decision.stop_reviewing:
+            self.advisor.stop_reviewing()
+            self._note("stopped reviewing: no more automatic step-ins (b and r turn them on again)", "yellow")
+            self._refresh_stats()
         if decision is None or decision.condition is None or decision.conclusion is None:
             self.teacher.agree()
-            self._note(f"agreed: {opportunity.intended_conclusion}", "dim")
+            self.advisor.agreed(current)
+            self._note(f"agreed: {current.intended_conclusion}", "dim")
             self.advisor.answer(None)
             return
+        o = decision.opportunity or current
         outcome = self.teacher.commit(
-            opportunity, decision.condition, decision.conclusion, accept=decision.accept_cornerstone_change
+            o,
+            decision.condition,
+            decision.conclusion,
+            by=self._demo_tag() if demo else None,
+            accept=decision.accept_cornerstone_change,
         )
         self._show(outcome)
-        self.advisor.answer(outcome.advice)
+        if outcome.error is None:
+            self.telemetry.rule_added(current.episode)
+        advice = outcome.advice
+        if o is not current and advice is not None:
+            # Taught on an earlier step: the agent gets what the new tree says now, not the rule.
+            conclusion = self._now_says(current)
+            advice = make_advice(self.schema.action_of(conclusion)) if conclusion else None
+        self.advisor.answer(advice)
+
+    def _now_says(self, o: Any) -> str | None:
+        from rdrkit.engine import classify
+
+        conclusion = classify(self.session.kb, o.case).conclusion
+        return None if conclusion == self.session.kb.no_advice else conclusion
 
     def _show(self, outcome: Outcome | None, *, quiet: bool = False) -> None:
         """Tell the person what became of an answer, and hand the agent the new model."""
@@ -199,11 +266,10 @@ class TeachApp(App[int]):
             return
         if outcome.error is not None:
             if not quiet:
-                self.notify(outcome.error, title="rule not added", severity="error", timeout=8)
-            self._note(f"rule not added: {outcome.error}", "red")
+                self.notify(outcome.error, title="not done", severity="error", timeout=8)
+            self._note(f"not done: {outcome.error}", "red")
             return
-        if outcome.outside_edit is not None:
-            self._outside_edit(outcome.outside_edit)
+        self._saved_or_not(outcome)
         if outcome.text:
             note = (
                 (f"saved at line {outcome.line}" if outcome.line else "saved")
@@ -216,9 +282,7 @@ class TeachApp(App[int]):
     # -- actions ------------------------------------------------------------------------
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         # Training keys belong to the main screen; on the others they would act unseen.
-        if action in _TRAINING_ACTIONS and len(self.screen_stack) > 1:
-            return False
-        return True
+        return not (action in _TRAINING_ACTIONS and len(self.screen_stack) > 1)
 
     def action_toggle_run(self) -> None:
         if self.loop is not None:
@@ -251,32 +315,39 @@ class TeachApp(App[int]):
 
         self.push_screen(ReviewMarksScreen(self.conclusions, frozenset(self.advisor.review)), chosen)
 
+    def action_breakpoints(self) -> None:
+        from rdrkit.tui.screens.breakpoints import BreakpointsScreen
+
+        def chosen(points: tuple[Breakpoint, ...] | None) -> None:
+            if points is not None:
+                self.advisor.breakpoints = points
+                self._refresh_stats()
+
+        self.push_screen(BreakpointsScreen(self.advisor.breakpoints, self.schema.feature_names), chosen)
+
+    def action_rules(self) -> None:
+        from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
+
+        self.push_screen(RuleBrowserScreen(self))
+
     def action_undo(self) -> None:
         if not self.session.can_undo:
-            self.notify("nothing to undo: no rule was added in this session", severity="warning")
+            self.notify("nothing to undo: no change was made in this session", severity="warning")
             return
+        what = self.session._undo[-1].what
         self._show(self.teacher.undo())
-        self._note("undone: the last rule added", "yellow")
+        self._note(f"undone: the last {'rule added' if what == 'add' else what}", "yellow")
 
-    def action_reload(self) -> None:
-        try:
-            self.teacher.reload()
-        except RdrkitError as err:
-            self.notify(str(err), title="cannot reload", severity="error", timeout=10)
+    def action_redo(self) -> None:
+        if not self.session.can_redo:
+            self.notify("nothing to redo", severity="warning")
             return
-        except OSError as err:
-            self.notify(f"cannot read {self.session.path}: {err.strerror or err}", severity="error")
-            return
-        self._conflict = False
-        self._push_kb()
-        self._note(f"reloaded {self.session.path}: {len(self.session.kb)} rule(s)", "yellow")
+        self._show(self.teacher.redo())
+        self._note("redone", "yellow")
 
     def action_help(self) -> None:
         if not isinstance(self.screen, HelpScreen):
             self.push_screen(HelpScreen())
-
-    async def action_quit(self) -> None:  # the command palette's "Quit" comes here too
-        self.action_quit_session()
 
     def on_unmount(self) -> None:
         # However the app ends, release the training thread (it may wait for an answer).
@@ -285,54 +356,10 @@ class TeachApp(App[int]):
             self.loop.stop()
         self.advisor.end()
 
-    def action_quit_session(self) -> None:
-        screen = self.screen
-        if isinstance(screen, StepInScreen) and screen.has_draft:
-
-            def leave(key: str | None) -> None:
-                if key == "d":
-                    self._close_session()
-
-            self.push_screen(
-                ChoiceScreen(
-                    "A rule is being written",
-                    "Quit and drop the rule not yet committed?",
-                    (("d", "Drop it and quit"), ("c", "Cancel")),
-                ),
-                leave,
-            )
-            return
-        if not self.session.dirty:
-            self._close_session()
-            return
-
-        def answered(key: str | None) -> None:
-            if key == "s":
-                target = self.session.save_copy()
-                self.notify(f"saved a copy: {target}")
-                self._close_session()
-            elif key == "d":
-                self._close_session()
-
-        self.push_screen(
-            ChoiceScreen(
-                "Unsaved rules",
-                f"{self.session.path} changed on disk, so the session's rules are not written to it.",
-                (("s", "Save a copy and quit"), ("d", "Discard and quit"), ("c", "Cancel")),
-            ),
-            answered,
-        )
-
     # -- helpers ------------------------------------------------------------------------
-    def _close_session(self) -> None:
-        self._ending = True
-        if self.loop is not None:
-            self.loop.stop()
-        self.advisor.end()
-        self.workers.cancel_all()
-        if self.recorder is not None:
-            self.recorder.close()
-        self.exit(0)
+    def telemetry_rows(self) -> list[dict[str, Any]]:
+        figures = self.telemetry.figures()
+        return [f.as_dict(path, self.session.line_of(path)) for path, f in sorted(figures.items())]
 
     def _push_kb(self) -> None:
         if self.loop is not None:
@@ -346,30 +373,17 @@ class TeachApp(App[int]):
         self.loop.set_speed(SPEEDS[min(max(index + delta, 0), len(SPEEDS) - 1)])
         self._refresh_stats()
 
-    def _watch_file(self) -> None:
-        if not self._conflict and self.session.stamp is not None and self.session.changed_on_disk():
-            self._outside_edit(f"{self.session.path} was changed on disk by someone else")
-
-    def _outside_edit(self, message: str) -> None:
-        first = not self._conflict
-        self._conflict = True
-        self._refresh_stats()
-        if first or self.session.dirty:
-            self.notify(
-                message + ". Press ctrl+r to reload it (the outside edit wins), or go on: "
-                "the session will not overwrite it.",
-                title="outside edit",
-                severity="warning",
-                timeout=12,
-            )
-            self._note(message, "bold red")
-
     def _refresh_stats(self) -> None:
         if self.loop is not None and self.snapshot is not None:
             self.main.show(replace(self.snapshot, running=self.loop.running, speed=self.loop.speed))
         file_state = "NOT SAVED" if self.session.dirty else "changed on disk" if self._conflict else "saved"
+        auto = [f"review {', '.join(sorted(self.advisor.review))}"] if self.advisor.review else []
+        auto += [b.text for b in self.advisor.breakpoints if b.enabled]
         self.main.show_state(
-            rules=len(self.session.kb), file_state=file_state, review=", ".join(sorted(self.advisor.review))
+            rules=len(self.session.kb),
+            file_state=file_state,
+            review="; ".join(auto),
+            title=self._title_text(),
         )
 
     def _note(self, line: str, style: str = "") -> None:
@@ -381,5 +395,9 @@ class TeachApp(App[int]):
 
     def _title_text(self) -> Text:
         text = Text(" rdrkit teach ", "bold reverse")
+        if self.session.dirty:
+            text.append(" NOT SAVED ", "bold white on red")
+        elif self._conflict:
+            text.append(" CHANGED ON DISK ", "bold black on yellow")
         text.append(f"  {self.session.path}  ·  {self.env_id}  ·  agent {self.agent}  ·  seed {self.seed}")
         return text

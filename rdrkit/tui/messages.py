@@ -10,9 +10,16 @@ from typing import Any
 
 from textual.message import Message
 
-from rdrkit.tui.worker import Snapshot
+from rdrkit.tui.training_loop import Snapshot
 
-__all__ = ["MainScreenReady", "TrainingUpdate", "AdviceRequested", "TrainingStopped", "RuleCommitted"]
+__all__ = [
+    "AdviceRequested",
+    "DifferencesTicked",
+    "MainScreenReady",
+    "RuleCommitted",
+    "TrainingStopped",
+    "TrainingUpdate",
+]
 
 
 class TrainingUpdate(Message):
@@ -57,3 +64,11 @@ class RuleCommitted(Message):
 
 class MainScreenReady(Message):
     """The main screen is composed: the app may start training and write to it."""
+
+
+class DifferencesTicked(Message):
+    """The ticks of the difference list changed: ``condition`` is what they build (may be "")."""
+
+    def __init__(self, condition: str) -> None:
+        super().__init__()
+        self.condition = condition

@@ -1,7 +1,8 @@
 """Recording a teaching session to a file, and replaying it.
 
 A recording is JSON Lines: a header (env, agent, seed, the KB text at the start) and then one
-event per answer (``rule``, ``agree``), ``undo`` and ``reload``, each stamped with ``total``:
+event per answer (``rule``, ``agree``), edit (``undo``, ``redo``, ``edit``, ``delete``) and
+``reload``, each stamped with ``total``:
 how many environment steps had been taken when it happened. Training is deterministic for a
 seed and the same answers at the same steps, so replaying the events reproduces the session:
 the same rules, in the same places, and the same learning curve.
@@ -25,12 +26,15 @@ __all__ = ["Recorder", "Recording", "ReplayAdvisor", "ReplayEvent", "read_record
 
 FORMAT = "rdrkit-teach-recording/1"
 # Events that happen between two steps (the rest answer the step they are recorded at).
-_BETWEEN_STEPS = ("undo", "reload")
+_BETWEEN_STEPS = ("undo", "redo", "edit", "delete", "reload")
 
 
 @dataclass(frozen=True)
 class ReplayEvent:
-    """One recorded event: ``kind`` is ``rule``, ``agree``, ``undo`` or ``reload``."""
+    """One recorded event: ``rule``, ``agree``, ``undo``, ``redo``, ``edit``, ``delete``, ``reload``.
+
+    ``telemetry`` events (per-rule figures written at the end) are read and not replayed.
+    """
 
     kind: str
     total: int
@@ -39,6 +43,7 @@ class ReplayEvent:
     accept: bool = False
     by: str | None = None
     text: str | None = None  # the file's text after a reload
+    path: str | None = None  # the rule an edit or a delete changed
 
 
 @dataclass(frozen=True)
@@ -84,6 +89,8 @@ def read_recording(path: Path) -> Recording:
             if not line.strip():
                 continue
             obj = json.loads(line)
+            if isinstance(obj, dict) and obj.get("kind") == "telemetry":
+                continue  # figures about the session, not something to replay
             try:
                 events.append(
                     ReplayEvent(
@@ -94,6 +101,7 @@ def read_recording(path: Path) -> Recording:
                         accept=bool(obj.get("accept", False)),
                         by=obj.get("by"),
                         text=obj.get("text"),
+                        path=obj.get("path"),
                     )
                 )
             except (KeyError, TypeError, ValueError) as err:
@@ -135,7 +143,7 @@ class ReplayAdvisor(HumanAdvisor):
     def advise(self, opportunity: Any) -> Any:
         index = self._calls
         self._calls += 1
-        self.last = opportunity
+        self._see(opportunity)
         answer = None
         while self._events and self._events[0].total <= index:
             event = self._events.pop(0)
@@ -143,5 +151,5 @@ class ReplayAdvisor(HumanAdvisor):
             if event.kind in ("rule", "agree"):
                 return answer
         if self.wants(opportunity):
-            return super().advise(opportunity)
+            return self._maybe_ask(opportunity)
         return answer

@@ -17,14 +17,23 @@ from rdrkit.conditions import (
     FeatureTest,
     Not,
     Number,
+    Truth,
     evaluate,
     features_read,
 )
 from rdrkit.engine import classify, difference
-from rdrkit.errors import MissingFeatureError, RdrSyntaxError, did_you_mean
+from rdrkit.errors import MissingFeatureError, RdrkitError, RdrSyntaxError, did_you_mean
 from rdrkit.kb import Case, FeatureSpec, KnowledgeBase, Value
 
-__all__ = ["Check", "Suggestion", "check_condition", "suggest_conditions", "stored_cornerstones"]
+__all__ = [
+    "Check",
+    "Suggestion",
+    "check_condition",
+    "parse_checked",
+    "reaching_cornerstones",
+    "stored_cornerstones",
+    "suggest_conditions",
+]
 
 
 @dataclass(frozen=True)
@@ -53,7 +62,27 @@ class Suggestion:
 
     text: str
     condition: Condition
-    excludes: int  # how many stored cornerstones it does not hold on
+    excludes: int  # how many of the stored cornerstones that reach its place it does not hold on
+
+
+def parse_checked(text: str, feature_names: tuple[str, ...] = ()) -> Condition | str:
+    """``text`` parsed as a condition over ``feature_names``, or the message saying what is wrong."""
+    from rdrkit.syntax import parse_condition
+
+    try:
+        condition = parse_condition(text)
+    except RdrSyntaxError as err:
+        where = f" (column {err.location.column})" if err.location.column else ""
+        return err.message + (f" (hint: {err.hint})" if err.hint else "") + where
+    if feature_names:
+        for name in features_read(condition):
+            if name not in feature_names:
+                hint = did_you_mean(name, feature_names)
+                msg = f"unknown feature {name!r}"
+                return msg + (
+                    f"; did you mean {hint!r}?" if hint else f" (features: {', '.join(feature_names)})"
+                )
+    return condition
 
 
 def check_condition(
@@ -95,6 +124,24 @@ def stored_cornerstones(kb: KnowledgeBase) -> tuple[Case, ...]:
     return tuple(n.cornerstone for _, n in kb.nodes() if n.cornerstone is not None)
 
 
+def reaching_cornerstones(kb: KnowledgeBase, case: Case) -> tuple[Case, ...]:
+    """The stored cornerstones that a new rule for ``case`` would be tried on.
+
+    Only these can have their conclusion changed by it: the others leave the path to its
+    place before they get there.
+    """
+    from rdrkit.engine import add_rule
+
+    try:
+        probe = add_rule(kb, case, Truth(True), kb.no_advice, accept_cornerstone_change=True)
+    except RdrkitError:
+        return ()
+    where = probe.path
+    return tuple(
+        c for c in stored_cornerstones(kb) if any(t.path == where for t in classify(probe.kb, c).trace)
+    )
+
+
 def suggest_conditions(
     kb: KnowledgeBase,
     case: Case,
@@ -105,8 +152,9 @@ def suggest_conditions(
 ) -> tuple[Suggestion, ...]:
     """Conditions built from how ``case`` differs from ``cornerstone``, best first.
 
-    Each holds on the case and not on the cornerstone; they are ranked by how many stored
-    cornerstones they exclude (more is a narrower, safer rule), then by length. Without a
+    Each holds on the case and not on the cornerstone; they are ranked by how many of the
+    stored cornerstones that reach the new rule's place they exclude (more is a narrower,
+    safer rule), then by length. Without a
     cornerstone, every feature of the case is a difference, and a number is cut at the
     roundest value between it and the ends of the feature's range (``velocity < 0``).
     """
@@ -130,7 +178,7 @@ def suggest_conditions(
     if len(per_feature) >= 2:
         # Two differences at once: narrower than either, for when one alone is not enough.
         candidates.append(And((per_feature[0][0], per_feature[1][0])))
-    stored = stored_cornerstones(kb)
+    stored = reaching_cornerstones(kb, case)
     # A rule that already held on the way down adds nothing as an exception to itself.
     seen: set[str] = {format_condition(t.node.condition) for t in classify(kb, case).trace if t.held}
     out: list[Suggestion] = []
@@ -158,16 +206,13 @@ def _candidates(name: str, value: Value, other: Value | None, spec: FeatureSpec 
             out.append(_cmp(name, "<", _roundest_between(v, high)))
         if low is not None and low < v:
             out.append(_cmp(name, ">", _roundest_between(low, v)))
-        return out + [
-            _cmp(name, ">=", _round_toward(v, down=True)),
-            _cmp(name, "<=", _round_toward(v, down=False)),
-        ]
+        return out
     o = float(other)
     if v == o:
         return []
     op = ">" if v > o else "<"
-    # The roundest number strictly between the two, then the cornerstone's own value.
-    return [_cmp(name, op, _roundest_between(min(v, o), max(v, o))), _cmp(name, op, o)]
+    # The roundest number strictly between the two: the fewest digits that still separate them.
+    return [_cmp(name, op, _roundest_between(min(v, o), max(v, o)))]
 
 
 def _cmp(name: str, op: str, threshold: float) -> Compare:
@@ -183,18 +228,24 @@ def _num_text(x: float) -> str:
 
 
 def _roundest_between(low: float, high: float) -> float:
-    """The number with the fewest decimals in the open interval (low, high)."""
-    for digits in range(0, 12):
-        step = 10.0**-digits
-        candidate = round((low // step + 1) * step, digits)
-        if low < candidate < high:
-            return candidate
-    return (low + high) / 2
+    from rdrkit.tui.differences import roundest_between
+
+    return roundest_between(low, high)
 
 
-def _round_toward(x: float, *, down: bool) -> float:
-    """``x`` cut to 4 significant decimals, rounded so that ``>=``/``<=`` still holds on it."""
-    import math
+def changed_cornerstones(
+    before: KnowledgeBase, after: KnowledgeBase, *, own: str | None = None
+) -> tuple[tuple[str, Case, str | None], ...]:
+    """The stored cornerstones whose conclusion differs between two trees (``own`` path left out).
 
-    step = 10.0 ** (math.floor(math.log10(abs(x))) - 3) if x else 1.0
-    return round((math.floor(x / step) if down else math.ceil(x / step)) * step, 12)
+    The same form as ``rdrkit.engine.affected_cornerstones``: (owner's path, case, conclusion after).
+    """
+    out = []
+    for path, node in before.nodes():
+        if node.cornerstone is None or path == own:
+            continue
+        then = classify(before, node.cornerstone).conclusion
+        now = classify(after, node.cornerstone).conclusion
+        if then != now:
+            out.append((path, node.cornerstone, now))
+    return tuple(out)

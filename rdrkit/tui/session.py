@@ -1,59 +1,68 @@
-"""The knowledge base being taught: its file, the rules committed, undo and outside edits.
+"""The knowledge base being taught: its file, the session's edits, undo/redo and outside edits.
 
-Every committed rule is written to the file at once (atomically, with provenance), so a
-crash or a kill loses nothing committed. The file's mtime, size and hash are remembered
-after each read and write; a save that finds them changed refuses (``OutsideEditError``)
-rather than overwrite someone else's edit, and the session then counts as unsaved.
+Every change (a rule added, edited or deleted, an undo or a redo) is written to the file at
+once (atomically, with provenance), so a crash or a kill loses nothing committed. The
+file's SHA-256 is remembered after each read and write and compared before each write and
+every second: a same-size edit that keeps the mtime (``cp -p``, rsync) is still an edit.
+A save that finds the file changed refuses (``OutsideEditError``); one the OS refuses
+(``SaveError``: a read-only file or folder) keeps the change in the session. Either way
+the session then counts as unsaved, and the app offers to save it elsewhere.
 """
 
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import UTC, datetime
 from pathlib import Path
 
 from rdrkit.conditions import Condition, Truth
-from rdrkit.engine import Insertion, add_rule
+from rdrkit.engine import Insertion, add_rule, remove_leaf
 from rdrkit.errors import RdrkitError
-from rdrkit.kb import Case, KnowledgeBase, Node, Provenance
+from rdrkit.kb import Case, Comments, KnowledgeBase, Node, Provenance
 
-__all__ = ["FileStamp", "OutsideEditError", "TeachSession", "new_kb", "stamp_of"]
+__all__ = ["ACCEPTED_NOTE", "Change", "OutsideEditError", "SaveError", "TeachSession", "new_kb", "digest_of"]
+
+#: The comment put on a rule whose author accepted that it changes stored cornerstones: the
+#: lint rule ``cornerstone-not-excluded`` reads it as a suppression (docs/lint.md).
+ACCEPTED_NOTE = " rdrkit: ignore[cornerstone-not-excluded] accepted: changes a stored cornerstone"
 
 
 class OutsideEditError(RdrkitError, OSError):
     """The KB file changed on disk since the session last read or wrote it."""
 
 
+class SaveError(RdrkitError, OSError):
+    """The OS refused to write the KB file (permissions, a read-only or full disk)."""
+
+
 @dataclass(frozen=True)
-class FileStamp:
-    """What the session knows of the file on disk: enough to notice any outside change."""
+class Change:
+    """One step of the undo history: the trees before and after, and what it was."""
 
-    mtime_ns: int
-    size: int
-    sha256: str
+    before: KnowledgeBase
+    after: KnowledgeBase
+    what: str
+    path: str
 
 
-def stamp_of(path: Path) -> FileStamp | None:
-    """The file's current stamp, or None when it does not exist."""
+def digest_of(path: Path) -> str | None:
+    """The SHA-256 of the file's bytes, or None when it does not exist."""
     try:
-        data = path.read_bytes()
-        st = path.stat()
+        return hashlib.sha256(path.read_bytes()).hexdigest()
     except FileNotFoundError:
         return None
-    return FileStamp(st.st_mtime_ns, st.st_size, hashlib.sha256(data).hexdigest())
 
 
 def new_kb(env_id: str) -> KnowledgeBase:
-    """A new knowledge base for ``env_id``: the schema's header and ``IF TRUE : <no advice>``."""
+    """A new knowledge base for ``env_id``: the schema's header and ``IF TRUE: <no advice>``."""
     from rdrkit.envs.schemas import schema_for
 
-    schema = schema_for(env_id)
-    header = schema.header()
+    header = schema_for(env_id).header()
     root = Node(
         Truth(True),
         header.no_advice_conclusion,
-        provenance=Provenance(by="rdrkit teach", at=_now(), note="new knowledge base"),
+        provenance=Provenance(by="rdrkit teach", at=now_stamp(), note="new knowledge base"),
     )
     return KnowledgeBase(root=root, header=header)
 
@@ -69,7 +78,7 @@ def _with_lines(kb: KnowledgeBase, text: str, path: Path) -> KnowledgeBase:
     return again if again == kb else kb
 
 
-def _now() -> str:
+def now_stamp() -> str:
     return datetime.now(UTC).replace(microsecond=0).isoformat().replace("+00:00", "Z")
 
 
@@ -80,10 +89,12 @@ class TeachSession:
         self.path = Path(path)
         self.kb = kb
         self.user = user
-        self._undo: list[tuple[KnowledgeBase, str]] = []  # (tree before, path of the rule added)
-        self.stamp = stamp_of(self.path) if saved else None
+        self._undo: list[Change] = []
+        self._redo: list[Change] = []
+        self.digest = digest_of(self.path) if saved else None
         self.dirty = not saved
-        self.committed = 0
+        self.committed = 0  # rules of this session in the tree now
+        self.save_error: str | None = None
 
     @classmethod
     def open(cls, path: Path, *, user: str = "teacher") -> TeachSession:
@@ -98,7 +109,7 @@ class TeachSession:
         session.save(new_file=True)
         return session
 
-    # -- edits ------------------------------------------------------------------------
+    # -- edits (each saved at once; the save's own error is raised after the edit) ----------
     def add_rule(
         self,
         case: Case,
@@ -110,8 +121,8 @@ class TeachSession:
         by: str | None = None,
         accept_cornerstone_change: bool = False,
     ) -> Insertion:
-        """Add and save the rule (raises the engine's errors unchanged; saves even if not)."""
-        prov = Provenance(by=by or f"user:{self.user}", at=_now(), episode=episode, step=step)
+        """Add the rule and save (the engine's errors raised unchanged, before any change)."""
+        prov = Provenance(by=by or f"user:{self.user}", at=now_stamp(), episode=episode, step=step)
         ins = add_rule(
             self.kb,
             case,
@@ -120,47 +131,83 @@ class TeachSession:
             provenance=prov,
             accept_cornerstone_change=accept_cornerstone_change,
         )
-        self._undo.append((self.kb, ins.path))
-        self.kb = ins.kb
+        kb = ins.kb
+        if accept_cornerstone_change:
+            kb = kb.replace_node(ins.path, _accepted(kb.node_at(ins.path)))
+        self._apply(Change(self.kb, kb, "add", ins.path))
         self.committed += 1
-        self.dirty = True
         self.save()
-        return ins
+        return Insertion(self.kb, ins.path, ins.classification)
+
+    def edit_rule(
+        self, path: str, condition: Condition, conclusion: str, *, accept_cornerstone_change: bool = False
+    ) -> None:
+        """Give the rule at ``path`` a new condition and conclusion (it must hold on its cornerstone)."""
+        from rdrkit.conditions import evaluate
+
+        node = self.kb.node_at(path)
+        if node.cornerstone is not None and not evaluate(condition, node.cornerstone):
+            raise RdrkitError("the new condition does not hold on the rule's own cornerstone case")
+        prov = node.provenance or Provenance(by=f"user:{self.user}")
+        note = f"edited by user:{self.user} at {now_stamp()}"
+        new = replace(node, condition=condition, conclusion=conclusion, provenance=replace(prov, note=note))
+        if accept_cornerstone_change:
+            new = _accepted(new)
+        self._apply(Change(self.kb, self.kb.replace_node(path, new), "edit", path))
+        self.save()
+
+    def delete_leaf(self, path: str) -> None:
+        """Remove the rule at ``path`` (a leaf: no exceptions below it)."""
+        if path == "":
+            raise RdrkitError("the root rule cannot be deleted")
+        self._apply(Change(self.kb, remove_leaf(self.kb, path), "delete", path))
+        self.save()
+
+    def _apply(self, change: Change) -> None:
+        self._undo.append(change)
+        self._redo.clear()
+        self.kb = change.after
+        self.dirty = True
 
     @property
     def can_undo(self) -> bool:
         return bool(self._undo)
 
-    def undo(self) -> str:
-        """Remove the last rule this session added and save; returns its path."""
+    @property
+    def can_redo(self) -> bool:
+        return bool(self._redo)
+
+    def undo(self) -> Change:
+        """Take back the last change of this session and save; returns it."""
         if not self._undo:
-            raise RdrkitError("nothing to undo: no rule was added in this session")
-        self.kb, path = self._undo.pop()
-        self.committed -= 1
+            raise RdrkitError("nothing to undo: no change was made in this session")
+        change = self._undo.pop()
+        self._redo.append(change)
+        self.kb = change.before
+        self.committed -= change.what == "add"
         self.dirty = True
         self.save()
-        return path
+        return change
+
+    def redo(self) -> Change:
+        """Make the last undone change again and save; returns it."""
+        if not self._redo:
+            raise RdrkitError("nothing to redo")
+        change = self._redo.pop()
+        self._undo.append(change)
+        self.kb = change.after
+        self.committed += change.what == "add"
+        self.dirty = True
+        self.save()
+        return change
 
     # -- the file ---------------------------------------------------------------------
     def changed_on_disk(self) -> bool:
-        """Whether the file differs from what the session last read or wrote (mtime, then hash)."""
-        if self.stamp is None:
-            return self.path.exists()
-        try:
-            st = self.path.stat()
-        except FileNotFoundError:
-            return True
-        if st.st_mtime_ns == self.stamp.mtime_ns and st.st_size == self.stamp.size:
-            return False
-        current = stamp_of(self.path)
-        if current is not None and current.sha256 == self.stamp.sha256:
-            self.stamp = current  # touched, not changed
-            return False
-        return True
+        """Whether the file's content differs from what the session last read or wrote."""
+        return digest_of(self.path) != self.digest
 
     def save(self, *, new_file: bool = False, force: bool = False) -> None:
         """Write the KB atomically; refuses if the file changed outside (unless ``force``)."""
-        from rdrkit.fileio import write_atomic
         from rdrkit.syntax import format_kb
 
         if not force:
@@ -172,10 +219,22 @@ class TeachSession:
                     "session but not written (reload, or save a copy)"
                 )
         text = format_kb(self.kb)
-        write_atomic(self.path, text)
-        self.stamp = stamp_of(self.path)
+        self._write(self.path, text)
+        self.digest = digest_of(self.path)
         self.dirty = False
+        self.save_error = None
         self.kb = _with_lines(self.kb, text, self.path)
+
+    def _write(self, path: Path, text: str) -> None:
+        from rdrkit.fileio import write_atomic
+
+        try:
+            write_atomic(path, text)
+        except OSError as err:
+            self.save_error = f"cannot write {path}: {err.strerror or err}"
+            raise SaveError(
+                self.save_error + "; the change is kept in the session (save it elsewhere)"
+            ) from None
 
     def line_of(self, path: str) -> int | None:
         """The line the node at ``path`` stands on in the saved file (None if unknown)."""
@@ -184,25 +243,46 @@ class TeachSession:
         except KeyError:
             return None
 
-    def save_copy(self) -> Path:
-        """Write the session's KB beside the file, under a name not taken; returns it."""
-        from rdrkit.fileio import write_atomic
-        from rdrkit.syntax import format_kb
-
+    def copy_name(self) -> Path:
+        """A name beside the file not taken yet (``KB.teach-1.rdr``)."""
         n = 1
         while True:
             candidate = self.path.with_name(f"{self.path.stem}.teach-{n}{self.path.suffix}")
             if not candidate.exists():
-                break
+                return candidate
             n += 1
-        write_atomic(candidate, format_kb(self.kb))
-        return candidate
+
+    def save_copy(self, target: Path | None = None) -> Path:
+        """Write the session's KB to ``target`` (default: beside the file); returns it."""
+        from rdrkit.syntax import format_kb
+
+        target = self.copy_name() if target is None else Path(target)
+        self._write(target, format_kb(self.kb))
+        return target
+
+    def save_as(self, target: Path) -> None:
+        """Write the session's KB to ``target`` and go on teaching that file."""
+        self.save_copy(target)
+        self.path = Path(target)
+        self.digest = digest_of(self.path)
+        self.dirty = False
+        self.save_error = None
 
     def reload(self) -> None:
         """Read the file again (the outside edit wins); the undo history is dropped."""
         from rdrkit.syntax import parse_file
 
         self.kb = parse_file(self.path)
-        self.stamp = stamp_of(self.path)
+        self.digest = digest_of(self.path)
         self._undo.clear()
+        self._redo.clear()
         self.dirty = False
+        self.committed = 0
+
+
+def _accepted(node: Node) -> Node:
+    """``node`` marked in the file as accepted to change a stored cornerstone's conclusion."""
+    trailing = node.comments.trailing
+    if trailing is not None and "cornerstone-not-excluded" in trailing:
+        return node
+    return replace(node, comments=Comments(node.comments.leading, ACCEPTED_NOTE, node.comments.blank_before))

@@ -1,4 +1,4 @@
-"""Shared pieces of the TUI tests: a KB file, an app on the fake trainer, waiting, typing."""
+"""Shared steps of the TUI tests (the fixtures are in conftest.py): an app, waiting, typing."""
 
 from __future__ import annotations
 
@@ -7,13 +7,7 @@ from pathlib import Path
 from rdrkit.tui.app import TeachApp
 from rdrkit.tui.session import TeachSession
 
-from .fakes import FakeTrainer
-
 MC = "rdrkit/MountainCar-v0"
-
-
-def fake_factory(env_id, *, agent, advisor, seed, kb):
-    return FakeTrainer(env_id, agent, advisor, seed, kb, max_steps=200)
 
 
 def new_kb_file(directory: Path) -> Path:
@@ -24,7 +18,7 @@ def new_kb_file(directory: Path) -> Path:
 
 def make_app(path: Path, **kw) -> TeachApp:
     session = TeachSession.open(path, user="tester")
-    return TeachApp(session, MC, running=False, trainer_factory=fake_factory, **kw)
+    return TeachApp(session, MC, running=False, **kw)
 
 
 async def until(pilot, predicate, timeout: float = 5.0) -> None:
@@ -91,8 +85,10 @@ async def write_rule(app, pilot, conclusion: str, condition: str, *, keys: bool 
     for _ in range(screen.conclusions.index(conclusion)):
         await pilot.press("down")
     assert picker.highlighted == screen.conclusions.index(conclusion)
-    await pilot.press("enter")  # to the condition editor
-    await pilot.press("ctrl+u")  # clear the suggestion put there
+    await pilot.press("enter")  # to the difference list (the editor when it has text)
+    screen.query_one("#condition", Input).focus()  # as a click on the editor would
+    await pilot.pause()
+    await pilot.press("ctrl+u")
     if keys:
         await type_text(pilot, condition)
     else:

@@ -119,9 +119,11 @@ async def test_an_outside_edit_is_detected_and_not_overwritten(tmp_path):
         await pilot.press("c")
         await until(pilot, lambda: not isinstance(app.screen, ChoiceScreen))
         assert app.is_running
-        await pilot.press("ctrl+r")  # reload: the outside edit wins
-        await pilot.pause()
-        assert not app.session.dirty and len(app.session.kb) == 1
+        await pilot.press("ctrl+r")  # reload: the outside edit wins, after asking
+        await until(pilot, lambda: isinstance(app.screen, ChoiceScreen))
+        await pilot.press("r")
+        await until(pilot, lambda: not app.session.dirty)
+        assert len(app.session.kb) == 1
     assert path.read_text() == edited
 
 
@@ -198,14 +200,25 @@ async def test_training_keys_run_pause_and_speed(tmp_path):
 
 
 @sync
-async def test_typing_after_picking_a_conclusion_replaces_the_offered_suggestion(tmp_path):
+async def test_ticking_difference_rows_builds_the_condition_and_commits_it(tmp_path):
     path = new_kb_file(tmp_path)
     app = make_app(path)
     async with app.run_test(size=SIZE) as pilot:
         await steps(app, pilot, 2)
         screen = await step_in(app, pilot)
-        await pilot.press("home", "enter")  # pick the first conclusion: the editor offers a suggestion
+        await pilot.press("home", "enter")  # pick GO LEFT: the difference list takes the keys
+        diffs = screen.query_one("#differences")
+        assert diffs.has_focus
+        await pilot.press("down", "space")  # tick velocity: a threshold on the side of the case
         field = screen.query_one("#condition", Input)
-        assert field.has_focus and field.value == screen.suggestions[0].text
-        await pilot.press("T", "R", "U", "E")
-        assert field.value == "TRUE"
+        row = diffs.rows[1]
+        assert row.feature == "velocity" and field.value == row.test
+        await pilot.press("up", "space")  # and position: joined with AND
+        assert field.value == f"{diffs.rows[0].test} AND {row.test}"
+        await pilot.press("right")  # the threshold moves, and stays on the case's side
+        assert field.value.startswith(diffs.rows[0].test) and "✓ valid" in str(
+            screen.query_one("#check", Static).render()
+        )
+        await pilot.press("ctrl+s")
+        await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
+    assert [c for _, c, _, _ in _rules(path)][1] == field.value

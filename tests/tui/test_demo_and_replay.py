@@ -6,7 +6,9 @@ from rdrkit.agents.users import RuleUser
 from rdrkit.syntax import bundled_kb, format_condition, parse_file
 from rdrkit.tui.recording import Recorder, read_recording
 
-from .helpers import MC, commit_rule, make_app, new_kb_file, steps, sync
+from rdrkit.tui.screens.step_in import StepInScreen
+
+from .helpers import MC, commit_rule, make_app, new_kb_file, steps, sync, until
 
 
 def _rules(path):
@@ -19,9 +21,12 @@ def _rules(path):
 @sync
 async def test_demo_user_rules_are_committed_with_its_provenance(tmp_path):
     path = new_kb_file(tmp_path)
-    app = make_app(path, demo_user=RuleUser(bundled_kb("mc_full"), MC, "MC-FULL"))
+    app = make_app(path, demo_user=RuleUser(bundled_kb("mc_full"), MC, "MC-FULL"), demo_speed=40)
     async with app.run_test(size=(100, 32)) as pilot:
-        await steps(app, pilot, 30)
+        await steps(app, pilot, 1)
+        # The simulated user's turn is played through the step-in screen, and commits.
+        await until(pilot, lambda: isinstance(app.screen, StepInScreen) or len(app.session.kb) > 1)
+        await until(pilot, lambda: len(app.session.kb) > 1 and not isinstance(app.screen, StepInScreen))
     kb = parse_file(path)
     added = [n for p, n in kb.nodes() if p]
     assert added, "the simulated user gave no rule in 30 steps"

@@ -1,4 +1,4 @@
-"""SVG snapshots of the main screens (fixed seed, training paused, a relative file name).
+"""SVG snapshots of the main screens at 160x48, 80x24 and 60x20 (fixed seed, training paused).
 
 Update them with ``pytest tests/tui/test_snapshots.py --snapshot-update`` after a deliberate
 change of the layout, and look at the report it writes before committing.
@@ -11,6 +11,9 @@ from pathlib import Path
 import pytest
 
 from .helpers import commit_rule, make_app, new_kb_file, step_in, steps, until, write_rule
+
+
+SIZES = [(160, 48), (80, 24), (60, 20)]
 
 
 @pytest.fixture
@@ -26,7 +29,7 @@ async def _with_a_rule(app, pilot):
     await steps(app, pilot, 4)
 
 
-@pytest.mark.parametrize("size", [(100, 32), (80, 24)])
+@pytest.mark.parametrize("size", SIZES)
 def test_main_screen(snap_compare, app, size):
     async def run_before(pilot):
         await steps(app, pilot, 5)
@@ -34,7 +37,7 @@ def test_main_screen(snap_compare, app, size):
     assert snap_compare(app, terminal_size=size, run_before=run_before)
 
 
-@pytest.mark.parametrize("size", [(100, 32), (80, 24)])
+@pytest.mark.parametrize("size", SIZES)
 def test_step_in_screen_with_cornerstone(snap_compare, app, size):
     async def run_before(pilot):
         await _with_a_rule(app, pilot)

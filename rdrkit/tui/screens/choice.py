@@ -6,7 +6,7 @@ from textual import on
 from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.screen import ModalScreen
-from textual.widgets import Button, Label, Static
+from textual.widgets import Button, Footer, Label, Static
 
 __all__ = ["ChoiceScreen"]
 
@@ -32,6 +32,7 @@ class ChoiceScreen(ModalScreen[str]):
                     yield Button(
                         f"{label} [{key}]", id=f"answer-{key}", variant="primary" if i == 0 else "default"
                     )
+        yield Footer()
 
     def action_answer(self, key: str) -> None:
         self.dismiss(key)

@@ -6,7 +6,7 @@ from rich.markdown import Markdown
 from textual.app import ComposeResult
 from textual.containers import VerticalScroll
 from textual.screen import ModalScreen
-from textual.widgets import Static
+from textual.widgets import Footer, Static
 
 __all__ = ["HelpScreen", "HELP_TEXT"]
 
@@ -60,6 +60,7 @@ class HelpScreen(ModalScreen[None]):
         with VerticalScroll(id="help-box"):
             # Rich's Markdown in a Static: a fraction of the Markdown widget's cost to open.
             yield Static(Markdown(HELP_TEXT), id="help-text")
+        yield Footer()
 
     def action_close(self) -> None:
         self.dismiss(None)

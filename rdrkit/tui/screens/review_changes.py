@@ -5,14 +5,15 @@ from __future__ import annotations
 from rich.text import Text
 from textual import on
 from textual.app import ComposeResult
+from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.screen import ModalScreen
-from textual.widgets import Button, Label, SelectionList
+from textual.widgets import Button, Footer, Label, SelectionList
 from textual.widgets.selection_list import Selection
 
 from rdrkit.engine import classify
 from rdrkit.kb import Case, KnowledgeBase
-from rdrkit.tui.widgets.case_table import fmt_value
+from rdrkit.tui.widgets.difference_list import fmt_value
 
 __all__ = ["ReviewChangesScreen"]
 
@@ -20,12 +21,22 @@ __all__ = ["ReviewChangesScreen"]
 class ReviewChangesScreen(ModalScreen[bool]):
     """Each affected cornerstone is ticked to accept its change; all ticked commits, else refine."""
 
-    BINDINGS = [("escape", "refine", "Refine"), ("ctrl+s", "accept", "Accept all")]
+    BINDINGS = [
+        Binding("escape", "refine", "Refine the rule", priority=True),
+        Binding("ctrl+s", "accept", "Accept all, commit", priority=True),
+        Binding("space", "toggle", "Tick", show=True),
+    ]
 
     def __init__(
-        self, changed: tuple[tuple[str, Case, str | None], ...], kb: KnowledgeBase, conclusion: str
+        self,
+        changed: tuple[tuple[str, Case, str | None], ...],
+        kb: KnowledgeBase,
+        conclusion: str,
+        *,
+        accept_after: float | None = None,
     ) -> None:
         super().__init__()
+        self.accept_after = accept_after  # the demonstration accepts by itself after a while
         self.changed = changed
         self.kb = kb
         self.conclusion = conclusion
@@ -45,9 +56,12 @@ class ReviewChangesScreen(ModalScreen[bool]):
             with Horizontal(id="review-buttons"):
                 yield Button("Commit", variant="primary", id="commit")
                 yield Button("Refine", id="refine")
+        yield Footer()
 
     def on_mount(self) -> None:
         self.query_one(SelectionList).focus()
+        if self.accept_after is not None:
+            self.set_timer(self.accept_after, self.action_accept)
 
     def _label(self, path: str, case: Case, after: str | None) -> Text:
         before = classify(self.kb, case).conclusion
@@ -57,6 +71,11 @@ class ReviewChangesScreen(ModalScreen[bool]):
         text.append(", ".join(f"{k}={fmt_value(v)}" for k, v in case.items()), "bold")
         text.append(f"   {before} → {after}", "yellow")
         return text
+
+    def action_toggle(self) -> None:
+        changes = self.query_one(SelectionList)
+        if changes.highlighted is not None:
+            changes.toggle(changes.get_option_at_index(changes.highlighted).value)
 
     def action_accept(self) -> None:
         self.query_one(SelectionList).select_all()

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from textual.app import ComposeResult
+from textual.binding import Binding
 from textual.containers import Vertical
 from textual.screen import ModalScreen
-from textual.widgets import Label, SelectionList
+from textual.widgets import Footer, Label, SelectionList
 from textual.widgets.selection_list import Selection
 
 __all__ = ["ReviewMarksScreen"]
@@ -14,7 +15,11 @@ __all__ = ["ReviewMarksScreen"]
 class ReviewMarksScreen(ModalScreen[frozenset[str]]):
     """A ticked conclusion makes the session stop and show the case whenever the model gives it."""
 
-    BINDINGS = [("escape", "done", "Done"), ("enter", "done", "Done")]
+    BINDINGS = [
+        Binding("escape", "done", "Done", priority=True),
+        Binding("enter", "done", "Done", priority=True),
+        Binding("space", "toggle", "Tick", priority=True),
+    ]
 
     def __init__(self, conclusions: tuple[str, ...], marked: frozenset[str]) -> None:
         super().__init__()
@@ -28,9 +33,15 @@ class ReviewMarksScreen(ModalScreen[frozenset[str]]):
                 *(Selection(c, c, c in self.marked) for c in self.conclusions), id="marks"
             )
             yield Label("space ticks, enter or escape closes", classes="dim")
+        yield Footer()
 
     def on_mount(self) -> None:
         self.query_one(SelectionList).focus()
+
+    def action_toggle(self) -> None:
+        marks = self.query_one(SelectionList)
+        if marks.highlighted is not None:
+            marks.toggle(marks.get_option_at_index(marks.highlighted).value)
 
     def action_done(self) -> None:
         self.dismiss(frozenset(self.query_one(SelectionList).selected))

@@ -1,11 +1,13 @@
 """Stepping in: the case against its cornerstone, the tree, and the exception-rule editor.
 
-The screen dismisses with a ``Decision``: agree with the agent (no rule), or a rule that
-has been checked, and whose changes to stored cornerstones the person accepted.
+The screen dismisses with a ``Decision``: agree with the agent (no rule), stop reviewing,
+or a rule that has been checked, and whose changes to stored cornerstones the person
+accepted. With a history it can rewind over the last steps and teach on any of them.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -21,9 +23,10 @@ from textual.widgets.option_list import Option
 from rdrkit.conditions import Condition
 from rdrkit.engine import Classification, affected_cornerstones, classify
 from rdrkit.kb import KnowledgeBase
-from rdrkit.tui.rulecheck import Check, check_condition, suggest_conditions
-from rdrkit.tui.widgets.case_table import CaseTable
+from rdrkit.tui.messages import DifferencesTicked
+from rdrkit.tui.rulecheck import Check, check_condition, stored_cornerstones, suggest_conditions
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
+from rdrkit.tui.widgets.difference_list import DifferenceList
 from rdrkit.tui.widgets.rule_tree import RuleTree
 
 __all__ = ["Decision", "StepInScreen"]
@@ -37,11 +40,17 @@ _HOW = {
 
 @dataclass(frozen=True)
 class Decision:
-    """The person's answer: ``condition`` None means "agree, let the agent go on"."""
+    """The person's answer: ``condition`` None means "agree, let the agent go on".
+
+    ``opportunity`` is the step the rule was written for (an earlier one after a rewind);
+    ``stop_reviewing`` asks the session to stop stepping in by itself.
+    """
 
     condition: Condition | None = None
     conclusion: str | None = None
     accept_cornerstone_change: bool = False
+    opportunity: Any = None
+    stop_reviewing: bool = False
 
 
 class StepInScreen(Screen[Decision]):
@@ -49,8 +58,13 @@ class StepInScreen(Screen[Decision]):
 
     BINDINGS = [
         Binding("escape", "agree", "Agree", priority=True),
-        Binding("ctrl+s", "commit", "Commit rule", priority=True),
-        Binding("ctrl+g", "suggest", "Use suggestion", priority=True),
+        Binding("ctrl+s", "commit", "Commit", priority=True),
+        Binding("ctrl+o", "stop_reviewing", "Stop reviewing", priority=True),
+        Binding("ctrl+g", "suggest", "Suggestion", priority=True),
+        Binding("ctrl+up", "rewind(-1)", "Rewind", key_display="^↑/↓", priority=True),
+        Binding("ctrl+down", "rewind(1)", "Later step", priority=True, show=False),
+        Binding("pageup", "rewind(-1)", "Earlier step", priority=True, show=False),
+        Binding("pagedown", "rewind(1)", "Later step", priority=True, show=False),
     ]
 
     def __init__(
@@ -59,32 +73,49 @@ class StepInScreen(Screen[Decision]):
         kb: KnowledgeBase,
         conclusions: tuple[str, ...],
         feature_names: tuple[str, ...] = (),
+        *,
+        history: Sequence[Any] = (),
+        reason: str = "",
+        demo: Any = None,
+        demo_speed: float = 1.0,
     ) -> None:
         super().__init__()
-        self.opportunity = opportunity
+        self.demo = demo  # the simulated user's Advice, played here at a watchable pace
+        self._pace = 1.0 / max(demo_speed, 0.01)
         self.kb = kb
         self.conclusions = conclusions
         self.feature_names = feature_names
-        self.case = opportunity.case
-        self.result: Classification = classify(kb, self.case)
-        self.cornerstone = self.result.cornerstone
-        self.suggestions = suggest_conditions(kb, self.case, self.cornerstone, kb.header.features)
+        self.reason = reason
+        steps = [o for o in history if o is not opportunity]
+        self.history: tuple[Any, ...] = (*steps, opportunity)
+        self.current = opportunity
+        self.index = len(self.history) - 1
         self._check: Check | None = None
+        self._look(opportunity)
+
+    def _look(self, opportunity: Any) -> None:
+        """Take ``opportunity`` as the step being taught on."""
+        self.opportunity = opportunity
+        self.case = opportunity.case
+        self.result: Classification = classify(self.kb, self.case)
+        self.cornerstone = self.result.cornerstone
+        self.suggestions = suggest_conditions(self.kb, self.case, self.cornerstone, self.kb.header.features)
 
     def compose(self) -> ComposeResult:
         yield Static(self._summary(), id="step-summary")
         with Horizontal(id="step-body"):
             with Vertical(id="step-left"):
-                yield Label(self._cornerstone_title(), classes="title")
-                yield CaseTable(self.case, self.cornerstone, id="case-table")
+                yield Label(self._cornerstone_title(), id="diff-title", classes="title")
+                yield DifferenceList(self.case, self.cornerstone, self.kb.header.features, id="differences")
+                yield Static("", id="diff-detail")
                 yield Label("rule tree (✓ held, ✗ did not)", classes="title")
-                # Not focusable: tab moves between the three things one answers with.
+                # Not focusable: tab moves between the things one answers with.
                 with VerticalScroll(id="tree-scroll", can_focus=False):
                     yield RuleTree(id="rule-tree")
             with Vertical(id="step-right"):
                 yield Label("1. the agent should (THEN):  ↑↓ enter", id="then-label", classes="title")
                 yield OptionList(*(Option(c, id=c) for c in self.conclusions), id="conclusions")
-                yield Label("2. when (IF):  enter commits the rule", classes="title")
+                yield Label("2. when (IF): tick differences (space) or type; enter commits", classes="title")
                 yield ConditionEditor(id="editor")
                 yield Label(self._suggestion_title(), classes="title")
                 options = [
@@ -96,21 +127,81 @@ class StepInScreen(Screen[Decision]):
     def on_mount(self) -> None:
         self.query_one(RuleTree).show(self.kb, self.result)
         picker = self.query_one("#conclusions", OptionList)
-        intended = getattr(self.opportunity, "intended_conclusion", None)
-        # Start on a conclusion other than the agent's: stepping in usually means disagreeing.
-        start = next((i for i, c in enumerate(self.conclusions) if c != intended), 0)
-        picker.highlighted = start
+        picker.highlighted = self._start_conclusion()
         picker.focus()
+        self._show_detail()
         self._recheck()
+        if self.demo is not None and not getattr(self, "_demo_started", False):
+            self._demo_started = True
+            self.set_timer(0.8 * self._pace, self._demo_pick)
+
+    # -- the demonstration: the simulated user's turn, played through the same screen -----
+    def _demo_pick(self) -> None:
+        picker = self.query_one("#conclusions", OptionList)
+        conclusion = self.demo.conclusion or self.conclusions[self.demo.action]
+        if conclusion in self.conclusions:
+            picker.highlighted = self.conclusions.index(conclusion)
+        self.query_one("#condition", Input).focus()
+        from rdrkit.syntax import format_condition
+
+        self._demo_text = format_condition(self.demo.condition)
+        self._demo_typed = 0
+        self._demo_typing = self.set_interval(
+            max(1.2 * self._pace / max(len(self._demo_text), 1), 0.01), self._demo_type
+        )
+
+    def _demo_type(self) -> None:
+        self._demo_typed += 1
+        self.query_one(ConditionEditor).value = self._demo_text[: self._demo_typed]
+        if self._demo_typed >= len(self._demo_text):
+            self._demo_typing.stop()
+            self.set_timer(0.8 * self._pace, self._demo_commit)
+
+    def _demo_commit(self) -> None:
+        check = self._recheck()
+        conclusion = self._conclusion()
+        if check.condition is None or conclusion is None or not check.holds_on_case:
+            self.dismiss(Decision(opportunity=self.opportunity))  # the user's rule cannot be added here
+            return
+        self._review(check.condition, conclusion)
+
+    def _start_conclusion(self) -> int:
+        """The first conclusion that would change something: not what the case gets now.
+
+        Stepping in usually means disagreeing, so where the model gives no advice it also
+        skips what the agent intends.
+        """
+        now = self.result.conclusion
+        avoid = {now}
+        if now == self.kb.no_advice:
+            avoid.add(getattr(self.opportunity, "intended_conclusion", None))
+        for wanted in (avoid, {now}):
+            for i, c in enumerate(self.conclusions):
+                if c not in wanted:
+                    return i
+        return 0
 
     @property
     def has_draft(self) -> bool:
-        """Whether a condition has been typed that would be lost on leaving."""
+        """Whether a condition has been written that would be lost on leaving."""
         return bool(self.query_one(ConditionEditor).value.strip())
 
     # -- actions ----------------------------------------------------------------------
     def action_agree(self) -> None:
-        self.dismiss(Decision())
+        self.dismiss(Decision(opportunity=self.opportunity))
+
+    def action_stop_reviewing(self) -> None:
+        self.dismiss(Decision(opportunity=self.opportunity, stop_reviewing=True))
+
+    async def action_rewind(self, delta: int) -> None:
+        index = min(max(self.index + delta, 0), len(self.history) - 1)
+        if index == self.index:
+            self.notify("no earlier step kept" if delta < 0 else "this is the current step", timeout=3)
+            return
+        self.index = index
+        self._look(self.history[index])
+        await self.recompose()
+        self.on_mount()
 
     def action_suggest(self) -> None:
         suggestions = self.query_one("#suggestions", OptionList)
@@ -129,20 +220,46 @@ class StepInScreen(Screen[Decision]):
             self.query_one("#condition", Input).focus()
             return
         assert check.condition is not None
-        changed = affected_cornerstones(self.kb, self.case, check.condition, conclusion)
+        if conclusion == self.result.conclusion:
+            self._confirm_no_change(check.condition, conclusion)
+            return
+        self._review(check.condition, conclusion)
+
+    def _confirm_no_change(self, condition: Condition, conclusion: str) -> None:
+        from rdrkit.tui.screens.choice import ChoiceScreen
+
+        def answered(key: str | None) -> None:
+            if key == "c":
+                self._review(condition, conclusion)
+            else:
+                self.query_one("#conclusions", OptionList).focus()
+
+        self.app.push_screen(
+            ChoiceScreen(
+                "This rule changes nothing",
+                f"The case already gets {conclusion} from the tree: a rule concluding {conclusion} "
+                "here is redundant (lint reports it). Pick another conclusion?",
+                (("b", "Back to the rule"), ("c", "Commit anyway")),
+            ),
+            answered,
+        )
+
+    def _review(self, condition: Condition, conclusion: str) -> None:
+        changed = affected_cornerstones(self.kb, self.case, condition, conclusion)
         if not changed:
-            self.dismiss(Decision(check.condition, conclusion, False))
+            self.dismiss(Decision(condition, conclusion, False, self.opportunity))
             return
         from rdrkit.tui.screens.review_changes import ReviewChangesScreen
 
         def reviewed(accepted: bool | None) -> None:
             if accepted:
-                self.dismiss(Decision(check.condition, conclusion, True))
+                self.dismiss(Decision(condition, conclusion, True, self.opportunity))
             else:
                 self._say("refine the condition so that it excludes the cornerstones listed")
                 self.query_one("#condition", Input).focus()
 
-        self.app.push_screen(ReviewChangesScreen(changed, self.kb, conclusion), reviewed)
+        auto = 1.5 * self._pace if self.demo is not None else None
+        self.app.push_screen(ReviewChangesScreen(changed, self.kb, conclusion, accept_after=auto), reviewed)
 
     # -- handlers ---------------------------------------------------------------------
     @on(Input.Changed, "#condition")
@@ -153,6 +270,12 @@ class StepInScreen(Screen[Decision]):
     def _submitted(self) -> None:
         self.action_commit()
 
+    @on(DifferencesTicked)
+    def _ticked(self, message: DifferencesTicked) -> None:
+        self.query_one(ConditionEditor).value = message.condition
+        self._show_detail()
+        self._recheck()
+
     @on(OptionList.OptionHighlighted, "#conclusions")
     def _highlighted(self, event: OptionList.OptionHighlighted) -> None:
         self.query_one("#then-label", Label).update(f"1. the agent should (THEN): {event.option.id}")
@@ -160,19 +283,27 @@ class StepInScreen(Screen[Decision]):
     @on(OptionList.OptionSelected, "#conclusions")
     def _picked(self) -> None:
         editor = self.query_one(ConditionEditor)
-        field = self.query_one("#condition", Input)
-        field.focus()
-        if not editor.value.strip() and self.suggestions:
-            # Offer the best suggestion, selected, so that typing replaces it rather than
-            # appending to it (a person who types their own rule should not have to clear it).
-            editor.value = self.suggestions[0].text
-            field.select_all()
+        if editor.value.strip():
+            self.query_one("#condition", Input).focus()
+        else:
+            self.query_one(DifferenceList).focus()  # the RDR way: pick from the differences
+            self._show_detail()
 
     @on(OptionList.OptionSelected, "#suggestions")
     def _suggestion_picked(self, event: OptionList.OptionSelected) -> None:
         self._use_suggestion(int(event.option.id or 0))
 
+    def on_descendant_focus(self, _event: object) -> None:
+        self._show_detail()
+
     # -- helpers ----------------------------------------------------------------------
+    def _show_detail(self) -> None:
+        diffs = self.query_one(DifferenceList)
+        detail = diffs.detail() if diffs.rows else Text("")
+        if diffs.has_focus:
+            detail.append("   space ticks, ← → threshold", "dim")
+        self.query_one("#diff-detail", Static).update(detail)
+
     def _use_suggestion(self, index: int) -> None:
         self.query_one(ConditionEditor).value = self.suggestions[index].text
         self.query_one("#condition", Input).focus()
@@ -197,28 +328,36 @@ class StepInScreen(Screen[Decision]):
     def _summary(self) -> Text:
         o = self.opportunity
         text = Text()
-        text.append(f"episode {o.episode + 1}, step {o.step}   ", "bold")
+        text.append(f"episode {o.episode + 1}, step {o.step}  ", "bold")
+        back = len(self.history) - 1 - self.index
+        if back:
+            text.append(f"({back} step{'s' if back > 1 else ''} back, PgDn returns)  ", "bold magenta")
         text.append("the agent would ")
         text.append(str(o.intended_conclusion), "bold cyan")
         text.append(f" ({_HOW.get(o.chosen_by, o.chosen_by)})")
         node = self.result.classification_node
         if node is not None:
-            text.append("   advice model: ")
+            text.append("  model: ")
             text.append(str(self.result.conclusion), "bold")
             if node.line:
-                text.append(f" (rule at line {node.line})", "dim")
+                text.append(f" (line {node.line})", "dim")
+        if self.reason:
+            text.append(f"\n{self.reason}", "yellow")
         return text
 
     def _cornerstone_title(self) -> str:
+        node = self.result.classification_node
+        where = f"line {node.line}" if node is not None and node.line else "the rule that fired"
         if self.cornerstone is None:
-            return "this case (no cornerstone to compare with yet)"
+            stored = len(stored_cornerstones(self.kb))
+            kept = f"; {stored} stored elsewhere" if stored else ""
+            return f"this case ({where} has no cornerstone{kept})"
         if dict(self.cornerstone) == dict(self.case):
             return "this case equals the cornerstone: no rule can tell them apart"
-        return "this case vs the cornerstone (≠ differs)"
+        return f"this case vs the cornerstone of {where}"
 
     def _suggestion_title(self) -> str:
-        n = sum(1 for _, node in self.kb.nodes() if node.cornerstone is not None)
-        return f"suggestions (ctrl+g), by cornerstones excluded of {n}"
+        return "suggestions (ctrl+g), by cornerstones excluded"
 
     @staticmethod
     def _suggestion_label(s: Any) -> Text:

@@ -44,7 +44,7 @@ def tree_text(kb: KnowledgeBase, result: Classification | None) -> Text:
         text.append(f"{node.line or '':>4} ", "dim")  # a gutter, as in an editor
         text.append(indent + slot, "dim")
         text.append(mark, style if path in held else "dim")
-        text.append(f"IF {format_condition(node.condition)} : {node.conclusion}", style)
+        text.append(f"IF {format_condition(node.condition)}: {node.conclusion}", style)
         text.append("\n")
         if new_path is not None and not new_shown and path == new_path[:-1]:
             new_shown = True

@@ -7,7 +7,7 @@ from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
-from rdrkit.tui.worker import Snapshot
+from rdrkit.tui.training_loop import Snapshot
 
 __all__ = ["StatsPanel"]
 
@@ -28,7 +28,7 @@ class StatsPanel(Widget):
         s = self.snapshot
         table = Table.grid(padding=(0, 1))
         table.add_column(style="bold", no_wrap=True)
-        table.add_column(no_wrap=True)
+        table.add_column(no_wrap=True, overflow="ellipsis")
         state = (
             Text("running", "bold green") if s is not None and s.running else Text("paused", "bold yellow")
         )
@@ -38,6 +38,8 @@ class StatsPanel(Widget):
             table.add_row("step", str(s.episode_step))
             table.add_row("total", str(s.total_steps))
             table.add_row("advised", f"{s.interactions} times")
+            if s.reuse is not None:
+                table.add_row("reuse", f"{s.reuse:.0%} chance to follow")
             table.add_row("speed", _speed(s.speed))
             if s.last_action:
                 table.add_row("action", f"{s.last_action} ({s.chosen_by})")

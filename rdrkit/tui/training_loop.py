@@ -41,6 +41,10 @@ class Snapshot:
     speed: float | None
     frame: str | None = None  # a text picture of the environment, for envs that draw one
     model: str | None = None  # what the advice model concluded on the case, and the rule's line
+    episodes: int = 0  # finished episodes in all (the curve carries the last _HISTORY)
+    reuse: float | None = None  # the probability of reusing the advice model this episode
+    baseline_steps: tuple[int, ...] = ()
+    baseline_rewards: tuple[float, ...] = ()
 
 
 def snapshot_of(
@@ -54,8 +58,10 @@ def snapshot_of(
     chosen_by: str | None,
     frame: str | None = None,
     model: str | None = None,
+    baseline: Any = None,
 ) -> Snapshot:
     """A ``Snapshot`` of ``trainer`` (anything with the ``Trainer`` counters)."""
+    reuse = getattr(trainer, "ppr_probability", None)
     return Snapshot(
         episode=int(getattr(trainer, "episode", 0)),
         episode_step=int(getattr(trainer, "episode_step", 0)),
@@ -70,6 +76,10 @@ def snapshot_of(
         speed=speed,
         frame=frame,
         model=model,
+        episodes=len(getattr(trainer, "episode_steps", ())),
+        reuse=float(reuse()) if callable(reuse) else None,
+        baseline_steps=tuple(int(s) for s in list(getattr(baseline, "episode_steps", ()))[-_HISTORY:]),
+        baseline_rewards=tuple(float(r) for r in list(getattr(baseline, "episode_rewards", ()))[-_HISTORY:]),
     )
 
 
@@ -81,7 +91,9 @@ class TrainingLoop:
     last action, how it was chosen and the advice model's verdict (the advisor saw them);
     ``frame()`` an optional picture.
     ``set_kb`` hands the trainer a new advice model between two steps, never during one.
-    ``before_step(n)`` runs before step ``n`` (counted from 0), in the training thread.
+    ``before_step(n)`` runs before step ``n`` (counted from 0), ``after_step(record)`` after
+    each step with the trainer's ``StepRecord``, both in the training thread. ``baseline``
+    is a second trainer (same seed, no rules) stepped alongside, for the curve.
     At full speed the loop rests ``rest`` times as long as each batch took, and
     ``rest_interactive`` times as long for a second after ``hold()`` (the app calls it on
     every key and click), leaving the UI thread the GIL (docs/teaching.md has the figures).
@@ -98,6 +110,8 @@ class TrainingLoop:
         describe: Callable[[], tuple[Case | None, str | None, str | None, str | None]] | None = None,
         frame: Callable[[], str | None] | None = None,
         before_step: Callable[[int], None] | None = None,
+        after_step: Callable[[Any], None] | None = None,
+        baseline: Any = None,
         rest: float = 0.25,
         rest_interactive: float = 2.0,
     ) -> None:
@@ -112,6 +126,8 @@ class TrainingLoop:
         self._describe = describe or (lambda: (None, None, None, None))
         self._frame = frame or (lambda: None)
         self._before_step = before_step
+        self._after_step = after_step
+        self.baseline = baseline
         self._wake = threading.Condition()
         self._single_steps = 0
         self._pending_kb: KnowledgeBase | None = None
@@ -214,8 +230,12 @@ class TrainingLoop:
             self._before_step(self.total_steps)  # may change the model: applied just below
         with self._wake:
             self._apply_kb()
-        self.trainer.step()
+        record = self.trainer.step()
         self.total_steps += 1
+        if self.baseline is not None:
+            self.baseline.step()
+        if self._after_step is not None:
+            self._after_step(record)
         with self._wake:
             self._apply_kb()
 
@@ -237,5 +257,6 @@ class TrainingLoop:
                 chosen_by=chosen_by,
                 frame=self._frame(),
                 model=model,
+                baseline=self.baseline,
             )
         )

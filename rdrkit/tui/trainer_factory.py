@@ -1,22 +1,48 @@
-"""The trainer the session drives, and what the UI reads from it between two steps."""
+"""The trainer the session drives: what the app needs of it, and how it is made.
+
+The app depends on ``SessionTrainer`` (a Protocol the agents' ``Trainer`` meets), not on a
+concrete class, so tests and other learners can stand in for it.
+"""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Protocol
 
 from rdrkit.conditions import Condition
 from rdrkit.kb import Case, KnowledgeBase
 
-__all__ = ["make_trainer", "make_advice", "describe", "frame_of", "sensors_of", "make_demo_user"]
+__all__ = ["SessionTrainer", "TrainerFactory", "describe", "make_advice", "make_demo_user", "make_trainer"]
 
 
-def make_trainer(env_id: str, *, agent: str, advisor: Any, seed: int, kb: KnowledgeBase) -> Any:
+class SessionTrainer(Protocol):
+    """What the teaching session reads and calls on a trainer, between two steps."""
+
+    kb: KnowledgeBase | None
+    episode: int
+    episode_step: int
+    episode_steps: list[int]
+    episode_rewards: list[float]
+    interactions: int
+
+    def step(self) -> Any: ...
+
+    def ppr_probability(self) -> float: ...
+
+
+class TrainerFactory(Protocol):
+    def __call__(
+        self, env_id: str, *, agent: str, advisor: Any, seed: int, kb: KnowledgeBase
+    ) -> SessionTrainer: ...
+
+
+def make_trainer(env_id: str, *, agent: str, advisor: Any, seed: int, kb: KnowledgeBase) -> SessionTrainer:
     """The agents package's ``Trainer`` for one run, advised by ``advisor``."""
     from rdrkit.agents.trainer import Trainer
+    from rdrkit.tui.env_views import render_mode_for
 
-    # The car draws its map as text only in "ansi" mode; Mountain Car is drawn by the UI.
-    render_mode = "ansi" if env_id != "rdrkit/MountainCar-v0" else None
-    return Trainer(env_id, agent=agent, advisor=advisor, seed=seed, kb=kb, render_mode=render_mode)
+    return Trainer(
+        env_id, agent=agent, advisor=advisor, seed=seed, kb=kb, render_mode=render_mode_for(env_id)
+    )
 
 
 def make_demo_user(name: str, env_id: str, seed: int) -> Any:
@@ -45,23 +71,3 @@ def describe(advisor: Any) -> tuple[Case | None, str | None, str | None, str | N
         node = c.classification_node
         model = c.conclusion + (f" (line {node.line})" if node is not None and node.line else " (new rule)")
     return o.case, o.intended_conclusion, o.chosen_by, model
-
-
-def frame_of(trainer: Any, size: tuple[int, int] = (60, 20)) -> str | None:
-    """A ``size`` (columns, rows) text picture of the environment (the car's map), else None."""
-    env = getattr(trainer, "env", None)
-    if env is None or getattr(env, "render_mode", None) != "ansi":
-        return None
-    try:
-        from rdrkit.envs.car_render import render_ansi
-
-        return render_ansi(env.unwrapped, *size)
-    except Exception:
-        return None
-
-
-def sensors_of(case: Case | None) -> tuple[tuple[str, bool], ...]:
-    """The Boolean features of a case (the car's sensors), for lighting them up."""
-    if case is None:
-        return ()
-    return tuple((k, v) for k, v in case.items() if isinstance(v, bool))

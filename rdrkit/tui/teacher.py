@@ -1,7 +1,7 @@
-"""The session's side of advice gathering: turning answers into rules, undo and reload, recorded.
+"""The session's side of advice gathering: answers become rules, edits, undo/redo, recorded.
 
 ``Teacher`` knows nothing of Textual: the app calls it on the UI thread and shows the
-``Outcome``. It owns the order of things that must not drift apart: the rule is added and
+``Outcome``. It owns the order of things that must not drift apart: the change is made and
 saved, the answer recorded, and the Advice for the agent built from the same rule.
 """
 
@@ -14,18 +14,19 @@ from typing import Any
 from rdrkit.conditions import Condition
 from rdrkit.errors import RdrkitError
 from rdrkit.tui.recording import Recorder, ReplayEvent
-from rdrkit.tui.session import OutsideEditError, TeachSession
-from rdrkit.tui.training import make_advice
+from rdrkit.tui.session import OutsideEditError, SaveError, TeachSession
+from rdrkit.tui.trainer_factory import make_advice
 
 __all__ = ["Outcome", "Teacher"]
 
 
 @dataclass(frozen=True)
 class Outcome:
-    """What became of an answer: the Advice for the agent and what to tell the person.
+    """What became of an answer or an edit: the Advice for the agent and what to tell the person.
 
-    ``saved`` is False when the rule is in the session but the file changed on disk
-    (``outside_edit`` says so); ``error`` is set when no rule was added at all.
+    ``saved`` is False when the change is in the session but not in the file:
+    ``outside_edit`` says the file changed on disk, ``save_error`` that the OS refused the
+    write. ``error`` is set when nothing changed at all.
     """
 
     advice: Any = None
@@ -34,10 +35,11 @@ class Outcome:
     line: int | None = None
     error: str | None = None
     outside_edit: str | None = None
+    save_error: str | None = None
 
 
 class Teacher:
-    """Commits rules to the session, undoes and reloads, and records each of these."""
+    """Commits rules to the session, edits, undoes and reloads, and records each of these."""
 
     def __init__(
         self,
@@ -54,11 +56,13 @@ class Teacher:
     def commit(
         self, o: Any, condition: Condition, conclusion: str, *, by: str | None = None, accept: bool = False
     ) -> Outcome:
-        """Add ``IF condition : conclusion`` for the opportunity's case, save it, record it."""
+        """Add ``IF condition: conclusion`` for the opportunity's case, save it, record it."""
         from rdrkit.syntax import format_condition
 
         action = self.schema.action_of(conclusion)
-        text = f"IF {format_condition(condition)} : {conclusion}"
+        text = f"IF {format_condition(condition)}: {conclusion}"
+        advice = make_advice(action, condition, conclusion)
+        path = None
         try:
             ins = self.session.add_rule(
                 o.case,
@@ -69,14 +73,14 @@ class Teacher:
                 by=by,
                 accept_cornerstone_change=accept,
             )
+            path = ins.path
+            outcome = Outcome(advice, text, True, self.session.line_of(path))
         except OutsideEditError as err:
-            outcome = Outcome(make_advice(action, condition, conclusion), text, False, None, None, str(err))
+            outcome = Outcome(advice, text, outside_edit=str(err))
+        except SaveError as err:
+            outcome = Outcome(advice, text, save_error=str(err))
         except RdrkitError as err:
             return Outcome(make_advice(action) if action is not None else None, text, error=str(err))
-        else:
-            outcome = Outcome(
-                make_advice(action, condition, conclusion), text, True, self.session.line_of(ins.path)
-            )
         self._record(
             "rule", condition=format_condition(condition), conclusion=conclusion, accept=accept, by=by
         )
@@ -85,15 +89,41 @@ class Teacher:
     def agree(self) -> None:
         self._record("agree")
 
-    def undo(self) -> Outcome:
-        """Remove the last rule of this session (RdrkitError when there is none)."""
-        outside = None
+    def _saving(self, kind: str, change: Callable[[], Any], **fields: Any) -> Outcome:
+        """Make an edit, record it, and say whether it reached the file."""
         try:
-            self.session.undo()
+            change()
         except OutsideEditError as err:
-            outside = str(err)
-        self._record("undo")
-        return Outcome(saved=outside is None, outside_edit=outside)
+            outcome = Outcome(outside_edit=str(err))
+        except SaveError as err:
+            outcome = Outcome(save_error=str(err))
+        except (RdrkitError, KeyError) as err:
+            return Outcome(error=str(err))
+        else:
+            outcome = Outcome(saved=True)
+        self._record(kind, **fields)
+        return outcome
+
+    def undo(self) -> Outcome:
+        return self._saving("undo", self.session.undo)
+
+    def redo(self) -> Outcome:
+        return self._saving("redo", self.session.redo)
+
+    def edit(self, path: str, condition: Condition, conclusion: str, *, accept: bool = False) -> Outcome:
+        from rdrkit.syntax import format_condition
+
+        return self._saving(
+            "edit",
+            lambda: self.session.edit_rule(path, condition, conclusion, accept_cornerstone_change=accept),
+            path=path,
+            condition=format_condition(condition),
+            conclusion=conclusion,
+            accept=accept,
+        )
+
+    def delete(self, path: str) -> Outcome:
+        return self._saving("delete", lambda: self.session.delete_leaf(path), path=path)
 
     def reload(self) -> None:
         """Take the file as it is on disk now (raises RdrkitError/OSError when it cannot)."""
@@ -108,6 +138,14 @@ class Teacher:
 
         if event.kind == "undo" and self.session.can_undo:
             return self.undo()
+        if event.kind == "redo" and self.session.can_redo:
+            return self.redo()
+        if event.kind == "delete" and event.path is not None:
+            return self.delete(event.path)
+        if event.kind == "edit" and event.path is not None and event.condition and event.conclusion:
+            return self.edit(
+                event.path, parse_condition(event.condition), event.conclusion, accept=event.accept
+            )
         if event.kind == "reload" and event.text is not None:
             self.session.kb = parse(event.text, source=str(self.session.path))
             self.session.save()  # the replay's own file takes what the recorded one had
@@ -119,6 +157,10 @@ class Teacher:
         elif event.kind == "agree":
             self.agree()
         return None
+
+    def record_telemetry(self, rows: list[dict[str, Any]]) -> None:
+        """Write the per-rule telemetry (at the end of a recorded session)."""
+        self._record("telemetry", rules=rows)
 
     def _record(self, kind: str, **fields: Any) -> None:
         if self.recorder is not None:

@@ -6,13 +6,12 @@ import threading
 import time
 
 from rdrkit.agents.advice import Advice
+from rdrkit.agents.trainer import Trainer
 from rdrkit.conditions import Compare, Feature, Number, Truth
 from rdrkit.kb import KnowledgeBase, Node
 from rdrkit.tui.advisor import HumanAdvisor, SessionEnded
-from rdrkit.tui.training import describe
-from rdrkit.tui.worker import TrainingLoop
-
-from .fakes import FakeTrainer
+from rdrkit.tui.trainer_factory import describe
+from rdrkit.tui.training_loop import TrainingLoop
 
 MC = "rdrkit/MountainCar-v0"
 
@@ -23,7 +22,7 @@ def _kb() -> KnowledgeBase:
 
 def _loop(advisor=None, **kw):
     posts = []
-    trainer = FakeTrainer(MC, advisor=advisor, seed=1, kb=_kb(), max_steps=50)
+    trainer = Trainer(MC, advisor=advisor, seed=1, kb=_kb(), max_steps=50)
     loop = TrainingLoop(
         trainer, posts.append, describe=(lambda: describe(advisor)) if advisor else None, **kw
     )
@@ -46,7 +45,7 @@ def _wait(pred, timeout=5.0):
 
 
 def test_paused_loop_takes_exactly_the_single_steps_asked_for():
-    loop, trainer, posts = _loop(running=False)
+    loop, _trainer, posts = _loop(running=False)
     t = _run_in_thread(loop)
     for _ in range(3):
         loop.single_step()
@@ -60,7 +59,7 @@ def test_paused_loop_takes_exactly_the_single_steps_asked_for():
 
 
 def test_full_speed_batches_many_steps_per_post():
-    loop, trainer, posts = _loop(running=True, speed=None, max_fps=10)
+    loop, _trainer, posts = _loop(running=True, speed=None, max_fps=10)
     t = _run_in_thread(loop)
     assert _wait(lambda: loop.total_steps > 2000)
     loop.stop()
@@ -71,7 +70,7 @@ def test_full_speed_batches_many_steps_per_post():
 
 
 def test_speed_limit_is_kept():
-    loop, trainer, posts = _loop(running=True, speed=20)
+    loop, _trainer, _posts = _loop(running=True, speed=20)
     t = _run_in_thread(loop)
     time.sleep(0.5)
     loop.stop()
@@ -80,7 +79,7 @@ def test_speed_limit_is_kept():
 
 
 def test_new_kb_reaches_the_trainer_between_steps():
-    loop, trainer, posts = _loop(running=False)
+    loop, trainer, _posts = _loop(running=False)
     t = _run_in_thread(loop)
     kb = KnowledgeBase(root=Node(Truth(True), "GO RIGHT"))
     loop.set_kb(kb)
@@ -94,7 +93,7 @@ def test_new_kb_reaches_the_trainer_between_steps():
 def test_advisor_blocks_the_loop_until_answered_and_the_answer_is_used():
     requests = []
     advisor = HumanAdvisor(requests.append)
-    loop, trainer, posts = _loop(advisor, running=True, speed=None)
+    loop, trainer, _posts = _loop(advisor, running=True, speed=None)
     advisor.step_in()
     t = _run_in_thread(loop)
     assert _wait(lambda: requests)
@@ -115,7 +114,7 @@ def test_advisor_blocks_the_loop_until_answered_and_the_answer_is_used():
 def test_review_marks_step_in_automatically():
     requests = []
     advisor = HumanAdvisor(requests.append, review={"GO RIGHT"})
-    loop, trainer, posts = _loop(advisor, running=False)
+    loop, trainer, _posts = _loop(advisor, running=False)
     trainer.kb = KnowledgeBase(root=Node(Truth(True), "GO RIGHT"))
     ended = []
 

@@ -1,0 +1,135 @@
+"""Editing one rule's condition or conclusion, with the same checks and review as a new rule."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from rich.text import Text
+from textual import on
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Vertical
+from textual.screen import ModalScreen
+from textual.widgets import Footer, Input, Label, OptionList, Static
+from textual.widgets.option_list import Option
+
+from rdrkit.conditions import Condition
+from rdrkit.kb import KnowledgeBase
+from rdrkit.tui.rulecheck import changed_cornerstones, check_condition
+from rdrkit.tui.widgets.condition_editor import ConditionEditor
+from rdrkit.tui.widgets.difference_list import fmt_value
+
+__all__ = ["Edit", "EditRuleScreen"]
+
+
+@dataclass(frozen=True)
+class Edit:
+    condition: Condition
+    conclusion: str
+    accept_cornerstone_change: bool
+
+
+class EditRuleScreen(ModalScreen[Edit | None]):
+    """The rule at ``path``: a new condition must still hold on the rule's own cornerstone."""
+
+    BINDINGS = [
+        Binding("escape", "cancel", "Cancel", priority=True),
+        Binding("ctrl+s", "save", "Save the rule", priority=True),
+    ]
+
+    def __init__(
+        self, kb: KnowledgeBase, path: str, conclusions: tuple[str, ...], features: tuple[str, ...]
+    ) -> None:
+        super().__init__()
+        from rdrkit.syntax import format_condition
+
+        self.kb = kb
+        self.path = path
+        self.node = kb.node_at(path)
+        self.conclusions = conclusions
+        self.features = features
+        self.original = format_condition(self.node.condition)
+
+    def compose(self) -> ComposeResult:
+        n = self.node
+        with Vertical(id="review-box"):
+            yield Label(f"Edit the rule at line {n.line or '?'}", classes="title")
+            corner = (
+                ", ".join(f"{k}={fmt_value(v)}" for k, v in n.cornerstone.items())
+                if n.cornerstone
+                else "none"
+            )
+            yield Static(Text(f"its cornerstone: {corner}", "dim"))
+            yield Label("IF (enter saves)")
+            yield ConditionEditor(self.original, id="editor")
+            yield Label("THEN")
+            yield OptionList(*(Option(c, id=c) for c in self.conclusions), id="edit-conclusions")
+            yield Static("", id="edit-note")
+        yield Footer()
+
+    def on_mount(self) -> None:
+        picker = self.query_one(OptionList)
+        if self.node.conclusion in self.conclusions:
+            picker.highlighted = self.conclusions.index(self.node.conclusion)
+        self.query_one("#condition", Input).focus()
+        self._recheck()
+
+    @on(Input.Changed, "#condition")
+    def _changed(self) -> None:
+        self._recheck()
+
+    @on(Input.Submitted, "#condition")
+    def _submitted(self) -> None:
+        self.action_save()
+
+    def _recheck(self):
+        editor = self.query_one(ConditionEditor)
+        case = self.node.cornerstone
+        if case is None:
+            from rdrkit.kb import Case
+
+            case = Case.of()
+        check = check_condition(editor.value, case, None, self.features)
+        if self.node.cornerstone is None and check.condition is not None:
+            self.query_one("#check", Static).update(
+                Text("✓ valid (this rule has no cornerstone to check)", "green")
+            )
+        else:
+            editor.show_check(check, False)
+        return check
+
+    def action_save(self) -> None:
+        check = self._recheck()
+        picker = self.query_one(OptionList)
+        if check.condition is None or picker.highlighted is None:
+            return
+        if self.node.cornerstone is not None and not check.holds_on_case:
+            self.query_one("#edit-note", Static).update(
+                Text("✗ the condition must hold on the rule's own cornerstone", "bold red")
+            )
+            return
+        conclusion = self.conclusions[picker.highlighted]
+        condition = check.condition
+        after = self.kb.replace_node(
+            self.path, replace(self.node, condition=condition, conclusion=conclusion)
+        )
+        changed = changed_cornerstones(self.kb, after, own=self.path)
+        if not changed:
+            self.dismiss(Edit(condition, conclusion, False))
+            return
+        from rdrkit.tui.screens.review_changes import ReviewChangesScreen
+
+        def reviewed(accepted: bool | None) -> None:
+            if accepted:
+                self.dismiss(Edit(condition, conclusion, True))
+            else:
+                self.query_one("#edit-note", Static).update(
+                    Text(
+                        "refine the condition so that the cornerstones listed keep their conclusion", "yellow"
+                    )
+                )
+
+        self.app.push_screen(ReviewChangesScreen(changed, self.kb, conclusion), reviewed)
+
+    def action_cancel(self) -> None:
+        self.dismiss(None)

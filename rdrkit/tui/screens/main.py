@@ -1,0 +1,84 @@
+"""The main screen: the environment drawn live, the counters, the learning curve, the events."""
+
+from __future__ import annotations
+
+from rich.text import Text
+from textual.app import ComposeResult
+from textual.containers import Horizontal
+from textual.screen import Screen
+from textual.widgets import Footer, RichLog, Static
+
+from rdrkit.tui.env_views import MOUNTAIN_CAR, env_title, make_view, sensors_of
+from rdrkit.tui.messages import MainScreenReady
+from rdrkit.tui.training_loop import Snapshot
+from rdrkit.tui.widgets.learning_curve import Curve, LearningCurve
+from rdrkit.tui.widgets.stats_panel import StatsPanel
+
+__all__ = ["MainScreen"]
+
+
+class MainScreen(Screen[None]):
+    """What the person watches while the agent learns (the app's default screen)."""
+
+    def __init__(self, env_id: str, title: Text) -> None:
+        super().__init__()
+        self.env_id = env_id
+        self.title_text = title
+        self.marks: tuple[int, ...] = ()
+
+    def compose(self) -> ComposeResult:
+        yield Static(self.title_text, id="title-bar")
+        with Horizontal(id="top"):
+            yield make_view(self.env_id)
+            yield StatsPanel(id="stats")
+        yield LearningCurve(id="learning")
+        yield RichLog(id="events", max_lines=200, markup=False, wrap=True)
+        yield Footer()
+
+    def on_mount(self) -> None:
+        self.query_one("#env").border_title = env_title(self.env_id)
+        self.query_one("#learning").border_title = "learning curve (▲ rules added)"
+        self.post_message(MainScreenReady())
+
+    @property
+    def map_size(self) -> tuple[int, int]:
+        """The car map's size in cells; read from the training thread (a size is immutable)."""
+        size = self.query_one("#env").size
+        return max(size.width, 20), max(size.height - 3, 6)
+
+    def show(self, s: Snapshot) -> None:
+        """Draw one snapshot of training."""
+        env = self.query_one("#env")
+        if hasattr(env, "show_snapshot"):
+            env.show_snapshot(s)
+        elif s.case is not None and hasattr(env, "position"):
+            env.position = float(s.case.get("position", 0.0))  # type: ignore[attr-defined]
+            env.velocity = float(s.case.get("velocity", 0.0))  # type: ignore[attr-defined]
+        elif hasattr(env, "frame"):
+            env.frame = s.frame  # type: ignore[attr-defined]
+            env.sensors = sensors_of(s.case)  # type: ignore[attr-defined]
+        self.query_one(LearningCurve).curve = self._curve(s)
+        self.query_one(StatsPanel).snapshot = s
+
+    def _curve(self, s: Snapshot) -> Curve:
+        steps = self.env_id == MOUNTAIN_CAR  # fewer steps is better; elsewhere more return is
+        values: tuple[float, ...] = tuple(map(float, s.episode_steps)) if steps else s.episode_rewards
+        baseline: tuple[float, ...] = tuple(map(float, s.baseline_steps)) if steps else s.baseline_rewards
+        return Curve(
+            values,
+            s.episodes - len(values),
+            "steps/episode" if steps else "return/episode",
+            not steps,
+            self.marks,
+            baseline,
+        )
+
+    def show_state(self, *, rules: int, file_state: str, review: str, title: Text | None = None) -> None:
+        stats = self.query_one(StatsPanel)
+        stats.rules, stats.file_state, stats.review = rules, file_state, review
+        if title is not None:
+            self.query_one("#title-bar", Static).update(title)
+
+    def note(self, line: str, style: str = "") -> None:
+        """Add a line to the event log."""
+        self.query_one("#events", RichLog).write(Text(line, style))

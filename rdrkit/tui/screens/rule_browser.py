@@ -1,0 +1,169 @@
+"""The rule browser (``t``): every rule with what it does, to edit, delete, undo and redo.
+
+Each row: the line, the rule (indented by depth), its cornerstone, who added it, and its
+telemetry (fired, followed, mean return after following), refreshed as training goes.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from rich.text import Text
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.screen import Screen
+from textual.widgets import DataTable, Footer, Static
+
+from rdrkit.tui.telemetry import RuleFigures
+from rdrkit.tui.widgets.difference_list import fmt_value
+
+if TYPE_CHECKING:
+    from rdrkit.tui.app import TeachApp
+
+__all__ = ["RuleBrowserScreen"]
+
+
+class RuleBrowserScreen(Screen[None]):
+    BINDINGS = [
+        Binding("escape", "close", "Back", priority=True),
+        ("e", "edit", "Edit"),
+        ("d", "delete", "Delete leaf"),
+        ("u", "undo", "Undo"),
+        ("y", "redo", "Redo"),
+    ]
+
+    def __init__(self, app: TeachApp) -> None:
+        super().__init__()
+        self.teach = app
+        self._paths: list[str] = []
+        self._figures: dict[str, RuleFigures] = {}
+
+    def compose(self) -> ComposeResult:
+        yield Static(
+            Text(" rules ", "bold reverse") + Text("  e edits, d deletes a leaf, u/y undo/redo"),
+            id="title-bar",
+        )
+        yield DataTable(id="rules", cursor_type="row", zebra_stripes=True)
+        yield Static("", id="rule-detail")
+        yield Footer()
+
+    def on_mount(self) -> None:
+        table = self.query_one(DataTable)
+        table.add_columns("line", "rule", "fired", "followed", "return after", "by", "cornerstone")
+        self._figures = self.teach.telemetry.figures()
+        self.fill()
+        table.focus()
+
+    def fill(self) -> None:
+        from rdrkit.syntax import format_condition
+
+        table = self.query_one(DataTable)
+        row = table.cursor_row
+        table.clear()
+        self._paths = []
+        for path, node in self.teach.session.kb.nodes():
+            f = self._figures.get(path, RuleFigures())
+            mean = f.mean_return
+            prov = node.provenance
+            corner = (
+                ", ".join(f"{k}={fmt_value(v)}" for k, v in node.cornerstone.items())
+                if node.cornerstone
+                else ""
+            )
+            table.add_row(
+                str(node.line or ""),
+                "  " * len(path) + f"IF {format_condition(node.condition)}: {node.conclusion}",
+                str(f.fired),
+                str(f.followed),
+                "" if mean is None else f"{mean:.1f}",
+                prov.by if prov else "",
+                corner,
+            )
+            self._paths.append(path)
+        if self._paths:
+            table.move_cursor(row=min(row, len(self._paths) - 1))
+
+    def show_figures(self, figures: dict[str, RuleFigures]) -> None:
+        """New telemetry from training (only the figure cells change)."""
+        if figures == self._figures:
+            return
+        self._figures = figures
+        self.fill()
+
+    def _path(self) -> str | None:
+        row = self.query_one(DataTable).cursor_row
+        return self._paths[row] if 0 <= row < len(self._paths) else None
+
+    def _say(self, text: str, style: str = "") -> None:
+        self.query_one("#rule-detail", Static).update(Text(text, style))
+
+    def _after(self, outcome) -> None:
+        self.teach._show(outcome)
+        self.fill()
+        if outcome.error:
+            self._say(outcome.error, "bold red")
+
+    def action_edit(self) -> None:
+        from rdrkit.tui.screens.edit_rule import Edit, EditRuleScreen
+
+        path = self._path()
+        if path is None:
+            return
+        if path == "":
+            self._say("the root rule is the default: add exceptions to it instead", "yellow")
+            return
+
+        def edited(edit: Edit | None) -> None:
+            if edit is not None:
+                self._after(
+                    self.teach.teacher.edit(
+                        path, edit.condition, edit.conclusion, accept=edit.accept_cornerstone_change
+                    )
+                )
+                self._say("edited and saved", "green")
+
+        kb = self.teach.session.kb
+        self.app.push_screen(
+            EditRuleScreen(kb, path, self.teach.conclusions, self.teach.schema.feature_names), edited
+        )
+
+    def action_delete(self) -> None:
+        from rdrkit.tui.screens.choice import ChoiceScreen
+
+        path = self._path()
+        if path is None:
+            return
+        node = self.teach.session.kb.node_at(path)
+        if path == "" or node.true is not None or node.false is not None:
+            self._say("only a leaf (a rule with no exceptions below it) can be deleted", "yellow")
+            return
+
+        def answered(key: str | None) -> None:
+            if key == "d":
+                self.teach.telemetry.forget(path)
+                self._after(self.teach.teacher.delete(path))
+                self._say("deleted (u undoes it)", "yellow")
+
+        self.app.push_screen(
+            ChoiceScreen(
+                "Delete this rule?",
+                f"line {node.line}: the rule and its cornerstone go.",
+                (("d", "Delete"), ("c", "Cancel")),
+            ),
+            answered,
+        )
+
+    def action_undo(self) -> None:
+        if not self.teach.session.can_undo:
+            self._say("nothing to undo", "yellow")
+            return
+        self._after(self.teach.teacher.undo())
+
+    def action_redo(self) -> None:
+        if not self.teach.session.can_redo:
+            self._say("nothing to redo", "yellow")
+            return
+        self._after(self.teach.teacher.redo())
+
+    def action_close(self) -> None:
+        self.dismiss(None)
