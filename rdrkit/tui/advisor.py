@@ -94,9 +94,12 @@ class HumanAdvisor:
                 return f"breakpoint: {b.describe()}"
         c = getattr(opportunity, "classification", None)
         conclusion = getattr(c, "conclusion", None) if c is not None else None
-        if conclusion is not None and conclusion in self.review:
-            if (opportunity.episode, c.classification_path) not in self._agreed:
-                return f"review: the model concludes {conclusion}"
+        if (
+            conclusion is not None
+            and conclusion in self.review
+            and (opportunity.episode, c.classification_path) not in self._agreed
+        ):
+            return f"review: the model concludes {conclusion}"
         return None
 
     def wants(self, opportunity: Any) -> bool:

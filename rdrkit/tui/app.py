@@ -126,9 +126,9 @@ class TeachApp(FileGuard, App[int]):
 
     async def on_event(self, event: events.Event) -> None:
         # A person at the keys gets the GIL first: training rests longer for a moment.
-        if isinstance(event, (events.Key, events.MouseDown, events.MouseScrollUp, events.MouseScrollDown)):
-            if self.loop is not None:
-                self.loop.hold()
+        keys = (events.Key, events.MouseDown, events.MouseScrollUp, events.MouseScrollDown)
+        if isinstance(event, keys) and self.loop is not None:
+            self.loop.hold()
         await super().on_event(event)
 
     # -- the training thread --------------------------------------------------------------

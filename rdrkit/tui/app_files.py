@@ -180,4 +180,4 @@ class FileGuard:
         if self.recorder is not None:
             self.teacher.record_telemetry(self.telemetry_rows())
             self.recorder.close()
-        self.exit(code)
+        self.exit(code, return_code=code)

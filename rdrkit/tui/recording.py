@@ -62,7 +62,8 @@ class Recorder:
 
     def __init__(self, path: Path, *, env: str, agent: str, seed: int, kb_text: str) -> None:
         self.path = Path(path)
-        self._file = open(self.path, "x", encoding="utf-8")  # never overwrite a recording
+        # Open for the whole session (closed by close()); "x": never overwrite a recording.
+        self._file = open(self.path, "x", encoding="utf-8")  # noqa: SIM115
         self._write({"format": FORMAT, "env": env, "agent": agent, "seed": seed, "kb": kb_text})
 
     def record(self, kind: str, total: int, **fields: Any) -> None:

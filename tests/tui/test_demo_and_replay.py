@@ -5,7 +5,6 @@ from __future__ import annotations
 from rdrkit.agents.users import RuleUser
 from rdrkit.syntax import bundled_kb, format_condition, parse_file
 from rdrkit.tui.recording import Recorder, read_recording
-
 from rdrkit.tui.screens.step_in import StepInScreen
 
 from .helpers import MC, commit_rule, make_app, new_kb_file, steps, sync, until

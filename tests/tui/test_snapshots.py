@@ -12,7 +12,6 @@ import pytest
 
 from .helpers import commit_rule, make_app, new_kb_file, step_in, steps, until, write_rule
 
-
 SIZES = [(160, 48), (80, 24), (60, 20)]
 
 

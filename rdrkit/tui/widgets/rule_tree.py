@@ -26,10 +26,8 @@ def tree_text(kb: KnowledgeBase, result: Classification | None) -> Text:
     cls_path = None if result is None else result.classification_path
     new_path = None if result is None or result.insertion_path is None else result.new_node_path
     text = Text(no_wrap=True, overflow="ellipsis")
-    count = 0
     new_shown = False
-    for path, node in kb.nodes():
-        count += 1
+    for count, (path, node) in enumerate(kb.nodes(), start=1):
         if count > _MAX_LINES:
             text.append(f"… {len(kb) - _MAX_LINES} more rules\n", "dim")
             break
