@@ -1,12 +1,15 @@
 """The ``rdrkit`` command line: a thin dispatcher over one module per command.
 
-Each command lives in ``rdrkit/commands/<name>.py`` and provides ``HELP`` (one line),
-``add_arguments(parser)`` and ``run(args) -> int``. Command modules are imported only when
+Each command lives in ``rdrkit/commands/<name>.py`` and provides ``add_arguments(parser)``
+and ``run(args) -> int``; its one-line summary is ``SUMMARIES[name]`` here (the one source, so
+that ``rdrkit --help`` imports no command module). Command modules are imported only when
 their command runs, so ``rdrkit check`` and ``rdrkit lint`` never pay for numpy, gymnasium
-or textual.
+or textual. ``rdrkit help [COMMAND]`` is ``--help``; a misspelt command gets did-you-mean,
+and a bad option shows the usage of the command it was given to.
 
 Exit codes: 0 success, 1 the command's negative answer (invalid file, findings), 2 usage or
-I/O error. No input ever produces a Python traceback; an internal error says so in one line.
+I/O error. Errors read ``rdrkit: error: ...`` (or ``FILE:LINE:COL: error: ...``). No input
+ever produces a Python traceback; an internal error says so in one line.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ import importlib
 import os
 import sys
 
-__all__ = ["main", "COMMANDS"]
+__all__ = ["main", "COMMANDS", "SUMMARIES", "version", "count"]
 
 # command name -> module under rdrkit.commands (module names avoid Python keywords).
 COMMANDS: dict[str, str] = {
@@ -32,7 +35,7 @@ COMMANDS: dict[str, str] = {
     "reproduce": "reproduce",
 }
 
-# One-line help per command, kept here so that ``rdrkit --help`` imports no command module.
+# The one-line summary of each command (``rdrkit --help``, ``rdrkit COMMAND --help``).
 SUMMARIES: dict[str, str] = {
     "check": "parse and build .rdr files; report every error with its location",
     "fmt": "rewrite .rdr files in the canonical layout (--check, --diff, - for stdin)",
@@ -47,31 +50,46 @@ SUMMARIES: dict[str, str] = {
 }
 
 
+def count(text: str) -> int:
+    """An argparse type: a whole number, 0 or more (seeds, sample sizes)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
+    return value
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # exit 2 with a one-line message and usage
         self.print_usage(sys.stderr)
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        self.exit(2, f"rdrkit: error: {message}\n")
 
 
-def _build_parser(command: str | None) -> argparse.ArgumentParser:
+def _build_parser(command: str | None) -> tuple[argparse.ArgumentParser, argparse.ArgumentParser | None]:
     parser = _Parser(
         prog="rdrkit",
         description="Ripple-down rules for interactive reinforcement learning.",
+        epilog="rdrkit help COMMAND (or rdrkit COMMAND --help) shows a command's options.",
     )
     parser.add_argument("--version", action=_VersionAction, nargs=0, help="show rdrkit's version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    chosen = None
     for name, summary in SUMMARIES.items():
         p = sub.add_parser(name, help=summary, description=summary)
         if name == command:
             _module(name).add_arguments(p)
-    return parser
+            chosen = p
+    sub.add_parser("help", help="show the help of rdrkit or of one command")
+    return parser, chosen
 
 
 class _VersionAction(argparse.Action):
     """``--version``, looked up only when asked for (importlib.metadata costs ~10 ms a start)."""
 
     def __call__(self, parser, namespace, values, option_string=None):
-        print(f"rdrkit {_version()}")
+        print(f"rdrkit {version()}")
         parser.exit(0)
 
 
@@ -79,24 +97,49 @@ def _module(name: str):
     return importlib.import_module(f"rdrkit.commands.{COMMANDS[name]}")
 
 
-def _version() -> str:
+def version() -> str:
+    """rdrkit's installed version (``0+unknown`` when run from a tree that is not installed)."""
     try:
-        from importlib.metadata import version
+        from importlib.metadata import version as installed
 
-        return version("rdrkit")
+        return installed("rdrkit")
     except Exception:
         return "0+unknown"
+
+
+def _unknown_command(word: str) -> int:
+    from rdrkit.errors import did_you_mean
+
+    guess = did_you_mean(word, [*COMMANDS, "help"])
+    hint = f"; did you mean {guess!r}?" if guess else f" (commands: {', '.join(COMMANDS)})"
+    print(f"rdrkit: error: unknown command {word!r}{hint}", file=sys.stderr)
+    return 2
+
+
+def _help(argv: list[str]) -> int:
+    rest = [a for a in argv[argv.index("help") + 1 :] if not a.startswith("-")]
+    if not rest:
+        _build_parser(None)[0].print_help()
+        return 0
+    if rest[0] not in COMMANDS:
+        return _unknown_command(rest[0])
+    _build_parser(rest[0])[1].print_help()  # type: ignore[union-attr]
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code (the console script exits with it)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     command = next((a for a in argv if not a.startswith("-")), None)
-    if command not in COMMANDS:
-        command = None
-    parser = _build_parser(command)
+    if command == "help":
+        return _help(argv)
+    if command is not None and command not in COMMANDS:
+        return _unknown_command(command)
+    parser, chosen = _build_parser(command)
     try:
-        args = parser.parse_args(argv)
+        args, extra = parser.parse_known_args(argv)
+        if extra:
+            (chosen or parser).error(f"unrecognized arguments: {' '.join(extra)}")
     except SystemExit as exc:
         return int(exc.code or 0)
     if args.command is None:
@@ -114,13 +157,11 @@ def main(argv: list[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     except RdrkitError as exc:
-        print(f"rdrkit {args.command}: {exc}", file=sys.stderr)
+        print(f"rdrkit: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:
-        print(
-            f"rdrkit {args.command}: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "),
-            file=sys.stderr,
-        )
+        where = f" {exc.filename}" if exc.filename else ""
+        print(f"rdrkit: error: cannot use{where}: {exc.strerror or exc}", file=sys.stderr)
         return 2
     except Exception as exc:
         if os.environ.get("RDRKIT_DEBUG"):

@@ -133,7 +133,7 @@ def test_classify_json(capsys):
 
 
 def test_classify_no_advice_and_false_slot(capsys):
-    code, out, _ = run(
+    _, out, _ = run(
         capsys, "classify", str(KBS / "mc_half.rdr"), "--json", "--case", "position=0,velocity=0.01"
     )
     data = json.loads(out)
@@ -178,3 +178,99 @@ def test_core_commands_import_no_heavy_modules(command):
         timeout=60,
     )
     assert done.stderr.strip().splitlines()[-1] == "[]"
+
+
+# -- one verdict, one error style, every option checked -------------------------------------
+
+TYPO = "@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocty > 0 : GO RIGHT\n"
+
+
+def test_check_rejects_a_feature_the_header_does_not_declare(tmp_path, capsys):
+    p = tmp_path / "typo.rdr"
+    p.write_text(TYPO)
+    for argv in (["check", str(p)], ["classify", str(p), "--case", "velocity=0.01"], ["show", str(p)]):
+        code, _, err = run(capsys, *argv)
+        assert code == 1 and f"{p}:3:6: error: unknown feature 'velocty'; did you mean 'velocity'?" in err
+
+
+def test_syntax_errors_say_error(tmp_path, capsys):
+    p = tmp_path / "bad.rdr"
+    p.write_text("IF 1==1: A\n  IF velocity => 0: B\n")
+    assert run(capsys, "check", str(p))[2].startswith(f"{p}:2:15: error: unexpected '=>'")
+
+
+def test_bundled_knowledge_bases_by_name(capsys):
+    code, out, _ = run(capsys, "show", "mc_full")
+    assert code == 0 and out.startswith("MC-FULL")
+    assert run(capsys, "check", "rules:mc_half")[0] == 0
+    code, _, err = run(capsys, "show", "mc_fulll")
+    assert code == 2 and "did you mean the bundled knowledge base 'mc_full'?" in err
+
+
+@pytest.mark.parametrize(
+    ("case", "message"),
+    [
+        (["velocity=5"], "outside its declared range [-0.07, 0.07]"),
+        (["velocity=0.01", "velocity=0.02"], "--case gives velocity twice"),
+    ],
+)
+def test_case_values_are_checked(case, message, capsys):
+    argv = ["classify", "mc_full"] + [a for c in case for a in ("--case", c)]
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and message in err
+
+
+def test_a_case_missing_a_feature_is_located_at_the_rule(tmp_path, capsys):
+    p = tmp_path / "x.rdr"
+    p.write_text("IF 1==1: A\n  IF x > 0: B\n")
+    code, _, err = run(capsys, "classify", str(p), "--case", "y=1")
+    assert code == 2 and f"{p}:2:3: error: this rule reads 'x'" in err
+
+
+def test_usage_errors_name_the_command(capsys):
+    code, _, err = run(capsys, "check", "--quite", "x.rdr")
+    assert code == 2 and err.startswith("usage: rdrkit check") and "unrecognized arguments: --quite" in err
+    code, _, err = run(capsys, "chek", "x.rdr")
+    assert code == 2 and "unknown command 'chek'; did you mean 'check'?" in err
+    code, out, _ = run(capsys, "help", "fmt")
+    assert code == 0 and out.startswith("usage: rdrkit fmt")
+    code, _, err = run(capsys, "validate", "mc_full", "--seed", "-1")
+    assert code == 2 and "--seed: must be 0 or more" in err
+    code, _, err = run(capsys, "lint", "mc_full", "--unsafe-fixes")
+    assert code == 2 and "--unsafe-fixes only takes effect with --fix" in err
+
+
+def test_validate_takes_the_environment_from_the_header(capsys):
+    code, out, _ = run(capsys, "validate", "mc_full", "--states", "20")
+    assert code == 0 and "rdrkit/MountainCar-v0" in out
+
+
+def test_lint_fix_on_stdin_prints_the_fixed_text(monkeypatch, capsys):
+    import io
+
+    text = "IF 1==1 : EXPLORE\n\tIF velocity > 0 : GO RIGHT\n"
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(text.encode())))
+    monkeypatch.setattr(sys, "stdout", io.TextIOWrapper(io.BytesIO(), write_through=True))
+    assert main(["lint", "--fix", "-"]) == 0
+    sys.stdout.buffer.seek(0)
+    assert sys.stdout.buffer.read() == text.replace("\t", "  ").encode()
+
+
+def test_hidden_unsafe_fixes_are_counted(tmp_path, capsys):
+    p = tmp_path / "typo.rdr"
+    p.write_text(TYPO)
+    code, out, _ = run(capsys, "lint", str(p))
+    assert (
+        code == 1
+        and "No fixes available (1 hidden fix can be enabled with the --unsafe-fixes option)." in out
+    )
+    code, out, err = run(capsys, "lint", str(p), "--fix", "--unsafe-fixes")
+    assert code == 0 and "applied 1 fix" in err and "velocity > 0" in p.read_text()
+
+
+def test_lint_does_not_loop_on_a_symlink_cycle(tmp_path, capsys):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "kb.rdr").write_text("IF 1==1 : EXPLORE\n")
+    (tmp_path / "a" / "loop").symlink_to(tmp_path / "a")
+    code, out, err = run(capsys, "lint", str(tmp_path))
+    assert code == 0 and "internal error" not in err and "1 file" not in out

@@ -1,5 +1,9 @@
 """``rdrkit check FILE...``: parse and build rule files, report each error located.
 
+A file is valid when it parses and uses only the features, conclusions and types its schema
+(the header, or the environment ``@env`` names) declares, with cornerstones that fit it
+(``SCHEMA_RULES``): the file ``check`` accepts is one every command accepts.
+
 Exit 0 when every file is valid, 1 when any is not, 2 when a file cannot be read. ``-``
 reads standard input. The helpers here (``read_kb``, ``report_error``) are shared by the
 other commands that read one rule file (fmt, show, classify).
@@ -8,6 +12,7 @@ other commands that read one rule file (fmt, show, classify).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from typing import TextIO
 
@@ -15,7 +20,6 @@ from rdrkit.errors import RdrkitError, RdrSyntaxError
 from rdrkit.kb import KnowledgeBase
 
 __all__ = [
-    "HELP",
     "add_arguments",
     "run",
     "read_bytes",
@@ -25,8 +29,6 @@ __all__ = [
     "settle",
     "use_color",
 ]
-
-HELP = "parse and build .rdr files; report every error with its location"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -55,6 +57,25 @@ def read_bytes(path: str) -> bytes:
     return bounded(path)
 
 
+def resolve_kb_name(path: str) -> str:
+    """``path``, or the bundled file it names when no such file exists (``mc_full``, ``rules:mc_full``).
+
+    So the README's commands work after ``pip install`` too, outside a checkout.
+    """
+    if path == "-" or os.path.exists(path):
+        return path
+    from rdrkit.errors import RdrValueError
+    from rdrkit.syntax.bundled import bundled_path
+
+    name = path.removeprefix("rules:").removeprefix("knowledge_bases/")
+    if os.sep in name or "/" in name:
+        return path
+    try:
+        return str(bundled_path(name))
+    except RdrValueError:
+        return path
+
+
 def report_read_error(name: str, exc: OSError) -> None:
     """``rdrkit: error: cannot read NAME: why`` (one style for every command)."""
     from rdrkit.fileio import InputRefused
@@ -62,23 +83,73 @@ def report_read_error(name: str, exc: OSError) -> None:
     if isinstance(exc, InputRefused):
         print(f"rdrkit: error: {exc}", file=sys.stderr)
     else:
-        print(f"rdrkit: error: cannot read {name}: {exc.strerror or exc}", file=sys.stderr)
+        hint = ""
+        if isinstance(exc, FileNotFoundError) and "/" not in name:
+            from rdrkit.errors import did_you_mean
+            from rdrkit.syntax.bundled import BUNDLED
+
+            guess = did_you_mean(name.removeprefix("rules:").removesuffix(".rdr"), BUNDLED)
+            hint = f"\nhint: did you mean the bundled knowledge base {guess!r}?" if guess else ""
+        print(f"rdrkit: error: cannot read {name}: {exc.strerror or exc}{hint}", file=sys.stderr)
 
 
 def report_error(err: RdrkitError, color: bool = False) -> None:
+    """``FILE:LINE:COL: error: ...`` with the line and a caret, or ``rdrkit: error: ...``."""
     from rdrkit.syntax import render_syntax_error
 
     if isinstance(err, RdrSyntaxError):
-        print(render_syntax_error(err, color=color), file=sys.stderr)
+        text = render_syntax_error(err, color=color)
+        prefix = f"{err.location}: "
+        if text.startswith(prefix) and not text.startswith(prefix + "error:"):
+            text = prefix + "error: " + text[len(prefix) :]
+        print(text, file=sys.stderr)
     else:
-        print(str(err), file=sys.stderr)
+        print(f"rdrkit: error: {err}", file=sys.stderr)
 
 
-def read_kb(path: str, color: bool = False) -> tuple[KnowledgeBase | None, int]:
-    """(the knowledge base in ``path``, 0), or (None, exit code) after reporting why not."""
+#: The lint rules whose findings are errors of the file itself, not of style: a file with one
+#: of them is rejected by ``check`` and by every command that reads a knowledge base, so that
+#: a file ``check`` accepts is one that ``classify``, ``teach`` and the rest can use.
+SCHEMA_RULES = ("RDR201", "RDR202", "RDR203", "RDR304")
+
+
+def schema_errors(kb: KnowledgeBase, text: str) -> list:
+    """The schema findings (``SCHEMA_RULES``) of a parsed file, suppressions applied."""
+    from rdrkit.lint.config import LintConfig
+    from rdrkit.lint.context import LintContext, schema_of
+    from rdrkit.lint.rules import RULES
+    from rdrkit.lint.suppress import suppressions_of
+
+    ctx = LintContext(file=kb.source, text=text, kb=kb, schema=schema_of(kb))
+    config = LintConfig(select=SCHEMA_RULES)
+    quiet = suppressions_of(ctx.lines)
+    found = [f for r in RULES if config.enabled(r) for f in r.check(ctx) if f.severity == "error"]
+    return sorted((f for f in found if not quiet.silences(f)), key=lambda f: f.sort_key)
+
+
+def report_finding(f, lines: list[str]) -> None:
+    """A schema finding in the same ``FILE:LINE:COL: error: ...`` form as a syntax error."""
+    from rdrkit.errors import caret_line
+
+    out = [f"{f.file}:{f.line}:{f.column}: error: {f.message} [{f.code} {f.name}]"]
+    if 0 < f.line <= len(lines):
+        source = lines[f.line - 1]
+        end = f.end_column if f.end_line == f.line else len(source) + 1
+        out += [f"    {source}", "    " + caret_line(source, f.column, end)]
+    if f.help:
+        out.append(f"hint: {f.help}")
+    print("\n".join(out), file=sys.stderr)
+
+
+def read_kb(path: str, color: bool = False, schema: bool = True) -> tuple[KnowledgeBase | None, int]:
+    """(the knowledge base in ``path``, 0), or (None, exit code) after reporting why not.
+
+    With ``schema`` (the default) the file must also pass ``SCHEMA_RULES``.
+    """
     from rdrkit.fileio import decode_source
     from rdrkit.syntax import parse
 
+    path = resolve_kb_name(path)
     name = "<stdin>" if path == "-" else path
     try:
         data = read_bytes(path)
@@ -86,10 +157,18 @@ def read_kb(path: str, color: bool = False) -> tuple[KnowledgeBase | None, int]:
         report_read_error(name, exc)
         return None, 2
     try:
-        kb = parse(decode_source(data, name), name)
+        text = decode_source(data, name)
+        kb = parse(text, name)
     except RdrkitError as err:
         report_error(err, color)
         return None, 1
+    if schema:
+        errors = schema_errors(kb, text)
+        if errors:
+            lines = text.splitlines()
+            for f in errors:
+                report_finding(f, lines)
+            return None, 1
     settle()
     return kb, 0
 

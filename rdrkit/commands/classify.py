@@ -16,9 +16,7 @@ from rdrkit.commands.check import read_kb, report_error, use_color
 from rdrkit.errors import RdrkitError, RdrValueError, did_you_mean
 from rdrkit.kb import Case, KnowledgeBase
 
-__all__ = ["HELP", "add_arguments", "run", "case_for", "classification_json"]
-
-HELP = "classify one case and show the trace through the tree"
+__all__ = ["add_arguments", "run", "case_for", "classification_json"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -26,8 +24,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--case",
         required=True,
+        action="append",
         metavar="K=V,...",
-        help="the case: feature=value pairs (numbers; true/false or 1/0 for Booleans)",
+        help="the case: feature=value pairs (numbers; true/false or 1/0 for Booleans); "
+        "may be given more than once, each feature once",
     )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument(
@@ -62,8 +62,55 @@ def case_for(kb: KnowledgeBase, text: str) -> Case:
             value = bool(value)
         elif spec.type == "number" and isinstance(value, bool):
             raise RdrValueError(f"--case: {name} is a number feature, not true/false")
+        elif spec.type == "number":
+            _check_range(name, float(value), spec)
         values.append((name, value))
     return Case(tuple(values))
+
+
+def _check_range(name: str, value: float, spec) -> None:
+    import math
+
+    if not math.isfinite(value):
+        raise RdrValueError(f"--case: {name}={value} is not a finite number")
+    low = -math.inf if spec.low is None else spec.low
+    high = math.inf if spec.high is None else spec.high
+    if not low <= value <= high:
+        raise RdrValueError(f"--case: {name}={value:g} is outside its declared range [{low:g}, {high:g}]")
+    if spec.values and value not in spec.values:
+        allowed = ", ".join(f"{v:g}" for v in spec.values)
+        raise RdrValueError(f"--case: {name}={value:g} is not one of its declared values {{{allowed}}}")
+
+
+def joined_case(texts: list[str]) -> str:
+    """The ``--case`` options as one case text; a feature given twice is an error."""
+    from rdrkit.syntax import parse_case
+
+    seen: dict[str, int] = {}
+    for i, text in enumerate(texts):
+        for name in parse_case(text, "--case"):
+            if name in seen:
+                raise RdrValueError(f"--case gives {name} twice; give each feature once")
+            seen[name] = i
+    return ",".join(t for t in texts if t.strip())
+
+
+def missing_feature_error(kb: KnowledgeBase, case: Case, err) -> RdrValueError:
+    """The error for a rule that reads a feature the case lacks, located at that rule."""
+    from rdrkit.conditions import evaluate
+    from rdrkit.errors import MissingFeatureError
+
+    node = kb.root
+    while node is not None:
+        try:
+            node = node.true if evaluate(node.condition, case) else node.false
+        except MissingFeatureError:
+            where = f"{kb.source}:{node.span.line}:{node.span.column}: " if node.span else ""
+            return RdrValueError(
+                f"{where}error: this rule reads {err.feature!r}, which the case does not give; "
+                f"add {err.feature}=... to --case"
+            )
+    return RdrValueError(str(err))
 
 
 def _value(v):
@@ -140,9 +187,15 @@ def run(args: argparse.Namespace) -> int:
     kb, code = read_kb(args.file, use_color(args, sys.stderr))
     if kb is None:
         return code
+    from rdrkit.errors import MissingFeatureError
+
     try:
-        case = case_for(kb, args.case)
-        result = classify(kb, case)
+        case = case_for(kb, joined_case(args.case))
+        try:
+            result = classify(kb, case)
+        except MissingFeatureError as missing:
+            print(missing_feature_error(kb, case, missing), file=sys.stderr)
+            return 2
     except RdrkitError as err:
         report_error(err, use_color(args, sys.stderr))
         return 2

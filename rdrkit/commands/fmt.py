@@ -17,9 +17,7 @@ import sys
 from rdrkit.commands.check import read_bytes, report_error, report_read_error, settle, use_color
 from rdrkit.errors import RdrkitError
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = "rewrite .rdr files in the canonical layout (--check, --diff, - for stdin)"
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -13,7 +13,6 @@ import os
 import sys
 
 __all__ = [
-    "HELP",
     "add_arguments",
     "run",
     "add_lint_options",
@@ -24,7 +23,6 @@ __all__ = [
     "fixable_line",
 ]
 
-HELP = "find mistakes in rule bases (unreachable rules, unknown features, ...)"
 
 FORMATS = ("text", "concise", "json", "sarif", "github")
 
@@ -97,7 +95,9 @@ def expand(paths: list[str]) -> list[str]:
                 found.extend(os.path.join(folder, f) for f in files if f.endswith(".rdr"))
             out.extend(sorted(f for f in found if os.path.isfile(f)))
         else:
-            out.append(p)
+            from rdrkit.commands.check import resolve_kb_name
+
+            out.append(resolve_kb_name(p))
     return out
 
 
@@ -253,10 +253,10 @@ def report(args: argparse.Namespace, findings, sources, configs, errors: int) ->
     elif args.format == "json":
         sys.stdout.write(output.render_json(findings))
     elif args.format == "sarif":
-        from rdrkit.cli import _version
+        from rdrkit.cli import version
         from rdrkit.lint.sarif import render_sarif
 
-        sys.stdout.write(render_sarif(findings, _version()))
+        sys.stdout.write(render_sarif(findings, version()))
     elif args.format == "github":
         sys.stdout.write(output.render_github(findings))
     elif args.format == "concise":

@@ -13,9 +13,8 @@ import sys
 from rdrkit.commands.check import read_kb, use_color
 from rdrkit.kb import KnowledgeBase
 
-__all__ = ["HELP", "add_arguments", "run", "render_tree"]
+__all__ = ["add_arguments", "run", "render_tree"]
 
-HELP = "print a knowledge base as a readable tree"
 _BOX = ("├─ ", "└─ ", "│  ", "   ", "→")
 _ASCII = ("|- ", "`- ", "|  ", "   ", "->")
 

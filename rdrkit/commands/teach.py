@@ -21,7 +21,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         choices=["rdr"],
         help="learning agent: rdr, Q-learning with the KB as its advice model",
     )
-    p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    from rdrkit.cli import count
+
+    p.add_argument("--seed", type=count, default=0, help="random seed (0 or more; default: 0)")
     p.add_argument("--demo", metavar="USER", help="let a simulated user answer, e.g. rules:mc_full")
     p.add_argument("--record", metavar="FILE", help="record the session's answers to FILE (a new file)")
     p.add_argument("--replay", metavar="FILE", help="replay a recorded session")
@@ -32,8 +34,18 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _fail(message: str) -> int:
-    print(f"rdrkit teach: {message}", file=sys.stderr)
+    print(f"rdrkit: error: {message}", file=sys.stderr)
     return 2
+
+
+def _no_terminal() -> str | None:
+    """Why the session cannot run here (no terminal to draw on), or None."""
+    if sys.stdin.isatty() and sys.stdout.isatty():
+        return None
+    return (
+        "the teaching session is interactive and needs a terminal (standard input and output "
+        "are not one); to train without one, use rdrkit experiment"
+    )
 
 
 def _ask_create(path: Path, env: str) -> bool:
@@ -69,6 +81,8 @@ def run(args: argparse.Namespace) -> int:
             if not path.exists():
                 from rdrkit.fileio import write_atomic
 
+                if _no_terminal():
+                    return _fail(_no_terminal())
                 parse(recording.kb_text, source=str(path))  # refuse a damaged recording before writing
                 write_atomic(path, recording.kb_text)
         if path.exists():
@@ -85,6 +99,12 @@ def run(args: argparse.Namespace) -> int:
             schema_for(env)
             if not (args.new or _ask_create(path, env)):
                 return _fail(f"{path} does not exist (use --new to create it without asking)")
+            if args.demo:  # a misspelt user name must not leave a new file behind
+                from rdrkit.tui.training import make_demo_user
+
+                make_demo_user(args.demo, env, args.seed)
+            if _no_terminal():
+                return _fail(_no_terminal())
             session = TeachSession.create(path, env, user=user)
             print(f"created {path}: IF TRUE : {session.kb.no_advice}", file=sys.stderr)
     except RdrSyntaxError as err:
@@ -95,6 +115,8 @@ def run(args: argparse.Namespace) -> int:
         from rdrkit.tui.training import make_demo_user
 
         demo_user = make_demo_user(args.demo, env, args.seed)
+    if _no_terminal():
+        return _fail(_no_terminal())
     recorder = None
     if args.record:
         if Path(args.record).exists():

@@ -1,4 +1,4 @@
-"""``rdrkit validate FILE... --env ID``: lint against an environment's live feature space, with coverage.
+"""``rdrkit validate FILE... [--env ID]``: lint against an environment's live feature space, with coverage.
 
 The rules run against the environment's schema (its features, types, ranges and
 conclusions, whatever the header says; ``schema-mismatch`` reports where the header
@@ -12,35 +12,68 @@ import argparse
 import json
 import sys
 
+from rdrkit.cli import count, version
 from rdrkit.commands.lint import add_lint_options, lint_paths, report
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = "lint against an environment's live feature space, with a coverage report"
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_lint_options(parser)
     parser.add_argument(
-        "--env", required=True, metavar="ID", help="environment id, e.g. rdrkit/MountainCar-v0"
+        "--env",
+        metavar="ID",
+        help="environment id, e.g. rdrkit/MountainCar-v0 (default: the files' @env header line)",
     )
     parser.add_argument(
         "--states",
-        type=int,
+        type=count,
         default=2000,
         metavar="N",
         help="states to sample for the coverage report (default 2000; 0: no report)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the sampling rollout (default 0)")
+    parser.add_argument(
+        "--seed", type=count, default=0, help="seed of the sampling rollout (0 or more; default 0)"
+    )
+
+
+def _header_env(args: argparse.Namespace) -> str:
+    """The one environment the files' headers name (``--env`` not given)."""
+    from rdrkit.commands.lint import expand
+    from rdrkit.errors import RdrkitError, RdrValueError
+    from rdrkit.fileio import read_source
+    from rdrkit.syntax import parse
+
+    envs: dict[str, list[str]] = {}
+    for path in expand(args.files):
+        if path == "-":
+            raise RdrValueError("give --env ID to validate standard input")
+        try:
+            env = parse(read_source(path), path).header.env
+        except RdrkitError:
+            continue  # reported as a syntax-error finding by the lint run
+        if env is None:
+            raise RdrValueError(f"{path} names no environment in its header (@env ID): give --env ID")
+        envs.setdefault(env, []).append(path)
+    if len(envs) > 1:
+        raise RdrValueError(
+            "the files are for different environments ("
+            + "; ".join(f"{e}: {', '.join(p)}" for e, p in envs.items())
+            + "): validate each group with its --env"
+        )
+    if not envs:
+        raise RdrValueError("no file names its environment in its header (@env ID): give --env ID")
+    return next(iter(envs))
 
 
 def run(args: argparse.Namespace) -> int:
+    from rdrkit.commands.lint import check_options
     from rdrkit.envs.schemas import schema_for
 
+    check_options(args)
+    if args.env is None:
+        args.env = _header_env(args)
     schema_for(args.env)  # an unknown id is a usage error (exit 2, with did-you-mean)
-    if args.states < 0:
-        print("rdrkit validate: --states must be 0 or more", file=sys.stderr)
-        return 2
     findings, sources, configs, errors = lint_paths(args, env_id=args.env)
     reports = _coverage(args, sources, findings) if args.states else {}
     if args.format == "json":
@@ -54,10 +87,9 @@ def run(args: argparse.Namespace) -> int:
         code = 2 if errors else (1 if any(configs[f.file].fails(f.severity) for f in findings) else 0)
         return code
     if args.format == "sarif":
-        from rdrkit.cli import _version
         from rdrkit.lint.sarif import to_sarif
 
-        log = to_sarif(findings, _version())
+        log = to_sarif(findings, version())
         log["runs"][0]["properties"] = {"coverage": {f: c.to_dict() for f, c in reports.items()}}
         sys.stdout.write(json.dumps(log, indent=2, ensure_ascii=False) + "\n")
         return 2 if errors else (1 if any(configs[f.file].fails(f.severity) for f in findings) else 0)
