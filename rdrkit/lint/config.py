@@ -5,6 +5,8 @@ The configuration of a file is the ``[tool.rdrkit.lint]`` table of the nearest
 Keys: ``select``, ``extend-select``, ``ignore`` (lists of codes, code prefixes, names,
 categories or ``ALL``), ``fail-level`` (``info``, ``warning``, ``error``) and
 ``per-file-ignores`` (glob relative to the pyproject -> list). Command-line options override.
+Any other key or table under ``[tool.rdrkit]`` (``select`` one level too high, a misspelt
+``[tool.rdrkit.lnt]``) is an error, not silently ignored.
 """
 
 from __future__ import annotations
@@ -88,6 +90,27 @@ def _strings(value: object, key: str, where: str) -> tuple[str, ...]:
     return tuple(value)
 
 
+#: The tables rdrkit reads under ``[tool.rdrkit]``.
+SECTIONS = ("lint",)
+
+
+def _check_sections(tool: dict, path: Path) -> None:
+    """Refuse keys of ``[tool.rdrkit]`` that rdrkit would not read (a lint key one level up, a typo)."""
+    for key in tool:
+        if key in SECTIONS:
+            continue
+        if key in _KEYS:
+            raise RdrValueError(
+                f"{path} [tool.rdrkit]: {key!r} is a lint setting: put it under [tool.rdrkit.lint]"
+            )
+        hint = did_you_mean(key, SECTIONS)
+        raise RdrValueError(
+            f"{path} [tool.rdrkit]: unknown {'table' if isinstance(tool[key], dict) else 'key'} {key!r}"
+            + (f"; did you mean [tool.rdrkit.{hint}]?" if hint else "")
+            + f" (rdrkit reads: {', '.join(f'[tool.rdrkit.{t}]' for t in SECTIONS)})"
+        )
+
+
 def load_config(path: Path) -> LintConfig | None:
     """The lint configuration in ``path`` (a pyproject.toml); None when it has no ``[tool.rdrkit]``."""
     import tomllib
@@ -99,6 +122,9 @@ def load_config(path: Path) -> LintConfig | None:
     tool = data.get("tool", {}).get("rdrkit")
     if tool is None:
         return None
+    if not isinstance(tool, dict):
+        raise RdrValueError(f"{path}: [tool.rdrkit] must be a table")
+    _check_sections(tool, path)
     table = tool.get("lint", {})
     where = f"{path} [tool.rdrkit.lint]"
     if not isinstance(table, dict):

@@ -97,7 +97,7 @@ def _sarif_validators():
 
 
 def test_sarif_validates_against_the_schema(capsys, bad):
-    code, out, _ = run(capsys, "lint", HALF, bad, "--format", "sarif")
+    _code, out, _ = run(capsys, "lint", HALF, bad, "--format", "sarif")
     log = json.loads(out)
     for validator in _sarif_validators():
         validator.validate(log)
@@ -109,7 +109,7 @@ def test_sarif_validates_against_the_schema(capsys, bad):
 
 
 def test_missing_file_is_exit_2_with_a_message(capsys):
-    code, out, err = run(capsys, "lint", "no/such/file.rdr")
+    code, _out, err = run(capsys, "lint", "no/such/file.rdr")
     assert code == 2 and "cannot read no/such/file.rdr" in err and "Traceback" not in err
 
 
@@ -139,7 +139,7 @@ def test_select_ignore_and_fail_level(capsys, bad):
     assert run(capsys, "lint", HALF, "--select", "RDR2,RDR3")[0] == 0
     assert run(capsys, "lint", HALF, "--fail-level", "error")[0] == 0  # a warning only
     assert run(capsys, "lint", HALF, "--fail-level", "warning")[0] == 1
-    code, out, _ = run(capsys, "lint", HALF, "--select", "ALL", "--format", "json")
+    _code, out, _ = run(capsys, "lint", HALF, "--select", "ALL", "--format", "json")
     assert "RDR403" in {f["code"] for f in json.loads(out)}  # ALL includes off-by-default rules
 
 
@@ -195,7 +195,7 @@ def test_rule_command(capsys):
         assert part in out
     assert run(capsys, "rule", "RDR104")[1] == out
     code, out, _ = run(capsys, "rule", "--list")
-    assert code == 0 and len(out.splitlines()) == 17 and "RDR403  non-canonical-format" in out
+    assert code == 0 and len(out.splitlines()) == 18 and "RDR403  non-canonical-format" in out
     code, _, err = run(capsys, "rule", "dead-conclusoin")
     assert code == 2 and "did you mean 'dead-conclusion'" in err
 
@@ -297,3 +297,18 @@ def test_concise_and_statistics(capsys, bad):
     ]
     code, out, _ = run(capsys, "lint", str(KBS), "--statistics")
     assert code == 1 and out == "     3  RDR104  redundant-exception\n"
+
+
+@pytest.mark.parametrize(
+    ("toml", "message"),
+    [
+        ('[tool.rdrkit.lnt]\nselect = ["ALL"]\n', "unknown table 'lnt'; did you mean [tool.rdrkit.lint]?"),
+        ('[tool.rdrkit]\nselect = ["ALL"]\n', "'select' is a lint setting: put it under [tool.rdrkit.lint]"),
+    ],
+)
+def test_misplaced_and_misspelt_config_is_an_error(tmp_path, capsys, toml, message):
+    (tmp_path / "pyproject.toml").write_text(toml)
+    kb = tmp_path / "kb.rdr"
+    kb.write_text("IF 1==1 : EXPLORE\n")
+    code, _, err = run(capsys, "lint", str(kb))
+    assert code == 2 and message in err

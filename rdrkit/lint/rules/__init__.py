@@ -10,6 +10,7 @@ from rdrkit.lint.rules import (
     cornerstone_out_of_range,
     dead_conclusion,
     inconsistent_indentation,
+    invalid_suppression,
     missing_cornerstone,
     non_canonical_format,
     redundant_exception,
@@ -27,6 +28,7 @@ __all__ = ["RULES", "rule_by"]
 
 RULES: tuple[Rule, ...] = (
     syntax_error.RULE,
+    invalid_suppression.RULE,
     unsatisfiable_condition.RULE,
     unreachable_node.RULE,
     dead_conclusion.RULE,
