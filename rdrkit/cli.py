@@ -33,6 +33,9 @@ COMMANDS: dict[str, str] = {
     "teach": "teach",
     "experiment": "experiment",
     "reproduce": "reproduce",
+    "test": "test",
+    "diff": "diff",
+    "fit": "fit",
 }
 
 # The one-line summary of each command (``rdrkit --help``, ``rdrkit COMMAND --help``).
@@ -47,6 +50,9 @@ SUMMARIES: dict[str, str] = {
     "teach": "open the interactive teaching session (Textual TUI)",
     "experiment": "run one experiment from a TOML config",
     "reproduce": "run all of the paper's experiments and write its tables and figures",
+    "test": "run a knowledge base's cornerstones and case files as tests",
+    "diff": "show where two knowledge bases classify differently, with a witness case each",
+    "fit": "build or extend a knowledge base from labelled cases, the RDR way",
 }
 
 
