@@ -101,15 +101,16 @@ class ConditionBuilder:
         line, col = tok.line, tok.column
         left, op, right = m.group(1, 2, 3)
         start = col + m.start(3)
+        end = start + len(right)
         return Compare(
-            self._operand(left, line, col),
+            self._operand(left, line, col, col + len(left)),
             op,
-            self._operand(right, line, start),
-            Span(line, col, line, start + len(right)),
+            self._operand(right, line, start, end),
+            Span(line, col, line, end),  # its ints shared with the operands' spans
         )
 
-    def _operand(self, text: str, line: int, column: int) -> Feature | Number:
-        span = Span(line, column, line, column + len(text))
+    def _operand(self, text: str, line: int, column: int, end: int) -> Feature | Number:
+        span = Span(line, column, line, end)
         if text[0].isalpha():
             if text in _LOWER_KEYWORDS:
                 raise self._error(

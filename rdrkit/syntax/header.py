@@ -18,7 +18,7 @@ from rdrkit.errors import RdrSyntaxError, did_you_mean
 from rdrkit.kb import Comments, ConclusionSpec, FeatureSpec, Header, Provenance
 from rdrkit.syntax.postlex import SourceLines
 
-__all__ = ["HeaderLine", "header_line", "build_header", "provenance_from_items", "PROVENANCE_KEYS"]
+__all__ = ["HeaderLine", "header_line", "build_header", "number", "provenance_from_items", "PROVENANCE_KEYS"]
 
 PROVENANCE_KEYS = ("by", "at", "episode", "step", "note")
 _SINGLE = ("title", "description", "env", "source", "no-advice")
@@ -66,7 +66,8 @@ def decode_string(tok: Token, lines: SourceLines) -> str:
     return text
 
 
-def _number(tok: Token, lines: SourceLines) -> float:
+def number(tok: Token, lines: SourceLines) -> float:
+    """The value of a NUMBER token; a located error for one too large for a float (1e999)."""
     value = float(tok.value)
     if not math.isfinite(value):
         raise _fail(lines, f"the number {tok.value} is too large", tok)
@@ -111,7 +112,7 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
         )
     low = high = None
     if rng is not None:
-        low, high = _number(rng[0], lines), _number(rng[1], lines)
+        low, high = number(rng[0], lines), number(rng[1], lines)
         if low > high:
             raise _fail(
                 lines,
@@ -119,7 +120,7 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
                 rng[0],
                 hint=f"write [{rng[1].value}, {rng[0].value}]",
             )
-    allowed = tuple(_number(t, lines) for t in values) if values is not None else None
+    allowed = values  # numbers already: see RdrTransformer.value_list
     if kind.value == "bool" and (rng is not None or values is not None):
         raise _fail(
             lines, f"{name.value} is a bool feature; only number features have a range or values", kind

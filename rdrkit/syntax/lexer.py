@@ -3,7 +3,14 @@
 lark's own lexers create and track much per token; a large knowledge base has hundreds of
 thousands of tokens, so this one matches each token (with the spaces before it) by one
 regular expression made of the grammar's terminal patterns, in lark's order of preference
-(priority, then longest pattern), after the keywords (whole words only). The one context the language needs is the environment id after ``@env``.
+(priority, then longest pattern), after the keywords (whole words only). The one context the
+language needs is the environment id after ``@env``.
+
+Every repeated group of a terminal is matched possessively (``(...)*+``): Python's regular
+expressions keep a backtracking record per repetition of a greedy group, hundreds of bytes
+each, so a run of a million blank lines (one ``_NL``) or a megabyte conclusion would cost
+gigabytes. No terminal of ``rdr.lark`` needs a repeat to give anything back to match: what
+follows a repeat can never start with what the repeat consumed (see ``possessive``).
 """
 
 from __future__ import annotations
@@ -15,12 +22,21 @@ from lark import Token
 from lark.exceptions import UnexpectedCharacters
 from lark.lexer import Lexer, PatternStr
 
-__all__ = ["RdrLexer"]
+__all__ = ["RdrLexer", "possessive"]
 
 # Terminals only valid in one context (never in the shared pattern).
 _AFTER = {"AT_ENV": "ENV_ID"}
 _CONTEXT_ONLY = {"ENV_ID", "BARE"}
 _NEWLINE = "_NL"
+# A group's closing ")" and its greedy "*" or "+" (not already possessive or lazy).
+_GREEDY_GROUP = re.compile(r"(?<!\\)\)([*+])(?![*+?])")
+
+
+def possessive(regexp: str) -> str:
+    """``regexp`` with every repeated group possessive: same matches for rdr.lark's terminals
+    (a repeat there is followed by a line end, a space or an operator it cannot contain), and
+    memory that does not grow with the number of repetitions."""
+    return _GREEDY_GROUP.sub(r")\1+", regexp)
 
 
 class RdrLexer(Lexer):
@@ -41,12 +57,14 @@ class RdrLexer(Lexer):
         shared.sort(key=lambda t: (-t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name))
         body = "|".join(
             [f"(?P<{t.name}>{re.escape(t.pattern.value)}(?![A-Za-z0-9_-]))" for t in keywords]
-            + [f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in shared]
+            + [f"(?P<{t.name}>{possessive(t.pattern.to_regexp())})" for t in shared]
         )
         self.pattern = re.compile(rf"[ \t]*(?:{body})")
         self.spaces = re.compile(r"[ \t]*")
         self.context = {
-            before: re.compile(rf"[ \t]*(?P<{name}>{self.terminals_by_name[name].pattern.to_regexp()})")
+            before: re.compile(
+                rf"[ \t]*(?P<{name}>{possessive(self.terminals_by_name[name].pattern.to_regexp())})"
+            )
             for before, name in _AFTER.items()
         }
 

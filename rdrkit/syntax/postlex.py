@@ -10,6 +10,7 @@ belong to.
 
 from __future__ import annotations
 
+from array import array
 from bisect import bisect_left, bisect_right
 from collections.abc import Iterator
 
@@ -27,16 +28,18 @@ class SourceLines:
     """What one parse saw besides tokens: comments, blank lines, and the lines that hold code.
 
     Lines only grow during a parse, so every list here is sorted and searched by bisection.
+    Line numbers are kept in typed arrays (8 bytes a line, not the 36 of an ``int`` in a list):
+    a file of a million blank or comment lines must not cost gigabytes to parse.
     """
 
     def __init__(self, source: str, text: str) -> None:
         self.source = source
         self.text = text
-        self.code_lines: list[int] = []
-        self.blank_lines: list[int] = []
-        self.comment_lines: list[int] = []
+        self.code_lines = array("q")
+        self.blank_lines = array("q")
+        self.comment_lines = array("q")
         self.comment_texts: list[str] = []
-        self.comment_own: list[bool] = []  # True: a line of its own; False: after code
+        self.comment_own = bytearray()  # 1: a line of its own; 0: after code
 
     def code(self, line: int) -> None:
         if not self.code_lines or self.code_lines[-1] != line:
@@ -52,11 +55,21 @@ class SourceLines:
         i = bisect_left(self.code_lines, line)
         return self.code_lines[i - 1] if i else 0
 
-    def comments_between(self, first: int, last: int) -> list[tuple[int, str, bool]]:
-        """(line, text, own_line) of the comments on lines ``first``..``last`` inclusive."""
+    def comments_between(self, first: int, last: int, trailing_on: int = 0) -> tuple[list[str], str | None]:
+        """The comments on lines ``first``..``last`` inclusive, as (the texts of all but one, in
+        order; the text of the comment after code at the end of line ``trailing_on``, or None).
+
+        Built from slices of the stored texts, never a tuple per comment: a run of a million
+        comment lines before one rule must stay cheap.
+        """
         lo = bisect_left(self.comment_lines, first)
         hi = bisect_right(self.comment_lines, last)
-        return [(self.comment_lines[i], self.comment_texts[i], self.comment_own[i]) for i in range(lo, hi)]
+        texts = self.comment_texts
+        if trailing_on:
+            i = bisect_left(self.comment_lines, trailing_on, lo, hi)
+            if i < hi and self.comment_lines[i] == trailing_on and not self.comment_own[i]:
+                return texts[lo:i] + texts[i + 1 : hi], texts[i]
+        return texts[lo:hi], None
 
     def blank_between(self, first: int, last: int) -> bool:
         """Whether a blank line lies on lines ``first``..``last`` inclusive."""
@@ -186,15 +199,23 @@ class Postlexer:
                 yield _token("_DEDENT", last, last.end_line, 1)
 
     def _record(self, tok: Token, prev: Token | None) -> str:
-        """Record the comments and blank lines inside one ``_NL``; return the next indentation."""
+        """Record the comments and blank lines inside one ``_NL``; return the next indentation.
+
+        Walks the token line by line (no ``split``): a run of a million blank lines makes no
+        list of a million strings.
+        """
         lines = self.lines
-        parts = tok.value.split("\n")
-        first_own = prev is None or prev.line != tok.line
-        for i, part in enumerate(parts[:-1]):
-            line = tok.line + i
-            body = part.lstrip(" \t")
-            if body.startswith("#"):
-                lines.comment(line, body[1:], own_line=first_own or i > 0)
-            elif i > 0 or first_own:
+        value = tok.value
+        own = prev is None or prev.line != tok.line
+        line = tok.line
+        start = 0
+        while (end := value.find("\n", start)) >= 0:
+            hash_at = value.find("#", start, end)
+            if hash_at >= 0:  # the grammar's _NL: a line is spaces, then a comment or nothing
+                lines.comment(line, value[hash_at + 1 : end], own_line=own)
+            elif own:
                 lines.blank_lines.append(line)
-        return parts[-1]
+            own = True  # every line after the first stands on its own
+            line += 1
+            start = end + 1
+        return value[start:]

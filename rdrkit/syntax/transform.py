@@ -17,7 +17,7 @@ from lark import Token
 from rdrkit.conditions import Span
 from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance
 from rdrkit.syntax.build_conditions import ConditionBuilder, token_span
-from rdrkit.syntax.header import HeaderLine, build_header, header_line, provenance_from_items
+from rdrkit.syntax.header import HeaderLine, build_header, header_line, number, provenance_from_items
 from rdrkit.syntax.postlex import SourceLines
 
 __all__ = ["RdrTransformer"]
@@ -83,13 +83,7 @@ class RdrTransformer(ConditionBuilder):
         """
         lines = self.lines
         prev = lines.previous_code_line(first)
-        leading: list[str] = []
-        trailing = None
-        for line, text, own in lines.comments_between(prev + 1, last):
-            if not own and line == rule_end:
-                trailing = text
-            else:
-                leading.append(text)
+        leading, trailing = lines.comments_between(prev + 1, last, rule_end)
         blank = prev > 0 and lines.blank_between(prev + 1, first - 1)
         if not leading and trailing is None and not blank:
             return _NO_COMMENTS
@@ -101,7 +95,7 @@ class RdrTransformer(ConditionBuilder):
         header, root = children
         lines = self.lines
         last_code = lines.code_lines[-1] if lines.code_lines else 0
-        trailing = tuple(t for _, t, _ in lines.comments_between(last_code + 1, 1 << 62))
+        trailing = tuple(lines.comments_between(last_code + 1, 1 << 62)[0])
         return KnowledgeBase(root, header or _NO_HEADER, trailing, lines.source)
 
     def header(self, children: list[HeaderLine]):
@@ -135,8 +129,14 @@ class RdrTransformer(ConditionBuilder):
     def range(self, c):
         return (c[1], c[3])
 
-    def values(self, c):
-        return tuple(t for t in c if t.type == "NUMBER")
+    def values(self, c: list) -> tuple[float, ...]:
+        return tuple(c[1])
+
+    def value_list(self, c: list) -> list[float]:
+        if len(c) == 1:
+            return [number(c[0], self.lines)]
+        c[0].append(number(c[2], self.lines))
+        return c[0]
 
     # ---- nodes ------------------------------------------------------------------------
 

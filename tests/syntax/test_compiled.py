@@ -63,7 +63,8 @@ def test_paper_kbs_on_a_grid(name):
     got = batch.classify(X)
     for row, g in zip(X, got, strict=False):
         case = {
-            f: (bool(v) if kb.header.feature(f).type == "bool" else float(v)) for f, v in zip(features, row, strict=False)
+            f: (bool(v) if kb.header.feature(f).type == "bool" else float(v))
+            for f, v in zip(features, row, strict=False)
         }
         want = classify(kb, case)
         assert compiled.conclusion(case) == want.conclusion == batch.conclusions[g]
