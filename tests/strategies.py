@@ -27,6 +27,9 @@ __all__ = [
     "headers",
     "trees",
     "knowledge_bases",
+    "rdr_pieces",
+    "rule_like_texts",
+    "mutate",
 ]
 
 _KEYWORDS = {"IF", "AND", "OR", "NOT", "TRUE", "FALSE"}
@@ -216,3 +219,59 @@ def knowledge_bases(draw, max_nodes: int = 6) -> KnowledgeBase:
     root = draw(trees(max_nodes, blank_root=header != Header()))
     trailing = tuple(draw(st.lists(comment_texts, max_size=2)))
     return KnowledgeBase(root, header, trailing)
+
+
+# Pieces of .rdr syntax, right and wrong, for texts that get far into the parser.
+rdr_pieces = st.sampled_from(
+    [
+        "IF ",
+        "NO TRUE NODE",
+        "NO FALSE NODE",
+        " AND ",
+        " OR ",
+        "NOT ",
+        "(",
+        ")",
+        ":",
+        " ",
+        "  ",
+        "\t",
+        "\n",
+        "\n  ",
+        "\n    ",
+        "x",
+        "right-front-close",
+        " > ",
+        "<=",
+        "==",
+        "=>",
+        "-0.53",
+        "1e9",
+        ".5",
+        "GO LEFT",
+        "EXPLORE",
+        "TRUE",
+        "#c",
+        '"s"',
+        "@title ",
+        "@env a/b",
+        "@feature x number [0, 1]",
+        "@conclusion A -> 1",
+        "@cornerstone x=1",
+        "@added by=me",
+        "\r\n",
+        "\ufeff",
+        "\x00",
+        "é",
+    ]
+)
+rule_like_texts = st.lists(rdr_pieces, max_size=30).map("".join)
+
+
+def mutate(text: str, data: st.DataObject) -> str:
+    """``text`` with one to three short stretches replaced by pieces of syntax."""
+    for _ in range(data.draw(st.integers(1, 3))):
+        i = data.draw(st.integers(0, len(text)))
+        j = data.draw(st.integers(i, min(len(text), i + 4)))
+        text = text[:i] + data.draw(rdr_pieces) + text[j:]
+    return text

@@ -4,12 +4,13 @@ writable, and every value the parser builds went through its class's ``__init__`
 import dataclasses
 
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 
 from rdrkit import conditions, engine, kb
 from rdrkit.conditions import Compare, Feature, Number, walk
 from rdrkit.kb import KnowledgeBase, Node
 from rdrkit.syntax import format_kb, parse
+from tests.profiles import examples
 from tests.strategies import knowledge_bases
 
 
@@ -27,6 +28,7 @@ def test_values_are_frozen_and_slotted(cls):
     assert "__slots__" in cls.__dict__ and "__dict__" not in dir(cls)
 
 
+@settings(max_examples=examples(0.5))
 @given(knowledge_bases())
 def test_equal_trees_hash_equal(written):
     again = parse(format_kb(written))  # the same tree, with spans this time

@@ -10,10 +10,12 @@ from __future__ import annotations
 import gc
 import sys
 import threading
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
-from rdrkit.conditions import Condition
+from rdrkit.conditions import Condition, Span
 from rdrkit.kb import Case, KnowledgeBase
 from rdrkit.syntax.postlex import Postlexer, SourceLines
 from rdrkit.syntax.transform import RdrTransformer
@@ -26,6 +28,7 @@ __all__ = [
     "parse_counting_comments",
     "grammar_text",
     "normalise_text",
+    "parser_loop",
 ]
 
 _LOCK = threading.RLock()  # re-entrant: explaining an error may parse a piece again
@@ -70,10 +73,58 @@ def _parser() -> tuple:
             maybe_placeholders=True,
             cache=True,
         )
-        from rdrkit.syntax.driver import Driver
+        from rdrkit.syntax.driver import make_driver
 
-        _PARSER = (lark, postlex, transformer, Driver(lark))
+        def probe(parse: Callable[[str, str], Any]) -> tuple[KnowledgeBase, list[Span | None]]:
+            kb = _with_parser_state(_PROBE, "<probe>", True, postlex, transformer, parse, "start")
+            return kb, [node.span for _, node in kb.nodes()]
+
+        _PARSER = (lark, postlex, transformer, make_driver(lark, probe))
     return _PARSER
+
+
+# Parsed by both parser loops when the parser is built (see rdrkit.syntax.driver.make_driver):
+# a header, a wrapped condition with every operator kind, metadata lines, comments, both slots.
+_PROBE = """\
+# probe
+@feature left bool
+IF 1==1: EXPLORE
+  IF velocity > 0 AND NOT (left OR position <= -0.5) AND
+     TRUE: GO RIGHT  # trailing
+    @cornerstone velocity=0.01, left=false, position=0
+    @added by=paper note="a probe"
+    NO TRUE NODE
+    IF -1 < velocity: DO NOTHING
+
+  IF velocity <= 0: GO LEFT
+"""
+
+
+def _with_parser_state(
+    text: str,
+    source: str,
+    whole_file: bool,
+    postlex: Postlexer,
+    transformer: RdrTransformer,
+    parse: Callable[[str, str], Any],
+    start: str,
+) -> Any:
+    """``parse(text, start)`` with the postlexer and transformer set up for ``text``."""
+    lines = SourceLines(source, text)
+    postlex.lines = transformer.lines = lines
+    postlex.whole_file = whole_file
+    transformer._depth.clear()
+    try:
+        return parse(text, start)
+    finally:
+        transformer._depth.clear()
+
+
+def parser_loop() -> str:
+    """Which parser loop parses: "lean" (rdrkit's own), or "lark: <why>" when it fell back."""
+    with _LOCK:
+        driver = _parser()[3]
+    return "lean" if not hasattr(driver, "reason") else f"lark: {driver.reason}"
 
 
 def normalise_text(text: str) -> str:
@@ -94,21 +145,16 @@ def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int]
 
     with _LOCK:
         _lark, postlex, transformer, driver = _parser()
-        lines = SourceLines(source, text)
-        postlex.lines = transformer.lines = lines
-        postlex.whole_file = whole_file
-        transformer._depth.clear()
         collect = gc.isenabled()
         gc.disable()  # a parse makes many objects and no cycles: collections would only cost time
         try:
-            result = driver.parse(text, start)
+            result = _with_parser_state(text, source, whole_file, postlex, transformer, driver.parse, start)
             if counts is not None:
-                counts.append(len(lines.comment_lines))
+                counts.append(len(transformer.lines.comment_lines))
             return result
         except UnexpectedInput as err:
-            raise diagnose(err, lines, start) from None
+            raise diagnose(err, transformer.lines, start) from None
         finally:
-            transformer._depth.clear()
             if collect:
                 gc.enable()
 

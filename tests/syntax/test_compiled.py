@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rdrkit.compiled import BatchClassifier, compile_kb
@@ -13,6 +13,7 @@ from rdrkit.engine import classify
 from rdrkit.errors import MissingFeatureError, RdrValueError
 from rdrkit.kb import KnowledgeBase
 from rdrkit.syntax import BUNDLED, bundled_kb, parse
+from tests.profiles import examples
 from tests.strategies import trees
 
 _values = st.one_of(st.booleans(), st.floats(allow_infinity=False), st.sampled_from([0.0, 1.0, -0.53, 0.5]))
@@ -26,7 +27,7 @@ def _features(kb):
     return tuple(seen)
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(1.2))
 @given(trees(max_nodes=8), st.data())
 def test_compiled_and_batch_agree_with_the_engine(root, data):
     kb = KnowledgeBase(root)

@@ -1,0 +1,29 @@
+"""Shared test set-up: hypothesis profiles (see ``tests/profiles.py``) and the paths and
+schemas many tests use."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import tests.profiles  # noqa: F401  (registers and loads the hypothesis profile)
+
+ROOT = Path(__file__).resolve().parents[1]
+KNOWLEDGE_BASES = ROOT / "knowledge_bases"
+MC = "rdrkit/MountainCar-v0"  # the Mountain Car environment id (rdrkit.envs.schemas.MOUNTAIN_CAR)
+CAR = "rdrkit/SelfDrivingCar-v0"
+
+
+@pytest.fixture
+def mc_schema():
+    """The Mountain Car schema (features position and velocity, three actions)."""
+    from rdrkit.envs.schemas import schema_for
+
+    return schema_for(MC)
+
+
+@pytest.fixture
+def kb_path():
+    """The path of a bundled knowledge base by name: ``kb_path("mc_full")``."""
+    return lambda name: KNOWLEDGE_BASES / f"{name}.rdr"
