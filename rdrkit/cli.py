@@ -30,6 +30,7 @@ COMMANDS: dict[str, str] = {
     "teach": "teach",
     "experiment": "experiment",
     "reproduce": "reproduce",
+    "schema": "schema",
 }
 
 # One-line help per command, kept here so that ``rdrkit --help`` imports no command module.
@@ -44,6 +45,7 @@ SUMMARIES: dict[str, str] = {
     "teach": "open the interactive teaching session (Textual TUI)",
     "experiment": "run one experiment from a TOML config",
     "reproduce": "run all of the paper's experiments and write its tables and figures",
+    "schema": "print a knowledge-base header (features, conclusions, bins) for a gymnasium environment",
 }
 
 

@@ -50,11 +50,17 @@ def paper_params(env: str) -> LearningParams:
     try:
         return _PAPER[env]
     except KeyError:
-        hint = did_you_mean(env, tuple(_PAPER))
-        raise RdrValueError(
-            f"unknown environment {env!r}"
-            + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_PAPER)})")
-        ) from None
+        pass
+    from rdrkit.envs.spaces import learning_params  # any other gymnasium env (docs/environments.md)
+
+    generic = learning_params(env)
+    if generic is not None:
+        return LearningParams(generic.alpha, generic.gamma, generic.epsilon, generic.max_steps)
+    hint = did_you_mean(env, tuple(_PAPER))
+    raise RdrValueError(
+        f"unknown environment {env!r}"
+        + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_PAPER)})")
+    )
 
 
 @dataclass(frozen=True)

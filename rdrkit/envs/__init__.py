@@ -56,6 +56,23 @@ def register_envs() -> None:
                 vector_entry_point=f"rdrkit.envs.{vector_module}:{vector_cls}",
                 max_episode_steps=cap,
             )
+    _register_aliases(gymnasium)
+
+
+def _register_aliases(gymnasium) -> None:
+    """Ids gymnasium dropped but the catalogue keeps: Taxi-v3 as Taxi-v4 (same defaults)."""
+    from rdrkit.envs.catalogue import TAXI_ALIASES
+
+    for old, new in TAXI_ALIASES.items():
+        if old not in gymnasium.registry and new in gymnasium.registry:
+            spec = gymnasium.registry[new]
+            gymnasium.register(
+                id=old,
+                entry_point=spec.entry_point,
+                max_episode_steps=spec.max_episode_steps,
+                reward_threshold=spec.reward_threshold,
+                kwargs=dict(spec.kwargs),
+            )
 
 
 # id, env module and class, vector env module and class, step cap

@@ -54,8 +54,15 @@ class Discretiser:
 
 
 def discretiser(env_id: str, bins: int = 20) -> Discretiser:
-    """The paper's discretisation of an environment (``bins`` per Mountain Car feature)."""
+    """The paper's discretisation of an environment (``bins`` per Mountain Car feature).
+
+    Any other environment is cut as its schema's header says (``rdrkit.envs.tabular``).
+    """
     schema = schema_for(env_id)
+    if env_id not in (MOUNTAIN_CAR_ID, SELF_DRIVING_CAR_ID):
+        from rdrkit.envs.tabular import schema_discretiser
+
+        return schema_discretiser(schema)
     if env_id == MOUNTAIN_CAR_ID:
         lows = tuple(float(f.low) for f in schema.features)  # type: ignore[arg-type]
         widths = tuple((float(f.high) - float(f.low)) / bins for f in schema.features)  # type: ignore[arg-type]

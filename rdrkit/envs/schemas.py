@@ -3,6 +3,11 @@
 Pure Python on purpose (no numpy, no gymnasium): ``rdrkit lint`` and ``rdrkit validate``
 read these schemas on their fast path. The environments themselves import them, so the
 names here are the single source of the feature names, conclusions and action indices.
+
+``schema_for`` knows, in this order: the paper's two environments (built in, fixed), a schema
+a knowledge base's header registered (``register_schema``), gymnasium's classic-control and
+toy-text environments (``rdrkit.envs.catalogue``), and any other registered gymnasium id
+(its spaces, read by ``rdrkit.envs.spaces``: only this last one imports gymnasium).
 """
 
 from __future__ import annotations
@@ -10,12 +15,18 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from rdrkit.envs.catalogue import CATALOGUE, GYM_IDS
 from rdrkit.errors import RdrValueError, did_you_mean
 from rdrkit.kb import DEFAULT_NO_ADVICE, Case, ConclusionSpec, FeatureSpec, Header, Value
 
 __all__ = [
     "EnvSchema",
     "ENV_IDS",
+    "KNOWN_ENV_IDS",
+    "PAPER_ENV_IDS",
+    "register_schema",
+    "registered_schema",
+    "schema_from_header",
     "MOUNTAIN_CAR_ID",
     "SELF_DRIVING_CAR_ID",
     "SENSOR_NAMES",
@@ -81,9 +92,34 @@ class EnvSchema:
             no_advice=self.no_advice,
         )
 
-    def case_from_observation(self, obs: Sequence[float]) -> Case:
+    def observation_values(self, obs: Sequence[float] | int) -> list[float]:
+        """Feature ``i``'s value for each ``i``: a Box observation as it is, a Discrete one decoded.
+
+        A single integer (a ``Discrete`` space) with several features is their mixed-radix
+        number, the first feature most significant, each digit the rank of its value in the
+        feature's ``values`` (Taxi: ``((row * 5 + col) * 5 + passenger) * 4 + destination``).
+        """
+        try:
+            return [float(v) for v in obs]  # type: ignore[union-attr]
+        except TypeError:
+            pass
+        index = int(obs)  # type: ignore[arg-type]
+        if len(self.features) == 1:
+            return [float(index)]
+        digits: list[float] = []
+        for spec in reversed(self.features):
+            if not spec.values:
+                raise RdrValueError(
+                    f"{self.env_id}: an integer observation is decoded only when every feature "
+                    f"has a {{...}} set of values; {spec.name!r} has none"
+                )
+            index, rank = divmod(index, len(spec.values))
+            digits.append(spec.values[rank])
+        return digits[::-1]
+
+    def case_from_observation(self, obs: Sequence[float] | int) -> Case:
         """The case rules see for one observation: Booleans for sensors, floats for numbers."""
-        values = list(obs)
+        values = self.observation_values(obs)
         if len(values) != len(self.features):
             raise RdrValueError(
                 f"{self.env_id}: expected an observation of {len(self.features)} values "
@@ -149,15 +185,80 @@ _SCHEMAS = {s.env_id: s for s in (_MOUNTAIN_CAR, _SELF_DRIVING_CAR)}
 
 #: Every environment id rdrkit registers, in a fixed order.
 ENV_IDS: tuple[str, ...] = tuple(_SCHEMAS)
+#: The paper's environments: their schemas are built in and cannot be replaced.
+PAPER_ENV_IDS = ENV_IDS
+#: Every id with a schema that needs no gymnasium: rdrkit's own, then the catalogue's.
+KNOWN_ENV_IDS: tuple[str, ...] = ENV_IDS + GYM_IDS
+
+# Schemas registered from knowledge-base headers (``register_schema``), by env id.
+_REGISTERED: dict[str, EnvSchema] = {}
+
+
+def schema_from_header(header: Header, env_id: str | None = None) -> EnvSchema:
+    """The schema a header declares: its features in order, its conclusions with actions.
+
+    A conclusion without an action other than the no-advice one is left out (it advises
+    nothing the environment can do). ``env_id`` defaults to the header's ``@env``.
+    """
+    env = env_id or header.env
+    if env is None:
+        raise RdrValueError("the header names no environment (@env ID) and none was given")
+    if not header.features:
+        raise RdrValueError(f"the header declares no @feature lines, so it gives no schema for {env}")
+    conclusions = tuple(c for c in header.conclusions if c.action is not None)
+    if not conclusions:
+        raise RdrValueError(f"the header maps no @conclusion to an action (NAME -> N), so {env} has none")
+    actions = sorted(c.action for c in conclusions)  # type: ignore[type-var]
+    if actions != list(range(len(actions))):
+        raise RdrValueError(
+            f"the header's actions are {', '.join(map(str, actions))}; they must be 0, 1, ..., n-1, each once"
+        )
+    ordered = tuple(sorted(conclusions, key=lambda c: c.action))  # type: ignore[arg-type, return-value]
+    plain = tuple(
+        FeatureSpec(f.name, f.type, f.low, f.high, f.values, f.description, None, f.bins)
+        for f in header.features
+    )
+    plain_conclusions = tuple(ConclusionSpec(c.name, c.action, c.description) for c in ordered)
+    return EnvSchema(env, plain, plain_conclusions, header.no_advice_conclusion, header.description)
+
+
+def register_schema(schema: EnvSchema) -> None:
+    """Make ``schema_for(schema.env_id)`` give ``schema`` (a header's own names for an env).
+
+    The paper's environments keep their built-in schemas: registering one is an error.
+    """
+    if schema.env_id in PAPER_ENV_IDS:
+        if schema_for(schema.env_id) != schema:
+            raise RdrValueError(f"{schema.env_id} has a built-in schema; it cannot be replaced")
+        return
+    _REGISTERED[schema.env_id] = schema
+
+
+def registered_schema(env_id: str) -> EnvSchema | None:
+    """The schema a header registered for ``env_id``, if one did."""
+    return _REGISTERED.get(env_id)
+
+
+def _catalogue_schema(env_id: str) -> EnvSchema:
+    entry = CATALOGUE[env_id]
+    return EnvSchema(env_id, entry.features, entry.conclusions, description=entry.description)
 
 
 def schema_for(env_id: str) -> EnvSchema:
-    """The schema of a registered rdrkit environment, by id."""
-    try:
-        return _SCHEMAS[env_id]
-    except KeyError:
-        pass
-    hint = did_you_mean(env_id, ENV_IDS)
+    """The schema of an environment, by id (see the module docstring for where it comes from)."""
+    for table in (_SCHEMAS, _REGISTERED):
+        if env_id in table:
+            return table[env_id]
+    if env_id in CATALOGUE:
+        return _catalogue_schema(env_id)
+    from rdrkit.envs.spaces import gym_schema
+
+    found = gym_schema(env_id)
+    if found is not None:
+        return found
+    hint = did_you_mean(env_id, KNOWN_ENV_IDS + tuple(_REGISTERED))
     msg = f"unknown environment {env_id!r}"
-    msg += f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(ENV_IDS)})"
+    msg += (
+        f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(KNOWN_ENV_IDS)}, or any gymnasium id)"
+    )
     raise RdrValueError(msg) from None

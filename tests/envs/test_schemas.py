@@ -66,9 +66,11 @@ def test_unknown_conclusion_suggests():
 
 def test_unknown_env_suggests():
     with pytest.raises(RdrValueError, match="did you mean 'rdrkit/MountainCar-v0'"):
-        schema_for("MountainCar-v0")
+        schema_for("rdrkit/MountainCar-v1")
     with pytest.raises(ValueError, match="known: rdrkit/MountainCar-v0"):
-        schema_for("CartPole-v1")
+        schema_for("NoSuchThing-v9")
+    # gymnasium's own Mountain Car is a generic environment now, with its own 200-step cap
+    assert schema_for("MountainCar-v0").env_id == "MountainCar-v0"
 
 
 def test_header_declares_schema_and_no_advice():

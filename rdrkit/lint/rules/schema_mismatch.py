@@ -50,13 +50,15 @@ def _header_line(ctx: LintContext, key: str) -> Span | None:
 
 
 def check(ctx: LintContext) -> Iterator[Finding]:
-    from rdrkit.envs.schemas import ENV_IDS, schema_for
+    from rdrkit.envs.schemas import KNOWN_ENV_IDS as ENV_IDS  # the paper's and gymnasium's small envs
+    from rdrkit.envs.schemas import schema_for
 
     if ctx.kb is None:
         return
     header = ctx.kb.header
     env_line = _header_line(ctx, "@env")
-    if header.env and header.env not in ENV_IDS:
+    # A header that declares its own features is the schema of an env rdrkit does not know.
+    if header.env and header.env not in ENV_IDS and not header.features:
         hint = did_you_mean(header.env, ENV_IDS)
         yield Finding.at(
             RULE,
