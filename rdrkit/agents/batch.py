@@ -29,6 +29,7 @@ from rdrkit.agents.users import EVALUATION
 from rdrkit.agents.vectorised import ConditionSet, action_table, feature_columns
 from rdrkit.conditions import Truth
 from rdrkit.envs import discretiser, schema_for
+from rdrkit.envs.schemas import PAPER_ENV_IDS
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Provenance
 
@@ -48,9 +49,17 @@ def run_batches(jobs: Sequence[Job]) -> list[RunResults]:
     out: list[RunResults | None] = [None] * len(jobs)
     for env in dict.fromkeys(spec.env for spec, _ in jobs):
         picked = [i for i, (spec, _) in enumerate(jobs) if spec.env == env]
-        for i, result in zip(picked, _run_env([jobs[i] for i in picked]), strict=False):
+        # Other gymnasium envs run on the reference Trainer, run by run (docs/environments.md).
+        run = _run_env if env in PAPER_ENV_IDS else _run_reference_jobs
+        for i, result in zip(picked, run([jobs[i] for i in picked]), strict=False):
             out[i] = result
     return out  # type: ignore[return-value]
+
+
+def _run_reference_jobs(jobs: Sequence[Job]) -> list[RunResults]:
+    from rdrkit.agents.reference import run_reference
+
+    return [RunResults.concat([run_reference(spec, int(r)) for r in runs]) for spec, runs in jobs]
 
 
 def _run_env(jobs: Sequence[Job]) -> list[RunResults]:

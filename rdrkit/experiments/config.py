@@ -225,6 +225,8 @@ class _Checker:
             return False
         if key == "user" and value.startswith("rules:") and value.endswith(".rdr"):
             return self.kb_path(path, value)
+        if key == "env" and value not in KNOWN_ENVS and _generic_env(value):
+            return True  # any other gymnasium env rdrkit has a schema for (docs/environments.md)
         if key in _CHOICES and value not in _CHOICES[key]:
             hint = did_you_mean(value, _CHOICES[key])
             tail = f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_CHOICES[key])})"
@@ -261,6 +263,17 @@ class _Checker:
             message = str(exc)
             self.problem(path, message if message.startswith(f"{name}:") else f"{name}: {message}")
             return None
+
+
+def _generic_env(env_id: str) -> bool:
+    """Whether rdrkit has a schema for ``env_id`` beyond the paper's two (a gymnasium env)."""
+    from rdrkit.envs.schemas import schema_for
+
+    try:
+        schema_for(env_id)
+    except (ValueError, ImportError):
+        return False
+    return True
 
 
 def _options(tp: Any) -> tuple[Any, ...]:
