@@ -57,10 +57,12 @@ def _actions(*pairs: tuple[str, str]) -> tuple[ConclusionSpec, ...]:
 _CARTPOLE = GymEntry(
     "CartPole-v1",
     (
-        _number("cart-position", -4.8, 4.8, 3, "the cart's position (the episode ends beyond +-2.4)"),
-        _number("cart-velocity", -3.0, 3.0, 3, "the cart's velocity (working range: unbounded)"),
+        _number("cart-position", -4.8, 4.8, 1, "the cart's position (the episode ends beyond +-2.4)"),
+        _number("cart-velocity", -3.0, 3.0, 1, "the cart's velocity (working range: unbounded)"),
         _number("pole-angle", -0.41887903, 0.41887903, 12, "radians (the episode ends beyond +-0.2095)"),
-        _number("pole-angular-velocity", -3.5, 3.5, 12, "radians per step (working range: unbounded)"),
+        _number(
+            "pole-angular-velocity", -3.5, 3.5, 28, "the pole's angular velocity (working range: unbounded)"
+        ),
     ),
     _actions(("PUSH LEFT", "push the cart to the left"), ("PUSH RIGHT", "push the cart to the right")),
     description="gymnasium's CartPole: keep the pole up (500-step cap)",
