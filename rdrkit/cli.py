@@ -36,6 +36,7 @@ COMMANDS: dict[str, str] = {
     "test": "test",
     "diff": "diff",
     "fit": "fit",
+    "schema": "schema",
 }
 
 # The one-line summary of each command (``rdrkit --help``, ``rdrkit COMMAND --help``).
@@ -53,6 +54,7 @@ SUMMARIES: dict[str, str] = {
     "test": "run a knowledge base's cornerstones and case files as tests",
     "diff": "show where two knowledge bases classify differently, with a witness case each",
     "fit": "build or extend a knowledge base from labelled cases, the RDR way",
+    "schema": "print a knowledge-base header (features, conclusions, bins) for a gymnasium environment",
 }
 
 
