@@ -18,7 +18,7 @@ from rdrkit.errors import RdrSyntaxError, did_you_mean
 from rdrkit.kb import Comments, ConclusionSpec, FeatureSpec, Header, Provenance
 from rdrkit.syntax.postlex import SourceLines
 
-__all__ = ["HeaderLine", "header_line", "build_header", "provenance_from_items", "PROVENANCE_KEYS"]
+__all__ = ["HeaderLine", "header_line", "build_header", "number", "provenance_from_items", "PROVENANCE_KEYS"]
 
 PROVENANCE_KEYS = ("by", "at", "episode", "step", "note")
 _SINGLE = ("title", "description", "env", "source", "no-advice")
@@ -66,7 +66,8 @@ def decode_string(tok: Token, lines: SourceLines) -> str:
     return text
 
 
-def _number(tok: Token, lines: SourceLines) -> float:
+def number(tok: Token, lines: SourceLines) -> float:
+    """The value of a NUMBER token; a located error for one too large for a float (1e999)."""
     value = float(tok.value)
     if not math.isfinite(value):
         raise _fail(lines, f"the number {tok.value} is too large", tok)
@@ -100,7 +101,7 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
         spec = ConclusionSpec(conclusion.text, action, description, span)
         return HeaderLine(f"conclusion:{spec.name}", field, spec, at.line, at.column)
     assert field == "feature"
-    name, kind, rng, values, text_tok = c[1:]
+    name, kind, rng, values, bins_item, text_tok = c[1:]
     if kind.value not in ("number", "bool"):
         guess = did_you_mean(kind.value, ("number", "bool"))
         raise _fail(
@@ -111,7 +112,7 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
         )
     low = high = None
     if rng is not None:
-        low, high = _number(rng[0], lines), _number(rng[1], lines)
+        low, high = number(rng[0], lines), number(rng[1], lines)
         if low > high:
             raise _fail(
                 lines,
@@ -119,11 +120,12 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
                 rng[0],
                 hint=f"write [{rng[1].value}, {rng[0].value}]",
             )
-    allowed = tuple(_number(t, lines) for t in values) if values is not None else None
+    allowed = values  # numbers already: see RdrTransformer.value_list
     if kind.value == "bool" and (rng is not None or values is not None):
         raise _fail(
             lines, f"{name.value} is a bool feature; only number features have a range or values", kind
         )
+    bins = _bins(bins_item, name.value, kind.value, lines) if bins_item is not None else None
     description = decode_string(text_tok, lines) if text_tok is not None else None
     spec = FeatureSpec(
         name.value,
@@ -133,8 +135,27 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
         allowed,
         description,
         Span(at.line, at.column, name.end_line, name.end_column),
+        bins,
     )
     return HeaderLine(f"feature:{spec.name}", field, spec, at.line, at.column)
+
+
+def _bins(item: tuple[Token, Token], feature: str, kind: str, lines: SourceLines) -> int:
+    """The ``bins=N`` of a feature line: a whole number of bins >= 1, for a number feature."""
+    key, count = item
+    if key.value != "bins":
+        guess = did_you_mean(key.value, ("bins",))
+        raise _fail(
+            lines,
+            f"a feature line takes bins=N here, not {key.value}=",
+            key,
+            hint="did you mean bins?" if guess else "write bins=N (how many bins the tabular agents use)",
+        )
+    if not count.value.isdigit() or int(count.value) < 1:
+        raise _fail(lines, f"bins is a whole number 1, 2, 3, ..., not {count.value}", count)
+    if kind == "bool":
+        raise _fail(lines, f"{feature} is a bool feature; only number features have bins", key)
+    return int(count.value)
 
 
 def build_header(items: list[HeaderLine], comments: list[Comments], lines: SourceLines) -> Header:

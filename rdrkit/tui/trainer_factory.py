@@ -1,0 +1,73 @@
+"""The trainer the session drives: what the app needs of it, and how it is made.
+
+The app depends on ``SessionTrainer`` (a Protocol the agents' ``Trainer`` meets), not on a
+concrete class, so tests and other learners can stand in for it.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+from rdrkit.conditions import Condition
+from rdrkit.kb import Case, KnowledgeBase
+
+__all__ = ["SessionTrainer", "TrainerFactory", "describe", "make_advice", "make_demo_user", "make_trainer"]
+
+
+class SessionTrainer(Protocol):
+    """What the teaching session reads and calls on a trainer, between two steps."""
+
+    kb: KnowledgeBase | None
+    episode: int
+    episode_step: int
+    episode_steps: list[int]
+    episode_rewards: list[float]
+    interactions: int
+
+    def step(self) -> Any: ...
+
+    def ppr_probability(self) -> float: ...
+
+
+class TrainerFactory(Protocol):
+    def __call__(
+        self, env_id: str, *, agent: str, advisor: Any, seed: int, kb: KnowledgeBase
+    ) -> SessionTrainer: ...
+
+
+def make_trainer(env_id: str, *, agent: str, advisor: Any, seed: int, kb: KnowledgeBase) -> SessionTrainer:
+    """The agents package's ``Trainer`` for one run, advised by ``advisor``."""
+    from rdrkit.agents.trainer import Trainer
+    from rdrkit.tui.env_views import render_mode_for
+
+    return Trainer(
+        env_id, agent=agent, advisor=advisor, seed=seed, kb=kb, render_mode=render_mode_for(env_id)
+    )
+
+
+def make_demo_user(name: str, env_id: str, seed: int) -> Any:
+    """The simulated user of the demonstration mode, by its experiment name (``rules:mc_full``)."""
+    import numpy as np
+
+    from rdrkit.agents.users import make_user
+
+    return make_user(name, env_id, persistent=True, rng=np.random.default_rng(seed))
+
+
+def make_advice(action: int | None, condition: Condition | None = None, conclusion: str | None = None) -> Any:
+    from rdrkit.agents.advice import Advice
+
+    return Advice(action=action, condition=condition, conclusion=conclusion)
+
+
+def describe(advisor: Any) -> tuple[Case | None, str | None, str | None, str | None]:
+    """The case the agent last saw, the action it intended, how it chose it, and its model's say."""
+    o = getattr(advisor, "last", None)
+    if o is None:
+        return None, None, None, None
+    c = o.classification
+    model = None
+    if c is not None and c.conclusion is not None:
+        node = c.classification_node
+        model = c.conclusion + (f" (line {node.line})" if node is not None and node.line else " (new rule)")
+    return o.case, o.intended_conclusion, o.chosen_by, model
