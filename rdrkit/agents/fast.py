@@ -20,14 +20,14 @@ from collections.abc import Sequence
 import numpy as np
 
 from rdrkit.agents.batch_layout import Job, run_params
+from rdrkit.agents.batch_users import BatchUsers
 from rdrkit.agents.fast_programs import compile_programs
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.optimal import OPTIMAL_RULES
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
-from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, run_streams
-from rdrkit.agents.users import load_user_kb, rule_user_name, user_profile
-from rdrkit.agents.vectorised import ConditionSet, action_table, tree_table
+from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, UniformBlocks, run_streams
+from rdrkit.agents.vectorised import ConditionSet, action_table
 from rdrkit.conditions import Truth
 from rdrkit.envs import discretiser, schema_for
 from rdrkit.envs.mountain_car_physics import mountain_car_physics
@@ -128,53 +128,34 @@ class _FastBatch:
         self.rule_when = np.zeros((n, 2), dtype=np.int64)
 
     def _users(self, users: list[str | None], n: int, n_states: int, n_actions: int) -> None:
-        """The simulated users as arrays: what ``BatchUsers`` holds, for one run at a time."""
-        self.user_kind = np.zeros(n, dtype=np.int64)  # 0 none, 1 evaluative, 2 informative, 3 rules
-        self.accuracy, self.availability = np.zeros(n), np.zeros(n)
-        limits: list = []
-        limit_of = np.full(n, -1, dtype=np.int64)
-        for i, name in enumerate(users):
-            if name is None or name.startswith("rules:"):
-                continue
-            profile = user_profile(name, self.env_id)
-            self.user_kind[i] = 1 if profile.kind == "evaluative" else 2
-            self.accuracy[i], self.availability[i] = profile.accuracy, profile.availability
-            if profile.limit != Truth(True):
-                if profile.limit not in limits:
-                    limits.append(profile.limit)
-                limit_of[i] = limits.index(profile.limit)
-        names = sorted({u for u in users if u is not None and u.startswith("rules:")})
-        self.user_kbs = [load_user_kb(u[len("rules:") :]) for u in names]
-        self.user_names = [rule_user_name(u[len("rules:") :]) for u in names]
+        """The simulated users as arrays, built by the NumPy engine's ``BatchUsers`` (so both
+        engines hold the same users: tables, hand-over chains, knowledge limits)."""
+        persistent = self.par.persistent
         self.conditions = ConditionSet([Truth(True)], self.schema.feature_names)
-        for kb in self.user_kbs:
-            for _, node in kb.nodes():
-                self.conditions.add(node.condition)
-        self.rule_user = np.array(
-            [names.index(u) if u in names else len(names) for u in users], dtype=np.int64
+        blocks = UniformBlocks([], USER_DRAWS)  # never drawn from: the kernel draws
+        bu = BatchUsers(
+            users,
+            self.env_id,
+            persistent=persistent,
+            blocks=blocks,
+            conditions=self.conditions,
+            n_states=n_states,
         )
-        self.user_kind[self.rule_user < len(names)] = 3
-        n_patterns = 1 << len(self.conditions.conditions)
-        width = max([len(kb) for kb in self.user_kbs], default=0) + 1  # last column: "no node"
-        self.user_node = np.full((len(names) + 1, n_patterns), width - 1, dtype=np.int64)
-        self.user_action = np.full((len(names) + 1, n_patterns), -1, dtype=np.int64)
-        self.user_paths: list[list[str]] = []
-        for k, kb in enumerate(self.user_kbs):
-            paths, node = tree_table(kb, self.conditions)
-            self.user_paths.append(paths)
-            concl = [kb.node_at(p).conclusion for p in paths]
-            acts = np.array([-1 if c == kb.no_advice else self.schema.action_of(c) for c in concl] + [-1])
-            self.user_node[k] = np.where(node >= 0, node, width - 1)
-            self.user_action[k] = acts[node]
-        self.given_rules = np.zeros((n, width), dtype=np.bool_)
+        self.batch_users = bu
+        n_rule_users = len(bu.kbs)
+        self.user_kind = np.where(bu.state_based, np.where(bu.evaluative, 1, 2), 0).astype(np.int64)
+        self.user_kind[bu.rule_user < n_rule_users] = 3
+        self.accuracy, self.availability, self.repeats = bu.accuracy, bu.availability, bu.repeats
+        self.rule_user = bu.rule_user
+        self.user_node, self.user_action, self.chain = bu._node, bu._action, bu._chain
+        self.given_rules = bu._given_rules.copy()
         self.last_node = np.zeros(n, dtype=np.int64)
         self.advised_state = np.zeros((n, n_states), dtype=np.bool_)
         self.advised_pair = np.zeros((n, n_states, n_actions), dtype=np.bool_)
-        self.wrong = np.array(
-            [[a for a in range(n_actions) if a != o] for o in range(n_actions)], dtype=np.int64
-        )
+        self.wrong = bu._wrong.astype(np.int64)
         # one program set: the pattern conditions, then the optimal rules, then the limits
         optimal = OPTIMAL_RULES[self.env_id]
+        limits = list(bu._limits)
         every = list(self.conditions.conditions) + [c for c, _ in optimal] + limits
         programs = compile_programs(every, self.schema.feature_names)
         self.code, self.consts, self.cstart = programs.code, programs.consts, programs.start
@@ -182,7 +163,10 @@ class _FastBatch:
         self.pattern_ids = np.arange(k, dtype=np.int64)
         self.optimal_ids = np.arange(k, k + len(optimal), dtype=np.int64)
         self.optimal_actions = np.array([a for _, a in optimal], dtype=np.int64)
-        self.limit_id = np.where(limit_of >= 0, limit_of + k + len(optimal), -1)
+        limit_program = np.array(
+            [-1 if c == Truth(True) else k + len(optimal) + j for j, c in enumerate(limits)] + [-1]
+        )
+        self.limit_id = np.where(bu.state_based, limit_program[np.minimum(bu.limit_id, len(limits))], -1)
 
     def _env(self, env_seeds: list[int], mc_starts: list[tuple[float, float]], longest: int) -> None:
         """Each run's starts, one per episode, drawn ahead from its env's own generator."""
@@ -272,9 +256,9 @@ class _FastBatch:
                 self.retained_eval, self.table, self.visits, self.q_initialised, self.episode,
                 self.ep_step, self.ep_reward, self.ep_inter, self.env_state, self.lit, self.starts,
                 self.agent_u, self.agent_row, self.user_u, self.user_row, self.user_kind,
-                self.accuracy, self.availability, self.limit_id, self.advised_state,
+                self.accuracy, self.availability, self.repeats, self.limit_id, self.advised_state,
                 self.advised_pair, self.wrong, self.rule_user, self.user_node, self.user_action,
-                self.given_rules, self.last_node, self.code, self.consts, self.cstart,
+                self.chain, self.given_rules, self.last_node, self.code, self.consts, self.cstart,
                 self.optimal_ids, self.optimal_actions, self.pattern_ids, self.mc, self.cos_t, self.sin_t,
                 self.boxes, self.sensors, self.car_size, self.reach, self.dt, self.collision_reward,
                 self.steps_out, self.reward_out, self.inter_out, self.status, self.rule_obs,
@@ -300,12 +284,13 @@ class _FastBatch:
 
     def _insert_rule(self, i: int) -> None:
         """Run ``i``'s user handed over a rule on its last step: into its RDR model it goes."""
-        k = int(self.rule_user[i])
-        node = self.user_kbs[k].node_at(self.user_paths[k][int(self.last_node[i])])
+        bu = self.batch_users
+        bu._last_node[i] = self.last_node[i]
+        name, condition, conclusion = bu.rule_for(i)
         episode, step = (int(v) for v in self.rule_when[i])
-        prov = Provenance(by=f"sim:{self.user_names[k]}", episode=episode, step=step)
+        prov = Provenance(by=f"sim:{name}", episode=episode, step=step)
         case = self.schema.case_from_observation(self.rule_obs[i])
-        self.kbs[i], _ = insert_rule(self.kbs[i], case, node.condition, node.conclusion, prov)
+        self.kbs[i], _ = insert_rule(self.kbs[i], case, condition, conclusion, prov)
         self.table[i] = action_table(self.kbs[i], self.conditions, self.schema)
 
     def _results(self) -> list[RunResults]:

@@ -230,6 +230,7 @@ def advance(
     user_kind,
     accuracy,
     availability,
+    repeats,
     limit_id,
     advised_state,
     advised_pair,
@@ -237,6 +238,7 @@ def advance(
     rule_user,
     user_node,
     user_action,
+    chain,
     given_rules,
     last_node,
     # conditions: optimal rules, limits, pattern conditions (one program set)
@@ -346,23 +348,32 @@ def advance(
                 n_wrong = wrong.shape[1]
                 kw = min(np.int64(uu[2] * n_wrong), n_wrong - 1)
                 target = optimal if uu[1] < accuracy[i] else wrong[max(optimal, 0), kw]
+                once = persistent[i] and not repeats[i]  # a user who does not repeat itself
                 if kind == 1:
-                    given = ask and not (persistent[i] and advised_pair[i, s, action])
+                    given = ask and not (once and advised_pair[i, s, action])
                     if given:
                         advised_pair[i, s, action] = True
                         evaluation = EVALUATION if action == target else -EVALUATION
                 else:
-                    given = ask and not (persistent[i] and advised_state[i, s])
+                    given = ask and not (once and advised_state[i, s])
                     if given:
                         advised_state[i, s] = True
                         recommended = target
             elif kind == 3:
-                node = user_node[rule_user[i], pattern]
-                ract = user_action[rule_user[i], pattern]
-                given = ract >= 0 and ract != action and not given_rules[i, node]
+                ru = rule_user[i]
+                node = user_node[ru, pattern]
+                ract = user_action[ru, pattern]
+                # the first rule of the node's hand-over chain not handed over yet
+                first = chain[ru, node, 0]
+                pending = False
+                for d in range(chain.shape[2]):
+                    if not given_rules[i, chain[ru, node, d]]:
+                        first, pending = chain[ru, node, d], True
+                        break
+                last_node[i] = first
+                given = ract >= 0 and ract != action and pending
                 if given:
-                    given_rules[i, node] = True
-                    last_node[i] = node
+                    given_rules[i, first] = True
                     recommended = ract
                     rule_given = True
             if rule_given:  # what Python needs to insert the rule: the case, episode and step
