@@ -33,6 +33,7 @@ COMMANDS: dict[str, str] = {
     "test": "test",
     "diff": "diff",
     "fit": "fit",
+    "lsp": "lsp",
 }
 
 # One-line help per command, kept here so that ``rdrkit --help`` imports no command module.
@@ -50,6 +51,7 @@ SUMMARIES: dict[str, str] = {
     "test": "run a knowledge base's cornerstones and case files as tests",
     "diff": "show where two knowledge bases classify differently, with a witness case each",
     "fit": "build or extend a knowledge base from labelled cases, the RDR way",
+    "lsp": "run the language server for .rdr files (stdio; needs the extra rdrkit[lsp])",
 }
 
 

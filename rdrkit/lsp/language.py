@@ -1,0 +1,173 @@
+"""Hover, completion and the outline of a document, from its ``Analysis``.
+
+Each function answers in rdrkit's positions (1-based lines and character columns) and plain
+values; ``rdrkit.lsp.server`` turns them into protocol messages.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from rdrkit.kb import FeatureSpec, KnowledgeBase, Node
+from rdrkit.lsp.analysis import Analysis
+
+__all__ = ["hover", "completions", "Symbol", "symbols", "MAX_NESTING"]
+
+#: Outline levels nested as such; deeper rules are listed flat under their level-50 ancestor,
+#: so a tree thousands of rules deep still makes a message editors (and JSON) can take.
+MAX_NESTING = 50
+
+_WORD = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_-]*")
+KEYWORDS = ("AND", "OR", "NOT", "TRUE", "FALSE")
+
+
+def _word_at(line: str, column: int) -> str | None:
+    for m in _WORD.finditer(line):
+        if m.start() <= column - 1 <= m.end():  # the cursor stands before character ``column``
+            return m.group().rstrip("-")
+    return None
+
+
+def hover(analysis: Analysis, line: int, column: int) -> str | None:
+    """Markdown for the feature under the cursor, or else for the rule on the cursor's line."""
+    text = analysis.lines[line - 1] if 1 <= line <= len(analysis.lines) else ""
+    word = _word_at(text, column)
+    features = analysis.schema.features or {}
+    if word in features and not text.lstrip().startswith(("@cornerstone", "@added")):
+        return _feature_hover(features[word], analysis.schema.origin)
+    found = analysis.rule_at(line)
+    return None if found is None else _rule_hover(analysis, *found)
+
+
+def _feature_hover(spec: FeatureSpec, origin: str) -> str:
+    if spec.type == "bool":
+        kind = "Boolean (true or false)"
+    else:
+        kind = "number"
+        if spec.low is not None or spec.high is not None:
+            low = "-inf" if spec.low is None else f"{spec.low:g}"
+            high = "inf" if spec.high is None else f"{spec.high:g}"
+            kind += f", range [{low}, {high}]"
+        if spec.values:
+            kind += ", values " + ", ".join(f"{v:g}" for v in spec.values)
+    out = [f"**{spec.name}**: {kind}"]
+    if spec.description:
+        out.append(spec.description)
+    out.append(f"_declared by {origin}_")
+    return "\n\n".join(out)
+
+
+def _rule_hover(analysis: Analysis, path: str, node: Node) -> str:
+    from rdrkit.syntax import format_case, format_condition
+
+    where = "the root" if not path else f"path {path} ({_role(path)})"
+    out = [f"**IF {format_condition(node.condition)} : {node.conclusion}**", f"Rule at {where}."]
+    out.append(
+        "Cornerstone: none (the root needs none)"
+        if node.cornerstone is None
+        else f"Cornerstone: `{format_case(node.cornerstone)}`"
+    )
+    p = node.provenance
+    if p is not None:
+        parts = [f"by {p.by}"] + [
+            f"{k} {v}" for k, v in (("at", p.at), ("episode", p.episode), ("step", p.step)) if v is not None
+        ]
+        out.append("Added " + ", ".join(parts) + (f" ({p.note})" if p.note else ""))
+    total = analysis.cornerstones
+    n = analysis.cornerstone_counts[path]
+    out.append(f"Classifies {n} of the knowledge base's {total} cornerstone case{'s' if total != 1 else ''}.")
+    return "\n\n".join(out)
+
+
+def _role(path: str) -> str:
+    return "the exception of its parent" if path.endswith("T") else "the alternative to its parent"
+
+
+@dataclass(frozen=True)
+class Completion:
+    """A completion item: the text, what it is (feature, conclusion, keyword), a detail line."""
+
+    label: str
+    kind: str
+    detail: str = ""
+
+
+def completions(analysis: Analysis, line: int, column: int) -> list[Completion]:
+    """What may be typed at the cursor: features inside a condition, conclusions after ``:``."""
+    text = analysis.lines[line - 1][: column - 1] if 1 <= line <= len(analysis.lines) else ""
+    schema = analysis.schema
+    conclusions = [
+        Completion(name, "conclusion", "no advice" if name == schema.no_advice else _action(spec.action))
+        for name, spec in (schema.conclusions or {}).items()
+    ] or [Completion(c, "conclusion", "used in this tree") for c in _used_conclusions(analysis.kb)]
+    if all(c.label != schema.no_advice for c in conclusions):
+        conclusions.append(Completion(schema.no_advice, "conclusion", "no advice"))
+    stripped = text.lstrip()
+    if stripped.startswith("@"):
+        return conclusions if stripped.startswith("@no-advice") else []
+    if ":" in stripped:
+        return conclusions
+    features = [
+        Completion(f.name, "feature", f.type + ("" if f.description is None else f": {f.description}"))
+        for f in (schema.features or {}).values()
+    ]
+    return features + [Completion(k, "keyword") for k in KEYWORDS] + conclusions
+
+
+def _action(action: int | None) -> str:
+    return "" if action is None else f"action {action}"
+
+
+def _used_conclusions(kb: KnowledgeBase | None) -> tuple[str, ...]:
+    return kb.conclusions() if kb is not None else ()
+
+
+@dataclass
+class Symbol:
+    """One entry of the outline: a rule (its children are its exceptions and alternative)."""
+
+    name: str
+    detail: str
+    kind: str  # "rule" | "header" | "feature" | "conclusion"
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+    children: list[Symbol] = field(default_factory=list)
+
+
+def symbols(analysis: Analysis) -> list[Symbol]:
+    """The outline: the header's features and conclusions, then the tree of rules."""
+    from rdrkit.syntax import format_condition
+
+    kb = analysis.kb
+    if kb is None:
+        return []
+    out: list[Symbol] = []
+    header = [
+        Symbol(f.name, f.type, "feature", *_span(f.span)) for f in kb.header.features if f.span is not None
+    ] + [
+        Symbol(c.name, _action(c.action), "conclusion", *_span(c.span))
+        for c in kb.header.conclusions
+        if c.span
+    ]
+    if header:
+        first, last = header[0], max(header, key=lambda s: s.end_line)
+        out.append(Symbol("header", "", "header", first.line, 1, last.end_line, last.end_column, header))
+    made: dict[str, Symbol] = {}
+    for path, node in analysis.nodes:  # parents come first
+        if node.span is None:
+            continue
+        detail = "root" if not path else ("TRUE child" if path.endswith("T") else "FALSE child")
+        sym = Symbol(
+            f"IF {format_condition(node.condition)} : {node.conclusion}", detail, "rule", *_span(node.span)
+        )
+        made[path] = sym
+        parent = made.get(path[: min(len(path) - 1, MAX_NESTING - 1)]) if path else None
+        (out if parent is None else parent.children).append(sym)
+    return out
+
+
+def _span(span) -> tuple[int, int, int, int]:
+    return span.line, span.column, span.end_line, span.end_column
