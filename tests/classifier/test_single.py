@@ -60,3 +60,16 @@ def test_empty_tree_missing_feature_and_nan():
     kb = parse("IF 1==1: A\n  IF x < 0: B\n    NO TRUE NODE\n    IF x: C\n")
     case = {"x": math.nan}
     assert compile_kb(kb).conclusion(case) == classify(kb, case).conclusion == "C"
+
+
+def test_the_single_case_path_and_the_compiler_import_no_numpy():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from rdrkit.classifier import compile_kb, compile_condition; "
+        "from rdrkit.syntax import bundled_kb; compile_kb(bundled_kb('mc_full')); "
+        "print('numpy' in sys.modules)"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.stdout.strip() == "False", proc.stderr
