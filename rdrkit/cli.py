@@ -30,6 +30,7 @@ COMMANDS: dict[str, str] = {
     "teach": "teach",
     "experiment": "experiment",
     "reproduce": "reproduce",
+    "sweep": "sweep",
 }
 
 # One-line help per command, kept here so that ``rdrkit --help`` imports no command module.
@@ -44,6 +45,7 @@ SUMMARIES: dict[str, str] = {
     "teach": "open the interactive teaching session (Textual TUI)",
     "experiment": "run one experiment from a TOML config",
     "reproduce": "run all of the paper's experiments and write its tables and figures",
+    "sweep": "run the paper's experiments in every setting of a sweep config and check its claims",
 }
 
 

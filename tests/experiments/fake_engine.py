@@ -19,6 +19,11 @@ def run_batch(spec, runs):
     if log:
         with open(log, "a", encoding="utf-8") as handle:
             handle.write(f"{spec.name} {runs[0]}-{runs[-1]}\n")
+    pause = os.environ.get("RDRKIT_FAKE_ENGINE_SLEEP")  # seconds per call: time to kill a worker
+    if pause:
+        import time
+
+        time.sleep(float(pause))
     stop = os.environ.get("RDRKIT_FAKE_ENGINE_INTERRUPT_AT")  # "NAME" -> Ctrl-C on that experiment
     if stop == spec.name:
         raise KeyboardInterrupt

@@ -1,0 +1,206 @@
+"""``rdrkit sweep``: every setting of a sweep config computed, its claims checked, one sweep.json.
+
+``DIR/settings/<dir>/`` is an ordinary results directory per setting (manifest and chunks,
+so an interrupted sweep resumes where it stopped, like ``reproduce``) plus its
+``summary.json``; ``DIR/sweep.json`` holds each setting's params, claims and experiments'
+summary numbers and depends only on the config and seeds (times, hosts and the scheduler go
+to ``DIR/timings.json``); ``DIR/figures/`` has the claims x settings heatmap and the
+learning curves of each setting. ``DIR/sweep-manifest.json`` names the settings' directories;
+everything read back from it is checked before it becomes a path.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from rdrkit.errors import RdrkitError
+
+from .claims import CLAIM_IDS, check_claims
+from .progress import Progress, make_progress
+from .runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS, DEFAULT_ENGINE, group_tasks, plan_chunks
+from .store import ManifestError, OutputConflictError, ResultStore, check_name, inside, write_atomic_text
+from .summary import summarise
+from .sweep_config import SweepConfig
+
+__all__ = ["SWEEP_MANIFEST", "SweepOutcome", "run_sweep", "sweep_document"]
+
+SWEEP_MANIFEST = "sweep-manifest.json"
+
+
+@dataclass(frozen=True)
+class SweepOutcome:
+    """What a sweep produced, and how much was computed or reused."""
+
+    out: Path
+    outputs: tuple[Path, ...]
+    document: dict[str, Any]
+    computed_runs: int
+    reused_runs: int
+    seconds: float
+
+
+def _read_manifest(out: Path) -> dict[str, str] | None:
+    """Setting directory -> setting name, as the last sweep into ``out`` left them (checked)."""
+    path = inside(out, SWEEP_MANIFEST)
+    if not path.exists():
+        return None
+    text = path.read_bytes().decode("utf-8", errors="replace")
+    try:
+        data = json.loads(text)
+    except ValueError as exc:
+        raise ManifestError(
+            path, getattr(exc, "lineno", 1), getattr(exc, "colno", 1), f"not valid JSON: {exc}"
+        ) from None
+    settings = data.get("settings") if isinstance(data, dict) else None
+    if not isinstance(settings, dict):
+        raise ManifestError(path, 1, 1, 'expected an object with a "settings" object')
+    for directory, name in settings.items():
+        check_name(directory, path, text)
+        if not directory.startswith("s-") or not isinstance(name, str):
+            raise ManifestError(path, 1, 1, f"{directory!r} is not a setting directory of rdrkit's")
+    return settings
+
+
+def _claim_out(out: Path, config: SweepConfig, force: bool) -> None:
+    """Take ``out`` for this sweep: refuse other results unless ``force``; then drop stale settings."""
+    if out.exists() and not out.is_dir():
+        raise OutputConflictError(f"{out} exists and is not a directory")
+    old = _read_manifest(out) if out.is_dir() else None
+    wanted = {s.directory: s.name for s in config.settings}
+    if old is None and out.is_dir() and any(out.iterdir()):
+        raise OutputConflictError(f"{out} is not empty and holds no rdrkit sweep; choose another --out")
+    stale = sorted(set(old or {}) - set(wanted))
+    if stale and not force:
+        names = ", ".join((old or {})[d] for d in stale)
+        raise OutputConflictError(
+            f"{out} holds settings of another sweep config ({names}); "
+            "re-run with --force to replace them (matching finished runs are kept), or choose another --out"
+        )
+    for directory in stale:
+        path = inside(out, "settings", directory)
+        if path.is_dir():
+            shutil.rmtree(path)
+    out.mkdir(parents=True, exist_ok=True)
+    document = {"format": 1, "settings": wanted}
+    write_atomic_text(inside(out, SWEEP_MANIFEST), json.dumps(document, indent=1, sort_keys=True) + "\n")
+
+
+def _entry_numbers(entry: dict[str, Any]) -> dict[str, Any]:
+    steps = entry["mean_steps"]
+    head = steps[: max(1, len(steps) // 5)]
+    return {
+        "mean_interactions": entry["mean_interactions"],
+        "interaction_pct": entry["interaction_pct"],
+        "steps_all": round(sum(steps) / len(steps), 3),
+        "steps_first_fifth": round(sum(head) / len(head), 3),
+        "steps_last_tenth": entry["mean_steps_last_10pct"],
+        "reward_all": round(sum(entry["mean_reward"]) / len(entry["mean_reward"]), 3),
+        "run_mean_steps_se": entry.get("run_mean_steps_se", 0.0),
+        "mean_steps": [round(s, 1) for s in steps],
+    }
+
+
+def sweep_document(config: SweepConfig, per_setting: list[dict[str, Any]]) -> dict[str, Any]:
+    """The whole sweep.json object: the config, the claim ids, every setting's results."""
+    return {"format": 1, "config": config.document(), "claim_ids": list(CLAIM_IDS), "settings": per_setting}
+
+
+def run_sweep(
+    config: SweepConfig,
+    out: Path,
+    *,
+    jobs: int = 1,
+    scheduler: str | None = None,
+    force: bool = False,
+    chunk_runs: int = DEFAULT_CHUNK_RUNS,
+    batch_runs: int = DEFAULT_BATCH_RUNS,
+    engine: str = DEFAULT_ENGINE,
+    progress: Progress | None = None,
+    figures: bool = True,
+) -> SweepOutcome:
+    """Compute what is missing of every setting in ``out``, then write sweep.json, figures, timings."""
+    from .executors import run_local, run_on_dask
+
+    began = time.perf_counter()
+    out = Path(out)
+    _claim_out(out, config, force)
+    progress = progress or make_progress()
+    stores = []
+    for setting in config.settings:
+        store = ResultStore(inside(out, "settings", setting.directory), setting.specs, engine)
+        store.prepare(force=force)
+        stores.append(store)
+    work: list[tuple[int, Any]] = []  # (setting index, task)
+    reused = computed = 0
+    for k, store in enumerate(stores):
+        chunks, done = plan_chunks(store, chunk_runs)
+        reused += done
+        computed += sum(len(c.runs) for c in chunks)
+        work += [(k, task) for task in group_tasks(chunks, jobs, batch_runs)]
+    work.sort(key=lambda item: -item[1].cost)  # largest first: the pool ends together
+    progress.begin([t for _, t in work], reused, jobs)
+    payloads = [(engine, [(c.spec, list(c.runs)) for c in task.chunks]) for _, task in work]
+    runner = run_on_dask(payloads, scheduler) if scheduler else run_local(payloads, jobs)
+    timings: list[dict[str, Any]] = []
+    try:
+        for i, (results, timing) in runner:
+            k, task = work[i]
+            for chunk, result in zip(task.chunks, results, strict=True):
+                stores[k].save(chunk.spec.name, result)
+            progress.finished(task, timing["wall_seconds"])
+            timings.append(
+                {"setting": config.settings[k].name, "batch": task.label(), "runs": task.runs, **timing}
+            )
+    finally:
+        progress.close()
+    per_setting, outputs = [], []
+    curves: list[tuple[str, dict[str, Any]]] = []
+    for setting, store in zip(config.settings, stores, strict=True):
+        entries = {spec.name: summarise(spec, store.load(spec.name)) for spec in setting.specs}
+        claims = check_claims(entries)
+        from .summary import summary_document, write_summary
+
+        write_summary(store.out, summary_document(entries, claims))
+        per_setting.append(
+            {
+                "name": setting.name,
+                "directory": setting.directory,
+                "params": setting.params,
+                "claims": [
+                    {"id": c.id, "holds": c.holds, "measure": c.measure, "threshold": c.threshold}
+                    for c in claims
+                ],
+                "claims_hold": f"{sum(c.holds for c in claims)} of {len(claims)}",
+                "experiments": {name: _entry_numbers(e) for name, e in entries.items()},
+            }
+        )
+        curves.append((setting.name, entries))
+    document = sweep_document(config, per_setting)
+    path = inside(out, "sweep.json")
+    write_atomic_text(path, json.dumps(document, indent=1, allow_nan=False) + "\n")
+    outputs.append(path)
+    from .sweep_figures import write_sweep_figures
+
+    if figures:
+        outputs += write_sweep_figures(out, document)
+    seconds = time.perf_counter() - began
+    where = {"scheduler": scheduler} if scheduler else {"jobs": jobs}
+    record = {
+        **where,
+        "source": config.source,
+        "wall_seconds": round(seconds, 2),
+        "cpu_seconds": round(sum(t["cpu_seconds"] for t in timings), 2),
+        "computed_runs": computed,
+        "reused_runs": reused,
+        "tasks": len(timings),
+        "batches": timings,
+    }
+    write_atomic_text(inside(out, "timings.json"), json.dumps(record, indent=1) + "\n")
+    if not config.settings:
+        raise RdrkitError("the sweep has no setting")
+    return SweepOutcome(out, tuple(outputs), document, computed, reused, seconds)

@@ -1,0 +1,259 @@
+"""Sweep configs: the paper's experiments run again in every setting of some axes.
+
+::
+
+    [sweep]
+    experiments = ["UQL", "PI-R", "PI-R-NOPPR"]   # the paper's short names; omitted = all 25
+    runs = 100
+    episodes = 100
+    seed = 0
+    design = "product"          # or "one-at-a-time": the first value of every axis is the base
+
+    [axes]
+    episodes = [100, 300]
+    q_init = [0.0, -10.0]
+    user_reading = ["intended", "typeset"]
+
+An axis key is any ``ExperimentSpec`` field (checked against the dataclass, so fields added
+to it are sweepable at once) or one of ``KNOBS``, which rewrite the experiments' users. Every
+mistake is reported as ``FILE:LINE:COL: message``, all at once, as for experiment configs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from rdrkit.errors import did_you_mean
+
+from .config import ConfigError, _accepts, _kind, _type_name, spec_fields
+from .locate import Locator, decode_error_location
+
+__all__ = ["KNOBS", "Setting", "SweepConfig", "apply_knobs", "load_sweep", "parse_sweep"]
+
+#: The sweep's own knobs (not ExperimentSpec fields) and their values.
+KNOBS: dict[str, tuple[Any, ...]] = {
+    # the MC-HALF/QUARTER/MIDDLE rule users as the paper's text describes them, or as typeset
+    "user_reading": ("intended", "typeset"),
+    # how a rule user hands a rule to the agent's tree (rdrkit.agents.handoff)
+    "handoff": ("path", "scoped", "leaf"),
+    # whether a persistent agent's state-based user may advise a state again (and replace)
+    "user_repeats": (False, True),
+}
+_SWEEP_KEYS = ("experiments", "runs", "episodes", "seed", "design")
+_DESIGNS = ("product", "one-at-a-time")
+_FIXED = ("name", "env", "agent", "user", "runs")  # what an experiment is, not a setting of it
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One point of the sweep: its name, its axis values, and the specs it runs."""
+
+    name: str  # "base" or "key=value,key=value"
+    params: dict[str, Any]
+    specs: tuple[Any, ...]
+
+    @property
+    def directory(self) -> str:
+        """A plain, stable directory name for the setting's results (a hash of what it runs)."""
+        text = json.dumps([self.params, [repr(s) for s in self.specs]], sort_keys=True, default=str)
+        return "s-" + hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+@dataclass(frozen=True)
+class SweepConfig:
+    """A parsed sweep: where it came from, its base values, axes and settings."""
+
+    source: str
+    sweep: dict[str, Any]
+    axes: dict[str, list[Any]]
+    design: str
+    settings: tuple[Setting, ...]
+
+    def document(self) -> dict[str, Any]:
+        """The config as data (for sweep.json: no paths)."""
+        return {"sweep": self.sweep, "axes": self.axes, "design": self.design}
+
+
+def load_sweep(path: str | Path) -> SweepConfig:
+    """Read and check the sweep config at ``path``; raises ``ConfigError`` (located) or ``OSError``."""
+    path = Path(path)
+    return parse_sweep(path.read_bytes().decode("utf-8-sig", errors="replace"), source=str(path))
+
+
+def apply_knobs(spec: Any, knobs: dict[str, Any]) -> Any:
+    """``spec`` with the sweep's knobs applied to its user."""
+    user = spec.user
+    if user is None:
+        return spec
+    if user.startswith("rules:"):
+        base, _, option = user.partition("+")
+        if knobs.get("user_reading") == "typeset" and base in {
+            f"rules:mc_{k}" for k in ("half", "quarter", "middle")
+        }:
+            base = "rules:typeset/" + base[len("rules:") :]
+        handoff = knobs.get("handoff", option or "path")
+        user = base if handoff == "path" else f"{base}+{handoff}"
+    elif knobs.get("user_repeats") and spec.agent in ("pe", "pi", "pi-noppr", "state"):
+        user = user if user.endswith("+repeat") else f"{user}+repeat"
+    return replace(spec, user=user)
+
+
+def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
+    """Parse sweep ``text``; every problem is collected and raised as one ``ConfigError``."""
+    import tomllib
+
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError([decode_error_location(exc, source)]) from None
+    locator = Locator(text)
+    problems: list[tuple[Any, str]] = []
+
+    def problem(path: tuple[str, ...], message: str) -> None:
+        problems.append((locator.find(source, *path), message))
+
+    from rdrkit.experiments.paper import paper_specs
+
+    paper = {s.name: s for s in paper_specs()}
+    fields = spec_fields()
+    for key in data:
+        if key not in ("sweep", "axes"):
+            hint = did_you_mean(key, ("sweep", "axes"))
+            problem(
+                (key,),
+                f"unknown table {key!r}" + (f"; did you mean {hint!r}?" if hint else " (known: sweep, axes)"),
+            )
+    sweep = data.get("sweep", {})
+    axes = data.get("axes", {})
+    if not isinstance(sweep, dict) or not isinstance(axes, dict):
+        problem((), "[sweep] and [axes] must be tables")
+        raise ConfigError(problems)
+    for key, value in sweep.items():
+        if key not in _SWEEP_KEYS:
+            hint = did_you_mean(key, _SWEEP_KEYS)
+            problem(
+                ("sweep", key),
+                f"unknown key {key!r} in [sweep]"
+                + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_SWEEP_KEYS)})"),
+            )
+        elif key in ("runs", "episodes", "seed") and (
+            not _accepts(int, value) or value < (0 if key == "seed" else 1)
+        ):
+            problem(
+                ("sweep", key),
+                f"{key!r} must be an integer >= {0 if key == 'seed' else 1}, found {_kind(value)} {value!r}",
+            )
+    names = sweep.get("experiments", list(paper))
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names) or not names:
+        problem(
+            ("sweep", "experiments"), "'experiments' must be a non-empty array of the paper's short names"
+        )
+        names = []
+    for name in names:
+        if name not in paper:
+            hint = did_you_mean(name, tuple(paper))
+            problem(
+                ("sweep", "experiments"),
+                f"no paper experiment {name!r}" + (f"; did you mean {hint!r}?" if hint else ""),
+            )
+    design = sweep.get("design", "product")
+    if design not in _DESIGNS:
+        hint = did_you_mean(str(design), _DESIGNS)
+        problem(
+            ("sweep", "design"),
+            f"'design' must be 'product' or 'one-at-a-time', not {design!r}"
+            + (f"; did you mean {hint!r}?" if hint else ""),
+        )
+    known = tuple(k for k in fields if k not in _FIXED) + tuple(KNOBS)
+    good_axes: dict[str, list[Any]] = {}
+    for key, values in axes.items():
+        where = ("axes", key)
+        if key not in known:
+            hint = did_you_mean(key, known)
+            problem(
+                where,
+                f"unknown axis {key!r}: an axis is an ExperimentSpec field or a knob"
+                + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(known)})"),
+            )
+            continue
+        if not isinstance(values, list) or not values:
+            problem(where, f"axis {key!r} must be a non-empty array of values, found {_kind(values)}")
+            continue
+        if len({json.dumps(v) for v in values}) != len(values):
+            problem(where, f"axis {key!r} repeats a value")
+            continue
+        bad = False
+        for value in values:
+            if key in KNOBS:
+                ok = value in KNOBS[key] and type(value) is type(KNOBS[key][0])
+                expected = " or ".join(repr(v) for v in KNOBS[key])
+            else:
+                ok = _accepts(fields[key], value)
+                expected = _type_name(fields[key])
+            if not ok:
+                problem(where, f"axis {key!r}: each value must be {expected}, found {_kind(value)} {value!r}")
+                bad = True
+        if not bad:
+            good_axes[key] = [
+                float(v) if key in fields and float in _options(fields[key]) else v for v in values
+            ]
+    if problems:
+        raise ConfigError(sorted(problems, key=lambda p: (p[0].line, p[0].column)))
+    base = {k: sweep[k] for k in ("runs", "episodes", "seed") if k in sweep}
+    experiments = [replace(paper[n], **base) for n in names]
+    settings: list[Setting] = []
+    first = _first(good_axes)
+    for params in _points(good_axes, design):
+        changed = {k: v for k, v in params.items() if design == "product" or v != first[k]}
+        label = ",".join(f"{k}={_text(v)}" for k, v in changed.items()) or "base"
+        spec_params = {k: v for k, v in params.items() if k not in KNOBS}
+        knobs = {k: v for k, v in params.items() if k in KNOBS}
+        try:
+            specs = tuple(apply_knobs(replace(s, **spec_params), knobs) for s in experiments)
+            from rdrkit.agents.users import parse_user
+
+            for s in specs:  # replace() ran the engine's own checks; these are the users'
+                if s.user is not None:
+                    parse_user(s.user)
+        except (ValueError, TypeError) as exc:
+            problem(("axes",), f"setting {label}: {exc}")
+            continue
+        settings.append(Setting(label, params, specs))
+    if problems:
+        raise ConfigError(problems)
+    return SweepConfig(source, {"experiments": names, **base}, good_axes, design, tuple(settings))
+
+
+def _options(tp: Any) -> tuple[Any, ...]:
+    from .config import _options as options
+
+    return options(tp)
+
+
+def _first(axes: dict[str, list[Any]]) -> dict[str, Any]:
+    return {k: v[0] for k, v in axes.items()}
+
+
+def _points(axes: dict[str, list[Any]], design: str) -> list[dict[str, Any]]:
+    """The settings' axis values: the full product, or the base and one change at a time."""
+    if design == "product":
+        keys = list(axes)
+        return [
+            dict(zip(keys, values, strict=True)) for values in itertools.product(*(axes[k] for k in keys))
+        ]
+    base = _first(axes)
+    points = [base]
+    for key, values in axes.items():
+        points += [{**base, key: v} for v in values[1:]]
+    return points
+
+
+def _text(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)

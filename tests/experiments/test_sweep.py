@@ -1,0 +1,150 @@
+"""``rdrkit sweep``: configs checked and located, settings, determinism, resume, containment, Dask."""
+
+from __future__ import annotations
+
+import io
+import json
+
+import pytest
+
+from rdrkit.cli import main
+from rdrkit.experiments import ConfigError
+from rdrkit.experiments.progress import PlainProgress
+from rdrkit.experiments.store import ManifestError
+from rdrkit.experiments.sweep import run_sweep
+from rdrkit.experiments.sweep_config import parse_sweep
+from tests.experiments.conftest import FAKE_ENGINE, calls
+
+SMALL = """
+[sweep]
+experiments = ["UQL", "PI-R", "PI-R-NOPPR", "MCRDR-HALF"]
+runs = 4
+episodes = 5
+design = "one-at-a-time"
+
+[axes]
+ppr_schedule = ["multiplicative", "linear"]
+user_reading = ["intended", "typeset"]
+ppr_decay = [0.05, 0.1]
+"""
+
+
+def sweep(text: str, out, **kw):
+    kw.setdefault("jobs", 1)
+    kw.setdefault("figures", False)
+    kw.setdefault("chunk_runs", 2)
+    return run_sweep(parse_sweep(text), out, engine=FAKE_ENGINE, progress=PlainProgress(io.StringIO()), **kw)
+
+
+def test_one_at_a_time_settings_change_one_axis_from_the_base():
+    config = parse_sweep(SMALL)
+    assert [s.name for s in config.settings] == [
+        "base",
+        "ppr_schedule=linear",
+        "user_reading=typeset",
+        "ppr_decay=0.1",
+    ]
+    typeset = {s.name: s.user for s in config.settings[2].specs}
+    assert typeset["MCRDR-HALF"] == "rules:typeset/mc_half" and typeset["PI-R"] == "informative-realistic"
+    assert all(s.runs == 4 and s.episodes == 5 for s in config.settings[0].specs)
+    product = parse_sweep(SMALL.replace('design = "one-at-a-time"', ""))
+    assert len(product.settings) == 8 and product.settings[0].name.startswith("ppr_schedule=multiplicative,")
+    assert len({s.directory for s in product.settings}) == 8
+
+
+@pytest.mark.parametrize(
+    ("text", "where", "message"),
+    [
+        ("[axes]\nppr_decy = [0.1]\n", ":2:1", "did you mean 'ppr_decay'"),
+        ("[axes]\nuser_reading = ['typset']\n", ":2:1", "'intended' or 'typeset'"),
+        ("[axes]\nepisodes = ['many']\n", ":2:1", "must be an integer"),
+        ('[sweep]\nexperiments = ["PI-RR"]\n', ":2:1", "did you mean 'PI-R'"),
+        ("[sweep]\nrun = 3\n", ":2:1", "did you mean 'runs'"),
+        ("[axes]\nppr_schedule = ['linear', 'cubic']\n", ":1:1", "ppr_schedule must be"),
+    ],
+)
+def test_config_mistakes_are_located(text, where, message):
+    with pytest.raises(ConfigError) as caught:
+        parse_sweep(text, source="s.toml")
+    assert any(str(loc).endswith(where) and message in m for loc, m in caught.value.problems), caught.value
+
+
+@pytest.mark.slow
+def test_sweep_json_is_deterministic_resumes_and_holds_no_times(tmp_path, engine_log):
+    a = sweep(SMALL, tmp_path / "a", figures=True)
+    first = (tmp_path / "a" / "sweep.json").read_bytes()
+    assert len(calls(engine_log)) == 4 * 4 * 2  # settings x experiments x chunks
+    document = json.loads(first)
+    assert [s["name"] for s in document["settings"]] == [s.name for s in parse_sweep(SMALL).settings]
+    assert {"claims", "params", "experiments", "claims_hold"} <= document["settings"][0].keys()
+    assert "seconds" not in first.decode() and str(tmp_path) not in first.decode()
+    assert (tmp_path / "a" / "figures" / "claims.png").stat().st_size > 0
+    assert len(list((tmp_path / "a" / "figures").glob("curves-*.png"))) == 4
+    again = sweep(SMALL, tmp_path / "a")
+    assert again.computed_runs == 0 and again.reused_runs == a.computed_runs
+    assert len(calls(engine_log)) == 32
+    sweep(SMALL, tmp_path / "b", jobs=2, chunk_runs=1)
+    assert (tmp_path / "b" / "sweep.json").read_bytes() == first
+    timings = json.loads((tmp_path / "a" / "timings.json").read_text())
+    assert timings["reused_runs"] == a.computed_runs and "wall_seconds" in timings
+
+
+@pytest.mark.slow
+def test_a_changed_config_is_refused_without_force_and_stale_settings_go_with_it(tmp_path, engine_log):
+    sweep(SMALL, tmp_path / "out")
+    changed = SMALL.replace("[0.05, 0.1]", "[0.05, 0.2]")
+    with pytest.raises(Exception, match="--force"):
+        sweep(changed, tmp_path / "out")
+    sweep(changed, tmp_path / "out", force=True)
+    assert len(list((tmp_path / "out" / "settings").iterdir())) == 4
+
+
+def test_a_hostile_sweep_manifest_is_a_located_error_and_nothing_is_deleted(tmp_path, engine_log):
+    victim = tmp_path / "victim"
+    victim.mkdir()
+    (victim / "data.txt").write_text("precious")
+    out = tmp_path / "x" / "out"
+    sweep(SMALL, out)
+    manifest = json.loads((out / "sweep-manifest.json").read_text())
+    manifest["settings"]["../../victim"] = "evil"
+    (out / "sweep-manifest.json").write_text(json.dumps(manifest, indent=1))
+    with pytest.raises(ManifestError, match=r"sweep-manifest\.json:"):
+        sweep(SMALL, out, force=True)
+    assert (victim / "data.txt").read_text() == "precious"
+
+
+def test_the_command_reports_each_setting_and_locates_config_errors(tmp_path, capsys):
+    config = tmp_path / "s.toml"
+    config.write_text("[axes]\nq_inti = [0.0]\n")
+    assert main(["sweep", str(config), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{config}:2:1: error: unknown axis 'q_inti'")
+    assert main(["sweep", str(config), "--out", str(tmp_path / "o"), "--scheduler", "localhost:1"]) == 2
+
+
+TINY = """
+[sweep]
+experiments = ["UQL", "PI-R"]
+runs = 2
+episodes = 3
+[axes]
+ppr_decay = [0.05, 0.1]
+"""
+
+
+def test_dask_gives_the_same_bytes_as_the_local_pool_and_a_rerun_computes_nothing(tmp_path, engine_log):
+    distributed = pytest.importorskip("distributed")
+    sweep(TINY, tmp_path / "local")
+    assert len(calls(engine_log)) == 2 * 2 and sweep(TINY, tmp_path / "local").computed_runs == 0
+    with distributed.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=False,
+        protocol="tcp://",
+        host="127.0.0.1",
+        dashboard_address=None,
+    ) as cluster:
+        sweep(TINY, tmp_path / "dask", scheduler=cluster.scheduler_address)
+    assert (tmp_path / "dask" / "sweep.json").read_bytes() == (tmp_path / "local" / "sweep.json").read_bytes()
+    timings = json.loads((tmp_path / "dask" / "timings.json").read_text())
+    assert timings["scheduler"].startswith("tcp://127.0.0.1:") and timings["tasks"] == 2
