@@ -148,3 +148,107 @@ def test_dask_gives_the_same_bytes_as_the_local_pool_and_a_rerun_computes_nothin
     assert (tmp_path / "dask" / "sweep.json").read_bytes() == (tmp_path / "local" / "sweep.json").read_bytes()
     timings = json.loads((tmp_path / "dask" / "timings.json").read_text())
     assert timings["scheduler"].startswith("tcp://127.0.0.1:") and timings["tasks"] == 2
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def dask_cluster(tmp_path):
+    """A real ``dask scheduler`` and two ``dask worker`` processes on 127.0.0.1 (free ports)."""
+    import os
+    import shutil
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    pytest.importorskip("distributed")
+    dask = shutil.which("dask", path=str(Path(sys.executable).parent)) or shutil.which("dask")
+    if dask is None:
+        pytest.skip("the dask command is not installed")
+    root = Path(__file__).resolve().parents[2]
+    env = {**os.environ, "PYTHONPATH": f"{root}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    logs = tmp_path / "dask-logs"
+    logs.mkdir()
+    quiet = {"stdout": subprocess.DEVNULL, "cwd": root, "env": env}
+    procs = [
+        subprocess.Popen(
+            [dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+            stderr=open(logs / "scheduler.log", "w"),  # noqa: SIM115
+            **quiet,
+        )
+    ]
+    workers = []
+    for i in range(2):
+        workers.append(
+            subprocess.Popen(
+                [
+                    dask,
+                    "worker",
+                    address,
+                    "--nthreads",
+                    "1",
+                    "--no-nanny",
+                    "--no-dashboard",
+                    "--host",
+                    "127.0.0.1",
+                ],
+                stderr=open(logs / f"worker-{i}.log", "w"),  # noqa: SIM115
+                **quiet,
+            )
+        )
+    procs += workers
+    from distributed import Client
+
+    deadline = time.monotonic() + 90
+    with Client(address, timeout="60s") as client:
+        while len(client.scheduler_info()["workers"]) < 2:
+            assert time.monotonic() < deadline, "the workers did not start"
+            time.sleep(0.2)
+    try:
+        yield address, workers
+    finally:
+        for p in reversed(procs):
+            p.kill()
+            p.wait()
+
+
+@pytest.mark.slow
+def test_a_real_dask_cluster_gives_the_same_bytes_and_a_killed_workers_task_is_retried(
+    tmp_path, engine_log, monkeypatch, dask_cluster
+):
+    import threading
+    import time
+
+    address, workers = dask_cluster
+    sweep(TINY, tmp_path / "local")
+    local = (tmp_path / "local" / "sweep.json").read_bytes()
+    engine_log.unlink()
+    monkeypatch.setenv("RDRKIT_FAKE_ENGINE_SLEEP", "1.5")  # each task runs long enough to be killed
+    done: list[object] = []
+    thread = threading.Thread(
+        target=lambda: done.append(sweep(TINY, tmp_path / "dask", scheduler=address, jobs=2))
+    )
+    thread.start()
+    deadline = time.monotonic() + 60
+    while not engine_log.exists() or not engine_log.read_text():  # a task has started somewhere
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    workers[0].kill()  # mid-task, or idle: either way the sweep must finish with the same bytes
+    thread.join(timeout=180)
+    assert done, "the sweep did not finish after a worker was killed"
+    assert (tmp_path / "dask" / "sweep.json").read_bytes() == local
+    lines = calls(engine_log)
+    tasks = json.loads((tmp_path / "dask" / "timings.json").read_text())["tasks"]
+    assert tasks == 4  # every task's result arrived exactly once
+    # 2 settings x 2 tasks x 2 chunks = 8 engine calls; only what the killed worker was running
+    # (one task: at most its two chunks) ran again
+    assert 8 <= len(lines) <= 10 and len(set(lines)) == 4
