@@ -23,30 +23,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from rdrkit.agents.advice import Advice, Advisor, Opportunity
-from rdrkit.agents.ppr import ppr_probability
+from rdrkit.agents.kinds import agent_kind
+from rdrkit.agents.knobs import Knobs, epsilon_at, mc_start_bounds, reuse_probability
 from rdrkit.agents.qlearning import epsilon_greedy, q_update
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
-from rdrkit.agents.spec import AGENTS, paper_params
+from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, paper_params
 from rdrkit.agents.streams import AGENT_DRAWS, run_streams
 from rdrkit.engine import Classification, classify
 from rdrkit.envs import discretiser, register_envs, schema_for
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Case, KnowledgeBase, Provenance
 
-__all__ = ["ADVISOR_KIND_FOR", "PERSISTENT", "StepRecord", "Trainer"]
-
-#: Which advisor kinds each assisted agent can use.
-ADVISOR_KIND_FOR: dict[str, tuple[str, ...]] = {
-    "npe": ("evaluative",),
-    "pe": ("evaluative",),
-    "npi": ("informative",),
-    "pi": ("informative",),
-    "pi-noppr": ("informative",),
-    "state": ("informative",),
-    "rdr": ("rules", "informative"),
-}
-#: Agents that retain advice (and whose users do not repeat themselves).
-PERSISTENT = frozenset({"pe", "pi", "pi-noppr", "state", "rdr"})
+__all__ = ["StepRecord", "Trainer"]
 
 
 @dataclass(frozen=True)
@@ -78,11 +66,12 @@ class StepRecord:
 
 
 class Trainer:
-    """One run of one agent (``AGENTS``) on ``env_id``, advised by ``advisor`` (None: nobody).
+    """One run of one agent (a name in ``rdrkit.agents.kinds.KINDS``) on ``env_id``, advised by ``advisor`` (None: nobody).
 
     ``seed`` and ``run`` pick the run's random streams (``rdrkit.agents.streams``); the
     learning parameters default to the paper's for the environment. ``kb`` is the RDR agent's
-    starting model (default ``IF TRUE : EXPLORE``).
+    starting model (default ``IF TRUE : EXPLORE``). ``knobs`` are the engine's knobs
+    (``rdrkit.agents.knobs``; default: the paper's PPR and today's engine).
     """
 
     def __init__(
@@ -98,40 +87,49 @@ class Trainer:
         gamma: float | None = None,
         epsilon: float | None = None,
         max_steps: int | None = None,
-        ppr_initial: float = 0.8,
-        ppr_decay: float = 0.05,
-        ppr_schedule: str = "multiplicative",
+        knobs: Knobs | None = None,
         on_conflict: str = "accept",
         render_mode: str | None = None,
     ) -> None:
-        if agent not in AGENTS:
-            raise RdrValueError(f"unknown agent {agent!r} (known: {', '.join(AGENTS)})")
-        if agent == "q" and advisor is not None:
-            raise RdrValueError("the unassisted agent 'q' takes no advisor")
-        if advisor is not None and advisor.kind not in ADVISOR_KIND_FOR[agent]:
+        kind = agent_kind(agent)
+        if kind.advice is None and advisor is not None:
+            raise RdrValueError(f"the unassisted agent {agent!r} takes no advisor")
+        if advisor is not None and advisor.kind not in kind.advisor_kinds:
             raise RdrValueError(
-                f"agent {agent!r} needs a {' or '.join(ADVISOR_KIND_FOR[agent])} advisor, not {advisor.kind!r}"
+                f"agent {agent!r} needs a {' or '.join(kind.advisor_kinds)} advisor, not {advisor.kind!r}"
             )
         paper = paper_params(env_id)
         self.env_id, self.agent, self.advisor = env_id, agent, advisor
+        self.kind = kind
         self.alpha = paper.alpha if alpha is None else alpha
         self.gamma = paper.gamma if gamma is None else gamma
         self.epsilon = paper.epsilon if epsilon is None else epsilon
         self.max_steps = paper.max_steps if max_steps is None else max_steps
-        self.ppr = (ppr_initial, ppr_decay, ppr_schedule)
+        self.knobs = Knobs() if knobs is None else knobs
         self.on_conflict = on_conflict
         self.schema = schema_for(env_id)
         self.discretiser = discretiser(env_id)
-        self.q = np.zeros((self.discretiser.n_states, self.discretiser.n_actions))
+        self.q = np.full((self.discretiser.n_states, self.discretiser.n_actions), self.knobs.q_init)
+        self.visits = np.zeros(self.discretiser.n_states, dtype=np.int64)
+        self._q_initialised = np.zeros(self.discretiser.n_states, dtype=bool)
         self.retained_action = np.full(self.discretiser.n_states, -1, dtype=np.int64)
         self.retained_evaluation = np.full(self.q.shape, np.nan)
-        self.kb = (initial_kb(env_id) if kb is None else kb) if agent == "rdr" else kb
+        self.kb = (initial_kb(env_id) if kb is None else kb) if kind.rdr_model else kb
         streams = run_streams(seed, run)
         self._rng, self._env_seed = streams.agent, streams.env_seed
         register_envs()
         import gymnasium
 
-        self.env = gymnasium.make(env_id, max_episode_steps=self.max_steps, render_mode=render_mode)
+        env_kwargs = {}
+        if env_id == SELF_DRIVING_CAR and self.knobs.car_start_velocity == "random":
+            env_kwargs["start_velocity"] = None
+        self.env = gymnasium.make(
+            env_id, max_episode_steps=self.max_steps, render_mode=render_mode, **env_kwargs
+        )
+        self._reset_options = None
+        if env_id == MOUNTAIN_CAR:
+            low, high = mc_start_bounds(self.knobs)
+            self._reset_options = {"low": low, "high": high}
         self.episode = 0
         self.episode_step = 0
         self.episode_steps: list[int] = []
@@ -142,25 +140,35 @@ class Trainer:
         self._episode_reward = 0.0
         self._episode_interactions = 0
 
-    def ppr_probability(self) -> float:
-        """The probability of reusing retained advice in the current episode."""
-        if self.agent == "pi-noppr":
-            return 1.0
-        return ppr_probability(self.episode, *self.ppr)
+    def ppr_probability(self, state: int | None = None) -> float:
+        """The probability of reusing kept advice now (in ``state``, for per-visit retention)."""
+        visits = 0 if state is None else int(self.visits[state])
+        return reuse_probability(self.kind, self.knobs, self.episode, visits)
+
+    def exploration_rate(self) -> float:
+        """Epsilon in the current episode."""
+        return epsilon_at(self.epsilon, self.knobs, self.episode)
 
     def step(self) -> StepRecord:
         """One environment step, advice included; starts a new episode when none is running."""
         if self._obs is None:
-            self._obs, _ = self.env.reset(seed=self._env_seed) if self.episode == 0 else self.env.reset()
+            seed = self._env_seed if self.episode == 0 else None
+            self._obs, _ = self.env.reset(seed=seed, options=self._reset_options)
         obs = self._obs
         case = self.schema.case_from_observation(obs)
         s = int(self.discretiser.index(obs))
         u = self._rng.random(AGENT_DRAWS)
+        p = self.ppr_probability(s)
+        self.visits[s] += 1
         classification, retained = self._retained_advice(case, s)
-        if retained is not None and u[3] < self.ppr_probability():
+        if retained is not None and self.knobs.retention == "q-init" and not self._q_initialised[s]:
+            # the first visit of a state the advice model covers: its advice becomes greedy
+            self.q[s, retained] = self.q[s].max() + self.knobs.retention_bonus
+            self._q_initialised[s] = True
+        if retained is not None and u[3] < p:
             action, chosen_by = retained, "advice"
         else:
-            action, chosen_by = epsilon_greedy(self.q[s], u, self.epsilon)
+            action, chosen_by = epsilon_greedy(self.q[s], u, self.exploration_rate())
         intended = action
         advice = None
         if self.advisor is not None:
@@ -183,20 +191,23 @@ class Trainer:
             self.interactions += 1
             self._episode_interactions += 1
             rule_path = self._take_rule(case, advice)
-            if advice.action is not None and self.agent not in ("npe", "pe"):
+            evaluative = self.kind.advice == "evaluative"
+            if advice.action is not None and not evaluative:
                 if advice.action != action:
                     action, chosen_by = advice.action, "user"
-                if self.agent in ("pi", "pi-noppr", "state"):
+                if self.kind.retains_action:
                     self.retained_action[s] = advice.action
-            if advice.evaluation is not None and self.agent in ("npe", "pe"):
+            if advice.evaluation is not None and evaluative:
                 supplementary = advice.evaluation
-                if self.agent == "pe":
+                if self.kind.retains_evaluation:
                     self.retained_evaluation[s, action] = advice.evaluation
-        elif self.agent == "pe":
+        elif self.kind.retains_evaluation:
             stored = self.retained_evaluation[s, action]
-            if not math.isnan(stored) and u[3] < self.ppr_probability():
+            if not math.isnan(stored) and u[3] < p:
                 supplementary = float(stored)
         obs2, reward, terminated, truncated, _ = self.env.step(action)
+        if terminated and self.env_id == MOUNTAIN_CAR:
+            reward = self.knobs.goal_reward  # the goal step's reward (gymnasium: -1)
         s2 = int(self.discretiser.index(obs2))
         q_update(
             self.q, s, action, float(reward) + supplementary, s2, bool(terminated), self.alpha, self.gamma
@@ -231,16 +242,16 @@ class Trainer:
         return self.episode_steps[-1], self.episode_rewards[-1]
 
     def _retained_advice(self, case: Case, s: int) -> tuple[Classification | None, int | None]:
-        if self.agent == "rdr":
+        if self.kind.rdr_model:
             assert self.kb is not None
             result = classify(self.kb, case)
             return result, None if result.advice is None else self.schema.action_of(result.advice)
-        if self.agent in ("pi", "pi-noppr", "state") and self.retained_action[s] >= 0:
+        if self.kind.retains_action and self.retained_action[s] >= 0:
             return None, int(self.retained_action[s])
         return None, None
 
     def _take_rule(self, case: Case, advice: Advice) -> str | None:
-        if self.agent != "rdr" or advice.condition is None:
+        if not self.kind.rdr_model or advice.condition is None:
             return None
         assert self.kb is not None
         by = getattr(self.advisor, "name", "advisor")

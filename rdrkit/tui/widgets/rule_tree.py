@@ -26,10 +26,8 @@ def tree_text(kb: KnowledgeBase, result: Classification | None) -> Text:
     cls_path = None if result is None else result.classification_path
     new_path = None if result is None or result.insertion_path is None else result.new_node_path
     text = Text(no_wrap=True, overflow="ellipsis")
-    count = 0
     new_shown = False
-    for path, node in kb.nodes():
-        count += 1
+    for count, (path, node) in enumerate(kb.nodes(), start=1):
         if count > _MAX_LINES:
             text.append(f"… {len(kb) - _MAX_LINES} more rules\n", "dim")
             break
@@ -44,7 +42,7 @@ def tree_text(kb: KnowledgeBase, result: Classification | None) -> Text:
         text.append(f"{node.line or '':>4} ", "dim")  # a gutter, as in an editor
         text.append(indent + slot, "dim")
         text.append(mark, style if path in held else "dim")
-        text.append(f"IF {format_condition(node.condition)} : {node.conclusion}", style)
+        text.append(f"IF {format_condition(node.condition)}: {node.conclusion}", style)
         text.append("\n")
         if new_path is not None and not new_shown and path == new_path[:-1]:
             new_shown = True
