@@ -123,7 +123,7 @@ KNOB_CASES = [
     (MC, "rdr", "rules:mc_full", {"retention": "q-init", "retention_bonus": 0.5}),
     (MC, "pi", "informative-optimistic", {"retention": "per-visit", "ppr_decay": 0.2}),
     (MC, "pe", "evaluative-realistic", {"retention": "per-visit", "ppr_schedule": "linear"}),
-    (MC, "rdr", "rules:mc_half", {"retention": "per-visit"}),
+    (MC, "rdr", "rules:mc_full", {"retention": "per-visit"}),  # the intended mc_half: no change in 3 short episodes
     (CAR, "rdr", "rules:sc_avoid", {"car_start_velocity": "random", "retention": "q-init"}),
 ]
 
