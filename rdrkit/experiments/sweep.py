@@ -1,8 +1,9 @@
 """``rdrkit sweep``: every setting of a sweep config computed, its claims checked, one sweep.json.
 
-``DIR/settings/<dir>/`` is an ordinary results directory per setting (manifest and chunks,
-so an interrupted sweep resumes where it stopped, like ``reproduce``) plus its
-``summary.json``; ``DIR/sweep.json`` holds each setting's params, claims and experiments'
+``DIR/results/`` is an ordinary results directory (manifest and chunks, so an interrupted
+sweep resumes where it stopped, like ``reproduce``) holding every distinct experiment of the
+sweep once (settings that leave an experiment unchanged share its runs);
+``DIR/settings/<dir>/summary.json`` is each setting's summary; ``DIR/sweep.json`` holds each setting's params, claims and experiments'
 summary numbers and depends only on the config and seeds (times, hosts and the scheduler go
 to ``DIR/timings.json``); ``DIR/figures/`` has the claims x settings heatmap and the
 learning curves of each setting. ``DIR/sweep-manifest.json`` names the settings' directories;
@@ -11,10 +12,12 @@ everything read back from it is checked before it becomes a path.
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import json
 import shutil
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -90,6 +93,21 @@ def _claim_out(out: Path, config: SweepConfig, force: bool) -> None:
     write_atomic_text(inside(out, SWEEP_MANIFEST), json.dumps(document, indent=1, sort_keys=True) + "\n")
 
 
+def stored_name(spec: Any) -> str:
+    """The name a spec's runs are stored under: its own name and a hash of everything else."""
+    fields = {k: v for k, v in dataclasses.asdict(spec).items() if k != "name"}
+    digest = hashlib.sha256(json.dumps(fields, sort_keys=True, default=str).encode()).hexdigest()
+    return f"{spec.name}-{digest[:10]}"
+
+
+def _family(spec: Any) -> tuple[str, str]:
+    """Runs that may share one engine batch: one environment, rule users of one reading."""
+    user = spec.user or ""
+    if not user.startswith("rules:"):
+        return spec.env, ""
+    return spec.env, ("typeset" if "typeset/" in user else "") + user.partition("+")[2]
+
+
 def _entry_numbers(entry: dict[str, Any]) -> dict[str, Any]:
     steps = entry["mean_steps"]
     head = steps[: max(1, len(steps) // 5)]
@@ -130,42 +148,49 @@ def run_sweep(
     out = Path(out)
     _claim_out(out, config, force)
     progress = progress or make_progress()
-    stores = []
+    # every distinct spec once, in one store: settings that share an experiment share its runs
+    unique: dict[str, Any] = {}
+    names: list[dict[str, str]] = []
     for setting in config.settings:
-        store = ResultStore(inside(out, "settings", setting.directory), setting.specs, engine)
-        store.prepare(force=force)
-        stores.append(store)
-    work: list[tuple[int, Any]] = []  # (setting index, task)
-    reused = computed = 0
-    for k, store in enumerate(stores):
-        chunks, done = plan_chunks(store, chunk_runs)
-        reused += done
-        computed += sum(len(c.runs) for c in chunks)
-        work += [(k, task) for task in group_tasks(chunks, jobs, batch_runs)]
-    work.sort(key=lambda item: -item[1].cost)  # largest first: the pool ends together
-    progress.begin([t for _, t in work], reused, jobs)
-    payloads = [(engine, [(c.spec, list(c.runs)) for c in task.chunks]) for _, task in work]
+        names.append({})
+        for spec in setting.specs:
+            key = stored_name(spec)
+            unique.setdefault(key, replace(spec, name=key))
+            names[-1][spec.name] = key
+    store = ResultStore(inside(out, "results"), tuple(unique.values()), engine)
+    store.prepare(force=force)
+    chunks, reused = plan_chunks(store, chunk_runs)
+    computed = sum(len(c.runs) for c in chunks)
+    tasks = []
+    for family in dict.fromkeys(_family(c.spec) for c in chunks):  # rule users of one reading per batch
+        tasks += group_tasks([c for c in chunks if _family(c.spec) == family], jobs, batch_runs)
+    tasks.sort(key=lambda task: -task.cost)  # largest first: the workers end together
+    progress.begin(tasks, reused, jobs)
+    payloads = [(engine, [(c.spec, list(c.runs)) for c in task.chunks]) for task in tasks]
     runner = run_on_dask(payloads, scheduler) if scheduler else run_local(payloads, jobs)
     timings: list[dict[str, Any]] = []
     try:
         for i, (results, timing) in runner:
-            k, task = work[i]
+            task = tasks[i]
             for chunk, result in zip(task.chunks, results, strict=True):
-                stores[k].save(chunk.spec.name, result)
+                store.save(chunk.spec.name, result)
             progress.finished(task, timing["wall_seconds"])
-            timings.append(
-                {"setting": config.settings[k].name, "batch": task.label(), "runs": task.runs, **timing}
-            )
+            timings.append({"batch": task.label(), "runs": task.runs, **timing})
     finally:
         progress.close()
-    per_setting, outputs = [], []
-    curves: list[tuple[str, dict[str, Any]]] = []
-    for setting, store in zip(config.settings, stores, strict=True):
-        entries = {spec.name: summarise(spec, store.load(spec.name)) for spec in setting.specs}
-        claims = check_claims(entries)
-        from .summary import summary_document, write_summary
+    from .summary import summary_document, write_summary
 
-        write_summary(store.out, summary_document(entries, claims))
+    per_setting, outputs = [], []
+    loaded: dict[str, Any] = {}
+    for setting, stored in zip(config.settings, names, strict=True):
+        entries = {}
+        for spec in setting.specs:
+            key = stored[spec.name]
+            if key not in loaded:
+                loaded[key] = store.load(key)
+            entries[spec.name] = summarise(spec, loaded[key])
+        claims = check_claims(entries)
+        write_summary(inside(out, "settings", setting.directory), summary_document(entries, claims))
         per_setting.append(
             {
                 "name": setting.name,
@@ -179,7 +204,6 @@ def run_sweep(
                 "experiments": {name: _entry_numbers(e) for name, e in entries.items()},
             }
         )
-        curves.append((setting.name, entries))
     document = sweep_document(config, per_setting)
     path = inside(out, "sweep.json")
     write_atomic_text(path, json.dumps(document, indent=1, allow_nan=False) + "\n")

@@ -33,7 +33,7 @@ from rdrkit.errors import did_you_mean
 from .config import ConfigError, _accepts, _kind, _type_name, spec_fields
 from .locate import Locator, decode_error_location
 
-__all__ = ["KNOBS", "Setting", "SweepConfig", "apply_knobs", "load_sweep", "parse_sweep"]
+__all__ = ["APPLIES_TO", "KNOBS", "Setting", "SweepConfig", "apply_knobs", "load_sweep", "parse_sweep"]
 
 #: The sweep's own knobs (not ExperimentSpec fields) and their values.
 KNOBS: dict[str, tuple[Any, ...]] = {
@@ -47,6 +47,21 @@ KNOBS: dict[str, tuple[Any, ...]] = {
 _SWEEP_KEYS = ("experiments", "runs", "episodes", "seed", "design")
 _DESIGNS = ("product", "one-at-a-time")
 _FIXED = ("name", "env", "agent", "user", "runs")  # what an experiment is, not a setting of it
+_MC, _CAR = "rdrkit/MountainCar-v0", "rdrkit/SelfDrivingCar-v0"
+_RETAINING = ("pe", "pi", "state", "rdr")
+# An axis changes only the experiments it can affect (docs/agents.md, "Knobs"); the others
+# keep their base value, so their runs are the base's and are computed once for the sweep.
+APPLIES_TO: dict[str, Any] = {
+    "mc_start": lambda s: s.env == _MC,
+    "goal_reward": lambda s: s.env == _MC,
+    "car_start_velocity": lambda s: s.env == _CAR,
+    "ppr_initial": lambda s: s.agent in _RETAINING,
+    "ppr_decay": lambda s: s.agent in _RETAINING,
+    "ppr_schedule": lambda s: s.agent in _RETAINING,
+    "retention": lambda s: s.agent in _RETAINING,
+    "reuse_floor": lambda s: s.agent in _RETAINING,
+    "retention_bonus": lambda s: s.agent in _RETAINING,
+}
 
 
 @dataclass(frozen=True)
@@ -214,7 +229,13 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
         spec_params = {k: v for k, v in params.items() if k not in KNOBS}
         knobs = {k: v for k, v in params.items() if k in KNOBS}
         try:
-            specs = tuple(apply_knobs(replace(s, **spec_params), knobs) for s in experiments)
+            specs = tuple(
+                apply_knobs(
+                    replace(s, **{k: v for k, v in spec_params.items() if APPLIES_TO.get(k, _always)(s)}),
+                    knobs,
+                )
+                for s in experiments
+            )
             from rdrkit.agents.users import parse_user
 
             for s in specs:  # replace() ran the engine's own checks; these are the users'
@@ -227,6 +248,10 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
     if problems:
         raise ConfigError(problems)
     return SweepConfig(source, {"experiments": names, **base}, good_axes, design, tuple(settings))
+
+
+def _always(spec: Any) -> bool:
+    return True
 
 
 def _options(tp: Any) -> tuple[Any, ...]:

@@ -73,7 +73,8 @@ def test_config_mistakes_are_located(text, where, message):
 def test_sweep_json_is_deterministic_resumes_and_holds_no_times(tmp_path, engine_log):
     a = sweep(SMALL, tmp_path / "a", figures=True)
     first = (tmp_path / "a" / "sweep.json").read_bytes()
-    assert len(calls(engine_log)) == 4 * 4 * 2  # settings x experiments x chunks
+    # 9 distinct experiments (an axis leaves alone what it cannot change) x 2 chunks
+    assert len(calls(engine_log)) == 9 * 2
     document = json.loads(first)
     assert [s["name"] for s in document["settings"]] == [s.name for s in parse_sweep(SMALL).settings]
     assert {"claims", "params", "experiments", "claims_hold"} <= document["settings"][0].keys()
@@ -82,7 +83,7 @@ def test_sweep_json_is_deterministic_resumes_and_holds_no_times(tmp_path, engine
     assert len(list((tmp_path / "a" / "figures").glob("curves-*.png"))) == 4
     again = sweep(SMALL, tmp_path / "a")
     assert again.computed_runs == 0 and again.reused_runs == a.computed_runs
-    assert len(calls(engine_log)) == 32
+    assert len(calls(engine_log)) == 18
     sweep(SMALL, tmp_path / "b", jobs=2, chunk_runs=1)
     assert (tmp_path / "b" / "sweep.json").read_bytes() == first
     timings = json.loads((tmp_path / "a" / "timings.json").read_text())
@@ -135,7 +136,8 @@ ppr_decay = [0.05, 0.1]
 def test_dask_gives_the_same_bytes_as_the_local_pool_and_a_rerun_computes_nothing(tmp_path, engine_log):
     distributed = pytest.importorskip("distributed")
     sweep(TINY, tmp_path / "local")
-    assert len(calls(engine_log)) == 2 * 2 and sweep(TINY, tmp_path / "local").computed_runs == 0
+    # UQL does not retain advice: the ppr_decay axis leaves it alone, and its runs are shared
+    assert len(calls(engine_log)) == 3 and sweep(TINY, tmp_path / "local").computed_runs == 0
     with distributed.LocalCluster(
         n_workers=2,
         threads_per_worker=1,
@@ -147,7 +149,7 @@ def test_dask_gives_the_same_bytes_as_the_local_pool_and_a_rerun_computes_nothin
         sweep(TINY, tmp_path / "dask", scheduler=cluster.scheduler_address)
     assert (tmp_path / "dask" / "sweep.json").read_bytes() == (tmp_path / "local" / "sweep.json").read_bytes()
     timings = json.loads((tmp_path / "dask" / "timings.json").read_text())
-    assert timings["scheduler"].startswith("tcp://127.0.0.1:") and timings["tasks"] == 2
+    assert timings["scheduler"].startswith("tcp://127.0.0.1:") and timings["tasks"] == 1
 
 
 def _free_port() -> int:
@@ -248,7 +250,7 @@ def test_a_real_dask_cluster_gives_the_same_bytes_and_a_killed_workers_task_is_r
     assert (tmp_path / "dask" / "sweep.json").read_bytes() == local
     lines = calls(engine_log)
     tasks = json.loads((tmp_path / "dask" / "timings.json").read_text())["tasks"]
-    assert tasks == 4  # every task's result arrived exactly once
-    # 2 settings x 2 tasks x 2 chunks = 8 engine calls; only what the killed worker was running
-    # (one task: at most its two chunks) ran again
-    assert 8 <= len(lines) <= 10 and len(set(lines)) == 4
+    assert tasks == 2  # every task's result arrived exactly once
+    # 3 experiments x 2 runs, cut into 2 tasks: 6 engine calls; only what the killed worker was
+    # running (one task: at most its 3 pieces) ran again
+    assert 6 <= len(lines) <= 9 and len(set(lines)) == 6
