@@ -36,6 +36,7 @@ COMMANDS: dict[str, str] = {
     "test": "test",
     "diff": "diff",
     "fit": "fit",
+    "schema": "schema",
     "sweep": "sweep",
 }
 
@@ -54,6 +55,7 @@ SUMMARIES: dict[str, str] = {
     "test": "run a knowledge base's cornerstones and case files as tests",
     "diff": "show where two knowledge bases classify differently, with a witness case each",
     "fit": "build or extend a knowledge base from labelled cases, the RDR way",
+    "schema": "print a knowledge-base header (features, conclusions, bins) for a gymnasium environment",
     "sweep": "run the paper's experiments in every setting of a sweep config and check its claims",
 }
 
