@@ -11,10 +11,21 @@ __all__ = ["HELP", "add_arguments", "run"]
 
 HELP = "run all of the paper's experiments and write its tables and figures"
 
+#: Named settings of the study (REPRODUCTION.md): the paper's literal environment details.
+SETTINGS = {
+    "paper-literal": "goal_reward=0,mc_start=paper,car_start_velocity=random",
+}
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """``rdrkit reproduce``'s arguments (the same run options as ``experiment``)."""
+    """``rdrkit reproduce``'s arguments (the same run options as ``experiment``, and ``--setting``)."""
     add_run_arguments(parser)
+    parser.add_argument(
+        "--setting",
+        metavar="KEY=VALUE,...",
+        help="run the paper's experiments in another setting of the study's axes "
+        f"(ExperimentSpec fields or sweep knobs), or a named one: {', '.join(SETTINGS)}",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -22,6 +33,19 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.experiments import paper_specs, run_experiments
 
     specs = apply_overrides(paper_specs(quick=args.quick), args)
+    if args.setting:
+        from rdrkit.experiments import ConfigError
+        from rdrkit.experiments.sweep_config import parse_setting, setting_specs
+
+        try:
+            specs = setting_specs(specs, parse_setting(SETTINGS.get(args.setting, args.setting)))
+        except ConfigError as exc:
+            for _, message in exc.problems:
+                print(f"rdrkit reproduce: error: --setting: {message}", file=sys.stderr)
+            return 2
+        except ValueError as exc:
+            print(f"rdrkit reproduce: error: --setting: {exc}", file=sys.stderr)
+            return 2
     from rdrkit.experiments.store import ManifestError
 
     try:

@@ -24,16 +24,27 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from rdrkit.errors import did_you_mean
+from rdrkit.errors import SourceLocation, did_you_mean
 
 from .config import ConfigError, _accepts, _kind, _type_name, spec_fields
 from .locate import Locator, decode_error_location
 
-__all__ = ["APPLIES_TO", "KNOBS", "Setting", "SweepConfig", "apply_knobs", "load_sweep", "parse_sweep"]
+__all__ = [
+    "APPLIES_TO",
+    "KNOBS",
+    "parse_setting",
+    "setting_specs",
+    "Setting",
+    "SweepConfig",
+    "apply_knobs",
+    "load_sweep",
+    "parse_sweep",
+]
 
 #: The sweep's own knobs (not ExperimentSpec fields) and their values.
 KNOBS: dict[str, tuple[Any, ...]] = {
@@ -226,21 +237,8 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
     for params in _points(good_axes, design):
         changed = {k: v for k, v in params.items() if design == "product" or v != first[k]}
         label = ",".join(f"{k}={_text(v)}" for k, v in changed.items()) or "base"
-        spec_params = {k: v for k, v in params.items() if k not in KNOBS}
-        knobs = {k: v for k, v in params.items() if k in KNOBS}
         try:
-            specs = tuple(
-                apply_knobs(
-                    replace(s, **{k: v for k, v in spec_params.items() if APPLIES_TO.get(k, _always)(s)}),
-                    knobs,
-                )
-                for s in experiments
-            )
-            from rdrkit.agents.users import parse_user
-
-            for s in specs:  # replace() ran the engine's own checks; these are the users'
-                if s.user is not None:
-                    parse_user(s.user)
+            specs = setting_specs(experiments, params)
         except (ValueError, TypeError) as exc:
             problem(("axes",), f"setting {label}: {exc}")
             continue
@@ -248,6 +246,48 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
     if problems:
         raise ConfigError(problems)
     return SweepConfig(source, {"experiments": names, **base}, good_axes, design, tuple(settings))
+
+
+def setting_specs(specs: Sequence[Any], params: dict[str, Any]) -> tuple[Any, ...]:
+    """``specs`` in the setting ``params`` (axis values), each changed only where it can be.
+
+    Raises ``ValueError`` (the engine's checks, a user option) for an impossible setting.
+    """
+    from rdrkit.agents.users import parse_user
+
+    spec_params = {k: v for k, v in params.items() if k not in KNOBS}
+    knobs = {k: v for k, v in params.items() if k in KNOBS}
+    out = []
+    for s in specs:
+        changed = {k: v for k, v in spec_params.items() if APPLIES_TO.get(k, _always)(s)}
+        s = apply_knobs(replace(s, **changed), knobs)
+        if s.user is not None:
+            parse_user(s.user)
+        out.append(s)
+    return tuple(out)
+
+
+def parse_setting(text: str) -> dict[str, Any]:
+    """``"q_init=-10,user_reading=typeset"`` as axis values, checked like a sweep's axes.
+
+    Values are read as TOML (numbers, ``true``/``false``, quoted strings), or else as bare
+    strings. Raises ``ConfigError`` located in ``--setting``.
+    """
+    import tomllib
+
+    lines = ["[axes]"]
+    for part in (p.strip() for p in text.split(",") if p.strip()):
+        key, sep, value = part.partition("=")
+        if not sep:
+            raise ConfigError([(SourceLocation("--setting", 1, 1), f"expected KEY=VALUE, not {part!r}")])
+        try:
+            tomllib.loads(f"v = {value.strip()}")
+            literal = value.strip()
+        except tomllib.TOMLDecodeError:
+            literal = json.dumps(value.strip())
+        lines.append(f"{key.strip()} = [{literal}]")
+    config = parse_sweep("\n".join(lines) + "\n", source="--setting")
+    return config.settings[0].params
 
 
 def _always(spec: Any) -> bool:

@@ -254,3 +254,18 @@ def test_a_real_dask_cluster_gives_the_same_bytes_and_a_killed_workers_task_is_r
     # 3 experiments x 2 runs, cut into 2 tasks: 6 engine calls; only what the killed worker was
     # running (one task: at most its 3 pieces) ran again
     assert 6 <= len(lines) <= 9 and len(set(lines)) == 6
+
+
+def test_reproduce_setting_changes_only_what_it_can_and_mistakes_are_errors(capsys):
+    from rdrkit.experiments import paper_specs
+    from rdrkit.experiments.sweep_config import parse_setting, setting_specs
+
+    specs = {
+        s.name: s for s in setting_specs(paper_specs(), parse_setting("user_reading=typeset,goal_reward=0"))
+    }
+    assert (
+        specs["MCRDR-QUAR"].user == "rules:typeset/mc_quarter" and specs["MCRDR-FULL"].user == "rules:mc_full"
+    )
+    assert specs["UQL"].goal_reward == 0.0 and specs["SC-UQL"].goal_reward == -1.0  # a Mountain Car knob
+    assert main(["reproduce", "--out", "unused", "--setting", "retention=flor"]) == 2
+    assert "did you mean 'floor'" in capsys.readouterr().err
