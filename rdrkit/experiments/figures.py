@@ -54,6 +54,8 @@ def _panel(ax: Any, title: str, metric: str, names: tuple[str, ...], entries: di
         entry = entries[name]
         mean = np.asarray(entry[f"mean_{metric}"])
         low, high = (np.asarray(v) for v in entry[f"{metric}_ci95"])
+        if metric == "steps":  # an episode has at least one step: the normal band is cut at 0
+            low = np.maximum(low, 0.0)
         episodes = np.arange(1, len(mean) + 1)
         color = color_of(name, index)
         ax.fill_between(episodes, low, high, color=color, alpha=0.18, linewidth=0)
