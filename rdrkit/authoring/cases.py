@@ -101,9 +101,11 @@ def parse_cases(
         )
     known = {f.name: f for f in features}
     for i, name in enumerate(header):
+        col = starts[i] if i < len(starts) else 1
+        if name and header.index(name) != i:  # point at the second one
+            raise _error(source, 1, col, lines[0], f"the column {name!r} appears twice")
         if name in ("expected", "name"):
             continue
-        col = starts[i] if i < len(starts) else 1
         if not name:
             raise _error(
                 source,
@@ -113,8 +115,6 @@ def parse_cases(
                 "an empty column name",
                 "every column names a feature, 'expected' or 'name'",
             )
-        if header.count(name) > 1:
-            raise _error(source, 1, col, lines[0], f"the column {name!r} appears twice")
         if known and name not in known:
             guess = did_you_mean(name, tuple(known))
             hint = f"did you mean {guess!r}?" if guess else f"the schema's features are: {', '.join(known)}"

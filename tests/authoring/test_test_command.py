@@ -92,6 +92,8 @@ def test_junit_report_has_the_shape_ci_reads(tmp_path, capsys):
         ("position,velocity,expected\n-0.5,0.01\n", ":2:1:", "2 cells, the header 3"),
         ("position,velocity,expected\n-0.5,,GO LEFT\n", ":2:6:", "the cell is empty"),
         ("", ":1:1:", "the case file is empty"),
+        ("position,velocity,expected,expected\n-0.5,0.01,GO LEFT,GO RIGHT\n", ":1:28:", "appears twice"),
+        ("position,,velocity,expected\n-0.5,1,0.01,GO LEFT\n", ":1:10:", "an empty column name"),
         (b"position,velocity,expected\n-0.5,\xff,GO LEFT\n", ":2:6:", "invalid UTF-8"),
     ],
 )
