@@ -26,7 +26,7 @@ HELP = "show where two knowledge bases classify differently, with a witness case
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("old", metavar="OLD", help="the old .rdr file (- for standard input)")
     parser.add_argument("new", metavar="NEW", help="the new .rdr file (- for standard input)")
-    parser.add_argument("rest", nargs="*", metavar="ARG", help=argparse.SUPPRESS)
+    parser.add_argument("rest", nargs="*", default=[], metavar="ARG", help=argparse.SUPPRESS)
     parser.add_argument(
         "--env", metavar="ID", help="reason over this environment's feature space instead of the headers'"
     )
