@@ -109,3 +109,16 @@ def test_missing_files_and_bad_kb_exit_2(tmp_path, capsys):
     bad = write(tmp_path, "bad.rdr", "IF velocity => 0: B\n")
     code, _, err = run(capsys, "test", bad)
     assert code == 2 and f"{bad}:1:13:" in err
+
+
+def test_test_diff_and_show_dot_import_no_heavy_packages():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from rdrkit.cli import main; "
+        f"main(['diff', {MC!r}, {MC!r}]); main(['test', {MC!r}]); main(['show', {MC!r}, '--format', 'dot']); "
+        "print(sorted(m for m in ('numpy', 'gymnasium', 'textual') if m in sys.modules))"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip().splitlines()[-1] == "[]"
