@@ -14,7 +14,7 @@ import argparse
 import json
 import sys
 
-from rdrkit.commands.check import report_error, use_color
+from rdrkit.commands.check import report_error, settle, use_color
 from rdrkit.errors import RdrkitError
 from rdrkit.kb import KnowledgeBase
 
@@ -164,6 +164,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         old = _load(args.old)
         new = _load(args.new)
+        settle()
         features = ()
         if args.env:
             from rdrkit.authoring.schema import schema_of
