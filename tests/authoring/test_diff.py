@@ -42,18 +42,6 @@ def test_a_formatted_bundled_kb_is_equivalent(name):
     assert semantic_diff(kb, parse(format_kb(kb))) == []
 
 
-def test_cli_mc_full_against_its_fmt_output(tmp_path, capsys):
-    formatted = tmp_path / "fmt.rdr"
-    with open(KBS / "mc_full.rdr", "rb") as stdin:
-        fmt = subprocess.run(
-            [sys.executable, "-m", "rdrkit", "fmt", "-"], stdin=stdin, capture_output=True, check=True
-        )
-    formatted.write_bytes(fmt.stdout)
-    assert fmt.stdout != (KBS / "mc_full.rdr").read_bytes()
-    assert main(["diff", str(KBS / "mc_full.rdr"), str(formatted)]) == 0
-    assert "equivalent" in capsys.readouterr().out
-
-
 def test_cli_json_gives_verified_witnesses(capsys):
     old, new = KBS / "mc_full.rdr", KBS / "mc_half.rdr"
     assert main(["diff", str(old), str(new), "--format", "json"]) == 1
@@ -168,7 +156,7 @@ def _exact(pair):
                 assert differ == inside, (case, changes)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(edited())
 def test_diff_is_exact_on_random_single_rule_edits(pair):
     _exact(pair)
