@@ -4,6 +4,9 @@
   own tree that concludes for the case, when that conclusion is the expected one; if that
   rule also holds on the cornerstone, it is narrowed with the automatic expert's best
   separating condition (an RDR exception must exclude the cornerstone).
+* Any rule-giving ``Advisor`` (kind ``"rules"``: the teaching session's ``HumanAdvisor``)
+  is asked with an ``Opportunity`` built from the query, and its rule is the answer; the
+  person sees the case in the step-in dialog, as during training.
 * A state-based user (``informative-optimistic``, ``state:MC-HALF``, ...) can only say which
   action is right, with its accuracy, availability and knowledge limit; the automatic
   expert phrases the condition. A user who recommends another action than the label is
@@ -17,7 +20,7 @@ from rdrkit.conditions import And, evaluate
 from rdrkit.engine import classify
 from rdrkit.errors import RdrValueError
 
-__all__ = ["RuleUserExpert", "StateUserExpert", "expert_for"]
+__all__ = ["AdvisorExpert", "RuleUserExpert", "StateUserExpert", "expert_for"]
 
 
 class RuleUserExpert:
@@ -77,6 +80,39 @@ class StateUserExpert:
         if phrased is None:
             return None
         return Answer(phrased.condition, conclusion, "conclusion by the user, condition by auto")
+
+
+class AdvisorExpert:
+    """An ``Expert`` over any ``Advisor`` that answers with rules (``Advice.condition``)."""
+
+    def __init__(self, advisor, env_id: str, name: str = "user") -> None:
+        from rdrkit.envs.schemas import schema_for
+
+        self.advisor = advisor
+        self.name = getattr(advisor, "name", name)
+        self.schema = schema_for(env_id)
+
+    def rule_for(self, query: Query) -> Answer | None:
+        from rdrkit.agents.advice import Opportunity
+
+        intended = self.schema.action_of(query.got)
+        opportunity = Opportunity(
+            self.schema.env_id,
+            query.case,
+            0,
+            -1 if intended is None else intended,
+            query.got,
+            "advice",
+            query.classification,
+            0,
+            0,
+        )
+        if hasattr(self.advisor, "step_in"):
+            self.advisor.step_in()  # the teaching session asks the person only when asked to
+        advice = self.advisor.advise(opportunity)
+        if advice is None or advice.condition is None or advice.conclusion is None:
+            return None
+        return Answer(advice.condition, advice.conclusion)
 
 
 def _holds(condition, case) -> bool:

@@ -163,3 +163,42 @@ def test_rules_go_into_the_papers_layouts_without_reformatting(tmp_path, capsys,
     it = iter(kb.read_text().splitlines())
     assert all(line in it for line in old_lines)
     assert main(["test", str(kb), cases]) == 0
+
+
+class FakePerson:
+    """Stands in for the teaching session's HumanAdvisor: a rule-giving Advisor."""
+
+    kind = "rules"
+    name = "user:bo"
+
+    def __init__(self):
+        self.stepped_in = 0
+
+    def step_in(self):
+        self.stepped_in += 1
+
+    def advise(self, opportunity):
+        from rdrkit.agents.advice import Advice
+
+        assert opportunity.case["velocity"] is not None and self.stepped_in
+        left = opportunity.case["velocity"] < 0
+        op, conclusion = ("<", "GO LEFT") if left else (">=", "GO RIGHT")
+        return Advice(
+            action=0 if left else 2,
+            condition=Compare(Feature("velocity"), op, Number(0.0)),
+            conclusion=conclusion,
+        )
+
+
+def test_a_rule_giving_advisor_answers_through_its_adapter():
+    from rdrkit.authoring.simulated import AdvisorExpert
+
+    person = FakePerson()
+    expert = AdvisorExpert(person, ENV)
+    assert isinstance(expert, rdrkit.Expert) and expert.name == "user:bo"
+    rows = [
+        LabelledCase("c.csv", i + 2, Case.of(position=p, velocity=v), e)
+        for i, (p, v, e) in enumerate(mc_cases(60, 6))
+    ]
+    report = fit(KnowledgeBase(), rows, expert)
+    assert report.accuracy == 1.0 and person.stepped_in == 2
