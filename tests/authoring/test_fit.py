@@ -133,8 +133,18 @@ def test_fit_refuses_stdin_and_bad_cases(tmp_path, capsys):
 @pytest.mark.slow
 def test_fit_5000_mountain_car_states_generalises(tmp_path, capsys):
     """Set before the run: held-out accuracy >= 99% (the issue's threshold)."""
-    train = write_csv(tmp_path / "train.csv", mc_cases(5000, 10))
-    held = write_csv(tmp_path / "held.csv", mc_cases(5000, 11))
+    import numpy as np
+
+    from rdrkit.envs.policies import push_with_motion
+    from rdrkit.envs.schemas import schema_for
+
+    schema = schema_for(ENV)
+
+    def policy(p, v):  # the reference policy labels the states
+        return schema.conclusion_of(int(push_with_motion(np.array([p, v]))))
+
+    train = write_csv(tmp_path / "train.csv", mc_cases(5000, 10, policy))
+    held = write_csv(tmp_path / "held.csv", mc_cases(5000, 11, policy))
     kb = tmp_path / "mc.rdr"
     assert main(["fit", str(kb), "--cases", train, "--env", ENV]) == 0
     assert main(["test", str(kb), train]) == 0
