@@ -127,7 +127,7 @@ def test_fit_refuses_stdin_and_bad_cases(tmp_path, capsys):
     bad = tmp_path / "c.csv"
     bad.write_text("position,speed,expected\n1,2,GO LEFT\n")
     assert main(["fit", str(tmp_path / "k.rdr"), "--cases", str(bad), "--env", ENV]) == 2
-    assert f"{bad}:1:10: unknown feature 'speed'" in capsys.readouterr().err
+    assert f"{bad}:1:10: error: unknown feature 'speed'" in capsys.readouterr().err
 
 
 @pytest.mark.slow
