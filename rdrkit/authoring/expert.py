@@ -152,7 +152,8 @@ class AutoExpert:
 
     The candidates and their order are the teaching session's suggestions
     (``rdrkit.tui.rulecheck.suggest_conditions``: cut each differing feature at the roundest
-    value between the two cases, ranked by stored cornerstones excluded, then by length). When
+    value between the two cases, ranked by the reaching stored cornerstones it excludes, then
+    by length). When
     the query carries neighbours, candidates are first ranked by what they would do to them:
     the neighbours it would fix (same expected conclusion) minus those it would break
     (correct now), the suggestion order breaking ties. A person has the same knowledge when
