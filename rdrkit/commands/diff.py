@@ -14,7 +14,7 @@ import argparse
 import json
 import sys
 
-from rdrkit.commands.check import report_error, use_color
+from rdrkit.commands.check import report_error, settle, use_color
 from rdrkit.errors import RdrkitError
 from rdrkit.kb import KnowledgeBase
 
@@ -26,7 +26,7 @@ HELP = "show where two knowledge bases classify differently, with a witness case
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("old", metavar="OLD", help="the old .rdr file (- for standard input)")
     parser.add_argument("new", metavar="NEW", help="the new .rdr file (- for standard input)")
-    parser.add_argument("rest", nargs="*", metavar="ARG", help=argparse.SUPPRESS)
+    parser.add_argument("rest", nargs="*", default=[], metavar="ARG", help=argparse.SUPPRESS)
     parser.add_argument(
         "--env", metavar="ID", help="reason over this environment's feature space instead of the headers'"
     )
@@ -164,6 +164,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         old = _load(args.old)
         new = _load(args.new)
+        settle()
         features = ()
         if args.env:
             from rdrkit.authoring.schema import schema_of

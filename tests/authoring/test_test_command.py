@@ -92,6 +92,8 @@ def test_junit_report_has_the_shape_ci_reads(tmp_path, capsys):
         ("position,velocity,expected\n-0.5,0.01\n", ":2:1:", "2 cells, the header 3"),
         ("position,velocity,expected\n-0.5,,GO LEFT\n", ":2:6:", "the cell is empty"),
         ("", ":1:1:", "the case file is empty"),
+        ("position,velocity,expected,expected\n-0.5,0.01,GO LEFT,GO RIGHT\n", ":1:28:", "appears twice"),
+        ("position,,velocity,expected\n-0.5,1,0.01,GO LEFT\n", ":1:10:", "an empty column name"),
         (b"position,velocity,expected\n-0.5,\xff,GO LEFT\n", ":2:6:", "invalid UTF-8"),
     ],
 )
@@ -107,3 +109,16 @@ def test_missing_files_and_bad_kb_exit_2(tmp_path, capsys):
     bad = write(tmp_path, "bad.rdr", "IF velocity => 0: B\n")
     code, _, err = run(capsys, "test", bad)
     assert code == 2 and f"{bad}:1:13:" in err
+
+
+def test_test_diff_and_show_dot_import_no_heavy_packages():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from rdrkit.cli import main; "
+        f"main(['diff', {MC!r}, {MC!r}]); main(['test', {MC!r}]); main(['show', {MC!r}, '--format', 'dot']); "
+        "print(sorted(m for m in ('numpy', 'gymnasium', 'textual') if m in sys.modules))"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip().splitlines()[-1] == "[]"
