@@ -37,7 +37,19 @@ from rdrkit.tui.training_loop import SPEEDS, Snapshot, TrainingLoop
 __all__ = ["TeachApp"]
 
 _TRAINING_ACTIONS = frozenset(
-    {"toggle_run", "single_step", "step_in", "faster", "slower", "review", "undo", "redo", "reload"}
+    {
+        "toggle_run",
+        "single_step",
+        "step_in",
+        "faster",
+        "slower",
+        "review",
+        "undo",
+        "redo",
+        "reload",
+        "breakpoints",
+        "rules",
+    }
 )
 
 
@@ -185,10 +197,9 @@ class TeachApp(FileGuard, App[int]):
     # -- messages -----------------------------------------------------------------------
     def on_training_update(self, message: TrainingUpdate) -> None:
         self.snapshot = message.snapshot
-        if self._ending:
+        if self._ending or not self.screen_stack:
             return  # the last snapshots may arrive while the screens are being taken down
         self.main.marks = tuple(self.telemetry.marks)
-        self.main.show(message.snapshot)
         self._refresh_stats()
         from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
 
@@ -216,6 +227,7 @@ class TeachApp(FileGuard, App[int]):
             reason=self.advisor.reason,
             demo=proposal,
             demo_speed=self.demo_speed,
+            figures=self.telemetry.figures(),
         )
         self.push_screen(screen, lambda d: self._decided(o, d, demo=proposal is not None))
 

@@ -75,14 +75,16 @@ class Telemetry:
             if not self.marks or self.marks[-1] != episode:
                 self.marks.append(episode)
 
-    def forget(self, path: str | None = None) -> None:
-        """Drop a deleted rule's figures (all of them when ``path`` is None: a reload)."""
+    def forget(self, path: str | None = None, *, exact: bool = False) -> None:
+        """Drop a deleted rule's figures (``exact``: that rule's only, for an edited rule;
+        all of them when ``path`` is None: a reload)."""
+
+        def gone(p: str) -> bool:
+            return path is None or (p == path if exact else p.startswith(path))
+
         with self._lock:
-            if path is None:
-                self._figures.clear()
-            else:
-                self._figures = {p: f for p, f in self._figures.items() if not p.startswith(path)}
-            self._pending = [(p, r) for p, r in self._pending if path is not None and not p.startswith(path)]
+            self._figures = {p: f for p, f in self._figures.items() if not gone(p)}
+            self._pending = [(p, r) for p, r in self._pending if not gone(p)]
 
     def figures(self) -> dict[str, RuleFigures]:
         with self._lock:

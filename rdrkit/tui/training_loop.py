@@ -112,7 +112,7 @@ class TrainingLoop:
         before_step: Callable[[int], None] | None = None,
         after_step: Callable[[Any], None] | None = None,
         baseline: Any = None,
-        rest: float = 0.25,
+        rest: float = 0.1,
         rest_interactive: float = 2.0,
     ) -> None:
         self.trainer = trainer

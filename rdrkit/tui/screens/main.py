@@ -5,6 +5,7 @@ from __future__ import annotations
 from rich.text import Text
 from textual.app import ComposeResult
 from textual.containers import Horizontal
+from textual.css.query import NoMatches
 from textual.screen import Screen
 from textual.widgets import Footer, RichLog, Static
 
@@ -47,8 +48,11 @@ class MainScreen(Screen[None]):
         return max(size.width, 20), max(size.height - 3, 6)
 
     def show(self, s: Snapshot) -> None:
-        """Draw one snapshot of training."""
-        env = self.query_one("#env")
+        """Draw one snapshot of training (nothing while the screen is being taken down)."""
+        try:
+            env = self.query_one("#env")
+        except NoMatches:
+            return
         if hasattr(env, "show_snapshot"):
             env.show_snapshot(s)
         elif s.case is not None and hasattr(env, "position"):
@@ -74,7 +78,10 @@ class MainScreen(Screen[None]):
         )
 
     def show_state(self, *, rules: int, file_state: str, review: str, title: Text | None = None) -> None:
-        stats = self.query_one(StatsPanel)
+        try:
+            stats = self.query_one(StatsPanel)
+        except NoMatches:
+            return
         stats.rules, stats.file_state, stats.review = rules, file_state, review
         if title is not None:
             self.query_one("#title-bar", Static).update(title)

@@ -115,6 +115,7 @@ class RuleBrowserScreen(Screen[None]):
 
         def edited(edit: Edit | None) -> None:
             if edit is not None:
+                self.teach.telemetry.forget(path, exact=True)  # a new rule, new figures
                 self._after(
                     self.teach.teacher.edit(
                         path, edit.condition, edit.conclusion, accept=edit.accept_cornerstone_change

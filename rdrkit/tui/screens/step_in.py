@@ -78,8 +78,10 @@ class StepInScreen(Screen[Decision]):
         reason: str = "",
         demo: Any = None,
         demo_speed: float = 1.0,
+        figures: dict[str, Any] | None = None,
     ) -> None:
         super().__init__()
+        self.figures = figures or {}  # per-rule telemetry, shown in the tree
         self.demo = demo  # the simulated user's Advice, played here at a watchable pace
         self._pace = 1.0 / max(demo_speed, 0.01)
         self.kb = kb
@@ -125,7 +127,7 @@ class StepInScreen(Screen[Decision]):
         yield Footer()
 
     def on_mount(self) -> None:
-        self.query_one(RuleTree).show(self.kb, self.result)
+        self.query_one(RuleTree).show(self.kb, self.result, self.figures)
         picker = self.query_one("#conclusions", OptionList)
         picker.highlighted = self._start_conclusion()
         picker.focus()

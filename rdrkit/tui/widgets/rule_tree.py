@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from rich.text import Text
 from textual.widgets import Static
 
@@ -14,7 +16,9 @@ _MAX_LINES = 400  # a teaching view, not a dump: huge trees are cut with a note
 _MAX_INDENT = 24  # deep trees stay readable: the depth is shown as a number past this
 
 
-def tree_text(kb: KnowledgeBase, result: Classification | None) -> Text:
+def tree_text(
+    kb: KnowledgeBase, result: Classification | None, figures: dict[str, Any] | None = None
+) -> Text:
     """The tree, one rule a line; rules on the path marked held (✓) or not (✗).
 
     The classification node is bold and reversed; the slot where a new rule would go is shown
@@ -43,6 +47,11 @@ def tree_text(kb: KnowledgeBase, result: Classification | None) -> Text:
         text.append(indent + slot, "dim")
         text.append(mark, style if path in held else "dim")
         text.append(f"IF {format_condition(node.condition)}: {node.conclusion}", style)
+        f = (figures or {}).get(path)
+        if f is not None and f.fired:
+            mean = f.mean_return
+            after = "" if mean is None else f", return after {mean:.0f}"
+            text.append(f"   fired {f.fired}, followed {f.followed}{after}", "dim")
         text.append("\n")
         if new_path is not None and not new_shown and path == new_path[:-1]:
             new_shown = True
@@ -57,5 +66,7 @@ def tree_text(kb: KnowledgeBase, result: Classification | None) -> Text:
 class RuleTree(Static):
     """A scrollable view of ``tree_text`` (updated by ``show``)."""
 
-    def show(self, kb: KnowledgeBase, result: Classification | None) -> None:
-        self.update(tree_text(kb, result))
+    def show(
+        self, kb: KnowledgeBase, result: Classification | None, figures: dict[str, Any] | None = None
+    ) -> None:
+        self.update(tree_text(kb, result, figures))

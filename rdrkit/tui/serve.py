@@ -1,0 +1,66 @@
+"""``rdrkit teach ... --serve``: the same teaching session, in a web browser (textual-serve).
+
+textual-serve runs the command once per browser tab and relays the terminal to the page,
+so each tab is an ordinary ``rdrkit teach`` session on the same file (two tabs on one file
+see each other as outside edits, as two terminals would). It listens on 127.0.0.1 unless
+``--host`` says otherwise: the session writes files, so it is not for an open network.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from pathlib import Path
+
+__all__ = ["serve", "session_command"]
+
+
+def session_command(args: argparse.Namespace) -> list[str]:
+    """The ``rdrkit teach`` command line each browser tab runs (``args`` less the serving)."""
+    argv = [sys.executable, "-m", "rdrkit", "teach", str(Path(args.kb).resolve())]
+    for flag, value in (
+        ("--env", args.env),
+        ("--agent", args.agent),
+        ("--seed", args.seed),
+        ("--demo", args.demo),
+        ("--record", args.record),
+        ("--replay", args.replay),
+        ("--user", args.user),
+        ("--speed", args.speed),
+        ("--demo-speed", args.demo_speed),
+    ):
+        if value is not None:
+            argv += [flag, str(value)]
+    for cond in args.breaks:
+        argv += ["--break", cond]
+    argv += [
+        f for f, on in (("--new", args.new), ("--paused", args.paused), ("--baseline", args.baseline)) if on
+    ]
+    return argv
+
+
+def serve(args: argparse.Namespace) -> int:
+    try:
+        from textual_serve.server import Server
+    except ImportError:
+        print(
+            "rdrkit: error: --serve needs textual-serve\n  hint: pip install 'rdrkit[serve]'",
+            file=sys.stderr,
+        )
+        return 2
+    path = Path(args.kb)
+    if not path.exists() and not (args.new and args.env):
+        print(
+            f"rdrkit: error: {path} does not exist\n  hint: give --new and --env ID to create it "
+            "(a browser tab cannot answer the question a terminal would be asked)",
+            file=sys.stderr,
+        )
+        return 2
+    if not 0 < args.port < 65536:
+        print(f"rdrkit: error: --port {args.port} is not a port number (1-65535)", file=sys.stderr)
+        return 2
+    command = shlex.join(session_command(args))
+    print(f"serving rdrkit teach on http://{args.host}:{args.port} (ctrl+c stops)", file=sys.stderr)
+    Server(command, host=args.host, port=args.port, title=f"rdrkit teach {path.name}").serve()
+    return 0
