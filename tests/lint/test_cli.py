@@ -271,7 +271,7 @@ def test_fix_applies_safe_fixes_only(capsys, tmp_path):
         "\t\tIF position < 0 : GO RIGHT\n"
     )
     code, out, err = run(capsys, "lint", str(p), "--fix", "--format", "json")
-    assert "applied 3 fixes" in err  # two tab lines, then (next round) the redundant exception
+    assert "applied 2 fixes" in err  # both tab lines (one fix), then (next round) the redundant exception
     assert p.read_text() == ("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocty > 0 : GO RIGHT\n")
     assert code == 1 and [f["code"] for f in json.loads(out)] == ["RDR201"]  # a guess: not applied
     code, out, err = run(capsys, "lint", str(p), "--fix", "--unsafe-fixes")

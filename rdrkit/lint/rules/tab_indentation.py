@@ -34,18 +34,31 @@ from rdrkit.lint.rule import Rule, Sample
 __all__ = ["RULE"]
 
 
-def check(ctx: LintContext) -> Iterator[Finding]:
-    for n, text in enumerate(ctx.lines, 1):
+def _tabbed(lines: list[str]) -> list[tuple[int, str]]:
+    out = []
+    for n, text in enumerate(lines, 1):
         indent = text[: len(text) - len(text.lstrip(" \t"))]
-        if "\t" not in indent or not text.strip():
-            continue
-        spaces = indent.replace("\t", "  ")
+        if "\t" in indent and text.strip():
+            out.append((n, indent))
+    return out
+
+
+def check(ctx: LintContext) -> Iterator[Finding]:
+    tabbed = _tabbed(ctx.lines)
+    # One fix for every tab-indented line at once: a file indented with tabs stays consistent
+    # (one line of spaces among lines of tabs would not parse). Each finding carries the same
+    # whole fix, so applying any one of them alone is safe.
+    fix = Fix(
+        "indent every tab-indented line with spaces",
+        tuple(Edit(n, 1, n, len(indent) + 1, indent.replace("\t", "  ")) for n, indent in tabbed),
+    )
+    for n, indent in tabbed:
         yield Finding.at(
             RULE,
             ctx.file,
             Span(n, 1, n, len(indent) + 1),
             "indentation contains a tab",
-            fix=Fix("indent with spaces", (Edit(n, 1, n, len(indent) + 1, spaces),)),
+            fix=fix,
             help="indent with two spaces per level (`rdrkit fmt` does it for the whole file)",
         )
 

@@ -30,10 +30,19 @@ from collections.abc import Iterator
 
 from rdrkit.errors import did_you_mean
 from rdrkit.lint.context import LintContext
-from rdrkit.lint.finding import Finding, Fix
+from rdrkit.lint.finding import Edit, Finding, Fix
 from rdrkit.lint.rule import Rule, Sample
 
 __all__ = ["RULE"]
+
+
+def _rename_all(ctx: LintContext, name: str, hint: str) -> Fix | None:
+    """Replace the conclusion of every rule that gives ``name``: a partial rename would change answers."""
+    spans = [node.conclusion_span for _, node in ctx.nodes if node.conclusion == name]
+    if any(s is None for s in spans):
+        return None
+    edits = tuple(Edit(s.line, s.column, s.end_line, s.end_column, hint) for s in spans)
+    return Fix(f"replace every '{name}' with '{hint}'", edits, safe=False, renames=((name, hint),))
 
 
 def check(ctx: LintContext) -> Iterator[Finding]:
@@ -46,11 +55,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             continue
         hint = did_you_mean(node.conclusion, names)
         span = node.conclusion_span or node.span
-        fix = (
-            Fix.replacing(node.conclusion_span, hint, safe=False, renames=((node.conclusion, hint),))
-            if hint
-            else None
-        )
+        fix = _rename_all(ctx, node.conclusion, hint) if hint else None
         yield Finding.at(
             RULE,
             ctx.file,

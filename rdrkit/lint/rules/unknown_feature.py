@@ -32,10 +32,19 @@ from collections.abc import Iterator
 
 from rdrkit.errors import did_you_mean
 from rdrkit.lint.context import LintContext
-from rdrkit.lint.finding import Finding, Fix
+from rdrkit.lint.finding import Edit, Finding, Fix
 from rdrkit.lint.rule import Rule, Sample
 
 __all__ = ["RULE"]
+
+
+def _rename_all(ctx: LintContext, name: str, hint: str) -> Fix | None:
+    """Replace every use of ``name`` (not only this one): a partial rename would change answers."""
+    spans = [use.span for _, _, use, used, _ in ctx.uses if used == name]
+    if any(s is None for s in spans):
+        return None
+    edits = tuple(Edit(s.line, s.column, s.end_line, s.end_column, hint) for s in spans)
+    return Fix(f"replace every '{name}' with '{hint}'", edits, safe=False, renames=((name, hint),))
 
 
 def check(ctx: LintContext) -> Iterator[Finding]:
@@ -46,7 +55,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
     for node, _, use, name, _ in ctx.uses:
         if name not in known:
             hint = did_you_mean(use.name, names)
-            fix = Fix.replacing(use.span, hint, safe=False, renames=((use.name, hint),)) if hint else None
+            fix = _rename_all(ctx, name, hint) if hint else None
             yield Finding.at(
                 RULE,
                 ctx.file,
