@@ -197,6 +197,14 @@ def run_atheris(rec: Recorder, runs: int, seed: int, corpus: list[bytes]) -> Non
 
 
 def _merge(name: str, result: dict) -> None:
+    import fcntl
+
+    with open(RESULTS.with_suffix(".lock"), "w") as lock:  # parallel targets share the file
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        _merge_locked(name, result)
+
+
+def _merge_locked(name: str, result: dict) -> None:
     data = json.loads(RESULTS.read_text()) if RESULTS.exists() else {}
     old = data.get(name)
     if old:  # several runs of one target add up

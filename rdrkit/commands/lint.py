@@ -134,9 +134,12 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
     paths = expand(args.files)
     if not paths:
         print("rdrkit: warning: no .rdr files found in " + ", ".join(args.files), file=sys.stderr)
+    # Every configuration is read (and refused, if wrong) before any file is linted or fixed.
+    names = {p: (args.stdin_filename or "<stdin>") if p == "-" else p for p in paths}
+    all_configs = {p: _config(args, names[p]) for p in paths}
     for path in paths:
-        name = (args.stdin_filename or "<stdin>") if path == "-" else path
-        config = _config(args, name if path == "-" else path)
+        name = names[path]
+        config = all_configs[path]
         try:
             if path == "-":
                 from rdrkit.fileio import decode_source, read_bytes

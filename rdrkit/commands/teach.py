@@ -63,6 +63,8 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.tui.recording import Recorder, read_recording
     from rdrkit.tui.session import TeachSession
 
+    if args.record and Path(args.record).exists():  # refuse before anything is created
+        return _fail(f"{args.record} exists; give a new file name for the recording")
     register_envs()
     path = Path(args.kb)
     user = args.user or _login()
@@ -87,6 +89,15 @@ def run(args: argparse.Namespace) -> int:
                 write_atomic(path, recording.kb_text)
         if path.exists():
             session = TeachSession.open(path, user=user)
+            from rdrkit.commands.check import report_finding, schema_errors
+            from rdrkit.fileio import read_source
+
+            text = read_source(path)
+            problems = schema_errors(session.kb, text)
+            if problems:  # the verdict of rdrkit check: a file it rejects is not taught either
+                for f in problems:
+                    report_finding(f, text.splitlines())
+                return 1
             env = env or session.kb.header.env
             if env is None:
                 return _fail(f"{path} names no environment in its header: give --env ID")
