@@ -113,7 +113,7 @@ class Recorder:
 
     def __call__(self, data: bytes) -> None:
         self.inputs += 1
-        if self.inputs % 20_000 == 0 or self.inputs == self.limit:
+        if self.inputs == self.limit or (self.inputs % 256 == 0 and time.monotonic() - self.start > 30):
             self.flush()
         try:
             self.target(data)
@@ -156,10 +156,13 @@ def _mutate(rnd: random.Random, data: bytes) -> bytes:
     return bytes(b)
 
 
-def run_random(rec: Recorder, runs: int, seed: int, corpus: list[bytes]) -> None:
-    """``runs`` inputs: seeds, mutated seeds and fresh random bytes, from ``seed``."""
+def run_random(rec: Recorder, runs: int, seed: int, corpus: list[bytes], seconds: float = 0) -> None:
+    """``runs`` inputs (or as many as ``seconds`` allow): seeds, mutated seeds, random bytes."""
     rnd = random.Random(seed)
+    deadline = time.monotonic() + seconds if seconds else None
     for i in range(runs):
+        if deadline is not None and i % 64 == 0 and time.monotonic() > deadline:
+            break
         pick = rnd.random()
         if i < len(corpus) and i < runs // 10:
             data = corpus[i]
@@ -170,7 +173,7 @@ def run_random(rec: Recorder, runs: int, seed: int, corpus: list[bytes]) -> None
         rec(data)
 
 
-def run_atheris(rec: Recorder, runs: int, seed: int, corpus: list[bytes]) -> None:
+def run_atheris(rec: Recorder, runs: int, seed: int, corpus: list[bytes], seconds: float = 0) -> None:
     import tempfile
 
     import atheris
@@ -225,6 +228,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("target", nargs="?", help="a target name, or all")
     parser.add_argument("--runs", type=int, default=10_000, help="inputs per target")
+    parser.add_argument("--seconds", type=float, default=0, help="stop after this long (0: no limit)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--engine", choices=("auto", "atheris", "random"), default="auto")
     parser.add_argument("--jobs", type=int, default=1, help="with all: targets run in parallel")
@@ -240,6 +244,7 @@ def main(argv: list[str] | None = None) -> int:
                 procs = [p for p in procs if p.poll() is None]
                 time.sleep(0.5)
             cmd = [sys.executable, __file__, name, "--runs", str(args.runs), "--seed", str(args.seed)]
+            cmd += ["--seconds", str(args.seconds)]
             procs.append(subprocess.Popen([*cmd, "--engine", args.engine]))
         return max((p.wait() for p in procs), default=0)
     engine = args.engine
@@ -253,8 +258,8 @@ def main(argv: list[str] | None = None) -> int:
     rec = Recorder(args.target)
     start = time.monotonic()
     if engine == "atheris":
-        run_atheris(rec, args.runs, args.seed, seeds())  # does not return
-    run_random(rec, args.runs, args.seed, seeds())
+        run_atheris(rec, args.runs, args.seed, seeds(), args.seconds)  # does not return
+    run_random(rec, args.runs, args.seed, seeds(), args.seconds)
     rec.flush()
     print(json.dumps({args.target: rec.result(engine, time.monotonic() - start)}), flush=True)
     return 0
