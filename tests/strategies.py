@@ -8,6 +8,7 @@ inside an ``And``, only inside a ``Group``).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 
 from hypothesis import strategies as st
@@ -27,6 +28,10 @@ __all__ = [
     "headers",
     "trees",
     "knowledge_bases",
+    "conditions_on",
+    "rdr_pieces",
+    "rule_like_texts",
+    "mutate",
 ]
 
 _KEYWORDS = {"IF", "AND", "OR", "NOT", "TRUE", "FALSE"}
@@ -173,9 +178,28 @@ def headers(draw) -> Header:
     return replace(h, comments=top, line_comments=tuple(line_comments))
 
 
+def conditions_on(names: Sequence[str], values: Sequence[float]) -> st.SearchStrategy:
+    """Conditions over a few features and numbers only, so that cases drawn from the same
+    values often satisfy them and reach deep rules (for the classifiers' tests)."""
+    feature = st.sampled_from(tuple(names)).map(Feature)
+    number = st.sampled_from(tuple(values)).map(Number)
+    leaves = st.one_of(
+        st.builds(Compare, feature, _ops, number),
+        st.builds(Compare, number, _ops, feature),
+        st.builds(Compare, number, _ops, number),
+        st.booleans().map(Truth),
+        st.sampled_from(tuple(names)).map(FeatureTest),
+    )
+    return st.recursive(leaves, _extend, max_leaves=4)
+
+
 @st.composite
-def trees(draw, max_nodes: int = 6, blank_root: bool = True) -> Node | None:
-    """A tree of up to ``max_nodes`` rules, grown by filling random empty slots."""
+def trees(
+    draw, max_nodes: int = 6, blank_root: bool = True, condition: st.SearchStrategy | None = None
+) -> Node | None:
+    """A tree of up to ``max_nodes`` rules, grown by filling random empty slots.
+
+    ``condition`` draws the rules' conditions (default: ``conditions``)."""
     n = draw(st.integers(0, max_nodes))
     if n == 0:
         return None
@@ -195,7 +219,7 @@ def trees(draw, max_nodes: int = 6, blank_root: bool = True) -> Node | None:
         true = made.pop(kids["true"]) if "true" in kids else None
         false = made.pop(kids["false"]) if "false" in kids else None
         made[i] = Node(
-            draw(conditions),
+            draw(conditions if condition is None else condition),
             draw(conclusions),
             true,
             false,
@@ -216,3 +240,59 @@ def knowledge_bases(draw, max_nodes: int = 6) -> KnowledgeBase:
     root = draw(trees(max_nodes, blank_root=header != Header()))
     trailing = tuple(draw(st.lists(comment_texts, max_size=2)))
     return KnowledgeBase(root, header, trailing)
+
+
+# Pieces of .rdr syntax, right and wrong, for texts that get far into the parser.
+rdr_pieces = st.sampled_from(
+    [
+        "IF ",
+        "NO TRUE NODE",
+        "NO FALSE NODE",
+        " AND ",
+        " OR ",
+        "NOT ",
+        "(",
+        ")",
+        ":",
+        " ",
+        "  ",
+        "\t",
+        "\n",
+        "\n  ",
+        "\n    ",
+        "x",
+        "right-front-close",
+        " > ",
+        "<=",
+        "==",
+        "=>",
+        "-0.53",
+        "1e9",
+        ".5",
+        "GO LEFT",
+        "EXPLORE",
+        "TRUE",
+        "#c",
+        '"s"',
+        "@title ",
+        "@env a/b",
+        "@feature x number [0, 1]",
+        "@conclusion A -> 1",
+        "@cornerstone x=1",
+        "@added by=me",
+        "\r\n",
+        "\ufeff",
+        "\x00",
+        "é",
+    ]
+)
+rule_like_texts = st.lists(rdr_pieces, max_size=30).map("".join)
+
+
+def mutate(text: str, data: st.DataObject) -> str:
+    """``text`` with one to three short stretches replaced by pieces of syntax."""
+    for _ in range(data.draw(st.integers(1, 3))):
+        i = data.draw(st.integers(0, len(text)))
+        j = data.draw(st.integers(i, min(len(text), i + 4)))
+        text = text[:i] + data.draw(rdr_pieces) + text[j:]
+    return text
