@@ -52,6 +52,7 @@ __all__ = [
     "with_booleans",
     "sampled_difference",
     "sha256_of",
+    "conclusion_of",
 ]
 
 _BOM = b"\xef\xbb\xbf"
@@ -228,7 +229,6 @@ def sampled_difference(old: KnowledgeBase, new: KnowledgeBase, domain, features,
     """A differing case among seeded random and boundary cases of ``domain`` (None: none found)."""
     import random
 
-    from rdrkit.engine import classify
     from rdrkit.lint import regions as rg
 
     rnd = random.Random(0)
@@ -248,9 +248,23 @@ def sampled_difference(old: KnowledgeBase, new: KnowledgeBase, domain, features,
 
     for _ in range(samples):
         case = Case.of({n: draw(n) for n in names})
-        if classify(old, case).conclusion != classify(new, case).conclusion:
+        values = case.as_dict()
+        if conclusion_of(old, values) != conclusion_of(new, values):
             return case
     return None
+
+
+def conclusion_of(kb: KnowledgeBase, case) -> str | None:
+    """``classify(kb, case).conclusion`` without the trace (the sampled check runs it often)."""
+    from rdrkit.conditions import evaluate
+
+    node, conclusion = kb.root, None
+    while node is not None:
+        if evaluate(node.condition, case):
+            conclusion, node = node.conclusion, node.true
+        else:
+            node = node.false
+    return conclusion
 
 
 def _located(what: str, source: str) -> str:
