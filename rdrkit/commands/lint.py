@@ -151,13 +151,16 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
                     text, found = data.decode("utf-8", errors="replace"), exc
                 result = lint_text(text, name, env_id=env_id, config=config, error=found)
                 if getattr(args, "fix", False):
+                    before = text
                     text, result, code = _fix(name, text, result, env_id, config, args.unsafe_fixes, data)
                     errors += code
-                    if not code:
-                        from rdrkit.rewrite import encode_like
+                    from rdrkit.rewrite import encode_like
 
-                        sys.stdout.buffer.write(encode_like(text, data))
-                        sys.stdout.flush()
+                    # The fixed text, or the bytes as they came when nothing was fixed or the
+                    # fixes were refused: an editor that pipes its buffer through this never loses it.
+                    fixed = not code and text != before
+                    sys.stdout.buffer.write(encode_like(text, data) if fixed else data)
+                    sys.stdout.flush()
             else:
                 text, result = lint_file(path, env_id=env_id, config=config)
                 if getattr(args, "fix", False) and any(f.fix is not None for f in result):
