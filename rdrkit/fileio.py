@@ -170,12 +170,29 @@ def _lock(fd: int, blocking: bool) -> bool:
         return False
 
 
+def _alive(rest: str) -> bool:
+    """Whether the writer named in a temporary file's name (``<pid>.<random>.tmp``) still runs."""
+    try:
+        pid = int(rest.split(".", 1)[0])
+    except ValueError:
+        return True  # not one of ours by name: leave it to age
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:
+        return True
+    return True
+
+
 def clean_stale_temporaries(target: str | os.PathLike[str], min_age: float = 2.0) -> int:
     """Remove ``.NAME.*.tmp`` files of writers that died (no lock held); returns how many.
 
     A live writer holds an ``flock`` on its file from just after creating it until it renames
-    it; an empty file younger than ``min_age`` seconds is left alone, in case its writer is
-    between the two steps.
+    it; an empty file younger than ``min_age`` seconds whose writer (the pid in its name) still
+    runs is left alone, as that writer may be between the two steps.
     """
     target = Path(target)
     removed = 0
@@ -190,8 +207,10 @@ def clean_stale_temporaries(target: str | os.PathLike[str], min_age: float = 2.0
             continue
         try:
             st = entry.stat(follow_symlinks=False)
-            # An empty, brand-new file may be a live writer's, between creating and locking it.
-            if not entry.is_file(follow_symlinks=False) or (st.st_size == 0 and now - st.st_mtime < min_age):
+            # An empty, brand-new file may be a live writer's, between creating and locking it:
+            # left alone while the process its name gives is alive.
+            young = st.st_size == 0 and now - st.st_mtime < min_age
+            if not entry.is_file(follow_symlinks=False) or (young and _alive(entry.name[len(prefix) :])):
                 continue
             fd = os.open(entry.path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
         except OSError:

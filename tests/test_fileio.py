@@ -79,11 +79,12 @@ while True:
 """
 
 
-def test_killed_writers_leave_nothing_a_later_run_does_not_clean(tmp_path):
+@pytest.mark.parametrize("n", [6, pytest.param(60, marks=pytest.mark.slow)])
+def test_killed_writers_leave_nothing_a_later_run_does_not_clean(tmp_path, n):
     target = tmp_path / "kb.rdr"
     target.write_text("IF 1==1 : A\n")
     kills = 0
-    for _ in range(6):
+    for _ in range(n):
         proc = subprocess.Popen([sys.executable, "-c", _WRITER, str(target)], cwd=ROOT)
         deadline = time.monotonic() + 20
         while not list(tmp_path.glob(".kb.rdr.*.tmp")) and time.monotonic() < deadline:
@@ -91,7 +92,7 @@ def test_killed_writers_leave_nothing_a_later_run_does_not_clean(tmp_path):
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
         kills += 1
-    assert kills == 6 and list(tmp_path.glob(".kb.rdr.*.tmp"))  # the kills did leave files
+    assert kills == n and list(tmp_path.glob(".kb.rdr.*.tmp"))  # the kills did leave files
     write_atomic(target, "IF 1 == 1: A\n")  # a later run cleans what the dead writers left
     assert list(tmp_path.glob(".kb.rdr.*.tmp")) == []
     assert target.read_text() == "IF 1 == 1: A\n"
