@@ -269,9 +269,13 @@ def _fix_target(rule_name: str) -> Callable[[bytes], None]:
         after = context_for(new, "fixed.rdr")
         if after.kb is None:
             raise Broken(f"{code}: the fixed text does not parse: {after.syntax_error}")
-        before_n = sum(1 for f in findings if f.message == finding.message)
-        after_n = sum(1 for f in rule.check(after) if f.message == finding.message)
-        if after_n >= before_n:
+        # Gone: fewer findings with its message, or none left on a line that reads like its
+        # line (a deletion can make the rule above redundant in turn: that one is new).
+        line = text.splitlines()[finding.line - 1].strip() if finding.line <= text.count("\n") + 1 else ""
+        same = [f for f in rule.check(after) if f.message == finding.message]
+        new_lines = new.splitlines()
+        still = [f for f in same if 0 < f.line <= len(new_lines) and new_lines[f.line - 1].strip() == line]
+        if len(same) >= sum(1 for f in findings if f.message == finding.message) and still:
             raise Broken(f"{code}: the finding is still there after its fix: {finding.message}")
         domain = with_booleans(ctx.domain, fix.booleans)
         old = renamed(ctx.kb, fix.renames)

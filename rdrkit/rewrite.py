@@ -168,11 +168,16 @@ def _terminals(kb: KnowledgeBase, start, spent: list[int], limit: int):
         if spent[0] > limit:
             raise _Budget
         falls = ctx.assume(node.condition, False)
-        if falls.satisfiable:
+        if _satisfiable(falls):
             stack.append((node.false, falls, concl))
         fires = ctx.assume(node.condition, True)
-        if fires.satisfiable:
+        if _satisfiable(fires):
             stack.append((node.true, fires, node.conclusion))
+
+
+def _satisfiable(ctx) -> bool:
+    box = ctx.solution()
+    return box is not None and all(box.values())  # an empty region is no solution
 
 
 def _features(kb: KnowledgeBase) -> list[str]:
@@ -190,7 +195,9 @@ def answer_difference(
     """A case of ``domain`` on which the two trees conclude differently, or None when none does.
 
     Exact while the product walk of the two trees stays within ``budget`` node visits; then
-    ``samples`` seeded random cases plus every boundary value of every comparison decide.
+    ``samples`` seeded random cases plus every boundary value of every comparison decide. A
+    difference the exact walk claims counts only when the trees' evaluation confirms it on
+    the witness; 256 random and boundary cases are tried as well in every case.
     """
     spent = [0]
     features = sorted(set(_features(old)) | set(_features(new)))
@@ -198,10 +205,15 @@ def answer_difference(
         for ctx, c1 in _terminals(old, domain.top(), spent, budget):
             for ctx2, c2 in _terminals(new, ctx, spent, budget):
                 if c2 != c1:
-                    return ctx2.witness(features)
-        return None
+                    case = ctx2.witness(features)
+                    # Only a case the evaluator confirms counts: a witness is a claim of the
+                    # reasoning, and the trees' own evaluation has the last word.
+                    if case is not None and conclusion_of(old, case) != conclusion_of(new, case):
+                        return case
     except _Budget:
         return sampled_difference(old, new, domain, features, samples)
+    # A backstop against a region the reasoning got wrong: seeded random and boundary cases.
+    return sampled_difference(old, new, domain, features, min(samples, 256))
 
 
 def _candidates(kb_list, domain, feature: str) -> list[float]:
