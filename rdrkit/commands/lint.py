@@ -93,7 +93,7 @@ def expand(paths: list[str]) -> list[str]:
             for folder, dirs, files in os.walk(p, followlinks=False):
                 dirs.sort()
                 found.extend(os.path.join(folder, f) for f in files if f.endswith(".rdr"))
-            out.extend(sorted(f for f in found if os.path.isfile(f)))
+            out.extend(sorted(found))  # a FIFO or a broken link is reported when it is read
         else:
             from rdrkit.commands.check import resolve_kb_name
 
