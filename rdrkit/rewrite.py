@@ -34,11 +34,16 @@ from __future__ import annotations
 import hashlib
 import os
 from collections import Counter
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from rdrkit.errors import RdrkitError
-from rdrkit.kb import Case, Comments, KnowledgeBase
+from rdrkit.kb import Case, Comments, KnowledgeBase, Node
+
+if TYPE_CHECKING:
+    from rdrkit.conditions import Condition
+    from rdrkit.lint.reasoning import Context, Domain
 
 __all__ = [
     "RewriteRefused",
@@ -97,7 +102,7 @@ def comments_of(kb: KnowledgeBase) -> Counter[str]:
     return Counter(t.strip() for t in found)
 
 
-def _rename_condition(c, names: dict[str, str]):
+def _rename_condition(c: Condition, names: dict[str, str]) -> Condition:
     from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Or
 
     if isinstance(c, FeatureTest):
@@ -123,7 +128,7 @@ def renamed(kb: KnowledgeBase, renames: Iterable[tuple[str, str]]) -> KnowledgeB
     if not names or kb.root is None:
         return kb
     order = list(kb.nodes())
-    built: dict[str, object] = {}
+    built: dict[str, Node] = {}
     for path, node in reversed(order):  # children before their parents
         built[path] = replace(
             node,
@@ -132,10 +137,10 @@ def renamed(kb: KnowledgeBase, renames: Iterable[tuple[str, str]]) -> KnowledgeB
             true=built.get(path + "T"),
             false=built.get(path + "F"),
         )
-    return replace(kb, root=built[""])  # type: ignore[arg-type]
+    return replace(kb, root=built[""])
 
 
-def with_booleans(domain, booleans: Iterable[str] = ()):
+def with_booleans(domain: Domain, booleans: Iterable[str] = ()) -> Domain:
     """``domain`` with ``booleans`` taken to be Boolean features (a fix's declaration)."""
     from rdrkit.lint.reasoning import Domain
 
@@ -145,7 +150,7 @@ def with_booleans(domain, booleans: Iterable[str] = ()):
     return Domain({k: v for k, v in domain.regions.items() if k not in extra}, domain.booleans | extra)
 
 
-def default_domain(kb: KnowledgeBase, booleans: Iterable[str] = ()):
+def default_domain(kb: KnowledgeBase, booleans: Iterable[str] = ()) -> Domain:
     """The cases a knowledge base is for: its header's (or ``@env``'s) features, Booleans inferred."""
     from rdrkit.lint.context import LintContext, schema_of
 
@@ -156,9 +161,11 @@ class _Budget(Exception):
     pass
 
 
-def _terminals(kb: KnowledgeBase, start, spent: list[int], limit: int):
+def _terminals(
+    kb: KnowledgeBase, start: Context, spent: list[int], limit: int
+) -> Iterator[tuple[Context, str | None]]:
     """(context, conclusion) of every satisfiable way a case can leave ``kb``'s tree from ``start``."""
-    stack = [(kb.root, start, None)]
+    stack: list[tuple[Node | None, Context, str | None]] = [(kb.root, start, None)]
     while stack:
         node, ctx, concl = stack.pop()
         if node is None:
@@ -175,7 +182,7 @@ def _terminals(kb: KnowledgeBase, start, spent: list[int], limit: int):
             stack.append((node.true, fires, node.conclusion))
 
 
-def _satisfiable(ctx) -> bool:
+def _satisfiable(ctx: Context) -> bool:
     box = ctx.solution()
     return box is not None and all(box.values())  # an empty region is no solution
 
@@ -190,7 +197,7 @@ def _features(kb: KnowledgeBase) -> list[str]:
 
 
 def answer_difference(
-    old: KnowledgeBase, new: KnowledgeBase, domain, *, budget: int = 40_000, samples: int = 3000
+    old: KnowledgeBase, new: KnowledgeBase, domain: Domain, *, budget: int = 40_000, samples: int = 3000
 ) -> Case | None:
     """A case of ``domain`` on which the two trees conclude differently, or None when none does.
 
@@ -216,7 +223,7 @@ def answer_difference(
     return sampled_difference(old, new, domain, features, min(samples, 256))
 
 
-def _candidates(kb_list, domain, feature: str) -> list[float]:
+def _candidates(kb_list: Iterable[KnowledgeBase], domain: Domain, feature: str) -> list[float]:
     """Boundary values of ``feature``: each constant it is compared with, and its neighbours."""
     import math
 
@@ -237,7 +244,9 @@ def _candidates(kb_list, domain, feature: str) -> list[float]:
     return sorted(x for x in out if rg.contains(region, x))
 
 
-def sampled_difference(old: KnowledgeBase, new: KnowledgeBase, domain, features, samples: int) -> Case | None:
+def sampled_difference(
+    old: KnowledgeBase, new: KnowledgeBase, domain: Domain, features: Iterable[str], samples: int
+) -> Case | None:
     """A differing case among seeded random and boundary cases of ``domain`` (None: none found)."""
     import random
 
@@ -266,7 +275,7 @@ def sampled_difference(old: KnowledgeBase, new: KnowledgeBase, domain, features,
     return None
 
 
-def conclusion_of(kb: KnowledgeBase, case) -> str | None:
+def conclusion_of(kb: KnowledgeBase, case: Mapping[str, float | bool]) -> str | None:
     """``classify(kb, case).conclusion`` without the trace (the sampled check runs it often)."""
     from rdrkit.conditions import evaluate
 
@@ -289,7 +298,7 @@ def verify(
     *,
     expect: KnowledgeBase | None = None,
     same_answers_as: KnowledgeBase | None = None,
-    domain=None,
+    domain: Domain | None = None,
     renames: Iterable[tuple[str, str]] = (),
     booleans: Iterable[str] = (),
 ) -> KnowledgeBase:
@@ -305,8 +314,11 @@ def verify(
     if same_answers_as is not None:
         renames = tuple(renames)
         old = renamed(same_answers_as, renames)
-        strip = {"comments": Comments(), "line_comments": ()}
-        if replace(kb.header, **strip) != replace(old.header, **strip):
+
+        def bare(h):  # the header without its comments (a fix may move a comment)
+            return replace(h, comments=Comments(), line_comments=())
+
+        if bare(kb.header) != bare(old.header):
             raise RewriteRefused(_located("the change would alter the header", source))
         lost = comments_of(same_answers_as) - comments_of(kb)
         if lost:
@@ -346,7 +358,7 @@ def write_verified(
     original: bytes | None = None,
     expect: KnowledgeBase | None = None,
     same_answers_as: KnowledgeBase | None = None,
-    domain=None,
+    domain: Domain | None = None,
     renames: Iterable[tuple[str, str]] = (),
     booleans: Iterable[str] = (),
     expected_sha256: str | None = None,

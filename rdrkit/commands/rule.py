@@ -22,7 +22,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.list or not args.name:
         if not args.list:
-            print("rdrkit rule: give a rule code or name, or --list", file=sys.stderr)
+            print("rdrkit: error: give a rule code or name, or --list", file=sys.stderr)
             return 2
         width = max(len(r.name) for r in RULES)
         for r in RULES:
@@ -32,7 +32,7 @@ def run(args: argparse.Namespace) -> int:
     rule = rule_by(args.name)
     if rule is None:
         hint = did_you_mean(args.name, [r.name for r in RULES] + [r.code for r in RULES])
-        msg = f"rdrkit rule: no rule {args.name!r}"
+        msg = f"rdrkit: error: no rule {args.name!r}"
         msg += f"; did you mean {hint!r}?" if hint else " (rdrkit rule --list shows them all)"
         print(msg, file=sys.stderr)
         return 2

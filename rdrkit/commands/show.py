@@ -88,7 +88,7 @@ def _picture(kb: KnowledgeBase, fmt: str, case_text: str | None, color: bool) ->
     from rdrkit.authoring.picture import to_dot, to_json
 
     if case_text and fmt != "dot":
-        print("rdrkit show: error: --case colours the path in --format dot only", file=sys.stderr)
+        print("rdrkit: error: --case colours the path in --format dot only", file=sys.stderr)
         return 2
     if fmt == "json":
         sys.stdout.write(to_json(kb))
