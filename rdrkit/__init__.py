@@ -10,12 +10,14 @@ otherwise the moment it is.
 
 from __future__ import annotations
 
-import sys
-from typing import Any
+import sys as _sys
+from contextlib import suppress as _suppress
+from typing import Any as _Any
 
-from rdrkit._lazy import lazy_exports
+from rdrkit._lazy import lazy_exports as _lazy_exports
 
 __all__ = [
+    "__version__",
     # model
     "Case",
     "Header",
@@ -40,6 +42,16 @@ __all__ = [
 ]
 
 
+def _version() -> str:
+    """The installed distribution's version (pyproject.toml's), "0+unknown" outside an install."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("rdrkit")
+    except PackageNotFoundError:
+        return "0+unknown"
+
+
 _LAZY = {
     "Case": "rdrkit.kb",
     "Header": "rdrkit.kb",
@@ -61,7 +73,7 @@ _LAZY = {
 }
 
 
-__getattr__, __dir__ = lazy_exports("rdrkit", globals(), _LAZY)
+__getattr__, __dir__ = _lazy_exports("rdrkit", globals(), _LAZY, {"__version__": _version})
 
 
 def _register_envs() -> None:
@@ -78,10 +90,10 @@ class _RegisterWhenGymnasiumLoads:
     ``import rdrkit``, in whichever order the two are imported.
     """
 
-    def find_spec(self, fullname: str, path: Any = None, target: Any = None) -> Any:
+    def find_spec(self, fullname: str, path: _Any = None, target: _Any = None) -> _Any:
         if fullname != "gymnasium":
             return None
-        sys.meta_path.remove(self)
+        _sys.meta_path.remove(self)
         from importlib.util import find_spec
 
         spec = find_spec(fullname)
@@ -90,21 +102,17 @@ class _RegisterWhenGymnasiumLoads:
         loader = spec.loader
         original_exec = loader.exec_module
 
-        def exec_module(module: Any) -> None:
+        def exec_module(module: _Any) -> None:
             original_exec(module)
-            try:
+            with _suppress(ImportError):  # rdrkit.envs not importable (a partial install)
                 _register_envs()
-            except ImportError:
-                pass  # rdrkit.envs not importable (a partial install): gymnasium still works
 
         loader.exec_module = exec_module  # type: ignore[method-assign]
         return spec
 
 
-if "gymnasium" in sys.modules:
-    try:
+if "gymnasium" in _sys.modules:
+    with _suppress(ImportError):
         _register_envs()
-    except ImportError:
-        pass
-elif not any(isinstance(f, _RegisterWhenGymnasiumLoads) for f in sys.meta_path):
-    sys.meta_path.insert(0, _RegisterWhenGymnasiumLoads())
+elif not any(isinstance(f, _RegisterWhenGymnasiumLoads) for f in _sys.meta_path):
+    _sys.meta_path.insert(0, _RegisterWhenGymnasiumLoads())

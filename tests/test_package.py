@@ -43,3 +43,22 @@ def test_cli_unknown_option_is_a_usage_error():
         [sys.executable, "-m", "rdrkit", "--bogus"], capture_output=True, text=True, timeout=60
     )
     assert out.returncode == 2 and "error" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_version_is_the_distributions():
+    from importlib.metadata import version
+
+    import rdrkit
+
+    assert rdrkit.__version__ == version("rdrkit")
+    assert _run("import rdrkit; print(rdrkit.__version__)") == version("rdrkit")
+
+
+def test_dir_shows_the_public_api_only():
+    import rdrkit
+
+    shown = {name for name in dir(rdrkit) if not name.startswith("__")}
+    assert shown == set(rdrkit.__all__) - {"__version__"}
+    assert "__version__" in dir(rdrkit)
+    for name in rdrkit.__all__:
+        assert getattr(rdrkit, name) is not None

@@ -11,15 +11,28 @@ import re
 
 from lark import Token
 
-from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Number, Or, Span, Truth
+from rdrkit.conditions import (
+    FLIPPED_OP,
+    And,
+    Compare,
+    Feature,
+    FeatureTest,
+    Group,
+    Not,
+    Number,
+    Or,
+    Span,
+    Truth,
+)
+from rdrkit.syntax.terminals import lower_keywords
 
-__all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "KEYWORDS", "token_span", "join_spans"]
+__all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "token_span", "join_spans"]
 
 # Conditions deeper than this are refused: nothing real nests so deep, and equality and
 # evaluation of conditions recurse.
 MAX_CONDITION_DEPTH = 100
-KEYWORDS = ("IF", "AND", "OR", "NOT", "TRUE", "FALSE")
-_LOWER_KEYWORDS = {k.lower(): k for k in KEYWORDS}
+# Feature names that a Python user may mean as numbers (float("nan") and float("inf") parse).
+_NOT_FINITE = frozenset({"nan", "inf", "infinity"})
 # The parts of a COMPARISON token, whose shape the grammar checked.
 _COMPARISON = re.compile(r"(\S+?)[ \t]*(<=|>=|==|!=|<|>)[ \t]*(\S+)")
 
@@ -112,11 +125,11 @@ class ConditionBuilder:
     def _operand(self, text: str, line: int, column: int, end: int) -> Feature | Number:
         span = Span(line, column, line, end)
         if text[0].isalpha():
-            if text in _LOWER_KEYWORDS:
+            if text in lower_keywords():
                 raise self._error(
                     f"{text!r} is not a feature name here; keywords are upper case",
                     span,
-                    hint=f"write {_LOWER_KEYWORDS[text]}",
+                    hint=f"write {lower_keywords()[text]}",
                 )
             return Feature(text, span)
         value = float(text)
@@ -125,6 +138,15 @@ class ConditionBuilder:
         return Number(value, text, span)
 
     def _two_features(self, left: Feature, op: str, right: Feature) -> Exception:
+        for side in (right, left):
+            if side.name in _NOT_FINITE and side.span is not None:
+                return self._error(
+                    f"{side.name} is not a number in .rdr (numbers are finite)",
+                    side.span,
+                    hint=f"compare with a finite number, e.g. {left.name} {op} 0"
+                    if side is right
+                    else f"compare with a finite number, e.g. {right.name} {FLIPPED_OP[op]} 0",
+                )
         return self._error(
             f"{left.name} {op} {right.name} compares two features; a comparison is between a "
             "feature and a number",
@@ -133,7 +155,7 @@ class ConditionBuilder:
         )
 
     def _name(self, tok: Token) -> str:
-        upper = _LOWER_KEYWORDS.get(tok.value)
+        upper = lower_keywords().get(tok.value)
         if upper is not None:
             raise self._error(
                 f"{tok.value!r} is not a feature name here; keywords are upper case",

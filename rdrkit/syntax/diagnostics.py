@@ -8,21 +8,20 @@ conclusion, a placeholder as the root, a second root, Python code where a condit
 from __future__ import annotations
 
 import re
+from functools import cache
 
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
-from rdrkit.errors import RdrSyntaxError, caret_line, did_you_mean
+from rdrkit.errors import RdrSyntaxError, SourceLocation, caret_line
+from rdrkit.syntax import terminals
+from rdrkit.syntax.hints import Slip, hint_for
 from rdrkit.syntax.postlex import SourceLines
 
-__all__ = ["diagnose", "render_syntax_error", "WORDS", "AT_KEYS"]
+__all__ = ["diagnose", "render_syntax_error", "words", "expected_words"]
 
-WORDS = {
-    "IF": "IF",
-    "_AND": "AND",
-    "_OR": "OR",
-    "NOT": "NOT",
-    "TRUE": "TRUE",
-    "FALSE": "FALSE",
+# How messages name the terminals that are not a literal word or sign of the grammar (those,
+# such as IF, @title or ':', are named by what they are: see ``words``).
+_DESCRIBED = {
     "NO_TRUE_NODE": "NO TRUE NODE",
     "NO_FALSE_NODE": "NO FALSE NODE",
     "NAME": "a feature name",
@@ -33,71 +32,45 @@ WORDS = {
     "STRING": 'a quoted string ("...")',
     "ENV_ID": "an environment id such as rdrkit/MountainCar-v0",
     "BARE": "a value",
-    "COLON": "':'",
-    "COMMA": "','",
-    "EQUALS": "'='",
-    "ARROW": "'->'",
-    "LPAR": "'('",
-    "RPAR": "')'",
-    "LSQB": "'['",
-    "RSQB": "']'",
-    "LBRACE": "'{'",
-    "RBRACE": "'}'",
     "_NL": "the end of the line",
     "_INDENT": "an indented line",
     "_DEDENT": "a less indented line",
     "$END": "the end of the file",
 }
-AT_KEYS = {
-    "AT_TITLE": "@title",
-    "AT_DESCRIPTION": "@description",
-    "AT_ENV": "@env",
-    "AT_SOURCE": "@source",
-    "AT_FEATURE": "@feature",
-    "AT_CONCLUSION": "@conclusion",
-    "AT_NO_ADVICE": "@no-advice",
-    "AT_META": "@meta",
-    "AT_CORNERSTONE": "@cornerstone",
-    "AT_ADDED": "@added",
-}
-WORDS.update(AT_KEYS)
 _CONDITION_START = {"NAME", "NUMBER", "LPAR", "NOT", "TRUE", "FALSE", "COMPARISON"}
-_HEADER_KEYS = {
-    "AT_TITLE",
-    "AT_DESCRIPTION",
-    "AT_ENV",
-    "AT_SOURCE",
-    "AT_FEATURE",
-    "AT_CONCLUSION",
-    "AT_NO_ADVICE",
-    "AT_META",
-}
-_KEYWORD_TOKENS = {"IF", "_AND", "_OR", "NOT", "TRUE", "FALSE"}
-_LOWER_KEYWORDS = {"and": "AND", "or": "OR", "not": "NOT", "if": "IF", "true": "TRUE", "false": "FALSE"}
-_PYTHON = re.compile(r"__|\blambda\b|\bimport\b|\bdef\b|\b[a-z_][\w.]*\(|[a-z)\]]\.[a-z_]|['\[\];]|\*\*")
-_STRONG_PYTHON = re.compile(r"__|\blambda\b|\bimport\b|\bdef\b|\b[a-z_][\w.]*\(")
-_CONDITION_HINT = (
-    "conditions are data, not Python: compare a feature with a number (velocity > 0), "
-    "test a Boolean feature by name (left), combine with AND, OR, NOT and parentheses"
-)
+
+
+@cache
+def words() -> dict[str, str]:
+    """Terminal name -> how a message names it, in the order messages list them."""
+    named = dict(terminals.keywords())
+    ends = ("_NL", "_INDENT", "_DEDENT", "$END")
+    named.update((k, v) for k, v in _DESCRIBED.items() if k not in ends)
+    named.update((name, f"'{terminals.literal(name)}'") for name in terminals.punctuation())
+    named.update((k, _DESCRIBED[k]) for k in ends)
+    named.update(terminals.header_keys())
+    named.update(terminals.meta_keys())
+    return named
 
 
 def expected_words(names: set[str] | frozenset[str]) -> str:
     """``names`` (lark terminal names) as an English list, never lark's internal names."""
     names = set(names)
-    words: list[str] = []
+    listed: list[str] = []
     if _CONDITION_START - {"COMPARISON"} <= names:
         names -= _CONDITION_START
-        words.append("a condition (a feature, a number, TRUE, FALSE, NOT or '(')")
-    if len(names & _HEADER_KEYS) > 2:
-        names -= _HEADER_KEYS
-        words.append("a header line (@title, @env, @feature, @conclusion, ...)")
-    order = list(WORDS)
+        listed.append("a condition (a feature, a number, TRUE, FALSE, NOT or '(')")
+    header = set(terminals.header_keys())
+    if len(names & header) > 2:
+        names -= header
+        listed.append("a header line (@title, @env, @feature, @conclusion, ...)")
+    named = words()
+    order = list(named)
     for name in sorted(names, key=lambda n: order.index(n) if n in order else len(order)):
-        words.append(WORDS.get(name, name.strip("_").lower().replace("_", " ")))
-    if not words:
+        listed.append(named.get(name, name.strip("_").lower().replace("_", " ")))
+    if not listed:
         return "nothing more"
-    return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " or " + words[-1]
+    return listed[0] if len(listed) == 1 else ", ".join(listed[:-1]) + " or " + listed[-1]
 
 
 _FOUND = {"_NL": "end of line", "$END": "end of file", "_INDENT": "indentation", "_DEDENT": "dedent"}
@@ -110,85 +83,6 @@ def _found(err: UnexpectedInput, line_text: str, column: int) -> str:
         return f"character {err.char!r}" if err.char != "\x00" else "NUL byte"
     piece = re.match(r"\S{1,24}", line_text[column - 1 :])
     return repr(piece.group(0)) if piece else "a space"
-
-
-def _hint(
-    err: UnexpectedInput, line_text: str, column: int, expected: set[str]
-) -> tuple[str | None, str | None]:
-    """(a better message, a hint) for the common slips; either may be None."""
-    here = line_text[column - 1 :]
-    stripped = line_text.strip()
-    token = err.token if isinstance(err, UnexpectedToken) else None
-    kind = token.type if token is not None else None
-    if here.startswith(("=>", "=<")):
-        op = ">=" if here.startswith("=>") else "<="
-        return None, f"did you mean {op}?"
-    if here.startswith("<>"):
-        return None, "did you mean !=?"
-    if here.startswith("=") and not here.startswith("==") and "COMPARE_OP" in expected:
-        return None, "equality is written =="
-    if stripped.startswith("@") and kind not in ("_NL", "$END"):
-        word = re.match(r"@[\w-]*", stripped).group(0)
-        known = list(AT_KEYS.values())
-        if word not in known:
-            guess = did_you_mean(word, known)
-            return f"unknown line {word}", (
-                f"did you mean {guess}?" if guess else "header lines are " + ", ".join(known[:8])
-            )
-        if word in ("@cornerstone", "@added"):
-            return (
-                f"{word} belongs under its rule",
-                f"write {word} one level deeper than the rule, before its children",
-            )
-        if column == 1 or kind in AT_KEYS:
-            return f"{word} is a header line", "header lines go at the top of the file, before the root rule"
-    if kind in ("NO_TRUE_NODE", "NO_FALSE_NODE") and "IF" in expected and "_DEDENT" not in expected:
-        return (
-            "a placeholder cannot stand here",
-            "NO TRUE NODE / NO FALSE NODE hold an empty child slot; the root is a rule such as IF 1==1: EXPLORE",
-        )
-    if kind == "IF" and expected <= {"$END"}:
-        return (
-            "a knowledge base has one root rule; this is a second rule at the top level",
-            "indent it under the root to make it a child",
-        )
-    if kind == "_INDENT":
-        return (
-            "unexpected indentation",
-            "only a rule's children (and its @cornerstone/@added lines) are indented, one level deeper than the rule",
-        )
-    if kind in _KEYWORD_TOKENS and (expected <= {"_NL"} or "CONCLUSION" in expected):
-        return None, "a conclusion is upper-case words that are not keywords (IF, AND, OR, NOT, TRUE, FALSE)"
-    if _STRONG_PYTHON.search(line_text):
-        return None, _CONDITION_HINT
-    if "RPAR" in expected and _open_parens(line_text, column) > 0 and kind != "RPAR":
-        if kind in ("_NL", "$END", "COLON", "CONCLUSION", "_DEDENT", "_INDENT"):
-            return "a '(' is not closed", "add the missing ')'"
-    if kind in ("_NL", "$END", "_INDENT", "_DEDENT") and "CONCLUSION" in expected:
-        return (
-            "this rule has no conclusion",
-            "a rule line is IF <condition>: <CONCLUSION>; to continue on the next line, end this one with ':'",
-        )
-    if kind == "NAME" and token.value in _LOWER_KEYWORDS:
-        return None, f"keywords are upper case: write {_LOWER_KEYWORDS[token.value]}"
-    if kind == "NAME" and "CONCLUSION" in expected and "COMPARE_OP" not in expected:
-        return None, "conclusions are upper-case words (GO RIGHT, TURN LEFT)"
-    if kind == "RPAR":
-        return "this ')' has no matching '('", None
-    if "IF" in expected and kind in ("NAME", "CONCLUSION", "NUMBER"):
-        return None, "a rule line starts with IF: IF <condition>: <CONCLUSION>"
-    if here[:1] and here[:1] in "-+*/%" and "NUMBER" not in expected:
-        return None, "conditions have no arithmetic; compare a feature with a number"
-    if here[:1] == "\u00a0":
-        return "a non-breaking space", "replace it with an ordinary space"
-    if _PYTHON.search(line_text):
-        return None, _CONDITION_HINT
-    return None, None
-
-
-def _open_parens(line_text: str, column: int) -> int:
-    before = line_text[: column - 1]
-    return before.count("(") - before.count(")")
 
 
 def _state_expects(err: UnexpectedInput) -> set[str] | None:
@@ -228,7 +122,7 @@ def _bad_meta_line(lines: SourceLines, line: int, line_text: str) -> RdrSyntaxEr
             )
         return None
     if body.startswith("@added"):
-        pair = re.compile(r'[ \t]+[a-z][a-z0-9_]*(?:-[a-z0-9_]+)*=(?:"(?:[^"\\\n]|\\.)*"|[^\s"#=]+)')
+        pair = re.compile(rf"[ \t]+(?:{terminals.provenance_pair()})")
         pos = len("@added")
         while (m := pair.match(body, pos)) is not None:
             pos = m.end()
@@ -264,6 +158,15 @@ def diagnose(err: UnexpectedInput, lines: SourceLines, start: str = "start") -> 
         expected = expected or set(getattr(err, "expected", ()) or ())
         line, column, end = _end_of_text(lines.text)
     line_text = lines.line_text(line)
+    wrapped = False
+    if isinstance(err, UnexpectedToken) and err.token.type in _FOUND and not line_text.strip():
+        # A line end, a dedent or the end of the file past the last code line: the error is
+        # about that line (a rule cut short), so point at its end and show it.
+        code = lines.previous_code_line(line + 1)
+        if code:
+            line, line_text = code, lines.line_text(code)
+            column, end = len(line_text.rstrip()) + 1, None
+            wrapped = line_text.split("#", 1)[0].rstrip().endswith(":")
     if start == "start":
         meta = _bad_meta_line(lines, line, line_text)
         if meta is not None:
@@ -276,11 +179,21 @@ def diagnose(err: UnexpectedInput, lines: SourceLines, start: str = "start") -> 
             expected -= {"ARROW", "STRING"}
     else:
         expected -= {"CONCLUSION", "COLON", "_NL"}
-    if _open_parens(line_text, column) <= 0:
+    open_parens = line_text[: column - 1].count("(") - line_text[: column - 1].count(")")
+    if open_parens <= 0:
         expected.discard("RPAR")  # LALR merges states: ')' may be listed where none is open
     if not line_text[: column - 1].strip():
         expected.discard("_NL")  # at the start of a line, "the end of the line" helps nobody
-    message, hint = _hint(err, line_text, column, expected)
+    token = err.token if isinstance(err, UnexpectedToken) else None
+    slip = Slip(
+        line_text,
+        column,
+        frozenset(expected),
+        token.type if token is not None else None,
+        str(token.value) if token is not None else "",
+        wrapped,
+    )
+    message, hint = hint_for(slip)
     found = _found(err, line_text, column)
     if message is None:
         message = f"unexpected {found}"
@@ -289,9 +202,7 @@ def diagnose(err: UnexpectedInput, lines: SourceLines, start: str = "start") -> 
     return RdrSyntaxError(message, _location(lines.source, line, column, end), line_text, hint)
 
 
-def _location(source: str, line: int, column: int, end: int | None):
-    from rdrkit.errors import SourceLocation
-
+def _location(source: str, line: int, column: int, end: int | None) -> SourceLocation:
     return SourceLocation(source, line, column, line, end)
 
 

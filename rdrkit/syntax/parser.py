@@ -13,12 +13,17 @@ import threading
 from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rdrkit.conditions import Condition, Span
 from rdrkit.kb import Case, KnowledgeBase
 from rdrkit.syntax.postlex import Postlexer, SourceLines
 from rdrkit.syntax.transform import RdrTransformer
+
+if TYPE_CHECKING:
+    from lark import Lark
+
+    from rdrkit.syntax.driver import Driver, LarkLoop
 
 __all__ = [
     "parse",
@@ -29,10 +34,12 @@ __all__ = [
     "grammar_text",
     "normalise_text",
     "parser_loop",
+    "built_lark",
 ]
 
 _LOCK = threading.RLock()  # re-entrant: explaining an error may parse a piece again
-_PARSER: tuple | None = None
+_BUILT: tuple[Lark, Postlexer, RdrTransformer] | None = None
+_PARSER: tuple[Lark, Postlexer, RdrTransformer, Driver | LarkLoop] | None = None
 
 
 def grammar_text() -> str:
@@ -47,15 +54,16 @@ def grammar_text() -> str:
     return checkout.read_text(encoding="utf-8")
 
 
-def _parser() -> tuple:
-    global _PARSER
-    if _PARSER is None:
+def _built() -> tuple[Lark, Postlexer, RdrTransformer]:
+    """The one ``Lark`` instance of the process, with its postlexer and transformer."""
+    global _BUILT
+    if _BUILT is None:
         if "lark" not in sys.modules and "regex" not in sys.modules:
             # lark imports the third-party regex module when it is installed, but uses it only
             # when asked (regex=True); hiding it while lark loads saves a tenth of `rdrkit check`.
             sys.modules["regex"] = None  # type: ignore[assignment]
             try:
-                import lark
+                import lark  # noqa: F401
             finally:
                 del sys.modules["regex"]
         from lark import Lark
@@ -63,7 +71,7 @@ def _parser() -> tuple:
         from rdrkit.syntax.lexer import RdrLexer
 
         postlex, transformer = Postlexer(), RdrTransformer()
-        lark = Lark(
+        made = Lark(
             grammar_text(),
             parser="lalr",
             lexer=RdrLexer,
@@ -73,6 +81,20 @@ def _parser() -> tuple:
             maybe_placeholders=True,
             cache=True,
         )
+        _BUILT = (made, postlex, transformer)
+    return _BUILT
+
+
+def built_lark() -> Lark:
+    """The ``Lark`` instance (its ``terminals`` are the grammar's: see ``rdrkit.syntax.terminals``)."""
+    with _LOCK:
+        return _built()[0]
+
+
+def _parser() -> tuple[Lark, Postlexer, RdrTransformer, Driver | LarkLoop]:
+    global _PARSER
+    if _PARSER is None:
+        lark, postlex, transformer = _built()
         from rdrkit.syntax.driver import make_driver
 
         def probe(parse: Callable[[str, str], Any]) -> tuple[KnowledgeBase, list[Span | None]]:

@@ -11,21 +11,31 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
+from functools import cache
 
 from lark import Token
 
 from rdrkit.conditions import Span
 from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance
+from rdrkit.syntax import terminals
 from rdrkit.syntax.build_conditions import ConditionBuilder, token_span
 from rdrkit.syntax.header import HeaderLine, build_header, header_line, number, provenance_from_items
 from rdrkit.syntax.postlex import SourceLines
 
 __all__ = ["RdrTransformer"]
 
-# The pieces of a CORNERSTONE_LINE / PROVENANCE_LINE token, whose shape the grammar checked.
-_NAME = r"[a-z][a-z0-9_]*(?:-[a-z0-9_]+)*"
-_CASE_PAIR = re.compile(rf"({_NAME})[ \t]*=[ \t]*([^,\s]+)")
-_PROVENANCE_PAIR = re.compile(rf'({_NAME})=("(?:[^"\\\n]|\\.)*"|[^\s"#=]+)')
+
+@cache
+def _case_pair() -> re.Pattern[str]:
+    """A name=value pair of a CORNERSTONE_LINE token (whose shape the grammar checked)."""
+    return re.compile(rf"({terminals.regexp('NAME')})[ \t]*=[ \t]*([^,\s]+)")
+
+
+@cache
+def _provenance_pair() -> re.Pattern[str]:
+    """A key=value pair of a PROVENANCE_LINE token: the grammar's PROVENANCE_PAIR, in groups."""
+    name = terminals.regexp("NAME")
+    return re.compile(f"({name})=({terminals.provenance_pair()[len(name) + 1 :]})")
 
 
 @dataclass(slots=True)
@@ -232,7 +242,7 @@ class RdrTransformer(ConditionBuilder):
     def cornerstone(self, c: list[Token]) -> _Meta:
         tok = c[0]
         values: dict[str, object] = {}
-        for m in _CASE_PAIR.finditer(tok.value, len("@cornerstone")):
+        for m in _case_pair().finditer(tok.value, len("@cornerstone")):
             name, raw = m.group(1, 2)
             if raw == "true" or raw == "false":
                 value: object = raw == "true"
@@ -251,7 +261,7 @@ class RdrTransformer(ConditionBuilder):
         tok = c[0]
         pairs = [
             (m.group(1), tok.column + m.start(1), m.group(2), tok.column + m.start(2))
-            for m in _PROVENANCE_PAIR.finditer(tok.value, len("@added"))
+            for m in _provenance_pair().finditer(tok.value, len("@added"))
         ]
         return _Meta("provenance", provenance_from_items(tok, pairs, self.lines), tok.line, tok.column)
 
