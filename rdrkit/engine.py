@@ -1,8 +1,8 @@
 """The paper's RDR algorithm: classify a case, and add a rule for a case.
 
 ``classify`` is a pure function of tree and case. ``add_rule`` is the one mutation of a
-knowledge base (it returns the new one) and enforces the cornerstone requirement of
-DESIGN.md section 2.
+knowledge base (it returns the new one) and enforces the cornerstone requirement
+(docs/language.md, "Adding a rule").
 """
 
 from __future__ import annotations
@@ -98,7 +98,7 @@ class Insertion:
 
 
 def classify(kb: KnowledgeBase, case: Mapping[str, Value]) -> Classification:
-    """Classify ``case`` by the paper's RDR algorithm (DESIGN.md section 2)."""
+    """Classify ``case`` by the paper's RDR algorithm (docs/language.md, "How a case is classified")."""
     trace: list[TraceStep] = []
     node = kb.root
     path = ""

@@ -1,4 +1,4 @@
-"""rdrkit check / fmt / show / classify, as DESIGN.md section 3 fixes them."""
+"""rdrkit check / fmt / show / classify, as `rdrkit --help` and docs/language.md fix them."""
 
 import json
 import os

@@ -1,4 +1,4 @@
-"""The RDR algorithm of DESIGN.md section 2 on hand-built trees (no parser needed)."""
+"""The RDR algorithm of docs/language.md ("How a case is classified") on hand-built trees (no parser needed)."""
 
 import pytest
 
@@ -97,3 +97,24 @@ def test_deep_chain_equality_and_classification_do_not_recurse():
     assert kb == KnowledgeBase(node)
     assert len(kb) == 5000
     assert classify(kb, {"x": 10**9}).conclusion == "C"
+
+
+def test_a_failing_false_child_keeps_the_last_held_conclusion():
+    """docs/language.md's example: the walk never backtracks, and a failed FALSE child
+    leaves the conclusion of the last rule that held."""
+    kb = KnowledgeBase(
+        Node(
+            Truth(True),
+            "EXPLORE",
+            true=Node(
+                cmp("velocity", ">", 0),
+                "GO RIGHT",
+                true=Node(cmp("position", ">", 0.5), "DO NOTHING"),
+                false=Node(cmp("velocity", "<", 0), "GO LEFT"),
+            ),
+        )
+    )
+    r = classify(kb, {"velocity": 0.0, "position": 0.0})
+    assert (r.conclusion, r.classification_path, r.insertion_path, r.slot) == ("EXPLORE", "", "TF", "false")
+    r = classify(kb, {"velocity": 0.01, "position": 0.0})
+    assert (r.conclusion, r.classification_path, r.insertion_path, r.slot) == ("GO RIGHT", "T", "TT", "false")

@@ -2,7 +2,7 @@
 
 A node's cornerstone is the case it was added for. It must reach the node (every rule on the
 path holds or fails as the path says) and satisfy the node's rule; and no exception added
-later may hold on it unless its author accepted that change (DESIGN.md section 2).
+later may hold on it unless its author accepted that change (docs/language.md, "Adding a rule").
 """
 
 from __future__ import annotations

@@ -45,7 +45,7 @@ NAMES = (
 
 
 def summary_schema(runs: int, episodes: int) -> dict:
-    """DESIGN.md section 5: every short name, each with the required fields."""
+    """docs/experiments.md: every short name, each with the required fields."""
     per_episode = {"type": "array", "items": {"type": "number"}, "minItems": episodes, "maxItems": episodes}
     entry = {
         "type": "object",

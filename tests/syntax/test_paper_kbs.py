@@ -1,4 +1,4 @@
-"""The paper's five knowledge bases parse exactly as typeset and classify as DESIGN.md §2 says."""
+"""The paper's five knowledge bases parse exactly as typeset and classify as docs/language.md says."""
 
 import pytest
 

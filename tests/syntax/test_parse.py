@@ -1,4 +1,4 @@
-"""DESIGN.md section 1, feature by feature: what the parser builds from each form."""
+"""docs/language.md, feature by feature: what the parser builds from each form."""
 
 import pytest
 
