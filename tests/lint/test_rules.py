@@ -9,6 +9,7 @@ import pytest
 
 from rdrkit.lint.config import LintConfig
 from rdrkit.lint.docs import rule_markdown
+from rdrkit.lint.output import render_text
 from rdrkit.lint.rules import RULES, rule_by
 from rdrkit.lint.runner import lint_text
 
@@ -22,13 +23,18 @@ CASES = [
 
 
 @pytest.mark.parametrize(("rule", "sample"), CASES)
-def test_rule_sample(rule, sample):
+def test_rule_sample(rule, sample, snapshot):
+    """Each sample's findings, and their whole rendered diagnostic (message, source line, carets,
+    hint, fix) as a snapshot: update with ``pytest tests/lint/test_rules.py --snapshot-update``
+    after a deliberate change, and review the diff of ``__snapshots__/test_rules.ambr``."""
     config = LintConfig(select=(rule.code,))
     findings = lint_text(sample.source, "sample.rdr", env_id=sample.env, config=config)
     assert all(f.code == rule.code and f.name == rule.name for f in findings)
     assert tuple(f.line for f in findings) == sample.lines, [f.message for f in findings]
     for f in findings:
         assert f.severity == rule.severity and f.message and f.column >= 1 and f.end_line >= f.line
+    rendered = render_text(findings, {"sample.rdr": sample.source.splitlines()})
+    assert rendered == snapshot
 
 
 def test_every_rule_has_failing_and_passing_cases():
