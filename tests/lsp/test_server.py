@@ -16,7 +16,7 @@ pytestmark = pytest.mark.asyncio(loop_scope="module")
 
 ROOT = Path(__file__).resolve().parents[2]
 MC_FULL = (ROOT / "knowledge_bases" / "mc_full.rdr").read_text(encoding="utf-8")
-MC_HALF = (ROOT / "knowledge_bases" / "mc_half.rdr").read_text(encoding="utf-8")
+MC_HALF = (ROOT / "knowledge_bases" / "typeset" / "mc_half.rdr").read_text(encoding="utf-8")
 # Unformatted, with a misspelt feature (a did-you-mean fix) and a rule that can never fire.
 MESSY = """@env rdrkit/MountainCar-v0
 IF 1==1 : EXPLORE
