@@ -153,9 +153,9 @@ def _quick_fix(doc: TextDocument, f: Finding, fix: Fix) -> types.CodeAction:
 
 def make_server() -> RdrLanguageServer:
     """The server with its features registered (``start_io()`` runs it over stdio)."""
-    from rdrkit.cli import _version
+    from rdrkit.cli import version
 
-    server = RdrLanguageServer(_version())
+    server = RdrLanguageServer(version())
 
     @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
     def did_open(ls: RdrLanguageServer, params: types.DidOpenTextDocumentParams) -> None:

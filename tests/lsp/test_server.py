@@ -16,7 +16,12 @@ pytestmark = pytest.mark.asyncio(loop_scope="module")
 
 ROOT = Path(__file__).resolve().parents[2]
 MC_FULL = (ROOT / "knowledge_bases" / "mc_full.rdr").read_text(encoding="utf-8")
-MC_HALF = (ROOT / "knowledge_bases" / "mc_half.rdr").read_text(encoding="utf-8")
+# An exception that concludes what its rule does (RDR104, with a witness case).
+REDUNDANT = """@env rdrkit/MountainCar-v0
+IF 1==1 : EXPLORE
+  IF position < -0.53: GO RIGHT
+    IF velocity >= 0: GO RIGHT
+"""
 # Unformatted, with a misspelt feature (a did-you-mean fix) and a rule that can never fire.
 MESSY = """@env rdrkit/MountainCar-v0
 IF 1==1 : EXPLORE
@@ -56,7 +61,7 @@ async def test_diagnostics_on_open_and_as_you_type(client: LanguageClient, tmp_p
     assert unknown.severity == types.DiagnosticSeverity.Error and unknown.source == "rdrkit"
     assert (unknown.range.start.line, unknown.range.start.character) == (2, 5)
     assert "did you mean 'velocity'" in unknown.message
-    (redundant,) = await _open(client, (tmp_path / "mc_half.rdr").as_uri(), MC_HALF)
+    (redundant,) = await _open(client, (tmp_path / "redundant.rdr").as_uri(), REDUNDANT)
     assert redundant.code == "RDR104" and redundant.severity == types.DiagnosticSeverity.Warning
     assert "witness: position=-1, velocity=0" in redundant.message  # the case that shows it
     fixed = MESSY.replace("velocty", "velocity").replace("0.5", "0.05")
