@@ -40,9 +40,9 @@ def mc_half_by_hand(case):
     if case["position"] < -0.53:
         if case["velocity"] >= 0:
             return "GO RIGHT"
+        if case["velocity"] < 0:
+            return "GO LEFT"
         return "GO RIGHT"
-    if case["velocity"] < 0:
-        return "GO LEFT"
     return "EXPLORE"
 
 
@@ -50,9 +50,9 @@ def mc_quarter_by_hand(case):
     if case["position"] < -0.53 and case["position"] > -0.86:
         if case["velocity"] >= 0:
             return "GO RIGHT"
+        if case["velocity"] < 0:
+            return "GO LEFT"
         return "GO RIGHT"
-    if case["velocity"] < 0:
-        return "GO LEFT"
     return "EXPLORE"
 
 
