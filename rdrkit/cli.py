@@ -38,6 +38,7 @@ COMMANDS: dict[str, str] = {
     "fit": "fit",
     "schema": "schema",
     "lsp": "lsp",
+    "sweep": "sweep",
 }
 
 # The one-line summary of each command (``rdrkit --help``, ``rdrkit COMMAND --help``).
@@ -57,6 +58,7 @@ SUMMARIES: dict[str, str] = {
     "fit": "build or extend a knowledge base from labelled cases, the RDR way",
     "schema": "print a knowledge-base header (features, conclusions, bins) for a gymnasium environment",
     "lsp": "run the language server for .rdr files (stdio; needs the extra rdrkit[lsp])",
+    "sweep": "run the paper's experiments in every setting of a sweep config and check its claims",
 }
 
 
