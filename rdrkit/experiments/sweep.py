@@ -16,6 +16,7 @@ import dataclasses
 import hashlib
 import json
 import shutil
+import sys
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -169,6 +170,9 @@ def run_sweep(
     payloads = [(engine, [(c.spec, list(c.runs)) for c in task.chunks]) for task in tasks]
     runner = run_on_dask(payloads, scheduler) if scheduler else run_local(payloads, jobs)
     timings: list[dict[str, Any]] = []
+    from .pipeline import _interrupt_on_sigterm
+
+    previous = _interrupt_on_sigterm()  # a killed job cleans up as Ctrl-C does: workers stop
     try:
         for i, (results, timing) in runner:
             task = tasks[i]
@@ -176,8 +180,20 @@ def run_sweep(
                 store.save(chunk.spec.name, result)
             progress.finished(task, timing["wall_seconds"])
             timings.append({"batch": task.label(), "runs": task.runs, **timing})
+    except KeyboardInterrupt:
+        progress.close()
+        saved = sum(len(store.finished(name)) for name in unique)
+        print(
+            f"interrupted: {saved} finished runs are saved in {store.out}; run the same command again to resume",
+            file=sys.stderr,
+        )
+        raise
     finally:
         progress.close()
+        if previous is not None:
+            import signal
+
+            signal.signal(signal.SIGTERM, previous)
     from .summary import summary_document, write_summary
 
     per_setting, outputs = [], []
