@@ -269,3 +269,28 @@ def test_reproduce_setting_changes_only_what_it_can_and_mistakes_are_errors(caps
     assert specs["UQL"].goal_reward == 0.0 and specs["SC-UQL"].goal_reward == -1.0  # a Mountain Car knob
     assert main(["reproduce", "--out", "unused", "--setting", "retention=flor"]) == 2
     assert "did you mean 'floor'" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_the_local_pool_resubmits_what_a_killed_worker_was_running(tmp_path, engine_log, monkeypatch):
+    import multiprocessing
+    import os
+    import signal
+    import threading
+    import time
+
+    sweep(TINY, tmp_path / "one")
+    expected = (tmp_path / "one" / "sweep.json").read_bytes()
+    engine_log.unlink()
+    monkeypatch.setenv("RDRKIT_FAKE_ENGINE_SLEEP", "1.5")
+    done: list[object] = []
+    thread = threading.Thread(target=lambda: done.append(sweep(TINY, tmp_path / "two", jobs=2)))
+    thread.start()
+    deadline = time.monotonic() + 120
+    while not engine_log.exists() or not engine_log.read_text():
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    os.kill(multiprocessing.active_children()[0].pid, signal.SIGKILL)
+    thread.join(timeout=240)
+    assert done and (tmp_path / "two" / "sweep.json").read_bytes() == expected
+    assert len(calls(engine_log)) > 6  # what was running when the worker died ran again
