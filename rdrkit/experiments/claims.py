@@ -106,7 +106,7 @@ def _availability(e: dict) -> Claim:
         "For non-persistent agents the interaction percentage equals the user's availability (section 7.2, Table 5)",
         all(abs(g) <= AVAILABILITY_GAP for g in gaps.values()),
         {f"{n} gap": round(g, 3) for n, g in gaps.items()},
-        f"every |interaction % - availability| <= {AVAILABILITY_GAP} points",
+        f"every gap between interaction % and availability within {AVAILABILITY_GAP} points",
     )
 
 
