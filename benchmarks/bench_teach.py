@@ -4,7 +4,8 @@ Three figures, measured in one process one after the other, so the ratio holds o
 machine (this one is shared, so run it a few times and read the spread):
 
 - bare: ``Trainer.step()`` in a plain loop (Mountain Car, the person's advisor never asking);
-- session: the same trainer inside ``TeachApp`` at full speed (headless), steps per second;
+- session: the same trainer inside ``TeachApp`` at full speed (headless), steps per second,
+  with the trainer in a process of its own (the default) and in a thread (``--in-thread``);
 - keys: while it trains, the time from a key press to the help screen being shown and from
   escape to it being closed (median and worst of ``--keys`` presses).
 
@@ -42,7 +43,7 @@ def bare(seconds: float) -> float:
     return n / (time.perf_counter() - start)
 
 
-async def session(seconds: float, keys: int) -> tuple[float, list[float]]:
+async def session(seconds: float, keys: int, process: bool) -> tuple[float, list[float]]:
     from textual import events
 
     from rdrkit.tui.app import TeachApp
@@ -50,12 +51,12 @@ async def session(seconds: float, keys: int) -> tuple[float, list[float]]:
     from rdrkit.tui.session import TeachSession
 
     path = Path(tempfile.mkdtemp()) / "bench.rdr"
-    app = TeachApp(TeachSession.create(path, MC), MC, running=True, speed=None)
+    app = TeachApp(TeachSession.create(path, MC), MC, running=True, speed=None, process=process)
     waits: list[float] = []
     async with app.run_test(size=(120, 36)) as pilot:
-        while app.loop is None:
+        while app.loop is None or app.loop.total_steps == 0:
             await pilot.pause(0.05)
-        await pilot.pause(0.5)
+        await pilot.pause(1.0)
         start_steps, start = app.loop.total_steps, time.perf_counter()
         await pilot.pause(seconds)
         rate = (app.loop.total_steps - start_steps) / (time.perf_counter() - start)
@@ -78,13 +79,15 @@ def main() -> int:
     parser.add_argument("--keys", type=int, default=10)
     args = parser.parse_args()
     b = bare(args.seconds)
-    rate, waits = asyncio.run(session(args.seconds, args.keys))
-    print(f"bare Trainer      {b:9.0f} steps/s")
-    print(f"teaching session  {rate:9.0f} steps/s   ratio {rate / b:.2f} (target >= 0.80)")
-    print(
-        f"keys              median {statistics.median(waits) * 1000:.0f} ms, "
-        f"worst {max(waits) * 1000:.0f} ms over {len(waits)} (target <= 100 ms)"
-    )
+    print(f"bare Trainer              {b:9.0f} steps/s")
+    for process in (True, False):
+        rate, waits = asyncio.run(session(args.seconds, args.keys, process))
+        where = "process of its own" if process else "thread (--in-thread)"
+        print(f"session, trainer in a {where}: {rate:7.0f} steps/s, ratio {rate / b:.2f} (target >= 0.80)")
+        print(
+            f"    keys: median {statistics.median(waits) * 1000:.0f} ms, "
+            f"worst {max(waits) * 1000:.0f} ms over {len(waits)} (target <= 100 ms)"
+        )
     return 0
 
 

@@ -46,6 +46,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="pace of the demonstration's step-ins (2: twice as fast)",
     )
     p.add_argument(
+        "--in-thread",
+        action="store_true",
+        help="train in a thread of the UI's process instead of a process of its own (slower)",
+    )
+    p.add_argument(
         "--baseline", action="store_true", help="also train the same seed without rules, for the curve"
     )
     p.add_argument(
@@ -64,8 +69,12 @@ def _fail(message: str) -> int:
 
 def _no_terminal() -> str | None:
     """Why the session cannot run here (no terminal to draw on), or None."""
+    import os
+
     if sys.stdin.isatty() and sys.stdout.isatty():
         return None
+    if os.environ.get("TEXTUAL_DRIVER", "").endswith(":WebDriver"):
+        return None  # a browser tab of --serve: textual-serve relays the app over pipes
     return (
         "the teaching session is interactive and needs a terminal (standard input and output "
         "are not one); to train without one, use rdrkit experiment"
@@ -129,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
             if not (args.new or _ask_create(path, env)):
                 return _fail(f"{path} does not exist (use --new to create it without asking)")
             if args.demo:  # a misspelt user name must not leave a new file behind
-                from rdrkit.tui.training import make_demo_user
+                from rdrkit.tui.trainer_factory import make_demo_user
 
                 make_demo_user(args.demo, env, args.seed)
             if _no_terminal():
@@ -182,6 +191,7 @@ def run(args: argparse.Namespace) -> int:
         breakpoints=tuple(breakpoints),
         demo_speed=args.demo_speed,
         baseline=args.baseline,
+        process=not args.in_thread,
     )
     code = app.run()
     if session.dirty:

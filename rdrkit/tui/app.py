@@ -92,6 +92,7 @@ class TeachApp(FileGuard, App[int]):
         trainer_factory: TrainerFactory | None = None,
         breakpoints: tuple[Breakpoint, ...] = (),
         baseline: bool = False,
+        process: bool = False,
     ) -> None:
         super().__init__()
         self.session = session
@@ -111,14 +112,21 @@ class TeachApp(FileGuard, App[int]):
         self._factory: TrainerFactory = trainer_factory or make_trainer
         self._baseline = baseline
         request = self._request_from_thread
-        if replay is not None:
-            self.advisor: HumanAdvisor = ReplayAdvisor(replay, request)
+        self._process = process  # the trainer in a process of its own (trainer_process.py)
+        self._demo_user = demo_user
+        self._replay = replay
+        if process:
+            from rdrkit.tui.trainer_process import RemoteAdvisor
+
+            self.advisor: HumanAdvisor = RemoteAdvisor(request)
+        elif replay is not None:
+            self.advisor = ReplayAdvisor(replay, request)
         elif demo_user is not None:
             self.advisor = DemoAdvisor(demo_user, request)
         else:
             self.advisor = HumanAdvisor(request)
         self.advisor.breakpoints = tuple(breakpoints)
-        self.loop: TrainingLoop | None = None
+        self.loop: TrainingLoop | None = None  # or a ProcessLoop, which has the same controls
         self.snapshot: Snapshot | None = None
         self._ending = False
 
@@ -148,6 +156,9 @@ class TeachApp(FileGuard, App[int]):
     def _train(self) -> None:
         worker = get_current_worker()
         self.advisor.cancelled = lambda: worker.is_cancelled
+        if self._process:
+            self._train_in_process(worker)
+            return
         try:
             trainer = self._factory(
                 self.env_id, agent=self.agent, advisor=self.advisor, seed=self.seed, kb=self.session.kb
@@ -174,6 +185,38 @@ class TeachApp(FileGuard, App[int]):
             self.loop.run(cancelled=lambda: worker.is_cancelled)
         except SessionEnded:
             return
+        except Exception as exc:
+            self.post_message(TrainingStopped(f"{type(exc).__name__}: {exc}"))
+            return
+        self.post_message(TrainingStopped())
+
+    def _train_in_process(self, worker: Any) -> None:
+        from rdrkit.tui.session import new_kb
+        from rdrkit.tui.trainer_process import ProcessLoop, RemoteAdvisor
+
+        assert isinstance(self.advisor, RemoteAdvisor)
+        config = {
+            "env_id": self.env_id,
+            "agent": self.agent,
+            "seed": self.seed,
+            "kb": self.session.kb,
+            "breakpoints": self.advisor.breakpoints,
+            "demo_user": self._demo_user,
+            "replay": self._replay,
+            "baseline_kb": new_kb(self.env_id) if self._baseline else None,
+        }
+        try:
+            loop = ProcessLoop(
+                config,
+                self.advisor,
+                lambda s: self.post_message(TrainingUpdate(s)),
+                running=self._start_running,
+                speed=self._start_speed,
+                on_figures=self.telemetry.set_figures,
+            )
+            self.telemetry.relay = loop.forget
+            self.loop = loop  # type: ignore[assignment]
+            loop.run(cancelled=lambda: worker.is_cancelled)
         except Exception as exc:
             self.post_message(TrainingStopped(f"{type(exc).__name__}: {exc}"))
             return
@@ -402,7 +445,7 @@ class TeachApp(FileGuard, App[int]):
         self.main.note(line, style)
 
     def _demo_tag(self) -> str:
-        name = str(getattr(getattr(self.advisor, "user", None), "name", "demo"))
+        name = str(getattr(self._demo_user, "name", "demo"))
         return name if name.startswith("sim:") else f"sim:{name}"
 
     def _title_text(self) -> Text:

@@ -102,7 +102,10 @@ def _offer(row: DiffRow, has_cornerstone: bool) -> DiffRow:
             return row
         o = float(row.other)
         op = ">" if v > o else "<"
-        return replace(row, op=op, threshold=_text(roundest_between(min(v, o), max(v, o))))
+        t = float(_text(roundest_between(min(v, o), max(v, o))))
+        if not (min(v, o) < t < max(v, o)):
+            t = o  # a few ulps apart: the cornerstone's own value is the only cut
+        return replace(row, op=op, threshold=_text(t))
     low = row.spec.low if row.spec is not None else None
     high = row.spec.high if row.spec is not None else None
     # No cornerstone: cut at the roundest value between the case and the nearer end's side.
@@ -171,6 +174,6 @@ def _decimals(text: str) -> int:
 
 def _text(x: float) -> str:
     text = f"{x:.10g}"
-    if "e" in text:
-        text = f"{x:.12f}".rstrip("0").rstrip(".")
-    return "0" if text in ("-0", "0") else text
+    if "e" in text or float(text) != x:
+        text = repr(x)  # the shortest text that reads back as this very number
+    return "0" if text in ("-0", "0", "-0.0", "0.0") else text

@@ -13,7 +13,16 @@ from textual.widget import Widget
 
 from rdrkit.kb import Case
 
-__all__ = ["MOUNTAIN_CAR", "SELF_DRIVING_CAR", "env_title", "frame_of", "make_view", "sensors_of"]
+__all__ = [
+    "MOUNTAIN_CAR",
+    "SELF_DRIVING_CAR",
+    "env_title",
+    "frame_of",
+    "make_view",
+    "render_mode_for",
+    "sensors_of",
+    "show_on",
+]
 
 MOUNTAIN_CAR = "rdrkit/MountainCar-v0"
 SELF_DRIVING_CAR = "rdrkit/SelfDrivingCar-v0"
@@ -24,31 +33,60 @@ def env_title(env_id: str) -> str:
 
 
 def make_view(env_id: str) -> Widget:
-    """The widget that draws ``env_id`` (id ``env``)."""
+    """The widget that draws ``env_id`` (id ``env``): bespoke for the two bundled envs, else
+    the environment's ``rgb_array`` frame as half-block cells."""
     from rdrkit.tui.widgets.car_view import CarView
+    from rdrkit.tui.widgets.frame_view import FrameView
     from rdrkit.tui.widgets.hill_view import HillView
 
     if env_id == MOUNTAIN_CAR:
         return HillView(id="env")
-    return CarView(id="env")
+    if env_id == SELF_DRIVING_CAR:
+        return CarView(id="env")
+    return FrameView(id="env")
 
 
 def render_mode_for(env_id: str) -> str | None:
     """The gymnasium render mode the view needs (the car draws its map as text in "ansi")."""
-    return None if env_id == MOUNTAIN_CAR else "ansi"
+    if env_id == MOUNTAIN_CAR:
+        return None
+    return "ansi" if env_id == SELF_DRIVING_CAR else "rgb_array"
 
 
-def frame_of(trainer: Any, size: tuple[int, int] = (60, 20)) -> str | None:
-    """A ``size`` (columns, rows) text picture of the environment (the car's map), else None."""
+def frame_of(trainer: Any, size: tuple[int, int] = (60, 20)) -> Any:
+    """What the view draws besides the case, computed in the training thread: the car's map
+    as ``size`` (columns, rows) of text, another env's ``rgb_array`` frame, else None."""
     env = getattr(trainer, "env", None)
-    if env is None or getattr(env, "render_mode", None) != "ansi":
-        return None
+    mode = getattr(env, "render_mode", None)
     try:
-        from rdrkit.envs.car_render import render_ansi
+        if mode == "ansi":
+            from rdrkit.envs.car_render import render_ansi
 
-        return render_ansi(env.unwrapped, *size)
+            return render_ansi(env.unwrapped, *size)  # type: ignore[union-attr]
+        if mode == "rgb_array":
+            return env.render()  # type: ignore[union-attr]
     except Exception:
-        return None
+        return None  # a picture is a nicety: training goes on without it
+    return None
+
+
+def show_on(view: Widget, snapshot: Any) -> None:
+    """Hand one training snapshot to the view that ``make_view`` made."""
+    from rdrkit.tui.widgets.car_view import CarView
+    from rdrkit.tui.widgets.frame_view import FrameView
+    from rdrkit.tui.widgets.hill_view import HillView
+
+    case = snapshot.case
+    if isinstance(view, HillView):
+        if case is not None:
+            view.position = float(case.get("position", 0.0))
+            view.velocity = float(case.get("velocity", 0.0))
+    elif isinstance(view, CarView):
+        view.frame = snapshot.frame
+        view.sensors = sensors_of(case)
+    elif isinstance(view, FrameView):
+        view.frame = snapshot.frame
+        view.case = case
 
 
 def sensors_of(case: Case | None) -> tuple[tuple[str, bool], ...]:

@@ -211,8 +211,12 @@ def _candidates(name: str, value: Value, other: Value | None, spec: FeatureSpec 
     if v == o:
         return []
     op = ">" if v > o else "<"
-    # The roundest number strictly between the two: the fewest digits that still separate them.
-    return [_cmp(name, op, _roundest_between(min(v, o), max(v, o)))]
+    # The roundest number strictly between the two: the fewest digits that still separate
+    # them; when written out it no longer does (values a few ulps apart), the cornerstone's own.
+    cut = _cmp(name, op, _roundest_between(min(v, o), max(v, o)))
+    if _holds(cut, {name: v}) and not _holds(cut, {name: o}):
+        return [cut]
+    return [_cmp(name, op, o)]
 
 
 def _cmp(name: str, op: str, threshold: float) -> Compare:
@@ -224,6 +228,8 @@ def _cmp(name: str, op: str, threshold: float) -> Compare:
 
 def _num_text(x: float) -> str:
     text = f"{x:.10g}"
+    if float(text) != x:
+        text = repr(x)  # the shortest text that reads back as this very number
     return "0" if text in ("-0", "0") else text
 
 

@@ -35,7 +35,14 @@ def session_command(args: argparse.Namespace) -> list[str]:
     for cond in args.breaks:
         argv += ["--break", cond]
     argv += [
-        f for f, on in (("--new", args.new), ("--paused", args.paused), ("--baseline", args.baseline)) if on
+        f
+        for f, on in (
+            ("--new", args.new),
+            ("--paused", args.paused),
+            ("--baseline", args.baseline),
+            ("--in-thread", args.in_thread),
+        )
+        if on
     ]
     return argv
 

@@ -4,6 +4,8 @@ Every change (a rule added, edited or deleted, an undo or a redo) is written to 
 once (atomically, with provenance), so a crash or a kill loses nothing committed. The
 file's SHA-256 is remembered after each read and write and compared before each write and
 every second: a same-size edit that keeps the mtime (``cp -p``, rsync) is still an edit.
+Every write goes through ``rdrkit.rewrite.write_verified``: the text must read back as the
+session's tree, and the file must still have the hash the session last saw.
 A save that finds the file changed refuses (``OutsideEditError``); one the OS refuses
 (``SaveError``: a read-only file or folder) keeps the change in the session. Either way
 the session then counts as unsaved, and the app offers to save it elsewhere.
@@ -219,17 +221,26 @@ class TeachSession:
                     "session but not written (reload, or save a copy)"
                 )
         text = format_kb(self.kb)
-        self._write(self.path, text)
+        self._write(self.path, text, None if new_file or force else self.digest)
         self.digest = digest_of(self.path)
         self.dirty = False
         self.save_error = None
         self.kb = _with_lines(self.kb, text, self.path)
 
-    def _write(self, path: Path, text: str) -> None:
-        from rdrkit.fileio import write_atomic
+    def _write(self, path: Path, text: str, digest: str | None = None) -> None:
+        """Write through the verified writer: the text must read back as the session's tree,
+        and (``digest``) the file must still be the one last read or written."""
+        from rdrkit.rewrite import RewriteRefused, write_verified
 
         try:
-            write_atomic(path, text)
+            write_verified(path, text, expect=self.kb, expected_sha256=digest)
+        except RewriteRefused as err:
+            if digest is not None and self.changed_on_disk():
+                raise OutsideEditError(
+                    f"{self.path} was changed on disk by someone else; not overwriting it"
+                ) from None
+            self.save_error = f"the save of {path} was refused: {err}"
+            raise SaveError(self.save_error + "; the change is kept in the session") from None
         except OSError as err:
             self.save_error = f"cannot write {path}: {err.strerror or err}"
             raise SaveError(

@@ -12,6 +12,7 @@ Fed from the training thread, read from the UI thread: every change and read hol
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -49,6 +50,8 @@ class Telemetry:
         self._pending: list[tuple[str, float]] = []  # (path followed, return before that step)
         self._episode_return = 0.0
         self.marks: list[int] = []  # episodes in which rules were added
+        # Where the figures are counted elsewhere (the trainer's process), forgetting is told there.
+        self.relay: Callable[[str | None, bool], None] | None = None
 
     def on_step(
         self, opportunity: Any, followed: bool, reward: float, episode_over: bool, no_advice: str
@@ -85,6 +88,13 @@ class Telemetry:
         with self._lock:
             self._figures = {p: f for p, f in self._figures.items() if not gone(p)}
             self._pending = [(p, r) for p, r in self._pending if not gone(p)]
+        if self.relay is not None:
+            self.relay(path, exact)
+
+    def set_figures(self, figures: dict[str, RuleFigures]) -> None:
+        """Take the figures counted elsewhere (the trainer's process)."""
+        with self._lock:
+            self._figures = dict(figures)
 
     def figures(self) -> dict[str, RuleFigures]:
         with self._lock:

@@ -39,7 +39,7 @@ class Snapshot:
     chosen_by: str | None
     running: bool
     speed: float | None
-    frame: str | None = None  # a text picture of the environment, for envs that draw one
+    frame: Any = None  # a picture of the environment (text, or an rgb array), for envs that draw one
     model: str | None = None  # what the advice model concluded on the case, and the rule's line
     episodes: int = 0  # finished episodes in all (the curve carries the last _HISTORY)
     reuse: float | None = None  # the probability of reusing the advice model this episode
@@ -56,7 +56,7 @@ def snapshot_of(
     case: Case | None,
     last_action: str | None,
     chosen_by: str | None,
-    frame: str | None = None,
+    frame: Any = None,
     model: str | None = None,
     baseline: Any = None,
 ) -> Snapshot:
@@ -108,7 +108,7 @@ class TrainingLoop:
         speed: float | None = 100,
         max_fps: float = 20,
         describe: Callable[[], tuple[Case | None, str | None, str | None, str | None]] | None = None,
-        frame: Callable[[], str | None] | None = None,
+        frame: Callable[[], Any] | None = None,
         before_step: Callable[[int], None] | None = None,
         after_step: Callable[[Any], None] | None = None,
         baseline: Any = None,

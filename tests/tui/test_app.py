@@ -222,3 +222,20 @@ async def test_ticking_difference_rows_builds_the_condition_and_commits_it(tmp_p
         await pilot.press("ctrl+s")
         await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
     assert [c for _, c, _, _ in _rules(path)][1] == field.value
+
+
+@sync
+async def test_the_trainer_in_a_process_of_its_own_steps_in_and_takes_the_rule(tmp_path):
+    path = new_kb_file(tmp_path)
+    app = make_app(path, process=True)
+    async with app.run_test(size=SIZE) as pilot:
+        await until(pilot, lambda: app.snapshot is not None, timeout=30)  # the process started
+        screen = await step_in(app, pilot)
+        await write_rule(app, pilot, "GO RIGHT", "velocity > -1")
+        await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
+        await steps(app, pilot, 2)  # the child got the new tree: its model now says GO RIGHT
+        assert app.snapshot.model is not None and app.snapshot.model.startswith("GO RIGHT")
+        await pilot.press("q")
+    rules = _rules(path)
+    assert [(p, c, k) for p, c, k, _ in rules][1] == ("T", "velocity > -1", "GO RIGHT")
+    assert dict(rules[1][3].cornerstone) == dict(screen.case)

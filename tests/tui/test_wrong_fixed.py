@@ -26,14 +26,14 @@ async def test_a_file_that_cannot_be_written_offers_save_as_and_loses_nothing(tm
 
     path = new_kb_file(tmp_path)
     before = path.read_text()
-    real = rdrkit.fileio.write_atomic
+    real = rdrkit.fileio.write_atomic_bytes
 
     def refuse(target, text):
         if os.fspath(target) == os.fspath(path):
             raise PermissionError(13, "Permission denied")
         return real(target, text)
 
-    monkeypatch.setattr(rdrkit.fileio, "write_atomic", refuse)
+    monkeypatch.setattr(rdrkit.fileio, "write_atomic_bytes", refuse)
     app = make_app(path)
     async with app.run_test(size=SIZE) as pilot:
         await steps(app, pilot, 1)
@@ -58,7 +58,7 @@ async def test_quitting_with_rules_not_written_exits_1(tmp_path, monkeypatch):
 
     path = new_kb_file(tmp_path)
     monkeypatch.setattr(
-        rdrkit.fileio, "write_atomic", lambda *a: (_ for _ in ()).throw(PermissionError(13, "no"))
+        rdrkit.fileio, "write_atomic_bytes", lambda *a: (_ for _ in ()).throw(PermissionError(13, "no"))
     )
     app = make_app(path)
     async with app.run_test(size=SIZE) as pilot:
@@ -226,7 +226,8 @@ async def test_the_tree_writes_rules_as_the_file_does(tmp_path):
         screen = await step_in(app, pilot)
         tree = str(screen.query_one("#rule-tree").render())
         assert "IF TRUE: EXPLORE" in tree and "IF TRUE: EXPLORE" in format_kb(parse_file(path))
-        assert "1 rule." in str(app.main.query_one("#events").lines[0].text)
+        log = "".join(line.text for line in app.main.query_one("#events").lines)
+        assert "1 rule." in log and "rule(s)" not in log
         await pilot.press("escape")
 
 

@@ -9,7 +9,7 @@ from textual.css.query import NoMatches
 from textual.screen import Screen
 from textual.widgets import Footer, RichLog, Static
 
-from rdrkit.tui.env_views import MOUNTAIN_CAR, env_title, make_view, sensors_of
+from rdrkit.tui.env_views import MOUNTAIN_CAR, env_title, make_view, show_on
 from rdrkit.tui.messages import MainScreenReady
 from rdrkit.tui.training_loop import Snapshot
 from rdrkit.tui.widgets.learning_curve import Curve, LearningCurve
@@ -53,14 +53,7 @@ class MainScreen(Screen[None]):
             env = self.query_one("#env")
         except NoMatches:
             return
-        if hasattr(env, "show_snapshot"):
-            env.show_snapshot(s)
-        elif s.case is not None and hasattr(env, "position"):
-            env.position = float(s.case.get("position", 0.0))  # type: ignore[attr-defined]
-            env.velocity = float(s.case.get("velocity", 0.0))  # type: ignore[attr-defined]
-        elif hasattr(env, "frame"):
-            env.frame = s.frame  # type: ignore[attr-defined]
-            env.sensors = sensors_of(s.case)  # type: ignore[attr-defined]
+        show_on(env, s)
         self.query_one(LearningCurve).curve = self._curve(s)
         self.query_one(StatsPanel).snapshot = s
 

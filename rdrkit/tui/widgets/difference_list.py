@@ -107,6 +107,11 @@ class DifferenceList(Widget, can_focus=True):
         width = self.size.width or 80
         with_range = width >= 64
         with_test = width >= 50
+        narrow = width < 44
+
+        def value(v: Value | None) -> str:
+            return f"{v:.3g}" if narrow and isinstance(v, float) else fmt_value(v)
+
         table = Table(expand=False, box=None, padding=(0, 1), header_style="bold", show_edge=False)
         table.add_column("", width=1, no_wrap=True)
         table.add_column("feature", no_wrap=True, max_width=14)
@@ -122,10 +127,10 @@ class DifferenceList(Widget, can_focus=True):
             here = i == self.cursor and self.has_focus
             style = "bold" if row.differs and self.has_cornerstone else "" if row.offers else "dim"
             box = Text("✓" if row.ticked else "·", "bold green" if row.ticked else "dim")
-            cells: list[Text | str] = [box, Text(row.feature, style), Text(fmt_value(row.value), style)]
+            cells: list[Text | str] = [box, Text(row.feature, style), Text(value(row.value), style)]
             if self.has_cornerstone:
-                cells.append(Text(fmt_value(row.other), style))
-                cells.append(_delta(row))
+                cells.append(Text(value(row.other), style))
+                cells.append(_delta(row, narrow))
             if with_range:
                 cells.append(row.range_text)
             if with_test:
@@ -146,10 +151,12 @@ class DifferenceList(Widget, can_focus=True):
         return text
 
 
-def _delta(row: DiffRow) -> Text:
+def _delta(row: DiffRow, narrow: bool = False) -> Text:
+    """The direction (the case's value above or below the cornerstone's) and the size."""
     size = row.size
     if size is None:
         return Text("≠", "bold red") if row.differs else Text("=", "dim")
     if size == 0:
         return Text("=", "dim")
-    return Text(f"{'↑' if size > 0 else '↓'}{abs(size):.2g}", "bold yellow")
+    arrow = "↑" if size > 0 else "↓"
+    return Text(arrow if narrow else f"{arrow}{abs(size):.2g}", "bold yellow")

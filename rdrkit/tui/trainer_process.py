@@ -1,0 +1,288 @@
+"""The trainer in a process of its own, so the UI and training do not share one GIL.
+
+``ProcessLoop`` has the controls of ``TrainingLoop`` (the app cannot tell them apart) and
+runs, in the app's worker thread, a child process that holds the trainer, a
+``TrainingLoop`` and the advisor's logic (when to step in). They talk over one pipe: the
+child sends snapshots (with the per-rule telemetry) and questions; the parent sends the
+controls, new trees and answers. ``RemoteAdvisor`` is the parent's face of the child's
+advisor: the app sets review marks and breakpoints on it and answers through it as it
+would on a ``HumanAdvisor``. Started with "spawn": the parent has threads, and a forked
+child would inherit their locks.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import threading
+from collections.abc import Callable
+from typing import Any
+
+from rdrkit.tui.advisor import HumanAdvisor, SessionEnded
+from rdrkit.tui.breakpoints import Breakpoint
+
+__all__ = ["ProcessLoop", "RemoteAdvisor"]
+
+
+class RemoteAdvisor(HumanAdvisor):
+    """The parent's side of the child's advisor: state set here is sent to the child."""
+
+    def __init__(self, request: Callable[..., None], send: Callable[..., None] | None = None) -> None:
+        self._send = send or (lambda *a: None)
+        self._review: set[str] = set()
+        self._breakpoints: tuple[Breakpoint, ...] = ()
+        super().__init__(request)
+
+    @property  # type: ignore[override]
+    def review(self) -> set[str]:
+        return self._review
+
+    @review.setter
+    def review(self, marks: set[str]) -> None:
+        self._review = set(marks)
+        self._send("review", set(marks))
+
+    @property  # type: ignore[override]
+    def breakpoints(self) -> tuple[Breakpoint, ...]:
+        return self._breakpoints
+
+    @breakpoints.setter
+    def breakpoints(self, points: tuple[Breakpoint, ...]) -> None:
+        self._breakpoints = tuple(points)
+        self._send("breaks", tuple(points))
+
+    def step_in(self, reason: str = "you pressed i") -> None:
+        self._send("step_in", reason)
+
+    def agreed(self, opportunity: Any) -> None:
+        c = getattr(opportunity, "classification", None)
+        if c is not None:
+            self._send("agreed", (opportunity.episode, c.classification_path))
+
+    def answer(self, advice: Any) -> None:
+        self._send("answer", advice)
+
+    def end(self) -> None:
+        self._send("stop", None)
+
+
+class ProcessLoop:
+    """``TrainingLoop``'s controls, for a trainer that steps in a child process."""
+
+    def __init__(
+        self,
+        config: dict[str, Any],
+        advisor: RemoteAdvisor,
+        post: Callable[[Any], None],
+        *,
+        running: bool = True,
+        speed: float | None = 100,
+        on_figures: Callable[[dict[str, Any]], None] = lambda f: None,
+    ) -> None:
+        ctx = multiprocessing.get_context("spawn")
+        self._conn, child = ctx.Pipe()
+        self._lock = threading.Lock()
+        self._advisor = advisor
+        advisor._send = self._send
+        self._post = post
+        self._on_figures = on_figures
+        self._running = running
+        self._speed = speed
+        self._stop = False
+        self.total_steps = 0
+        self.trainer = None  # in the child
+        config = {**config, "running": running, "speed": speed}
+        self._process = ctx.Process(target=_child_main, args=(child, config), daemon=True)
+
+    # -- controls (any thread) -----------------------------------------------------------
+    @property
+    def running(self) -> bool:
+        return self._running
+
+    @property
+    def speed(self) -> float | None:
+        return self._speed
+
+    def set_running(self, running: bool) -> None:
+        self._running = running
+        self._send("run", running)
+
+    def set_speed(self, speed: float | None) -> None:
+        self._speed = speed
+        self._send("speed", speed)
+
+    def single_step(self) -> None:
+        self._send("step", None)
+
+    def set_kb(self, kb: Any) -> None:
+        self._send("kb", kb)
+
+    def set_size(self, size: tuple[int, int]) -> None:
+        self._send("size", size)
+
+    def forget(self, path: str | None, exact: bool) -> None:
+        self._send("forget", (path, exact))
+
+    def hold(self, seconds: float = 1.0) -> None:
+        """Nothing to do: the child has its own GIL."""
+
+    def stop(self) -> None:
+        self._stop = True
+        self._send("stop", None)
+
+    @property
+    def stopped(self) -> bool:
+        return self._stop
+
+    def _send(self, kind: str, value: Any) -> None:
+        # The child may be gone: the parent learns it from the pipe.
+        with self._lock, contextlib.suppress(OSError, EOFError, ValueError):
+            self._conn.send((kind, value))
+
+    # -- the parent's reading thread -------------------------------------------------------
+    def run(self, cancelled: Callable[[], bool] = lambda: False) -> None:
+        import sys
+
+        # Textual captures sys.stdout/stderr with objects that have no file descriptor, and
+        # multiprocessing hands stderr's descriptor to its helper process: give it the real ones.
+        captured = sys.stdout, sys.stderr
+        if sys.__stderr__ is not None and sys.__stdout__ is not None:
+            sys.stdout, sys.stderr = sys.__stdout__, sys.__stderr__
+        try:
+            self._process.start()
+        finally:
+            sys.stdout, sys.stderr = captured
+        try:
+            while not (self._stop or cancelled()):
+                if not self._conn.poll(0.1):
+                    if not self._process.is_alive():
+                        raise RuntimeError("the training process ended unexpectedly")
+                    continue
+                kind, value = self._conn.recv()
+                if kind == "snapshot":
+                    snapshot, figures = value
+                    self.total_steps = snapshot.total_steps
+                    self._on_figures(figures)
+                    self._post(snapshot)
+                elif kind == "ask":
+                    opportunity, extra, reason, history, last = value
+                    a = self._advisor
+                    a.reason, a.history, a.last = reason, history, last
+                    a._request(opportunity, *extra)
+                elif kind == "error":
+                    raise RuntimeError(value)
+        except EOFError:
+            if not self._stop:
+                raise RuntimeError("the training process ended unexpectedly") from None
+        finally:
+            self._send("stop", None)
+            self._process.join(3)
+            if self._process.is_alive():
+                self._process.kill()
+
+
+def _child_main(conn: Any, config: dict[str, Any]) -> None:
+    """The child: trainer, loop and advisor; controls read by a thread of its own."""
+    from rdrkit.tui.advisor import DemoAdvisor
+    from rdrkit.tui.env_views import MOUNTAIN_CAR, frame_of
+    from rdrkit.tui.recording import ReplayAdvisor
+    from rdrkit.tui.telemetry import Telemetry
+    from rdrkit.tui.trainer_factory import describe, make_trainer
+    from rdrkit.tui.training_loop import TrainingLoop
+
+    send_lock = threading.Lock()
+
+    def send(kind: str, value: Any) -> None:
+        with send_lock:
+            conn.send((kind, value))
+
+    def request(opportunity: Any, *extra: Any) -> None:
+        send("ask", (opportunity, extra, advisor.reason, tuple(advisor.history), advisor.last))
+
+    if config.get("replay") is not None:
+        advisor: HumanAdvisor = ReplayAdvisor(config["replay"], request)
+    elif config.get("demo_user") is not None:
+        advisor = DemoAdvisor(config["demo_user"], request)
+    else:
+        advisor = HumanAdvisor(request)
+    advisor.breakpoints = tuple(config.get("breakpoints", ()))
+    env_id = config["env_id"]
+    trainer = make_trainer(
+        env_id, agent=config["agent"], advisor=advisor, seed=config["seed"], kb=config["kb"]
+    )
+    baseline = None
+    if config.get("baseline_kb") is not None:
+        baseline = make_trainer(
+            env_id, agent=config["agent"], advisor=None, seed=config["seed"], kb=config["baseline_kb"]
+        )
+    telemetry = Telemetry()
+    size = [(60, 20)]
+    no_advice = config["kb"].no_advice
+    holder: dict[str, Any] = {}
+
+    def after_step(record: Any) -> None:
+        over = trainer.episode != record.episode
+        if advisor.last is not None:
+            telemetry.on_step(
+                advisor.last, record.chosen_by == "advice", float(record.reward), over, no_advice
+            )
+        env = getattr(trainer, "env", None)
+        advisor.after_step(bool(getattr(getattr(env, "unwrapped", None), "crashed", False)))
+
+    loop = TrainingLoop(
+        trainer,
+        lambda s: send("snapshot", (s, telemetry.figures())),
+        running=config["running"],
+        max_fps=10,
+        speed=config["speed"],
+        describe=lambda: describe(advisor),
+        before_step=advisor.before_step if isinstance(advisor, ReplayAdvisor) else None,
+        after_step=after_step,
+        frame=(lambda: frame_of(trainer, size[0])) if env_id != MOUNTAIN_CAR else None,
+        baseline=baseline,
+        rest=0.0,  # nothing here competes with the UI for a GIL
+        rest_interactive=0.0,
+    )
+    holder["loop"] = loop
+
+    def controls() -> None:
+        while True:
+            try:
+                kind, value = conn.recv()
+            except (EOFError, OSError):
+                kind, value = "stop", None
+            if kind == "stop":
+                loop.stop()
+                advisor.end()
+                return
+            if kind == "answer":
+                advisor.answer(value)
+            elif kind == "run":
+                loop.set_running(value)
+            elif kind == "speed":
+                loop.set_speed(value)
+            elif kind == "step":
+                loop.single_step()
+            elif kind == "kb":
+                loop.set_kb(value)
+            elif kind == "review":
+                advisor.review = set(value)
+            elif kind == "breaks":
+                advisor.breakpoints = tuple(value)
+            elif kind == "step_in":
+                advisor.step_in(value)
+            elif kind == "agreed":
+                advisor._agreed.add(value)
+            elif kind == "forget":
+                telemetry.forget(value[0], exact=value[1])
+            elif kind == "size":
+                size[0] = value
+
+    threading.Thread(target=controls, daemon=True).start()
+    try:
+        loop.run()
+    except SessionEnded:
+        pass
+    except Exception as exc:  # shown in the parent's UI as "training stopped: ..."
+        with contextlib.suppress(OSError, ValueError):
+            send("error", f"{type(exc).__name__}: {exc}")
