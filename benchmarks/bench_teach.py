@@ -77,16 +77,25 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=5.0)
     parser.add_argument("--keys", type=int, default=10)
+    parser.add_argument("--rounds", type=int, default=3, help="rounds of the three; the best of each is kept")
     args = parser.parse_args()
-    b = bare(args.seconds)
-    print(f"bare Trainer              {b:9.0f} steps/s")
-    for process in (True, False):
-        rate, waits = asyncio.run(session(args.seconds, args.keys, process))
-        where = "process of its own" if process else "thread (--in-thread)"
-        print(f"session, trainer in a {where}: {rate:7.0f} steps/s, ratio {rate / b:.2f} (target >= 0.80)")
+    # Interleaved rounds, best of each: a shared machine's load then hurts all three alike.
+    rates: dict[str, list[float]] = {"bare": [], "process": [], "thread": []}
+    waits: dict[str, list[float]] = {"process": [], "thread": []}
+    for _ in range(args.rounds):
+        rates["bare"].append(bare(args.seconds))
+        for name in ("process", "thread"):
+            rate, w = asyncio.run(session(args.seconds, args.keys, name == "process"))
+            rates[name].append(rate)
+            waits[name].extend(w)
+    b = max(rates["bare"])
+    print(f"bare Trainer: {b:.0f} steps/s (best of {args.rounds})")
+    for name, where in (("process", "a process of its own"), ("thread", "a thread (--in-thread)")):
+        rate, w = max(rates[name]), waits[name]
+        print(f"session, trainer in {where}: {rate:.0f} steps/s, ratio {rate / b:.2f} (target >= 0.80)")
         print(
-            f"    keys: median {statistics.median(waits) * 1000:.0f} ms, "
-            f"worst {max(waits) * 1000:.0f} ms over {len(waits)} (target <= 100 ms)"
+            f"    keys: median {statistics.median(w) * 1000:.0f} ms, "
+            f"worst {max(w) * 1000:.0f} ms over {len(w)} (target <= 100 ms)"
         )
     return 0
 

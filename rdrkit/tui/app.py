@@ -404,6 +404,10 @@ class TeachApp(FileGuard, App[int]):
         if not isinstance(self.screen, HelpScreen):
             self.push_screen(HelpScreen())
 
+    def exit(self, *args: Any, **kwargs: Any) -> None:
+        self._ending = True  # snapshots still arriving are not drawn on screens going away
+        super().exit(*args, **kwargs)
+
     def on_unmount(self) -> None:
         # However the app ends, release the training thread (it may wait for an answer).
         self._ending = True

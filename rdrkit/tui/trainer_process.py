@@ -89,6 +89,7 @@ class ProcessLoop:
         self._running = running
         self._speed = speed
         self._stop = False
+        self._held = 0.0
         self.total_steps = 0
         self.trainer = None  # in the child
         config = {**config, "running": running, "speed": speed}
@@ -124,7 +125,15 @@ class ProcessLoop:
         self._send("forget", (path, exact))
 
     def hold(self, seconds: float = 1.0) -> None:
-        """Nothing to do: the child has its own GIL."""
+        """The person is using the UI: the child rests between batches for a while.
+
+        It has its own GIL, but on a busy machine it still competes for a core."""
+        import time
+
+        now = time.monotonic()
+        if now - self._held > 0.5:
+            self._held = now
+            self._send("hold", seconds)
 
     def stop(self) -> None:
         self._stop = True
@@ -241,7 +250,7 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
         frame=(lambda: frame_of(trainer, size[0])) if env_id != MOUNTAIN_CAR else None,
         baseline=baseline,
         rest=0.0,  # nothing here competes with the UI for a GIL
-        rest_interactive=0.0,
+        rest_interactive=1.0,  # but for a core, on a busy machine, while keys are pressed
     )
     holder["loop"] = loop
 
@@ -277,6 +286,8 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
                 telemetry.forget(value[0], exact=value[1])
             elif kind == "size":
                 size[0] = value
+            elif kind == "hold":
+                loop.hold(value)
 
     threading.Thread(target=controls, daemon=True).start()
     try:

@@ -51,11 +51,13 @@ class MainScreen(Screen[None]):
         """Draw one snapshot of training (nothing while the screen is being taken down)."""
         try:
             env = self.query_one("#env")
+            curve = self.query_one(LearningCurve)
+            stats = self.query_one(StatsPanel)
         except NoMatches:
             return
         show_on(env, s)
-        self.query_one(LearningCurve).curve = self._curve(s)
-        self.query_one(StatsPanel).snapshot = s
+        curve.curve = self._curve(s)
+        stats.snapshot = s
 
     def _curve(self, s: Snapshot) -> Curve:
         steps = self.env_id == MOUNTAIN_CAR  # fewer steps is better; elsewhere more return is
@@ -73,11 +75,12 @@ class MainScreen(Screen[None]):
     def show_state(self, *, rules: int, file_state: str, review: str, title: Text | None = None) -> None:
         try:
             stats = self.query_one(StatsPanel)
+            bar = self.query_one("#title-bar", Static)
         except NoMatches:
             return
         stats.rules, stats.file_state, stats.review = rules, file_state, review
         if title is not None:
-            self.query_one("#title-bar", Static).update(title)
+            bar.update(title)
 
     def note(self, line: str, style: str = "") -> None:
         """Add a line to the event log."""
