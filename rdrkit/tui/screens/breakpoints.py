@@ -102,5 +102,5 @@ class BreakpointsScreen(ModalScreen[tuple[Breakpoint, ...]]):
             options.add_option(Option(label))
         if not self.points:
             options.add_option(Option(Text("no breakpoints yet", "dim"), disabled=True))
-        elif keep is not None:
-            options.highlighted = min(keep, len(self.points) - 1)
+        else:
+            options.highlighted = min(keep or 0, len(self.points) - 1)

@@ -24,12 +24,14 @@ at once, with its cornerstone and who added it.
 | key | does |
 |---|---|
 | `space` | pause / run |
+| `i` | step in at the next step |
+| `b` | breakpoints: `position < -1`, `line 7`, `crash`, `steps 300` |
+| `t` | the rule browser: telemetry, `e` edit, `d` delete a leaf |
 | `n` | one step (when paused) |
 | `+` / `-` | faster / slower (up to *max*) |
-| `i` | step in at the next step |
 | `r` | choose which advice to review (step in automatically when the model gives it) |
-| `u` | undo the last rule you added |
-| `ctrl+r` | reload the file after someone else changed it |
+| `u` / `y` | undo / redo, any number of steps |
+| `ctrl+r` | reload the file after someone else changed it (asks first) |
 | `?` | this help |
 | `q` | quit (asks only when something is not saved) |
 
@@ -38,14 +40,18 @@ at once, with its cornerstone and who added it.
 | key | does |
 |---|---|
 | `escape` | agree with the agent: no rule, training goes on |
-| `↑` `↓` `enter` | pick the conclusion (THEN), then type the condition (IF) |
+| `↑` `↓` `enter` | pick the conclusion (THEN); `enter` moves to the difference list |
+| `space` | tick the difference row under the cursor: its test joins the condition |
+| `←` `→` | move that row's threshold; `o` the other side (no cornerstone) |
+| `ctrl+s` | commit the rule (after reviewing the cornerstones it would change) |
+| `ctrl+o` | stop reviewing: no more automatic step-ins |
+| `ctrl+↑` / `ctrl+↓` | rewind to an earlier step of the last 200 / come back |
 | `ctrl+g` | use the highlighted suggestion |
-| `enter` / `ctrl+s` | commit the rule (after reviewing the cornerstones it would change) |
 | `tab` | move between the lists and the editor |
 
-The editor checks as you type: the syntax, that the rule **holds on this case**, and that it
-does **not hold on the cornerstone**. Suggestions are built from the features where the two
-cases differ, best first: those that exclude the most stored cornerstones.
+The editor checks as you type or tick: the syntax, that the rule **holds on this case**, and
+that it does **not hold on the cornerstone**. Each difference row shows the two values, the
+direction and size of the difference, the feature's range, and the test a tick adds.
 
 Press `escape` to close this help.
 """
