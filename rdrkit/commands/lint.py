@@ -93,7 +93,7 @@ def expand(paths: list[str]) -> list[str]:
             for folder, dirs, files in os.walk(p, followlinks=False):
                 dirs.sort()
                 found.extend(os.path.join(folder, f) for f in files if f.endswith(".rdr"))
-            out.extend(sorted(f for f in found if os.path.isfile(f)))
+            out.extend(sorted(found))  # a FIFO or a broken link is reported when it is read
         else:
             from rdrkit.commands.check import resolve_kb_name
 
@@ -134,9 +134,12 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
     paths = expand(args.files)
     if not paths:
         print("rdrkit: warning: no .rdr files found in " + ", ".join(args.files), file=sys.stderr)
+    # Every configuration is read (and refused, if wrong) before any file is linted or fixed.
+    names = {p: (args.stdin_filename or "<stdin>") if p == "-" else p for p in paths}
+    all_configs = {p: _config(args, names[p]) for p in paths}
     for path in paths:
-        name = (args.stdin_filename or "<stdin>") if path == "-" else path
-        config = _config(args, name if path == "-" else path)
+        name = names[path]
+        config = all_configs[path]
         try:
             if path == "-":
                 from rdrkit.fileio import decode_source, read_bytes
@@ -148,13 +151,16 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
                     text, found = data.decode("utf-8", errors="replace"), exc
                 result = lint_text(text, name, env_id=env_id, config=config, error=found)
                 if getattr(args, "fix", False):
+                    before = text
                     text, result, code = _fix(name, text, result, env_id, config, args.unsafe_fixes, data)
                     errors += code
-                    if not code:
-                        from rdrkit.rewrite import encode_like
+                    from rdrkit.rewrite import encode_like
 
-                        sys.stdout.buffer.write(encode_like(text, data))
-                        sys.stdout.flush()
+                    # The fixed text, or the bytes as they came when nothing was fixed or the
+                    # fixes were refused: an editor that pipes its buffer through this never loses it.
+                    fixed = not code and text != before
+                    sys.stdout.buffer.write(encode_like(text, data) if fixed else data)
+                    sys.stdout.flush()
             else:
                 text, result = lint_file(path, env_id=env_id, config=config)
                 if getattr(args, "fix", False) and any(f.fix is not None for f in result):
