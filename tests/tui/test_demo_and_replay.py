@@ -50,6 +50,10 @@ async def test_a_recorded_session_replays_to_the_same_rules(tmp_path):
         await pilot.press("q")
     recording = read_recording(record)
     assert [e.kind for e in recording.events] == ["rule", "undo", "rule"]
+    import json
+
+    last = json.loads(record.read_text().splitlines()[-1])  # the per-rule telemetry, at the end
+    assert last["kind"] == "telemetry" and {"path", "fired", "followed"} <= set(last["rules"][0])
 
     second_dir = tmp_path / "replay"
     second_dir.mkdir()
