@@ -108,7 +108,10 @@ class TeachSession:
     def create(cls, path: Path, env_id: str, *, user: str = "teacher") -> TeachSession:
         """A new KB for ``env_id`` at ``path`` (which must not exist), written at once."""
         session = cls(path, new_kb(env_id), user=user, saved=False)
-        session.save(new_file=True)
+        try:
+            session.save(new_file=True)
+        except SaveError:
+            raise SaveError(session.save_error or f"cannot create {path}") from None  # nothing to keep yet
         return session
 
     # -- edits (each saved at once; the save's own error is raised after the edit) ----------
