@@ -129,6 +129,7 @@ class TeachApp(FileGuard, App[int]):
         self.loop: TrainingLoop | None = None  # or a ProcessLoop, which has the same controls
         self.snapshot: Snapshot | None = None
         self._ending = False
+        self._map_size: tuple[int, int] | None = None
 
     # -- layout -------------------------------------------------------------------------
     def get_default_screen(self) -> MainScreen:
@@ -244,6 +245,10 @@ class TeachApp(FileGuard, App[int]):
             return  # the last snapshots may arrive while the screens are being taken down
         self.main.marks = tuple(self.telemetry.marks)
         self._refresh_stats()
+        set_size = getattr(self.loop, "set_size", None)  # the trainer's process draws the car map
+        if set_size is not None and self.main.map_size != self._map_size:
+            self._map_size = self.main.map_size
+            set_size(self._map_size)
         from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
 
         if isinstance(self.screen, RuleBrowserScreen):
