@@ -97,6 +97,10 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.tui.recording import Recorder, read_recording
     from rdrkit.tui.session import TeachSession
 
+    if not args.demo_speed > 0:
+        return _fail(
+            f"--demo-speed {args.demo_speed:g}: give a pace above 0 (1 is the default, 2 twice as fast)"
+        )
     if args.serve:
         from rdrkit.tui.serve import serve
 
