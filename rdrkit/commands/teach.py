@@ -43,6 +43,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--demo-speed",
         type=float,
         default=1.0,
+        metavar="X",
         help="pace of the demonstration's step-ins (2: twice as fast)",
     )
     p.add_argument(
