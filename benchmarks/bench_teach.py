@@ -4,7 +4,8 @@ Three figures, measured in one process one after the other, so the ratio holds o
 machine (this one is shared, so run it a few times and read the spread):
 
 - bare: ``Trainer.step()`` in a plain loop (Mountain Car, the person's advisor never asking);
-- session: the same trainer inside ``TeachApp`` at full speed (headless), steps per second;
+- session: the same trainer inside ``TeachApp`` at full speed (headless), steps per second,
+  with the trainer in a process of its own (the default) and in a thread (``--in-thread``);
 - keys: while it trains, the time from a key press to the help screen being shown and from
   escape to it being closed (median and worst of ``--keys`` presses).
 
@@ -42,7 +43,7 @@ def bare(seconds: float) -> float:
     return n / (time.perf_counter() - start)
 
 
-async def session(seconds: float, keys: int) -> tuple[float, list[float]]:
+async def session(seconds: float, keys: int, process: bool) -> tuple[float, list[float]]:
     from textual import events
 
     from rdrkit.tui.app import TeachApp
@@ -50,12 +51,12 @@ async def session(seconds: float, keys: int) -> tuple[float, list[float]]:
     from rdrkit.tui.session import TeachSession
 
     path = Path(tempfile.mkdtemp()) / "bench.rdr"
-    app = TeachApp(TeachSession.create(path, MC), MC, running=True, speed=None)
+    app = TeachApp(TeachSession.create(path, MC), MC, running=True, speed=None, process=process)
     waits: list[float] = []
     async with app.run_test(size=(120, 36)) as pilot:
-        while app.loop is None:
+        while app.loop is None or app.loop.total_steps == 0:
             await pilot.pause(0.05)
-        await pilot.pause(0.5)
+        await pilot.pause(1.0)
         start_steps, start = app.loop.total_steps, time.perf_counter()
         await pilot.pause(seconds)
         rate = (app.loop.total_steps - start_steps) / (time.perf_counter() - start)
@@ -76,15 +77,26 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=5.0)
     parser.add_argument("--keys", type=int, default=10)
+    parser.add_argument("--rounds", type=int, default=3, help="rounds of the three; the best of each is kept")
     args = parser.parse_args()
-    b = bare(args.seconds)
-    rate, waits = asyncio.run(session(args.seconds, args.keys))
-    print(f"bare Trainer      {b:9.0f} steps/s")
-    print(f"teaching session  {rate:9.0f} steps/s   ratio {rate / b:.2f} (target >= 0.80)")
-    print(
-        f"keys              median {statistics.median(waits) * 1000:.0f} ms, "
-        f"worst {max(waits) * 1000:.0f} ms over {len(waits)} (target <= 100 ms)"
-    )
+    # Interleaved rounds, best of each: a shared machine's load then hurts all three alike.
+    rates: dict[str, list[float]] = {"bare": [], "process": [], "thread": []}
+    waits: dict[str, list[float]] = {"process": [], "thread": []}
+    for _ in range(args.rounds):
+        rates["bare"].append(bare(args.seconds))
+        for name in ("process", "thread"):
+            rate, w = asyncio.run(session(args.seconds, args.keys, name == "process"))
+            rates[name].append(rate)
+            waits[name].extend(w)
+    b = max(rates["bare"])
+    print(f"bare Trainer: {b:.0f} steps/s (best of {args.rounds})")
+    for name, where in (("process", "a process of its own"), ("thread", "a thread (--in-thread)")):
+        rate, w = max(rates[name]), waits[name]
+        print(f"session, trainer in {where}: {rate:.0f} steps/s, ratio {rate / b:.2f} (target >= 0.80)")
+        print(
+            f"    keys: median {statistics.median(w) * 1000:.0f} ms, "
+            f"worst {max(w) * 1000:.0f} ms over {len(w)} (target <= 100 ms)"
+        )
     return 0
 
 

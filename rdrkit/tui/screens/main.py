@@ -9,7 +9,7 @@ from textual.css.query import NoMatches
 from textual.screen import Screen
 from textual.widgets import Footer, RichLog, Static
 
-from rdrkit.tui.env_views import MOUNTAIN_CAR, env_title, make_view, sensors_of
+from rdrkit.tui.env_views import MOUNTAIN_CAR, env_title, make_view, show_on
 from rdrkit.tui.messages import MainScreenReady
 from rdrkit.tui.training_loop import Snapshot
 from rdrkit.tui.widgets.learning_curve import Curve, LearningCurve
@@ -51,18 +51,13 @@ class MainScreen(Screen[None]):
         """Draw one snapshot of training (nothing while the screen is being taken down)."""
         try:
             env = self.query_one("#env")
+            curve = self.query_one(LearningCurve)
+            stats = self.query_one(StatsPanel)
         except NoMatches:
             return
-        if hasattr(env, "show_snapshot"):
-            env.show_snapshot(s)
-        elif s.case is not None and hasattr(env, "position"):
-            env.position = float(s.case.get("position", 0.0))  # type: ignore[attr-defined]
-            env.velocity = float(s.case.get("velocity", 0.0))  # type: ignore[attr-defined]
-        elif hasattr(env, "frame"):
-            env.frame = s.frame  # type: ignore[attr-defined]
-            env.sensors = sensors_of(s.case)  # type: ignore[attr-defined]
-        self.query_one(LearningCurve).curve = self._curve(s)
-        self.query_one(StatsPanel).snapshot = s
+        show_on(env, s)
+        curve.curve = self._curve(s)
+        stats.snapshot = s
 
     def _curve(self, s: Snapshot) -> Curve:
         steps = self.env_id == MOUNTAIN_CAR  # fewer steps is better; elsewhere more return is
@@ -80,11 +75,12 @@ class MainScreen(Screen[None]):
     def show_state(self, *, rules: int, file_state: str, review: str, title: Text | None = None) -> None:
         try:
             stats = self.query_one(StatsPanel)
+            bar = self.query_one("#title-bar", Static)
         except NoMatches:
             return
         stats.rules, stats.file_state, stats.review = rules, file_state, review
         if title is not None:
-            self.query_one("#title-bar", Static).update(title)
+            bar.update(title)
 
     def note(self, line: str, style: str = "") -> None:
         """Add a line to the event log."""
