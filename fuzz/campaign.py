@@ -55,6 +55,10 @@ def seeds() -> list[bytes]:
             if isinstance(node, ast.Constant) and isinstance(node.value, str) and "IF " in node.value:
                 texts.append(node.value)
     texts += ["position=-0.5, velocity=0.01", "front=true,velocity=1.5", '{"format": 1, "experiments": {}}']
+    # Manifests naming paths outside a results directory (the store target must refuse them).
+    for name in ("../victim", "/tmp", "keep/../../victim", "..", ".", "runs/../../outside.txt", "ke\u0000ep"):
+        entry = json.dumps({"format": 1, "engine": "x", "experiments": {name: {"hash": "0", "spec": {}}}})
+        texts.append(entry)
     return list(dict.fromkeys(b"\xff" + t.encode("utf-8") for t in texts))
 
 
