@@ -228,6 +228,21 @@ def _merge_locked(name: str, result: dict) -> None:
     RESULTS.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 
+def table(results: dict) -> str:
+    """The counts as the Markdown table docs/reliability.md shows."""
+    rows = [
+        "| target | engine | inputs | exercised | failures | wall seconds | failure kinds (minimised input) |",
+        "|---|---|---:|---:|---:|---:|---|",
+    ]
+    for name, r in results.items():
+        kinds = "; ".join(k.replace("|", "/") for k in r["failure_kinds"]) or "-"
+        rows.append(
+            f"| `{name}` | {r['engine']} | {r['inputs']:,} | {r['exercised']:,} | {r['failures']} "
+            f"| {r['seconds']:,.0f} | {kinds} |"
+        )
+    return "\n".join(rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("target", nargs="?", help="a target name, or all")
@@ -237,7 +252,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--engine", choices=("auto", "atheris", "random"), default="auto")
     parser.add_argument("--jobs", type=int, default=1, help="with all: targets run in parallel")
     parser.add_argument("--list", action="store_true")
+    parser.add_argument("--table", action="store_true", help="print fuzz/results.json as a Markdown table")
     args = parser.parse_args(argv)
+    if args.table:
+        print(table(json.loads(RESULTS.read_text())))
+        return 0
     if args.list or not args.target:
         print("\n".join(TARGETS))
         return 0
