@@ -55,6 +55,10 @@ def seeds() -> list[bytes]:
             if isinstance(node, ast.Constant) and isinstance(node.value, str) and "IF " in node.value:
                 texts.append(node.value)
     texts += ["position=-0.5, velocity=0.01", "front=true,velocity=1.5", '{"format": 1, "experiments": {}}']
+    # Manifests naming paths outside a results directory (the store target must refuse them).
+    for name in ("../victim", "/tmp", "keep/../../victim", "..", ".", "runs/../../outside.txt", "ke\u0000ep"):
+        entry = json.dumps({"format": 1, "engine": "x", "experiments": {name: {"hash": "0", "spec": {}}}})
+        texts.append(entry)
     return list(dict.fromkeys(b"\xff" + t.encode("utf-8") for t in texts))
 
 
@@ -224,6 +228,21 @@ def _merge_locked(name: str, result: dict) -> None:
     RESULTS.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 
+def table(results: dict) -> str:
+    """The counts as the Markdown table docs/reliability.md shows."""
+    rows = [
+        "| target | engine | inputs | exercised | failures | wall seconds | failure kinds (minimised input) |",
+        "|---|---|---:|---:|---:|---:|---|",
+    ]
+    for name, r in results.items():
+        kinds = "; ".join(k.replace("|", "/") for k in r["failure_kinds"]) or "-"
+        rows.append(
+            f"| `{name}` | {r['engine']} | {r['inputs']:,} | {r['exercised']:,} | {r['failures']} "
+            f"| {r['seconds']:,.0f} | {kinds} |"
+        )
+    return "\n".join(rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("target", nargs="?", help="a target name, or all")
@@ -233,7 +252,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--engine", choices=("auto", "atheris", "random"), default="auto")
     parser.add_argument("--jobs", type=int, default=1, help="with all: targets run in parallel")
     parser.add_argument("--list", action="store_true")
+    parser.add_argument("--table", action="store_true", help="print fuzz/results.json as a Markdown table")
     args = parser.parse_args(argv)
+    if args.table:
+        print(table(json.loads(RESULTS.read_text())))
+        return 0
     if args.list or not args.target:
         print("\n".join(TARGETS))
         return 0
