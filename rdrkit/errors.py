@@ -101,7 +101,7 @@ class CornerstoneConflictError(RdrkitError, ValueError):
     condition has to test at least one of them.
     """
 
-    def __init__(self, message: str, differences: tuple = ()) -> None:
+    def __init__(self, message: str, differences: tuple[object, ...] = ()) -> None:
         super().__init__(message)
         self.differences = differences
 

@@ -195,7 +195,7 @@ class Node:
     span: Span | None = None
     conclusion_span: Span | None = None
 
-    def _own(self) -> tuple:
+    def _own(self) -> tuple[object, ...]:
         return (
             self.condition,
             self.conclusion,
@@ -211,16 +211,16 @@ class Node:
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Node):
             return NotImplemented
-        stack = [(self, other)]
+        stack: list[tuple[Node, Node]] = [(self, other)]
         while stack:
             a, b = stack.pop()
             if a is b:
                 continue
-            if a._own() != b._own():
+            if a._own() != b._own():  # equal _own() means b has a child wherever a has one
                 return False
-            if a.true is not None:
+            if a.true is not None and b.true is not None:
                 stack.append((a.true, b.true))
-            if a.false is not None:
+            if a.false is not None and b.false is not None:
                 stack.append((a.false, b.false))
         return True
 

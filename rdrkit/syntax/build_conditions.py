@@ -1,13 +1,14 @@
 """The transformer methods that build conditions (``Compare``, ``And``, ``Not`` ...).
 
 A mixin of ``RdrTransformer``: one method per grammar rule, named as the rule and the AST
-class. Also the fast constructors of frozen values that the whole transformer uses.
+class. Also ``token_span``/``join_spans``, which the whole transformer uses.
 """
 
 from __future__ import annotations
 
 import math
 import re
+from typing import Any, TypeVar
 
 from lark import Token
 
@@ -15,6 +16,7 @@ from rdrkit.conditions import (
     FLIPPED_OP,
     And,
     Compare,
+    Condition,
     Feature,
     FeatureTest,
     Group,
@@ -28,6 +30,8 @@ from rdrkit.syntax.terminals import lower_keywords
 
 __all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "token_span", "join_spans"]
 
+C = TypeVar("C")
+
 # Conditions deeper than this are refused: nothing real nests so deep, and equality and
 # evaluation of conditions recurse.
 MAX_CONDITION_DEPTH = 100
@@ -38,7 +42,9 @@ _COMPARISON = re.compile(r"(\S+?)[ \t]*(<=|>=|==|!=|<|>)[ \t]*(\S+)")
 
 
 def token_span(tok: Token) -> Span:
-    return Span(tok.line, tok.column, tok.end_line, tok.end_column)
+    # rdrkit's lexer sets every position of a token (lark types them Optional): ``or 0`` only
+    # tells the type checker so, at no cost.
+    return Span(tok.line or 0, tok.column or 0, tok.end_line or 0, tok.end_column or 0)
 
 
 def join_spans(first: Span | None, last: Span | None) -> Span | None:
@@ -50,7 +56,12 @@ def join_spans(first: Span | None, last: Span | None) -> Span | None:
 class ConditionBuilder:
     """Transformer methods for conditions; the host provides ``_error`` and ``_depth``."""
 
-    def _deep(self, made: object, span: Span | None, *parts: object) -> object:
+    _depth: dict[int, int]  # id(condition) -> nesting depth, for the rule being read
+
+    def _error(self, message: str, span: Span, hint: str | None = None) -> Exception:
+        raise NotImplementedError  # pragma: no cover - RdrTransformer locates errors
+
+    def _deep(self, made: C, span: Span | None, *parts: object) -> C:
         depth = 1 + max((self._depth.get(id(p), 1) for p in parts), default=0)
         if depth > MAX_CONDITION_DEPTH and span is not None:
             raise self._error(
@@ -61,20 +72,20 @@ class ConditionBuilder:
         self._depth[id(made)] = depth
         return made
 
-    def or_(self, c: list):
+    def or_(self, c: list[Condition]) -> Or:
         made = Or(tuple(c), join_spans(c[0].span, c[-1].span))
         return self._deep(made, made.span, *c)
 
-    def and_(self, c: list):
+    def and_(self, c: list[Condition]) -> And:
         made = And(tuple(c), join_spans(c[0].span, c[-1].span))
         return self._deep(made, made.span, *c)
 
-    def not_(self, c: list):
+    def not_(self, c: list[Any]) -> Not:
         tok, operand = c
         made = Not(operand, join_spans(token_span(tok), operand.span))
         return self._deep(made, made.span, operand)
 
-    def group(self, c: list):
+    def group(self, c: list[Any]) -> Group:
         lpar, inner, rpar = c
         made = Group(inner, join_spans(token_span(lpar), token_span(rpar)))
         return self._deep(made, made.span, inner)
@@ -95,15 +106,15 @@ class ConditionBuilder:
             raise self._error(f"the number {tok.value} is too large", token_span(tok))
         return Number(value, tok.value, token_span(tok))
 
-    def compare(self, c: list) -> Compare:
+    def compare(self, c: list[Token]) -> Compare:
         if len(c) == 1:
             made = self._comparison(c[0])
-            if made.left.__class__ is Feature and made.right.__class__ is Feature:
+            if isinstance(made.left, Feature) and isinstance(made.right, Feature):
                 raise self._two_features(made.left, made.op, made.right)
             return made
-        left, op, right = c
-        left = self.feature([left]) if left.type == "NAME" else self.number([left])
-        right = self.feature([right]) if right.type == "NAME" else self.number([right])
+        left_tok, op, right_tok = c
+        left = self.feature([left_tok]) if left_tok.type == "NAME" else self.number([left_tok])
+        right = self.feature([right_tok]) if right_tok.type == "NAME" else self.number([right_tok])
         if isinstance(left, Feature) and isinstance(right, Feature):
             raise self._two_features(left, op.value, right)
         return Compare(left, op.value, right, join_spans(left.span, right.span))
@@ -111,7 +122,8 @@ class ConditionBuilder:
     def _comparison(self, tok: Token) -> Compare:
         """The ``Compare`` of one COMPARISON token (``velocity <= 0``, ``1==1``)."""
         m = _COMPARISON.match(tok.value)
-        line, col = tok.line, tok.column
+        assert m is not None  # the grammar's COMPARISON has this shape
+        line, col = tok.line or 0, tok.column or 0
         left, op, right = m.group(1, 2, 3)
         start = col + m.start(3)
         end = start + len(right)
@@ -150,7 +162,7 @@ class ConditionBuilder:
         return self._error(
             f"{left.name} {op} {right.name} compares two features; a comparison is between a "
             "feature and a number",
-            join_spans(left.span, right.span),
+            join_spans(left.span, right.span) or Span(0, 0, 0, 0),
             hint=f"write a number on one side, e.g. {left.name} {op} 0",
         )
 
@@ -162,8 +174,8 @@ class ConditionBuilder:
                 token_span(tok),
                 hint=f"write {upper}",
             )
-        return tok.value
+        return str(tok.value)
 
-    def condition_text(self, c: list):
+    def condition_text(self, c: list[Condition]) -> Condition:
         self._depth.clear()
         return c[0]

@@ -7,6 +7,7 @@ repository's ``knowledge_bases/`` folder.
 from __future__ import annotations
 
 from importlib import resources
+from importlib.resources.abc import Traversable
 from pathlib import Path
 
 from rdrkit.errors import RdrValueError, did_you_mean
@@ -29,7 +30,7 @@ def _name(name: str) -> str:
     return key
 
 
-def bundled_path(name: str):
+def bundled_path(name: str) -> Path | Traversable:
     """Where the bundled file ``name`` is (a ``Path`` or an importlib resource)."""
     key = _name(name)
     packaged = resources.files("rdrkit").joinpath("knowledge_bases", f"{key}.rdr")
@@ -40,7 +41,8 @@ def bundled_path(name: str):
 
 def bundled_text(name: str) -> str:
     """The text of the bundled knowledge base ``name`` (``mc_full``, ``MC-FULL``, ...)."""
-    return bundled_path(name).read_text(encoding="utf-8")
+    text: str = bundled_path(name).read_text(encoding="utf-8")
+    return text
 
 
 def bundled_kb(name: str) -> KnowledgeBase:

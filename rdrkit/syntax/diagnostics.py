@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from functools import cache
+from typing import Any
 
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
@@ -88,7 +89,7 @@ def _found(err: UnexpectedInput, line_text: str, column: int) -> str:
 def _state_expects(err: UnexpectedInput) -> set[str] | None:
     """The terminals the parser would take where a lexer error happened (lark's own list also
     holds the terminals every state's lexer accepts, such as the line end)."""
-    state = getattr(err, "state", None)
+    state: Any = getattr(err, "state", None)
     try:
         actions = state.parse_conf.parse_table.states[state.position]
     except AttributeError:

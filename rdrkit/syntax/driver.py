@@ -94,9 +94,9 @@ class Driver:
                 while True:
                     act = actions[states[-1]].get(kind)
                     if act is None or (act.__class__ is int and kind == "$END"):
-                        raise UnexpectedToken(token, self.expected(states[-1]))
+                        raise UnexpectedToken(token, self.expected(states[-1]))  # type: ignore[no-untyped-call]
                     if act.__class__ is int:
-                        states.append(act)  # type: ignore[arg-type]
+                        states.append(act)
                         values.append(token)
                         break
                     callback, size, origin = act  # type: ignore[misc]

@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import math
 import re
+from typing import Any
 
 from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Not, Number, Or, Truth
 from rdrkit.errors import RdrkitError, RdrValueError
@@ -179,7 +180,7 @@ def format_kb(kb: KnowledgeBase) -> str:
 
 def _format_nodes(root: Node, out: list[str]) -> None:
     # Work items: (depth, node) for a rule, or (depth, slot word, comments) for a placeholder.
-    stack: list[tuple] = [(0, root)]
+    stack: list[tuple[Any, ...]] = [(0, root)]
     while stack:
         item = stack.pop()
         indent = INDENT * item[0]

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from lark import Token
 
@@ -41,19 +42,19 @@ class HeaderLine:
 
     key: str
     field: str
-    value: object
+    value: Any  # a str, FeatureSpec, ConclusionSpec or (key, value), by field
     line: int
     column: int
 
 
 def _fail(lines: SourceLines, message: str, tok: Token, hint: str | None = None) -> RdrSyntaxError:
-    return lines.error(message, tok.line, tok.column, tok.end_column, hint)
+    return lines.error(message, (tok.line or 0), (tok.column or 0), (tok.end_column or 0), hint)
 
 
 def decode_string(tok: Token, lines: SourceLines) -> str:
     """The text of a ``"..."`` token (JSON escapes: ``\\"``, ``\\\\``, ``\\n``, ``\\u00e9``)."""
     try:
-        text = json.loads(tok.value)
+        text: str = json.loads(tok.value)
     except ValueError:
         raise _fail(
             lines,
@@ -74,18 +75,22 @@ def number(tok: Token, lines: SourceLines) -> float:
     return value
 
 
-def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
+def header_line(field: str, c: list[Any], lines: SourceLines) -> HeaderLine:
     """Build the ``HeaderLine`` for one reduced header rule (its children ``c``)."""
     at: Token = c[0]
     if field in ("title", "description", "source"):
-        return HeaderLine(field, field, decode_string(c[1], lines), at.line, at.column)
+        return HeaderLine(field, field, decode_string(c[1], lines), (at.line or 0), (at.column or 0))
     if field == "env":
-        return HeaderLine(field, field, c[1].value, at.line, at.column)
+        return HeaderLine(field, field, c[1].value, (at.line or 0), (at.column or 0))
     if field == "no-advice":
-        return HeaderLine(field, field, c[1].text, at.line, at.column)
+        return HeaderLine(field, field, c[1].text, (at.line or 0), (at.column or 0))
     if field == "meta":
         return HeaderLine(
-            f"meta:{c[1].value}", field, (c[1].value, decode_string(c[2], lines)), at.line, at.column
+            f"meta:{c[1].value}",
+            field,
+            (c[1].value, decode_string(c[2], lines)),
+            (at.line or 0),
+            (at.column or 0),
         )
     if field == "conclusion":
         conclusion, _arrow, action_tok, text_tok = c[1:]
@@ -97,9 +102,11 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
                 )
             action = int(action_tok.value)
         description = decode_string(text_tok, lines) if text_tok is not None else None
-        span = Span(at.line, at.column, conclusion.span.end_line, conclusion.span.end_column)
-        spec = ConclusionSpec(conclusion.text, action, description, span)
-        return HeaderLine(f"conclusion:{spec.name}", field, spec, at.line, at.column)
+        span = Span((at.line or 0), (at.column or 0), conclusion.span.end_line, conclusion.span.end_column)
+        conclusion_spec = ConclusionSpec(conclusion.text, action, description, span)
+        return HeaderLine(
+            f"conclusion:{conclusion_spec.name}", field, conclusion_spec, (at.line or 0), (at.column or 0)
+        )
     assert field == "feature"
     name, kind, rng, values, text_tok = c[1:]
     if kind.value not in ("number", "bool"):
@@ -133,16 +140,18 @@ def header_line(field: str, c: list, lines: SourceLines) -> HeaderLine:
         high,
         allowed,
         description,
-        Span(at.line, at.column, name.end_line, name.end_column),
+        Span((at.line or 0), (at.column or 0), (name.end_line or 0), (name.end_column or 0)),
     )
-    return HeaderLine(f"feature:{spec.name}", field, spec, at.line, at.column)
+    return HeaderLine(f"feature:{spec.name}", field, spec, (at.line or 0), (at.column or 0))
 
 
 def build_header(items: list[HeaderLine], comments: list[Comments], lines: SourceLines) -> Header:
     """The ``Header`` of these lines; ``comments[i]`` are the comments of ``items[i]``."""
     seen: dict[str, HeaderLine] = {}
-    fields: dict[str, object] = {}
-    features, conclusions, meta = [], [], []
+    fields: dict[str, Any] = {}  # the single-line fields: str values, checked by the grammar
+    features: list[FeatureSpec] = []
+    conclusions: list[ConclusionSpec] = []
+    meta: list[tuple[str, str]] = []
     line_comments: list[tuple[str, Comments]] = []
     top = Comments()
     for i, (item, c) in enumerate(zip(items, comments, strict=False)):
@@ -194,29 +203,29 @@ def provenance_from_items(
     ``pairs`` holds (key, its column, the value as written, its column); a value in quotes is
     a JSON string.
     """
-    values: dict[str, object] = {}
+    values: dict[str, Any] = {}  # Provenance's fields: str, or int for episode and step
     for key, key_col, raw, raw_col in pairs:
         if key not in PROVENANCE_KEYS:
             guess = did_you_mean(key, PROVENANCE_KEYS)
             raise lines.error(
                 f"@added has no field {key!r} (it has {', '.join(PROVENANCE_KEYS)})",
-                at.line,
+                (at.line or 0),
                 key_col,
                 key_col + len(key),
                 f"did you mean {guess}?" if guess else None,
             )
         if key in values:
-            raise lines.error(f"@added gives {key} twice", at.line, key_col, key_col + len(key))
+            raise lines.error(f"@added gives {key} twice", (at.line or 0), key_col, key_col + len(key))
         if raw.startswith('"'):
             text = decode_string(
-                Token("STRING", raw, None, at.line, raw_col, at.line, raw_col + len(raw)), lines
+                Token("STRING", raw, None, (at.line or 0), raw_col, (at.line or 0), raw_col + len(raw)), lines
             )
         else:
             text = raw
         if key in ("episode", "step"):
             if not text.isdigit():
                 raise lines.error(
-                    f"{key} is a whole number, not {text!r}", at.line, raw_col, raw_col + len(raw)
+                    f"{key} is a whole number, not {text!r}", (at.line or 0), raw_col, raw_col + len(raw)
                 )
             values[key] = int(text)
         else:
@@ -224,8 +233,8 @@ def provenance_from_items(
     if "by" not in values:
         raise lines.error(
             "@added needs by=... (who or what added the rule: paper, user:alice, sim:MC-FULL)",
-            at.line,
-            at.column,
-            at.column + len("@added"),
+            (at.line or 0),
+            (at.column or 0),
+            (at.column or 0) + len("@added"),
         )
     return Provenance(**values)

@@ -17,10 +17,14 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterator
+from typing import TYPE_CHECKING, Any
 
 from lark import Token
 from lark.exceptions import UnexpectedCharacters
 from lark.lexer import Lexer, PatternStr
+
+if TYPE_CHECKING:
+    from lark.common import LexerConf
 
 __all__ = ["RdrLexer", "possessive"]
 
@@ -44,7 +48,7 @@ class RdrLexer(Lexer):
 
     __future_interface__ = 2
 
-    def __init__(self, conf) -> None:
+    def __init__(self, conf: LexerConf) -> None:
         self.conf = conf
         terminals = [t for t in conf.terminals if t.name not in conf.ignore]
         self.terminals_by_name = {t.name: t for t in conf.terminals}
@@ -68,7 +72,7 @@ class RdrLexer(Lexer):
             for before, name in _AFTER.items()
         }
 
-    def lex(self, lexer_state, parser_state) -> Iterator[Token]:
+    def lex(self, lexer_state: Any, parser_state: Any) -> Iterator[Token]:
         text = lexer_state.text.text
         end = len(text)
         pattern, context = self.pattern, self.context
@@ -80,10 +84,11 @@ class RdrLexer(Lexer):
             if m is None:
                 m = pattern.match(text, pos) if last in context else None
             if m is None:
-                at = self.spaces.match(text, pos).end()
+                spaces = self.spaces.match(text, pos)
+                at = spaces.end() if spaces is not None else pos
                 if at >= end:
                     return
-                raise UnexpectedCharacters(
+                raise UnexpectedCharacters(  # type: ignore[no-untyped-call]
                     text,
                     at,
                     line,
@@ -92,7 +97,7 @@ class RdrLexer(Lexer):
                     state=parser_state,
                     terminals_by_name=self.terminals_by_name,
                 )
-            kind = m.lastgroup
+            kind = m.lastgroup or ""  # every alternative is a named group
             start = m.start(kind)
             value = m.group(kind)
             column = start - line_start + 1

@@ -160,7 +160,7 @@ def normalise_text(text: str) -> str:
     return text
 
 
-def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int] | None = None):
+def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int] | None = None) -> Any:
     from lark.exceptions import UnexpectedInput
 
     from rdrkit.syntax.diagnostics import diagnose
@@ -183,13 +183,14 @@ def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int]
 
 def parse(text: str, source: str = "<string>") -> KnowledgeBase:
     """The knowledge base written in ``text``; ``RdrSyntaxError`` (located) when it is not valid."""
-    return _run(normalise_text(text), source, "start", True)
+    kb: KnowledgeBase = _run(normalise_text(text), source, "start", True)
+    return kb
 
 
 def parse_counting_comments(text: str, source: str = "<string>") -> tuple[KnowledgeBase, int]:
     """``parse(text, source)`` and the number of comments in ``text`` (for the checked format run)."""
     counts: list[int] = []
-    kb = _run(normalise_text(text), source, "start", True, counts)
+    kb: KnowledgeBase = _run(normalise_text(text), source, "start", True, counts)
     return kb, counts[0]
 
 
@@ -202,11 +203,13 @@ def parse_file(path: str | Path) -> KnowledgeBase:
 
 def parse_condition(text: str, source: str = "<condition>") -> Condition:
     """A condition on its own (``velocity > 0 AND NOT left``), as the TUI and configs write it."""
-    return _run(normalise_text(text), source, "condition_text", False)
+    condition: Condition = _run(normalise_text(text), source, "condition_text", False)
+    return condition
 
 
 def parse_case(text: str, source: str = "<case>") -> Case:
     """A case written ``k=v, k=v`` (numbers, ``true``/``false``); an empty text is the empty case."""
     if not text.strip():
         return Case()
-    return _run(normalise_text(text), source, "case_text", False)
+    case: Case = _run(normalise_text(text), source, "case_text", False)
+    return case

@@ -124,12 +124,12 @@ class Postlexer:
                     if prev is None and self.whole_file and tok.column != 1:
                         raise lines.error(
                             "the first line must not be indented",
-                            tok.line,
+                            tok.line or 0,
                             1,
                             tok.column,
                             hint="the root rule (and the header) start in column 1",
                         )
-                    code_lines.append(tok.line)
+                    code_lines.append(tok.line or 0)  # rdrkit's lexer sets every position
                     line_start = False
                 prev = tok
                 yield tok
@@ -138,7 +138,7 @@ class Postlexer:
             indent = self._record(tok, prev)
             if not self.whole_file or (prev is not None and prev.type in CONTINUES):
                 continue  # a wrapped line: its indentation means nothing
-            line = tok.end_line
+            line = tok.end_line or 0
             if indent:
                 used = "\t" if indent[0] == "\t" else " "
                 other = " " if used == "\t" else "\t"
@@ -196,7 +196,7 @@ class Postlexer:
                 yield _token("_DEDENT", tok, line, width + 1)
         if last is not None:
             for _ in levels[1:]:
-                yield _token("_DEDENT", last, last.end_line, 1)
+                yield _token("_DEDENT", last, last.end_line or 0, 1)
 
     def _record(self, tok: Token, prev: Token | None) -> str:
         """Record the comments and blank lines inside one ``_NL``; return the next indentation.
@@ -205,9 +205,9 @@ class Postlexer:
         list of a million strings.
         """
         lines = self.lines
-        value = tok.value
+        value: str = tok.value
         own = prev is None or prev.line != tok.line
-        line = tok.line
+        line = tok.line or 0
         start = 0
         while (end := value.find("\n", start)) >= 0:
             hash_at = value.find("#", start, end)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from functools import cache
+from typing import Any
 
 __all__ = [
     "regexp",
@@ -23,7 +24,7 @@ __all__ = [
 
 
 @cache
-def _terminals() -> dict[str, object]:
+def _terminals() -> dict[str, Any]:
     from rdrkit.syntax.parser import built_lark
 
     return {t.name: t for t in built_lark().terminals}
@@ -31,7 +32,8 @@ def _terminals() -> dict[str, object]:
 
 def regexp(name: str) -> str:
     """The regular expression of terminal ``name`` (``NAME``, ``NUMBER``, ``STRING`` ...)."""
-    return _terminals()[name].pattern.to_regexp()  # type: ignore[attr-defined, no-any-return]
+    text: str = _terminals()[name].pattern.to_regexp()
+    return text
 
 
 @cache
@@ -51,8 +53,8 @@ def provenance_pair() -> str:
 
 def literal(name: str) -> str | None:
     """The text of a terminal the grammar writes as a literal string (``COLON`` -> ``:``), else None."""
-    pattern = _terminals()[name].pattern  # type: ignore[attr-defined]
-    return pattern.value if pattern.type == "str" else None  # type: ignore[no-any-return]
+    pattern = _terminals()[name].pattern
+    return str(pattern.value) if pattern.type == "str" else None
 
 
 @cache

@@ -12,11 +12,12 @@ import math
 import re
 from dataclasses import dataclass
 from functools import cache
+from typing import Any
 
 from lark import Token
 
 from rdrkit.conditions import Span
-from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance
+from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance, Value
 from rdrkit.syntax import terminals
 from rdrkit.syntax.build_conditions import ConditionBuilder, token_span
 from rdrkit.syntax.header import HeaderLine, build_header, header_line, number, provenance_from_items
@@ -47,7 +48,7 @@ class _Conclusion:
 @dataclass(slots=True)
 class _Meta:
     kind: str  # "cornerstone" | "provenance"
-    value: object
+    value: Case | Provenance
     line: int
     column: int
 
@@ -101,61 +102,62 @@ class RdrTransformer(ConditionBuilder):
 
     # ---- the file ---------------------------------------------------------------------
 
-    def start(self, children: list) -> KnowledgeBase:
+    def start(self, children: list[Any]) -> KnowledgeBase:
         header, root = children
         lines = self.lines
         last_code = lines.code_lines[-1] if lines.code_lines else 0
         trailing = tuple(lines.comments_between(last_code + 1, 1 << 62)[0])
         return KnowledgeBase(root, header or _NO_HEADER, trailing, lines.source)
 
-    def header(self, children: list[HeaderLine]):
+    def header(self, children: list[HeaderLine]) -> Header:
         comments = [self._comments(item.line, item.line, item.line) for item in children]
         return build_header(children, comments, self.lines)
 
-    def title(self, c):
+    def title(self, c: list[Any]) -> HeaderLine:
         return header_line("title", c, self.lines)
 
-    def description(self, c):
+    def description(self, c: list[Any]) -> HeaderLine:
         return header_line("description", c, self.lines)
 
-    def env(self, c):
+    def env(self, c: list[Any]) -> HeaderLine:
         return header_line("env", c, self.lines)
 
-    def source(self, c):
+    def source(self, c: list[Any]) -> HeaderLine:
         return header_line("source", c, self.lines)
 
-    def feature_spec(self, c):
+    def feature_spec(self, c: list[Any]) -> HeaderLine:
         return header_line("feature", c, self.lines)
 
-    def conclusion_spec(self, c):
+    def conclusion_spec(self, c: list[Any]) -> HeaderLine:
         return header_line("conclusion", c, self.lines)
 
-    def no_advice(self, c):
+    def no_advice(self, c: list[Any]) -> HeaderLine:
         return header_line("no-advice", c, self.lines)
 
-    def meta(self, c):
+    def meta(self, c: list[Any]) -> HeaderLine:
         return header_line("meta", c, self.lines)
 
-    def range(self, c):
+    def range(self, c: list[Token]) -> tuple[Token, Token]:
         return (c[1], c[3])
 
-    def values(self, c: list) -> tuple[float, ...]:
+    def values(self, c: list[Any]) -> tuple[float, ...]:
         return tuple(c[1])
 
-    def value_list(self, c: list) -> list[float]:
+    def value_list(self, c: list[Any]) -> list[float]:
         if len(c) == 1:
             return [number(c[0], self.lines)]
-        c[0].append(number(c[2], self.lines))
-        return c[0]
+        numbers: list[float] = c[0]
+        numbers.append(number(c[2], self.lines))
+        return numbers
 
     # ---- nodes ------------------------------------------------------------------------
 
-    def node(self, c: list) -> Node:
+    def node(self, c: list[Any]) -> Node:
         if_tok, condition, _colon, conclusion, body = c
         end = conclusion.span.end_line
         last = body.last_meta_line if body is not None and body.last_meta_line else end
-        comments = self._comments(if_tok.line, end, last)
-        span = Span(if_tok.line, if_tok.column, end, conclusion.span.end_column)
+        comments = self._comments((if_tok.line or 0), end, last)
+        span = Span((if_tok.line or 0), (if_tok.column or 0), end, conclusion.span.end_column)
         if body is None:
             body = _NO_BODY
         return Node(
@@ -172,7 +174,7 @@ class RdrTransformer(ConditionBuilder):
             conclusion.span,
         )
 
-    def body(self, items: list) -> _Body:
+    def body(self, items: list[Any]) -> _Body:
         metas: dict[str, _Meta] = {}
         children: list[Node | _Placeholder] = []
         for item in items:
@@ -188,11 +190,11 @@ class RdrTransformer(ConditionBuilder):
                 children.append(item)
         if len(children) > 2:
             third = children[2]
-            line, column = (
-                (third.span.line, third.span.column)
-                if isinstance(third, Node)
-                else (third.line, third.column)
-            )
+            if isinstance(third, Node):
+                span = third.span or Span(0, 0, 0, 0)  # a parsed node always has its span
+                line, column = span.line, span.column
+            else:
+                line, column = third.line, third.column
             raise self.lines.error(
                 "a rule has at most two children (its TRUE child, then its FALSE child); this is a third",
                 line,
@@ -215,12 +217,12 @@ class RdrTransformer(ConditionBuilder):
                 slot_comments[i] = child.comments
             else:
                 slots[i] = child
-        cornerstone = metas.get("cornerstone")
-        provenance = metas.get("provenance")
+        cornerstone = metas["cornerstone"].value if "cornerstone" in metas else None
+        provenance = metas["provenance"].value if "provenance" in metas else None
         last_meta = max((m.line for m in metas.values()), default=0)
         return _Body(
-            cornerstone.value if cornerstone else None,
-            provenance.value if provenance else None,
+            cornerstone if isinstance(cornerstone, Case) else None,
+            provenance if isinstance(provenance, Provenance) else None,
             slots[0],
             slots[1],
             slot_comments[0],
@@ -231,7 +233,12 @@ class RdrTransformer(ConditionBuilder):
     def placeholder(self, c: list[Token]) -> _Placeholder:
         tok = c[0]
         slot = "true" if tok.type == "NO_TRUE_NODE" else "false"
-        return _Placeholder(slot, self._comments(tok.line, tok.line, tok.line), tok.line, tok.column)
+        return _Placeholder(
+            slot,
+            self._comments((tok.line or 0), (tok.line or 0), (tok.line or 0)),
+            (tok.line or 0),
+            (tok.column or 0),
+        )
 
     def conclusion(self, c: list[Token]) -> _Conclusion:
         self._depth.clear()  # the rule's condition is complete
@@ -241,33 +248,37 @@ class RdrTransformer(ConditionBuilder):
 
     def cornerstone(self, c: list[Token]) -> _Meta:
         tok = c[0]
-        values: dict[str, object] = {}
+        values: dict[str, Value] = {}
         for m in _case_pair().finditer(tok.value, len("@cornerstone")):
             name, raw = m.group(1, 2)
             if raw == "true" or raw == "false":
-                value: object = raw == "true"
+                value: Value = raw == "true"
             else:
                 value = float(raw)
                 if not math.isfinite(value):
                     raise self.lines.error(
-                        f"the number {raw} is too large", tok.line, tok.column + m.start(2)
+                        f"the number {raw} is too large", (tok.line or 0), (tok.column or 0) + m.start(2)
                     )
             if name in values:
-                raise self.lines.error(f"the case gives {name} twice", tok.line, tok.column + m.start(1))
+                raise self.lines.error(
+                    f"the case gives {name} twice", (tok.line or 0), (tok.column or 0) + m.start(1)
+                )
             values[name] = value
-        return _Meta("cornerstone", Case(tuple(values.items())), tok.line, tok.column)
+        return _Meta("cornerstone", Case(tuple(values.items())), (tok.line or 0), (tok.column or 0))
 
     def provenance(self, c: list[Token]) -> _Meta:
         tok = c[0]
         pairs = [
-            (m.group(1), tok.column + m.start(1), m.group(2), tok.column + m.start(2))
+            (m.group(1), (tok.column or 0) + m.start(1), m.group(2), (tok.column or 0) + m.start(2))
             for m in _provenance_pair().finditer(tok.value, len("@added"))
         ]
-        return _Meta("provenance", provenance_from_items(tok, pairs, self.lines), tok.line, tok.column)
+        return _Meta(
+            "provenance", provenance_from_items(tok, pairs, self.lines), (tok.line or 0), (tok.column or 0)
+        )
 
     # ---- cases ------------------------------------------------------------------------
 
-    def case(self, c: list) -> Case:
+    def case(self, c: list[Any]) -> Case:
         items = [x for x in c if not isinstance(x, Token)]
         seen: set[str] = set()
         for name, _value, tok in items:
@@ -276,7 +287,7 @@ class RdrTransformer(ConditionBuilder):
             seen.add(name)
         return Case(tuple((n, v) for n, v, _ in items))
 
-    def case_item(self, c: list[Token]):
+    def case_item(self, c: list[Token]) -> tuple[str, Value, Token]:
         name, _eq, value = c
         if value.type == "NUMBER":
             number = float(value.value)
@@ -291,7 +302,7 @@ class RdrTransformer(ConditionBuilder):
             hint=f"write {name.value}=true, {name.value}=false or a number",
         )
 
-    def case_text(self, c: list) -> Case:
+    def case_text(self, c: list[Case]) -> Case:
         return c[0]
 
 
