@@ -21,7 +21,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         choices=["rdr"],
         help="learning agent: rdr, Q-learning with the KB as its advice model",
     )
-    p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    from rdrkit.cli import count
+
+    p.add_argument("--seed", type=count, default=0, help="random seed (0 or more; default: 0)")
     p.add_argument("--demo", metavar="USER", help="let a simulated user answer, e.g. rules:mc_full")
     p.add_argument("--record", metavar="FILE", help="record the session's answers to FILE (a new file)")
     p.add_argument("--replay", metavar="FILE", help="replay a recorded session")
@@ -29,11 +31,45 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--new", action="store_true", help="create a missing KB without asking")
     p.add_argument("--paused", action="store_true", help="start with training paused")
     p.add_argument("--speed", type=float, default=100, help="steps per second (0: as fast as possible)")
+    p.add_argument(
+        "--break",
+        dest="breaks",
+        metavar="COND",
+        action="append",
+        default=[],
+        help="pause into step-in when COND holds (a .rdr condition, 'line N', 'crash', 'steps N'); repeatable",
+    )
+    p.add_argument(
+        "--demo-speed",
+        type=float,
+        default=1.0,
+        help="pace of the demonstration's step-ins (2: twice as fast)",
+    )
+    p.add_argument(
+        "--baseline", action="store_true", help="also train the same seed without rules, for the curve"
+    )
+    p.add_argument(
+        "--serve", action="store_true", help="serve the session to a web browser (needs rdrkit[serve])"
+    )
+    p.add_argument(
+        "--host", default="127.0.0.1", help="with --serve: the address to listen on (default: 127.0.0.1)"
+    )
+    p.add_argument("--port", type=int, default=8000, help="with --serve: the port (default: 8000)")
 
 
 def _fail(message: str) -> int:
-    print(f"rdrkit teach: {message}", file=sys.stderr)
+    print(f"rdrkit: error: {message}", file=sys.stderr)
     return 2
+
+
+def _no_terminal() -> str | None:
+    """Why the session cannot run here (no terminal to draw on), or None."""
+    if sys.stdin.isatty() and sys.stdout.isatty():
+        return None
+    return (
+        "the teaching session is interactive and needs a terminal (standard input and output "
+        "are not one); to train without one, use rdrkit experiment"
+    )
 
 
 def _ask_create(path: Path, env: str) -> bool:
@@ -46,11 +82,18 @@ def _ask_create(path: Path, env: str) -> bool:
 def run(args: argparse.Namespace) -> int:
     from rdrkit.envs import register_envs
     from rdrkit.envs.schemas import schema_for
-    from rdrkit.errors import RdrSyntaxError
+    from rdrkit.errors import RdrkitError, RdrSyntaxError
     from rdrkit.syntax import parse, render_syntax_error
+    from rdrkit.tui.breakpoints import parse_breakpoint
     from rdrkit.tui.recording import Recorder, read_recording
     from rdrkit.tui.session import TeachSession
 
+    if args.serve:
+        from rdrkit.tui.serve import serve
+
+        return serve(args)
+    if args.record and Path(args.record).exists():  # refuse before anything is created
+        return _fail(f"{args.record} exists; give a new file name for the recording")
     register_envs()
     path = Path(args.kb)
     user = args.user or _login()
@@ -69,10 +112,21 @@ def run(args: argparse.Namespace) -> int:
             if not path.exists():
                 from rdrkit.fileio import write_atomic
 
+                if _no_terminal():
+                    return _fail(_no_terminal())
                 parse(recording.kb_text, source=str(path))  # refuse a damaged recording before writing
                 write_atomic(path, recording.kb_text)
         if path.exists():
             session = TeachSession.open(path, user=user)
+            from rdrkit.commands.check import report_finding, schema_errors
+            from rdrkit.fileio import read_source
+
+            text = read_source(path)
+            problems = schema_errors(session.kb, text)
+            if problems:  # the verdict of rdrkit check: a file it rejects is not taught either
+                for f in problems:
+                    report_finding(f, text.splitlines())
+                return 1
             env = env or session.kb.header.env
             if env is None:
                 return _fail(f"{path} names no environment in its header: give --env ID")
@@ -85,16 +139,34 @@ def run(args: argparse.Namespace) -> int:
             schema_for(env)
             if not (args.new or _ask_create(path, env)):
                 return _fail(f"{path} does not exist (use --new to create it without asking)")
+            if args.demo:  # a misspelt user name must not leave a new file behind
+                from rdrkit.tui.training import make_demo_user
+
+                make_demo_user(args.demo, env, args.seed)
+            if _no_terminal():
+                return _fail(_no_terminal())
             session = TeachSession.create(path, env, user=user)
-            print(f"created {path}: IF TRUE : {session.kb.no_advice}", file=sys.stderr)
+            print(f"created {path}: IF TRUE: {session.kb.no_advice}", file=sys.stderr)
     except RdrSyntaxError as err:
         print(render_syntax_error(err, color=sys.stderr.isatty()), file=sys.stderr)
         return 1
+    except RdrkitError as err:
+        return _fail(str(err))
+    except OSError as err:
+        return _fail(f"cannot open {path}: {err.strerror or err}")
+    breakpoints = []
+    for text in args.breaks:
+        parsed = parse_breakpoint(text, schema_for(env).feature_names)
+        if isinstance(parsed, str):
+            return _fail(f"--break {text!r}: {parsed}")
+        breakpoints.append(parsed)
     demo_user = None
     if args.demo:
-        from rdrkit.tui.training import make_demo_user
+        from rdrkit.tui.trainer_factory import make_demo_user
 
         demo_user = make_demo_user(args.demo, env, args.seed)
+    if _no_terminal():
+        return _fail(_no_terminal())
     recorder = None
     if args.record:
         if Path(args.record).exists():
@@ -118,14 +190,20 @@ def run(args: argparse.Namespace) -> int:
         demo_user=demo_user,
         recorder=recorder,
         replay=recording.events if recording else None,
+        breakpoints=tuple(breakpoints),
+        demo_speed=args.demo_speed,
+        baseline=args.baseline,
     )
     code = app.run()
     if session.dirty:
-        print(
-            f"rdrkit teach: {path} was not written to (changed on disk); see the messages above",
-            file=sys.stderr,
-        )
-    print(f"{path}: {len(session.kb)} rule(s), {session.committed} added in this session", file=sys.stderr)
+        why = session.save_error or "it changed on disk"
+        print(f"rdrkit teach: the session's last changes are not in {session.path} ({why})", file=sys.stderr)
+        code = code or 1
+    n = len(session.kb)
+    print(
+        f"{session.path}: {n} rule{'s' if n != 1 else ''}, {session.committed} added in this session",
+        file=sys.stderr,
+    )
     return int(code or 0)
 
 

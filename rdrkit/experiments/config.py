@@ -53,6 +53,7 @@ KNOWN_USERS = (
     ),
     *(f"state:{limit}" for limit in ("MC-FULL", "MC-HALF", "MC-QUARTER", "MC-MIDDLE", "SC-AVOID")),
     *(f"rules:{kb}" for kb in ("mc_full", "mc_half", "mc_quarter", "mc_middle", "sc_avoid")),
+    *(f"rules:typeset/{kb}" for kb in ("mc_half", "mc_quarter", "mc_middle")),
 )
 _TOP_KEYS = ("title", "defaults", "quick", "experiments")
 _QUICK_KEYS = ("runs", "episodes")
@@ -223,8 +224,22 @@ class _Checker:
         if not _accepts(tp, value):
             self.problem(path, f"{key!r} must be {_type_name(tp)}, found {_kind(value)} {value!r}")
             return False
-        if key == "user" and value.startswith("rules:") and value.endswith(".rdr"):
-            return self.kb_path(path, value)
+        if key == "user":
+            from rdrkit.agents.users import parse_user
+
+            try:
+                base, options = parse_user(value)
+            except ValueError as exc:
+                self.problem(path, str(exc))
+                return False
+            if base.startswith("rules:") and base.endswith(".rdr"):
+                if not self.kb_path(path, base):
+                    return False
+                self.resolved[path] = "+".join((self.resolved[path], *options))
+                return True
+            value = base
+        if key == "env" and value not in KNOWN_ENVS and _generic_env(value):
+            return True  # any other gymnasium env rdrkit has a schema for (docs/environments.md)
         if key in _CHOICES and value not in _CHOICES[key]:
             hint = did_you_mean(value, _CHOICES[key])
             tail = f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_CHOICES[key])})"
@@ -261,6 +276,17 @@ class _Checker:
             message = str(exc)
             self.problem(path, message if message.startswith(f"{name}:") else f"{name}: {message}")
             return None
+
+
+def _generic_env(env_id: str) -> bool:
+    """Whether rdrkit has a schema for ``env_id`` beyond the paper's two (a gymnasium env)."""
+    from rdrkit.envs.schemas import schema_for
+
+    try:
+        schema_for(env_id)
+    except (ValueError, ImportError):
+        return False
+    return True
 
 
 def _options(tp: Any) -> tuple[Any, ...]:

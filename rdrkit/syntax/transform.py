@@ -150,6 +150,9 @@ class RdrTransformer(ConditionBuilder):
         numbers.append(number(c[2], self.lines))
         return numbers
 
+    def bins(self, c):
+        return (c[0], c[2])
+
     # ---- nodes ------------------------------------------------------------------------
 
     def node(self, c: list[Any]) -> Node:

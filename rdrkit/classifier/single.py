@@ -1,0 +1,214 @@
+"""Classifying one case at near the speed of a hand-written ``if``/``else``.
+
+``compile_kb(kb)`` turns each rule into a closure specialised for its condition and the shape
+of its children, chained so that classifying a case is one call per rule on its path: the
+two commonest rule shapes (a comparison of a feature with a number; two such literals joined
+by AND or OR) have their test inlined in the closure, every other condition is tested by the
+function ``rdrkit.classifier.conditions.compile_condition`` made for it. Trees deeper than
+``_MAX_CHAIN`` use a loop over the same tests instead, so no depth is too deep.
+
+It gives the conclusion ``rdrkit.engine.classify`` gives (which stays the reference, with the
+trace); it does not import NumPy.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+
+from rdrkit.classifier.conditions import Test, always, compile_condition, literal, never, strip
+from rdrkit.conditions import And, Condition, FeatureTest, Or
+from rdrkit.kb import KnowledgeBase
+
+__all__ = ["CompiledKB", "compile_kb"]
+
+Case = Mapping[str, float | bool]
+Run = Callable[..., "str | None"]  # (case, current=default) -> conclusion
+
+# Longest path classified by chained calls; deeper trees use the loop (Python's stack).
+_MAX_CHAIN = 200
+
+
+def _keep(case: Case, current: str | None = None) -> str | None:
+    return current
+
+
+# One closure per comparison operator and per shape of the children (none, TRUE only, FALSE
+# only, both), so that a rule on the path costs one call with its test inlined: that is what
+# keeps a compiled tree near a hand-written if/else. ``current`` is the conclusion so far.
+def _compare_node(name: str, op: str, v: float, c: str, t: Run, f: Run, d: str | None) -> Run:
+    shape = (t is not _keep) * 2 + (f is not _keep)
+    if op == "<":
+        return (
+            lambda case, current=d: c if case[name] < v else current,
+            lambda case, current=d: c if case[name] < v else f(case, current),
+            lambda case, current=d: t(case, c) if case[name] < v else current,
+            lambda case, current=d: t(case, c) if case[name] < v else f(case, current),
+        )[shape]
+    if op == "<=":
+        return (
+            lambda case, current=d: c if case[name] <= v else current,
+            lambda case, current=d: c if case[name] <= v else f(case, current),
+            lambda case, current=d: t(case, c) if case[name] <= v else current,
+            lambda case, current=d: t(case, c) if case[name] <= v else f(case, current),
+        )[shape]
+    if op == ">":
+        return (
+            lambda case, current=d: c if case[name] > v else current,
+            lambda case, current=d: c if case[name] > v else f(case, current),
+            lambda case, current=d: t(case, c) if case[name] > v else current,
+            lambda case, current=d: t(case, c) if case[name] > v else f(case, current),
+        )[shape]
+    if op == ">=":
+        return (
+            lambda case, current=d: c if case[name] >= v else current,
+            lambda case, current=d: c if case[name] >= v else f(case, current),
+            lambda case, current=d: t(case, c) if case[name] >= v else current,
+            lambda case, current=d: t(case, c) if case[name] >= v else f(case, current),
+        )[shape]
+    if op == "==":
+        return (
+            lambda case, current=d: c if case[name] == v else current,
+            lambda case, current=d: c if case[name] == v else f(case, current),
+            lambda case, current=d: t(case, c) if case[name] == v else current,
+            lambda case, current=d: t(case, c) if case[name] == v else f(case, current),
+        )[shape]
+    return (
+        lambda case, current=d: c if case[name] != v else current,
+        lambda case, current=d: c if case[name] != v else f(case, current),
+        lambda case, current=d: t(case, c) if case[name] != v else current,
+        lambda case, current=d: t(case, c) if case[name] != v else f(case, current),
+    )[shape]
+
+
+def _test_node(test: Test, c: str, t: Run, f: Run, d: str | None) -> Run:
+    shape = (t is not _keep) * 2 + (f is not _keep)
+    return (
+        lambda case, current=d: c if test(case) else current,
+        lambda case, current=d: c if test(case) else f(case, current),
+        lambda case, current=d: t(case, c) if test(case) else current,
+        lambda case, current=d: t(case, c) if test(case) else f(case, current),
+    )[shape]
+
+
+def _two_literal_node(cond: And | Or, c: str, t: Run, f: Run, d: str | None) -> Run | None:
+    """A rule ``a AND b`` / ``a OR b`` of two literals (MC-QUARTER's region, SC-AVOID's
+    sides), its test inlined as well; None for any other condition."""
+    if not isinstance(cond, (And, Or)) or len(cond.operands) != 2:
+        return None
+    x, y = (strip(o) for o in cond.operands)
+    shape = (t is not _keep) * 2 + (f is not _keep)
+    if isinstance(x, FeatureTest) and isinstance(y, FeatureTest):
+        n1, n2 = x.name, y.name
+        if isinstance(cond, Or):
+            return (
+                lambda case, current=d: c if case[n1] or case[n2] else current,
+                lambda case, current=d: c if case[n1] or case[n2] else f(case, current),
+                lambda case, current=d: t(case, c) if case[n1] or case[n2] else current,
+                lambda case, current=d: t(case, c) if case[n1] or case[n2] else f(case, current),
+            )[shape]
+        return (
+            lambda case, current=d: c if case[n1] and case[n2] else current,
+            lambda case, current=d: c if case[n1] and case[n2] else f(case, current),
+            lambda case, current=d: t(case, c) if case[n1] and case[n2] else current,
+            lambda case, current=d: t(case, c) if case[n1] and case[n2] else f(case, current),
+        )[shape]
+    a, b = literal(x), literal(y)
+    if a is None or b is None:
+        return None
+    (n1, o1, v1), (n2, o2, v2) = a, b
+    if isinstance(cond, And):
+        return (
+            lambda case, current=d: c if o1(case[n1], v1) and o2(case[n2], v2) else current,
+            lambda case, current=d: c if o1(case[n1], v1) and o2(case[n2], v2) else f(case, current),
+            lambda case, current=d: t(case, c) if o1(case[n1], v1) and o2(case[n2], v2) else current,
+            lambda case, current=d: t(case, c) if o1(case[n1], v1) and o2(case[n2], v2) else f(case, current),
+        )[shape]
+    return (
+        lambda case, current=d: c if o1(case[n1], v1) or o2(case[n2], v2) else current,
+        lambda case, current=d: c if o1(case[n1], v1) or o2(case[n2], v2) else f(case, current),
+        lambda case, current=d: t(case, c) if o1(case[n1], v1) or o2(case[n2], v2) else current,
+        lambda case, current=d: t(case, c) if o1(case[n1], v1) or o2(case[n2], v2) else f(case, current),
+    )[shape]
+
+
+def _chain(condition: Condition, c: str, t: Run, f: Run, d: str | None = None) -> Run:
+    """The closure of one rule: its test, then the TRUE or the FALSE child's closure."""
+    cond = strip(condition)
+    lit = literal(cond)
+    if lit is not None and not isinstance(cond, FeatureTest):
+        name, op, v = cond.normalised()
+        return _compare_node(name, op, v, c, t, f, d)
+    two = _two_literal_node(cond, c, t, f, d)
+    if two is not None:
+        return two
+    test = compile_condition(cond)
+    if test is always:  # 1==1, the paper's roots: no test at all
+        return (lambda case, current=d: c) if t is _keep else (lambda case, current=d: t(case, c))
+    if test is never:
+        return f if d is None else (lambda case, current=d: f(case, current))
+    return _test_node(test, c, t, f, d)
+
+
+class CompiledKB:
+    """``kb`` compiled for classifying one case at a time: ``conclusion(case)``, ``advice(case)``.
+
+    Pass the case as a ``dict`` (a ``Case`` works but looks features up more slowly). For
+    speed, a feature the case lacks raises the plain ``KeyError`` of the lookup.
+    """
+
+    def __init__(self, kb: KnowledgeBase) -> None:
+        self.kb = kb
+        self.no_advice = kb.no_advice
+        nodes = list(kb.nodes())
+        if kb.depth() <= _MAX_CHAIN:
+            # ``conclusion`` is the root's closure itself ("no conclusion yet" is the default of
+            # its ``current``); a root that always holds (1==1) is skipped, and its TRUE child
+            # is made with the root's conclusion as that default instead.
+            root = kb.root
+            skip_root = root is not None and compile_condition(root.condition) is always
+            runs: dict[str, Run] = {}
+            for path, node in reversed(nodes):  # children before parents
+                default = root.conclusion if skip_root and path == "T" else None
+                runs[path] = _chain(
+                    node.condition,
+                    node.conclusion,
+                    runs.get(path + "T", _keep),
+                    runs.get(path + "F", _keep),
+                    default,
+                )
+            if skip_root:
+                self.conclusion = runs.get("T") or (lambda case, c=root.conclusion: c)
+            else:
+                self.conclusion = runs.get("", _keep)
+        else:
+            table = {p: [compile_condition(n.condition), n.conclusion, None, None] for p, n in nodes}
+            for path, entry in table.items():
+                entry[2], entry[3] = table.get(path + "T"), table.get(path + "F")
+            self._root = table.get("")
+            self.conclusion = self._loop
+
+    def conclusion(self, case: Case) -> str | None:  # replaced per instance in __init__
+        """The conclusion ``rdrkit.engine.classify`` gives for ``case`` (None when no rule held)."""
+        raise NotImplementedError
+
+    def _loop(self, case: Case) -> str | None:
+        node, current = self._root, None
+        while node is not None:
+            if node[0](case):
+                current, node = node[1], node[2]
+            else:
+                node = node[3]
+        return current
+
+    def __call__(self, case: Case) -> str | None:
+        return self.conclusion(case)
+
+    def advice(self, case: Case) -> str | None:
+        """The conclusion, or None when it is the no-advice conclusion (or no rule held)."""
+        c = self.conclusion(case)
+        return None if c == self.no_advice else c
+
+
+def compile_kb(kb: KnowledgeBase) -> CompiledKB:
+    """``kb`` compiled for fast single-case classification."""
+    return CompiledKB(kb)
