@@ -38,7 +38,7 @@ class Domain:
         self.regions: dict[str, Region] = dict(regions or {})
         self.booleans = frozenset(booleans)
         self.compiled: dict = {}  # compile_condition's cache for the conditions reasoned about here
-        for name in self.booleans:
+        for name in sorted(self.booleans):  # sorted: a set's order changes with the hash seed
             self.regions.setdefault(name, rg.BOOLEAN)
 
     @classmethod
