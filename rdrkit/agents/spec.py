@@ -9,6 +9,9 @@ import numpy as np
 
 from rdrkit.agents.kinds import AGENTS, agent_kind, user_kind
 from rdrkit.agents.knobs import Knobs
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MOUNTAIN_CAR
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as SELF_DRIVING_CAR
+from rdrkit.envs.schemas import STEP_CAPS
 from rdrkit.errors import RdrValueError, did_you_mean
 
 __all__ = [
@@ -20,9 +23,6 @@ __all__ = [
     "RunResults",
     "paper_params",
 ]
-
-MOUNTAIN_CAR = "rdrkit/MountainCar-v0"
-SELF_DRIVING_CAR = "rdrkit/SelfDrivingCar-v0"
 
 
 PPR_SCHEDULES: tuple[str, ...] = ("multiplicative", "linear")
@@ -44,8 +44,10 @@ class LearningParams:
 
 
 _PAPER = {
-    MOUNTAIN_CAR: LearningParams(alpha=0.25, gamma=0.9, epsilon=0.1, max_steps=1000),
-    SELF_DRIVING_CAR: LearningParams(alpha=0.1, gamma=0.999, epsilon=0.01, max_steps=3000),
+    MOUNTAIN_CAR: LearningParams(alpha=0.25, gamma=0.9, epsilon=0.1, max_steps=STEP_CAPS[MOUNTAIN_CAR]),
+    SELF_DRIVING_CAR: LearningParams(
+        alpha=0.1, gamma=0.999, epsilon=0.01, max_steps=STEP_CAPS[SELF_DRIVING_CAR]
+    ),
 }
 
 

@@ -9,7 +9,14 @@ a discretiser or ``register_envs`` is used (``rdrkit.envs.schemas`` is pure Pyth
 from __future__ import annotations
 
 from rdrkit._lazy import lazy_exports
-from rdrkit.envs.schemas import ENV_IDS, MOUNTAIN_CAR_ID, SELF_DRIVING_CAR_ID, EnvSchema, schema_for
+from rdrkit.envs.schemas import (
+    ENV_IDS,
+    MOUNTAIN_CAR_ID,
+    SELF_DRIVING_CAR_ID,
+    STEP_CAPS,
+    EnvSchema,
+    schema_for,
+)
 
 __all__ = [
     "ENV_IDS",
@@ -77,13 +84,20 @@ def _register_aliases(gymnasium) -> None:
 
 # id, env module and class, vector env module and class, step cap
 _REGISTRATIONS = (
-    (MOUNTAIN_CAR_ID, "mountain_car", "MountainCarEnv", "mountain_car_vector", "MountainCarVectorEnv", 1000),
+    (
+        MOUNTAIN_CAR_ID,
+        "mountain_car",
+        "MountainCarEnv",
+        "mountain_car_vector",
+        "MountainCarVectorEnv",
+        STEP_CAPS[MOUNTAIN_CAR_ID],
+    ),
     (
         SELF_DRIVING_CAR_ID,
         "self_driving_car",
         "SelfDrivingCarEnv",
         "car_vector",
         "SelfDrivingCarVectorEnv",
-        3000,
+        STEP_CAPS[SELF_DRIVING_CAR_ID],
     ),
 )

@@ -29,6 +29,7 @@ __all__ = [
     "schema_from_header",
     "MOUNTAIN_CAR_ID",
     "SELF_DRIVING_CAR_ID",
+    "STEP_CAPS",
     "SENSOR_NAMES",
     "CAR_VELOCITIES",
     "schema_for",
@@ -36,6 +37,8 @@ __all__ = [
 
 MOUNTAIN_CAR_ID = "rdrkit/MountainCar-v0"
 SELF_DRIVING_CAR_ID = "rdrkit/SelfDrivingCar-v0"
+#: The paper's episode caps (steps), the one home of the 1000 and the 3000.
+STEP_CAPS: dict[str, int] = {MOUNTAIN_CAR_ID: 1000, SELF_DRIVING_CAR_ID: 3000}
 
 #: The car's eight collision sensors, in observation order.
 SENSOR_NAMES: tuple[str, ...] = (

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from rdrkit.envs.schemas import PAPER_ENV_IDS as KNOWN_ENVS
 from rdrkit.errors import RdrkitError, SourceLocation, did_you_mean
 
 from .locate import Locator, decode_error_location
@@ -43,7 +44,7 @@ __all__ = [
     "KNOWN_USERS",
 ]
 
-KNOWN_ENVS = ("rdrkit/MountainCar-v0", "rdrkit/SelfDrivingCar-v0")
+
 KNOWN_AGENTS = ("q", "npe", "pe", "npi", "pi", "pi-noppr", "state", "rdr")
 KNOWN_USERS = (
     *(

@@ -11,12 +11,15 @@ import io
 from pathlib import Path
 from typing import Any
 
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID
+from rdrkit.envs.schemas import STEP_CAPS as _CAPS
+
 from .paper import FIGURES, FigureSpec
 from .store import inside, write_atomic_bytes
 
 __all__ = ["write_figures", "color_of"]
 
-_CAPS = {"rdrkit/MountainCar-v0": 1000, "rdrkit/SelfDrivingCar-v0": 3000}
+
 _FIXED = {
     "UQL": "tab:blue",
     "SC-UQL": "tab:blue",
@@ -108,7 +111,7 @@ def _leftovers(entries: dict[str, Any], drawn: list[FigureSpec]) -> FigureSpec |
     for env in dict.fromkeys(entries[n]["env"] for n in rest):
         names = tuple(n for n in rest if entries[n]["env"] == env)
         panels.append((f"{env}: steps per episode", "steps", names))
-        if env == "rdrkit/SelfDrivingCar-v0":
+        if env == SELF_DRIVING_CAR_ID:
             panels.append((f"{env}: reward per episode", "reward", names))
     return FigureSpec("experiments", "Experiments of this configuration", tuple(panels))
 

@@ -10,6 +10,9 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Any
 
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as CAR
+
 __all__ = [
     "Group",
     "FigureSpec",
@@ -22,8 +25,7 @@ __all__ = [
     "paper_specs",
 ]
 
-MC = "rdrkit/MountainCar-v0"
-CAR = "rdrkit/SelfDrivingCar-v0"
+
 _LEVEL = {"O": "optimistic", "R": "realistic", "P": "pessimistic"}
 _LIMIT = {"FULL": "FULL", "HALF": "HALF", "QUAR": "QUARTER", "MID": "MIDDLE"}
 

@@ -23,6 +23,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
+from rdrkit.envs.schemas import STEP_CAPS as _CAPS
 from rdrkit.errors import RdrkitError, RdrValueError
 
 from .progress import Progress
@@ -44,7 +45,6 @@ DEFAULT_ENGINE = "rdrkit.agents"
 DEFAULT_CHUNK_RUNS = 100
 # Runs stepped together at most: bounds memory and what an interruption loses.
 DEFAULT_BATCH_RUNS = 1200
-_CAPS = {"rdrkit/MountainCar-v0": 1000, "rdrkit/SelfDrivingCar-v0": 3000}
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as _MC
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as _CAR
 from rdrkit.errors import SourceLocation, did_you_mean
 
 from .config import ConfigError, _accepts, _kind, _type_name, spec_fields
@@ -58,7 +60,7 @@ KNOBS: dict[str, tuple[Any, ...]] = {
 _SWEEP_KEYS = ("experiments", "runs", "episodes", "seed", "design")
 _DESIGNS = ("product", "one-at-a-time")
 _FIXED = ("name", "env", "agent", "user", "runs")  # what an experiment is, not a setting of it
-_MC, _CAR = "rdrkit/MountainCar-v0", "rdrkit/SelfDrivingCar-v0"
+
 _RETAINING = ("pe", "pi", "state", "rdr")
 # An axis changes only the experiments it can affect (docs/agents.md, "Knobs"); the others
 # keep their base value, so their runs are the base's and are computed once for the sweep.

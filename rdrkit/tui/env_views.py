@@ -11,12 +11,11 @@ from typing import Any
 
 from textual.widget import Widget
 
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MOUNTAIN_CAR
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as SELF_DRIVING_CAR
 from rdrkit.kb import Case
 
 __all__ = ["MOUNTAIN_CAR", "SELF_DRIVING_CAR", "env_title", "frame_of", "make_view", "sensors_of"]
-
-MOUNTAIN_CAR = "rdrkit/MountainCar-v0"
-SELF_DRIVING_CAR = "rdrkit/SelfDrivingCar-v0"
 
 
 def env_title(env_id: str) -> str:
