@@ -8,11 +8,12 @@ from pathlib import Path
 import pytest
 
 import tests.profiles  # noqa: F401  (registers and loads the hypothesis profile)
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID, SELF_DRIVING_CAR_ID
 
 ROOT = Path(__file__).resolve().parents[1]
 KNOWLEDGE_BASES = ROOT / "knowledge_bases"
-MC = "rdrkit/MountainCar-v0"  # the Mountain Car environment id (rdrkit.envs.schemas.MOUNTAIN_CAR)
-CAR = "rdrkit/SelfDrivingCar-v0"
+# The environment ids have one home, rdrkit.envs.schemas; the tests import them from there.
+MC, CAR = MOUNTAIN_CAR_ID, SELF_DRIVING_CAR_ID
 
 
 @pytest.fixture

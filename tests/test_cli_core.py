@@ -107,7 +107,9 @@ def test_show_draws_the_tree(capsys):
 
 
 def test_classify_text(capsys):
-    code, out, _ = run(capsys, "classify", str(KBS / "typeset" / "mc_half.rdr"), "--case", "position=-0.2,velocity=-0.01")
+    code, out, _ = run(
+        capsys, "classify", str(KBS / "typeset" / "mc_half.rdr"), "--case", "position=-0.2,velocity=-0.01"
+    )
     assert code == 0
     assert out.splitlines()[0].startswith("conclusion: GO LEFT")
     assert "failed" in out and "position=-0.2" in out
@@ -134,7 +136,12 @@ def test_classify_json(capsys):
 
 def test_classify_no_advice_and_false_slot(capsys):
     _, out, _ = run(
-        capsys, "classify", str(KBS / "typeset" / "mc_half.rdr"), "--json", "--case", "position=0,velocity=0.01"
+        capsys,
+        "classify",
+        str(KBS / "typeset" / "mc_half.rdr"),
+        "--json",
+        "--case",
+        "position=0,velocity=0.01",
     )
     data = json.loads(out)
     assert data["conclusion"] == "EXPLORE" and data["advice"] is None
@@ -142,7 +149,9 @@ def test_classify_no_advice_and_false_slot(capsys):
 
 
 def test_classify_bad_case_is_exit_2(capsys):
-    code, _, err = run(capsys, "classify", str(KBS / "typeset" / "mc_half.rdr"), "--case", "positon=0,velocity=0")
+    code, _, err = run(
+        capsys, "classify", str(KBS / "typeset" / "mc_half.rdr"), "--case", "positon=0,velocity=0"
+    )
     assert code == 2 and "did you mean 'position'" in err
     code, _, err = run(capsys, "classify", str(KBS / "typeset" / "mc_half.rdr"), "--case", "position=")
     assert code == 2 and "--case:1:" in err

@@ -9,9 +9,8 @@ from rdrkit.agents.batch import run_batch
 
 pytest.importorskip("numba")
 from rdrkit.agents import fast
-
-MC = "rdrkit/MountainCar-v0"
-CAR = "rdrkit/SelfDrivingCar-v0"
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as CAR
 
 CASES = [
     (MC, "q", None, {}),

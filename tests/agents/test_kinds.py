@@ -8,9 +8,8 @@ import pytest
 from rdrkit.agents import AGENTS, ExperimentSpec, Trainer
 from rdrkit.agents.batch_layout import run_params, sort_key
 from rdrkit.agents.kinds import KINDS, agent_kind, user_kind
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
 from rdrkit.errors import RdrValueError
-
-MC = "rdrkit/MountainCar-v0"
 
 
 def test_the_table_is_consistent() -> None:

@@ -10,11 +10,10 @@ from rdrkit.agents.rdr_model import CONFLICT_NOTE
 from rdrkit.agents.reference import make_trainer
 from rdrkit.conditions import Compare, Feature, Number
 from rdrkit.engine import classify
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
 from rdrkit.errors import CornerstoneConflictError, RdrValueError
 from rdrkit.kb import Case
 from rdrkit.syntax import bundled_kb
-
-MC = "rdrkit/MountainCar-v0"
 
 
 def trainer(agent: str, user: str | None, **kw) -> Trainer:

@@ -8,12 +8,11 @@ import pytest
 from rdrkit.agents import Advisor, Opportunity, RuleUser, SimulatedUser, make_user
 from rdrkit.agents.optimal import optimal_action
 from rdrkit.agents.users import UserProfile, user_profile
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as CAR
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Case
 from rdrkit.syntax import bundled_kb
-
-MC = "rdrkit/MountainCar-v0"
-CAR = "rdrkit/SelfDrivingCar-v0"
 
 
 def opp(position: float, velocity: float, intended: int = 1, state: int = 0) -> Opportunity:

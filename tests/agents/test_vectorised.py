@@ -10,11 +10,10 @@ from rdrkit.agents.vectorised import ConditionSet, evaluate_batch, feature_colum
 from rdrkit.conditions import evaluate
 from rdrkit.engine import classify
 from rdrkit.envs import schema_for
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as CAR
 from rdrkit.errors import MissingFeatureError
 from rdrkit.syntax import bundled_kb, parse_condition
-
-MC = "rdrkit/MountainCar-v0"
-CAR = "rdrkit/SelfDrivingCar-v0"
 
 
 def _observations(env: str, n: int, seed: int = 0) -> np.ndarray:

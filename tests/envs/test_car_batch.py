@@ -9,8 +9,7 @@ from hypothesis import strategies as st
 
 import rdrkit  # noqa: F401  (registers the environments)
 from rdrkit.envs import SelfDrivingCarBatch, SelfDrivingCarEnv, SelfDrivingCarVectorEnv
-
-ID = "rdrkit/SelfDrivingCar-v0"
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as ID
 
 
 def test_geometry_equals_pymunk_on_random_poses():

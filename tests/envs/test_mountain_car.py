@@ -8,8 +8,7 @@ from gymnasium.vector import SyncVectorEnv
 import rdrkit  # noqa: F401  (registers the environments)
 from rdrkit.envs import MountainCarVectorEnv
 from rdrkit.envs.policies import push_with_motion
-
-ID = "rdrkit/MountainCar-v0"
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as ID
 
 
 def test_single_env_is_gymnasiums_with_1000_step_cap():

@@ -11,9 +11,8 @@ import rdrkit  # noqa: F401  (registers the environments)
 from rdrkit.envs import SelfDrivingCarEnv
 from rdrkit.envs.car_track import DEFAULT_SENSORS, Rect, Sensor, Track
 from rdrkit.envs.policies import avoid_obstacles
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as ID
 from rdrkit.envs.self_driving_car import ACCELERATE, DECELERATE, DO_NOTHING, TURN_LEFT, TURN_RIGHT
-
-ID = "rdrkit/SelfDrivingCar-v0"
 
 
 def _place(env, x, y, heading_deg, velocity=1.0):

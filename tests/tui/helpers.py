@@ -4,10 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
 from rdrkit.tui.app import TeachApp
 from rdrkit.tui.session import TeachSession
-
-MC = "rdrkit/MountainCar-v0"
 
 
 def new_kb_file(directory: Path) -> Path:

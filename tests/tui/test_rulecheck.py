@@ -7,12 +7,12 @@ from hypothesis import strategies as st
 
 from rdrkit.conditions import Truth, evaluate
 from rdrkit.engine import add_rule
-from rdrkit.envs.schemas import schema_for
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID, schema_for
 from rdrkit.kb import Case, KnowledgeBase, Node
 from rdrkit.syntax import parse_condition
 from rdrkit.tui.rulecheck import check_condition, suggest_conditions
 
-MC = schema_for("rdrkit/MountainCar-v0")
+MC = schema_for(MOUNTAIN_CAR_ID)
 FEATURES = MC.header().features
 
 

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import pytest
 
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
 from rdrkit.kb import Case
 from rdrkit.syntax import parse_condition, parse_file
 from rdrkit.tui.session import OutsideEditError, TeachSession
 
-MC = "rdrkit/MountainCar-v0"
 CASE = Case.of(position=-0.5, velocity=0.01)
 
 

@@ -8,12 +8,11 @@ import time
 from rdrkit.agents.advice import Advice
 from rdrkit.agents.trainer import Trainer
 from rdrkit.conditions import Compare, Feature, Number, Truth
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
 from rdrkit.kb import KnowledgeBase, Node
 from rdrkit.tui.advisor import HumanAdvisor, SessionEnded
 from rdrkit.tui.trainer_factory import describe
 from rdrkit.tui.training_loop import TrainingLoop
-
-MC = "rdrkit/MountainCar-v0"
 
 
 def _kb() -> KnowledgeBase:
