@@ -11,6 +11,7 @@ from rdrkit.agents import ExperimentSpec, RunResults, run_reference
 from rdrkit.agents.batch import run_batch, run_batches
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
 from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as CAR
+from tests.profiles import examples
 
 CASES = [
     (MC, "q", None),
@@ -74,7 +75,7 @@ def test_same_seed_same_arrays_and_other_seed_differs() -> None:
 PAIRS = [(a, u) for _, a, u in CASES if _ == MC]
 
 
-@settings(max_examples=12, deadline=None)
+@settings(max_examples=examples(0.24))
 @given(
     pair=st.sampled_from(PAIRS),
     seed=st.integers(0, 2**31),

@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rdrkit.authoring.semdiff import semantic_diff
@@ -17,6 +17,7 @@ from rdrkit.conditions import And, Compare, Feature, FeatureTest, Not, Number, O
 from rdrkit.engine import classify
 from rdrkit.kb import Case, FeatureSpec, Header, KnowledgeBase, Node
 from rdrkit.syntax import BUNDLED, bundled_kb, format_kb, parse, parse_condition
+from tests.profiles import examples
 
 ROOT = Path(__file__).resolve().parents[2]
 KBS = ROOT / "knowledge_bases"
@@ -156,14 +157,14 @@ def _exact(pair):
                 assert differ == inside, (case, changes)
 
 
-@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(0.6))
 @given(edited())
 def test_diff_is_exact_on_random_single_rule_edits(pair):
     _exact(pair)
 
 
 @pytest.mark.slow
-@settings(max_examples=1500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(30))
 @given(edited())
 def test_diff_is_exact_on_many_random_single_rule_edits(pair):
     _exact(pair)

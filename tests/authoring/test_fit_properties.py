@@ -1,7 +1,7 @@
 """fit on random consistent labellings: every case ends right and every cornerstone holds."""
 
 import pytest
-from hypothesis import HealthCheck, example, given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from rdrkit.authoring.cases import LabelledCase
@@ -9,6 +9,7 @@ from rdrkit.authoring.expert import AutoExpert
 from rdrkit.authoring.fit import fit
 from rdrkit.authoring.testing import run_tests
 from rdrkit.kb import Case, FeatureSpec, Header, KnowledgeBase
+from tests.profiles import examples
 
 SPECS = (
     FeatureSpec("x", "number", -2.0, 2.0),
@@ -33,7 +34,7 @@ def _fits(labels):
     assert all(o.passed for o in run_tests(report.kb, cases))
 
 
-@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(0.6))
 @given(_labellings)
 # Found by this test: values too close for a rounded threshold, and a subnormal one.
 @example({(-2.0, -1.9999999999999998, True): "A", (-2.0, -2.0, True): "B"})
@@ -43,7 +44,7 @@ def test_fit_gets_every_consistent_labelling_right(labels):
 
 
 @pytest.mark.slow
-@settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(20))
 @given(_labellings)
 def test_fit_gets_many_consistent_labellings_right(labels):
     _fits(labels)

@@ -7,7 +7,7 @@ from collections import Counter
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rdrkit.classifier import BatchClassifier
@@ -15,6 +15,7 @@ from rdrkit.engine import classify
 from rdrkit.errors import MissingFeatureError, RdrValueError
 from rdrkit.kb import KnowledgeBase
 from rdrkit.syntax import BUNDLED, bundled_kb, parse
+from tests.profiles import examples
 from tests.strategies import conditions_on, trees
 
 FEATURES = ("x", "y", "b")
@@ -22,7 +23,7 @@ NUMBERS = (-1.0, 0.0, 0.5, 1.0)
 VALUES = (*NUMBERS, 2.0, math.nan)
 
 
-@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(1))
 @given(
     trees(max_nodes=12, condition=conditions_on(FEATURES, NUMBERS)),
     st.lists(st.tuples(*[st.sampled_from(VALUES)] * len(FEATURES)), max_size=40),

@@ -13,6 +13,7 @@ from rdrkit.classifier.conditions import always, compile_condition, never
 from rdrkit.conditions import evaluate
 from rdrkit.errors import MissingFeatureError
 from rdrkit.syntax import parse_condition
+from tests.profiles import examples
 from tests.strategies import conditions_on
 
 FEATURES = ("x", "y", "b")
@@ -21,7 +22,7 @@ VALUES = (*NUMBERS, 2.0, math.nan)
 rows = st.lists(st.tuples(*[st.sampled_from(VALUES)] * len(FEATURES)), min_size=1, max_size=12)
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(2))
 @given(conditions_on(FEATURES, NUMBERS), rows)
 def test_compiled_conditions_equal_evaluate_on_values_and_on_arrays(condition, rows):
     test = compile_condition(condition, FEATURES)

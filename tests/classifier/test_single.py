@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rdrkit.classifier import compile_kb
@@ -14,12 +14,13 @@ from rdrkit.conditions import features_read
 from rdrkit.engine import classify
 from rdrkit.kb import KnowledgeBase
 from rdrkit.syntax import BUNDLED, bundled_kb, parse
+from tests.profiles import examples
 from tests.strategies import trees
 
 _values = st.one_of(st.booleans(), st.floats(allow_infinity=False), st.sampled_from([0.0, 1.0, -0.53, 0.5]))
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(0.8))
 @given(trees(max_nodes=8), st.data())
 def test_compiled_agrees_with_the_engine(root, data):
     kb = KnowledgeBase(root)

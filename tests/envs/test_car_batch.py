@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 import rdrkit  # noqa: F401  (registers the environments)
 from rdrkit.envs import SelfDrivingCarBatch, SelfDrivingCarEnv, SelfDrivingCarVectorEnv
 from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as ID
+from tests.profiles import examples
 
 
 def test_geometry_equals_pymunk_on_random_poses():
@@ -138,7 +139,7 @@ def test_an_unobstructed_circle_exists_only_at_low_speed(velocity, fits):
     assert _circle_fits(velocity) == fits
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(0.8))
 @given(
     seed=st.integers(0, 2**32 - 1),
     actions=st.lists(st.integers(0, 4), min_size=1, max_size=400),

@@ -11,6 +11,7 @@ from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Nu
 from rdrkit.kb import FeatureSpec
 from rdrkit.lint import regions as rg
 from rdrkit.lint.reasoning import Domain, implies, is_satisfiable, witness
+from tests.profiles import examples
 
 CONSTANTS = (-1.0, 0.0, 0.5, 2.0)
 OPS = ("<", "<=", ">", ">=", "==", "!=")
@@ -54,19 +55,19 @@ def brute_force(conds_with_polarity):
     return False
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(4))
 @given(conditions)
 def test_satisfiable_agrees_with_brute_force(cond):
     assert is_satisfiable(cond, domain=DOMAIN) == brute_force([(cond, True)])
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(3))
 @given(conditions, conditions, st.booleans())
 def test_context_steps_agree_with_brute_force(cond, step, held):
     assert is_satisfiable(cond, [(step, held)], domain=DOMAIN) == brute_force([(cond, True), (step, held)])
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(3))
 @given(conditions, conditions)
 def test_witness_satisfies_the_condition_and_its_context(cond, step):
     w = witness(cond, [(step, False)], domain=DOMAIN)
@@ -77,7 +78,7 @@ def test_witness_satisfies_the_condition_and_its_context(cond, step):
         assert isinstance(w["b"], bool)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(4))
 @given(conditions, conditions)
 def test_implies_is_the_absence_of_a_counterexample(a, b):
     assert implies(a, b, domain=DOMAIN) == (not brute_force([(a, True), (b, False)]))
@@ -129,7 +130,7 @@ def test_a_long_false_chain_stays_fast_and_exact():
     assert not ctx.assume(And((cmp("x", ">=", 0), cmp("x", "<", 600), cmp("y", ">", 0)))).satisfiable
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(3))
 @given(conditions, conditions, st.sampled_from(POINTS), st.sampled_from(POINTS), st.booleans())
 def test_a_seeded_case_is_used_only_when_it_satisfies_the_context(cond, step, x, y, b):
     case = {"x": x, "y": y, "b": b}

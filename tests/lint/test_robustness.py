@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rdrkit.engine import classify
 from rdrkit.lint.config import LintConfig
 from rdrkit.lint.runner import lint_text
 from rdrkit.syntax import parse
+from tests.profiles import examples
 
 ALL = LintConfig(select=("ALL",))
 TOKENS = [
@@ -51,7 +52,7 @@ TOKENS = [
 ]
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(3))
 @given(st.lists(st.sampled_from(TOKENS), max_size=40))
 def test_any_text_gives_findings_not_exceptions(tokens):
     for f in lint_text("".join(tokens), "fuzz.rdr", config=ALL):
@@ -98,7 +99,7 @@ GRID = [
 ]
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(3))
 @given(trees())
 def test_logic_findings_agree_with_classifying_cases(text):
     """A node reported unreachable is never reached-and-fired; a dead conclusion is never the answer."""

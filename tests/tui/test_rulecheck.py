@@ -11,6 +11,7 @@ from rdrkit.envs.schemas import MOUNTAIN_CAR_ID, schema_for
 from rdrkit.kb import Case, KnowledgeBase, Node
 from rdrkit.syntax import parse_condition
 from rdrkit.tui.rulecheck import check_condition, suggest_conditions
+from tests.profiles import examples
 
 MC = schema_for(MOUNTAIN_CAR_ID)
 FEATURES = MC.header().features
@@ -60,7 +61,7 @@ cases = st.builds(
 )
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(1.2))
 @given(cases, cases)
 def test_every_suggestion_holds_on_the_case_and_excludes_the_cornerstone(case, corner):
     kb = _kb_with_cornerstone(corner)
