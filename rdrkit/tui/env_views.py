@@ -11,6 +11,8 @@ from typing import Any
 
 from textual.widget import Widget
 
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MOUNTAIN_CAR
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as SELF_DRIVING_CAR
 from rdrkit.kb import Case
 
 __all__ = [
@@ -23,9 +25,6 @@ __all__ = [
     "sensors_of",
     "show_on",
 ]
-
-MOUNTAIN_CAR = "rdrkit/MountainCar-v0"
-SELF_DRIVING_CAR = "rdrkit/SelfDrivingCar-v0"
 
 
 def env_title(env_id: str) -> str:
