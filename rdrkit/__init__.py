@@ -36,6 +36,7 @@ __all__ = [
     "format_kb",
     # authoring
     "Expert",
+    "RulePolicy",
     # errors
     "RdrkitError",
     "RdrSyntaxError",
@@ -59,6 +60,7 @@ _LAZY = {
     "parse_condition": "rdrkit.syntax",
     "format_kb": "rdrkit.syntax",
     "Expert": "rdrkit.authoring.expert",
+    "RulePolicy": "rdrkit.policy",
     "RdrkitError": "rdrkit.errors",
     "RdrSyntaxError": "rdrkit.errors",
 }

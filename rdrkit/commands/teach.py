@@ -78,6 +78,7 @@ def run(args: argparse.Namespace) -> int:
                 return _fail(f"{path} names no environment in its header: give --env ID")
             if session.kb.header.env and session.kb.header.env != env:
                 return _fail(f"{path} is a knowledge base for {session.kb.header.env}, not {env}")
+            _register_header_schema(session.kb, env)
             schema_for(env)
         else:
             if env is None:
@@ -127,6 +128,14 @@ def run(args: argparse.Namespace) -> int:
         )
     print(f"{path}: {len(session.kb)} rule(s), {session.committed} added in this session", file=sys.stderr)
     return int(code or 0)
+
+
+def _register_header_schema(kb, env: str) -> None:
+    """For an env other than the paper's, the header's features and actions are its schema."""
+    from rdrkit.envs.schemas import PAPER_ENV_IDS, register_schema, schema_from_header
+
+    if env not in PAPER_ENV_IDS and kb.header.features:
+        register_schema(schema_from_header(kb.header, env))
 
 
 def _login() -> str:

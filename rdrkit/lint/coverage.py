@@ -9,6 +9,7 @@ checked against. Imports gymnasium (and so numpy): only ``validate`` comes here.
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from dataclasses import dataclass, field
 
@@ -85,7 +86,7 @@ def sample_states(env_id: str, n: int, seed: int = 0) -> list[Case]:
         obs, _ = env.reset(seed=seed)
         out: list[Case] = []
         while len(out) < n:
-            out.append(schema.case_from_observation([float(x) for x in obs]))
+            out.append(schema.case_from_observation(obs))  # a Box's values, or a Discrete integer
             obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
             if terminated or truncated:
                 obs, _ = env.reset()
@@ -102,6 +103,8 @@ def live_mismatches(env_id: str) -> tuple[str, ...]:
     env = _make(env_id)
     try:
         space = env.observation_space
+        if not hasattr(space, "low"):
+            return ()  # a Discrete observation: decoded by the schema, no bounds to compare
         low, high = [float(x) for x in space.low.ravel()], [float(x) for x in space.high.ravel()]
     finally:
         env.close()
@@ -110,6 +113,8 @@ def live_mismatches(env_id: str) -> tuple[str, ...]:
     out = []
     for spec, lo, hi in zip(schema.features, low, high, strict=False):
         want = (0.0, 1.0) if spec.type == "bool" else (spec.low, spec.high)
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            continue  # an unbounded component: the schema's range is a working range by design
         if (
             want[0] is not None
             and want[1] is not None

@@ -14,9 +14,28 @@ def make_trainer(env_id: str, *, agent: str, advisor: Any, seed: int, kb: Knowle
     """The agents package's ``Trainer`` for one run, advised by ``advisor``."""
     from rdrkit.agents.trainer import Trainer
 
-    # The car draws its map as text only in "ansi" mode; Mountain Car is drawn by the UI.
+    # The car draws its map as text only in "ansi" mode; Mountain Car is drawn by the UI;
+    # any other env is drawn from its rgb_array frames where it has them (FrameView).
     render_mode = "ansi" if env_id != "rdrkit/MountainCar-v0" else None
+    if env_id not in ("rdrkit/MountainCar-v0", "rdrkit/SelfDrivingCar-v0"):
+        render_mode = _rgb_mode(env_id)
     return Trainer(env_id, agent=agent, advisor=advisor, seed=seed, kb=kb, render_mode=render_mode)
+
+
+def _rgb_mode(env_id: str) -> str | None:
+    """The render mode FrameView draws: rgb_array where the env has it and pygame is there."""
+    import importlib.util
+
+    import gymnasium
+    from gymnasium.envs.registration import load_env_creator
+
+    try:
+        entry = gymnasium.spec(env_id).entry_point
+        creator = load_env_creator(entry) if isinstance(entry, str) else entry
+        modes = getattr(creator, "metadata", {}).get("render_modes", [])
+    except Exception:
+        return None
+    return "rgb_array" if "rgb_array" in modes and importlib.util.find_spec("pygame") else None
 
 
 def make_demo_user(name: str, env_id: str, seed: int) -> Any:
@@ -50,6 +69,11 @@ def describe(advisor: Any) -> tuple[Case | None, str | None, str | None, str | N
 def frame_of(trainer: Any, size: tuple[int, int] = (60, 20)) -> str | None:
     """A ``size`` (columns, rows) text picture of the environment (the car's map), else None."""
     env = getattr(trainer, "env", None)
+    if env is not None and getattr(env, "render_mode", None) == "rgb_array":
+        try:
+            return env.render()  # an (H, W, 3) image, drawn by FrameView
+        except Exception:
+            return None
     if env is None or getattr(env, "render_mode", None) != "ansi":
         return None
     try:

@@ -11,6 +11,7 @@ from textual.widgets import Footer, RichLog, Static
 from rdrkit.tui.messages import MainScreenReady
 from rdrkit.tui.training import sensors_of
 from rdrkit.tui.widgets.car_view import CarView
+from rdrkit.tui.widgets.frame_view import FrameView
 from rdrkit.tui.widgets.hill_view import HillView
 from rdrkit.tui.widgets.learning_curve import LearningCurve
 from rdrkit.tui.widgets.stats_panel import StatsPanel
@@ -19,6 +20,7 @@ from rdrkit.tui.worker import Snapshot
 __all__ = ["TrainingScreen"]
 
 MOUNTAIN_CAR = "rdrkit/MountainCar-v0"
+SELF_DRIVING_CAR = "rdrkit/SelfDrivingCar-v0"
 
 
 class TrainingScreen(Screen[None]):
@@ -32,7 +34,12 @@ class TrainingScreen(Screen[None]):
     def compose(self) -> ComposeResult:
         yield Static(self.title_text, id="title-bar")
         with Horizontal(id="top"):
-            yield HillView(id="env") if self.env_id == MOUNTAIN_CAR else CarView(id="env")
+            if self.env_id == MOUNTAIN_CAR:
+                yield HillView(id="env")
+            elif self.env_id == SELF_DRIVING_CAR:
+                yield CarView(id="env")
+            else:  # any other gymnasium env: its frames, else its features
+                yield FrameView(id="env")
             yield StatsPanel(id="stats")
         yield LearningCurve(id="learning")
         yield RichLog(id="events", max_lines=200, markup=False, wrap=False)
@@ -40,7 +47,11 @@ class TrainingScreen(Screen[None]):
 
     def on_mount(self) -> None:
         self.query_one("#env").border_title = (
-            "Mountain Car" if self.env_id == MOUNTAIN_CAR else "Self-driving car"
+            "Mountain Car"
+            if self.env_id == MOUNTAIN_CAR
+            else "Self-driving car"
+            if self.env_id == SELF_DRIVING_CAR
+            else self.env_id
         )
         self.query_one("#learning").border_title = "learning curve"
         self.post_message(MainScreenReady())
@@ -57,6 +68,9 @@ class TrainingScreen(Screen[None]):
         if isinstance(env, HillView) and s.case is not None:
             env.position = float(s.case.get("position", 0.0))
             env.velocity = float(s.case.get("velocity", 0.0))
+        elif isinstance(env, FrameView):
+            env.case = s.case
+            env.frame = s.frame
         elif isinstance(env, CarView):
             env.frame = s.frame
             env.sensors = sensors_of(s.case)
