@@ -225,8 +225,19 @@ class _Checker:
             return False
         if key == "user" and value.startswith("rules:") and value.endswith(".rdr"):
             return self.kb_path(path, value)
-        if key == "env" and value not in KNOWN_ENVS and _generic_env(value):
-            return True  # any other gymnasium env rdrkit has a schema for (docs/environments.md)
+        if key == "env" and value not in KNOWN_ENVS:
+            if _generic_env(value):
+                return True  # any other gymnasium env rdrkit has a schema for (docs/environments.md)
+            from rdrkit.envs.schemas import KNOWN_ENV_IDS
+
+            hint = did_you_mean(value, KNOWN_ENV_IDS)
+            tail = (
+                f"; did you mean {hint!r}?"
+                if hint
+                else f" (known: {', '.join(KNOWN_ENV_IDS)}, or any gymnasium id)"
+            )
+            self.problem(path, f"unknown env {value!r}{tail}")
+            return False
         if key in _CHOICES and value not in _CHOICES[key]:
             hint = did_you_mean(value, _CHOICES[key])
             tail = f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_CHOICES[key])})"
