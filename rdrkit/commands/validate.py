@@ -37,6 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from rdrkit.envs.schemas import schema_for
 
+    _header_schema(args)
     schema_for(args.env)  # an unknown id is a usage error (exit 2, with did-you-mean)
     if args.states < 0:
         print("rdrkit validate: --states must be 0 or more", file=sys.stderr)
@@ -87,3 +88,27 @@ def _coverage(args: argparse.Namespace, sources: dict, findings) -> dict:
         kb = parse("\n".join(lines) + "\n", source=file)
         out[file] = coverage(kb, args.env, args.states, args.seed)
     return out
+
+
+def _header_schema(args: argparse.Namespace) -> None:
+    """For an env other than the paper's, the first file's own header names its schema.
+
+    (Its features and actions are then checked against the live spaces by the coverage
+    report's observation-space check.)
+    """
+    from rdrkit.envs.schemas import PAPER_ENV_IDS, register_schema, schema_from_header
+    from rdrkit.errors import RdrkitError
+    from rdrkit.syntax import parse_file
+
+    if args.env in PAPER_ENV_IDS:
+        return
+    for path in args.files:
+        if path == "-":
+            return  # standard input is read once, by lint
+        try:
+            header = parse_file(path).header
+        except (RdrkitError, OSError):
+            continue  # lint reports it
+        if header.features and header.env in (None, args.env):
+            register_schema(schema_from_header(header, args.env))
+        return

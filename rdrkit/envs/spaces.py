@@ -134,14 +134,31 @@ def _make(env_id: str) -> Any:
     return gymnasium.make(env_id)
 
 
-def gym_schema(env_id: str) -> EnvSchema | None:
-    """The schema of a registered gymnasium id from its spaces (None: gymnasium has no such id)."""
+def registered_spec(env_id: str) -> Any:
+    """gymnasium's ``EnvSpec`` for ``env_id`` (None: not registered).
+
+    ``module:Id`` imports ``module`` first, as ``gymnasium.make`` does, for an env of one's
+    own that registers itself when imported (docs/environments.md).
+    """
+    import importlib
+
     import gymnasium
 
     from rdrkit.envs import register_envs
 
     register_envs()
-    if env_id not in gymnasium.registry:
+    if ":" in env_id:
+        module, env_id = env_id.split(":", 1)
+        try:
+            importlib.import_module(module)
+        except ImportError as exc:
+            raise RdrValueError(f"cannot import {module!r} (for {env_id!r}): {exc}") from None
+    return gymnasium.registry.get(env_id)
+
+
+def gym_schema(env_id: str) -> EnvSchema | None:
+    """The schema of a registered gymnasium id from its spaces (None: gymnasium has no such id)."""
+    if registered_spec(env_id) is None:
         return None
     return schema_from_env(env_id)
 
@@ -152,7 +169,7 @@ def schema_from_env(env_id: str, names: Names | None = None) -> EnvSchema:
 
     try:
         env = _make(env_id)
-    except gymnasium.error.Error as exc:
+    except (gymnasium.error.Error, ImportError) as exc:
         raise RdrValueError(f"gymnasium cannot make {env_id!r}: {exc}") from None
     try:
         return schema_from_spaces(env_id, env.observation_space, env.action_space, names)
@@ -277,13 +294,9 @@ def learning_params(env_id: str) -> Any:
         return None
     if env_id in known:
         return gym_params(env_id)
-    import gymnasium
-
-    from rdrkit.envs import register_envs
-
-    register_envs()
-    if env_id in gymnasium.registry:
-        return gym_params(env_id, gymnasium.registry[env_id].max_episode_steps)
+    spec = registered_spec(env_id)
+    if spec is not None:
+        return gym_params(env_id, spec.max_episode_steps)
     if registered_schema(env_id) is not None:
         return gym_params(env_id)
     return None

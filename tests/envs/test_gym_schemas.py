@@ -126,3 +126,26 @@ def test_the_paper_envs_keep_their_schemas_and_discretisers():
     assert schema_for("rdrkit/MountainCar-v0").feature_names == ("position", "velocity")
     assert discretiser("rdrkit/MountainCar-v0").n_states == 400
     assert discretiser("rdrkit/SelfDrivingCar-v0").n_states == 2304
+
+
+OWN = "tests.envs.corridor_env:Corridor-v0"
+
+
+def test_an_env_of_ones_own_by_module_and_id(tmp_path, capsys):
+    assert schema_for(OWN).feature_names == ("x0",)
+    names = tmp_path / "names.toml"
+    names.write_text('features = ["cell"]\nactions = ["BACK", "FORWARD"]\n[bins]\ncell = 10\n')
+    assert main(["schema", "--env", OWN, "--names", str(names)]) == 0
+    kb_file = tmp_path / "corridor.rdr"
+    kb_file.write_text(capsys.readouterr().out + "IF TRUE : EXPLORE\n  IF cell < 9 : FORWARD\n")
+    try:
+        # validate reads the header's own names for an env that is not the paper's
+        assert main(["validate", str(kb_file), "--env", OWN, "--states", "50"]) == 0
+        assert "50 states" in capsys.readouterr().out
+        assert schema_for(OWN).feature_names == ("cell",)
+    finally:
+        from rdrkit.envs import schemas
+
+        schemas._REGISTERED.pop(OWN, None)
+    with pytest.raises(RdrValueError, match="cannot import 'no_such_module'"):
+        schema_for("no_such_module:X-v0")
