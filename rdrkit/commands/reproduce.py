@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from rdrkit.commands.experiment import add_run_arguments, apply_overrides, report
 
@@ -10,24 +11,54 @@ __all__ = ["HELP", "add_arguments", "run"]
 
 HELP = "run all of the paper's experiments and write its tables and figures"
 
+#: Named settings of the study (REPRODUCTION.md): the paper's literal environment details.
+SETTINGS = {
+    "paper-literal": "goal_reward=0,mc_start=paper,car_start_velocity=random",
+}
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """``rdrkit reproduce``'s arguments (the same run options as ``experiment``)."""
+    """``rdrkit reproduce``'s arguments (the same run options as ``experiment``, and ``--setting``)."""
     add_run_arguments(parser)
+    parser.add_argument(
+        "--setting",
+        metavar="KEY=VALUE,...",
+        help="run the paper's experiments in another setting of the study's axes "
+        f"(ExperimentSpec fields or sweep knobs), or a named one: {', '.join(SETTINGS)}",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the paper's 25 experiments (each once) into ``--out``."""
+    """Run the paper's 25 experiments (each once) into ``--out``; 1 if a claim does not hold."""
     from rdrkit.experiments import paper_specs, run_experiments
 
     specs = apply_overrides(paper_specs(quick=args.quick), args)
-    outcome = run_experiments(
-        specs,
-        args.out,
-        jobs=args.jobs,
-        force=args.force,
-        chunk_runs=args.chunk_runs,
-        batch_runs=args.batch_runs,
-    )
+    if args.setting:
+        from rdrkit.experiments import ConfigError
+        from rdrkit.experiments.sweep_config import parse_setting, setting_specs
+
+        try:
+            specs = setting_specs(specs, parse_setting(SETTINGS.get(args.setting, args.setting)))
+        except ConfigError as exc:
+            for _, message in exc.problems:
+                print(f"rdrkit reproduce: error: --setting: {message}", file=sys.stderr)
+            return 2
+        except ValueError as exc:
+            print(f"rdrkit reproduce: error: --setting: {exc}", file=sys.stderr)
+            return 2
+    from rdrkit.experiments.store import ManifestError
+
+    try:
+        outcome = run_experiments(
+            specs,
+            args.out,
+            jobs=args.jobs,
+            force=args.force,
+            chunk_runs=args.chunk_runs,
+            batch_runs=args.batch_runs,
+        )
+    except ManifestError as exc:  # FILE:LINE:COL: error: ..., as every located error
+        print(exc, file=sys.stderr)
+        return 2
     report(outcome)
-    return 0
+    return 1 if any(not c.holds for c in outcome.claims) else 0

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from .paper import FIGURES, FigureSpec
-from .store import write_atomic_bytes
+from .store import inside, write_atomic_bytes
 
 __all__ = ["write_figures", "color_of"]
 
@@ -54,6 +54,8 @@ def _panel(ax: Any, title: str, metric: str, names: tuple[str, ...], entries: di
         entry = entries[name]
         mean = np.asarray(entry[f"mean_{metric}"])
         low, high = (np.asarray(v) for v in entry[f"{metric}_ci95"])
+        if metric == "steps":  # an episode has at least one step: the normal band is cut at 0
+            low = np.maximum(low, 0.0)
         episodes = np.arange(1, len(mean) + 1)
         color = color_of(name, index)
         ax.fill_between(episodes, low, high, color=color, alpha=0.18, linewidth=0)
@@ -124,7 +126,7 @@ def write_figures(out: Path, entries: dict[str, Any]) -> list[Path]:
         wanted.append(extra)
     paths = []
     for figure in wanted:
-        path = out / "figures" / f"{figure.key}.png"
+        path = inside(out, "figures", f"{figure.key}.png")
         write_atomic_bytes(path, _draw(figure, entries))
         paths.append(path)
     return paths

@@ -10,13 +10,20 @@ from __future__ import annotations
 import gc
 import sys
 import threading
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-from rdrkit.conditions import Condition
+from rdrkit.conditions import Condition, Span
 from rdrkit.kb import Case, KnowledgeBase
 from rdrkit.syntax.postlex import Postlexer, SourceLines
 from rdrkit.syntax.transform import RdrTransformer
+
+if TYPE_CHECKING:
+    from lark import Lark
+
+    from rdrkit.syntax.driver import Driver, LarkLoop
 
 __all__ = [
     "parse",
@@ -26,10 +33,13 @@ __all__ = [
     "parse_counting_comments",
     "grammar_text",
     "normalise_text",
+    "parser_loop",
+    "built_lark",
 ]
 
 _LOCK = threading.RLock()  # re-entrant: explaining an error may parse a piece again
-_PARSER: tuple | None = None
+_BUILT: tuple[Lark, Postlexer, RdrTransformer] | None = None
+_PARSER: tuple[Lark, Postlexer, RdrTransformer, Driver | LarkLoop] | None = None
 
 
 def grammar_text() -> str:
@@ -44,15 +54,16 @@ def grammar_text() -> str:
     return checkout.read_text(encoding="utf-8")
 
 
-def _parser() -> tuple:
-    global _PARSER
-    if _PARSER is None:
+def _built() -> tuple[Lark, Postlexer, RdrTransformer]:
+    """The one ``Lark`` instance of the process, with its postlexer and transformer."""
+    global _BUILT
+    if _BUILT is None:
         if "lark" not in sys.modules and "regex" not in sys.modules:
             # lark imports the third-party regex module when it is installed, but uses it only
             # when asked (regex=True); hiding it while lark loads saves a tenth of `rdrkit check`.
             sys.modules["regex"] = None  # type: ignore[assignment]
             try:
-                import lark
+                import lark  # noqa: F401
             finally:
                 del sys.modules["regex"]
         from lark import Lark
@@ -60,7 +71,7 @@ def _parser() -> tuple:
         from rdrkit.syntax.lexer import RdrLexer
 
         postlex, transformer = Postlexer(), RdrTransformer()
-        lark = Lark(
+        made = Lark(
             grammar_text(),
             parser="lalr",
             lexer=RdrLexer,
@@ -70,10 +81,72 @@ def _parser() -> tuple:
             maybe_placeholders=True,
             cache=True,
         )
-        from rdrkit.syntax.driver import Driver
+        _BUILT = (made, postlex, transformer)
+    return _BUILT
 
-        _PARSER = (lark, postlex, transformer, Driver(lark))
+
+def built_lark() -> Lark:
+    """The ``Lark`` instance (its ``terminals`` are the grammar's: see ``rdrkit.syntax.terminals``)."""
+    with _LOCK:
+        return _built()[0]
+
+
+def _parser() -> tuple[Lark, Postlexer, RdrTransformer, Driver | LarkLoop]:
+    global _PARSER
+    if _PARSER is None:
+        lark, postlex, transformer = _built()
+        from rdrkit.syntax.driver import make_driver
+
+        def probe(parse: Callable[[str, str], Any]) -> tuple[KnowledgeBase, list[Span | None]]:
+            kb = _with_parser_state(_PROBE, "<probe>", True, postlex, transformer, parse, "start")
+            return kb, [node.span for _, node in kb.nodes()]
+
+        _PARSER = (lark, postlex, transformer, make_driver(lark, probe))
     return _PARSER
+
+
+# Parsed by both parser loops when the parser is built (see rdrkit.syntax.driver.make_driver):
+# a header, a wrapped condition with every operator kind, metadata lines, comments, both slots.
+_PROBE = """\
+# probe
+@feature left bool
+IF 1==1: EXPLORE
+  IF velocity > 0 AND NOT (left OR position <= -0.5) AND
+     TRUE: GO RIGHT  # trailing
+    @cornerstone velocity=0.01, left=false, position=0
+    @added by=paper note="a probe"
+    NO TRUE NODE
+    IF -1 < velocity: DO NOTHING
+
+  IF velocity <= 0: GO LEFT
+"""
+
+
+def _with_parser_state(
+    text: str,
+    source: str,
+    whole_file: bool,
+    postlex: Postlexer,
+    transformer: RdrTransformer,
+    parse: Callable[[str, str], Any],
+    start: str,
+) -> Any:
+    """``parse(text, start)`` with the postlexer and transformer set up for ``text``."""
+    lines = SourceLines(source, text)
+    postlex.lines = transformer.lines = lines
+    postlex.whole_file = whole_file
+    transformer._depth.clear()
+    try:
+        return parse(text, start)
+    finally:
+        transformer._depth.clear()
+
+
+def parser_loop() -> str:
+    """Which parser loop parses: "lean" (rdrkit's own), or "lark: <why>" when it fell back."""
+    with _LOCK:
+        driver = _parser()[3]
+    return "lean" if not hasattr(driver, "reason") else f"lark: {driver.reason}"
 
 
 def normalise_text(text: str) -> str:
@@ -94,21 +167,16 @@ def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int]
 
     with _LOCK:
         _lark, postlex, transformer, driver = _parser()
-        lines = SourceLines(source, text)
-        postlex.lines = transformer.lines = lines
-        postlex.whole_file = whole_file
-        transformer._depth.clear()
         collect = gc.isenabled()
         gc.disable()  # a parse makes many objects and no cycles: collections would only cost time
         try:
-            result = driver.parse(text, start)
+            result = _with_parser_state(text, source, whole_file, postlex, transformer, driver.parse, start)
             if counts is not None:
-                counts.append(len(lines.comment_lines))
+                counts.append(len(transformer.lines.comment_lines))
             return result
         except UnexpectedInput as err:
-            raise diagnose(err, lines, start) from None
+            raise diagnose(err, transformer.lines, start) from None
         finally:
-            transformer._depth.clear()
             if collect:
                 gc.enable()
 

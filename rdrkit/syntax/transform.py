@@ -11,21 +11,31 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
+from functools import cache
 
 from lark import Token
 
 from rdrkit.conditions import Span
 from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance
+from rdrkit.syntax import terminals
 from rdrkit.syntax.build_conditions import ConditionBuilder, token_span
-from rdrkit.syntax.header import HeaderLine, build_header, header_line, provenance_from_items
+from rdrkit.syntax.header import HeaderLine, build_header, header_line, number, provenance_from_items
 from rdrkit.syntax.postlex import SourceLines
 
 __all__ = ["RdrTransformer"]
 
-# The pieces of a CORNERSTONE_LINE / PROVENANCE_LINE token, whose shape the grammar checked.
-_NAME = r"[a-z][a-z0-9_]*(?:-[a-z0-9_]+)*"
-_CASE_PAIR = re.compile(rf"({_NAME})[ \t]*=[ \t]*([^,\s]+)")
-_PROVENANCE_PAIR = re.compile(rf'({_NAME})=("(?:[^"\\\n]|\\.)*"|[^\s"#=]+)')
+
+@cache
+def _case_pair() -> re.Pattern[str]:
+    """A name=value pair of a CORNERSTONE_LINE token (whose shape the grammar checked)."""
+    return re.compile(rf"({terminals.regexp('NAME')})[ \t]*=[ \t]*([^,\s]+)")
+
+
+@cache
+def _provenance_pair() -> re.Pattern[str]:
+    """A key=value pair of a PROVENANCE_LINE token: the grammar's PROVENANCE_PAIR, in groups."""
+    name = terminals.regexp("NAME")
+    return re.compile(f"({name})=({terminals.provenance_pair()[len(name) + 1 :]})")
 
 
 @dataclass(slots=True)
@@ -83,13 +93,7 @@ class RdrTransformer(ConditionBuilder):
         """
         lines = self.lines
         prev = lines.previous_code_line(first)
-        leading: list[str] = []
-        trailing = None
-        for line, text, own in lines.comments_between(prev + 1, last):
-            if not own and line == rule_end:
-                trailing = text
-            else:
-                leading.append(text)
+        leading, trailing = lines.comments_between(prev + 1, last, rule_end)
         blank = prev > 0 and lines.blank_between(prev + 1, first - 1)
         if not leading and trailing is None and not blank:
             return _NO_COMMENTS
@@ -101,7 +105,7 @@ class RdrTransformer(ConditionBuilder):
         header, root = children
         lines = self.lines
         last_code = lines.code_lines[-1] if lines.code_lines else 0
-        trailing = tuple(t for _, t, _ in lines.comments_between(last_code + 1, 1 << 62))
+        trailing = tuple(lines.comments_between(last_code + 1, 1 << 62)[0])
         return KnowledgeBase(root, header or _NO_HEADER, trailing, lines.source)
 
     def header(self, children: list[HeaderLine]):
@@ -135,8 +139,14 @@ class RdrTransformer(ConditionBuilder):
     def range(self, c):
         return (c[1], c[3])
 
-    def values(self, c):
-        return tuple(t for t in c if t.type == "NUMBER")
+    def values(self, c: list) -> tuple[float, ...]:
+        return tuple(c[1])
+
+    def value_list(self, c: list) -> list[float]:
+        if len(c) == 1:
+            return [number(c[0], self.lines)]
+        c[0].append(number(c[2], self.lines))
+        return c[0]
 
     def bins(self, c):
         return (c[0], c[2])
@@ -235,7 +245,7 @@ class RdrTransformer(ConditionBuilder):
     def cornerstone(self, c: list[Token]) -> _Meta:
         tok = c[0]
         values: dict[str, object] = {}
-        for m in _CASE_PAIR.finditer(tok.value, len("@cornerstone")):
+        for m in _case_pair().finditer(tok.value, len("@cornerstone")):
             name, raw = m.group(1, 2)
             if raw == "true" or raw == "false":
                 value: object = raw == "true"
@@ -254,7 +264,7 @@ class RdrTransformer(ConditionBuilder):
         tok = c[0]
         pairs = [
             (m.group(1), tok.column + m.start(1), m.group(2), tok.column + m.start(2))
-            for m in _PROVENANCE_PAIR.finditer(tok.value, len("@added"))
+            for m in _provenance_pair().finditer(tok.value, len("@added"))
         ]
         return _Meta("provenance", provenance_from_items(tok, pairs, self.lines), tok.line, tok.column)
 
