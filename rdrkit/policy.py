@@ -84,7 +84,7 @@ class RulePolicy:
         """
         import numpy as np
 
-        from rdrkit.compiled import BatchClassifier
+        from rdrkit.classifier import BatchClassifier
 
         arr = np.asarray(obs)
         if arr.ndim == 1:  # integers of a Discrete space: decode each one
