@@ -42,14 +42,19 @@ def make_view(env_id: str) -> Widget:
         return HillView(id="env")
     if env_id == SELF_DRIVING_CAR:
         return CarView(id="env")
-    return FrameView(id="env")
+
+    return FrameView(id="env")  # any other gymnasium env: its rgb_array frames, else its features
 
 
 def render_mode_for(env_id: str) -> str | None:
     """The gymnasium render mode the view needs (the car draws its map as text in "ansi")."""
     if env_id == MOUNTAIN_CAR:
         return None
-    return "ansi" if env_id == SELF_DRIVING_CAR else "rgb_array"
+    if env_id == SELF_DRIVING_CAR:
+        return "ansi"
+    from rdrkit.tui.widgets.frame_view import frame_render_mode
+
+    return frame_render_mode(env_id)
 
 
 def frame_of(trainer: Any, size: tuple[int, int] = (60, 20)) -> Any:

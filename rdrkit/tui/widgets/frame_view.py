@@ -16,7 +16,7 @@ from textual.widget import Widget
 
 from rdrkit.kb import Case
 
-__all__ = ["FrameView", "draw_frame", "draw_features"]
+__all__ = ["FrameView", "draw_frame", "draw_features", "frame_render_mode"]
 
 _HALF = "▀"
 
@@ -62,6 +62,22 @@ def draw_frame(frame: Any, cols: int, rows: int) -> Text:
     return text
 
 
+def frame_render_mode(env_id: str) -> str | None:
+    """The render mode to ask for: rgb_array where the env draws frames and pygame is installed."""
+    import importlib.util
+
+    import gymnasium
+    from gymnasium.envs.registration import load_env_creator
+
+    try:
+        entry = gymnasium.spec(env_id).entry_point
+        creator = load_env_creator(entry) if isinstance(entry, str) else entry
+        modes = getattr(creator, "metadata", {}).get("render_modes", [])
+    except Exception:
+        return None
+    return "rgb_array" if "rgb_array" in modes and importlib.util.find_spec("pygame") else None
+
+
 def draw_features(case: Case | None) -> Text:
     """The current case as a two-column table of feature names and values."""
     if case is None:
@@ -82,6 +98,11 @@ class FrameView(Widget):
 
     frame: reactive[Any] = reactive(None, always_update=True)
     case: reactive[Case | None] = reactive(None)
+
+    def show_snapshot(self, snapshot: Any) -> None:
+        """Take the training thread's latest picture (or None) and case."""
+        self.case = snapshot.case
+        self.frame = snapshot.frame
 
     def render(self) -> Text:
         if self.frame is not None and not isinstance(self.frame, str):
