@@ -102,6 +102,7 @@ class _FastBatch:
         self.kbs = {i: initial_kb(env_id) for i in np.flatnonzero(self.rdr)}
         start = action_table(initial_kb(env_id), self.conditions, self.schema)
         self.table = np.tile(start, (n, 1))
+        self._tables: dict[tuple, np.ndarray] = {}
         q_init = np.array([spec.q_init for spec, runs in self.jobs for _ in runs])
         self.q = np.zeros((n, n_states, n_actions))  # untouched pages stay unallocated
         if q_init.any():
@@ -160,7 +161,17 @@ class _FastBatch:
         programs = compile_programs(every, self.schema.feature_names)
         self.code, self.consts, self.cstart = programs.code, programs.consts, programs.start
         k = len(self.conditions.conditions)
-        self.pattern_ids = np.arange(k, dtype=np.int64)
+        # per rule user, the pattern bits its tree and the rules it hands over can read; the
+        # other bits are left 0, which changes no lookup (no tree of that run tests them)
+        index = self.conditions.index
+        relevant = []
+        for j, kb in enumerate(bu.kbs):
+            ids = {index[Truth(True)]} | {index[node.condition] for _, node in kb.nodes()}
+            ids |= {index[rule.condition] for rule in bu._handed[j].values()}
+            relevant.append(sorted(ids))
+        relevant.append([])  # runs without a rule user
+        self.pattern_start = np.cumsum([0] + [len(r) for r in relevant]).astype(np.int64)
+        self.pattern_ids = np.array([j for r in relevant for j in r], dtype=np.int64)
         self.optimal_ids = np.arange(k, k + len(optimal), dtype=np.int64)
         self.optimal_actions = np.array([a for _, a in optimal], dtype=np.int64)
         limit_program = np.array(
@@ -259,7 +270,7 @@ class _FastBatch:
                 self.accuracy, self.availability, self.repeats, self.limit_id, self.advised_state,
                 self.advised_pair, self.wrong, self.rule_user, self.user_node, self.user_action,
                 self.chain, self.given_rules, self.last_node, self.code, self.consts, self.cstart,
-                self.optimal_ids, self.optimal_actions, self.pattern_ids, self.mc, self.cos_t, self.sin_t,
+                self.optimal_ids, self.optimal_actions, self.pattern_start, self.pattern_ids, self.mc, self.cos_t, self.sin_t,
                 self.boxes, self.sensors, self.car_size, self.reach, self.dt, self.collision_reward,
                 self.steps_out, self.reward_out, self.inter_out, self.status, self.rule_obs,
                 self.rule_when,
@@ -291,7 +302,12 @@ class _FastBatch:
         prov = Provenance(by=f"sim:{name}", episode=episode, step=step)
         case = self.schema.case_from_observation(self.rule_obs[i])
         self.kbs[i], _ = insert_rule(self.kbs[i], case, condition, conclusion, prov)
-        self.table[i] = action_table(self.kbs[i], self.conditions, self.schema)
+        # the table depends on the tree's rules only (not on cornerstones or provenance), and
+        # runs of one user mostly grow the same trees: build each distinct one once
+        shape = tuple((path, node.condition, node.conclusion) for path, node in self.kbs[i].nodes())
+        if shape not in self._tables:
+            self._tables[shape] = action_table(self.kbs[i], self.conditions, self.schema)
+        self.table[i] = self._tables[shape]
 
     def _results(self) -> list[RunResults]:
         out, start = [], 0

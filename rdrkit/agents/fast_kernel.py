@@ -247,6 +247,7 @@ def advance(
     cstart,
     optimal_ids,
     optimal_actions,
+    pattern_start,
     pattern_ids,
     # the envs: Mountain Car's constants, the car's
     mc,
@@ -292,10 +293,12 @@ def advance(
             p = reuse_flat[reuse_at[i] + count]
             visits[i, s] += 1
             pattern = 0
-            if rdr[i] or user_kind[i] == 3:
-                for j in range(pattern_ids.shape[0]):
-                    if _holds(code, consts, cstart, pattern_ids[j], f, stack):
-                        pattern |= 1 << j
+            if rdr[i] or user_kind[i] == 3:  # the bits this run's trees can read
+                ru = rule_user[i]
+                for j in range(pattern_start[ru], pattern_start[ru + 1]):
+                    bit = pattern_ids[j]
+                    if _holds(code, consts, cstart, bit, f, stack):
+                        pattern |= 1 << bit
             advice = -1
             if retains_action[i]:
                 advice = retained[i, s]
