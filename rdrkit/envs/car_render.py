@@ -38,12 +38,12 @@ def render_rgb(env: SelfDrivingCarEnv, scale: int = 8) -> np.ndarray:
     velocity (one segment per 0.5 m/s above 1).
     """
     width, height = env.size
-    w_px, h_px = int(round(width * scale)), int(round(height * scale))
+    w_px, h_px = round(width * scale), round(height * scale)
     img = np.empty((h_px, w_px, 3), dtype=np.uint8)
     img[:] = BACKGROUND
     for r in env.track.obstacles:
-        c0, c1 = max(int(round(r.x0 * scale)), 0), min(int(round(r.x1 * scale)), w_px)
-        r0, r1 = max(int(round((height - r.y1) * scale)), 0), min(int(round((height - r.y0) * scale)), h_px)
+        c0, c1 = max(round(r.x0 * scale), 0), min(round(r.x1 * scale), w_px)
+        r0, r1 = max(round((height - r.y1) * scale), 0), min(round((height - r.y0) * scale), h_px)
         img[r0:r1, c0:c1] = OBSTACLE
     px = (np.arange(w_px) + 0.5) / scale
     py = height - (np.arange(h_px) + 0.5) / scale
@@ -55,7 +55,7 @@ def render_rgb(env: SelfDrivingCarEnv, scale: int = 8) -> np.ndarray:
     for sensor, lit in zip(env.track.sensors, env.lit, strict=False):
         disc = (fwd - sensor.forward) ** 2 + (left - sensor.left) ** 2 <= sensor.radius**2
         img[disc] = SENSOR_ON if lit else SENSOR_OFF
-    segments = int(round((env.velocity - 1.0) / 0.5)) + 1
+    segments = round((env.velocity - 1.0) / 0.5) + 1
     for k in range(segments):
         img[2 : 2 + scale // 2, 2 + k * scale : 2 + k * scale + scale - 2] = HEADING
     return img

@@ -134,7 +134,9 @@ class Track:
         nearest-point query per sensor.
         """
         hits = self._hits
-        return [hits((x + f * cos - l * sin, y + f * sin + l * cos), r) for f, l, r, _ in self._offsets]
+        return [
+            hits((x + f * cos - side * sin, y + f * sin + side * cos), r) for f, side, r, _ in self._offsets
+        ]
 
     def probe(self, x: float, y: float, angle: float, cos: float, sin: float) -> tuple[bool, list[bool]]:
         """``(collides, read_sensors)`` for a car at ``(x, y)`` facing ``angle`` = (cos, sin).
@@ -152,8 +154,8 @@ class Track:
             crashed = self.collides()
         hits = self._hits
         lit = [
-            near < reach and hits((x + f * cos - l * sin, y + f * sin + l * cos), r)
-            for f, l, r, reach in self._offsets
+            near < reach and hits((x + f * cos - side * sin, y + f * sin + side * cos), r)
+            for f, side, r, reach in self._offsets
         ]
         return crashed, lit
 

@@ -137,10 +137,7 @@ def is_subset(a: Region, b: Region) -> bool:
 
 def contains(region: Region, x: float) -> bool:
     """Whether the number ``x`` is in ``region``."""
-    for lo, lc, hi, hc in region:
-        if (lo < x or (lc and lo == x)) and (x < hi or (hc and x == hi)):
-            return True
-    return False
+    return any((lo < x or (lc and lo == x)) and (x < hi or (hc and x == hi)) for lo, lc, hi, hc in region)
 
 
 def _round_inside(lo: float, lc: bool, hi: float, hc: bool) -> float:

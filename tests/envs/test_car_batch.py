@@ -112,7 +112,7 @@ def test_batch_rejects_bad_actions_and_step_before_reset():
     with pytest.raises(ValueError, match="call reset"):
         batch.reset_done(None, np.array([True, False]))
     batch.reset()
-    with pytest.raises(ValueError, match="actions in 0..4"):
+    with pytest.raises(ValueError, match=r"actions in 0\.\.4"):
         batch.step(np.array([0, 5]))
 
 

@@ -50,7 +50,7 @@ def test_velocity_changes_by_half_and_is_clamped():
     _place(env, 14.0, 38.0, 0)  # the top-left open area, facing +x
     seen = []
     for action in [DECELERATE] + [ACCELERATE] * 9 + [DO_NOTHING]:
-        obs, reward, *_ = env.step(action)
+        _obs, reward, *_ = env.step(action)
         seen.append(reward)
         _place(env, 14.0, 38.0, 0, env.velocity)
     assert seen == [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.0, 5.0]
@@ -77,7 +77,7 @@ def test_sensors_see_a_wall_ahead_at_their_distance():
     for tenth in range(200, 25, -1):
         x = tenth / 10 + 0.05  # off the 0.1 m lattice, so no test lands on a boundary
         _place(env, x + 0.3, 38.0, 180)  # facing -x; the step moves it 0.3 m to x
-        obs, reward, terminated, *_ = env.step(DO_NOTHING)
+        obs, _reward, _terminated, *_ = env.step(DO_NOTHING)
         assert env.x == pytest.approx(x)
         for name, value in zip(env.schema.feature_names, obs[:8], strict=False):
             if value and name not in lit_at:
@@ -158,7 +158,7 @@ def test_avoiding_policy_survives_far_longer_than_random():
         lengths = []
         for seed in seeds:
             obs, _ = env.reset(seed=seed)
-            for t in range(1, 3001):
+            for t in range(1, 3001):  # noqa: B007 (t is the episode length, read after the loop)
                 obs, _, terminated, truncated, _ = env.step(policy(obs))
                 if terminated or truncated:
                     break

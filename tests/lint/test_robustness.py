@@ -108,7 +108,7 @@ def test_logic_findings_agree_with_classifying_cases(text):
     nodes = {n.line: (p, n) for p, n in kb.nodes()}
     results = [classify(kb, case) for case in GRID]
     for f in findings:
-        path, node = nodes[f.line]
+        path, _node = nodes[f.line]
         if f.code == "RDR102":
             assert not any(s.path == path and s.held for r in results for s in r.trace)
         elif f.code == "RDR103":
