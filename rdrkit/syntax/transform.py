@@ -150,7 +150,7 @@ class RdrTransformer(ConditionBuilder):
         numbers.append(number(c[2], self.lines))
         return numbers
 
-    def bins(self, c):
+    def bins(self, c: list[Token]) -> tuple[Token, Token]:
         return (c[0], c[2])
 
     # ---- nodes ------------------------------------------------------------------------
