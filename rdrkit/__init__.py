@@ -38,6 +38,7 @@ __all__ = [
     "format_kb",
     # authoring
     "Expert",
+    "RulePolicy",
     # errors
     "RdrkitError",
     "RdrSyntaxError",
@@ -71,6 +72,7 @@ _LAZY = {
     "parse_condition": "rdrkit.syntax",
     "format_kb": "rdrkit.syntax",
     "Expert": "rdrkit.authoring.expert",
+    "RulePolicy": "rdrkit.policy",
     "RdrkitError": "rdrkit.errors",
     "RdrSyntaxError": "rdrkit.errors",
 }

@@ -43,7 +43,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--demo-speed",
         type=float,
         default=1.0,
+        metavar="X",
         help="pace of the demonstration's step-ins (2: twice as fast)",
+    )
+    p.add_argument(
+        "--in-thread",
+        action="store_true",
+        help="train in a thread of the UI's process instead of a process of its own (slower)",
     )
     p.add_argument(
         "--baseline", action="store_true", help="also train the same seed without rules, for the curve"
@@ -64,8 +70,12 @@ def _fail(message: str) -> int:
 
 def _no_terminal() -> str | None:
     """Why the session cannot run here (no terminal to draw on), or None."""
+    import os
+
     if sys.stdin.isatty() and sys.stdout.isatty():
         return None
+    if os.environ.get("TEXTUAL_DRIVER", "").endswith(":WebDriver"):
+        return None  # a browser tab of --serve: textual-serve relays the app over pipes
     return (
         "the teaching session is interactive and needs a terminal (standard input and output "
         "are not one); to train without one, use rdrkit experiment"
@@ -88,6 +98,10 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.tui.recording import Recorder, read_recording
     from rdrkit.tui.session import TeachSession
 
+    if not args.demo_speed > 0:
+        return _fail(
+            f"--demo-speed {args.demo_speed:g}: give a pace above 0 (1 is the default, 2 twice as fast)"
+        )
     if args.serve:
         from rdrkit.tui.serve import serve
 
@@ -132,6 +146,7 @@ def run(args: argparse.Namespace) -> int:
                 return _fail(f"{path} names no environment in its header: give --env ID")
             if session.kb.header.env and session.kb.header.env != env:
                 return _fail(f"{path} is a knowledge base for {session.kb.header.env}, not {env}")
+            _register_header_schema(session.kb, env)
             schema_for(env)
         else:
             if env is None:
@@ -140,7 +155,7 @@ def run(args: argparse.Namespace) -> int:
             if not (args.new or _ask_create(path, env)):
                 return _fail(f"{path} does not exist (use --new to create it without asking)")
             if args.demo:  # a misspelt user name must not leave a new file behind
-                from rdrkit.tui.training import make_demo_user
+                from rdrkit.tui.trainer_factory import make_demo_user
 
                 make_demo_user(args.demo, env, args.seed)
             if _no_terminal():
@@ -193,6 +208,7 @@ def run(args: argparse.Namespace) -> int:
         breakpoints=tuple(breakpoints),
         demo_speed=args.demo_speed,
         baseline=args.baseline,
+        process=not args.in_thread,
     )
     code = app.run()
     if session.dirty:
@@ -205,6 +221,14 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
     )
     return int(code or 0)
+
+
+def _register_header_schema(kb, env: str) -> None:
+    """For an env other than the paper's, the header's features and actions are its schema."""
+    from rdrkit.envs.schemas import PAPER_ENV_IDS, register_schema, schema_from_header
+
+    if env not in PAPER_ENV_IDS and kb.header.features:
+        register_schema(schema_from_header(kb.header, env))
 
 
 def _login() -> str:

@@ -15,6 +15,7 @@ reference for that.
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -96,20 +97,26 @@ def _make(env_id: str):
 
 
 def sample_observations(env_id: str, n: int, seed: int = 0) -> np.ndarray:
-    """``n`` observations (rows) visited by a uniformly random policy, seeded."""
+    """``n`` observations (rows) visited by a uniformly random policy, seeded.
+
+    Each row is the schema's feature values (a Discrete observation decoded, as rules see it).
+    """
     import numpy as np
 
+    from rdrkit.envs.schemas import schema_for
+
+    schema = schema_for(env_id)
     env = _make(env_id)
     try:
         env.action_space.seed(seed)
         obs, _ = env.reset(seed=seed)
         out: list[list[float]] = []
         while len(out) < n:
-            out.append([float(x) for x in obs])
+            out.append(schema.observation_values(obs))
             obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
             if terminated or truncated:
                 obs, _ = env.reset()
-        return np.array(out, dtype=np.float64).reshape(n, np.size(obs))
+        return np.array(out, dtype=np.float64).reshape(n, len(out[0]) if out else len(schema.features))
     finally:
         env.close()
 
@@ -130,6 +137,8 @@ def live_mismatches(env_id: str) -> tuple[str, ...]:
     env = _make(env_id)
     try:
         space = env.observation_space
+        if not hasattr(space, "low"):
+            return ()  # a Discrete observation: decoded by the schema, no bounds to compare
         low, high = [float(x) for x in space.low.ravel()], [float(x) for x in space.high.ravel()]
     finally:
         env.close()
@@ -138,6 +147,8 @@ def live_mismatches(env_id: str) -> tuple[str, ...]:
     out = []
     for spec, lo, hi in zip(schema.features, low, high, strict=False):
         want = (0.0, 1.0) if spec.type == "bool" else (spec.low, spec.high)
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            continue  # an unbounded component: the schema's range is a working range by design
         if (
             want[0] is not None
             and want[1] is not None
