@@ -14,6 +14,7 @@ from __future__ import annotations
 import fnmatch
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 from rdrkit.errors import RdrValueError, did_you_mean
 from rdrkit.lint.finding import SEVERITIES
@@ -64,7 +65,7 @@ class LintConfig:
     def fails(self, severity: str) -> bool:
         return SEVERITIES.index(severity) >= SEVERITIES.index(self.fail_level)
 
-    def override(self, **changes) -> LintConfig:
+    def override(self, **changes: Any) -> LintConfig:
         """This configuration with the command line's options (None: keep)."""
         return replace(self, **{k: v for k, v in changes.items() if v is not None})
 
@@ -94,7 +95,7 @@ def _strings(value: object, key: str, where: str) -> tuple[str, ...]:
 SECTIONS = ("lint",)
 
 
-def _check_sections(tool: dict, path: Path) -> None:
+def _check_sections(tool: dict[str, Any], path: Path) -> None:
     """Refuse keys of ``[tool.rdrkit]`` that rdrkit would not read (a lint key one level up, a typo)."""
     for key in tool:
         if key in SECTIONS:
@@ -177,6 +178,7 @@ def find_config(file: str) -> LintConfig:
         key = (candidate, st.st_mtime_ns, st.st_size)  # re-read a file that changed
         if key not in _CACHE:
             _CACHE[key] = load_config(candidate)
-        if _CACHE[key] is not None:
-            return _CACHE[key]
+        found = _CACHE[key]
+        if found is not None:
+            return found
     return LintConfig()

@@ -10,10 +10,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import Any
 
 from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Span, walk
 from rdrkit.errors import RdrSyntaxError
-from rdrkit.kb import ConclusionSpec, FeatureSpec, KnowledgeBase
+from rdrkit.kb import ConclusionSpec, FeatureSpec, KnowledgeBase, Node
 from rdrkit.lint import regions as rg
 from rdrkit.lint.reasoning import Domain
 
@@ -35,7 +36,7 @@ class LintSchema:
     env_id: str | None = None
 
 
-def _env_schema(env_id: str | None):
+def _env_schema(env_id: str | None) -> Any:
     if not env_id:
         return None
     from rdrkit.envs.schemas import schema_for
@@ -89,14 +90,14 @@ class LintContext:
         return self.lines[number - 1] if 0 < number <= len(self.lines) else ""
 
     @cached_property
-    def uses(self) -> list[tuple]:
+    def uses(self) -> list[tuple[Any, ...]]:
         """Every use of a feature, in file order: (node, syntax, named, name, kind).
 
         ``kind`` is ``"bool"`` for a bare test (``syntax`` and ``named`` the ``FeatureTest``)
         or ``"number"`` for a comparison (``syntax`` the ``Compare``, ``named`` its ``Feature``).
         Collected once: several rules read it.
         """
-        out: list[tuple] = []
+        out: list[tuple[Any, ...]] = []
         for _, node in self.nodes:
             for c in walk(node.condition):
                 if isinstance(c, FeatureTest):
@@ -116,7 +117,7 @@ class LintContext:
         return out
 
     @cached_property
-    def nodes(self) -> list:
+    def nodes(self) -> list[tuple[str, Node]]:
         return [] if self.kb is None else list(self.kb.nodes())
 
     @cached_property
@@ -140,12 +141,12 @@ class LintContext:
         return Domain({}, d.booleans)
 
     @cached_property
-    def analysis(self):
+    def analysis(self) -> Any:  # a TreeAnalysis, imported lazily
         from rdrkit.lint.paths import TreeAnalysis
 
         return TreeAnalysis(self.kb, self.domain)
 
-    def source_of(self, obj) -> str:
+    def source_of(self, obj: Any) -> str:
         """The text of a piece of syntax as written (wrapped lines joined), or as formatted."""
         span: Span | None = getattr(obj, "span", None)
         if span is not None and span.line <= len(self.lines):
@@ -171,11 +172,12 @@ class LintContext:
         spec = (self.schema.features or {}).get(name) if name else None
         if (
             spec is None
+            or name is None
             or spec.type != "number"
             or (spec.low is None and spec.high is None and not spec.values)
         ):
             return None
-        have = self.domain.region(name)
+        have = self.domain.region(name)  # name is a feature: spec was found by it
         meet = rg.intersect(have, rg.compare_region(op, k))
         return bool(meet) if (not meet or meet == have) else None
 
@@ -184,7 +186,7 @@ class LintContext:
         c = condition
         while isinstance(c, Group):
             c = c.inner
-        parts = list(c.operands) if isinstance(c, And) else [c]
+        parts: list[Condition] = list(c.operands) if isinstance(c, And) else [c]
         i = 0
         while i < len(parts) and len(parts) > 1:
             rest = parts[:i] + parts[i + 1 :]
@@ -197,14 +199,15 @@ class LintContext:
                 i += 1
         return parts
 
-    def block_lines(self, node) -> tuple[int, int]:
+    def block_lines(self, node: Node) -> tuple[int, int]:
         """The first and last line of a rule with its ``@cornerstone``/``@added`` lines."""
+        assert node.span is not None  # lint reads parsed files: every node has its span
         first, last = node.span.line, node.span.end_line
         while last < len(self.lines) and self.line(last + 1).lstrip().startswith("@"):
             last += 1
         return first, last
 
-    def cornerstone_span(self, node) -> Span | None:
+    def cornerstone_span(self, node: Node) -> Span | None:
         """Where a rule's ``@cornerstone`` line is (the rule's own span when not found)."""
         if node.span is None:
             return None
@@ -218,7 +221,7 @@ class LintContext:
         return node.span
 
     @cached_property
-    def routes(self) -> dict:
+    def routes(self) -> dict[str, Any]:
         """Path -> ``CornerstoneRoute`` of every node that records a cornerstone."""
         from rdrkit.lint.cornerstones import route
 

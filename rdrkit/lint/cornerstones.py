@@ -7,11 +7,12 @@ later may hold on it unless its author accepted that change (docs/language.md, "
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 from rdrkit.conditions import evaluate
 from rdrkit.errors import MissingFeatureError
-from rdrkit.kb import Node
+from rdrkit.kb import Node, Value
 from rdrkit.lint.paths import NodeFacts, TreeAnalysis
 
 __all__ = ["CornerstoneRoute", "route"]
@@ -56,15 +57,16 @@ def route(analysis: TreeAnalysis, f: NodeFacts) -> CornerstoneRoute | None:
     return CornerstoneRoute("ok")
 
 
-def _divergence(analysis: TreeAnalysis, f: NodeFacts, case) -> CornerstoneRoute | None:
+def _divergence(analysis: TreeAnalysis, f: NodeFacts, case: Mapping[str, Value]) -> CornerstoneRoute | None:
     """Where a cornerstone leaves the path to its node; None when it does reach and fire it.
 
     (None happens for a case outside the declared domain, which the context check refuses.)
     Walks down from the root and stops where the case leaves: a case that leaves early costs
     little even at the bottom of a deep tree.
     """
-    node = analysis.facts[0].node
+    node: Node | None = analysis.facts[0].node
     for i, step in enumerate(f.path):
+        assert node is not None  # f.path leads to f.node
         held = evaluate(node.condition, case)
         if held != (step == "T"):
             return CornerstoneRoute("diverges", at=analysis.by_path[f.path[:i]], held=held)

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from collections import Counter
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from rdrkit.conditions import features_read
 from rdrkit.errors import MissingFeatureError
@@ -70,7 +70,7 @@ class Coverage:
     def advice_share(self) -> float:
         return self.advised / self.states if self.states else 0.0
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return {
             "env": self.env_id,
             "seed": self.seed,
@@ -86,7 +86,7 @@ class Coverage:
         }
 
 
-def _make(env_id: str):
+def _make(env_id: str) -> Any:
     import gymnasium
 
     import rdrkit  # noqa: F401  (registers rdrkit's environments when gymnasium loads)

@@ -67,7 +67,7 @@ class Fix:
         text: str,
         description: str | None = None,
         safe: bool = True,
-        **declared: tuple,
+        **declared: tuple[Any, ...],
     ) -> Fix | None:
         """The fix that puts ``text`` where ``span`` is (None when the syntax has no span)."""
         if span is None:
@@ -119,7 +119,7 @@ class Finding:
         )
 
     @property
-    def sort_key(self) -> tuple:
+    def sort_key(self) -> tuple[Any, ...]:
         return (self.file, self.line, self.column, self.code, self.message)
 
     def to_dict(self) -> dict[str, Any]:

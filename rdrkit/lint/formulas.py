@@ -10,6 +10,7 @@ single atom. ``simplify`` restricts a formula to a box (one region per feature).
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from typing import Any
 
 from rdrkit.conditions import And, Compare, Condition, FeatureTest, Group, Not, Or, Truth, evaluate
 from rdrkit.kb import Value
@@ -20,11 +21,13 @@ __all__ = ["TRUE", "FALSE", "Formula", "Box", "compile_condition", "negate", "co
 
 TRUE = ("t",)
 FALSE = ("f",)
-Formula = tuple
-Box = dict  # feature -> Region; a feature absent from the box ranges over its domain
+Formula = tuple[Any, ...]  # ("t",), ("f",), ("atom", ...), ("and"|"or", ...): see _compile
+Box = dict[str, Region]  # feature -> Region; a feature absent from the box ranges over its domain
 
 
-def compile_condition(condition: Condition, positive: bool = True, cache: dict | None = None) -> Formula:
+def compile_condition(
+    condition: Condition, positive: bool = True, cache: dict[Any, Any] | None = None
+) -> Formula:
     """The condition (or its negation) in negation normal form, atoms merged per feature.
 
     ``cache`` (owned by the caller, e.g. one ``Domain`` per lint run) remembers results by the
@@ -38,7 +41,8 @@ def compile_condition(condition: Condition, positive: bool = True, cache: dict |
     key = (id(condition), positive)
     hit = cache.get(key)
     if hit is not None and hit[0] is condition:
-        return hit[1]
+        cached: Formula = hit[1]
+        return cached
     formula = _compile(condition, True) if positive else negate(compile_condition(condition, True, cache))
     cache[key] = (condition, formula)
     return formula
@@ -110,7 +114,7 @@ def combine(kind: str, parts: Iterable[Formula]) -> Formula:
     return rest[0] if len(rest) == 1 else (kind, tuple(rest))
 
 
-def simplify(f: Formula, box: Box, domain) -> Formula:
+def simplify(f: Formula, box: Box, domain: Any) -> Formula:
     """``f`` restricted to the box: atoms that always or never hold there become constants."""
     kind = f[0]
     if kind == "a":
@@ -150,4 +154,4 @@ def holds(f: Formula, case: Mapping[str, Value]) -> bool:
         return all(holds(p, case) for p in f[1])
     if kind == "|":
         return any(holds(p, case) for p in f[1])
-    return kind == "t"
+    return bool(kind == "t")

@@ -17,6 +17,7 @@ remembers a solution box that its children try first (most children need no sear
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from typing import Any
 
 from rdrkit.conditions import Condition, features_read
 from rdrkit.kb import Case, FeatureSpec, Value
@@ -37,7 +38,7 @@ class Domain:
     def __init__(self, regions: Mapping[str, Region] | None = None, booleans: Iterable[str] = ()) -> None:
         self.regions: dict[str, Region] = dict(regions or {})
         self.booleans = frozenset(booleans)
-        self.compiled: dict = {}  # compile_condition's cache for the conditions reasoned about here
+        self.compiled: dict[Any, Any] = {}  # compile_condition's cache for the conditions reasoned about here
         for name in sorted(self.booleans):  # sorted: a set's order changes with the hash seed
             self.regions.setdefault(name, rg.BOOLEAN)
 
@@ -139,8 +140,8 @@ class Context:
     def __init__(
         self,
         domain: Domain,
-        box: Box,
-        clauses: tuple | None,
+        box: Box | None,
+        clauses: tuple[Any, ...] | None,
         parent: Context | None = None,
         added: Formula | None = None,
     ) -> None:

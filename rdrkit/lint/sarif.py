@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from rdrkit.lint.finding import Finding
 from rdrkit.lint.rules import RULES
@@ -26,10 +27,10 @@ def _uri(file: str) -> str:
     return p.as_posix() if not p.is_absolute() else p.as_uri()
 
 
-def _result(f: Finding, index: dict[str, int]) -> dict:
+def _result(f: Finding, index: dict[str, int]) -> dict[str, Any]:
     region = {"startLine": f.line, "startColumn": f.column, "endLine": f.end_line, "endColumn": f.end_column}
     text = f.message + (f" (witness: {show_case(f.witness)})" if f.witness is not None else "")
-    result: dict = {
+    result: dict[str, Any] = {
         "ruleId": f.code,
         "ruleIndex": index[f.code],
         "level": _LEVEL[f.severity],
@@ -65,7 +66,7 @@ def _result(f: Finding, index: dict[str, int]) -> dict:
     return result
 
 
-def to_sarif(findings: Sequence[Finding], version: str = "0") -> dict:
+def to_sarif(findings: Sequence[Finding], version: str = "0") -> dict[str, Any]:
     """The SARIF log of ``findings`` as JSON-ready data."""
     index = {r.code: i for i, r in enumerate(RULES)}
     rules = [

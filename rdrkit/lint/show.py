@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from rdrkit.conditions import And, Compare, Condition, FeatureTest, Group, Not, Or, Truth
+from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Not, Number, Or, Truth
 
 __all__ = ["show_condition", "show_case", "show_value"]
 
@@ -39,8 +39,8 @@ def _show(c: Condition) -> str:
     return repr(c)
 
 
-def _operand(o) -> str:
-    return getattr(o, "name", None) or o.text
+def _operand(o: Feature | Number) -> str:
+    return o.name if isinstance(o, Feature) else o.text
 
 
 def show_value(v: object) -> str:

@@ -32,6 +32,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from rdrkit.errors import did_you_mean
+from rdrkit.kb import Case
 from rdrkit.lint import regions as rg
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Finding
@@ -42,7 +43,7 @@ from rdrkit.lint.show import show_value
 __all__ = ["RULE"]
 
 
-def _problems(ctx: LintContext, path: str, case) -> Iterator[str]:
+def _problems(ctx: LintContext, path: str, case: Case) -> Iterator[str]:
     declared = ctx.schema.features
     if declared is None:
         r = ctx.routes.get(path)

@@ -31,6 +31,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from rdrkit.conditions import Or
+from rdrkit.kb import Node
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Edit, Finding, Fix
 from rdrkit.lint.paths import NodeFacts
@@ -50,7 +51,7 @@ def _shields(f: NodeFacts) -> bool:
     return f.fires.assume(cond).satisfiable
 
 
-def _false_chain(node):
+def _false_chain(node: Node) -> list[Node]:
     out = []
     n = node.false
     while n is not None:
@@ -123,7 +124,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             continue
         if not f.fires.satisfiable or _shields(f):
             continue
-        notes = ()
+        notes: tuple[str, ...] = ()
         sibling = f.parent.node.false if f.parent is not None and f.path.endswith("T") else None
         if (
             sibling is not None

@@ -98,24 +98,24 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         if problem:
             yield Finding.at(RULE, ctx.file, spec.span, problem)
     actions = {c.name: c.action for c in env.conclusions}
-    for spec in header.conclusions:
-        if spec.name == env.no_advice and spec.action is None:
+    for cspec in header.conclusions:
+        if cspec.name == env.no_advice and cspec.action is None:
             continue
-        if spec.name not in actions:
-            hint = did_you_mean(spec.name, tuple(actions))
+        if cspec.name not in actions:
+            hint = did_you_mean(cspec.name, tuple(actions))
             yield Finding.at(
                 RULE,
                 ctx.file,
-                spec.span,
-                f"{env_id} has no conclusion '{spec.name}'" + (f"; did you mean '{hint}'?" if hint else ""),
+                cspec.span,
+                f"{env_id} has no conclusion '{cspec.name}'" + (f"; did you mean '{hint}'?" if hint else ""),
             )
-        elif spec.action is not None and spec.action != actions[spec.name]:
+        elif cspec.action is not None and cspec.action != actions[cspec.name]:
             yield Finding.at(
                 RULE,
                 ctx.file,
-                spec.span,
-                f"'{spec.name}' is action {actions[spec.name]} in "
-                f"{env_id}, but the header maps it to {spec.action}",
+                cspec.span,
+                f"'{cspec.name}' is action {actions[cspec.name]} in "
+                f"{env_id}, but the header maps it to {cspec.action}",
             )
     if header.no_advice and header.no_advice != env.no_advice:
         yield Finding.at(

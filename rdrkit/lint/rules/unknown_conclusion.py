@@ -39,9 +39,10 @@ __all__ = ["RULE"]
 def _rename_all(ctx: LintContext, name: str, hint: str) -> Fix | None:
     """Replace the conclusion of every rule that gives ``name``: a partial rename would change answers."""
     spans = [node.conclusion_span for _, node in ctx.nodes if node.conclusion == name]
-    if any(s is None for s in spans):
+    located = [s for s in spans if s is not None]
+    if len(located) < len(spans):
         return None
-    edits = tuple(Edit(s.line, s.column, s.end_line, s.end_column, hint) for s in spans)
+    edits = tuple(Edit(s.line, s.column, s.end_line, s.end_column, hint) for s in located)
     return Fix(f"replace every '{name}' with '{hint}'", edits, safe=False, renames=((name, hint),))
 
 
