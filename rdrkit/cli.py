@@ -18,6 +18,7 @@ import argparse
 import importlib
 import os
 import sys
+from typing import NoReturn
 
 __all__ = ["main", "COMMANDS", "SUMMARIES", "version", "count"]
 
@@ -74,7 +75,7 @@ def count(text: str) -> int:
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # exit 2 with a one-line message and usage
+    def error(self, message: str) -> NoReturn:  # exit 2 with a one-line message and usage
         self.print_usage(sys.stderr)
         self.exit(2, f"rdrkit: error: {message}\n")
 

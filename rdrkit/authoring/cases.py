@@ -149,17 +149,17 @@ def parse_cases(
                 "one cell per column of the header",
             )
         values: list[tuple[str, Value]] = []
-        expected, name = "", None
+        expected, case_name = "", None
         for i, (column, cell) in enumerate(zip(header, cells, strict=True)):
             cell = cell.strip()
             col = starts[i] if i < len(starts) else 1
             if column == "expected":
                 expected = _conclusion(cell, conclusions, source, first, col, raw)
             elif column == "name":
-                name = cell or None
+                case_name = cell or None
             else:
                 values.append((column, _value(cell, column, known.get(column), source, first, col, raw)))
-        out.append(LabelledCase(source, first, Case(tuple(values)), expected, name))
+        out.append(LabelledCase(source, first, Case(tuple(values)), expected, case_name))
     return out
 
 

@@ -181,8 +181,9 @@ def describe_context(ctx: Context) -> str:
 
     parts = []
     domain = ctx.domain
-    for feature in sorted(ctx.box or {}):
-        region = ctx.box[feature]
+    box = ctx.box or {}
+    for feature in sorted(box):
+        region = box[feature]
         if region == domain.region(feature):
             continue
         parts.append(region_text(feature, region, domain, nested=True))

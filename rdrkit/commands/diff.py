@@ -16,7 +16,7 @@ import sys
 
 from rdrkit.commands.check import report_error, settle, use_color
 from rdrkit.errors import RdrkitError
-from rdrkit.kb import KnowledgeBase
+from rdrkit.kb import FeatureSpec, KnowledgeBase
 
 __all__ = ["HELP", "add_arguments", "run", "changes_json", "changes_text"]
 
@@ -165,7 +165,7 @@ def run(args: argparse.Namespace) -> int:
         old = _load(args.old)
         new = _load(args.new)
         settle()
-        features = ()
+        features: tuple[FeatureSpec, ...] = ()
         if args.env:
             from rdrkit.authoring.schema import schema_of
 

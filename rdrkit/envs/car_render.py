@@ -111,9 +111,9 @@ def render_ansi(env: SelfDrivingCarEnv, width: int = 60, height: int = 20) -> st
     lit_names = [sn.name for sn, lit in zip(env.track.sensors, env.lit, strict=False) if lit]
     status = f"v {env.velocity:.1f} m/s  heading {math.degrees(env.angle):3.0f}°"
     status += "  CRASH" if env.crashed else ""
-    lit = ", ".join(lit_names) if lit_names else "none"
-    if len(status) + 7 + len(lit) > cols:  # abbreviate: left-front-close -> LFc
-        lit = " ".join(_abbreviation(name) for name in lit_names)
-    status += "  lit: " + lit
+    lit_text = ", ".join(lit_names) if lit_names else "none"
+    if len(status) + 7 + len(lit_text) > cols:  # abbreviate: left-front-close -> LFc
+        lit_text = " ".join(_abbreviation(name) for name in lit_names)
+    status += "  lit: " + lit_text
     lines = ["".join(row) for row in grid] + [status[:cols].ljust(cols)]
     return "\n".join(lines)
