@@ -225,10 +225,9 @@ def run(args: argparse.Namespace) -> int:
 
 def _register_header_schema(kb, env: str) -> None:
     """For an env other than the paper's, the header's features and actions are its schema."""
-    from rdrkit.envs.schemas import PAPER_ENV_IDS, register_schema, schema_from_header
+    from rdrkit.envs.schemas import register_header_schema
 
-    if env not in PAPER_ENV_IDS and kb.header.features:
-        register_schema(schema_from_header(kb.header, env))
+    register_header_schema(kb.header, env)
 
 
 def _login() -> str:

@@ -128,7 +128,7 @@ def _header_schema(args: argparse.Namespace) -> None:
     (Its features and actions are then checked against the live spaces by the coverage
     report's observation-space check.)
     """
-    from rdrkit.envs.schemas import PAPER_ENV_IDS, register_schema, schema_from_header
+    from rdrkit.envs.schemas import PAPER_ENV_IDS, register_header_schema
     from rdrkit.errors import RdrkitError
     from rdrkit.syntax import parse_file
 
@@ -141,6 +141,6 @@ def _header_schema(args: argparse.Namespace) -> None:
             header = parse_file(path).header
         except (RdrkitError, OSError):
             continue  # lint reports it
-        if header.features and header.env in (None, args.env):
-            register_schema(schema_from_header(header, args.env))
+        if header.env in (None, args.env):
+            register_header_schema(header, args.env)
         return

@@ -25,6 +25,7 @@ __all__ = [
     "KNOWN_ENV_IDS",
     "PAPER_ENV_IDS",
     "register_schema",
+    "register_header_schema",
     "registered_schema",
     "schema_from_header",
     "MOUNTAIN_CAR_ID",
@@ -235,6 +236,17 @@ def register_schema(schema: EnvSchema) -> None:
             raise RdrValueError(f"{schema.env_id} has a built-in schema; it cannot be replaced")
         return
     _REGISTERED[schema.env_id] = schema
+
+
+def register_header_schema(header: Header, env_id: str | None = None) -> None:
+    """For an env other than the paper's, make a header that declares features its schema.
+
+    What ``rdrkit teach`` and ``validate`` do with a file's own names for an env (and the
+    teaching session's training process, which starts with nothing registered).
+    """
+    env = env_id or header.env
+    if env is not None and env not in PAPER_ENV_IDS and header.features:
+        register_schema(schema_from_header(header, env))
 
 
 def registered_schema(env_id: str) -> EnvSchema | None:

@@ -68,7 +68,11 @@ def frame_of(trainer: Any, size: tuple[int, int] = (60, 20)) -> Any:
 
             return render_ansi(env.unwrapped, *size)  # type: ignore[union-attr]
         if mode == "rgb_array":
-            return env.render()  # type: ignore[union-attr]
+            image = env.render()  # type: ignore[union-attr]
+            # Thinned to about 240 x 160 pixels: more than a terminal shows, and cheap to send
+            # from the training process at ten snapshots a second.
+            step = max(1, image.shape[1] // 240, image.shape[0] // 160)
+            return image[::step, ::step]
     except Exception:
         return None  # a picture is a nicety: training goes on without it
     return None

@@ -38,7 +38,10 @@ class TrainerFactory(Protocol):
 def make_trainer(env_id: str, *, agent: str, advisor: Any, seed: int, kb: KnowledgeBase) -> SessionTrainer:
     """The agents package's ``Trainer`` for one run, advised by ``advisor``."""
     from rdrkit.agents.trainer import Trainer
+    from rdrkit.envs.schemas import register_header_schema
     from rdrkit.tui.env_views import render_mode_for
+
+    register_header_schema(kb.header, env_id)  # a generic env's own names (in the training process too)
 
     return Trainer(
         env_id, agent=agent, advisor=advisor, seed=seed, kb=kb, render_mode=render_mode_for(env_id)
