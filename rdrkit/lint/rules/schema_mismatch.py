@@ -141,5 +141,11 @@ RULE = Rule(
         Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n", (1,), env="rdrkit/SelfDrivingCar-v0"),
         Sample("@feature front bool\nIF 1==1 : EXPLORE\n", (1,), env="rdrkit/MountainCar-v0"),
         Sample("@feature front bool\nIF 1==1 : EXPLORE\n", (), note="no environment to compare with"),
+        Sample("@env CartPole-v1\n@feature pole-angle number [-1, 1]\nIF 1==1 : EXPLORE\n", (2,)),
+        Sample(
+            "@env mypkg:Corridor-v0\n@feature cell number [0, 9]\nIF 1==1 : EXPLORE\n",
+            (),
+            note="an env rdrkit does not know, whose header declares its own schema",
+        ),
     ),
 )
