@@ -37,6 +37,7 @@ COMMANDS: dict[str, str] = {
     "diff": "diff",
     "fit": "fit",
     "schema": "schema",
+    "lsp": "lsp",
     "sweep": "sweep",
 }
 
@@ -56,6 +57,7 @@ SUMMARIES: dict[str, str] = {
     "diff": "show where two knowledge bases classify differently, with a witness case each",
     "fit": "build or extend a knowledge base from labelled cases, the RDR way",
     "schema": "print a knowledge-base header (features, conclusions, bins) for a gymnasium environment",
+    "lsp": "run the language server for .rdr files (stdio; needs the extra rdrkit[lsp])",
     "sweep": "run the paper's experiments in every setting of a sweep config and check its claims",
 }
 

@@ -25,10 +25,12 @@ __all__ = [
     "KNOWN_ENV_IDS",
     "PAPER_ENV_IDS",
     "register_schema",
+    "register_header_schema",
     "registered_schema",
     "schema_from_header",
     "MOUNTAIN_CAR_ID",
     "SELF_DRIVING_CAR_ID",
+    "STEP_CAPS",
     "SENSOR_NAMES",
     "CAR_VELOCITIES",
     "schema_for",
@@ -36,6 +38,8 @@ __all__ = [
 
 MOUNTAIN_CAR_ID = "rdrkit/MountainCar-v0"
 SELF_DRIVING_CAR_ID = "rdrkit/SelfDrivingCar-v0"
+#: The paper's episode caps (steps), the one home of the 1000 and the 3000.
+STEP_CAPS: dict[str, int] = {MOUNTAIN_CAR_ID: 1000, SELF_DRIVING_CAR_ID: 3000}
 
 #: The car's eight collision sensors, in observation order.
 SENSOR_NAMES: tuple[str, ...] = (
@@ -232,6 +236,17 @@ def register_schema(schema: EnvSchema) -> None:
             raise RdrValueError(f"{schema.env_id} has a built-in schema; it cannot be replaced")
         return
     _REGISTERED[schema.env_id] = schema
+
+
+def register_header_schema(header: Header, env_id: str | None = None) -> None:
+    """For an env other than the paper's, make a header that declares features its schema.
+
+    What ``rdrkit teach`` and ``validate`` do with a file's own names for an env (and the
+    teaching session's training process, which starts with nothing registered).
+    """
+    env = env_id or header.env
+    if env is not None and env not in PAPER_ENV_IDS and header.features:
+        register_schema(schema_from_header(header, env))
 
 
 def registered_schema(env_id: str) -> EnvSchema | None:

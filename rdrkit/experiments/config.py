@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from rdrkit.envs.schemas import PAPER_ENV_IDS as KNOWN_ENVS
 from rdrkit.errors import RdrkitError, SourceLocation, did_you_mean
 
 from .locate import Locator, decode_error_location
@@ -43,7 +44,7 @@ __all__ = [
     "KNOWN_USERS",
 ]
 
-KNOWN_ENVS = ("rdrkit/MountainCar-v0", "rdrkit/SelfDrivingCar-v0")
+
 KNOWN_AGENTS = ("q", "npe", "pe", "npi", "pi", "pi-noppr", "state", "rdr")
 KNOWN_USERS = (
     *(
@@ -238,8 +239,19 @@ class _Checker:
                 self.resolved[path] = "+".join((self.resolved[path], *options))
                 return True
             value = base
-        if key == "env" and value not in KNOWN_ENVS and _generic_env(value):
-            return True  # any other gymnasium env rdrkit has a schema for (docs/environments.md)
+        if key == "env" and value not in KNOWN_ENVS:
+            if _generic_env(value):
+                return True  # any other gymnasium env rdrkit has a schema for (docs/environments.md)
+            from rdrkit.envs.schemas import KNOWN_ENV_IDS
+
+            hint = did_you_mean(value, KNOWN_ENV_IDS)
+            tail = (
+                f"; did you mean {hint!r}?"
+                if hint
+                else f" (known: {', '.join(KNOWN_ENV_IDS)}, or any gymnasium id)"
+            )
+            self.problem(path, f"unknown env {value!r}{tail}")
+            return False
         if key in _CHOICES and value not in _CHOICES[key]:
             hint = did_you_mean(value, _CHOICES[key])
             tail = f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_CHOICES[key])})"

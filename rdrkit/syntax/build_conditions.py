@@ -1,31 +1,50 @@
 """The transformer methods that build conditions (``Compare``, ``And``, ``Not`` ...).
 
 A mixin of ``RdrTransformer``: one method per grammar rule, named as the rule and the AST
-class. Also the fast constructors of frozen values that the whole transformer uses.
+class. Also ``token_span``/``join_spans``, which the whole transformer uses.
 """
 
 from __future__ import annotations
 
 import math
 import re
+from typing import Any, TypeVar
 
 from lark import Token
 
-from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Number, Or, Span, Truth
+from rdrkit.conditions import (
+    FLIPPED_OP,
+    And,
+    Compare,
+    Condition,
+    Feature,
+    FeatureTest,
+    Group,
+    Not,
+    Number,
+    Or,
+    Span,
+    Truth,
+)
+from rdrkit.syntax.terminals import lower_keywords
 
-__all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "KEYWORDS", "token_span", "join_spans"]
+__all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "token_span", "join_spans"]
+
+C = TypeVar("C")
 
 # Conditions deeper than this are refused: nothing real nests so deep, and equality and
 # evaluation of conditions recurse.
 MAX_CONDITION_DEPTH = 100
-KEYWORDS = ("IF", "AND", "OR", "NOT", "TRUE", "FALSE")
-_LOWER_KEYWORDS = {k.lower(): k for k in KEYWORDS}
+# Feature names that a Python user may mean as numbers (float("nan") and float("inf") parse).
+_NOT_FINITE = frozenset({"nan", "inf", "infinity"})
 # The parts of a COMPARISON token, whose shape the grammar checked.
 _COMPARISON = re.compile(r"(\S+?)[ \t]*(<=|>=|==|!=|<|>)[ \t]*(\S+)")
 
 
 def token_span(tok: Token) -> Span:
-    return Span(tok.line, tok.column, tok.end_line, tok.end_column)
+    # rdrkit's lexer sets every position of a token (lark types them Optional): ``or 0`` only
+    # tells the type checker so, at no cost.
+    return Span(tok.line or 0, tok.column or 0, tok.end_line or 0, tok.end_column or 0)
 
 
 def join_spans(first: Span | None, last: Span | None) -> Span | None:
@@ -37,7 +56,12 @@ def join_spans(first: Span | None, last: Span | None) -> Span | None:
 class ConditionBuilder:
     """Transformer methods for conditions; the host provides ``_error`` and ``_depth``."""
 
-    def _deep(self, made: object, span: Span | None, *parts: object) -> object:
+    _depth: dict[int, int]  # id(condition) -> nesting depth, for the rule being read
+
+    def _error(self, message: str, span: Span, hint: str | None = None) -> Exception:
+        raise NotImplementedError  # pragma: no cover - RdrTransformer locates errors
+
+    def _deep(self, made: C, span: Span | None, *parts: object) -> C:
         depth = 1 + max((self._depth.get(id(p), 1) for p in parts), default=0)
         if depth > MAX_CONDITION_DEPTH and span is not None:
             raise self._error(
@@ -48,20 +72,20 @@ class ConditionBuilder:
         self._depth[id(made)] = depth
         return made
 
-    def or_(self, c: list):
+    def or_(self, c: list[Condition]) -> Or:
         made = Or(tuple(c), join_spans(c[0].span, c[-1].span))
         return self._deep(made, made.span, *c)
 
-    def and_(self, c: list):
+    def and_(self, c: list[Condition]) -> And:
         made = And(tuple(c), join_spans(c[0].span, c[-1].span))
         return self._deep(made, made.span, *c)
 
-    def not_(self, c: list):
+    def not_(self, c: list[Any]) -> Not:
         tok, operand = c
         made = Not(operand, join_spans(token_span(tok), operand.span))
         return self._deep(made, made.span, operand)
 
-    def group(self, c: list):
+    def group(self, c: list[Any]) -> Group:
         lpar, inner, rpar = c
         made = Group(inner, join_spans(token_span(lpar), token_span(rpar)))
         return self._deep(made, made.span, inner)
@@ -82,15 +106,15 @@ class ConditionBuilder:
             raise self._error(f"the number {tok.value} is too large", token_span(tok))
         return Number(value, tok.value, token_span(tok))
 
-    def compare(self, c: list) -> Compare:
+    def compare(self, c: list[Token]) -> Compare:
         if len(c) == 1:
             made = self._comparison(c[0])
-            if made.left.__class__ is Feature and made.right.__class__ is Feature:
+            if isinstance(made.left, Feature) and isinstance(made.right, Feature):
                 raise self._two_features(made.left, made.op, made.right)
             return made
-        left, op, right = c
-        left = self.feature([left]) if left.type == "NAME" else self.number([left])
-        right = self.feature([right]) if right.type == "NAME" else self.number([right])
+        left_tok, op, right_tok = c
+        left = self.feature([left_tok]) if left_tok.type == "NAME" else self.number([left_tok])
+        right = self.feature([right_tok]) if right_tok.type == "NAME" else self.number([right_tok])
         if isinstance(left, Feature) and isinstance(right, Feature):
             raise self._two_features(left, op.value, right)
         return Compare(left, op.value, right, join_spans(left.span, right.span))
@@ -98,7 +122,8 @@ class ConditionBuilder:
     def _comparison(self, tok: Token) -> Compare:
         """The ``Compare`` of one COMPARISON token (``velocity <= 0``, ``1==1``)."""
         m = _COMPARISON.match(tok.value)
-        line, col = tok.line, tok.column
+        assert m is not None  # the grammar's COMPARISON has this shape
+        line, col = tok.line or 0, tok.column or 0
         left, op, right = m.group(1, 2, 3)
         start = col + m.start(3)
         end = start + len(right)
@@ -112,11 +137,11 @@ class ConditionBuilder:
     def _operand(self, text: str, line: int, column: int, end: int) -> Feature | Number:
         span = Span(line, column, line, end)
         if text[0].isalpha():
-            if text in _LOWER_KEYWORDS:
+            if text in lower_keywords():
                 raise self._error(
                     f"{text!r} is not a feature name here; keywords are upper case",
                     span,
-                    hint=f"write {_LOWER_KEYWORDS[text]}",
+                    hint=f"write {lower_keywords()[text]}",
                 )
             return Feature(text, span)
         value = float(text)
@@ -125,23 +150,32 @@ class ConditionBuilder:
         return Number(value, text, span)
 
     def _two_features(self, left: Feature, op: str, right: Feature) -> Exception:
+        for side in (right, left):
+            if side.name in _NOT_FINITE and side.span is not None:
+                return self._error(
+                    f"{side.name} is not a number in .rdr (numbers are finite)",
+                    side.span,
+                    hint=f"compare with a finite number, e.g. {left.name} {op} 0"
+                    if side is right
+                    else f"compare with a finite number, e.g. {right.name} {FLIPPED_OP[op]} 0",
+                )
         return self._error(
             f"{left.name} {op} {right.name} compares two features; a comparison is between a "
             "feature and a number",
-            join_spans(left.span, right.span),
+            join_spans(left.span, right.span) or Span(0, 0, 0, 0),
             hint=f"write a number on one side, e.g. {left.name} {op} 0",
         )
 
     def _name(self, tok: Token) -> str:
-        upper = _LOWER_KEYWORDS.get(tok.value)
+        upper = lower_keywords().get(tok.value)
         if upper is not None:
             raise self._error(
                 f"{tok.value!r} is not a feature name here; keywords are upper case",
                 token_span(tok),
                 hint=f"write {upper}",
             )
-        return tok.value
+        return str(tok.value)
 
-    def condition_text(self, c: list):
+    def condition_text(self, c: list[Condition]) -> Condition:
         self._depth.clear()
         return c[0]

@@ -13,12 +13,17 @@ import threading
 from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rdrkit.conditions import Condition, Span
 from rdrkit.kb import Case, KnowledgeBase
 from rdrkit.syntax.postlex import Postlexer, SourceLines
 from rdrkit.syntax.transform import RdrTransformer
+
+if TYPE_CHECKING:
+    from lark import Lark
+
+    from rdrkit.syntax.driver import Driver, LarkLoop
 
 __all__ = [
     "parse",
@@ -29,10 +34,12 @@ __all__ = [
     "grammar_text",
     "normalise_text",
     "parser_loop",
+    "built_lark",
 ]
 
 _LOCK = threading.RLock()  # re-entrant: explaining an error may parse a piece again
-_PARSER: tuple | None = None
+_BUILT: tuple[Lark, Postlexer, RdrTransformer] | None = None
+_PARSER: tuple[Lark, Postlexer, RdrTransformer, Driver | LarkLoop] | None = None
 
 
 def grammar_text() -> str:
@@ -47,15 +54,16 @@ def grammar_text() -> str:
     return checkout.read_text(encoding="utf-8")
 
 
-def _parser() -> tuple:
-    global _PARSER
-    if _PARSER is None:
+def _built() -> tuple[Lark, Postlexer, RdrTransformer]:
+    """The one ``Lark`` instance of the process, with its postlexer and transformer."""
+    global _BUILT
+    if _BUILT is None:
         if "lark" not in sys.modules and "regex" not in sys.modules:
             # lark imports the third-party regex module when it is installed, but uses it only
             # when asked (regex=True); hiding it while lark loads saves a tenth of `rdrkit check`.
             sys.modules["regex"] = None  # type: ignore[assignment]
             try:
-                import lark
+                import lark  # noqa: F401
             finally:
                 del sys.modules["regex"]
         from lark import Lark
@@ -63,7 +71,7 @@ def _parser() -> tuple:
         from rdrkit.syntax.lexer import RdrLexer
 
         postlex, transformer = Postlexer(), RdrTransformer()
-        lark = Lark(
+        made = Lark(
             grammar_text(),
             parser="lalr",
             lexer=RdrLexer,
@@ -73,6 +81,20 @@ def _parser() -> tuple:
             maybe_placeholders=True,
             cache=True,
         )
+        _BUILT = (made, postlex, transformer)
+    return _BUILT
+
+
+def built_lark() -> Lark:
+    """The ``Lark`` instance (its ``terminals`` are the grammar's: see ``rdrkit.syntax.terminals``)."""
+    with _LOCK:
+        return _built()[0]
+
+
+def _parser() -> tuple[Lark, Postlexer, RdrTransformer, Driver | LarkLoop]:
+    global _PARSER
+    if _PARSER is None:
+        lark, postlex, transformer = _built()
         from rdrkit.syntax.driver import make_driver
 
         def probe(parse: Callable[[str, str], Any]) -> tuple[KnowledgeBase, list[Span | None]]:
@@ -138,7 +160,7 @@ def normalise_text(text: str) -> str:
     return text
 
 
-def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int] | None = None):
+def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int] | None = None) -> Any:
     from lark.exceptions import UnexpectedInput
 
     from rdrkit.syntax.diagnostics import diagnose
@@ -161,13 +183,14 @@ def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int]
 
 def parse(text: str, source: str = "<string>") -> KnowledgeBase:
     """The knowledge base written in ``text``; ``RdrSyntaxError`` (located) when it is not valid."""
-    return _run(normalise_text(text), source, "start", True)
+    kb: KnowledgeBase = _run(normalise_text(text), source, "start", True)
+    return kb
 
 
 def parse_counting_comments(text: str, source: str = "<string>") -> tuple[KnowledgeBase, int]:
     """``parse(text, source)`` and the number of comments in ``text`` (for the checked format run)."""
     counts: list[int] = []
-    kb = _run(normalise_text(text), source, "start", True, counts)
+    kb: KnowledgeBase = _run(normalise_text(text), source, "start", True, counts)
     return kb, counts[0]
 
 
@@ -180,11 +203,13 @@ def parse_file(path: str | Path) -> KnowledgeBase:
 
 def parse_condition(text: str, source: str = "<condition>") -> Condition:
     """A condition on its own (``velocity > 0 AND NOT left``), as the TUI and configs write it."""
-    return _run(normalise_text(text), source, "condition_text", False)
+    condition: Condition = _run(normalise_text(text), source, "condition_text", False)
+    return condition
 
 
 def parse_case(text: str, source: str = "<case>") -> Case:
     """A case written ``k=v, k=v`` (numbers, ``true``/``false``); an empty text is the empty case."""
     if not text.strip():
         return Case()
-    return _run(normalise_text(text), source, "case_text", False)
+    case: Case = _run(normalise_text(text), source, "case_text", False)
+    return case

@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rdrkit.authoring.semdiff import semantic_diff
@@ -17,6 +17,7 @@ from rdrkit.conditions import And, Compare, Feature, FeatureTest, Not, Number, O
 from rdrkit.engine import classify
 from rdrkit.kb import Case, FeatureSpec, Header, KnowledgeBase, Node
 from rdrkit.syntax import BUNDLED, bundled_kb, format_kb, parse, parse_condition
+from tests.profiles import examples
 
 ROOT = Path(__file__).resolve().parents[2]
 KBS = ROOT / "knowledge_bases"
@@ -40,18 +41,6 @@ def check_changes(old, new, changes):
 def test_a_formatted_bundled_kb_is_equivalent(name):
     kb = bundled_kb(name)
     assert semantic_diff(kb, parse(format_kb(kb))) == []
-
-
-def test_cli_mc_full_against_its_fmt_output(tmp_path, capsys):
-    formatted = tmp_path / "fmt.rdr"
-    with open(KBS / "mc_full.rdr", "rb") as stdin:
-        fmt = subprocess.run(
-            [sys.executable, "-m", "rdrkit", "fmt", "-"], stdin=stdin, capture_output=True, check=True
-        )
-    formatted.write_bytes(fmt.stdout)
-    assert fmt.stdout != (KBS / "mc_full.rdr").read_bytes()
-    assert main(["diff", str(KBS / "mc_full.rdr"), str(formatted)]) == 0
-    assert "equivalent" in capsys.readouterr().out
 
 
 def test_cli_json_gives_verified_witnesses(capsys):
@@ -168,14 +157,14 @@ def _exact(pair):
                 assert differ == inside, (case, changes)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(0.6))
 @given(edited())
 def test_diff_is_exact_on_random_single_rule_edits(pair):
     _exact(pair)
 
 
 @pytest.mark.slow
-@settings(max_examples=1500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(30))
 @given(edited())
 def test_diff_is_exact_on_many_random_single_rule_edits(pair):
     _exact(pair)

@@ -127,14 +127,24 @@ def test_fit_refuses_stdin_and_bad_cases(tmp_path, capsys):
     bad = tmp_path / "c.csv"
     bad.write_text("position,speed,expected\n1,2,GO LEFT\n")
     assert main(["fit", str(tmp_path / "k.rdr"), "--cases", str(bad), "--env", ENV]) == 2
-    assert f"{bad}:1:10: unknown feature 'speed'" in capsys.readouterr().err
+    assert f"{bad}:1:10: error: unknown feature 'speed'" in capsys.readouterr().err
 
 
 @pytest.mark.slow
 def test_fit_5000_mountain_car_states_generalises(tmp_path, capsys):
     """Set before the run: held-out accuracy >= 99% (the issue's threshold)."""
-    train = write_csv(tmp_path / "train.csv", mc_cases(5000, 10))
-    held = write_csv(tmp_path / "held.csv", mc_cases(5000, 11))
+    import numpy as np
+
+    from rdrkit.envs.policies import push_with_motion
+    from rdrkit.envs.schemas import schema_for
+
+    schema = schema_for(ENV)
+
+    def policy(p, v):  # the reference policy labels the states
+        return schema.conclusion_of(int(push_with_motion(np.array([p, v]))))
+
+    train = write_csv(tmp_path / "train.csv", mc_cases(5000, 10, policy))
+    held = write_csv(tmp_path / "held.csv", mc_cases(5000, 11, policy))
     kb = tmp_path / "mc.rdr"
     assert main(["fit", str(kb), "--cases", train, "--env", ENV]) == 0
     assert main(["test", str(kb), train]) == 0
@@ -163,3 +173,42 @@ def test_rules_go_into_the_papers_layouts_without_reformatting(tmp_path, capsys,
     it = iter(kb.read_text().splitlines())
     assert all(line in it for line in old_lines)
     assert main(["test", str(kb), cases]) == 0
+
+
+class FakePerson:
+    """Stands in for the teaching session's HumanAdvisor: a rule-giving Advisor."""
+
+    kind = "rules"
+    name = "user:bo"
+
+    def __init__(self):
+        self.stepped_in = 0
+
+    def step_in(self):
+        self.stepped_in += 1
+
+    def advise(self, opportunity):
+        from rdrkit.agents.advice import Advice
+
+        assert opportunity.case["velocity"] is not None and self.stepped_in
+        left = opportunity.case["velocity"] < 0
+        op, conclusion = ("<", "GO LEFT") if left else (">=", "GO RIGHT")
+        return Advice(
+            action=0 if left else 2,
+            condition=Compare(Feature("velocity"), op, Number(0.0)),
+            conclusion=conclusion,
+        )
+
+
+def test_a_rule_giving_advisor_answers_through_its_adapter():
+    from rdrkit.authoring.simulated import AdvisorExpert
+
+    person = FakePerson()
+    expert = AdvisorExpert(person, ENV)
+    assert isinstance(expert, rdrkit.Expert) and expert.name == "user:bo"
+    rows = [
+        LabelledCase("c.csv", i + 2, Case.of(position=p, velocity=v), e)
+        for i, (p, v, e) in enumerate(mc_cases(60, 6))
+    ]
+    report = fit(KnowledgeBase(), rows, expert)
+    assert report.accuracy == 1.0 and person.stepped_in == 2

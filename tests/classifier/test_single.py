@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rdrkit.classifier import compile_kb
@@ -14,12 +14,13 @@ from rdrkit.conditions import features_read
 from rdrkit.engine import classify
 from rdrkit.kb import KnowledgeBase
 from rdrkit.syntax import BUNDLED, bundled_kb, parse
+from tests.profiles import examples
 from tests.strategies import trees
 
 _values = st.one_of(st.booleans(), st.floats(allow_infinity=False), st.sampled_from([0.0, 1.0, -0.53, 0.5]))
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(0.8))
 @given(trees(max_nodes=8), st.data())
 def test_compiled_agrees_with_the_engine(root, data):
     kb = KnowledgeBase(root)
@@ -60,3 +61,16 @@ def test_empty_tree_missing_feature_and_nan():
     kb = parse("IF 1==1: A\n  IF x < 0: B\n    NO TRUE NODE\n    IF x: C\n")
     case = {"x": math.nan}
     assert compile_kb(kb).conclusion(case) == classify(kb, case).conclusion == "C"
+
+
+def test_the_single_case_path_and_the_compiler_import_no_numpy():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from rdrkit.classifier import compile_kb, compile_condition; "
+        "from rdrkit.syntax import bundled_kb; compile_kb(bundled_kb('mc_full')); "
+        "print('numpy' in sys.modules)"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.stdout.strip() == "False", proc.stderr
