@@ -205,6 +205,7 @@ class TeachApp(FileGuard, App[int]):
             "demo_user": self._demo_user,
             "replay": self._replay,
             "baseline_kb": new_kb(self.env_id) if self._baseline else None,
+            "schema": self.schema,  # a schema registered from a header lives in this process only
         }
         try:
             loop = ProcessLoop(

@@ -200,6 +200,11 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
     from rdrkit.tui.training_loop import TrainingLoop
 
     send_lock = threading.Lock()
+    if config.get("schema") is not None:
+        from rdrkit.envs.schemas import PAPER_ENV_IDS, register_schema
+
+        if config["env_id"] not in PAPER_ENV_IDS:
+            register_schema(config["schema"])
 
     def send(kind: str, value: Any) -> None:
         with send_lock:
