@@ -255,7 +255,7 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
         frame=(lambda: frame_of(trainer, size[0])) if env_id != MOUNTAIN_CAR else None,
         baseline=baseline,
         rest=0.0,  # nothing here competes with the UI for a GIL
-        rest_interactive=1.0,  # but for a core, on a busy machine, while keys are pressed
+        rest_interactive=2.0,  # but for a core, on a busy machine, while keys are pressed
     )
     holder["loop"] = loop
 
