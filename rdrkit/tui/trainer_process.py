@@ -200,6 +200,11 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
     from rdrkit.tui.training_loop import TrainingLoop
 
     send_lock = threading.Lock()
+    if config.get("schema") is not None:
+        from rdrkit.envs.schemas import PAPER_ENV_IDS, register_schema
+
+        if config["env_id"] not in PAPER_ENV_IDS:
+            register_schema(config["schema"])
 
     def send(kind: str, value: Any) -> None:
         with send_lock:
@@ -250,7 +255,7 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
         frame=(lambda: frame_of(trainer, size[0])) if env_id != MOUNTAIN_CAR else None,
         baseline=baseline,
         rest=0.0,  # nothing here competes with the UI for a GIL
-        rest_interactive=1.0,  # but for a core, on a busy machine, while keys are pressed
+        rest_interactive=2.0,  # but for a core, on a busy machine, while keys are pressed
     )
     holder["loop"] = loop
 
