@@ -19,9 +19,9 @@ from .store import inside, write_atomic_bytes
 __all__ = ["write_sweep_figures"]
 
 
-def _png(fig: Any) -> bytes:
+def _png(fig: Any, dpi: int = 110) -> bytes:
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110)
+    fig.savefig(buffer, format="png", dpi=dpi)
     return buffer.getvalue()
 
 
@@ -85,7 +85,7 @@ def _curves(name: str, experiments: dict[str, Any]) -> bytes:
         ax.legend(fontsize=7, framealpha=0.85)
         ax.grid(True, alpha=0.3, linewidth=0.6)
     fig.suptitle(f"setting: {name} (mean steps per episode over runs)", fontsize=10)
-    return _png(fig)
+    return _png(fig, dpi=72)  # one per setting: kept small
 
 
 def write_sweep_figures(out: Path, document: dict[str, Any]) -> list[Path]:
