@@ -31,9 +31,7 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.syntax import format_kb
 
     if args.names and args.env in PAPER_ENV_IDS:
-        print(
-            f"rdrkit schema: error: {args.env} has a built-in schema; --names does not apply", file=sys.stderr
-        )
+        print(f"rdrkit: error: {args.env} has a built-in schema; --names does not apply", file=sys.stderr)
         return 2
     if args.names:
         from rdrkit.envs.spaces import load_names, schema_from_env

@@ -33,6 +33,7 @@ from typing import Any
 from rdrkit.envs.catalogue import CATALOGUE, TAXI_ALIASES
 from rdrkit.envs.schemas import EnvSchema
 from rdrkit.errors import RdrValueError
+from rdrkit.fileio import read_bytes
 from rdrkit.kb import ConclusionSpec, FeatureSpec
 
 __all__ = ["DEFAULT_WORKING_RANGE", "Names", "gym_schema", "load_names", "schema_from_env"]
@@ -62,7 +63,9 @@ def load_names(path: str | Path) -> Names:
     """Read and check a names file; mistakes are ``RdrValueError`` naming the file and the key."""
     where = str(path)
     try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+        data = tomllib.loads(read_bytes(path).decode("utf-8"))
+    except UnicodeDecodeError:
+        raise RdrValueError(f"{where}: not UTF-8 text (save the names file as UTF-8)") from None
     except tomllib.TOMLDecodeError as exc:
         raise RdrValueError(f"{where}: not valid TOML: {exc}") from None
     unknown = set(data) - {"features", "actions", "ranges", "bins", "sizes", "descriptions"}

@@ -10,7 +10,7 @@ from rdrkit.envs import discretiser
 from rdrkit.envs.catalogue import GYM_IDS
 from rdrkit.envs.schemas import register_schema, schema_for, schema_from_header
 from rdrkit.envs.spaces import load_names, schema_from_env
-from rdrkit.errors import RdrValueError
+from rdrkit.errors import RdrkitError, RdrValueError
 from rdrkit.syntax import parse
 
 FIVE = ["CartPole-v1", "Acrobot-v1", "MountainCar-v0", "FrozenLake-v1", "Taxi-v3"]
@@ -149,3 +149,12 @@ def test_an_env_of_ones_own_by_module_and_id(tmp_path, capsys):
         schemas._REGISTERED.pop(OWN, None)
     with pytest.raises(RdrValueError, match="cannot import 'no_such_module'"):
         schema_for("no_such_module:X-v0")
+
+
+def test_a_names_file_that_is_not_utf8_or_not_a_file_is_a_clear_error(tmp_path):
+    names = tmp_path / "names.toml"
+    names.write_bytes(b"\xff\xfe features")
+    with pytest.raises(RdrValueError, match="not UTF-8 text"):
+        load_names(names)
+    with pytest.raises(RdrkitError, match="not a regular file"):
+        load_names("/dev/zero")  # bounded: never reads a device to the end
