@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             write_atomic(args.output, text)
         except OSError as exc:
-            print(f"{args.output}: cannot write: {exc.strerror or exc}", file=sys.stderr)
+            print(f"rdrkit: error: cannot write {args.output}: {exc.strerror or exc}", file=sys.stderr)
             return 2
         if args.format != "text":
             sys.stdout.write(as_text(outcomes).splitlines()[-1] + "\n")

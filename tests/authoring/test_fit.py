@@ -212,3 +212,13 @@ def test_a_rule_giving_advisor_answers_through_its_adapter():
     ]
     report = fit(KnowledgeBase(), rows, expert)
     assert report.accuracy == 1.0 and person.stepped_in == 2
+
+
+def test_an_output_that_cannot_be_written_is_an_rdrkit_error(tmp_path, capsys):
+    cases = write_csv(tmp_path / "train.csv", mc_cases(20, 0))
+    folder = tmp_path / "out"
+    folder.mkdir()
+    assert (
+        main(["fit", str(tmp_path / "k.rdr"), "--cases", cases, "--env", ENV, "--output", str(folder)]) == 2
+    )
+    assert f"rdrkit: error: cannot write {folder}: " in capsys.readouterr().err

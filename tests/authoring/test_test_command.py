@@ -122,3 +122,11 @@ def test_test_diff_and_show_dot_import_no_heavy_packages():
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_an_output_that_cannot_be_written_is_an_rdrkit_error(tmp_path, capsys):
+    cases = write(tmp_path, "c.csv", "position,velocity,expected\n-0.5,0.01,GO RIGHT\n")
+    folder = tmp_path / "out"
+    folder.mkdir()
+    code, _, err = run(capsys, "test", MC, cases, "--format", "junit", "--output", str(folder))
+    assert code == 2 and f"rdrkit: error: cannot write {folder}: " in err
