@@ -139,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
         config = load_config(args.config)
     except ConfigError as exc:
         for location, message in exc.problems:
-            print(f"{location}: {message}", file=sys.stderr)
+            print(f"{location}: error: {message}", file=sys.stderr)
         return 2
     specs = config.specs
     if args.quick:

@@ -114,8 +114,9 @@ def spec_fields() -> dict[str, Any]:
 
 def load_config(path: str | Path) -> ExperimentConfig:
     """Read and check the config at ``path``; raises ``ConfigError`` (located) or ``OSError``."""
-    path = Path(path)
-    text = path.read_bytes().decode("utf-8-sig", errors="replace")
+    from rdrkit.fileio import read_bytes
+
+    text = read_bytes(path).decode("utf-8-sig", errors="replace")
     return parse_config(text, source=str(path))
 
 

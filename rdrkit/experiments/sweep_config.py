@@ -109,8 +109,9 @@ class SweepConfig:
 
 def load_sweep(path: str | Path) -> SweepConfig:
     """Read and check the sweep config at ``path``; raises ``ConfigError`` (located) or ``OSError``."""
-    path = Path(path)
-    return parse_sweep(path.read_bytes().decode("utf-8-sig", errors="replace"), source=str(path))
+    from rdrkit.fileio import read_bytes
+
+    return parse_sweep(read_bytes(path).decode("utf-8-sig", errors="replace"), source=str(path))
 
 
 def apply_knobs(spec: Any, knobs: dict[str, Any]) -> Any:

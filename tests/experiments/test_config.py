@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -144,7 +145,7 @@ def test_cli_reports_a_bad_config_without_a_traceback(tmp_path, capsys):
     bad.write_text('[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nepsilom = 0.1\n')
     assert main(["experiment", str(bad), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
-    assert f"{bad}:4:1: unknown key 'epsilom'" in err and "did you mean 'epsilon'?" in err
+    assert f"{bad}:4:1: error: unknown key 'epsilom'" in err and "did you mean 'epsilon'?" in err
     assert "Traceback" not in err
     assert not (tmp_path / "out").exists()
 
@@ -170,3 +171,13 @@ def test_a_users_own_knowledge_base_is_found_relative_to_the_config(tmp_path):
     assert config.specs[0].user == f"rules:{(tmp_path / 'kbs' / 'mine.rdr').resolve()}"
     with pytest.raises(ConfigError, match=r"c.toml:4:1: user 'rules:kbs/nope.rdr': no knowledge base at"):
         parse_config(text.format("nope.rdr"), str(tmp_path / "c.toml"))
+
+
+@pytest.mark.parametrize("command", ["experiment", "sweep"])
+def test_cli_refuses_a_config_that_is_not_a_regular_file(tmp_path, capsys, command):
+    # A device or a FIFO nobody writes would be read forever; both are refused at once.
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    for config in ("/dev/zero", str(fifo)):
+        assert main([command, config, "--out", str(tmp_path / "out")]) == 2
+        assert f"rdrkit: error: {config}: not a regular file" in capsys.readouterr().err
