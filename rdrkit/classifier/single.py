@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 
 from rdrkit.classifier.conditions import Test, always, compile_condition, literal, never, strip
-from rdrkit.conditions import And, Condition, FeatureTest, Or
+from rdrkit.conditions import And, Compare, Condition, FeatureTest, Or
 from rdrkit.kb import KnowledgeBase
 
 __all__ = ["CompiledKB", "compile_kb"]
@@ -90,7 +90,7 @@ def _test_node(test: Test, c: str, t: Run, f: Run, d: str | None) -> Run:
     )[shape]
 
 
-def _two_literal_node(cond: And | Or, c: str, t: Run, f: Run, d: str | None) -> Run | None:
+def _two_literal_node(cond: Condition, c: str, t: Run, f: Run, d: str | None) -> Run | None:
     """A rule ``a AND b`` / ``a OR b`` of two literals (MC-QUARTER's region, SC-AVOID's
     sides), its test inlined as well; None for any other condition."""
     if not isinstance(cond, (And, Or)) or len(cond.operands) != 2:
@@ -135,8 +135,9 @@ def _chain(condition: Condition, c: str, t: Run, f: Run, d: str | None = None) -
     """The closure of one rule: its test, then the TRUE or the FALSE child's closure."""
     cond = strip(condition)
     lit = literal(cond)
-    if lit is not None and not isinstance(cond, FeatureTest):
-        name, op, v = cond.normalised()
+    if lit is not None and isinstance(cond, Compare):  # a literal that is not a bare feature
+        name, _, v = lit
+        op = cond.normalised()[1]  # the operator's symbol, which _compare_node inlines
         return _compare_node(name, op, v, c, t, f, d)
     two = _two_literal_node(cond, c, t, f, d)
     if two is not None:
@@ -149,12 +150,29 @@ def _chain(condition: Condition, c: str, t: Run, f: Run, d: str | None = None) -
     return _test_node(test, c, t, f, d)
 
 
+class _Entry:
+    """One rule of a tree too deep to chain: its test, conclusion and children, for the loop."""
+
+    __slots__ = ("conclusion", "false", "test", "true")
+
+    def __init__(self, test: Test, conclusion: str) -> None:
+        self.test = test
+        self.conclusion = conclusion
+        self.true: _Entry | None = None
+        self.false: _Entry | None = None
+
+
 class CompiledKB:
     """``kb`` compiled for classifying one case at a time: ``conclusion(case)``, ``advice(case)``.
 
     Pass the case as a ``dict`` (a ``Case`` works but looks features up more slowly). For
     speed, a feature the case lacks raises the plain ``KeyError`` of the lookup.
     """
+
+    #: ``conclusion(case)``: the conclusion ``rdrkit.engine.classify`` gives for ``case`` (None
+    #: when no rule held). A plain attribute holding the function made in ``__init__`` (the
+    #: root's closure, or the loop for deep trees), so that a call costs no extra frame.
+    conclusion: Callable[[Case], str | None]
 
     def __init__(self, kb: KnowledgeBase) -> None:
         self.kb = kb
@@ -165,10 +183,10 @@ class CompiledKB:
             # its ``current``); a root that always holds (1==1) is skipped, and its TRUE child
             # is made with the root's conclusion as that default instead.
             root = kb.root
-            skip_root = root is not None and compile_condition(root.condition) is always
+            skipped = root if root is not None and compile_condition(root.condition) is always else None
             runs: dict[str, Run] = {}
             for path, node in reversed(nodes):  # children before parents
-                default = root.conclusion if skip_root and path == "T" else None
+                default = skipped.conclusion if skipped is not None and path == "T" else None
                 runs[path] = _chain(
                     node.condition,
                     node.conclusion,
@@ -176,28 +194,24 @@ class CompiledKB:
                     runs.get(path + "F", _keep),
                     default,
                 )
-            if skip_root:
-                self.conclusion = runs.get("T") or (lambda case, c=root.conclusion: c)
+            if skipped is not None:
+                self.conclusion = runs.get("T") or (lambda case, c=skipped.conclusion: c)
             else:
                 self.conclusion = runs.get("", _keep)
         else:
-            table = {p: [compile_condition(n.condition), n.conclusion, None, None] for p, n in nodes}
+            table = {p: _Entry(compile_condition(n.condition), n.conclusion) for p, n in nodes}
             for path, entry in table.items():
-                entry[2], entry[3] = table.get(path + "T"), table.get(path + "F")
+                entry.true, entry.false = table.get(path + "T"), table.get(path + "F")
             self._root = table.get("")
             self.conclusion = self._loop
-
-    def conclusion(self, case: Case) -> str | None:  # replaced per instance in __init__
-        """The conclusion ``rdrkit.engine.classify`` gives for ``case`` (None when no rule held)."""
-        raise NotImplementedError
 
     def _loop(self, case: Case) -> str | None:
         node, current = self._root, None
         while node is not None:
-            if node[0](case):
-                current, node = node[1], node[2]
+            if node.test(case):
+                current, node = node.conclusion, node.true
             else:
-                node = node[3]
+                node = node.false
         return current
 
     def __call__(self, case: Case) -> str | None:

@@ -237,9 +237,15 @@ def _box_features(env_id: str, space: Any, names: Names, entry: Any) -> tuple[Fe
         if name in names.ranges:
             low, high = names.ranges[name]
         else:
-            fallback = (base.low, base.high) if base else DEFAULT_WORKING_RANGE
-            low = _bound(low, space.dtype) if math.isfinite(low) else float(fallback[0])
-            high = _bound(high, space.dtype) if math.isfinite(high) else float(fallback[1])
+            # The catalogue's range for an unbounded side (its number features all have both
+            # bounds; a side it leaves open gets the default working range's).
+            low_fallback, high_fallback = DEFAULT_WORKING_RANGE
+            if base is not None and base.low is not None:
+                low_fallback = base.low
+            if base is not None and base.high is not None:
+                high_fallback = base.high
+            low = _bound(low, space.dtype) if math.isfinite(low) else float(low_fallback)
+            high = _bound(high, space.dtype) if math.isfinite(high) else float(high_fallback)
         text = names.descriptions.get(name, base.description if base else None)
         bins = names.bins.get(name, base.bins if base else None)
         out.append(FeatureSpec(name, "number", low, high, None, text, None, bins))
