@@ -10,7 +10,7 @@ from typing import Any
 
 from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
-__all__ = ["HELP", "add_arguments", "add_run_arguments", "apply_overrides", "report", "run"]
+__all__ = ["claims_exit", "HELP", "add_arguments", "add_run_arguments", "apply_overrides", "report", "run"]
 
 HELP = "run one experiment from a TOML config"
 
@@ -47,6 +47,12 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
         "--quick",
         action="store_true",
         help="the smaller run and episode counts of each config's [quick] table",
+    )
+    parser.add_argument(
+        "--strict",
+        action="store_true",
+        help="exit 1 when a claim of the paper does not hold in the results (without it: exit 0 once "
+        "the results are written; the claims are results, and the last lines name those that fail)",
     )
     parser.add_argument("--runs", type=_count, metavar="N", help="runs per experiment (overrides the config)")
     parser.add_argument(
@@ -161,4 +167,10 @@ def run(args: argparse.Namespace) -> int:
         print(exc, file=sys.stderr)
         return 2
     report(outcome)
-    return 1 if any(not c.holds for c in outcome.claims) else 0
+    return claims_exit(outcome, strict=args.strict)
+
+
+def claims_exit(outcome: object, *, strict: bool) -> int:
+    """0 once the results are written; with ``--strict``, 1 when a checked claim does not hold."""
+    claims = getattr(outcome, "claims", ())
+    return 1 if strict and any(not c.holds for c in claims) else 0

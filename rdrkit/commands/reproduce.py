@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rdrkit.commands.experiment import add_run_arguments, apply_overrides, report
+from rdrkit.commands.experiment import add_run_arguments, apply_overrides, claims_exit, report
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -29,7 +29,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the paper's 25 experiments (each once) into ``--out``; 1 if a claim does not hold."""
+    """Run the paper's 25 experiments (each once) into ``--out``; with ``--strict``, 1 if a claim does not hold."""
     from rdrkit.experiments import paper_specs, run_experiments
 
     specs = apply_overrides(paper_specs(quick=args.quick), args)
@@ -61,4 +61,4 @@ def run(args: argparse.Namespace) -> int:
         print(exc, file=sys.stderr)
         return 2
     report(outcome)
-    return 1 if any(not c.holds for c in outcome.claims) else 0
+    return claims_exit(outcome, strict=args.strict)

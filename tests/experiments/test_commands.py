@@ -40,12 +40,28 @@ def test_reproduce_quick_writes_every_output_and_says_where(tmp_path, capsys):
     assert f"Results in {out}/" in stdout and "tables.md" in stdout and "sc_rules.png" in stdout
     summary = json.loads((out / "summary.json").read_text())
     failing = [c["id"] for c in summary["claims"] if not c["holds"]]
-    assert len(summary["claims"]) >= 15 and code == (1 if failing else 0)
+    assert len(summary["claims"]) >= 15 and code == 0  # claims are results; --strict gates on them
     assert f"of {len(summary['claims'])} claims hold." in stdout
     if failing:
         assert f"Not holding: {', '.join(failing)}. REPRODUCTION.md" in stdout
         assert "REPRODUCTION.md" in (out / "tables.md").read_text()
     jsonschema.validate(summary, summary_schema(runs=2, episodes=1))
+    strict = main(
+        [
+            "reproduce",
+            "--quick",
+            "--runs",
+            "2",
+            "--episodes",
+            "1",
+            "--jobs",
+            "1",
+            "--out",
+            str(out),
+            "--strict",
+        ]
+    )
+    assert strict == (1 if failing else 0)  # resumed from the same results
     rdr = summary["experiments"]["MCRDR-FULL"]
     assert 1 <= rdr["mean_interactions"] <= 2  # the MC-FULL user has two rules to give
     assert summary["experiments"]["UQL"]["mean_interactions"] == 0
