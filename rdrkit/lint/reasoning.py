@@ -236,7 +236,7 @@ class Context:
         if self._solution is not False or self.box is None:
             return self._solution is not None and self._solution is not False
         point: Box = {}
-        for feature in {*self.domain.regions, *self.box, *case}:
+        for feature in dict.fromkeys([*self.domain.regions, *self.box, *case]):  # a fixed order: the witness is printed
             if feature not in case:
                 return False
             x = float(case[feature])
