@@ -236,7 +236,8 @@ class Context:
         if self._solution is not False or self.box is None:
             return self._solution is not None and self._solution is not False
         point: Box = {}
-        for feature in dict.fromkeys([*self.domain.regions, *self.box, *case]):  # a fixed order: the witness is printed
+        # In a fixed order (not a set's): the witness built from this point is printed.
+        for feature in dict.fromkeys([*self.domain.regions, *self.box, *case]):
             if feature not in case:
                 return False
             x = float(case[feature])
