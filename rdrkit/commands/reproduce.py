@@ -41,10 +41,10 @@ def run(args: argparse.Namespace) -> int:
             specs = setting_specs(specs, parse_setting(SETTINGS.get(args.setting, args.setting)))
         except ConfigError as exc:
             for _, message in exc.problems:
-                print(f"rdrkit reproduce: error: --setting: {message}", file=sys.stderr)
+                print(f"rdrkit: error: --setting: {message}", file=sys.stderr)
             return 2
         except ValueError as exc:
-            print(f"rdrkit reproduce: error: --setting: {exc}", file=sys.stderr)
+            print(f"rdrkit: error: --setting: {exc}", file=sys.stderr)
             return 2
     from rdrkit.experiments.store import ManifestError
 

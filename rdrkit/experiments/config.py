@@ -20,6 +20,7 @@ range) is reported as ``FILE:LINE:COL: message``, all of them at once, never a t
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 import types
 import typing
@@ -316,14 +317,14 @@ def _accepts(tp: Any, value: Any) -> bool:
         if option is int and isinstance(value, int) and not isinstance(value, bool):
             return True
         if option is float and isinstance(value, (int, float)) and not isinstance(value, bool):
-            return True
+            return math.isfinite(value)  # TOML's nan and inf would reach the engine and the JSON
         if option is str and isinstance(value, str):
             return True
     return False
 
 
 def _type_name(tp: Any) -> str:
-    names = {int: "an integer", float: "a number", str: "a string", bool: "true or false"}
+    names = {int: "an integer", float: "a finite number", str: "a string", bool: "true or false"}
     return " or ".join(
         names.get(o, getattr(o, "__name__", str(o))) for o in _options(tp) if o is not type(None)
     )

@@ -117,6 +117,10 @@ BAD = [
     ),
     ("experiments = 3\n", "bad.toml:1:1: [experiments] must be a table, found an integer"),
     ('title = "x"\n', "the config defines no experiment"),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nq_init = nan\n',
+        "bad.toml:4:1: 'q_init' must be a finite number, found a number nan",
+    ),
     ('[experiments.U]\nenv = "rdrkit/MountainCar-v0\nagent = "q"\n', "bad.toml:2:"),
 ]
 

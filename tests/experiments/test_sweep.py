@@ -58,6 +58,7 @@ def test_one_at_a_time_settings_change_one_axis_from_the_base():
         ("[axes]\nppr_decy = [0.1]\n", ":2:1", "did you mean 'ppr_decay'"),
         ("[axes]\nuser_reading = ['typset']\n", ":2:1", "'intended' or 'typeset'"),
         ("[axes]\nepisodes = ['many']\n", ":2:1", "must be an integer"),
+        ("[axes]\nq_init = [0.0, inf]\n", ":2:1", "must be a finite number, found a number inf"),
         ('[sweep]\nexperiments = ["PI-RR"]\n', ":2:1", "did you mean 'PI-R'"),
         ("[sweep]\nrun = 3\n", ":2:1", "did you mean 'runs'"),
         ("[axes]\nppr_schedule = ['linear', 'cubic']\n", ":1:1", "ppr_schedule must be"),
@@ -294,3 +295,11 @@ def test_the_local_pool_resubmits_what_a_killed_worker_was_running(tmp_path, eng
     thread.join(timeout=240)
     assert done and (tmp_path / "two" / "sweep.json").read_bytes() == expected
     assert len(calls(engine_log)) > 6  # what was running when the worker died ran again
+
+
+def test_reproduce_refuses_a_non_finite_setting_before_running(tmp_path, capsys):
+
+    out = tmp_path / "out"
+    assert main(["reproduce", "--quick", "--out", str(out), "--setting", "q_init=nan"]) == 2
+    assert "rdrkit: error: --setting: axis 'q_init'" in capsys.readouterr().err
+    assert not out.exists()
