@@ -10,7 +10,7 @@ from typing import Any
 
 from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
-__all__ = ["HELP", "add_arguments", "add_run_arguments", "apply_overrides", "report", "run"]
+__all__ = ["HELP", "add_arguments", "add_run_arguments", "apply_overrides", "report", "run", "run_and_report"]
 
 HELP = "run one experiment from a TOML config"
 
@@ -133,7 +133,7 @@ def _select(specs: tuple[Any, ...], only: str | None) -> tuple[Any, ...]:
 
 def run(args: argparse.Namespace) -> int:
     """Load the config, run its experiments into ``--out``, print where the results are."""
-    from rdrkit.experiments import ConfigError, load_config, run_experiments
+    from rdrkit.experiments import ConfigError, load_config
 
     try:
         config = load_config(args.config)
@@ -145,7 +145,12 @@ def run(args: argparse.Namespace) -> int:
     if args.quick:
         quick = {k: v for k, v in (("runs", config.quick.runs), ("episodes", config.quick.episodes)) if v}
         specs = tuple(replace(s, **quick) for s in specs)
-    specs = apply_overrides(_select(specs, args.only), args)
+    return run_and_report(apply_overrides(_select(specs, args.only), args), args)
+
+
+def run_and_report(specs: tuple, args: argparse.Namespace) -> int:
+    """Run ``specs`` into ``--out`` with the run options, report; 1 if a claim does not hold."""
+    from rdrkit.experiments import run_experiments
     from rdrkit.experiments.store import ManifestError
 
     try:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rdrkit.commands.experiment import add_run_arguments, apply_overrides, report
+from rdrkit.commands.experiment import add_run_arguments, apply_overrides, run_and_report
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -30,7 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the paper's 25 experiments (each once) into ``--out``; 1 if a claim does not hold."""
-    from rdrkit.experiments import paper_specs, run_experiments
+    from rdrkit.experiments import paper_specs
 
     specs = apply_overrides(paper_specs(quick=args.quick), args)
     if args.setting:
@@ -46,19 +46,4 @@ def run(args: argparse.Namespace) -> int:
         except ValueError as exc:
             print(f"rdrkit: error: --setting: {exc}", file=sys.stderr)
             return 2
-    from rdrkit.experiments.store import ManifestError
-
-    try:
-        outcome = run_experiments(
-            specs,
-            args.out,
-            jobs=args.jobs,
-            force=args.force,
-            chunk_runs=args.chunk_runs,
-            batch_runs=args.batch_runs,
-        )
-    except ManifestError as exc:  # FILE:LINE:COL: error: ..., as every located error
-        print(exc, file=sys.stderr)
-        return 2
-    report(outcome)
-    return 1 if any(not c.holds for c in outcome.claims) else 0
+    return run_and_report(specs, args)
