@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from rdrkit.errors import RdrValueError
+from rdrkit.fileio import read_bytes
 from rdrkit.tui.advisor import HumanAdvisor
 
 __all__ = ["Recorder", "Recording", "ReplayAdvisor", "ReplayEvent", "read_recording"]
@@ -80,10 +81,13 @@ class Recorder:
 
 def read_recording(path: Path) -> Recording:
     """Read a recording; a damaged one gives a located ``RdrValueError``."""
-    lines = Path(path).read_text(encoding="utf-8").splitlines()
+    try:
+        lines = read_bytes(path).decode("utf-8").splitlines()
+    except UnicodeDecodeError:
+        raise RdrValueError(f"{path}: not a teaching-session recording (not UTF-8 text)") from None
     try:
         head = json.loads(lines[0]) if lines else {}
-        if head.get("format") != FORMAT:
+        if not isinstance(head, dict) or head.get("format") != FORMAT:
             raise RdrValueError(f"{path}:1: not a teaching-session recording (expected format {FORMAT!r})")
         events = []
         for number, line in enumerate(lines[1:], start=2):

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import pytest
+
 from rdrkit.agents.users import RuleUser
+from rdrkit.errors import RdrkitError
 from rdrkit.syntax import bundled_kb, format_condition, parse_file
 from rdrkit.tui.recording import Recorder, read_recording
 from rdrkit.tui.screens.step_in import StepInScreen
@@ -65,3 +68,21 @@ async def test_a_recorded_session_replays_to_the_same_rules(tmp_path):
         assert app.advisor.remaining == 0
     assert _rules(second) == _rules(first)
     assert len(_rules(second)) == 2
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b'{"format": "x"}\n\xff\n', "not UTF-8 text"),
+        (b"[1, 2]\n", "not a teaching-session recording"),
+        (None, "not a regular file"),  # /dev/zero: refused, never read to the end
+    ],
+)
+def test_a_bad_replay_file_is_a_clear_error(tmp_path, content, message):
+    path = tmp_path / "rec.jsonl"
+    if content is None:
+        path = "/dev/zero"
+    else:
+        path.write_bytes(content)
+    with pytest.raises(RdrkitError, match=message):
+        read_recording(path)
