@@ -93,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.envs import register_envs
     from rdrkit.envs.schemas import schema_for
     from rdrkit.errors import RdrkitError, RdrSyntaxError
-    from rdrkit.syntax import parse, render_syntax_error
+    from rdrkit.syntax import parse
     from rdrkit.tui.breakpoints import parse_breakpoint
     from rdrkit.tui.recording import Recorder, read_recording
     from rdrkit.tui.session import TeachSession
@@ -163,7 +163,9 @@ def run(args: argparse.Namespace) -> int:
             session = TeachSession.create(path, env, user=user)
             print(f"created {path}: IF TRUE: {session.kb.no_advice}", file=sys.stderr)
     except RdrSyntaxError as err:
-        print(render_syntax_error(err, color=sys.stderr.isatty()), file=sys.stderr)
+        from rdrkit.commands.check import report_error
+
+        report_error(err, color=sys.stderr.isatty())
         return 1
     except RdrkitError as err:
         return _fail(str(err))

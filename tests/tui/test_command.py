@@ -35,7 +35,7 @@ def test_a_kb_with_a_syntax_error_is_located(tmp_path, capsys):
     path.write_text("IF velocity >> 0 : GO LEFT\n")
     assert main(["teach", str(path), "--env", "rdrkit/MountainCar-v0"]) == 1
     err = capsys.readouterr().err
-    assert f"{path}:1:" in err and "Traceback" not in err
+    assert f"{path}:1:14: error: " in err and "Traceback" not in err  # FILE:LINE:COL: error:, as check
 
 
 def test_an_existing_recording_is_not_overwritten(tmp_path, capsys):
