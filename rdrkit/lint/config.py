@@ -16,6 +16,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from rdrkit.errors import RdrValueError, did_you_mean
+from rdrkit.fileio import read_bytes
 from rdrkit.lint.finding import SEVERITIES
 from rdrkit.lint.rule import Rule
 from rdrkit.lint.rules import RULES
@@ -116,10 +117,15 @@ def load_config(path: Path) -> LintConfig | None:
     import tomllib
 
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = tomllib.loads(read_bytes(path).decode("utf-8"))
+    except UnicodeDecodeError:
+        raise RdrValueError(f"{path}: not UTF-8 text (save it as UTF-8)") from None
     except tomllib.TOMLDecodeError as exc:
         raise RdrValueError(f"{path}: not valid TOML: {exc}") from None
-    tool = data.get("tool", {}).get("rdrkit")
+    tool = data.get("tool", {})
+    if not isinstance(tool, dict):
+        raise RdrValueError(f"{path}: [tool] must be a table")
+    tool = tool.get("rdrkit")
     if tool is None:
         return None
     if not isinstance(tool, dict):

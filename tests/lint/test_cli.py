@@ -304,10 +304,13 @@ def test_concise_and_statistics(capsys, bad):
     [
         ('[tool.rdrkit.lnt]\nselect = ["ALL"]\n', "unknown table 'lnt'; did you mean [tool.rdrkit.lint]?"),
         ('[tool.rdrkit]\nselect = ["ALL"]\n', "'select' is a lint setting: put it under [tool.rdrkit.lint]"),
+        ("tool = 3\n", "[tool] must be a table"),
+        (b"\xff\xfe[tool]\n", "not UTF-8 text"),
     ],
 )
 def test_misplaced_and_misspelt_config_is_an_error(tmp_path, capsys, toml, message):
-    (tmp_path / "pyproject.toml").write_text(toml)
+    config = tmp_path / "pyproject.toml"
+    config.write_bytes(toml) if isinstance(toml, bytes) else config.write_text(toml)
     kb = tmp_path / "kb.rdr"
     kb.write_text("IF 1==1 : EXPLORE\n")
     code, _, err = run(capsys, "lint", str(kb))
