@@ -51,7 +51,7 @@ SUMMARIES: dict[str, str] = {
     "validate": "lint against an environment's live feature space, with a coverage report",
     "rule": "print the documentation of a lint rule",
     "teach": "open the interactive teaching session (Textual TUI)",
-    "experiment": "run one experiment from a TOML config",
+    "experiment": "run the experiments of a TOML config and write their tables and figures",
     "reproduce": "run all of the paper's experiments and write its tables and figures",
     "test": "run a knowledge base's cornerstones and case files as tests",
     "diff": "show where two knowledge bases classify differently, with a witness case each",

@@ -283,3 +283,13 @@ def test_lint_does_not_loop_on_a_symlink_cycle(tmp_path, capsys):
     (tmp_path / "a" / "loop").symlink_to(tmp_path / "a")
     code, out, err = run(capsys, "lint", str(tmp_path))
     assert code == 0 and "internal error" not in err and "1 file" not in out
+
+
+def test_summaries_have_one_source():
+    import importlib
+
+    from rdrkit.cli import COMMANDS, SUMMARIES
+
+    for name, module in COMMANDS.items():
+        assert not hasattr(importlib.import_module(f"rdrkit.commands.{module}"), "HELP"), name
+    assert "one experiment" not in SUMMARIES["experiment"]  # a config holds several

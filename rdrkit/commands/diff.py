@@ -18,9 +18,7 @@ from rdrkit.commands.check import report_error, settle, use_color
 from rdrkit.errors import RdrkitError
 from rdrkit.kb import KnowledgeBase
 
-__all__ = ["HELP", "add_arguments", "run", "changes_json", "changes_text"]
-
-HELP = "show where two knowledge bases classify differently, with a witness case each"
+__all__ = ["add_arguments", "run", "changes_json", "changes_text"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

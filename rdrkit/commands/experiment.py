@@ -10,9 +10,7 @@ from typing import Any
 
 from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
-__all__ = ["HELP", "add_arguments", "add_run_arguments", "apply_overrides", "report", "run", "run_and_report"]
-
-HELP = "run one experiment from a TOML config"
+__all__ = ["add_arguments", "add_run_arguments", "apply_overrides", "report", "run", "run_and_report"]
 
 
 def _at_least(low: int, what: str):

@@ -19,9 +19,7 @@ import sys
 from rdrkit.commands.check import report_error, use_color
 from rdrkit.errors import RdrkitError
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = "build or extend a knowledge base from labelled cases, the RDR way"
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -10,9 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = "run the language server for .rdr files (stdio; needs the extra rdrkit[lsp])"
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -7,9 +7,7 @@ import sys
 
 from rdrkit.commands.experiment import add_run_arguments, apply_overrides, run_and_report
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = "run all of the paper's experiments and write its tables and figures"
+__all__ = ["add_arguments", "run"]
 
 #: Named settings of the study (REPRODUCTION.md): the paper's literal environment details.
 SETTINGS = {

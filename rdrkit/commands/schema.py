@@ -11,9 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = "print a knowledge-base header (features, conclusions, bins) for a gymnasium environment"
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

@@ -9,9 +9,7 @@ from pathlib import Path
 from rdrkit.commands.experiment import _count
 from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = "run the paper's experiments in every setting of a sweep config and check its claims"
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -7,8 +7,6 @@ import getpass
 import sys
 from pathlib import Path
 
-HELP = "open the interactive teaching session (Textual TUI)"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(

@@ -14,9 +14,7 @@ import sys
 from rdrkit.commands.check import read_kb, report_error, use_color
 from rdrkit.errors import RdrkitError
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = "run a knowledge base's cornerstones and case files as tests"
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
