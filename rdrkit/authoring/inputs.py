@@ -24,7 +24,11 @@ def read_input(path: str) -> bytes:
         if path == "-" or not stat.S_ISFIFO(os.stat(path).st_mode):
             raise
     limit = max_input_bytes()
-    with open(path, "rb") as f:
+    # O_NONBLOCK: a named FIFO nobody writes must not block the open; once open, a read of a
+    # FIFO without a writer is end of file at once, and a pipe's writer is waited for.
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    os.set_blocking(fd, True)
+    with os.fdopen(fd, "rb") as f:
         data = f.read() if limit is None else f.read(limit + 1)
     if limit is not None and len(data) > limit:
         raise InputRefused(

@@ -130,3 +130,12 @@ def test_an_output_that_cannot_be_written_is_an_rdrkit_error(tmp_path, capsys):
     folder.mkdir()
     code, _, err = run(capsys, "test", MC, cases, "--format", "junit", "--output", str(folder))
     assert code == 2 and f"rdrkit: error: cannot write {folder}: " in err
+
+
+def test_a_named_fifo_nobody_writes_does_not_hang(tmp_path, capsys):
+    import os
+
+    fifo = tmp_path / "cases.csv"
+    os.mkfifo(fifo)
+    code, _, err = run(capsys, "test", MC, str(fifo))  # read as end of file at once
+    assert code == 2 and "the case file is empty" in err
