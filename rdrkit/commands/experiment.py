@@ -10,9 +10,7 @@ from typing import Any
 
 from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
-__all__ = ["claims_exit", "HELP", "add_arguments", "add_run_arguments", "apply_overrides", "report", "run"]
-
-HELP = "run one experiment from a TOML config"
+__all__ = ["add_arguments", "add_run_arguments", "apply_overrides", "report", "run", "run_and_report"]
 
 
 def _at_least(low: int, what: str):
@@ -139,7 +137,7 @@ def _select(specs: tuple[Any, ...], only: str | None) -> tuple[Any, ...]:
 
 def run(args: argparse.Namespace) -> int:
     """Load the config, run its experiments into ``--out``, print where the results are."""
-    from rdrkit.experiments import ConfigError, load_config, run_experiments
+    from rdrkit.experiments import ConfigError, load_config
 
     try:
         config = load_config(args.config)
@@ -151,7 +149,13 @@ def run(args: argparse.Namespace) -> int:
     if args.quick:
         quick = {k: v for k, v in (("runs", config.quick.runs), ("episodes", config.quick.episodes)) if v}
         specs = tuple(replace(s, **quick) for s in specs)
-    specs = apply_overrides(_select(specs, args.only), args)
+    return run_and_report(apply_overrides(_select(specs, args.only), args), args)
+
+
+def run_and_report(specs: tuple, args: argparse.Namespace) -> int:
+    """Run ``specs`` into ``--out`` with the run options and report; 0 once the results are
+    written (a claim that fails is a result, not an error), with ``--strict`` 1 if one does not hold."""
+    from rdrkit.experiments import run_experiments
     from rdrkit.experiments.store import ManifestError
 
     try:
@@ -167,10 +171,4 @@ def run(args: argparse.Namespace) -> int:
         print(exc, file=sys.stderr)
         return 2
     report(outcome)
-    return claims_exit(outcome, strict=args.strict)
-
-
-def claims_exit(outcome: object, *, strict: bool) -> int:
-    """0 once the results are written; with ``--strict``, 1 when a checked claim does not hold."""
-    claims = getattr(outcome, "claims", ())
-    return 1 if strict and any(not c.holds for c in claims) else 0
+    return 1 if args.strict and any(not c.holds for c in outcome.claims) else 0

@@ -5,11 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rdrkit.commands.experiment import add_run_arguments, apply_overrides, claims_exit, report
+from rdrkit.commands.experiment import add_run_arguments, apply_overrides, run_and_report
 
-__all__ = ["HELP", "add_arguments", "run"]
-
-HELP = "run all of the paper's experiments and write its tables and figures"
+__all__ = ["add_arguments", "run"]
 
 #: Named settings of the study (REPRODUCTION.md): the paper's literal environment details.
 SETTINGS = {
@@ -30,7 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the paper's 25 experiments (each once) into ``--out``; with ``--strict``, 1 if a claim does not hold."""
-    from rdrkit.experiments import paper_specs, run_experiments
+    from rdrkit.experiments import paper_specs
 
     specs = apply_overrides(paper_specs(quick=args.quick), args)
     if args.setting:
@@ -41,24 +39,9 @@ def run(args: argparse.Namespace) -> int:
             specs = setting_specs(specs, parse_setting(SETTINGS.get(args.setting, args.setting)))
         except ConfigError as exc:
             for _, message in exc.problems:
-                print(f"rdrkit reproduce: error: --setting: {message}", file=sys.stderr)
+                print(f"rdrkit: error: --setting: {message}", file=sys.stderr)
             return 2
         except ValueError as exc:
-            print(f"rdrkit reproduce: error: --setting: {exc}", file=sys.stderr)
+            print(f"rdrkit: error: --setting: {exc}", file=sys.stderr)
             return 2
-    from rdrkit.experiments.store import ManifestError
-
-    try:
-        outcome = run_experiments(
-            specs,
-            args.out,
-            jobs=args.jobs,
-            force=args.force,
-            chunk_runs=args.chunk_runs,
-            batch_runs=args.batch_runs,
-        )
-    except ManifestError as exc:  # FILE:LINE:COL: error: ..., as every located error
-        print(exc, file=sys.stderr)
-        return 2
-    report(outcome)
-    return claims_exit(outcome, strict=args.strict)
+    return run_and_report(specs, args)

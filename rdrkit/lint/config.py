@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from rdrkit.errors import RdrValueError, did_you_mean
+from rdrkit.fileio import read_bytes
 from rdrkit.lint.finding import SEVERITIES
 from rdrkit.lint.rule import Rule
 from rdrkit.lint.rules import RULES
@@ -117,10 +118,15 @@ def load_config(path: Path) -> LintConfig | None:
     import tomllib
 
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = tomllib.loads(read_bytes(path).decode("utf-8"))
+    except UnicodeDecodeError:
+        raise RdrValueError(f"{path}: not UTF-8 text (save it as UTF-8)") from None
     except tomllib.TOMLDecodeError as exc:
         raise RdrValueError(f"{path}: not valid TOML: {exc}") from None
-    tool = data.get("tool", {}).get("rdrkit")
+    tool = data.get("tool", {})
+    if not isinstance(tool, dict):
+        raise RdrValueError(f"{path}: [tool] must be a table")
+    tool = tool.get("rdrkit")
     if tool is None:
         return None
     if not isinstance(tool, dict):
