@@ -7,6 +7,9 @@ import getpass
 import sys
 from pathlib import Path
 
+#: ``rdrkit.agents.spec.RETENTIONS``, here so that building the parser imports no engine.
+RETENTIONS = ("floor", "ppr", "q-init", "per-visit")
+
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
@@ -22,6 +25,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     from rdrkit.cli import count
 
     p.add_argument("--seed", type=count, default=0, help="random seed (0 or more; default: 0)")
+    p.add_argument(
+        "--retention",
+        choices=RETENTIONS,
+        default=None,
+        help="how the agent keeps advice (default: floor, reuse never below 0.2: it keeps the early "
+        "gain and ends better; ppr is the paper's; a replay uses the recording's)",
+    )
     p.add_argument("--demo", metavar="USER", help="let a simulated user answer, e.g. rules:mc_full")
     p.add_argument("--record", metavar="FILE", help="record the session's answers to FILE (a new file)")
     p.add_argument("--replay", metavar="FILE", help="replay a recorded session")
@@ -111,6 +121,13 @@ def run(args: argparse.Namespace) -> int:
     user = args.user or _login()
     recording = read_recording(Path(args.replay)) if args.replay else None
     env = args.env or (recording.env if recording else None)
+    retention = args.retention or "floor"
+    if recording is not None:
+        if args.retention is not None and args.retention != recording.retention:
+            return _fail(
+                f"the recording was made with --retention {recording.retention}, not {args.retention}"
+            )
+        retention = recording.retention
     try:
         if recording is not None:
             env = env or recording.env
@@ -192,6 +209,7 @@ def run(args: argparse.Namespace) -> int:
             agent=args.agent,
             seed=args.seed,
             kb_text=path.read_text(encoding="utf-8"),
+            retention=retention,
         )
     from rdrkit.tui.app import TeachApp
 
@@ -209,6 +227,7 @@ def run(args: argparse.Namespace) -> int:
         demo_speed=args.demo_speed,
         baseline=args.baseline,
         process=not args.in_thread,
+        retention=retention,
     )
     code = app.run()
     if session.dirty:

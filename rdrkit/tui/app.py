@@ -93,12 +93,14 @@ class TeachApp(FileGuard, App[int]):
         breakpoints: tuple[Breakpoint, ...] = (),
         baseline: bool = False,
         process: bool = False,
+        retention: str = "floor",
     ) -> None:
         super().__init__()
         self.session = session
         self.env_id = env_id
         self.agent = agent
         self.seed = seed
+        self.retention = retention  # how the agent keeps advice (Knobs.retention; the paper's is "ppr")
         self.recorder = recorder
         self.schema = schema_for(env_id)
         self.conclusions = self.schema.conclusion_names
@@ -162,14 +164,24 @@ class TeachApp(FileGuard, App[int]):
             return
         try:
             trainer = self._factory(
-                self.env_id, agent=self.agent, advisor=self.advisor, seed=self.seed, kb=self.session.kb
+                self.env_id,
+                agent=self.agent,
+                advisor=self.advisor,
+                seed=self.seed,
+                kb=self.session.kb,
+                retention=self.retention,
             )
             baseline = None
             if self._baseline:
                 from rdrkit.tui.session import new_kb
 
                 baseline = self._factory(
-                    self.env_id, agent=self.agent, advisor=None, seed=self.seed, kb=new_kb(self.env_id)
+                    self.env_id,
+                    agent=self.agent,
+                    advisor=None,
+                    seed=self.seed,
+                    kb=new_kb(self.env_id),
+                    retention=self.retention,
                 )
             self.loop = TrainingLoop(
                 trainer,
@@ -191,15 +203,15 @@ class TeachApp(FileGuard, App[int]):
             return
         self.post_message(TrainingStopped())
 
-    def _train_in_process(self, worker: Any) -> None:
+    def _process_config(self) -> dict[str, Any]:
+        """What the training process needs to build its trainer, advisor and baseline."""
         from rdrkit.tui.session import new_kb
-        from rdrkit.tui.trainer_process import ProcessLoop, RemoteAdvisor
 
-        assert isinstance(self.advisor, RemoteAdvisor)
-        config = {
+        return {
             "env_id": self.env_id,
             "agent": self.agent,
             "seed": self.seed,
+            "retention": self.retention,
             "kb": self.session.kb,
             "breakpoints": self.advisor.breakpoints,
             "demo_user": self._demo_user,
@@ -207,9 +219,14 @@ class TeachApp(FileGuard, App[int]):
             "baseline_kb": new_kb(self.env_id) if self._baseline else None,
             "schema": self.schema,  # a schema registered from a header lives in this process only
         }
+
+    def _train_in_process(self, worker: Any) -> None:
+        from rdrkit.tui.trainer_process import ProcessLoop, RemoteAdvisor
+
+        assert isinstance(self.advisor, RemoteAdvisor)
         try:
             loop = ProcessLoop(
-                config,
+                self._process_config(),
                 self.advisor,
                 lambda s: self.post_message(TrainingUpdate(s)),
                 running=self._start_running,

@@ -1,11 +1,13 @@
 """Recording a teaching session to a file, and replaying it.
 
-A recording is JSON Lines: a header (env, agent, seed, the KB text at the start) and then one
+A recording is JSON Lines: a header (env, agent, seed, the agent's advice retention, the KB
+text at the start) and then one
 event per answer (``rule``, ``agree``), edit (``undo``, ``redo``, ``edit``, ``delete``) and
 ``reload``, each stamped with ``total``:
 how many environment steps had been taken when it happened. Training is deterministic for a
 seed and the same answers at the same steps, so replaying the events reproduces the session:
-the same rules, in the same places, and the same learning curve.
+the same rules, in the same places, and the same learning curve. A recording without a
+retention (made before it could be chosen) replays with "ppr", the only one there was then.
 
 Each event is flushed and fsynced as it is written, so a killed session keeps its recording.
 """
@@ -56,16 +58,28 @@ class Recording:
     seed: int
     kb_text: str
     events: tuple[ReplayEvent, ...]
+    retention: str = "ppr"  # Knobs.retention; older recordings have none and were made with "ppr"
 
 
 class Recorder:
     """Appends events to a recording file as the session goes."""
 
-    def __init__(self, path: Path, *, env: str, agent: str, seed: int, kb_text: str) -> None:
+    def __init__(
+        self, path: Path, *, env: str, agent: str, seed: int, kb_text: str, retention: str = "floor"
+    ) -> None:
         self.path = Path(path)
         # Open for the whole session (closed by close()); "x": never overwrite a recording.
         self._file = open(self.path, "x", encoding="utf-8")  # noqa: SIM115
-        self._write({"format": FORMAT, "env": env, "agent": agent, "seed": seed, "kb": kb_text})
+        self._write(
+            {
+                "format": FORMAT,
+                "env": env,
+                "agent": agent,
+                "seed": seed,
+                "retention": retention,
+                "kb": kb_text,
+            }
+        )
 
     def record(self, kind: str, total: int, **fields: Any) -> None:
         self._write({"kind": kind, "total": total, **{k: v for k, v in fields.items() if v is not None}})
@@ -89,6 +103,13 @@ def read_recording(path: Path) -> Recording:
         head = json.loads(lines[0]) if lines else {}
         if not isinstance(head, dict) or head.get("format") != FORMAT:
             raise RdrValueError(f"{path}:1: not a teaching-session recording (expected format {FORMAT!r})")
+        from rdrkit.agents.spec import RETENTIONS
+
+        retention = head.get("retention", "ppr")
+        if retention not in RETENTIONS:
+            raise RdrValueError(
+                f"{path}:1: unknown retention {retention!r} (expected one of {', '.join(RETENTIONS)})"
+            )
         events = []
         for number, line in enumerate(lines[1:], start=2):
             if not line.strip():
@@ -121,6 +142,7 @@ def read_recording(path: Path) -> Recording:
         int(head.get("seed", 0)),
         str(head.get("kb", "")),
         tuple(events),
+        str(retention),
     )
 
 

@@ -23,6 +23,7 @@ def session_command(args: argparse.Namespace) -> list[str]:
         ("--env", args.env),
         ("--agent", args.agent),
         ("--seed", args.seed),
+        ("--retention", args.retention),
         ("--demo", args.demo),
         ("--record", args.record),
         ("--replay", args.replay),

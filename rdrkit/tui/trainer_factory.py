@@ -9,9 +9,18 @@ from __future__ import annotations
 from typing import Any, Protocol
 
 from rdrkit.conditions import Condition
+from rdrkit.errors import RdrValueError
 from rdrkit.kb import Case, KnowledgeBase
 
-__all__ = ["SessionTrainer", "TrainerFactory", "describe", "make_advice", "make_demo_user", "make_trainer"]
+__all__ = [
+    "DEFAULT_RETENTION",
+    "SessionTrainer",
+    "TrainerFactory",
+    "describe",
+    "make_advice",
+    "make_demo_user",
+    "make_trainer",
+]
 
 
 class SessionTrainer(Protocol):
@@ -29,22 +38,47 @@ class SessionTrainer(Protocol):
     def ppr_probability(self) -> float: ...
 
 
+#: The session's advice retention (``Knobs.retention``): "floor" keeps the early gain of the
+#: advice and ends better than the paper's "ppr" (docs/teaching.md, "Keeping what was taught").
+DEFAULT_RETENTION = "floor"
+
+
 class TrainerFactory(Protocol):
     def __call__(
-        self, env_id: str, *, agent: str, advisor: Any, seed: int, kb: KnowledgeBase
+        self, env_id: str, *, agent: str, advisor: Any, seed: int, kb: KnowledgeBase, retention: str = ...
     ) -> SessionTrainer: ...
 
 
-def make_trainer(env_id: str, *, agent: str, advisor: Any, seed: int, kb: KnowledgeBase) -> SessionTrainer:
-    """The agents package's ``Trainer`` for one run, advised by ``advisor``."""
+def make_trainer(
+    env_id: str,
+    *,
+    agent: str,
+    advisor: Any,
+    seed: int,
+    kb: KnowledgeBase,
+    retention: str = DEFAULT_RETENTION,
+) -> SessionTrainer:
+    """The agents package's ``Trainer`` for one run, advised by ``advisor``, keeping advice
+    with ``retention`` (one of ``rdrkit.agents.spec.RETENTIONS``; the reuse floor and bonus
+    are the engine's defaults)."""
+    from rdrkit.agents.knobs import Knobs
+    from rdrkit.agents.spec import RETENTIONS
     from rdrkit.agents.trainer import Trainer
     from rdrkit.envs.schemas import register_header_schema
     from rdrkit.tui.env_views import render_mode_for
 
+    if retention not in RETENTIONS:
+        raise RdrValueError(f"unknown retention {retention!r}: one of {', '.join(RETENTIONS)}")
     register_header_schema(kb.header, env_id)  # a generic env's own names (in the training process too)
 
     return Trainer(
-        env_id, agent=agent, advisor=advisor, seed=seed, kb=kb, render_mode=render_mode_for(env_id)
+        env_id,
+        agent=agent,
+        advisor=advisor,
+        seed=seed,
+        kb=kb,
+        knobs=Knobs(retention=retention),
+        render_mode=render_mode_for(env_id),
     )
 
 

@@ -196,7 +196,7 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
     from rdrkit.tui.env_views import MOUNTAIN_CAR, frame_of
     from rdrkit.tui.recording import ReplayAdvisor
     from rdrkit.tui.telemetry import Telemetry
-    from rdrkit.tui.trainer_factory import describe, make_trainer
+    from rdrkit.tui.trainer_factory import DEFAULT_RETENTION, describe, make_trainer
     from rdrkit.tui.training_loop import TrainingLoop
 
     send_lock = threading.Lock()
@@ -221,13 +221,24 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
         advisor = HumanAdvisor(request)
     advisor.breakpoints = tuple(config.get("breakpoints", ()))
     env_id = config["env_id"]
+    retention = config.get("retention", DEFAULT_RETENTION)
     trainer = make_trainer(
-        env_id, agent=config["agent"], advisor=advisor, seed=config["seed"], kb=config["kb"]
+        env_id,
+        agent=config["agent"],
+        advisor=advisor,
+        seed=config["seed"],
+        kb=config["kb"],
+        retention=retention,
     )
     baseline = None
     if config.get("baseline_kb") is not None:
         baseline = make_trainer(
-            env_id, agent=config["agent"], advisor=None, seed=config["seed"], kb=config["baseline_kb"]
+            env_id,
+            agent=config["agent"],
+            advisor=None,
+            seed=config["seed"],
+            kb=config["baseline_kb"],
+            retention=retention,
         )
     telemetry = Telemetry()
     size = [(60, 20)]

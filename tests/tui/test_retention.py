@@ -1,0 +1,160 @@
+"""The session's advice retention: "floor" by default, chosen by --retention, kept by a recording."""
+
+from __future__ import annotations
+
+import json
+import queue
+import threading
+
+import pytest
+
+from rdrkit.agents.spec import RETENTIONS
+from rdrkit.cli import main
+from rdrkit.commands import teach
+from rdrkit.errors import RdrValueError
+from rdrkit.tui import trainer_factory
+from rdrkit.tui.recording import FORMAT, Recorder, read_recording
+
+from .helpers import MC, make_app, new_kb_file, steps, sync, until
+
+
+def test_the_cli_offers_every_retention_of_the_engine():
+    assert sorted(teach.RETENTIONS) == sorted(RETENTIONS)
+
+
+@sync
+async def test_the_session_trainer_and_its_baseline_keep_advice_with_floor_by_default(tmp_path):
+    made = []
+
+    def factory(*a, **kw):
+        made.append(trainer_factory.make_trainer(*a, **kw))
+        return made[-1]
+
+    app = make_app(new_kb_file(tmp_path), trainer_factory=factory, baseline=True)
+    assert app.retention == "floor"
+    async with app.run_test(size=(100, 32)) as pilot:
+        await steps(app, pilot, 1)
+        await until(pilot, lambda: len(made) == 2)
+        await pilot.press("q")
+    assert [t.knobs.retention for t in made] == ["floor", "floor"]
+    assert made[0].knobs.reuse_floor == 0.2
+
+
+def test_make_trainer_defaults_to_floor_and_takes_ppr(tmp_path):
+    from rdrkit.tui.session import new_kb
+
+    assert trainer_factory.make_trainer(
+        MC, agent="rdr", advisor=None, seed=0, kb=new_kb(MC)
+    ).knobs.retention == ("floor")
+    t = trainer_factory.make_trainer(MC, agent="rdr", advisor=None, seed=0, kb=new_kb(MC), retention="ppr")
+    assert t.knobs.retention == "ppr"
+    with pytest.raises(RdrValueError, match="unknown retention"):
+        trainer_factory.make_trainer(MC, agent="rdr", advisor=None, seed=0, kb=new_kb(MC), retention="x")
+
+
+class _Conn:
+    """The child's end of the pipe: records what it is sent, hands it the controls given."""
+
+    def __init__(self) -> None:
+        self.sent: list = []
+        self.controls: queue.Queue = queue.Queue()
+
+    def send(self, obj) -> None:
+        self.sent.append(obj)
+
+    def recv(self):
+        return self.controls.get(timeout=10)
+
+
+@pytest.mark.parametrize("retention", [None, "ppr"])
+def test_the_training_process_builds_its_trainers_with_the_sessions_retention(
+    tmp_path, monkeypatch, retention
+):
+    from rdrkit.tui.trainer_process import _child_main
+
+    kw = {} if retention is None else {"retention": retention}
+    app = make_app(new_kb_file(tmp_path), process=True, baseline=True, **kw)
+    config = {**app._process_config(), "running": False, "speed": None}
+    assert config["retention"] == (retention or "floor")
+    made = []
+    real = trainer_factory.make_trainer
+
+    def spy(*a, **k):
+        made.append(real(*a, **k))
+        return made[-1]
+
+    monkeypatch.setattr(trainer_factory, "make_trainer", spy)
+    conn = _Conn()
+    child = threading.Thread(target=_child_main, args=(conn, config), daemon=True)
+    child.start()
+    for _ in range(500):
+        if len(made) == 2:
+            break
+        threading.Event().wait(0.02)
+    conn.controls.put(("stop", None))
+    child.join(10)
+    assert not child.is_alive()
+    assert [t.knobs.retention for t in made] == [retention or "floor"] * 2
+    assert not [m for m in conn.sent if m[0] == "error"]
+
+
+def _fake_app(monkeypatch):
+    """teach.run up to the TeachApp it builds (no terminal needed): its keyword arguments."""
+    import rdrkit.tui.app
+
+    seen: dict = {}
+
+    class FakeApp:
+        def __init__(self, session, env, **kw):
+            seen.update(kw)
+
+        def run(self):
+            return 0
+
+    monkeypatch.setattr(teach, "_no_terminal", lambda: None)
+    monkeypatch.setattr(rdrkit.tui.app, "TeachApp", FakeApp)
+    return seen
+
+
+@pytest.mark.parametrize(("flag", "expected"), [([], "floor"), (["--retention", "ppr"], "ppr")])
+def test_the_retention_flag_reaches_the_app(tmp_path, monkeypatch, flag, expected):
+    seen = _fake_app(monkeypatch)
+    path = new_kb_file(tmp_path)
+    assert main(["teach", str(path), *flag]) == 0
+    assert seen["retention"] == expected
+
+
+def test_an_unknown_retention_is_a_usage_error(tmp_path, capsys):
+    assert main(["teach", str(new_kb_file(tmp_path)), "--retention", "forever"]) == 2
+    assert "argument --retention: invalid choice" in capsys.readouterr().err
+
+
+def test_a_recording_stores_its_retention_and_a_replay_uses_it(tmp_path, monkeypatch):
+    seen = _fake_app(monkeypatch)
+    path = new_kb_file(tmp_path)
+    record = tmp_path / "rec.jsonl"
+    assert main(["teach", str(path), "--retention", "q-init", "--record", str(record)]) == 0
+    assert json.loads(record.read_text().splitlines()[0])["retention"] == "q-init"
+    assert seen["retention"] == "q-init"
+    assert read_recording(record).retention == "q-init"
+
+    seen.clear()
+    replayed = tmp_path / "replay.rdr"
+    assert main(["teach", str(replayed), "--replay", str(record)]) == 0
+    assert seen["retention"] == "q-init"  # not the default floor
+    assert main(["teach", str(replayed), "--replay", str(record), "--retention", "ppr"]) == 2
+
+
+def test_a_recording_without_a_retention_replays_with_ppr(tmp_path):
+    record = tmp_path / "old.jsonl"
+    record.write_text(json.dumps({"format": FORMAT, "env": MC, "agent": "rdr", "seed": 0, "kb": ""}) + "\n")
+    assert read_recording(record).retention == "ppr"
+    record.write_text(json.dumps({"format": FORMAT, "env": MC, "retention": "forever", "kb": ""}) + "\n")
+    with pytest.raises(RdrValueError, match="unknown retention"):
+        read_recording(record)
+
+
+def test_the_recorder_writes_the_retention_it_is_given(tmp_path):
+    r = Recorder(tmp_path / "r.jsonl", env=MC, agent="rdr", seed=0, kb_text="", retention="ppr")
+    r.close()
+    assert read_recording(tmp_path / "r.jsonl").retention == "ppr"
