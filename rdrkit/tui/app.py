@@ -482,4 +482,7 @@ class TeachApp(FileGuard, App[int]):
         elif self._conflict:
             text.append(" CHANGED ON DISK ", "bold black on yellow")
         text.append(f"  {self.session.path}  ·  {self.env_id}  ·  agent {self.agent}  ·  seed {self.seed}")
+        more = f"  ·  retention {self.retention}"
+        if text.cell_len + len(more) <= self.size.width:  # on a narrow screen, none of it rather than part
+            text.append(more)
         return text

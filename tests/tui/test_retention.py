@@ -32,9 +32,10 @@ async def test_the_session_trainer_and_its_baseline_keep_advice_with_floor_by_de
 
     app = make_app(new_kb_file(tmp_path), trainer_factory=factory, baseline=True)
     assert app.retention == "floor"
-    async with app.run_test(size=(100, 32)) as pilot:
+    async with app.run_test(size=(250, 32)) as pilot:  # wide enough for the title's long tmp path
         await steps(app, pilot, 1)
         await until(pilot, lambda: len(made) == 2)
+        assert "retention floor" in app._title_text().plain  # shown where there is room
         await pilot.press("q")
     assert [t.knobs.retention for t in made] == ["floor", "floor"]
     assert made[0].knobs.reuse_floor == 0.2
