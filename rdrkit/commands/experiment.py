@@ -32,13 +32,20 @@ _count = _at_least(1, "a count")
 _seed = _at_least(0, "a seed")
 
 
+def _out_dir(text: str) -> Path:
+    """An argparse type: a results directory (an empty one would silently mean ``.``)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("give a directory for the results")
+    return Path(text)
+
+
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     """The options ``experiment`` and ``reproduce`` share."""
     parser.add_argument(
         "--out",
         required=True,
         metavar="DIR",
-        type=Path,
+        type=_out_dir,
         help="results directory; re-running into it resumes unfinished runs",
     )
     parser.add_argument(

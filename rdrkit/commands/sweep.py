@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from rdrkit.commands.experiment import _count
+from rdrkit.commands.experiment import _count, _out_dir
 from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
 __all__ = ["add_arguments", "run"]
@@ -16,7 +16,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """``rdrkit sweep``'s arguments."""
     parser.add_argument("config", metavar="CONFIG", type=Path, help="sweep config (.toml)")
     parser.add_argument(
-        "--out", required=True, metavar="DIR", type=Path, help="results directory; re-running resumes"
+        "--out", required=True, metavar="DIR", type=_out_dir, help="results directory; re-running resumes"
     )
     parser.add_argument(
         "--jobs", type=_count, metavar="N", help="local worker processes (default: one per core)"

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import jsonschema
+import pytest
 
 from rdrkit.cli import main
 from tests.experiments.test_pipeline import summary_schema
@@ -84,3 +85,9 @@ def test_quick_and_overrides_change_the_specs(tmp_path, capsys):
     assert (entry["runs"], entry["episodes"], entry["spec"]["seed"]) == (2, 1, 7)
     assert main(["experiment", str(config), "--out", str(out)]) == 2  # other results: refused
     assert "--force" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv", [["experiment", "x.toml"], ["reproduce"], ["sweep", "x.toml"]])
+def test_an_empty_out_is_refused_not_taken_as_the_current_directory(argv, capsys):
+    assert main([*argv, "--out", ""]) == 2
+    assert "argument --out: give a directory" in capsys.readouterr().err
