@@ -58,20 +58,7 @@ class StateUserExpert:
         self._auto = AutoExpert()
 
     def rule_for(self, query: Query) -> Answer | None:
-        from rdrkit.agents.advice import Opportunity
-
-        intended = self.schema.action_of(query.got)
-        opportunity = Opportunity(
-            self.schema.env_id,
-            query.case,
-            0,
-            -1 if intended is None else intended,
-            query.got,
-            "greedy",
-            query.classification,
-            0,
-            0,
-        )
+        opportunity = _opportunity(self.schema, query, "greedy")
         advice = self.user.advise(opportunity)
         if advice is None or advice.action is None:
             return None
@@ -93,26 +80,31 @@ class AdvisorExpert:
         self.schema = schema_for(env_id)
 
     def rule_for(self, query: Query) -> Answer | None:
-        from rdrkit.agents.advice import Opportunity
-
-        intended = self.schema.action_of(query.got)
-        opportunity = Opportunity(
-            self.schema.env_id,
-            query.case,
-            0,
-            -1 if intended is None else intended,
-            query.got,
-            "advice",
-            query.classification,
-            0,
-            0,
-        )
+        opportunity = _opportunity(self.schema, query, "advice")
         if hasattr(self.advisor, "step_in"):
             self.advisor.step_in()  # the teaching session asks the person only when asked to
         advice = self.advisor.advise(opportunity)
         if advice is None or advice.condition is None or advice.conclusion is None:
             return None
         return Answer(advice.condition, advice.conclusion)
+
+
+def _opportunity(schema, query: Query, chosen_by: str):
+    """The ``Opportunity`` a simulated user or advisor is shown for ``query`` (no env step)."""
+    from rdrkit.agents.advice import Opportunity
+
+    intended = schema.action_of(query.got)
+    return Opportunity(
+        schema.env_id,
+        query.case,
+        0,
+        -1 if intended is None else intended,
+        query.got,
+        chosen_by,
+        query.classification,
+        0,
+        0,
+    )
 
 
 def _holds(condition, case) -> bool:
