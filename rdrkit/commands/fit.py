@@ -142,6 +142,9 @@ def run(args: argparse.Namespace) -> int:
             report_error(err, color)
             return 2
         except OSError as exc:
-            print(f"rdrkit: error: cannot write {target}: {exc.strerror or exc}", file=sys.stderr)
+            print(
+                f"rdrkit: error: cannot write {target}: {exc.strerror or exc}; the rules above were not saved",
+                file=sys.stderr,
+            )
             return 2
     return 0 if not report.wrong else 1

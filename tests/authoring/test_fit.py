@@ -221,4 +221,5 @@ def test_an_output_that_cannot_be_written_is_an_rdrkit_error(tmp_path, capsys):
     assert (
         main(["fit", str(tmp_path / "k.rdr"), "--cases", cases, "--env", ENV, "--output", str(folder)]) == 2
     )
-    assert f"rdrkit: error: cannot write {folder}: " in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert f"rdrkit: error: cannot write {folder}: " in err and "the rules above were not saved" in err
