@@ -53,6 +53,12 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="the smaller run and episode counts of each config's [quick] table",
     )
+    parser.add_argument(
+        "--strict",
+        action="store_true",
+        help="exit 1 when a claim of the paper does not hold in the results (without it: exit 0 once "
+        "the results are written; the claims are results, and the last lines name those that fail)",
+    )
     parser.add_argument("--runs", type=_count, metavar="N", help="runs per experiment (overrides the config)")
     parser.add_argument(
         "--episodes", type=_count, metavar="N", help="episodes per run (overrides the config)"
@@ -154,7 +160,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def run_and_report(specs: tuple, args: argparse.Namespace) -> int:
-    """Run ``specs`` into ``--out`` with the run options, report; 1 if a claim does not hold."""
+    """Run ``specs`` into ``--out`` with the run options and report; 0 once the results are
+    written (a claim that fails is a result, not an error), with ``--strict`` 1 if one does not hold."""
     from rdrkit.experiments import run_experiments
     from rdrkit.experiments.store import ManifestError
 
@@ -171,4 +178,4 @@ def run_and_report(specs: tuple, args: argparse.Namespace) -> int:
         print(exc, file=sys.stderr)
         return 2
     report(outcome)
-    return 1 if any(not c.holds for c in outcome.claims) else 0
+    return 1 if args.strict and any(not c.holds for c in outcome.claims) else 0
