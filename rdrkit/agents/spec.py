@@ -14,6 +14,9 @@ from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as SELF_DRIVING_CAR
 from rdrkit.envs.schemas import STEP_CAPS
 from rdrkit.errors import RdrValueError, did_you_mean
 
+#: The knobs' defaults live in ``Knobs`` alone; the spec's fields take theirs from it.
+_DEFAULT = Knobs()
+
 __all__ = [
     "AGENTS",
     "MOUNTAIN_CAR",
@@ -100,18 +103,18 @@ class ExperimentSpec:
     alpha: float | None = None
     gamma: float | None = None
     epsilon: float | None = None
-    ppr_initial: float = 0.8
-    ppr_decay: float = 0.05
-    ppr_schedule: str = "multiplicative"
-    q_init: float = 0.0
-    epsilon_schedule: str = "constant"
-    epsilon_decay: float = 0.05
-    goal_reward: float = -1.0
-    mc_start: str = "gymnasium"
-    car_start_velocity: str = "fixed"
-    retention: str = "ppr"
-    reuse_floor: float = 0.2
-    retention_bonus: float = 1.0
+    ppr_initial: float = _DEFAULT.ppr_initial
+    ppr_decay: float = _DEFAULT.ppr_decay
+    ppr_schedule: str = _DEFAULT.ppr_schedule
+    q_init: float = _DEFAULT.q_init
+    epsilon_schedule: str = _DEFAULT.epsilon_schedule
+    epsilon_decay: float = _DEFAULT.epsilon_decay
+    goal_reward: float = _DEFAULT.goal_reward
+    mc_start: str = _DEFAULT.mc_start
+    car_start_velocity: str = _DEFAULT.car_start_velocity
+    retention: str = _DEFAULT.retention
+    reuse_floor: float = _DEFAULT.reuse_floor
+    retention_bonus: float = _DEFAULT.retention_bonus
 
     def __post_init__(self) -> None:
         paper_params(self.env)
@@ -128,9 +131,11 @@ class ExperimentSpec:
                     f"{self.name}: {field_name} must be one of {', '.join(map(repr, known))}, not {value!r}"
                     + (f"; did you mean {hint!r}?" if hint else "")
                 )
-        if self.env != MOUNTAIN_CAR and (self.goal_reward != -1.0 or self.mc_start != "gymnasium"):
+        if self.env != MOUNTAIN_CAR and (
+            self.goal_reward != _DEFAULT.goal_reward or self.mc_start != _DEFAULT.mc_start
+        ):
             raise RdrValueError(f"{self.name}: goal_reward and mc_start are Mountain Car's knobs")
-        if self.env != SELF_DRIVING_CAR and self.car_start_velocity != "fixed":
+        if self.env != SELF_DRIVING_CAR and self.car_start_velocity != _DEFAULT.car_start_velocity:
             raise RdrValueError(f"{self.name}: car_start_velocity is the self-driving car's knob")
         for field_name in ("epsilon_decay", "reuse_floor"):
             if not 0.0 <= getattr(self, field_name) <= 1.0:
