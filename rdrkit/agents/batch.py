@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rdrkit.agents.batch_env import make_batch_env
-from rdrkit.agents.batch_layout import Job, kinds_of, run_params, sort_key, take
+from rdrkit.agents.batch_layout import Job, kinds_of, results_of, run_params, sort_key, take
 from rdrkit.agents.batch_users import BatchUsers, Responses
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.qlearning import epsilon_greedy_batch, q_update_batch, row_max
@@ -332,16 +332,7 @@ class _Batch:
             self.users.compact(keep)
 
     def results(self) -> list[RunResults]:
-        out, start = [], 0
-        for spec, runs in self.jobs:
-            rows = slice(start, start + len(runs))
-            start += len(runs)
-            e = spec.episodes
-            steps, reward, inter = (
-                a[rows, :e].copy() for a in (self.steps_out, self.reward_out, self.inter_out)
-            )
-            out.append(RunResults(runs, steps, reward, inter))
-        return out
+        return results_of(self.jobs, self.steps_out, self.reward_out, self.inter_out)
 
     def _n_patterns(self) -> int:
         return 1 << len(self.conditions.conditions)

@@ -16,11 +16,26 @@ import numpy as np
 from rdrkit.agents.batch_users import Kinds
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.knobs import epsilon_table, mc_start_bounds, reuse_table
-from rdrkit.agents.spec import ExperimentSpec
+from rdrkit.agents.spec import ExperimentSpec, RunResults
 
-__all__ = ["Job", "RunParams", "Schedules", "kinds_of", "run_params", "sort_key", "take"]
+__all__ = ["Job", "RunParams", "Schedules", "kinds_of", "results_of", "run_params", "sort_key", "take"]
 
 Job = tuple[ExperimentSpec, Sequence[int]]
+
+
+def results_of(
+    jobs: Sequence[Job], steps: np.ndarray, reward: np.ndarray, interactions: np.ndarray
+) -> list[RunResults]:
+    """Each job's rows of a batch's (run, episode) outputs, in job order: both engines end so."""
+    out, start = [], 0
+    for spec, runs in jobs:
+        rows = slice(start, start + len(runs))
+        start += len(runs)
+        e = spec.episodes
+        out.append(
+            RunResults(runs, steps[rows, :e].copy(), reward[rows, :e].copy(), interactions[rows, :e].copy())
+        )
+    return out
 
 
 def sort_key(spec: ExperimentSpec) -> tuple[int, str]:

@@ -19,7 +19,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from rdrkit.agents.batch_layout import Job, run_params
+from rdrkit.agents.batch_layout import Job, results_of, run_params
 from rdrkit.agents.batch_users import BatchUsers
 from rdrkit.agents.fast_programs import compile_programs
 from rdrkit.agents.kinds import agent_kind
@@ -310,13 +310,4 @@ class _FastBatch:
         self.table[i] = self._tables[shape]
 
     def _results(self) -> list[RunResults]:
-        out, start = [], 0
-        for spec, runs in self.jobs:
-            rows = slice(start, start + len(runs))
-            start += len(runs)
-            e = spec.episodes
-            steps, reward, inter = (
-                a[rows, :e].copy() for a in (self.steps_out, self.reward_out, self.inter_out)
-            )
-            out.append(RunResults(runs, steps, reward, inter))
-        return out
+        return results_of(self.jobs, self.steps_out, self.reward_out, self.inter_out)
