@@ -162,6 +162,7 @@ def read_kb(path: str, color: bool = False, schema: bool = True) -> tuple[Knowle
     except RdrkitError as err:
         report_error(err, color)
         return None, 1
+    settle()  # before the schema check, which allocates per use of a feature
     if schema:
         errors = schema_errors(kb, text)
         if errors:
@@ -169,7 +170,6 @@ def read_kb(path: str, color: bool = False, schema: bool = True) -> tuple[Knowle
             for f in errors:
                 report_finding(f, lines)
             return None, 1
-    settle()
     return kb, 0
 
 
