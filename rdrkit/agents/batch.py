@@ -250,6 +250,7 @@ class _Batch:
         if self.users is None:
             return 0.0
         st, kinds, n_actions = self.state, self.kinds, self.disc.n_actions
+        assert c.cols is not None  # choose() makes the columns whenever there are users
         resp: Responses = self.users.respond(c.cols, c.rule_patterns, c.base, c.action, st.active, kinds)
         given = resp.given
         st.ep_inter[...] += given
@@ -339,10 +340,10 @@ class _Batch:
 
     def _insert_rule(self, r: int) -> None:
         """Run ``r`` (a position in the batch) takes the rule its user hands over."""
-        assert self.users is not None and self.state.table is not None
+        st = self.state
+        assert self.users is not None and st.table is not None
         name, condition, conclusion = self.users.rule_for(r)
         row = int(self.par.row[r])
-        st = self.state
         prov = Provenance(by=f"sim:{name}", episode=int(st.episode[r]), step=int(st.ep_step[r]))
         case = self.schema.case_from_observation(self.obs[r])
         self.kbs[row], _ = insert_rule(self.kbs[row], case, condition, conclusion, prov)

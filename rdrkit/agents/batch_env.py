@@ -28,7 +28,7 @@ __all__ = ["ListBatchEnv", "MountainCarBatch", "make_batch_env"]
 class ListBatchEnv:
     """One gymnasium env per run, stepped in a Python loop."""
 
-    def __init__(self, env_id: str, env_seeds: Sequence[int], max_steps: Sequence[int]) -> None:
+    def __init__(self, env_id: str, env_seeds: Sequence[int], max_steps: Sequence[int] | np.ndarray) -> None:
         import gymnasium
 
         self._envs = [gymnasium.make(env_id, max_episode_steps=int(m)) for m in max_steps]
@@ -68,7 +68,7 @@ class MountainCarBatch:
     def __init__(
         self,
         env_seeds: Sequence[int],
-        max_steps: Sequence[int],
+        max_steps: Sequence[int] | np.ndarray,
         starts: Sequence[tuple[float, float]] | None = None,
     ) -> None:
         from gymnasium.utils import seeding
@@ -122,7 +122,7 @@ class MountainCarBatch:
 def make_batch_env(
     env_id: str,
     env_seeds: Sequence[int],
-    max_steps: Sequence[int],
+    max_steps: Sequence[int] | np.ndarray,
     *,
     mc_starts: Sequence[tuple[float, float]] | None = None,
     car_start_velocity: str = "fixed",

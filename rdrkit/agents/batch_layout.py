@@ -33,7 +33,9 @@ def results_of(
         start += len(runs)
         e = spec.episodes
         out.append(
-            RunResults(runs, steps[rows, :e].copy(), reward[rows, :e].copy(), interactions[rows, :e].copy())
+            RunResults(
+                tuple(runs), steps[rows, :e].copy(), reward[rows, :e].copy(), interactions[rows, :e].copy()
+            )
         )
     return out
 

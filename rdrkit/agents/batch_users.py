@@ -129,15 +129,15 @@ class BatchUsers:
         # ("no node" pads; that column counts as handed, so a padded slot is never chosen)
         self._chain = np.full((len(names) + 1, width, depth), width - 1, dtype=np.int64)
         for k, kb in enumerate(self.kbs):
-            paths, node = tree_table(kb, conditions)
+            paths, node_of = tree_table(kb, conditions)  # each pattern's node (-1: none)
             self._paths.append(paths)
             for i, path in enumerate(paths):
                 chain = held_chain(path) if handoffs[k] == "path" else ([path] if path else [])
                 self._chain[k, i, : len(chain)] = [paths.index(c) for c in chain]
             concl = [kb.node_at(p).conclusion for p in paths]
             acts = np.array([-1 if c == kb.no_advice else self._schema.action_of(c) for c in concl] + [-1])
-            self._node[k] = np.where(node >= 0, node, width - 1)
-            self._action[k] = acts[node]
+            self._node[k] = np.where(node_of >= 0, node_of, width - 1)
+            self._action[k] = acts[node_of]
         self._given_rules = np.zeros((n, width), dtype=bool)
         self._given_rules[:, width - 1] = True
         self._last_node = np.zeros(n, dtype=np.int64)
@@ -184,10 +184,10 @@ class BatchUsers:
         # evaluative then informative rows are adjacent: the user's side is computed once
         rows = slice(kinds.evaluative.start, kinds.informative.stop)
         if rows.start != rows.stop:
-            here = {name: column[rows] for name, column in cols.items()}
+            here_cols = {name: column[rows] for name, column in cols.items()}
             optimal = np.full(rows.stop - rows.start, -1, dtype=np.int64)
             for test, act in self._optimal:  # reversed: the first rule that holds is written last
-                optimal = np.where(test(here), act, optimal)
+                optimal = np.where(test(here_cols), act, optimal)
             ask = known_all[rows] & (u[rows, 0] < self.availability[rows]) & (optimal >= 0) & active[rows]
             n_wrong = self._wrong.shape[1]
             k = np.minimum((u[rows, 2] * n_wrong).astype(np.int64), n_wrong - 1)

@@ -99,7 +99,7 @@ class _FastBatch:
         self.disc = (lows, widths, top.astype(np.float64), places)
         self._users(users, n, n_states, n_actions)
         self.rdr = np.array([k.rdr_model for k in kinds])
-        self.kbs = {i: initial_kb(env_id) for i in np.flatnonzero(self.rdr)}
+        self.kbs = {int(i): initial_kb(env_id) for i in np.flatnonzero(self.rdr)}
         start = action_table(initial_kb(env_id), self.conditions, self.schema)
         self.table = np.tile(start, (n, 1))
         self._tables: dict[tuple, np.ndarray] = {}
@@ -215,7 +215,7 @@ class _FastBatch:
 
         self.env_kind = self.fk.CAR
         velocity = self.jobs[0][0].car_start_velocity
-        env = SelfDrivingCarEnv(**({"start_velocity": None} if velocity == "random" else {}))
+        env = SelfDrivingCarEnv(start_velocity=None) if velocity == "random" else SelfDrivingCarEnv()
         if not env.terminate_on_collision:  # pragma: no cover - the registered env terminates
             raise RdrValueError("the compiled engine needs terminate_on_collision=True")
         self.starts = np.zeros((n, longest, 4))

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -120,7 +121,7 @@ class Trainer:
         register_envs()
         import gymnasium
 
-        env_kwargs = {}
+        env_kwargs: dict[str, Any] = {}
         if env_id == SELF_DRIVING_CAR and self.knobs.car_start_velocity == "random":
             env_kwargs["start_velocity"] = None
         self.env = gymnasium.make(

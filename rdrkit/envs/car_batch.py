@@ -36,7 +36,7 @@ class SelfDrivingCarBatch:
     def __init__(
         self,
         env_seeds: Sequence[int | None],
-        max_steps: Sequence[int] | int = 3000,
+        max_steps: Sequence[int] | np.ndarray | int = 3000,
         **env_kwargs: Any,
     ) -> None:
         self.spec_env = SelfDrivingCarEnv(**env_kwargs)  # the parameters and the start rule

@@ -12,7 +12,7 @@ toy-text environments (``rdrkit.envs.catalogue``), and any other registered gymn
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 from rdrkit.envs.catalogue import CATALOGUE, GYM_IDS
@@ -96,7 +96,7 @@ class EnvSchema:
             no_advice=self.no_advice,
         )
 
-    def observation_values(self, obs: Sequence[float] | int) -> list[float]:
+    def observation_values(self, obs: Iterable[float] | int) -> list[float]:
         """Feature ``i``'s value for each ``i``: a Box observation as it is, a Discrete one decoded.
 
         A single integer (a ``Discrete`` space) with several features is their mixed-radix
@@ -121,7 +121,7 @@ class EnvSchema:
             digits.append(spec.values[rank])
         return digits[::-1]
 
-    def case_from_observation(self, obs: Sequence[float] | int) -> Case:
+    def case_from_observation(self, obs: Iterable[float] | int) -> Case:
         """The case rules see for one observation: Booleans for sensors, floats for numbers."""
         values = self.observation_values(obs)
         if len(values) != len(self.features):
