@@ -102,10 +102,11 @@ def missing_feature_error(kb: KnowledgeBase, case: Case, err) -> RdrValueError:
 
     node = kb.root
     while node is not None:
+        rule = node
         try:
-            node = node.true if evaluate(node.condition, case) else node.false
+            node = rule.true if evaluate(rule.condition, case) else rule.false
         except MissingFeatureError:
-            where = f"{kb.source}:{node.span.line}:{node.span.column}: " if node.span else ""
+            where = f"{kb.source}:{rule.span.line}:{rule.span.column}: " if rule.span else ""
             return RdrValueError(
                 f"{where}error: this rule reads {err.feature!r}, which the case does not give; "
                 f"add {err.feature}=... to --case"

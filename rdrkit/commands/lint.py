@@ -208,17 +208,19 @@ def _fix(path: str, text: str, result, env_id, config, unsafe: bool, data: bytes
     if not out.applied or out.text == text:
         return text, result, 0
     ctx = context_for(text, path, env_id)
-    checks = {
-        "same_answers_as": ctx.kb,
-        "domain": with_booleans(ctx.domain, out.booleans),
-        "renames": out.renames,
-    }
+    domain = with_booleans(ctx.domain, out.booleans)
     try:
         if stdin:
-            verify(out.text, path, **checks)
+            verify(out.text, path, same_answers_as=ctx.kb, domain=domain, renames=out.renames)
         else:
             write_verified(
-                path, out.text, original=data, expected_sha256=hashlib.sha256(data).hexdigest(), **checks
+                path,
+                out.text,
+                original=data,
+                expected_sha256=hashlib.sha256(data).hexdigest(),
+                same_answers_as=ctx.kb,
+                domain=domain,
+                renames=out.renames,
             )
     except RewriteRefused as err:
         print(f"rdrkit: error: {err} (the fixes were not applied)", file=sys.stderr)

@@ -141,8 +141,8 @@ def run(args: argparse.Namespace) -> int:
             if not path.exists():
                 from rdrkit.fileio import write_atomic
 
-                if _no_terminal():
-                    return _fail(_no_terminal())
+                if no_terminal := _no_terminal():
+                    return _fail(no_terminal)
                 parse(recording.kb_text, source=str(path))  # refuse a damaged recording before writing
                 write_atomic(path, recording.kb_text)
         if path.exists():
@@ -173,8 +173,8 @@ def run(args: argparse.Namespace) -> int:
                 from rdrkit.tui.trainer_factory import make_demo_user
 
                 make_demo_user(args.demo, env, args.seed)
-            if _no_terminal():
-                return _fail(_no_terminal())
+            if no_terminal := _no_terminal():
+                return _fail(no_terminal)
             session = TeachSession.create(path, env, user=user)
             print(f"created {path}: IF TRUE: {session.kb.no_advice}", file=sys.stderr)
     except RdrSyntaxError as err:
@@ -197,8 +197,8 @@ def run(args: argparse.Namespace) -> int:
         from rdrkit.tui.trainer_factory import make_demo_user
 
         demo_user = make_demo_user(args.demo, env, args.seed)
-    if _no_terminal():
-        return _fail(_no_terminal())
+    if no_terminal := _no_terminal():
+        return _fail(no_terminal)
     recorder = None
     if args.record:
         if Path(args.record).exists():
