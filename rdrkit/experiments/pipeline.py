@@ -82,14 +82,14 @@ def run_experiments(
     batches: list[dict[str, Any]] = []
     previous = _interrupt_on_sigterm()
     try:
-        for task, seconds in run_tasks(store, tasks, jobs=jobs, progress=progress, engine=engine):
+        for task, (wall, cpu) in run_tasks(store, tasks, jobs=jobs, progress=progress, engine=engine):
             batches.append(
                 {
                     "batch": task.label(),
                     "experiments": list(task.names),
                     "runs": task.runs,
-                    "wall_seconds": round(seconds[0], 2),
-                    "cpu_seconds": round(seconds[1], 2),
+                    "wall_seconds": round(wall, 2),
+                    "cpu_seconds": round(cpu, 2),
                 }
             )
     except KeyboardInterrupt:

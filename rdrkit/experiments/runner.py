@@ -178,7 +178,7 @@ def run_tasks(
     jobs: int,
     progress: Progress,
     engine: str = DEFAULT_ENGINE,
-) -> Iterator[tuple[Chunk, tuple[float, float]]]:
+) -> Iterator[tuple[Task, tuple[float, float]]]:
     """Compute ``tasks`` on ``jobs`` processes (1: in this process), saving each as it ends.
 
     Yields each task with the (wall, CPU) seconds it took, in the order they finish.

@@ -75,8 +75,8 @@ def _curves(name: str, experiments: dict[str, Any]) -> bytes:
     axes = fig.subplots(rows, columns, squeeze=False)
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
-    for ax, (title, names) in zip(axes.flat, panels, strict=False):
-        for index, n in enumerate(names):
+    for ax, (title, drawn) in zip(axes.flat, panels, strict=False):
+        for index, n in enumerate(drawn):
             steps = np.asarray(experiments[n]["mean_steps"])
             ax.plot(np.arange(1, len(steps) + 1), steps, color=color_of(n, index), linewidth=1.2, label=n)
         ax.set_title(title, fontsize=9, loc="left")
