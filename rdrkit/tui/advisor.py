@@ -95,7 +95,8 @@ class HumanAdvisor:
         c = getattr(opportunity, "classification", None)
         conclusion = getattr(c, "conclusion", None) if c is not None else None
         if (
-            conclusion is not None
+            c is not None
+            and conclusion is not None
             and conclusion in self.review
             and (opportunity.episode, c.classification_path) not in self._agreed
         ):

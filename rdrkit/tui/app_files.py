@@ -17,22 +17,52 @@ from rdrkit.tui.screens.save_as import SaveAsScreen
 from rdrkit.tui.teacher import Outcome
 
 if TYPE_CHECKING:
-    from rdrkit.tui.app import TeachApp
+    from textual.app import App
+
+    from rdrkit.tui.advisor import HumanAdvisor
+    from rdrkit.tui.recording import Recorder
+    from rdrkit.tui.session import TeachSession
+    from rdrkit.tui.teacher import Teacher
+    from rdrkit.tui.telemetry import Telemetry
+    from rdrkit.tui.training_loop import TrainingLoop
+
+    _AppBase = App[int]
+else:
+    _AppBase = object
 
 __all__ = ["FileGuard"]
 
 
-class FileGuard:
-    """File handling for ``TeachApp``; ``self`` is the app."""
+class FileGuard(_AppBase):
+    """File handling for ``TeachApp``; ``self`` is the app.
+
+    A plain mixin at run time. For the type checker it is an ``App[int]`` that declares
+    the parts of ``TeachApp`` it uses (``TeachApp`` sets or defines each of them), so that
+    its methods are checked against the app's real types.
+    """
 
     _conflict = False  # the file changed on disk since the session last wrote it
     _asking_save_as = False
 
-    def _watch_file(self: TeachApp) -> None:
+    if TYPE_CHECKING:
+        session: TeachSession
+        teacher: Teacher
+        telemetry: Telemetry
+        advisor: HumanAdvisor
+        recorder: Recorder | None
+        loop: TrainingLoop | None
+        _ending: bool
+
+        def telemetry_rows(self) -> list[dict[str, Any]]: ...
+        def _push_kb(self) -> None: ...
+        def _refresh_stats(self) -> None: ...
+        def _note(self, line: str, style: str = "") -> None: ...
+
+    def _watch_file(self) -> None:
         if not self._conflict and self.session.digest is not None and self.session.changed_on_disk():
             self._outside_edit(f"{self.session.path} was changed on disk by someone else")
 
-    def _outside_edit(self: TeachApp, message: str) -> None:
+    def _outside_edit(self, message: str) -> None:
         first = not self._conflict
         self._conflict = True
         self._refresh_stats()
@@ -46,7 +76,7 @@ class FileGuard:
             )
             self._note(message, "bold red")
 
-    def _saved_or_not(self: TeachApp, outcome: Outcome) -> None:
+    def _saved_or_not(self, outcome: Outcome) -> None:
         """Tell the person when a change did not reach the file, and what they can do."""
         if outcome.outside_edit is not None:
             self._outside_edit(outcome.outside_edit)
@@ -54,7 +84,7 @@ class FileGuard:
             self._note(outcome.save_error, "bold red")
             self._offer_save_as(outcome.save_error)
 
-    def _offer_save_as(self: TeachApp, reason: str, then: Any = None) -> None:
+    def _offer_save_as(self, reason: str, then: Any = None) -> None:
         if self._asking_save_as:
             return
         self._asking_save_as = True
@@ -86,7 +116,7 @@ class FileGuard:
         self.push_screen(SaveAsScreen(reason, proposal), chosen)
 
     # -- reload ---------------------------------------------------------------------------
-    def action_reload(self: TeachApp) -> None:
+    def action_reload(self) -> None:
         lost = []
         if self.session.dirty:
             lost.append("the session's rules that are not in the file")
@@ -109,7 +139,7 @@ class FileGuard:
             answered,
         )
 
-    def _reload(self: TeachApp) -> None:
+    def _reload(self) -> None:
         try:
             self.teacher.reload()
         except RdrkitError as err:
@@ -125,10 +155,10 @@ class FileGuard:
         self._note(f"reloaded {self.session.path}: {n} rule{'s' if n != 1 else ''}", "yellow")
 
     # -- quitting -------------------------------------------------------------------------
-    async def action_quit(self: TeachApp) -> None:  # the command palette's "Quit" comes here too
+    async def action_quit(self) -> None:  # the command palette's "Quit" comes here too
         self.action_quit_session()
 
-    def action_quit_session(self: TeachApp) -> None:
+    def action_quit_session(self) -> None:
         from rdrkit.tui.screens.step_in import StepInScreen
 
         screen = self.screen
@@ -171,7 +201,7 @@ class FileGuard:
             answered,
         )
 
-    def _close_session(self: TeachApp, code: int = 0) -> None:
+    def _close_session(self, code: int = 0) -> None:
         self._ending = True
         if self.loop is not None:
             self.loop.stop()

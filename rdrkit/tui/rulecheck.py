@@ -160,6 +160,7 @@ def suggest_conditions(
     """
     from rdrkit.syntax import format_condition
 
+    diffs: list[tuple[str, Value, Value | None]]  # (feature, the case's value, the cornerstone's)
     if cornerstone is None:
         diffs = [(name, value, None) for name, value in case.items()]
     else:

@@ -33,7 +33,7 @@ class RemoteAdvisor(HumanAdvisor):
         self._breakpoints: tuple[Breakpoint, ...] = ()
         super().__init__(request)
 
-    @property  # type: ignore[override]
+    @property
     def review(self) -> set[str]:
         return self._review
 
@@ -42,7 +42,7 @@ class RemoteAdvisor(HumanAdvisor):
         self._review = set(marks)
         self._send("review", set(marks))
 
-    @property  # type: ignore[override]
+    @property
     def breakpoints(self) -> tuple[Breakpoint, ...]:
         return self._breakpoints
 
@@ -73,7 +73,7 @@ class ProcessLoop:
         self,
         config: dict[str, Any],
         advisor: RemoteAdvisor,
-        post: Callable[[Any], None],
+        post: Callable[[Any], object],  # its result is ignored (post_message returns a bool)
         *,
         running: bool = True,
         speed: float | None = 100,

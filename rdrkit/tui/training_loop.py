@@ -102,7 +102,7 @@ class TrainingLoop:
     def __init__(
         self,
         trainer: Any,
-        post: Callable[[Snapshot], None],
+        post: Callable[[Snapshot], object],  # its result is ignored (post_message returns a bool)
         *,
         running: bool = True,
         speed: float | None = 100,

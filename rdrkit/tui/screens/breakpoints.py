@@ -25,7 +25,7 @@ class BreakpointsScreen(ModalScreen[tuple[Breakpoint, ...]]):
     BINDINGS = [
         Binding("escape", "done", "Done", priority=True),
         Binding("delete,ctrl+d", "remove", "Remove", key_display="del"),
-        Binding("ctrl+t", "toggle", "On/off"),
+        Binding("ctrl+t", "toggle_breakpoint", "On/off"),
         Binding("tab", "app.focus_next", "Next", show=False),
     ]
 
@@ -81,7 +81,7 @@ class BreakpointsScreen(ModalScreen[tuple[Breakpoint, ...]]):
             del self.points[index]
             self._fill()
 
-    def action_toggle(self) -> None:
+    def action_toggle_breakpoint(self) -> None:
         index = self.query_one(OptionList).highlighted
         if index is not None and index < len(self.points):
             p = self.points[index]

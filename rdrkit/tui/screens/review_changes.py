@@ -24,7 +24,7 @@ class ReviewChangesScreen(ModalScreen[bool]):
     BINDINGS = [
         Binding("escape", "refine", "Refine the rule", priority=True),
         Binding("ctrl+s", "accept", "Accept all, commit", priority=True),
-        Binding("space", "toggle", "Tick", show=True),
+        Binding("space", "toggle_change", "Tick", show=True),
     ]
 
     def __init__(
@@ -72,7 +72,7 @@ class ReviewChangesScreen(ModalScreen[bool]):
         text.append(f"   {before} → {after}", "yellow")
         return text
 
-    def action_toggle(self) -> None:
+    def action_toggle_change(self) -> None:
         changes = self.query_one(SelectionList)
         if changes.highlighted is not None:
             changes.toggle(changes.get_option_at_index(changes.highlighted).value)

@@ -18,7 +18,7 @@ class ReviewMarksScreen(ModalScreen[frozenset[str]]):
     BINDINGS = [
         Binding("escape", "done", "Done", priority=True),
         Binding("enter", "done", "Done", priority=True),
-        Binding("space", "toggle", "Tick", priority=True),
+        Binding("space", "toggle_mark", "Tick", priority=True),
     ]
 
     def __init__(self, conclusions: tuple[str, ...], marked: frozenset[str]) -> None:
@@ -38,7 +38,7 @@ class ReviewMarksScreen(ModalScreen[frozenset[str]]):
     def on_mount(self) -> None:
         self.query_one(SelectionList).focus()
 
-    def action_toggle(self) -> None:
+    def action_toggle_mark(self) -> None:
         marks = self.query_one(SelectionList)
         if marks.highlighted is not None:
             marks.toggle(marks.get_option_at_index(marks.highlighted).value)
