@@ -24,6 +24,7 @@ from make_big_kb import build  # noqa: E402
 
 from rdrkit.classifier import BatchClassifier, compile_kb  # noqa: E402
 from rdrkit.engine import classify  # noqa: E402
+from rdrkit.envs.schemas import SENSOR_NAMES  # noqa: E402
 from rdrkit.syntax import bundled_kb  # noqa: E402
 
 
@@ -64,16 +65,7 @@ def sc_avoid_by_hand(case):
     return "EXPLORE"
 
 
-SC = [
-    "front",
-    "front-close",
-    "left-front",
-    "left-front-close",
-    "right-front",
-    "right-front-close",
-    "left",
-    "right",
-]
+SC = list(SENSOR_NAMES)
 
 
 def _cases(name: str, n: int, rng) -> list[dict]:

@@ -10,6 +10,7 @@ from rdrkit.agents.optimal import optimal_action
 from rdrkit.agents.users import UserProfile, user_profile
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
 from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as CAR
+from rdrkit.envs.schemas import SENSOR_NAMES
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Case
 from rdrkit.syntax import bundled_kb
@@ -94,19 +95,7 @@ def test_knowledge_limits(name: str, inside: float, outside: float) -> None:
 
 def test_car_avoid_user_turns_away_from_an_obstacle_on_one_side_only() -> None:
     u = make_user("state:SC-AVOID", CAR, persistent=False, rng=np.random.default_rng(0))
-    sensors = dict.fromkeys(
-        (
-            "front",
-            "front-close",
-            "left-front",
-            "left-front-close",
-            "right-front",
-            "right-front-close",
-            "left",
-            "right",
-        ),
-        False,
-    )
+    sensors = dict.fromkeys(SENSOR_NAMES, False)
 
     def ask(**on: bool):
         case = Case.of({**sensors, **on, "velocity": 2.0})

@@ -4,6 +4,7 @@ import pytest
 
 from rdrkit.conditions import And, Compare, Feature, FeatureTest, Number, Or
 from rdrkit.engine import classify
+from rdrkit.envs.schemas import SENSOR_NAMES
 from rdrkit.syntax import BUNDLED, bundled_kb, bundled_text, format_checked
 
 
@@ -67,17 +68,7 @@ def test_mc_full_advises_everywhere():
 
 
 def sensors(**on):
-    names = [
-        "front",
-        "front-close",
-        "left-front",
-        "left-front-close",
-        "right-front",
-        "right-front-close",
-        "left",
-        "right",
-    ]
-    return {n: on.get(n.replace("-", "_"), False) for n in names} | {"velocity": 2.0}
+    return {n: on.get(n.replace("-", "_"), False) for n in SENSOR_NAMES} | {"velocity": 2.0}
 
 
 @pytest.mark.parametrize(

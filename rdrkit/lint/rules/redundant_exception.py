@@ -93,28 +93,15 @@ def _fix(ctx: LintContext, f: NodeFacts) -> Fix | None:
     follower = ctx.line(n) if n <= len(ctx.lines) else ""
     keeps_slot = f.path.endswith("T") and _significant(follower) and _indent(follower) == own
     indent = ctx.line(first)[:own]
-    comments = (_comment_of(ctx.line(k)) for k in range(first, last + 1))
-    kept = [f"{indent}#{c}" for c in comments if c is not None]
+    from rdrkit.lint.suppress import comment_of  # here: suppress imports the rule registry
+
+    comments = (comment_of(ctx.line(k)) for k in range(first, last + 1))
+    kept = [f"{indent}#{c[1]}" for c in comments if c is not None]
     replacement = "".join(line + "\n" for line in kept)
     if keeps_slot:
         replacement += f"{indent}NO TRUE NODE\n"
     what = "replace it with NO TRUE NODE" if keeps_slot else "delete it"
     return Fix(f"{what} (no answer changes)", (Edit(first, 1, last + 1, 1, replacement),))
-
-
-def _comment_of(line: str) -> str | None:
-    """The comment on ``line`` (text after ``#``), skipping ``#`` inside double-quoted values."""
-    quoted = escaped = False
-    for i, ch in enumerate(line):
-        if escaped:
-            escaped = False
-        elif ch == "\\" and quoted:
-            escaped = True
-        elif ch == '"':
-            quoted = not quoted
-        elif ch == "#" and not quoted:
-            return line[i + 1 :]
-    return None
 
 
 def check(ctx: LintContext) -> Iterator[Finding]:
