@@ -16,7 +16,7 @@ import importlib
 import os
 import socket
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Generator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
@@ -46,7 +46,7 @@ def compute(engine: str, jobs: list[tuple[Any, list[int]]]) -> tuple[list[Any], 
 
 def run_local(
     payloads: Sequence[Payload], jobs: int
-) -> Iterator[tuple[int, tuple[list[Any], dict[str, Any]]]]:
+) -> Generator[tuple[int, tuple[list[Any], dict[str, Any]]], None, None]:
     """(index, result) of every payload as it finishes, on ``jobs`` processes (1: here)."""
     if jobs == 1 or len(payloads) <= 1:
         for i, payload in enumerate(payloads):
@@ -91,7 +91,7 @@ def run_local(
 
 def run_on_dask(
     payloads: Sequence[Payload], address: str
-) -> Iterator[tuple[int, tuple[list[Any], dict[str, Any]]]]:
+) -> Generator[tuple[int, tuple[list[Any], dict[str, Any]]], None, None]:
     """(index, result) of every payload as it finishes, on the Dask scheduler at ``address``."""
     try:
         from distributed import Client, as_completed

@@ -8,6 +8,7 @@ import signal
 import sys
 import threading
 import time
+from contextlib import closing
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -82,19 +83,21 @@ def run_experiments(
     batches: list[dict[str, Any]] = []
     previous = _interrupt_on_sigterm()
     try:
-        for task, (wall, cpu) in run_tasks(store, tasks, jobs=jobs, progress=progress, engine=engine):
-            batches.append(
-                {
-                    "batch": task.label(),
-                    "experiments": list(task.names),
-                    "runs": task.runs,
-                    "wall_seconds": round(wall, 2),
-                    "cpu_seconds": round(cpu, 2),
-                }
-            )
+        # closing: an interruption between two tasks stops the workers before the count below
+        with closing(run_tasks(store, tasks, jobs=jobs, progress=progress, engine=engine)) as finished:
+            for task, (wall, cpu) in finished:
+                batches.append(
+                    {
+                        "batch": task.label(),
+                        "experiments": list(task.names),
+                        "runs": task.runs,
+                        "wall_seconds": round(wall, 2),
+                        "cpu_seconds": round(cpu, 2),
+                    }
+                )
     except KeyboardInterrupt:
         progress.close()
-        saved = sum(1 for s in specs for _ in store.finished(s.name))
+        saved = store.reusable_runs()  # what the resume will reuse, counted the same way
         print(
             f"interrupted: {saved} finished runs are saved in {store.out / 'runs'}; "
             "run the same command again to resume",

@@ -17,7 +17,7 @@ from __future__ import annotations
 import importlib
 import math
 import time
-from collections.abc import Iterator
+from collections.abc import Generator, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
@@ -101,7 +101,7 @@ def plan_chunks(store: ResultStore, chunk_runs: int) -> tuple[list[Chunk], int]:
     chunks: list[Chunk] = []
     reused = 0
     for spec in store.specs.values():
-        done = store.finished(spec.name)
+        done = store.reusable(spec.name)
         for start in range(0, spec.runs, chunk_runs):
             block = range(start, min(start + chunk_runs, spec.runs))
             todo = tuple(r for r in block if r not in done)
@@ -178,7 +178,7 @@ def run_tasks(
     jobs: int,
     progress: Progress,
     engine: str = DEFAULT_ENGINE,
-) -> Iterator[tuple[Task, tuple[float, float]]]:
+) -> Generator[tuple[Task, tuple[float, float]], None, None]:
     """Compute ``tasks`` on ``jobs`` processes (1: in this process), saving each as it ends.
 
     Yields each task with the (wall, CPU) seconds it took, in the order they finish.
@@ -219,13 +219,18 @@ def run_tasks(
         except BaseException as exc:
             for future in pending:
                 future.cancel()
-            if isinstance(exc, KeyboardInterrupt):
+            # GeneratorExit: the caller stopped reading (it was interrupted between two tasks);
+            # a worker left running would save its task after the caller said what is saved.
+            if isinstance(exc, (KeyboardInterrupt, GeneratorExit)):
                 _stop_workers(pool)
             raise
 
 
 def _stop_workers(pool: ProcessPoolExecutor) -> None:
     """End the workers at once: a chunk cut short is not saved, and waiting for it helps nobody."""
-    for process in list(getattr(pool, "_processes", {}).values()):  # no public way to do this
+    processes = list((getattr(pool, "_processes", None) or {}).values())  # no public way to do this
+    for process in processes:
         if process.is_alive():
             process.terminate()
+    for process in processes:  # gone before anyone counts what is saved
+        process.join(timeout=10)

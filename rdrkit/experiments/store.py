@@ -292,6 +292,15 @@ class ResultStore:
                 found.setdefault(run, (path, row))
         return found
 
+    def reusable(self, name: str) -> dict[int, tuple[Path, int]]:
+        """The finished runs of ``name`` that a resume reuses: those among its 0..runs-1."""
+        wanted = self.specs[name].runs
+        return {run: where for run, where in self.finished(name).items() if 0 <= run < wanted}
+
+    def reusable_runs(self) -> int:
+        """How many runs of all the specs a resume would reuse (what an interruption reports)."""
+        return sum(len(self.reusable(name)) for name in self.specs)
+
     def save(self, name: str, results: Any) -> Path:
         """Store ``results`` (a RunResults) of ``name`` atomically; returns the file."""
         import numpy as np

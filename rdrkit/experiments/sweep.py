@@ -18,6 +18,7 @@ import json
 import shutil
 import sys
 import time
+from contextlib import closing
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -174,15 +175,16 @@ def run_sweep(
 
     previous = _interrupt_on_sigterm()  # a killed job cleans up as Ctrl-C does: workers stop
     try:
-        for i, (results, timing) in runner:
-            task = tasks[i]
-            for chunk, result in zip(task.chunks, results, strict=True):
-                store.save(chunk.spec.name, result)
-            progress.finished(task, timing["wall_seconds"])
-            timings.append({"batch": task.label(), "runs": task.runs, **timing})
+        with closing(runner) as finished:  # an interruption stops the workers before the count
+            for i, (results, timing) in finished:
+                task = tasks[i]
+                for chunk, result in zip(task.chunks, results, strict=True):
+                    store.save(chunk.spec.name, result)
+                progress.finished(task, timing["wall_seconds"])
+                timings.append({"batch": task.label(), "runs": task.runs, **timing})
     except KeyboardInterrupt:
         progress.close()
-        saved = sum(len(store.finished(name)) for name in unique)
+        saved = store.reusable_runs()  # what the resume will reuse, counted the same way
         print(
             f"interrupted: {saved} finished runs are saved in {store.out}; run the same command again to resume",
             file=sys.stderr,

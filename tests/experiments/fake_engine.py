@@ -24,6 +24,11 @@ def run_batch(spec, runs):
         import time
 
         time.sleep(float(pause))
+    slow = os.environ.get("RDRKIT_FAKE_ENGINE_SLOW_FROM")  # "RUN:SECONDS": calls from that run on take longer
+    if slow and runs[0] >= int(slow.split(":")[0]):
+        import time
+
+        time.sleep(float(slow.split(":")[1]))
     stop = os.environ.get("RDRKIT_FAKE_ENGINE_INTERRUPT_AT")  # "NAME" -> Ctrl-C on that experiment
     if stop == spec.name:
         raise KeyboardInterrupt

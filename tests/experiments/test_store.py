@@ -73,6 +73,49 @@ def test_an_interrupted_run_resumes_with_only_the_unfinished_chunks(tmp_path, en
     assert (out / "summary.json").read_bytes() == (fresh / "summary.json").read_bytes()
 
 
+class _Quiet:
+    """A progress that reads nothing of the tasks (so the only ``label()`` call is the pipeline's)."""
+
+    def begin(self, tasks, reused_runs, jobs):
+        pass
+
+    def started(self, task):
+        pass
+
+    def finished(self, task, seconds):
+        pass
+
+    def close(self):
+        pass
+
+
+def test_the_count_an_interruption_reports_is_what_the_resume_reuses(
+    tmp_path, engine_log, monkeypatch, capsys
+):
+    from rdrkit.experiments.runner import Task
+
+    specs = tiny_specs(runs=2, names=("UQL",))
+    out = tmp_path / "out"
+    # two workers: run 0 ends at once, run 1 takes seconds; Ctrl-C lands while the pipeline
+    # records run 0, between two tasks, with run 1 still computing
+    monkeypatch.setenv("RDRKIT_FAKE_ENGINE_SLOW_FROM", "1:3")
+
+    def interrupted(self):
+        raise KeyboardInterrupt
+
+    with monkeypatch.context() as patch:
+        patch.setattr(Task, "label", interrupted)
+        with pytest.raises(KeyboardInterrupt):
+            run_experiments(
+                specs, out, engine=FAKE_ENGINE, progress=_Quiet(), jobs=2, chunk_runs=1, batch_runs=1
+            )
+    message = capsys.readouterr().err
+    said = int(message.split("interrupted: ")[1].split()[0])
+    monkeypatch.delenv("RDRKIT_FAKE_ENGINE_SLOW_FROM")
+    outcome = _run(specs, out)
+    assert said == outcome.reused_runs == 1, message
+
+
 def test_a_corrupt_or_foreign_chunk_is_not_reused(tmp_path, engine_log):
     specs = tiny_specs()
     out = tmp_path / "out"
