@@ -112,7 +112,7 @@ class _RegisterWhenGymnasiumLoads:
             with _suppress(ImportError):  # rdrkit.envs not importable (a partial install)
                 _register_envs()
 
-        loader.exec_module = exec_module  # type: ignore[method-assign]
+        loader.exec_module = exec_module  # type: ignore[method-assign]  # wrapping the loader's exec_module is the point
         return spec
 
 

@@ -136,7 +136,9 @@ def _help(argv: list[str]) -> int:
         return 0
     if rest[0] not in COMMANDS:
         return _unknown_command(rest[0])
-    _build_parser(rest[0])[1].print_help()  # type: ignore[union-attr]
+    chosen = _build_parser(rest[0])[1]
+    assert chosen is not None  # a known command's parser is always built
+    chosen.print_help()
     return 0
 
 

@@ -45,7 +45,7 @@ def test_nodes_are_usable_as_keys():
     assert a == b and hash(a) == hash(b)
     assert {a: 1}[b] == 1 and other not in {a}
     with pytest.raises(dataclasses.FrozenInstanceError):
-        a.conclusion = "GO LEFT"  # type: ignore[misc]
+        a.conclusion = "GO LEFT"  # type: ignore[misc]  # writing a frozen field is what is tested
 
 
 def test_parsed_numbers_went_through_init():

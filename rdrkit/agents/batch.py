@@ -62,7 +62,7 @@ def run_batches(jobs: Sequence[Job]) -> list[RunResults]:
         run = _run_env if env[0] in PAPER_ENV_IDS else _run_reference_jobs
         for i, result in zip(picked, run([jobs[i] for i in picked]), strict=True):
             out[i] = result
-    return out  # type: ignore[return-value]
+    return out  # type: ignore[return-value]  # the loop above fills every slot
 
 
 def _run_reference_jobs(jobs: Sequence[Job]) -> list[RunResults]:
@@ -323,8 +323,8 @@ class _Batch:
     def compact(self) -> None:
         """Drop the finished runs from every array."""
         keep = self.state.active
-        self.state = take(self.state, keep)  # type: ignore[assignment]
-        self.par = take(self.par, keep)  # type: ignore[assignment]
+        self.state = take(self.state, keep)  # type: ignore[assignment]  # take() returns the dataclass it is given
+        self.par = take(self.par, keep)  # type: ignore[assignment]  # take() returns the dataclass it is given
         self.obs, self.s = self.obs[keep], self.s[keep]
         self.kinds = kinds_of(self.par.rank)
         self.env.compact(keep)

@@ -47,8 +47,8 @@ def sort_key(spec: ExperimentSpec) -> tuple[int, str]:
 
 def take(value: object, keep: np.ndarray) -> object:
     """A dataclass of per-run arrays (first axis: runs) with only the rows in ``keep``; None stays None."""
-    changes = {f.name: getattr(value, f.name) for f in fields(value)}  # type: ignore[arg-type]
-    return replace(value, **{k: v if v is None else v[keep] for k, v in changes.items()})  # type: ignore[type-var]
+    changes = {f.name: getattr(value, f.name) for f in fields(value)}  # type: ignore[arg-type]  # value is a dataclass instance, typed object
+    return replace(value, **{k: v if v is None else v[keep] for k, v in changes.items()})  # type: ignore[type-var]  # value is a dataclass instance, typed object
 
 
 @dataclass(frozen=True)

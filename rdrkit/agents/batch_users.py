@@ -88,7 +88,7 @@ class BatchUsers:
         self.repeats = np.zeros(n, dtype=bool)
         for i, name in enumerate(users):
             if self.state_based[i]:
-                profile = user_profile(name, env_id)  # type: ignore[arg-type]
+                profile = user_profile(name, env_id)  # type: ignore[arg-type]  # state_based[i]: name is a user name, not None
                 self.repeats[i] = profile.repeats
                 self.evaluative[i] = profile.kind == "evaluative"
                 self.accuracy[i], self.availability[i] = profile.accuracy, profile.availability

@@ -71,7 +71,7 @@ def run_batches(jobs: Sequence[Job]) -> list[RunResults]:
         )
         for i, result in zip(picked, results, strict=True):
             out[i] = result
-    return out  # type: ignore[return-value]
+    return out  # type: ignore[return-value]  # the loop above fills every slot
 
 
 class _FastBatch:

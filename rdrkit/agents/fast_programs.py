@@ -58,7 +58,7 @@ def compile_programs(conditions: Sequence[Condition], features: Sequence[str]) -
             elif isinstance(left, Number) and isinstance(right, Feature):
                 emit(PUSH_NF, index[right.name], op, value=float(left.value))
             else:
-                emit(PUSH_FF, index[left.name], op, index[right.name])  # type: ignore[union-attr]
+                emit(PUSH_FF, index[left.name], op, index[right.name])  # type: ignore[union-attr]  # neither side is a Number here: both are features
         elif isinstance(cond, FeatureTest):
             emit(PUSH_TEST, index[cond.name])
         elif isinstance(cond, Truth):

@@ -204,7 +204,7 @@ class ExperimentSpec:
 
     def with_(self, **changes: object) -> ExperimentSpec:
         """A copy with some fields changed (``spec.with_(runs=5, episodes=10)``)."""
-        return replace(self, **changes)  # type: ignore[arg-type]
+        return replace(self, **changes)  # type: ignore[arg-type]  # any field by name; replace() checks the names
 
 
 @dataclass(frozen=True, eq=False)

@@ -256,7 +256,7 @@ class Trainer:
             return None
         assert self.kb is not None
         by = getattr(self.advisor, "name", "advisor")
-        conclusion = advice.conclusion or self.schema.conclusion_of(advice.action)  # type: ignore[arg-type]
+        conclusion = advice.conclusion or self.schema.conclusion_of(advice.action)  # type: ignore[arg-type]  # rule advice always carries its action
         provenance = Provenance(by=by, episode=self.episode, step=self.episode_step)
         self.kb, path = insert_rule(
             self.kb, case, advice.condition, conclusion, provenance, on_conflict=self.on_conflict

@@ -95,7 +95,7 @@ def _compile(condition: Condition) -> Test:
         left, right, op = c.left, c.right, OPS[c.op]
         if isinstance(left, Number) and isinstance(right, Number):
             return always if op(left.value, right.value) else never
-        lname, rname = left.name, right.name  # type: ignore[union-attr]  # two features
+        lname, rname = left.name, right.name  # type: ignore[union-attr]  # feature vs number went to literal() above: two features
         return lambda cols: op(cols[lname], cols[rname])
     if isinstance(c, Truth):
         return always if c.value else never

@@ -71,8 +71,8 @@ def discretiser(env_id: str, bins: int = 20) -> Discretiser:
 
         return schema_discretiser(schema)
     if env_id == MOUNTAIN_CAR_ID:
-        lows = tuple(float(f.low) for f in schema.features)  # type: ignore[arg-type]
-        widths = tuple((float(f.high) - float(f.low)) / bins for f in schema.features)  # type: ignore[arg-type]
+        lows = tuple(float(f.low) for f in schema.features)  # type: ignore[arg-type]  # Mountain Car's features are ranged numbers
+        widths = tuple((float(f.high) - float(f.low)) / bins for f in schema.features)  # type: ignore[arg-type]  # Mountain Car's features are ranged numbers
         return Discretiser(env_id, (bins, bins), lows, widths, schema.n_actions)
     assert env_id == SELF_DRIVING_CAR_ID
     # a sensor bit is 0/1: bin floor((x + 0.5) / 1) ; a velocity v: floor((v - 0.75) / 0.5)

@@ -104,10 +104,10 @@ class EnvSchema:
         feature's ``values`` (Taxi: ``((row * 5 + col) * 5 + passenger) * 4 + destination``).
         """
         try:
-            return [float(v) for v in obs]  # type: ignore[union-attr]
+            return [float(v) for v in obs]  # type: ignore[union-attr]  # an int raises TypeError, handled below
         except TypeError:
             pass
-        index = int(obs)  # type: ignore[arg-type]
+        index = int(obs)  # type: ignore[arg-type]  # not iterable: a Discrete observation, an int
         if len(self.features) == 1:
             return [float(index)]
         digits: list[float] = []
@@ -212,12 +212,12 @@ def schema_from_header(header: Header, env_id: str | None = None) -> EnvSchema:
     conclusions = tuple(c for c in header.conclusions if c.action is not None)
     if not conclusions:
         raise RdrValueError(f"the header maps no @conclusion to an action (NAME -> N), so {env} has none")
-    actions = sorted(c.action for c in conclusions)  # type: ignore[type-var]
+    actions = sorted(c.action for c in conclusions)  # type: ignore[type-var]  # only conclusions with an action are kept above
     if actions != list(range(len(actions))):
         raise RdrValueError(
             f"the header's actions are {', '.join(map(str, actions))}; they must be 0, 1, ..., n-1, each once"
         )
-    ordered = tuple(sorted(conclusions, key=lambda c: c.action))  # type: ignore[arg-type, return-value]
+    ordered = tuple(sorted(conclusions, key=lambda c: c.action))  # type: ignore[arg-type, return-value]  # only conclusions with an action are kept above
     plain = tuple(
         FeatureSpec(f.name, f.type, f.low, f.high, f.values, f.description, None, f.bins)
         for f in header.features

@@ -186,7 +186,7 @@ class Context:
     def solution(self) -> Box | None:
         """A box of cases that all satisfy this context, or None when no case does."""
         if self._solution is not False:
-            return self._solution  # type: ignore[return-value]
+            return self._solution  # type: ignore[return-value]  # not False: solved, so a Box or None
         if self.box is None:
             self._solution = None
             return None

@@ -255,5 +255,5 @@ def _symbols(doc: TextDocument, syms: list[language.Symbol]) -> list[types.Docum
             children=[],
         )
         into.append(made)
-        stack.extend((c, made.children) for c in reversed(sym.children))  # type: ignore[misc]
+        stack.extend((c, made.children) for c in reversed(sym.children))  # type: ignore[misc]  # children=[] above: a list, not None
     return out

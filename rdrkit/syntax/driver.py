@@ -94,12 +94,12 @@ class Driver:
                 while True:
                     act = actions[states[-1]].get(kind)
                     if act is None or (act.__class__ is int and kind == "$END"):
-                        raise UnexpectedToken(token, self.expected(states[-1]))  # type: ignore[no-untyped-call]
+                        raise UnexpectedToken(token, self.expected(states[-1]))  # type: ignore[no-untyped-call]  # lark's exceptions are not annotated
                     if act.__class__ is int:
                         states.append(act)
                         values.append(token)
                         break
-                    callback, size, origin = act  # type: ignore[misc]
+                    callback, size, origin = act  # type: ignore[misc]  # not an int: a reduce (callback, size, origin)
                     if size:
                         args = values[-size:]
                         del values[-size:]
@@ -107,7 +107,7 @@ class Driver:
                     else:
                         args = []
                     values.append(callback(args))
-                    states.append(actions[states[-1]][origin])  # type: ignore[arg-type]
+                    states.append(actions[states[-1]][origin])  # type: ignore[arg-type]  # a goto entry is always a state number
                     if kind == "$END" and states[-1] == end_state:
                         return values[-1]
         except UnexpectedCharacters as err:

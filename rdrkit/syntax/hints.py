@@ -66,7 +66,7 @@ def _misspelt_operator(s: Slip) -> Result | None:
 
 def _not_finite(s: Slip) -> Result | None:
     if ("NUMBER" in s.expected or "COMPARISON" in s.expected) and _NOT_FINITE.match(s.here):
-        word = _NOT_FINITE.match(s.here).group(0)  # type: ignore[union-attr]
+        word = _NOT_FINITE.match(s.here).group(0)  # type: ignore[union-attr]  # the if above matched it
         return f"{word} is not a number in .rdr (numbers are finite)", (
             "leave the range out for a feature without bounds"
             if s.stripped.startswith("@")
@@ -78,7 +78,7 @@ def _not_finite(s: Slip) -> Result | None:
 def _at_line(s: Slip) -> Result | None:
     if not s.stripped.startswith("@") or s.kind in ("_NL", "$END"):
         return None
-    word = re.match(r"@[\w-]*", s.stripped).group(0)  # type: ignore[union-attr]
+    word = re.match(r"@[\w-]*", s.stripped).group(0)  # type: ignore[union-attr]  # the line starts with '@', so it matches
     known = terminals.at_keys()
     header = tuple(terminals.header_keys().values())
     if word not in known:

@@ -88,7 +88,7 @@ class RdrLexer(Lexer):
                 at = spaces.end() if spaces is not None else pos
                 if at >= end:
                     return
-                raise UnexpectedCharacters(  # type: ignore[no-untyped-call]
+                raise UnexpectedCharacters(  # type: ignore[no-untyped-call]  # lark's exceptions are not annotated
                     text,
                     at,
                     line,

@@ -61,7 +61,7 @@ def _built() -> tuple[Lark, Postlexer, RdrTransformer]:
         if "lark" not in sys.modules and "regex" not in sys.modules:
             # lark imports the third-party regex module when it is installed, but uses it only
             # when asked (regex=True); hiding it while lark loads saves a tenth of `rdrkit check`.
-            sys.modules["regex"] = None  # type: ignore[assignment]
+            sys.modules["regex"] = None  # type: ignore[assignment]  # None in sys.modules blocks the import, on purpose
             try:
                 import lark  # noqa: F401
             finally:

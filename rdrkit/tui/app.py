@@ -234,7 +234,7 @@ class TeachApp(FileGuard, App[int]):
                 on_figures=self.telemetry.set_figures,
             )
             self.telemetry.relay = loop.forget
-            self.loop = loop  # type: ignore[assignment]
+            self.loop = loop  # type: ignore[assignment]  # a ProcessLoop has TrainingLoop's controls
             loop.run(cancelled=lambda: worker.is_cancelled)
         except Exception as exc:
             self.post_message(TrainingStopped(f"{type(exc).__name__}: {exc}"))

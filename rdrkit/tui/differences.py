@@ -96,7 +96,7 @@ def rows_for(
 
 
 def _offer(row: DiffRow, has_cornerstone: bool) -> DiffRow:
-    v = float(row.value)  # type: ignore[arg-type]
+    v = float(row.value)  # type: ignore[arg-type]  # a row with an op has a number value
     if has_cornerstone:
         if row.other is None or isinstance(row.other, bool) or float(row.other) == v:
             return row
@@ -121,7 +121,7 @@ def flip(row: DiffRow) -> DiffRow:
     """The other side of the case's value (``<`` for ``>``), with a threshold that still holds on it."""
     if isinstance(row.value, bool) or not row.op:
         return row
-    v = float(row.value)  # type: ignore[arg-type]
+    v = float(row.value)  # type: ignore[arg-type]  # a row with an op has a number value
     op = "<" if row.op in (">", ">=") else ">"
     t = float(row.threshold)
     if (op == "<" and not v < t) or (op == ">" and not v > t):
@@ -136,9 +136,9 @@ def nudge(row: DiffRow, steps: int) -> DiffRow:
     """
     if not row.op:
         return row
-    v = float(row.value)  # type: ignore[arg-type]
+    v = float(row.value)  # type: ignore[arg-type]  # a row with an op has a number value
     t = float(row.threshold)
-    gap = abs(v - (float(row.other) if row.size is not None else t)) or abs(t) or 1.0  # type: ignore[arg-type]
+    gap = abs(v - (float(row.other) if row.size is not None else t)) or abs(t) or 1.0  # type: ignore[arg-type]  # a row with an op has number values
     digits = max(_decimals(row.threshold), -math.floor(math.log10(gap)))
     for d in range(digits, digits + 6):
         moved = round(t + steps * 10.0**-d, d)

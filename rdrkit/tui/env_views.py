@@ -66,9 +66,9 @@ def frame_of(trainer: Any, size: tuple[int, int] = (60, 20)) -> Any:
         if mode == "ansi":
             from rdrkit.envs.car_render import render_ansi
 
-            return render_ansi(env.unwrapped, *size)  # type: ignore[union-attr]
+            return render_ansi(env.unwrapped, *size)  # type: ignore[union-attr]  # mode is not None, so env is not None
         if mode == "rgb_array":
-            image = env.render()  # type: ignore[union-attr]
+            image = env.render()  # type: ignore[union-attr]  # mode is not None, so env is not None
             # Thinned to about 240 x 160 pixels: more than a terminal shows, and cheap to send
             # from the training process at ten snapshots a second.
             step = max(1, image.shape[1] // 240, image.shape[0] // 160)

@@ -88,7 +88,7 @@ def _lark():
 
 def test_driver_refuses_internals_of_another_shape():
     broken = SimpleNamespace(parser=SimpleNamespace(parser=None))  # no LALR_Parser inside
-    chosen = make_driver(broken, lambda parse: None)  # type: ignore[arg-type]
+    chosen = make_driver(broken, lambda parse: None)  # type: ignore[arg-type]  # a parser of the wrong shape, on purpose
     assert isinstance(chosen, LarkLoop)
     assert "AttributeError" in chosen.reason
 
