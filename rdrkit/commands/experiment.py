@@ -8,13 +8,14 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from rdrkit.experiments.config import MAX_EPISODES, MAX_JOBS, MAX_RUNS, MAX_SEED
 from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
 __all__ = ["add_arguments", "add_run_arguments", "apply_overrides", "report", "run", "run_and_report"]
 
 
-def _at_least(low: int, what: str):
-    """An argparse type: a whole number >= ``low``, with a one-line message otherwise."""
+def _between(low: int, high: int, what: str):
+    """An argparse type: a whole number from ``low`` to ``high``, with a one-line message otherwise."""
 
     def parse(text: str) -> int:
         try:
@@ -23,13 +24,18 @@ def _at_least(low: int, what: str):
             raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
         if value < low:
             raise argparse.ArgumentTypeError(f"{what} is at least {low}, not {value}")
+        if value > high:
+            raise argparse.ArgumentTypeError(f"{what} is at most {high} (docs/experiments.md), not {value}")
         return value
 
     return parse
 
 
-_count = _at_least(1, "a count")
-_seed = _at_least(0, "a seed")
+_runs = _between(1, MAX_RUNS, "a run count")
+_episodes = _between(1, MAX_EPISODES, "an episode count")
+_jobs = _between(1, MAX_JOBS, "a number of processes")
+_count = _between(1, MAX_RUNS, "a run count")  # --chunk-runs, --batch-runs: runs at most
+_seed = _between(0, MAX_SEED, "a seed")
 
 
 def _out_dir(text: str) -> Path:
@@ -59,12 +65,12 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
         help="exit 1 when a claim of the paper does not hold in the results (without it: exit 0 once "
         "the results are written; the claims are results, and the last lines name those that fail)",
     )
-    parser.add_argument("--runs", type=_count, metavar="N", help="runs per experiment (overrides the config)")
+    parser.add_argument("--runs", type=_runs, metavar="N", help="runs per experiment (overrides the config)")
     parser.add_argument(
-        "--episodes", type=_count, metavar="N", help="episodes per run (overrides the config)"
+        "--episodes", type=_episodes, metavar="N", help="episodes per run (overrides the config)"
     )
     parser.add_argument("--seed", type=_seed, metavar="N", help="base seed of every experiment")
-    parser.add_argument("--jobs", type=_count, metavar="N", help="worker processes (default: one per core)")
+    parser.add_argument("--jobs", type=_jobs, metavar="N", help="worker processes (default: one per core)")
     parser.add_argument(
         "--chunk-runs",
         type=_count,

@@ -15,12 +15,20 @@ SETTINGS = {
 }
 
 
+def _setting(text: str) -> str:
+    """An argparse type: a setting (an empty one would silently mean the paper's own)."""
+    if not text.strip(" ,"):
+        raise argparse.ArgumentTypeError(f"give KEY=VALUE pairs or one of: {', '.join(SETTINGS)}")
+    return text
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """``rdrkit reproduce``'s arguments (the same run options as ``experiment``, and ``--setting``)."""
     add_run_arguments(parser)
     parser.add_argument(
         "--setting",
         metavar="KEY=VALUE,...",
+        type=_setting,
         help="run the paper's experiments in another setting of the study's axes "
         f"(ExperimentSpec fields or sweep knobs), or a named one: {', '.join(SETTINGS)}",
     )

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from rdrkit.commands.experiment import _count, _out_dir
+from rdrkit.commands.experiment import _count, _jobs, _out_dir
 from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
 __all__ = ["add_arguments", "run"]
@@ -19,7 +19,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--out", required=True, metavar="DIR", type=_out_dir, help="results directory; re-running resumes"
     )
     parser.add_argument(
-        "--jobs", type=_count, metavar="N", help="local worker processes (default: one per core)"
+        "--jobs", type=_jobs, metavar="N", help="local worker processes (default: one per core)"
     )
     parser.add_argument(
         "--scheduler",

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from rdrkit.envs.schemas import PAPER_ENV_IDS as KNOWN_ENVS
-from rdrkit.errors import RdrkitError, SourceLocation, did_you_mean
+from rdrkit.errors import RdrkitError, RdrValueError, SourceLocation, did_you_mean
 
 from .locate import Locator, decode_error_location
 
@@ -40,6 +40,14 @@ __all__ = [
     "load_config",
     "parse_config",
     "spec_fields",
+    "check_sizes",
+    "out_of_range",
+    "MAX_RUNS",
+    "MAX_EPISODES",
+    "MAX_STEPS",
+    "MAX_SEED",
+    "MAX_RUN_EPISODES",
+    "MAX_JOBS",
     "KNOWN_ENVS",
     "KNOWN_AGENTS",
     "KNOWN_USERS",
@@ -61,12 +69,20 @@ _TOP_KEYS = ("title", "defaults", "quick", "experiments")
 _QUICK_KEYS = ("runs", "episodes")
 # The name becomes a directory under DIR/runs/, so it must be a plain file name.
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
+# The largest sizes rdrkit accepts (docs/experiments.md, "Limits"): a run's index has five
+# digits in its chunk's file name, and summarising holds every episode of an experiment in memory.
+MAX_RUNS = 99_999
+MAX_EPISODES = 100_000
+MAX_STEPS = 1_000_000
+MAX_SEED = 2**63 - 1  # TOML's largest integer
+MAX_RUN_EPISODES = 10_000_000  # runs x episodes of one experiment: ~240 MB of arrays
+MAX_JOBS = 1024
 # Ranges that make sense whatever the engine accepts: (low, high, low inclusive).
 _RANGES: dict[str, tuple[float, float | None, bool]] = {
-    "runs": (1, None, True),
-    "episodes": (1, None, True),
-    "seed": (0, None, True),
-    "max_steps": (1, None, True),
+    "runs": (1, MAX_RUNS, True),
+    "episodes": (1, MAX_EPISODES, True),
+    "seed": (0, MAX_SEED, True),
+    "max_steps": (1, MAX_STEPS, True),
     "alpha": (0, 1, False),
     "gamma": (0, 1, True),
     "epsilon": (0, 1, True),
@@ -103,6 +119,35 @@ class ExperimentConfig:
     title: str
     specs: tuple[Any, ...]  # rdrkit.agents.ExperimentSpec
     quick: QuickSettings = QuickSettings()
+
+
+def out_of_range(key: str, value: Any) -> str | None:
+    """Why ``value`` is outside the range of field ``key`` (None when it is inside, or unranged)."""
+    if key not in _RANGES:
+        return None
+    low, high, inclusive = _RANGES[key]
+    if value < low or (value == low and not inclusive) or (high is not None and value > high):
+        bound = f"{'>=' if inclusive else '>'} {low}" + (f" and <= {high}" if high is not None else "")
+        return f"{key!r} must be {bound}, found {value!r}"
+    return None
+
+
+def check_sizes(specs: tuple[Any, ...]) -> None:
+    """Refuse a spec beyond the documented limits (``--runs`` and ``--episodes`` bypass the config's checks)."""
+    for spec in specs:
+        for field, high in (("runs", MAX_RUNS), ("episodes", MAX_EPISODES), ("seed", MAX_SEED)):
+            if getattr(spec, field) > high:
+                raise RdrValueError(
+                    f"{spec.name}: {field} is at most {high} (docs/experiments.md), not {getattr(spec, field)}"
+                )
+        if spec.max_steps is not None and spec.max_steps > MAX_STEPS:
+            raise RdrValueError(f"{spec.name}: max_steps is at most {MAX_STEPS}, not {spec.max_steps}")
+        if spec.runs * spec.episodes > MAX_RUN_EPISODES:
+            raise RdrValueError(
+                f"{spec.name}: {spec.runs} runs x {spec.episodes} episodes is more than the "
+                f"{MAX_RUN_EPISODES:,} episodes one experiment may hold (docs/experiments.md); "
+                "use fewer runs or episodes, or split it into several experiments"
+            )
 
 
 def spec_fields() -> dict[str, Any]:
@@ -259,14 +304,10 @@ class _Checker:
             tail = f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_CHOICES[key])})"
             self.problem(path, f"unknown {key} {value!r}{tail}")
             return False
-        if key in _RANGES:
-            low, high, inclusive = _RANGES[key]
-            if value < low or (value == low and not inclusive) or (high is not None and value > high):
-                bound = f"{'>=' if inclusive else '>'} {low}" + (
-                    f" and <= {high}" if high is not None else ""
-                )
-                self.problem(path, f"{key!r} must be {bound}, found {value!r}")
-                return False
+        wrong = out_of_range(key, value)
+        if wrong:
+            self.problem(path, wrong)
+            return False
         return True
 
     def kb_path(self, path: tuple[str, ...], value: str) -> bool:
@@ -285,7 +326,9 @@ class _Checker:
 
         values = {k: float(v) if float in _options(self.fields[k]) else v for k, v in values.items()}
         try:
-            return ExperimentSpec(name=name, **values)
+            spec = ExperimentSpec(name=name, **values)
+            check_sizes((spec,))
+            return spec
         except (ValueError, TypeError) as exc:  # the engine's own checks, located at the table
             message = str(exc)
             self.problem(path, message if message.startswith(f"{name}:") else f"{name}: {message}")

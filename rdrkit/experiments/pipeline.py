@@ -16,6 +16,7 @@ from typing import Any
 from rdrkit.errors import RdrValueError
 
 from .claims import Claim, check_claims
+from .config import MAX_JOBS, check_sizes
 from .figures import write_figures
 from .progress import Progress, make_progress
 from .runner import (
@@ -72,7 +73,10 @@ def run_experiments(
         raise RdrValueError(
             f"experiment names must be unique: {sorted({n for n in names if names.count(n) > 1})}"
         )
+    check_sizes(specs)
     jobs = default_jobs() if jobs is None else jobs
+    if not 1 <= jobs <= MAX_JOBS:
+        raise RdrValueError(f"--jobs is from 1 to {MAX_JOBS}, not {jobs}")
     progress = progress or make_progress()
     began = time.perf_counter()
     store = ResultStore(Path(out), tuple(specs), engine)

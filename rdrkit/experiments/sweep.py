@@ -26,6 +26,7 @@ from typing import Any
 from rdrkit.errors import RdrkitError
 
 from .claims import CLAIM_IDS, check_claims
+from .config import MAX_JOBS, check_sizes
 from .progress import Progress, make_progress
 from .runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS, DEFAULT_ENGINE, group_tasks, plan_chunks
 from .store import ManifestError, OutputConflictError, ResultStore, check_name, inside, write_atomic_text
@@ -148,6 +149,11 @@ def run_sweep(
 
     began = time.perf_counter()
     out = Path(out)
+    if not config.settings:
+        raise RdrkitError(f"{config.source}: the sweep has no setting")
+    check_sizes(tuple(spec for setting in config.settings for spec in setting.specs))
+    if not 1 <= jobs <= MAX_JOBS:
+        raise RdrkitError(f"--jobs is from 1 to {MAX_JOBS}, not {jobs}")
     _claim_out(out, config, force)
     progress = progress or make_progress()
     # every distinct spec once, in one store: settings that share an experiment share its runs
@@ -243,6 +249,4 @@ def run_sweep(
         "batches": timings,
     }
     write_atomic_text(inside(out, "timings.json"), json.dumps(record, indent=1) + "\n")
-    if not config.settings:
-        raise RdrkitError("the sweep has no setting")
     return SweepOutcome(out, tuple(outputs), document, computed, reused, seconds)

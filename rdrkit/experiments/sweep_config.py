@@ -33,7 +33,7 @@ from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as _MC
 from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as _CAR
 from rdrkit.errors import SourceLocation, did_you_mean
 
-from .config import ConfigError, _accepts, _kind, _type_name, spec_fields
+from .config import ConfigError, _accepts, _kind, _type_name, check_sizes, out_of_range, spec_fields
 from .locate import Locator, decode_error_location
 
 __all__ = [
@@ -146,6 +146,14 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
     def problem(path: tuple[str, ...], message: str) -> None:
         problems.append((locator.find(source, *path), message))
 
+    if not data:  # an empty file would silently mean "all 25 experiments, defaults, no axes"
+        problem(
+            (),
+            "the sweep config is empty: give a [sweep] table (experiments, runs, ...) and/or [axes] "
+            "(docs/experiments.md, 'Sweeps'); a [sweep] table alone runs its experiments once",
+        )
+        raise ConfigError(problems)
+
     from rdrkit.experiments.paper import paper_specs
 
     paper = {s.name: s for s in paper_specs()}
@@ -162,6 +170,10 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
     if not isinstance(sweep, dict) or not isinstance(axes, dict):
         problem((), "[sweep] and [axes] must be tables")
         raise ConfigError(problems)
+    if "axes" in data and not axes:
+        problem(
+            ("axes",), "[axes] has no axis: add one (KEY = [VALUES]), or drop [axes] to run the base setting"
+        )
     for key, value in sweep.items():
         if key not in _SWEEP_KEYS:
             hint = did_you_mean(key, _SWEEP_KEYS)
@@ -170,13 +182,10 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
                 f"unknown key {key!r} in [sweep]"
                 + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_SWEEP_KEYS)})"),
             )
-        elif key in ("runs", "episodes", "seed") and (
-            not _accepts(int, value) or value < (0 if key == "seed" else 1)
-        ):
-            problem(
-                ("sweep", key),
-                f"{key!r} must be an integer >= {0 if key == 'seed' else 1}, found {_kind(value)} {value!r}",
-            )
+        elif key in ("runs", "episodes", "seed") and not _accepts(int, value):
+            problem(("sweep", key), f"{key!r} must be an integer, found {_kind(value)} {value!r}")
+        elif key in ("runs", "episodes", "seed") and out_of_range(key, value):
+            problem(("sweep", key), str(out_of_range(key, value)))
     names = sweep.get("experiments", list(paper))
     if not isinstance(names, list) or not all(isinstance(n, str) for n in names) or not names:
         problem(
@@ -227,6 +236,9 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
             if not ok:
                 problem(where, f"axis {key!r}: each value must be {expected}, found {_kind(value)} {value!r}")
                 bad = True
+            elif out_of_range(key, value):
+                problem(where, f"axis {key!r}: {out_of_range(key, value)}")
+                bad = True
         if not bad:
             good_axes[key] = [
                 float(v) if key in fields and float in _options(fields[key]) else v for v in values
@@ -242,6 +254,7 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
         label = ",".join(f"{k}={_text(v)}" for k, v in changed.items()) or "base"
         try:
             specs = setting_specs(experiments, params)
+            check_sizes(specs)  # runs x episodes, also where an axis sets the episodes
         except (ValueError, TypeError) as exc:
             problem(("axes",), f"setting {label}: {exc}")
             continue

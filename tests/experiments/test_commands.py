@@ -107,3 +107,34 @@ def test_quick_and_overrides_change_the_specs(tmp_path, capsys):
 def test_an_empty_out_is_refused_not_taken_as_the_current_directory(argv, capsys):
     assert main([*argv, "--out", ""]) == 2
     assert "argument --out: give a directory" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--runs", "100000"], "argument --runs: a run count is at most 99999 (docs/experiments.md)"),
+        (["--episodes", "100001"], "argument --episodes: an episode count is at most 100000"),
+        (["--jobs", "1025"], "argument --jobs: a number of processes is at most 1024"),
+        (["--chunk-runs", "100000"], "argument --chunk-runs: a run count is at most 99999"),
+        (["--seed", str(2**63)], "argument --seed: a seed is at most 9223372036854775807"),
+        (["--runs", "5000", "--episodes", "5000"], "5000 runs x 5000 episodes is more than the 10,000,000"),
+    ],
+)
+def test_sizes_beyond_the_documented_limits_are_refused_before_anything_is_written(
+    tmp_path, capsys, argv, message
+):
+    out = tmp_path / "out"
+    assert main(["reproduce", "--quick", "--out", str(out), *argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_a_config_beyond_the_limits_is_a_located_error(tmp_path, capsys):
+    config = tmp_path / "big.toml"
+    config.write_text(
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nruns = 4000\nepisodes = 4000\n'
+    )
+    assert main(["experiment", str(config), "--out", str(tmp_path / "out")]) == 2
+    assert f"{config}:1:1: error: U: 4000 runs x 4000 episodes" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

@@ -88,7 +88,7 @@ BAD = [
     ),
     (
         '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nruns = 0\n',
-        "bad.toml:4:1: 'runs' must be >= 1, found 0",
+        "bad.toml:4:1: 'runs' must be >= 1 and <= 99999, found 0",
     ),
     (
         '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nseed = true\n',
@@ -122,6 +122,14 @@ BAD = [
         "bad.toml:4:1: 'q_init' must be a finite number, found a number nan",
     ),
     ('[experiments.U]\nenv = "rdrkit/MountainCar-v0\nagent = "q"\n', "bad.toml:2:"),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nepisodes = 100001\n',
+        "bad.toml:4:1: 'episodes' must be >= 1 and <= 100000, found 100001",
+    ),
+    (
+        '[experiments.U]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\nmax_steps = 1000001\n',
+        "bad.toml:4:1: 'max_steps' must be >= 1 and <= 1000000, found 1000001",
+    ),
 ]
 
 

@@ -62,6 +62,12 @@ def test_one_at_a_time_settings_change_one_axis_from_the_base():
         ('[sweep]\nexperiments = ["PI-RR"]\n', ":2:1", "did you mean 'PI-R'"),
         ("[sweep]\nrun = 3\n", ":2:1", "did you mean 'runs'"),
         ("[axes]\nppr_schedule = ['linear', 'cubic']\n", ":1:1", "ppr_schedule must be"),
+        ("", ":1:1", "the sweep config is empty"),
+        ("# nothing but a comment\n", ":1:1", "the sweep config is empty"),
+        ("[axes]\n", ":1:1", "[axes] has no axis"),
+        ("[axes]\nepisodes = [0, 10]\n", ":2:1", "'episodes' must be >= 1 and <= 100000, found 0"),
+        ("[sweep]\nruns = 100000\n", ":2:1", "'runs' must be >= 1 and <= 99999"),
+        ("[sweep]\nruns = 5000\n[axes]\nepisodes = [10, 5000]\n", ":3:1", "5000 runs x 5000 episodes"),
     ],
 )
 def test_config_mistakes_are_located(text, where, message):
@@ -295,6 +301,21 @@ def test_the_local_pool_resubmits_what_a_killed_worker_was_running(tmp_path, eng
     thread.join(timeout=240)
     assert done and (tmp_path / "two" / "sweep.json").read_bytes() == expected
     assert len(calls(engine_log)) > 6  # what was running when the worker died ran again
+
+
+def test_an_empty_sweep_config_is_refused_before_anything_is_written(tmp_path, capsys):
+    config = tmp_path / "empty.toml"
+    config.write_text("")
+    assert main(["sweep", str(config), "--out", str(tmp_path / "out")]) == 2
+    assert f"{config}:1:1: error: the sweep config is empty" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("setting", ["", " ", ","])
+def test_an_empty_setting_is_a_usage_error_not_the_paper_itself(tmp_path, capsys, setting):
+    assert main(["reproduce", "--out", str(tmp_path / "out"), "--setting", setting]) == 2
+    assert "--setting: give KEY=VALUE pairs" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
 
 
 def test_reproduce_refuses_a_non_finite_setting_before_running(tmp_path, capsys):
