@@ -79,6 +79,24 @@ class _Parser(argparse.ArgumentParser):
         self.print_usage(sys.stderr)
         self.exit(2, f"rdrkit: error: {message}\n")
 
+    def check_options(self, words: list[str]) -> None:
+        """Refuse a long option this command does not have, with did-you-mean, before anything else.
+
+        argparse would first complain of a missing FILE (``rdrkit check --quite``) or list the
+        word among "unrecognized arguments" without a guess.
+        """
+        from rdrkit.errors import did_you_mean
+
+        known = [s for action in self._actions for s in action.option_strings if s.startswith("--")]
+        for word in words:
+            if word == "--":
+                return
+            name = word.split("=", 1)[0]
+            if not name.startswith("--") or any(k.startswith(name) for k in known):  # argparse takes prefixes
+                continue
+            guess = did_you_mean(name, known)
+            self.error(f"unrecognized option {name}" + (f"; did you mean {guess}?" if guess else ""))
+
 
 def _build_parser(command: str | None) -> tuple[argparse.ArgumentParser, argparse.ArgumentParser | None]:
     parser = _Parser(
@@ -152,7 +170,16 @@ def main(argv: list[str] | None = None) -> int:
         return _unknown_command(command)
     parser, chosen = _build_parser(command)
     try:
-        args, extra = parser.parse_known_args(argv)
+        if chosen is None:  # no command: rdrkit, rdrkit --version, rdrkit -h
+            args, extra = parser.parse_known_args(argv)
+        else:
+            at = argv.index(str(command))
+            parser.parse_args(argv[:at])  # the options before the command: --version, -h
+            assert isinstance(chosen, _Parser)
+            chosen.check_options(argv[at + 1 :])
+            # intermixed: options may stand between positionals (rdrkit test KB --output F CASES)
+            args, extra = chosen.parse_known_intermixed_args(argv[at + 1 :])
+            args.command = command
         if extra:
             (chosen or parser).error(f"unrecognized arguments: {' '.join(extra)}")
     except SystemExit as exc:

@@ -237,8 +237,10 @@ def test_a_case_missing_a_feature_is_located_at_the_rule(tmp_path, capsys):
 
 
 def test_usage_errors_name_the_command(capsys):
-    code, _, err = run(capsys, "check", "--quite", "x.rdr")
-    assert code == 2 and err.startswith("usage: rdrkit check") and "unrecognized arguments: --quite" in err
+    for argv in (["check", "--quite", "x.rdr"], ["check", "--quite"]):  # not "FILE is required"
+        code, _, err = run(capsys, *argv)
+        assert code == 2 and err.startswith("usage: rdrkit check"), err
+        assert "unrecognized option --quite; did you mean --quiet?" in err
     code, _, err = run(capsys, "chek", "x.rdr")
     assert code == 2 and "unknown command 'chek'; did you mean 'check'?" in err
     code, out, _ = run(capsys, "help", "fmt")
@@ -247,6 +249,11 @@ def test_usage_errors_name_the_command(capsys):
     assert code == 2 and "--seed: must be 0 or more" in err
     code, _, err = run(capsys, "lint", "mc_full", "--unsafe-fixes")
     assert code == 2 and "--unsafe-fixes only takes effect with --fix" in err
+
+
+def test_diff_takes_bundled_knowledge_bases_by_name(capsys):
+    code, out, err = run(capsys, "diff", "mc_full", "rules:mc_half")
+    assert code == 1 and "regions classified differently" in out, err
 
 
 def test_validate_takes_the_environment_from_the_header(capsys):
@@ -293,3 +300,24 @@ def test_summaries_have_one_source():
     for name, module in COMMANDS.items():
         assert not hasattr(importlib.import_module(f"rdrkit.commands.{module}"), "HELP"), name
     assert "one experiment" not in SUMMARIES["experiment"]  # a config holds several
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["test", "mc_full", "--format", "json", "{cases}"],
+        ["check", str(KBS / "mc_full.rdr"), "--quiet", str(KBS / "mc_half.rdr")],
+        ["lint", str(KBS / "mc_full.rdr"), "--format", "concise", str(KBS / "mc_half.rdr")],
+        ["fmt", str(KBS / "mc_full.rdr"), "--check", str(KBS / "mc_full.rdr")],
+        ["diff", "mc_full", "--format", "json", "mc_half"],
+        ["validate", str(KBS / "mc_full.rdr"), "--states", "20", str(KBS / "mc_half.rdr")],
+        ["show", "--ascii", "mc_full", "--format", "text"],
+        ["classify", "mc_full", "--case", "position=0,velocity=0.01", "--json"],
+    ],
+)
+def test_options_may_stand_between_positionals(argv, tmp_path, capsys):
+    cases = tmp_path / "cases.csv"
+    cases.write_text("velocity,position,expected\n0.01,0,GO RIGHT\n")
+    code, out, err = run(capsys, *(a.format(cases=cases) for a in argv))
+    assert "unrecognized arguments" not in err and "usage:" not in err, err
+    assert code in (0, 1), err  # fmt --check of a file not in canonical layout says so: 1

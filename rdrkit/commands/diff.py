@@ -44,6 +44,10 @@ def _load(path: str, label: str | None = None) -> KnowledgeBase:
     from rdrkit.fileio import decode_source
     from rdrkit.syntax import parse
 
+    if label is None:  # a bundled knowledge base by name (mc_full), as show and test take it
+        from rdrkit.commands.check import resolve_kb_name
+
+        path = resolve_kb_name(path)
     name = label or ("<stdin>" if path == "-" else path)
     if path == "/dev/null":
         return KnowledgeBase(source=name)
