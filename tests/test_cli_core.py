@@ -318,6 +318,6 @@ def test_summaries_have_one_source():
 def test_options_may_stand_between_positionals(argv, tmp_path, capsys):
     cases = tmp_path / "cases.csv"
     cases.write_text("velocity,position,expected\n0.01,0,GO RIGHT\n")
-    code, out, err = run(capsys, *(a.format(cases=cases) for a in argv))
+    code, _, err = run(capsys, *(a.format(cases=cases) for a in argv))
     assert "unrecognized arguments" not in err and "usage:" not in err, err
     assert code in (0, 1), err  # fmt --check of a file not in canonical layout says so: 1
