@@ -151,3 +151,31 @@ def test_a_custom_config_gets_only_its_figures(tmp_path):
     mine = tuple(replace(s, name=f"my-{s.name}") for s in specs)
     _run(mine, tmp_path / "mine")
     assert [p.name for p in (tmp_path / "mine" / "figures").iterdir()] == ["experiments.png"]
+
+
+def test_the_steps_band_never_goes_below_zero_steps():
+    from rdrkit.experiments.figures import _panel
+
+    drawn = {}
+
+    class Axes:  # records what the panel draws
+        def fill_between(self, x, low, high, **kw):
+            drawn["low"] = list(low)
+
+        def __getattr__(self, name):  # every other call (and xaxis.set_major_locator) draws nothing
+            return Axes()
+
+        def __call__(self, *args, **kw):
+            return None
+
+        def __getitem__(self, key):  # ax.spines[...]
+            return Axes()
+
+    entry = {
+        "mean_steps": [5.0, 3.0],
+        "steps_ci95": [[-20.0, 1.0], [30.0, 5.0]],
+        "spec": {"max_steps": None},
+        "env": "rdrkit/SelfDrivingCar-v0",
+    }
+    _panel(Axes(), "car", "steps", ("SC-RDR",), {"SC-RDR": entry})
+    assert drawn["low"] == [0.0, 1.0]
