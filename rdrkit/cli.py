@@ -16,11 +16,13 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import math
 import os
 import sys
+from collections.abc import Callable
 from typing import NoReturn
 
-__all__ = ["main", "COMMANDS", "SUMMARIES", "version", "count"]
+__all__ = ["main", "COMMANDS", "SUMMARIES", "version", "count", "bounded", "rate"]
 
 # command name -> module under rdrkit.commands (module names avoid Python keywords).
 COMMANDS: dict[str, str] = {
@@ -72,6 +74,38 @@ def count(text: str) -> int:
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
     return value
+
+
+def bounded(low: int, high: int) -> Callable[[str], int]:
+    """An argparse type: a whole number from ``low`` to ``high`` (ports, sample sizes, passes)."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be from {low} to {high}, got {value}")
+        return value
+
+    return parse
+
+
+def rate(zero_ok: bool) -> Callable[[str], float]:
+    """An argparse type: a finite number above 0 (or 0 or more when ``zero_ok``): speeds."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not math.isfinite(value) or value < 0 or (value == 0 and not zero_ok):
+            raise argparse.ArgumentTypeError(
+                f"must be a number {'0 or more' if zero_ok else 'above 0'}, got {text}"
+            )
+        return value
+
+    return parse
 
 
 class _Parser(argparse.ArgumentParser):

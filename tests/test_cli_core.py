@@ -321,3 +321,26 @@ def test_options_may_stand_between_positionals(argv, tmp_path, capsys):
     code, _, err = run(capsys, *(a.format(cases=cases) for a in argv))
     assert "unrecognized arguments" not in err and "usage:" not in err, err
     assert code in (0, 1), err  # fmt --check of a file not in canonical layout says so: 1
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["teach", "mc_full", "--speed", "-1"], "argument --speed: must be a number 0 or more"),
+        (["teach", "mc_full", "--speed", "nan"], "argument --speed: must be a number 0 or more"),
+        (["teach", "mc_full", "--demo-speed", "0"], "argument --demo-speed: must be a number above 0"),
+        (["teach", "mc_full", "--serve", "--port", "70000"], "argument --port: must be from 1 to 65535"),
+        (
+            ["fit", "{new}", "--cases", "{cases}", "--max-passes", "0"],
+            "argument --max-passes: must be from 1",
+        ),
+        (["fit", "{new}", "--cases", "{cases}", "--seed", "-3"], "argument --seed: must be 0 or more"),
+        (["validate", "mc_full", "--states", "100000000"], "argument --states: must be from 0 to 1000000"),
+    ],
+)
+def test_every_option_is_checked_before_anything_runs_or_is_written(argv, message, tmp_path, capsys):
+    new, cases = tmp_path / "new.rdr", tmp_path / "cases.csv"
+    cases.write_text("velocity,position,expected\n0.01,0,GO RIGHT\n")
+    code, _, err = run(capsys, *(a.format(new=new, cases=cases) for a in argv))
+    assert code == 2 and message in err, err
+    assert not new.exists()

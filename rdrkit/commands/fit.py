@@ -36,11 +36,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--env", metavar="ID", help="the environment's schema (for a new file, or to type the cases)"
     )
+    from rdrkit.cli import bounded, count
+
     parser.add_argument(
-        "--seed", type=int, default=0, help="seed of a state-based simulated user's draws (default 0)"
+        "--seed", type=count, default=0, help="seed of a state-based simulated user's draws (default 0)"
     )
     parser.add_argument(
-        "--max-passes", type=int, default=20, metavar="N", help="passes over the cases at most (default 20)"
+        "--max-passes",
+        type=bounded(1, 10_000),
+        default=20,
+        metavar="N",
+        help="passes over the cases at most (1 to 10000; default 20)",
     )
     parser.add_argument(
         "--output", "-o", metavar="FILE", help="write the result to FILE and leave KB unchanged"

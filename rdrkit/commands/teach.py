@@ -22,7 +22,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         choices=["rdr"],
         help="learning agent: rdr, Q-learning with the KB as its advice model",
     )
-    from rdrkit.cli import count
+    from rdrkit.cli import bounded, count, rate
 
     p.add_argument("--seed", type=count, default=0, help="random seed (0 or more; default: 0)")
     p.add_argument(
@@ -38,7 +38,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--user", default=None, help="your name in the rules' provenance (default: login name)")
     p.add_argument("--new", action="store_true", help="create a missing KB without asking")
     p.add_argument("--paused", action="store_true", help="start with training paused")
-    p.add_argument("--speed", type=float, default=100, help="steps per second (0: as fast as possible)")
+    p.add_argument(
+        "--speed", type=rate(zero_ok=True), default=100, help="steps per second (0: as fast as possible)"
+    )
     p.add_argument(
         "--break",
         dest="breaks",
@@ -49,7 +51,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--demo-speed",
-        type=float,
+        type=rate(zero_ok=False),
         default=1.0,
         metavar="X",
         help="pace of the demonstration's step-ins (2: twice as fast)",
@@ -68,7 +70,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--host", default="127.0.0.1", help="with --serve: the address to listen on (default: 127.0.0.1)"
     )
-    p.add_argument("--port", type=int, default=8000, help="with --serve: the port (default: 8000)")
+    p.add_argument(
+        "--port", type=bounded(1, 65535), default=8000, help="with --serve: the port (default: 8000)"
+    )
 
 
 def _fail(message: str) -> int:

@@ -12,7 +12,7 @@ import argparse
 import json
 import sys
 
-from rdrkit.cli import count, version
+from rdrkit.cli import bounded, count, version
 from rdrkit.commands.lint import add_lint_options, lint_paths, report
 
 __all__ = ["add_arguments", "run"]
@@ -27,10 +27,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--states",
-        type=count,
+        type=bounded(0, 1_000_000),
         default=2000,
         metavar="N",
-        help="states to sample for the coverage report (default 2000; 0: no report)",
+        help="states to sample for the coverage report (default 2000, at most 1000000; 0: no report)",
     )
     parser.add_argument(
         "--seed", type=count, default=0, help="seed of the sampling rollout (0 or more; default 0)"
