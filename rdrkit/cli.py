@@ -22,7 +22,7 @@ import sys
 from collections.abc import Callable
 from typing import NoReturn
 
-__all__ = ["main", "COMMANDS", "SUMMARIES", "version", "count", "bounded", "rate"]
+__all__ = ["main", "COMMANDS", "SUMMARIES", "version", "count", "bounded", "rate", "add_color_option"]
 
 # command name -> module under rdrkit.commands (module names avoid Python keywords).
 COMMANDS: dict[str, str] = {
@@ -74,6 +74,14 @@ def count(text: str) -> int:
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
     return value
+
+
+def add_color_option(
+    parser: argparse.ArgumentParser,
+    help: str = "colour the error messages (default: when writing to a terminal)",
+) -> None:
+    """``--color {auto,always,never}``, the same in every command that colours its messages."""
+    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto", help=help)
 
 
 def bounded(low: int, high: int) -> Callable[[str], int]:
@@ -173,11 +181,12 @@ def version() -> str:
 
 
 def _unknown_command(word: str) -> int:
-    from rdrkit.errors import did_you_mean
+    from rdrkit.errors import suggestion
 
-    guess = did_you_mean(word, [*COMMANDS, "help"])
-    hint = f"; did you mean {guess!r}?" if guess else f" (commands: {', '.join(COMMANDS)})"
-    print(f"rdrkit: error: unknown command {word!r}{hint}", file=sys.stderr)
+    print(
+        f"rdrkit: error: unknown command {word!r}{suggestion(word, [*COMMANDS, 'help'], 'commands')}",
+        file=sys.stderr,
+    )
     return 2
 
 

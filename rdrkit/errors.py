@@ -17,6 +17,7 @@ __all__ = [
     "RuleDoesNotHoldError",
     "CornerstoneConflictError",
     "did_you_mean",
+    "suggestion",
     "caret_line",
 ]
 
@@ -112,6 +113,15 @@ def did_you_mean(name: str, known: tuple[str, ...] | list[str]) -> str | None:
 
     matches = difflib.get_close_matches(name, list(known), n=1, cutoff=0.6)
     return matches[0] if matches else None
+
+
+def suggestion(name: str, known: tuple[str, ...] | list[str], listing: str | None = "known") -> str:
+    """The tail of a message about an unknown ``name``: ``; did you mean 'x'?`` when one is close,
+    else `` (LISTING: a, b, c)`` (nothing when ``listing`` is None)."""
+    guess = did_you_mean(name, known)
+    if guess:
+        return f"; did you mean {guess!r}?"
+    return f" ({listing}: {', '.join(known)})" if listing is not None else ""
 
 
 def caret_line(source_line: str, column: int, end_column: int | None = None) -> str:

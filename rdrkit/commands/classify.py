@@ -12,8 +12,9 @@ import argparse
 import json
 import sys
 
+from rdrkit.cli import add_color_option
 from rdrkit.commands.check import read_kb, report_error, use_color
-from rdrkit.errors import RdrkitError, RdrValueError, did_you_mean
+from rdrkit.errors import RdrkitError, RdrValueError, suggestion
 from rdrkit.kb import Case, KnowledgeBase
 
 __all__ = ["add_arguments", "run", "case_for", "classification_json"]
@@ -30,12 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "may be given more than once, each feature once",
     )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument(
-        "--color",
-        choices=("auto", "always", "never"),
-        default="auto",
-        help="colour the error messages (default: when writing to a terminal)",
-    )
+    add_color_option(parser)
 
 
 def case_for(kb: KnowledgeBase, text: str) -> Case:
@@ -51,9 +47,9 @@ def case_for(kb: KnowledgeBase, text: str) -> Case:
     for name, value in case.items():
         spec = kb.header.feature(name)
         if spec is None:
-            guess = did_you_mean(name, known)
-            hint = f"; did you mean {guess!r}?" if guess else f" (it has {', '.join(known)})"
-            raise RdrValueError(f"--case: {kb.source} has no feature {name!r}{hint}")
+            raise RdrValueError(
+                f"--case: {kb.source} has no feature {name!r}{suggestion(name, known, 'it has')}"
+            )
         if spec.type == "bool" and not isinstance(value, bool):
             if value not in (0, 1):
                 raise RdrValueError(

@@ -14,6 +14,7 @@ import argparse
 import json
 import sys
 
+from rdrkit.cli import add_color_option
 from rdrkit.commands.check import report_error, settle, use_color
 from rdrkit.errors import RdrkitError
 from rdrkit.kb import FeatureSpec, KnowledgeBase
@@ -34,9 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--git", action="store_true", help="act as a git external diff driver (see docs/authoring.md)"
     )
-    parser.add_argument(
-        "--color", choices=("auto", "always", "never"), default="auto", help="colour the error messages"
-    )
+    add_color_option(parser)
 
 
 def _load(path: str, label: str | None = None) -> KnowledgeBase:

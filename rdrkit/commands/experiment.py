@@ -11,7 +11,15 @@ from typing import Any
 from rdrkit.experiments.config import MAX_EPISODES, MAX_JOBS, MAX_RUNS, MAX_SEED
 from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
-__all__ = ["add_arguments", "add_run_arguments", "apply_overrides", "report", "run", "run_and_report"]
+__all__ = [
+    "add_arguments",
+    "add_run_arguments",
+    "apply_overrides",
+    "report",
+    "report_config_error",
+    "run",
+    "run_and_report",
+]
 
 
 def _between(low: int, high: int, what: str):
@@ -134,18 +142,23 @@ def report(outcome: Any) -> None:
 def _select(specs: tuple[Any, ...], only: str | None) -> tuple[Any, ...]:
     if not only:
         return specs
-    from rdrkit.errors import RdrValueError, did_you_mean
+    from rdrkit.errors import RdrValueError, suggestion
 
     known = [s.name for s in specs]
     wanted = [n.strip() for n in only.split(",") if n.strip()]
     for name in wanted:
         if name not in known:
-            hint = did_you_mean(name, known)
             raise RdrValueError(
-                f"--only: no experiment {name!r} in the config"
-                + (f"; did you mean {hint!r}?" if hint else f" (it has: {', '.join(known)})")
+                f"--only: no experiment {name!r} in the config{suggestion(name, known, 'it has')}"
             )
     return tuple(s for s in specs if s.name in wanted)
+
+
+def report_config_error(exc: Any) -> int:
+    """Print each problem of a ``ConfigError`` as ``FILE:LINE:COL: error: ...``; the exit code, 2."""
+    for location, message in exc.problems:
+        print(f"{location}: error: {message}", file=sys.stderr)
+    return 2
 
 
 def run(args: argparse.Namespace) -> int:
@@ -155,9 +168,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         config = load_config(args.config)
     except ConfigError as exc:
-        for location, message in exc.problems:
-            print(f"{location}: error: {message}", file=sys.stderr)
-        return 2
+        return report_config_error(exc)
     specs = config.specs
     if args.quick:
         quick = {k: v for k, v in (("runs", config.quick.runs), ("episodes", config.quick.episodes)) if v}

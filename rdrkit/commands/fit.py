@@ -36,7 +36,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--env", metavar="ID", help="the environment's schema (for a new file, or to type the cases)"
     )
-    from rdrkit.cli import bounded, count
+    from rdrkit.cli import add_color_option, bounded, count
 
     parser.add_argument(
         "--seed", type=count, default=0, help="seed of a state-based simulated user's draws (default 0)"
@@ -52,9 +52,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--output", "-o", metavar="FILE", help="write the result to FILE and leave KB unchanged"
     )
     parser.add_argument("--dry-run", action="store_true", help="report, write nothing")
-    parser.add_argument(
-        "--color", choices=("auto", "always", "never"), default="auto", help="colour the error messages"
-    )
+    add_color_option(parser)
 
 
 def _new_text(old_kb, new_kb, source: str | None) -> str:

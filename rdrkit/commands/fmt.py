@@ -14,6 +14,7 @@ import argparse
 import difflib
 import sys
 
+from rdrkit.cli import add_color_option
 from rdrkit.commands.check import read_bytes, report_error, report_read_error, settle, use_color
 from rdrkit.errors import RdrkitError
 
@@ -25,12 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--check", action="store_true", help="write nothing; exit 1 if a file would change")
     mode.add_argument("--diff", action="store_true", help="write nothing; print the changes as a diff")
-    parser.add_argument(
-        "--color",
-        choices=("auto", "always", "never"),
-        default="auto",
-        help="colour the error messages (default: when writing to a terminal)",
-    )
+    add_color_option(parser)
 
 
 def _format(path: str, args: argparse.Namespace, color: bool) -> int:

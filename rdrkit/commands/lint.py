@@ -12,6 +12,8 @@ import argparse
 import os
 import sys
 
+from rdrkit.cli import add_color_option
+
 __all__ = [
     "add_arguments",
     "run",
@@ -68,12 +70,7 @@ def add_lint_options(parser: argparse.ArgumentParser) -> None:
         "--unsafe-fixes", action="store_true", help="with --fix: also apply guesses (did-you-mean names)"
     )
     parser.add_argument("--stdin-filename", metavar="NAME", help="the name to report for standard input")
-    parser.add_argument(
-        "--color",
-        choices=("auto", "always", "never"),
-        default="auto",
-        help="colour the text output (default: on a terminal, unless NO_COLOR is set)",
-    )
+    add_color_option(parser, "colour the text output (default: on a terminal, unless NO_COLOR is set)")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

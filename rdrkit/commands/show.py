@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from rdrkit.cli import add_color_option
 from rdrkit.commands.check import read_kb, use_color
 from rdrkit.kb import KnowledgeBase
 
@@ -31,12 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--case", metavar="K=V,...", help="with --format dot: colour the path this case takes"
     )
-    parser.add_argument(
-        "--color",
-        choices=("auto", "always", "never"),
-        default="auto",
-        help="colour the error messages (default: when writing to a terminal)",
-    )
+    add_color_option(parser)
 
 
 def render_tree(kb: KnowledgeBase, ascii_only: bool = False) -> list[str]:

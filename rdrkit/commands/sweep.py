@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from rdrkit.commands.experiment import _count, _jobs, _out_dir
+from rdrkit.commands.experiment import _count, _jobs, _out_dir, report_config_error
 from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
 __all__ = ["add_arguments", "run"]
@@ -58,9 +58,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         config = load_sweep(args.config)
     except ConfigError as exc:
-        for location, message in exc.problems:
-            print(f"{location}: error: {message}", file=sys.stderr)
-        return 2
+        return report_config_error(exc)
     try:
         outcome = run_sweep(
             config,

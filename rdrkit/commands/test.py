@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from rdrkit.cli import add_color_option
 from rdrkit.commands.check import read_kb, report_error, use_color
 from rdrkit.errors import RdrkitError
 
@@ -34,9 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--env", metavar="ID", help="type the case files by this environment's schema instead of the header's"
     )
-    parser.add_argument(
-        "--color", choices=("auto", "always", "never"), default="auto", help="colour the error messages"
-    )
+    add_color_option(parser)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from rdrkit.envs.schemas import PAPER_ENV_IDS as KNOWN_ENVS
-from rdrkit.errors import RdrkitError, RdrValueError, SourceLocation, did_you_mean
+from rdrkit.errors import RdrkitError, RdrValueError, SourceLocation, suggestion
 
 from .locate import Locator, decode_error_location
 
@@ -195,9 +195,7 @@ class _Checker:
         self.problems.append((self.locator.find(self.source, *path), message))
 
     def unknown(self, path: tuple[str, ...], key: str, known: tuple[str, ...], where: str) -> None:
-        hint = did_you_mean(key, known)
-        tail = f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(known)})"
-        self.problem(path + (key,), f"unknown key {key!r} in {where}{tail}")
+        self.problem(path + (key,), f"unknown key {key!r} in {where}{suggestion(key, known)}")
 
     def table(self, data: dict, path: tuple[str, ...], what: str) -> dict:
         value = data.get(path[-1], {})
@@ -291,18 +289,12 @@ class _Checker:
                 return True  # any other gymnasium env rdrkit has a schema for (docs/environments.md)
             from rdrkit.envs.schemas import KNOWN_ENV_IDS
 
-            hint = did_you_mean(value, KNOWN_ENV_IDS)
-            tail = (
-                f"; did you mean {hint!r}?"
-                if hint
-                else f" (known: {', '.join(KNOWN_ENV_IDS)}, or any gymnasium id)"
-            )
+            tail = suggestion(value, KNOWN_ENV_IDS)
+            tail = tail if tail.startswith(";") else f"{tail[:-1]}, or any gymnasium id)"
             self.problem(path, f"unknown env {value!r}{tail}")
             return False
         if key in _CHOICES and value not in _CHOICES[key]:
-            hint = did_you_mean(value, _CHOICES[key])
-            tail = f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_CHOICES[key])})"
-            self.problem(path, f"unknown {key} {value!r}{tail}")
+            self.problem(path, f"unknown {key} {value!r}{suggestion(value, _CHOICES[key])}")
             return False
         wrong = out_of_range(key, value)
         if wrong:

@@ -31,7 +31,7 @@ from typing import Any
 
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as _MC
 from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as _CAR
-from rdrkit.errors import SourceLocation, did_you_mean
+from rdrkit.errors import SourceLocation, suggestion
 
 from .config import ConfigError, _accepts, _kind, _type_name, check_sizes, out_of_range, spec_fields
 from .locate import Locator, decode_error_location
@@ -160,11 +160,7 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
     fields = spec_fields()
     for key in data:
         if key not in ("sweep", "axes"):
-            hint = did_you_mean(key, ("sweep", "axes"))
-            problem(
-                (key,),
-                f"unknown table {key!r}" + (f"; did you mean {hint!r}?" if hint else " (known: sweep, axes)"),
-            )
+            problem((key,), f"unknown table {key!r}{suggestion(key, ('sweep', 'axes'))}")
     sweep = data.get("sweep", {})
     axes = data.get("axes", {})
     if not isinstance(sweep, dict) or not isinstance(axes, dict):
@@ -176,12 +172,7 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
         )
     for key, value in sweep.items():
         if key not in _SWEEP_KEYS:
-            hint = did_you_mean(key, _SWEEP_KEYS)
-            problem(
-                ("sweep", key),
-                f"unknown key {key!r} in [sweep]"
-                + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_SWEEP_KEYS)})"),
-            )
+            problem(("sweep", key), f"unknown key {key!r} in [sweep]{suggestion(key, _SWEEP_KEYS)}")
         elif key in ("runs", "episodes", "seed") and not _accepts(int, value):
             problem(("sweep", key), f"{key!r} must be an integer, found {_kind(value)} {value!r}")
         elif key in ("runs", "episodes", "seed") and out_of_range(key, value):
@@ -194,29 +185,24 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
         names = []
     for name in names:
         if name not in paper:
-            hint = did_you_mean(name, tuple(paper))
             problem(
                 ("sweep", "experiments"),
-                f"no paper experiment {name!r}" + (f"; did you mean {hint!r}?" if hint else ""),
+                f"no paper experiment {name!r}{suggestion(name, tuple(paper), None)}",
             )
     design = sweep.get("design", "product")
     if design not in _DESIGNS:
-        hint = did_you_mean(str(design), _DESIGNS)
         problem(
             ("sweep", "design"),
-            f"'design' must be 'product' or 'one-at-a-time', not {design!r}"
-            + (f"; did you mean {hint!r}?" if hint else ""),
+            f"'design' must be 'product' or 'one-at-a-time', not {design!r}{suggestion(str(design), _DESIGNS, None)}",
         )
     known = tuple(k for k in fields if k not in _FIXED) + tuple(KNOBS)
     good_axes: dict[str, list[Any]] = {}
     for key, values in axes.items():
         where = ("axes", key)
         if key not in known:
-            hint = did_you_mean(key, known)
             problem(
                 where,
-                f"unknown axis {key!r}: an axis is an ExperimentSpec field or a knob"
-                + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(known)})"),
+                f"unknown axis {key!r}: an axis is an ExperimentSpec field or a knob{suggestion(key, known)}",
             )
             continue
         if not isinstance(values, list) or not values:
