@@ -329,13 +329,13 @@ def test_options_may_stand_between_positionals(argv, tmp_path, capsys):
         (["teach", "mc_full", "--speed", "-1"], "argument --speed: must be a number 0 or more"),
         (["teach", "mc_full", "--speed", "nan"], "argument --speed: must be a number 0 or more"),
         (["teach", "mc_full", "--demo-speed", "0"], "argument --demo-speed: must be a number above 0"),
-        (["teach", "mc_full", "--serve", "--port", "70000"], "argument --port: must be from 1 to 65535"),
+        (["teach", "mc_full", "--serve", "--port", "70000"], "argument --port: must be at most 65535"),
         (
             ["fit", "{new}", "--cases", "{cases}", "--max-passes", "0"],
-            "argument --max-passes: must be from 1",
+            "argument --max-passes: must be at least 1",
         ),
         (["fit", "{new}", "--cases", "{cases}", "--seed", "-3"], "argument --seed: must be 0 or more"),
-        (["validate", "mc_full", "--states", "100000000"], "argument --states: must be from 0 to 1000000"),
+        (["validate", "mc_full", "--states", "100000000"], "argument --states: must be at most 1000000"),
     ],
 )
 def test_every_option_is_checked_before_anything_runs_or_is_written(argv, message, tmp_path, capsys):

@@ -81,9 +81,6 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.syntax import parse
 
     color = use_color(args, sys.stderr)
-    if args.max_passes < 1:
-        print("rdrkit fit: error: --max-passes must be at least 1", file=sys.stderr)
-        return 2
     if args.file == "-":
         print("rdrkit fit: error: fit rewrites KB, so it must be a file, not standard input", file=sys.stderr)
         print("hint: use --output FILE to write the result elsewhere", file=sys.stderr)
