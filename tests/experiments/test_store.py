@@ -89,6 +89,7 @@ class _Quiet:
         pass
 
 
+@pytest.mark.slow  # two spawned workers: ~3-6 s on a loaded machine
 def test_the_count_an_interruption_reports_is_what_the_resume_reuses(
     tmp_path, engine_log, monkeypatch, capsys
 ):
