@@ -246,6 +246,7 @@ def _fix_target(rule_name: str) -> Callable[[bytes], None]:
     code = FIX_RULES[rule_name]
 
     def target(data: bytes) -> None:
+        from rdrkit.lint.context import LintContext, schema_of
         from rdrkit.lint.fixes import apply_fixes
         from rdrkit.lint.rules import rule_by
         from rdrkit.lint.runner import context_for
@@ -266,9 +267,13 @@ def _fix_target(rule_name: str) -> Callable[[bytes], None]:
         new, applied = apply_fixes(text, [fix])
         if not applied:
             raise Broken(f"{code}: a lone fix was not applied: {fix}")
-        after = context_for(new, "fixed.rdr")
-        if after.kb is None:
-            raise Broken(f"{code}: the fixed text does not parse: {after.syntax_error}")
+        domain = with_booleans(ctx.domain, fix.booleans)
+        try:
+            fixed = verify(new, "fixed.rdr", same_answers_as=ctx.kb, domain=domain, renames=fix.renames)
+        except RewriteRefused as err:  # among the refusals: a fixed text that does not parse
+            raise Broken(f"{code}: the verified writer refuses the fix: {err}") from None
+        # What ``context_for(new)`` gives, from the tree ``verify`` parsed (the text is parsed once).
+        after = LintContext(file="fixed.rdr", text=new, kb=fixed, schema=schema_of(fixed))
         # Gone: fewer findings with its message, or none left on a line that reads like its
         # line (a deletion can make the rule above redundant in turn: that one is new).
         line = text.splitlines()[finding.line - 1].strip() if finding.line <= text.count("\n") + 1 else ""
@@ -277,16 +282,12 @@ def _fix_target(rule_name: str) -> Callable[[bytes], None]:
         still = [f for f in same if 0 < f.line <= len(new_lines) and new_lines[f.line - 1].strip() == line]
         if len(same) >= sum(1 for f in findings if f.message == finding.message) and still:
             raise Broken(f"{code}: the finding is still there after its fix: {finding.message}")
-        domain = with_booleans(ctx.domain, fix.booleans)
+        # The target's own sampled check, apart from the writer's (which samples these and more).
         old = renamed(ctx.kb, fix.renames)
-        features = sorted({*domain.regions, *_features(old), *_features(after.kb)})
-        case = sampled_difference(old, after.kb, domain, features, 32)
+        features = sorted({*domain.regions, *_features(old), *_features(fixed)})
+        case = sampled_difference(old, fixed, domain, features, 32)
         if case is not None:
             raise Broken(f"{code}: the fix changes the answer for {dict(case)}")
-        try:
-            verify(new, "fixed.rdr", same_answers_as=ctx.kb, domain=domain, renames=fix.renames)
-        except RewriteRefused as err:
-            raise Broken(f"{code}: the verified writer refuses the fix: {err}") from None
         stats[f"fix-{rule_name}"] = stats.get(f"fix-{rule_name}", 0) + 1
 
     target.__name__ = f"target_fix_{rule_name.replace('-', '_')}"

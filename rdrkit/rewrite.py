@@ -223,55 +223,23 @@ def answer_difference(
     return sampled_difference(old, new, domain, features, min(samples, 256))
 
 
-def _candidates(kb_list: Iterable[KnowledgeBase], domain: Domain, feature: str) -> list[float]:
-    """Boundary values of ``feature``: each constant it is compared with, and its neighbours."""
-    import math
-
-    from rdrkit.conditions import Compare, walk
-    from rdrkit.lint import regions as rg
-
-    out: set[float] = set()
-    for kb in kb_list:
-        for _, node in kb.nodes():
-            for c in walk(node.condition):
-                if isinstance(c, Compare):
-                    name, _, k = c.normalised()
-                    if name == feature and math.isfinite(k):
-                        out.update((k, math.nextafter(k, -math.inf), math.nextafter(k, math.inf)))
-    for lo, _, hi, _ in domain.region(feature):
-        out.update(x for x in (lo, hi) if math.isfinite(x))
-    region = domain.region(feature)
-    return sorted(x for x in out if rg.contains(region, x))
-
-
 def sampled_difference(
     old: KnowledgeBase, new: KnowledgeBase, domain: Domain, features: Iterable[str], samples: int
 ) -> Case | None:
-    """A differing case among seeded random and boundary cases of ``domain`` (None: none found)."""
-    import random
+    """A differing case among seeded random and boundary cases of ``domain`` (None: none found).
 
-    from rdrkit.lint import regions as rg
+    The cases are ``rdrkit.samples.cases``, tried in order; the trees are compiled
+    (``rdrkit.classifier.compile_kb``), which gives what ``conclusion_of`` gives on every
+    complete case, and each case has every feature either tree reads.
+    """
+    from rdrkit.classifier import compile_kb
+    from rdrkit.samples import cases, plan_of
 
-    rnd = random.Random(0)
-    names = sorted(set(features) | set(domain.regions))
-    bounds = {n: _candidates((old, new), domain, n) for n in names}
-
-    def draw(name: str) -> float | bool:
-        if name in domain.booleans:
-            return rnd.random() < 0.5
-        region = domain.region(name)
-        if bounds[name] and rnd.random() < 0.6:
-            return rnd.choice(bounds[name])
-        lo, _, hi, _ = rnd.choice(region)
-        lo, hi = max(lo, -1e6), min(hi, 1e6)
-        x = lo if lo == hi else rnd.uniform(lo, hi)
-        return x if rg.contains(region, x) else rg.nice_point(region) or 0.0
-
-    for _ in range(samples):
-        case = Case.of({n: draw(n) for n in names})
-        values = case.as_dict()
-        if conclusion_of(old, values) != conclusion_of(new, values):
-            return case
+    plan = plan_of((old, new), domain, sorted(set(features) | set(domain.regions)))
+    first, second = compile_kb(old).conclusion, compile_kb(new).conclusion
+    for values in cases(plan, samples):
+        if first(values) != second(values):
+            return Case.of(values)
     return None
 
 
