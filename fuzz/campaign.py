@@ -3,7 +3,8 @@
     python fuzz/campaign.py --list
     nice python fuzz/campaign.py parse --runs 1000000            # atheris (coverage-guided)
     nice python fuzz/campaign.py fix-tab-indentation --runs 100000 --engine random
-    nice python fuzz/campaign.py all --runs 100000 --jobs 2      # every target; counts to fuzz/results.json
+    nice python fuzz/campaign.py fix --runs 100000 --engine random     # every fix kind on each input
+    nice python fuzz/campaign.py all --runs 100000 --jobs 2      # one target per guarantee; counts to fuzz/results.json
 
 Engines: ``atheris`` (libFuzzer's coverage-guided mutation of the seed corpus; used when it
 is installed) and ``random`` (seeded random bytes and mutations of the seeds: no extra
@@ -34,7 +35,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from fuzz.targets import TARGETS, stats  # noqa: E402
+from fuzz.targets import CAMPAIGN, FIX_RULES, TARGETS, stats  # noqa: E402
 
 CORPUS = ROOT / "tests" / "fuzz" / "corpus"
 RESULTS = ROOT / "fuzz" / "results.json"
@@ -104,6 +105,7 @@ class Recorder:
         self.kinds: dict[str, str] = {}
 
         self.flushed = {"inputs": 0, "exercised": 0, "failures": 0}
+        self.flushed_kinds: dict[str, int] = {}
         self.engine, self.start = "random", time.monotonic()
         self.limit = -1  # atheris: flush when the last of the runs is done (libFuzzer then exits)
 
@@ -112,6 +114,10 @@ class Recorder:
         now = self.result(self.engine, time.monotonic() - self.start)
         delta = {**now, **{k: now[k] - self.flushed[k] for k in self.flushed}}
         self.flushed = {k: now[k] for k in self.flushed}
+        if "exercised_per_kind" in now:
+            kinds = now["exercised_per_kind"]
+            delta["exercised_per_kind"] = {k: v - self.flushed_kinds.get(k, 0) for k, v in kinds.items()}
+            self.flushed_kinds = dict(kinds)
         self.start = time.monotonic()
         _merge(self.name, delta)
 
@@ -134,7 +140,7 @@ class Recorder:
                 print(f"[{self.name}] new failure: {self.kinds[key]}", file=sys.stderr, flush=True)
 
     def result(self, engine: str, seconds: float) -> dict:
-        return {
+        out = {
             "inputs": self.inputs,
             "exercised": stats.get(self.name, 0),
             "failures": self.failures,
@@ -142,6 +148,9 @@ class Recorder:
             "engine": engine,
             "seconds": round(seconds, 1),
         }
+        if self.name == "fix":  # every input is tried by every fix kind: what each one exercised
+            out["exercised_per_kind"] = {f"fix-{n}": stats.get(f"fix-{n}", 0) for n in FIX_RULES}
+        return out
 
 
 def _mutate(rnd: random.Random, data: bytes) -> bytes:
@@ -224,6 +233,11 @@ def _merge_locked(name: str, result: dict) -> None:
             "seconds": round(old["seconds"] + result["seconds"], 1),
             "engine": old["engine"] if old["engine"] == result["engine"] else "mixed",
         }
+        if "exercised_per_kind" in result:
+            before = old.get("exercised_per_kind", {})
+            result["exercised_per_kind"] = {
+                k: before.get(k, 0) + v for k, v in result["exercised_per_kind"].items()
+            }
     data[name] = result
     RESULTS.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
 
@@ -240,6 +254,15 @@ def table(results: dict) -> str:
             f"| `{name}` | {r['engine']} | {r['inputs']:,} | {r['exercised']:,} | {r['failures']} "
             f"| {r['seconds']:,.0f} | {kinds} |"
         )
+    per_kind = results.get("fix", {}).get("exercised_per_kind")
+    if per_kind:
+        rows += [
+            "",
+            f"Each of the {results['fix']['inputs']:,} inputs of `fix` was tried by every fix kind:",
+            "",
+        ]
+        rows += ["| fix kind | inputs | fix applied and held |", "|---|---:|---:|"]
+        rows += [f"| `{k}` | {results['fix']['inputs']:,} | {v:,} |" for k, v in per_kind.items()]
     return "\n".join(rows)
 
 
@@ -262,7 +285,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.target == "all":
         procs: list[subprocess.Popen] = []
-        for name in TARGETS:
+        for name in CAMPAIGN:
             while len(procs) >= args.jobs:
                 procs = [p for p in procs if p.poll() is None]
                 time.sleep(0.5)

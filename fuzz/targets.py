@@ -23,7 +23,7 @@ from pathlib import Path
 
 from rdrkit.errors import RdrkitError
 
-__all__ = ["Broken", "TARGETS", "FIX_RULES", "kb_text", "structured", "Reader", "stats"]
+__all__ = ["Broken", "TARGETS", "CAMPAIGN", "FIX_RULES", "kb_text", "structured", "Reader", "stats"]
 
 #: The rules whose findings carry a fix (each is a ``fix-<name>`` target).
 FIX_RULES = {
@@ -242,53 +242,63 @@ def structured(data: bytes) -> str | None:
     return kb_text(data)
 
 
-def _fix_target(rule_name: str) -> Callable[[bytes], None]:
+def _check_fix(rule_name: str, text: str, ctx) -> bool:
+    """The guarantee of ``rule_name``'s fix on one parsed text; True when a fix was applied and held."""
+    from rdrkit.lint.context import LintContext, schema_of
+    from rdrkit.lint.fixes import apply_fixes
+    from rdrkit.lint.rules import rule_by
+    from rdrkit.rewrite import RewriteRefused, renamed, sampled_difference, verify, with_booleans
+
     code = FIX_RULES[rule_name]
+    rule = rule_by(code)
+    findings = list(rule.check(ctx))
+    finding = next((f for f in findings if f.fix is not None and f.fix.edits), None)
+    if finding is None:
+        return False
+    fix = finding.fix
+    new, applied = apply_fixes(text, [fix])
+    if not applied:
+        raise Broken(f"{code}: a lone fix was not applied: {fix}")
+    domain = with_booleans(ctx.domain, fix.booleans)
+    try:
+        fixed = verify(new, "fixed.rdr", same_answers_as=ctx.kb, domain=domain, renames=fix.renames)
+    except RewriteRefused as err:  # among the refusals: a fixed text that does not parse
+        raise Broken(f"{code}: the verified writer refuses the fix: {err}") from None
+    # What ``context_for(new)`` gives, from the tree ``verify`` parsed (the text is parsed once).
+    after = LintContext(file="fixed.rdr", text=new, kb=fixed, schema=schema_of(fixed))
+    # Gone: fewer findings with its message, or none left on a line that reads like its
+    # line (a deletion can make the rule above redundant in turn: that one is new).
+    line = text.splitlines()[finding.line - 1].strip() if finding.line <= text.count("\n") + 1 else ""
+    same = [f for f in rule.check(after) if f.message == finding.message]
+    new_lines = new.splitlines()
+    still = [f for f in same if 0 < f.line <= len(new_lines) and new_lines[f.line - 1].strip() == line]
+    if len(same) >= sum(1 for f in findings if f.message == finding.message) and still:
+        raise Broken(f"{code}: the finding is still there after its fix: {finding.message}")
+    # The target's own sampled check, apart from the writer's (which samples these and more).
+    old = renamed(ctx.kb, fix.renames)
+    features = sorted({*domain.regions, *_features(old), *_features(fixed)})
+    case = sampled_difference(old, fixed, domain, features, 32)
+    if case is not None:
+        raise Broken(f"{code}: the fix changes the answer for {dict(case)}")
+    return True
 
+
+def _parsed(data: bytes):
+    """(text, lint context) of a structured input whose text parses, else None."""
+    from rdrkit.lint.runner import context_for
+
+    text = structured(data)
+    if text is None:
+        return None
+    ctx = context_for(text, "fuzz.rdr")
+    return None if ctx.kb is None else (text, ctx)
+
+
+def _fix_target(rule_name: str) -> Callable[[bytes], None]:
     def target(data: bytes) -> None:
-        from rdrkit.lint.context import LintContext, schema_of
-        from rdrkit.lint.fixes import apply_fixes
-        from rdrkit.lint.rules import rule_by
-        from rdrkit.lint.runner import context_for
-        from rdrkit.rewrite import RewriteRefused, renamed, sampled_difference, verify, with_booleans
-
-        rule = rule_by(code)
-        text = structured(data)
-        if text is None:
-            return
-        ctx = context_for(text, "fuzz.rdr")
-        if ctx.kb is None:
-            return
-        findings = list(rule.check(ctx))
-        finding = next((f for f in findings if f.fix is not None and f.fix.edits), None)
-        if finding is None:
-            return
-        fix = finding.fix
-        new, applied = apply_fixes(text, [fix])
-        if not applied:
-            raise Broken(f"{code}: a lone fix was not applied: {fix}")
-        domain = with_booleans(ctx.domain, fix.booleans)
-        try:
-            fixed = verify(new, "fixed.rdr", same_answers_as=ctx.kb, domain=domain, renames=fix.renames)
-        except RewriteRefused as err:  # among the refusals: a fixed text that does not parse
-            raise Broken(f"{code}: the verified writer refuses the fix: {err}") from None
-        # What ``context_for(new)`` gives, from the tree ``verify`` parsed (the text is parsed once).
-        after = LintContext(file="fixed.rdr", text=new, kb=fixed, schema=schema_of(fixed))
-        # Gone: fewer findings with its message, or none left on a line that reads like its
-        # line (a deletion can make the rule above redundant in turn: that one is new).
-        line = text.splitlines()[finding.line - 1].strip() if finding.line <= text.count("\n") + 1 else ""
-        same = [f for f in rule.check(after) if f.message == finding.message]
-        new_lines = new.splitlines()
-        still = [f for f in same if 0 < f.line <= len(new_lines) and new_lines[f.line - 1].strip() == line]
-        if len(same) >= sum(1 for f in findings if f.message == finding.message) and still:
-            raise Broken(f"{code}: the finding is still there after its fix: {finding.message}")
-        # The target's own sampled check, apart from the writer's (which samples these and more).
-        old = renamed(ctx.kb, fix.renames)
-        features = sorted({*domain.regions, *_features(old), *_features(fixed)})
-        case = sampled_difference(old, fixed, domain, features, 32)
-        if case is not None:
-            raise Broken(f"{code}: the fix changes the answer for {dict(case)}")
-        stats[f"fix-{rule_name}"] = stats.get(f"fix-{rule_name}", 0) + 1
+        parsed = _parsed(data)
+        if parsed is not None and _check_fix(rule_name, *parsed):
+            stats[f"fix-{rule_name}"] = stats.get(f"fix-{rule_name}", 0) + 1
 
     target.__name__ = f"target_fix_{rule_name.replace('-', '_')}"
     target.__doc__ = f"A {rule_name} fix parses, removes its finding and keeps every answer."
@@ -338,11 +348,31 @@ def target_store(data: bytes) -> None:
     stats["store"] = stats.get("store", 0) + 1
 
 
+def target_fix(data: bytes) -> None:
+    """Every rule's fix on one input: the input is parsed once and tried by each of the six rules.
+
+    Each input therefore counts once for every fix kind; ``stats["fix-<rule>"]`` counts the
+    inputs on which that kind's fix was applied and held, ``stats["fix"]`` those with any.
+    """
+    parsed = _parsed(data)
+    if parsed is None:
+        return
+    held = [name for name in FIX_RULES if _check_fix(name, *parsed)]
+    for name in held:
+        stats[f"fix-{name}"] = stats.get(f"fix-{name}", 0) + 1
+    if held:
+        stats["fix"] = stats.get("fix", 0) + 1
+
+
 TARGETS: dict[str, Callable[[bytes], None]] = {
     "parse": target_parse,
     "case": target_case,
     "lint": target_lint,
     "fmt": target_fmt,
+    "fix": target_fix,
     **{f"fix-{name}": _fix_target(name) for name in FIX_RULES},
     "store": target_store,
 }
+
+#: What ``campaign.py all`` runs: one target per guarantee (``fix`` tries every fix kind).
+CAMPAIGN = ("parse", "case", "lint", "fmt", "fix", "store")

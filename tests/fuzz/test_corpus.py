@@ -29,7 +29,15 @@ def test_a_minimised_failure_holds_now(path):
     _target(path)(path.read_bytes())
 
 
-SMALL = {"parse": 300, "case": 300, "lint": 60, "fmt": 60, "store": 40, **{f"fix-{n}": 60 for n in FIX_RULES}}
+SMALL = {
+    "parse": 300,
+    "case": 300,
+    "lint": 60,
+    "fmt": 60,
+    "fix": 60,
+    "store": 40,
+    **{f"fix-{n}": 60 for n in FIX_RULES},
+}
 
 
 @pytest.mark.parametrize("name", list(TARGETS))
@@ -38,7 +46,7 @@ def test_a_small_campaign(name):
     before = stats.get(name, 0)
     for _ in range(SMALL[name]):
         TARGETS[name](rnd.randbytes(rnd.randrange(1, 64)))
-    if name.startswith("fix-") or name in ("lint", "fmt", "store"):
+    if name.startswith("fix") or name in ("lint", "fmt", "store"):
         assert stats.get(name, 0) > before, f"{name}: no input exercised the guarantee"
 
 
@@ -57,3 +65,13 @@ def test_the_generator_is_deterministic_and_mostly_valid():
         except RdrkitError:
             pass
     assert valid >= 60
+
+
+def test_the_fix_target_tries_every_fix_kind_on_one_input():
+    # Tab-indented, with a misspelt feature and a non-canonical colon: three kinds fire at once.
+    text = "@feature velocity number\nIF velocty > 0 : GO LEFT\n\tIF velocity>0.01:GO RIGHT\n"
+    before = {k: stats.get(k, 0) for k in ("fix", *(f"fix-{n}" for n in FIX_RULES))}
+    TARGETS["fix"](b"\xff" + text.encode())
+    grown = {k for k, v in before.items() if stats.get(k, 0) > v}
+    assert {"fix", "fix-tab-indentation", "fix-unknown-feature", "fix-non-canonical-format"} <= grown
+    assert "fix-type-mismatch" not in grown
