@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
-from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Span, walk
+from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Not, Or, Span, walk
 from rdrkit.errors import RdrSyntaxError
 from rdrkit.kb import ConclusionSpec, FeatureSpec, KnowledgeBase, Node
 from rdrkit.lint import regions as rg
@@ -98,14 +98,27 @@ class LintContext:
         Collected once: several rules read it.
         """
         out: list[tuple[Any, ...]] = []
+        add = out.append
         for _, node in self.nodes:
-            for c in walk(node.condition):
-                if isinstance(c, FeatureTest):
-                    out.append((node, c, c, c.name, "bool"))
-                elif isinstance(c, Compare):
-                    for side in (c.left, c.right):
-                        if isinstance(side, Feature):
-                            out.append((node, c, side, side.name, "number"))
+            # ``walk``'s order (parents first, operands left to right), written out: this runs
+            # once per condition of the file, on every ``check``.
+            stack = [node.condition]
+            while stack:
+                c = stack.pop()
+                if isinstance(c, Compare):
+                    left, right = c.left, c.right
+                    if isinstance(left, Feature):
+                        add((node, c, left, left.name, "number"))
+                    if isinstance(right, Feature):
+                        add((node, c, right, right.name, "number"))
+                elif isinstance(c, (And, Or)):
+                    stack.extend(reversed(c.operands))
+                elif isinstance(c, FeatureTest):
+                    add((node, c, c, c.name, "bool"))
+                elif isinstance(c, Not):
+                    stack.append(c.operand)
+                elif isinstance(c, Group):
+                    stack.append(c.inner)
         return out
 
     @cached_property

@@ -32,7 +32,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from rdrkit.errors import did_you_mean
-from rdrkit.kb import Case
+from rdrkit.kb import Case, FeatureSpec
 from rdrkit.lint import regions as rg
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Finding
@@ -66,9 +66,36 @@ def _problems(ctx: LintContext, path: str, case: Case) -> Iterator[str]:
         yield "it has no value for " + ", ".join(f"'{n}'" for n in missing)
 
 
+def _fits(case: Case, declared: dict[str, FeatureSpec], regions: dict[str, rg.Region]) -> bool:
+    """Whether ``_problems`` has nothing to say about ``case`` (the usual answer, found fast:
+    ``check`` runs on every cornerstone of every file)."""
+    names = set()
+    for name, value in case.items_:  # the pairs as stored: every value is checked
+        spec = declared.get(name)
+        if spec is None:
+            return False
+        if spec.type == "bool":
+            if not isinstance(value, bool):
+                return False
+        elif spec.type == "number":
+            if isinstance(value, bool):
+                return False
+            region = regions.get(name)
+            if region is None:
+                region = regions[name] = region_of_spec(spec)
+            if not rg.contains(region, float(value)):
+                return False
+        names.add(name)
+    return all(n in names for n in declared)
+
+
 def check(ctx: LintContext) -> Iterator[Finding]:
+    declared = ctx.schema.features
+    regions: dict[str, rg.Region] = {}
     for path, node in ctx.nodes:
         if node.cornerstone is None:
+            continue
+        if declared is not None and _fits(node.cornerstone, declared, regions):
             continue
         problems = list(_problems(ctx, path, node.cornerstone))
         if problems:
