@@ -139,18 +139,25 @@ def _skeleton(signature: tuple, samples: int) -> list:
 
 def _values(near: tuple[float, ...], region: Region, picks: array, fractions: array, samples: int) -> list:
     """One number feature's values in the first ``samples`` cases, from its stream outcomes."""
-    if min(picks[:samples], default=0) >= 0:
-        return [near[p] for p in picks[:samples]]
-    spans = _clamped(region)
+    picks, fractions = picks[:samples], fractions[:samples]
+    if min(picks, default=0) >= 0:
+        return [near[p] for p in picks]
+    spans = [(lo, hi - lo, lo == hi) for lo, hi in _clamped(region)]
+    one = region[0] if len(region) == 1 else None
     fallback: list[float] = []  # the region's nice_point, computed when first needed
     out = []
-    for p, u in zip(picks[:samples], fractions[:samples], strict=True):
+    for p, u in zip(picks, fractions, strict=True):
         if p >= 0:
             out.append(near[p])
             continue
-        lo, hi = spans[~p]
-        x = lo if lo == hi else lo + (hi - lo) * u  # uniform(lo, hi)
-        if not rg.contains(region, x):
+        lo, width, point = spans[~p]
+        x = lo if point else lo + width * u  # uniform(lo, hi): lo + (hi - lo) * random()
+        if one is not None:  # rg.contains(region, x), written out for the usual one interval
+            a, ac, b, bc = one
+            inside = (a < x or (ac and a == x)) and (x < b or (bc and x == b))
+        else:
+            inside = rg.contains(region, x)
+        if not inside:
             if not fallback:
                 fallback.append(rg.nice_point(region) or 0.0)
             x = fallback[0]

@@ -11,13 +11,16 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import TYPE_CHECKING
+
+from rdrkit.errors import did_you_mean
 
 if TYPE_CHECKING:
     from rdrkit.lint.context import LintContext
     from rdrkit.lint.finding import Finding
 
-__all__ = ["Sample", "Rule", "CATEGORIES"]
+__all__ = ["Sample", "Rule", "CATEGORIES", "close_name"]
 
 #: Categories, by the hundreds digit of the code.
 CATEGORIES: dict[str, str] = {
@@ -68,3 +71,10 @@ class Rule:
             or token == self.category
             or (token.upper().startswith("RDR") and self.code.startswith(token.upper()))
         )
+
+
+@lru_cache(maxsize=4096)
+def close_name(name: str, known: tuple[str, ...]) -> str | None:
+    """``did_you_mean(name, known)``, remembered: lint asks it of every comment and every
+    unknown name, mostly the same few questions, and each answer costs a difflib search."""
+    return did_you_mean(name, known)

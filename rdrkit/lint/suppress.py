@@ -12,8 +12,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from rdrkit.errors import did_you_mean
 from rdrkit.lint.finding import Finding
+from rdrkit.lint.rule import close_name
 from rdrkit.lint.rules import RULES
 
 __all__ = ["Suppressions", "suppressions_of", "problems_of", "comment_of", "Problem"]
@@ -93,7 +93,7 @@ def _unknown_selectors(inside: str) -> list[str]:
 def problems_of(lines: list[str]) -> list[Problem]:
     """The comments of ``lines`` that look like suppressions but would silence nothing."""
     out: list[Problem] = []
-    names = [r.name for r in RULES] + [r.code for r in RULES]
+    names = tuple([r.name for r in RULES] + [r.code for r in RULES])
     for n, text in enumerate(lines, 1):
         found = comment_of(text) if "#" in text else None
         if found is None:
@@ -105,14 +105,14 @@ def problems_of(lines: list[str]) -> list[Problem]:
         tag, colon, verb, brackets = m.group(1), m.group(2), m.group(3) or "", m.group(4) or ""
         end = col + 2 + m.end()
         is_tag = tag == "rdrkit"
-        if not is_tag and not did_you_mean(tag.lower(), ["rdrkit"]):
+        if not is_tag and not close_name(tag.lower(), ("rdrkit",)):
             continue
         if not is_tag:
-            if (verb and did_you_mean(verb, _DIRECTIVES)) or verb in _DIRECTIVES:
+            if (verb and close_name(verb, _DIRECTIVES)) or verb in _DIRECTIVES:
                 out.append(Problem(n, col + 1, end, f"'# {tag}:' is not read; did you mean '# rdrkit:'?"))
             continue
         if verb not in _DIRECTIVES:
-            hint = did_you_mean(verb, _DIRECTIVES) if verb else None
+            hint = close_name(verb, _DIRECTIVES) if verb else None
             what = f"unknown directive {verb!r}" if verb else "no directive"
             out.append(
                 Problem(
@@ -131,7 +131,7 @@ def problems_of(lines: list[str]) -> list[Problem]:
             out.append(Problem(n, col + 1, end, "the rule list is not closed with ']'"))
             continue
         for token in _unknown_selectors(brackets):
-            hint = did_you_mean(token, names)
+            hint = close_name(token, names)
             out.append(
                 Problem(
                     n,

@@ -28,10 +28,9 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from rdrkit.errors import did_you_mean
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Edit, Finding, Fix
-from rdrkit.lint.rule import Rule, Sample
+from rdrkit.lint.rule import Rule, Sample, close_name
 
 __all__ = ["RULE"]
 
@@ -54,7 +53,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
     for _, node in ctx.nodes:
         if node.conclusion in names:
             continue
-        hint = did_you_mean(node.conclusion, names)
+        hint = close_name(node.conclusion, names)
         span = node.conclusion_span or node.span
         fix = _rename_all(ctx, node.conclusion, hint) if hint else None
         yield Finding.at(

@@ -30,10 +30,9 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from rdrkit.errors import did_you_mean
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Edit, Finding, Fix
-from rdrkit.lint.rule import Rule, Sample
+from rdrkit.lint.rule import Rule, Sample, close_name
 
 __all__ = ["RULE"]
 
@@ -54,7 +53,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
     names = tuple(known)
     for node, _, use, name, _ in ctx.uses:
         if name not in known:
-            hint = did_you_mean(use.name, names)
+            hint = close_name(use.name, names)
             fix = _rename_all(ctx, name, hint) if hint else None
             yield Finding.at(
                 RULE,
