@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from typing import Any, TypeVar
 
 from lark import Token
@@ -28,7 +29,7 @@ from rdrkit.conditions import (
 )
 from rdrkit.syntax.terminals import lower_keywords
 
-__all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "token_span", "join_spans"]
+__all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "deep_error", "token_span", "join_spans"]
 
 C = TypeVar("C")
 
@@ -39,6 +40,19 @@ MAX_CONDITION_DEPTH = 100
 _NOT_FINITE = frozenset({"nan", "inf", "infinity"})
 # The parts of a COMPARISON token, whose shape the grammar checked.
 _COMPARISON = re.compile(r"(\S+?)[ \t]*(<=|>=|==|!=|<|>)[ \t]*(\S+)")
+
+
+# The nodes that hold conditions (depth 2 or more); the others are leaves (depth 1).
+_BRANCHES = frozenset({And, Or, Not, Group})
+
+
+def deep_error(error: Callable[..., Exception], span: Span) -> Exception:
+    """The error for a condition nested past ``MAX_CONDITION_DEPTH``, from ``error(message, span, hint)``."""
+    return error(
+        f"this condition nests more than {MAX_CONDITION_DEPTH} levels deep",
+        span,
+        hint="split it into simpler rules; nothing needs that many parentheses",
+    )
 
 
 def token_span(tok: Token) -> Span:
@@ -54,22 +68,29 @@ def join_spans(first: Span | None, last: Span | None) -> Span | None:
 
 
 class ConditionBuilder:
-    """Transformer methods for conditions; the host provides ``_error`` and ``_depth``."""
+    """Transformer methods for conditions; the host provides ``_error``, ``_depth`` and ``_atoms``.
 
-    _depth: dict[int, int]  # id(condition) -> nesting depth, for the rule being read
+    A condition line can be nothing but comparisons (``x<1 AND x<1 AND ...``), so what each
+    costs is the parse's memory: ``_depth`` holds only depths a node's type does not tell
+    (3 and more), for the nodes not yet inside a parent; ``_atoms`` shares one string and one
+    float between the operands spelt the same (``velocity``, ``0.5``) in one parse.
+    """
+
+    _depth: dict[int, int]  # id(condition) -> nesting depth (>= 3), for the rule being read
+    _atoms: dict[str, str | tuple[str, float]]  # an operand's text -> the name, or (text, float)
 
     def _error(self, message: str, span: Span, hint: str | None = None) -> Exception:
         raise NotImplementedError  # pragma: no cover - RdrTransformer locates errors
 
     def _deep(self, made: C, span: Span | None, *parts: object) -> C:
-        depth = 1 + max((self._depth.get(id(p), 1) for p in parts), default=0)
+        # A part not in _depth is a leaf (depth 1) or a node of leaves (depth 2); each part is
+        # in one parent only, so its entry is dropped once the parent is made.
+        pop = self._depth.pop
+        depth = 1 + max(pop(id(p), 2 if p.__class__ in _BRANCHES else 1) for p in parts)
         if depth > MAX_CONDITION_DEPTH and span is not None:
-            raise self._error(
-                f"this condition nests more than {MAX_CONDITION_DEPTH} levels deep",
-                span,
-                hint="split it into simpler rules; nothing needs that many parentheses",
-            )
-        self._depth[id(made)] = depth
+            raise deep_error(self._error, span)
+        if depth > 2:
+            self._depth[id(made)] = depth
         return made
 
     def or_(self, c: list[Condition]) -> Or:
@@ -93,6 +114,14 @@ class ConditionBuilder:
     def truth(self, c: list[Token]) -> Truth:
         return Truth(c[0].type == "TRUE", token_span(c[0]))
 
+    def _atom(self, text: str) -> str | tuple[str, float]:
+        """The shared name, or (text, value) of a number, for an operand spelt ``text``."""
+        known = self._atoms.get(text)
+        if known is None:
+            known = text if text[0].isalpha() else (text, float(text))
+            self._atoms[text] = known
+        return known
+
     def feature_test(self, c: list[Token]) -> FeatureTest:
         return FeatureTest(self._name(c[0]), token_span(c[0]))
 
@@ -101,10 +130,12 @@ class ConditionBuilder:
 
     def number(self, c: list[Token]) -> Number:
         tok = c[0]
-        value = float(tok.value)
+        atom = self._atom(tok.value)
+        assert not isinstance(atom, str)  # a NUMBER token starts with a digit, a sign or "."
+        spelt, value = atom
         if not math.isfinite(value):
             raise self._error(f"the number {tok.value} is too large", token_span(tok))
-        return Number(value, tok.value, token_span(tok))
+        return Number(value, spelt, token_span(tok))
 
     def compare(self, c: list[Token]) -> Compare:
         if len(c) == 1:
@@ -136,18 +167,19 @@ class ConditionBuilder:
 
     def _operand(self, text: str, line: int, column: int, end: int) -> Feature | Number:
         span = Span(line, column, line, end)
-        if text[0].isalpha():
+        atom = self._atom(text)
+        if isinstance(atom, str):
             if text in lower_keywords():
                 raise self._error(
                     f"{text!r} is not a feature name here; keywords are upper case",
                     span,
                     hint=f"write {lower_keywords()[text]}",
                 )
-            return Feature(text, span)
-        value = float(text)
+            return Feature(atom, span)
+        spelt, value = atom
         if value - value != 0:  # inf or nan: 1e999
             raise self._error(f"the number {text} is too large", span)
-        return Number(value, text, span)
+        return Number(value, spelt, span)
 
     def _two_features(self, left: Feature, op: str, right: Feature) -> Exception:
         for side in (right, left):
@@ -174,7 +206,7 @@ class ConditionBuilder:
                 token_span(tok),
                 hint=f"write {upper}",
             )
-        return str(tok.value)
+        return str(self._atom(tok.value))
 
     def condition_text(self, c: list[Condition]) -> Condition:
         self._depth.clear()

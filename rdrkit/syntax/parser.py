@@ -136,10 +136,12 @@ def _with_parser_state(
     postlex.lines = transformer.lines = lines
     postlex.whole_file = whole_file
     transformer._depth.clear()
+    transformer._atoms.clear()
     try:
         return parse(text, start)
     finally:
         transformer._depth.clear()
+        transformer._atoms.clear()
 
 
 def parser_loop() -> str:

@@ -16,12 +16,21 @@ from collections.abc import Iterator
 
 from lark import Token
 
+from rdrkit.conditions import Span
 from rdrkit.errors import RdrSyntaxError, SourceLocation
+from rdrkit.syntax.build_conditions import MAX_CONDITION_DEPTH, deep_error, token_span
 
 __all__ = ["SourceLines", "Postlexer", "CONTINUES"]
 
 # A line ending in one of these continues on the next line (the _NL is dropped).
 CONTINUES = frozenset({"_AND", "_OR", "NOT", "LPAR", "COLON"})
+# The parser holds every "(" and NOT whose operand is not complete: a line of a million of them
+# would cost hundreds of bytes each before the condition's depth is checked (when its innermost
+# part is reduced). Past this many open at once, the line is refused at the one that passes it.
+MAX_OPEN = 4 * MAX_CONDITION_DEPTH
+# Tokens that complete an operand (and so every NOT directly before it).
+_OPERANDS = frozenset({"NAME", "NUMBER", "COMPARISON", "TRUE", "FALSE", "RPAR"})
+_NESTING = frozenset({"LPAR", "RPAR", "NOT", "IF"}) | _OPERANDS
 
 
 class SourceLines:
@@ -85,11 +94,45 @@ class SourceLines:
         end = self.text.find("\n", start)
         return self.text[start:] if end < 0 else self.text[start:end]
 
+    def error_at(self, message: str, span: Span, hint: str | None = None) -> RdrSyntaxError:
+        """``error`` at ``span`` (its end column when it ends on its first line)."""
+        end = span.end_column if span.end_line == span.line else None
+        return self.error(message, span.line, span.column, end, hint)
+
     def error(
         self, message: str, line: int, column: int, end_column: int | None = None, hint: str | None = None
     ) -> RdrSyntaxError:
         location = SourceLocation(self.source, line, column, line, end_column)
         return RdrSyntaxError(message, location, self.line_text(line), hint)
+
+
+class _Nesting:
+    """How many "(" and NOT are open (a lower bound of the depth the condition will have)."""
+
+    def __init__(self) -> None:
+        self.open = 0
+        self.nots = 0  # NOTs waiting for their operand, at the current parenthesis level
+        self.outer: list[int] = []  # the same, for each enclosing open "("
+
+    def count(self, kind: str) -> int:
+        """Account for one token (a _NESTING kind); return how many are open after it."""
+        if kind == "NOT":
+            self.nots += 1
+            self.open += 1
+        elif kind == "LPAR":
+            self.outer.append(self.nots)
+            self.nots = 0
+            self.open += 1
+        elif kind == "IF":  # a new rule
+            self.open = self.nots = 0
+            self.outer.clear()
+        else:
+            if kind == "RPAR" and self.outer:
+                self.open -= 1 + self.nots  # a NOT left open inside is a syntax error anyway
+                self.nots = self.outer.pop()
+            self.open -= self.nots  # an operand completes the NOTs before it
+            self.nots = 0
+        return self.open
 
 
 def _token(kind: str, like: Token, line: int, column: int) -> Token:
@@ -117,6 +160,7 @@ class Postlexer:
         last: Token | None = None
         code_lines = lines.code_lines
         line_start = True  # the next token is the first of its line
+        nesting = _Nesting()
         for tok in stream:
             last = tok
             if tok.type != "_NL":
@@ -133,6 +177,8 @@ class Postlexer:
                     line_start = False
                 prev = tok
                 yield tok
+                if tok.type in _NESTING and nesting.count(tok.type) > MAX_OPEN:
+                    raise deep_error(lines.error_at, token_span(tok))
                 continue
             line_start = True
             indent = self._record(tok, prev)

@@ -78,12 +78,12 @@ class RdrTransformer(ConditionBuilder):
     def __init__(self) -> None:
         self.lines = SourceLines("<string>", "")
         self._depth: dict[int, int] = {}
+        self._atoms: dict[str, str | tuple[str, float]] = {}
 
     # ---- helpers ----------------------------------------------------------------------
 
     def _error(self, message: str, span: Span, hint: str | None = None) -> Exception:
-        end = span.end_column if span.end_line == span.line else None
-        return self.lines.error(message, span.line, span.column, end, hint)
+        return self.lines.error_at(message, span, hint)
 
     def _comments(self, first: int, rule_end: int, last: int) -> Comments:
         """The comments of a piece of syntax on lines ``first``..``last``.
@@ -247,7 +247,7 @@ class RdrTransformer(ConditionBuilder):
         self._depth.clear()  # the rule's condition is complete
         tok = c[0]
         text = tok.value if " " not in tok.value and "\t" not in tok.value else " ".join(tok.value.split())
-        return _Conclusion(text, token_span(tok))
+        return _Conclusion(str(self._atom(text)), token_span(tok))  # one string per conclusion
 
     def cornerstone(self, c: list[Token]) -> _Meta:
         tok = c[0]
