@@ -20,7 +20,7 @@ from rdrkit.conditions import Span
 from rdrkit.errors import RdrSyntaxError, SourceLocation
 from rdrkit.syntax.build_conditions import MAX_CONDITION_DEPTH, deep_error, token_span
 
-__all__ = ["SourceLines", "Postlexer", "CONTINUES"]
+__all__ = ["SourceLines", "Postlexer", "CONTINUES", "MAX_OPEN"]
 
 # A line ending in one of these continues on the next line (the _NL is dropped).
 CONTINUES = frozenset({"_AND", "_OR", "NOT", "LPAR", "COLON"})
@@ -28,9 +28,10 @@ CONTINUES = frozenset({"_AND", "_OR", "NOT", "LPAR", "COLON"})
 # would cost hundreds of bytes each before the condition's depth is checked (when its innermost
 # part is reduced). Past this many open at once, the line is refused at the one that passes it.
 MAX_OPEN = 4 * MAX_CONDITION_DEPTH
-# Tokens that complete an operand (and so every NOT directly before it).
-_OPERANDS = frozenset({"NAME", "NUMBER", "COMPARISON", "TRUE", "FALSE", "RPAR"})
-_NESTING = frozenset({"LPAR", "RPAR", "NOT", "IF"}) | _OPERANDS
+# Tokens that open a level, and those that close one or complete an operand (and so every
+# NOT directly before it): the latter only matter while something is open.
+_OPENING = frozenset({"LPAR", "NOT"})
+_CLOSING = frozenset({"NAME", "NUMBER", "COMPARISON", "TRUE", "FALSE", "RPAR"})
 
 
 class SourceLines:
@@ -115,7 +116,11 @@ class _Nesting:
         self.outer: list[int] = []  # the same, for each enclosing open "("
 
     def count(self, kind: str) -> int:
-        """Account for one token (a _NESTING kind); return how many are open after it."""
+        """Account for one token (an _OPENING or _CLOSING kind); return how many are open after it.
+
+        Every condition closes what it opens unless it is a syntax error, which ends the parse:
+        so the count starts at 0 for each rule without being reset.
+        """
         if kind == "NOT":
             self.nots += 1
             self.open += 1
@@ -123,9 +128,6 @@ class _Nesting:
             self.outer.append(self.nots)
             self.nots = 0
             self.open += 1
-        elif kind == "IF":  # a new rule
-            self.open = self.nots = 0
-            self.outer.clear()
         else:
             if kind == "RPAR" and self.outer:
                 self.open -= 1 + self.nots  # a NOT left open inside is a syntax error anyway
@@ -177,7 +179,9 @@ class Postlexer:
                     line_start = False
                 prev = tok
                 yield tok
-                if tok.type in _NESTING and nesting.count(tok.type) > MAX_OPEN:
+                kind = tok.type
+                opens = kind in _OPENING or (nesting.open and kind in _CLOSING)
+                if opens and nesting.count(kind) > MAX_OPEN:
                     raise deep_error(lines.error_at, token_span(tok))
                 continue
             line_start = True

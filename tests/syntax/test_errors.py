@@ -9,6 +9,8 @@ import pytest
 from rdrkit.errors import RdrkitError, RdrSyntaxError
 from rdrkit.fileio import decode_source
 from rdrkit.syntax import parse, parse_condition, render_syntax_error
+from rdrkit.syntax.build_conditions import MAX_CONDITION_DEPTH
+from rdrkit.syntax.postlex import MAX_OPEN
 
 # (name, text, line, column, words in the message, words in the hint)
 CASES = [
@@ -183,6 +185,30 @@ def test_absurdly_nested_conditions_are_refused_with_a_location():
         with pytest.raises(RdrSyntaxError, match="nests more than"):
             parse(text)
     assert parse("IF " + "(" * 50 + "a" + ")" * 50 + ": X\n").root.conclusion == "X"
+
+
+def test_a_run_of_open_levels_is_refused_where_it_passes_the_limit():
+    # Up to MAX_OPEN levels open at once, the depth is checked when the innermost part is read
+    # (the error points at the level past MAX_CONDITION_DEPTH, counted from the inside) ...
+    inside = "IF " + "(" * MAX_OPEN + "a" + ")" * MAX_OPEN + ": X\n"
+    with pytest.raises(RdrSyntaxError, match="nests more than 100 levels deep") as info:
+        parse(inside)
+    first = 4 + MAX_OPEN - MAX_CONDITION_DEPTH  # that group's "(" ...
+    assert (info.value.location.line, info.value.location.column) == (1, first)
+    assert (
+        info.value.location.end_column == len(inside) - 4 - MAX_OPEN + MAX_CONDITION_DEPTH + 1
+    )  # ... to its ")"
+    # ... past that, the line is refused at the "(" or NOT that opens one more, read no further.
+    for opener in ("(", "NOT ", "NOT (a OR "):
+        text = "IF " + opener * (MAX_OPEN + 1) + "a" + ": X\n"
+        with pytest.raises(RdrSyntaxError, match="nests more than 100 levels deep") as info:
+            parse(text)
+        opened = MAX_OPEN + 1 if opener != "NOT (a OR " else MAX_OPEN // 2 + 1
+        column = 4 + len(opener) * (opened - 1)
+        assert (info.value.location.line, info.value.location.column) == (1, column), opener
+    # An operand closes the NOTs before it: a long line of them opens one at a time.
+    many = parse("IF " + " AND ".join(["NOT a"] * (3 * MAX_OPEN)) + " AND NOT (NOT (b)): X\n")
+    assert len(many.root.condition.operands) == 3 * MAX_OPEN + 1
 
 
 def test_megabyte_lines_parse_or_fail_located_and_fast():

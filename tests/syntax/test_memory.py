@@ -2,7 +2,9 @@
 
 Measured with tracemalloc (allocations, not time, so the figure is the same on any machine):
 a run of blank or comment lines once cost 430-800 bytes per input byte, from the regular
-expression engine's backtracking record of a repeated group and a Python int per line.
+expression engine's backtracking record of a repeated group and a Python int per line, and
+a line of a hundred thousand "(" or NOT cost 90-150, the parser holding each until the
+innermost part was read (now refused once 400 are open).
 """
 
 import contextlib
@@ -25,6 +27,12 @@ INPUTS = {
     "a long cornerstone": ROOT + "  IF a: X\n    @cornerstone " + ", ".join(f"a{i}=1" for i in range(N // 8)),
     "a long value set": "@feature v number {" + ",".join(["1"] * (N // 2)) + "}\n" + ROOT,
     "a long AND": "IF " + " AND ".join(["a"] * (N // 6)) + ": X\n",
+    "a long line of comparisons": "IF " + " AND ".join(["velocity > 0.5"] * (N // 18)) + ": X\n",
+    "a long number": "IF x < 1" + "0" * N + ": X\n",
+    "a long name": "IF a" + "b" * N + " < 1: X\n",
+    "deep parentheses": "IF " + "(" * (N // 2) + "a" + ")" * (N // 2) + ": X\n",
+    "deep NOT": "IF " + "NOT " * (N // 4) + "a: X\n",
+    "unclosed parentheses": "IF " + "(" * N + ": X\n",
     "rules": ROOT + "".join("  " * (1 + i % 40) + f"IF velocity > {i}: GO RIGHT\n" for i in range(N // 60)),
 }
 BYTES_PER_BYTE = 50
