@@ -160,9 +160,12 @@ def diagnose(err: UnexpectedInput, lines: SourceLines, start: str = "start") -> 
         line, column, end = _end_of_text(lines.text)
     line_text = lines.line_text(line)
     wrapped = False
+    past_end = False
     if isinstance(err, UnexpectedToken) and err.token.type in _FOUND and not line_text.strip():
         # A line end, a dedent or the end of the file past the last code line: the error is
-        # about that line (a rule cut short), so point at its end and show it.
+        # about that line (a rule cut short), so point at its end and show it. (A dedent there
+        # is the one the postlexer makes at the end of the file: the file ends.)
+        past_end = err.token.type == "_DEDENT"
         code = lines.previous_code_line(line + 1)
         if code:
             line, line_text = code, lines.line_text(code)
@@ -195,7 +198,7 @@ def diagnose(err: UnexpectedInput, lines: SourceLines, start: str = "start") -> 
         wrapped,
     )
     message, hint = hint_for(slip)
-    found = _found(err, line_text, column)
+    found = "end of file" if past_end else _found(err, line_text, column)
     if message is None:
         message = f"unexpected {found}"
     if expected:

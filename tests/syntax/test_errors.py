@@ -123,6 +123,14 @@ CASES = [
     ("huge number", "IF x > 1e999: A\n", 1, 8, "too large", None),
     ("non-breaking space", "IF x >\u00a01: A\n", 1, 7, "non-breaking space", "ordinary space"),
     ("nul character", "IF a\x00: X\n", 1, 5, "NUL", None),
+    (
+        "file ends after a wrapped rule's AND",
+        "IF 1==1: A\n  IF a: B\n    IF x: C\n\n  IF velocity > 0 AND\n",
+        5,
+        22,
+        "unexpected end of file: expected a condition",
+        None,
+    ),
     ("lower-case if", "if a: A\n", 1, 1, "unexpected 'if'", "upper case"),
 ]
 
