@@ -6,7 +6,6 @@ class. Also ``token_span``/``join_spans``, which the whole transformer uses.
 
 from __future__ import annotations
 
-import math
 import re
 from collections.abc import Callable
 from typing import Any, TypeVar
@@ -114,11 +113,27 @@ class ConditionBuilder:
     def truth(self, c: list[Token]) -> Truth:
         return Truth(c[0].type == "TRUE", token_span(c[0]))
 
-    def _atom(self, text: str) -> str | tuple[str, float]:
-        """The shared name, or (text, value) of a number, for an operand spelt ``text``."""
+    def _atom(self, text: str, span: Span) -> str | tuple[str, float]:
+        """The shared name, or (text, value) of a number, for an operand spelt ``text``.
+
+        Checked once per spelling, the first time: a text that fails stops the parse.
+        """
         known = self._atoms.get(text)
         if known is None:
-            known = text if text[0].isalpha() else (text, float(text))
+            if text[0].isalpha():
+                keyword = lower_keywords().get(text)
+                if keyword is not None:
+                    raise self._error(
+                        f"{text!r} is not a feature name here; keywords are upper case",
+                        span,
+                        hint=f"write {keyword}",
+                    )
+                known = text
+            else:
+                value = float(text)
+                if value - value != 0:  # inf or nan: 1e999
+                    raise self._error(f"the number {text} is too large", span)
+                known = (text, value)
             self._atoms[text] = known
         return known
 
@@ -130,12 +145,10 @@ class ConditionBuilder:
 
     def number(self, c: list[Token]) -> Number:
         tok = c[0]
-        atom = self._atom(tok.value)
+        span = token_span(tok)
+        atom = self._atom(tok.value, span)
         assert not isinstance(atom, str)  # a NUMBER token starts with a digit, a sign or "."
-        spelt, value = atom
-        if not math.isfinite(value):
-            raise self._error(f"the number {tok.value} is too large", token_span(tok))
-        return Number(value, spelt, token_span(tok))
+        return Number(atom[1], atom[0], span)
 
     def compare(self, c: list[Token]) -> Compare:
         if len(c) == 1:
@@ -167,19 +180,10 @@ class ConditionBuilder:
 
     def _operand(self, text: str, line: int, column: int, end: int) -> Feature | Number:
         span = Span(line, column, line, end)
-        atom = self._atom(text)
+        atom = self._atoms.get(text) or self._atom(text, span)
         if isinstance(atom, str):
-            if text in lower_keywords():
-                raise self._error(
-                    f"{text!r} is not a feature name here; keywords are upper case",
-                    span,
-                    hint=f"write {lower_keywords()[text]}",
-                )
             return Feature(atom, span)
-        spelt, value = atom
-        if value - value != 0:  # inf or nan: 1e999
-            raise self._error(f"the number {text} is too large", span)
-        return Number(value, spelt, span)
+        return Number(atom[1], atom[0], span)
 
     def _two_features(self, left: Feature, op: str, right: Feature) -> Exception:
         for side in (right, left):
@@ -199,14 +203,7 @@ class ConditionBuilder:
         )
 
     def _name(self, tok: Token) -> str:
-        upper = lower_keywords().get(tok.value)
-        if upper is not None:
-            raise self._error(
-                f"{tok.value!r} is not a feature name here; keywords are upper case",
-                token_span(tok),
-                hint=f"write {upper}",
-            )
-        return str(self._atom(tok.value))
+        return str(self._atom(tok.value, token_span(tok)))
 
     def condition_text(self, c: list[Condition]) -> Condition:
         self._depth.clear()

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
@@ -247,7 +248,7 @@ class RdrTransformer(ConditionBuilder):
         self._depth.clear()  # the rule's condition is complete
         tok = c[0]
         text = tok.value if " " not in tok.value and "\t" not in tok.value else " ".join(tok.value.split())
-        return _Conclusion(str(self._atom(text)), token_span(tok))  # one string per conclusion
+        return _Conclusion(sys.intern(text), token_span(tok))  # one string per conclusion
 
     def cornerstone(self, c: list[Token]) -> _Meta:
         tok = c[0]
