@@ -21,13 +21,13 @@ import numpy as np
 
 from rdrkit.agents.batch_layout import Job, results_of, run_params
 from rdrkit.agents.batch_users import BatchUsers
-from rdrkit.agents.fast_programs import compile_programs
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.optimal import OPTIMAL_RULES
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
 from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, UniformBlocks, run_streams
 from rdrkit.agents.vectorised import ConditionSet, action_table
+from rdrkit.classifier.programs import compile_programs
 from rdrkit.conditions import Truth
 from rdrkit.envs import discretiser, schema_for
 from rdrkit.envs.mountain_car_physics import mountain_car_physics
@@ -160,6 +160,7 @@ class _FastBatch:
         every = list(self.conditions.conditions) + [c for c, _ in optimal] + limits
         programs = compile_programs(every, self.schema.feature_names)
         self.code, self.consts, self.cstart = programs.code, programs.consts, programs.start
+        self.stack = np.empty(programs.depth, dtype=np.bool_)
         k = len(self.conditions.conditions)
         # per rule user, the pattern bits its tree and the rules it hands over can read; the
         # other bits are left 0, which changes no lookup (no tree of that run tests them)
@@ -269,7 +270,7 @@ class _FastBatch:
                 self.agent_u, self.agent_row, self.user_u, self.user_row, self.user_kind,
                 self.accuracy, self.availability, self.repeats, self.limit_id, self.advised_state,
                 self.advised_pair, self.wrong, self.rule_user, self.user_node, self.user_action,
-                self.chain, self.given_rules, self.last_node, self.code, self.consts, self.cstart,
+                self.chain, self.given_rules, self.last_node, self.code, self.consts, self.cstart, self.stack,
                 self.optimal_ids, self.optimal_actions, self.pattern_start, self.pattern_ids, self.mc, self.cos_t, self.sin_t,
                 self.boxes, self.sensors, self.car_size, self.reach, self.dt, self.collision_reward,
                 self.steps_out, self.reward_out, self.inter_out, self.status, self.rule_obs,

@@ -14,60 +14,14 @@ import math
 import numba as nb
 import numpy as np
 
+from rdrkit.classifier.programs_kernel import holds as _holds
+
 __all__ = ["advance", "MC", "CAR"]
 
 MC, CAR = 0, 1
 # why a run stopped
 FINISHED, NEED_AGENT_DRAWS, NEED_USER_DRAWS, RULE_GIVEN = 0, 1, 2, 3
 EVALUATION = 1.0
-
-
-@nb.njit(cache=True)
-def _compare(x: float, op: int, y: float) -> bool:
-    if op == 0:
-        return x < y
-    if op == 1:
-        return x <= y
-    if op == 2:
-        return x > y
-    if op == 3:
-        return x >= y
-    if op == 4:
-        return x == y
-    return x != y
-
-
-@nb.njit(cache=True)
-def _holds(code, consts, start, j, f, stack) -> bool:
-    """Condition ``j``'s program on feature vector ``f`` (``rdrkit.agents.fast_programs``)."""
-    top = 0
-    for k in range(start[j], start[j + 1]):
-        op, a, b, c = code[k, 0], code[k, 1], code[k, 2], code[k, 3]
-        if op == 0:
-            stack[top] = _compare(f[a], b, consts[k])
-            top += 1
-        elif op == 1:
-            stack[top] = _compare(consts[k], b, f[a])
-            top += 1
-        elif op == 2:
-            stack[top] = _compare(f[a], b, f[c])
-            top += 1
-        elif op == 3:
-            stack[top] = consts[k] != 0.0
-            top += 1
-        elif op == 4:
-            stack[top] = f[a] != 0.0
-            top += 1
-        elif op == 5:
-            stack[top - 1] = not stack[top - 1]
-        else:
-            value = op == 6
-            for i in range(top - a, top):
-                value = (value and stack[i]) if op == 6 else (value or stack[i])
-            top -= a
-            stack[top] = value
-            top += 1
-    return stack[0]
 
 
 @nb.njit(cache=True)
@@ -245,6 +199,7 @@ def advance(
     code,
     consts,
     cstart,
+    stack,
     optimal_ids,
     optimal_actions,
     pattern_start,
@@ -271,7 +226,6 @@ def advance(
     n_feat = lows.shape[0]
     f = np.empty(n_feat)
     f2 = np.empty(n_feat)
-    stack = np.empty(64, dtype=np.bool_)
     for i in todo:
         status[i] = FINISHED
         fresh = False  # whether f and s hold the run's current observation and state

@@ -1,43 +1,177 @@
-"""The one condition compiler: a rule's condition turned, once, into a function of columns.
+"""The one condition compiler: a rule's condition lowered, once, to one form every backend reads.
 
-Both of rdrkit's compiled classifiers (one case at a time, ``rdrkit.classifier.single``; a
-batch, ``rdrkit.classifier.batch``) and the agents' batch engine evaluate conditions through
-``compile_condition``. The function it returns takes a mapping from feature name to value and
-uses only Python's operators, which NumPy applies elementwise: given plain values (one case)
-it answers a bool, given arrays (one column per feature) a Boolean array. A constant condition
-(``1==1``, ``TRUE``) compiles to ``always`` or ``never``, which answer a plain bool whatever
-they are given, so batch callers broadcast them.
+``lower`` is the only place where rdrkit decides how a compiled condition computes: the
+parentheses go, a comparison is normalised with its feature on the left (``3 > x`` is
+``x < 3``), a comparison of two numbers and the constants become ``Const``, a bare feature
+``f`` becomes ``f != 0`` (what ``bool(f)`` is for numbers, NaN included, and for Booleans
+read as True/False or 1.0/0.0), and constants are folded out of NOT, AND and OR. What it
+gives (``Lowered``: ``Const``, ``Lit``, ``Pair``, ``Neg``, ``Join``) is read by three
+backends, each a plain reading of those five nodes with the operators of ``OPS``:
 
-It gives exactly what ``rdrkit.conditions.evaluate`` gives on every complete case (NaN
-included: a bare feature holds when its value is non-zero, as ``bool(x)`` does), but it does
-not short-circuit: a case lacking a feature that ``evaluate`` would not have read may raise.
-This module does not import NumPy.
+- ``compile_condition`` (here): a function of a mapping from feature name to value, using
+  only Python's operators, which NumPy applies elementwise: given plain values (one case) it
+  answers a bool, given arrays (one column per feature) a Boolean array. A constant compiles
+  to ``always`` or ``never``, which answer a plain bool whatever they are given, so batch
+  callers broadcast them. Both classifiers (``single``, ``batch``) and the agents' NumPy
+  engine use it;
+- ``rdrkit.classifier.single``: its closures inline a ``Lit``'s operator;
+- ``rdrkit.classifier.programs``: postfix programs over a float64 feature vector, for the
+  compiled (numba) engine, which cannot call these closures.
+
+A compiled condition gives exactly what ``rdrkit.conditions.evaluate`` gives on every
+complete case, but it does not short-circuit: a case lacking a feature that ``evaluate``
+would not have read may raise. Negation is never pushed into a comparison (``NOT x < 3`` is
+not ``x >= 3`` when ``x`` is NaN). This module does not import NumPy.
 """
 
 from __future__ import annotations
 
 import operator
 from collections.abc import Callable, Collection, Mapping
+from dataclasses import dataclass
 from typing import Any
 
-from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Not, Number, Or, Truth
+from rdrkit.conditions import (
+    COMPARISON_OPS,
+    And,
+    Compare,
+    Condition,
+    Feature,
+    FeatureTest,
+    Group,
+    Not,
+    Number,
+    Or,
+    Truth,
+)
 from rdrkit.conditions import features_read as _features_read
 from rdrkit.errors import MissingFeatureError
 
-__all__ = ["OPS", "Columns", "Test", "always", "never", "strip", "literal", "compile_condition"]
+__all__ = [
+    "OPS",
+    "Columns",
+    "Const",
+    "Join",
+    "Lit",
+    "Lowered",
+    "Neg",
+    "Pair",
+    "Test",
+    "always",
+    "check_features",
+    "compile_condition",
+    "literal",
+    "lower",
+    "never",
+    "strip",
+]
 
-#: The comparison operators of the language as functions (scalars and arrays alike).
-OPS: dict[str, Callable[[Any, Any], Any]] = {
-    "<": operator.lt,
-    "<=": operator.le,
-    ">": operator.gt,
-    ">=": operator.ge,
-    "==": operator.eq,
-    "!=": operator.ne,
-}
+#: The comparison operators of the language as functions (scalars and arrays alike), in the
+#: order of ``rdrkit.conditions.COMPARISON_OPS``: an operator's code is its index here.
+OPS: dict[str, Callable[[Any, Any], Any]] = dict(
+    zip(
+        COMPARISON_OPS,
+        (operator.lt, operator.le, operator.gt, operator.ge, operator.eq, operator.ne),
+        strict=True,
+    )
+)
 
 Columns = Mapping[str, Any]
 Test = Callable[[Columns], Any]
+
+
+@dataclass(frozen=True, slots=True)
+class Const:
+    """A condition that holds on every case (``value`` True) or on none."""
+
+    value: bool
+
+
+@dataclass(frozen=True, slots=True)
+class Lit:
+    """``feature op number``: a comparison with its feature on the left, or a bare feature."""
+
+    feature: str
+    op: str
+    number: float
+
+
+@dataclass(frozen=True, slots=True)
+class Pair:
+    """``left op right`` between two features."""
+
+    left: str
+    op: str
+    right: str
+
+
+@dataclass(frozen=True, slots=True)
+class Neg:
+    """``NOT inner`` (``inner`` is never a ``Const``)."""
+
+    inner: Lowered
+
+
+@dataclass(frozen=True, slots=True)
+class Join:
+    """``AND`` (``conjunction``) or ``OR`` of two or more parts, none of them a ``Const``."""
+
+    conjunction: bool
+    parts: tuple[Lowered, ...]
+
+
+Lowered = Const | Lit | Pair | Neg | Join
+
+
+def strip(c: Condition) -> Condition:
+    """``c`` without the parentheses around it (they change nothing in evaluation)."""
+    while isinstance(c, Group):
+        c = c.inner
+    return c
+
+
+def lower(condition: Condition) -> Lowered:
+    """``condition`` in the one form the backends read (see the module docstring)."""
+    c = strip(condition)
+    if isinstance(c, Compare):
+        left, right = c.left, c.right
+        if isinstance(left, Number) and isinstance(right, Number):
+            return Const(bool(OPS[c.op](left.value, right.value)))
+        if isinstance(left, Feature) and isinstance(right, Feature):
+            return Pair(left.name, c.op, right.name)
+        name, op, number = c.normalised()
+        assert name is not None
+        return Lit(name, op, float(number))
+    if isinstance(c, FeatureTest):
+        return Lit(c.name, "!=", 0.0)
+    if isinstance(c, Truth):
+        return Const(bool(c.value))
+    if isinstance(c, Not):
+        inner = lower(c.operand)
+        return Const(not inner.value) if isinstance(inner, Const) else Neg(inner)
+    if isinstance(c, (And, Or)):
+        conjunction = isinstance(c, And)
+        parts = tuple(lower(o) for o in c.operands)
+        if Const(not conjunction) in parts:  # FALSE in an AND, TRUE in an OR
+            return Const(not conjunction)
+        parts = tuple(p for p in parts if not isinstance(p, Const))
+        if not parts:
+            return Const(conjunction)
+        return parts[0] if len(parts) == 1 else Join(conjunction, parts)
+    raise TypeError(f"not a condition: {c!r}")
+
+
+def literal(c: Condition) -> tuple[str, Callable[[Any, Any], Any], float] | None:
+    """(feature, operator, number) when ``c`` lowers to a ``Lit``, else None."""
+    lowered = lower(c)
+    return (lowered.feature, OPS[lowered.op], lowered.number) if isinstance(lowered, Lit) else None
+
+
+def check_features(condition: Condition, features: Collection[str]) -> None:
+    """Refuse now (``MissingFeatureError``) a condition reading a feature not in ``features``."""
+    for name in _features_read(condition):
+        if name not in features:
+            raise MissingFeatureError(name, tuple(features))
 
 
 def always(cols: Columns) -> bool:
@@ -50,28 +184,6 @@ def never(cols: Columns) -> bool:
     return False
 
 
-def strip(c: Condition) -> Condition:
-    """``c`` without the parentheses around it (they change nothing in evaluation)."""
-    while isinstance(c, Group):
-        c = c.inner
-    return c
-
-
-def literal(c: Condition) -> tuple[str, Callable[[Any, Any], Any], float] | None:
-    """(feature, operator, number) for a feature-number comparison or a bare feature, else None.
-
-    A bare feature ``f`` is ``f != 0``: what ``bool(f)`` is for numbers, NaN included.
-    """
-    c = strip(c)
-    if isinstance(c, Compare) and isinstance(c.left, Feature) != isinstance(c.right, Feature):
-        name, op, v = c.normalised()
-        assert name is not None
-        return name, OPS[op], v
-    if isinstance(c, FeatureTest):
-        return c.name, operator.ne, 0.0
-    return None
-
-
 def compile_condition(condition: Condition, features: Collection[str] | None = None) -> Test:
     """A function of the columns that is true exactly where ``condition`` holds.
 
@@ -79,46 +191,27 @@ def compile_condition(condition: Condition, features: Collection[str] | None = N
     (``MissingFeatureError``) rather than failing with a KeyError mid-run.
     """
     if features is not None:
-        for name in _features_read(condition):
-            if name not in features:
-                raise MissingFeatureError(name, tuple(features))
-    return _compile(condition)
+        check_features(condition, features)
+    return _closure(lower(condition))
 
 
-def _compile(condition: Condition) -> Test:
-    c = strip(condition)
-    lit = literal(c)
-    if lit is not None:
-        name, op, number = lit
+def _closure(c: Lowered) -> Test:
+    if isinstance(c, Lit):
+        name, op, number = c.feature, OPS[c.op], c.number
         return lambda cols: op(cols[name], number)
-    if isinstance(c, Compare):
-        left, right, op = c.left, c.right, OPS[c.op]
-        if isinstance(left, Number) and isinstance(right, Number):
-            return always if op(left.value, right.value) else never
-        lname, rname = left.name, right.name  # type: ignore[union-attr]  # two features
+    if isinstance(c, Pair):
+        lname, rname, op = c.left, c.right, OPS[c.op]
         return lambda cols: op(cols[lname], cols[rname])
-    if isinstance(c, Truth):
+    if isinstance(c, Const):
         return always if c.value else never
-    if isinstance(c, Not):
-        inner = _compile(c.operand)
-        if inner is always or inner is never:
-            return never if inner is always else always
+    if isinstance(c, Neg):
+        inner = _closure(c.inner)
         return lambda cols: inner(cols) ^ True  # ``not`` for a bool, elementwise for an array
-    if isinstance(c, (And, Or)):
-        return _junction(tuple(_compile(o) for o in c.operands), isinstance(c, And))
-    raise TypeError(f"not a condition: {c!r}")
+    return _junction(tuple(_closure(p) for p in c.parts), c.conjunction)
 
 
 def _junction(parts: tuple[Test, ...], conjunction: bool) -> Test:
-    """``a AND b ...`` (or ``OR``) of compiled parts, constants folded away."""
-    absorbing, neutral = (never, always) if conjunction else (always, never)
-    if absorbing in parts:
-        return absorbing
-    parts = tuple(p for p in parts if p is not neutral)
-    if not parts:
-        return neutral
-    if len(parts) == 1:
-        return parts[0]
+    """``a AND b ...`` (or ``OR``) of compiled parts (two or more, none constant)."""
     # In place after the first part: each part answers a new array (or a plain bool), so
     # ``&=`` spares an allocation per rule on a batch and is plain ``&`` on one case.
     join = operator.iand if conjunction else operator.ior

@@ -1,11 +1,12 @@
 """Classifying one case at near the speed of a hand-written ``if``/``else``.
 
 ``compile_kb(kb)`` turns each rule into a closure specialised for its condition and the shape
-of its children, chained so that classifying a case is one call per rule on its path: the
-two commonest rule shapes (a comparison of a feature with a number; two such literals joined
-by AND or OR) have their test inlined in the closure, every other condition is tested by the
-function ``rdrkit.classifier.conditions.compile_condition`` made for it. Trees deeper than
-``_MAX_CHAIN`` use a loop over the same tests instead, so no depth is too deep.
+of its children, chained so that classifying a case is one call per rule on its path. It reads
+each condition as the one compiler lowers it (``rdrkit.classifier.conditions.lower``): the two
+commonest shapes (a ``Lit``, a comparison of a feature with a number or a bare feature; two
+``Lit`` joined by AND or OR) have their operator inlined in the closure, every other condition
+is tested by the function ``compile_condition`` made for it. Trees deeper than ``_MAX_CHAIN``
+use a loop over the same tests instead, so no depth is too deep.
 
 It gives the conclusion ``rdrkit.engine.classify`` gives (which stays the reference, with the
 trace); it does not import NumPy.
@@ -15,8 +16,18 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 
-from rdrkit.classifier.conditions import Test, always, compile_condition, literal, never, strip
-from rdrkit.conditions import And, Compare, Condition, FeatureTest, Or
+from rdrkit.classifier.conditions import (
+    OPS,
+    Const,
+    Join,
+    Lit,
+    Lowered,
+    Test,
+    always,
+    compile_condition,
+    lower,
+)
+from rdrkit.conditions import Condition
 from rdrkit.kb import KnowledgeBase
 
 __all__ = ["CompiledKB", "compile_kb"]
@@ -90,33 +101,32 @@ def _test_node(test: Test, c: str, t: Run, f: Run, d: str | None) -> Run:
     )[shape]
 
 
-def _two_literal_node(cond: Condition, c: str, t: Run, f: Run, d: str | None) -> Run | None:
+def _two_literal_node(cond: Lowered, c: str, t: Run, f: Run, d: str | None) -> Run | None:
     """A rule ``a AND b`` / ``a OR b`` of two literals (MC-QUARTER's region, SC-AVOID's
     sides), its test inlined as well; None for any other condition."""
-    if not isinstance(cond, (And, Or)) or len(cond.operands) != 2:
+    if not isinstance(cond, Join) or len(cond.parts) != 2:
         return None
-    x, y = (strip(o) for o in cond.operands)
+    x, y = cond.parts
+    if not (isinstance(x, Lit) and isinstance(y, Lit)):
+        return None
     shape = (t is not _keep) * 2 + (f is not _keep)
-    if isinstance(x, FeatureTest) and isinstance(y, FeatureTest):
-        n1, n2 = x.name, y.name
-        if isinstance(cond, Or):
+    n1, v1, n2, v2 = x.feature, x.number, y.feature, y.number
+    if x.op == y.op == "!=":  # two bare features (the car's sensors): the operator inlined
+        if not cond.conjunction:
             return (
-                lambda case, current=d: c if case[n1] or case[n2] else current,
-                lambda case, current=d: c if case[n1] or case[n2] else f(case, current),
-                lambda case, current=d: t(case, c) if case[n1] or case[n2] else current,
-                lambda case, current=d: t(case, c) if case[n1] or case[n2] else f(case, current),
+                lambda case, current=d: c if case[n1] != v1 or case[n2] != v2 else current,
+                lambda case, current=d: c if case[n1] != v1 or case[n2] != v2 else f(case, current),
+                lambda case, current=d: t(case, c) if case[n1] != v1 or case[n2] != v2 else current,
+                lambda case, current=d: t(case, c) if case[n1] != v1 or case[n2] != v2 else f(case, current),
             )[shape]
         return (
-            lambda case, current=d: c if case[n1] and case[n2] else current,
-            lambda case, current=d: c if case[n1] and case[n2] else f(case, current),
-            lambda case, current=d: t(case, c) if case[n1] and case[n2] else current,
-            lambda case, current=d: t(case, c) if case[n1] and case[n2] else f(case, current),
+            lambda case, current=d: c if case[n1] != v1 and case[n2] != v2 else current,
+            lambda case, current=d: c if case[n1] != v1 and case[n2] != v2 else f(case, current),
+            lambda case, current=d: t(case, c) if case[n1] != v1 and case[n2] != v2 else current,
+            lambda case, current=d: t(case, c) if case[n1] != v1 and case[n2] != v2 else f(case, current),
         )[shape]
-    a, b = literal(x), literal(y)
-    if a is None or b is None:
-        return None
-    (n1, o1, v1), (n2, o2, v2) = a, b
-    if isinstance(cond, And):
+    o1, o2 = OPS[x.op], OPS[y.op]
+    if cond.conjunction:
         return (
             lambda case, current=d: c if o1(case[n1], v1) and o2(case[n2], v2) else current,
             lambda case, current=d: c if o1(case[n1], v1) and o2(case[n2], v2) else f(case, current),
@@ -133,21 +143,17 @@ def _two_literal_node(cond: Condition, c: str, t: Run, f: Run, d: str | None) ->
 
 def _chain(condition: Condition, c: str, t: Run, f: Run, d: str | None = None) -> Run:
     """The closure of one rule: its test, then the TRUE or the FALSE child's closure."""
-    cond = strip(condition)
-    lit = literal(cond)
-    if lit is not None and isinstance(cond, Compare):  # a literal that is not a bare feature
-        name, _, v = lit
-        op = cond.normalised()[1]  # the operator's symbol, which _compare_node inlines
-        return _compare_node(name, op, v, c, t, f, d)
-    two = _two_literal_node(cond, c, t, f, d)
+    lowered = lower(condition)
+    if isinstance(lowered, Lit):  # a comparison with a number, or a bare feature
+        return _compare_node(lowered.feature, lowered.op, lowered.number, c, t, f, d)
+    two = _two_literal_node(lowered, c, t, f, d)
     if two is not None:
         return two
-    test = compile_condition(cond)
-    if test is always:  # 1==1, the paper's roots: no test at all
-        return (lambda case, current=d: c) if t is _keep else (lambda case, current=d: t(case, c))
-    if test is never:
+    if isinstance(lowered, Const):
+        if lowered.value:  # 1==1, the paper's roots: no test at all
+            return (lambda case, current=d: c) if t is _keep else (lambda case, current=d: t(case, c))
         return f if d is None else (lambda case, current=d: f(case, current))
-    return _test_node(test, c, t, f, d)
+    return _test_node(compile_condition(condition), c, t, f, d)
 
 
 class _Entry:
