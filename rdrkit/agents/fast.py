@@ -20,12 +20,11 @@ from collections.abc import Sequence
 import numpy as np
 
 from rdrkit.agents.batch_layout import Job, results_of, run_params
-from rdrkit.agents.batch_users import BatchUsers
 from rdrkit.agents.kinds import agent_kind
-from rdrkit.agents.optimal import OPTIMAL_RULES
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
-from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, UniformBlocks, run_streams
+from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, run_streams
+from rdrkit.agents.user_table import EVALUATIVE, INFORMATIVE, UserMemory, user_table
 from rdrkit.agents.vectorised import ConditionSet, action_table
 from rdrkit.classifier.programs import compile_programs
 from rdrkit.conditions import Truth
@@ -129,56 +128,31 @@ class _FastBatch:
         self.rule_when = np.zeros((n, 2), dtype=np.int64)
 
     def _users(self, users: list[str | None], n: int, n_states: int, n_actions: int) -> None:
-        """The simulated users as arrays, built by the NumPy engine's ``BatchUsers`` (so both
-        engines hold the same users: tables, hand-over chains, knowledge limits)."""
-        persistent = self.par.persistent
+        """The simulated users: ``user_table``'s table and memory, the NumPy engine's too, and
+        the condition programs the kernel's reading of the table evaluates."""
         self.conditions = ConditionSet([Truth(True)], self.schema.feature_names)
-        blocks = UniformBlocks([], USER_DRAWS)  # never drawn from: the kernel draws
-        bu = BatchUsers(
-            users,
-            self.env_id,
-            persistent=persistent,
-            blocks=blocks,
-            conditions=self.conditions,
-            n_states=n_states,
-        )
-        self.batch_users = bu
-        n_rule_users = len(bu.kbs)
-        self.user_kind = np.where(bu.state_based, np.where(bu.evaluative, 1, 2), 0).astype(np.int64)
-        self.user_kind[bu.rule_user < n_rule_users] = 3
-        self.accuracy, self.availability, self.repeats = bu.accuracy, bu.availability, bu.repeats
-        self.rule_user = bu.rule_user
-        self.user_node, self.user_action, self.chain = bu._node, bu._action, bu._chain
-        self.given_rules = bu._given_rules.copy()
-        self.last_node = np.zeros(n, dtype=np.int64)
-        self.advised_state = np.zeros((n, n_states), dtype=np.bool_)
-        self.advised_pair = np.zeros((n, n_states, n_actions), dtype=np.bool_)
-        self.wrong = bu._wrong.astype(np.int64)
+        t = user_table(users, self.env_id, persistent=self.par.persistent, conditions=self.conditions)
+        self.users, self.memory = t, UserMemory.fresh(t, n_states, n_actions)
         # one program set: the pattern conditions, then the optimal rules, then the limits
-        optimal = OPTIMAL_RULES[self.env_id]
-        limits = list(bu._limits)
-        every = list(self.conditions.conditions) + [c for c, _ in optimal] + limits
+        k = len(self.conditions.conditions)
+        every = list(self.conditions.conditions) + [c for c, _ in t.optimal] + list(t.limits)
         programs = compile_programs(every, self.schema.feature_names)
         self.code, self.consts, self.cstart = programs.code, programs.consts, programs.start
         self.stack = np.empty(programs.depth, dtype=np.bool_)
-        k = len(self.conditions.conditions)
         # per rule user, the pattern bits its tree and the rules it hands over can read; the
         # other bits are left 0, which changes no lookup (no tree of that run tests them)
         index = self.conditions.index
         relevant = []
-        for j, kb in enumerate(bu.kbs):
+        for kb, handed in zip(t.kbs, t.handed, strict=True):
             ids = {index[Truth(True)]} | {index[node.condition] for _, node in kb.nodes()}
-            ids |= {index[rule.condition] for rule in bu._handed[j].values()}
+            ids |= {index[rule.condition] for rule in handed.values()}
             relevant.append(sorted(ids))
         relevant.append([])  # runs without a rule user
         self.pattern_start = np.cumsum([0] + [len(r) for r in relevant]).astype(np.int64)
         self.pattern_ids = np.array([j for r in relevant for j in r], dtype=np.int64)
-        self.optimal_ids = np.arange(k, k + len(optimal), dtype=np.int64)
-        self.optimal_actions = np.array([a for _, a in optimal], dtype=np.int64)
-        limit_program = np.array(
-            [-1 if c == Truth(True) else k + len(optimal) + j for j, c in enumerate(limits)] + [-1]
-        )
-        self.limit_id = np.where(bu.state_based, limit_program[np.minimum(bu.limit_id, len(limits))], -1)
+        self.optimal_ids = np.arange(k, k + len(t.optimal), dtype=np.int64)
+        self.optimal_actions = np.array([a for _, a in t.optimal], dtype=np.int64)
+        self.limit_id = np.where(t.limit >= 0, k + len(t.optimal) + t.limit, -1).astype(np.int64)
 
     def _env(self, env_seeds: list[int], mc_starts: list[tuple[float, float]], longest: int) -> None:
         """Each run's starts, one per episode, drawn ahead from its env's own generator."""
@@ -254,23 +228,24 @@ class _FastBatch:
         todo = np.arange(len(self.agent_gen), dtype=np.int64)
         for i in todo:
             self._refill_agent(int(i))
-            if self.user_kind[i] in (1, 2):
+            if self.users.kind[i] in (EVALUATIVE, INFORMATIVE):
                 self._refill_user(int(i))
-        fk, par = self.fk, self.par
+        fk, par, users, mem = self.fk, self.par, self.users, self.memory
         while todo.size:
             fk.advance(
                 self.env_kind, todo, par.alpha.astype(np.float64), par.gamma.astype(np.float64),
-                par.max_steps.astype(np.int64), par.episodes.astype(np.int64), par.persistent,
+                par.max_steps.astype(np.int64), par.episodes.astype(np.int64),
                 par.retains_action, par.retains_evaluation, self.rdr, self.schedules.epsilon,
                 par.epsilon_at.astype(np.int64), self.schedules.reuse, par.reuse_at.astype(np.int64),
                 par.per_visit, par.q_init_from_advice, par.retention_bonus.astype(np.float64),
                 par.goal_reward.astype(np.float64), *self.disc, self.q, self.retained,
                 self.retained_eval, self.table, self.visits, self.q_initialised, self.episode,
                 self.ep_step, self.ep_reward, self.ep_inter, self.env_state, self.lit, self.starts,
-                self.agent_u, self.agent_row, self.user_u, self.user_row, self.user_kind,
-                self.accuracy, self.availability, self.repeats, self.limit_id, self.advised_state,
-                self.advised_pair, self.wrong, self.rule_user, self.user_node, self.user_action,
-                self.chain, self.given_rules, self.last_node, self.code, self.consts, self.cstart, self.stack,
+                self.agent_u, self.agent_row, self.user_u, self.user_row, users.kind,
+                users.accuracy, users.availability, users.remembers, self.limit_id,
+                mem.advised_state, mem.advised_pair, users.wrong, users.rule_user, users.node,
+                users.action, users.chain, mem.handed, mem.last, self.code, self.consts,
+                self.cstart, self.stack,
                 self.optimal_ids, self.optimal_actions, self.pattern_start, self.pattern_ids, self.mc, self.cos_t, self.sin_t,
                 self.boxes, self.sensors, self.car_size, self.reach, self.dt, self.collision_reward,
                 self.steps_out, self.reward_out, self.inter_out, self.status, self.rule_obs,
@@ -296,9 +271,9 @@ class _FastBatch:
 
     def _insert_rule(self, i: int) -> None:
         """Run ``i``'s user handed over a rule on its last step: into its RDR model it goes."""
-        bu = self.batch_users
-        bu._last_node[i] = self.last_node[i]
-        name, condition, conclusion = bu.rule_for(i)
+        name, condition, conclusion = self.users.rule_for(
+            int(self.users.rule_user[i]), int(self.memory.last[i])
+        )
         episode, step = (int(v) for v in self.rule_when[i])
         prov = Provenance(by=f"sim:{name}", episode=episode, step=step)
         case = self.schema.case_from_observation(self.rule_obs[i])

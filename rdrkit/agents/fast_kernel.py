@@ -14,6 +14,8 @@ import math
 import numba as nb
 import numpy as np
 
+from rdrkit.agents.user_table import EVALUATIVE, INFORMATIVE, RULES
+from rdrkit.agents.users import EVALUATION
 from rdrkit.classifier.programs_kernel import holds as _holds
 
 __all__ = ["advance", "MC", "CAR"]
@@ -21,7 +23,6 @@ __all__ = ["advance", "MC", "CAR"]
 MC, CAR = 0, 1
 # why a run stopped
 FINISHED, NEED_AGENT_DRAWS, NEED_USER_DRAWS, RULE_GIVEN = 0, 1, 2, 3
-EVALUATION = 1.0
 
 
 @nb.njit(cache=True)
@@ -136,6 +137,62 @@ def start_headings(xs, ys, cos_t, sin_t, bounds, limit):
 
 
 @nb.njit(cache=True)
+def _state_user(
+    kind,
+    u,
+    optimal,
+    known,
+    availability,
+    accuracy,
+    remembers,
+    wrong,
+    advised_state,
+    advised_pair,
+    s,
+    intended,
+):
+    """``UserTable``'s step for a state-based user, one run: (given, recommended, evaluation).
+
+    ``optimal`` and ``known`` are the case's optimal action and whether the user knows it.
+    """
+    ask = known and u[0] < availability and optimal >= 0
+    n_wrong = wrong.shape[1]
+    target = (
+        optimal if u[1] < accuracy else wrong[max(optimal, 0), min(np.int64(u[2] * n_wrong), n_wrong - 1)]
+    )
+    if kind == EVALUATIVE:
+        given = ask and not (remembers and advised_pair[s, intended])
+        if given:
+            advised_pair[s, intended] = True
+            return True, -1, EVALUATION if intended == target else -EVALUATION
+        return False, -1, 0.0
+    given = ask and not (remembers and advised_state[s])
+    if given:
+        advised_state[s] = True
+        return True, target, 0.0
+    return False, -1, 0.0
+
+
+@nb.njit(cache=True)
+def _rule_user(ru, pattern, intended, node_of, action_of, chain, handed, last, i):
+    """``UserTable``'s step for a rule-based user, one run: (given, recommended); ``last[i]``
+    becomes the node whose rule it hands over."""
+    node = node_of[ru, pattern]
+    act = action_of[ru, pattern]
+    first = chain[ru, node, 0]  # the first rule of the node's chain not handed over yet
+    pending = False
+    for d in range(chain.shape[2]):
+        if not handed[chain[ru, node, d]]:
+            first, pending = chain[ru, node, d], True
+            break
+    last[i] = first
+    if act >= 0 and act != intended and pending:
+        handed[first] = True
+        return True, act
+    return False, -1
+
+
+@nb.njit(cache=True)
 def advance(
     env_kind,
     # the runs to step, and their constants
@@ -144,7 +201,6 @@ def advance(
     gamma,
     max_steps,
     episodes,
-    persistent,
     retains_action,
     retains_evaluation,
     rdr,
@@ -180,11 +236,11 @@ def advance(
     agent_row,
     user_u,
     user_row,
-    # users: state-based (kind 1 evaluative, 2 informative), rule-based (kind 3)
+    # users: rdrkit.agents.user_table's UserTable and UserMemory
     user_kind,
     accuracy,
     availability,
-    repeats,
+    remembers,
     limit_id,
     advised_state,
     advised_pair,
@@ -234,7 +290,7 @@ def advance(
             if agent_row[i] == agent_u.shape[1]:
                 status[i] = NEED_AGENT_DRAWS
                 break
-            if (user_kind[i] == 1 or user_kind[i] == 2) and user_row[i] == user_u.shape[1]:
+            if (user_kind[i] == EVALUATIVE or user_kind[i] == INFORMATIVE) and user_row[i] == user_u.shape[1]:
                 status[i] = NEED_USER_DRAWS
                 break
             if not fresh:  # the observation, as features and as a tabular state
@@ -247,7 +303,7 @@ def advance(
             p = reuse_flat[reuse_at[i] + count]
             visits[i, s] += 1
             pattern = 0
-            if rdr[i] or user_kind[i] == 3:  # the bits this run's trees can read
+            if rdr[i] or user_kind[i] == RULES:  # the bits this run's trees can read
                 ru = rule_user[i]
                 for j in range(pattern_start[ru], pattern_start[ru + 1]):
                     bit = pattern_ids[j]
@@ -292,7 +348,7 @@ def advance(
             evaluation = 0.0
             rule_given = False
             kind = user_kind[i]
-            if kind == 1 or kind == 2:
+            if kind == EVALUATIVE or kind == INFORMATIVE:  # noqa: SIM109 (numba)
                 uu = user_u[i, user_row[i]]
                 user_row[i] += 1
                 optimal = -1
@@ -301,38 +357,15 @@ def advance(
                         optimal = optimal_actions[j]
                         break
                 known = limit_id[i] < 0 or _holds(code, consts, cstart, limit_id[i], f, stack)
-                ask = known and uu[0] < availability[i] and optimal >= 0
-                n_wrong = wrong.shape[1]
-                kw = min(np.int64(uu[2] * n_wrong), n_wrong - 1)
-                target = optimal if uu[1] < accuracy[i] else wrong[max(optimal, 0), kw]
-                once = persistent[i] and not repeats[i]  # a user who does not repeat itself
-                if kind == 1:
-                    given = ask and not (once and advised_pair[i, s, action])
-                    if given:
-                        advised_pair[i, s, action] = True
-                        evaluation = EVALUATION if action == target else -EVALUATION
-                else:
-                    given = ask and not (once and advised_state[i, s])
-                    if given:
-                        advised_state[i, s] = True
-                        recommended = target
-            elif kind == 3:
-                ru = rule_user[i]
-                node = user_node[ru, pattern]
-                ract = user_action[ru, pattern]
-                # the first rule of the node's hand-over chain not handed over yet
-                first = chain[ru, node, 0]
-                pending = False
-                for d in range(chain.shape[2]):
-                    if not given_rules[i, chain[ru, node, d]]:
-                        first, pending = chain[ru, node, d], True
-                        break
-                last_node[i] = first
-                given = ract >= 0 and ract != action and pending
-                if given:
-                    given_rules[i, first] = True
-                    recommended = ract
-                    rule_given = True
+                given, recommended, evaluation = _state_user(
+                    kind, uu, optimal, known, availability[i], accuracy[i], remembers[i], wrong,
+                    advised_state[i], advised_pair[i], s, action,
+                )  # fmt: skip
+            elif kind == RULES:
+                given, recommended = _rule_user(
+                    rule_user[i], pattern, action, user_node, user_action, chain, given_rules[i], last_node, i
+                )
+                rule_given = given
             if rule_given:  # what Python needs to insert the rule: the case, episode and step
                 for k in range(n_feat):
                     rule_obs[i, k] = f[k]
