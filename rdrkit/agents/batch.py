@@ -32,8 +32,7 @@ from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, ExperimentSpec, RunResults
 from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, UniformBlocks, run_streams
 from rdrkit.agents.users import EVALUATION
-from rdrkit.agents.vectorised import ConditionSet, action_table, feature_columns
-from rdrkit.conditions import Truth
+from rdrkit.agents.vectorised import feature_columns
 from rdrkit.envs import discretiser, schema_for
 from rdrkit.envs.schemas import PAPER_ENV_IDS
 from rdrkit.errors import RdrValueError
@@ -134,7 +133,6 @@ class _Batch:
         streams = [run_streams(spec.seed, r) for spec, runs in self.jobs for r in runs]
         n, n_states, n_actions = len(streams), self.disc.n_states, self.disc.n_actions
         self.par, self.schedules, starts = run_params(self.jobs)
-        self.conditions = ConditionSet([Truth(True)], self.schema.feature_names)
         users_of = [spec.user for spec, runs in self.jobs for _ in runs]
         self.users = None
         if any(u is not None for u in users_of):
@@ -142,7 +140,6 @@ class _Batch:
                 users_of,
                 env_id,
                 persistent=self.par.persistent,
-                conditions=self.conditions,
                 n_states=n_states,
                 blocks=UniformBlocks([s.user for s in streams], USER_DRAWS),
             )
@@ -151,8 +148,16 @@ class _Batch:
             row: initial_kb(env_id) for row, has_model in enumerate(rdr) if has_model
         }  # by output row
         table = None
-        if self.kbs:
-            table = np.tile(action_table(initial_kb(env_id), self.conditions, self.schema), (n, 1))
+        if self.kbs:  # each run's untaught tree over its user's patterns (the same per user)
+            assert self.users is not None
+            users = self.users
+            table = np.full((n, users.table.node.shape[1]), -1, dtype=np.int8)
+            first: dict[int, np.ndarray] = {}
+            for row in self.kbs:
+                k = int(users.table.rule_user[row])
+                if k not in first:
+                    first[k] = users.action_table(initial_kb(env_id), row)
+                table[row] = first[k]
         q_init = np.array([spec.q_init for spec, runs in self.jobs for _ in runs])
         self.state = RunState(
             q=np.broadcast_to(q_init[:, None, None], (n, n_states, n_actions)).copy(),
@@ -222,11 +227,10 @@ class _Batch:
         rule_patterns = None
         if rules.start != rules.stop:  # the RDR model's advice
             assert cols is not None and st.table is not None
-            rule_patterns = self.conditions.patterns(
-                {k: v[rules] for k, v in cols.items()}, rules.stop - rules.start
-            )
+            assert self.users is not None
+            rule_patterns = self.users.patterns(cols, rules)
             advice[rules] = st.table[rules].ravel()[
-                np.arange(rules.stop - rules.start) * self._n_patterns() + rule_patterns
+                np.arange(rules.stop - rules.start) * st.table.shape[1] + rule_patterns
             ]
         if st.q_initialised is not None:  # "q-init": a covered state's first visit makes its advice greedy
             flat_init = st.q_initialised.ravel()
@@ -335,9 +339,6 @@ class _Batch:
     def results(self) -> list[RunResults]:
         return results_of(self.jobs, self.steps_out, self.reward_out, self.inter_out)
 
-    def _n_patterns(self) -> int:
-        return 1 << len(self.conditions.conditions)
-
     def _insert_rule(self, r: int) -> None:
         """Run ``r`` (a position in the batch) takes the rule its user hands over."""
         st = self.state
@@ -347,4 +348,4 @@ class _Batch:
         prov = Provenance(by=f"sim:{name}", episode=int(st.episode[r]), step=int(st.ep_step[r]))
         case = self.schema.case_from_observation(self.obs[r])
         self.kbs[row], _ = insert_rule(self.kbs[row], case, condition, conclusion, prov)
-        st.table[r] = action_table(self.kbs[row], self.conditions, self.schema)
+        st.table[r] = self.users.action_table(self.kbs[row], r)

@@ -18,11 +18,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from rdrkit.agents.streams import UniformBlocks
-from rdrkit.agents.user_table import EVALUATIVE, INFORMATIVE, UserMemory, user_table
+from rdrkit.agents.user_table import EVALUATIVE, INFORMATIVE, RULES, UserMemory, user_table
 from rdrkit.agents.users import EVALUATION
-from rdrkit.agents.vectorised import Columns, ConditionSet, compile_condition
+from rdrkit.agents.vectorised import Columns, action_table, compile_condition
 from rdrkit.conditions import Condition
 from rdrkit.envs.schemas import schema_for
+from rdrkit.kb import KnowledgeBase
 
 __all__ = ["BatchUsers", "Kinds", "Responses"]
 
@@ -61,11 +62,11 @@ class BatchUsers:
         *,
         persistent: np.ndarray,
         blocks: UniformBlocks,
-        conditions: ConditionSet,
         n_states: int,
     ) -> None:
-        self.table = user_table(users, env_id, persistent=persistent, conditions=conditions)
-        n_actions = schema_for(env_id).n_actions
+        self.table = user_table(users, env_id, persistent=persistent)
+        self._schema = schema_for(env_id)
+        n_actions = self._schema.n_actions
         self.memory = UserMemory.fresh(self.table, n_states, n_actions)
         self._n_actions = n_actions
         self._blocks = blocks
@@ -73,6 +74,33 @@ class BatchUsers:
         self._optimal = [(compile_condition(c), a) for c, a in reversed(self.table.optimal)]
         self._limit_tests = [compile_condition(c) for c in self.table.limits]
         self._segments = self._limited_segments()
+        self._rule_segments = self._rules_segments()
+
+    def _rules_segments(self) -> list[tuple[int, int, int]]:
+        """(start, stop, rule user) of each stretch of runs advised by one rule-based user."""
+        ids = np.where(self.table.kind == RULES, self.table.rule_user, -1)
+        edges = (
+            np.flatnonzero(np.diff(ids, prepend=-2, append=-2)) if len(ids) else np.zeros(1, dtype=np.int64)
+        )
+        return [(int(a), int(b), int(ids[a])) for a, b in itertools.pairwise(edges) if ids[a] >= 0]
+
+    def patterns(self, cols: Columns, rows: slice) -> np.ndarray:
+        """The condition patterns of the runs ``rows``, each over its rule user's conditions."""
+        out = np.zeros(rows.stop - rows.start, dtype=np.int64)
+        for a, b, k in self._rule_segments:
+            lo, hi = max(a, rows.start), min(b, rows.stop)
+            if lo < hi:
+                here = {name: column[lo:hi] for name, column in cols.items()}
+                out[lo - rows.start : hi - rows.start] = self.table.conditions[k].patterns(here, hi - lo)
+        return out
+
+    def action_table(self, kb: KnowledgeBase, run: int) -> np.ndarray:
+        """``action_table`` of ``kb`` over run ``run``'s patterns, as wide as the users' tables."""
+        conditions = self.table.conditions[int(self.table.rule_user[run])]
+        out = np.full(self.table.node.shape[1], -1, dtype=np.int8)
+        table = action_table(kb, conditions, self._schema)
+        out[: len(table)] = table
+        return out
 
     def _limited_segments(self) -> list[tuple[int, int, int]]:
         """(start, stop, limit) of each stretch of runs whose user knows only part of the space.
@@ -167,3 +195,4 @@ class BatchUsers:
         self.memory = self.memory.take(keep)
         self._blocks.compact(keep)
         self._segments = self._limited_segments()
+        self._rule_segments = self._rules_segments()

@@ -25,9 +25,8 @@ from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
 from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, run_streams
 from rdrkit.agents.user_table import EVALUATIVE, INFORMATIVE, UserMemory, user_table
-from rdrkit.agents.vectorised import ConditionSet, action_table
+from rdrkit.agents.vectorised import action_table
 from rdrkit.classifier.programs import compile_programs
-from rdrkit.conditions import Truth
 from rdrkit.envs import discretiser, schema_for
 from rdrkit.envs.mountain_car_physics import mountain_car_physics
 from rdrkit.errors import RdrValueError
@@ -99,9 +98,10 @@ class _FastBatch:
         self._users(users, n, n_states, n_actions)
         self.rdr = np.array([k.rdr_model for k in kinds])
         self.kbs = {int(i): initial_kb(env_id) for i in np.flatnonzero(self.rdr)}
-        start = action_table(initial_kb(env_id), self.conditions, self.schema)
-        self.table = np.tile(start, (n, 1))
+        self.table = np.full((n, self.users.node.shape[1]), -1, dtype=np.int8)
         self._tables: dict[tuple, np.ndarray] = {}
+        for i in self.kbs:
+            self._set_table(i)
         q_init = np.array([spec.q_init for spec, runs in self.jobs for _ in runs])
         self.q = np.zeros((n, n_states, n_actions))  # untouched pages stay unallocated
         if q_init.any():
@@ -130,26 +130,19 @@ class _FastBatch:
     def _users(self, users: list[str | None], n: int, n_states: int, n_actions: int) -> None:
         """The simulated users: ``user_table``'s table and memory, the NumPy engine's too, and
         the condition programs the kernel's reading of the table evaluates."""
-        self.conditions = ConditionSet([Truth(True)], self.schema.feature_names)
-        t = user_table(users, self.env_id, persistent=self.par.persistent, conditions=self.conditions)
+        t = user_table(users, self.env_id, persistent=self.par.persistent)
         self.users, self.memory = t, UserMemory.fresh(t, n_states, n_actions)
-        # one program set: the pattern conditions, then the optimal rules, then the limits
-        k = len(self.conditions.conditions)
-        every = list(self.conditions.conditions) + [c for c, _ in t.optimal] + list(t.limits)
+        # one program set: each rule user's pattern conditions (bit j of its patterns is
+        # program pattern_start[k] + j), then the optimal rules, then the limits
+        patterns = [c for own in t.conditions for c in own.conditions]
+        k = len(patterns)
+        every = patterns + [c for c, _ in t.optimal] + list(t.limits)
         programs = compile_programs(every, self.schema.feature_names)
         self.code, self.consts, self.cstart = programs.code, programs.consts, programs.start
         self.stack = np.empty(programs.depth, dtype=np.bool_)
-        # per rule user, the pattern bits its tree and the rules it hands over can read; the
-        # other bits are left 0, which changes no lookup (no tree of that run tests them)
-        index = self.conditions.index
-        relevant = []
-        for kb, handed in zip(t.kbs, t.handed, strict=True):
-            ids = {index[Truth(True)]} | {index[node.condition] for _, node in kb.nodes()}
-            ids |= {index[rule.condition] for rule in handed.values()}
-            relevant.append(sorted(ids))
-        relevant.append([])  # runs without a rule user
-        self.pattern_start = np.cumsum([0] + [len(r) for r in relevant]).astype(np.int64)
-        self.pattern_ids = np.array([j for r in relevant for j in r], dtype=np.int64)
+        # runs without a rule user read no bits (the last set is not evaluated)
+        sizes = [len(own.conditions) for own in t.conditions[:-1]] + [0]
+        self.pattern_start = np.cumsum([0] + sizes).astype(np.int64)
         self.optimal_ids = np.arange(k, k + len(t.optimal), dtype=np.int64)
         self.optimal_actions = np.array([a for _, a in t.optimal], dtype=np.int64)
         self.limit_id = np.where(t.limit >= 0, k + len(t.optimal) + t.limit, -1).astype(np.int64)
@@ -246,7 +239,7 @@ class _FastBatch:
                 mem.advised_state, mem.advised_pair, users.wrong, users.rule_user, users.node,
                 users.action, users.chain, mem.handed, mem.last, self.code, self.consts,
                 self.cstart, self.stack,
-                self.optimal_ids, self.optimal_actions, self.pattern_start, self.pattern_ids, self.mc, self.cos_t, self.sin_t,
+                self.optimal_ids, self.optimal_actions, self.pattern_start, self.mc, self.cos_t, self.sin_t,
                 self.boxes, self.sensors, self.car_size, self.reach, self.dt, self.collision_reward,
                 self.steps_out, self.reward_out, self.inter_out, self.status, self.rule_obs,
                 self.rule_when,
@@ -278,12 +271,18 @@ class _FastBatch:
         prov = Provenance(by=f"sim:{name}", episode=episode, step=step)
         case = self.schema.case_from_observation(self.rule_obs[i])
         self.kbs[i], _ = insert_rule(self.kbs[i], case, condition, conclusion, prov)
+        self._set_table(i)
+
+    def _set_table(self, i: int) -> None:
+        """Run ``i``'s RDR model as its action per pattern of its user's conditions."""
         # the table depends on the tree's rules only (not on cornerstones or provenance), and
         # runs of one user mostly grow the same trees: build each distinct one once
-        shape = tuple((path, node.condition, node.conclusion) for path, node in self.kbs[i].nodes())
+        k = int(self.users.rule_user[i])
+        shape = (k, *((path, node.condition, node.conclusion) for path, node in self.kbs[i].nodes()))
         if shape not in self._tables:
-            self._tables[shape] = action_table(self.kbs[i], self.conditions, self.schema)
-        self.table[i] = self._tables[shape]
+            self._tables[shape] = action_table(self.kbs[i], self.users.conditions[k], self.schema)
+        table = self._tables[shape]
+        self.table[i, : len(table)] = table
 
     def _results(self) -> list[RunResults]:
         return results_of(self.jobs, self.steps_out, self.reward_out, self.inter_out)

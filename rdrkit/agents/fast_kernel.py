@@ -259,7 +259,6 @@ def advance(
     optimal_ids,
     optimal_actions,
     pattern_start,
-    pattern_ids,
     # the envs: Mountain Car's constants, the car's
     mc,
     cos_t,
@@ -303,12 +302,12 @@ def advance(
             p = reuse_flat[reuse_at[i] + count]
             visits[i, s] += 1
             pattern = 0
-            if rdr[i] or user_kind[i] == RULES:  # the bits this run's trees can read
+            if rdr[i] or user_kind[i] == RULES:  # the pattern over the run's user's conditions
                 ru = rule_user[i]
-                for j in range(pattern_start[ru], pattern_start[ru + 1]):
-                    bit = pattern_ids[j]
-                    if _holds(code, consts, cstart, bit, f, stack):
-                        pattern |= 1 << bit
+                first_bit = pattern_start[ru]
+                for j in range(first_bit, pattern_start[ru + 1]):
+                    if _holds(code, consts, cstart, j, f, stack):
+                        pattern |= 1 << (j - first_bit)
             advice = -1
             if retains_action[i]:
                 advice = retained[i, s]

@@ -20,7 +20,8 @@ state, ``u`` the user's ``USER_DRAWS`` uniforms, drawn by state-based users on e
   intended)`` evaluative); answering marks the key. An evaluative answer is ``+EVALUATION``
   when ``intended`` is the target, else ``-EVALUATION``; an informative one recommends the
   target.
-- ``RULES``: the pattern of the case gives the user's classification node
+- ``RULES``: the case's pattern over the user's own conditions (``conditions[rule_user]``,
+  bit ``j``: its condition ``j`` held) gives the user's classification node
   ``node[rule_user, pattern]`` and its action ``action[...]`` (-1: no advice). The rule to
   hand over is the first of ``chain[rule_user, node]`` not handed over yet (the handoff,
   ``rdrkit.agents.handoff``; the padding column counts as handed). The user answers when
@@ -57,7 +58,10 @@ class UserTable:
     Per run (first axis): ``kind``, ``accuracy``, ``availability``, ``remembers`` (a
     persistent agent's user that is not ``+repeat``), ``limit`` (index in ``limits``, -1:
     knows every case) and ``rule_user`` (index of its rule-based user; ``len(names)`` for
-    none). Per rule-based user ``k`` (a last row serves runs without one): ``node[k, p]`` the
+    none). Per rule-based user ``k`` (a last row serves runs without one): ``conditions[k]``
+    the distinct conditions its tree tests and its handed rules hold (``TRUE`` first: the
+    agent's untaught root), which the patterns of its runs are over (so a batch may hold
+    any number of users, each within ``MAX_CONDITIONS``); ``node[k, p]`` the
     classification node (index in ``paths[k]``) of pattern ``p`` (``width - 1``: none),
     ``action[k, p]`` its action (-1: no advice), ``chain[k, node]`` the nodes it hands over
     for that node, in order, padded with ``width - 1``.
@@ -69,6 +73,7 @@ class UserTable:
     remembers: np.ndarray
     limit: np.ndarray
     rule_user: np.ndarray
+    conditions: tuple[ConditionSet, ...]
     optimal: tuple[tuple[Condition, int], ...]
     limits: tuple[Condition, ...]
     wrong: np.ndarray
@@ -136,14 +141,8 @@ def _constant_root(kb: KnowledgeBase) -> KnowledgeBase:
     return kb
 
 
-def user_table(
-    users: Sequence[str | None], env_id: str, *, persistent: np.ndarray, conditions: ConditionSet
-) -> UserTable:
-    """The table of ``users`` (run ``i``'s ``ExperimentSpec.user``) for agents ``persistent``.
-
-    The conditions the rule-based users' trees test, and those of the rules they hand over
-    (which the agents' trees will hold), are added to ``conditions``: patterns are over them.
-    """
+def user_table(users: Sequence[str | None], env_id: str, *, persistent: np.ndarray) -> UserTable:
+    """The table of ``users`` (run ``i``'s ``ExperimentSpec.user``) for agents ``persistent``."""
     n = len(users)
     schema = schema_for(env_id)
     n_actions = schema.n_actions
@@ -169,14 +168,18 @@ def user_table(
     kbs = [_constant_root(load_user_kb(b)) for b in bases]
     handoffs = [handoff_of(u) for u in names]
     handed = [handed_rules(kb, h) for kb, h in zip(kbs, handoffs, strict=True)]
+    sets = []
     for kb, rules in zip(kbs, handed, strict=True):
+        own = ConditionSet([Truth(True)], schema.feature_names)
         for _, node in kb.nodes():
-            conditions.add(node.condition)
-        for rule in rules.values():
-            conditions.add(rule.condition)
+            own.add(node.condition)
+        for rule in rules.values():  # the agent's tree will hold these
+            own.add(rule.condition)
+        sets.append(own)
+    sets.append(ConditionSet([Truth(True)], schema.feature_names))  # runs without a rule user
     rule_user = np.array([names.index(u) if u in names else len(names) for u in users], dtype=np.int64)
     kind[rule_user < len(names)] = RULES
-    n_patterns = 1 << len(conditions.conditions)
+    n_patterns = 1 << max(len(c.conditions) for c in sets)
     width = max([len(kb) for kb in kbs], default=0) + 1  # last column: "no node"
     node_of = np.full((len(names) + 1, n_patterns), width - 1, dtype=np.int64)
     action_of = np.full((len(names) + 1, n_patterns), -1, dtype=np.int64)
@@ -184,15 +187,15 @@ def user_table(
     chain = np.full((len(names) + 1, width, depth), width - 1, dtype=np.int64)
     paths: list[tuple[str, ...]] = []
     for k, kb in enumerate(kbs):
-        here, reached = tree_table(kb, conditions)  # each pattern's node (-1: none)
+        here, reached = tree_table(kb, sets[k])  # each pattern's node (-1: none)
         paths.append(tuple(here))
         for i, path in enumerate(here):
             held = held_chain(path) if handoffs[k] == "path" else ([path] if path else [])
             chain[k, i, : len(held)] = [here.index(c) for c in held]
         concl = [kb.node_at(p).conclusion for p in here]
         acts = np.array([-1 if c == kb.no_advice else schema.action_of(c) for c in concl] + [-1])
-        node_of[k] = np.where(reached >= 0, reached, width - 1)
-        action_of[k] = acts[reached]
+        node_of[k, : len(reached)] = np.where(reached >= 0, reached, width - 1)
+        action_of[k, : len(reached)] = acts[reached]
     return UserTable(
         kind=kind,
         accuracy=accuracy,
@@ -200,6 +203,7 @@ def user_table(
         remembers=np.asarray(persistent, dtype=bool) & ~repeats,
         limit=limit,
         rule_user=rule_user,
+        conditions=tuple(sets),
         optimal=tuple(OPTIMAL_RULES[env_id]),
         limits=tuple(limits),
         wrong=np.array([[a for a in range(n_actions) if a != o] for o in range(n_actions)]),

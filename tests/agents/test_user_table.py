@@ -6,7 +6,6 @@ import numpy as np
 
 from rdrkit.agents.user_table import EVALUATIVE, INFORMATIVE, NONE, RULES, UserMemory, user_table
 from rdrkit.agents.users import user_profile
-from rdrkit.agents.vectorised import ConditionSet
 from rdrkit.conditions import Truth
 from rdrkit.engine import classify
 from rdrkit.envs import schema_for
@@ -17,23 +16,24 @@ USERS = [None, "evaluative-realistic", "informative-realistic+repeat", "state:MC
 
 
 def _table(persistent):
-    conditions = ConditionSet([Truth(True)], schema_for(MC).feature_names)
-    return user_table(USERS, MC, persistent=np.array(persistent), conditions=conditions), conditions
+    return user_table(USERS, MC, persistent=np.array(persistent))
 
 
 def test_each_run_reads_its_profile() -> None:
-    t, _ = _table([True] * 5)
+    t = _table([True] * 5)
     assert t.kind.tolist() == [NONE, EVALUATIVE, INFORMATIVE, INFORMATIVE, RULES]
     assert t.accuracy[1] == user_profile("evaluative-realistic", MC).accuracy
     assert t.remembers.tolist() == [True, True, False, True, True]  # +repeat: it may repeat itself
     assert t.limit.tolist() == [-1, -1, -1, 0, -1]  # only MC-HALF's user knows part of the space
     assert t.limits == (user_profile("state:MC-HALF", MC).limit,)
     assert t.rule_user.tolist() == [1, 1, 1, 1, 0]
-    assert not _table([False] * 5)[0].remembers.any()  # a non-persistent agent: asked afresh
+    assert not _table([False] * 5).remembers.any()  # a non-persistent agent: asked afresh
 
 
 def test_the_rule_users_table_is_its_tree_and_the_memory_starts_empty() -> None:
-    t, conditions = _table([True] * 5)
+    t = _table([True] * 5)
+    conditions = t.conditions[0]  # its patterns are over its own conditions, TRUE first
+    assert conditions.conditions[0] == Truth(True) and len(t.conditions) == 2
     kb = bundled_kb("mc_half")
     schema = schema_for(MC)
     rng = np.random.default_rng(0)
