@@ -1,8 +1,9 @@
 """Conditions and small RDR trees evaluated on a whole batch of runs with NumPy.
 
 The batch engine turns observations into feature columns (``feature_columns``), evaluates
-every distinct condition once per step (compiled by ``rdrkit.classifier``'s one condition
-compiler), and packs the results into one integer per case: its *pattern*. A tree whose
+a set of distinct conditions (one set per rule-based user, ``UserTable.conditions``;
+compiled by ``rdrkit.classifier``'s one condition compiler), and packs the results into
+one integer per case: its *pattern*. A tree whose
 conditions are all in the set is then a lookup table from pattern to classification, built
 once per tree by the one batch classifier's walk (``rdrkit.classifier.route``) over all the
 patterns, each rule's test reading its condition's bit. The trees involved here (a simulated
@@ -35,6 +36,8 @@ __all__ = [
 ]
 
 #: Patterns are 2**k table rows; beyond this many distinct conditions the tables get large.
+#: The engines hold one set per rule-based user (``UserTable.conditions``), so this bounds one
+#: user's tree and the rules it hands over, not a batch.
 MAX_CONDITIONS = 14
 
 
@@ -63,7 +66,8 @@ class ConditionSet:
         if condition not in self.index:
             if len(self.conditions) == MAX_CONDITIONS:
                 raise RdrValueError(
-                    f"the batch engine handles trees of at most {MAX_CONDITIONS} distinct rules"
+                    f"the batch engines handle a user's tree and handed rules of at most "
+                    f"{MAX_CONDITIONS} distinct conditions"
                 )
             self.index[condition] = len(self.conditions)
             self.conditions.append(condition)

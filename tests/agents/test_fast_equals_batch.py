@@ -63,3 +63,23 @@ def test_fast_equals_numpy_on_the_paper_experiments() -> None:
     for jobs in (paper_mc_jobs(6, 20), paper_car_jobs(6, 20)):
         for got, want in zip(fast.run_batches(jobs), batch.run_batches(jobs), strict=True):
             assert got.same_as(want)
+
+
+def test_a_batch_may_hold_more_distinct_conditions_than_one_users_limit() -> None:
+    import numpy as np
+
+    from rdrkit.agents import RunResults
+    from rdrkit.agents.reference import run_reference
+    from rdrkit.agents.user_table import user_table
+    from rdrkit.agents.vectorised import MAX_CONDITIONS
+
+    users = [
+        f"rules:mc_{k}{h}" for k in ("full", "half", "quarter", "middle") for h in ("", "+leaf", "+scoped")
+    ]
+    table = user_table(users, MC, persistent=np.ones(len(users), dtype=bool))
+    assert len({c for own in table.conditions for c in own.conditions}) > MAX_CONDITIONS  # once refused
+    specs = [ExperimentSpec(f"R{i}", MC, "rdr", u, episodes=2, max_steps=300) for i, u in enumerate(users)]
+    jobs = [(s, [0, 1]) for s in specs]
+    for (spec, _), got, want in zip(jobs, fast.run_batches(jobs), batch.run_batches(jobs), strict=True):
+        assert got.same_as(want)
+        assert want.same_as(RunResults.concat([run_reference(spec, 0), run_reference(spec, 1)]))
