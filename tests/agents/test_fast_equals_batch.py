@@ -65,7 +65,25 @@ def test_fast_equals_numpy_on_the_paper_experiments() -> None:
             assert got.same_as(want)
 
 
-def test_a_batch_may_hold_more_distinct_conditions_than_one_users_limit() -> None:
+_STRIPES = """@env rdrkit/MountainCar-v0
+@feature position number [-1.2, 0.6]
+@feature velocity number [-0.07, 0.07]
+@conclusion GO LEFT -> 0
+@conclusion DO NOTHING -> 1
+@conclusion GO RIGHT -> 2
+@conclusion EXPLORE
+@no-advice EXPLORE
+IF 1==1 : EXPLORE
+  IF position < -1.0: GO RIGHT
+    NO TRUE NODE
+    IF position < -0.9: GO RIGHT
+      NO TRUE NODE
+      IF position > 0.3: GO LEFT
+  NO FALSE NODE
+"""
+
+
+def test_a_batch_may_hold_more_distinct_conditions_than_one_users_limit(tmp_path) -> None:
     import numpy as np
 
     from rdrkit.agents import RunResults
@@ -73,9 +91,9 @@ def test_a_batch_may_hold_more_distinct_conditions_than_one_users_limit() -> Non
     from rdrkit.agents.user_table import user_table
     from rdrkit.agents.vectorised import MAX_CONDITIONS
 
-    users = [
-        f"rules:mc_{k}{h}" for k in ("full", "half", "quarter", "middle") for h in ("", "+leaf", "+scoped")
-    ]
+    (tmp_path / "stripes.rdr").write_text(_STRIPES)
+    users = [f"rules:mc_{k}" for k in ("full", "half", "quarter", "middle")] + ["rules:mc_half+scoped"]
+    users.append(f"rules:{tmp_path / 'stripes.rdr'}")
     table = user_table(users, MC, persistent=np.ones(len(users), dtype=bool))
     assert len({c for own in table.conditions for c in own.conditions}) > MAX_CONDITIONS  # once refused
     specs = [ExperimentSpec(f"R{i}", MC, "rdr", u, episodes=2, max_steps=300) for i, u in enumerate(users)]
@@ -83,3 +101,4 @@ def test_a_batch_may_hold_more_distinct_conditions_than_one_users_limit() -> Non
     for (spec, _), got, want in zip(jobs, fast.run_batches(jobs), batch.run_batches(jobs), strict=True):
         assert got.same_as(want)
         assert want.same_as(RunResults.concat([run_reference(spec, 0), run_reference(spec, 1)]))
+        assert want.interactions.sum() > 0  # every user handed rules over
