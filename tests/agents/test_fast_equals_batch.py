@@ -74,11 +74,11 @@ _STRIPES = """@env rdrkit/MountainCar-v0
 @conclusion EXPLORE
 @no-advice EXPLORE
 IF 1==1 : EXPLORE
-  IF position < -1.0: GO RIGHT
+  IF position < -0.55: GO RIGHT
     NO TRUE NODE
-    IF position < -0.9: GO RIGHT
+    IF position < -0.45: GO LEFT
       NO TRUE NODE
-      IF position > 0.3: GO LEFT
+      IF velocity > 0.001: GO RIGHT
   NO FALSE NODE
 """
 
