@@ -3,8 +3,10 @@
 Every decision is ``Trainer.step``'s, in the order and with the float64 operations of the
 NumPy batch engine (``rdrkit.agents.batch``), written as scalar code: a run is stepped until
 it has done its episodes, its block of random numbers runs out, or its user hands over a
-rule (which Python inserts into its RDR model before the run goes on). Tests hold the result
-equal to the NumPy engine and to the reference loop, bit for bit.
+rule (which Python inserts into its RDR model before the run goes on). The users' side is
+``rdrkit.agents.user_table``'s step read one run at a time (``_state_user``, ``_rule_user``),
+and conditions are the one compiler's programs (``rdrkit.classifier.programs_kernel``).
+Tests hold the result equal to the NumPy engine and to the reference loop, bit for bit.
 """
 
 from __future__ import annotations
