@@ -1,15 +1,21 @@
 """The teaching session's trainer against the bare ``Trainer``, and how fast keys answer.
 
-Three figures, measured in one process one after the other, so the ratio holds on any
-machine (this one is shared, so run it a few times and read the spread):
+Each round measures, one right after the other in this process, so that a ratio holds on
+any machine:
 
 - bare: ``Trainer.step()`` in a plain loop (Mountain Car, the person's advisor never asking);
-- session: the same trainer inside ``TeachApp`` at full speed (headless), steps per second,
-  with the trainer in a process of its own (the default) and in a thread (``--in-thread``);
+- session: the same trainer inside ``TeachApp`` at full speed (headless), in a process of
+  its own (the default) or in a thread (``--in-thread``, with ``--modes thread``);
 - keys: while it trains, the time from a key press to the help screen being shown and from
-  escape to it being closed (median and worst of ``--keys`` presses).
+  escape to it being closed.
 
-    python benchmarks/bench_teach.py [--seconds S] [--keys K]
+The ratio is the session's rate over the bare rate *of the same round*; the median and the
+worst over the rounds are printed. The machine is shared, so it also prints what the load
+cannot move much: the steps the trainer takes per second of its own CPU time against the
+bare loop's (the training side's overhead), and the cores the UI process used (what it
+takes from the trainer on two cores), with ``uptime`` before and after.
+
+    python benchmarks/bench_teach.py [--seconds S] [--keys K] [--rounds R] [--modes process,thread]
 
 The targets (docs/teaching.md): session >= 0.8 of bare, keys within 100 ms.
 """
@@ -18,10 +24,13 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout, no install needed
@@ -29,21 +38,36 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a check
 MC = "rdrkit/MountainCar-v0"
 
 
-def bare(seconds: float) -> float:
+@dataclass
+class Run:
+    rate: float  # steps per wall second
+    per_cpu: float  # steps per second of the trainer's own CPU time
+    ui_cores: float = 0.0  # CPU seconds of the UI process per wall second
+    waits: list[float] = field(default_factory=list)
+
+
+def _cpu_of(pid: int) -> float:
+    """User + system CPU seconds of process ``pid`` (Linux's /proc)."""
+    with open(f"/proc/{pid}/stat", encoding="ascii") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def bare(seconds: float) -> Run:
     from rdrkit.agents.trainer import Trainer
     from rdrkit.tui.advisor import HumanAdvisor
     from rdrkit.tui.session import new_kb
 
     trainer = Trainer(MC, advisor=HumanAdvisor(lambda *a: None), seed=0, kb=new_kb(MC))
-    n, start = 0, time.perf_counter()
+    n, start, cpu = 0, time.perf_counter(), time.process_time()
     while time.perf_counter() - start < seconds:
         for _ in range(200):
             trainer.step()
         n += 200
-    return n / (time.perf_counter() - start)
+    return Run(n / (time.perf_counter() - start), n / (time.process_time() - cpu))
 
 
-async def session(seconds: float, keys: int, process: bool) -> tuple[float, list[float]]:
+async def session(seconds: float, keys: int, process: bool) -> Run:
     from textual import events
 
     from rdrkit.tui.app import TeachApp
@@ -57,9 +81,15 @@ async def session(seconds: float, keys: int, process: bool) -> tuple[float, list
         while app.loop is None or app.loop.total_steps == 0:
             await pilot.pause(0.05)
         await pilot.pause(1.0)
+        pid = getattr(app.loop, "pid", None)
+        trainer_cpu = (lambda: _cpu_of(pid)) if pid else time.process_time
         start_steps, start = app.loop.total_steps, time.perf_counter()
+        ui0, cpu0 = time.process_time(), trainer_cpu()
         await pilot.pause(seconds)
-        rate = (app.loop.total_steps - start_steps) / (time.perf_counter() - start)
+        wall = time.perf_counter() - start
+        steps = app.loop.total_steps - start_steps
+        ui = (time.process_time() - ui0) / wall if pid else 0.0
+        per_cpu = steps / max(trainer_cpu() - cpu0, 1e-9)
         for _ in range(keys):
             for key, char, shown in (("question_mark", "?", True), ("escape", None, False)):
                 # A key as the terminal driver posts it, and the time until its screen is up.
@@ -70,33 +100,58 @@ async def session(seconds: float, keys: int, process: bool) -> tuple[float, list
                 waits.append(time.perf_counter() - t0)
                 await asyncio.sleep(0.3)
         app.exit()
-    return rate, waits
+    return Run(steps / wall, per_cpu, ui, waits)
+
+
+def _uptime() -> str:
+    return subprocess.run(["uptime"], capture_output=True, text=True, check=False).stdout.strip()
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=5.0)
-    parser.add_argument("--keys", type=int, default=10)
-    parser.add_argument("--rounds", type=int, default=3, help="rounds of the three; the best of each is kept")
+    parser.add_argument("--seconds", type=float, default=3.0)
+    parser.add_argument("--keys", type=int, default=5)
+    parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--modes", default="process", help="process, thread or both (comma-separated)")
     args = parser.parse_args()
-    # Interleaved rounds, best of each: a shared machine's load then hurts all three alike.
-    rates: dict[str, list[float]] = {"bare": [], "process": [], "thread": []}
-    waits: dict[str, list[float]] = {"process": [], "thread": []}
-    for _ in range(args.rounds):
-        rates["bare"].append(bare(args.seconds))
-        for name in ("process", "thread"):
-            rate, w = asyncio.run(session(args.seconds, args.keys, name == "process"))
-            rates[name].append(rate)
-            waits[name].extend(w)
-    b = max(rates["bare"])
-    print(f"bare Trainer: {b:.0f} steps/s (best of {args.rounds})")
-    for name, where in (("process", "a process of its own"), ("thread", "a thread (--in-thread)")):
-        rate, w = max(rates[name]), waits[name]
-        print(f"session, trainer in {where}: {rate:.0f} steps/s, ratio {rate / b:.2f} (target >= 0.80)")
+    modes = [m.strip() for m in args.modes.split(",") if m.strip()]
+    print(f"before: {_uptime()}")
+    ratios: dict[str, list[float]] = {m: [] for m in modes}
+    runs: dict[str, list[Run]] = {m: [] for m in modes}
+    bares: list[Run] = []
+    for r in range(args.rounds):
+        b = bare(args.seconds)
+        bares.append(b)
+        line = f"round {r + 1}: bare {b.rate:.0f}/s"
+        for mode in modes:
+            run = asyncio.run(session(args.seconds, args.keys, mode == "process"))
+            runs[mode].append(run)
+            ratios[mode].append(run.rate / b.rate)
+            line += f", {mode} {run.rate:.0f}/s ({run.rate / b.rate:.2f})"
+        print(line, flush=True)
+    print(f"after: {_uptime()}")
+    bare_cpu = statistics.median(b.per_cpu for b in bares)
+    print(
+        f"bare Trainer: median {statistics.median(b.rate for b in bares):.0f} steps/s, {bare_cpu:.0f} per CPU-second"
+    )
+    for mode in modes:
+        rs, w = ratios[mode], [x for run in runs[mode] for x in run.waits]
         print(
-            f"    keys: median {statistics.median(w) * 1000:.0f} ms, "
-            f"worst {max(w) * 1000:.0f} ms over {len(w)} (target <= 100 ms)"
+            f"session, trainer in {'a process of its own' if mode == 'process' else 'a thread'}: "
+            f"ratio median {statistics.median(rs):.2f}, worst {min(rs):.2f} over {len(rs)} rounds "
+            "(target >= 0.80)"
         )
+        per_cpu = statistics.median(run.per_cpu for run in runs[mode])
+        print(f"    trainer: {per_cpu:.0f} steps per CPU-second ({per_cpu / bare_cpu:.2f} of bare)", end="")
+        if mode == "process":
+            print(f"; UI process: {statistics.median(run.ui_cores for run in runs[mode]):.2f} cores")
+        else:
+            print(" (the whole process: UI and trainer)")
+        if w:
+            print(
+                f"    keys: median {statistics.median(w) * 1000:.0f} ms, "
+                f"worst {max(w) * 1000:.0f} ms over {len(w)} (target <= 100 ms)"
+            )
     return 0
 
 

@@ -8,6 +8,8 @@ advisor's thread-safe controls (UI -> thread). What reaches the disk is ``FileGu
 
 from __future__ import annotations
 
+import threading
+import time
 from dataclasses import replace
 from typing import Any
 
@@ -32,10 +34,13 @@ from rdrkit.tui.session import TeachSession
 from rdrkit.tui.teacher import Outcome, Teacher
 from rdrkit.tui.telemetry import Telemetry
 from rdrkit.tui.trainer_factory import TrainerFactory, describe, make_advice, make_trainer
-from rdrkit.tui.training_loop import SPEEDS, Snapshot, TrainingLoop
+from rdrkit.tui.training_loop import Snapshot, TrainingLoop
 
 __all__ = ["TeachApp"]
 
+# Seconds between two redraws while training runs: slow speeds show each step, fast ones
+# change too quickly to read anyway (docs/teaching.md, "Speed").
+_DRAW_SLOW, _DRAW_FAST = 0.1, 0.25
 _TRAINING_ACTIONS = frozenset(
     {
         "toggle_run",
@@ -130,6 +135,10 @@ class TeachApp(FileGuard, App[int]):
         self.advisor.breakpoints = tuple(breakpoints)
         self.loop: TrainingLoop | None = None  # or a ProcessLoop, which has the same controls
         self.snapshot: Snapshot | None = None
+        self._latest: Snapshot | None = None  # arrived, not yet taken by the UI
+        self._latest_lock = threading.Lock()
+        self._drawn = 0.0
+        self._draw_timer: Any = None
         self._ending = False
         self._map_size: tuple[int, int] | None = None
 
@@ -185,7 +194,7 @@ class TeachApp(FileGuard, App[int]):
                 )
             self.loop = TrainingLoop(
                 trainer,
-                lambda s: self.post_message(TrainingUpdate(s)),
+                self._deliver,
                 running=self._start_running,
                 max_fps=10,
                 speed=self._start_speed,
@@ -228,7 +237,7 @@ class TeachApp(FileGuard, App[int]):
             loop = ProcessLoop(
                 self._process_config(),
                 self.advisor,
-                lambda s: self.post_message(TrainingUpdate(s)),
+                self._deliver,
                 running=self._start_running,
                 speed=self._start_speed,
                 on_figures=self.telemetry.set_figures,
@@ -250,17 +259,45 @@ class TeachApp(FileGuard, App[int]):
             self.telemetry.on_step(
                 o, followed, float(getattr(record, "reward", 0.0)), over, self.session.kb.no_advice
             )
-        env = getattr(trainer, "env", None)
-        self.advisor.after_step(bool(getattr(getattr(env, "unwrapped", None), "crashed", False)))
+        if self.advisor.breakpoints:  # only a crash breakpoint looks (gymnasium's unwrapped is a walk)
+            env = getattr(trainer, "env", None)
+            self.advisor.after_step(bool(getattr(getattr(env, "unwrapped", None), "crashed", False)))
 
     def _request_from_thread(self, opportunity: Any, proposal: Any = None) -> None:
         self.post_message(AdviceRequested(opportunity, proposal))
 
+    def _deliver(self, snapshot: Snapshot) -> None:
+        """A snapshot from the training side (any thread): only the newest is kept, and a
+        message is posted only when the last one was taken, so a busy UI never queues
+        snapshots it would draw one after the other."""
+        with self._latest_lock:
+            waiting = self._latest is not None
+            self._latest = snapshot
+        if not waiting:
+            self.post_message(TrainingUpdate(snapshot))
+
     # -- messages -----------------------------------------------------------------------
     def on_training_update(self, message: TrainingUpdate) -> None:
-        self.snapshot = message.snapshot
+        with self._latest_lock:
+            self.snapshot, self._latest = self._latest or message.snapshot, None
         if self._ending or not self.screen_stack:
             return  # the last snapshots may arrive while the screens are being taken down
+        # Drawn at a fixed rate while it runs (every step when paused or slow): a frame costs
+        # the UI process milliseconds that the trainer's core would otherwise lose.
+        s = self.snapshot
+        interval = 0.0 if not s.running else _DRAW_SLOW if (s.speed or 1e9) <= 30 else _DRAW_FAST
+        wait = self._drawn + interval - time.monotonic()
+        if wait > 0:
+            if self._draw_timer is None:
+                self._draw_timer = self.set_timer(wait, self._draw)
+            return
+        self._draw()
+
+    def _draw(self) -> None:
+        self._draw_timer = None
+        if self._ending or not self.screen_stack or self.snapshot is None:
+            return
+        self._drawn = time.monotonic()
         self.main.marks = tuple(self.telemetry.marks)
         self._refresh_stats()
         set_size = getattr(self.loop, "set_size", None)  # the trainer's process draws the car map
@@ -451,8 +488,7 @@ class TeachApp(FileGuard, App[int]):
     def _change_speed(self, delta: int) -> None:
         if self.loop is None:
             return
-        index = SPEEDS.index(self.loop.speed) if self.loop.speed in SPEEDS else 4
-        self.loop.set_speed(SPEEDS[min(max(index + delta, 0), len(SPEEDS) - 1)])
+        self.loop.change_speed(delta)
         self._refresh_stats()
 
     def _refresh_stats(self) -> None:

@@ -15,11 +15,13 @@ from __future__ import annotations
 import contextlib
 import multiprocessing
 import threading
+import time
 from collections.abc import Callable
 from typing import Any
 
 from rdrkit.tui.advisor import HumanAdvisor, SessionEnded
 from rdrkit.tui.breakpoints import Breakpoint
+from rdrkit.tui.loop_controls import CONTROLS, LoopControls
 
 __all__ = ["ProcessLoop", "RemoteAdvisor"]
 
@@ -66,8 +68,9 @@ class RemoteAdvisor(HumanAdvisor):
         self._send("stop", None)
 
 
-class ProcessLoop:
-    """``TrainingLoop``'s controls, for a trainer that steps in a child process."""
+class ProcessLoop(LoopControls):
+    """``TrainingLoop``'s controls (the same ``LoopControls``), for a trainer that steps in a
+    child process: each control is applied here and sent to the child's loop."""
 
     def __init__(
         self,
@@ -79,6 +82,7 @@ class ProcessLoop:
         speed: float | None = 100,
         on_figures: Callable[[dict[str, Any]], None] = lambda f: None,
     ) -> None:
+        super().__init__(running=running, speed=speed)
         ctx = multiprocessing.get_context("spawn")
         self._conn, child = ctx.Pipe()
         self._lock = threading.Lock()
@@ -86,62 +90,31 @@ class ProcessLoop:
         advisor._send = self._send
         self._post = post
         self._on_figures = on_figures
-        self._running = running
-        self._speed = speed
-        self._stop = False
         self._held = 0.0
         self.total_steps = 0
         self.trainer = None  # in the child
         config = {**config, "running": running, "speed": speed}
         self._process = ctx.Process(target=_child_main, args=(child, config), daemon=True)
 
-    # -- controls (any thread) -----------------------------------------------------------
     @property
-    def running(self) -> bool:
-        return self._running
+    def pid(self) -> int | None:
+        """The training process's id (None before it started)."""
+        return self._process.pid
 
-    @property
-    def speed(self) -> float | None:
-        return self._speed
-
-    def set_running(self, running: bool) -> None:
-        self._running = running
-        self._send("run", running)
-
-    def set_speed(self, speed: float | None) -> None:
-        self._speed = speed
-        self._send("speed", speed)
-
-    def single_step(self) -> None:
-        self._send("step", None)
-
-    def set_kb(self, kb: Any) -> None:
-        self._send("kb", kb)
+    def _apply(self, kind: str, value: Any) -> None:
+        if kind == "hold":
+            # A key every few milliseconds need not be a message each: one per half second.
+            now = time.monotonic()
+            if now - self._held <= 0.5:
+                return
+            self._held = now
+        self._send(kind, value)
 
     def set_size(self, size: tuple[int, int]) -> None:
         self._send("size", size)
 
     def forget(self, path: str | None, exact: bool) -> None:
         self._send("forget", (path, exact))
-
-    def hold(self, seconds: float = 1.0) -> None:
-        """The person is using the UI: the child rests between batches for a while.
-
-        It has its own GIL, but on a busy machine it still competes for a core."""
-        import time
-
-        now = time.monotonic()
-        if now - self._held > 0.5:
-            self._held = now
-            self._send("hold", seconds)
-
-    def stop(self) -> None:
-        self._stop = True
-        self._send("stop", None)
-
-    @property
-    def stopped(self) -> bool:
-        return self._stop
 
     def _send(self, kind: str, value: Any) -> None:
         # The child may be gone: the parent learns it from the pipe.
@@ -251,8 +224,9 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
             telemetry.on_step(
                 advisor.last, record.chosen_by == "advice", float(record.reward), over, no_advice
             )
-        env = getattr(trainer, "env", None)
-        advisor.after_step(bool(getattr(getattr(env, "unwrapped", None), "crashed", False)))
+        if advisor.breakpoints:  # only a crash breakpoint looks (gymnasium's unwrapped is a walk)
+            env = getattr(trainer, "env", None)
+            advisor.after_step(bool(getattr(getattr(env, "unwrapped", None), "crashed", False)))
 
     loop = TrainingLoop(
         trainer,
@@ -276,20 +250,13 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
                 kind, value = conn.recv()
             except (EOFError, OSError):
                 kind, value = "stop", None
-            if kind == "stop":
-                loop.stop()
-                advisor.end()
-                return
-            if kind == "answer":
+            if kind in CONTROLS:
+                loop.control(kind, value)  # the same controls the parent applied on its side
+                if kind == "stop":
+                    advisor.end()
+                    return
+            elif kind == "answer":
                 advisor.answer(value)
-            elif kind == "run":
-                loop.set_running(value)
-            elif kind == "speed":
-                loop.set_speed(value)
-            elif kind == "step":
-                loop.single_step()
-            elif kind == "kb":
-                loop.set_kb(value)
             elif kind == "review":
                 advisor.review = set(value)
             elif kind == "breaks":
@@ -302,8 +269,6 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
                 telemetry.forget(value[0], exact=value[1])
             elif kind == "size":
                 size[0] = value
-            elif kind == "hold":
-                loop.hold(value)
 
     threading.Thread(target=controls, daemon=True).start()
     try:

@@ -15,11 +15,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from rdrkit.kb import Case, KnowledgeBase
+from rdrkit.tui.loop_controls import SPEEDS, LoopControls
 
 __all__ = ["SPEEDS", "Snapshot", "TrainingLoop", "snapshot_of"]
-
-# Steps per second the speed keys cycle through; None is "as fast as the machine goes".
-SPEEDS: tuple[float | None, ...] = (1, 3, 10, 30, 100, 300, 1000, None)
 _HISTORY = 400  # episodes of the learning curve carried in each snapshot
 _MAX_BATCH = 0.04  # seconds of stepping at full speed before the loop rests (a key waits at most this)
 
@@ -67,8 +65,8 @@ def snapshot_of(
         episode_step=int(getattr(trainer, "episode_step", 0)),
         total_steps=total_steps,
         interactions=int(getattr(trainer, "interactions", 0)),
-        episode_steps=tuple(int(s) for s in list(getattr(trainer, "episode_steps", ()))[-_HISTORY:]),
-        episode_rewards=tuple(float(r) for r in list(getattr(trainer, "episode_rewards", ()))[-_HISTORY:]),
+        episode_steps=_last(getattr(trainer, "episode_steps", ()), int),
+        episode_rewards=_last(getattr(trainer, "episode_rewards", ()), float),
         case=case,
         last_action=last_action,
         chosen_by=chosen_by,
@@ -78,13 +76,20 @@ def snapshot_of(
         model=model,
         episodes=len(getattr(trainer, "episode_steps", ())),
         reuse=float(reuse()) if callable(reuse) else None,
-        baseline_steps=tuple(int(s) for s in list(getattr(baseline, "episode_steps", ()))[-_HISTORY:]),
-        baseline_rewards=tuple(float(r) for r in list(getattr(baseline, "episode_rewards", ()))[-_HISTORY:]),
+        baseline_steps=_last(getattr(baseline, "episode_steps", ()), int),
+        baseline_rewards=_last(getattr(baseline, "episode_rewards", ()), float),
     )
 
 
-class TrainingLoop:
-    """Runs ``trainer.step()`` in its thread, under controls set from any other thread.
+def _last(values: Any, kind: Callable[[Any], Any]) -> tuple[Any, ...]:
+    """The last ``_HISTORY`` values (the list grows all run long: sliced, not copied whole)."""
+    values = values if isinstance(values, (list, tuple)) else list(values)
+    return tuple(kind(v) for v in values[-_HISTORY:])
+
+
+class TrainingLoop(LoopControls):
+    """Runs ``trainer.step()`` in its thread, under the controls (``LoopControls``) set from
+    any other thread.
 
     ``post(snapshot)`` is called at most ``max_fps`` times a second while running, once after
     each single step, and once when the state changes. ``describe()`` supplies the case, the
@@ -114,12 +119,13 @@ class TrainingLoop:
         baseline: Any = None,
         rest: float = 0.1,
         rest_interactive: float = 2.0,
+        batch: float = _MAX_BATCH,
     ) -> None:
+        super().__init__(running=running, speed=speed)
         self.trainer = trainer
         self._post = post
-        self._running = running
-        self._speed = speed
         self._min_interval = 1.0 / max_fps
+        self._batch = batch
         self._rest = rest
         self._rest_interactive = rest_interactive
         self._hold_until = 0.0
@@ -131,52 +137,18 @@ class TrainingLoop:
         self._wake = threading.Condition()
         self._single_steps = 0
         self._pending_kb: KnowledgeBase | None = None
-        self._stop = False
         self.total_steps = 0
         self.error: BaseException | None = None
 
-    # -- controls (any thread) ---------------------------------------------------------
-    @property
-    def running(self) -> bool:
-        return self._running
-
-    @property
-    def speed(self) -> float | None:
-        return self._speed
-
-    def set_running(self, running: bool) -> None:
+    def _apply(self, kind: str, value: Any) -> None:
         with self._wake:
-            self._running = running
+            if kind == "step":
+                self._single_steps += 1
+            elif kind == "kb":
+                self._pending_kb = value
+            elif kind == "hold":
+                self._hold_until = time.monotonic() + float(value)
             self._wake.notify_all()
-
-    def set_speed(self, speed: float | None) -> None:
-        with self._wake:
-            self._speed = speed
-            self._wake.notify_all()
-
-    def single_step(self) -> None:
-        """Take one step (when paused; while running it is simply the next step)."""
-        with self._wake:
-            self._single_steps += 1
-            self._wake.notify_all()
-
-    def set_kb(self, kb: KnowledgeBase) -> None:
-        with self._wake:
-            self._pending_kb = kb
-            self._wake.notify_all()
-
-    def hold(self, seconds: float = 1.0) -> None:
-        """The person is using the UI: rest longer between batches for ``seconds``."""
-        self._hold_until = time.monotonic() + seconds
-
-    def stop(self) -> None:
-        with self._wake:
-            self._stop = True
-            self._wake.notify_all()
-
-    @property
-    def stopped(self) -> bool:
-        return self._stop
 
     # -- the loop (worker thread) ------------------------------------------------------
     def run(self, cancelled: Callable[[], bool] = lambda: False) -> None:
@@ -186,7 +158,8 @@ class TrainingLoop:
         while not (self._stop or cancelled()):
             with self._wake:
                 if not self._running and self._single_steps == 0:
-                    self._apply_kb()
+                    if self._pending_kb is not None:
+                        self.trainer.kb, self._pending_kb = self._pending_kb, None
                     self._wake.wait(0.1)
                     continue
                 single = not self._running
@@ -199,7 +172,7 @@ class TrainingLoop:
                 self._one_step()
             else:
                 # Full speed (or faster than the refresh rate): a batch per refresh.
-                budget = min(self._min_interval, _MAX_BATCH) if speed is None else None
+                budget = min(self._min_interval, self._batch) if speed is None else None
                 target = None if speed is None else max(1, int(speed * self._min_interval))
                 while not (self._stop or cancelled()):
                     self._one_step()
@@ -228,7 +201,7 @@ class TrainingLoop:
     def _one_step(self) -> None:
         if self._before_step is not None:
             self._before_step(self.total_steps)  # may change the model: applied just below
-        with self._wake:
+        if self._pending_kb is not None:  # read without the lock: the lock only to take it
             self._apply_kb()
         record = self.trainer.step()
         self.total_steps += 1
@@ -236,13 +209,14 @@ class TrainingLoop:
             self.baseline.step()
         if self._after_step is not None:
             self._after_step(record)
-        with self._wake:
+        if self._pending_kb is not None:
             self._apply_kb()
 
     def _apply_kb(self) -> None:
-        if self._pending_kb is not None:
-            self.trainer.kb = self._pending_kb
-            self._pending_kb = None
+        with self._wake:
+            if self._pending_kb is not None:
+                self.trainer.kb = self._pending_kb
+                self._pending_kb = None
 
     def _emit(self) -> None:
         case, action, chosen_by, model = self._describe()

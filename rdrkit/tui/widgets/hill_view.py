@@ -5,8 +5,11 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
+from rich.segment import Segment
+from rich.style import Style
 from rich.text import Text
 from textual.reactive import reactive
+from textual.strip import Strip
 from textual.widget import Widget
 
 __all__ = ["HillView", "draw_hill"]
@@ -40,31 +43,63 @@ def _hill_rows(width: int, height: int) -> tuple[str, ...]:
     return tuple("".join(chr(0x2800 + bits) for bits in row) for row in cells)
 
 
+def _hill_marks(
+    position: float | None, velocity: float | None, width: int, height: int
+) -> tuple[tuple[int, int, str, str], ...]:
+    """The flag and the car as (column, row, character, style) on the canvas."""
+    gx, gy = _cell_of(_GOAL, width, height)
+    marks = [(gx, max(gy - 1, 0), "⚑", "bold green")]
+    if position is not None:
+        cx, cy = _cell_of(min(max(position, _LOW), _HIGH), width, height)
+        arrow = "◀" if velocity is not None and velocity < 0 else "▶" if velocity else "■"
+        marks.append((cx, max(cy - 1, 0), arrow, "bold red"))
+    return tuple(marks)
+
+
 def draw_hill(position: float | None, velocity: float | None, width: int, height: int) -> Text:
     """The picture for a car at ``position`` (None: no car) on a ``width`` x ``height`` canvas."""
     width, height = max(width, 8), max(height, 3)
     rows = [list(row) for row in _hill_rows(width, height)]
-    marks: list[tuple[int, int, str]] = []
-    gx, gy = _cell_of(_GOAL, width, height)
-    rows[max(gy - 1, 0)][gx] = "⚑"
-    marks.append((gx, max(gy - 1, 0), "bold green"))
-    if position is not None:
-        cx, cy = _cell_of(min(max(position, _LOW), _HIGH), width, height)
-        arrow = "◀" if velocity is not None and velocity < 0 else "▶" if velocity else "■"
-        rows[max(cy - 1, 0)][cx] = arrow
-        marks.append((cx, max(cy - 1, 0), "bold red"))
+    marks = _hill_marks(position, velocity, width, height)
+    for x, y, char, _ in marks:
+        rows[y][x] = char
     text = Text("\n".join("".join(row) for row in rows), "blue")
-    for x, y, style in marks:
+    for x, y, _, style in marks:
         offset = y * (width + 1) + x
         text.stylize(style, offset, offset + 1)
     return text
 
 
 class HillView(Widget):
-    """The Mountain Car environment, redrawn whenever the car moves."""
+    """The Mountain Car environment, redrawn whenever the car moves.
+
+    Drawn line by line from the cached hill (Textual's line API) rather than as one rich
+    ``Text``: it is redrawn several times a second and the text path costs milliseconds."""
 
     position: reactive[float | None] = reactive(None)
     velocity: reactive[float | None] = reactive(None)
 
-    def render(self) -> Text:
-        return draw_hill(self.position, self.velocity, self.size.width, self.size.height)
+    def render_line(self, y: int) -> Strip:
+        width, height = self.size.width, self.size.height
+        if width < 8 or height < 3:
+            return Strip.blank(width, self.rich_style)
+        if y >= height:
+            return Strip.blank(width, self.rich_style)
+        base = self.rich_style
+        row = _hill_rows(width, height)[y]
+        hill = base + Style(color="blue")
+        # The car is drawn after the flag, so it wins a shared cell (as in draw_hill).
+        here = {
+            x: (char, style)
+            for x, my, char, style in _hill_marks(self.position, self.velocity, width, height)
+            if my == y
+        }
+        segments: list[Segment] = []
+        at = 0
+        for x in sorted(here):
+            char, style = here[x]
+            segments.append(Segment(row[at:x], hill))
+            segments.append(Segment(char, base + Style.parse(style)))
+            at = x + 1
+        segments.append(Segment(row[at:], hill))
+        return Strip(segments, width)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from rich.table import Table
 from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
@@ -24,30 +23,44 @@ class StatsPanel(Widget):
     file_state: reactive[str] = reactive("saved")
     review: reactive[str] = reactive("")
 
-    def render(self) -> Table:
+    def render(self) -> Text:
+        # Plain text, not a rich Table: redrawn several times a second, and a table costs
+        # the UI process milliseconds a frame that the trainer's core then loses.
         s = self.snapshot
-        table = Table.grid(padding=(0, 1))
-        table.add_column(style="bold", no_wrap=True)
-        table.add_column(no_wrap=True, overflow="ellipsis")
-        state = (
-            Text("running", "bold green") if s is not None and s.running else Text("paused", "bold yellow")
-        )
-        table.add_row("state", state)
+        rows: list[tuple[str, Text | str]] = [
+            (
+                "state",
+                Text("running", "bold green")
+                if s is not None and s.running
+                else Text("paused", "bold yellow"),
+            )
+        ]
         if s is not None:
-            table.add_row("episode", str(s.episode + 1))
-            table.add_row("step", str(s.episode_step))
-            table.add_row("total", str(s.total_steps))
-            table.add_row("advised", f"{s.interactions} times")
+            rows += [
+                ("episode", str(s.episode + 1)),
+                ("step", str(s.episode_step)),
+                ("total", str(s.total_steps)),
+                ("advised", f"{s.interactions} times"),
+            ]
             if s.reuse is not None:
-                table.add_row("reuse", f"{s.reuse:.0%} chance to follow")
-            table.add_row("speed", _speed(s.speed))
+                rows.append(("reuse", f"{s.reuse:.0%} chance to follow"))
+            rows.append(("speed", _speed(s.speed)))
             if s.last_action:
-                table.add_row("action", f"{s.last_action} ({s.chosen_by})")
+                rows.append(("action", f"{s.last_action} ({s.chosen_by})"))
             if s.model:
-                table.add_row("model", s.model)
-        table.add_row("rules", str(self.rules))
-        style = "green" if self.file_state == "saved" else "bold red"
-        table.add_row("file", Text(self.file_state, style))
+                rows.append(("model", s.model))
+        rows.append(("rules", str(self.rules)))
+        rows.append(("file", Text(self.file_state, "green" if self.file_state == "saved" else "bold red")))
         if self.review:
-            table.add_row("review", self.review)
-        return table
+            rows.append(("review", self.review))
+        width = max(len(label) for label, _ in rows) + 1
+        room = max(self.size.width - width, 1)
+        text = Text(no_wrap=True, overflow="ellipsis")
+        for i, (label, value) in enumerate(rows):
+            if i:
+                text.append("\n")
+            text.append(label.ljust(width), "bold")
+            value = Text(value) if isinstance(value, str) else value.copy()
+            value.truncate(room, overflow="ellipsis")
+            text.append_text(value)
+        return text
