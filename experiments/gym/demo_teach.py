@@ -20,14 +20,20 @@ from pathlib import Path
 import numpy as np
 
 
-async def teach(env_id: str, kb_path: str, episodes: int, seed: int, out: Path) -> list[int]:
+async def teach(
+    env_id: str, kb_path: str, episodes: int, seed: int, out: Path, demo_speed: float = 50.0
+) -> list[int]:
     from rdrkit.agents.users import RuleUser, load_user_kb, rule_user_name
     from rdrkit.tui.app import TeachApp
     from rdrkit.tui.session import TeachSession
 
     session = TeachSession.create(out, env_id, user="demo")
     user = RuleUser(load_user_kb(kb_path), env_id, rule_user_name(kb_path))
-    app = TeachApp(session, env_id, seed=seed, running=True, speed=None, demo_user=user)
+    # demo_speed: the simulated user's rules are played through the step-in screen at this
+    # pace (1 is about three seconds a rule, for watching; here nobody watches).
+    app = TeachApp(
+        session, env_id, seed=seed, running=True, speed=None, demo_user=user, demo_speed=demo_speed
+    )
     async with app.run_test(size=(100, 32)) as pilot:
         while app.loop is None or app.loop.trainer.episode < episodes:
             await pilot.pause(0.5)
@@ -42,11 +48,16 @@ def main() -> None:
     parser.add_argument("--kb", default="knowledge_bases/gym/cartpole.rdr")
     parser.add_argument("--episodes", type=int, default=300)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--demo-speed", type=float, default=50.0, help="the step-in screen's pace (1: watchable)"
+    )
     args = parser.parse_args()
     began = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "taught.rdr"
-        steps = np.array(asyncio.run(teach(args.env, args.kb, args.episodes, args.seed, out)))
+        steps = np.array(
+            asyncio.run(teach(args.env, args.kb, args.episodes, args.seed, out, args.demo_speed))
+        )
         taught = out.read_text(encoding="utf-8")
     print(f"{args.env}, seed {args.seed}: {len(steps)} episodes in {time.perf_counter() - began:.0f} s")
     for start in range(0, len(steps), 30):

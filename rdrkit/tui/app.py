@@ -17,6 +17,7 @@ from rich.text import Text
 from textual import events, work
 from textual.app import App
 from textual.binding import Binding
+from textual.widgets import Input
 from textual.worker import get_current_worker
 
 from rdrkit.envs.schemas import schema_for
@@ -144,7 +145,7 @@ class TeachApp(FileGuard, App[int]):
 
     # -- layout -------------------------------------------------------------------------
     def get_default_screen(self) -> MainScreen:
-        self.main = MainScreen(self.env_id, self._title_text())
+        self.main = MainScreen(self.env_id, self._title_text(), self.session.line_of_rule)
         return self.main
 
     def on_main_screen_ready(self) -> None:
@@ -336,7 +337,8 @@ class TeachApp(FileGuard, App[int]):
 
     def on_rule_committed(self, message: RuleCommitted) -> None:
         style = "green" if message.saved else "bold red"
-        self._note(f"rule {message.text}" + (f"  ({message.note})" if message.note else ""), style)
+        line = f"rule {message.text}" + (f"  ({message.note})" if message.note else "")
+        self.main.note(line, style, rule=self.session.anchor_of(message.path) if message.path else None)
 
     # -- answers ------------------------------------------------------------------------
     def _decided(self, current: Any, decision: Decision | None, *, demo: bool = False) -> None:
@@ -387,17 +389,26 @@ class TeachApp(FileGuard, App[int]):
         self._saved_or_not(outcome)
         if outcome.text:
             note = (
-                (f"saved at line {outcome.line}" if outcome.line else "saved")
+                ("saved, {line}" if outcome.path else "saved")
                 if outcome.saved
                 else "kept in the session, not saved"
             )
-            self.post_message(RuleCommitted("", outcome.text, outcome.saved, note))
+            self.post_message(RuleCommitted(outcome.path or "", outcome.text, outcome.saved, note))
         self._push_kb()
 
     # -- actions ------------------------------------------------------------------------
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         # Training keys belong to the main screen; on the others they would act unseen.
-        return not (action in _TRAINING_ACTIONS and len(self.screen_stack) > 1)
+        if action in _TRAINING_ACTIONS and len(self.screen_stack) > 1:
+            return False
+        # In a text field q and ? are letters: the footer shows the field's ^c Quit, f1 Help.
+        return not (action in ("quit_session", "help") and isinstance(self.focused, Input))
+
+    def action_quit_typing(self) -> None:
+        self.action_quit_session()
+
+    def action_help_typing(self) -> None:
+        self.action_help()
 
     def action_toggle_run(self) -> None:
         if self.loop is not None:
@@ -483,6 +494,7 @@ class TeachApp(FileGuard, App[int]):
     def _push_kb(self) -> None:
         if self.loop is not None:
             self.loop.set_kb(self.session.kb)
+        self.main.relabel()  # the log's rule lines as they stand now
         self._refresh_stats()
 
     def _change_speed(self, delta: int) -> None:

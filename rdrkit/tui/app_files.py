@@ -21,6 +21,7 @@ if TYPE_CHECKING:
 
     from rdrkit.tui.advisor import HumanAdvisor
     from rdrkit.tui.recording import Recorder
+    from rdrkit.tui.screens.main import MainScreen
     from rdrkit.tui.session import TeachSession
     from rdrkit.tui.teacher import Teacher
     from rdrkit.tui.telemetry import Telemetry
@@ -52,6 +53,7 @@ class FileGuard(_AppBase):
         recorder: Recorder | None
         loop: TrainingLoop | None
         _ending: bool
+        main: MainScreen
 
         def telemetry_rows(self) -> list[dict[str, Any]]: ...
         def _push_kb(self) -> None: ...

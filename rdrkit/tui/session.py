@@ -95,7 +95,7 @@ class TeachSession:
         self._redo: list[Change] = []
         self.digest = digest_of(self.path) if saved else None
         self.dirty = not saved
-        self.committed = 0  # rules of this session in the tree now
+        self._mine: set[tuple[object, ...]] = set()  # _stamp of each rule this session added
         self.save_error: str | None = None
 
     @classmethod
@@ -140,7 +140,7 @@ class TeachSession:
         if accept_cornerstone_change:
             kb = kb.replace_node(ins.path, _accepted(kb.node_at(ins.path)))
         self._apply(Change(self.kb, kb, "add", ins.path))
-        self.committed += 1
+        self._mine.add(_stamp(prov))
         self.save()
         return Insertion(self.kb, ins.path, ins.classification)
 
@@ -179,6 +179,13 @@ class TeachSession:
         return bool(self._undo)
 
     @property
+    def committed(self) -> int:
+        """How many rules this session added are in the tree now: counted by provenance, so
+        an undo, a redo, a reload (an outside edit may keep them or drop them) and a replay
+        all leave it right."""
+        return sum(1 for _, node in self.kb.nodes() if _stamp(node.provenance) in self._mine)
+
+    @property
     def can_redo(self) -> bool:
         return bool(self._redo)
 
@@ -189,7 +196,6 @@ class TeachSession:
         change = self._undo.pop()
         self._redo.append(change)
         self.kb = change.before
-        self.committed -= change.what == "add"
         self.dirty = True
         self.save()
         return change
@@ -201,7 +207,6 @@ class TeachSession:
         change = self._redo.pop()
         self._undo.append(change)
         self.kb = change.after
-        self.committed += change.what == "add"
         self.dirty = True
         self.save()
         return change
@@ -257,6 +262,23 @@ class TeachSession:
         except KeyError:
             return None
 
+    def anchor_of(self, path: str) -> tuple[object, ...] | None:
+        """A stable id of the rule at ``path``: who added it, when and where in training. Its
+        line and even its path may change with later edits (an undo frees a path for another
+        rule); this does not, and a reload that keeps the rule keeps it."""
+        try:
+            stamp = _stamp(self.kb.node_at(path).provenance)
+        except KeyError:
+            return None
+        return stamp or None
+
+    def line_of_rule(self, anchor: tuple[object, ...]) -> int | None:
+        """The current line of the rule ``anchor_of`` named (None: it is no longer in the tree)."""
+        for _, node in self.kb.nodes():
+            if _stamp(node.provenance) == anchor:
+                return node.line
+        return None
+
     def copy_name(self) -> Path:
         """A name beside the file not taken yet (``KB.teach-1.rdr``)."""
         n = 1
@@ -291,7 +313,11 @@ class TeachSession:
         self._undo.clear()
         self._redo.clear()
         self.dirty = False
-        self.committed = 0
+
+
+def _stamp(prov: Provenance | None) -> tuple[object, ...]:
+    """Who added a rule, when and where in training: what an edit (which adds a note) keeps."""
+    return () if prov is None else (prov.by, prov.at, prov.episode, prov.step)
 
 
 def _accepted(node: Node) -> Node:

@@ -36,6 +36,7 @@ class Outcome:
     error: str | None = None
     outside_edit: str | None = None
     save_error: str | None = None
+    path: str | None = None  # the rule added, by its tree path (a stable anchor; lines move)
 
 
 class Teacher:
@@ -74,7 +75,7 @@ class Teacher:
                 accept_cornerstone_change=accept,
             )
             path = ins.path
-            outcome = Outcome(advice, text, True, self.session.line_of(path))
+            outcome = Outcome(advice, text, True, self.session.line_of(path), path=path)
         except OutsideEditError as err:
             outcome = Outcome(advice, text, outside_edit=str(err))
         except SaveError as err:

@@ -15,6 +15,7 @@ from textual.widgets.option_list import Option
 
 from rdrkit.tui.breakpoints import Breakpoint, parse_breakpoint
 from rdrkit.tui.highlight import RdrHighlighter
+from rdrkit.tui.widgets.text_input import TextInput
 
 __all__ = ["BreakpointsScreen"]
 
@@ -37,7 +38,7 @@ class BreakpointsScreen(ModalScreen[tuple[Breakpoint, ...]]):
     def compose(self) -> ComposeResult:
         with Vertical(id="choice-box"):
             yield Label("Breakpoints: training pauses into step-in when one hits", classes="title")
-            yield Input(
+            yield TextInput(
                 placeholder="position < -1   ·   line 7   ·   crash   ·   steps 300",
                 id="break-input",
                 highlighter=RdrHighlighter(),

@@ -15,9 +15,10 @@ from textual.widgets.option_list import Option
 
 from rdrkit.conditions import Condition
 from rdrkit.kb import KnowledgeBase
+from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import changed_cornerstones, check_condition
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
-from rdrkit.tui.widgets.difference_list import fmt_value
+from rdrkit.tui.widgets.difference_list import DifferenceList, fmt_value
 
 __all__ = ["Edit", "EditRuleScreen"]
 
@@ -49,6 +50,16 @@ class EditRuleScreen(ModalScreen[Edit | None]):
         self.conclusions = conclusions
         self.features = features
         self.original = format_condition(self.node.condition)
+        self.parent_path = _exception_of(path)
+        parent = kb.node_at(self.parent_path) if self.parent_path is not None else None
+        self.parent_cornerstone = parent.cornerstone if parent is not None else None
+
+    def _differences_title(self) -> str:
+        if self.parent_cornerstone is None:
+            return "its cornerstone (the rule above has none): tick rows (space)"
+        parent = self.kb.node_at(self.parent_path or "")
+        where = f"line {parent.line}" if parent.line else "the rule above"
+        return f"its cornerstone vs the cornerstone of {where}: tick rows (space)"
 
     def compose(self) -> ComposeResult:
         n = self.node
@@ -60,6 +71,13 @@ class EditRuleScreen(ModalScreen[Edit | None]):
                 else "none"
             )
             yield Static(Text(f"its cornerstone: {corner}", "dim"))
+            if n.cornerstone is not None:
+                # The step-in screen's list: the rule's cornerstone against the one of the rule
+                # it is an exception to; ticks write the condition into the editor.
+                yield Label(self._differences_title(), classes="title")
+                yield DifferenceList(
+                    n.cornerstone, self.parent_cornerstone, self.kb.header.features, id="differences"
+                )
             yield Label("IF (enter saves)")
             yield ConditionEditor(self.original, id="editor")
             yield Label("THEN")
@@ -76,6 +94,11 @@ class EditRuleScreen(ModalScreen[Edit | None]):
 
     @on(Input.Changed, "#condition")
     def _changed(self) -> None:
+        self._recheck()
+
+    @on(DifferencesTicked)
+    def _ticked(self, message: DifferencesTicked) -> None:
+        self.query_one(ConditionEditor).value = message.condition
         self._recheck()
 
     @on(Input.Submitted, "#condition")
@@ -133,3 +156,10 @@ class EditRuleScreen(ModalScreen[Edit | None]):
 
     def action_cancel(self) -> None:
         self.dismiss(None)
+
+
+def _exception_of(path: str) -> str | None:
+    """The path of the rule that the rule at ``path`` is an exception to (None for the root):
+    a TRUE branch makes an exception, FALSE branches are its alternatives."""
+    cut = path.rfind("T")
+    return None if cut < 0 and not path else path[:cut] if cut >= 0 else ""

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Callable
+from typing import Any
+
 from rich.text import Text
 from textual.app import ComposeResult
 from textual.containers import Horizontal
@@ -17,15 +21,25 @@ from rdrkit.tui.widgets.stats_panel import StatsPanel
 
 __all__ = ["MainScreen"]
 
+_LOG_LINES = 200
+
 
 class MainScreen(Screen[None]):
     """What the person watches while the agent learns (the app's default screen)."""
 
-    def __init__(self, env_id: str, title: Text) -> None:
+    def __init__(
+        self, env_id: str, title: Text, line_of: Callable[[Any], int | None] = lambda anchor: None
+    ) -> None:
         super().__init__()
         self.env_id = env_id
         self.title_text = title
         self.marks: tuple[int, ...] = ()
+        # The log's lines as (text, style, rule anchor): a line that names a rule is written
+        # with "{line}" and drawn with that rule's line *now* (line_of its anchor, a stable id),
+        # so later edits never leave a stale number; the log is redrawn when the tree changes
+        # and when it is resized.
+        self.line_of = line_of
+        self._entries: list[tuple[str, str, Any]] = []
 
     def compose(self) -> ComposeResult:
         yield Static(self.title_text, id="title-bar")
@@ -33,7 +47,8 @@ class MainScreen(Screen[None]):
             yield make_view(self.env_id)
             yield StatsPanel(id="stats")
         yield LearningCurve(id="learning")
-        yield RichLog(id="events", max_lines=200, markup=False, wrap=True)
+        # min_width 1: RichLog's default (78) wraps at 78 columns and cuts what a narrower log hides.
+        yield RichLog(id="events", max_lines=_LOG_LINES, markup=False, wrap=True, min_width=1)
         yield Footer()
 
     def on_mount(self) -> None:
@@ -82,6 +97,34 @@ class MainScreen(Screen[None]):
         if title is not None:
             bar.update(title)
 
-    def note(self, line: str, style: str = "") -> None:
-        """Add a line to the event log."""
-        self.query_one("#events", RichLog).write(Text(line, style))
+    def note(self, line: str, style: str = "", *, rule: Any = None) -> None:
+        """Add a line to the event log; with ``rule`` (an anchor ``line_of`` knows), ``{line}``
+        in it is that rule's current line."""
+        self._entries.append((line, style, rule))
+        del self._entries[:-_LOG_LINES]
+        with contextlib.suppress(NoMatches):
+            self.query_one("#events", RichLog).write(self._entry_text(line, style, rule))
+
+    def relabel(self) -> None:
+        """Redraw the log with the rules' current lines (the tree changed)."""
+        if not any(r is not None for _, _, r in self._entries):
+            return
+        self._rewrite()
+
+    def _rewrite(self) -> None:
+        try:
+            log = self.query_one("#events", RichLog)
+        except NoMatches:
+            return
+        log.clear()
+        for entry in self._entries:
+            log.write(self._entry_text(*entry))
+
+    def on_resize(self) -> None:
+        self.call_after_refresh(self._rewrite)  # lines wrap anew at the new width
+
+    def _entry_text(self, line: str, style: str, rule: Any) -> Text:
+        if rule is None:
+            return Text(line, style)
+        n = self.line_of(rule)
+        return Text(line.replace("{line}", f"line {n}" if n is not None else "no longer in the tree"), style)

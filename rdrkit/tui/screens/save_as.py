@@ -11,6 +11,8 @@ from textual.containers import Vertical
 from textual.screen import ModalScreen
 from textual.widgets import Footer, Input, Label, Static
 
+from rdrkit.tui.widgets.text_input import TextInput
+
 __all__ = ["SaveAsScreen"]
 
 
@@ -31,7 +33,7 @@ class SaveAsScreen(ModalScreen[Path | None]):
         with Vertical(id="choice-box"):
             yield Label("Save the knowledge base elsewhere", classes="title")
             yield Static(self.reason, id="save-reason")
-            yield Input(str(self.proposal), id="save-path")
+            yield TextInput(str(self.proposal), id="save-path")
             yield Static(
                 "enter saves there and goes on with that file; escape keeps the rules in the session"
             )

@@ -9,6 +9,7 @@ from textual.widgets import Input, Static
 
 from rdrkit.tui.highlight import RdrHighlighter
 from rdrkit.tui.rulecheck import Check
+from rdrkit.tui.widgets.text_input import TextInput
 
 __all__ = ["ConditionEditor", "check_text"]
 
@@ -46,7 +47,7 @@ class ConditionEditor(Vertical):
         self._value = value
 
     def compose(self) -> ComposeResult:
-        yield Input(
+        yield TextInput(
             self._value,
             placeholder="condition, e.g. velocity > 0",
             highlighter=RdrHighlighter(),
