@@ -188,15 +188,25 @@ class TrainingLoop(LoopControls):
                 self._emit()
                 last_post = now
             if not single:
-                spent = time.monotonic() - started
-                # At full speed, rest a while after each batch: the UI thread needs the GIL
-                # for whole frames, and a thread that never blocks starves it.
-                rest = self._rest_interactive if time.monotonic() < self._hold_until else self._rest
-                wait = spent * rest if speed is None else steps / speed - spent
+                wait = self.rest_after(time.monotonic() - started, steps, speed)
                 if wait > 0:
                     with self._wake:
                         self._wake.wait(wait)
         self._emit()
+
+    def rest_after(self, spent: float, steps: int, speed: float | None) -> float:
+        """How long to rest after ``steps`` steps that took ``spent`` seconds.
+
+        At a set speed: what is left of the steps' time (never a catching up). At full speed,
+        a share of the batch, so the UI thread gets the GIL for whole frames (a thread that
+        never blocks starves it): of the batch's budget at most, because ``spent`` also counts
+        a step-in, however long the person took, and resting in proportion to that would
+        freeze training after it.
+        """
+        if speed is not None:
+            return steps / speed - spent
+        rest = self._rest_interactive if time.monotonic() < self._hold_until else self._rest
+        return min(spent, min(self._min_interval, self._batch)) * rest
 
     def _one_step(self) -> None:
         if self._before_step is not None:

@@ -161,3 +161,16 @@ def test_both_loops_take_the_same_controls():
     assert loop.stopped
     with pytest.raises(ValueError, match="unknown control"):
         loop.control("faster")
+
+
+def test_no_freeze_after_a_step_in_of_any_length():
+    from rdrkit.tui.training_loop import TrainingLoop
+
+    for rest, interactive in ((0.1, 2.0), (0.0, 2.0)):  # in a thread, in the training process
+        loop = TrainingLoop(object(), lambda s: None, speed=None, rest=rest, rest_interactive=interactive)
+        loop.hold(5.0)  # keys were pressed in step-in: the interactive rest applies
+        # A batch whose one step waited ten minutes for the person's answer rests no longer
+        # than a batch of full-speed steps would.
+        assert loop.rest_after(600.0, 1, None) == loop.rest_after(0.04, 500, None) <= 0.1
+    loop.set_speed(10)
+    assert loop.rest_after(600.0, 1, 10) < 0  # at a set speed: no rest and no catching up
