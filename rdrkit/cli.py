@@ -16,11 +16,13 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import math
 import os
 import sys
+from collections.abc import Callable
 from typing import NoReturn
 
-__all__ = ["main", "COMMANDS", "SUMMARIES", "version", "count"]
+__all__ = ["main", "COMMANDS", "SUMMARIES", "version", "count", "bounded", "rate", "add_color_option"]
 
 # command name -> module under rdrkit.commands (module names avoid Python keywords).
 COMMANDS: dict[str, str] = {
@@ -74,10 +76,68 @@ def count(text: str) -> int:
     return value
 
 
+def add_color_option(
+    parser: argparse.ArgumentParser,
+    help: str = "colour the error messages (default: when writing to a terminal)",
+) -> None:
+    """``--color {auto,always,never}``, the same in every command that colours its messages."""
+    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto", help=help)
+
+
+def bounded(low: int, high: int) -> Callable[[str], int]:
+    """An argparse type: a whole number from ``low`` to ``high`` (ports, sample sizes, passes)."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be from {low} to {high}, got {value}")
+        return value
+
+    return parse
+
+
+def rate(zero_ok: bool) -> Callable[[str], float]:
+    """An argparse type: a finite number above 0 (or 0 or more when ``zero_ok``): speeds."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not math.isfinite(value) or value < 0 or (value == 0 and not zero_ok):
+            raise argparse.ArgumentTypeError(
+                f"must be a number {'0 or more' if zero_ok else 'above 0'}, got {text}"
+            )
+        return value
+
+    return parse
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:  # exit 2 with a one-line message and usage
         self.print_usage(sys.stderr)
         self.exit(2, f"rdrkit: error: {message}\n")
+
+    def check_options(self, words: list[str]) -> None:
+        """Refuse a long option this command does not have, with did-you-mean, before anything else.
+
+        argparse would first complain of a missing FILE (``rdrkit check --quite``) or list the
+        word among "unrecognized arguments" without a guess.
+        """
+        from rdrkit.errors import did_you_mean
+
+        known = [s for action in self._actions for s in action.option_strings if s.startswith("--")]
+        for word in words:
+            if word == "--":
+                return
+            name = word.split("=", 1)[0]
+            if not name.startswith("--") or any(k.startswith(name) for k in known):  # argparse takes prefixes
+                continue
+            guess = did_you_mean(name, known)
+            self.error(f"unrecognized option {name}" + (f"; did you mean {guess}?" if guess else ""))
 
 
 def _build_parser(command: str | None) -> tuple[argparse.ArgumentParser, argparse.ArgumentParser | None]:
@@ -121,11 +181,12 @@ def version() -> str:
 
 
 def _unknown_command(word: str) -> int:
-    from rdrkit.errors import did_you_mean
+    from rdrkit.errors import suggestion
 
-    guess = did_you_mean(word, [*COMMANDS, "help"])
-    hint = f"; did you mean {guess!r}?" if guess else f" (commands: {', '.join(COMMANDS)})"
-    print(f"rdrkit: error: unknown command {word!r}{hint}", file=sys.stderr)
+    print(
+        f"rdrkit: error: unknown command {word!r}{suggestion(word, [*COMMANDS, 'help'], 'commands')}",
+        file=sys.stderr,
+    )
     return 2
 
 
@@ -136,7 +197,9 @@ def _help(argv: list[str]) -> int:
         return 0
     if rest[0] not in COMMANDS:
         return _unknown_command(rest[0])
-    _build_parser(rest[0])[1].print_help()  # type: ignore[union-attr]
+    chosen = _build_parser(rest[0])[1]
+    assert chosen is not None  # a known command's parser is always built
+    chosen.print_help()
     return 0
 
 
@@ -150,7 +213,16 @@ def main(argv: list[str] | None = None) -> int:
         return _unknown_command(command)
     parser, chosen = _build_parser(command)
     try:
-        args, extra = parser.parse_known_args(argv)
+        if chosen is None:  # no command: rdrkit, rdrkit --version, rdrkit -h
+            args, extra = parser.parse_known_args(argv)
+        else:
+            at = argv.index(str(command))
+            parser.parse_args(argv[:at])  # the options before the command: --version, -h
+            assert isinstance(chosen, _Parser)
+            chosen.check_options(argv[at + 1 :])
+            # intermixed: options may stand between positionals (rdrkit test KB --output F CASES)
+            args, extra = chosen.parse_known_intermixed_args(argv[at + 1 :])
+            args.command = command
         if extra:
             (chosen or parser).error(f"unrecognized arguments: {' '.join(extra)}")
     except SystemExit as exc:
