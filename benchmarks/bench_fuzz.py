@@ -57,7 +57,7 @@ class Version:
             del sys.modules[name]
         sys.path[:] = [str(self.root)] + [p for p in sys.path if Path(p or ".").resolve() != self.root]
         if self.modules is not None:
-            sys.modules.update(self.modules)  # type: ignore[arg-type]
+            sys.modules.update(self.modules)  # type: ignore[arg-type]  # the modules this version imported earlier
 
     def leave(self) -> None:
         """Keep this version's modules (those its targets imported lazily included) for later."""
