@@ -40,8 +40,9 @@ from rdrkit.tui.training_loop import Snapshot, TrainingLoop
 __all__ = ["TeachApp"]
 
 # Seconds between two redraws while training runs: slow speeds show each step, fast ones
-# change too quickly to read anyway (docs/teaching.md, "Speed").
-_DRAW_SLOW, _DRAW_FAST = 0.1, 0.25
+# change too quickly to read anyway, and at full speed each frame is CPU the trainer's core
+# loses on a busy machine (docs/teaching.md, "Speed").
+_DRAW_SLOW, _DRAW_FAST, _DRAW_MAX = 0.1, 0.25, 0.5
 _TRAINING_ACTIONS = frozenset(
     {
         "toggle_run",
@@ -286,7 +287,15 @@ class TeachApp(FileGuard, App[int]):
         # Drawn at a fixed rate while it runs (every step when paused or slow): a frame costs
         # the UI process milliseconds that the trainer's core would otherwise lose.
         s = self.snapshot
-        interval = 0.0 if not s.running else _DRAW_SLOW if (s.speed or 1e9) <= 30 else _DRAW_FAST
+        interval = (
+            0.0
+            if not s.running
+            else _DRAW_MAX
+            if s.speed is None
+            else _DRAW_SLOW
+            if s.speed <= 30
+            else _DRAW_FAST
+        )
         wait = self._drawn + interval - time.monotonic()
         if wait > 0:
             if self._draw_timer is None:
