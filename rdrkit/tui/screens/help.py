@@ -53,6 +53,12 @@ The editor checks as you type or tick: the syntax, that the rule **holds on this
 that it does **not hold on the cornerstone**. Each difference row shows the two values, the
 direction and size of the difference, the feature's range, and the test a tick adds.
 
+## Keys where you are
+
+Each screen's footer shows what its keys mean there: `escape` is Agree in step-in, Refine
+in the cornerstone review, Cancel in the rule editor, Done in the lists. In a text field
+`q` and `?` are letters: `ctrl+c` quits and `f1` opens this help.
+
 Press `escape` to close this help.
 """
 
