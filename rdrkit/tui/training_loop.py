@@ -141,13 +141,15 @@ class TrainingLoop(LoopControls):
         self.error: BaseException | None = None
 
     def _apply(self, kind: str, value: Any) -> None:
+        if kind == "hold":
+            # No wake-up: the point is to rest longer, not to start the next batch at once.
+            self._hold_until = time.monotonic() + float(value)
+            return
         with self._wake:
             if kind == "step":
                 self._single_steps += 1
             elif kind == "kb":
                 self._pending_kb = value
-            elif kind == "hold":
-                self._hold_until = time.monotonic() + float(value)
             self._wake.notify_all()
 
     # -- the loop (worker thread) ------------------------------------------------------
