@@ -101,6 +101,22 @@ def _test_node(test: Test, c: str, t: Run, f: Run, d: str | None) -> Run:
     )[shape]
 
 
+def _is_truth(lit: Lit) -> bool:
+    """Whether ``lit`` is ``f != 0`` (a bare feature), which is tested as ``case[f]``'s truth:
+    the same answer for every number, NaN and bool, and twice as fast on a bool."""
+    return lit.op == "!=" and lit.number == 0.0
+
+
+def _truth_node(name: str, c: str, t: Run, f: Run, d: str | None) -> Run:
+    shape = (t is not _keep) * 2 + (f is not _keep)
+    return (
+        lambda case, current=d: c if case[name] else current,
+        lambda case, current=d: c if case[name] else f(case, current),
+        lambda case, current=d: t(case, c) if case[name] else current,
+        lambda case, current=d: t(case, c) if case[name] else f(case, current),
+    )[shape]
+
+
 def _two_literal_node(cond: Lowered, c: str, t: Run, f: Run, d: str | None) -> Run | None:
     """A rule ``a AND b`` / ``a OR b`` of two literals (MC-QUARTER's region, SC-AVOID's
     sides), its test inlined as well; None for any other condition."""
@@ -111,19 +127,19 @@ def _two_literal_node(cond: Lowered, c: str, t: Run, f: Run, d: str | None) -> R
         return None
     shape = (t is not _keep) * 2 + (f is not _keep)
     n1, v1, n2, v2 = x.feature, x.number, y.feature, y.number
-    if x.op == y.op == "!=":  # two bare features (the car's sensors): the operator inlined
+    if _is_truth(x) and _is_truth(y):  # two bare features (the car's sensors)
         if not cond.conjunction:
             return (
-                lambda case, current=d: c if case[n1] != v1 or case[n2] != v2 else current,
-                lambda case, current=d: c if case[n1] != v1 or case[n2] != v2 else f(case, current),
-                lambda case, current=d: t(case, c) if case[n1] != v1 or case[n2] != v2 else current,
-                lambda case, current=d: t(case, c) if case[n1] != v1 or case[n2] != v2 else f(case, current),
+                lambda case, current=d: c if case[n1] or case[n2] else current,
+                lambda case, current=d: c if case[n1] or case[n2] else f(case, current),
+                lambda case, current=d: t(case, c) if case[n1] or case[n2] else current,
+                lambda case, current=d: t(case, c) if case[n1] or case[n2] else f(case, current),
             )[shape]
         return (
-            lambda case, current=d: c if case[n1] != v1 and case[n2] != v2 else current,
-            lambda case, current=d: c if case[n1] != v1 and case[n2] != v2 else f(case, current),
-            lambda case, current=d: t(case, c) if case[n1] != v1 and case[n2] != v2 else current,
-            lambda case, current=d: t(case, c) if case[n1] != v1 and case[n2] != v2 else f(case, current),
+            lambda case, current=d: c if case[n1] and case[n2] else current,
+            lambda case, current=d: c if case[n1] and case[n2] else f(case, current),
+            lambda case, current=d: t(case, c) if case[n1] and case[n2] else current,
+            lambda case, current=d: t(case, c) if case[n1] and case[n2] else f(case, current),
         )[shape]
     o1, o2 = OPS[x.op], OPS[y.op]
     if cond.conjunction:
@@ -144,7 +160,9 @@ def _two_literal_node(cond: Lowered, c: str, t: Run, f: Run, d: str | None) -> R
 def _chain(condition: Condition, c: str, t: Run, f: Run, d: str | None = None) -> Run:
     """The closure of one rule: its test, then the TRUE or the FALSE child's closure."""
     lowered = lower(condition)
-    if isinstance(lowered, Lit):  # a comparison with a number, or a bare feature
+    if isinstance(lowered, Lit) and _is_truth(lowered):
+        return _truth_node(lowered.feature, c, t, f, d)
+    if isinstance(lowered, Lit):  # a comparison with a number
         return _compare_node(lowered.feature, lowered.op, lowered.number, c, t, f, d)
     two = _two_literal_node(lowered, c, t, f, d)
     if two is not None:
