@@ -61,7 +61,7 @@ REGIONS = [
 
 def random_plan(rnd: random.Random) -> samples.Plan:
     plan = []
-    for i in range(rnd.randrange(0, 5)):
+    for i in range(rnd.randrange(0, 7)):
         if rnd.random() < 0.3:
             plan.append((f"b{i}", (), None))
             continue
