@@ -20,15 +20,13 @@ from collections.abc import Sequence
 import numpy as np
 
 from rdrkit.agents.batch_layout import Job, results_of, run_params
-from rdrkit.agents.batch_users import BatchUsers
-from rdrkit.agents.fast_programs import compile_programs
 from rdrkit.agents.kinds import agent_kind
-from rdrkit.agents.optimal import OPTIMAL_RULES
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
-from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, UniformBlocks, run_streams
-from rdrkit.agents.vectorised import ConditionSet, action_table
-from rdrkit.conditions import Truth
+from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, run_streams
+from rdrkit.agents.user_table import EVALUATIVE, INFORMATIVE, UserMemory, user_table
+from rdrkit.agents.vectorised import action_table
+from rdrkit.classifier.programs import compile_programs
 from rdrkit.envs import discretiser, schema_for
 from rdrkit.envs.mountain_car_physics import mountain_car_physics
 from rdrkit.errors import RdrValueError
@@ -71,7 +69,7 @@ def run_batches(jobs: Sequence[Job]) -> list[RunResults]:
         )
         for i, result in zip(picked, results, strict=True):
             out[i] = result
-    return out  # type: ignore[return-value]
+    return out  # type: ignore[return-value]  # the loop above fills every slot
 
 
 class _FastBatch:
@@ -100,9 +98,10 @@ class _FastBatch:
         self._users(users, n, n_states, n_actions)
         self.rdr = np.array([k.rdr_model for k in kinds])
         self.kbs = {int(i): initial_kb(env_id) for i in np.flatnonzero(self.rdr)}
-        start = action_table(initial_kb(env_id), self.conditions, self.schema)
-        self.table = np.tile(start, (n, 1))
+        self.table = np.full((n, self.users.node.shape[1]), -1, dtype=np.int8)
         self._tables: dict[tuple, np.ndarray] = {}
+        for i in self.kbs:
+            self._set_table(i)
         q_init = np.array([spec.q_init for spec, runs in self.jobs for _ in runs])
         self.q = np.zeros((n, n_states, n_actions))  # untouched pages stay unallocated
         if q_init.any():
@@ -129,55 +128,24 @@ class _FastBatch:
         self.rule_when = np.zeros((n, 2), dtype=np.int64)
 
     def _users(self, users: list[str | None], n: int, n_states: int, n_actions: int) -> None:
-        """The simulated users as arrays, built by the NumPy engine's ``BatchUsers`` (so both
-        engines hold the same users: tables, hand-over chains, knowledge limits)."""
-        persistent = self.par.persistent
-        self.conditions = ConditionSet([Truth(True)], self.schema.feature_names)
-        blocks = UniformBlocks([], USER_DRAWS)  # never drawn from: the kernel draws
-        bu = BatchUsers(
-            users,
-            self.env_id,
-            persistent=persistent,
-            blocks=blocks,
-            conditions=self.conditions,
-            n_states=n_states,
-        )
-        self.batch_users = bu
-        n_rule_users = len(bu.kbs)
-        self.user_kind = np.where(bu.state_based, np.where(bu.evaluative, 1, 2), 0).astype(np.int64)
-        self.user_kind[bu.rule_user < n_rule_users] = 3
-        self.accuracy, self.availability, self.repeats = bu.accuracy, bu.availability, bu.repeats
-        self.rule_user = bu.rule_user
-        self.user_node, self.user_action, self.chain = bu._node, bu._action, bu._chain
-        self.given_rules = bu._given_rules.copy()
-        self.last_node = np.zeros(n, dtype=np.int64)
-        self.advised_state = np.zeros((n, n_states), dtype=np.bool_)
-        self.advised_pair = np.zeros((n, n_states, n_actions), dtype=np.bool_)
-        self.wrong = bu._wrong.astype(np.int64)
-        # one program set: the pattern conditions, then the optimal rules, then the limits
-        optimal = OPTIMAL_RULES[self.env_id]
-        limits = list(bu._limits)
-        every = list(self.conditions.conditions) + [c for c, _ in optimal] + limits
+        """The simulated users: ``user_table``'s table and memory, the NumPy engine's too, and
+        the condition programs the kernel's reading of the table evaluates."""
+        t = user_table(users, self.env_id, persistent=self.par.persistent)
+        self.users, self.memory = t, UserMemory.fresh(t, n_states, n_actions)
+        # one program set: each rule user's pattern conditions (bit j of its patterns is
+        # program pattern_start[k] + j), then the optimal rules, then the limits
+        patterns = [c for own in t.conditions for c in own.conditions]
+        k = len(patterns)
+        every = patterns + [c for c, _ in t.optimal] + list(t.limits)
         programs = compile_programs(every, self.schema.feature_names)
         self.code, self.consts, self.cstart = programs.code, programs.consts, programs.start
-        k = len(self.conditions.conditions)
-        # per rule user, the pattern bits its tree and the rules it hands over can read; the
-        # other bits are left 0, which changes no lookup (no tree of that run tests them)
-        index = self.conditions.index
-        relevant = []
-        for j, kb in enumerate(bu.kbs):
-            ids = {index[Truth(True)]} | {index[node.condition] for _, node in kb.nodes()}
-            ids |= {index[rule.condition] for rule in bu._handed[j].values()}
-            relevant.append(sorted(ids))
-        relevant.append([])  # runs without a rule user
-        self.pattern_start = np.cumsum([0] + [len(r) for r in relevant]).astype(np.int64)
-        self.pattern_ids = np.array([j for r in relevant for j in r], dtype=np.int64)
-        self.optimal_ids = np.arange(k, k + len(optimal), dtype=np.int64)
-        self.optimal_actions = np.array([a for _, a in optimal], dtype=np.int64)
-        limit_program = np.array(
-            [-1 if c == Truth(True) else k + len(optimal) + j for j, c in enumerate(limits)] + [-1]
-        )
-        self.limit_id = np.where(bu.state_based, limit_program[np.minimum(bu.limit_id, len(limits))], -1)
+        self.stack = np.empty(programs.depth, dtype=np.bool_)
+        # runs without a rule user read no bits (the last set is not evaluated)
+        sizes = [len(own.conditions) for own in t.conditions[:-1]] + [0]
+        self.pattern_start = np.cumsum([0] + sizes).astype(np.int64)
+        self.optimal_ids = np.arange(k, k + len(t.optimal), dtype=np.int64)
+        self.optimal_actions = np.array([a for _, a in t.optimal], dtype=np.int64)
+        self.limit_id = np.where(t.limit >= 0, k + len(t.optimal) + t.limit, -1).astype(np.int64)
 
     def _env(self, env_seeds: list[int], mc_starts: list[tuple[float, float]], longest: int) -> None:
         """Each run's starts, one per episode, drawn ahead from its env's own generator."""
@@ -253,24 +221,25 @@ class _FastBatch:
         todo = np.arange(len(self.agent_gen), dtype=np.int64)
         for i in todo:
             self._refill_agent(int(i))
-            if self.user_kind[i] in (1, 2):
+            if self.users.kind[i] in (EVALUATIVE, INFORMATIVE):
                 self._refill_user(int(i))
-        fk, par = self.fk, self.par
+        fk, par, users, mem = self.fk, self.par, self.users, self.memory
         while todo.size:
             fk.advance(
                 self.env_kind, todo, par.alpha.astype(np.float64), par.gamma.astype(np.float64),
-                par.max_steps.astype(np.int64), par.episodes.astype(np.int64), par.persistent,
+                par.max_steps.astype(np.int64), par.episodes.astype(np.int64),
                 par.retains_action, par.retains_evaluation, self.rdr, self.schedules.epsilon,
                 par.epsilon_at.astype(np.int64), self.schedules.reuse, par.reuse_at.astype(np.int64),
                 par.per_visit, par.q_init_from_advice, par.retention_bonus.astype(np.float64),
                 par.goal_reward.astype(np.float64), *self.disc, self.q, self.retained,
                 self.retained_eval, self.table, self.visits, self.q_initialised, self.episode,
                 self.ep_step, self.ep_reward, self.ep_inter, self.env_state, self.lit, self.starts,
-                self.agent_u, self.agent_row, self.user_u, self.user_row, self.user_kind,
-                self.accuracy, self.availability, self.repeats, self.limit_id, self.advised_state,
-                self.advised_pair, self.wrong, self.rule_user, self.user_node, self.user_action,
-                self.chain, self.given_rules, self.last_node, self.code, self.consts, self.cstart,
-                self.optimal_ids, self.optimal_actions, self.pattern_start, self.pattern_ids, self.mc, self.cos_t, self.sin_t,
+                self.agent_u, self.agent_row, self.user_u, self.user_row, users.kind,
+                users.accuracy, users.availability, users.remembers, self.limit_id,
+                mem.advised_state, mem.advised_pair, users.wrong, users.rule_user, users.node,
+                users.action, users.chain, mem.handed, mem.last, self.code, self.consts,
+                self.cstart, self.stack,
+                self.optimal_ids, self.optimal_actions, self.pattern_start, self.mc, self.cos_t, self.sin_t,
                 self.boxes, self.sensors, self.car_size, self.reach, self.dt, self.collision_reward,
                 self.steps_out, self.reward_out, self.inter_out, self.status, self.rule_obs,
                 self.rule_when,
@@ -295,19 +264,25 @@ class _FastBatch:
 
     def _insert_rule(self, i: int) -> None:
         """Run ``i``'s user handed over a rule on its last step: into its RDR model it goes."""
-        bu = self.batch_users
-        bu._last_node[i] = self.last_node[i]
-        name, condition, conclusion = bu.rule_for(i)
+        name, condition, conclusion = self.users.rule_for(
+            int(self.users.rule_user[i]), int(self.memory.last[i])
+        )
         episode, step = (int(v) for v in self.rule_when[i])
         prov = Provenance(by=f"sim:{name}", episode=episode, step=step)
         case = self.schema.case_from_observation(self.rule_obs[i])
         self.kbs[i], _ = insert_rule(self.kbs[i], case, condition, conclusion, prov)
+        self._set_table(i)
+
+    def _set_table(self, i: int) -> None:
+        """Run ``i``'s RDR model as its action per pattern of its user's conditions."""
         # the table depends on the tree's rules only (not on cornerstones or provenance), and
         # runs of one user mostly grow the same trees: build each distinct one once
-        shape = tuple((path, node.condition, node.conclusion) for path, node in self.kbs[i].nodes())
+        k = int(self.users.rule_user[i])
+        shape = (k, *((path, node.condition, node.conclusion) for path, node in self.kbs[i].nodes()))
         if shape not in self._tables:
-            self._tables[shape] = action_table(self.kbs[i], self.conditions, self.schema)
-        self.table[i] = self._tables[shape]
+            self._tables[shape] = action_table(self.kbs[i], self.users.conditions[k], self.schema)
+        table = self._tables[shape]
+        self.table[i, : len(table)] = table
 
     def _results(self) -> list[RunResults]:
         return results_of(self.jobs, self.steps_out, self.reward_out, self.inter_out)

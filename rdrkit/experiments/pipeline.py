@@ -8,6 +8,7 @@ import signal
 import sys
 import threading
 import time
+from contextlib import closing
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -15,6 +16,7 @@ from typing import Any
 from rdrkit.errors import RdrValueError
 
 from .claims import Claim, check_claims
+from .config import MAX_JOBS, check_sizes
 from .figures import write_figures
 from .progress import Progress, make_progress
 from .runner import (
@@ -71,7 +73,10 @@ def run_experiments(
         raise RdrValueError(
             f"experiment names must be unique: {sorted({n for n in names if names.count(n) > 1})}"
         )
+    check_sizes(specs)
     jobs = default_jobs() if jobs is None else jobs
+    if not 1 <= jobs <= MAX_JOBS:
+        raise RdrValueError(f"--jobs is from 1 to {MAX_JOBS}, not {jobs}")
     progress = progress or make_progress()
     began = time.perf_counter()
     store = ResultStore(Path(out), tuple(specs), engine)
@@ -82,19 +87,21 @@ def run_experiments(
     batches: list[dict[str, Any]] = []
     previous = _interrupt_on_sigterm()
     try:
-        for task, (wall, cpu) in run_tasks(store, tasks, jobs=jobs, progress=progress, engine=engine):
-            batches.append(
-                {
-                    "batch": task.label(),
-                    "experiments": list(task.names),
-                    "runs": task.runs,
-                    "wall_seconds": round(wall, 2),
-                    "cpu_seconds": round(cpu, 2),
-                }
-            )
+        # closing: an interruption between two tasks stops the workers before the count below
+        with closing(run_tasks(store, tasks, jobs=jobs, progress=progress, engine=engine)) as finished:
+            for task, (wall, cpu) in finished:
+                batches.append(
+                    {
+                        "batch": task.label(),
+                        "experiments": list(task.names),
+                        "runs": task.runs,
+                        "wall_seconds": round(wall, 2),
+                        "cpu_seconds": round(cpu, 2),
+                    }
+                )
     except KeyboardInterrupt:
         progress.close()
-        saved = sum(1 for s in specs for _ in store.finished(s.name))
+        saved = store.reusable_runs()  # what the resume will reuse, counted the same way
         print(
             f"interrupted: {saved} finished runs are saved in {store.out / 'runs'}; "
             "run the same command again to resume",

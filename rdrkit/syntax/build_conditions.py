@@ -6,8 +6,8 @@ class. Also ``token_span``/``join_spans``, which the whole transformer uses.
 
 from __future__ import annotations
 
-import math
 import re
+from collections.abc import Callable
 from typing import Any, TypeVar
 
 from lark import Token
@@ -28,7 +28,7 @@ from rdrkit.conditions import (
 )
 from rdrkit.syntax.terminals import lower_keywords
 
-__all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "token_span", "join_spans"]
+__all__ = ["ConditionBuilder", "MAX_CONDITION_DEPTH", "deep_error", "token_span", "join_spans"]
 
 C = TypeVar("C")
 
@@ -39,6 +39,19 @@ MAX_CONDITION_DEPTH = 100
 _NOT_FINITE = frozenset({"nan", "inf", "infinity"})
 # The parts of a COMPARISON token, whose shape the grammar checked.
 _COMPARISON = re.compile(r"(\S+?)[ \t]*(<=|>=|==|!=|<|>)[ \t]*(\S+)")
+
+
+# The nodes that hold conditions (depth 2 or more); the others are leaves (depth 1).
+_BRANCHES = frozenset({And, Or, Not, Group})
+
+
+def deep_error(error: Callable[..., Exception], span: Span) -> Exception:
+    """The error for a condition nested past ``MAX_CONDITION_DEPTH``, from ``error(message, span, hint)``."""
+    return error(
+        f"this condition nests more than {MAX_CONDITION_DEPTH} levels deep",
+        span,
+        hint="split it into simpler rules; nothing needs that many parentheses",
+    )
 
 
 def token_span(tok: Token) -> Span:
@@ -54,22 +67,29 @@ def join_spans(first: Span | None, last: Span | None) -> Span | None:
 
 
 class ConditionBuilder:
-    """Transformer methods for conditions; the host provides ``_error`` and ``_depth``."""
+    """Transformer methods for conditions; the host provides ``_error``, ``_depth`` and ``_atoms``.
 
-    _depth: dict[int, int]  # id(condition) -> nesting depth, for the rule being read
+    A condition line can be nothing but comparisons (``x<1 AND x<1 AND ...``), so what each
+    costs is the parse's memory: ``_depth`` holds only depths a node's type does not tell
+    (3 and more), for the nodes not yet inside a parent; ``_atoms`` shares one string and one
+    float between the operands spelt the same (``velocity``, ``0.5``) in one parse.
+    """
+
+    _depth: dict[int, int]  # id(condition) -> nesting depth (>= 3), for the rule being read
+    _atoms: dict[str, str | tuple[str, float]]  # an operand's text -> the name, or (text, float)
 
     def _error(self, message: str, span: Span, hint: str | None = None) -> Exception:
         raise NotImplementedError  # pragma: no cover - RdrTransformer locates errors
 
     def _deep(self, made: C, span: Span | None, *parts: object) -> C:
-        depth = 1 + max((self._depth.get(id(p), 1) for p in parts), default=0)
+        # A part not in _depth is a leaf (depth 1) or a node of leaves (depth 2); each part is
+        # in one parent only, so its entry is dropped once the parent is made.
+        pop = self._depth.pop
+        depth = 1 + max(pop(id(p), 2 if p.__class__ in _BRANCHES else 1) for p in parts)
         if depth > MAX_CONDITION_DEPTH and span is not None:
-            raise self._error(
-                f"this condition nests more than {MAX_CONDITION_DEPTH} levels deep",
-                span,
-                hint="split it into simpler rules; nothing needs that many parentheses",
-            )
-        self._depth[id(made)] = depth
+            raise deep_error(self._error, span)
+        if depth > 2:
+            self._depth[id(made)] = depth
         return made
 
     def or_(self, c: list[Condition]) -> Or:
@@ -93,6 +113,30 @@ class ConditionBuilder:
     def truth(self, c: list[Token]) -> Truth:
         return Truth(c[0].type == "TRUE", token_span(c[0]))
 
+    def _atom(self, text: str, span: Span) -> str | tuple[str, float]:
+        """The shared name, or (text, value) of a number, for an operand spelt ``text``.
+
+        Checked once per spelling, the first time: a text that fails stops the parse.
+        """
+        known = self._atoms.get(text)
+        if known is None:
+            if text[0].isalpha():
+                keyword = lower_keywords().get(text)
+                if keyword is not None:
+                    raise self._error(
+                        f"{text!r} is not a feature name here; keywords are upper case",
+                        span,
+                        hint=f"write {keyword}",
+                    )
+                known = text
+            else:
+                value = float(text)
+                if value - value != 0:  # inf or nan: 1e999
+                    raise self._error(f"the number {text} is too large", span)
+                known = (text, value)
+            self._atoms[text] = known
+        return known
+
     def feature_test(self, c: list[Token]) -> FeatureTest:
         return FeatureTest(self._name(c[0]), token_span(c[0]))
 
@@ -101,10 +145,10 @@ class ConditionBuilder:
 
     def number(self, c: list[Token]) -> Number:
         tok = c[0]
-        value = float(tok.value)
-        if not math.isfinite(value):
-            raise self._error(f"the number {tok.value} is too large", token_span(tok))
-        return Number(value, tok.value, token_span(tok))
+        span = token_span(tok)
+        atom = self._atom(tok.value, span)
+        assert not isinstance(atom, str)  # a NUMBER token starts with a digit, a sign or "."
+        return Number(atom[1], atom[0], span)
 
     def compare(self, c: list[Token]) -> Compare:
         if len(c) == 1:
@@ -136,18 +180,10 @@ class ConditionBuilder:
 
     def _operand(self, text: str, line: int, column: int, end: int) -> Feature | Number:
         span = Span(line, column, line, end)
-        if text[0].isalpha():
-            if text in lower_keywords():
-                raise self._error(
-                    f"{text!r} is not a feature name here; keywords are upper case",
-                    span,
-                    hint=f"write {lower_keywords()[text]}",
-                )
-            return Feature(text, span)
-        value = float(text)
-        if value - value != 0:  # inf or nan: 1e999
-            raise self._error(f"the number {text} is too large", span)
-        return Number(value, text, span)
+        atom = self._atoms.get(text) or self._atom(text, span)
+        if isinstance(atom, str):
+            return Feature(atom, span)
+        return Number(atom[1], atom[0], span)
 
     def _two_features(self, left: Feature, op: str, right: Feature) -> Exception:
         for side in (right, left):
@@ -167,14 +203,7 @@ class ConditionBuilder:
         )
 
     def _name(self, tok: Token) -> str:
-        upper = lower_keywords().get(tok.value)
-        if upper is not None:
-            raise self._error(
-                f"{tok.value!r} is not a feature name here; keywords are upper case",
-                token_span(tok),
-                hint=f"write {upper}",
-            )
-        return str(tok.value)
+        return str(self._atom(tok.value, token_span(tok)))
 
     def condition_text(self, c: list[Condition]) -> Condition:
         self._depth.clear()
