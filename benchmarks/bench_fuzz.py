@@ -130,13 +130,14 @@ def main(argv: list[str] | None = None) -> int:
         head = f"{'target':26s} {'inputs/s':>9s}"
         print(head + (f" {args.against[:12] + ' inputs/s':>22s} {'ratio':>6s}" if args.against else ""))
         for name in names:
-            if any(name not in targets for _, targets in versions):
-                print(f"{name:26s} (not a target of every version)")
+            have = [(v, t) for v, t in versions if name in t]  # a target REV did not have yet
+            if not have or have[0][0] is not current:
+                print(f"{name:26s} (not a current target)")
                 continue
-            rates = measure(versions, name, inputs, args.rounds)
+            rates = measure(have, name, inputs, args.rounds)
             row = f"{name:26s} {rates[0]:9,.0f}"
             if args.against:
-                row += f" {rates[1]:22,.0f} {rates[0] / rates[1]:5.2f}x"
+                row += f" {rates[1]:22,.0f} {rates[0] / rates[1]:5.2f}x" if len(rates) > 1 else f" {'-':>22s}"
             print(row, flush=True)
         current.enter()
     return 0
