@@ -26,7 +26,7 @@ and one rule whose single line is the whole input, the shapes that cost the most
 - ``spaced-comparisons``: ``IF velocity > 0.5 AND ...`` as people write them;
 - ``wrapped``: the comparisons one per line (``x<1 AND`` and a line end);
 - ``groups``: ``IF (a)OR(a)OR...``; ``deep-parens``, ``deep-not``: ``((((a))))`` and
-  ``NOT NOT ... a``, nested far past the depth limit (refused, after reading the line);
+  ``NOT NOT ... a``, nested far past the depth limit (refused once 400 levels are open);
 - ``long-number``, ``long-name``, ``long-comment``: one number, feature name or comment that
   long (the number is refused as too large).
 
