@@ -31,9 +31,9 @@ from typing import Any
 
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as _MC
 from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as _CAR
-from rdrkit.errors import SourceLocation, did_you_mean
+from rdrkit.errors import SourceLocation, suggestion
 
-from .config import ConfigError, _accepts, _kind, _type_name, spec_fields
+from .config import ConfigError, _accepts, _kind, _type_name, check_sizes, out_of_range, spec_fields
 from .locate import Locator, decode_error_location
 
 __all__ = [
@@ -146,37 +146,37 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
     def problem(path: tuple[str, ...], message: str) -> None:
         problems.append((locator.find(source, *path), message))
 
+    if not data:  # an empty file would silently mean "all 25 experiments, defaults, no axes"
+        problem(
+            (),
+            "the sweep config is empty: give a [sweep] table (experiments, runs, ...) and/or [axes] "
+            "(docs/experiments.md, 'Sweeps'); a [sweep] table alone runs its experiments once",
+        )
+        raise ConfigError(problems)
+
     from rdrkit.experiments.paper import paper_specs
 
     paper = {s.name: s for s in paper_specs()}
     fields = spec_fields()
     for key in data:
         if key not in ("sweep", "axes"):
-            hint = did_you_mean(key, ("sweep", "axes"))
-            problem(
-                (key,),
-                f"unknown table {key!r}" + (f"; did you mean {hint!r}?" if hint else " (known: sweep, axes)"),
-            )
+            problem((key,), f"unknown table {key!r}{suggestion(key, ('sweep', 'axes'))}")
     sweep = data.get("sweep", {})
     axes = data.get("axes", {})
     if not isinstance(sweep, dict) or not isinstance(axes, dict):
         problem((), "[sweep] and [axes] must be tables")
         raise ConfigError(problems)
+    if "axes" in data and not axes:
+        problem(
+            ("axes",), "[axes] has no axis: add one (KEY = [VALUES]), or drop [axes] to run the base setting"
+        )
     for key, value in sweep.items():
         if key not in _SWEEP_KEYS:
-            hint = did_you_mean(key, _SWEEP_KEYS)
-            problem(
-                ("sweep", key),
-                f"unknown key {key!r} in [sweep]"
-                + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(_SWEEP_KEYS)})"),
-            )
-        elif key in ("runs", "episodes", "seed") and (
-            not _accepts(int, value) or value < (0 if key == "seed" else 1)
-        ):
-            problem(
-                ("sweep", key),
-                f"{key!r} must be an integer >= {0 if key == 'seed' else 1}, found {_kind(value)} {value!r}",
-            )
+            problem(("sweep", key), f"unknown key {key!r} in [sweep]{suggestion(key, _SWEEP_KEYS)}")
+        elif key in ("runs", "episodes", "seed") and not _accepts(int, value):
+            problem(("sweep", key), f"{key!r} must be an integer, found {_kind(value)} {value!r}")
+        elif key in ("runs", "episodes", "seed") and out_of_range(key, value):
+            problem(("sweep", key), str(out_of_range(key, value)))
     names = sweep.get("experiments", list(paper))
     if not isinstance(names, list) or not all(isinstance(n, str) for n in names) or not names:
         problem(
@@ -185,29 +185,24 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
         names = []
     for name in names:
         if name not in paper:
-            hint = did_you_mean(name, tuple(paper))
             problem(
                 ("sweep", "experiments"),
-                f"no paper experiment {name!r}" + (f"; did you mean {hint!r}?" if hint else ""),
+                f"no paper experiment {name!r}{suggestion(name, tuple(paper), None)}",
             )
     design = sweep.get("design", "product")
     if design not in _DESIGNS:
-        hint = did_you_mean(str(design), _DESIGNS)
         problem(
             ("sweep", "design"),
-            f"'design' must be 'product' or 'one-at-a-time', not {design!r}"
-            + (f"; did you mean {hint!r}?" if hint else ""),
+            f"'design' must be 'product' or 'one-at-a-time', not {design!r}{suggestion(str(design), _DESIGNS, None)}",
         )
     known = tuple(k for k in fields if k not in _FIXED) + tuple(KNOBS)
     good_axes: dict[str, list[Any]] = {}
     for key, values in axes.items():
         where = ("axes", key)
         if key not in known:
-            hint = did_you_mean(key, known)
             problem(
                 where,
-                f"unknown axis {key!r}: an axis is an ExperimentSpec field or a knob"
-                + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(known)})"),
+                f"unknown axis {key!r}: an axis is an ExperimentSpec field or a knob{suggestion(key, known)}",
             )
             continue
         if not isinstance(values, list) or not values:
@@ -227,6 +222,9 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
             if not ok:
                 problem(where, f"axis {key!r}: each value must be {expected}, found {_kind(value)} {value!r}")
                 bad = True
+            elif out_of_range(key, value):
+                problem(where, f"axis {key!r}: {out_of_range(key, value)}")
+                bad = True
         if not bad:
             good_axes[key] = [
                 float(v) if key in fields and float in _options(fields[key]) else v for v in values
@@ -242,6 +240,7 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
         label = ",".join(f"{k}={_text(v)}" for k, v in changed.items()) or "base"
         try:
             specs = setting_specs(experiments, params)
+            check_sizes(specs)  # runs x episodes, also where an axis sets the episodes
         except (ValueError, TypeError) as exc:
             problem(("axes",), f"setting {label}: {exc}")
             continue
