@@ -247,7 +247,7 @@ def _check_fix(rule_name: str, text: str, ctx) -> bool:
     from rdrkit.lint.context import LintContext, schema_of
     from rdrkit.lint.fixes import apply_fixes
     from rdrkit.lint.rules import rule_by
-    from rdrkit.rewrite import RewriteRefused, renamed, sampled_difference, verify, with_booleans
+    from rdrkit.rewrite import RewriteRefused, verify, with_booleans
 
     code = FIX_RULES[rule_name]
     rule = rule_by(code)
@@ -274,12 +274,9 @@ def _check_fix(rule_name: str, text: str, ctx) -> bool:
     still = [f for f in same if 0 < f.line <= len(new_lines) and new_lines[f.line - 1].strip() == line]
     if len(same) >= sum(1 for f in findings if f.message == finding.message) and still:
         raise Broken(f"{code}: the finding is still there after its fix: {finding.message}")
-    # The target's own sampled check, apart from the writer's (which samples these and more).
-    old = renamed(ctx.kb, fix.renames)
-    features = sorted({*domain.regions, *_features(old), *_features(fixed)})
-    case = sampled_difference(old, fixed, domain, features, 32)
-    if case is not None:
-        raise Broken(f"{code}: the fix changes the answer for {dict(case)}")
+    # Same answers: ``verify`` above walked both trees exactly (and sampled 256 seeded random and
+    # boundary cases besides); a sampled check of the target's own would draw the first 32 of
+    # those same cases, so it could never fail while verify passes.
     return True
 
 
@@ -303,12 +300,6 @@ def _fix_target(rule_name: str) -> Callable[[bytes], None]:
     target.__name__ = f"target_fix_{rule_name.replace('-', '_')}"
     target.__doc__ = f"A {rule_name} fix parses, removes its finding and keeps every answer."
     return target
-
-
-def _features(kb) -> list[str]:
-    from rdrkit.conditions import features_read
-
-    return [n for _, node in kb.nodes() for n in features_read(node.condition)]
 
 
 _SANDBOX: Path | None = None
