@@ -8,6 +8,7 @@ advisor's thread-safe controls (UI -> thread). What reaches the disk is ``FileGu
 
 from __future__ import annotations
 
+import gc
 import threading
 import time
 from dataclasses import replace
@@ -150,6 +151,10 @@ class TeachApp(FileGuard, App[int]):
         return self.main
 
     def on_main_screen_ready(self) -> None:
+        # What exists now (the imported modules, the widgets, the tree) lives as long as the
+        # session: exempt it from the collector, whose full passes over it took 70-240 ms, and
+        # a key arriving then waited that long (benchmarks/bench_teach.py).
+        gc.freeze()
         n = len(self.session.kb)
         self._note(f"{self.session.path}: {n} rule{'s' if n != 1 else ''}. Press i to step in, ? for help.")
         for b in self.advisor.breakpoints:
