@@ -44,6 +44,30 @@ def test_check_invalid_file_is_located_and_exit_1(tmp_path, capsys):
     assert lines[3] == "hint: did you mean >=?"
 
 
+@pytest.mark.parametrize(
+    ("env", "says"),
+    [
+        ("Nope-v0", "unknown environment 'Nope-v0'"),
+        (":", "'' is not a module name"),  # the fuzz campaign's: an import of '' raised ValueError
+        ("a..b:X", "'a..b' is not a module name"),
+        ("Pendulum-v1", "rules need a Discrete one"),
+    ],
+)
+def test_check_refuses_an_env_that_teach_could_not_open(tmp_path, capsys, env, says):
+    f = tmp_path / "env.rdr"
+    f.write_text(f"@env {env}\nIF x > 0 : A\n")
+    code, out, err = run(capsys, "check", str(f))
+    assert code == 1 and "ok" not in out
+    assert err.startswith(f"{f}:1:1: error: ") and says in err and "[RDR205 schema-mismatch]" in err
+
+
+def test_check_accepts_a_gymnasium_id_it_does_not_know_by_heart(tmp_path, capsys):
+    f = tmp_path / "env.rdr"
+    f.write_text("@env CartPole-v0\nIF 1==1 : EXPLORE\n")  # CartPole-v0: not in KNOWN_ENV_IDS
+    code, out, _ = run(capsys, "check", str(f))
+    assert code == 0 and ": ok (" in out
+
+
 def test_check_missing_file_is_exit_2(tmp_path, capsys):
     code, _, err = run(capsys, "check", str(tmp_path / "nope.rdr"))
     assert code == 2 and "cannot read" in err

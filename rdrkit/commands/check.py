@@ -124,7 +124,34 @@ def schema_errors(kb: KnowledgeBase, text: str) -> list:
     config = LintConfig(select=SCHEMA_RULES)
     quiet = suppressions_of(ctx.lines)
     found = [f for r in RULES if config.enabled(r) for f in r.check(ctx) if f.severity == "error"]
+    found += unopenable_env(ctx)
     return sorted((f for f in found if not quiet.silences(f)), key=lambda f: f.sort_key)
+
+
+def unopenable_env(ctx) -> list:
+    """RDR205's "unknown environment", when no command could open the ``@env`` either.
+
+    Lint knows only the bundled and catalogued ids by heart, so for another id it cannot tell
+    a typo from a gymnasium id (or a ``module:Id`` env of one's own); ``teach`` and
+    ``validate`` resolve it. ``check`` resolves it the same way (importing gymnasium only
+    for such a header), so that a file it accepts is one they open.
+    """
+    from dataclasses import replace
+
+    from rdrkit.envs.schemas import schema_for
+    from rdrkit.lint.rules.schema_mismatch import RULE as ENV_RULE
+
+    header = ctx.kb.header
+    if not header.env or header.features:
+        return []
+    unknown = [f for f in ENV_RULE.check(ctx) if f.message.startswith("unknown environment")]
+    if not unknown:
+        return []
+    try:
+        schema_for(header.env)
+    except RdrkitError as err:  # what teach would say: unknown, or known but not one rules can use
+        return [replace(unknown[0], message=str(err), help=None)]
+    return []
 
 
 def report_finding(f, lines: list[str]) -> None:

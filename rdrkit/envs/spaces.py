@@ -152,6 +152,8 @@ def registered_spec(env_id: str) -> Any:
     register_envs()
     if ":" in env_id:
         module, env_id = env_id.split(":", 1)
+        if not all(part.isidentifier() for part in module.split(".")):
+            raise RdrValueError(f"{module!r} is not a module name (in {module}:{env_id}): write module:EnvId")
         try:
             importlib.import_module(module)
         except ImportError as exc:
