@@ -487,7 +487,11 @@ class TeachApp(FileGuard, App[int]):
 
     def action_help(self) -> None:
         if not isinstance(self.screen, HelpScreen):
-            self.push_screen(HelpScreen())
+            # One help screen for the session: its rendered text is kept between openings
+            # (rendering the Markdown took most of the time a `?` waited, 100-300 ms).
+            if not self.is_screen_installed("help"):
+                self.install_screen(HelpScreen(), "help")
+            self.push_screen("help")
 
     def exit(self, *args: Any, **kwargs: Any) -> None:
         self._ending = True  # snapshots still arriving are not drawn on screens going away
