@@ -368,3 +368,14 @@ def test_every_option_is_checked_before_anything_runs_or_is_written(argv, messag
     code, _, err = run(capsys, *(a.format(new=new, cases=cases) for a in argv))
     assert code == 2 and message in err, err
     assert not new.exists()
+
+
+def test_lint_and_check_do_not_import_a_module_the_file_names(tmp_path, capsys, monkeypatch):
+    # Rules are data: linting or checking a file must not run code it names in `@env module:Id`.
+    (tmp_path / "named_by_a_rule_file.py").write_text(f"open({str(tmp_path / 'ran')!r}, 'w').close()\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    f = tmp_path / "env.rdr"
+    f.write_text("@env named_by_a_rule_file:X-v0\n@feature x number\nIF x > 0 : A\n")
+    assert run(capsys, "check", str(f))[0] == 0
+    run(capsys, "lint", str(f))
+    assert not (tmp_path / "ran").exists()

@@ -139,11 +139,12 @@ def unopenable_env(ctx) -> list:
     from dataclasses import replace
 
     from rdrkit.envs.schemas import schema_for
+    from rdrkit.lint.context import runs_code
     from rdrkit.lint.rules.schema_mismatch import RULE as ENV_RULE
 
     header = ctx.kb.header
-    if not header.env or header.features:
-        return []
+    if not header.env or header.features or runs_code(header.env):
+        return []  # (a module named in the file is not imported: that would run its code)
     unknown = [f for f in ENV_RULE.check(ctx) if f.message.startswith("unknown environment")]
     if not unknown:
         return []

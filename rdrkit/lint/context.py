@@ -36,8 +36,19 @@ class LintSchema:
     env_id: str | None = None
 
 
-def _env_schema(env_id: str | None) -> Any:
-    if not env_id:
+def runs_code(env_id: str) -> bool:
+    """Whether resolving ``env_id`` would import a module not imported yet (``module:Id``)."""
+    import sys
+
+    module = env_id.split(":", 1)[0] if ":" in env_id else ""
+    return bool(module) and all(p.isidentifier() for p in module.split(".")) and module not in sys.modules
+
+
+def _env_schema(env_id: str | None, *, from_file: bool = False) -> Any:
+    # Rules are data: an ``@env module:Id`` in a file being linted or checked is not imported
+    # (that would run the module's code); the header's own declarations are its schema then.
+    # ``--env`` on the command line, and the commands that run the env, do import it.
+    if not env_id or (from_file and runs_code(env_id)):
         return None
     from rdrkit.envs.schemas import schema_for
     from rdrkit.errors import RdrValueError
@@ -62,7 +73,7 @@ def schema_of(kb: KnowledgeBase, env_id: str | None = None) -> LintSchema:
         )
     features = {f.name: f for f in header.features} or None
     conclusions = {c.name: c for c in header.conclusions} or None
-    named = _env_schema(header.env)
+    named = _env_schema(header.env, from_file=True)
     origin = "the header"
     if named is not None and features is None:
         features, origin = {f.name: f for f in named.features}, f"{named.env_id} (@env)"
