@@ -379,3 +379,13 @@ def test_lint_and_check_do_not_import_a_module_the_file_names(tmp_path, capsys, 
     assert run(capsys, "check", str(f))[0] == 0
     run(capsys, "lint", str(f))
     assert not (tmp_path / "ran").exists()
+
+
+def test_the_schema_of_an_uncatalogued_env_is_a_file_check_accepts(tmp_path, capsys):
+    # Its generated conclusions used to be `ACTION 0`, which no rule line can write.
+    code, out, _ = run(capsys, "schema", "--env", "CartPole-v0")
+    assert code == 0 and "@conclusion ACTION-0 -> 0" in out
+    f = tmp_path / "cp.rdr"
+    f.write_text(out + "IF x0 > 0 : ACTION-1\n")
+    code, out, err = run(capsys, "check", str(f))
+    assert code == 0 and ": ok (" in out, err

@@ -6,7 +6,7 @@ catalogue gives one), because rules and the tabular bins need a finite one. A ``
 observation is one integer feature, or several decoded mixed-radix when the catalogue or a
 names file gives their sizes (Taxi's row, column, passenger, destination). The action space
 must be ``Discrete``. Names come from a names file, else the catalogue, else ``x0..xn`` and
-``ACTION 0..n``.
+``ACTION-0..n``.
 
 A names file is TOML::
 
@@ -205,8 +205,9 @@ def schema_from_spaces(
             f"{env_id}: the observation space is {obs_space}; rdrkit reads a flat Box or a Discrete one"
         )
     n = int(action_space.n)
+    # ACTION-0, not ACTION 0: a conclusion's words start with a letter (docs/language.md)
     default_actions = (
-        tuple(c.name for c in entry.conclusions) if entry else tuple(f"ACTION {i}" for i in range(n))
+        tuple(c.name for c in entry.conclusions) if entry else tuple(f"ACTION-{i}" for i in range(n))
     )
     actions = names.actions or default_actions
     if len(actions) != n:
