@@ -205,6 +205,10 @@ def build_header(items: list[HeaderLine], comments: list[Comments], lines: Sourc
             if c != Comments():
                 kept.append((key, c))
         line_comments = kept
+    # In the order the lines are written canonically, so that a header read from a file whose
+    # lines stand in another order equals the one read back from its formatted text.
+    place = {item.key: (_ORDER[item.field], i) for i, item in enumerate(items)}
+    line_comments.sort(key=lambda kc: place[kc[0]])
     return Header(
         features=tuple(features),
         conclusions=tuple(conclusions),

@@ -137,3 +137,16 @@ def test_bundled_files_format_and_read_back():
 def test_comments_object_survives():
     kb = parse("IF a: A\n  # c\n  NO TRUE NODE\n  IF b: B\n")
     assert kb.root.true_comments == Comments((" c",))
+
+
+def test_header_lines_out_of_canonical_order_keep_their_comments_and_format():
+    # The fuzz campaign's (tests/fuzz/corpus/fmt-09e7b2ae30ad.bin): the formatter writes @env
+    # before @no-advice, and a header read in the file's order compared unequal to the one
+    # read back, so fmt refused a valid file.
+    from rdrkit.syntax import format_checked, parse, parse_counting_comments
+
+    text = "@no-advice EXPLORE  # a\n@env rdrkit/MountainCar-v0  # b\nIF velocity > 0 : GO RIGHT\n"
+    kb, comments = parse_counting_comments(text, "f.rdr")
+    out = format_checked(kb, comments)
+    assert out.splitlines()[:2] == ["@env rdrkit/MountainCar-v0  # b", "@no-advice EXPLORE  # a"]
+    assert parse(out, "f.rdr") == kb
