@@ -84,18 +84,24 @@ def add_color_option(
     parser.add_argument("--color", choices=("auto", "always", "never"), default="auto", help=help)
 
 
-def bounded(low: int, high: int) -> Callable[[str], int]:
-    """An argparse type: a whole number from ``low`` to ``high`` (ports, sample sizes, passes)."""
+def bounded(low: int, high: int, what: str | None = None, where: str = "") -> Callable[[str], int]:
+    """An argparse type: a whole number from ``low`` to ``high`` (ports, sample sizes, passes).
+
+    With ``what`` (``"a run count"``) the messages name it, and ``where`` (a doc) follows the
+    upper bound: ``a run count is at most 99999 (docs/experiments.md), not 100000``.
+    """
+    subject, found = (f"{what} is", "not") if what else ("must be", "got")
+    note = f" ({where})" if where else ""
 
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+            raise argparse.ArgumentTypeError(f"expected a whole number, {found} {text!r}") from None
         if value < low:
-            raise argparse.ArgumentTypeError(f"must be at least {low}, got {value}")
+            raise argparse.ArgumentTypeError(f"{subject} at least {low}, {found} {value}")
         if value > high:
-            raise argparse.ArgumentTypeError(f"must be at most {high}, got {value}")
+            raise argparse.ArgumentTypeError(f"{subject} at most {high}{note}, {found} {value}")
         return value
 
     return parse

@@ -23,20 +23,10 @@ __all__ = [
 
 
 def _between(low: int, high: int, what: str):
-    """An argparse type: a whole number from ``low`` to ``high``, with a one-line message otherwise."""
+    """``cli.bounded`` for a limit docs/experiments.md documents, its messages naming ``what``."""
+    from rdrkit.cli import bounded
 
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
-        if value < low:
-            raise argparse.ArgumentTypeError(f"{what} is at least {low}, not {value}")
-        if value > high:
-            raise argparse.ArgumentTypeError(f"{what} is at most {high} (docs/experiments.md), not {value}")
-        return value
-
-    return parse
+    return bounded(low, high, what, "docs/experiments.md")
 
 
 _runs = _between(1, MAX_RUNS, "a run count")
