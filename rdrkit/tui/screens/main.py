@@ -94,8 +94,12 @@ class MainScreen(Screen[None]):
         except NoMatches:
             return
         stats.rules, stats.file_state, stats.review = rules, file_state, review
-        if title is not None:
-            bar.update(title)
+        if title is not None and title != self.title_text:
+            # Only when it changed, and without a layout: the bar is one line high whatever it
+            # says, and a layout redraws the whole screen (about 50 ms of the UI's core each time,
+            # twice a second at full speed, in which a key waits).
+            self.title_text = title
+            bar.update(title, layout=False)
 
     def note(self, line: str, style: str = "", *, rule: Any = None) -> None:
         """Add a line to the event log; with ``rule`` (an anchor ``line_of`` knows), ``{line}``

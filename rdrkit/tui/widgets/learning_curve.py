@@ -48,11 +48,21 @@ def curve_text(values: tuple[float, ...], width: int, rows: int, baseline: tuple
     text = Text()
     for row in range(rows, 0, -1):
         floor = (row - 1) * 8
-        for i, level in enumerate(levels):
-            if i < len(dots) and dots[i] == row:
-                text.append("•", "magenta")
-            else:
-                text.append(_BLOCKS[min(max(level - floor, 0), 8)], "cyan")
+        chars = [_BLOCKS[min(max(level - floor, 0), 8)] for level in levels]
+        for i, dot in enumerate(dots[: len(chars)]):
+            if dot == row:
+                chars[i] = "•"
+        # One span per run of a style, not one per cell: the widget turns every span into
+        # styled segments on each redraw, several times a second.
+        line = "".join(chars)
+        at = 0
+        while at < len(line):
+            end = at + 1
+            dot = line[at] == "•"
+            while end < len(line) and (line[end] == "•") == dot:
+                end += 1
+            text.append(line[at:end], "magenta" if dot else "cyan")
+            at = end
         if row > 1:
             text.append("\n")
     return text
