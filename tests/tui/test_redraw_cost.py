@@ -72,3 +72,29 @@ def test_the_curve_is_one_span_per_run_of_a_style_and_draws_every_cell():
             runs = 1 + sum(expected[i][1] != expected[i - 1][1] for i in range(1, len(expected)))
             assert sum(1 for s in text.spans if offset <= s.start < offset + len(line)) == runs
             offset += len(line) + 1
+
+
+@sync
+async def test_the_footer_lets_go_of_the_keys_it_replaced(tmp_path):
+    # Each screen shown rebuilds the footer's keys; the old keys must not stay watched
+    # (and so alive, with everything they draw), or a long session grows and its garbage
+    # collections, which a key waits for, grow with it.
+    from textual.widgets import Footer
+    from textual.widgets._footer import FooterKey
+
+    app = make_app(new_kb_file(tmp_path))
+    async with app.run_test(size=(100, 32)) as pilot:
+        await steps(app, pilot, 1)
+        for _ in range(6):
+            await pilot.press("question_mark")
+            await pilot.pause()
+            await pilot.press("escape")
+            await pilot.pause()
+        await pilot.pause(0.2)
+        for screen in (app.main, app.get_screen("help")):
+            footer = screen.query_one(Footer)
+            watched = getattr(footer, "__watchers", {}).get("compact", [])
+            keys = list(footer.query(FooterKey))
+            assert keys, "the footer shows keys"
+            assert len(watched) <= len(keys)
+            assert all(node.is_attached for node, _ in watched)

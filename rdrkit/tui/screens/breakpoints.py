@@ -10,11 +10,12 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical
 from textual.screen import ModalScreen
-from textual.widgets import Footer, Input, Label, OptionList, Static
+from textual.widgets import Input, Label, OptionList, Static
 from textual.widgets.option_list import Option
 
 from rdrkit.tui.breakpoints import Breakpoint, parse_breakpoint
 from rdrkit.tui.highlight import RdrHighlighter
+from rdrkit.tui.widgets.footer import Footer
 from rdrkit.tui.widgets.text_input import TextInput
 
 __all__ = ["BreakpointsScreen"]

@@ -10,7 +10,7 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical
 from textual.screen import ModalScreen
-from textual.widgets import Footer, Input, Label, OptionList, Static
+from textual.widgets import Input, Label, OptionList, Static
 from textual.widgets.option_list import Option
 
 from rdrkit.conditions import Condition
@@ -19,6 +19,7 @@ from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import changed_cornerstones, check_condition
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
 from rdrkit.tui.widgets.difference_list import DifferenceList, fmt_value
+from rdrkit.tui.widgets.footer import Footer
 
 __all__ = ["Edit", "EditRuleScreen"]
 

@@ -6,7 +6,9 @@ from rich.markdown import Markdown
 from textual.app import ComposeResult
 from textual.containers import VerticalScroll
 from textual.screen import ModalScreen
-from textual.widgets import Footer, Static
+from textual.widgets import Static
+
+from rdrkit.tui.widgets.footer import Footer
 
 __all__ = ["HelpScreen", "HELP_TEXT"]
 

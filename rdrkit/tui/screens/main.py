@@ -11,11 +11,12 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal
 from textual.css.query import NoMatches
 from textual.screen import Screen
-from textual.widgets import Footer, RichLog, Static
+from textual.widgets import RichLog, Static
 
 from rdrkit.tui.env_views import MOUNTAIN_CAR, env_title, make_view, show_on
 from rdrkit.tui.messages import MainScreenReady
 from rdrkit.tui.training_loop import Snapshot
+from rdrkit.tui.widgets.footer import Footer
 from rdrkit.tui.widgets.learning_curve import Curve, LearningCurve
 from rdrkit.tui.widgets.stats_panel import StatsPanel
 

@@ -8,12 +8,13 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.screen import ModalScreen
-from textual.widgets import Button, Footer, Label, SelectionList
+from textual.widgets import Button, Label, SelectionList
 from textual.widgets.selection_list import Selection
 
 from rdrkit.engine import classify
 from rdrkit.kb import Case, KnowledgeBase
 from rdrkit.tui.widgets.difference_list import fmt_value
+from rdrkit.tui.widgets.footer import Footer
 
 __all__ = ["ReviewChangesScreen"]
 

@@ -12,10 +12,11 @@ from rich.text import Text
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.screen import Screen
-from textual.widgets import DataTable, Footer, Static
+from textual.widgets import DataTable, Static
 
 from rdrkit.tui.telemetry import RuleFigures
 from rdrkit.tui.widgets.difference_list import fmt_value
+from rdrkit.tui.widgets.footer import Footer
 
 if TYPE_CHECKING:
     from rdrkit.tui.app import TeachApp

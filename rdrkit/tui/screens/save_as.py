@@ -9,8 +9,9 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical
 from textual.screen import ModalScreen
-from textual.widgets import Footer, Input, Label, Static
+from textual.widgets import Input, Label, Static
 
+from rdrkit.tui.widgets.footer import Footer
 from rdrkit.tui.widgets.text_input import TextInput
 
 __all__ = ["SaveAsScreen"]

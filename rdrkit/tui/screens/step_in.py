@@ -17,7 +17,7 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.screen import Screen
-from textual.widgets import Footer, Input, Label, OptionList, Static
+from textual.widgets import Input, Label, OptionList, Static
 from textual.widgets.option_list import Option
 
 from rdrkit.conditions import Condition
@@ -27,6 +27,7 @@ from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import Check, check_condition, stored_cornerstones, suggest_conditions
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
 from rdrkit.tui.widgets.difference_list import DifferenceList
+from rdrkit.tui.widgets.footer import Footer
 from rdrkit.tui.widgets.rule_tree import RuleTree
 
 __all__ = ["Decision", "StepInScreen"]
