@@ -9,8 +9,12 @@ any machine:
 - keys: while it trains, the time from a key press to the help screen being shown and from
   escape to it being closed.
 
-The ratio is the session's rate over the bare rate *of the same round*; the median and the
-worst over the rounds are printed. The machine is shared, so it also prints what the load
+The ratio is the session's rate over the bare rate *of the same round*, the bare loop run
+just before and just after the session and the two rates averaged: on this project's
+machine the bare loop alone moves by up to 2x from one run to the next (the virtual CPU's
+speed changes), and a bare run on one side only made single rounds read 0.75 or 1.30 with
+nothing changed in between. The median and the worst over the rounds are printed, and the
+bare loop's own spread. The machine is shared, so it also prints what the load
 cannot move much: the steps the trainer takes per second of its own CPU time against the
 bare loop's (the training side's overhead), and the cores the UI process used (what it
 takes from the trainer on two cores), with ``uptime`` before and after.
@@ -119,20 +123,29 @@ def main() -> int:
     ratios: dict[str, list[float]] = {m: [] for m in modes}
     runs: dict[str, list[Run]] = {m: [] for m in modes}
     bares: list[Run] = []
+    b = bare(args.seconds)
+    bares.append(b)
     for r in range(args.rounds):
-        b = bare(args.seconds)
-        bares.append(b)
         line = f"round {r + 1}: bare {b.rate:.0f}/s"
         for mode in modes:
             run = asyncio.run(session(args.seconds, args.keys, mode == "process"))
+            after = bare(args.seconds)
+            bares.append(after)
+            rate = (b.rate + after.rate) / 2
             runs[mode].append(run)
-            ratios[mode].append(run.rate / b.rate)
-            line += f", {mode} {run.rate:.0f}/s ({run.rate / b.rate:.2f})"
+            ratios[mode].append(run.rate / rate)
+            line += (
+                f", {mode} {run.rate:.0f}/s on {run.rate / run.per_cpu:.2f} of a core,"
+                f" bare {after.rate:.0f}/s ({run.rate / rate:.2f})"
+            )
+            b = after
         print(line, flush=True)
     print(f"after: {_uptime()}")
     bare_cpu = statistics.median(b.per_cpu for b in bares)
+    rates = [b.rate for b in bares]
     print(
-        f"bare Trainer: median {statistics.median(b.rate for b in bares):.0f} steps/s, {bare_cpu:.0f} per CPU-second"
+        f"bare Trainer: median {statistics.median(rates):.0f} steps/s, {bare_cpu:.0f} per CPU-second; "
+        f"its runs from {min(rates):.0f} to {max(rates):.0f} steps/s ({max(rates) / min(rates):.2f}x)"
     )
     for mode in modes:
         rs, w = ratios[mode], [x for run in runs[mode] for x in run.waits]
