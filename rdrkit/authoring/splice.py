@@ -49,12 +49,12 @@ def _subtree_end(lines: list[str], root: Node) -> int:
 
 
 def _render(node: Node, indent: str, unit: str) -> list[str]:
-    from rdrkit.syntax import format_kb
+    from rdrkit.syntax import format_kb, source_lines
     from rdrkit.syntax.formatter import INDENT
 
     text = format_kb(KnowledgeBase(root=replace(node, comments=node.comments)))
     out = []
-    for ln in text.splitlines():
+    for ln in source_lines(text):
         body = ln.lstrip(" ")
         depth = (len(ln) - len(body)) // len(INDENT)
         out.append(indent + unit * depth + body)

@@ -175,7 +175,7 @@ def read_kb(path: str, color: bool = False, schema: bool = True) -> tuple[Knowle
     With ``schema`` (the default) the file must also pass ``SCHEMA_RULES``.
     """
     from rdrkit.fileio import decode_source
-    from rdrkit.syntax import parse
+    from rdrkit.syntax import parse, source_lines
 
     path = resolve_kb_name(path)
     name = "<stdin>" if path == "-" else path
@@ -194,7 +194,7 @@ def read_kb(path: str, color: bool = False, schema: bool = True) -> tuple[Knowle
     if schema:
         errors = schema_errors(kb, text)
         if errors:
-            lines = text.splitlines()
+            lines = source_lines(text)
             for f in errors:
                 report_finding(f, lines)
             return None, 1

@@ -125,6 +125,7 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
     """Lint every file: (findings, {file: lines}, configs by file, number of I/O errors)."""
     from rdrkit.errors import RdrSyntaxError
     from rdrkit.lint.runner import lint_file, lint_text
+    from rdrkit.syntax import source_lines
 
     check_options(args)
     findings, sources, configs, errors = [], {}, {}, 0
@@ -174,7 +175,7 @@ def lint_paths(args: argparse.Namespace, env_id: str | None = None):
             errors += 1
             continue
         findings.extend(result)
-        sources[name] = text.splitlines()
+        sources[name] = source_lines(text)
         configs[name] = config
     return findings, sources, configs, errors
 

@@ -153,12 +153,13 @@ def run(args: argparse.Namespace) -> int:
             session = TeachSession.open(path, user=user)
             from rdrkit.commands.check import report_finding, schema_errors
             from rdrkit.fileio import read_source
+            from rdrkit.syntax import source_lines
 
             text = read_source(path)
             problems = schema_errors(session.kb, text)
             if problems:  # the verdict of rdrkit check: a file it rejects is not taught either
                 for f in problems:
-                    report_finding(f, text.splitlines())
+                    report_finding(f, source_lines(text))
                 return 1
             env = env or session.kb.header.env
             if env is None:

@@ -95,7 +95,9 @@ class LintContext:
 
     @cached_property
     def lines(self) -> list[str]:
-        return self.text.splitlines()
+        from rdrkit.syntax import source_lines
+
+        return source_lines(self.text)
 
     def line(self, number: int) -> str:
         return self.lines[number - 1] if 0 < number <= len(self.lines) else ""

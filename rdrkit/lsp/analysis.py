@@ -93,19 +93,20 @@ def _config(file: str):
 def analyse(text: str, file: str) -> Analysis:
     """Parse and lint ``text`` (named ``file``, whose pyproject settings apply)."""
     from rdrkit.lint.runner import context_for, lint_text
+    from rdrkit.syntax import source_lines
 
     ctx = context_for(text, file)
     findings = lint_text(text, file, config=_config(file), error=ctx.syntax_error)
     schema = ctx.schema if ctx.kb is not None else _header_schema(text, file)
-    return Analysis(text, file, ctx.kb, findings, schema, ctx.syntax_error, text.splitlines())
+    return Analysis(text, file, ctx.kb, findings, schema, ctx.syntax_error, source_lines(text))
 
 
 def _header_schema(text: str, file: str) -> LintSchema:
     """The schema the header lines declare (or their ``@env`` names), read without the rules."""
-    from rdrkit.syntax import parse
+    from rdrkit.syntax import parse, source_lines
 
     head = []
-    for line in text.splitlines():
+    for line in source_lines(text):
         stripped = line.strip()
         if stripped and not stripped.startswith(("@", "#")):
             break

@@ -59,11 +59,13 @@ class RdrLanguageServer(LanguageServer):
             try:
                 found = analyse(doc.source, doc.path or uri)
             except Exception as exc:  # a bug of ours must not take the editor's server down
+                from rdrkit.syntax import source_lines
+
                 self.window_log_message(
                     types.LogMessageParams(types.MessageType.Error, f"rdrkit: internal error: {exc!r}")
                 )
                 found = Analysis(
-                    doc.source, doc.path or uri, None, [], LintSchema(), None, doc.source.splitlines()
+                    doc.source, doc.path or uri, None, [], LintSchema(), None, source_lines(doc.source)
                 )
             cached = (doc.version, doc.source, found)
             self._analyses[uri] = cached

@@ -18,7 +18,14 @@ from rdrkit.syntax.formatter import (
     format_kb,
     format_provenance,
 )
-from rdrkit.syntax.parser import parse, parse_case, parse_condition, parse_counting_comments, parse_file
+from rdrkit.syntax.parser import (
+    parse,
+    parse_case,
+    parse_condition,
+    parse_counting_comments,
+    parse_file,
+    source_lines,
+)
 
 __all__ = [
     "parse",
@@ -26,6 +33,7 @@ __all__ = [
     "parse_condition",
     "parse_case",
     "parse_counting_comments",
+    "source_lines",
     "format_kb",
     "format_condition",
     "format_case",

@@ -162,6 +162,21 @@ def normalise_text(text: str) -> str:
     return text
 
 
+def source_lines(text: str) -> list[str]:
+    """The lines of ``text`` as the parser numbers them: split at line ends (LF, CRLF, CR) only.
+
+    ``str.splitlines`` also breaks at form feeds, ``\\x1c``-``\\x1e``, ``\\x85``, U+2028 and
+    U+2029, which may stand inside a comment or a string: every place that finds a line by
+    its number (lint, its fixes, check, the language server) reads lines with this instead.
+    """
+    if "\r" in text:
+        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    lines = text.split("\n")
+    if lines[-1] == "":
+        lines.pop()
+    return lines
+
+
 def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int] | None = None) -> Any:
     from lark.exceptions import UnexpectedInput
 

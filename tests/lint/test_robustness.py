@@ -116,3 +116,33 @@ def test_logic_findings_agree_with_classifying_cases(text):
         if f.witness is not None and f.code in ("RDR103", "RDR104"):
             r = classify(kb, f.witness)
             assert any(s.path == path and s.held for s in r.trace)  # the witness makes the rule fire
+
+
+# Characters ``str.splitlines`` breaks a line at but the language does not: they may stand in
+# a comment (or a string), and every line number lint gives or edits must be the parser's.
+_NOT_LINE_ENDS = ("\x0b", "\x0c", "\x1c", "\x1d", "\x1e", "\x85", "\u2028", "\u2029")
+
+
+def test_lines_are_split_where_the_parser_splits_them():
+    from rdrkit.syntax import source_lines
+
+    for ch in _NOT_LINE_ENDS:
+        text = f"IF 1==1 : EXPLORE  # a{ch}b\n  IF x > 0 : GO  # c\n"
+        assert source_lines(text) == [f"IF 1==1 : EXPLORE  # a{ch}b", "  IF x > 0 : GO  # c"]
+    assert source_lines("a\r\nb\rc\n") == ["a", "b", "c"]
+    assert source_lines("a\n\n") == ["a", ""] and source_lines("") == [] and source_lines("a") == ["a"]
+
+
+def test_a_fix_keeps_a_comment_that_holds_a_character_splitlines_breaks_at():
+    from rdrkit.lint.fixes import apply_fixes
+    from rdrkit.lint.runner import context_for
+    from rdrkit.rewrite import comments_of, verify
+
+    for ch in _NOT_LINE_ENDS:
+        text = f"IF 1==1 : EXPLORE\n  IF v : EXPLORE  # why{ch}so\n  IF w : GO\n"
+        ctx = context_for(text, "t.rdr")
+        (finding,) = [f for f in lint_text(text, "t.rdr") if f.code == "RDR104"]
+        new, applied = apply_fixes(text, [finding.fix])
+        assert applied and f"# why{ch}so" in new
+        kb = verify(new, "t.rdr", same_answers_as=ctx.kb, domain=ctx.domain)
+        assert comments_of(kb) == comments_of(ctx.kb)

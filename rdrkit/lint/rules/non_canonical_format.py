@@ -42,13 +42,13 @@ __all__ = ["RULE"]
 def check(ctx: LintContext) -> Iterator[Finding]:
     if ctx.kb is None:
         return
-    from rdrkit.syntax import format_kb
+    from rdrkit.syntax import format_kb, source_lines
 
     canonical = format_kb(ctx.kb)
     text = ctx.text.lstrip("\ufeff").replace("\r\n", "\n")
     if canonical == text:
         return
-    got, want = text.splitlines(), canonical.splitlines()
+    got, want = source_lines(text), source_lines(canonical)
     n = next((i for i, (a, b) in enumerate(zip(got, want, strict=False)) if a != b), min(len(got), len(want)))
     line = n + 1
     expected = want[n] if n < len(want) else "(end of file)"
