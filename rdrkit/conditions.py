@@ -11,8 +11,10 @@ a number or a bool). Nothing here, and nothing anywhere in rdrkit, hands rule te
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
+from functools import partial
+from typing import TYPE_CHECKING, NoReturn, cast
 
 from rdrkit.errors import MissingFeatureError
 
@@ -37,14 +39,127 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, slots=True)
-class Span:
-    """Where a piece of syntax stands in its file: 1-based lines and columns, end exclusive."""
+# A Span is one number: from the low bits, the widths of line, column and end_line - line (6
+# bits each), then those three, each as wide as it needs, then end_column - column (the
+# differences zigzag-coded: 0, -1, 1, -2 ... -> 0, 1, 2, 3 ...). A syntax tree holds a Span
+# per node and a line can be all comparisons, so this is what the parse's memory is made of
+# (docs/reliability.md): a float, 40 bytes, while the packing fits its 53 exact bits (every
+# span of a line shorter than 2**30 columns), else an int, 56 bytes and more; four fields
+# would cost 64 bytes, and an int object each past 256.
+_WIDTH = 63  # the mask of one width
+_LIMIT = 62  # the numbers are below 2**62, so a zigzag-coded difference fits in 63 bits
+_EXACT = 1 << 53  # the packings below this are exact as floats
 
-    line: int
-    column: int
-    end_line: int
-    end_column: int
+
+class Span:
+    """Where a piece of syntax stands in its file: 1-based lines and columns, end exclusive.
+
+    An immutable value of four whole numbers from 0 to 2**62 - 1, compared and hashed by
+    value. It is stored as one number, a float or an int, but it is not a number:
+    arithmetic, ordering and comparison with a number are errors (or unequal), and
+    ``int(span)`` is only its packing.
+    """
+
+    __slots__ = ()
+    __match_args__ = ("line", "column", "end_line", "end_column")
+
+    def __new__(cls, line: int, column: int, end_line: int, end_column: int) -> Span:
+        try:
+            out_of_range = (line | column | end_line | end_column) >> _LIMIT
+        except TypeError:
+            raise TypeError(
+                f"a Span is four ints, not {line!r}, {column!r}, {end_line!r}, {end_column!r}"
+            ) from None
+        if out_of_range:
+            raise ValueError(
+                f"a Span's numbers are from 0 to 2**62 - 1, not {line}, {column}, {end_line}, {end_column}"
+            )
+        lines = end_line - line
+        lines = lines << 1 if lines >= 0 else ~lines << 1 | 1
+        columns = end_column - column
+        columns = columns << 1 if columns >= 0 else ~columns << 1 | 1
+        wl, wc, wd = line.bit_length(), column.bit_length(), lines.bit_length()
+        packed = (((columns << wd | lines) << wc | column) << wl | line) << 18 | wd << 12 | wc << 6 | wl
+        return _small(packed) if packed < _EXACT else _large(packed)
+
+    if TYPE_CHECKING:
+
+        def __int__(self) -> int: ...  # the float's or the int's conversion: the packing
+
+    @property
+    def line(self) -> int:
+        v = int(self)
+        return v >> 18 & ((1 << (v & _WIDTH)) - 1)
+
+    @property
+    def column(self) -> int:
+        v = int(self)
+        return v >> (18 + (v & _WIDTH)) & ((1 << (v >> 6 & _WIDTH)) - 1)
+
+    @property
+    def end_line(self) -> int:
+        v = int(self)
+        wl, wc = v & _WIDTH, v >> 6 & _WIDTH
+        z = v >> (18 + wl + wc) & ((1 << (v >> 12 & _WIDTH)) - 1)
+        return (v >> 18 & ((1 << wl) - 1)) + (~(z >> 1) if z & 1 else z >> 1)
+
+    @property
+    def end_column(self) -> int:
+        v = int(self)
+        wl, wc = v & _WIDTH, v >> 6 & _WIDTH
+        z = v >> (18 + wl + wc + (v >> 12 & _WIDTH))
+        return (v >> (18 + wl) & ((1 << wc) - 1)) + (~(z >> 1) if z & 1 else z >> 1)
+
+    def __repr__(self) -> str:
+        return f"Span(line={self.line}, column={self.column}, end_line={self.end_line}, end_column={self.end_column})"
+
+    __str__ = __repr__
+    __format__ = object.__format__  # f"{span}" is its repr; a number's format is an error
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Span):
+            return int(self) == int(other)
+        return False if isinstance(other, (int, float)) else NotImplemented
+
+    def __ne__(self, other: object) -> bool:
+        if isinstance(other, Span):
+            return int(self) != int(other)
+        return True if isinstance(other, (int, float)) else NotImplemented
+
+    def __bool__(self) -> bool:
+        return True  # a place, not a number: Span(0, 0, 0, 0) is a Span too
+
+    def __reduce__(self) -> tuple[type[Span], tuple[int, int, int, int]]:
+        return Span, (self.line, self.column, self.end_line, self.end_column)
+
+
+def _not_a_number(self: Span, *other: object) -> NoReturn:
+    raise TypeError(f"{self!r} is a place in a file, not a number")
+
+
+# The number's operators, refused (to order places, compare (span.line, span.column)).
+_REFUSED = (
+    "add sub mul truediv floordiv mod divmod pow lshift rshift and or xor radd rsub rmul rtruediv"
+    " rfloordiv rmod rdivmod rpow rlshift rrshift rand ror rxor neg pos abs invert lt le gt ge"
+    " float index round trunc floor ceil"
+)
+for _name in _REFUSED.split():
+    setattr(Span, f"__{_name}__", _not_a_number)
+del _name
+
+
+class _SmallSpan(Span, float):
+    __slots__ = ()
+    __hash__ = float.__hash__  # of an integral float: the int's hash, as _LargeSpan's
+
+
+class _LargeSpan(Span, int):
+    __slots__ = ()
+    __hash__ = int.__hash__
+
+
+_small = cast(Callable[[int], Span], partial(float.__new__, _SmallSpan))
+_large = cast(Callable[[int], Span], partial(int.__new__, _LargeSpan))
 
 
 _NO_SPAN = field(default=None, compare=False, repr=False)
