@@ -81,9 +81,10 @@ class ConditionBuilder:
     def _error(self, message: str, span: Span, hint: str | None = None) -> Exception:
         raise NotImplementedError  # pragma: no cover - RdrTransformer locates errors
 
-    def _deep(self, made: C, span: Span | None, *parts: object) -> C:
+    def _deep(self, made: C, span: Span | None, parts: tuple[object, ...]) -> C:
         # A part not in _depth is a leaf (depth 1) or a node of leaves (depth 2); each part is
-        # in one parent only, so its entry is dropped once the parent is made.
+        # in one parent only, so its entry is dropped once the parent is made. ``parts`` is
+        # the node's own tuple: a copy of an And's operands would cost 8 bytes each.
         pop = self._depth.pop
         depth = 1 + max(pop(id(p), 2 if p.__class__ in _BRANCHES else 1) for p in parts)
         if depth > MAX_CONDITION_DEPTH and span is not None:
@@ -94,21 +95,21 @@ class ConditionBuilder:
 
     def or_(self, c: list[Condition]) -> Or:
         made = Or(tuple(c), join_spans(c[0].span, c[-1].span))
-        return self._deep(made, made.span, *c)
+        return self._deep(made, made.span, made.operands)
 
     def and_(self, c: list[Condition]) -> And:
         made = And(tuple(c), join_spans(c[0].span, c[-1].span))
-        return self._deep(made, made.span, *c)
+        return self._deep(made, made.span, made.operands)
 
     def not_(self, c: list[Any]) -> Not:
         tok, operand = c
         made = Not(operand, join_spans(token_span(tok), operand.span))
-        return self._deep(made, made.span, operand)
+        return self._deep(made, made.span, (operand,))
 
     def group(self, c: list[Any]) -> Group:
         lpar, inner, rpar = c
         made = Group(inner, join_spans(token_span(lpar), token_span(rpar)))
-        return self._deep(made, made.span, inner)
+        return self._deep(made, made.span, (inner,))
 
     def truth(self, c: list[Token]) -> Truth:
         return Truth(c[0].type == "TRUE", token_span(c[0]))

@@ -4,7 +4,9 @@ Measured with tracemalloc (allocations, not time, so the figure is the same on a
 a run of blank or comment lines once cost 430-800 bytes per input byte, from the regular
 expression engine's backtracking record of a repeated group and a Python int per line, and
 a line of a hundred thousand "(" or NOT cost 90-150, the parser holding each until the
-innermost part was read (now refused once 400 are open).
+innermost part was read (now refused once 400 are open), and a line of ``x<1 AND x<1 ...`` or
+``(a)OR(a)...`` 68-81, from a place (``Span``) of four int fields for every operand (now one
+packed number).
 """
 
 import contextlib
@@ -28,6 +30,10 @@ INPUTS = {
     "a long value set": "@feature v number {" + ",".join(["1"] * (N // 2)) + "}\n" + ROOT,
     "a long AND": "IF " + " AND ".join(["a"] * (N // 6)) + ": X\n",
     "a long line of comparisons": "IF " + " AND ".join(["velocity > 0.5"] * (N // 18)) + ": X\n",
+    # the densest syntax: a comparison, its operands and their three places every 7-8 bytes
+    "a long line of dense comparisons": "IF " + " AND ".join(["x<1"] * (N // 8)) + ": X\n",
+    "a long OR of dense comparisons": "IF " + " OR ".join(["x<1"] * (N // 7)) + ": X\n",
+    "a long OR of groups": "IF " + "OR".join(["(a)"] * (N // 5)) + ": X\n",
     "a long number": "IF x < 1" + "0" * N + ": X\n",
     "a long name": "IF a" + "b" * N + " < 1: X\n",
     "deep parentheses": "IF " + "(" * (N // 2) + "a" + ")" * (N // 2) + ": X\n",
