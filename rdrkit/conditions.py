@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from functools import partial
+from numbers import Number as _AnyNumber
 from typing import TYPE_CHECKING, NoReturn, cast
 
 from rdrkit.errors import MissingFeatureError
@@ -42,22 +43,23 @@ __all__ = [
 # A Span is one number: from the low bits, the widths of line, column and end_line - line (6
 # bits each), then those three, each as wide as it needs, then end_column - column (the
 # differences zigzag-coded: 0, -1, 1, -2 ... -> 0, 1, 2, 3 ...). A syntax tree holds a Span
-# per node and a line can be all comparisons, so this is what the parse's memory is made of
-# (docs/reliability.md): a float, 40 bytes, while the packing fits its 53 exact bits (every
-# span of a line shorter than 2**30 columns), else an int, 56 bytes and more; four fields
-# would cost 64 bytes, and an int object each past 256.
+# per node and a line can be all comparisons, so spans are much of a parse's memory
+# (docs/reliability.md). The number is a float, 40 bytes, while the packing fits its 53 exact
+# bits (35 for the four: a comparison at column 10**6 of line 1 takes 24, a 60-line rule at
+# line 10,000 28), else an int, 56 bytes or more; four int fields would cost 64 bytes and an
+# int object each past 256.
 _WIDTH = 63  # the mask of one width
-_LIMIT = 62  # the numbers are below 2**62, so a zigzag-coded difference fits in 63 bits
-_EXACT = 1 << 53  # the packings below this are exact as floats
+_TOP = 1 << 62  # the numbers are below this, so a zigzag-coded difference fits in 63 bits
+_POWERS = tuple(2.0**k for k in range(54))  # the float packing's shifts
 
 
 class Span:
     """Where a piece of syntax stands in its file: 1-based lines and columns, end exclusive.
 
     An immutable value of four whole numbers from 0 to 2**62 - 1, compared and hashed by
-    value. It is stored as one number, a float or an int, but it is not a number:
-    arithmetic, ordering and comparison with a number are errors (or unequal), and
-    ``int(span)`` is only its packing.
+    value. It is stored as one number, a float or an int, but it is not one: arithmetic
+    and ordering are errors, it is unequal to every int and float, and ``int(span)`` is only its packing
+    (so is what ``json.dumps`` would write: write its fields).
     """
 
     __slots__ = ()
@@ -65,12 +67,13 @@ class Span:
 
     def __new__(cls, line: int, column: int, end_line: int, end_column: int) -> Span:
         try:
-            out_of_range = (line | column | end_line | end_column) >> _LIMIT
-        except TypeError:
+            wl, wc = line.bit_length(), column.bit_length()
+            ok = 0 <= line < _TOP and 0 <= column < _TOP and 0 <= end_line < _TOP and 0 <= end_column < _TOP
+        except (AttributeError, TypeError):
             raise TypeError(
                 f"a Span is four ints, not {line!r}, {column!r}, {end_line!r}, {end_column!r}"
             ) from None
-        if out_of_range:
+        if not ok:
             raise ValueError(
                 f"a Span's numbers are from 0 to 2**62 - 1, not {line}, {column}, {end_line}, {end_column}"
             )
@@ -78,9 +81,15 @@ class Span:
         lines = lines << 1 if lines >= 0 else ~lines << 1 | 1
         columns = end_column - column
         columns = columns << 1 if columns >= 0 else ~columns << 1 | 1
-        wl, wc, wd = line.bit_length(), column.bit_length(), lines.bit_length()
+        wd = lines.bit_length()
+        if 18 + wl + wc + wd + columns.bit_length() <= 53:
+            # float arithmetic, exact below 2**53: an int operation makes an int object
+            # each (a parse makes millions of spans), a float one reuses freed floats
+            p = _POWERS
+            body = ((columns * p[wd] + lines) * p[wc] + column) * p[wl] + line
+            return _small(body * 262144.0 + (wd * 4096.0 + wc * 64.0 + wl))
         packed = (((columns << wd | lines) << wc | column) << wl | line) << 18 | wd << 12 | wc << 6 | wl
-        return _small(packed) if packed < _EXACT else _large(packed)
+        return _large(packed)
 
     if TYPE_CHECKING:
 
@@ -119,12 +128,12 @@ class Span:
     def __eq__(self, other: object) -> bool:
         if isinstance(other, Span):
             return int(self) == int(other)
-        return False if isinstance(other, (int, float)) else NotImplemented
+        return False if isinstance(other, _AnyNumber) else NotImplemented
 
     def __ne__(self, other: object) -> bool:
         if isinstance(other, Span):
             return int(self) != int(other)
-        return True if isinstance(other, (int, float)) else NotImplemented
+        return True if isinstance(other, _AnyNumber) else NotImplemented
 
     def __bool__(self) -> bool:
         return True  # a place, not a number: Span(0, 0, 0, 0) is a Span too
@@ -158,7 +167,7 @@ class _LargeSpan(Span, int):
     __hash__ = int.__hash__
 
 
-_small = cast(Callable[[int], Span], partial(float.__new__, _SmallSpan))
+_small = cast(Callable[[float], Span], partial(float.__new__, _SmallSpan))
 _large = cast(Callable[[int], Span], partial(int.__new__, _LargeSpan))
 
 

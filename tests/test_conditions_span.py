@@ -12,6 +12,7 @@ import copy
 import operator
 import pickle
 import tracemalloc
+from fractions import Fraction
 
 import pytest
 from hypothesis import given
@@ -75,7 +76,7 @@ def test_a_span_is_not_equal_to_any_number(span):
     for number in (int(span), float(int(span)), 0, 2, True):
         assert operator.ne(span, number) and operator.ne(number, span)
         assert not operator.eq(span, number) and not operator.eq(number, span)
-    assert span != (2, 4, 2, 16) and span is not None
+    assert span != Fraction(int(span)) and span != (2, 4, 2, 16) and span is not None
 
 
 def test_repr_and_str_read_as_the_dataclass_did():
