@@ -84,7 +84,7 @@ class ConditionBuilder:
     def _deep(self, made: C, span: Span | None, parts: tuple[object, ...]) -> C:
         # A part not in _depth is a leaf (depth 1) or a node of leaves (depth 2); each part is
         # in one parent only, so its entry is dropped once the parent is made. ``parts`` is
-        # the node's own tuple: a copy of an And's operands would cost 8 bytes each.
+        # the node's own tuple: passing ``*c`` instead cost 24 bytes an operand at the peak.
         pop = self._depth.pop
         depth = 1 + max(pop(id(p), 2 if p.__class__ in _BRANCHES else 1) for p in parts)
         if depth > MAX_CONDITION_DEPTH and span is not None:
