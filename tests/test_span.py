@@ -1,6 +1,6 @@
 """``Span``: a place in a file, a compact value with the API of a four-field frozen dataclass.
 
-It is packed into one number (rdrkit/conditions.py says how), so these tests pin what the
+It is packed into one number (rdrkit/span.py says how), so these tests pin what the
 packing must not change: the fields come back as given, on either side of the float/int
 boundary; equality and hashing are by value and never with a number; it is immutable; and
 the number it is made of does not leak as arithmetic, ordering or falsiness.
