@@ -151,12 +151,16 @@ def parser_loop() -> str:
     return "lean" if not hasattr(driver, "reason") else f"lark: {driver.reason}"
 
 
+def _lf_ends(text: str) -> str:
+    """``text`` with its CRLF and CR line ends as LF, the only line end the grammar knows."""
+    return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
+
+
 def normalise_text(text: str) -> str:
     """``text`` without a byte-order mark, with LF line ends, ending in a line end."""
     if text.startswith("\ufeff"):
         text = text[1:]
-    if "\r" in text:
-        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    text = _lf_ends(text)
     if not text.endswith("\n"):
         text += "\n"
     return text
@@ -169,9 +173,7 @@ def source_lines(text: str) -> list[str]:
     U+2029, which may stand inside a comment or a string: every place that finds a line by
     its number (lint, its fixes, check, the language server) reads lines with this instead.
     """
-    if "\r" in text:
-        text = text.replace("\r\n", "\n").replace("\r", "\n")
-    lines = text.split("\n")
+    lines = _lf_ends(text).split("\n")
     if lines[-1] == "":
         lines.pop()
     return lines

@@ -8,6 +8,7 @@ both.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import groupby
 
 from rich.text import Text
 from textual.reactive import reactive
@@ -54,15 +55,8 @@ def curve_text(values: tuple[float, ...], width: int, rows: int, baseline: tuple
                 chars[i] = "•"
         # One span per run of a style, not one per cell: the widget turns every span into
         # styled segments on each redraw, several times a second.
-        line = "".join(chars)
-        at = 0
-        while at < len(line):
-            end = at + 1
-            dot = line[at] == "•"
-            while end < len(line) and (line[end] == "•") == dot:
-                end += 1
-            text.append(line[at:end], "magenta" if dot else "cyan")
-            at = end
+        for dot, run in groupby(chars, key=lambda ch: ch == "•"):
+            text.append("".join(run), "magenta" if dot else "cyan")
         if row > 1:
             text.append("\n")
     return text
