@@ -223,13 +223,6 @@ def answer_difference(
     return sampled_difference(old, new, domain, features, min(samples, 256))
 
 
-# The last comparison's plan and compiled trees: the fuzz targets compare the same two trees
-# twice (their own 32 cases after the writer's 256), and compiling and planning are most of
-# a small comparison's cost. Trees are immutable, so identity keys them; the domain's contents
-# key the plan. One entry, so no tree outlives the next comparison.
-_last: tuple = ()
-
-
 def sampled_difference(
     old: KnowledgeBase, new: KnowledgeBase, domain: Domain, features: Iterable[str], samples: int
 ) -> Case | None:
@@ -239,19 +232,12 @@ def sampled_difference(
     (``rdrkit.classifier.compile_kb``), which gives what ``conclusion_of`` gives on every
     complete case, and each case has every feature either tree reads.
     """
-    global _last
     from rdrkit.classifier import compile_kb
     from rdrkit.samples import cases, plan_of
 
     names = sorted(set(features) | set(domain.regions))
-    key = (names, tuple(domain.regions.items()), domain.booleans)
-    last = _last
-    if last and last[0] is old and last[1] is new and last[2] == key:
-        plan, first, second = last[3:]
-    else:
-        plan = plan_of((old, new), domain, names)
-        first, second = compile_kb(old).conclusion, compile_kb(new).conclusion
-        _last = (old, new, key, plan, first, second)
+    plan = plan_of((old, new), domain, names)
+    first, second = compile_kb(old).conclusion, compile_kb(new).conclusion
     for values in cases(plan, samples):
         if first(values) != second(values):
             return Case.of(values)
