@@ -248,6 +248,7 @@ def _check_fix(rule_name: str, text: str, ctx) -> bool:
     from rdrkit.lint.fixes import apply_fixes
     from rdrkit.lint.rules import rule_by
     from rdrkit.rewrite import RewriteRefused, verify, with_booleans
+    from rdrkit.syntax import source_lines
 
     code = FIX_RULES[rule_name]
     rule = rule_by(code)
@@ -268,9 +269,10 @@ def _check_fix(rule_name: str, text: str, ctx) -> bool:
     after = LintContext(file="fixed.rdr", text=new, kb=fixed, schema=schema_of(fixed))
     # Gone: fewer findings with its message, or none left on a line that reads like its
     # line (a deletion can make the rule above redundant in turn: that one is new).
-    line = text.splitlines()[finding.line - 1].strip() if finding.line <= text.count("\n") + 1 else ""
+    # Lines as lint numbers them (``str.splitlines`` also breaks inside comments).
+    old_lines, new_lines = source_lines(text), source_lines(new)
+    line = old_lines[finding.line - 1].strip() if 0 < finding.line <= len(old_lines) else ""
     same = [f for f in rule.check(after) if f.message == finding.message]
-    new_lines = new.splitlines()
     still = [f for f in same if 0 < f.line <= len(new_lines) and new_lines[f.line - 1].strip() == line]
     if len(same) >= sum(1 for f in findings if f.message == finding.message) and still:
         raise Broken(f"{code}: the finding is still there after its fix: {finding.message}")
