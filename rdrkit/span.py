@@ -11,7 +11,7 @@ from functools import partial
 from numbers import Number as _AnyNumber
 from typing import TYPE_CHECKING, NoReturn, cast
 
-__all__ = ["Span"]
+__all__ = ["Span", "line_span"]
 
 
 # A Span is one number: from the low bits, the widths of line, column and end_line - line (6
@@ -143,3 +143,20 @@ class _LargeSpan(Span, int):
 
 _small = cast(Callable[[float], Span], partial(float.__new__, _SmallSpan))
 _large = cast(Callable[[int], Span], partial(int.__new__, _LargeSpan))
+
+
+def line_span(line: int, column: int, end_column: int) -> Span:
+    """``Span(line, column, line, end_column)``, at half the cost, for a place on one line.
+
+    The parser's fast path (rdrkit.syntax.canonical) makes one for every operand, comparison
+    and rule; ``Span.__new__``'s checks and its general packing were a tenth of its time. The
+    same packing as ``Span.__new__`` with the line difference 0 (tests/test_span.py holds the
+    two equal); anything else, or a packing past 53 bits, goes to ``Span`` itself.
+    """
+    wl = line.bit_length()
+    wc = column.bit_length()
+    z = (end_column - column) * 2
+    if z >= 0 and 18 + wl + wc + z.bit_length() <= 53 and line >= 0 and column >= 0:
+        p = _POWERS
+        return _small(((z * p[wc] + column) * p[wl] + line) * 262144.0 + (wc * 64.0 + wl))
+    return Span(line, column, line, end_column)

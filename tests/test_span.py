@@ -19,6 +19,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from rdrkit.conditions import Span
+from rdrkit.span import line_span
 
 TOP = 2**62 - 1  # the largest number a Span holds
 FIELDS = ("line", "column", "end_line", "end_column")
@@ -177,3 +178,24 @@ def test_a_span_on_a_long_line_costs_40_bytes():
     finally:
         tracemalloc.stop()
     assert per_span < 41, f"{per_span:.1f} bytes per span"
+
+
+_positions = st.integers(0, 2**62 - 1) | st.integers(0, 2**20)
+
+
+@given(_positions, _positions, _positions)
+def test_line_span_is_the_span_of_a_place_on_one_line(line, column, end_column):
+    try:
+        want = Span(line, column, line, end_column)
+    except ValueError:
+        return
+    got = line_span(line, column, end_column)
+    assert got == want and type(got) is type(want) and hash(got) == hash(want)
+    assert (got.line, got.column, got.end_line, got.end_column) == (line, column, line, end_column)
+
+
+def test_line_span_refuses_what_span_refuses():
+    with pytest.raises(ValueError):
+        line_span(-1, 1, 2)
+    with pytest.raises(ValueError):
+        line_span(1, 2**62, 2**62 + 1)

@@ -220,9 +220,9 @@ def build_header(items: list[HeaderLine], comments: list[Comments], lines: Sourc
 
 
 def provenance_from_items(
-    at: Token, pairs: list[tuple[str, int, str, int]], lines: SourceLines
+    line: int, column: int, pairs: list[tuple[str, int, str, int]], lines: SourceLines
 ) -> Provenance:
-    """The ``Provenance`` of an ``@added key=value ...`` line.
+    """The ``Provenance`` of an ``@added key=value ...`` line at ``line``, ``column``.
 
     ``pairs`` holds (key, its column, the value as written, its column); a value in quotes is
     a JSON string.
@@ -233,32 +233,28 @@ def provenance_from_items(
             guess = did_you_mean(key, PROVENANCE_KEYS)
             raise lines.error(
                 f"@added has no field {key!r} (it has {', '.join(PROVENANCE_KEYS)})",
-                (at.line or 0),
+                line,
                 key_col,
                 key_col + len(key),
                 f"did you mean {guess}?" if guess else None,
             )
         if key in values:
-            raise lines.error(f"@added gives {key} twice", (at.line or 0), key_col, key_col + len(key))
+            raise lines.error(f"@added gives {key} twice", line, key_col, key_col + len(key))
         if raw.startswith('"'):
-            text = decode_string(
-                Token("STRING", raw, None, (at.line or 0), raw_col, (at.line or 0), raw_col + len(raw)), lines
-            )
+            text = decode_string(Token("STRING", raw, None, line, raw_col, line, raw_col + len(raw)), lines)
         else:
             text = raw
         if key in ("episode", "step"):
             if not text.isdigit():
-                raise lines.error(
-                    f"{key} is a whole number, not {text!r}", (at.line or 0), raw_col, raw_col + len(raw)
-                )
+                raise lines.error(f"{key} is a whole number, not {text!r}", line, raw_col, raw_col + len(raw))
             values[key] = int(text)
         else:
             values[key] = text
     if "by" not in values:
         raise lines.error(
             "@added needs by=... (who or what added the rule: paper, user:alice, sim:MC-FULL)",
-            (at.line or 0),
-            (at.column or 0),
-            (at.column or 0) + len("@added"),
+            line,
+            column,
+            column + len("@added"),
         )
     return Provenance(**values)

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from rdrkit.conditions import Condition, Span
-from rdrkit.kb import Case, KnowledgeBase
+from rdrkit.kb import Case, Header, KnowledgeBase
 from rdrkit.syntax.postlex import Postlexer, SourceLines
 from rdrkit.syntax.transform import RdrTransformer
 
@@ -179,7 +179,41 @@ def source_lines(text: str) -> list[str]:
     return lines
 
 
-def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int] | None = None) -> Any:
+def _canonical(
+    text: str, source: str, postlex: Postlexer, transformer: RdrTransformer, driver: Driver | LarkLoop
+) -> tuple[KnowledgeBase, int] | None:
+    """``text`` read by the fast path (rdrkit.syntax.canonical), with how many comments it
+    holds; None when the full parser must read it (a shape the fast path leaves, or an error)."""
+    from lark.exceptions import UnexpectedInput
+
+    from rdrkit.errors import RdrkitError
+    from rdrkit.syntax.canonical import Bail, read_canonical
+
+    def header(prefix: str) -> tuple[Header, int]:
+        try:
+            kb = _with_parser_state(prefix, source, True, postlex, transformer, driver.parse, "start")
+        except (UnexpectedInput, RdrkitError):
+            raise Bail from None
+        if kb.root is not None or kb.trailing_comments:
+            raise Bail  # pragma: no cover - the prefix ends at a header line
+        return kb.header, len(transformer.lines.comment_lines)
+
+    try:
+        return read_canonical(text, source, SourceLines(source, text), header)
+    except (Bail, RdrkitError, ValueError):
+        return None
+
+
+def _run(
+    text: str,
+    source: str,
+    start: str,
+    whole_file: bool,
+    counts: list[int] | None = None,
+    fast: bool = True,
+) -> Any:
+    """Parse ``text`` from rule ``start``; a whole file goes through the fast path first,
+    unless ``fast`` is False (the full parser only: the tests and benchmarks compare the two)."""
     from lark.exceptions import UnexpectedInput
 
     from rdrkit.syntax.diagnostics import diagnose
@@ -189,6 +223,12 @@ def _run(text: str, source: str, start: str, whole_file: bool, counts: list[int]
         collect = gc.isenabled()
         gc.disable()  # a parse makes many objects and no cycles: collections would only cost time
         try:
+            if fast and whole_file and start == "start":
+                got = _canonical(text, source, postlex, transformer, driver)
+                if got is not None:
+                    if counts is not None:
+                        counts.append(got[1])
+                    return got[0]
             result = _with_parser_state(text, source, whole_file, postlex, transformer, driver.parse, start)
             if counts is not None:
                 counts.append(len(transformer.lines.comment_lines))

@@ -24,7 +24,7 @@ from rdrkit.syntax.build_conditions import ConditionBuilder, token_span
 from rdrkit.syntax.header import HeaderLine, build_header, header_line, number, provenance_from_items
 from rdrkit.syntax.postlex import SourceLines
 
-__all__ = ["RdrTransformer"]
+__all__ = ["RdrTransformer", "cornerstone_case", "provenance_of"]
 
 
 @cache
@@ -252,33 +252,13 @@ class RdrTransformer(ConditionBuilder):
 
     def cornerstone(self, c: list[Token]) -> _Meta:
         tok = c[0]
-        values: dict[str, Value] = {}
-        for m in _case_pair().finditer(tok.value, len("@cornerstone")):
-            name, raw = m.group(1, 2)
-            if raw == "true" or raw == "false":
-                value: Value = raw == "true"
-            else:
-                value = float(raw)
-                if not math.isfinite(value):
-                    raise self.lines.error(
-                        f"the number {raw} is too large", (tok.line or 0), (tok.column or 0) + m.start(2)
-                    )
-            if name in values:
-                raise self.lines.error(
-                    f"the case gives {name} twice", (tok.line or 0), (tok.column or 0) + m.start(1)
-                )
-            values[name] = value
-        return _Meta("cornerstone", Case(tuple(values.items())), (tok.line or 0), (tok.column or 0))
+        line, column = tok.line or 0, tok.column or 0
+        return _Meta("cornerstone", cornerstone_case(tok.value, line, column, self.lines), line, column)
 
     def provenance(self, c: list[Token]) -> _Meta:
         tok = c[0]
-        pairs = [
-            (m.group(1), (tok.column or 0) + m.start(1), m.group(2), (tok.column or 0) + m.start(2))
-            for m in _provenance_pair().finditer(tok.value, len("@added"))
-        ]
-        return _Meta(
-            "provenance", provenance_from_items(tok, pairs, self.lines), (tok.line or 0), (tok.column or 0)
-        )
+        line, column = tok.line or 0, tok.column or 0
+        return _Meta("provenance", provenance_of(tok.value, line, column, self.lines), line, column)
 
     # ---- cases ------------------------------------------------------------------------
 
@@ -308,6 +288,32 @@ class RdrTransformer(ConditionBuilder):
 
     def case_text(self, c: list[Case]) -> Case:
         return c[0]
+
+
+def cornerstone_case(value: str, line: int, column: int, lines: SourceLines) -> Case:
+    """The case of a CORNERSTONE_LINE token (``value``, at ``line``, ``column``)."""
+    values: dict[str, Value] = {}
+    for m in _case_pair().finditer(value, len("@cornerstone")):
+        name, raw = m.group(1, 2)
+        if raw == "true" or raw == "false":
+            number: Value = raw == "true"
+        else:
+            number = float(raw)
+            if not math.isfinite(number):
+                raise lines.error(f"the number {raw} is too large", line, column + m.start(2))
+        if name in values:
+            raise lines.error(f"the case gives {name} twice", line, column + m.start(1))
+        values[name] = number
+    return Case(tuple(values.items()))
+
+
+def provenance_of(value: str, line: int, column: int, lines: SourceLines) -> Provenance:
+    """The provenance of a PROVENANCE_LINE token (``value``, at ``line``, ``column``)."""
+    pairs = [
+        (m.group(1), column + m.start(1), m.group(2), column + m.start(2))
+        for m in _provenance_pair().finditer(value, len("@added"))
+    ]
+    return provenance_from_items(line, column, pairs, lines)
 
 
 _NO_COMMENTS = Comments()

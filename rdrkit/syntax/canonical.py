@@ -1,0 +1,314 @@
+"""The fast path: a knowledge base written in the canonical line shapes, read line by line.
+
+A file that ``rdrkit fmt`` wrote (and most files people and simulated users write) is a
+header, then one rule per line (``IF a < 1 AND b: GO LEFT``), its ``@cornerstone`` and
+``@added`` lines, placeholders, comments and blank lines. ``read_canonical`` reads that with
+one regular expression match a line and builds the model directly: no token, no postlexer,
+no LALR step.
+
+It must build exactly what the full parser builds (the same tree, spans and comments), so
+it takes only what it is certain of: a condition of comparisons, bare features and
+``TRUE``/``FALSE`` joined by all ``AND`` or all ``OR``; indentation by spaces; lines under
+``_MAX_LINE`` characters. On anything else, and on every error, it raises ``Bail``, and the
+caller parses the whole text with the full parser, which gives the tree or the located
+error. The header (a dozen lines) is read by the full parser too (``read_header``). The
+patterns are made from the grammar's terminals (``rdrkit.syntax.canonical_lines``);
+tests/syntax/test_canonical.py checks that both paths agree on generated, bundled and
+documentation files.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from collections.abc import Callable
+
+from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Number, Or, Truth
+from rdrkit.kb import Comments, Header, KnowledgeBase, Node
+from rdrkit.span import line_span
+from rdrkit.syntax import terminals
+from rdrkit.syntax.canonical_lines import GROUP, Bail, OpenRule, patterns
+from rdrkit.syntax.postlex import SourceLines
+from rdrkit.syntax.transform import cornerstone_case, provenance_of
+
+__all__ = ["read_canonical", "Bail"]
+
+# Longer lines go to the full parser: a regular expression over a very long line could cost
+# memory per repetition, and no canonical rule line is that long.
+_MAX_LINE = 2000
+_NO_COMMENTS = Comments()
+_NO_HEADER = Header()
+_CONCLUSION, _COMMENT = GROUP["conclusion"], GROUP["comment"]
+_CORNERSTONE, _ADDED, _NO_TRUE, _NO_FALSE = (
+    GROUP["cornerstone"],
+    GROUP["added"],
+    GROUP["no_true"],
+    GROUP["no_false"],
+)
+
+
+def read_canonical(
+    text: str, source: str, lines: SourceLines, read_header: Callable[[str], tuple[Header, int]]
+) -> tuple[KnowledgeBase, int]:
+    """The knowledge base in ``text`` (normalised: LF line ends, a final line end) and how many
+    comments it holds; ``Bail`` when the full parser must read it.
+
+    ``read_header(prefix)`` parses the header lines with the full parser (``Bail`` on an
+    error); ``lines`` (made for ``text``) locates a metadata line's error.
+    """
+    return _Reader(text, lines).read(source, read_header)
+
+
+class _Reader:
+    """One read of one text: the rules still open, and the comments not yet given to a line."""
+
+    def __init__(self, text: str, lines: SourceLines) -> None:
+        self.text = text
+        self.lines = lines
+        self.open: list[OpenRule] = []
+        self.root: Node | None = None
+        self.pending: list[str] = []  # comment lines since the last code line
+        self.blank = False  # a blank line since the last code line
+        self.previous_code = 0  # the last line that held code (0: none yet)
+        self.comments = 0
+        self.names: dict[str, str] = {}  # one string per feature name, as the full parser shares
+        self.numbers: dict[str, float] = {}
+        self.keywords = terminals.lower_keywords()
+
+    def read(
+        self, source: str, read_header: Callable[[str], tuple[Header, int]]
+    ) -> tuple[KnowledgeBase, int]:
+        text = self.text
+        pos, line = self._header_end()
+        header = _NO_HEADER
+        if line:
+            header, self.comments = read_header(text[:pos])
+            self.previous_code = line
+        line += 1
+        p = patterns()
+        line_re, rule_re = p.line.match, p.rule.match
+        end = len(text)
+        while pos < end:
+            nl = text.find("\n", pos)
+            if nl - pos > _MAX_LINE:
+                raise Bail
+            m = line_re(text, pos)
+            if m is None:
+                m = rule_re(text, pos)
+                if m is None:
+                    raise Bail
+                cond = self._any_condition(line, pos, m.start(2), m.end(2))
+                last = m.re.groups  # the conclusion, then the comment
+                self._rule(
+                    m.end(1) - pos, cond, m.group(last - 1), m.start(last - 1) - pos + 1, m.group(last), line
+                )
+            else:
+                g = m.groups()
+                if g[_CONCLUSION] is not None:
+                    cond = self._condition(m, g, line, pos)
+                    self._rule(
+                        m.end(1) - pos,
+                        cond,
+                        g[_CONCLUSION],
+                        m.start(_CONCLUSION + 1) - pos + 1,
+                        g[_COMMENT],
+                        line,
+                    )
+                elif g[_CORNERSTONE] is not None or g[_ADDED] is not None:
+                    self._meta(m, g, m.end(1) - pos, line)
+                elif g[_NO_TRUE] is not None or g[_NO_FALSE] is not None:
+                    self._placeholder(g, m.end(1) - pos, line)
+                elif g[_COMMENT] is None:
+                    self.blank = True
+                else:
+                    self.pending.append(g[_COMMENT].rstrip())
+                    self.comments += 1
+            pos, line = nl + 1, line + 1
+        while self.open:
+            self._pop()
+        if self.root is None:
+            raise Bail  # no rule: short texts, left to the full parser
+        return KnowledgeBase(self.root, header, tuple(self.pending), source), self.comments
+
+    def _header_end(self) -> tuple[int, int]:
+        """(the offset after the last header line, its line number), or (0, 0) without a header.
+
+        The header is the lines before the first rule that start with "@" (and the comments
+        and blank lines among them).
+        """
+        text, rest = self.text, patterns().rest.match
+        pos, line, found = 0, 1, (0, 0)
+        while pos < len(text):
+            nl = text.find("\n", pos)
+            if text.startswith("@", pos) and not text.startswith(("@cornerstone", "@added"), pos):
+                found = (nl + 1, line)
+            elif rest(text, pos) is None:
+                break
+            pos, line = nl + 1, line + 1
+        return found
+
+    # ---- lines ------------------------------------------------------------------------
+
+    def _take_comments(self, own: str | None) -> tuple[list[str], str | None, bool]:
+        """The pending comment lines, the line's own comment and whether a blank line came
+        before it (after a previous code line): a new code line takes them."""
+        leading, blank = self.pending, self.blank and self.previous_code > 0
+        self.pending, self.blank = [], False
+        if own is not None:
+            own = own.rstrip()
+            self.comments += 1
+        return leading, own, blank
+
+    def _rule(
+        self, width: int, cond: Condition, word: str, ccol: int, comment: str | None, line: int
+    ) -> None:
+        if self.open:
+            self._under(width).metas_done = True
+        elif self.root is not None or width:
+            raise Bail  # a second root, or an indented root: errors
+        cend = ccol + len(word)
+        if " " in word or "\t" in word:
+            word = " ".join(word.split())
+        rule = OpenRule(
+            width, cond, sys.intern(word), line_span(line, width + 1, cend), line_span(line, ccol, cend)
+        )
+        rule.leading, rule.trailing, rule.blank = self._take_comments(comment)
+        self.previous_code = line
+        self.open.append(rule)
+
+    def _meta(self, m: re.Match[str], g: tuple[str | None, ...], width: int, line: int) -> None:
+        if not self.open:
+            raise Bail
+        owner = self._under(width)
+        if owner.metas_done:
+            raise Bail  # a metadata line after a child: an error
+        leading, own, _ = self._take_comments(g[_COMMENT])
+        owner.leading += leading
+        if own is not None:  # a comment after a metadata line leads its rule
+            owner.leading.append(own)
+        value, column = g[_CORNERSTONE], width + 1
+        if value is not None:
+            if owner.cornerstone is not None:
+                raise Bail  # a second @cornerstone: an error
+            owner.cornerstone = cornerstone_case(value, line, column, self.lines)
+        else:
+            if owner.provenance is not None:
+                raise Bail  # a second @added: an error
+            owner.provenance = provenance_of(g[_ADDED] or "", line, column, self.lines)
+        self.previous_code = line
+
+    def _placeholder(self, g: tuple[str | None, ...], width: int, line: int) -> None:
+        if not self.open:
+            raise Bail
+        owner = self._under(width)
+        leading, own, blank = self._take_comments(g[_COMMENT])
+        comments = (
+            Comments(tuple(leading), own, blank) if leading or own is not None or blank else _NO_COMMENTS
+        )
+        owner.child(None, g[_NO_TRUE] is not None, comments)
+        self.previous_code = line
+
+    def _under(self, width: int) -> OpenRule:
+        """The open rule whose body a line indented by ``width`` is in (closing those it ends)."""
+        while self.open:
+            top = self.open[-1]
+            if top.body < 0:
+                if width > top.width:
+                    top.body = width
+                    return top
+            elif width == top.body:
+                return top
+            elif width > top.body or width > top.width:
+                raise Bail  # an indentation error (or a body under a metadata line)
+            self._pop()
+        raise Bail  # a second root: an error
+
+    def _pop(self) -> None:
+        node = self.open.pop().node()
+        if self.open:
+            self.open[-1].child(node, None, _NO_COMMENTS)
+        else:
+            self.root = node
+
+    # ---- conditions -------------------------------------------------------------------
+
+    def _condition(self, m: re.Match[str], g: tuple[str | None, ...], line: int, pos: int) -> Condition:
+        """The condition of a rule line of at most ``ATOMS`` atoms, from its groups."""
+        parts = [self._atom(m, g, 1, line, pos)]
+        joiner = g[6]
+        b = 1
+        while b + 5 < _CONCLUSION and g[b + 5] is not None:
+            if g[b + 5] != joiner:
+                raise Bail  # AND and OR mixed: the full parser builds the precedence
+            b += 6
+            parts.append(self._atom(m, g, b, line, pos))
+        return self._join(parts, joiner, line)
+
+    def _atom(self, m: re.Match[str], g: tuple[str | None, ...], b: int, line: int, pos: int) -> Condition:
+        """The atom whose five groups start at ``g[b]``."""
+        left = g[b]
+        if left is not None:
+            col = m.start(b + 1) - pos + 1
+            right = g[b + 2] or ""
+            rcol = m.start(b + 3) - pos + 1
+            return self._compare(left, g[b + 1] or "", right, line, col, rcol)
+        bare = g[b + 3]
+        if bare is not None:
+            col = m.start(b + 4) - pos + 1
+            return FeatureTest(self._name(bare), line_span(line, col, col + len(bare)))
+        truth = g[b + 4] or ""
+        col = m.start(b + 5) - pos + 1
+        return Truth(truth == "TRUE", line_span(line, col, col + len(truth)))
+
+    def _compare(self, left: str, op: str, right: str, line: int, col: int, rcol: int) -> Compare:
+        lhs, rhs = self._operand(left, line, col), self._operand(right, line, rcol)
+        if lhs.__class__ is Feature and rhs.__class__ is Feature:
+            raise Bail  # two features: an error
+        return Compare(lhs, op, rhs, line_span(line, col, rcol + len(right)))
+
+    def _any_condition(self, line: int, line_start: int, start: int, stop: int) -> Condition:
+        """The condition of a rule line of any length, atom by atom (rarer than ``_condition``)."""
+        p = patterns()
+        parts: list[Condition] = []
+        joiner: str | None = None
+        at = start
+        while True:
+            m = p.atom.match(self.text, at)
+            if m is None:
+                raise Bail  # pragma: no cover - the rule pattern matched these atoms
+            parts.append(self._atom(m, m.groups(), 0, line, line_start))
+            at = m.end()
+            if at >= stop:
+                return self._join(parts, joiner, line)
+            j = p.joint.match(self.text, at)
+            if j is None or (joiner is not None and j.group(1) != joiner):
+                raise Bail  # AND and OR mixed (or, never, no connective)
+            joiner, at = j.group(1), j.end()
+
+    @staticmethod
+    def _join(parts: list[Condition], joiner: str | None, line: int) -> Condition:
+        if len(parts) == 1:
+            return parts[0]
+        first, last = parts[0].span, parts[-1].span
+        span = line_span(line, first.column, last.end_column)  # type: ignore[union-attr]  # every part has one
+        return And(tuple(parts), span) if joiner == "AND" else Or(tuple(parts), span)
+
+    def _name(self, text: str) -> str:
+        shared = self.names.get(text)
+        if shared is None:
+            if text in self.keywords:
+                raise Bail  # a lower-case keyword where a name goes: an error
+            shared = self.names[text] = text
+        return shared
+
+    def _operand(self, text: str, line: int, col: int) -> Feature | Number:
+        span = line_span(line, col, col + len(text))
+        if "a" <= text[0] <= "z":
+            return Feature(self.names.get(text) or self._name(text), span)
+        value = self.numbers.get(text)
+        if value is None:
+            value = float(text)
+            if value - value != 0:
+                raise Bail  # too large: an error
+            self.numbers[text] = value
+        return Number(value, text, span)

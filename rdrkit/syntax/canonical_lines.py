@@ -1,0 +1,161 @@
+"""The canonical line shapes the fast path reads (rdrkit.syntax.canonical): their patterns,
+made from the grammar's terminals, and the record of a rule whose body is still being read.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import cache
+
+from rdrkit.conditions import Condition
+from rdrkit.kb import Case, Comments, Node, Provenance
+from rdrkit.span import Span
+from rdrkit.syntax import terminals
+from rdrkit.syntax.lexer import possessive
+
+__all__ = ["Bail", "Patterns", "patterns", "OpenRule", "ATOMS", "GROUP"]
+
+# How many atoms a condition may have to be read from the line pattern's own groups; a longer
+# one is read atom by atom (``Patterns.rule``).
+ATOMS = 3
+# The groups of one atom (a comparison's left side, operator and right side; a bare feature;
+# TRUE/FALSE), then the connective after it (none after the last).
+_PER_ATOM = 6
+# Where each part of a line is in ``Patterns.line``'s ``groups()`` (0-based; 0 is the indentation).
+GROUP = {"conclusion": ATOMS * _PER_ATOM}
+GROUP.update(
+    cornerstone=GROUP["conclusion"] + 1,
+    added=GROUP["conclusion"] + 2,
+    no_true=GROUP["conclusion"] + 3,
+    no_false=GROUP["conclusion"] + 4,
+    comment=GROUP["conclusion"] + 5,
+)
+_NO_COMMENTS = Comments()
+
+
+class Bail(Exception):
+    """The text is not (certainly) in the canonical shapes: the full parser must read it."""
+
+
+class Patterns:
+    """The regular expressions of the canonical lines.
+
+    Each piece is the grammar's own terminal (``NAME``, ``COMPARISON``'s parts,
+    ``CONCLUSION``, ``CORNERSTONE_LINE`` ...), with the lookaheads that make the lexer end a
+    token where it does; between pieces only the spaces and tabs the lexer skips.
+    """
+
+    def __init__(self) -> None:
+        t = terminals.regexp
+        name, number, op = possessive(t("NAME")), t("NUMBER"), t("COMPARE_OP")
+        operand = f"(?:{number}|{name})"
+
+        def atom(group: str) -> str:  # group: "(" to capture the parts, "(?:" not to
+            return (
+                rf"(?:{group}{operand})[ \t]*{group}{op})[ \t]*{group}{operand})(?![A-Za-z0-9_.-])"
+                rf"|{group}{name})(?![A-Za-z0-9_.-])|{group}TRUE|FALSE)(?![A-Za-z0-9_-]))"
+            )
+
+        joint = r"[ \t]+(AND|OR)[ \t]+"
+        colon = r"(?:[ \t]*:[ \t]*|[ \t]+)"
+        conclusion = possessive(t("CONCLUSION"))
+        rest = r"[ \t]*(?:#([^\n]*))?\n"  # the end of a line: a comment or nothing
+        atoms = atom("(")
+        for _ in range(ATOMS - 1):
+            atoms = rf"{atom('(')}(?:{joint}{atoms})?"
+        # A rule of up to ATOMS atoms, a metadata line, a placeholder, or nothing; then the
+        # line's end. One match a line, its groups read by position (GROUP).
+        self.line = re.compile(
+            rf"( *)(?:IF[ \t]+{atoms}{colon}({conclusion})"
+            rf"|({possessive(t('CORNERSTONE_LINE'))})|({possessive(t('PROVENANCE_LINE'))})"
+            rf"|({t('NO_TRUE_NODE')})|({t('NO_FALSE_NODE')})|){rest}"
+        )
+        if self.line.groups != GROUP["comment"] + 1:
+            raise AssertionError("the canonical line pattern's groups are not where GROUP says")
+        # A rule line of any number of atoms (groups: indentation, condition, conclusion,
+        # comment), and the pieces its condition is read with.
+        # (No group inside the repeat: Python 3.11's re can fail on groups in a possessive one.)
+        any_atoms = rf"(?:{atom('(?:')}[ \t]+(?:AND|OR)[ \t]+)*+{atom('(?:')}"
+        self.rule = re.compile(rf"( *)IF[ \t]+({any_atoms}){colon}({conclusion}){rest}")
+        self.atom = re.compile(atom("("))
+        self.joint = re.compile(joint)
+        self.rest = re.compile(rest)
+
+
+@cache
+def patterns() -> Patterns:
+    return Patterns()
+
+
+class OpenRule:
+    """A rule read whose body may still grow: its own parts, then what its body's lines gave."""
+
+    __slots__ = (
+        "blank",
+        "body",
+        "children",
+        "conclusion",
+        "conclusion_span",
+        "condition",
+        "cornerstone",
+        "leading",
+        "metas_done",
+        "provenance",
+        "slot_comments",
+        "slots",
+        "span",
+        "trailing",
+        "width",
+    )
+
+    def __init__(self, width: int, condition: Condition, conclusion: str, span: Span, cspan: Span) -> None:
+        self.width = width
+        self.body = -1  # the indentation of its body's lines, once one is read
+        self.condition = condition
+        self.conclusion = conclusion
+        self.span = span
+        self.conclusion_span = cspan
+        self.leading: list[str] = []
+        self.trailing: str | None = None
+        self.blank = False
+        self.cornerstone: Case | None = None
+        self.provenance: Provenance | None = None
+        self.metas_done = False  # a child was read: no metadata line may follow
+        self.slots: list[Node | None] = [None, None]
+        self.slot_comments = [_NO_COMMENTS, _NO_COMMENTS]
+        self.children = 0
+
+    def node(self) -> Node:
+        comments = (
+            Comments(tuple(self.leading), self.trailing, self.blank)
+            if self.leading or self.trailing is not None or self.blank
+            else _NO_COMMENTS
+        )
+        return Node(
+            self.condition,
+            self.conclusion,
+            self.slots[0],
+            self.slots[1],
+            self.cornerstone,
+            self.provenance,
+            comments,
+            self.slot_comments[0],
+            self.slot_comments[1],
+            self.span,
+            self.conclusion_span,
+        )
+
+    def child(self, node: Node | None, placeholder_true: bool | None, comments: Comments) -> None:
+        """Fill the next child slot: a rule (``node``), or a placeholder (``placeholder_true``:
+        whether it is NO TRUE NODE) with its comments."""
+        i = self.children
+        if i >= 2:
+            raise Bail  # a third child: an error the full parser locates
+        if placeholder_true is None:
+            self.slots[i] = node
+        elif placeholder_true != (i == 0):
+            raise Bail  # NO TRUE NODE in the FALSE place, or the other way round
+        else:
+            self.slot_comments[i] = comments
+        self.children = i + 1
+        self.metas_done = True
