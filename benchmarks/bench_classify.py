@@ -5,7 +5,10 @@ and every rule's evaluated/fired counts) against the single-case loop, all in th
     python benchmarks/bench_classify.py [--quick]
 
 Targets (issue 2): single-case classification within 2x of a hand-written ``if``/``else``
-function for the same tree; batch classification >= 5M cases/s for a depth-15 tree.
+function for the same tree; batch classification >= 5M cases/s for a depth-15 tree. Issue 20:
+the public ``rdrkit.engine.classify`` on a paper-sized tree <= 4 us a case (12.8 us in 0.2,
+on a quiet machine); it is timed interleaved with 0.2's code (``classify_before.py``), and
+the trace, which it now builds when read, is timed apart (``classify(...).trace``).
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
+import classify_before  # noqa: E402
 import numpy as np  # noqa: E402
 from make_big_kb import build  # noqa: E402
 
@@ -104,6 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     n_single = 20_000 if args.quick else 100_000
     repeat = 3 if args.quick else 7
     print("single case (best of runs; ns per case):")
+    engine_rows = []
     for name, hand in [
         ("mc_full", mc_full_by_hand),
         ("mc_half", mc_half_by_hand),
@@ -115,10 +120,30 @@ def main(argv: list[str] | None = None) -> int:
         cases = _cases(name, n_single, rng)
         assert all(compiled.conclusion(c) == hand(c) == classify(kb, c).conclusion for c in cases[:2000])
         t_hand, t_comp = _interleaved([hand, compiled.conclusion], cases, repeat)
-        t_engine = _per_call(lambda c, kb=kb: classify(kb, c), cases[:5000], 1)
         print(
             f"  {name:10s} hand-written {t_hand * 1e9:6.0f}  compiled {t_comp * 1e9:6.0f}  "
-            f"({t_comp / t_hand:.2f}x hand-written, target <= 2x)  engine.classify {t_engine * 1e9:7.0f}"
+            f"({t_comp / t_hand:.2f}x hand-written, target <= 2x)"
+        )
+        engine_rows.append((name, kb, cases[:5000]))
+    print("public rdrkit.engine.classify (best of interleaved runs; us per case):")
+    for name, kb, cases in engine_rows:
+        for c in cases[:500]:
+            now = classify(kb, c)
+            fields = (now.conclusion, now.advice, now.classification_path, now.insertion_path, now.slot)
+            assert (*fields, now.trace) == classify_before.classify(kb, c)
+        t_now, t_before, t_traced = _interleaved(
+            [
+                lambda c, kb=kb: classify(kb, c),
+                lambda c, kb=kb: classify_before.classify(kb, c),
+                lambda c, kb=kb: classify(kb, c).trace,
+            ],
+            cases,
+            repeat,
+        )
+        goal = "ok" if t_now <= 4e-6 else "MISSED"
+        print(
+            f"  {name:10s} classify {t_now * 1e6:5.2f}  0.2's {t_before * 1e6:5.2f}  "
+            f"({t_before / t_now:.1f}x faster; target <= 4 us: {goal})  with its trace read {t_traced * 1e6:5.2f}"
         )
 
     n = 1_000_000 if args.quick else 4_000_000

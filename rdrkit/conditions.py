@@ -11,8 +11,10 @@ a number or a bool). Nothing here, and nothing anywhere in rdrkit, hands rule te
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+import operator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 from rdrkit.errors import MissingFeatureError
 from rdrkit.span import Span
@@ -145,20 +147,87 @@ def _number_text(value: float) -> str:
     return repr(float(value))
 
 
+# The comparison operators, as functions: one dict lookup, where a chain of ``if op == ...``
+# cost up to six string comparisons a test.
+_OPS: dict[str, Callable[[Any, Any], Any]] = {
+    "<": operator.lt,
+    "<=": operator.le,
+    ">": operator.gt,
+    ">=": operator.ge,
+    "==": operator.eq,
+    "!=": operator.ne,
+}
+
+
 def _compare(a: float, op: str, b: float) -> bool:
-    if op == "<":
-        return a < b
-    if op == "<=":
-        return a <= b
-    if op == ">":
-        return a > b
-    if op == ">=":
-        return a >= b
-    if op == "==":
-        return a == b
-    if op == "!=":
-        return a != b
-    raise ValueError(f"unknown comparison operator {op!r}")
+    test = _operator(op)
+    if test is None:
+        raise ValueError(f"unknown comparison operator {op!r}")
+    result: bool = test(a, b)
+    return result
+
+
+def evaluate(condition: Condition, case: Mapping[str, float | bool]) -> bool:
+    """Whether ``condition`` holds on ``case``. Reads only the features it needs.
+
+    A comparison, the commonest test, is read inline (``classify`` calls this once per node
+    on the way down); a feature the case lacks is a ``MissingFeatureError``.
+    """
+    c = condition
+    if c.__class__ is Compare:
+        left, right = c.left, c.right
+        if isinstance(left, Number):
+            a = left.value
+        else:
+            try:
+                a = case[left.name]
+            except KeyError:
+                raise MissingFeatureError(left.name, tuple(case)) from None
+        if isinstance(right, Number):
+            b = right.value
+        else:
+            try:
+                b = case[right.name]
+            except KeyError:
+                raise MissingFeatureError(right.name, tuple(case)) from None
+        try:
+            test = _OPS.get(c.op)
+        except TypeError:  # an unhashable op (a Compare built by hand): unknown, as any other
+            test = None
+        if test is None:
+            raise ValueError(f"unknown comparison operator {c.op!r}")
+        result: bool = test(a, b)
+        return result
+    while isinstance(c, Group):
+        c = c.inner
+    if isinstance(c, Compare):
+        left_value = c.left.value if isinstance(c.left, Number) else _value(case, c.left.name)
+        right_value = c.right.value if isinstance(c.right, Number) else _value(case, c.right.name)
+        return _compare(left_value, c.op, right_value)
+    if isinstance(c, FeatureTest):
+        return bool(_value(case, c.name))
+    if isinstance(c, Truth):
+        return c.value
+    if isinstance(c, Not):
+        return not evaluate(c.operand, case)
+    if isinstance(c, And):  # a loop, not all(): no generator a test
+        for o in c.operands:  # noqa: SIM110
+            if not evaluate(o, case):
+                return False
+        return True
+    if isinstance(c, Or):
+        for o in c.operands:  # noqa: SIM110
+            if evaluate(o, case):
+                return True
+        return False
+    raise TypeError(f"not a condition: {c!r}")
+
+
+def _operator(op: str) -> Callable[[Any, Any], Any] | None:
+    try:
+        return _OPS.get(op)
+    except TypeError:  # an unhashable op (a Compare built by hand): unknown, as any other
+        return None
 
 
 def _value(case: Mapping[str, float | bool], name: str) -> float | bool:
@@ -166,28 +235,6 @@ def _value(case: Mapping[str, float | bool], name: str) -> float | bool:
         return case[name]
     except KeyError:
         raise MissingFeatureError(name, tuple(case)) from None
-
-
-def evaluate(condition: Condition, case: Mapping[str, float | bool]) -> bool:
-    """Whether ``condition`` holds on ``case``. Reads only the features it needs."""
-    c = condition
-    while isinstance(c, Group):
-        c = c.inner
-    if isinstance(c, Compare):
-        left = c.left.value if isinstance(c.left, Number) else _value(case, c.left.name)
-        right = c.right.value if isinstance(c.right, Number) else _value(case, c.right.name)
-        return _compare(left, c.op, right)
-    if isinstance(c, FeatureTest):
-        return bool(_value(case, c.name))
-    if isinstance(c, Truth):
-        return c.value
-    if isinstance(c, Not):
-        return not evaluate(c.operand, case)
-    if isinstance(c, And):
-        return all(evaluate(o, case) for o in c.operands)
-    if isinstance(c, Or):
-        return any(evaluate(o, case) for o in c.operands)
-    raise TypeError(f"not a condition: {c!r}")
 
 
 def walk(condition: Condition) -> Iterator[Condition]:
@@ -206,6 +253,16 @@ def walk(condition: Condition) -> Iterator[Condition]:
 
 def features_read(condition: Condition) -> tuple[str, ...]:
     """The feature names a condition mentions, in order of first appearance."""
+    c = condition
+    if c.__class__ is Compare:  # the commonest condition, without the walk
+        left, right = c.left, c.right
+        kinds = (left.__class__, right.__class__)
+        if kinds == (Feature, Number):
+            return (left.name,)  # type: ignore[union-attr]  # a Feature
+        if kinds == (Number, Feature):
+            return (right.name,)  # type: ignore[union-attr]  # a Feature
+        if kinds == (Number, Number):
+            return ()
     seen: dict[str, None] = {}
     for c in walk(condition):
         if isinstance(c, FeatureTest):

@@ -8,7 +8,7 @@ knowledge base (it returns the new one) and enforces the cornerstone requirement
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 from rdrkit.conditions import Condition, evaluate, features_read
 from rdrkit.errors import CornerstoneConflictError, RdrValueError, RuleDoesNotHoldError
@@ -37,13 +37,17 @@ class TraceStep:
     values: tuple[tuple[str, Value], ...]
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, init=False, eq=False, repr=False, match_args=False)
 class Classification:
     """The result of classifying a case.
 
     ``conclusion`` is the classification node's conclusion, or None when no rule held.
     ``advice`` is the conclusion unless it is the no-advice conclusion (then None).
     ``slot`` is where a new rule for this case would go under the insertion node.
+    ``trace`` is every node evaluated on the way down (``TraceStep``). It is built the
+    first time it is read, from the tree, the path the walk took and the case as it was
+    when classified: most callers want only the conclusion, and building the trace was
+    most of ``classify``'s time.
     """
 
     conclusion: str | None
@@ -51,8 +55,67 @@ class Classification:
     classification_path: str | None
     insertion_path: str | None
     slot: str | None  # "true" | "false"; None for an empty tree
-    trace: tuple[TraceStep, ...]
     kb: KnowledgeBase
+    # The trace once read; until then the case it will read (a copy of a dict case).
+    _trace: tuple[TraceStep, ...] | Mapping[str, Value]
+
+    __match_args__ = ("conclusion", "advice", "classification_path", "insertion_path", "slot", "trace", "kb")
+
+    def __init__(
+        self,
+        conclusion: str | None,
+        advice: str | None,
+        classification_path: str | None,
+        insertion_path: str | None,
+        slot: str | None,
+        trace: tuple[TraceStep, ...] | None,
+        kb: KnowledgeBase,
+        case: Mapping[str, Value] | None = None,
+    ) -> None:
+        """The fields in their documented order; ``trace`` None builds it from ``case`` when read."""
+        # The slots' own setters (what a frozen dataclass's object.__setattr__ ends in): a
+        # classification is made per case, and this is a third of classify's time.
+        s_conclusion, s_advice, s_classification, s_insertion, s_slot, s_kb, s_trace = _SETTERS
+        s_conclusion(self, conclusion)
+        s_advice(self, advice)
+        s_classification(self, classification_path)
+        s_insertion(self, insertion_path)
+        s_slot(self, slot)
+        s_kb(self, kb)
+        s_trace(self, trace if trace is not None else case if case is not None else {})
+
+    @property
+    def trace(self) -> tuple[TraceStep, ...]:
+        trace = self._trace
+        if trace.__class__ is not tuple:  # not read yet: the case it reads
+            trace = _trace_of(self.kb, self.insertion_path, self.slot, trace)  # type: ignore[arg-type]  # a case
+            object.__setattr__(self, "_trace", trace)
+        return trace
+
+    def _fields(self) -> tuple[object, ...]:
+        return (
+            self.conclusion,
+            self.advice,
+            self.classification_path,
+            self.insertion_path,
+            self.slot,
+            self.kb,
+        )
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Classification):
+            return NotImplemented
+        return self._fields() == other._fields() and self.trace == other.trace
+
+    def __hash__(self) -> int:
+        return hash(self._fields())  # equal values have equal fields, whatever their traces
+
+    def __repr__(self) -> str:
+        return (
+            f"Classification(conclusion={self.conclusion!r}, advice={self.advice!r}, "
+            f"classification_path={self.classification_path!r}, insertion_path={self.insertion_path!r}, "
+            f"slot={self.slot!r}, trace={self.trace!r}, kb={self.kb!r})"
+        )
 
     @property
     def classification_node(self) -> Node | None:
@@ -73,6 +136,28 @@ class Classification:
     def cornerstone(self) -> Case | None:
         node = self.classification_node
         return None if node is None else node.cornerstone
+
+
+_SETTERS = tuple(getattr(Classification, f.name).__set__ for f in fields(Classification))
+
+
+def _trace_of(
+    kb: KnowledgeBase, insertion_path: str | None, slot: str | None, case: Mapping[str, Value]
+) -> tuple[TraceStep, ...]:
+    """The steps of the walk that ended at ``insertion_path`` (whose last rule held when
+    ``slot`` is "true"): the node at each prefix of the path, and what its condition read."""
+    if insertion_path is None or kb.root is None:
+        return ()
+    steps = []
+    node: Node | None = kb.root
+    last = len(insertion_path)
+    for depth in range(last + 1):
+        assert node is not None  # the path is one the walk took
+        held = insertion_path[depth] == "T" if depth < last else slot == "true"
+        values = tuple([(f, case[f]) for f in features_read(node.condition) if f in case])
+        steps.append(TraceStep(insertion_path[:depth], node, held, values))
+        node = node.true if held else node.false
+    return tuple(steps)
 
 
 @dataclass(frozen=True, slots=True)
@@ -99,34 +184,34 @@ class Insertion:
 
 def classify(kb: KnowledgeBase, case: Mapping[str, Value]) -> Classification:
     """Classify ``case`` by the paper's RDR algorithm (docs/language.md, "How a case is classified")."""
-    trace: list[TraceStep] = []
     node = kb.root
+    if node is None:
+        return Classification(None, None, None, None, None, (), kb)
     path = ""
     conclusion: str | None = None
     classification_path: str | None = None
-    while node is not None:
+    while True:
         held = evaluate(node.condition, case)
-        values = tuple((f, case[f]) for f in features_read(node.condition) if f in case)
-        trace.append(TraceStep(path, node, held, values))
         if held:
-            conclusion = node.conclusion
-            classification_path = path
-            node, path = node.true, path + "T"
+            conclusion, classification_path = node.conclusion, path
+            child = node.true
         else:
-            node, path = node.false, path + "F"
-    if not trace:
-        return Classification(None, None, None, None, None, (), kb)
-    last = trace[-1]
-    advice = None if conclusion is None or conclusion == kb.no_advice else conclusion
-    return Classification(
-        conclusion=conclusion,
-        advice=advice,
-        classification_path=classification_path,
-        insertion_path=last.path,
-        slot="true" if last.held else "false",
-        trace=tuple(trace),
-        kb=kb,
-    )
+            child = node.false
+        if child is None:
+            break
+        path += "T" if held else "F"
+        node = child
+    advice = None if conclusion is None or conclusion == kb.header.no_advice_conclusion else conclusion
+    slot = "true" if held else "false"
+    # The trace is built when read, from a copy of the case as it is now (a Case cannot
+    # change; any other mapping, which might, gets its trace now).
+    kind = case.__class__
+    if kind is dict:
+        return Classification(conclusion, advice, classification_path, path, slot, None, kb, case.copy())  # type: ignore[attr-defined]  # a dict
+    if kind is Case:
+        return Classification(conclusion, advice, classification_path, path, slot, None, kb, case)
+    trace = _trace_of(kb, path, slot, case)
+    return Classification(conclusion, advice, classification_path, path, slot, trace, kb)
 
 
 def difference(case: Mapping[str, Value], cornerstone: Mapping[str, Value] | None) -> tuple[Difference, ...]:
