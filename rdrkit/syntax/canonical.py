@@ -24,27 +24,24 @@ import sys
 from collections.abc import Callable
 
 from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Number, Or, Truth
-from rdrkit.kb import Comments, Header, KnowledgeBase, Node
+from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance, Value
 from rdrkit.span import line_span
 from rdrkit.syntax import terminals
-from rdrkit.syntax.canonical_lines import GROUP, Bail, OpenRule, patterns
+from rdrkit.syntax.canonical_lines import ATOMS, PAIRS, Bail, OpenRule, patterns
 from rdrkit.syntax.postlex import SourceLines
 from rdrkit.syntax.transform import cornerstone_case, provenance_of
 
 __all__ = ["read_canonical", "Bail"]
 
-# Longer lines go to the full parser: a regular expression over a very long line could cost
-# memory per repetition, and no canonical rule line is that long.
+# Lines longer than this past their indentation go to the full parser: a regular expression
+# over a very long line could cost memory per repetition, and no canonical line is that long.
 _MAX_LINE = 2000
 _NO_COMMENTS = Comments()
 _NO_HEADER = Header()
-_CONCLUSION, _COMMENT = GROUP["conclusion"], GROUP["comment"]
-_CORNERSTONE, _ADDED, _NO_TRUE, _NO_FALSE = (
-    GROUP["cornerstone"],
-    GROUP["added"],
-    GROUP["no_true"],
-    GROUP["no_false"],
-)
+_G = patterns().group
+_CONCLUSION, _COMMENT, _CORNERSTONE, _ADDED = _G["conclusion"], _G["comment"], _G["cornerstone"], _G["added"]
+_NO_TRUE, _NO_FALSE, _PAIR, _BY = _G["no_true"], _G["no_false"], _G["name1"], _G["by"]
+_ATOM = _G["left1"]  # the first atom's groups; each next one 6 further on, after its connective
 
 
 def read_canonical(
@@ -90,8 +87,11 @@ class _Reader:
         end = len(text)
         while pos < end:
             nl = text.find("\n", pos)
-            if nl - pos > _MAX_LINE:
-                raise Bail
+            if (
+                nl - pos > _MAX_LINE
+                and nl - pos - (len(text[pos:nl]) - len(text[pos:nl].lstrip(" "))) > _MAX_LINE
+            ):
+                raise Bail  # long past its indentation (a deep rule's indentation is fine)
             m = line_re(text, pos)
             if m is None:
                 m = rule_re(text, pos)
@@ -114,8 +114,13 @@ class _Reader:
                         g[_COMMENT],
                         line,
                     )
-                elif g[_CORNERSTONE] is not None or g[_ADDED] is not None:
-                    self._meta(m, g, m.end(1) - pos, line)
+                elif (
+                    g[_PAIR] is not None
+                    or g[_CORNERSTONE] is not None
+                    or g[_BY] is not None
+                    or g[_ADDED] is not None
+                ):
+                    self._meta(g, m.end(1) - pos, line)
                 elif g[_NO_TRUE] is not None or g[_NO_FALSE] is not None:
                     self._placeholder(g, m.end(1) - pos, line)
                 elif g[_COMMENT] is None:
@@ -176,7 +181,7 @@ class _Reader:
         self.previous_code = line
         self.open.append(rule)
 
-    def _meta(self, m: re.Match[str], g: tuple[str | None, ...], width: int, line: int) -> None:
+    def _meta(self, g: tuple[str | None, ...], width: int, line: int) -> None:
         if not self.open:
             raise Bail
         owner = self._under(width)
@@ -186,15 +191,30 @@ class _Reader:
         owner.leading += leading
         if own is not None:  # a comment after a metadata line leads its rule
             owner.leading.append(own)
-        value, column = g[_CORNERSTONE], width + 1
-        if value is not None:
+        column = width + 1
+        if g[_PAIR] is not None or g[_CORNERSTONE] is not None:
             if owner.cornerstone is not None:
                 raise Bail  # a second @cornerstone: an error
-            owner.cornerstone = cornerstone_case(value, line, column, self.lines)
+            line_value = g[_CORNERSTONE]
+            if line_value is None:
+                owner.cornerstone = self._case(g)
+            else:
+                owner.cornerstone = cornerstone_case(line_value, line, column, self.lines)
         else:
             if owner.provenance is not None:
                 raise Bail  # a second @added: an error
-            owner.provenance = provenance_of(g[_ADDED] or "", line, column, self.lines)
+            line_value = g[_ADDED]
+            if line_value is None:
+                by, at, episode, step, note = g[_BY : _BY + 5]
+                owner.provenance = Provenance(
+                    by or "",
+                    at,
+                    None if episode is None else int(episode),
+                    None if step is None else int(step),
+                    note,
+                )
+            else:
+                owner.provenance = provenance_of(line_value, line, column, self.lines)
         self.previous_code = line
 
     def _placeholder(self, g: tuple[str | None, ...], width: int, line: int) -> None:
@@ -234,10 +254,12 @@ class _Reader:
 
     def _condition(self, m: re.Match[str], g: tuple[str | None, ...], line: int, pos: int) -> Condition:
         """The condition of a rule line of at most ``ATOMS`` atoms, from its groups."""
-        parts = [self._atom(m, g, 1, line, pos)]
-        joiner = g[6]
-        b = 1
-        while b + 5 < _CONCLUSION and g[b + 5] is not None:
+        b = _ATOM
+        parts = [self._atom(m, g, b, line, pos)]
+        joiner = g[b + 5]
+        for _ in range(ATOMS - 1):
+            if g[b + 5] is None:
+                break
             if g[b + 5] != joiner:
                 raise Bail  # AND and OR mixed: the full parser builds the precedence
             b += 6
@@ -300,6 +322,24 @@ class _Reader:
                 raise Bail  # a lower-case keyword where a name goes: an error
             shared = self.names[text] = text
         return shared
+
+    def _case(self, g: tuple[str | None, ...]) -> Case:
+        """The case of a cornerstone line of at most ``PAIRS`` pairs, from its groups."""
+        values: dict[str, Value] = {}
+        for k in range(_PAIR, _PAIR + 2 * PAIRS, 2):
+            name, raw = g[k], g[k + 1]
+            if name is None or raw is None:
+                break
+            if name in values:
+                raise Bail  # a feature given twice: an error
+            if raw == "true" or raw == "false":
+                values[name] = raw == "true"
+            else:
+                number = float(raw)
+                if number - number != 0:
+                    raise Bail  # too large: an error
+                values[name] = number
+        return Case(tuple(values.items()))
 
     def _operand(self, text: str, line: int, col: int) -> Feature | Number:
         span = line_span(line, col, col + len(text))

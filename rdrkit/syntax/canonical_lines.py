@@ -13,23 +13,12 @@ from rdrkit.span import Span
 from rdrkit.syntax import terminals
 from rdrkit.syntax.lexer import possessive
 
-__all__ = ["Bail", "Patterns", "patterns", "OpenRule", "ATOMS", "GROUP"]
+__all__ = ["Bail", "Patterns", "patterns", "OpenRule", "ATOMS", "PAIRS"]
 
-# How many atoms a condition may have to be read from the line pattern's own groups; a longer
-# one is read atom by atom (``Patterns.rule``).
+# How many atoms a condition, and pairs a cornerstone, may have to be read from the line
+# pattern's own groups; longer ones are read by ``Patterns.rule`` and the transformer's reader.
 ATOMS = 3
-# The groups of one atom (a comparison's left side, operator and right side; a bare feature;
-# TRUE/FALSE), then the connective after it (none after the last).
-_PER_ATOM = 6
-# Where each part of a line is in ``Patterns.line``'s ``groups()`` (0-based; 0 is the indentation).
-GROUP = {"conclusion": ATOMS * _PER_ATOM}
-GROUP.update(
-    cornerstone=GROUP["conclusion"] + 1,
-    added=GROUP["conclusion"] + 2,
-    no_true=GROUP["conclusion"] + 3,
-    no_false=GROUP["conclusion"] + 4,
-    comment=GROUP["conclusion"] + 5,
-)
+PAIRS = 4
 _NO_COMMENTS = Comments()
 
 
@@ -43,6 +32,7 @@ class Patterns:
     Each piece is the grammar's own terminal (``NAME``, ``COMPARISON``'s parts,
     ``CONCLUSION``, ``CORNERSTONE_LINE`` ...), with the lookaheads that make the lexer end a
     token where it does; between pieces only the spaces and tabs the lexer skips.
+    ``group[name]`` is where a named part is in a match's ``groups()``.
     """
 
     def __init__(self) -> None:
@@ -50,35 +40,48 @@ class Patterns:
         name, number, op = possessive(t("NAME")), t("NUMBER"), t("COMPARE_OP")
         operand = f"(?:{number}|{name})"
 
-        def atom(group: str) -> str:  # group: "(" to capture the parts, "(?:" not to
+        def atom(k: str) -> str:  # k: the atom's number, or "" for no groups
+            def g(part: str) -> str:
+                return f"(?P<{part}{k}>" if k else "(?:"
+
             return (
-                rf"(?:{group}{operand})[ \t]*{group}{op})[ \t]*{group}{operand})(?![A-Za-z0-9_.-])"
-                rf"|{group}{name})(?![A-Za-z0-9_.-])|{group}TRUE|FALSE)(?![A-Za-z0-9_-]))"
+                rf"(?:{g('left')}{operand})[ \t]*{g('op')}{op})[ \t]*{g('right')}{operand})(?![A-Za-z0-9_.-])"
+                rf"|{g('bare')}{name})(?![A-Za-z0-9_.-])|{g('truth')}TRUE|FALSE)(?![A-Za-z0-9_-]))"
             )
 
-        joint = r"[ \t]+(AND|OR)[ \t]+"
         colon = r"(?:[ \t]*:[ \t]*|[ \t]+)"
         conclusion = possessive(t("CONCLUSION"))
-        rest = r"[ \t]*(?:#([^\n]*))?\n"  # the end of a line: a comment or nothing
-        atoms = atom("(")
-        for _ in range(ATOMS - 1):
-            atoms = rf"{atom('(')}(?:{joint}{atoms})?"
-        # A rule of up to ATOMS atoms, a metadata line, a placeholder, or nothing; then the
-        # line's end. One match a line, its groups read by position (GROUP).
-        self.line = re.compile(
-            rf"( *)(?:IF[ \t]+{atoms}{colon}({conclusion})"
-            rf"|({possessive(t('CORNERSTONE_LINE'))})|({possessive(t('PROVENANCE_LINE'))})"
-            rf"|({t('NO_TRUE_NODE')})|({t('NO_FALSE_NODE')})|){rest}"
+        rest = r"[ \t]*(?:#(?P<comment>[^\n]*))?\n"  # the end of a line: a comment or nothing
+        atoms = atom(str(ATOMS))
+        for k in range(ATOMS - 1, 0, -1):
+            atoms = rf"{atom(str(k))}(?:[ \t]+(?P<joint{k}>AND|OR)[ \t]+{atoms})?"
+        # A cornerstone of up to PAIRS pairs (CORNERSTONE_LINE's CASE_PAIRs), and the canonical
+        # @added line (the keys in the formatter's order, no quoted value).
+        value = rf"(?:{number}|false|true)(?![A-Za-z0-9_.-])"
+        pairs = rf"(?P<name{PAIRS}>{name})[ \t]*=[ \t]*(?P<value{PAIRS}>{value})"
+        for k in range(PAIRS - 1, 0, -1):
+            pairs = rf"(?P<name{k}>{name})[ \t]*=[ \t]*(?P<value{k}>{value})(?:[ \t]*,[ \t]*{pairs})?"
+        bare = r'[^\s"#=]+'
+        added = (
+            rf"@added[ \t]+by=(?P<by>{bare})(?:[ \t]+at=(?P<at>{bare}))?(?:[ \t]+episode=(?P<episode>[0-9]+))?"
+            rf"(?:[ \t]+step=(?P<step>[0-9]+))?(?:[ \t]+note=(?P<note>{bare}))?(?![^\s#])"
         )
-        if self.line.groups != GROUP["comment"] + 1:
-            raise AssertionError("the canonical line pattern's groups are not where GROUP says")
+        # A rule of up to ATOMS atoms, a metadata line, a placeholder, or nothing; then the
+        # line's end. One match a line.
+        self.line = re.compile(
+            rf"(?P<indent> *)(?:IF[ \t]+{atoms}{colon}(?P<conclusion>{conclusion})"
+            rf"|@cornerstone[ \t]+{pairs}(?![^\s#])|(?P<cornerstone>{possessive(t('CORNERSTONE_LINE'))})"
+            rf"|{added}|(?P<added>{possessive(t('PROVENANCE_LINE'))})"
+            rf"|(?P<no_true>{t('NO_TRUE_NODE')})|(?P<no_false>{t('NO_FALSE_NODE')})|){rest}"
+        )
+        self.group = {key: number - 1 for key, number in self.line.groupindex.items()}
         # A rule line of any number of atoms (groups: indentation, condition, conclusion,
         # comment), and the pieces its condition is read with.
         # (No group inside the repeat: Python 3.11's re can fail on groups in a possessive one.)
-        any_atoms = rf"(?:{atom('(?:')}[ \t]+(?:AND|OR)[ \t]+)*+{atom('(?:')}"
+        any_atoms = rf"(?:{atom('')}[ \t]+(?:AND|OR)[ \t]+)*+{atom('')}"
         self.rule = re.compile(rf"( *)IF[ \t]+({any_atoms}){colon}({conclusion}){rest}")
-        self.atom = re.compile(atom("("))
-        self.joint = re.compile(joint)
+        self.atom = re.compile(atom("1"))
+        self.joint = re.compile(r"[ \t]+(AND|OR)[ \t]+")
         self.rest = re.compile(rest)
 
 

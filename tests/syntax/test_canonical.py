@@ -207,6 +207,12 @@ def test_the_fast_path_takes_a_large_generated_file():
         '@title "t\nIF a: X\n',
         "# only a comment\n",
         "IF a: X\n  IF b: Y\n    @cornerstone b=1\n  @added by=me\n",
+        "IF a: X\n  @cornerstone a=1, a=2\n",
+        "IF a: X\n  @cornerstone a=1, b=1e999\n",
+        "IF a: X\n  @cornerstone a=1,\n",
+        "IF a: X\n  @added by=me episode=1x\n",
+        "IF a: X\n  @added by=me bz=1\n",
+        "IF a: X\n  @added at=now\n",
     ],
     ids=lambda text: text[:40],
 )
@@ -222,7 +228,13 @@ def test_the_fast_path_hands_over_what_it_is_not_certain_of(text):
         '@title "t"\n\n# c\n\nIF a: X\n  @cornerstone a=true # on\n  # between\n  @added by=me\n\n  NO TRUE NODE # p\n  IF b: Y\n# end\n',
         "IF a OR b OR TRUE OR -1 != x OR 2 < 3: GO  LEFT\n",
         "IF a: X\n    IF b: Y\n        IF c: Z\n    IF d: W\n",
+        "IF a: X\n  @cornerstone a=1, b=true, c=false, d=-.5, e=2e3\n  @added at=now by=me\n",
+        '@title "t"\nIF a: X\n  @cornerstone\n  @added by=me note="a \\"note\\"" step=3\n',
+        "IF a: X\n  @cornerstone a = 1 ,b=false#c\n  @added by=me at=x episode=0 step=12 note=n\n",
+        # indented past _MAX_LINE (10 spaces a level), and still read
+        "IF x < 1: X\n" + "".join(" " * 10 * d + f"IF x < {d}: X\n" for d in range(1, 230)),
     ],
+    ids=lambda text: text[:40],
 )
 def test_the_fast_path_takes_canonical_and_paper_lines(text):
     assert agree(text)
