@@ -1,0 +1,145 @@
+"""The compiled kernel gives the reference ``Trainer``'s arrays, bit for bit.
+
+For every agent kind, every knob, every kind of simulated user and every retention strategy
+(each read from its one table, so a new entry there without a case here fails
+``test_the_cases_cover_every_table``), on the same seeds: ``run_batches`` (the kernel)
+against ``run_reference`` (one ``Trainer`` per run).
+"""
+
+from __future__ import annotations
+
+from dataclasses import fields
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rdrkit.agents import ExperimentSpec, RunResults, run_batch, run_batches, run_reference
+from rdrkit.agents.kinds import KINDS, user_kind
+from rdrkit.agents.knobs import Knobs
+from rdrkit.agents.spec import RETENTIONS
+from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
+from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as CAR
+from tests.profiles import examples
+
+#: (env, agent, user, knobs): every kind, user kind, handoff, knob and retention at least once.
+CASES = [
+    (MC, "q", None, {}),
+    (MC, "q", None, {"q_init": -2.0, "epsilon_schedule": "decaying", "epsilon_decay": 0.3}),
+    (MC, "npe", "evaluative-optimistic", {"goal_reward": 0.0}),
+    (MC, "npe", "evaluative-pessimistic", {}),
+    (MC, "pe", "evaluative-optimistic", {}),
+    (MC, "pe", "evaluative-realistic+repeat", {"retention": "per-visit", "ppr_schedule": "linear"}),
+    (MC, "pe", "evaluative-optimistic", {"retention": "floor", "reuse_floor": 0.9}),
+    (MC, "npi", "informative-pessimistic", {"mc_start": "paper"}),
+    (MC, "pi", "informative-realistic", {"retention": "q-init", "retention_bonus": 0.5}),
+    (MC, "pi", "informative-realistic+repeat", {"ppr_initial": 0.5, "ppr_decay": 0.2}),
+    (MC, "pi", "informative-optimistic", {"retention": "per-visit", "ppr_decay": 0.2}),
+    (MC, "pi-noppr", "informative-realistic", {}),
+    (MC, "state", "state:MC-QUARTER", {"retention": "floor", "reuse_floor": 0.95}),
+    (MC, "state", "state:MC-HALF", {"mc_start": "paper"}),
+    (MC, "rdr", "rules:mc_full", {}),
+    (MC, "rdr", "rules:mc_half", {"retention": "q-init"}),
+    (MC, "rdr", "rules:mc_middle", {"retention": "per-visit"}),
+    (MC, "rdr", "rules:mc_quarter+leaf", {}),
+    (MC, "rdr", "rules:mc_half+scoped", {"retention": "floor", "reuse_floor": 0.95}),
+    (CAR, "q", None, {}),
+    (CAR, "state", "state:SC-AVOID", {"car_start_velocity": "random"}),
+    (CAR, "rdr", "rules:sc_avoid", {"retention": "q-init"}),
+    (CAR, "rdr", "rules:sc_avoid", {"car_start_velocity": "random", "retention": "per-visit"}),
+]
+
+
+def _reference(spec: ExperimentSpec, runs: list[int]) -> RunResults:
+    return RunResults.concat([run_reference(spec, r) for r in runs])
+
+
+def _spec(env: str, agent: str, user: str | None, knobs: dict, **more: object) -> ExperimentSpec:
+    base = {"runs": 3, "episodes": 3, "seed": 7, "max_steps": 250}
+    return ExperimentSpec("K", env, agent, user, **{**base, **more, **knobs})  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("env", "agent", "user", "knobs"), CASES)
+def test_kernel_equals_trainer(env: str, agent: str, user: str | None, knobs: dict) -> None:
+    spec = _spec(env, agent, user, knobs)
+    got = run_batch(spec, [0, 1, 2])
+    assert got.same_as(_reference(spec, [0, 1, 2]))
+    assert got.steps.shape == (3, 3)
+    if user is not None and env == MC:
+        assert got.interactions.sum() > 0  # the user took part
+
+
+def test_the_cases_cover_every_table() -> None:
+    """Every agent kind, retention, knob field and kind of user has a case above."""
+    assert {agent for _, agent, _, _ in CASES} == set(KINDS)
+    assert {k.get("retention", Knobs().retention) for *_, k in CASES} == set(RETENTIONS)
+    assert {name for *_, k in CASES for name in k} | {"reuse_floor"} >= {f.name for f in fields(Knobs)}
+    assert {user_kind(u) for _, _, u, _ in CASES if u} == {"evaluative", "informative", "rules"}
+    assert {u.split("+")[-1] for _, _, u, _ in CASES if u and "+" in u} == {"repeat", "leaf", "scoped"}
+
+
+def test_experiments_sharing_a_batch_equal_each_alone_and_refill_their_draws() -> None:
+    specs = [_spec(env, a, u, k, episodes=3, max_steps=None) for env, a, u, k in CASES if env == MC]
+    jobs = [(s, [4, 1]) for s in specs]  # > 1024 steps per run: the random blocks are refilled
+    for (spec, runs), got in zip(jobs, run_batches(jobs), strict=True):
+        assert got.same_as(run_batch(spec, runs))
+    # and against the reference, for a few of them (the reference is slow)
+    for (spec, runs), got in list(zip(jobs, run_batches(jobs), strict=True))[::5]:
+        assert got.same_as(_reference(spec, list(runs)))
+
+
+PAIRS = [(a, u) for env, a, u, _ in CASES if env == MC]
+
+
+@settings(max_examples=examples(0.24))
+@given(
+    pair=st.sampled_from(PAIRS),
+    seed=st.integers(0, 2**31),
+    alpha=st.sampled_from([None, 0.1, 0.6]),
+    gamma=st.sampled_from([None, 0.5, 0.99]),
+    epsilon=st.sampled_from([None, 0.0, 0.3]),
+    retention=st.sampled_from(RETENTIONS),
+    decay=st.sampled_from([0.05, 0.3]),
+    max_steps=st.integers(20, 200),
+)
+def test_kernel_equals_trainer_for_any_parameters(
+    pair, seed, alpha, gamma, epsilon, retention, decay, max_steps
+) -> None:
+    agent, user = pair
+    knobs = {"alpha": alpha, "gamma": gamma, "epsilon": epsilon, "retention": retention}
+    spec = _spec(MC, agent, user, {**knobs, "ppr_decay": decay}, runs=2, seed=seed, max_steps=max_steps)
+    assert run_batch(spec, [0, 1]).same_as(_reference(spec, [0, 1]))
+
+
+def test_every_knob_changes_something_somewhere() -> None:
+    """The knob cases are not vacuous: each differs from the same spec with default knobs."""
+    for env, agent, user, knobs in CASES:
+        if knobs:
+            longer = {"runs": 4, "episodes": 6, "max_steps": None}
+            spec, default = _spec(env, agent, user, knobs, **longer), _spec(env, agent, user, {}, **longer)
+            assert not run_batch(spec, range(4)).same_as(run_batch(default, range(4))), (agent, user, knobs)
+
+
+def test_a_subset_of_runs_gives_the_same_rows_and_seeds_matter() -> None:
+    spec = _spec(MC, "pi", "informative-realistic", {}, episodes=2, seed=3, max_steps=200)
+    whole = run_batch(spec, range(4))
+    part = run_batch(spec, [3, 2])
+    assert np.array_equal(whole.steps[[3, 2]], part.steps)
+    assert np.array_equal(whole.interactions[[3, 2]], part.interactions)
+    assert not np.array_equal(whole.interactions, run_batch(spec.with_(seed=4), range(4)).interactions)
+
+
+def test_goal_reward_counts_in_the_episode_reward() -> None:
+    spec = ExperimentSpec("G", MC, "npi", "informative-optimistic", episodes=2, seed=1)
+    paper = run_batch(spec.with_(goal_reward=0.0), [0])
+    today = run_batch(spec, [0])
+    assert np.array_equal(paper.steps, today.steps)
+    assert np.array_equal(paper.reward, today.reward + (today.steps < 1000))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("env", "agent", "user", "knobs"), CASES)
+def test_kernel_equals_trainer_longer(env: str, agent: str, user: str | None, knobs: dict) -> None:
+    spec = _spec(env, agent, user, knobs, runs=4, episodes=12, seed=9, max_steps=None)
+    assert run_batch(spec, range(4)).same_as(_reference(spec, list(range(4))))
