@@ -126,12 +126,9 @@ def paper_car_jobs(runs: int, episodes: int) -> list:
 
 def engine(name: str, env: str, runs: int, episodes: int) -> tuple[int, float]:
     """(steps, CPU seconds) of one engine on the paper's experiments of one env."""
-    if name == "fast":
-        from rdrkit.agents.fast import run_batches
+    from rdrkit.agents.fast import run_batches
 
-        run_batches((paper_mc_jobs if env == "mc" else paper_car_jobs)(1, 1))  # compile (or load the cache)
-    else:
-        from rdrkit.agents.batch import run_batches
+    run_batches((paper_mc_jobs if env == "mc" else paper_car_jobs)(1, 1))  # compile (or load the cache)
     jobs = (paper_mc_jobs if env == "mc" else paper_car_jobs)(runs, episodes)
     start = time.process_time()
     results = run_batches(jobs)
@@ -186,7 +183,7 @@ def main() -> None:
     argv = [f"--runs={args.runs}", f"--episodes={args.episodes}", f"--naive-steps={args.naive_steps}"]
     argv.append(f"--repeat={args.repeat}")
     rate = {}
-    for what in ("naive-mc", "numpy-mc", "fast-mc", "naive-car", "numpy-car", "fast-car"):
+    for what in ("naive-mc", "fast-mc", "naive-car", "fast-car"):
         steps, seconds = in_own_process(what, argv)
         rate[what] = steps / seconds
         print(
@@ -195,7 +192,7 @@ def main() -> None:
         )
     print(f"batches: 22 Mountain Car / 3 car experiments x {args.runs} runs x {args.episodes} episodes")
     for env, aim in (("mc", 100), ("car", 30)):
-        for kind in ("numpy", "fast"):
+        for kind in ("fast",):
             ratio = rate[f"{kind}-{env}"] / rate[f"naive-{env}"]
             print(f"ratio {kind}-{env} / naive-{env}: {ratio:6.1f}x  (aim >= {aim}x)")
 

@@ -5,10 +5,10 @@ interface (``Opportunity``, ``Advice``, ``Advisor``), ``Trainer``/``StepRecord``
 simulated users, ``ExperimentSpec``/``RunResults``, and ``run_batch``/``run_batches``/
 ``run_reference``. Importing it loads numpy, not gymnasium (that loads when an env is made).
 
-``run_batch``/``run_batches`` here are the compiled engine's (``rdrkit.agents.fast``, numba,
-the ``fast`` extra) when numba is installed, and the NumPy engine's
-(``rdrkit.agents.batch``, the reference they are tested equal to) otherwise; both give the
-same numbers bit for bit.
+The engine has two forms: the ``Trainer``, the readable reference (any gymnasium env, the
+teaching session), and the compiled kernel (``rdrkit.agents.fast``, numba), the one batched
+form, behind ``run_batch``/``run_batches`` for the paper's environments (any other env runs
+through the Trainer); tests hold the two equal, bit for bit.
 """
 
 from __future__ import annotations

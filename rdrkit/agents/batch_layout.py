@@ -1,24 +1,22 @@
-"""How a batch is laid out: each run's parameters as arrays, its schedules, the order of runs.
+"""How a batch is laid out: each run's parameters as arrays, its schedules, its results.
 
-The batch engine keeps its runs sorted by kind of advice (``AgentKind.batch_rank``) and then
-by user, so each kind's work, and each knowledge limit, touches contiguous rows only (slices
-cost nothing; masks and fancy indexing cost per row).
+A batch holds its jobs' runs one after the other, in job order; the kernel's records
+(``rdrkit.agents.kernel_records``) are built from these arrays.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, fields
 from functools import partial
 
 import numpy as np
 
-from rdrkit.agents.batch_users import Kinds
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.knobs import epsilon_table, mc_start_bounds, reuse_table
 from rdrkit.agents.spec import ExperimentSpec, RunResults
 
-__all__ = ["Job", "RunParams", "Schedules", "kinds_of", "results_of", "run_params", "sort_key", "take"]
+__all__ = ["Job", "RunParams", "Schedules", "results_of", "run_params"]
 
 Job = tuple[ExperimentSpec, Sequence[int]]
 
@@ -40,20 +38,9 @@ def results_of(
     return out
 
 
-def sort_key(spec: ExperimentSpec) -> tuple[int, str]:
-    """Runs are kept in this order, so each kind of advice works on contiguous rows."""
-    return agent_kind(spec.agent).batch_rank, spec.user or ""
-
-
-def take(value: object, keep: np.ndarray) -> object:
-    """A dataclass of per-run arrays (first axis: runs) with only the rows in ``keep``; None stays None."""
-    changes = {f.name: getattr(value, f.name) for f in fields(value)}  # type: ignore[arg-type]  # value is a dataclass instance, typed object
-    return replace(value, **{k: v if v is None else v[keep] for k, v in changes.items()})  # type: ignore[type-var]  # value is a dataclass instance, typed object
-
-
 @dataclass(frozen=True)
 class RunParams:
-    """Each run's constants, one row per run (compacted with the batch).
+    """Each run's constants, one row per run.
 
     ``epsilon_at``/``reuse_at`` are offsets into ``Schedules``' flat tables: run ``i``'s
     epsilon in episode ``e`` is ``Schedules.epsilon[epsilon_at[i] + e]``, and its reuse
@@ -61,8 +48,6 @@ class RunParams:
     ``Schedules.reuse[reuse_at[i] + c]``.
     """
 
-    row: np.ndarray  # the run's row in the output arrays
-    rank: np.ndarray
     alpha: np.ndarray
     gamma: np.ndarray
     max_steps: np.ndarray
@@ -116,7 +101,6 @@ def run_params(jobs: Sequence[Job]) -> tuple[RunParams, Schedules, list[tuple[fl
             reuse_tables, reuse_parts, (kind, knobs, length), partial(reuse_table, kind, knobs, length)
         )
         values = {
-            "rank": kind.batch_rank,
             "alpha": p.alpha,
             "gamma": p.gamma,
             "max_steps": p.max_steps,
@@ -132,15 +116,8 @@ def run_params(jobs: Sequence[Job]) -> tuple[RunParams, Schedules, list[tuple[fl
             "goal_reward": knobs.goal_reward,
         }
         for _ in runs:
-            cols["row"].append(len(cols["row"]))
             for key, value in values.items():
                 cols[key].append(value)
             starts.append(mc_start_bounds(knobs))
     arrays = {k: np.array(v) for k, v in cols.items()}
     return RunParams(**arrays), Schedules(np.concatenate(eps_parts), np.concatenate(reuse_parts)), starts
-
-
-def kinds_of(rank: np.ndarray) -> Kinds:
-    """Where each kind of run sits in a batch sorted by ``AgentKind.batch_rank``."""
-    b = np.searchsorted(rank, np.arange(1, 6))
-    return Kinds(slice(b[0], b[2]), slice(b[1], b[2]), slice(b[2], b[3]), slice(b[3], b[4]))

@@ -1,49 +1,38 @@
-"""The compiled engine: ``run_batches`` for Mountain Car and the car, in numba, run by run.
+"""``run_batches``: a batch of runs through the compiled kernel (numba), run by run.
 
-The NumPy batch engine (``rdrkit.agents.batch``) is bounded by Python dispatch: ~150 NumPy
-calls per lockstep step (docs/agents.md, "What one step costs"). Here each run is stepped
-in compiled code (``rdrkit.agents.fast_kernel``) from its own blocks of random numbers, and
-Python only refills the blocks, inserts the rules users hand over, and sets up. Everything
-a run draws is drawn as the reference ``Trainer`` draws it (the env's starts are drawn
-ahead, one per episode, from the env's own generator), so results equal the NumPy engine's
-and the reference's bit for bit (``tests/agents/test_fast_equals_batch.py``).
-
-The NumPy engine stays the reference and the fallback: without numba, or for any other
-environment, ``run_batches`` here hands the jobs to it.
+Each run is stepped in compiled code (``rdrkit.agents.kernel``) from its own blocks of
+random numbers; Python only sets up (``rdrkit.agents.kernel_setup``), refills the blocks,
+and inserts the rules users hand over into the runs' RDR models. Everything a run draws is
+drawn as the reference ``Trainer`` draws it, so results equal the reference's bit for bit
+(``tests/agents/test_kernel_equals_trainer.py``). The paper's two environments run here;
+any other gymnasium environment runs through the ``Trainer`` itself, run by run.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
 
 from rdrkit.agents.batch_layout import Job, results_of, run_params
+from rdrkit.agents.kernel import FINISHED, NEED_AGENT_DRAWS, NEED_USER_DRAWS, RULE_GIVEN, advance
+from rdrkit.agents.kernel_records import Draws, Learnt, Progress
+from rdrkit.agents.kernel_setup import conditions_record, params_record, users_record, world_record
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
 from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, run_streams
 from rdrkit.agents.user_table import EVALUATIVE, INFORMATIVE, UserMemory, user_table
 from rdrkit.agents.vectorised import action_table
-from rdrkit.classifier.programs import compile_programs
 from rdrkit.envs import discretiser, schema_for
-from rdrkit.envs.mountain_car_physics import mountain_car_physics
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Provenance
 
-__all__ = ["available", "run_batch", "run_batches"]
+__all__ = ["run_batch", "run_batches"]
 
 _BLOCK = 1024  # random rows per run per refill
-
-
-def available() -> bool:
-    """Whether numba is installed (the extra ``rdrkit[fast]``)."""
-    try:
-        import numba  # noqa: F401
-    except ImportError:
-        return False
-    return True
+#: The environments the kernel steps; any other runs through the Trainer.
+KERNEL_ENVS = (MOUNTAIN_CAR, SELF_DRIVING_CAR)
 
 
 def run_batch(spec: ExperimentSpec, runs: Sequence[int]) -> RunResults:
@@ -52,33 +41,33 @@ def run_batch(spec: ExperimentSpec, runs: Sequence[int]) -> RunResults:
 
 
 def run_batches(jobs: Sequence[Job]) -> list[RunResults]:
-    """``rdrkit.agents.batch.run_batches``, compiled; the same results, bit for bit."""
-    from rdrkit.agents import batch
+    """Several experiments' runs; each job's results, in job order, as ``run_batch`` gives them.
 
-    if not available():
-        return batch.run_batches(jobs)
+    Runs whose env is built differently (another env, ``car_start_velocity``) are batched apart.
+    """
     out: list[RunResults | None] = [None] * len(jobs)
     groups = dict.fromkeys((spec.env, spec.car_start_velocity) for spec, _ in jobs)
     for key in groups:
         picked = [i for i, (spec, _) in enumerate(jobs) if (spec.env, spec.car_start_velocity) == key]
         group = [jobs[i] for i in picked]
-        results = (
-            _FastBatch(group).run()
-            if key[0] in (MOUNTAIN_CAR, SELF_DRIVING_CAR)
-            else batch.run_batches(group)
-        )
+        results = _KernelBatch(group).run() if key[0] in KERNEL_ENVS else [_through_trainer(j) for j in group]
         for i, result in zip(picked, results, strict=True):
             out[i] = result
     return out  # type: ignore[return-value]  # the loop above fills every slot
 
 
-class _FastBatch:
-    """The runs of one env: their arrays, built once, then stepped by the kernel."""
+def _through_trainer(job: Job) -> RunResults:
+    from rdrkit.agents.reference import run_reference
+
+    spec, runs = job
+    spec.check_pairing()
+    return RunResults.concat([run_reference(spec, int(r)) for r in runs])
+
+
+class _KernelBatch:
+    """The runs of one env: their records, built once, then stepped by the kernel."""
 
     def __init__(self, jobs: Sequence[Job]) -> None:
-        from rdrkit.agents import fast_kernel as fk
-
-        self.fk = fk
         self.jobs = [(spec, tuple(int(r) for r in runs)) for spec, runs in jobs]
         for spec, runs in self.jobs:
             spec.check_pairing()
@@ -90,186 +79,88 @@ class _FastBatch:
         self.agent_gen = [s.agent for s in streams]
         self.user_gen = [s.user for s in streams]
         n, n_states, n_actions = len(streams), disc.n_states, disc.n_actions
-        self.par, self.schedules, mc_starts = run_params(self.jobs)
-        kinds = [agent_kind(spec.agent) for spec, runs in self.jobs for _ in runs]
+        par, schedules, mc_starts = run_params(self.jobs)
+        rdr = np.array([agent_kind(spec.agent).rdr_model for spec, runs in self.jobs for _ in runs])
+        self.par = params_record(par, schedules, rdr)
         users = [spec.user for spec, runs in self.jobs for _ in runs]
-        lows, widths, top, places = disc._arrays
-        self.disc = (lows, widths, top.astype(np.float64), places)
-        self._users(users, n, n_states, n_actions)
-        self.rdr = np.array([k.rdr_model for k in kinds])
-        self.kbs = {int(i): initial_kb(env_id) for i in np.flatnonzero(self.rdr)}
-        self.table = np.full((n, self.users.node.shape[1]), -1, dtype=np.int8)
+        self.table = user_table(users, env_id, persistent=par.persistent)
+        self.users = users_record(self.table, UserMemory.fresh(self.table, n_states, n_actions))
+        self.conds = conditions_record(self.table, self.schema.feature_names)
+        self.kbs = {int(i): initial_kb(env_id) for i in np.flatnonzero(rdr)}
         self._tables: dict[tuple, np.ndarray] = {}
+        q = np.zeros((n, n_states, n_actions))  # untouched pages stay unallocated
+        q_init = np.array([spec.q_init for spec, runs in self.jobs for _ in runs])
+        if q_init.any():
+            q += q_init[:, None, None]
+        self.learnt = Learnt(
+            q,
+            np.full((n, n_states), -1, dtype=np.int8),
+            np.zeros((n, n_states, n_actions), dtype=np.int8),
+            np.zeros((n, n_states), dtype=np.int64),
+            np.zeros((n, n_states), dtype=np.bool_),
+            np.full((n, self.users.node.shape[1]), -1, dtype=np.int8),
+        )
         for i in self.kbs:
             self._set_table(i)
-        q_init = np.array([spec.q_init for spec, runs in self.jobs for _ in runs])
-        self.q = np.zeros((n, n_states, n_actions))  # untouched pages stay unallocated
-        if q_init.any():
-            self.q += q_init[:, None, None]
-        self.retained = np.full((n, n_states), -1, dtype=np.int8)
-        self.retained_eval = np.zeros((n, n_states, n_actions), dtype=np.int8)
-        self.visits = np.zeros((n, n_states), dtype=np.int64)
-        self.q_initialised = np.zeros((n, n_states), dtype=np.bool_)
-        self.episode = np.zeros(n, dtype=np.int64)
-        self.ep_step = np.zeros(n, dtype=np.int64)
-        self.ep_reward = np.zeros(n)
-        self.ep_inter = np.zeros(n, dtype=np.int64)
         longest = int(self.par.episodes.max())
-        self.steps_out = np.zeros((n, longest), dtype=np.int64)
-        self.reward_out = np.zeros((n, longest))
-        self.inter_out = np.zeros((n, longest), dtype=np.int64)
-        self._env([s.env_seed for s in streams], mc_starts, longest)
-        self.agent_u = np.empty((n, _BLOCK, AGENT_DRAWS))
-        self.agent_row = np.full(n, _BLOCK, dtype=np.int64)
-        self.user_u = np.empty((n, _BLOCK, USER_DRAWS))
-        self.user_row = np.full(n, _BLOCK, dtype=np.int64)
-        self.status = np.zeros(n, dtype=np.int64)
-        self.rule_obs = np.zeros((n, len(self.schema.features)))
-        self.rule_when = np.zeros((n, 2), dtype=np.int64)
-
-    def _users(self, users: list[str | None], n: int, n_states: int, n_actions: int) -> None:
-        """The simulated users: ``user_table``'s table and memory, the NumPy engine's too, and
-        the condition programs the kernel's reading of the table evaluates."""
-        t = user_table(users, self.env_id, persistent=self.par.persistent)
-        self.users, self.memory = t, UserMemory.fresh(t, n_states, n_actions)
-        # one program set: each rule user's pattern conditions (bit j of its patterns is
-        # program pattern_start[k] + j), then the optimal rules, then the limits
-        patterns = [c for own in t.conditions for c in own.conditions]
-        k = len(patterns)
-        every = patterns + [c for c, _ in t.optimal] + list(t.limits)
-        programs = compile_programs(every, self.schema.feature_names)
-        self.code, self.consts, self.cstart = programs.code, programs.consts, programs.start
-        self.stack = np.empty(programs.depth, dtype=np.bool_)
-        # runs without a rule user read no bits (the last set is not evaluated)
-        sizes = [len(own.conditions) for own in t.conditions[:-1]] + [0]
-        self.pattern_start = np.cumsum([0] + sizes).astype(np.int64)
-        self.optimal_ids = np.arange(k, k + len(t.optimal), dtype=np.int64)
-        self.optimal_actions = np.array([a for _, a in t.optimal], dtype=np.int64)
-        self.limit_id = np.where(t.limit >= 0, k + len(t.optimal) + t.limit, -1).astype(np.int64)
-
-    def _env(self, env_seeds: list[int], mc_starts: list[tuple[float, float]], longest: int) -> None:
-        """Each run's starts, one per episode, drawn ahead from its env's own generator."""
-        from gymnasium.utils import seeding
-
-        n = len(env_seeds)
-        rngs = [seeding.np_random(int(s))[0] for s in env_seeds]
-        episodes = self.par.episodes
-        self.lit = np.zeros((n, 8), dtype=np.bool_)
-        self.cos_t = self.sin_t = np.zeros(1)
-        self.boxes, self.sensors = np.zeros((0, 4)), np.zeros((0, 3))
-        self.car_size, self.dt, self.collision_reward, self.reach = np.zeros(2), 0.0, 0.0, 0.0
-        p = mountain_car_physics()
-        self.mc = np.array(
-            [
-                p.force,
-                p.gravity,
-                p.max_speed,
-                p.min_position,
-                p.max_position,
-                p.goal_position,
-                p.goal_velocity,
-            ]
+        self.progress = Progress(
+            np.zeros(n, dtype=np.int64),
+            np.zeros(n, dtype=np.int64),
+            np.zeros(n),
+            np.zeros(n, dtype=np.int64),
+            np.zeros((n, longest), dtype=np.int64),
+            np.zeros((n, longest)),
+            np.zeros((n, longest), dtype=np.int64),
+            np.zeros(n, dtype=np.int64),
+            np.zeros((n, len(self.schema.features))),
+            np.zeros((n, 2), dtype=np.int64),
         )
-        if self.env_id == MOUNTAIN_CAR:
-            self.env_kind = self.fk.MC
-            self.starts = np.zeros((n, longest, 2))
-            for i, (rng, (low, high)) in enumerate(zip(rngs, mc_starts, strict=True)):
-                self.starts[i, : episodes[i], 0] = [
-                    rng.uniform(low=low, high=high) for _ in range(episodes[i])
-                ]
-            self.env_state = self.starts[:, 0, :].copy()
-            return
-        from rdrkit.envs.self_driving_car import SelfDrivingCarEnv
-
-        self.env_kind = self.fk.CAR
-        velocity = self.jobs[0][0].car_start_velocity
-        env = SelfDrivingCarEnv(start_velocity=None) if velocity == "random" else SelfDrivingCarEnv()
-        if not env.terminate_on_collision:  # pragma: no cover - the registered env terminates
-            raise RdrValueError("the compiled engine needs terminate_on_collision=True")
-        self.starts = np.zeros((n, longest, 4))
-        for i, rng in enumerate(rngs):
-            for e in range(episodes[i]):  # the order the env draws in: position, then velocity
-                x, y = env.draw_position(rng)
-                self.starts[i, e, 0], self.starts[i, e, 1] = x, y
-                self.starts[i, e, 3] = env.draw_velocity(rng)
-        flat = self.starts.reshape(-1, 4)
-        limit = math.hypot(*env.size)
-        flat[:, 2] = self.fk.start_headings(
-            flat[:, 0].copy(), flat[:, 1].copy(), env._cos_array, env._sin_array, env.track._bounds, limit
+        env_seeds = [s.env_seed for s in streams]
+        self.world = world_record(
+            env_id, self.jobs[0][0].car_start_velocity, env_seeds, mc_starts, self.par.episodes
         )
-        self.cos_t, self.sin_t = env._cos_array, env._sin_array
-        self.boxes = np.array([(r.x0, r.y0, r.x1, r.y1) for r in env.track.obstacles], dtype=np.float64)
-        self.sensors = np.array(
-            [(q.forward, q.left, q.radius**2) for q in env.track.sensors], dtype=np.float64
+        self.draws = Draws(
+            np.empty((n, _BLOCK, AGENT_DRAWS)),
+            np.full(n, _BLOCK, dtype=np.int64),
+            np.empty((n, _BLOCK, USER_DRAWS)),
+            np.full(n, _BLOCK, dtype=np.int64),
         )
-        self.car_size = np.array(env.track.car_size, dtype=np.float64)
-        corner = math.hypot(*self.car_size) / 2
-        self.reach = (
-            max([math.hypot(q.forward, q.left) + q.radius for q in env.track.sensors] + [corner]) + 1.0
-        )
-        self.dt, self.collision_reward = float(env.dt), float(env.collision_reward)
-        self.lit = np.zeros((n, len(env.track.sensors)), dtype=np.bool_)
-        self.env_state = self.starts[:, 0, :].copy()
-        for i in range(n):
-            k = int(self.env_state[i, 2])
-            self.fk._car_sense(
-                self.env_state[i, 0], self.env_state[i, 1], k, self.cos_t, self.sin_t, self.boxes,
-                self.sensors, self.car_size, self.reach, self.lit[i],
-            )  # fmt: skip
 
     def run(self) -> list[RunResults]:
         todo = np.arange(len(self.agent_gen), dtype=np.int64)
+        state_based = np.isin(self.users.kind, (EVALUATIVE, INFORMATIVE))
         for i in todo:
-            self._refill_agent(int(i))
-            if self.users.kind[i] in (EVALUATIVE, INFORMATIVE):
-                self._refill_user(int(i))
-        fk, par, users, mem = self.fk, self.par, self.users, self.memory
+            self._refill(self.agent_gen, self.draws.agent, self.draws.agent_row, int(i))
+            if state_based[i]:
+                self._refill(self.user_gen, self.draws.user, self.draws.user_row, int(i))
+        status = self.progress.status
         while todo.size:
-            fk.advance(
-                self.env_kind, todo, par.alpha.astype(np.float64), par.gamma.astype(np.float64),
-                par.max_steps.astype(np.int64), par.episodes.astype(np.int64),
-                par.retains_action, par.retains_evaluation, self.rdr, self.schedules.epsilon,
-                par.epsilon_at.astype(np.int64), self.schedules.reuse, par.reuse_at.astype(np.int64),
-                par.per_visit, par.q_init_from_advice, par.retention_bonus.astype(np.float64),
-                par.goal_reward.astype(np.float64), *self.disc, self.q, self.retained,
-                self.retained_eval, self.table, self.visits, self.q_initialised, self.episode,
-                self.ep_step, self.ep_reward, self.ep_inter, self.env_state, self.lit, self.starts,
-                self.agent_u, self.agent_row, self.user_u, self.user_row, users.kind,
-                users.accuracy, users.availability, users.remembers, self.limit_id,
-                mem.advised_state, mem.advised_pair, users.wrong, users.rule_user, users.node,
-                users.action, users.chain, mem.handed, mem.last, self.code, self.consts,
-                self.cstart, self.stack,
-                self.optimal_ids, self.optimal_actions, self.pattern_start, self.mc, self.cos_t, self.sin_t,
-                self.boxes, self.sensors, self.car_size, self.reach, self.dt, self.collision_reward,
-                self.steps_out, self.reward_out, self.inter_out, self.status, self.rule_obs,
-                self.rule_when,
-            )  # fmt: skip
-            status = self.status[todo]
-            for i in todo[status == fk.NEED_AGENT_DRAWS]:
-                self._refill_agent(int(i))
-            for i in todo[status == fk.NEED_USER_DRAWS]:
-                self._refill_user(int(i))
-            for i in todo[status == fk.RULE_GIVEN]:
+            advance(
+                self.par, self.learnt, self.progress, self.draws, self.users, self.conds, self.world, todo
+            )
+            for i in todo[status[todo] == NEED_AGENT_DRAWS]:
+                self._refill(self.agent_gen, self.draws.agent, self.draws.agent_row, int(i))
+            for i in todo[status[todo] == NEED_USER_DRAWS]:
+                self._refill(self.user_gen, self.draws.user, self.draws.user_row, int(i))
+            for i in todo[status[todo] == RULE_GIVEN]:
                 self._insert_rule(int(i))
-            todo = todo[status != fk.FINISHED]
-        return self._results()
+            todo = todo[status[todo] != FINISHED]
+        p = self.progress
+        return results_of(self.jobs, p.steps_out, p.reward_out, p.inter_out)
 
-    def _refill_agent(self, i: int) -> None:
-        self.agent_gen[i].random(out=self.agent_u[i])
-        self.agent_row[i] = 0
-
-    def _refill_user(self, i: int) -> None:
-        self.user_gen[i].random(out=self.user_u[i])
-        self.user_row[i] = 0
+    @staticmethod
+    def _refill(gens: list[np.random.Generator], block: np.ndarray, row: np.ndarray, i: int) -> None:
+        gens[i].random(out=block[i])
+        row[i] = 0
 
     def _insert_rule(self, i: int) -> None:
         """Run ``i``'s user handed over a rule on its last step: into its RDR model it goes."""
-        name, condition, conclusion = self.users.rule_for(
-            int(self.users.rule_user[i]), int(self.memory.last[i])
+        name, condition, conclusion = self.table.rule_for(
+            int(self.users.rule_user[i]), int(self.users.last[i])
         )
-        episode, step = (int(v) for v in self.rule_when[i])
+        episode, step = (int(v) for v in self.progress.rule_when[i])
         prov = Provenance(by=f"sim:{name}", episode=episode, step=step)
-        case = self.schema.case_from_observation(self.rule_obs[i])
+        case = self.schema.case_from_observation(self.progress.rule_obs[i])
         self.kbs[i], _ = insert_rule(self.kbs[i], case, condition, conclusion, prov)
         self._set_table(i)
 
@@ -280,9 +171,6 @@ class _FastBatch:
         k = int(self.users.rule_user[i])
         shape = (k, *((path, node.condition, node.conclusion) for path, node in self.kbs[i].nodes()))
         if shape not in self._tables:
-            self._tables[shape] = action_table(self.kbs[i], self.users.conditions[k], self.schema)
+            self._tables[shape] = action_table(self.kbs[i], self.table.conditions[k], self.schema)
         table = self._tables[shape]
-        self.table[i, : len(table)] = table
-
-    def _results(self) -> list[RunResults]:
-        return results_of(self.jobs, self.steps_out, self.reward_out, self.inter_out)
+        self.learnt.table[i, : len(table)] = table

@@ -37,19 +37,6 @@ class AgentKind:
     advisor_kinds: tuple[str, ...] = ()
 
     @property
-    def batch_rank(self) -> int:
-        """Where the batch engine keeps this kind's runs, so each kind's rows are contiguous.
-
-        Unassisted, then evaluative (non-persistent before persistent, whose replay works on
-        the tail), then informative, then rule-advised.
-        """
-        if self.advice is None:
-            return 0
-        if self.advice == "evaluative":
-            return 2 if self.retains_evaluation else 1
-        return 3 if self.advice == "informative" else 4
-
-    @property
     def keeps_advice(self) -> bool:
         """Whether the agent reuses advice it was given earlier (an action, or its RDR model)."""
         return self.retains_action or self.rdr_model

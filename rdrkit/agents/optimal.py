@@ -1,7 +1,7 @@
 """What the simulated users know: each environment's "optimal" action and the knowledge limits.
 
 Both are written as conditions (data, like rules), so the one-run users evaluate them with
-``rdrkit.conditions.evaluate`` and the batch engine with its vectorised evaluator.
+``rdrkit.conditions.evaluate`` and the compiled kernel as the one compiler's programs.
 
 * Mountain Car: the optimal action pushes in the direction of motion: ``GO RIGHT`` when
   ``velocity > 0``, else ``GO LEFT`` (as the paper's MC-FULL knowledge base says; at rest,

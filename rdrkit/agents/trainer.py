@@ -1,8 +1,10 @@
 """The per-run learning loop: one agent, one environment, one advisor, one step at a time.
 
 This is the reference implementation: plain Python over one gymnasium environment, written
-to be obviously right. The batch engine (``rdrkit.agents.batch``) must give the same numbers
-for the same seed, and a test holds it to that. The TUI drives ``step()`` from a worker.
+to be obviously right, and the engine for any gymnasium environment and the teaching
+session. The compiled kernel (``rdrkit.agents.kernel``: the same phases, select, advise,
+learn, end of episode) must give the same numbers for the same seed, and a test holds it
+to that. The TUI drives ``step()`` from a worker.
 
 One step (the paper's Algorithm 1 and section 3):
 

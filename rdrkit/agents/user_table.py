@@ -1,12 +1,11 @@
-"""The simulated users of a batch as one table, and their step: the one definition both engines run.
+"""The simulated users of a batch as one table, and their step: the one definition the kernel runs.
 
 ``user_table`` reads each run's ``ExperimentSpec.user`` (``rdrkit.agents.users``: profiles,
 trees, handoffs) once and gives a ``UserTable``: per run what kind of user it has and that
 user's numbers, and per rule-based user its tree as lookup tables over condition patterns.
-The NumPy engine (``BatchUsers.respond``, all runs at once) and the compiled one
-(``rdrkit.agents.fast_kernel``, one run at a time) are two readings of this table and of the
-step below, written nowhere else; ``tests/agents/`` holds them equal to each other and to the
-one-run users (``SimulatedUser``, ``RuleUser``), bit for bit.
+The compiled kernel (``rdrkit.agents.kernel_users``, one run at a time) reads this table
+and the step below, written nowhere else; ``tests/agents/`` holds it equal to the one-run
+users (``SimulatedUser``, ``RuleUser``) through the ``Trainer``, bit for bit.
 
 **The step**, at each of a run's opportunities (``intended`` is the agent's action, ``s`` its
 state, ``u`` the user's ``USER_DRAWS`` uniforms, drawn by state-based users on every step):
@@ -33,7 +32,7 @@ state, ``u`` the user's ``USER_DRAWS`` uniforms, drawn by state-based users on e
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -90,11 +89,6 @@ class UserTable:
         """Nodes per rule-based user, the padding column included."""
         return int(self.chain.shape[1])
 
-    def take(self, keep: np.ndarray) -> UserTable:
-        """The table of the runs in ``keep`` only."""
-        per_run = ("kind", "accuracy", "availability", "remembers", "limit", "rule_user")
-        return replace(self, **{name: getattr(self, name)[keep] for name in per_run})
-
     def rule_for(self, rule_user: int, node: int) -> tuple[str, Condition, str]:
         """(the user's name, condition, conclusion) of the rule it hands over for ``node``."""
         rule = self.handed[rule_user][self.paths[rule_user][node]]
@@ -112,10 +106,6 @@ class UserMemory:
     advised_pair: np.ndarray
     handed: np.ndarray
     last: np.ndarray
-
-    def take(self, keep: np.ndarray) -> UserMemory:
-        """The memory of the runs in ``keep`` only."""
-        return UserMemory(*(getattr(self, f.name)[keep] for f in fields(self)))
 
     @classmethod
     def fresh(cls, table: UserTable, n_states: int, n_actions: int) -> UserMemory:

@@ -1,14 +1,12 @@
-"""Conditions and small RDR trees evaluated on a whole batch of runs with NumPy.
+"""Small RDR trees as lookup tables over condition patterns, for the compiled kernel.
 
-The batch engine turns observations into feature columns (``feature_columns``), evaluates
-a set of distinct conditions (one set per rule-based user, ``UserTable.conditions``;
-compiled by ``rdrkit.classifier``'s one condition compiler), and packs the results into
-one integer per case: its *pattern*. A tree whose
-conditions are all in the set is then a lookup table from pattern to classification, built
-once per tree by the one batch classifier's walk (``rdrkit.classifier.route``) over all the
-patterns, each rule's test reading its condition's bit. The trees involved here (a simulated
-user's, and the RDR agent's, which only ever holds the user's rules) have a handful of
-nodes, so the tables are tiny.
+A rule-based user's conditions (one set per user, ``UserTable.conditions``) are evaluated
+on each case by the kernel and packed into one integer: the case's *pattern* (bit ``j``:
+condition ``j`` held). A tree whose conditions are all in the set is then a lookup table
+from pattern to classification, built once per tree by the one batch classifier's walk
+(``rdrkit.classifier.route``) over all the patterns, each rule's test reading its
+condition's bit. The trees involved (a simulated user's, and the RDR agent's, which only
+ever holds the user's rules) have a handful of nodes, so the tables are small.
 """
 
 from __future__ import annotations
@@ -18,47 +16,31 @@ from collections.abc import Collection, Sequence
 import numpy as np
 
 from rdrkit.classifier.batch import Step, route
-from rdrkit.classifier.batch import feature_columns as _feature_columns
-from rdrkit.classifier.conditions import Columns, Test, compile_condition
+from rdrkit.classifier.conditions import Test, check_features
 from rdrkit.conditions import Condition
 from rdrkit.envs.schemas import EnvSchema
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import KnowledgeBase
 
-__all__ = [
-    "ConditionSet",
-    "MAX_CONDITIONS",
-    "action_table",
-    "compile_condition",
-    "evaluate_batch",
-    "feature_columns",
-    "tree_table",
-]
+__all__ = ["ConditionSet", "MAX_CONDITIONS", "action_table", "tree_table"]
 
 #: Patterns are 2**k table rows; beyond this many distinct conditions the tables get large.
-#: The engines hold one set per rule-based user (``UserTable.conditions``), so this bounds one
+#: The kernel holds one set per rule-based user (``UserTable.conditions``), so this bounds one
 #: user's tree and the rules it hands over, not a batch.
 MAX_CONDITIONS = 14
 
 
-def feature_columns(schema: EnvSchema, obs: np.ndarray) -> dict[str, np.ndarray]:
-    """Each feature as a column, valued as ``EnvSchema.case_from_observation`` values it."""
-    return _feature_columns(schema.features, obs)
-
-
-def evaluate_batch(condition: Condition, cols: Columns, n: int) -> np.ndarray:
-    """``rdrkit.conditions.evaluate`` on ``n`` cases at once: a Boolean array."""
-    return np.broadcast_to(compile_condition(condition)(cols), (n,))
-
-
 class ConditionSet:
-    """Distinct conditions, evaluated together into one pattern (bit ``j``: condition ``j`` held)."""
+    """Distinct conditions, in the order their bits take in a pattern.
+
+    With ``features``, a condition reading any other feature is refused when added
+    (``MissingFeatureError``).
+    """
 
     def __init__(self, conditions: Sequence[Condition], features: Collection[str] | None = None) -> None:
-        self.features = features
+        self.features = None if features is None else {name: i for i, name in enumerate(features)}
         self.conditions: list[Condition] = []
         self.index: dict[Condition, int] = {}
-        self._compiled: list[Test] = []
         for c in conditions:
             self.add(c)
 
@@ -66,19 +48,14 @@ class ConditionSet:
         if condition not in self.index:
             if len(self.conditions) == MAX_CONDITIONS:
                 raise RdrValueError(
-                    f"the batch engines handle a user's tree and handed rules of at most "
+                    f"the compiled engine handles a user's tree and handed rules of at most "
                     f"{MAX_CONDITIONS} distinct conditions"
                 )
+            if self.features is not None:
+                check_features(condition, self.features)
             self.index[condition] = len(self.conditions)
             self.conditions.append(condition)
-            self._compiled.append(compile_condition(condition, self.features))
         return self.index[condition]
-
-    def patterns(self, cols: Columns, n: int) -> np.ndarray:
-        out = np.zeros(n, dtype=np.int64)
-        for j, compiled in enumerate(self._compiled):
-            out |= np.left_shift(compiled(cols), j, dtype=np.int64)
-        return out
 
 
 def tree_table(kb: KnowledgeBase, conditions: ConditionSet) -> tuple[list[str], np.ndarray]:

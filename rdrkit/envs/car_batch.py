@@ -1,9 +1,9 @@
-"""Many self-driving cars stepped at once with NumPy, equal to the pymunk env car for car.
+"""Many self-driving cars stepped at once, equal to the pymunk env car for car.
 
-The geometry here is closed-form because every obstacle is an axis-aligned rectangle: the
-car box against a rectangle is a separating-axis test on four axes, a sensor disc against
-one is the distance to the rectangle. The moves are the pymunk env's float64 operations in
-the same order, the starts are drawn by the pymunk env's own ``draw_start``, so a car here
+The moves and the geometry are the car's one definition (``rdrkit.envs.car_physics``:
+``car_move``, and ``car_sense``, closed-form because every obstacle is an axis-aligned
+rectangle), compiled, in one loop over the cars (``rdrkit.envs.compiled``); the starts are
+drawn by the pymunk env's own ``draw_position``/``draw_velocity``, so a car here
 and a ``SelfDrivingCarEnv`` given the same seed and actions see the same observations,
 rewards and flags (a test holds them equal over many thousands of steps). They could only
 part where a sensor or the car touches an obstacle to within rounding (1e-15 m).
@@ -17,8 +17,10 @@ from typing import Any
 import numpy as np
 from gymnasium.utils import seeding
 
+from rdrkit.envs.car_physics import car_geometry
+from rdrkit.envs.compiled import car_sense_all, car_step_all
 from rdrkit.envs.schemas import CAR_VELOCITIES
-from rdrkit.envs.self_driving_car import ACCELERATE, DECELERATE, TURN_LEFT, TURN_RIGHT, SelfDrivingCarEnv
+from rdrkit.envs.self_driving_car import SelfDrivingCarEnv
 from rdrkit.errors import RdrValueError
 
 __all__ = ["SelfDrivingCarBatch"]
@@ -52,15 +54,7 @@ class SelfDrivingCarBatch:
         self.steps = np.zeros(n, dtype=np.int64)
         self.crashed = np.zeros(n, dtype=np.bool_)
         self.lit = np.zeros((n, len(env.track.sensors)), dtype=np.bool_)
-        self._cos, self._sin = env._cos_array, env._sin_array
-        b = np.array([(r.x0, r.y0, r.x1, r.y1) for r in env.track.obstacles])
-        self._x0, self._y0, self._x1, self._y1 = (b[:, k, None, None] for k in range(4))  # (m, 1, 1)
-        self._cx, self._cy = (b[:, 0, None] + b[:, 2, None]) / 2, (b[:, 1, None] + b[:, 3, None]) / 2
-        self._hx, self._hy = (b[:, 2, None] - b[:, 0, None]) / 2, (b[:, 3, None] - b[:, 1, None]) / 2
-        s = env.track.sensors
-        self._fwd = np.array([q.forward for q in s])[:, None]  # (s, 1)
-        self._left = np.array([q.left for q in s])[:, None]
-        self._radius2 = np.array([q.radius**2 for q in s])[:, None]
+        self.geometry = car_geometry(env)
 
     @property
     def n(self) -> int:
@@ -90,15 +84,7 @@ class SelfDrivingCarBatch:
             raise RdrValueError(f"expected {self.n} actions in 0..4, got {a!r}")
         env = self.spec_env
         moving = np.ones(self.n, dtype=np.bool_) if active is None else np.asarray(active, dtype=np.bool_)
-        v = self.velocity
-        v = np.where(a == ACCELERATE, np.minimum(v + 0.5, CAR_VELOCITIES[-1]), v)
-        v = np.where(a == DECELERATE, np.maximum(v - 0.5, CAR_VELOCITIES[0]), v)
-        k = (self.heading + (a == TURN_LEFT) - (a == TURN_RIGHT)) % env.n_headings
-        cos, sin = self._cos[k], self._sin[k]
-        self.x = np.where(moving, self.x + v * env.dt * cos, self.x)
-        self.y = np.where(moving, self.y + v * env.dt * sin, self.y)
-        self.velocity = np.where(moving, v, self.velocity)
-        self.heading = np.where(moving, k, self.heading)
+        car_step_all(self.geometry, self.x, self.y, self.heading, self.velocity, a.astype(np.int64), moving)
         self.steps += moving
         self._sense(moving)
         crashed = self.crashed & moving
@@ -143,34 +129,6 @@ class SelfDrivingCarBatch:
         self.crashed[mask] = False
 
     def _sense(self, mask: np.ndarray) -> None:
-        """Collision and sensors of the cars in ``mask`` at their current poses.
-
-        Arrays are laid out (obstacle, sensor, car) so NumPy's inner loops run over cars.
-        """
-        sel = slice(None) if mask.all() else np.flatnonzero(mask)
-        x, y, k = self.x[sel], self.y[sel], self.heading[sel]
-        cos, sin = self._cos[k], self._sin[k]
-        length, breadth = self.spec_env.track.car_size
-        cx, cy, hx, hy = self._cx, self._cy, self._hx, self._hy  # (m, 1) each
-        # separating axes: the map's x and y, the car's forward and left (touching collides)
-        dx, dy = cx - x, cy - y  # (m, n)
-        ac, as_ = np.abs(cos), np.abs(sin)
-        hit = np.abs(dx) <= hx + (length / 2 * ac + breadth / 2 * as_)
-        hit &= np.abs(dy) <= hy + (length / 2 * as_ + breadth / 2 * ac)
-        hit &= np.abs(dx * cos + dy * sin) <= length / 2 + hx * ac + hy * as_
-        hit &= np.abs(dy * cos - dx * sin) <= breadth / 2 + hx * as_ + hy * ac
-        self.crashed[sel] = hit.any(axis=0)
-        # sensor centres exactly as the pymunk env computes them, then disc vs rectangle:
-        # lit when the squared distance to a rectangle is below the squared radius
-        px = x + self._fwd * cos - self._left * sin  # (s, n)
-        py = y + self._fwd * sin + self._left * cos
-        ox = self._x0 - px  # (m, s, n)
-        np.maximum(ox, px - self._x1, out=ox)
-        np.maximum(ox, 0.0, out=ox)
-        oy = self._y0 - py
-        np.maximum(oy, py - self._y1, out=oy)
-        np.maximum(oy, 0.0, out=oy)
-        ox *= ox
-        oy *= oy
-        ox += oy
-        self.lit[sel] = (ox < self._radius2).any(axis=0).T
+        """Collision and sensors of the cars in ``mask`` at their current poses."""
+        mask = np.asarray(mask, dtype=np.bool_)
+        car_sense_all(self.geometry, self.x, self.y, self.heading, mask, self.crashed, self.lit)

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -15,7 +17,21 @@ from rdrkit.envs.schemas import (
     schema_for,
 )
 
-__all__ = ["Discretiser", "discretiser"]
+__all__ = ["Discretiser", "discretiser", "state_index"]
+
+
+def state_index(values: Any, lows: Any, widths: Any, top: Any, places: Any) -> int:
+    """The state of one observation (float64 values): each feature's bin (float64 subtract,
+    divide and floor, clipped to ``0 .. top``) times its place value, summed.
+
+    The one observation-to-state step: ``Discretiser.index`` calls it, and the learning
+    kernel calls it compiled (``rdrkit.envs.compiled``).
+    """
+    s = 0
+    for k in range(len(values)):
+        b = math.floor((values[k] - lows[k]) / widths[k])
+        s += min(max(b, 0), top[k]) * places[k]
+    return s
 
 
 @dataclass(frozen=True)
@@ -42,22 +58,29 @@ class Discretiser:
 
     @cached_property
     def _arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(lows, widths, top bins, place values) as arrays, made once: the batch engine
-        calls ``index`` twice a step, and building them each time cost as much as the work."""
+        """(lows, widths, top bins, place values) as arrays, made once."""
         places = np.cumprod((self.radices[1:] + (1,))[::-1])[::-1].astype(np.int64)
-        return np.array(self.lows), np.array(self.widths), np.array(self.radices) - 1, places
+        return (
+            np.array(self.lows, dtype=np.float64),
+            np.array(self.widths, dtype=np.float64),
+            np.array(self.radices, dtype=np.int64) - 1,
+            places,
+        )
+
+    @cached_property
+    def _lists(self) -> tuple[list[float], list[float], list[int], list[int]]:
+        """``_arrays`` as lists: one observation's index reads them element by element."""
+        lows, widths, top, places = self._arrays
+        return lows.tolist(), widths.tolist(), top.tolist(), places.tolist()
 
     def index(self, obs: np.ndarray) -> np.ndarray | int:
-        """State indices for a batch ``(n, obs_dim)`` (an int for a single observation).
-
-        Float64 subtract, divide, floor and clip, then the mixed-radix sum as one integer
-        product with the place values (exact in int64).
-        """
+        """The state of one observation (an int), or of each row of a batch ``(n, obs_dim)``
+        (an int64 array): ``state_index`` of its float64 values."""
         arr = np.asarray(obs, dtype=np.float64)
-        lows, widths, top, places = self._arrays
-        bins = np.minimum(np.maximum(np.floor((arr - lows) / widths), 0), top).astype(np.int64)
-        index = bins @ places
-        return int(index) if arr.ndim == 1 else index
+        lows, widths, top, places = self._lists
+        if arr.ndim == 1:
+            return state_index(arr.tolist(), lows, widths, top, places)
+        return np.array([state_index(row, lows, widths, top, places) for row in arr.tolist()], dtype=np.int64)
 
 
 def discretiser(env_id: str, bins: int = 20) -> Discretiser:

@@ -5,8 +5,10 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
 from gymnasium.envs.classic_control.mountain_car import MountainCarEnv as _GymMountainCarEnv
 
+from rdrkit.envs.mountain_car_physics import mountain_car_move, mountain_car_physics
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID, EnvSchema, schema_for
 
 __all__ = ["MountainCarEnv"]
@@ -15,11 +17,13 @@ __all__ = ["MountainCarEnv"]
 class MountainCarEnv(_GymMountainCarEnv):
     """Gymnasium's ``MountainCar-v0`` unchanged, with the paper's 1000-step cap and named features.
 
-    The physics is gymnasium's own (this class subclasses
-    ``gymnasium.envs.classic_control.mountain_car.MountainCarEnv``; nothing is re-implemented),
-    so every step equals gymnasium's. Only the registration differs: ``max_episode_steps`` is
-    1000 (the paper's cap) instead of gymnasium's 200. The batch version is
-    ``rdrkit.envs.MountainCarVectorEnv``, used by ``gymnasium.make_vec``.
+    This class subclasses ``gymnasium.envs.classic_control.mountain_car.MountainCarEnv``
+    (spaces, reset, rendering are gymnasium's); its step is rdrkit's one Mountain Car step,
+    ``rdrkit.envs.mountain_car_physics.mountain_car_move``, which the vector env and the
+    learning kernel call too and a test holds equal to gymnasium's step, bit for bit. The
+    registration differs: ``max_episode_steps`` is 1000 (the paper's cap) instead of
+    gymnasium's 200. The batch version is ``rdrkit.envs.MountainCarVectorEnv``, used by
+    ``gymnasium.make_vec``.
 
     ## Observation space
 
@@ -75,6 +79,16 @@ class MountainCarEnv(_GymMountainCarEnv):
 
     def __init__(self, render_mode: str | None = None, goal_velocity: float = 0) -> None:
         super().__init__(render_mode=render_mode, goal_velocity=goal_velocity)
+        self.physics = mountain_car_physics(float(goal_velocity))
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        assert self.action_space.contains(action), f"{action!r} ({type(action)}) invalid"
+        position, velocity = float(self.state[0]), float(self.state[1])
+        position, velocity, terminated = mountain_car_move(self.physics, position, velocity, int(action))
+        self.state = (position, velocity)
+        if self.render_mode == "human":
+            self.render()
+        return np.array(self.state, dtype=np.float32), -1.0, terminated, False, {}
 
     def render(self) -> Any:
         if self.render_mode == "ansi":

@@ -1,4 +1,8 @@
-"""A NumPy batch of Mountain Cars that equals gymnasium's ``MountainCar-v0`` step for step."""
+"""A batch of Mountain Cars that equals gymnasium's ``MountainCar-v0`` step for step.
+
+Each car is stepped by the one Mountain Car step (``rdrkit.envs.mountain_car_physics``),
+compiled, in one loop over the cars (``rdrkit.envs.compiled.mountain_car_step_all``).
+"""
 
 from __future__ import annotations
 
@@ -11,7 +15,8 @@ from gymnasium.envs.classic_control.mountain_car import MountainCarEnv as _GymMo
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from rdrkit.envs.mountain_car_physics import GYMNASIUM_START, mountain_car_physics, mountain_car_step
+from rdrkit.envs.compiled import mountain_car_step_all
+from rdrkit.envs.mountain_car_physics import GYMNASIUM_START, mountain_car_physics
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID, EnvSchema, schema_for
 from rdrkit.envs.vector_seeding import reset_mask, seed_generators
 from rdrkit.errors import RdrValueError
@@ -95,9 +100,8 @@ class MountainCarVectorEnv(VectorEnv):
             )
         if actions.min() < 0 or actions.max() > 2:
             raise RdrValueError(f"actions must be 0, 1 or 2, got {actions}")
-        self.position, self.velocity, terminated = mountain_car_step(
-            self.kernel, self.position, self.velocity, actions
-        )
+        terminated = np.zeros(self.num_envs, dtype=np.bool_)
+        mountain_car_step_all(self.kernel, self.position, self.velocity, actions.astype(np.int64), terminated)
         self.steps += 1
         truncated = self.steps >= self.max_episode_steps
         reward = np.full(self.num_envs, -1.0)

@@ -9,13 +9,12 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from rdrkit.envs.car_physics import ACCELERATE, DECELERATE, DO_NOTHING, TURN_LEFT, TURN_RIGHT, car_move
 from rdrkit.envs.car_track import DEFAULT_OBSTACLES, DEFAULT_SENSORS, DEFAULT_SIZE, Rect, Sensor, Track
 from rdrkit.envs.schemas import CAR_VELOCITIES, SELF_DRIVING_CAR_ID, SENSOR_NAMES, EnvSchema, schema_for
 from rdrkit.errors import RdrValueError
 
 __all__ = ["SelfDrivingCarEnv", "ACCELERATE", "DECELERATE", "TURN_LEFT", "TURN_RIGHT", "DO_NOTHING"]
-
-ACCELERATE, DECELERATE, TURN_LEFT, TURN_RIGHT, DO_NOTHING = range(5)
 
 
 class SelfDrivingCarEnv(gym.Env):
@@ -60,7 +59,7 @@ class SelfDrivingCarEnv(gym.Env):
     ## Dynamics
 
     Each step applies the action, then moves the car ``velocity * dt`` metres along its
-    heading (``dt`` = 0.3 s: the paper gives no time step; 0.3 s makes a safe circle exist
+    heading (``rdrkit.envs.car_physics.car_move``, the one definition every car steps by) (``dt`` = 0.3 s: the paper gives no time step; 0.3 s makes a safe circle exist
     in the open areas only up to 2.5 m/s while a 5 m/s car covers 1.5 m a step, so the
     front sensor at 6 m gives four steps of warning). The heading is kept as a whole number
     of 5-degree steps, so it never drifts.
@@ -93,7 +92,7 @@ class SelfDrivingCarEnv(gym.Env):
     terminate_on_collision=True)``. ``render_mode`` is ``"rgb_array"`` (a NumPy image,
     no pygame) or ``"ansi"`` (a text map; ``render_ansi(width, height)`` for other sizes).
 
-    The NumPy batch ``rdrkit.envs.SelfDrivingCarBatch`` (and ``gymnasium.make_vec``) gives
+    The compiled batch ``rdrkit.envs.SelfDrivingCarBatch`` (and ``gymnasium.make_vec``) gives
     the same episodes for the same seeds and actions; ``docs/environments.md`` explains
     the choices made where the paper is silent.
 
@@ -164,22 +163,13 @@ class SelfDrivingCarEnv(gym.Env):
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         a = int(action)
-        v = self.velocity
-        if a == ACCELERATE:
-            v = min(v + 0.5, CAR_VELOCITIES[-1])
-        elif a == DECELERATE:
-            v = max(v - 0.5, CAR_VELOCITIES[0])
-        elif a == TURN_LEFT:
-            self.heading = (self.heading + 1) % self.n_headings
-        elif a == TURN_RIGHT:
-            self.heading = (self.heading - 1) % self.n_headings
-        elif a != DO_NOTHING:
+        if not 0 <= a <= DO_NOTHING:
             raise RdrValueError(f"action must be 0..4, got {action!r}")
-        self.velocity = v
-        k = self.heading
+        self.x, self.y, self.heading, self.velocity = car_move(
+            self.x, self.y, self.heading, self.velocity, a, self.dt, self._cos, self._sin
+        )
+        k, v = self.heading, self.velocity
         cos, sin = self._cos[k], self._sin[k]
-        self.x += v * self.dt * cos
-        self.y += v * self.dt * sin
         self.crashed, self.lit = self.track.probe(self.x, self.y, self.angles[k], cos, sin)
         if not self.crashed:
             return self._observe(), v, False, False, {}

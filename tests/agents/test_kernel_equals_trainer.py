@@ -143,3 +143,59 @@ def test_goal_reward_counts_in_the_episode_reward() -> None:
 def test_kernel_equals_trainer_longer(env: str, agent: str, user: str | None, knobs: dict) -> None:
     spec = _spec(env, agent, user, knobs, runs=4, episodes=12, seed=9, max_steps=None)
     assert run_batch(spec, range(4)).same_as(_reference(spec, list(range(4))))
+
+
+_STRIPES = """@env rdrkit/MountainCar-v0
+@feature position number [-1.2, 0.6]
+@feature velocity number [-0.07, 0.07]
+@conclusion GO LEFT -> 0
+@conclusion DO NOTHING -> 1
+@conclusion GO RIGHT -> 2
+@conclusion EXPLORE
+@no-advice EXPLORE
+IF 1==1 : EXPLORE
+  IF position < -0.55: GO RIGHT
+    NO TRUE NODE
+    IF position < -0.45: GO LEFT
+      NO TRUE NODE
+      IF velocity > 0.001: GO RIGHT
+  NO FALSE NODE
+"""
+
+
+def test_a_batch_may_hold_more_distinct_conditions_than_one_users_limit(tmp_path) -> None:
+    from rdrkit.agents.user_table import user_table
+    from rdrkit.agents.vectorised import MAX_CONDITIONS
+
+    (tmp_path / "stripes.rdr").write_text(_STRIPES)
+    users = [f"rules:mc_{k}" for k in ("full", "half", "quarter", "middle")] + ["rules:mc_half+scoped"]
+    users.append(f"rules:{tmp_path / 'stripes.rdr'}")
+    table = user_table(users, MC, persistent=np.ones(len(users), dtype=bool))
+    assert len({c for own in table.conditions for c in own.conditions}) > MAX_CONDITIONS  # once refused
+    specs = [ExperimentSpec(f"R{i}", MC, "rdr", u, episodes=2, max_steps=300) for i, u in enumerate(users)]
+    jobs = [(s, [0, 1]) for s in specs]
+    for (spec, runs), got in zip(jobs, run_batches(jobs), strict=True):
+        assert got.same_as(_reference(spec, list(runs)))
+        assert got.interactions.sum() > 0  # every user handed rules over
+
+
+def test_generic_envs_run_through_the_trainer() -> None:
+    spec = ExperimentSpec("UQL", "FrozenLake-v1", "q", runs=2, episodes=3)
+    assert run_batch(spec, [1, 0]).same_as(_reference(spec, [1, 0]))
+
+
+def test_every_compiled_function_caches_its_compilation() -> None:
+    """So only the first process compiles (numba's ``cache=True``, beside the modules)."""
+    from numba.core.caching import NullCache
+    from numba.core.registry import CPUDispatcher
+
+    from rdrkit.agents import kernel, kernel_users
+    from rdrkit.classifier import programs_kernel
+    from rdrkit.envs import compiled
+
+    dispatchers = [
+        f for m in (kernel, kernel_users, programs_kernel, compiled) for f in vars(m).values()
+        if isinstance(f, CPUDispatcher)
+    ]  # fmt: skip
+    assert len(dispatchers) >= 15
+    assert not [d for d in dispatchers if isinstance(d._cache, NullCache)]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rdrkit.agents import AGENTS, ExperimentSpec, Trainer
-from rdrkit.agents.batch_layout import run_params, sort_key
+from rdrkit.agents.batch_layout import run_params
 from rdrkit.agents.kinds import KINDS, agent_kind, user_kind
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
 from rdrkit.errors import RdrValueError
@@ -59,4 +59,3 @@ def test_batch_layout_reads_the_table() -> None:
     assert par.retains_evaluation.tolist() == [False, True, False]
     assert schedules.reuse[par.reuse_at[0] + np.arange(3)].tolist() == [1.0, 1.0, 1.0]
     assert schedules.reuse[par.reuse_at[1] + 1] == 0.8 * 0.95
-    assert sorted(specs, key=sort_key)[0].agent == "q"

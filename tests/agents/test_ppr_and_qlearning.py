@@ -7,7 +7,7 @@ import pytest
 
 from rdrkit.agents import ExperimentSpec, paper_params, ppr_probability
 from rdrkit.agents.ppr import ppr_schedule
-from rdrkit.agents.qlearning import epsilon_greedy, epsilon_greedy_batch, q_update, q_update_batch, row_max
+from rdrkit.agents.qlearning import epsilon_greedy, q_update
 from rdrkit.errors import RdrValueError
 
 
@@ -49,16 +49,6 @@ def test_greedy_ties_are_broken_by_the_draw() -> None:
     assert epsilon_greedy(np.array([-1.0, 0.0, -1.0]), np.array([0.05, 0.4, 0.7, 0.0]), 0.1) == (1, "explore")
 
 
-def test_batch_selection_equals_one_run_selection() -> None:
-    rng = np.random.default_rng(1)
-    rows = rng.integers(-2, 1, size=(500, 5)).astype(float)  # many ties
-    u = rng.random((500, 4))
-    actions, explored = epsilon_greedy_batch(rows, u, 0.3)
-    for i in range(500):
-        assert (int(actions[i]), "explore" if explored[i] else "greedy") == epsilon_greedy(rows[i], u[i], 0.3)
-    assert np.array_equal(row_max(rows), rows.max(axis=1))
-
-
 def test_q_update_bootstraps_except_from_a_terminal_state() -> None:
     q = np.zeros((2, 2))
     q[1] = [3.0, 5.0]
@@ -66,16 +56,3 @@ def test_q_update_bootstraps_except_from_a_terminal_state() -> None:
     assert q[0, 1] == 0.5 * (-1.0 + 0.9 * 5.0)
     q_update(q, 0, 0, -1.0, 1, True, 0.5, 0.9)
     assert q[0, 0] == -0.5
-    many = np.zeros((2 * 2, 2))  # two runs, two states, stacked as rows
-    many[[1, 3]] = [3.0, 5.0]
-    q_update_batch(
-        many,
-        np.array([0, 2]),
-        np.array([1, 0]),
-        np.array([-1.0, -1.0]),
-        np.array([1, 3]),
-        np.array([False, True]),
-        0.5,
-        0.9,
-    )
-    assert many[0, 1] == q[0, 1] and many[2, 0] == -0.5

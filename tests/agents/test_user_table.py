@@ -1,4 +1,4 @@
-"""``user_table``: one table of every run's user, read by both engines (equal: test_fast_equals_batch)."""
+"""``user_table``: one table of every run's user, read by the kernel (equal to the one-run users: test_kernel_equals_trainer)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 
 from rdrkit.agents.user_table import EVALUATIVE, INFORMATIVE, NONE, RULES, UserMemory, user_table
 from rdrkit.agents.users import user_profile
-from rdrkit.conditions import Truth
+from rdrkit.conditions import Truth, evaluate
 from rdrkit.engine import classify
 from rdrkit.envs import schema_for
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MC
@@ -39,12 +39,10 @@ def test_the_rule_users_table_is_its_tree_and_the_memory_starts_empty() -> None:
     rng = np.random.default_rng(0)
     for _ in range(200):
         case = schema.case_from_observation(np.array([rng.uniform(-1.2, 0.6), rng.uniform(-0.07, 0.07)]))
-        pattern = sum(1 << j for j, c in enumerate(conditions.conditions) if conditions._compiled[j](case))
+        pattern = sum(1 << j for j, c in enumerate(conditions.conditions) if evaluate(c, case))
         path = classify(kb, case).classification_path
         assert t.paths[0][t.node[0, pattern]] == path
         advice = classify(kb, case).advice
         assert t.action[0, pattern] == (-1 if advice is None else schema.action_of(advice))
     memory = UserMemory.fresh(t, 400, 3)
     assert memory.handed[:, :-1].sum() == 0 and memory.handed[:, -1].all()
-    keep = np.array([True, False, True, False, True])
-    assert len(t.take(keep).kind) == len(memory.take(keep).last) == 3

@@ -1,4 +1,4 @@
-"""The batch engine's vectorised pieces equal their one-case counterparts."""
+"""The kernel's conditions (compiled programs) and pattern tables equal one-case evaluation."""
 
 from __future__ import annotations
 
@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from rdrkit.agents.optimal import KNOWLEDGE_LIMITS, OPTIMAL_RULES
-from rdrkit.agents.vectorised import ConditionSet, evaluate_batch, feature_columns, tree_table
+from rdrkit.agents.vectorised import ConditionSet, tree_table
+from rdrkit.classifier.programs import compile_programs
+from rdrkit.classifier.programs_kernel import holds
 from rdrkit.conditions import evaluate
 from rdrkit.engine import classify
 from rdrkit.envs import schema_for
@@ -32,7 +34,6 @@ def _observations(env: str, n: int, seed: int = 0) -> np.ndarray:
 def test_conditions_and_trees_evaluate_as_one_case_at_a_time(env: str, kbs: tuple[str, ...]) -> None:
     schema = schema_for(env)
     obs = _observations(env, 400)
-    cols = feature_columns(schema, obs)
     cases = [schema.case_from_observation(o) for o in obs]
     conditions = ConditionSet([c for c, _ in OPTIMAL_RULES[env]], schema.feature_names)
     for limit_env, limit in KNOWLEDGE_LIMITS.values():
@@ -42,9 +43,16 @@ def test_conditions_and_trees_evaluate_as_one_case_at_a_time(env: str, kbs: tupl
     for kb in trees:
         for _, node in kb.nodes():
             conditions.add(node.condition)
-    for c in conditions.conditions:
-        assert list(evaluate_batch(c, cols, len(cases))) == [evaluate(c, case) for case in cases]
-    patterns = conditions.patterns(cols, len(cases))
+    programs = compile_programs(conditions.conditions, schema.feature_names)
+    stack = np.empty(programs.depth, dtype=np.bool_)
+    patterns = []
+    for o, case in zip(obs, cases, strict=True):
+        truth = [
+            holds(programs.code, programs.consts, programs.start, j, o, stack)
+            for j in range(len(conditions.conditions))
+        ]
+        assert truth == [evaluate(c, case) for c in conditions.conditions]
+        patterns.append(sum(1 << j for j, t in enumerate(truth) if t))
     for kb in trees:
         paths, node = tree_table(kb, conditions)
         for case, p in zip(cases, patterns, strict=False):

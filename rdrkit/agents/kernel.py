@@ -1,0 +1,203 @@
+"""The compiled kernel: ``Trainer.step`` as numba code, one run at a time, in the Trainer's phases.
+
+A run is stepped until it has done its episodes, its block of random numbers runs out, or
+its user hands over a rule (which Python inserts into its RDR model before the run goes on:
+``rdrkit.agents.fast``). One step is the Trainer's, phase by phase, with the same float64
+operations in the same order:
+
+- ``select``: the intended action; kept advice with the reuse probability, else
+  epsilon-greedy (random tie-break); "q-init" raises Q-values here;
+- ``advise``: the user answers (``rdrkit.agents.kernel_users``); a recommendation is
+  taken and kept, an evaluation given or replayed;
+- ``learn``: the env steps (the envs' one definitions, compiled: ``rdrkit.envs.compiled``)
+  and Q-learning updates;
+- ``end_episode``: the episode's figures are written and the next start is taken.
+
+Each phase reads a few records (``rdrkit.agents.kernel_records``). Tests hold the result
+equal to the reference ``Trainer``, bit for bit, for every agent kind, user and knob.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from rdrkit.agents.kernel_users import answer, asks_every_step, pattern_of
+from rdrkit.agents.user_table import EVALUATIVE, RULES
+from rdrkit.agents.users import EVALUATION
+from rdrkit.envs.compiled import car_move_c, car_sense_c, mountain_car_move_c, state_index_c
+
+__all__ = ["CAR", "FINISHED", "MC", "NEED_AGENT_DRAWS", "NEED_USER_DRAWS", "RULE_GIVEN", "advance"]
+
+MC, CAR = 0, 1
+# why a run stopped
+FINISHED, NEED_AGENT_DRAWS, NEED_USER_DRAWS, RULE_GIVEN = 0, 1, 2, 3
+
+
+@nb.njit(cache=True)
+def observe(world, i, f):
+    """Run ``i``'s observation into ``f`` (float64 of the float32 observation, as the
+    Trainer's case holds it) and its tabular state."""
+    state = world.state
+    if world.kind == MC:
+        f[0] = np.float64(np.float32(state[i, 0]))
+        f[1] = np.float64(np.float32(state[i, 1]))
+    else:
+        n = world.lit.shape[1]
+        for q in range(n):
+            f[q] = 1.0 if world.lit[i, q] else 0.0
+        f[n] = np.float64(np.float32(state[i, 3]))
+    b = world.bins
+    return state_index_c(f, b.lows, b.widths, b.top, b.places)
+
+
+@nb.njit(cache=True)
+def greedy(q_row, u, epsilon):
+    """``rdrkit.agents.qlearning.epsilon_greedy``: explore with ``u[0] < epsilon`` (action
+    ``u[1]``), else the best action, ties broken by ``u[2]``."""
+    n = q_row.shape[0]
+    if u[0] < epsilon:
+        return min(np.int64(u[1] * n), n - 1)
+    best = q_row.max()
+    ties = 0
+    for a in range(n):
+        ties += q_row[a] == best
+    pick = min(np.int64(u[2] * ties), ties - 1)
+    for a in range(n):
+        if q_row[a] == best:
+            if pick == 0:
+                return a
+            pick -= 1
+    return 0
+
+
+@nb.njit(cache=True)
+def select(par, learnt, progress, i, s, u, pattern):
+    """The intended action and the reuse probability ``p`` (``Trainer.step``'s first part)."""
+    count = learnt.visits[i, s] if par.per_visit[i] else progress.episode[i]
+    p = par.reuse[par.reuse_at[i] + count]
+    learnt.visits[i, s] += 1
+    kept = learnt.retained[i, s] if par.retains_action[i] else -1
+    if par.rdr_model[i]:
+        kept = learnt.table[i, pattern]
+    q_row = learnt.q[i, s]
+    if par.q_init_from_advice[i] and kept >= 0 and not learnt.q_initialised[i, s]:
+        # the first visit of a state the advice model covers: its advice becomes greedy
+        q_row[kept] = q_row.max() + par.retention_bonus[i]
+        learnt.q_initialised[i, s] = True
+    action = greedy(q_row, u, par.epsilon[par.epsilon_at[i] + progress.episode[i]])
+    if kept >= 0 and u[3] < p:
+        action = kept
+    return action, p
+
+
+@nb.njit(cache=True)
+def advise(par, learnt, progress, users, conds, draws, i, f, s, pattern, action, u, p):
+    """The user's answer used: (the action taken, the supplementary reward, whether a rule
+    was handed over). As ``Trainer.step``'s second part."""
+    given, recommended, evaluation, rule_given = answer(users, conds, draws, i, f, s, pattern, action)
+    supplementary = 0.0
+    if given:
+        progress.ep_inter[i] += 1
+        if recommended >= 0:
+            action = recommended
+            if par.retains_action[i]:
+                learnt.retained[i, s] = recommended
+        if users.kind[i] == EVALUATIVE:
+            supplementary = evaluation
+    if par.retains_evaluation[i]:
+        if given:
+            learnt.retained_eval[i, s, action] = 1 if evaluation > 0 else (-1 if evaluation < 0 else 0)
+        else:
+            stored = learnt.retained_eval[i, s, action]
+            if stored != 0 and u[3] < p:
+                supplementary = stored * EVALUATION
+    if rule_given:  # what Python needs to insert the rule: the case, episode and step
+        progress.rule_obs[i, :] = f
+        progress.rule_when[i, 0], progress.rule_when[i, 1] = progress.episode[i], progress.ep_step[i]
+    return action, supplementary, rule_given
+
+
+@nb.njit(cache=True)
+def env_step(world, par, i, action):
+    """Run ``i``'s env after ``action``: (reward, terminated); its state is updated."""
+    st = world.state
+    if world.kind == MC:
+        st[i, 0], st[i, 1], terminated = mountain_car_move_c(world.mc, st[i, 0], st[i, 1], action)
+        return (par.goal_reward[i] if terminated else -1.0), terminated
+    g = world.car
+    x, y, h, v = car_move_c(st[i, 0], st[i, 1], int(st[i, 2]), st[i, 3], action, g.dt, g.cos, g.sin)
+    st[i, 0], st[i, 1], st[i, 2], st[i, 3] = x, y, h, v
+    terminated = car_sense_c(x, y, h, g, world.lit[i])
+    return (g.collision_reward if terminated else v), terminated
+
+
+@nb.njit(cache=True)
+def learn(par, learnt, progress, world, i, s, action, supplementary, f2):
+    """The env steps and Q-learning updates (``rdrkit.agents.qlearning.q_update``); the next
+    state, whose observation is in ``f2``, and whether the episode terminated."""
+    current = learnt.q[i, s, action]
+    reward, terminated = env_step(world, par, i, action)
+    s2 = observe(world, i, f2)
+    r = reward + supplementary
+    target = r if terminated else r + par.gamma[i] * learnt.q[i, s2].max()
+    learnt.q[i, s, action] = current + par.alpha[i] * (target - current)
+    progress.ep_step[i] += 1
+    progress.ep_reward[i] += reward
+    return s2, terminated
+
+
+@nb.njit(cache=True)
+def end_episode(par, progress, world, i):
+    """The episode's figures are written; the next episode starts where it was drawn to."""
+    e = progress.episode[i]
+    progress.steps_out[i, e] = progress.ep_step[i]
+    progress.reward_out[i, e] = progress.ep_reward[i]
+    progress.inter_out[i, e] = progress.ep_inter[i]
+    progress.episode[i] = e + 1
+    progress.ep_step[i], progress.ep_reward[i], progress.ep_inter[i] = 0, 0.0, 0
+    if e + 1 < par.episodes[i]:
+        world.state[i, :] = world.starts[i, e + 1, :]
+        if world.kind == CAR:
+            st = world.state
+            car_sense_c(st[i, 0], st[i, 1], int(st[i, 2]), world.car, world.lit[i])
+
+
+@nb.njit(cache=True)
+def run(par, learnt, progress, draws, users, conds, world, i, f, f2):
+    """Run ``i``, step after step, until it stops; why it stopped."""
+    fresh = False  # whether f and s hold the run's current observation and state
+    s = 0
+    rules = par.rdr_model[i] or users.kind[i] == RULES
+    while progress.episode[i] < par.episodes[i]:
+        if draws.agent_row[i] == draws.agent.shape[1]:
+            return NEED_AGENT_DRAWS
+        if asks_every_step(users, i) and draws.user_row[i] == draws.user.shape[1]:
+            return NEED_USER_DRAWS
+        if not fresh:
+            s = observe(world, i, f)
+        u = draws.agent[i, draws.agent_row[i]]
+        draws.agent_row[i] += 1
+        pattern = pattern_of(users, conds, i, f) if rules else 0
+        action, p = select(par, learnt, progress, i, s, u, pattern)
+        action, supplementary, rule_given = advise(
+            par, learnt, progress, users, conds, draws, i, f, s, pattern, action, u, p
+        )
+        s, terminated = learn(par, learnt, progress, world, i, s, action, supplementary, f2)
+        f, f2 = f2, f  # the next step's observation is this one's outcome
+        fresh = True
+        if terminated or progress.ep_step[i] >= par.max_steps[i]:
+            end_episode(par, progress, world, i)
+            fresh = False
+        if rule_given:
+            return RULE_GIVEN
+    return FINISHED
+
+
+@nb.njit(cache=True)
+def advance(par, learnt, progress, draws, users, conds, world, todo):
+    """Every run in ``todo`` until it stops (``progress.status`` says why)."""
+    n_feat = world.bins.lows.shape[0]
+    f, f2 = np.empty(n_feat), np.empty(n_feat)
+    for i in todo:
+        progress.status[i] = run(par, learnt, progress, draws, users, conds, world, i, f, f2)
