@@ -12,13 +12,28 @@ from functools import partial
 
 import numpy as np
 
-from rdrkit.agents.kinds import agent_kind
-from rdrkit.agents.knobs import epsilon_table, mc_start_bounds, reuse_table
+from rdrkit.agents.kinds import AgentKind, agent_kind
+from rdrkit.agents.knobs import Knobs, epsilon_at, mc_start_bounds, reuse_probability
 from rdrkit.agents.spec import ExperimentSpec, RunResults
 
-__all__ = ["Job", "RunParams", "Schedules", "results_of", "run_params"]
+__all__ = ["Job", "RunParams", "Schedules", "epsilon_table", "results_of", "reuse_table", "run_params"]
 
 Job = tuple[ExperimentSpec, Sequence[int]]
+
+
+def epsilon_table(epsilon: float, knobs: Knobs, episodes: int) -> np.ndarray:
+    """``epsilon_at`` for episodes ``0 .. episodes - 1``, as the kernel looks it up."""
+    return np.array([epsilon_at(epsilon, knobs, e) for e in range(episodes)], dtype=np.float64)
+
+
+def reuse_table(kind: AgentKind, knobs: Knobs, length: int) -> np.ndarray:
+    """``reuse_probability`` for counts ``0 .. length - 1`` of what the retention counts
+    (episodes, or visits with "per-visit"), as the kernel looks it up."""
+    if knobs.retention == "per-visit":
+        values = [reuse_probability(kind, knobs, 0, v) for v in range(length)]
+    else:
+        values = [reuse_probability(kind, knobs, e, 0) for e in range(length)]
+    return np.array(values, dtype=np.float64)
 
 
 def results_of(

@@ -1,8 +1,8 @@
-"""The agent kinds, as one table: what each kind takes advice as, keeps and reuses.
+"""The agent kinds and the user kinds, as one table each: what advice is, what is kept and reused.
 
-``Trainer`` (the reference loop), the batch engine's layout and ``ExperimentSpec`` all read
-this table, so adding or changing a kind is one edit here. docs/agents.md ("One step") has
-the same table in prose.
+``Trainer`` (the reference loop), the kernel's batch layout and users' table, and
+``ExperimentSpec`` all read these tables, so adding or changing a kind is one edit here.
+docs/agents.md ("One step") has the same tables in prose.
 """
 
 from __future__ import annotations
@@ -11,20 +11,23 @@ from dataclasses import dataclass
 
 from rdrkit.errors import RdrValueError, did_you_mean
 
-__all__ = ["AGENTS", "AgentKind", "KINDS", "agent_kind", "user_kind"]
+__all__ = ["AGENTS", "AgentKind", "KINDS", "USER_KINDS", "agent_kind", "user_kind"]
+
+#: The kinds of advice a simulated user gives, each with the code the kernel knows it by
+#: (``rdrkit.agents.user_table``; 0 is "no user"): a reward, an action, or a rule and its action.
+USER_KINDS: dict[str, int] = {"evaluative": 1, "informative": 2, "rules": 3}
 
 
 @dataclass(frozen=True)
 class AgentKind:
     """One kind of learning agent.
 
-    ``advice`` is what its advisor gives (``"evaluative"``: a reward, ``"informative"``: an
-    action, ``"rules"``: a rule and its action; None: no advisor). A ``persistent`` agent
+    ``advice`` is what its advisor gives (a name in ``USER_KINDS``; None: no advisor). A ``persistent`` agent
     keeps advice, so its simulated user does not repeat itself; it keeps actions per state
     (``retains_action``), evaluations per state-action (``retains_evaluation``) or rules in
     its RDR model (``rdr_model``). Kept advice is reused with the PPR probability when
     ``uses_ppr``, always otherwise. ``advisor_kinds`` are the advisors the Trainer accepts,
-    the first being the simulated user the batch engine pairs it with.
+    the first being the simulated user the kernel pairs it with.
     """
 
     name: str
@@ -82,7 +85,8 @@ def agent_kind(name: str) -> AgentKind:
 
 
 def user_kind(user: str) -> str:
-    """The advice a simulated user gives, from its name: ``rules:...`` rules, ``state:...`` actions."""
+    """The advice a simulated user gives (a name in ``USER_KINDS``), from its name:
+    ``rules:...`` rules, ``state:...`` actions, ``evaluative-...``/``informative-...`` as named."""
     if user.startswith("rules:"):
         return "rules"
     if user.startswith("state:"):

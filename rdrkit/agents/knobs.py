@@ -1,35 +1,47 @@
-"""The engine's knobs: what the study varies beyond the paper's parameters, in one value.
+"""The engine's knobs, as one table: their fields, defaults and options, and their schedules.
 
-``ExperimentSpec`` has a field for each (``spec.knobs()`` collects them); the reference
-``Trainer`` and the batch engine both take a ``Knobs`` and read every schedule from the
-functions here, so both compute the same float64 numbers. The defaults are the engine as
-it was before the knobs existed: the same seeds give the same results bit for bit.
-docs/agents.md ("Knobs") says what each does and why.
+``Knobs`` is the one definition of the knobs (what the study varies beyond the paper's
+parameters): ``ExperimentSpec`` has a field for each (a test holds the two to the same names
+and defaults; ``spec.knobs()`` collects them by ``KNOB_FIELDS``), and the option tables here
+(``KNOB_OPTIONS``, ``RETENTIONS`` and their defaults, the teaching session's retention) are
+what the spec, the sweep, the CLI and the teaching session check against. The reference
+``Trainer`` and the kernel's batch layout read every schedule from the functions here, so
+both compute the same float64 numbers. The defaults are the engine as it was before the
+knobs existed. Pure Python: the CLI reads the tables without loading numpy.
+docs/agents.md ("Knobs") says what each does and why, and how to add a retention strategy.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
-import numpy as np
+from dataclasses import dataclass, fields
 
 from rdrkit.agents.kinds import AgentKind
 from rdrkit.agents.ppr import ppr_probability
 
 __all__ = [
+    "DEFAULT_RETENTION",
+    "KNOB_FIELDS",
+    "KNOB_OPTIONS",
     "Knobs",
     "PAPER_MC_START",
+    "RETENTIONS",
+    "SESSION_RETENTION",
     "epsilon_at",
-    "epsilon_table",
     "mc_start_bounds",
     "reuse_probability",
-    "reuse_table",
 ]
 
 #: The paper's Mountain Car start range, read literally ("-0.6 < x < 0.4").
 PAPER_MC_START = (-0.6, 0.4)
 #: Gymnasium's start range (the default).
 GYMNASIUM_MC_START = (-0.6, -0.4)
+
+#: Advice-retention strategies: the paper's PPR first (the default), then the three kept
+#: beside it (docs/agents.md, "Knobs").
+RETENTIONS: tuple[str, ...] = ("ppr", "floor", "q-init", "per-visit")
+#: The teaching session's retention (``rdrkit teach``): "floor" keeps the early gain of the
+#: advice and ends better than the paper's "ppr" (docs/teaching.md, "Keeping what was taught").
+SESSION_RETENTION = "floor"
 
 
 @dataclass(frozen=True)
@@ -45,9 +57,25 @@ class Knobs:
     goal_reward: float = -1.0
     mc_start: str = "gymnasium"
     car_start_velocity: str = "fixed"
-    retention: str = "ppr"
+    retention: str = RETENTIONS[0]
     reuse_floor: float = 0.2
     retention_bonus: float = 1.0
+
+
+#: The knobs' names, in ``Knobs``' order.
+KNOB_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(Knobs))
+#: The default retention (the paper's).
+DEFAULT_RETENTION = Knobs().retention
+#: The knobs that take one of a few names, and those names (the default first).
+KNOB_OPTIONS: dict[str, tuple[str, ...]] = {
+    "ppr_schedule": ("multiplicative", "linear"),
+    "epsilon_schedule": ("constant", "decaying"),
+    "mc_start": ("gymnasium", "paper"),
+    "car_start_velocity": ("fixed", "random"),
+    "retention": RETENTIONS,
+}
+#: The knobs that lie in [0, 1].
+UNIT_KNOBS: tuple[str, ...] = ("ppr_initial", "ppr_decay", "epsilon_decay", "reuse_floor")
 
 
 def epsilon_at(epsilon: float, knobs: Knobs, episode: int) -> float:
@@ -55,11 +83,6 @@ def epsilon_at(epsilon: float, knobs: Knobs, episode: int) -> float:
     if knobs.epsilon_schedule == "constant":
         return epsilon
     return epsilon * (1.0 - knobs.epsilon_decay) ** episode
-
-
-def epsilon_table(epsilon: float, knobs: Knobs, episodes: int) -> np.ndarray:
-    """``epsilon_at`` for episodes ``0 .. episodes - 1`` (the batch engine's table)."""
-    return np.array([epsilon_at(epsilon, knobs, e) for e in range(episodes)], dtype=np.float64)
 
 
 def reuse_probability(kind: AgentKind, knobs: Knobs, episode: int, visits: int) -> float:
@@ -75,16 +98,6 @@ def reuse_probability(kind: AgentKind, knobs: Knobs, episode: int, visits: int) 
     count = visits if knobs.retention == "per-visit" else episode
     p = ppr_probability(count, knobs.ppr_initial, knobs.ppr_decay, knobs.ppr_schedule)
     return max(p, knobs.reuse_floor) if knobs.retention == "floor" else p
-
-
-def reuse_table(kind: AgentKind, knobs: Knobs, length: int) -> np.ndarray:
-    """``reuse_probability`` for counts ``0 .. length - 1`` of what the retention counts
-    (episodes, or visits with "per-visit"), as the batch engine looks it up."""
-    if knobs.retention == "per-visit":
-        values = [reuse_probability(kind, knobs, 0, v) for v in range(length)]
-    else:
-        values = [reuse_probability(kind, knobs, e, 0) for e in range(length)]
-    return np.array(values, dtype=np.float64)
 
 
 def mc_start_bounds(knobs: Knobs) -> tuple[float, float]:

@@ -9,7 +9,7 @@ multiplicative one.
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Any
 
 from rdrkit.errors import RdrValueError
 
@@ -29,6 +29,8 @@ def ppr_probability(
 
 def ppr_schedule(
     episodes: int, initial: float = 0.8, decay: float = 0.05, schedule: str = "multiplicative"
-) -> np.ndarray:
-    """``ppr_probability`` for episodes ``0 .. episodes - 1``, as one array (the batch engine's table)."""
+) -> Any:
+    """``ppr_probability`` for episodes ``0 .. episodes - 1``, as one float64 array."""
+    import numpy as np  # here: the rest of this module (the knobs read it) is pure Python
+
     return np.array([ppr_probability(e, initial, decay, schedule) for e in range(episodes)], dtype=np.float64)

@@ -8,7 +8,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rdrkit.agents.kinds import AGENTS, agent_kind, user_kind
-from rdrkit.agents.knobs import Knobs
+from rdrkit.agents.knobs import KNOB_FIELDS, KNOB_OPTIONS, RETENTIONS, UNIT_KNOBS, Knobs
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MOUNTAIN_CAR
 from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as SELF_DRIVING_CAR
 from rdrkit.envs.schemas import STEP_CAPS
@@ -23,17 +23,17 @@ __all__ = [
     "SELF_DRIVING_CAR",
     "ExperimentSpec",
     "LearningParams",
+    "RETENTIONS",
     "RunResults",
     "paper_params",
 ]
 
 
-PPR_SCHEDULES: tuple[str, ...] = ("multiplicative", "linear")
-EPSILON_SCHEDULES: tuple[str, ...] = ("constant", "decaying")
-MC_STARTS: tuple[str, ...] = ("gymnasium", "paper")
-CAR_START_VELOCITIES: tuple[str, ...] = ("fixed", "random")
-#: Advice-retention strategies: the paper's PPR, and three kept beside it (docs/agents.md).
-RETENTIONS: tuple[str, ...] = ("ppr", "floor", "q-init", "per-visit")
+# The knobs' options live in rdrkit.agents.knobs alone; these names are kept for importers.
+PPR_SCHEDULES = KNOB_OPTIONS["ppr_schedule"]
+EPSILON_SCHEDULES = KNOB_OPTIONS["epsilon_schedule"]
+MC_STARTS = KNOB_OPTIONS["mc_start"]
+CAR_START_VELOCITIES = KNOB_OPTIONS["car_start_velocity"]
 
 
 @dataclass(frozen=True)
@@ -118,17 +118,17 @@ class ExperimentSpec:
 
     def __post_init__(self) -> None:
         paper_params(self.env)
-        for field_name, known in (
-            ("epsilon_schedule", EPSILON_SCHEDULES),
-            ("mc_start", MC_STARTS),
-            ("car_start_velocity", CAR_START_VELOCITIES),
-            ("retention", RETENTIONS),
-        ):
+        for field_name, known in KNOB_OPTIONS.items():
             value = getattr(self, field_name)
             if value not in known:
                 hint = did_you_mean(str(value), known)
+                options = (
+                    " or ".join(map(repr, known))
+                    if len(known) == 2
+                    else "one of " + ", ".join(map(repr, known))
+                )
                 raise RdrValueError(
-                    f"{self.name}: {field_name} must be one of {', '.join(map(repr, known))}, not {value!r}"
+                    f"{self.name}: {field_name} must be {options}, not {value!r}"
                     + (f"; did you mean {hint!r}?" if hint else "")
                 )
         if self.env != MOUNTAIN_CAR and (
@@ -137,7 +137,7 @@ class ExperimentSpec:
             raise RdrValueError(f"{self.name}: goal_reward and mc_start are Mountain Car's knobs")
         if self.env != SELF_DRIVING_CAR and self.car_start_velocity != _DEFAULT.car_start_velocity:
             raise RdrValueError(f"{self.name}: car_start_velocity is the self-driving car's knob")
-        for field_name in ("epsilon_decay", "reuse_floor"):
+        for field_name in UNIT_KNOBS:
             if not 0.0 <= getattr(self, field_name) <= 1.0:
                 raise RdrValueError(f"{self.name}: {field_name} must lie in [0, 1]")
         if self.agent not in AGENTS:
@@ -145,12 +145,6 @@ class ExperimentSpec:
             raise RdrValueError(
                 f"{self.name}: unknown agent {self.agent!r}"
                 + (f"; did you mean {hint!r}?" if hint else f" (known: {', '.join(AGENTS)})")
-            )
-        if self.ppr_schedule not in PPR_SCHEDULES:
-            hint = did_you_mean(self.ppr_schedule, PPR_SCHEDULES)
-            raise RdrValueError(
-                f"{self.name}: ppr_schedule must be 'multiplicative' or 'linear', not {self.ppr_schedule!r}"
-                + (f"; did you mean {hint!r}?" if hint else "")
             )
         kind = agent_kind(self.agent)
         if (kind.advice is None) != (self.user is None):
@@ -163,8 +157,6 @@ class ExperimentSpec:
                 raise RdrValueError(f"{self.name}: {field_name} must be at least 1")
         if self.max_steps is not None and self.max_steps < 1:
             raise RdrValueError(f"{self.name}: max_steps must be at least 1")
-        if not 0.0 <= self.ppr_initial <= 1.0 or not 0.0 <= self.ppr_decay <= 1.0:
-            raise RdrValueError(f"{self.name}: ppr_initial and ppr_decay must lie in [0, 1]")
 
     def check_pairing(self) -> None:
         """That the batch engine pairs this agent with this user (the Trainer also lets a
@@ -187,20 +179,7 @@ class ExperimentSpec:
 
     def knobs(self) -> Knobs:
         """The engine's knobs of this spec, as the Trainer and the batch engine take them."""
-        return Knobs(
-            ppr_initial=self.ppr_initial,
-            ppr_decay=self.ppr_decay,
-            ppr_schedule=self.ppr_schedule,
-            q_init=self.q_init,
-            epsilon_schedule=self.epsilon_schedule,
-            epsilon_decay=self.epsilon_decay,
-            goal_reward=self.goal_reward,
-            mc_start=self.mc_start,
-            car_start_velocity=self.car_start_velocity,
-            retention=self.retention,
-            reuse_floor=self.reuse_floor,
-            retention_bonus=self.retention_bonus,
-        )
+        return Knobs(**{name: getattr(self, name) for name in KNOB_FIELDS})
 
     def with_(self, **changes: object) -> ExperimentSpec:
         """A copy with some fields changed (``spec.with_(runs=5, episodes=10)``)."""

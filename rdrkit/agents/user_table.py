@@ -37,6 +37,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rdrkit.agents.handoff import Handed, handed_rules, held_chain
+from rdrkit.agents.kinds import USER_KINDS
 from rdrkit.agents.optimal import OPTIMAL_RULES
 from rdrkit.agents.users import handoff_of, load_user_kb, parse_user, rule_user_name, user_profile
 from rdrkit.agents.vectorised import ConditionSet, tree_table
@@ -46,8 +47,9 @@ from rdrkit.kb import KnowledgeBase
 
 __all__ = ["EVALUATIVE", "INFORMATIVE", "NONE", "RULES", "UserMemory", "UserTable", "user_table"]
 
-#: A run's kind of user (``UserTable.kind``).
-NONE, EVALUATIVE, INFORMATIVE, RULES = 0, 1, 2, 3
+#: A run's kind of user (``UserTable.kind``): the codes of ``rdrkit.agents.kinds.USER_KINDS``.
+NONE = 0
+EVALUATIVE, INFORMATIVE, RULES = (USER_KINDS[k] for k in ("evaluative", "informative", "rules"))
 
 
 @dataclass(frozen=True)
@@ -145,7 +147,7 @@ def user_table(users: Sequence[str | None], env_id: str, *, persistent: np.ndarr
         if name is None or name.startswith("rules:"):
             continue
         profile = user_profile(name, env_id)
-        kind[i] = EVALUATIVE if profile.kind == "evaluative" else INFORMATIVE
+        kind[i] = USER_KINDS[profile.kind]
         accuracy[i], availability[i], repeats[i] = profile.accuracy, profile.availability, profile.repeats
         if profile.limit != Truth(True):
             if profile.limit not in limits:

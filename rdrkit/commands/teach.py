@@ -7,8 +7,7 @@ import getpass
 import sys
 from pathlib import Path
 
-#: ``rdrkit.agents.spec.RETENTIONS``, here so that building the parser imports no engine.
-RETENTIONS = ("floor", "ppr", "q-init", "per-visit")
+from rdrkit.agents.knobs import RETENTIONS, SESSION_RETENTION  # pure Python: no engine loads
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -29,8 +28,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--retention",
         choices=RETENTIONS,
         default=None,
-        help="how the agent keeps advice (default: floor, reuse never below 0.2: it keeps the early "
-        "gain and ends better; ppr is the paper's; a replay uses the recording's)",
+        help=f"how the agent keeps advice (default: {SESSION_RETENTION}, reuse never below 0.2: it keeps "
+        "the early gain and ends better; ppr is the paper's; a replay uses the recording's)",
     )
     p.add_argument("--demo", metavar="USER", help="let a simulated user answer, e.g. rules:mc_full")
     p.add_argument("--record", metavar="FILE", help="record the session's answers to FILE (a new file)")

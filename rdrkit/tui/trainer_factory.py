@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from typing import Any, Protocol
 
+from rdrkit.agents.knobs import SESSION_RETENTION as DEFAULT_RETENTION  # the session's retention
 from rdrkit.conditions import Condition
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Case, KnowledgeBase
@@ -36,11 +37,6 @@ class SessionTrainer(Protocol):
     def step(self) -> Any: ...
 
     def ppr_probability(self) -> float: ...
-
-
-#: The session's advice retention (``Knobs.retention``): "floor" keeps the early gain of the
-#: advice and ends better than the paper's "ppr" (docs/teaching.md, "Keeping what was taught").
-DEFAULT_RETENTION = "floor"
 
 
 class TrainerFactory(Protocol):

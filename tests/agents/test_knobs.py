@@ -39,3 +39,37 @@ def test_bad_knobs_are_refused(changes: dict, message: str) -> None:
 
 def test_defaults_are_todays_engine() -> None:
     assert ExperimentSpec("X", MC, "q").knobs() == Knobs()
+
+
+def test_the_spec_has_every_knob_with_its_default_and_collects_them() -> None:
+    """``Knobs`` is the one definition: the spec's fields follow it, and ``knobs()`` reads them all."""
+    from dataclasses import fields
+
+    from rdrkit.agents.knobs import KNOB_FIELDS, KNOB_OPTIONS
+
+    spec_defaults = {f.name: f.default for f in fields(ExperimentSpec)}
+    assert {name: spec_defaults.get(name) for name in KNOB_FIELDS} == {
+        f.name: f.default for f in fields(Knobs)
+    }
+    changed = {
+        name: ("paper" if name == "mc_start" else 0.5) for name in ("ppr_decay", "reuse_floor", "mc_start")
+    }
+    assert ExperimentSpec("X", MC, "q", **changed).knobs() == Knobs(**changed)  # type: ignore[arg-type]
+    for name, options in KNOB_OPTIONS.items():
+        assert getattr(Knobs(), name) == options[0]  # the default is listed first
+        with pytest.raises(RdrValueError, match=f"{name} must be"):
+            ExperimentSpec("X", MC, "q", **{name: "no-such-option"})  # type: ignore[arg-type]
+
+
+def test_every_table_has_one_home() -> None:
+    """The CLI, the session and the users' table read the kinds' and knobs' tables, not copies."""
+    from rdrkit.agents import user_table
+    from rdrkit.agents.kinds import USER_KINDS
+    from rdrkit.agents.knobs import DEFAULT_RETENTION, RETENTIONS, SESSION_RETENTION
+    from rdrkit.commands import teach
+    from rdrkit.tui import trainer_factory
+
+    assert teach.RETENTIONS is RETENTIONS and DEFAULT_RETENTION == RETENTIONS[0] == "ppr"
+    assert trainer_factory.DEFAULT_RETENTION == SESSION_RETENTION in RETENTIONS
+    assert tuple(USER_KINDS.values()) == (user_table.EVALUATIVE, user_table.INFORMATIVE, user_table.RULES)
+    assert {k.advice for k in KINDS.values()} - {None} == set(USER_KINDS)
