@@ -57,7 +57,7 @@ def _reference(spec: ExperimentSpec, runs: list[int]) -> RunResults:
 
 def _spec(env: str, agent: str, user: str | None, knobs: dict, **more: object) -> ExperimentSpec:
     base = {"runs": 3, "episodes": 3, "seed": 7, "max_steps": 250}
-    return ExperimentSpec("K", env, agent, user, **{**base, **more, **knobs})  # type: ignore[arg-type]
+    return ExperimentSpec("K", env, agent, user, **{**base, **more, **knobs})  # type: ignore[arg-type]  # the fields are checked by ExperimentSpec itself
 
 
 @pytest.mark.parametrize(("env", "agent", "user", "knobs"), CASES)

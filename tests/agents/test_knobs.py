@@ -54,11 +54,11 @@ def test_the_spec_has_every_knob_with_its_default_and_collects_them() -> None:
     changed = {
         name: ("paper" if name == "mc_start" else 0.5) for name in ("ppr_decay", "reuse_floor", "mc_start")
     }
-    assert ExperimentSpec("X", MC, "q", **changed).knobs() == Knobs(**changed)  # type: ignore[arg-type]
+    assert ExperimentSpec("X", MC, "q", **changed).knobs() == Knobs(**changed)  # type: ignore[arg-type]  # a dict of mixed value types
     for name, options in KNOB_OPTIONS.items():
         assert getattr(Knobs(), name) == options[0]  # the default is listed first
         with pytest.raises(RdrValueError, match=f"{name} must be"):
-            ExperimentSpec("X", MC, "q", **{name: "no-such-option"})  # type: ignore[arg-type]
+            ExperimentSpec("X", MC, "q", **{name: "no-such-option"})  # type: ignore[arg-type]  # a wrong value on purpose
 
 
 def test_every_table_has_one_home() -> None:
