@@ -7,24 +7,16 @@ a folder is an ``InputRefused`` error before a byte is read), and at most ``max_
 of them: 64 MiB unless ``RDRKIT_MAX_INPUT_BYTES`` says otherwise (a number of bytes, with an
 optional ``k``/``M``/``G`` suffix; ``0`` means no limit). Standard input is bounded the same way.
 
-``write_atomic``/``write_atomic_bytes`` never leave a half-written file: they write a
-temporary ``.NAME.<pid>.<random>.tmp`` beside the target, sync it, and rename it over the
-target. The new file keeps the old one's owner, group and permission bits where the OS allows
-(setuid and setgid are never carried over). A writer killed mid-write leaves its temporary
-file; the next write into the same folder removes every such file whose writer is gone (it
-holds an ``flock`` on it while it lives). A symbolic link is followed, not replaced. A file
-with several hard links gets a new inode: the other names keep the old text.
+Writing is ``rdrkit.writer`` (the atomic writer, and the refusal of an output that is one
+of a command's inputs); its names are re-exported here, so ``rdrkit.fileio`` is the one
+module to import for files.
 """
 
 from __future__ import annotations
 
-import contextlib
 import os
-import secrets
 import stat
 import sys
-import time
-from pathlib import Path
 from typing import BinaryIO
 
 from rdrkit.errors import RdrkitError, RdrSyntaxError, SourceLocation
@@ -38,6 +30,8 @@ __all__ = [
     "write_atomic",
     "write_atomic_bytes",
     "clean_stale_temporaries",
+    "OutputRefused",
+    "refuse_overwriting_inputs",
 ]
 
 _BOM = b"\xef\xbb\xbf"
@@ -158,129 +152,11 @@ def read_source(path: str | os.PathLike[str]) -> str:
     return decode_source(read_bytes(path), str(path))
 
 
-def _lock(fd: int, blocking: bool) -> bool:
-    try:
-        import fcntl
-    except ImportError:  # no flock here: stale files are recognised by age alone
-        return True
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX | (0 if blocking else fcntl.LOCK_NB))
-        return True
-    except OSError:
-        return False
-
-
-def _alive(rest: str) -> bool:
-    """Whether the writer named in a temporary file's name (``<pid>.<random>.tmp``) still runs."""
-    try:
-        pid = int(rest.split(".", 1)[0])
-    except ValueError:
-        return True  # not one of ours by name: leave it to age
-    if pid == os.getpid():
-        return True
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except OSError:
-        return True
-    return True
-
-
-def clean_stale_temporaries(target: str | os.PathLike[str], min_age: float = 2.0) -> int:
-    """Remove ``.NAME.*.tmp`` files of writers that died (no lock held); returns how many.
-
-    A live writer holds an ``flock`` on its file from just after creating it until it renames
-    it; an empty file younger than ``min_age`` seconds whose writer (the pid in its name) still
-    runs is left alone, as that writer may be between the two steps.
-    """
-    target = Path(target)
-    removed = 0
-    try:
-        entries = list(os.scandir(target.parent))
-    except OSError:
-        return 0
-    prefix = f".{target.name}."
-    now = time.time()
-    for entry in entries:
-        if not (entry.name.startswith(prefix) and entry.name.endswith(".tmp")):
-            continue
-        try:
-            st = entry.stat(follow_symlinks=False)
-            # An empty, brand-new file may be a live writer's, between creating and locking it:
-            # left alone while the process its name gives is alive.
-            young = st.st_size == 0 and now - st.st_mtime < min_age
-            if not entry.is_file(follow_symlinks=False) or (young and _alive(entry.name[len(prefix) :])):
-                continue
-            fd = os.open(entry.path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
-        except OSError:
-            continue
-        try:
-            if _lock(fd, blocking=False):
-                os.unlink(entry.path)
-                removed += 1
-        except OSError:
-            pass
-        finally:
-            os.close(fd)
-    return removed
-
-
-def _keep_owner_and_mode(fd: int, old: os.stat_result | None) -> None:
-    if old is None:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)
-        return
-    if hasattr(os, "fchown"):
-        try:
-            os.fchown(fd, old.st_uid, old.st_gid)
-        except OSError:
-            with contextlib.suppress(OSError):  # cannot give it away: keep the group, if ours
-                os.fchown(fd, -1, old.st_gid)
-    os.fchmod(fd, stat.S_IMODE(old.st_mode) & ~(stat.S_ISUID | stat.S_ISGID))
-
-
-def write_atomic_bytes(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` so that readers see the old file or the new one, never a mix.
-
-    See the module docstring for what is kept (owner, group, mode) and cleaned (temporary
-    files of killed writers).
-    """
-    target = Path(os.path.realpath(path))
-    try:
-        old: os.stat_result | None = target.stat()
-    except FileNotFoundError:
-        old = None
-    clean_stale_temporaries(target)
-    tmp = target.parent / f".{target.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp"
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0), 0o600)
-    try:
-        _lock(fd, blocking=True)  # held until the process ends: a cleaner can tell we live
-        with os.fdopen(fd, "wb", closefd=False) as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        _keep_owner_and_mode(fd, old)
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-    finally:
-        os.close(fd)
-    try:  # make the rename itself durable; not every platform can open a directory
-        dir_fd = os.open(target.parent, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(dir_fd)
-    except OSError:
-        pass
-    finally:
-        os.close(dir_fd)
-
-
-def write_atomic(path: str | os.PathLike[str], text: str) -> None:
-    """Write ``text`` (UTF-8, line ends as given) atomically; see ``write_atomic_bytes``."""
-    write_atomic_bytes(path, text.encode("utf-8"))
+# The writer, re-exported (imported last: it needs nothing of this module).
+from rdrkit.writer import (  # noqa: E402
+    OutputRefused,
+    clean_stale_temporaries,
+    refuse_overwriting_inputs,
+    write_atomic,
+    write_atomic_bytes,
+)

@@ -102,7 +102,7 @@ def test_a_live_writers_temporary_file_is_left_alone(tmp_path):
     import fcntl
 
     target = tmp_path / "kb.rdr"
-    busy = tmp_path / ".kb.rdr.1.abcd.tmp"
+    busy = tmp_path / ".kb.rdr.1.abcdef01.tmp"
     busy.write_text("half")
     with open(busy) as f:
         fcntl.flock(f, fcntl.LOCK_EX)

@@ -85,6 +85,11 @@ def run(args: argparse.Namespace) -> int:
         print("rdrkit fit: error: fit rewrites KB, so it must be a file, not standard input", file=sys.stderr)
         print("hint: use --output FILE to write the result elsewhere", file=sys.stderr)
         return 2
+    from rdrkit.fileio import refuse_overwriting_inputs
+
+    expert_file = args.expert[len("rules:") :] if args.expert.startswith("rules:") else None
+    # KB itself may be the output (that is fit's own in-place write); no other input may.
+    refuse_overwriting_inputs(args.output, [args.cases, expert_file])
     original: bytes | None = None
     source: str | None = None
     try:
@@ -128,7 +133,9 @@ def run(args: argparse.Namespace) -> int:
         target = args.output or args.file
         try:
             text = _new_text(kb, report.kb, source)
-            same_file = target == args.file
+            same_file = target == args.file or (
+                os.path.exists(target) and os.path.exists(args.file) and os.path.samefile(target, args.file)
+            )
             write_verified(
                 target,
                 text,

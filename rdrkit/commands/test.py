@@ -43,11 +43,13 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.authoring.report import as_json, as_junit, as_text
     from rdrkit.authoring.schema import schema_of
     from rdrkit.authoring.testing import run_tests
+    from rdrkit.fileio import refuse_overwriting_inputs
 
     color = use_color(args, sys.stderr)
     if args.file == "-" and "-" in args.cases:
         print("rdrkit test: error: only one of KB and CASES can be standard input", file=sys.stderr)
         return 2
+    refuse_overwriting_inputs(args.output, [args.file, *args.cases])  # before anything is read
     kb, code = read_kb(args.file, color)
     if kb is None:
         return 2 if code else code

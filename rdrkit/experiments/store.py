@@ -13,9 +13,7 @@ import dataclasses
 import hashlib
 import io
 import json
-import os
 import re
-import secrets
 import shutil
 from pathlib import Path
 from typing import Any
@@ -107,28 +105,20 @@ def inside(out: Path, *parts: str) -> Path:
 
 
 def write_atomic_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file, fsync and rename: never a half file."""
+    """Write ``data`` atomically through the one writer (``rdrkit.fileio``), making its directory.
+
+    Temporary files a killed run left beside it are removed by the next write, as for every
+    file rdrkit writes.
+    """
+    from rdrkit.fileio import write_atomic_bytes as write
+
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.parent / f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp"
-    # os.open with 0o666 (not mkstemp's 0o600): the file gets the user's usual permissions.
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write(path, data)
 
 
 def write_atomic_text(path: Path, text: str) -> None:
     """Write ``text`` (UTF-8, ``\\n`` line ends) atomically, making its directory if need be."""
-    from rdrkit.fileio import write_atomic
-
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomic(path, text)
+    write_atomic_bytes(path, text.encode("utf-8"))
 
 
 def engine_fingerprint(engine: str = "rdrkit.agents") -> str:
@@ -217,10 +207,22 @@ class ResultStore:
                     if stale.is_dir():
                         shutil.rmtree(stale)
         self.out.mkdir(parents=True, exist_ok=True)
+        self._clean_temporaries()
         write_atomic_text(
             inside(self.out, MANIFEST), json.dumps(self.manifest(), indent=2, sort_keys=True) + "\n"
         )
         return changes
+
+    def _clean_temporaries(self) -> None:
+        """Remove the half-written files a killed run left (under names a resume may not reuse)."""
+        from rdrkit.writer import clean_stale_folder
+
+        clean_stale_folder(self.out)
+        runs = inside(self.out, "runs")
+        for name in self.specs:
+            folder = inside(runs, name)
+            if folder.is_dir():
+                clean_stale_folder(folder)
 
     def _read_manifest(self) -> dict[str, Any] | None:
         """The manifest, checked: every name a plain name, every entry a table with a hash."""
