@@ -238,8 +238,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 2
+    from rdrkit.envs.modules import name_on_command_line
     from rdrkit.errors import RdrkitError
 
+    # The one way a module gets imported for an env: the user names it here (--env module:Id).
+    name_on_command_line(getattr(args, "env", None))
     try:
         return int(_module(args.command).run(args) or 0)
     except KeyboardInterrupt:

@@ -150,3 +150,22 @@ def test_a_resume_removes_the_chunk_temporaries_a_killed_run_left(tmp_path):
     os.utime(left[0], (time.time() - 60,) * 2)
     ResultStore(tmp_path / "out", tuple(specs)).prepare()  # the resume claims the directory again
     assert list(chunk.parent.glob(".*.tmp")) == []
+
+
+def test_a_full_disk_names_the_file(tmp_path, monkeypatch, capsys):
+    import errno
+
+    p = tmp_path / "kb.rdr"
+    p.write_text("IF  TRUE :  A\n")
+
+    def full(fd):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(os, "fsync", full)
+    with pytest.raises(OSError, match="No space") as info:
+        write_atomic(p, "IF TRUE: A\n")
+    assert info.value.filename == str(p)  # so every command's message names it
+    assert main(["fmt", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert str(p) in err and "No space left on device" in err
+    assert p.read_text() == "IF  TRUE :  A\n" and list(tmp_path.iterdir()) == [p]

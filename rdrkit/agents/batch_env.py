@@ -31,6 +31,9 @@ class ListBatchEnv:
     def __init__(self, env_id: str, env_seeds: Sequence[int], max_steps: Sequence[int] | np.ndarray) -> None:
         import gymnasium
 
+        from rdrkit.envs.modules import import_for
+
+        import_for(env_id)  # a module only when named on the command line (or imported already)
         self._envs = [gymnasium.make(env_id, max_episode_steps=int(m)) for m in max_steps]
         self._seeds = [int(s) for s in env_seeds]
 

@@ -121,6 +121,9 @@ class Trainer:
         register_envs()
         import gymnasium
 
+        from rdrkit.envs.modules import import_for
+
+        import_for(env_id)  # a module only when named on the command line (or imported already)
         env_kwargs: dict[str, Any] = {}
         if env_id == SELF_DRIVING_CAR and self.knobs.car_start_velocity == "random":
             env_kwargs["start_velocity"] = None

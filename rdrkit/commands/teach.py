@@ -103,6 +103,7 @@ def _ask_create(path: Path, env: str) -> bool:
 
 def run(args: argparse.Namespace) -> int:
     from rdrkit.envs import register_envs
+    from rdrkit.envs.modules import import_for
     from rdrkit.envs.schemas import schema_for
     from rdrkit.errors import RdrkitError, RdrSyntaxError
     from rdrkit.syntax import parse
@@ -166,11 +167,13 @@ def run(args: argparse.Namespace) -> int:
                 return _fail(f"{path} names no environment in its header: give --env ID")
             if session.kb.header.env and session.kb.header.env != env:
                 return _fail(f"{path} is a knowledge base for {session.kb.header.env}, not {env}")
+            import_for(env)  # @env module:Id imports only a module named on the command line
             _register_header_schema(session.kb, env)
             schema_for(env)
         else:
             if env is None:
                 return _fail(f"{path} does not exist: give --env ID to start a new knowledge base")
+            import_for(env)
             schema_for(env)
             if not (args.new or _ask_create(path, env)):
                 return _fail(f"{path} does not exist (use --new to create it without asking)")

@@ -68,11 +68,13 @@ def _header_env(args: argparse.Namespace) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from rdrkit.commands.lint import check_options
+    from rdrkit.envs.modules import import_for
     from rdrkit.envs.schemas import schema_for
 
     check_options(args)
     if args.env is None:
         args.env = _header_env(args)
+    import_for(args.env)  # a file's @env module:Id imports only a module named on the command line
     _header_schema(args)
     schema_for(args.env)  # an unknown id is a usage error (exit 2, with did-you-mean)
     findings, sources, configs, errors = lint_paths(args, env_id=args.env)

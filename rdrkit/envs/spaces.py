@@ -132,8 +132,10 @@ def _make(env_id: str) -> Any:
     import gymnasium
 
     from rdrkit.envs import register_envs
+    from rdrkit.envs.modules import import_for
 
     register_envs()
+    import_for(env_id)  # refuses a module nobody named on the command line
     return gymnasium.make(env_id)
 
 
@@ -141,24 +143,16 @@ def registered_spec(env_id: str) -> Any:
     """gymnasium's ``EnvSpec`` for ``env_id`` (None: not registered).
 
     ``module:Id`` imports ``module`` first, as ``gymnasium.make`` does, for an env of one's
-    own that registers itself when imported (docs/environments.md).
+    own that registers itself when imported (docs/environments.md), but only when the user
+    named it on the command line (``rdrkit.envs.modules``): a rule file's ``@env`` never runs code.
     """
-    import importlib
-
     import gymnasium
 
     from rdrkit.envs import register_envs
+    from rdrkit.envs.modules import import_for
 
     register_envs()
-    if ":" in env_id:
-        module, env_id = env_id.split(":", 1)
-        if not all(part.isidentifier() for part in module.split(".")):
-            raise RdrValueError(f"{module!r} is not a module name (in {module}:{env_id}): write module:EnvId")
-        try:
-            importlib.import_module(module)
-        except ImportError as exc:
-            raise RdrValueError(f"cannot import {module!r} (for {env_id!r}): {exc}") from None
-    return gymnasium.registry.get(env_id)
+    return gymnasium.registry.get(import_for(env_id))
 
 
 def gym_schema(env_id: str) -> EnvSchema | None:

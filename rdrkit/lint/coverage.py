@@ -91,8 +91,10 @@ def _make(env_id: str) -> Any:
 
     import rdrkit  # noqa: F401  (registers rdrkit's environments when gymnasium loads)
     from rdrkit.envs import register_envs
+    from rdrkit.envs.modules import import_for
 
     register_envs()
+    import_for(env_id)  # refuses a module nobody named on the command line
     return gymnasium.make(env_id)
 
 

@@ -132,6 +132,8 @@ OWN = "tests.envs.corridor_env:Corridor-v0"
 
 
 def test_an_env_of_ones_own_by_module_and_id(tmp_path, capsys):
+    import tests.envs.corridor_env  # noqa: F401  (from Python: imported by the program itself)
+
     assert schema_for(OWN).feature_names == ("x0",)
     names = tmp_path / "names.toml"
     names.write_text('features = ["cell"]\nactions = ["BACK", "FORWARD"]\n[bins]\ncell = 10\n')
@@ -147,6 +149,11 @@ def test_an_env_of_ones_own_by_module_and_id(tmp_path, capsys):
         from rdrkit.envs import schemas
 
         schemas._REGISTERED.pop(OWN, None)
+    with pytest.raises(RdrValueError, match="only when you name it on the command line"):
+        schema_for("no_such_module:X-v0")
+    from rdrkit.envs.modules import name_on_command_line
+
+    name_on_command_line("no_such_module:X-v0")
     with pytest.raises(RdrValueError, match="cannot import 'no_such_module'"):
         schema_for("no_such_module:X-v0")
 
