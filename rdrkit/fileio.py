@@ -26,6 +26,7 @@ __all__ = [
     "max_input_bytes",
     "read_bytes",
     "read_source",
+    "read_text",
     "decode_source",
     "write_atomic",
     "write_atomic_bytes",
@@ -77,20 +78,34 @@ def _read_bounded(f: BinaryIO, name: str, limit: int | None) -> bytes:
     return data
 
 
-def read_bytes(path: str | os.PathLike[str]) -> bytes:
+def _inherited_pipe(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` names a descriptor this process was given (``/dev/fd/N``), not a FIFO on disk.
+
+    ``rdrkit diff OLD <(rdrkit fmt - < OLD)``: the shell opened the pipe and started its
+    writer. A named FIFO elsewhere may have no writer (read as an empty file) or block.
+    """
+    text = os.fspath(path)
+    return text.startswith(("/dev/fd/", "/proc/self/fd/")) and text.rsplit("/", 1)[-1].isdigit()
+
+
+def read_bytes(path: str | os.PathLike[str], *, pipes: bool = False, max_bytes: int | None = None) -> bytes:
     """The bytes of the regular file ``path`` (``-``: standard input), within the size limit.
 
     ``InputRefused`` for a device, FIFO, socket or folder, or a file over the limit; OSError
-    when it cannot be read.
+    when it cannot be read. With ``pipes``, a pipe the shell handed over as ``/dev/fd/N``
+    (process substitution) is read too, within the same limit; a named FIFO never is.
+    ``max_bytes`` replaces the limit for a file whose largest size the caller knows (the
+    result store's chunks).
     """
-    limit = max_input_bytes()
+    limit = max_input_bytes() if max_bytes is None else max_bytes
     if str(path) == "-":
         return _read_bounded(sys.stdin.buffer, "<stdin>", limit)
     # O_NONBLOCK: opening a FIFO must not wait for a writer; the mode check refuses it anyway.
     fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     try:
         st = os.fstat(fd)
-        if not stat.S_ISREG(st.st_mode):
+        piped = pipes and stat.S_ISFIFO(st.st_mode) and _inherited_pipe(path)
+        if not stat.S_ISREG(st.st_mode) and not piped:
             kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
             raise InputRefused(f"{path}: {kind}; rdrkit reads regular files (or - for standard input)")
         if limit is not None and st.st_size > limit:
@@ -103,6 +118,11 @@ def read_bytes(path: str | os.PathLike[str]) -> bytes:
     finally:
         if fd >= 0:
             os.close(fd)
+
+
+def read_text(path: str | os.PathLike[str]) -> str:
+    """A bounded regular file's UTF-8 text (a manifest, a config); undecodable bytes replaced."""
+    return read_bytes(path).decode("utf-8", errors="replace")
 
 
 def _located(data: bytes, pos: int, source: str, message: str, hint: str | None = None) -> RdrSyntaxError:

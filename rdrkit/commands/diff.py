@@ -121,11 +121,12 @@ def _git(args: argparse.Namespace) -> int:
         )
         return 2
     path, old_file, _, _, new_file, _, _ = files
+    from rdrkit.authoring.inputs import read_input
+
     texts = []
     for f in (old_file, new_file):
-        try:
-            with open(f, "rb") as fh:
-                texts.append(fh.read().decode("utf-8", errors="replace"))
+        try:  # the one bounded, regular-file read (git gives temporary files and /dev/null)
+            texts.append("" if f == "/dev/null" else read_input(f).decode("utf-8", errors="replace"))
         except OSError:
             texts.append("")
     a = "/dev/null" if old_file == "/dev/null" else f"a/{path}"

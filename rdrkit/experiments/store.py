@@ -151,13 +151,20 @@ def engine_fingerprint(engine: str = "rdrkit.agents") -> str:
     return digest.hexdigest()[:16]
 
 
+def _read(path: Path, limit: int | None = None) -> bytes:
+    """A file of the results directory, through the bounded regular-file check (a FIFO is refused)."""
+    from rdrkit.fileio import read_bytes
+
+    return read_bytes(path, max_bytes=limit)
+
+
 def spec_hash(spec: Any, engine: str) -> str:
     """The identity of a spec's per-run results: all fields but ``runs``, and the engine."""
     fields = {k: v for k, v in dataclasses.asdict(spec).items() if k != "runs"}
     user = spec.user or ""
     kb = Path(user[len("rules:") :]) if user.startswith("rules:") and user.endswith(".rdr") else None
     # A user's own knowledge base decides the numbers too: an edited file makes new chunks.
-    kb_digest = hashlib.sha256(kb.read_bytes()).hexdigest() if kb is not None and kb.is_file() else None
+    kb_digest = hashlib.sha256(_read(kb)).hexdigest() if kb is not None and kb.is_file() else None
     text = json.dumps({"format": FORMAT, "engine": engine, "spec": fields, "kb": kb_digest}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -228,7 +235,7 @@ class ResultStore:
         """The manifest, checked: every name a plain name, every entry a table with a hash."""
         path = inside(self.out, MANIFEST)
         try:
-            text = path.read_bytes().decode("utf-8")
+            text = _read(path).decode("utf-8")
         except FileNotFoundError:
             return None
         except UnicodeDecodeError as exc:
@@ -284,7 +291,7 @@ class ResultStore:
             if path.is_symlink():
                 continue  # not ours: never read through a link
             try:
-                with np.load(path) as data:
+                with np.load(io.BytesIO(_read(path, self._chunk_limit(name)))) as data:
                     if str(data["hash"]) != self.hashes[name]:
                         continue
                     runs = [int(r) for r in data["runs"]]
@@ -293,6 +300,11 @@ class ResultStore:
             for row, run in enumerate(runs):
                 found.setdefault(run, (path, row))
         return found
+
+    def _chunk_limit(self, name: str) -> int:
+        """The largest chunk ``name`` can have: three int64 arrays of all its runs, and room to spare."""
+        spec = self.specs[name]
+        return 3 * 8 * max(1, int(spec.runs)) * max(1, int(getattr(spec, "episodes", 1))) + (1 << 20)
 
     def reusable(self, name: str) -> dict[int, tuple[Path, int]]:
         """The finished runs of ``name`` that a resume reuses: those among its 0..runs-1."""
@@ -336,7 +348,7 @@ class ResultStore:
         for run in wanted:
             path, row = where[run]
             if path not in cache:
-                with np.load(path) as data:
+                with np.load(io.BytesIO(_read(path, self._chunk_limit(name)))) as data:
                     cache[path] = {k: data[k] for k in columns}
             for key in columns:
                 columns[key].append(cache[path][key][row])

@@ -55,7 +55,9 @@ def _read_manifest(out: Path) -> dict[str, str] | None:
     path = inside(out, SWEEP_MANIFEST)
     if not path.exists():
         return None
-    text = path.read_bytes().decode("utf-8", errors="replace")
+    from rdrkit.fileio import read_text
+
+    text = read_text(path)  # bounded, regular files only: a FIFO here must not hang the sweep
     try:
         data = json.loads(text)
     except ValueError as exc:

@@ -137,5 +137,5 @@ def test_a_named_fifo_nobody_writes_does_not_hang(tmp_path, capsys):
 
     fifo = tmp_path / "cases.csv"
     os.mkfifo(fifo)
-    code, _, err = run(capsys, "test", MC, str(fifo))  # read as end of file at once
-    assert code == 2 and "the case file is empty" in err
+    code, _, err = run(capsys, "test", MC, str(fifo))  # refused before it is opened for reading
+    assert code == 2 and "not a regular file" in err and "Traceback" not in err
