@@ -27,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
         import pygls  # noqa: F401
     except ImportError as exc:
         print(
-            f"rdrkit lsp: error: the language server needs pygls, which is not installed ({exc.name} is missing)\n"
+            f"rdrkit lsp: error: the language server needs the extra rdrkit[lsp] ({exc.name} is not installed)\n"
             "  hint: pip install 'rdrkit[lsp]'",
             file=sys.stderr,
         )

@@ -11,6 +11,7 @@ unless it negotiates otherwise) by pygls's position codec.
 from __future__ import annotations
 
 import asyncio
+from typing import BinaryIO
 
 from lsprotocol import types
 from pygls.lsp.server import LanguageServer
@@ -52,8 +53,65 @@ class RdrLanguageServer(LanguageServer):
         self._analyses: dict[str, tuple[int | None, str, Analysis]] = {}
         self._pending: dict[str, asyncio.TimerHandle] = {}
 
+    def start_io(self, stdin: BinaryIO | None = None, stdout: BinaryIO | None = None) -> None:
+        """Serve over stdio with rdrkit's bounded framing (``rdrkit.lsp.transport``)."""
+        import sys
+        import threading
+
+        from pygls.io_ import StdoutWriter
+
+        from rdrkit.lsp.transport import MAX_HEADER_LINE, serve
+
+        source = stdin or sys.stdin.buffer
+        stop = self._stop_event = threading.Event()
+        self.protocol.set_writer(StdoutWriter(stdout or sys.stdout.buffer))
+
+        async def main() -> None:
+            loop = asyncio.get_running_loop()
+
+            def readline() -> asyncio.Future[bytes]:
+                return loop.run_in_executor(self.thread_pool, source.readline, MAX_HEADER_LINE)
+
+            def read(n: int) -> asyncio.Future[bytes]:
+                return loop.run_in_executor(self.thread_pool, source.read, n)
+
+            await serve(stop, readline, read, self.protocol)
+
+        try:
+            asyncio.run(main())
+        except (BrokenPipeError, KeyboardInterrupt, SystemExit):
+            pass
+        finally:
+            self.shutdown()
+
+    def document(self, uri: str) -> TextDocument:
+        """An opened document, or a bounded regular file on disk; else a JSON-RPC invalid-params error.
+
+        pygls would read a never-opened document from disk whole (``file:///dev/zero``) or
+        block on a FIFO; rdrkit reads only what ``rdrkit.fileio`` reads.
+        """
+        from urllib.parse import unquote
+
+        from pygls.exceptions import JsonRpcInvalidParams
+        from pygls.uris import to_fs_path
+
+        from rdrkit.errors import RdrkitError
+        from rdrkit.fileio import read_source
+
+        opened = self.workspace.text_documents.get(unquote(uri))
+        if opened is not None:
+            return opened
+        path = to_fs_path(uri) if uri.startswith("file:") else None
+        if path is None:
+            raise JsonRpcInvalidParams(f"{uri} is not an open document (open it first)")
+        try:
+            text = read_source(path)
+        except (OSError, RdrkitError) as exc:
+            raise JsonRpcInvalidParams(f"{uri} is not open and cannot be read: {exc}") from None
+        return TextDocument(uri, source=text, position_codec=self.workspace.position_codec)
+
     def analysis(self, uri: str) -> tuple[TextDocument, Analysis]:
-        doc = self.workspace.get_text_document(uri)
+        doc = self.document(uri)
         cached = self._analyses.get(uri)
         if cached is None or cached[0] != doc.version or cached[1] != doc.source:
             try:
@@ -72,8 +130,14 @@ class RdrLanguageServer(LanguageServer):
         return doc, cached[2]
 
     def publish(self, uri: str) -> None:
+        from pygls.exceptions import JsonRpcException
+
         self._pending.pop(uri, None)
-        doc, found = self.analysis(uri)
+        try:
+            doc, found = self.analysis(uri)
+        except JsonRpcException as exc:  # a notification for a document it cannot serve: no answer is due
+            self.window_log_message(types.LogMessageParams(types.MessageType.Warning, f"rdrkit: {exc}"))
+            return
         diagnostics = [_diagnostic(doc, f) for f in found.findings]
         self.text_document_publish_diagnostics(
             types.PublishDiagnosticsParams(uri=uri, diagnostics=diagnostics, version=doc.version)

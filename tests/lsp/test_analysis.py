@@ -87,7 +87,7 @@ def test_the_command_names_the_extra_when_pygls_is_missing() -> None:
     code = "import sys; sys.modules['pygls'] = None; from rdrkit.cli import main; sys.exit(main(['lsp']))"
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60)
     assert proc.returncode == 2 and proc.stdout == ""
-    assert "needs pygls" in proc.stderr and "pip install 'rdrkit[lsp]'" in proc.stderr
+    assert "needs the extra rdrkit[lsp]" in proc.stderr and "pip install 'rdrkit[lsp]'" in proc.stderr
     assert "Traceback" not in proc.stderr
 
 
