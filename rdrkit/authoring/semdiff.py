@@ -96,7 +96,9 @@ class _Signatures:
         for _, node in reversed(list(kb.nodes())):  # children before parents
             key = (
                 self.formula(node),
-                node.conclusion,
+                # What the rule advises, not its text: each file's own @no-advice is "no advice"
+                # (the same subtree under two different @no-advice lines advises differently).
+                _advice(kb, node),
                 -1 if node.true is None else self.of[id(node.true)],
                 -1 if node.false is None else self.of[id(node.false)],
             )
@@ -154,9 +156,12 @@ def semantic_diff(
                 if sub.satisfiable:
                     stack.append((sub, o, oc, n.true, n) if held else (sub, o, oc, n.false, nc))
         elif _advice(old, oc) != _advice(new, nc):
+            witness = ctx.witness(names)
+            if witness is None:
+                continue  # a region that holds no float holds no case: nothing differs there
             key = (id(oc), id(nc))
             if key not in found:
-                found[key] = [oc, nc, [], ctx.witness(names)]
+                found[key] = [oc, nc, [], witness]
             found[key][2].append(describe_context(ctx))
     out = []
     for oc, nc, regions, witness in found.values():

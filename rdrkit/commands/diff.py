@@ -72,7 +72,11 @@ class _Unreadable(Exception):
 
 
 def _shown(v: float | bool) -> str:
-    return ("true" if v else "false") if isinstance(v, bool) else f"{v:g}"
+    """A witness value as the shortest text that reads back as it (``0.1234568``, not ``0.123457``)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    text = repr(float(v))
+    return text[:-2] if text.endswith(".0") else text
 
 
 def changes_json(changes: list) -> dict:
@@ -101,7 +105,9 @@ def changes_text(old: KnowledgeBase, new: KnowledgeBase, changes: list) -> list[
         o = f"{old.source}:{c.old_line}" if c.old_line else "no rule held"
         w = f"{new.source}:{c.new_line}" if c.new_line else "no rule held"
         out.append(f"  where {c.region}")
-        out.append(f"    old {c.old} ({o}), new {c.new} ({w})")
+        was = c.old + (" = no advice" if c.old == old.no_advice else "")
+        now = c.new + (" = no advice" if c.new == new.no_advice else "")
+        out.append(f"    old {was} ({o}), new {now} ({w})")
         out.append(f"    e.g. {', '.join(f'{k}={_shown(v)}' for k, v in c.witness.items())}")
     return out
 
@@ -145,6 +151,11 @@ def _git(args: argparse.Namespace) -> int:
 
         text = render_syntax_error(err) if isinstance(err, RdrSyntaxError) else str(err)
         sys.stdout.write(f"semantic diff: not computed: {text}\n")
+        return 0
+    except Exception as exc:  # git stops at a driver that fails: say so and exit 0 all the same
+        sys.stdout.write(
+            f"semantic diff: not computed: internal error of rdrkit: {type(exc).__name__}: {exc}\n"
+        )
         return 0
     sys.stdout.write("semantic diff: " + "\n".join(changes_text(old, new, changes)) + "\n")
     return 0

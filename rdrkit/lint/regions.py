@@ -67,8 +67,21 @@ def compare_region(op: str, k: float) -> Region:
 
 
 def _nonempty(iv: Interval) -> bool:
-    lo, lc, hi, hc = iv
-    return lo < hi or (lo == hi and lc and hc)
+    """Whether the interval holds a float: features are floats, so ``(0.3, 0.30000000000000004)``,
+    between two neighbouring floats, holds no case."""
+    _, _, hi, hc = iv
+    first = _first(iv)
+    return first < hi or (first == hi and hc)
+
+
+def _first(iv: Interval) -> float:
+    """The smallest float the interval may hold (its low bound, or the float after it)."""
+    return iv[0] if iv[1] else math.nextafter(iv[0], INF)
+
+
+def _last(iv: Interval) -> float:
+    """The largest float the interval may hold (its high bound, or the float before it)."""
+    return iv[2] if iv[3] else math.nextafter(iv[2], -INF)
 
 
 def _meet(a: Interval, b: Interval) -> Interval:
@@ -149,7 +162,11 @@ def _round_inside(lo: float, lc: bool, hi: float, hc: bool) -> float:
         # Half-open to infinity: the integer nearest the finite bound, on the inside.
         x = float(math.floor(hi)) if lo == -INF else float(math.ceil(lo))
         step = -1.0 if lo == -INF else 1.0
-        return x if contains((iv,), x) else x + step
+        # Beyond 2**53 an integer step may not move; the float next to the bound always does.
+        for candidate in (x, x + step, _last(iv) if lo == -INF else _first(iv)):
+            if contains((iv,), candidate):
+                return candidate
+        return x
     if lo == hi:
         return lo
     mid = (lo + hi) / 2
@@ -157,6 +174,9 @@ def _round_inside(lo: float, lc: bool, hi: float, hc: bool) -> float:
         for candidate in (round(mid, digits), round(lo, digits), round(hi, digits)):
             if contains((iv,), candidate):
                 return candidate + 0.0
+    for candidate in (mid, _first(iv), _last(iv)):  # an interval narrower than any decimal
+        if contains((iv,), candidate):
+            return candidate + 0.0
     return mid
 
 
@@ -175,7 +195,9 @@ def nice_point(region: Region) -> float | None:
 
 
 def _short(x: float) -> str:
-    return f"{x:g}"
+    """The shortest text that reads back as ``x`` (``0.1234568``, not ``0.123457``)."""
+    text = repr(float(x))
+    return text[:-2] if text.endswith(".0") else text
 
 
 def describe(region: Region) -> str:
