@@ -57,8 +57,11 @@ def max_input_bytes() -> int | None:
             f"RDRKIT_MAX_INPUT_BYTES={os.environ['RDRKIT_MAX_INPUT_BYTES']!r} is not a size "
             "(write bytes, e.g. 1000000, 500k, 64M or 0 for no limit)"
         ) from None
-    if value < 0 or value != value:
-        raise InputRefused("RDRKIT_MAX_INPUT_BYTES must be 0 (no limit) or more")
+    if value < 0 or value != value or value == float("inf"):
+        raise InputRefused(
+            "RDRKIT_MAX_INPUT_BYTES must be a finite size, 0 (no limit) or more "
+            f"(got {os.environ['RDRKIT_MAX_INPUT_BYTES']!r})"
+        )
     return None if value == 0 else int(value)
 
 

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from rdrkit import tomltext
 from rdrkit.envs.catalogue import CATALOGUE, TAXI_ALIASES
 from rdrkit.envs.schemas import EnvSchema
 from rdrkit.errors import RdrValueError
@@ -63,7 +64,7 @@ def load_names(path: str | Path) -> Names:
     """Read and check a names file; mistakes are ``RdrValueError`` naming the file and the key."""
     where = str(path)
     try:
-        data = tomllib.loads(read_bytes(path).decode("utf-8"))
+        data = tomltext.loads(read_bytes(path).decode("utf-8"))
     except UnicodeDecodeError:
         raise RdrValueError(f"{where}: not UTF-8 text (save the names file as UTF-8)") from None
     except tomllib.TOMLDecodeError as exc:

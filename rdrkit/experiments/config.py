@@ -170,8 +170,10 @@ def parse_config(text: str, source: str = "<config>") -> ExperimentConfig:
     """Parse config ``text``; every problem is collected and raised as one ``ConfigError``."""
     import tomllib
 
+    from rdrkit import tomltext
+
     try:
-        data = tomllib.loads(text)
+        data = tomltext.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError([decode_error_location(exc, source)]) from None
     checker = _Checker(source, Locator(text))

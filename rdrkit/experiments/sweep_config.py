@@ -136,8 +136,10 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
     """Parse sweep ``text``; every problem is collected and raised as one ``ConfigError``."""
     import tomllib
 
+    from rdrkit import tomltext
+
     try:
-        data = tomllib.loads(text)
+        data = tomltext.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError([decode_error_location(exc, source)]) from None
     locator = Locator(text)
@@ -277,13 +279,15 @@ def parse_setting(text: str) -> dict[str, Any]:
     """
     import tomllib
 
+    from rdrkit import tomltext
+
     lines = ["[axes]"]
     for part in (p.strip() for p in text.split(",") if p.strip()):
         key, sep, value = part.partition("=")
         if not sep:
             raise ConfigError([(SourceLocation("--setting", 1, 1), f"expected KEY=VALUE, not {part!r}")])
         try:
-            tomllib.loads(f"v = {value.strip()}")
+            tomltext.loads(f"v = {value.strip()}")
             literal = value.strip()
         except tomllib.TOMLDecodeError:
             literal = json.dumps(value.strip())

@@ -12,6 +12,7 @@ Any other key or table under ``[tool.rdrkit]`` (``select`` one level too high, a
 from __future__ import annotations
 
 import fnmatch
+import os
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -55,10 +56,10 @@ class LintConfig:
         return on and not any(rule.selected_by(t) for t in ignored)
 
     def _relative(self, file: str) -> str:
-        p = Path(file).resolve()
+        p = Path(os.path.realpath(file))
         if self.root is not None:
             try:
-                return p.relative_to(self.root.resolve()).as_posix()
+                return p.relative_to(os.path.realpath(self.root)).as_posix()
             except ValueError:
                 pass
         return p.as_posix()
@@ -117,8 +118,10 @@ def load_config(path: Path) -> LintConfig | None:
     """The lint configuration in ``path`` (a pyproject.toml); None when it has no ``[tool.rdrkit]``."""
     import tomllib
 
+    from rdrkit import tomltext
+
     try:
-        data = tomllib.loads(read_bytes(path).decode("utf-8"))
+        data = tomltext.loads(read_bytes(path).decode("utf-8"))
     except UnicodeDecodeError:
         raise RdrValueError(f"{path}: not UTF-8 text (save it as UTF-8)") from None
     except tomllib.TOMLDecodeError as exc:
@@ -174,7 +177,8 @@ _CACHE: dict[tuple[Path, int, int], LintConfig | None] = {}
 
 def find_config(file: str) -> LintConfig:
     """The configuration for ``file``: the nearest pyproject.toml with ``[tool.rdrkit]`` above it."""
-    start = Path(file).resolve().parent if file not in ("-", "<stdin>") else Path.cwd()
+    # os.path.realpath, not Path.resolve: a symbolic-link loop is the reader's error to report, not ours
+    start = Path(os.path.realpath(file)).parent if file not in ("-", "<stdin>") else Path.cwd()
     for folder in (start, *start.parents):
         candidate = folder / "pyproject.toml"
         try:
