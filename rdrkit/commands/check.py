@@ -124,8 +124,17 @@ def schema_errors(kb: KnowledgeBase, text: str) -> list:
     config = LintConfig(select=SCHEMA_RULES)
     quiet = suppressions_of(ctx.lines)
     found = [f for r in RULES if config.enabled(r) for f in r.check(ctx) if f.severity == "error"]
+    # RDR205: a header that contradicts its @env (one verdict with lint); its "unknown
+    # environment" is decided by unopenable_env, which resolves the id as teach would.
+    found += [f for f in _env_rule().check(ctx) if not f.message.startswith("unknown environment")]
     found += unopenable_env(ctx)
     return sorted((f for f in found if not quiet.silences(f)), key=lambda f: f.sort_key)
+
+
+def _env_rule():
+    from rdrkit.lint.rules.schema_mismatch import RULE
+
+    return RULE
 
 
 def unopenable_env(ctx) -> list:

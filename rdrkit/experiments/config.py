@@ -287,8 +287,12 @@ class _Checker:
                 return True
             value = base
         if key == "env" and value not in KNOWN_ENVS:
-            if _generic_env(value):
+            why = _env_problem(value)
+            if why is None:
                 return True  # any other gymnasium env rdrkit has a schema for (docs/environments.md)
+            if not why.startswith("unknown environment"):
+                self.problem(path, why)  # known, but not usable: its action space, a module, ...
+                return False
             from rdrkit.envs.schemas import KNOWN_ENV_IDS
 
             tail = suggestion(value, KNOWN_ENV_IDS)
@@ -322,22 +326,65 @@ class _Checker:
         try:
             spec = ExperimentSpec(name=name, **values)
             check_sizes((spec,))
-            return spec
         except (ValueError, TypeError) as exc:  # the engine's own checks, located at the table
             message = str(exc)
             self.problem(path, message if message.startswith(f"{name}:") else f"{name}: {message}")
             return None
+        wrong = rules_user_problem(spec.user, spec.env)
+        if wrong is not None:  # found now, located, before any run or manifest
+            self.problem(path + ("user",) if "user" in values else path, f"{name}: {wrong}")
+            return None
+        return spec
 
 
-def _generic_env(env_id: str) -> bool:
-    """Whether rdrkit has a schema for ``env_id`` beyond the paper's two (a gymnasium env)."""
+def rules_user_problem(user: str | None, env: str) -> str | None:
+    """Why the rule-based user ``user`` cannot advise in ``env`` (None: it can, or is no rules user).
+
+    Its knowledge base must be for that environment (its ``@env``) and read only the
+    environment's features and conclude only its conclusions.
+    """
+    if not user or not user.startswith("rules:"):
+        return None
+    from rdrkit.conditions import features_read
+    from rdrkit.envs.schemas import schema_for
+    from rdrkit.errors import RdrkitError
+
+    name = user[len("rules:") :].split("+", 1)[0]
+    try:
+        if name.endswith(".rdr"):
+            from rdrkit.fileio import read_source
+            from rdrkit.syntax import parse
+
+            kb = parse(read_source(name), name)
+        else:
+            from rdrkit.syntax import bundled_kb
+
+            kb = bundled_kb(name)
+        schema = schema_for(env)
+    except (RdrkitError, OSError, KeyError, ValueError) as exc:
+        return f"user {user!r}: {exc}"
+    if kb.header.env and kb.header.env != env:
+        return f"user {user!r} is a knowledge base for {kb.header.env}, not {env}"
+    unknown = sorted(
+        {f for _, n in kb.nodes() for f in features_read(n.condition)} - set(schema.feature_names)
+    )
+    if unknown:
+        return f"user {user!r} reads {', '.join(unknown)}, which {env} does not have ({', '.join(schema.feature_names)})"
+    foreign = sorted({n.conclusion for _, n in kb.nodes()} - {*schema.conclusion_names, kb.no_advice})
+    if foreign:
+        return f"user {user!r} concludes {', '.join(foreign)}, which is no action of {env}"
+    return None
+
+
+def _env_problem(env_id: str) -> str | None:
+    """Why rdrkit has no schema for ``env_id`` (None: it has one, a gymnasium env beyond the paper's)."""
     from rdrkit.envs.schemas import schema_for
 
     try:
         schema_for(env_id)
-    except (ValueError, ImportError):
-        return False
-    return True
+    except (ValueError, ImportError) as exc:
+        return str(exc)
+    return None
 
 
 def _options(tp: Any) -> tuple[Any, ...]:

@@ -177,12 +177,15 @@ def test_cli_only_with_an_unknown_name_suggests_one(tmp_path, capsys):
 
 def test_a_users_own_knowledge_base_is_found_relative_to_the_config(tmp_path):
     (tmp_path / "kbs").mkdir()
-    (tmp_path / "kbs" / "mine.rdr").write_text("whatever the parser says later\n")
+    (tmp_path / "kbs" / "mine.rdr").write_text("IF TRUE: EXPLORE\n  IF velocity < 0: GO LEFT\n")
     text = '[experiments.R]\nenv = "rdrkit/MountainCar-v0"\nagent = "rdr"\nuser = "rules:kbs/{}"\n'
     config = parse_config(text.format("mine.rdr"), str(tmp_path / "c.toml"))
     assert config.specs[0].user == f"rules:{(tmp_path / 'kbs' / 'mine.rdr').resolve()}"
     with pytest.raises(ConfigError, match=r"c.toml:4:1: user 'rules:kbs/nope.rdr': no knowledge base at"):
         parse_config(text.format("nope.rdr"), str(tmp_path / "c.toml"))
+    (tmp_path / "kbs" / "bad.rdr").write_text("whatever\n")  # checked when the config is read
+    with pytest.raises(ConfigError, match=r"c.toml:4:1: R: user .*bad.rdr:1:1: unexpected 'whatever'"):
+        parse_config(text.format("bad.rdr"), str(tmp_path / "c.toml"))
 
 
 @pytest.mark.parametrize("command", ["experiment", "sweep"])
