@@ -138,8 +138,11 @@ def _located(data: bytes, pos: int, source: str, message: str, hint: str | None 
     return RdrSyntaxError(message, location, text, hint)
 
 
-def decode_source(data: bytes, source: str = "<bytes>") -> str:
-    """The text of a rule file's bytes (see the module docstring); LF line ends, no BOM."""
+def decode_source(data: bytes, source: str = "<bytes>", kind: str = "a .rdr file") -> str:
+    """The text of a rule file's bytes (see the module docstring); LF line ends, no BOM.
+
+    ``kind`` names the file in the messages (``a case file``).
+    """
     if data.startswith((b"\xff\xfe", b"\xfe\xff")):
         raise _located(
             data, 0, source, "this file is UTF-16 text; rdrkit reads UTF-8", hint="save the file as UTF-8"
@@ -152,8 +155,8 @@ def decode_source(data: bytes, source: str = "<bytes>") -> str:
             data,
             nul,
             source,
-            "the file contains a NUL byte; a .rdr file is text",
-            hint="is this a binary file? rule files are UTF-8 text",
+            f"the file contains a NUL byte; {kind} is text",
+            hint=f"is this a binary file? {kind} is UTF-8 text",
         )
     try:
         text = data.decode("utf-8")

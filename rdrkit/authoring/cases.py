@@ -48,7 +48,7 @@ def read_cases(
     from rdrkit.fileio import decode_source
 
     data = read_input(path)
-    return parse_cases(decode_source(data, path), path, features, conclusions)
+    return parse_cases(decode_source(data, path, kind="a case file (CSV)"), path, features, conclusions)
 
 
 def _error(
@@ -90,6 +90,17 @@ def parse_cases(
         ) from None
     header = [h.strip() for h in header]
     starts = _columns(lines[0])
+    for sep in (";", "\t"):
+        if "expected" not in header and "expected" in (h.strip() for h in lines[0].split(sep)):
+            name = "semicolons" if sep == ";" else "tabs"
+            raise _error(
+                source,
+                1,
+                lines[0].index(sep) + 1,
+                lines[0],
+                f"the columns are separated by {name}; a case file separates them by commas",
+                "save the file as comma-separated values (CSV)",
+            )
     if "expected" not in header:
         raise _error(
             source,
@@ -139,6 +150,15 @@ def parse_cases(
             continue
         raw = lines[first - 1] if first - 1 < len(lines) else ""
         starts = _columns(raw)
+        if rows.line_num > first and raw.count('"') % 2:  # a quote opened and never closed
+            raise _error(
+                source,
+                first,
+                raw.rindex('"') + 1,
+                raw,
+                "this quote is not closed: the cell runs on to the end of the file",
+                'close the quote (") or remove it',
+            )
         if len(cells) != len(header):
             raise _error(
                 source,
@@ -183,6 +203,8 @@ def _value(
         )
     what = column
     try:
+        if "_" in cell:  # Python reads 1_0 as 10; a case file's numbers are decimals
+            raise ValueError(cell)
         x = float(cell)
     except ValueError:
         raise _error(

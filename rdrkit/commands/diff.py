@@ -161,6 +161,23 @@ def _git(args: argparse.Namespace) -> int:
     return 0
 
 
+def _same_environment(old: KnowledgeBase, new: KnowledgeBase, env: str | None) -> None:
+    """Refuse a comparison over no one environment: two files for different ones, or a file not for ``--env``."""
+    from rdrkit.errors import RdrValueError
+
+    for kb in (old, new):
+        if env and kb.header.env and kb.header.env != env:
+            raise RdrValueError(
+                f"{kb.source} is a knowledge base for {kb.header.env}, not {env}: "
+                "diff compares files over one environment's cases"
+            )
+    if not env and old.header.env and new.header.env and old.header.env != new.header.env:
+        raise RdrValueError(
+            f"{old.source} is for {old.header.env} and {new.source} for {new.header.env}: "
+            "diff compares two knowledge bases of one environment, whose cases they share"
+        )
+
+
 def run(args: argparse.Namespace) -> int:
     from rdrkit.authoring.semdiff import semantic_diff
 
@@ -182,7 +199,8 @@ def run(args: argparse.Namespace) -> int:
         if args.env:
             from rdrkit.authoring.schema import schema_of
 
-            features = schema_of(None, args.env).features
+            features = schema_of(None, args.env).features  # an unknown id first, with did-you-mean
+        _same_environment(old, new, args.env)
         changes = semantic_diff(old, new, features)
     except _Unreadable as err:
         err.report()

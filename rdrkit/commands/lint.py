@@ -91,6 +91,8 @@ def expand(paths: list[str]) -> list[str]:
                 dirs.sort()
                 found.extend(os.path.join(folder, f) for f in files if f.endswith(".rdr"))
             out.extend(sorted(found))  # a FIFO or a broken link is reported when it is read
+            if not found and len(paths) > 1:  # (one folder alone: lint_paths says so)
+                print(f"rdrkit: warning: no .rdr files found in {p}", file=sys.stderr)
         else:
             from rdrkit.commands.check import resolve_kb_name
 
@@ -119,6 +121,14 @@ def check_options(args: argparse.Namespace) -> None:
         raise RdrValueError("--unsafe-fixes only takes effect with --fix (add --fix, or drop it)")
     if getattr(args, "fix", False) and args.files.count("-") > 1:
         raise RdrValueError("- (standard input) can be given once")
+    if getattr(args, "statistics", False) and getattr(args, "format", "text") not in (
+        "text",
+        "full",
+        "concise",
+    ):
+        raise RdrValueError(
+            f"--statistics prints a table of counts, not --format {args.format}: drop one of the two"
+        )
 
 
 def lint_paths(args: argparse.Namespace, env_id: str | None = None):

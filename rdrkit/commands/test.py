@@ -67,6 +67,14 @@ def run(args: argparse.Namespace) -> int:
         report_error(err, color)
         return 2
     outcomes = run_tests(kb, cases)
+    if not outcomes:  # nothing ran: not a pass
+        given = "the CASES files hold no rows" if args.cases else "no CASES file was given"
+        print(
+            f"rdrkit test: error: nothing to test: {kb.source} has no @cornerstone and {given} "
+            "(rdrkit test KB CASES.csv)",
+            file=sys.stderr,
+        )
+        return 2
     if args.format == "json":
         text = as_json(outcomes, kb.source)
     elif args.format == "junit":
