@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from rdrkit import tomltext
 from rdrkit.envs.catalogue import CATALOGUE, TAXI_ALIASES
 from rdrkit.envs.schemas import EnvSchema
 from rdrkit.errors import RdrValueError
@@ -63,7 +64,7 @@ def load_names(path: str | Path) -> Names:
     """Read and check a names file; mistakes are ``RdrValueError`` naming the file and the key."""
     where = str(path)
     try:
-        data = tomllib.loads(read_bytes(path).decode("utf-8"))
+        data = tomltext.loads(read_bytes(path).decode("utf-8"))
     except UnicodeDecodeError:
         raise RdrValueError(f"{where}: not UTF-8 text (save the names file as UTF-8)") from None
     except tomllib.TOMLDecodeError as exc:
@@ -132,8 +133,10 @@ def _make(env_id: str) -> Any:
     import gymnasium
 
     from rdrkit.envs import register_envs
+    from rdrkit.envs.modules import import_for
 
     register_envs()
+    import_for(env_id)  # refuses a module nobody named on the command line
     return gymnasium.make(env_id)
 
 
@@ -141,24 +144,16 @@ def registered_spec(env_id: str) -> Any:
     """gymnasium's ``EnvSpec`` for ``env_id`` (None: not registered).
 
     ``module:Id`` imports ``module`` first, as ``gymnasium.make`` does, for an env of one's
-    own that registers itself when imported (docs/environments.md).
+    own that registers itself when imported (docs/environments.md), but only when the user
+    named it on the command line (``rdrkit.envs.modules``): a rule file's ``@env`` never runs code.
     """
-    import importlib
-
     import gymnasium
 
     from rdrkit.envs import register_envs
+    from rdrkit.envs.modules import import_for
 
     register_envs()
-    if ":" in env_id:
-        module, env_id = env_id.split(":", 1)
-        if not all(part.isidentifier() for part in module.split(".")):
-            raise RdrValueError(f"{module!r} is not a module name (in {module}:{env_id}): write module:EnvId")
-        try:
-            importlib.import_module(module)
-        except ImportError as exc:
-            raise RdrValueError(f"cannot import {module!r} (for {env_id!r}): {exc}") from None
-    return gymnasium.registry.get(env_id)
+    return gymnasium.registry.get(import_for(env_id))
 
 
 def gym_schema(env_id: str) -> EnvSchema | None:
