@@ -16,11 +16,12 @@ import queue
 import threading
 from collections import deque
 from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 from typing import Any
 
 from rdrkit.tui.breakpoints import Breakpoint
 
-__all__ = ["HISTORY", "DemoAdvisor", "HumanAdvisor", "SessionEnded"]
+__all__ = ["HISTORY", "DemoAdvisor", "DemoCheck", "HumanAdvisor", "SessionEnded"]
 
 HISTORY = 200  # steps kept for rewinding (the last N steps, across an episode's end)
 _ENDED = object()
@@ -46,6 +47,7 @@ class HumanAdvisor:
         self._agreed: set[tuple[int, str]] = set()  # (episode, rule path) reviewed and agreed
         self._steps_hit: set[tuple[int, int]] = set()
         self.last: Any = None  # the last Opportunity seen (what the UI draws)
+        self.offered = 0  # steps on which the advice model gave advice (followed or not)
         self.reason = ""  # why the last step-in happened
         self.waiting = False
         # Set by the owner of the training thread: whether that thread was cancelled.
@@ -75,9 +77,17 @@ class HumanAdvisor:
             self._agreed.add((opportunity.episode, c.classification_path))
 
     def after_step(self, crashed: bool) -> None:
-        """Told by the loop after each step (training thread)."""
-        if crashed and any(b.enabled and b.kind == "crash" for b in self.breakpoints):
-            self.step_in("breakpoint: the car crashed (PgUp rewinds to the steps before it)")
+        """Told by the loop after each step (training thread). A crash is shown at once, on
+        the step whose action crashed (the last one seen): waiting for the next step would
+        show the first step of the next episode instead."""
+        if not (crashed and any(b.enabled and b.kind == "crash" for b in self.breakpoints)):
+            return
+        if self.last is None:
+            return
+        self.reason = (
+            "breakpoint: the car crashed after this step's action (PgUp rewinds to the steps before it)"
+        )
+        self._ask(self.last)  # the answer is for a step already taken: its rule is kept, its advice not
 
     # -- asking -------------------------------------------------------------------------
     def why(self, opportunity: Any) -> str | None:
@@ -121,6 +131,9 @@ class HumanAdvisor:
     def _see(self, opportunity: Any) -> None:
         self.last = opportunity
         self.history.append(opportunity)
+        c = getattr(opportunity, "classification", None)
+        if c is not None and getattr(c, "advice", None) is not None:
+            self.offered += 1
 
     def _ask(self, opportunity: Any, *extra: Any) -> Any:
         """Hand ``opportunity`` to the UI and wait for its answer, or for the session to end."""
@@ -150,24 +163,62 @@ class HumanAdvisor:
         self._answers.put(_ENDED)
 
 
+@dataclass(frozen=True)
+class DemoCheck:
+    """The simulated user's look at a rule it gave, on a case of a later episode that the
+    rule classifies: the case beside the rule's cornerstone, then agreed with."""
+
+    line: int | None
+
+
 class DemoAdvisor(HumanAdvisor):
     """A simulated user answers, through the same step-in screen a person uses.
 
     The person may still step in (their key wins over the simulated user on that step).
     ``request(opportunity, proposal)`` receives the simulated user's rule-based ``Advice``;
     the UI plays it in the step-in screen and answers with it.
+
+    A rule user adds its rules where the root classifies (``rules:mc_full``'s two rules both
+    go below the root, which has no cornerstone), so its step-ins alone would never show
+    the core RDR view. It also looks, once per rule it gave, at the first case of a later
+    episode that the rule classifies: beside the rule's cornerstone, the view a teacher
+    uses to check a rule and to write an exception to it. It agrees and training goes on.
     """
 
     def __init__(self, user: Any, request: Callable[..., None], review: Iterable[str] = ()) -> None:
         super().__init__(request, review)
         self.user = user
+        self._checked: set[str] = set()  # paths of the rules already looked at
 
     def advise(self, opportunity: Any) -> Any:
         self._see(opportunity)
         if self.wants(opportunity):
             return self._maybe_ask(opportunity)
         advice = self.user.advise(opportunity)
+        name = getattr(self.user, "name", "the simulated user")
         if advice is None or getattr(advice, "condition", None) is None:
+            check = self._check_due(opportunity)
+            if check is not None:
+                self.reason = (
+                    f"demo: {name} checks its rule at line {check.line} on a new case, "
+                    "beside the case it was written for"
+                )
+                self._ask(opportunity, check)
             return advice
-        self.reason = f"demo: {getattr(self.user, 'name', 'the simulated user')} steps in"
+        self.reason = f"demo: {name} steps in"
         return self._ask(opportunity, advice)
+
+    def _check_due(self, opportunity: Any) -> DemoCheck | None:
+        """A look at the classifying rule, if it is this user's, unseen, from an earlier episode."""
+        c = getattr(opportunity, "classification", None)
+        if c is None:
+            return None
+        node = c.classification_node
+        if node is None or node.cornerstone is None or c.classification_path in self._checked:
+            return None
+        prov = node.provenance
+        ours = prov is not None and prov.by == getattr(self.user, "name", None)
+        if not ours or prov.episode is None or prov.episode >= opportunity.episode:
+            return None
+        self._checked.add(c.classification_path)
+        return DemoCheck(node.line)

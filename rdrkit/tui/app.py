@@ -207,6 +207,7 @@ class TeachApp(FileGuard, App[int]):
                 speed=self._start_speed,
                 describe=lambda: describe(self.advisor),
                 before_step=self.advisor.before_step if isinstance(self.advisor, ReplayAdvisor) else None,
+                offered=lambda: self.advisor.offered,
                 after_step=lambda record: self._after_step(trainer, record),
                 frame=lambda: frame_of(trainer, self.main.map_size) if self.env_id != MOUNTAIN_CAR else None,
                 baseline=baseline,

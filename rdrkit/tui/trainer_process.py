@@ -236,6 +236,7 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
         speed=config["speed"],
         describe=lambda: describe(advisor),
         before_step=advisor.before_step if isinstance(advisor, ReplayAdvisor) else None,
+        offered=lambda: advisor.offered,
         after_step=after_step,
         frame=(lambda: frame_of(trainer, size[0])) if env_id != MOUNTAIN_CAR else None,
         baseline=baseline,

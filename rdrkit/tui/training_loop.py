@@ -43,6 +43,8 @@ class Snapshot:
     reuse: float | None = None  # the probability of reusing the advice model this episode
     baseline_steps: tuple[int, ...] = ()
     baseline_rewards: tuple[float, ...] = ()
+    offered: int = 0  # steps on which the advice model gave advice
+    followed: int = 0  # steps on which the agent took it
 
 
 def snapshot_of(
@@ -57,6 +59,8 @@ def snapshot_of(
     frame: Any = None,
     model: str | None = None,
     baseline: Any = None,
+    offered: int = 0,
+    followed: int = 0,
 ) -> Snapshot:
     """A ``Snapshot`` of ``trainer`` (anything with the ``Trainer`` counters)."""
     reuse = getattr(trainer, "ppr_probability", None)
@@ -78,6 +82,8 @@ def snapshot_of(
         reuse=float(reuse()) if callable(reuse) else None,
         baseline_steps=_last(getattr(baseline, "episode_steps", ()), int),
         baseline_rewards=_last(getattr(baseline, "episode_rewards", ()), float),
+        offered=offered,
+        followed=followed,
     )
 
 
@@ -98,7 +104,8 @@ class TrainingLoop(LoopControls):
     ``set_kb`` hands the trainer a new advice model between two steps, never during one.
     ``before_step(n)`` runs before step ``n`` (counted from 0), ``after_step(record)`` after
     each step with the trainer's ``StepRecord``, both in the training thread. ``baseline``
-    is a second trainer (same seed, no rules) stepped alongside, for the curve.
+    is a second trainer (same seed, no rules) stepped alongside, for the curve. ``offered()``
+    counts the steps on which the advice model gave advice (the advisor sees each).
     At full speed the loop rests ``rest`` times as long as each batch took, and
     ``rest_interactive`` times as long for a second after ``hold()`` (the app calls it on
     every key and click), leaving the UI thread the GIL (docs/teaching.md has the figures).
@@ -117,6 +124,7 @@ class TrainingLoop(LoopControls):
         before_step: Callable[[int], None] | None = None,
         after_step: Callable[[Any], None] | None = None,
         baseline: Any = None,
+        offered: Callable[[], int] = lambda: 0,
         rest: float = 0.1,
         rest_interactive: float = 2.0,
         batch: float = _MAX_BATCH,
@@ -134,6 +142,8 @@ class TrainingLoop(LoopControls):
         self._before_step = before_step
         self._after_step = after_step
         self.baseline = baseline
+        self._offered = offered
+        self.followed = 0  # steps whose action the advice model chose
         self._wake = threading.Condition()
         self._single_steps = 0
         self._pending_kb: KnowledgeBase | None = None
@@ -217,6 +227,7 @@ class TrainingLoop(LoopControls):
             self._apply_kb()
         record = self.trainer.step()
         self.total_steps += 1
+        self.followed += getattr(record, "chosen_by", None) == "advice"
         if self.baseline is not None:
             self.baseline.step()
         if self._after_step is not None:
@@ -244,5 +255,7 @@ class TrainingLoop(LoopControls):
                 frame=self._frame(),
                 model=model,
                 baseline=self.baseline,
+                offered=self._offered(),
+                followed=self.followed,
             )
         )

@@ -23,6 +23,7 @@ from textual.widgets.option_list import Option
 from rdrkit.conditions import Condition
 from rdrkit.engine import Classification, affected_cornerstones, classify
 from rdrkit.kb import KnowledgeBase
+from rdrkit.tui.advisor import DemoCheck
 from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import Check, check_condition, stored_cornerstones, suggest_conditions
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
@@ -136,7 +137,13 @@ class StepInScreen(Screen[Decision]):
         self._recheck()
         if self.demo is not None and not getattr(self, "_demo_started", False):
             self._demo_started = True
-            self.set_timer(0.8 * self._pace, self._demo_pick)
+            if isinstance(self.demo, DemoCheck):
+                # A look at the case beside the rule's cornerstone: the difference list has
+                # the cursor, long enough to read it, then the user agrees.
+                self.query_one(DifferenceList).focus()
+                self.set_timer(3.0 * self._pace, self.action_agree)
+            else:
+                self.set_timer(0.8 * self._pace, self._demo_pick)
 
     # -- the demonstration: the simulated user's turn, played through the same screen -----
     def _demo_pick(self) -> None:

@@ -40,7 +40,9 @@ class StatsPanel(Widget):
                 ("episode", str(s.episode + 1)),
                 ("step", str(s.episode_step)),
                 ("total", str(s.total_steps)),
-                ("advised", f"{s.interactions} times"),
+                # Advice given, not rules added: the steps on which the model advised, and
+                # how many of those the agent followed (retention decides; see "reuse").
+                ("advice", f"followed {s.followed} of {s.offered}"),
             ]
             if s.reuse is not None:
                 rows.append(("reuse", f"{s.reuse:.0%} chance to follow"))
