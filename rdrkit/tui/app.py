@@ -464,7 +464,11 @@ class TeachApp(FileGuard, App[int]):
                 self.advisor.breakpoints = points
                 self._refresh_stats()
 
-        self.push_screen(BreakpointsScreen(self.advisor.breakpoints, self.schema.feature_names), chosen)
+        from rdrkit.tui.rulecheck import example_condition
+
+        names = self.schema.feature_names
+        example = example_condition(self.snapshot.case if self.snapshot else None, names)
+        self.push_screen(BreakpointsScreen(self.advisor.breakpoints, names, example), chosen)
 
     def action_rules(self) -> None:
         from rdrkit.tui.screens.rule_browser import RuleBrowserScreen

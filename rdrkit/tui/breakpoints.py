@@ -3,8 +3,8 @@
 A breakpoint is written as one line, the same on the command line (``--break``) and in the
 breakpoints screen (``b``):
 
-- a condition in the ``.rdr`` condition language, checked on every step's case
-  (``position < -1``, ``velocity > 0 AND position > 0.3``);
+- a condition in the ``.rdr`` condition language, checked on every step's case (on
+  Mountain Car ``position < -1``, ``velocity > 0 AND position > 0.3``);
 - ``line N``: the rule at line N of the file is the one that classified the case;
 - ``crash``: the step before ended in a crash (the self-driving car);
 - ``steps N``: the episode has run N steps.
@@ -65,7 +65,7 @@ def parse_breakpoint(text: str, features: tuple[str, ...] = ()) -> Breakpoint | 
 
     words = text.split()
     if not words:
-        return "type a condition (position < -1), line N, crash, or steps N"
+        return "type a condition on the features, line N, crash, or steps N"
     head = words[0].lower()
     if head in ("line", "steps"):
         if len(words) != 2 or not words[1].isdigit() or int(words[1]) < 1:

@@ -85,6 +85,17 @@ def parse_checked(text: str, feature_names: tuple[str, ...] = ()) -> Condition |
     return condition
 
 
+def example_condition(case: Case | None, feature_names: tuple[str, ...] = ()) -> str:
+    """A condition on this environment's own features, for a hint (``cart-velocity > 0`` for
+    CartPole): a hint naming Mountain Car's ``velocity`` elsewhere is a feature that does not exist."""
+    for name, value in (case or {}).items():
+        if not isinstance(value, bool):
+            return f"{name} > 0"
+    if case:
+        return next(iter(case))  # only Booleans: the feature itself is a condition
+    return f"{feature_names[0]} > 0" if feature_names else "x > 0"
+
+
 def check_condition(
     text: str, case: Case, cornerstone: Case | None, feature_names: tuple[str, ...] = ()
 ) -> Check:
@@ -92,7 +103,7 @@ def check_condition(
     from rdrkit.syntax import parse_condition
 
     if not text.strip():
-        return Check(None, "type a condition, e.g. velocity > 0")
+        return Check(None, f"type a condition, e.g. {example_condition(case, feature_names)}")
     try:
         condition = parse_condition(text)
     except RdrSyntaxError as err:

@@ -31,16 +31,19 @@ class BreakpointsScreen(ModalScreen[tuple[Breakpoint, ...]]):
         Binding("tab", "app.focus_next", "Next", show=False),
     ]
 
-    def __init__(self, points: tuple[Breakpoint, ...], features: tuple[str, ...]) -> None:
+    def __init__(
+        self, points: tuple[Breakpoint, ...], features: tuple[str, ...], example: str = "x > 0"
+    ) -> None:
         super().__init__()
         self.points = list(points)
         self.features = features
+        self.example = example  # a condition on this environment's features, for the hint
 
     def compose(self) -> ComposeResult:
         with Vertical(id="choice-box"):
             yield Label("Breakpoints: training pauses into step-in when one hits", classes="title")
             yield TextInput(
-                placeholder="position < -1   ·   line 7   ·   crash   ·   steps 300",
+                placeholder=f"{self.example}   ·   line 7   ·   crash   ·   steps 300",
                 id="break-input",
                 highlighter=RdrHighlighter(),
             )

@@ -16,7 +16,7 @@ from textual.widgets.option_list import Option
 from rdrkit.conditions import Condition
 from rdrkit.kb import KnowledgeBase
 from rdrkit.tui.messages import DifferencesTicked
-from rdrkit.tui.rulecheck import changed_cornerstones, check_condition
+from rdrkit.tui.rulecheck import changed_cornerstones, check_condition, example_condition
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
 from rdrkit.tui.widgets.difference_list import DifferenceList, fmt_value
 from rdrkit.tui.widgets.footer import Footer
@@ -38,6 +38,9 @@ class EditRuleScreen(ModalScreen[Edit | None]):
         Binding("escape", "cancel", "Cancel", priority=True),
         Binding("ctrl+s", "save", "Save the rule", priority=True),
     ]
+    # The editor has the keys from the start: keys typed right after `e` arrive before
+    # on_mount, and went to the difference list (the first focusable widget) or were lost.
+    AUTO_FOCUS = "#condition"
 
     def __init__(
         self, kb: KnowledgeBase, path: str, conclusions: tuple[str, ...], features: tuple[str, ...]
@@ -56,11 +59,15 @@ class EditRuleScreen(ModalScreen[Edit | None]):
         self.parent_cornerstone = parent.cornerstone if parent is not None else None
 
     def _differences_title(self) -> str:
-        if self.parent_cornerstone is None:
-            return "its cornerstone (the rule above has none): tick rows (space)"
+        # Named by line: "the rule above" read as the row above in the browser, which is
+        # often a sibling with a cornerstone of its own, not the rule this one refines.
         parent = self.kb.node_at(self.parent_path or "")
-        where = f"line {parent.line}" if parent.line else "the rule above"
-        return f"its cornerstone vs the cornerstone of {where}: tick rows (space)"
+        where = f"line {parent.line}" if parent.line else "the rule it refines"
+        if self.parent_path == "":
+            where += ", the root"
+        if self.parent_cornerstone is None:
+            return f"its cornerstone (it refines {where}, which has no cornerstone): tick rows (space)"
+        return f"its cornerstone vs the cornerstone of {where}, the rule it refines: tick rows (space)"
 
     def compose(self) -> ComposeResult:
         n = self.node
@@ -80,7 +87,8 @@ class EditRuleScreen(ModalScreen[Edit | None]):
                     n.cornerstone, self.parent_cornerstone, self.kb.header.features, id="differences"
                 )
             yield Label("IF (enter saves)")
-            yield ConditionEditor(self.original, id="editor")
+            example = example_condition(self.node.cornerstone, self.features)
+            yield ConditionEditor(self.original, example=example, id="editor")
             yield Label("THEN")
             yield OptionList(*(Option(c, id=c) for c in self.conclusions), id="edit-conclusions")
             yield Static("", id="edit-note")

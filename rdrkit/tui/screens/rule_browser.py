@@ -27,8 +27,10 @@ __all__ = ["RuleBrowserScreen"]
 class RuleBrowserScreen(Screen[None]):
     BINDINGS = [
         Binding("escape", "close", "Back", priority=True),
-        ("e", "edit", "Edit"),
-        ("d", "delete", "Delete leaf"),
+        # Priority: the dialog opens when the key arrives, not when it has bubbled up from
+        # the table, after the keys typed behind it (which went to the table and were lost).
+        Binding("e", "edit", "Edit", priority=True),
+        Binding("d", "delete", "Delete leaf", priority=True),
         ("u", "undo", "Undo"),
         ("y", "redo", "Redo"),
     ]
@@ -98,11 +100,20 @@ class RuleBrowserScreen(Screen[None]):
     def _say(self, text: str, style: str = "") -> None:
         self.query_one("#rule-detail", Static).update(Text(text, style))
 
-    def _after(self, outcome) -> None:
+    def _after(self, outcome, done: str) -> None:
+        """Show what became of an action: ``done`` when it was made, else why not. Each
+        action says its own, so no message of an earlier action is left standing."""
         self.teach._show(outcome)
         self.fill()
         if outcome.error:
-            self._say(outcome.error, "bold red")
+            self._say(f"not done: {outcome.error}", "bold red")
+        elif not outcome.saved:
+            self._say(
+                f"{done}, in the session only: not saved ({outcome.save_error or outcome.outside_edit})",
+                "bold red",
+            )
+        else:
+            self._say(done, "green")
 
     def action_edit(self) -> None:
         from rdrkit.tui.screens.edit_rule import Edit, EditRuleScreen
@@ -115,14 +126,14 @@ class RuleBrowserScreen(Screen[None]):
             return
 
         def edited(edit: Edit | None) -> None:
-            if edit is not None:
-                self.teach.telemetry.forget(path, exact=True)  # a new rule, new figures
-                self._after(
-                    self.teach.teacher.edit(
-                        path, edit.condition, edit.conclusion, accept=edit.accept_cornerstone_change
-                    )
-                )
-                self._say("edited and saved", "green")
+            if edit is None:
+                self._say("edit discarded: the rule is unchanged", "yellow")
+                return
+            self.teach.telemetry.forget(path, exact=True)  # a new rule, new figures
+            outcome = self.teach.teacher.edit(
+                path, edit.condition, edit.conclusion, accept=edit.accept_cornerstone_change
+            )
+            self._after(outcome, "edited and saved (u undoes it)")
 
         kb = self.teach.session.kb
         self.app.push_screen(
@@ -143,8 +154,9 @@ class RuleBrowserScreen(Screen[None]):
         def answered(key: str | None) -> None:
             if key == "d":
                 self.teach.telemetry.forget(path)
-                self._after(self.teach.teacher.delete(path))
-                self._say("deleted (u undoes it)", "yellow")
+                self._after(self.teach.teacher.delete(path), "deleted (u undoes it)")
+            else:
+                self._say("not deleted", "yellow")
 
         self.app.push_screen(
             ChoiceScreen(
@@ -159,13 +171,13 @@ class RuleBrowserScreen(Screen[None]):
         if not self.teach.session.can_undo:
             self._say("nothing to undo", "yellow")
             return
-        self._after(self.teach.teacher.undo())
+        self._after(self.teach.teacher.undo(), "undone (y redoes it)")
 
     def action_redo(self) -> None:
         if not self.teach.session.can_redo:
             self._say("nothing to redo", "yellow")
             return
-        self._after(self.teach.teacher.redo())
+        self._after(self.teach.teacher.redo(), "redone")
 
     def action_close(self) -> None:
         self.dismiss(None)

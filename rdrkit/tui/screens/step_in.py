@@ -25,7 +25,13 @@ from rdrkit.engine import Classification, affected_cornerstones, classify
 from rdrkit.kb import KnowledgeBase
 from rdrkit.tui.advisor import DemoCheck
 from rdrkit.tui.messages import DifferencesTicked
-from rdrkit.tui.rulecheck import Check, check_condition, stored_cornerstones, suggest_conditions
+from rdrkit.tui.rulecheck import (
+    Check,
+    check_condition,
+    example_condition,
+    stored_cornerstones,
+    suggest_conditions,
+)
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
 from rdrkit.tui.widgets.difference_list import DifferenceList
 from rdrkit.tui.widgets.footer import Footer
@@ -120,7 +126,7 @@ class StepInScreen(Screen[Decision]):
                 yield Label("1. the agent should (THEN):  ↑↓ enter", id="then-label", classes="title")
                 yield OptionList(*(Option(c, id=c) for c in self.conclusions), id="conclusions")
                 yield Label("2. when (IF): tick differences (space) or type; enter commits", classes="title")
-                yield ConditionEditor(id="editor")
+                yield ConditionEditor(id="editor", example=example_condition(self.case, self.feature_names))
                 yield Label(self._suggestion_title(), classes="title")
                 options = [
                     Option(self._suggestion_label(s), id=str(i)) for i, s in enumerate(self.suggestions)

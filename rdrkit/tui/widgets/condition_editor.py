@@ -42,14 +42,15 @@ def check_text(check: Check, has_cornerstone: bool) -> Text:
 class ConditionEditor(Vertical):
     """``IF [condition]`` with live checking; the screen reacts to the Input's messages."""
 
-    def __init__(self, value: str = "", *, id: str | None = None) -> None:
+    def __init__(self, value: str = "", *, example: str = "x > 0", id: str | None = None) -> None:
         super().__init__(id=id)
         self._value = value
+        self._example = example  # a condition on the environment's own features
 
     def compose(self) -> ComposeResult:
         yield TextInput(
             self._value,
-            placeholder="condition, e.g. velocity > 0",
+            placeholder=f"condition, e.g. {self._example}",
             highlighter=RdrHighlighter(),
             id="condition",
             select_on_focus=False,
