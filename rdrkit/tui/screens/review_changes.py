@@ -68,9 +68,11 @@ class ReviewChangesScreen(ModalScreen[bool]):
         before = classify(self.kb, case).conclusion
         node = self.kb.node_at(path)
         where = f"line {node.line}" if node.line else f"node {path or 'root'}"
+        # The change first: after the case, the list cut the conclusion after the change
+        # ("GO RIGHT → GO…") in a 100-column terminal; a long case may still be cut at its end.
         text = Text(f"{where}: ")
-        text.append(", ".join(f"{k}={fmt_value(v)}" for k, v in case.items()), "bold")
-        text.append(f"   {before} → {after}", "yellow")
+        text.append(f"{before} → {after}", "yellow")
+        text.append("   " + ", ".join(f"{k}={fmt_value(v)}" for k, v in case.items()), "bold")
         return text
 
     def action_toggle_change(self) -> None:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from rich.table import Table
 from rich.text import Text
 from textual.binding import Binding
 from textual.reactive import reactive
@@ -101,42 +100,8 @@ class DifferenceList(Widget, can_focus=True):
     def watch_cursor(self) -> None:
         self.refresh()
 
-    def render(self) -> Table:
-        # Narrow panes keep the essentials: tick, feature, the two values and the difference;
-        # the test a tick adds and the range come as room allows (and in the detail line).
-        width = self.size.width or 80
-        with_range = width >= 64
-        with_test = width >= 50
-        narrow = width < 44
-
-        def value(v: Value | None) -> str:
-            return f"{v:.3g}" if narrow and isinstance(v, float) else fmt_value(v)
-
-        table = Table(expand=False, box=None, padding=(0, 1), header_style="bold", show_edge=False)
-        table.add_column("", width=1, no_wrap=True)
-        table.add_column("feature", no_wrap=True, max_width=14)
-        table.add_column("case", no_wrap=True, justify="right")
-        if self.has_cornerstone:
-            table.add_column("corner", no_wrap=True, justify="right")
-            table.add_column("Δ", no_wrap=True, justify="right")
-        if with_range:
-            table.add_column("range", no_wrap=True, style="dim")
-        if with_test:
-            table.add_column("tick adds", no_wrap=True)
-        for i, row in enumerate(self.rows):
-            here = i == self.cursor and self.has_focus
-            style = "bold" if row.differs and self.has_cornerstone else "" if row.offers else "dim"
-            box = Text("✓" if row.ticked else "·", "bold green" if row.ticked else "dim")
-            cells: list[Text | str] = [box, Text(row.feature, style), Text(value(row.value), style)]
-            if self.has_cornerstone:
-                cells.append(Text(value(row.other), style))
-                cells.append(_delta(row, narrow))
-            if with_range:
-                cells.append(row.range_text)
-            if with_test:
-                cells.append(Text(row.test, "green" if row.ticked else "dim"))
-            table.add_row(*cells, style="reverse" if here else None)
-        return table
+    def render(self) -> Text:
+        return layout(self.rows, self.size.width or 80, self.has_cornerstone, self.cursor, self.has_focus)
 
     def detail(self) -> Text:
         """The row under the cursor: the feature's range and description."""
@@ -151,12 +116,103 @@ class DifferenceList(Widget, can_focus=True):
         return text
 
 
-def _delta(row: DiffRow, narrow: bool = False) -> Text:
+_GAP = 2  # spaces between two columns
+
+
+def _delta(row: DiffRow) -> Text:
     """The direction (the case's value above or below the cornerstone's) and the size."""
     size = row.size
     if size is None:
         return Text("≠", "bold red") if row.differs else Text("=", "dim")
     if size == 0:
         return Text("=", "dim")
-    arrow = "↑" if size > 0 else "↓"
-    return Text(arrow if narrow else f"{arrow}{abs(size):.2g}", "bold yellow")
+    return Text(f"{'↑' if size > 0 else '↓'}{abs(size):.2g}", "bold yellow")
+
+
+def _cells(row: DiffRow, has_cornerstone: bool) -> dict[str, Text]:
+    style = "bold" if row.differs and has_cornerstone else "" if row.offers else "dim"
+    cells = {
+        "tick": Text("✓" if row.ticked else "·", "bold green" if row.ticked else "dim"),
+        "feature": Text(row.feature, style),
+        "case": Text(fmt_value(row.value), style),
+    }
+    if has_cornerstone:
+        cells["corner"] = Text(fmt_value(row.other), style)
+        cells["Δ"] = _delta(row)
+    cells["range"] = Text(row.range_text, "dim")
+    cells["tick adds"] = Text(row.test, "green" if row.ticked else "dim")
+    return cells
+
+
+def _line(columns: list[str], cells: dict[str, Text], widths: dict[str, int]) -> Text:
+    line = Text()
+    for i, name in enumerate(columns):
+        cell = cells[name].copy()
+        pad = widths[name] - cell.cell_len
+        right = name in ("case", "corner", "Δ")
+        if i:
+            line.append(" " * _GAP)
+        if right:
+            line.append(" " * pad)
+        line.append_text(cell)
+        if not right and i < len(columns) - 1:
+            line.append(" " * pad)
+    return line
+
+
+def layout(
+    rows: tuple[DiffRow, ...], width: int, has_cornerstone: bool, cursor: int = -1, focused: bool = False
+) -> Text:
+    """The rows at ``width`` cells, every value in full (nothing cut with an ellipsis).
+
+    One line a row when it fits; else the range goes (the detail line below the list gives
+    it); else the test a tick adds goes to a second line under its row; else (a narrow pane)
+    each value gets a labelled line of its own. What is still too long wraps.
+    """
+    table = [_cells(r, has_cornerstone) for r in rows]
+    head = {name: Text(name, "bold") for name in table[0]} if table else {}
+    head["tick"] = Text(" ")
+    widths = {name: max(c[name].cell_len for c in (head, *table)) for name in head}
+    values = ["case", "corner", "Δ"] if has_cornerstone else ["case"]
+    full = ["tick", "feature", *values, "range", "tick adds"]
+    without_range = [c for c in full if c != "range"]
+    first = ["tick", "feature", *values]
+
+    def fits(columns: list[str]) -> bool:
+        return sum(widths[c] for c in columns) + _GAP * (len(columns) - 1) <= width
+
+    columns = next((c for c in (full, without_range, first) if fits(c)), None)
+    lines: list[tuple[int, Text]] = []  # (row, line); -1 for the header
+    if columns is not None:
+        lines.append((-1, _line(columns, head, widths)))
+    for i, cells in enumerate(table):
+        if columns is not None:
+            lines.append((i, _line(columns, cells, widths)))
+            if columns is first and cells["tick adds"].plain:
+                lines.append(
+                    (i, Text(" " * (widths["tick"] + _GAP)) + Text("adds ", "dim") + cells["tick adds"])
+                )
+            continue
+        # Narrow: the feature (and the difference) on its line, then each value labelled.
+        top = cells["tick"] + Text(" ") + cells["feature"]
+        if has_cornerstone:
+            top += Text("  ") + cells["Δ"]
+        lines.append((i, top))
+        pair = Text("  case ", "dim") + cells["case"]
+        if has_cornerstone:
+            pair += Text("  corner ", "dim") + cells["corner"]
+        if pair.cell_len <= width:  # both values on one line where they fit
+            lines.append((i, pair))
+        else:
+            lines.append((i, Text("  case   ", "dim") + cells["case"]))
+            lines.append((i, Text("  corner ", "dim") + cells["corner"]))
+        if cells["tick adds"].plain:
+            lines.append((i, Text("  adds ", "dim") + cells["tick adds"]))
+    text = Text(no_wrap=False, overflow="fold")
+    for n, (i, line) in enumerate(lines):
+        if i == cursor and focused:
+            line.stylize("reverse")
+        if n:
+            text.append("\n")
+        text.append_text(line)
+    return text
