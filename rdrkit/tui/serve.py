@@ -1,9 +1,9 @@
 """``rdrkit teach ... --serve``: the same teaching session, in a web browser (textual-serve).
 
-textual-serve runs the command once per browser tab and relays the terminal to the page,
-so each tab is an ordinary ``rdrkit teach`` session on the same file (two tabs on one file
-see each other as outside edits, as two terminals would). It listens on 127.0.0.1 unless
-``--host`` says otherwise: the session writes files, so it is not for an open network.
+The server runs one ``rdrkit teach`` session and relays its terminal to the page; a reload,
+or another tab, attaches to the same running session (``serve_attach.py``). It listens on
+127.0.0.1 unless ``--host`` says otherwise: the session writes files, so it is not for an
+open network.
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ def session_command(args: argparse.Namespace) -> list[str]:
 
 def serve(args: argparse.Namespace) -> int:
     try:
-        from textual_serve.server import Server
+        from rdrkit.tui.serve_attach import AttachingServer
     except ImportError:
         print(
             "rdrkit: error: --serve needs textual-serve\n  hint: pip install 'rdrkit[serve]'",
@@ -70,5 +70,5 @@ def serve(args: argparse.Namespace) -> int:
         return 2
     command = shlex.join(session_command(args))
     print(f"serving rdrkit teach on http://{args.host}:{args.port} (ctrl+c stops)", file=sys.stderr)
-    Server(command, host=args.host, port=args.port, title=f"rdrkit teach {path.name}").serve()
+    AttachingServer(command, host=args.host, port=args.port, title=f"rdrkit teach {path.name}").serve()
     return 0

@@ -49,7 +49,30 @@ def _listening(port: int) -> bool:
         return s.connect_ex(("127.0.0.1", port)) == 0
 
 
-def test_a_rule_added_in_the_browser_reaches_the_file(tmp_path):
+def _sessions(server_pid: int) -> set[int]:
+    """The ids of the ``rdrkit teach`` sessions the server runs (its descendants, less itself)."""
+    children: dict[int, list[int]] = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            pid, rest = stat.read_text().split(" ", 1)
+            parent = int(rest.rsplit(")", 1)[1].split()[1])
+        except (OSError, ValueError, IndexError):
+            continue
+        children.setdefault(parent, []).append(int(pid))
+    found, todo = set(), [server_pid]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            todo.append(child)
+            try:
+                argv = (Path("/proc") / str(child) / "cmdline").read_bytes().split(b"\0")
+            except OSError:
+                continue
+            if b"teach" in argv and b"--serve" not in argv and b"-c" not in argv:
+                found.add(child)
+    return found
+
+
+def test_a_rule_added_in_the_browser_reaches_the_file_and_a_reload_reattaches(tmp_path):
     playwright = pytest.importorskip("playwright.sync_api")
     kb = tmp_path / "web.rdr"
     port = _free_port()
@@ -67,7 +90,7 @@ def test_a_rule_added_in_the_browser_reaches_the_file(tmp_path):
             page.goto(f"http://127.0.0.1:{port}/")
             _wait_for(kb.exists, 60, "the session to start and create the file")
             time.sleep(4)  # the app draws its first screen
-            page.mouse.click(640, 400)  # the terminal takes the keys
+            # No click: the page gives the terminal the keys by itself.
             page.keyboard.press("i")  # step in (paused: at the next step)
             time.sleep(3)
             page.keyboard.press("Enter")  # the first conclusion that changes something
@@ -78,6 +101,13 @@ def test_a_rule_added_in_the_browser_reaches_the_file(tmp_path):
             page.screenshot(path=str(shot))
             page.keyboard.press("Control+s")  # commit
             _wait_for(lambda: len(parse_file(kb)) == 2, 30, "the rule in the file")
+            sessions = _sessions(server.pid)
+            assert len(sessions) == 1
+            page.reload()  # the same session, not a new one from episode 1
+            time.sleep(5)
+            assert _sessions(server.pid) == sessions
+            page.keyboard.press("u")  # the reloaded page has the keys and the session's undo history
+            _wait_for(lambda: len(parse_file(kb)) == 1, 30, "the undo in the file")
             browser.close()
         if os.environ.get("RDRKIT_SCREENSHOTS"):
             shutil.copy(shot, Path(__file__).resolve().parents[2] / "docs" / "img" / "teach-browser.png")
@@ -88,4 +118,4 @@ def test_a_rule_added_in_the_browser_reaches_the_file(tmp_path):
         except subprocess.TimeoutExpired:
             server.kill()
     added = [n for p, n in parse_file(kb).nodes() if p]
-    assert len(added) == 1 and added[0].cornerstone is not None
+    assert added == []  # the rule was added, then undone after the reload
