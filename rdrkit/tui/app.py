@@ -34,7 +34,7 @@ from rdrkit.tui.screens.review_marks import ReviewMarksScreen
 from rdrkit.tui.screens.step_in import Decision, StepInScreen
 from rdrkit.tui.session import TeachSession
 from rdrkit.tui.teacher import Outcome, Teacher
-from rdrkit.tui.telemetry import Telemetry
+from rdrkit.tui.telemetry import Telemetry, advice_margin
 from rdrkit.tui.trainer_factory import TrainerFactory, describe, make_advice, make_trainer
 from rdrkit.tui.training_loop import Snapshot, TrainingLoop
 
@@ -264,8 +264,9 @@ class TeachApp(FileGuard, App[int]):
         o = self.advisor.last
         if o is not None:
             followed = getattr(record, "chosen_by", None) == "advice"
+            margin = advice_margin(trainer, o, self.schema)
             self.telemetry.on_step(
-                o, followed, float(getattr(record, "reward", 0.0)), over, self.session.kb.no_advice
+                o, followed, float(getattr(record, "reward", 0.0)), over, self.session.kb.no_advice, margin
             )
         if self.advisor.breakpoints:  # only a crash breakpoint looks (gymnasium's unwrapped is a walk)
             env = getattr(trainer, "env", None)

@@ -165,10 +165,11 @@ class ProcessLoop(LoopControls):
 
 def _child_main(conn: Any, config: dict[str, Any]) -> None:
     """The child: trainer, loop and advisor; controls read by a thread of its own."""
+    from rdrkit.envs.schemas import schema_for
     from rdrkit.tui.advisor import DemoAdvisor
     from rdrkit.tui.env_views import MOUNTAIN_CAR, frame_of
     from rdrkit.tui.recording import ReplayAdvisor
-    from rdrkit.tui.telemetry import Telemetry
+    from rdrkit.tui.telemetry import Telemetry, advice_margin
     from rdrkit.tui.trainer_factory import DEFAULT_RETENTION, describe, make_trainer
     from rdrkit.tui.training_loop import TrainingLoop
 
@@ -214,6 +215,7 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
             retention=retention,
         )
     telemetry = Telemetry()
+    schema = schema_for(env_id)
     size = [(60, 20)]
     no_advice = config["kb"].no_advice
     holder: dict[str, Any] = {}
@@ -221,8 +223,9 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
     def after_step(record: Any) -> None:
         over = trainer.episode != record.episode
         if advisor.last is not None:
+            margin = advice_margin(trainer, advisor.last, schema)
             telemetry.on_step(
-                advisor.last, record.chosen_by == "advice", float(record.reward), over, no_advice
+                advisor.last, record.chosen_by == "advice", float(record.reward), over, no_advice, margin
             )
         if advisor.breakpoints:  # only a crash breakpoint looks (gymnasium's unwrapped is a walk)
             env = getattr(trainer, "env", None)

@@ -1,7 +1,9 @@
 """The rule browser (``t``): every rule with what it does, to edit, delete, undo and redo.
 
 Each row: the line, the rule (indented by depth), its cornerstone, who added it, and its
-telemetry (fired, followed, mean return after following), refreshed as training goes.
+telemetry (fired, followed, and how the agent's own Q-values rate the advised action where
+the rule fired), refreshed as training goes; the line under the table says it in words for
+the rule under the cursor.
 """
 
 from __future__ import annotations
@@ -47,12 +49,13 @@ class RuleBrowserScreen(Screen[None]):
             id="title-bar",
         )
         yield DataTable(id="rules", cursor_type="row", zebra_stripes=True)
+        yield Static("", id="rule-figures")
         yield Static("", id="rule-detail")
         yield Footer()
 
     def on_mount(self) -> None:
         table = self.query_one(DataTable)
-        table.add_columns("line", "rule", "fired", "followed", "return after", "by", "cornerstone")
+        table.add_columns("line", "rule", "fired", "followed", "agent rates it", "by", "cornerstone")
         self._figures = self.teach.telemetry.figures()
         self.fill()
         table.focus()
@@ -66,7 +69,7 @@ class RuleBrowserScreen(Screen[None]):
         self._paths = []
         for path, node in self.teach.session.kb.nodes():
             f = self._figures.get(path, RuleFigures())
-            mean = f.mean_return
+            margin = f.margin
             prov = node.provenance
             corner = (
                 ", ".join(f"{k}={fmt_value(v)}" for k, v in node.cornerstone.items())
@@ -78,7 +81,7 @@ class RuleBrowserScreen(Screen[None]):
                 "  " * len(path) + f"IF {format_condition(node.condition)}: {node.conclusion}",
                 str(f.fired),
                 str(f.followed),
-                "" if mean is None else f"{mean:.1f}",
+                "" if margin is None else f"{margin:+.3g}",
                 prov.by if prov else "",
                 corner,
             )
@@ -86,12 +89,33 @@ class RuleBrowserScreen(Screen[None]):
         if self._paths:
             table.move_cursor(row=min(row, len(self._paths) - 1))
 
+    def on_data_table_row_highlighted(self) -> None:
+        self._explain()
+
+    def _explain(self) -> None:
+        """The rule under the cursor's figures, in words."""
+        from rdrkit.tui.telemetry import margin_words
+
+        path = self._path()
+        if path is None:
+            return
+        node = self.teach.session.kb.node_at(path)
+        f = self._figures.get(path, RuleFigures())
+        if path == "" or node.conclusion == self.teach.session.kb.no_advice:
+            words = "this rule gives no advice: the agent chooses for itself where it classifies"
+        elif not f.fired:
+            words = "this rule has not fired yet"
+        else:
+            words = f"fired {f.fired} times, followed {f.followed}; " + margin_words(f, node.conclusion)
+        self.query_one("#rule-figures", Static).update(Text(f"line {node.line}: {words}", "dim"))
+
     def show_figures(self, figures: dict[str, RuleFigures]) -> None:
         """New telemetry from training (only the figure cells change)."""
         if figures == self._figures:
             return
         self._figures = figures
         self.fill()
+        self._explain()
 
     def _path(self) -> str | None:
         row = self.query_one(DataTable).cursor_row

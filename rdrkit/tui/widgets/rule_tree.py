@@ -49,9 +49,11 @@ def tree_text(
         text.append(f"IF {format_condition(node.condition)}: {node.conclusion}", style)
         f = (figures or {}).get(path)
         if f is not None and f.fired:
-            mean = f.mean_return
-            after = "" if mean is None else f", return after {mean:.0f}"
-            text.append(f"   fired {f.fired}, followed {f.followed}{after}", "dim")
+            # The agent's own estimate where it fired, not the return after (which depends
+            # on when in an episode the rule fires): telemetry.py says why.
+            m = f.margin
+            view = "" if m is None else f", agent rates it {m:+.3g}"
+            text.append(f"   fired {f.fired}, followed {f.followed}{view}", "dim")
         text.append("\n")
         if new_path is not None and not new_shown and path == new_path[:-1]:
             new_shown = True
