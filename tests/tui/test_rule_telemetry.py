@@ -27,7 +27,9 @@ def test_the_figures_average_the_margin_where_the_rule_fired_and_keep_recent_fol
     t = Telemetry()
     t.on_step(_step("T"), True, -1.0, False, "EXPLORE", 2.0)
     t.on_step(_step("T"), False, -1.0, False, "EXPLORE", -1.0)
-    t.on_step(_step("", "EXPLORE"), False, -1.0, True, "EXPLORE", 5.0)  # the root gives no advice: not counted
+    t.on_step(
+        _step("", "EXPLORE"), False, -1.0, True, "EXPLORE", 5.0
+    )  # the root gives no advice: not counted
     f = t.figures()["T"]
     assert (f.fired, f.followed, f.margin) == (2, 1, 0.5)
     assert f.recent == (1,) and f.now == 0  # one follow in the finished episode
