@@ -34,7 +34,7 @@ from rdrkit.tui.screens.review_marks import ReviewMarksScreen
 from rdrkit.tui.screens.step_in import Decision, StepInScreen
 from rdrkit.tui.session import TeachSession
 from rdrkit.tui.teacher import Outcome, Teacher
-from rdrkit.tui.telemetry import Telemetry
+from rdrkit.tui.telemetry import Telemetry, advice_margin
 from rdrkit.tui.trainer_factory import TrainerFactory, describe, make_advice, make_trainer
 from rdrkit.tui.training_loop import Snapshot, TrainingLoop
 
@@ -207,6 +207,7 @@ class TeachApp(FileGuard, App[int]):
                 speed=self._start_speed,
                 describe=lambda: describe(self.advisor),
                 before_step=self.advisor.before_step if isinstance(self.advisor, ReplayAdvisor) else None,
+                offered=lambda: self.advisor.offered,
                 after_step=lambda record: self._after_step(trainer, record),
                 frame=lambda: frame_of(trainer, self.main.map_size) if self.env_id != MOUNTAIN_CAR else None,
                 baseline=baseline,
@@ -263,8 +264,9 @@ class TeachApp(FileGuard, App[int]):
         o = self.advisor.last
         if o is not None:
             followed = getattr(record, "chosen_by", None) == "advice"
+            margin = advice_margin(trainer, o, self.schema)
             self.telemetry.on_step(
-                o, followed, float(getattr(record, "reward", 0.0)), over, self.session.kb.no_advice
+                o, followed, float(getattr(record, "reward", 0.0)), over, self.session.kb.no_advice, margin
             )
         if self.advisor.breakpoints:  # only a crash breakpoint looks (gymnasium's unwrapped is a walk)
             env = getattr(trainer, "env", None)
@@ -463,7 +465,11 @@ class TeachApp(FileGuard, App[int]):
                 self.advisor.breakpoints = points
                 self._refresh_stats()
 
-        self.push_screen(BreakpointsScreen(self.advisor.breakpoints, self.schema.feature_names), chosen)
+        from rdrkit.tui.rulecheck import example_condition
+
+        names = self.schema.feature_names
+        example = example_condition(self.snapshot.case if self.snapshot else None, names)
+        self.push_screen(BreakpointsScreen(self.advisor.breakpoints, names, example), chosen)
 
     def action_rules(self) -> None:
         from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
