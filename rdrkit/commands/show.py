@@ -5,19 +5,22 @@ path that case takes); ``--format json`` the tree as nested data.
 
 Each rule shows which slot of its parent it fills (TRUE: the exception, tried when the parent
 held; FALSE: the alternative), its condition, its conclusion, and its cornerstone case when
-it has one. Drawn with box characters, or ASCII where the terminal cannot show them.
+it has one. Drawn with box characters, or ASCII where the terminal cannot show them. On a
+terminal the conditions and cases are highlighted as ``.rdr`` (``NO_COLOR`` or ``--color
+never`` turns it off; piped output is plain).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from rdrkit.cli import add_color_option
 from rdrkit.commands.check import read_kb, use_color
 from rdrkit.kb import KnowledgeBase
 
-__all__ = ["add_arguments", "run", "render_tree"]
+__all__ = ["add_arguments", "run", "render_tree", "tree_pieces"]
 
 _BOX = ("├─ ", "└─ ", "│  ", "   ", "→")
 _ASCII = ("|- ", "`- ", "|  ", "   ", "->")
@@ -32,35 +35,87 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--case", metavar="K=V,...", help="with --format dot: colour the path this case takes"
     )
-    add_color_option(parser)
+    add_color_option(
+        parser, "colour the tree and the error messages (default: on a terminal, unless NO_COLOR is set)"
+    )
+
+
+# A line of the tree as pieces: (text, how to colour it). "rdr" and "case" are read by the
+# highlighting lexer (a condition, a cornerstone case); the others are plain styles.
+Piece = tuple[str, str]
+_STYLE = {"art": "dim", "slot": "bold", "line": "dim", "title": "bold", "conclusion": "bold blue"}
 
 
 def render_tree(kb: KnowledgeBase, ascii_only: bool = False) -> list[str]:
     """The lines ``rdrkit show`` prints for ``kb`` (iterative: any depth)."""
+    return ["".join(text for text, _ in line) for line in tree_pieces(kb, ascii_only)]
+
+
+def tree_pieces(kb: KnowledgeBase, ascii_only: bool = False) -> list[list[Piece]]:
+    """``render_tree``'s lines, each cut into pieces that say how to colour them."""
     from rdrkit.syntax import format_case, format_condition
 
     tee, elbow, pipe, space, arrow = _ASCII if ascii_only else _BOX
     h = kb.header
     about = [x for x in (h.env, f"{len(kb)} rules", f"depth {kb.depth()}") if x]
-    out = [f"{h.title or kb.source}  ({', '.join(about)})"]
+    out: list[list[Piece]] = [[(h.title or kb.source, "title"), (f"  ({', '.join(about)})", "line")]]
     if kb.root is None:
-        out.append("(no rules)")
+        out.append([("(no rules)", "line")])
         return out
     # (node, prefix for its own line, prefix for its children, slot label)
     stack = [(kb.root, "", "", "")]
     while stack:
         node, lead, rest, label = stack.pop()
         where = f"  [line {node.line}]" if node.line else ""
-        out.append(f"{lead}{label}IF {format_condition(node.condition)} {arrow} {node.conclusion}{where}")
+        out.append(
+            [
+                (lead, "art"),
+                (label, "slot"),
+                (f"IF {format_condition(node.condition)}", "rdr"),
+                (f" {arrow} ", "art"),
+                (node.conclusion, "conclusion"),
+                (where, "line"),
+            ]
+        )
         children = [(s, c) for s, c in (("TRUE  ", node.true), ("FALSE ", node.false)) if c is not None]
         if node.cornerstone is not None:
             bar = pipe if children else space
-            out.append(f"{rest}{bar}  cornerstone: {format_case(node.cornerstone)}")
+            out.append(
+                [
+                    (f"{rest}{bar}  ", "art"),
+                    ("cornerstone: ", "line"),
+                    (format_case(node.cornerstone), "case"),
+                ]
+            )
         for i in reversed(range(len(children))):
             slot, child = children[i]
             last = i == len(children) - 1
             stack.append((child, rest + (elbow if last else tee), rest + (space if last else pipe), slot))
     return out
+
+
+def _write_coloured(lines: list[list[Piece]]) -> None:
+    """The tree with its conditions and cases highlighted as ``.rdr`` (on a terminal)."""
+    from rich.console import Console
+    from rich.text import Text
+
+    from rdrkit.highlight.terminal import highlighted
+
+    console = Console(file=sys.stdout, force_terminal=True, highlight=False, soft_wrap=True, emoji=False)
+    for line in lines:
+        text = Text()
+        for piece, how in line:
+            if how in ("rdr", "case"):
+                text.append_text(highlighted(piece, "case" if how == "case" else "root"))
+            else:
+                text.append(piece, _STYLE.get(how, ""))
+        console.print(text)
+
+
+def _colour_stdout(args: argparse.Namespace) -> bool:
+    """Colour on a terminal unless ``NO_COLOR`` is set, or as ``--color`` says."""
+    choice = getattr(args, "color", "auto")
+    return choice == "always" or (choice == "auto" and sys.stdout.isatty() and not os.environ.get("NO_COLOR"))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -76,7 +131,11 @@ def run(args: argparse.Namespace) -> int:
             "".join(_BOX).encode(sys.stdout.encoding or "ascii")
         except (UnicodeEncodeError, LookupError):
             ascii_only = True
-    sys.stdout.write("\n".join(render_tree(kb, ascii_only)) + "\n")
+    lines = tree_pieces(kb, ascii_only)
+    if _colour_stdout(args):
+        _write_coloured(lines)
+    else:
+        sys.stdout.write("\n".join("".join(text for text, _ in line) for line in lines) + "\n")
     return 0
 
 
