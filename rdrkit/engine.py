@@ -54,6 +54,11 @@ class Classification:
     trace: tuple[TraceStep, ...]
     kb: KnowledgeBase
 
+    def _repr_html_(self) -> str:  # Jupyter's display (rdrkit/display.py)
+        from rdrkit.display import classification_html
+
+        return classification_html(self)
+
     @property
     def classification_node(self) -> Node | None:
         return None if self.classification_path is None else self.kb.node_at(self.classification_path)

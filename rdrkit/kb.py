@@ -282,6 +282,11 @@ class KnowledgeBase:
     def __len__(self) -> int:
         return sum(1 for _ in self.nodes())
 
+    def _repr_html_(self) -> str:  # Jupyter's display (rdrkit/display.py)
+        from rdrkit.display import kb_html
+
+        return kb_html(self)
+
     def depth(self) -> int:
         return max((len(p) + 1 for p, _ in self.nodes()), default=0)
 
