@@ -8,6 +8,7 @@ use_directory_urls: false  # the built site opens from the file system as well a
 
 theme:
   name: material
+  font: false  # the system fonts: the site loads nothing from elsewhere
   features:
     - navigation.sections
     - navigation.top
@@ -18,6 +19,9 @@ theme:
       toggle: { icon: material/weather-night, name: Dark mode }
     - scheme: slate
       toggle: { icon: material/weather-sunny, name: Light mode }
+
+extra_css:
+  - stylesheets/rdr.css
 
 validation:
   omitted_files: warn

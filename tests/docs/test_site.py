@@ -24,13 +24,17 @@ pytestmark = [
     pytest.mark.skipif(not Path(CHROMIUM).exists(), reason="needs Debian's chromium package"),
 ]
 
-# Read in the page: every highlighted .rdr keyword, and whether its colour differs from the
-# text around it (Pygments' classes, coloured by the theme's stylesheet).
-_RDR_KEYWORDS = """() => {
-  const keywords = [...document.querySelectorAll('div.language-rdr span.k')];
-  const plain = getComputedStyle(document.querySelector('article') || document.body).color;
-  return keywords.map(k => ({text: k.textContent, colour: getComputedStyle(k).color, plain}));
+# Read in the page: the highlighted pieces of every .rdr block (Pygments' classes: k keyword,
+# kc TRUE/FALSE, nv feature, m number, no conclusion, nd @directive, c1 comment), each with
+# its colour and the plain colour of its block's code.
+_RDR_PIECES = """() => {
+  const pieces = [...document.querySelectorAll('div.language-rdr code span[class]')];
+  return pieces.map(s => ({
+    text: s.textContent, cls: s.className,
+    colour: getComputedStyle(s).color, plain: getComputedStyle(s.closest('code')).color,
+  }));
 }"""
+_COLOURED = {"k", "kc", "nv", "m", "no", "nd", "c1"}
 
 
 @pytest.fixture(scope="module")
@@ -88,14 +92,16 @@ def test_the_page_renders_with_highlighted_rdr(served, page, heading):
             view.on("pageerror", lambda err: errors.append(str(err)))
             view.goto(served + page)
             assert view.locator("article h1").first.inner_text().strip().rstrip("¶").strip() == heading
-            keywords = view.evaluate(_RDR_KEYWORDS)
+            pieces = view.evaluate(_RDR_PIECES)
             if os.environ.get("RDRKIT_SCREENSHOTS"):
                 view.screenshot(path=str(ROOT / "docs" / "img" / f"site-{Path(page).stem}.png"))
         finally:
             browser.close()
     assert errors == []
-    assert "IF" in {k["text"] for k in keywords}, "no highlighted .rdr block on the page"
-    assert all(k["colour"] != k["plain"] for k in keywords), keywords[:3]
+    assert "IF" in {p["text"] for p in pieces if p["cls"] == "k"}, "no highlighted .rdr block on the page"
+    assert {"k", "m", "no"} <= {p["cls"] for p in pieces}
+    uncoloured = [p for p in pieces if p["cls"] in _COLOURED and p["colour"] == p["plain"]]
+    assert uncoloured == []
 
 
 def test_the_api_page_documents_the_public_classes(site):
