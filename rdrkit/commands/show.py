@@ -96,20 +96,16 @@ def tree_pieces(kb: KnowledgeBase, ascii_only: bool = False) -> list[list[Piece]
 
 def _write_coloured(lines: list[list[Piece]]) -> None:
     """The tree with its conditions and cases highlighted as ``.rdr`` (on a terminal)."""
-    from rich.console import Console
-    from rich.text import Text
+    from rdrkit.highlight.terminal import ansi, ansi_styled
 
-    from rdrkit.highlight.terminal import highlighted
-
-    console = Console(file=sys.stdout, force_terminal=True, highlight=False, soft_wrap=True, emoji=False)
     for line in lines:
-        text = Text()
+        out = []
         for piece, how in line:
             if how in ("rdr", "case"):
-                text.append_text(highlighted(piece, "case" if how == "case" else "root"))
+                out.append(ansi(piece, "case" if how == "case" else "root"))
             else:
-                text.append(piece, _STYLE.get(how, ""))
-        console.print(text)
+                out.append(ansi_styled(piece, _STYLE.get(how, "")))
+        sys.stdout.write("".join(out) + "\n")
 
 
 def _colour_stdout(args: argparse.Namespace) -> bool:

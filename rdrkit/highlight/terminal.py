@@ -6,11 +6,15 @@ looks the same in both and in the docs (the Pygments lexer gives the same kinds)
 
 from __future__ import annotations
 
+from functools import cache
+
+from rich.color import ColorSystem
+from rich.style import Style
 from rich.text import Text
 
 from rdrkit.highlight.rules import ROOT, Kind, tokenize
 
-__all__ = ["STYLE_OF", "highlighted", "stylize"]
+__all__ = ["STYLE_OF", "highlighted", "stylize", "ansi", "ansi_styled"]
 
 # The condition editor's colours from before there was a lexer, kept so that its screens read
 # the same: keywords magenta, operators yellow, numbers cyan, feature names green.
@@ -44,3 +48,22 @@ def highlighted(source: str, state: str = ROOT) -> Text:
     text = Text(source)
     stylize(text, state)
     return text
+
+
+@cache
+def _style(style: str) -> Style:
+    return Style.parse(style)
+
+
+def ansi_styled(text: str, style: str) -> str:
+    """``text`` in the rich ``style``, as ANSI escape codes for a 16-colour terminal."""
+    return _style(style).render(text, color_system=ColorSystem.STANDARD) if style else text
+
+
+def ansi(source: str, state: str = ROOT) -> str:
+    """``source`` highlighted with ANSI escape codes (what ``rdrkit show`` prints to a terminal).
+
+    Written directly rather than through a rich ``Console``: a tree of thousands of rules is
+    thousands of lines, and the console's layout work would cost more than the tree.
+    """
+    return "".join(ansi_styled(source[a:b], STYLE_OF[kind]) for a, b, kind in tokenize(source, state))
