@@ -66,7 +66,7 @@ def _with_figures(markdown: str) -> str:
 
 
 def cli_markdown() -> str:
-    """Every command's help, as ``rdrkit COMMAND --help`` prints it (at 100 columns)."""
+    """Every command's help, as ``rdrkit COMMAND --help`` prints it (at 80 columns, the width of the page's code blocks)."""
     from rdrkit.cli import SUMMARIES, main
 
     def helped(argv: list[str]) -> str:
@@ -76,7 +76,7 @@ def cli_markdown() -> str:
         return out.getvalue().rstrip()
 
     old = os.environ.get("COLUMNS")
-    os.environ["COLUMNS"] = "100"
+    os.environ["COLUMNS"] = "80"
     try:
         parts = [
             "# Command line\n",
