@@ -143,11 +143,33 @@ def on_files(files: Files, config: dict, **_: object) -> Files:
     return files
 
 
+def _nav_pages(nav: list) -> set[str]:
+    pages: set[str] = set()
+    for entry in nav:
+        value = next(iter(entry.values())) if isinstance(entry, dict) else entry
+        if isinstance(value, list):
+            pages |= _nav_pages(value)
+        else:
+            pages.add(value)
+    return pages
+
+
 def on_config(config: dict, **_: object) -> dict:
-    """One nav entry per lint rule, in the rules' order, under "Rules" (none forgotten)."""
+    """One nav entry per lint rule, in the rules' order, under "Lint"; and any page of docs/
+    the nav does not name yet under "More" (a new page is never left out of the site)."""
     from rdrkit.lint.rules import RULES
 
-    for section in config["nav"]:
+    nav = config["nav"]
+    for section in nav:
         if isinstance(section, dict) and "Lint" in section:
             section["Lint"] += [f"rules/{rule.name}.md" for rule in RULES]
+    docs = ROOT / "docs"
+    named = _nav_pages(nav)
+    more = sorted(
+        str(page.relative_to(docs))
+        for page in docs.rglob("*.md")
+        if "hooks" not in page.parts and str(page.relative_to(docs)) not in named
+    )
+    if more:
+        nav.append({"More": more})
     return config
