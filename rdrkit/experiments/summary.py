@@ -7,7 +7,9 @@ Definitions (docs/experiments.md gives the reasons):
   (the paper's "% interactions / total steps");
 - ``mean_steps``, ``mean_reward``: per episode, the mean over runs;
 - ``steps_ci95`` / ``reward_ci95``: per episode, the 95% confidence interval of that mean
-  (mean +- 1.96 standard errors), the band drawn in the figures.
+  (mean +- 1.96 standard errors), the band drawn in the figures;
+- ``per_run``: one number per run for each measure the paper's claims compare (``PER_RUN``),
+  computed from the stored runs: the claims' tests compare runs, not episodes.
 """
 
 from __future__ import annotations
@@ -22,7 +24,15 @@ from typing import Any
 from .paper import PAPER_INTERACTIONS
 from .store import inside, write_atomic_text
 
-__all__ = ["summarise", "summary_document", "write_summary", "write_episodes_csv", "REQUIRED_KEYS"]
+__all__ = [
+    "PER_RUN",
+    "REQUIRED_KEYS",
+    "per_run_measures",
+    "summarise",
+    "summary_document",
+    "write_episodes_csv",
+    "write_summary",
+]
 
 REQUIRED_KEYS = ("runs", "episodes", "mean_interactions", "interaction_pct", "mean_steps", "mean_reward")
 Z95 = 1.959963984540054
@@ -41,6 +51,54 @@ def _band(values: Any) -> tuple[Any, Any]:
     if runs < 2:
         return mean, np.zeros_like(mean)
     return mean, Z95 * values.std(axis=0, ddof=1) / math.sqrt(runs)
+
+
+#: The per-run measures, each a number per run (``summarise`` writes them as ``per_run``).
+PER_RUN = {
+    "steps": "mean steps per episode, all episodes",
+    "steps_early": "mean steps per episode, first fifth of the episodes",
+    "steps_first_tenth": "mean steps per episode, first tenth of the episodes",
+    "steps_late": "mean steps per episode, last tenth of the episodes",
+    "reward": "mean reward per episode, all episodes",
+    "total_steps": "steps of the whole run",
+    "max_steps": "steps of the run's longest episode",
+    "interactions": "interactions of the whole run",
+    "interaction_pct": "100 x interactions / steps, over the run",
+    "advice_first_tenth": "share of the run's interactions given in its first tenth of episodes (0 if none)",
+    "converged_episode": "first episode from which 5 episodes average within 10% of the run's last-tenth level",
+}
+CONVERGE_WINDOW = 5
+CONVERGE_WITHIN = 0.10
+
+
+def per_run_measures(steps: Any, reward: Any, interactions: Any) -> dict[str, Any]:
+    """``PER_RUN``'s measures from arrays of runs x episodes, each an array with one value per run."""
+    import numpy as np
+
+    episodes = steps.shape[1]
+    fifth, tenth = max(1, episodes // 5), max(1, episodes // 10)
+    late = steps[:, -tenth:].mean(axis=1)
+    total = steps.sum(axis=1)
+    given = interactions.sum(axis=1)
+    early_given = interactions[:, :tenth].sum(axis=1)
+    window = min(CONVERGE_WINDOW, episodes)
+    smooth = np.lib.stride_tricks.sliding_window_view(steps, window, axis=1).mean(axis=2)
+    reached = smooth <= (1 + CONVERGE_WITHIN) * late[:, None]
+    # a run whose windows never come that close converges at its last window (argmax gives 0)
+    first = np.where(reached.any(axis=1), reached.argmax(axis=1), smooth.shape[1] - 1) + 1
+    return {
+        "steps": steps.mean(axis=1),
+        "steps_early": steps[:, :fifth].mean(axis=1),
+        "steps_first_tenth": steps[:, :tenth].mean(axis=1),
+        "steps_late": late,
+        "reward": reward.mean(axis=1),
+        "total_steps": total,
+        "max_steps": steps.max(axis=1),
+        "interactions": given,
+        "interaction_pct": 100.0 * given / np.maximum(total, 1.0),
+        "advice_first_tenth": np.divide(early_given, given, out=np.zeros_like(given), where=given > 0),
+        "converged_episode": first.astype(float),
+    }
 
 
 def summarise(spec: Any, results: Any) -> dict[str, Any]:
@@ -74,6 +132,7 @@ def summarise(spec: Any, results: Any) -> dict[str, Any]:
         if steps.shape[0] > 1
         else 0.0,
         "spec": dataclasses.asdict(spec),
+        "per_run": {k: _round(v) for k, v in per_run_measures(steps, reward, interactions).items()},
     }
     if spec.name in PAPER_INTERACTIONS:
         count, pct = PAPER_INTERACTIONS[spec.name]

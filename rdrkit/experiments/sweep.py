@@ -220,10 +220,7 @@ def run_sweep(
                 "name": setting.name,
                 "directory": setting.directory,
                 "params": setting.params,
-                "claims": [
-                    {"id": c.id, "holds": c.holds, "measure": c.measure, "threshold": c.threshold}
-                    for c in claims
-                ],
+                "claims": [c.record() for c in claims],
                 "claims_hold": f"{sum(c.holds for c in claims)} of {len(claims)}",
                 "experiments": {name: _entry_numbers(e) for name, e in entries.items()},
             }
