@@ -28,6 +28,10 @@ CHECK = textwrap.dedent(
     assert grammar_text() == resources.files("rdrkit").joinpath("grammars", "rdr.lark").read_text()
     sizes = [len(bundled_kb(name)) for name in BUNDLED]
     kb = parse("IF 1==1: EXPLORE\\n  IF velocity > 0: GO RIGHT\\n")
+    from rdrkit.experiments.verdicts import guide_path
+    guide = guide_path()   # what the closing lines of reproduce point to
+    assert guide is not None and guide == where.parent / "REPRODUCTION.md", guide
+    assert guide.read_text().startswith("# Reproducing"), guide
     print(sizes, len(kb))
     """
 )

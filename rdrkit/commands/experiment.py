@@ -106,9 +106,7 @@ def apply_overrides(specs: tuple[Any, ...], args: argparse.Namespace) -> tuple[A
 
 
 def report(outcome: Any) -> None:
-    """Print the claims checked, how many hold, and where the outputs are."""
-    from rdrkit.experiments.tables import claims_lines
-
+    """Print the claims checked, where the outputs are, then the closing lines (how many claims hold)."""
     if outcome.claims:
         print("The paper's claims in these results:")
         for claim in outcome.claims:
@@ -124,9 +122,8 @@ def report(outcome: Any) -> None:
         f"Done in {outcome.seconds:.1f} s ({outcome.computed_runs} runs computed, "
         f"{outcome.reused_runs} reused)."
     )
-    if outcome.claims:
-        for line in claims_lines(list(outcome.claims)):
-            print(line)
+    for line in outcome.closing:
+        print(line)
 
 
 def _select(specs: tuple[Any, ...], only: str | None) -> tuple[Any, ...]:

@@ -30,6 +30,7 @@ from .runner import (
 from .store import ResultStore, inside, write_atomic_text
 from .summary import summarise, summary_document, write_episodes_csv, write_summary
 from .tables import write_tables
+from .verdicts import claims_lines, scope_notes
 
 __all__ = ["Outcome", "default_jobs", "run_experiments", "write_outputs"]
 
@@ -44,6 +45,7 @@ class Outcome:
     computed_runs: int
     reused_runs: int
     seconds: float
+    closing: tuple[str, ...] = ()  # the closing lines: the claims' verdicts and what the results are not
 
 
 def default_jobs() -> int:
@@ -124,8 +126,10 @@ def run_experiments(
         "batches": batches,
     }
     write_atomic_text(inside(store.out, "timings.json"), json.dumps(timings, indent=1) + "\n")
-    claims = tuple(check_claims(json.loads(outputs[0].read_text())["experiments"]))
-    return Outcome(store.out, outputs, claims, computed, reused, seconds)
+    entries = json.loads(outputs[0].read_text())["experiments"]
+    claims = tuple(check_claims(entries))
+    last_lines = tuple(claims_lines(list(claims), entries) if claims else scope_notes(entries))
+    return Outcome(store.out, outputs, claims, computed, reused, seconds, last_lines)
 
 
 def _interrupt_on_sigterm() -> Any:

@@ -34,7 +34,15 @@ __all__ = [
     "write_summary",
 ]
 
-REQUIRED_KEYS = ("runs", "episodes", "mean_interactions", "interaction_pct", "mean_steps", "mean_reward")
+REQUIRED_KEYS = (
+    "runs",
+    "episodes",
+    "mean_interactions",
+    "interaction_pct",
+    "mean_steps",
+    "mean_reward",
+    "per_run",
+)
 Z95 = 1.959963984540054
 
 
@@ -141,13 +149,26 @@ def summarise(spec: Any, results: Any) -> dict[str, Any]:
 
 
 def summary_document(entries: dict[str, dict[str, Any]], claims: list[Any]) -> dict[str, Any]:
-    """The whole ``summary.json`` object (no timestamps: the same seeds give the same bytes)."""
+    """The whole ``summary.json`` object (no timestamps: the same seeds give the same bytes).
+
+    ``claims`` are the counted claims, each with its estimate, 95% interval, p-value (raw and
+    Holm-corrected), verdict and tests; ``matched_by_construction`` are reported, not counted;
+    ``not_run`` lack an experiment; ``not_decided`` cannot be decided from these data.
+    """
+    from .claims import NOT_DECIDED, construction_claims, missing_claims
+
     return {
-        "format": 1,
+        "format": 2,  # 2: claims decided by tests, with per_run measures
         "band": "95% confidence interval of the mean over runs (mean +- 1.96 standard errors)",
         "experiments": entries,
+        "claims_decided_by": "one-sided Welch t-test (better/worse; paired within a run), TOST with a "
+        "+-10% margin (similar), stated tolerance (counts); p-values Holm-corrected across the claims "
+        "of this setting, level 0.05; every test on per-run means (experiments.*.per_run)",
         "claims": [dataclasses.asdict(c) for c in claims],
         "claims_hold": f"{sum(c.holds for c in claims)} of {len(claims)}",
+        "matched_by_construction": [dataclasses.asdict(c) for c in construction_claims(entries)],
+        "not_run": [{"id": i, "text": t, "needs": list(n)} for i, t, n in missing_claims(entries)],
+        "not_decided": [dataclasses.asdict(d) for d in NOT_DECIDED],
     }
 
 

@@ -7,6 +7,7 @@ from typing import Any
 
 from .paper import PAPER_INTERACTIONS, TABLES
 from .store import inside, write_atomic_text
+from .verdicts import claims_lines, claims_markdown, scope_notes
 
 __all__ = ["claims_lines", "render_tables", "write_tables", "format_interactions"]
 
@@ -83,15 +84,6 @@ def _all_table(entries: dict[str, Any]) -> list[str]:
     return lines + [""]
 
 
-def claims_lines(claims: list[Any]) -> list[str]:
-    """How many of the paper's claims hold, the ones that do not, then every claim checked."""
-    failing = [c.id for c in claims if not c.holds]
-    lines = [f"{sum(c.holds for c in claims)} of {len(claims)} claims hold."]
-    if failing:
-        lines.append(f"Not holding: {', '.join(failing)}. REPRODUCTION.md explains each.")
-    return lines
-
-
 def render_tables(entries: dict[str, Any], claims: list[Any]) -> str:
     """The Markdown of ``tables.md``: paper tables first, then every experiment, then claims."""
     lines = [
@@ -100,15 +92,14 @@ def render_tables(entries: dict[str, Any], claims: list[Any]) -> str:
         "Interactions: mean per run (all episodes of a run); the percentage is all interactions",
         "over all steps. The paper's numbers are as printed in its tables.",
         "",
+        *(f"**{note}**\n" for note in scope_notes(entries)),
     ]
     for title, columns, rows in TABLES:
         if any(name in entries for row in rows for name in row.names):
             lines += _paper_table(title, columns, rows, entries)
     lines += _all_table(entries)
     if claims:
-        lines += ["## The paper's claims in these results", "", *claims_lines(claims), ""]
-        lines += [f"- [{'x' if c.holds else ' '}] `{c.id}`: {c.text}. {c.detail()}" for c in claims]
-        lines.append("")
+        lines += claims_markdown(claims, entries)
     return "\n".join(lines)
 
 

@@ -140,7 +140,8 @@ def test_counts_with_their_tolerance_and_the_step_cap():
     assert verdicts(entries)["car-never-3000"] is True
     entries["SC-RDR"] = entry(**car, max_steps=[2000.0] * 29 + [3000.0])
     (claim,) = [c for c in check_claims(entries) if c.id == "car-never-3000"]
-    assert not claim.holds and claim.p_value is None and claim.estimate == 3000.0
+    assert not claim.holds and claim.p_value is None and claim.estimate == pytest.approx(1 / 30, abs=1e-4)
+    assert 0 < claim.ci95[0] < 1 / 30 < claim.ci95[1] < 0.2  # Wilson's interval of 1 in 30
     assert verdicts({"NPE-O": entry(converged_episode=noisy(21, 3))})["evaluative-converges-episode-20"]
     assert not verdicts({"NPE-O": entry(converged_episode=noisy(40, 3))})["evaluative-converges-episode-20"]
 

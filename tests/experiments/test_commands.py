@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import jsonschema
 import pytest
@@ -42,10 +43,17 @@ def test_reproduce_quick_writes_every_output_and_says_where(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     failing = [c["id"] for c in summary["claims"] if not c["holds"]]
     assert len(summary["claims"]) >= 15 and code == 0  # claims are results; --strict gates on them
-    assert f"of {len(summary['claims'])} claims hold." in stdout
+    assert f"of {len(summary['claims'])} claims hold (one-sided Welch" in stdout
     if failing:
-        assert f"Not holding: {', '.join(failing)}. REPRODUCTION.md" in stdout
-        assert "REPRODUCTION.md" in (out / "tables.md").read_text()
+        assert f"Not holding: {', '.join(failing)}." in stdout
+    # quick mode says what its numbers are not, in the closing lines and in tables.md
+    tables = (out / "tables.md").read_text()
+    for text in (stdout, tables):
+        assert "1 episodes per run, not the paper's 100" in text and "not comparable" in text
+    assert "Matched by construction, not counted: rule-counts-match-paper" in stdout
+    guide = stdout.strip().splitlines()[-1].split(": ", 1)[1]
+    assert guide.endswith("REPRODUCTION.md") and Path(guide).is_file()  # the pointer leads to the file
+    assert all({"estimate", "ci95", "p_value", "p_holm", "verdict"} <= c.keys() for c in summary["claims"])
     jsonschema.validate(summary, summary_schema(runs=2, episodes=1))
     strict = main(
         [

@@ -12,7 +12,7 @@ import jsonschema
 from rdrkit.experiments import paper_specs, run_experiments
 from rdrkit.experiments.paper import PAPER_INTERACTIONS
 from rdrkit.experiments.progress import PlainProgress
-from rdrkit.experiments.summary import REQUIRED_KEYS
+from rdrkit.experiments.summary import PER_RUN, REQUIRED_KEYS
 from tests.experiments.conftest import FAKE_ENGINE, tiny_specs
 
 NAMES = (
@@ -57,6 +57,16 @@ def summary_schema(runs: int, episodes: int) -> dict:
             "interaction_pct": {"type": "number", "minimum": 0, "maximum": 100},
             "mean_steps": per_episode,
             "mean_reward": per_episode,
+            "per_run": {  # one number per run for every measure the claims test
+                "type": "object",
+                "required": list(PER_RUN),
+                "additionalProperties": {
+                    "type": "array",
+                    "items": {"type": "number"},
+                    "minItems": runs,
+                    "maxItems": runs,
+                },
+            },
         },
     }
     return {

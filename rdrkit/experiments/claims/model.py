@@ -66,10 +66,15 @@ class Claim:
     tests: tuple[Test, ...] = ()
     majority: int = 0
 
+    def deciding(self) -> Test:
+        """The comparison the verdict turns on (the claim's estimate, interval and p-value are its)."""
+        return _deciding(self.tests, self.kind, self.majority)
+
     def detail(self) -> str:
         """The deciding comparison, its estimate, interval and p-value, and the rule, on one line."""
-        deciding = _deciding(self.tests, self.kind, self.majority)
-        numbers = f"{deciding.label}: {_show(self.estimate)} [{_show(self.ci95[0])}, {_show(self.ci95[1])}]"
+        numbers = (
+            f"{self.deciding().label}: {_show(self.estimate)} [{_show(self.ci95[0])}, {_show(self.ci95[1])}]"
+        )
         if self.p_value is not None:
             numbers += f", p = {_p(self.p_value)}, Holm {_p(self.p_holm)}"
         return f"{numbers}; {self.threshold}"
@@ -153,7 +158,8 @@ class Runs:
         return count_within(self(name, measure), target, tolerance, label)
 
     def max_below(self, name: str, measure: str, bound: float) -> Test:
-        return max_below(self(name, measure), bound, f"{name} < {bound:g} ({_MEASURE[measure]}, every run)")
+        label = f"{name}: share of runs reaching {bound:g} ({_MEASURE[measure]})"
+        return max_below(self(name, measure), bound, label)
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,8 @@ what was compared, the estimate with its two-sided 95% interval, and the test's 
 - ``similar``: two one-sided Welch tests (TOST) that mean(a) - mean(b) lies within
   ``MARGIN`` (10%) of mean(b), the reference, whose mean is taken as the margin's scale;
 - ``below``/``above``/``near``: the same against a fixed number (one-sample t-test, TOST);
-- ``count_within``/``max_below``: no test: a count compared with its stated tolerance.
+- ``count_within``/``max_below``: no test: a count compared with its stated tolerance (for
+  ``max_below``, the share of runs that reach the bound, which must be 0).
 
 Samples with no spread at all (every run the same number, as a rule user's interaction
 count) have no t statistic; they are decided exactly: p = 0 where the inequality holds, 1
@@ -62,6 +63,8 @@ def _array(values: Any) -> Any:
 
 
 def _finish(label: str, method: str, estimate: float, ci: Any, p: float) -> Test:
+    if not math.isfinite(p):  # one run only: no test is possible, so nothing is shown
+        p = 1.0
     low, high = (float(v) for v in ci)
     if not (math.isfinite(low) and math.isfinite(high)):
         low = high = float(estimate)
@@ -134,8 +137,8 @@ def _one_sample(a: Any, bound: float, label: str, alternative: str) -> Test:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         p = float(stats.ttest_1samp(a, bound, alternative=alternative).pvalue)
-        ci = stats.ttest_1samp(a, bound).confidence_interval(0.95)
-    return _finish(label, "one-sided one-sample t-test", estimate, ci, p)
+        ci = stats.ttest_1samp(a, bound).confidence_interval(0.95)  # of the mean: shifted below
+    return _finish(label, "one-sided one-sample t-test", estimate, (ci[0] - bound, ci[1] - bound), p)
 
 
 def below(a: Any, bound: float, label: str) -> Test:
@@ -179,8 +182,8 @@ def near(a: Any, target: float, label: str, margin: float = MARGIN) -> Test:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         p = float(DescrStatsW(a).ttost_mean(target - delta, target + delta)[0])
-        ci = stats.ttest_1samp(a, target).confidence_interval(0.95)
-    return _finish(label, method, estimate, ci, p)
+        ci = stats.ttest_1samp(a, target).confidence_interval(0.95)  # of the mean: shifted below
+    return _finish(label, method, estimate, (ci[0] - target, ci[1] - target), p)
 
 
 def _interval(a: Any) -> tuple[float, float]:
@@ -207,9 +210,15 @@ def count_within(a: Any, target: float, tolerance: float, label: str) -> Test:
 
 
 def max_below(a: Any, bound: float, label: str) -> Test:
-    """Every value below ``bound`` ("never reaches"); the estimate is the largest value."""
+    """No value reaches ``bound`` ("never reaches"): the estimate is the share of runs that do, with
+    its Wilson 95% interval; it holds only at 0."""
+    from statsmodels.stats.proportion import proportion_confint
+
     a = _array(a)
-    return Test(label, "count: the largest value", float(a.max()), _interval(a), None, bool(a.max() < bound))
+    reached = int((a >= bound).sum())
+    low, high = proportion_confint(reached, a.size, alpha=0.05, method="wilson")
+    method = "count: share of runs reaching the bound"
+    return Test(label, method, reached / a.size, (float(low), float(high)), None, reached == 0)
 
 
 def holm(p_values: list[float]) -> list[float]:
