@@ -85,6 +85,8 @@ def test_sweep_json_is_deterministic_resumes_and_holds_no_times(tmp_path, engine
     document = json.loads(first)
     assert [s["name"] for s in document["settings"]] == [s.name for s in parse_sweep(SMALL).settings]
     assert {"claims", "params", "experiments", "claims_hold"} <= document["settings"][0].keys()
+    claims = [c for setting in document["settings"] for c in setting["claims"]]
+    assert claims and all({"estimate", "ci95", "p_value", "p_holm", "verdict"} <= c.keys() for c in claims)
     assert "seconds" not in first.decode() and str(tmp_path) not in first.decode()
     assert (tmp_path / "a" / "figures" / "claims.png").stat().st_size > 0
     assert len(list((tmp_path / "a" / "figures").glob("curves-*.png"))) == 4
