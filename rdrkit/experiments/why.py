@@ -90,14 +90,15 @@ def _figure(traces: dict[str, dict[str, list[float]]], runs: int) -> bytes:
     for (label, trace), color in zip(traces.items(), colors, strict=False):
         episodes = np.arange(1, len(trace["steps"]) + 1)
         steps_ax.plot(episodes, trace["steps"], color=color, label=label)
-        q_ax.plot(episodes, trace["advised_q"], color=color, label=f"{label}: advised action")
-        q_ax.plot(episodes, trace["other_q"], color=color, linestyle="--", label=f"{label}: best other")
+        gap = np.asarray(trace["advised_q"]) - np.asarray(trace["other_q"])
+        q_ax.plot(episodes, gap, color=color, label=label)
         follow_ax.plot(episodes, trace["greedy_follows"], color=color, label=label)
     first = next(iter(traces.values()))
     follow_ax.plot(episodes, first["reuse"], color="grey", linestyle=":", label="PPR reuse probability")
+    q_ax.axhline(0.0, color="black", linewidth=0.6)
     for ax, title, ylabel in (
         (steps_ax, "(a) Steps per episode", "Steps"),
-        (q_ax, "(b) Q-values in advised states", "mean Q"),
+        (q_ax, "(b) Advised action's Q minus the best other's", "mean over advised states"),
         (follow_ax, "(c) Greedy choice = advised action", "share of advised states"),
     ):
         ax.set_title(title, fontsize=11, loc="left")
@@ -124,14 +125,27 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--runs", type=int, default=10, help="runs per reading (default 10)")
     parser.add_argument("--episodes", type=int, default=100, help="episodes per run (default 100)")
+    parser.add_argument("--replot", action="store_true", help="redraw q_values.png from DIR/q_values.json")
     args = parser.parse_args(argv)
     if not (1 <= args.runs <= 1000 and 1 <= args.episodes <= 10000):
         print("rdrkit: error: --runs is 1 to 1000, --episodes 1 to 10000", file=sys.stderr)
         return 2
-    traces = {label: trace_runs(name, changes, args.runs, args.episodes) for label, name, changes in READINGS}
-    document = {"runs": args.runs, "episodes": args.episodes, "measures": list(MEASURES), "readings": traces}
-    write_atomic_text(inside(args.out, "q_values.json"), json.dumps(document, indent=1) + "\n")
-    write_atomic_bytes(inside(args.out, "q_values.png"), _figure(traces, args.runs))
+    if args.replot:
+        from rdrkit.fileio import read_bytes
+
+        document = json.loads(read_bytes(inside(args.out, "q_values.json")).decode("utf-8"))
+    else:
+        traces = {
+            label: trace_runs(name, changes, args.runs, args.episodes) for label, name, changes in READINGS
+        }
+        document = {
+            "runs": args.runs,
+            "episodes": args.episodes,
+            "measures": list(MEASURES),
+            "readings": traces,
+        }
+        write_atomic_text(inside(args.out, "q_values.json"), json.dumps(document, indent=1) + "\n")
+    write_atomic_bytes(inside(args.out, "q_values.png"), _figure(document["readings"], document["runs"]))
     print(f"wrote {args.out}/q_values.json and q_values.png")
     return 0
 

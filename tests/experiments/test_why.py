@@ -34,4 +34,7 @@ def test_the_script_writes_its_figure_and_numbers(tmp_path, capsys):
     reuse = [trace["reuse"][0] for trace in document["readings"].values()]
     assert reuse == [0.8, 1.0, 0.8]  # PPR starts at 80%; always following is 100%
     assert (tmp_path / "q_values.png").read_bytes()[:4] == b"\x89PNG"
+    (tmp_path / "q_values.png").unlink()
+    assert main(["--out", str(tmp_path), "--replot"]) == 0  # redrawn from the numbers, nothing rerun
+    assert (tmp_path / "q_values.png").stat().st_size > 0
     assert main(["--out", str(tmp_path), "--runs", "0"]) == 2 and "error" in capsys.readouterr().err
