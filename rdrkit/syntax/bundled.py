@@ -13,25 +13,27 @@ from pathlib import Path
 from rdrkit.errors import RdrValueError, did_you_mean
 from rdrkit.kb import KnowledgeBase
 
-__all__ = ["BUNDLED", "TYPESET", "bundled_path", "bundled_text", "bundled_kb"]
+__all__ = ["BUNDLED", "STUDY", "TYPESET", "bundled_path", "bundled_text", "bundled_kb"]
 
 # The paper's table "Rule-based simulated user knowledge bases", in its order.
 BUNDLED = ("mc_full", "mc_half", "mc_quarter", "mc_middle", "sc_avoid")
 # The three partial users as the paper typesets them (knowledge_bases/typeset/): read
 # literally, they advise outside their regions; the bundled ones are what its text describes.
 TYPESET = ("typeset/mc_half", "typeset/mc_quarter", "typeset/mc_middle")
+# Users of rdrkit's retention study, beyond the paper: one with every rule reversed, one with
+# a right rule and a wrong one (docs/agents.md, "Trial retention").
+STUDY = ("mc_reversed", "mc_mixed")
+_KNOWN = BUNDLED + TYPESET + STUDY
 
 
 def _name(name: str) -> str:
     key = name.strip().lower().replace("-", "_")
     if key.endswith(".rdr"):
         key = key[:-4]
-    if key not in BUNDLED + TYPESET:
-        guess = did_you_mean(key, BUNDLED + TYPESET)
+    if key not in _KNOWN:
+        guess = did_you_mean(key, _KNOWN)
         hint = f"; did you mean {guess!r}?" if guess else ""
-        raise RdrValueError(
-            f"no bundled knowledge base {name!r} (there are {', '.join(BUNDLED + TYPESET)}){hint}"
-        )
+        raise RdrValueError(f"no bundled knowledge base {name!r} (there are {', '.join(_KNOWN)}){hint}")
     return key
 
 
