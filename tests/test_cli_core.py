@@ -25,9 +25,11 @@ def run(capsys, *argv):
 
 
 def test_check_valid_files(capsys):
-    code, out, err = run(capsys, "check", *(str(p) for p in sorted(KBS.glob("*.rdr"))))
+    files = sorted(KBS.glob("*.rdr"))
+    assert len(files) == 7  # the paper's five users and the retention study's two
+    code, out, err = run(capsys, "check", *(str(p) for p in files))
     assert code == 0 and err == ""
-    assert out.count(": ok (") == 5
+    assert out.count(": ok (") == 7
 
 
 def test_check_invalid_file_is_located_and_exit_1(tmp_path, capsys):

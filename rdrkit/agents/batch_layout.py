@@ -17,6 +17,7 @@ from rdrkit.agents.batch_users import Kinds
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.knobs import epsilon_table, mc_start_bounds, reuse_table
 from rdrkit.agents.spec import ExperimentSpec, RunResults
+from rdrkit.errors import RdrValueError
 
 __all__ = ["Job", "RunParams", "Schedules", "kinds_of", "results_of", "run_params", "sort_key", "take"]
 
@@ -103,6 +104,11 @@ def run_params(jobs: Sequence[Job]) -> tuple[RunParams, Schedules, list[tuple[fl
 
     for spec, runs in jobs:
         p, kind, knobs = spec.resolved(), agent_kind(spec.agent), spec.knobs()
+        if knobs.retention == "trial":  # judged between episodes (rdrkit.agents.trial)
+            raise RdrValueError(
+                f"{spec.name}: retention 'trial' runs in the reference Trainer only "
+                "(rdrkit.agents.run_reference), not yet in the batch engines"
+            )
         per_visit = knobs.retention == "per-visit" and kind.uses_ppr
         # one more entry than episodes: a finished run still looks its next episode up
         length = spec.episodes * p.max_steps + 1 if per_visit else spec.episodes + 1

@@ -17,7 +17,9 @@ from rdrkit.agents.kinds import AgentKind
 from rdrkit.agents.ppr import ppr_probability
 
 __all__ = [
+    "DEFAULT_TEACH_RETENTION",
     "Knobs",
+    "RETENTIONS",
     "PAPER_MC_START",
     "epsilon_at",
     "epsilon_table",
@@ -30,6 +32,14 @@ __all__ = [
 PAPER_MC_START = (-0.6, 0.4)
 #: Gymnasium's start range (the default).
 GYMNASIUM_MC_START = (-0.6, -0.4)
+
+#: Advice-retention strategies (docs/agents.md, "Knobs"): the paper's PPR first (the default
+#: of every experiment), then those kept beside it. "always" reuses kept advice on every
+#: visit (No-PPR, for any agent); "trial" judges each rule by the agent's own returns
+#: (``rdrkit.agents.trial``).
+RETENTIONS: tuple[str, ...] = ("ppr", "floor", "q-init", "per-visit", "always", "trial")
+#: The teaching session's retention (``rdrkit teach``; ``reproduce`` keeps "ppr").
+DEFAULT_TEACH_RETENTION = "floor"
 
 
 @dataclass(frozen=True)
@@ -48,6 +58,8 @@ class Knobs:
     retention: str = "ppr"
     reuse_floor: float = 0.2
     retention_bonus: float = 1.0
+    trial_growth: float = 5.0
+    trial_step: float = 0.25
 
 
 def epsilon_at(epsilon: float, knobs: Knobs, episode: int) -> float:
@@ -68,9 +80,11 @@ def reuse_probability(kind: AgentKind, knobs: Knobs, episode: int, visits: int) 
 
     The paper's PPR counts episodes; "per-visit" counts the state's visits instead, so a
     state the agent rarely sees keeps its advice longer; "floor" never lets it fall below
-    ``reuse_floor``. An agent without PPR (PI-R No-PPR) always reuses.
+    ``reuse_floor``. An agent without PPR (PI-R No-PPR), or with "always", always reuses.
+    "trial" decides per unit of advice and per episode (``rdrkit.agents.trial``), not here:
+    its table is all ones, and the engines read the unit's arm instead.
     """
-    if not kind.uses_ppr:
+    if not kind.uses_ppr or knobs.retention in ("always", "trial"):
         return 1.0
     count = visits if knobs.retention == "per-visit" else episode
     p = ppr_probability(count, knobs.ppr_initial, knobs.ppr_decay, knobs.ppr_schedule)

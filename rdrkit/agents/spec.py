@@ -8,7 +8,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rdrkit.agents.kinds import AGENTS, agent_kind, user_kind
-from rdrkit.agents.knobs import Knobs
+from rdrkit.agents.knobs import RETENTIONS, Knobs
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MOUNTAIN_CAR
 from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as SELF_DRIVING_CAR
 from rdrkit.envs.schemas import STEP_CAPS
@@ -20,6 +20,7 @@ _DEFAULT = Knobs()
 __all__ = [
     "AGENTS",
     "MOUNTAIN_CAR",
+    "RETENTIONS",
     "SELF_DRIVING_CAR",
     "ExperimentSpec",
     "LearningParams",
@@ -32,8 +33,6 @@ PPR_SCHEDULES: tuple[str, ...] = ("multiplicative", "linear")
 EPSILON_SCHEDULES: tuple[str, ...] = ("constant", "decaying")
 MC_STARTS: tuple[str, ...] = ("gymnasium", "paper")
 CAR_START_VELOCITIES: tuple[str, ...] = ("fixed", "random")
-#: Advice-retention strategies: the paper's PPR, and three kept beside it (docs/agents.md).
-RETENTIONS: tuple[str, ...] = ("ppr", "floor", "q-init", "per-visit")
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,7 @@ from rdrkit.agents.qlearning import epsilon_greedy, q_update
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, paper_params
 from rdrkit.agents.streams import AGENT_DRAWS, run_streams
+from rdrkit.agents.trial import ACTIONS, EVALUATIONS, RuleTrials
 from rdrkit.engine import Classification, classify
 from rdrkit.envs import discretiser, register_envs, schema_for
 from rdrkit.errors import RdrValueError
@@ -116,6 +117,20 @@ class Trainer:
         self.retained_action = np.full(self.discretiser.n_states, -1, dtype=np.int64)
         self.retained_evaluation = np.full(self.q.shape, np.nan)
         self.kb = (initial_kb(env_id) if kb is None else kb) if kind.rdr_model else kb
+        # "trial" retention: every unit of kept advice and how following it has done (the
+        # TUI reads ``trials.units``); None for every other retention
+        self.trials: RuleTrials | None = None
+        if (
+            self.knobs.retention == "trial"
+            and kind.uses_ppr
+            and (kind.keeps_advice or kind.retains_evaluation)
+        ):
+            self.trials = RuleTrials(self.knobs.trial_growth, self.knobs.trial_step)
+            if kind.rdr_model and self.kb is not None:
+                for path, node in self.kb.nodes():
+                    if node.conclusion != self.kb.no_advice:
+                        self.trials.unit(path)  # the starting model's rules, in file order
+            self.trials.plan()
         streams = run_streams(seed, run)
         self._rng, self._env_seed = streams.agent, streams.env_seed
         register_envs()
@@ -142,7 +157,10 @@ class Trainer:
         self._episode_interactions = 0
 
     def ppr_probability(self, state: int | None = None) -> float:
-        """The probability of reusing kept advice now (in ``state``, for per-visit retention)."""
+        """The probability of reusing kept advice now (in ``state``, for per-visit retention;
+        with "trial", the share of units of advice followed in this episode)."""
+        if self.trials is not None:
+            return self.trials.share_followed()
         visits = 0 if state is None else int(self.visits[state])
         return reuse_probability(self.kind, self.knobs, self.episode, visits)
 
@@ -159,9 +177,9 @@ class Trainer:
         case = self.schema.case_from_observation(obs)
         s = int(self.discretiser.index(obs))
         u = self._rng.random(AGENT_DRAWS)
-        p = self.ppr_probability(s)
-        self.visits[s] += 1
         classification, retained = self._retained_advice(case, s)
+        p = self._reuse(s, classification, retained)
+        self.visits[s] += 1
         if retained is not None and self.knobs.retention == "q-init" and not self._q_initialised[s]:
             # the first visit of a state the advice model covers: its advice becomes greedy
             self.q[s, retained] = self.q[s].max() + self.knobs.retention_bonus
@@ -204,6 +222,8 @@ class Trainer:
                     self.retained_evaluation[s, action] = advice.evaluation
         elif self.kind.retains_evaluation:
             stored = self.retained_evaluation[s, action]
+            if not math.isnan(stored) and self.trials is not None:
+                p = 1.0 if self.trials.follows(EVALUATIONS) else 0.0
             if not math.isnan(stored) and u[3] < p:
                 supplementary = float(stored)
         obs2, reward, terminated, truncated, _ = self.env.step(action)
@@ -242,6 +262,15 @@ class Trainer:
             self.step()
         return self.episode_steps[-1], self.episode_rewards[-1]
 
+    def _reuse(self, s: int, classification: Classification | None, retained: int | None) -> float:
+        """This step's probability of reusing the kept advice for state ``s``."""
+        if self.trials is None or retained is None:
+            return self.ppr_probability(s) if self.trials is None else 0.0
+        if classification is not None:
+            assert classification.classification_path is not None  # advice comes from a rule
+            return 1.0 if self.trials.follows(classification.classification_path) else 0.0
+        return 1.0 if self.trials.follows(ACTIONS) else 0.0
+
     def _retained_advice(self, case: Case, s: int) -> tuple[Classification | None, int | None]:
         if self.kind.rdr_model:
             assert self.kb is not None
@@ -261,9 +290,13 @@ class Trainer:
         self.kb, path = insert_rule(
             self.kb, case, advice.condition, conclusion, provenance, on_conflict=self.on_conflict
         )
+        if self.trials is not None and conclusion != self.kb.no_advice:
+            self.trials.unit(path)  # a new rule: followed, untried
         return path
 
     def _end_episode(self) -> None:
+        if self.trials is not None:
+            self.trials.end_episode(self._episode_reward)
         self.episode_steps.append(self.episode_step)
         self.episode_rewards.append(self._episode_reward)
         self.episode_interactions.append(self._episode_interactions)

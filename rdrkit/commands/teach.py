@@ -7,8 +7,9 @@ import getpass
 import sys
 from pathlib import Path
 
-#: ``rdrkit.agents.spec.RETENTIONS``, here so that building the parser imports no engine.
-RETENTIONS = ("floor", "ppr", "q-init", "per-visit")
+#: ``rdrkit.agents.knobs.RETENTIONS``, here so that building the parser imports no engine
+#: (a test holds the two equal); the first is the default, ``knobs.DEFAULT_TEACH_RETENTION``.
+RETENTIONS = ("floor", "ppr", "q-init", "per-visit", "always", "trial")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -29,8 +30,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--retention",
         choices=RETENTIONS,
         default=None,
-        help="how the agent keeps advice (default: floor, reuse never below 0.2: it keeps the early "
-        "gain and ends better; ppr is the paper's; a replay uses the recording's)",
+        help="how the agent keeps advice (default: floor, reuse never below 0.2; ppr is the paper's; "
+        "trial follows each rule while following it has paid off; always never lets go; a replay "
+        "uses the recording's)",
     )
     p.add_argument("--demo", metavar="USER", help="let a simulated user answer, e.g. rules:mc_full")
     p.add_argument("--record", metavar="FILE", help="record the session's answers to FILE (a new file)")
@@ -125,7 +127,9 @@ def run(args: argparse.Namespace) -> int:
     user = args.user or _login()
     recording = read_recording(Path(args.replay)) if args.replay else None
     env = args.env or (recording.env if recording else None)
-    retention = args.retention or "floor"
+    from rdrkit.agents.knobs import DEFAULT_TEACH_RETENTION
+
+    retention = args.retention or DEFAULT_TEACH_RETENTION
     if recording is not None:
         if args.retention is not None and args.retention != recording.retention:
             return _fail(

@@ -39,3 +39,16 @@ def test_bad_knobs_are_refused(changes: dict, message: str) -> None:
 
 def test_defaults_are_todays_engine() -> None:
     assert ExperimentSpec("X", MC, "q").knobs() == Knobs()
+
+
+def test_the_retention_names_and_the_sessions_default_have_one_home() -> None:
+    from rdrkit.agents import spec
+    from rdrkit.agents.knobs import DEFAULT_TEACH_RETENTION, RETENTIONS
+    from rdrkit.commands import teach
+
+    assert spec.RETENTIONS is RETENTIONS and RETENTIONS[0] == "ppr"  # the paper's, every experiment's
+    assert sorted(teach.RETENTIONS) == sorted(RETENTIONS)  # the CLI's copy (no engine import)
+    assert teach.RETENTIONS[0] == DEFAULT_TEACH_RETENTION
+    ExperimentSpec("X", MC, "rdr", "rules:mc_reversed", retention="trial")
+    with pytest.raises(RdrValueError, match="did you mean 'trial'"):
+        ExperimentSpec("X", MC, "rdr", "rules:mc_full", retention="trail")
