@@ -1,8 +1,10 @@
 """The per-run learning loop: one agent, one environment, one advisor, one step at a time.
 
 This is the reference implementation: plain Python over one gymnasium environment, written
-to be obviously right. The batch engine (``rdrkit.agents.batch``) must give the same numbers
-for the same seed, and a test holds it to that. The TUI drives ``step()`` from a worker.
+to be obviously right, and the engine for any gymnasium environment and the teaching
+session. The compiled kernel (``rdrkit.agents.kernel``: the same phases, select, advise,
+learn, end of episode) must give the same numbers for the same seed, and a test holds it
+to that. The TUI drives ``step()`` from a worker.
 
 One step (the paper's Algorithm 1 and section 3):
 
@@ -25,7 +27,14 @@ import numpy as np
 
 from rdrkit.agents.advice import Advice, Advisor, Opportunity
 from rdrkit.agents.kinds import agent_kind
-from rdrkit.agents.knobs import Knobs, epsilon_at, mc_start_bounds, reuse_probability
+from rdrkit.agents.knobs import (
+    TRIAL_GROWTH,
+    TRIAL_STEP,
+    Knobs,
+    epsilon_at,
+    mc_start_bounds,
+    reuse_probability,
+)
 from rdrkit.agents.qlearning import epsilon_greedy, q_update
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, paper_params
@@ -125,11 +134,13 @@ class Trainer:
             and kind.uses_ppr
             and (kind.keeps_advice or kind.retains_evaluation)
         ):
-            self.trials = RuleTrials(self.knobs.trial_growth, self.knobs.trial_step)
+            self.trials = RuleTrials(TRIAL_GROWTH, TRIAL_STEP)
             if kind.rdr_model and self.kb is not None:
                 for path, node in self.kb.nodes():
                     if node.conclusion != self.kb.no_advice:
                         self.trials.unit(path)  # the starting model's rules, in file order
+            elif not kind.rdr_model:  # a state-based advisor's kept advice: one unit
+                self.trials.unit(ACTIONS if kind.retains_action else EVALUATIONS)
             self.trials.plan()
         streams = run_streams(seed, run)
         self._rng, self._env_seed = streams.agent, streams.env_seed

@@ -7,9 +7,7 @@ import getpass
 import sys
 from pathlib import Path
 
-#: ``rdrkit.agents.knobs.RETENTIONS``, here so that building the parser imports no engine
-#: (a test holds the two equal); the first is the default, ``knobs.DEFAULT_TEACH_RETENTION``.
-RETENTIONS = ("floor", "ppr", "q-init", "per-visit", "always", "trial")
+from rdrkit.agents.knobs import RETENTIONS, SESSION_RETENTION  # pure Python: no engine loads
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -30,9 +28,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--retention",
         choices=RETENTIONS,
         default=None,
-        help="how the agent keeps advice (default: floor, reuse never below 0.2; ppr is the paper's; "
-        "trial follows each rule while following it has paid off; always never lets go; a replay "
-        "uses the recording's)",
+        help=f"how the agent keeps advice (default: {SESSION_RETENTION}; ppr is the paper's, floor "
+        "never reuses below 0.2, trial follows each rule while following it pays off, always "
+        "never lets go; a replay uses the recording's)",
     )
     p.add_argument("--demo", metavar="USER", help="let a simulated user answer, e.g. rules:mc_full")
     p.add_argument("--record", metavar="FILE", help="record the session's answers to FILE (a new file)")
@@ -127,9 +125,7 @@ def run(args: argparse.Namespace) -> int:
     user = args.user or _login()
     recording = read_recording(Path(args.replay)) if args.replay else None
     env = args.env or (recording.env if recording else None)
-    from rdrkit.agents.knobs import DEFAULT_TEACH_RETENTION
-
-    retention = args.retention or DEFAULT_TEACH_RETENTION
+    retention = args.retention or "floor"
     if recording is not None:
         if args.retention is not None and args.retention != recording.retention:
             return _fail(
