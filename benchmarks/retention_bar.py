@@ -20,7 +20,8 @@ steps per episode, each with its 95% confidence interval:
 How a line is decided (fixed with the thresholds): a line *holds* when its estimate (the mean
 over runs, or the ratio of two means) meets the threshold, and *fails* otherwise; the bar holds
 when every line holds. Beside each verdict the 95% interval says whether the run count decides
-it: ``clear`` when the whole interval meets the threshold, ``noise`` when it straddles it.
+it: ``clear`` when the whole interval lies on the verdict's side of the threshold, ``noise``
+when it straddles it.
 Intervals: Student's t for a mean over runs and for a paired difference; for a ratio of two
 means, the percentile interval of 2000 paired bootstrap resamples of the runs (seeded, so the
 table is the same on every machine).
@@ -121,12 +122,12 @@ def last_tenth(steps: np.ndarray) -> np.ndarray:
 
 def at_most(group: str, what: str, x: np.ndarray, cap: float) -> Line:
     m, lo, hi = mean_interval(x)
-    return Line(group, what, m, lo, hi, f"<= {cap:g}", m <= cap, hi <= cap)
+    return Line(group, what, m, lo, hi, f"<= {cap:g}", m <= cap, hi <= cap if m <= cap else lo > cap)
 
 
 def ratio_at_most(group: str, what: str, a: np.ndarray, b: np.ndarray, cap: float) -> Line:
     r, lo, hi = ratio_interval(a, b)
-    return Line(group, what, r, lo, hi, f"<= {cap:g}x", r <= cap, hi <= cap)
+    return Line(group, what, r, lo, hi, f"<= {cap:g}x", r <= cap, hi <= cap if r <= cap else lo > cap)
 
 
 def good_lines(name: str, steps: np.ndarray, noppr: np.ndarray) -> list[Line]:
@@ -236,7 +237,16 @@ def session_lines(taught: np.ndarray, none: np.ndarray) -> list[Line]:
     for k in range(bt.shape[1]):
         m, lo, hi = mean_interval(bt[:, k] - bn[:, k])
         out.append(
-            Line("teaching session", f"block {k + 1}: taught - no rules", m, lo, hi, "<= 0", m <= 0, hi <= 0)
+            Line(
+                "teaching session",
+                f"block {k + 1}: taught - no rules",
+                m,
+                lo,
+                hi,
+                "<= 0",
+                m <= 0,
+                hi <= 0 if m <= 0 else lo > 0,
+            )
         )
     for k in range(1, bt.shape[1]):
         out.append(at_most("teaching session", f"block {k + 1} steps", bt[:, k], BLOCK_CAP))
@@ -264,7 +274,18 @@ def bar(
         r, lo, hi = ratio_interval(a, b)
         lines.append(Line("mixed advice", f"MCRDR-MIXED {what} / UQL's", r, lo, hi, "(reported)", None, None))
     m, lo, hi = mean_interval(last_tenth(steps["SC-RDR"]) - last_tenth(refs["SC-UQL"]))
-    lines.append(Line("the car", "SC-RDR - SC-UQL last-tenth steps", m, lo, hi, ">= 0", m >= 0, lo >= 0))
+    lines.append(
+        Line(
+            "the car",
+            "SC-RDR - SC-UQL last-tenth steps",
+            m,
+            lo,
+            hi,
+            ">= 0",
+            m >= 0,
+            lo >= 0 if m >= 0 else hi < 0,
+        )
+    )
     if session[0].size:
         lines += session_lines(*session)
     return lines
