@@ -74,6 +74,7 @@ class RunParams:
     reuse_at: np.ndarray
     per_visit: np.ndarray  # reuse counts the state's visits, not episodes
     q_init_from_advice: np.ndarray  # retention "q-init"
+    trial: np.ndarray  # retention "trial": each unit of advice followed by its arm (rdrkit.agents.trial)
     retention_bonus: np.ndarray
     goal_reward: np.ndarray
 
@@ -127,6 +128,9 @@ def run_params(jobs: Sequence[Job]) -> tuple[RunParams, Schedules, list[tuple[fl
             "reuse_at": reuse,
             "per_visit": per_visit,
             "q_init_from_advice": knobs.retention == "q-init" and kind.keeps_advice,
+            "trial": knobs.retention == "trial"
+            and kind.uses_ppr
+            and (kind.keeps_advice or kind.retains_evaluation),
             "retention_bonus": knobs.retention_bonus,
             "goal_reward": knobs.goal_reward,
         }

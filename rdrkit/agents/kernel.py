@@ -6,12 +6,15 @@ its user hands over a rule (which Python inserts into its RDR model before the r
 operations in the same order:
 
 - ``select``: the intended action; kept advice with the reuse probability, else
-  epsilon-greedy (random tie-break); "q-init" raises Q-values here;
+  epsilon-greedy (random tie-break); "q-init" raises Q-values here, and "trial" reads the
+  arm of the unit of advice that applies (``follow_unit``);
 - ``advise``: the user answers (``rdrkit.agents.kernel_users``); a recommendation is
   taken and kept, an evaluation given or replayed;
 - ``learn``: the env steps (the envs' one definitions, compiled: ``rdrkit.envs.compiled``)
   and Q-learning updates;
-- ``end_episode``: the episode's figures are written and the next start is taken.
+- ``end_episode``: the episode's figures are written and the next start is taken; a
+  "trial" run stops (``EPISODE_ENDED``) so that Python judges its units of advice between
+  episodes with the Trainer's own code (``rdrkit.agents.trial``).
 
 Each phase reads a few records (``rdrkit.agents.kernel_records``). Tests hold the result
 equal to the reference ``Trainer``, bit for bit, for every agent kind, user and knob.
@@ -27,11 +30,20 @@ from rdrkit.agents.user_table import EVALUATIVE, RULES
 from rdrkit.agents.users import EVALUATION
 from rdrkit.envs.compiled import car_move_c, car_sense_c, mountain_car_move_c, state_index_c
 
-__all__ = ["CAR", "FINISHED", "MC", "NEED_AGENT_DRAWS", "NEED_USER_DRAWS", "RULE_GIVEN", "advance"]
+__all__ = [
+    "CAR",
+    "EPISODE_ENDED",
+    "FINISHED",
+    "MC",
+    "NEED_AGENT_DRAWS",
+    "NEED_USER_DRAWS",
+    "RULE_GIVEN",
+    "advance",
+]
 
 MC, CAR = 0, 1
 # why a run stopped
-FINISHED, NEED_AGENT_DRAWS, NEED_USER_DRAWS, RULE_GIVEN = 0, 1, 2, 3
+FINISHED, NEED_AGENT_DRAWS, NEED_USER_DRAWS, RULE_GIVEN, EPISODE_ENDED = 0, 1, 2, 3, 4
 
 
 @nb.njit(cache=True)
@@ -72,7 +84,15 @@ def greedy(q_row, u, epsilon):
 
 
 @nb.njit(cache=True)
-def select(par, learnt, progress, i, s, u, pattern):
+def follow_unit(trials, i, unit):
+    """ "trial": the reuse probability of unit ``unit`` in this episode, 1 or 0 by its arm
+    (``RuleTrials.follows``: the unit is marked as having applied)."""
+    trials.fired[i, unit] = True
+    return 1.0 if trials.follow[i, unit] else 0.0
+
+
+@nb.njit(cache=True)
+def select(par, learnt, progress, trials, i, s, u, pattern):
     """The intended action and the reuse probability ``p`` (``Trainer.step``'s first part)."""
     count = learnt.visits[i, s] if par.per_visit[i] else progress.episode[i]
     p = par.reuse[par.reuse_at[i] + count]
@@ -80,6 +100,8 @@ def select(par, learnt, progress, i, s, u, pattern):
     kept = learnt.retained[i, s] if par.retains_action[i] else -1
     if par.rdr_model[i]:
         kept = learnt.table[i, pattern]
+    if par.trial[i]:  # the arm of the rule that applies (a state-based advisor's: unit 0)
+        p = 0.0 if kept < 0 else follow_unit(trials, i, trials.unit[i, pattern] if par.rdr_model[i] else 0)
     q_row = learnt.q[i, s]
     if par.q_init_from_advice[i] and kept >= 0 and not learnt.q_initialised[i, s]:
         # the first visit of a state the advice model covers: its advice becomes greedy
@@ -92,7 +114,7 @@ def select(par, learnt, progress, i, s, u, pattern):
 
 
 @nb.njit(cache=True)
-def advise(par, learnt, progress, users, conds, draws, i, f, s, pattern, action, u, p):
+def advise(par, learnt, progress, trials, users, conds, draws, i, f, s, pattern, action, u, p):
     """The user's answer used: (the action taken, the supplementary reward, whether a rule
     was handed over). As ``Trainer.step``'s second part."""
     given, recommended, evaluation, rule_given = answer(users, conds, draws, i, f, s, pattern, action)
@@ -110,6 +132,8 @@ def advise(par, learnt, progress, users, conds, draws, i, f, s, pattern, action,
             learnt.retained_eval[i, s, action] = 1 if evaluation > 0 else (-1 if evaluation < 0 else 0)
         else:
             stored = learnt.retained_eval[i, s, action]
+            if stored != 0 and par.trial[i]:  # the replayed evaluations are one unit
+                p = follow_unit(trials, i, 0)
             if stored != 0 and u[3] < p:
                 supplementary = stored * EVALUATION
     if rule_given:  # what Python needs to insert the rule: the case, episode and step
@@ -164,7 +188,7 @@ def end_episode(par, progress, world, i):
 
 
 @nb.njit(cache=True)
-def run(par, learnt, progress, draws, users, conds, world, i, f, f2):
+def run(par, learnt, progress, trials, draws, users, conds, world, i, f, f2):
     """Run ``i``, step after step, until it stops; why it stopped."""
     fresh = False  # whether f and s hold the run's current observation and state
     s = 0
@@ -179,9 +203,9 @@ def run(par, learnt, progress, draws, users, conds, world, i, f, f2):
         u = draws.agent[i, draws.agent_row[i]]
         draws.agent_row[i] += 1
         pattern = pattern_of(users, conds, i, f) if rules else 0
-        action, p = select(par, learnt, progress, i, s, u, pattern)
+        action, p = select(par, learnt, progress, trials, i, s, u, pattern)
         action, supplementary, rule_given = advise(
-            par, learnt, progress, users, conds, draws, i, f, s, pattern, action, u, p
+            par, learnt, progress, trials, users, conds, draws, i, f, s, pattern, action, u, p
         )
         s, terminated = learn(par, learnt, progress, world, i, s, action, supplementary, f2)
         f, f2 = f2, f  # the next step's observation is this one's outcome
@@ -189,15 +213,17 @@ def run(par, learnt, progress, draws, users, conds, world, i, f, f2):
         if terminated or progress.ep_step[i] >= par.max_steps[i]:
             end_episode(par, progress, world, i)
             fresh = False
+            if par.trial[i]:  # Python judges the units (after inserting a rule just given)
+                return RULE_GIVEN if rule_given else EPISODE_ENDED
         if rule_given:
             return RULE_GIVEN
     return FINISHED
 
 
 @nb.njit(cache=True)
-def advance(par, learnt, progress, draws, users, conds, world, todo):
+def advance(par, learnt, progress, trials, draws, users, conds, world, todo):
     """Every run in ``todo`` until it stops (``progress.status`` says why)."""
     n_feat = world.bins.lows.shape[0]
     f, f2 = np.empty(n_feat), np.empty(n_feat)
     for i in todo:
-        progress.status[i] = run(par, learnt, progress, draws, users, conds, world, i, f, f2)
+        progress.status[i] = run(par, learnt, progress, trials, draws, users, conds, world, i, f, f2)

@@ -48,6 +48,13 @@ CASES = [
     (CAR, "state", "state:SC-AVOID", {"car_start_velocity": "random"}),
     (CAR, "rdr", "rules:sc_avoid", {"retention": "q-init"}),
     (CAR, "rdr", "rules:sc_avoid", {"car_start_velocity": "random", "retention": "per-visit"}),
+    (MC, "rdr", "rules:mc_full", {"retention": "always"}),
+    (MC, "pi", "informative-pessimistic", {"retention": "trial"}),
+    (MC, "pe", "evaluative-realistic", {"retention": "trial"}),
+    (MC, "state", "state:MC-HALF", {"retention": "trial"}),
+    (MC, "rdr", "rules:mc_full", {"retention": "trial"}),
+    (MC, "rdr", "rules:mc_middle", {"retention": "trial"}),
+    (CAR, "rdr", "rules:sc_avoid", {"retention": "trial"}),
 ]
 
 
@@ -87,6 +94,22 @@ def test_experiments_sharing_a_batch_equal_each_alone_and_refill_their_draws() -
     # and against the reference, for a few of them (the reference is slow)
     for (spec, runs), got in list(zip(jobs, run_batches(jobs), strict=True))[::5]:
         assert got.same_as(_reference(spec, list(runs)))
+
+
+@pytest.mark.parametrize("user", ["rules:mc_mixed", "rules:mc_reversed"])
+def test_kernel_equals_trainer_where_trial_drops_rules(user: str) -> None:
+    """Over enough episodes for trials, drops and re-trials (a wrong rule is dropped)."""
+    from rdrkit.agents.reference import make_trainer
+
+    spec = _spec(MC, "rdr", user, {"retention": "trial"}, episodes=12, max_steps=300)
+    assert run_batch(spec, [0, 1]).same_as(_reference(spec, [0, 1]))
+    trainer = make_trainer(spec, 0)
+    for _ in range(12):
+        trainer.run_episode()
+    assert trainer.trials is not None
+    units = trainer.trials.units.values()
+    assert len(units) == 2 and any(not r.follows for r in units)
+    assert all(r.on_episodes and r.off_episodes for r in units)  # both arms of both rules tried
 
 
 PAIRS = [(a, u) for env, a, u, _ in CASES if env == MC]

@@ -73,3 +73,10 @@ def test_every_table_has_one_home() -> None:
     assert trainer_factory.DEFAULT_RETENTION == SESSION_RETENTION in RETENTIONS
     assert tuple(USER_KINDS.values()) == (user_table.EVALUATIVE, user_table.INFORMATIVE, user_table.RULES)
     assert {k.advice for k in KINDS.values()} - {None} == set(USER_KINDS)
+
+
+def test_the_new_retentions_are_options_of_the_spec() -> None:
+    ExperimentSpec("X", MC, "rdr", "rules:mc_reversed", retention="trial")
+    ExperimentSpec("X", MC, "rdr", "rules:mc_full", retention="always")
+    with pytest.raises(RdrValueError, match="did you mean 'trial'"):
+        ExperimentSpec("X", MC, "rdr", "rules:mc_full", retention="trail")
