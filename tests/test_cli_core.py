@@ -243,7 +243,6 @@ def test_bundled_knowledge_bases_by_name(capsys):
 @pytest.mark.parametrize(
     ("case", "message"),
     [
-        (["velocity=5"], "outside its declared range [-0.07, 0.07]"),
         (["velocity=0.01", "velocity=0.02"], "--case gives velocity twice"),
     ],
 )

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from rdrkit.errors import RdrSyntaxError, SourceLocation, did_you_mean
 from rdrkit.kb import Case, FeatureSpec, Value
 
-__all__ = ["LabelledCase", "read_cases", "parse_cases"]
+__all__ = ["LabelledCase", "read_cases", "parse_cases", "warn_outside_working_ranges"]
 
 _CONCLUSION = re.compile(r"[A-Z][A-Z0-9_-]*( [A-Z][A-Z0-9_-]*)*")
 _KEYWORDS = {"IF", "AND", "OR", "NOT", "TRUE", "FALSE"}
@@ -49,6 +49,31 @@ def read_cases(
 
     data = read_input(path)
     return parse_cases(decode_source(data, path, kind="a case file (CSV)"), path, features, conclusions)
+
+
+def warn_outside_working_ranges(cases: list[LabelledCase], features: tuple[FeatureSpec, ...]) -> int:
+    """Print a warning for the first case beyond a feature's working range (and how many are); returns how many."""
+    import sys
+
+    ranges = {f.name: f for f in features if f.type == "number"}
+    outside = []
+    for lc in cases:
+        for name, value in lc.case.items():
+            spec = ranges.get(name)
+            if spec is None or isinstance(value, bool):
+                continue
+            if (spec.low is not None and value < spec.low) or (spec.high is not None and value > spec.high):
+                outside.append((lc, name, value, spec))
+                break
+    if outside:
+        lc, name, value, spec = outside[0]
+        more = f" (and {len(outside) - 1} more case(s))" if len(outside) > 1 else ""
+        print(
+            f"{lc.where}: warning: {name}={value!r} is outside its working range "
+            f"[{spec.low:g}, {spec.high:g}]{more}; classified all the same (docs/language.md)",
+            file=sys.stderr,
+        )
+    return len(outside)
 
 
 def _error(
@@ -219,23 +244,18 @@ def _value(
         raise _error(
             source, line, col, raw, f"{what}: {cell!r} is not a finite number", "write a decimal number"
         )
-    if spec is not None:
-        low = -math.inf if spec.low is None else spec.low
-        high = math.inf if spec.high is None else spec.high
-        if not low <= x <= high or (spec.values and x not in spec.values):
-            allowed = (
-                f"[{spec.low:g}, {spec.high:g}]"
-                if spec.low is not None and spec.high is not None
-                else "the declared values"
-            )
-            raise _error(
-                source,
-                line,
-                col,
-                raw,
-                f"{spec.name} = {cell} is outside {allowed}",
-                "the header declares the feature's range",
-            )
+    if spec is not None and spec.values and x not in spec.values:
+        # A value set is what the feature takes; a [low, high] range is only the working range
+        # the rules are written for (docs/language.md), so a case beyond it is still a case.
+        allowed = ", ".join(f"{v:g}" for v in spec.values)
+        raise _error(
+            source,
+            line,
+            col,
+            raw,
+            f"{spec.name} = {cell} is not one of its values {{{allowed}}}",
+            "the header declares the feature's values",
+        )
     return x
 
 

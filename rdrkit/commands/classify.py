@@ -71,8 +71,12 @@ def _check_range(name: str, value: float, spec) -> None:
         raise RdrValueError(f"--case: {name}={value} is not a finite number")
     low = -math.inf if spec.low is None else spec.low
     high = math.inf if spec.high is None else spec.high
-    if not low <= value <= high:
-        raise RdrValueError(f"--case: {name}={value:g} is outside its declared range [{low:g}, {high:g}]")
+    if not low <= value <= high:  # a working range, not a limit (docs/language.md): classified all the same
+        print(
+            f"rdrkit: warning: --case: {name}={value!r} is outside its working range [{low:g}, {high:g}]; "
+            "the rules classify it as written, but lint and diff reason only inside the range",
+            file=sys.stderr,
+        )
     if spec.values and value not in spec.values:
         allowed = ", ".join(f"{v:g}" for v in spec.values)
         raise RdrValueError(f"--case: {name}={value:g} is not one of its declared values {{{allowed}}}")

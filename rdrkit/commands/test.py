@@ -66,6 +66,9 @@ def run(args: argparse.Namespace) -> int:
     except RdrkitError as err:
         report_error(err, color)
         return 2
+    from rdrkit.authoring.cases import warn_outside_working_ranges
+
+    warn_outside_working_ranges(cases, schema.features)
     outcomes = run_tests(kb, cases)
     if not outcomes:  # nothing ran: not a pass
         given = "the CASES files hold no rows" if args.cases else "no CASES file was given"

@@ -87,7 +87,6 @@ def test_junit_report_has_the_shape_ci_reads(tmp_path, capsys):
         ("position,expected\n-0.5,GO LEFT\n", ":1:1:", "lacks the feature(s) velocity"),
         ("position,velocity,expected\n-0.5,abc,GO LEFT\n", ":2:6:", "'abc' is not a number"),
         ("position,velocity,expected\n-0.5,nan,GO LEFT\n", ":2:6:", "not a finite number"),
-        ("position,velocity,expected\n-0.5,0.5,GO LEFT\n", ":2:6:", "outside [-0.07, 0.07]"),
         ("position,velocity,expected\n-0.5,0.01,GO LFT\n", ":2:11:", "did you mean 'GO LEFT'?"),
         ("position,velocity,expected\n-0.5,0.01\n", ":2:1:", "2 cells, the header 3"),
         ("position,velocity,expected\n-0.5,,GO LEFT\n", ":2:6:", "the cell is empty"),

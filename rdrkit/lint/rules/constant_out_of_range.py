@@ -49,10 +49,14 @@ def check(ctx: LintContext) -> Iterator[Finding]:
                 RULE,
                 ctx.file,
                 c.span or node.span,
-                f"`{ctx.source_of(c)}` is always {'true' if truth else 'false'}: "
-                f"{name} lies in {rg.describe(region)}, the {kind} of {ctx.schema.origin}",
+                f"`{ctx.source_of(c)}` is always {'true' if truth else 'false'} in the "
+                f"{'values' if kind == 'values' else 'working range'} {rg.describe(region)} of {ctx.schema.origin}",
                 help="check the bound's sign, decimal point and unit"
-                + ("; the comparison can be dropped" if truth else "; as written the rule can never fire"),
+                + (
+                    "; the comparison can be dropped"
+                    if truth
+                    else "; as written the rule fires for no case in the working range"
+                ),
             )
 
 

@@ -2,8 +2,10 @@
 
 ## What it does
 Checks each recorded cornerstone against the schema: every feature must be declared, have a
-value of the declared type, lie in the declared range and value set; and every declared
-feature (or, without a schema, every feature the rules on its path read) must have a value.
+value of the declared type and be one of its declared values (a `{...}` set); and every
+declared feature (or, without a schema, every feature the rules on its path read) must have a
+value. A value beyond a `[low, high]` range is not reported: a range is the working range the
+rules are written for, not a limit on the cases (docs/language.md).
 
 ## Why is this bad?
 A cornerstone the environment could never produce is not evidence for anything: replaying it
@@ -12,18 +14,18 @@ makes classifying it fail.
 
 ## Example
 ```rdr
-@env rdrkit/MountainCar-v0
+@env rdrkit/SelfDrivingCar-v0
 IF 1==1 : EXPLORE
-  IF velocity > 0 : GO RIGHT
-    @cornerstone position=-0.5, velocity=0.5
+  IF front : DECELERATE
+    @cornerstone front=true, front-close=false, left-front=false, left-front-close=false, right-front=false, right-front-close=false, left=false, right=false, velocity=1.2
 ```
 
 Use instead:
 ```rdr
-@env rdrkit/MountainCar-v0
+@env rdrkit/SelfDrivingCar-v0
 IF 1==1 : EXPLORE
-  IF velocity > 0 : GO RIGHT
-    @cornerstone position=-0.5, velocity=0.05
+  IF front : DECELERATE
+    @cornerstone front=true, front-close=false, left-front=false, left-front-close=false, right-front=false, right-front-close=false, left=false, right=false, velocity=1.5
 ```
 """
 
@@ -36,7 +38,6 @@ from rdrkit.kb import Case, FeatureSpec
 from rdrkit.lint import regions as rg
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Finding
-from rdrkit.lint.reasoning import region_of_spec
 from rdrkit.lint.rule import Rule, Sample
 from rdrkit.lint.show import show_value
 
@@ -59,8 +60,8 @@ def _problems(ctx: LintContext, path: str, case: Case) -> Iterator[str]:
             yield f"'{name}' is Boolean, but the cornerstone gives it the number {show_value(value)}"
         elif spec.type == "number" and isinstance(value, bool):
             yield f"'{name}' is a number, but the cornerstone gives it {show_value(value)}"
-        elif spec.type == "number" and not rg.contains(region_of_spec(spec), float(value)):
-            yield f"{name}={show_value(value)} is outside {rg.describe(region_of_spec(spec))}, the range of {ctx.schema.origin}"
+        elif spec.type == "number" and spec.values and float(value) not in spec.values:
+            yield f"{name}={show_value(value)} is not one of the values of {ctx.schema.origin}"
     missing = [n for n in declared if n not in case]
     if missing:
         yield "it has no value for " + ", ".join(f"'{n}'" for n in missing)
@@ -80,10 +81,7 @@ def _fits(case: Case, declared: dict[str, FeatureSpec], regions: dict[str, rg.Re
         elif spec.type == "number":
             if isinstance(value, bool):
                 return False
-            region = regions.get(name)
-            if region is None:
-                region = regions[name] = region_of_spec(spec)
-            if not rg.contains(region, float(value)):
+            if spec.values and float(value) not in spec.values:  # a range is no limit: only the set
                 return False
         names.add(name)
     return all(n in names for n in declared)
@@ -112,14 +110,21 @@ RULE = Rule(
     code="RDR304",
     name="cornerstone-out-of-range",
     severity="error",
-    summary="a cornerstone with unknown, mistyped, out-of-range or missing values",
+    summary="a cornerstone with unknown, mistyped, impossible (not in a value set) or missing values",
     doc=__doc__,
     check=check,
     samples=(
         Sample(
+            "@env rdrkit/SelfDrivingCar-v0\nIF 1==1 : EXPLORE\n  IF front : DECELERATE\n"
+            "    @cornerstone front=true, front-close=false, left-front=false, left-front-close=false, "
+            "right-front=false, right-front-close=false, left=false, right=false, velocity=1.2\n",
+            (4,),
+        ),
+        Sample(
             "@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"
             "    @cornerstone position=-0.5, velocity=0.5\n",
-            (4,),
+            (),
+            note="outside the working range, but a case all the same (docs/language.md)",
         ),
         Sample(
             "@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"
