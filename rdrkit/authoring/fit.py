@@ -55,7 +55,15 @@ def fit(
     features: tuple[FeatureSpec, ...] = (),
     max_passes: int = 20,
 ) -> FitReport:
-    """Add the expert's rules for ``cases`` to ``kb`` (see the module docstring)."""
+    """Add the expert's rules for ``cases`` to ``kb`` (see the module docstring).
+
+    ``features`` default to ``kb``'s schema (its header, or its ``@env``), as ``rdrkit fit``
+    gives them, so the API and the command build the same tree from the same cases.
+    """
+    if not features:
+        from rdrkit.authoring.schema import schema_of
+
+        features = schema_of(kb, None).features
     added = 0
     if kb.root is None:
         one = Number(1.0, "1")

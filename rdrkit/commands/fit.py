@@ -114,6 +114,9 @@ def run(args: argparse.Namespace) -> int:
     if not cases:
         print(f"{args.cases}: error: the case file has a header but no cases", file=sys.stderr)
         return 2
+    from rdrkit.authoring.cases import warn_outside_working_ranges
+
+    warn_outside_working_ranges(cases, schema.features)
     report = fit(kb, cases, expert, features=schema.features, max_passes=args.max_passes)
     print(
         f"{args.file}: added {report.added} rule{'s' if report.added != 1 else ''} "

@@ -223,3 +223,20 @@ def test_an_output_that_cannot_be_written_is_an_rdrkit_error(tmp_path, capsys):
     )
     err = capsys.readouterr().err
     assert f"rdrkit: error: cannot write {folder}: " in err and "the rules above were not saved" in err
+
+
+def test_the_api_without_features_builds_the_tree_the_cli_builds(tmp_path, capsys):
+    from rdrkit.authoring.cases import read_cases
+    from rdrkit.authoring.schema import schema_of
+    from rdrkit.syntax import parse_file
+
+    cases_file = write_csv(tmp_path / "train.csv", mc_cases(400, 3))
+    path = tmp_path / "cli.rdr"
+    path.write_text(f"@env {ENV}\nIF 1 == 1: EXPLORE\n")
+    kb = parse_file(path)
+    cases = read_cases(cases_file, schema_of(kb, None).features)
+    from_api = fit(kb, cases, AutoExpert())  # no features=: the KB's schema, as the CLI gives it
+    assert main(["fit", str(path), "--cases", cases_file]) == 0
+    from_cli = parse_file(path)
+    strip = lambda k: [(p, str(n.condition), n.conclusion) for p, n in k.nodes()]  # noqa: E731
+    assert strip(from_api.kb) == strip(from_cli)
