@@ -37,6 +37,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="replace settings of another config in DIR (matching runs are kept)",
     )
+    parser.add_argument(
+        "--large",
+        action="store_true",
+        help="build a sweep of more than 10,000 settings (refused otherwise: docs/experiments.md)",
+    )
+
+
+def _estimate(config) -> None:
+    """Say how big the sweep is before anything runs: settings, runs and episodes."""
+    specs = [spec for setting in config.settings for spec in setting.specs]
+    runs = sum(spec.runs for spec in specs)
+    episodes = sum(spec.runs * spec.episodes for spec in specs)
+    print(
+        f"{config.source}: {len(config.settings):,} setting{'s' if len(config.settings) != 1 else ''} "
+        f"({config.design}), {runs:,} runs, {episodes:,} episodes at most "
+        "(settings that share an experiment share its runs)",
+        file=sys.stderr,
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -45,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.experiments.pipeline import default_jobs
     from rdrkit.experiments.store import ManifestError
     from rdrkit.experiments.sweep import run_sweep
-    from rdrkit.experiments.sweep_config import load_sweep
+    from rdrkit.experiments.sweep_config import MAX_SETTINGS, load_sweep
 
     if args.scheduler is not None and not args.scheduler.startswith(
         ("tcp://", "tls://", "inproc://", "ws://")
@@ -56,9 +74,10 @@ def run(args: argparse.Namespace) -> int:
         )
         return 2
     try:
-        config = load_sweep(args.config)
+        config = load_sweep(args.config, max_settings=None if args.large else MAX_SETTINGS)
     except ConfigError as exc:
         return report_config_error(exc)
+    _estimate(config)
     try:
         outcome = run_sweep(
             config,

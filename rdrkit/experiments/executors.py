@@ -97,6 +97,9 @@ def run_on_dask(
         from distributed import Client, as_completed
     except ImportError:
         raise RdrkitError("--scheduler needs the 'distributed' package: pip install 'rdrkit[dask]'") from None
+    import sys
+
+    print(f"connecting to the Dask scheduler at {address} (waiting up to 20 s)", file=sys.stderr)
     try:
         client = Client(address, timeout="20s")
     except (OSError, TimeoutError) as exc:

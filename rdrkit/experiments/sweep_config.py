@@ -24,6 +24,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -107,11 +108,24 @@ class SweepConfig:
         return {"sweep": self.sweep, "axes": self.axes, "design": self.design}
 
 
-def load_sweep(path: str | Path) -> SweepConfig:
+#: The most settings a sweep builds unless told otherwise (``rdrkit sweep --large``): 6 axes
+#: of 10 values are a million settings, which took a minute and 739 MB to build, silently.
+MAX_SETTINGS = 10_000
+
+
+def setting_count(axes: dict[str, list[Any]], design: str) -> int:
+    """How many settings ``axes`` make under ``design``, counted without building them."""
+    if design == "one-at-a-time":
+        return 1 + sum(len(v) - 1 for v in axes.values())
+    return math.prod(len(v) for v in axes.values())
+
+
+def load_sweep(path: str | Path, *, max_settings: int | None = MAX_SETTINGS) -> SweepConfig:
     """Read and check the sweep config at ``path``; raises ``ConfigError`` (located) or ``OSError``."""
     from rdrkit.fileio import read_bytes
 
-    return parse_sweep(read_bytes(path).decode("utf-8-sig", errors="replace"), source=str(path))
+    text = read_bytes(path).decode("utf-8-sig", errors="replace")
+    return parse_sweep(text, source=str(path), max_settings=max_settings)
 
 
 def apply_knobs(spec: Any, knobs: dict[str, Any]) -> Any:
@@ -132,7 +146,7 @@ def apply_knobs(spec: Any, knobs: dict[str, Any]) -> Any:
     return replace(spec, user=user)
 
 
-def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
+def parse_sweep(text: str, source: str = "<sweep>", *, max_settings: int | None = None) -> SweepConfig:
     """Parse sweep ``text``; every problem is collected and raised as one ``ConfigError``."""
     import tomllib
 
@@ -235,6 +249,19 @@ def parse_sweep(text: str, source: str = "<sweep>") -> SweepConfig:
         raise ConfigError(sorted(problems, key=lambda p: (p[0].line, p[0].column)))
     base = {k: sweep[k] for k in ("runs", "episodes", "seed") if k in sweep}
     experiments = [replace(paper[n], **base) for n in names]
+    count = setting_count(good_axes, design)
+    if max_settings is not None and count > max_settings:  # refused before one is built
+        runs = count * sum(e.runs for e in experiments)
+        raise ConfigError(
+            [
+                (
+                    locator.find(source, "axes"),
+                    f"the axes make {count:,} settings ({runs:,} runs): over the limit of "
+                    f'{max_settings:,} settings; use design = "one-at-a-time", fewer values, '
+                    "or rdrkit sweep --large to build it all the same",
+                )
+            ]
+        )
     settings: list[Setting] = []
     first = _first(good_axes)
     for params in _points(good_axes, design):
