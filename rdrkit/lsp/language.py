@@ -63,11 +63,10 @@ def _rule_hover(analysis: Analysis, path: str, node: Node) -> str:
 
     where = "the root" if not path else f"path {path} ({_role(path)})"
     out = [f"**IF {format_condition(node.condition)} : {node.conclusion}**", f"Rule at {where}."]
-    out.append(
-        "Cornerstone: none (the root needs none)"
-        if node.cornerstone is None
-        else f"Cornerstone: `{format_case(node.cornerstone)}`"
-    )
+    if node.cornerstone is not None:
+        out.append(f"Cornerstone: `{format_case(node.cornerstone)}`")
+    else:
+        out.append("Cornerstone: none (the root needs none)" if not path else "Cornerstone: none recorded")
     p = node.provenance
     if p is not None:
         parts = [f"by {p.by}"] + [
