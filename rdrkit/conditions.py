@@ -170,8 +170,9 @@ def _compare(a: float, op: str, b: float) -> bool:
 def evaluate(condition: Condition, case: Mapping[str, float | bool]) -> bool:
     """Whether ``condition`` holds on ``case``. Reads only the features it needs.
 
-    A comparison, the commonest test, is read inline (``classify`` calls this once per node
-    on the way down); a feature the case lacks is a ``MissingFeatureError``.
+    The commonest conditions (a comparison, a bare feature, ``AND``/``OR``) are read first and
+    inline: ``classify`` calls this once per node on the way down. A feature the case lacks
+    is a ``MissingFeatureError``.
     """
     c = condition
     if c.__class__ is Compare:
@@ -198,6 +199,23 @@ def evaluate(condition: Condition, case: Mapping[str, float | bool]) -> bool:
             raise ValueError(f"unknown comparison operator {c.op!r}")
         result: bool = test(a, b)
         return result
+    if c.__class__ is FeatureTest:
+        try:
+            value = case[c.name]
+        except KeyError:
+            raise MissingFeatureError(c.name, tuple(case)) from None
+        return bool(value)
+    if c.__class__ is And:  # a loop, not all(): no generator a test
+        for o in c.operands:  # noqa: SIM110
+            if not evaluate(o, case):
+                return False
+        return True
+    if c.__class__ is Or:
+        for o in c.operands:  # noqa: SIM110
+            if evaluate(o, case):
+                return True
+        return False
+    # Groups, negations, constants, and any subclass of the classes above.
     while isinstance(c, Group):
         c = c.inner
     if isinstance(c, Compare):
