@@ -184,14 +184,14 @@ def run_all(named: dict[str, object], engine: str) -> dict[str, np.ndarray]:
     if engine == "compiled":
         from rdrkit.agents import run_batches
 
-        jobs = [(s, tuple(range(s.runs))) for s in named.values()]  # type: ignore[attr-defined]
+        jobs = [(s, tuple(range(s.runs))) for s in named.values()]  # type: ignore[attr-defined]  # named holds ExperimentSpecs
         results = run_batches(jobs)
         return {n: r.steps for n, r in zip(named, results, strict=True)}
     from rdrkit.agents import run_reference
 
     out = {}
     for name, spec in named.items():
-        rows = [run_reference(spec, r).steps[0] for r in range(spec.runs)]  # type: ignore[attr-defined]
+        rows = [run_reference(spec, r).steps[0] for r in range(spec.runs)]  # type: ignore[attr-defined]  # named holds ExperimentSpecs
         out[name] = np.array(rows)
     return out
 
@@ -226,7 +226,7 @@ def session_steps(retention: str, kb_of: Callable[[str], object], episodes: int)
     for seed in TEACH_SEEDS:
         trainer = make_trainer(MC, agent="rdr", advisor=None, seed=seed, kb=kb_of(MC), retention=retention)
         for _ in range(episodes):
-            trainer.run_episode()  # type: ignore[attr-defined]
+            trainer.run_episode()  # type: ignore[attr-defined]  # make_trainer returns a Trainer
         rows.append(list(trainer.episode_steps))
     return np.array(rows)
 
