@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -19,6 +20,7 @@ __all__ = [
     "report_config_error",
     "run",
     "run_and_report",
+    "size_line",
 ]
 
 
@@ -141,6 +143,15 @@ def _select(specs: tuple[Any, ...], only: str | None) -> tuple[Any, ...]:
     return tuple(s for s in specs if s.name in wanted)
 
 
+def size_line(source: object, specs: Sequence[Any], what: str = "") -> str:
+    """How big a run is, said before anything runs: ``SOURCE: [WHAT, ]N experiments, R runs, E
+    episodes at most`` (an experiment's episodes, every one of its runs to its last episode)."""
+    runs = sum(spec.runs for spec in specs)
+    episodes = sum(spec.runs * spec.episodes for spec in specs)
+    named = f"{len(specs):,} experiment{'s' if len(specs) != 1 else ''}"
+    return f"{source}: {what + ', ' if what else ''}{named}, {runs:,} runs, {episodes:,} episodes at most"
+
+
 def report_config_error(exc: Any) -> int:
     """Print each problem of a ``ConfigError`` as ``FILE:LINE:COL: error: ...``; the exit code, 2."""
     for location, message in exc.problems:
@@ -160,7 +171,9 @@ def run(args: argparse.Namespace) -> int:
     if args.quick:
         quick = {k: v for k, v in (("runs", config.quick.runs), ("episodes", config.quick.episodes)) if v}
         specs = tuple(replace(s, **quick) for s in specs)
-    return run_and_report(apply_overrides(_select(specs, args.only), args), args)
+    specs = apply_overrides(_select(specs, args.only), args)
+    print(size_line(args.config, specs), file=sys.stderr)
+    return run_and_report(specs, args)
 
 
 def run_and_report(specs: tuple, args: argparse.Namespace) -> int:

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from rdrkit.commands.experiment import _count, _jobs, _out_dir, report_config_error
+from rdrkit.commands.experiment import _count, _jobs, _out_dir, report_config_error, size_line
 from rdrkit.experiments.runner import DEFAULT_BATCH_RUNS, DEFAULT_CHUNK_RUNS
 
 __all__ = ["add_arguments", "run"]
@@ -45,14 +45,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _estimate(config) -> None:
-    """Say how big the sweep is before anything runs: settings, runs and episodes."""
+    """Say how big the sweep is before anything runs: settings, experiments, runs and episodes."""
     specs = [spec for setting in config.settings for spec in setting.specs]
-    runs = sum(spec.runs for spec in specs)
-    episodes = sum(spec.runs * spec.episodes for spec in specs)
+    settings = f"{len(config.settings):,} setting{'s' if len(config.settings) != 1 else ''} ({config.design})"
     print(
-        f"{config.source}: {len(config.settings):,} setting{'s' if len(config.settings) != 1 else ''} "
-        f"({config.design}), {runs:,} runs, {episodes:,} episodes at most "
-        "(settings that share an experiment share its runs)",
+        size_line(config.source, specs, settings) + " (settings that share an experiment share its runs)",
         file=sys.stderr,
     )
 

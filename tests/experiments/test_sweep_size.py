@@ -47,4 +47,17 @@ def test_the_cli_says_how_big_the_sweep_is_before_it_runs(tmp_path, capsys):
     blocker.write_text("a file where the results directory would go")
     assert main(["sweep", str(config), "--out", str(blocker)]) == 2
     err = capsys.readouterr().err
-    assert f"{config}: 2 settings (product), 12 runs, 48 episodes at most" in err
+    assert f"{config}: 2 settings (product), 4 experiments, 12 runs, 48 episodes at most" in err
+
+
+def test_an_experiment_says_how_big_it_is_before_it_runs(tmp_path, capsys):
+    config = tmp_path / "e.toml"
+    config.write_text(
+        '[defaults]\nenv = "rdrkit/MountainCar-v0"\nruns = 3\nepisodes = 4\n'
+        '[experiments.UQL]\nagent = "q"\n[experiments.PI-R]\nagent = "pi"\nuser = "informative-realistic"\n'
+    )
+    blocker = tmp_path / "out"
+    blocker.write_text("a file where the results directory would go")
+    assert main(["experiment", str(config), "--out", str(blocker), "--runs", "5"]) == 2
+    err = capsys.readouterr().err
+    assert f"{config}: 2 experiments, 10 runs, 40 episodes at most" in err
