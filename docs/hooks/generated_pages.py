@@ -31,6 +31,7 @@ SNAPSHOTS = ROOT / "tests" / "tui" / "__snapshots__" / "test_snapshots"
 FIGURES = {
     "figures/full-run": ROOT / "experiments" / "full-run" / "figures",
     "figures/sweep-run": ROOT / "experiments" / "sweep-run" / "figures",
+    "figures/why": ROOT / "experiments" / "why",
 }
 _LINK = re.compile(r"\]\((?!https?:|#)([^)\s]+)\)")
 
@@ -48,7 +49,7 @@ def _relinked(markdown: str) -> str:
             target = "reproduction.md"
         elif target.rstrip("/") == "knowledge_bases":
             target = "knowledge-bases.md"
-        elif target.startswith("experiments/") and "/figures/" in target:
+        elif target.startswith("experiments/") and target.endswith(".png"):  # a figure, in FIGURES
             target = "figures/" + target[len("experiments/") :].replace("/figures/", "/", 1)
         return f"]({target})"
 
