@@ -1,26 +1,29 @@
-"""The learning engines (advice and simulated users included) against the naive loop, side by side.
+"""The learning engine against the naive loop and against the limit loop, interleaved in one process.
 
 The naive loop is what one writes first: a Python loop over ``gymnasium.make(...)`` with a
-NumPy Q-table (the paper's parameters), one step at a time. It is measured on Mountain Car
-(gymnasium's ``MountainCar-v0``) and on the car (``rdrkit/SelfDrivingCar-v0``, the pymunk
-env). Against it: the paper's experiments through the NumPy batch engine
-(``rdrkit.agents.batch``, the reference engine) and through the compiled one
-(``rdrkit.agents.fast``, numba): the 22 Mountain Car experiments (13 agent/user pairs,
-PI-R without PPR, the rule study's 4 state-based and 4 rule-based agents) in one batch, and
-the car's 3 in another. Each measurement runs in a process of its own, one after the other
-(one job each), and reports its CPU seconds; the ratios are printed at the end.
+NumPy Q-table (the paper's parameters), one step at a time, on Mountain Car (gymnasium's
+``MountainCar-v0``) and on the car (``rdrkit/SelfDrivingCar-v0``, the pymunk env). The
+limit loop (``benchmarks/limit_loop.py``) is the least a step can cost: a hand-written numba
+loop that does the same work per step and gives rdrkit's step counts (checked here first,
+run for run). Against them, rdrkit's engine (``rdrkit.agents.run_batches``, the compiled
+kernel):
 
-    python benchmarks/bench_learning.py [--runs N] [--episodes E] [--repeat K] [--quick]
+- ``uql`` / ``rdr``: UQL and MCRDR-FULL (the MC-FULL rule user), each against the limit
+  loop doing the same (targets: at least 0.8x and 0.6x the limit);
+- ``mc``: the paper's 22 Mountain Car experiments in one batch, against the naive loop;
+- ``car``: the car's 3 experiments in one batch, against the naive loop (target: 60x).
 
-The default batch (50 runs of each experiment, 10 episodes) is one core's half of a full
-reproduction's runs. The compiled engine is warmed up (numba compiles once, then caches)
-before it is timed; the warm-up is reported apart.
+Every measurement is CPU time in this process; the rounds interleave them (naive, limit,
+engine, ...) so a change of load hits all alike, and each ratio is the median over the
+rounds of that round's ratio. The compiled code is loaded (or compiled) before the first
+round. ``uptime``'s load is printed before and after: the machine may be shared.
+
+    python benchmarks/bench_learning.py [--runs N] [--episodes E] [--rounds K] [--quick]
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import subprocess
 import sys
 import time
@@ -124,42 +127,46 @@ def paper_car_jobs(runs: int, episodes: int) -> list:
     return [(s.with_(runs=runs, episodes=episodes), range(runs)) for s in specs]
 
 
-def engine(name: str, env: str, runs: int, episodes: int) -> tuple[int, float]:
-    """(steps, CPU seconds) of one engine on the paper's experiments of one env."""
-    from rdrkit.agents.fast import run_batches
+def limit(kind: str, runs: int, episodes: int) -> tuple[int, float, np.ndarray]:
+    """(steps, CPU seconds, steps per run and episode) of the limit loop, UQL or MCRDR-FULL."""
+    import limit_loop
 
-    run_batches((paper_mc_jobs if env == "mc" else paper_car_jobs)(1, 1))  # compile (or load the cache)
-    jobs = (paper_mc_jobs if env == "mc" else paper_car_jobs)(runs, episodes)
+    steps = np.zeros((runs, episodes), dtype=np.int64)
+    given = np.zeros((runs, episodes), dtype=np.int64)
+    start = time.process_time()
+    for r in range(runs):
+        agent, env = limit_loop.run_streams(0, r)
+        if kind == "uql":
+            limit_loop.uql(agent, env, episodes, steps[r])
+        else:
+            limit_loop.rdr_full(agent, env, episodes, steps[r], given[r])
+    return int(steps.sum()), time.process_time() - start, steps
+
+
+def single_jobs(kind: str, runs: int, episodes: int) -> list:
+    """rdrkit's UQL or MCRDR-FULL, as the limit loop runs them."""
+    from rdrkit.agents import ExperimentSpec
+
+    spec = (
+        ExperimentSpec("UQL", MC, "q")
+        if kind == "uql"
+        else ExperimentSpec("MCRDR-FULL", MC, "rdr", "rules:mc_full")
+    )
+    return [(spec.with_(runs=runs, episodes=episodes), range(runs))]
+
+
+def engine(jobs: list) -> tuple[int, float, list]:
+    """(steps, CPU seconds, results) of rdrkit's engine on ``jobs``."""
+    from rdrkit.agents import run_batches
+
     start = time.process_time()
     results = run_batches(jobs)
     elapsed = time.process_time() - start
-    return int(sum(r.steps.sum() for r in results)), elapsed
+    return int(sum(r.steps.sum() for r in results)), elapsed, results
 
 
-def measure(what: str, args: argparse.Namespace) -> tuple[int, float]:
-    """One measurement, in this process: best (fastest) of ``--repeat``."""
-    best: tuple[int, float] | None = None
-    for seed in range(args.repeat):
-        if what == "naive-mc":
-            got = naive_mc(args.naive_steps, seed)
-        elif what == "naive-car":
-            got = naive_car(args.naive_steps, seed)
-        else:
-            kind, env = what.split("-")
-            got = engine(kind, env, args.runs, args.episodes)
-        if best is None or got[0] / got[1] > best[0] / best[1]:
-            best = got
-    assert best is not None
-    return best
-
-
-def in_own_process(what: str, argv: list[str]) -> tuple[int, float]:
-    """``measure(what)`` in a fresh process (``--measure``), so no engine warms another's caches."""
-    out = subprocess.run(
-        [sys.executable, __file__, "--measure", what, *argv], check=True, capture_output=True, text=True
-    )
-    steps, seconds = json.loads(out.stdout.strip().splitlines()[-1])
-    return steps, seconds
+def load() -> str:
+    return subprocess.run(["uptime"], capture_output=True, text=True, check=False).stdout.strip()
 
 
 def main() -> None:
@@ -168,33 +175,59 @@ def main() -> None:
         "--runs", type=int, default=50, help="runs per experiment (default 50: one core's half)"
     )
     parser.add_argument("--episodes", type=int, default=10, help="episodes per run (default 10)")
-    parser.add_argument("--naive-steps", type=int, default=30_000)
-    parser.add_argument("--repeat", type=int, default=2, help="best of this many timings (default 2)")
     parser.add_argument(
-        "--quick", action="store_true", help="a smoke run: 5 runs, 2 episodes, 3,000 naive steps"
+        "--single-runs", type=int, default=20, help="runs of UQL / MCRDR-FULL against the limit"
     )
-    parser.add_argument("--measure", help=argparse.SUPPRESS)
+    parser.add_argument("--single-episodes", type=int, default=100, help="their episodes (default 100)")
+    parser.add_argument("--naive-steps", type=int, default=30_000)
+    parser.add_argument("--rounds", type=int, default=5, help="interleaved rounds (default 5)")
+    parser.add_argument("--quick", action="store_true", help="a smoke run: small batches, 2 rounds")
     args = parser.parse_args()
     if args.quick:
-        args.runs, args.episodes, args.naive_steps, args.repeat = 5, 2, 3000, 1
-    if args.measure:
-        print(json.dumps(measure(args.measure, args)))
-        return
-    argv = [f"--runs={args.runs}", f"--episodes={args.episodes}", f"--naive-steps={args.naive_steps}"]
-    argv.append(f"--repeat={args.repeat}")
-    rate = {}
-    for what in ("naive-mc", "fast-mc", "naive-car", "fast-car"):
-        steps, seconds = in_own_process(what, argv)
-        rate[what] = steps / seconds
-        print(
-            f"{what:>10}: {steps:>12,} steps in {seconds:7.2f} CPU s = {rate[what]:>12,.0f} steps/s",
-            flush=True,
+        args.runs, args.episodes, args.single_runs, args.single_episodes = 5, 2, 4, 10
+        args.naive_steps, args.rounds = 3000, 2
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    print("load before:", load(), flush=True)
+    single = {k: single_jobs(k, args.single_runs, args.single_episodes) for k in ("uql", "rdr")}
+    paper = {"mc": paper_mc_jobs(args.runs, args.episodes), "car": paper_car_jobs(args.runs, args.episodes)}
+    engine(paper_mc_jobs(1, 1) + single["rdr"][:0])  # load or compile the kernel, and the limit loop
+    engine(paper_car_jobs(1, 1))
+    limit("uql", 1, 1)
+    limit("rdr", 1, 1)
+    for kind, jobs in single.items():  # the limit loop must do rdrkit's work: the same step counts
+        _, _, steps = limit(kind, args.single_runs, args.single_episodes)
+        assert np.array_equal(steps, engine(jobs)[2][0].steps), (
+            f"the limit loop's {kind} differs from rdrkit's"
         )
-    print(f"batches: 22 Mountain Car / 3 car experiments x {args.runs} runs x {args.episodes} episodes")
-    for env, aim in (("mc", 100), ("car", 30)):
-        for kind in ("fast",):
-            ratio = rate[f"{kind}-{env}"] / rate[f"naive-{env}"]
-            print(f"ratio {kind}-{env} / naive-{env}: {ratio:6.1f}x  (aim >= {aim}x)")
+    ratios: dict[str, list[float]] = {k: [] for k in ("uql", "rdr", "mc", "car")}
+    rates: dict[str, list[float]] = {}
+    for _ in range(args.rounds):
+        naive = {"mc": naive_mc(args.naive_steps), "car": naive_car(args.naive_steps)}
+        for kind in ("uql", "rdr"):
+            steps, seconds, _ = limit(kind, args.single_runs, args.single_episodes)
+            ours, our_seconds, _ = engine(single[kind])
+            ratios[kind].append((ours / our_seconds) / (steps / seconds))
+            rates.setdefault(f"limit-{kind}", []).append(steps / seconds)
+            rates.setdefault(f"rdrkit-{kind}", []).append(ours / our_seconds)
+        for env in ("mc", "car"):
+            steps, seconds, _ = engine(paper[env])
+            ratios[env].append((steps / seconds) / (naive[env][0] / naive[env][1]))
+            rates.setdefault(f"naive-{env}", []).append(naive[env][0] / naive[env][1])
+            rates.setdefault(f"rdrkit-{env}", []).append(steps / seconds)
+    for what, values in rates.items():
+        print(f"{what:>12}: median {np.median(values):>12,.0f} steps/s over {len(values)} rounds")
+    aims = {"uql": ("limit", 0.8), "rdr": ("limit", 0.6), "mc": ("naive", 100.0), "car": ("naive", 60.0)}
+    for what, (against, aim) in aims.items():
+        values = ratios[what]
+        print(
+            f"ratio rdrkit-{what} / {against}-{what}: median {np.median(values):6.2f}x "
+            f"(rounds: {', '.join(f'{v:.2f}' for v in values)}; aim >= {aim}x)"
+        )
+    print(
+        f"single: {args.single_runs} runs x {args.single_episodes} episodes; paper batches: "
+        f"22 MC / 3 car experiments x {args.runs} runs x {args.episodes} episodes"
+    )
+    print("load after:", load(), flush=True)
 
 
 if __name__ == "__main__":

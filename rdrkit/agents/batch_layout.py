@@ -13,7 +13,7 @@ from functools import partial
 import numpy as np
 
 from rdrkit.agents.kinds import AgentKind, agent_kind
-from rdrkit.agents.knobs import Knobs, epsilon_at, mc_start_bounds, reuse_probability
+from rdrkit.agents.knobs import RETENTIONS, Knobs, epsilon_at, mc_start_bounds, reuse_probability
 from rdrkit.agents.spec import ExperimentSpec, RunResults
 
 __all__ = ["Job", "RunParams", "Schedules", "epsilon_table", "results_of", "reuse_table", "run_params"]
@@ -57,7 +57,9 @@ def results_of(
 class RunParams:
     """Each run's constants, one row per run.
 
-    ``epsilon_at``/``reuse_at`` are offsets into ``Schedules``' flat tables: run ``i``'s
+    ``retention`` is the index of the run's retention strategy in ``RETENTIONS`` (the kernel's
+    phases test it by name: ``rdrkit.agents.kernel``). ``epsilon_at``/``reuse_at`` are
+    offsets into ``Schedules``' flat tables: run ``i``'s
     epsilon in episode ``e`` is ``Schedules.epsilon[epsilon_at[i] + e]``, and its reuse
     probability at count ``c`` (the episode, or the state's visits for "per-visit")
     ``Schedules.reuse[reuse_at[i] + c]``.
@@ -72,8 +74,7 @@ class RunParams:
     retains_evaluation: np.ndarray
     epsilon_at: np.ndarray
     reuse_at: np.ndarray
-    per_visit: np.ndarray  # reuse counts the state's visits, not episodes
-    q_init_from_advice: np.ndarray  # retention "q-init"
+    retention: np.ndarray  # the retention's index in rdrkit.agents.knobs.RETENTIONS
     retention_bonus: np.ndarray
     goal_reward: np.ndarray
 
@@ -103,7 +104,7 @@ def run_params(jobs: Sequence[Job]) -> tuple[RunParams, Schedules, list[tuple[fl
 
     for spec, runs in jobs:
         p, kind, knobs = spec.resolved(), agent_kind(spec.agent), spec.knobs()
-        per_visit = knobs.retention == "per-visit" and kind.uses_ppr
+        per_visit = knobs.retention == "per-visit"  # the reuse table is per visit count
         # one more entry than episodes: a finished run still looks its next episode up
         length = spec.episodes * p.max_steps + 1 if per_visit else spec.episodes + 1
         eps = offset(
@@ -125,8 +126,7 @@ def run_params(jobs: Sequence[Job]) -> tuple[RunParams, Schedules, list[tuple[fl
             "retains_evaluation": kind.retains_evaluation,
             "epsilon_at": eps,
             "reuse_at": reuse,
-            "per_visit": per_visit,
-            "q_init_from_advice": knobs.retention == "q-init" and kind.keeps_advice,
+            "retention": RETENTIONS.index(knobs.retention),
             "retention_bonus": knobs.retention_bonus,
             "goal_reward": knobs.goal_reward,
         }

@@ -134,9 +134,18 @@ class _KernelBatch:
             if state_based[i]:
                 self._refill(self.user_gen, self.draws.user, self.draws.user_row, int(i))
         status = self.progress.status
+        scratch = np.zeros((2, len(self.schema.features)))
         while todo.size:
             advance(
-                self.par, self.learnt, self.progress, self.draws, self.users, self.conds, self.world, todo
+                self.par,
+                self.learnt,
+                self.progress,
+                self.draws,
+                self.users,
+                self.conds,
+                self.world,
+                todo,
+                scratch,
             )
             for i in todo[status[todo] == NEED_AGENT_DRAWS]:
                 self._refill(self.agent_gen, self.draws.agent, self.draws.agent_row, int(i))

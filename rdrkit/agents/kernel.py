@@ -9,8 +9,8 @@ operations in the same order:
   epsilon-greedy (random tie-break); "q-init" raises Q-values here;
 - ``advise``: the user answers (``rdrkit.agents.kernel_users``); a recommendation is
   taken and kept, an evaluation given or replayed;
-- ``learn``: the env steps (the envs' one definitions, compiled: ``rdrkit.envs.compiled``)
-  and Q-learning updates;
+- ``learn``: the env steps (``env_step``: the envs' one definitions, compiled,
+  ``rdrkit.envs.compiled``) and Q-learning updates;
 - ``end_episode``: the episode's figures are written and the next start is taken.
 
 Each phase reads a few records (``rdrkit.agents.kernel_records``). Tests hold the result
@@ -19,22 +19,25 @@ equal to the reference ``Trainer``, bit for bit, for every agent kind, user and 
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
+from rdrkit._jit import compiled
 from rdrkit.agents.kernel_users import answer, asks_every_step, pattern_of
-from rdrkit.agents.user_table import EVALUATIVE, RULES
+from rdrkit.agents.knobs import RETENTIONS
+from rdrkit.agents.user_table import EVALUATIVE, NONE, RULES
 from rdrkit.agents.users import EVALUATION
 from rdrkit.envs.compiled import car_move_c, car_sense_c, mountain_car_move_c, state_index_c
 
 __all__ = ["CAR", "FINISHED", "MC", "NEED_AGENT_DRAWS", "NEED_USER_DRAWS", "RULE_GIVEN", "advance"]
 
 MC, CAR = 0, 1
+# the retention strategies the phases test, by their index in RETENTIONS (Params.retention)
+PER_VISIT, Q_INIT = RETENTIONS.index("per-visit"), RETENTIONS.index("q-init")
 # why a run stopped
 FINISHED, NEED_AGENT_DRAWS, NEED_USER_DRAWS, RULE_GIVEN = 0, 1, 2, 3
 
 
-@nb.njit(cache=True)
+@compiled
 def observe(world, i, f):
     """Run ``i``'s observation into ``f`` (float64 of the float32 observation, as the
     Trainer's case holds it) and its tabular state."""
@@ -51,39 +54,48 @@ def observe(world, i, f):
     return state_index_c(f, b.lows, b.widths, b.top, b.places)
 
 
-@nb.njit(cache=True)
+@compiled
+def best(q_row):
+    """The largest Q-value of a row (``q_row.max()``, which numba runs ~100 times slower)."""
+    value = q_row[0]
+    for a in range(1, q_row.shape[0]):
+        value = max(value, q_row[a])
+    return value
+
+
+@compiled
 def greedy(q_row, u, epsilon):
     """``rdrkit.agents.qlearning.epsilon_greedy``: explore with ``u[0] < epsilon`` (action
     ``u[1]``), else the best action, ties broken by ``u[2]``."""
     n = q_row.shape[0]
     if u[0] < epsilon:
         return min(np.int64(u[1] * n), n - 1)
-    best = q_row.max()
+    top = best(q_row)
     ties = 0
     for a in range(n):
-        ties += q_row[a] == best
+        ties += q_row[a] == top
     pick = min(np.int64(u[2] * ties), ties - 1)
     for a in range(n):
-        if q_row[a] == best:
+        if q_row[a] == top:
             if pick == 0:
                 return a
             pick -= 1
     return 0
 
 
-@nb.njit(cache=True)
+@compiled
 def select(par, learnt, progress, i, s, u, pattern):
     """The intended action and the reuse probability ``p`` (``Trainer.step``'s first part)."""
-    count = learnt.visits[i, s] if par.per_visit[i] else progress.episode[i]
+    count = learnt.visits[i, s] if par.retention[i] == PER_VISIT else progress.episode[i]
     p = par.reuse[par.reuse_at[i] + count]
     learnt.visits[i, s] += 1
     kept = learnt.retained[i, s] if par.retains_action[i] else -1
     if par.rdr_model[i]:
         kept = learnt.table[i, pattern]
     q_row = learnt.q[i, s]
-    if par.q_init_from_advice[i] and kept >= 0 and not learnt.q_initialised[i, s]:
+    if par.retention[i] == Q_INIT and kept >= 0 and not learnt.q_initialised[i, s]:
         # the first visit of a state the advice model covers: its advice becomes greedy
-        q_row[kept] = q_row.max() + par.retention_bonus[i]
+        q_row[kept] = best(q_row) + par.retention_bonus[i]
         learnt.q_initialised[i, s] = True
     action = greedy(q_row, u, par.epsilon[par.epsilon_at[i] + progress.episode[i]])
     if kept >= 0 and u[3] < p:
@@ -91,7 +103,7 @@ def select(par, learnt, progress, i, s, u, pattern):
     return action, p
 
 
-@nb.njit(cache=True)
+@compiled
 def advise(par, learnt, progress, users, conds, draws, i, f, s, pattern, action, u, p):
     """The user's answer used: (the action taken, the supplementary reward, whether a rule
     was handed over). As ``Trainer.step``'s second part."""
@@ -113,12 +125,13 @@ def advise(par, learnt, progress, users, conds, draws, i, f, s, pattern, action,
             if stored != 0 and u[3] < p:
                 supplementary = stored * EVALUATION
     if rule_given:  # what Python needs to insert the rule: the case, episode and step
-        progress.rule_obs[i, :] = f
+        for k in range(f.shape[0]):
+            progress.rule_obs[i, k] = f[k]
         progress.rule_when[i, 0], progress.rule_when[i, 1] = progress.episode[i], progress.ep_step[i]
     return action, supplementary, rule_given
 
 
-@nb.njit(cache=True)
+@compiled
 def env_step(world, par, i, action):
     """Run ``i``'s env after ``action``: (reward, terminated); its state is updated."""
     st = world.state
@@ -132,22 +145,19 @@ def env_step(world, par, i, action):
     return (g.collision_reward if terminated else v), terminated
 
 
-@nb.njit(cache=True)
-def learn(par, learnt, progress, world, i, s, action, supplementary, f2):
-    """The env steps and Q-learning updates (``rdrkit.agents.qlearning.q_update``); the next
-    state, whose observation is in ``f2``, and whether the episode terminated."""
+@compiled
+def learn(par, learnt, progress, i, s, action, reward, supplementary, s2, terminated):
+    """Q-learning updates (``rdrkit.agents.qlearning.q_update``) on the env's reward plus the
+    supplementary reward; the episode's step and reward are counted."""
     current = learnt.q[i, s, action]
-    reward, terminated = env_step(world, par, i, action)
-    s2 = observe(world, i, f2)
     r = reward + supplementary
-    target = r if terminated else r + par.gamma[i] * learnt.q[i, s2].max()
+    target = r if terminated else r + par.gamma[i] * best(learnt.q[i, s2])
     learnt.q[i, s, action] = current + par.alpha[i] * (target - current)
     progress.ep_step[i] += 1
     progress.ep_reward[i] += reward
-    return s2, terminated
 
 
-@nb.njit(cache=True)
+@compiled
 def end_episode(par, progress, world, i):
     """The episode's figures are written; the next episode starts where it was drawn to."""
     e = progress.episode[i]
@@ -157,22 +167,27 @@ def end_episode(par, progress, world, i):
     progress.episode[i] = e + 1
     progress.ep_step[i], progress.ep_reward[i], progress.ep_inter[i] = 0, 0.0, 0
     if e + 1 < par.episodes[i]:
-        world.state[i, :] = world.starts[i, e + 1, :]
+        for k in range(world.state.shape[1]):
+            world.state[i, k] = world.starts[i, e + 1, k]
         if world.kind == CAR:
             st = world.state
             car_sense_c(st[i, 0], st[i, 1], int(st[i, 2]), world.car, world.lit[i])
 
 
-@nb.njit(cache=True)
+@compiled
 def run(par, learnt, progress, draws, users, conds, world, i, f, f2):
     """Run ``i``, step after step, until it stops; why it stopped."""
     fresh = False  # whether f and s hold the run's current observation and state
     s = 0
+    # what this run does on every step, looked up once (a call that passes a record costs
+    # its arrays' worth of arguments: rdrkit.envs.compiled)
     rules = par.rdr_model[i] or users.kind[i] == RULES
+    state_based = asks_every_step(users, i)
+    advised = users.kind[i] != NONE or par.retains_evaluation[i]
     while progress.episode[i] < par.episodes[i]:
         if draws.agent_row[i] == draws.agent.shape[1]:
             return NEED_AGENT_DRAWS
-        if asks_every_step(users, i) and draws.user_row[i] == draws.user.shape[1]:
+        if state_based and draws.user_row[i] == draws.user.shape[1]:
             return NEED_USER_DRAWS
         if not fresh:
             s = observe(world, i, f)
@@ -180,10 +195,15 @@ def run(par, learnt, progress, draws, users, conds, world, i, f, f2):
         draws.agent_row[i] += 1
         pattern = pattern_of(users, conds, i, f) if rules else 0
         action, p = select(par, learnt, progress, i, s, u, pattern)
-        action, supplementary, rule_given = advise(
-            par, learnt, progress, users, conds, draws, i, f, s, pattern, action, u, p
-        )
-        s, terminated = learn(par, learnt, progress, world, i, s, action, supplementary, f2)
+        supplementary, rule_given = 0.0, False
+        if advised:
+            action, supplementary, rule_given = advise(
+                par, learnt, progress, users, conds, draws, i, f, s, pattern, action, u, p
+            )
+        reward, terminated = env_step(world, par, i, action)  # learn: the env steps, Q updates
+        s2 = observe(world, i, f2)
+        learn(par, learnt, progress, i, s, action, reward, supplementary, s2, terminated)
+        s = s2
         f, f2 = f2, f  # the next step's observation is this one's outcome
         fresh = True
         if terminated or progress.ep_step[i] >= par.max_steps[i]:
@@ -194,10 +214,10 @@ def run(par, learnt, progress, draws, users, conds, world, i, f, f2):
     return FINISHED
 
 
-@nb.njit(cache=True)
-def advance(par, learnt, progress, draws, users, conds, world, todo):
-    """Every run in ``todo`` until it stops (``progress.status`` says why)."""
-    n_feat = world.bins.lows.shape[0]
-    f, f2 = np.empty(n_feat), np.empty(n_feat)
+@compiled
+def advance(par, learnt, progress, draws, users, conds, world, todo, scratch):
+    """Every run in ``todo`` until it stops (``progress.status`` says why); ``scratch`` is
+    two rows of one observation's features (compiled code here allocates nothing)."""
+    f, f2 = scratch[0], scratch[1]
     for i in todo:
         progress.status[i] = run(par, learnt, progress, draws, users, conds, world, i, f, f2)

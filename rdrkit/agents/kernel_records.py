@@ -23,8 +23,9 @@ class Params(NamedTuple):
     """Each run's constants (``rdrkit.agents.batch_layout.RunParams``), and the schedules.
 
     Run ``i``'s epsilon in episode ``e`` is ``epsilon[epsilon_at[i] + e]``; its reuse
-    probability at count ``c`` (the episode, or the state's visits when ``per_visit``)
-    ``reuse[reuse_at[i] + c]``.
+    probability at count ``c`` (the episode, or the state's visits with "per-visit")
+    ``reuse[reuse_at[i] + c]``. ``retention`` is the index of the run's retention strategy
+    in ``rdrkit.agents.knobs.RETENTIONS`` (a new strategy needs no new field here).
     """
 
     alpha: np.ndarray
@@ -36,8 +37,7 @@ class Params(NamedTuple):
     rdr_model: np.ndarray
     epsilon_at: np.ndarray
     reuse_at: np.ndarray
-    per_visit: np.ndarray
-    q_init_from_advice: np.ndarray
+    retention: np.ndarray
     retention_bonus: np.ndarray
     goal_reward: np.ndarray
     epsilon: np.ndarray

@@ -9,9 +9,9 @@ users (``SimulatedUser``, ``RuleUser``) through the ``Trainer``, bit for bit.
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
+from rdrkit._jit import compiled
 from rdrkit.agents.user_table import EVALUATIVE, INFORMATIVE, RULES
 from rdrkit.agents.users import EVALUATION
 from rdrkit.classifier.programs_kernel import holds
@@ -19,13 +19,13 @@ from rdrkit.classifier.programs_kernel import holds
 __all__ = ["answer", "asks_every_step", "pattern_of"]
 
 
-@nb.njit(cache=True)
+@compiled
 def asks_every_step(users, i) -> bool:
     """Whether run ``i``'s user draws ``USER_DRAWS`` uniforms every step (a state-based user)."""
     return users.kind[i] == EVALUATIVE or users.kind[i] == INFORMATIVE
 
 
-@nb.njit(cache=True)
+@compiled
 def pattern_of(users, conds, i, f) -> int:
     """The case's pattern over run ``i``'s rule user's conditions (bit ``j``: condition ``j`` held)."""
     ru = users.rule_user[i]
@@ -37,7 +37,7 @@ def pattern_of(users, conds, i, f) -> int:
     return pattern
 
 
-@nb.njit(cache=True)
+@compiled
 def _state_user(users, conds, i, u, f, s, intended):
     """A state-based user's answer: (given, recommended, evaluation)."""
     optimal = -1
@@ -63,7 +63,7 @@ def _state_user(users, conds, i, u, f, s, intended):
     return False, -1, 0.0
 
 
-@nb.njit(cache=True)
+@compiled
 def _rule_user(users, i, pattern, intended):
     """A rule-based user's answer: (given, recommended); ``last[i]`` becomes the node whose
     rule it hands over (or would have)."""
@@ -83,7 +83,7 @@ def _rule_user(users, i, pattern, intended):
     return False, -1
 
 
-@nb.njit(cache=True)
+@compiled
 def answer(users, conds, draws, i, f, s, pattern, intended):
     """Run ``i``'s user at this opportunity: (given, recommended (-1: none), evaluation,
     whether it handed over a rule). A state-based user spends its row of draws."""

@@ -7,14 +7,13 @@ an instruction carries. Imported by compiled engines only, so numba loads with t
 
 from __future__ import annotations
 
-import numba as nb
-
+from rdrkit._jit import compiled
 from rdrkit.classifier.programs import AND, NOT, PUSH_CONST, PUSH_LIT, PUSH_PAIR
 
 __all__ = ["compare", "holds"]
 
 
-@nb.njit(cache=True)
+@compiled
 def compare(x: float, op: int, y: float) -> bool:
     """``x OPS[op] y``; ``!=`` first, the commonest (every bare feature)."""
     if op == 5:
@@ -30,12 +29,19 @@ def compare(x: float, op: int, y: float) -> bool:
     return x == y
 
 
-@nb.njit(cache=True)
+@compiled
 def holds(code, consts, start, j, f, stack) -> bool:
     """Whether condition ``j`` of the programs holds on the feature vector ``f``.
 
-    ``stack`` is scratch of at least ``Programs.depth`` Booleans.
+    ``stack`` is scratch of at least ``Programs.depth`` Booleans. A program of one
+    comparison or one constant (most of the users' conditions) is answered without the stack.
     """
+    first = start[j]
+    if start[j + 1] - first == 1:
+        if code[first, 0] == PUSH_LIT:
+            return compare(f[code[first, 1]], code[first, 2], consts[first])
+        if code[first, 0] == PUSH_CONST:
+            return consts[first] != 0.0
     top = 0
     for k in range(start[j], start[j + 1]):
         op, a, b = code[k, 0], code[k, 1], code[k, 2]

@@ -5,13 +5,12 @@ Nothing here is a second definition: ``mountain_car_move``, ``car_move``, ``car_
 ``rdrkit.envs.car_physics`` and ``rdrkit.envs.discretisers``, compiled as they are (numba
 gives the same float64 operations, and ``math.cos`` is libm's in both), for the vector envs
 and the learning kernel (``rdrkit.agents.kernel``). Compilation is cached beside the
-modules (``cache=True``), so only the first process compiles.
+modules (``cache=True``), so only the first process compiles; ``rdrkit._jit.compiled`` says how.
 """
 
 from __future__ import annotations
 
-import numba as nb
-
+from rdrkit._jit import compiled
 from rdrkit.envs.car_physics import CarGeometry, car_move, car_sense
 from rdrkit.envs.discretisers import state_index
 from rdrkit.envs.mountain_car_physics import MountainCarPhysics, mountain_car_move
@@ -26,20 +25,21 @@ __all__ = [
     "state_index_c",
 ]
 
-mountain_car_move_c = nb.njit(cache=True)(mountain_car_move)
-car_move_c = nb.njit(cache=True)(car_move)
-car_sense_c = nb.njit(cache=True)(car_sense)
-state_index_c = nb.njit(cache=True)(state_index)
+
+mountain_car_move_c = compiled(mountain_car_move)
+car_move_c = compiled(car_move)
+car_sense_c = compiled(car_sense)
+state_index_c = compiled(state_index)
 
 
-@nb.njit(cache=True)
+@compiled
 def mountain_car_step_all(p: MountainCarPhysics, position, velocity, actions, terminated) -> None:
     """Every car's ``mountain_car_move``, in place (``terminated`` is written)."""
     for i in range(position.shape[0]):
         position[i], velocity[i], terminated[i] = mountain_car_move_c(p, position[i], velocity[i], actions[i])
 
 
-@nb.njit(cache=True)
+@compiled
 def car_step_all(g: CarGeometry, x, y, heading, velocity, actions, moving) -> None:
     """Every moving car's ``car_move``, in place."""
     for i in range(x.shape[0]):
@@ -49,7 +49,7 @@ def car_step_all(g: CarGeometry, x, y, heading, velocity, actions, moving) -> No
             )
 
 
-@nb.njit(cache=True)
+@compiled
 def car_sense_all(g: CarGeometry, x, y, heading, mask, crashed, lit) -> None:
     """``car_sense`` of the cars in ``mask``, into ``crashed`` and ``lit`` (rows per car)."""
     for i in range(x.shape[0]):

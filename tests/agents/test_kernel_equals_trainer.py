@@ -197,5 +197,5 @@ def test_every_compiled_function_caches_its_compilation() -> None:
         f for m in (kernel, kernel_users, programs_kernel, compiled) for f in vars(m).values()
         if isinstance(f, CPUDispatcher)
     ]  # fmt: skip
-    assert len(dispatchers) >= 15
+    assert len(dispatchers) >= 15  # every @compiled one (rdrkit._jit)
     assert not [d for d in dispatchers if isinstance(d._cache, NullCache)]
