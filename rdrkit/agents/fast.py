@@ -1,8 +1,8 @@
 """``run_batches``: a batch of runs through the compiled kernel (numba), run by run.
 
-Each run is stepped in compiled code (``rdrkit.agents.kernel``) from its own blocks of
-random numbers; Python only sets up (``rdrkit.agents.kernel_setup``), refills the blocks,
-and inserts the rules users hand over into the runs' RDR models. Everything a run draws is
+Each run is stepped in compiled code (``rdrkit.agents.kernel``), drawing from its own
+generators; Python only sets up (``rdrkit.agents.kernel_setup``) and inserts the rules
+users hand over into the runs' RDR models. Everything a run draws is
 drawn as the reference ``Trainer`` draws it, so results equal the reference's bit for bit
 (``tests/agents/test_kernel_equals_trainer.py``). The paper's two environments run here;
 any other gymnasium environment runs through the ``Trainer`` itself, run by run.
@@ -15,14 +15,14 @@ from collections.abc import Sequence
 import numpy as np
 
 from rdrkit.agents.batch_layout import Job, results_of, run_params
-from rdrkit.agents.kernel import FINISHED, NEED_AGENT_DRAWS, NEED_USER_DRAWS, RULE_GIVEN, advance
+from rdrkit.agents.kernel import RULE_GIVEN, run
 from rdrkit.agents.kernel_records import Draws, Learnt, Progress
 from rdrkit.agents.kernel_setup import conditions_record, params_record, users_record, world_record
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
 from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, run_streams
-from rdrkit.agents.user_table import EVALUATIVE, INFORMATIVE, UserMemory, user_table
+from rdrkit.agents.user_table import UserMemory, user_table
 from rdrkit.agents.vectorised import action_table
 from rdrkit.envs import discretiser, schema_for
 from rdrkit.errors import RdrValueError
@@ -30,7 +30,6 @@ from rdrkit.kb import Provenance
 
 __all__ = ["run_batch", "run_batches"]
 
-_BLOCK = 1024  # random rows per run per refill
 #: The environments the kernel steps; any other runs through the Trainer.
 KERNEL_ENVS = (MOUNTAIN_CAR, SELF_DRIVING_CAR)
 
@@ -111,7 +110,6 @@ class _KernelBatch:
             np.zeros((n, longest), dtype=np.int64),
             np.zeros((n, longest)),
             np.zeros((n, longest), dtype=np.int64),
-            np.zeros(n, dtype=np.int64),
             np.zeros((n, len(self.schema.features))),
             np.zeros((n, 2), dtype=np.int64),
         )
@@ -119,48 +117,17 @@ class _KernelBatch:
         self.world = world_record(
             env_id, self.jobs[0][0].car_start_velocity, env_seeds, mc_starts, self.par.episodes
         )
-        self.draws = Draws(
-            np.empty((n, _BLOCK, AGENT_DRAWS)),
-            np.full(n, _BLOCK, dtype=np.int64),
-            np.empty((n, _BLOCK, USER_DRAWS)),
-            np.full(n, _BLOCK, dtype=np.int64),
-        )
 
     def run(self) -> list[RunResults]:
-        todo = np.arange(len(self.agent_gen), dtype=np.int64)
-        state_based = np.isin(self.users.kind, (EVALUATIVE, INFORMATIVE))
-        for i in todo:
-            self._refill(self.agent_gen, self.draws.agent, self.draws.agent_row, int(i))
-            if state_based[i]:
-                self._refill(self.user_gen, self.draws.user, self.draws.user_row, int(i))
-        status = self.progress.status
         scratch = np.zeros((2, len(self.schema.features)))
-        while todo.size:
-            advance(
-                self.par,
-                self.learnt,
-                self.progress,
-                self.draws,
-                self.users,
-                self.conds,
-                self.world,
-                todo,
-                scratch,
-            )
-            for i in todo[status[todo] == NEED_AGENT_DRAWS]:
-                self._refill(self.agent_gen, self.draws.agent, self.draws.agent_row, int(i))
-            for i in todo[status[todo] == NEED_USER_DRAWS]:
-                self._refill(self.user_gen, self.draws.user, self.draws.user_row, int(i))
-            for i in todo[status[todo] == RULE_GIVEN]:
-                self._insert_rule(int(i))
-            todo = todo[status[todo] != FINISHED]
+        rows = np.zeros(AGENT_DRAWS), np.zeros(USER_DRAWS)
+        for i, (agent, user) in enumerate(zip(self.agent_gen, self.user_gen, strict=True)):
+            draws = Draws(agent, user, *rows)
+            args = (self.par, self.learnt, self.progress, draws, self.users, self.conds, self.world)
+            while run(*args, i, scratch) == RULE_GIVEN:
+                self._insert_rule(i)  # into the run's RDR model; then the run goes on
         p = self.progress
         return results_of(self.jobs, p.steps_out, p.reward_out, p.inter_out)
-
-    @staticmethod
-    def _refill(gens: list[np.random.Generator], block: np.ndarray, row: np.ndarray, i: int) -> None:
-        gens[i].random(out=block[i])
-        row[i] = 0
 
     def _insert_rule(self, i: int) -> None:
         """Run ``i``'s user handed over a rule on its last step: into its RDR model it goes."""

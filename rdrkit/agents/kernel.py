@@ -1,7 +1,7 @@
 """The compiled kernel: ``Trainer.step`` as numba code, one run at a time, in the Trainer's phases.
 
-A run is stepped until it has done its episodes, its block of random numbers runs out, or
-its user hands over a rule (which Python inserts into its RDR model before the run goes on:
+A run is stepped, drawing from its own generators, until it has done its episodes or its
+user hands over a rule (which Python inserts into its RDR model before the run goes on:
 ``rdrkit.agents.fast``). One step is the Trainer's, phase by phase, with the same float64
 operations in the same order:
 
@@ -22,19 +22,19 @@ from __future__ import annotations
 import numpy as np
 
 from rdrkit._jit import compiled
-from rdrkit.agents.kernel_users import answer, asks_every_step, pattern_of
+from rdrkit.agents.kernel_users import answer, pattern_of
 from rdrkit.agents.knobs import RETENTIONS
 from rdrkit.agents.user_table import EVALUATIVE, NONE, RULES
 from rdrkit.agents.users import EVALUATION
 from rdrkit.envs.compiled import car_move_c, car_sense_c, mountain_car_move_c, state_index_c
 
-__all__ = ["CAR", "FINISHED", "MC", "NEED_AGENT_DRAWS", "NEED_USER_DRAWS", "RULE_GIVEN", "advance"]
+__all__ = ["CAR", "FINISHED", "MC", "RULE_GIVEN", "run"]
 
 MC, CAR = 0, 1
 # the retention strategies the phases test, by their index in RETENTIONS (Params.retention)
 PER_VISIT, Q_INIT = RETENTIONS.index("per-visit"), RETENTIONS.index("q-init")
 # why a run stopped
-FINISHED, NEED_AGENT_DRAWS, NEED_USER_DRAWS, RULE_GIVEN = 0, 1, 2, 3
+FINISHED, RULE_GIVEN = 0, 1
 
 
 @compiled
@@ -175,24 +175,21 @@ def end_episode(par, progress, world, i):
 
 
 @compiled
-def run(par, learnt, progress, draws, users, conds, world, i, f, f2):
-    """Run ``i``, step after step, until it stops; why it stopped."""
+def run(par, learnt, progress, draws, users, conds, world, i, scratch):
+    """Run ``i``, step after step, until it stops (``FINISHED`` or ``RULE_GIVEN``); ``scratch``
+    is two rows of one observation's features (compiled code here allocates nothing)."""
+    f, f2 = scratch[0], scratch[1]
     fresh = False  # whether f and s hold the run's current observation and state
     s = 0
-    # what this run does on every step, looked up once (a call that passes a record costs
-    # its arrays' worth of arguments: rdrkit.envs.compiled)
+    # what this run does on every step, looked up once (rdrkit._jit: why calls are kept few)
     rules = par.rdr_model[i] or users.kind[i] == RULES
-    state_based = asks_every_step(users, i)
     advised = users.kind[i] != NONE or par.retains_evaluation[i]
+    u = draws.agent_row
     while progress.episode[i] < par.episodes[i]:
-        if draws.agent_row[i] == draws.agent.shape[1]:
-            return NEED_AGENT_DRAWS
-        if state_based and draws.user_row[i] == draws.user.shape[1]:
-            return NEED_USER_DRAWS
         if not fresh:
             s = observe(world, i, f)
-        u = draws.agent[i, draws.agent_row[i]]
-        draws.agent_row[i] += 1
+        for k in range(u.shape[0]):  # the Trainer's AGENT_DRAWS uniforms, from the same stream
+            u[k] = draws.agent.random()
         pattern = pattern_of(users, conds, i, f) if rules else 0
         action, p = select(par, learnt, progress, i, s, u, pattern)
         supplementary, rule_given = 0.0, False
@@ -209,15 +206,6 @@ def run(par, learnt, progress, draws, users, conds, world, i, f, f2):
         if terminated or progress.ep_step[i] >= par.max_steps[i]:
             end_episode(par, progress, world, i)
             fresh = False
-        if rule_given:
+        if rule_given:  # Python inserts the rule; the next call observes the env afresh
             return RULE_GIVEN
     return FINISHED
-
-
-@compiled
-def advance(par, learnt, progress, draws, users, conds, world, todo, scratch):
-    """Every run in ``todo`` until it stops (``progress.status`` says why); ``scratch`` is
-    two rows of one observation's features (compiled code here allocates nothing)."""
-    f, f2 = scratch[0], scratch[1]
-    for i in todo:
-        progress.status[i] = run(par, learnt, progress, draws, users, conds, world, i, f, f2)

@@ -59,7 +59,7 @@ class Learnt(NamedTuple):
 
 class Progress(NamedTuple):
     """Where each run is (episode, step, the episode's reward and interactions so far), what
-    it has done (the ``*_out`` arrays, run x episode), why it stopped (``status``), and, when
+    it has done (the ``*_out`` arrays, run x episode), and, when
     its user handed over a rule, the case and when (``rule_obs``, ``rule_when``)."""
 
     episode: np.ndarray
@@ -69,18 +69,18 @@ class Progress(NamedTuple):
     steps_out: np.ndarray
     reward_out: np.ndarray
     inter_out: np.ndarray
-    status: np.ndarray
     rule_obs: np.ndarray
     rule_when: np.ndarray
 
 
 class Draws(NamedTuple):
-    """Each run's block of random rows (agent: ``AGENT_DRAWS`` a step, user: ``USER_DRAWS``
-    an opportunity) and the next row of each; Python refills a block that runs out."""
+    """The run's random numbers: its agent's and its user's generators (``rdrkit.agents.streams``;
+    numba draws from a NumPy ``Generator`` exactly as NumPy does), and the rows a step's draws
+    go into (``AGENT_DRAWS`` agent uniforms every step, ``USER_DRAWS`` for a state-based user)."""
 
-    agent: np.ndarray
+    agent: np.random.Generator
+    user: np.random.Generator
     agent_row: np.ndarray
-    user: np.ndarray
     user_row: np.ndarray
 
 

@@ -86,10 +86,11 @@ def _rule_user(users, i, pattern, intended):
 @compiled
 def answer(users, conds, draws, i, f, s, pattern, intended):
     """Run ``i``'s user at this opportunity: (given, recommended (-1: none), evaluation,
-    whether it handed over a rule). A state-based user spends its row of draws."""
+    whether it handed over a rule). A state-based user draws its ``USER_DRAWS`` uniforms."""
     if asks_every_step(users, i):
-        u = draws.user[i, draws.user_row[i]]
-        draws.user_row[i] += 1
+        u = draws.user_row
+        for k in range(u.shape[0]):
+            u[k] = draws.user.random()
         given, recommended, evaluation = _state_user(users, conds, i, u, f, s, intended)
         return given, recommended, evaluation, False
     if users.kind[i] == RULES:
