@@ -8,6 +8,7 @@ never needs the env's generator.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -20,7 +21,7 @@ from rdrkit.agents.user_table import UserMemory, UserTable
 from rdrkit.classifier.programs import compile_programs
 from rdrkit.envs import discretiser
 from rdrkit.envs.car_physics import CarGeometry, car_geometry
-from rdrkit.envs.compiled import car_sense_all
+from rdrkit.envs.compiled import car_sense_all, start_headings
 from rdrkit.envs.mountain_car_physics import mountain_car_physics
 from rdrkit.errors import RdrValueError
 
@@ -121,9 +122,10 @@ def world_record(
             starts[i, e, 0], starts[i, e, 1] = env.draw_position(rng)
             starts[i, e, 3] = env.draw_velocity(rng)
     flat = starts.reshape(-1, 4)
-    for at in range(0, len(flat), 512):  # the env's own start rule, in chunks (its arrays are rays x points)
-        part = flat[at : at + 512]
-        part[:, 2] = env.start_headings(part[:, 0].copy(), part[:, 1].copy())
+    bounds, limit = env.track._bounds, math.hypot(*env.size)  # the env's start rule, compiled
+    flat[:, 2] = start_headings(
+        flat[:, 0].copy(), flat[:, 1].copy(), env._cos_array, env._sin_array, bounds, limit
+    )
     g = car_geometry(env)
     state = starts[:, 0, :].copy()
     lit = np.zeros((n, len(env.track.sensors)), dtype=np.bool_)

@@ -136,6 +136,22 @@ def test_reset_is_safe_and_faces_the_longest_free_ray():
         assert free[env.heading] == pytest.approx(max(free))
 
 
+def test_compiled_start_headings_equal_the_envs_on_starts_a_grid_and_the_walls():
+    from rdrkit.envs.compiled import start_headings
+
+    env = SelfDrivingCarEnv(start_velocity=None)
+    rng = np.random.default_rng(3)
+    starts = np.array([env.draw_position(rng) for _ in range(300)])
+    gx, gy = np.meshgrid(np.linspace(0, env.size[0], 41), np.linspace(0, env.size[1], 27))
+    b = env.track._bounds  # the walls' own corners and edges: rays along them divide by zero
+    xs = np.concatenate([starts[:, 0], gx.ravel(), b[:, 0], b[:, 2], b[:, 0]])
+    ys = np.concatenate([starts[:, 1], gy.ravel(), b[:, 1], b[:, 3], b[:, 3]])
+    theirs = env.start_headings(xs, ys)
+    ours = start_headings(xs, ys, env._cos_array, env._sin_array, b, math.hypot(*env.size))
+    assert len(set(theirs.tolist())) > 10  # the points face many ways
+    assert np.array_equal(ours, theirs)
+
+
 def test_random_start_velocity_option():
     env = SelfDrivingCarEnv(start_velocity=None)
     seen = {float(env.reset(seed=s)[0][8]) for s in range(60)}
