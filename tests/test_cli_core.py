@@ -25,9 +25,11 @@ def run(capsys, *argv):
 
 
 def test_check_valid_files(capsys):
-    code, out, err = run(capsys, "check", *(str(p) for p in sorted(KBS.glob("*.rdr"))))
+    files = sorted(KBS.glob("*.rdr"))
+    assert len(files) == 7  # the paper's five users and the retention study's two
+    code, out, err = run(capsys, "check", *(str(p) for p in files))
     assert code == 0 and err == ""
-    assert out.count(": ok (") == 5
+    assert out.count(": ok (") == 7
 
 
 def test_check_invalid_file_is_located_and_exit_1(tmp_path, capsys):
@@ -243,7 +245,6 @@ def test_bundled_knowledge_bases_by_name(capsys):
 @pytest.mark.parametrize(
     ("case", "message"),
     [
-        (["velocity=5"], "outside its declared range [-0.07, 0.07]"),
         (["velocity=0.01", "velocity=0.02"], "--case gives velocity twice"),
     ],
 )

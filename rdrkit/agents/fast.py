@@ -15,9 +15,10 @@ from collections.abc import Sequence
 import numpy as np
 
 from rdrkit.agents.batch_layout import Job, results_of, run_params
-from rdrkit.agents.kernel import RULE_GIVEN, run
+from rdrkit.agents.kernel import FINISHED, RULE_GIVEN, run
 from rdrkit.agents.kernel_records import Draws, Learnt, Progress
 from rdrkit.agents.kernel_setup import conditions_record, params_record, users_record, world_record
+from rdrkit.agents.kernel_trials import KernelTrials
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
@@ -99,6 +100,10 @@ class _KernelBatch:
             np.zeros((n, n_states), dtype=np.bool_),
             np.full((n, self.users.node.shape[1]), -1, dtype=np.int8),
         )
+        # "trial" runs: a unit per rule their user can hand over, or one for a state-based advisor
+        self.trials = KernelTrials(
+            par.trial, rdr, par.retains_action, self.users.node.shape[1], self.users.chain.shape[1]
+        )
         for i in self.kbs:
             self._set_table(i)
         longest = int(self.par.episodes.max())
@@ -123,9 +128,14 @@ class _KernelBatch:
         rows = np.zeros(AGENT_DRAWS), np.zeros(USER_DRAWS)
         for i, (agent, user) in enumerate(zip(self.agent_gen, self.user_gen, strict=True)):
             draws = Draws(agent, user, *rows)
-            args = (self.par, self.learnt, self.progress, draws, self.users, self.conds, self.world)
-            while run(*args, i, scratch) == RULE_GIVEN:
-                self._insert_rule(i)  # into the run's RDR model; then the run goes on
+            args = (self.par, self.learnt, self.progress, self.trials.record, draws, self.users)
+            while True:
+                status = run(*args, self.conds, self.world, i, scratch)
+                if status == RULE_GIVEN:
+                    self._insert_rule(i)  # into the run's RDR model; then the run goes on
+                self.trials.end_episodes(np.array([i]), self.progress.episode, self.progress.reward_out)
+                if status == FINISHED:
+                    break
         p = self.progress
         return results_of(self.jobs, p.steps_out, p.reward_out, p.inter_out)
 
@@ -137,8 +147,9 @@ class _KernelBatch:
         episode, step = (int(v) for v in self.progress.rule_when[i])
         prov = Provenance(by=f"sim:{name}", episode=episode, step=step)
         case = self.schema.case_from_observation(self.progress.rule_obs[i])
-        self.kbs[i], _ = insert_rule(self.kbs[i], case, condition, conclusion, prov)
+        self.kbs[i], path = insert_rule(self.kbs[i], case, condition, conclusion, prov)
         self._set_table(i)
+        self.trials.rule_added(i, self.kbs[i], path, self.table.conditions[int(self.users.rule_user[i])])
 
     def _set_table(self, i: int) -> None:
         """Run ``i``'s RDR model as its action per pattern of its user's conditions."""

@@ -6,12 +6,15 @@ user hands over a rule (which Python inserts into its RDR model before the run g
 operations in the same order:
 
 - ``select``: the intended action; kept advice with the reuse probability, else
-  epsilon-greedy (random tie-break); "q-init" raises Q-values here;
+  epsilon-greedy (random tie-break); "q-init" raises Q-values here, and "trial" reads the
+  arm of the unit of advice that applies (``follow_unit``);
 - ``advise``: the user answers (``rdrkit.agents.kernel_users``); a recommendation is
   taken and kept, an evaluation given or replayed;
 - ``learn``: the env steps (``env_step``: the envs' one definitions, compiled,
   ``rdrkit.envs.compiled``) and Q-learning updates;
-- ``end_episode``: the episode's figures are written and the next start is taken.
+- ``end_episode``: the episode's figures are written and the next start is taken; a
+  "trial" run stops (``EPISODE_ENDED``) so that Python judges its units of advice between
+  episodes with the Trainer's own code (``rdrkit.agents.trial``).
 
 Each phase reads a few records (``rdrkit.agents.kernel_records``). Tests hold the result
 equal to the reference ``Trainer``, bit for bit, for every agent kind, user and knob.
@@ -23,18 +26,15 @@ import numpy as np
 
 from rdrkit._jit import compiled
 from rdrkit.agents.kernel_users import answer, pattern_of
-from rdrkit.agents.knobs import RETENTIONS
 from rdrkit.agents.user_table import EVALUATIVE, NONE, RULES
 from rdrkit.agents.users import EVALUATION
 from rdrkit.envs.compiled import car_move_c, car_sense_c, mountain_car_move_c, state_index_c
 
-__all__ = ["CAR", "FINISHED", "MC", "RULE_GIVEN", "run"]
+__all__ = ["CAR", "EPISODE_ENDED", "FINISHED", "MC", "RULE_GIVEN", "run"]
 
 MC, CAR = 0, 1
-# the retention strategies the phases test, by their index in RETENTIONS (Params.retention)
-PER_VISIT, Q_INIT = RETENTIONS.index("per-visit"), RETENTIONS.index("q-init")
 # why a run stopped
-FINISHED, RULE_GIVEN = 0, 1
+FINISHED, RULE_GIVEN, EPISODE_ENDED = 0, 1, 2
 
 
 @compiled
@@ -84,16 +84,26 @@ def greedy(q_row, u, epsilon):
 
 
 @compiled
-def select(par, learnt, progress, i, s, u, pattern):
+def follow_unit(trials, i, unit):
+    """ "trial": the reuse probability of unit ``unit`` in this episode, 1 or 0 by its arm
+    (``RuleTrials.follows``: the unit is marked as having applied)."""
+    trials.fired[i, unit] = True
+    return 1.0 if trials.follow[i, unit] else 0.0
+
+
+@compiled
+def select(par, learnt, progress, trials, i, s, u, pattern):
     """The intended action and the reuse probability ``p`` (``Trainer.step``'s first part)."""
-    count = learnt.visits[i, s] if par.retention[i] == PER_VISIT else progress.episode[i]
+    count = learnt.visits[i, s] if par.per_visit[i] else progress.episode[i]
     p = par.reuse[par.reuse_at[i] + count]
     learnt.visits[i, s] += 1
     kept = learnt.retained[i, s] if par.retains_action[i] else -1
     if par.rdr_model[i]:
         kept = learnt.table[i, pattern]
+    if par.trial[i]:  # the arm of the rule that applies (a state-based advisor's: unit 0)
+        p = 0.0 if kept < 0 else follow_unit(trials, i, trials.unit[i, pattern] if par.rdr_model[i] else 0)
     q_row = learnt.q[i, s]
-    if par.retention[i] == Q_INIT and kept >= 0 and not learnt.q_initialised[i, s]:
+    if par.q_init_from_advice[i] and kept >= 0 and not learnt.q_initialised[i, s]:
         # the first visit of a state the advice model covers: its advice becomes greedy
         q_row[kept] = best(q_row) + par.retention_bonus[i]
         learnt.q_initialised[i, s] = True
@@ -104,7 +114,7 @@ def select(par, learnt, progress, i, s, u, pattern):
 
 
 @compiled
-def advise(par, learnt, progress, users, conds, draws, i, f, s, pattern, action, u, p):
+def advise(par, learnt, progress, trials, users, conds, draws, i, f, s, pattern, action, u, p):
     """The user's answer used: (the action taken, the supplementary reward, whether a rule
     was handed over). As ``Trainer.step``'s second part."""
     given, recommended, evaluation, rule_given = answer(users, conds, draws, i, f, s, pattern, action)
@@ -122,6 +132,8 @@ def advise(par, learnt, progress, users, conds, draws, i, f, s, pattern, action,
             learnt.retained_eval[i, s, action] = 1 if evaluation > 0 else (-1 if evaluation < 0 else 0)
         else:
             stored = learnt.retained_eval[i, s, action]
+            if stored != 0 and par.trial[i]:  # the replayed evaluations are one unit
+                p = follow_unit(trials, i, 0)
             if stored != 0 and u[3] < p:
                 supplementary = stored * EVALUATION
     if rule_given:  # what Python needs to insert the rule: the case, episode and step
@@ -175,9 +187,10 @@ def end_episode(par, progress, world, i):
 
 
 @compiled
-def run(par, learnt, progress, draws, users, conds, world, i, scratch):
-    """Run ``i``, step after step, until it stops (``FINISHED`` or ``RULE_GIVEN``); ``scratch``
-    is two rows of one observation's features (compiled code here allocates nothing)."""
+def run(par, learnt, progress, trials, draws, users, conds, world, i, scratch):
+    """Run ``i``, step after step, until it stops (``FINISHED``, ``RULE_GIVEN`` or, for a
+    "trial" run, ``EPISODE_ENDED``); ``scratch`` is two rows of one observation's features
+    (compiled code here allocates nothing)."""
     f, f2 = scratch[0], scratch[1]
     fresh = False  # whether f and s hold the run's current observation and state
     s = 0
@@ -191,11 +204,11 @@ def run(par, learnt, progress, draws, users, conds, world, i, scratch):
         for k in range(u.shape[0]):  # the Trainer's AGENT_DRAWS uniforms, from the same stream
             u[k] = draws.agent.random()
         pattern = pattern_of(users, conds, i, f) if rules else 0
-        action, p = select(par, learnt, progress, i, s, u, pattern)
+        action, p = select(par, learnt, progress, trials, i, s, u, pattern)
         supplementary, rule_given = 0.0, False
         if advised:
             action, supplementary, rule_given = advise(
-                par, learnt, progress, users, conds, draws, i, f, s, pattern, action, u, p
+                par, learnt, progress, trials, users, conds, draws, i, f, s, pattern, action, u, p
             )
         reward, terminated = env_step(world, par, i, action)  # learn: the env steps, Q updates
         s2 = observe(world, i, f2)
@@ -206,6 +219,8 @@ def run(par, learnt, progress, draws, users, conds, world, i, scratch):
         if terminated or progress.ep_step[i] >= par.max_steps[i]:
             end_episode(par, progress, world, i)
             fresh = False
+            if par.trial[i]:  # Python judges the units (after inserting a rule just given)
+                return RULE_GIVEN if rule_given else EPISODE_ENDED
         if rule_given:  # Python inserts the rule; the next call observes the env afresh
             return RULE_GIVEN
     return FINISHED

@@ -26,6 +26,8 @@ __all__ = [
     "PAPER_MC_START",
     "RETENTIONS",
     "SESSION_RETENTION",
+    "TRIAL_GROWTH",
+    "TRIAL_STEP",
     "epsilon_at",
     "mc_start_bounds",
     "reuse_probability",
@@ -36,9 +38,10 @@ PAPER_MC_START = (-0.6, 0.4)
 #: Gymnasium's start range (the default).
 GYMNASIUM_MC_START = (-0.6, -0.4)
 
-#: Advice-retention strategies: the paper's PPR first (the default), then the three kept
-#: beside it (docs/agents.md, "Knobs").
-RETENTIONS: tuple[str, ...] = ("ppr", "floor", "q-init", "per-visit")
+#: Advice-retention strategies (docs/agents.md, "Knobs"): the paper's PPR first (the default),
+#: then those kept beside it. "always" reuses kept advice on every visit (No-PPR, for any
+#: agent); "trial" follows each rule while following it has paid off (``rdrkit.agents.trial``).
+RETENTIONS: tuple[str, ...] = ("ppr", "floor", "q-init", "per-visit", "always", "trial")
 #: The teaching session's retention (``rdrkit teach``): "floor" keeps the early gain of the
 #: advice and ends better than the paper's "ppr" (docs/teaching.md, "Keeping what was taught").
 SESSION_RETENTION = "floor"
@@ -76,6 +79,12 @@ KNOB_OPTIONS: dict[str, tuple[str, ...]] = {
 }
 #: The knobs that lie in [0, 1].
 UNIT_KNOBS: tuple[str, ...] = ("ppr_initial", "ppr_decay", "epsilon_decay", "reuse_floor")
+#: "trial"'s parameters (``rdrkit.agents.trial``): a unit's k-th trial comes ``TRIAL_GROWTH**k``
+#: episodes after its last, and a running mean weighs episode n by ``max(1/n, TRIAL_STEP)``.
+#: Constants, not knobs: a knob is an ExperimentSpec field, and a new field changes the
+#: identity (and the summary) of every stored result, "trial" or not.
+TRIAL_GROWTH = 5.0
+TRIAL_STEP = 0.25
 
 
 def epsilon_at(epsilon: float, knobs: Knobs, episode: int) -> float:
@@ -91,9 +100,11 @@ def reuse_probability(kind: AgentKind, knobs: Knobs, episode: int, visits: int) 
 
     The paper's PPR counts episodes; "per-visit" counts the state's visits instead, so a
     state the agent rarely sees keeps its advice longer; "floor" never lets it fall below
-    ``reuse_floor``. An agent without PPR (PI-R No-PPR) always reuses.
+    ``reuse_floor``. An agent without PPR (PI-R No-PPR), or with "always", always reuses.
+    "trial" decides per unit of advice and per episode (``rdrkit.agents.trial``), not here:
+    its table is all ones, and the engines read the unit's arm instead.
     """
-    if not kind.uses_ppr:
+    if not kind.uses_ppr or knobs.retention in ("always", "trial"):
         return 1.0
     count = visits if knobs.retention == "per-visit" else episode
     p = ppr_probability(count, knobs.ppr_initial, knobs.ppr_decay, knobs.ppr_schedule)

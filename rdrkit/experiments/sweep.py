@@ -55,7 +55,9 @@ def _read_manifest(out: Path) -> dict[str, str] | None:
     path = inside(out, SWEEP_MANIFEST)
     if not path.exists():
         return None
-    text = path.read_bytes().decode("utf-8", errors="replace")
+    from rdrkit.fileio import read_text
+
+    text = read_text(path)  # bounded, regular files only: a FIFO here must not hang the sweep
     try:
         data = json.loads(text)
     except ValueError as exc:
@@ -220,10 +222,7 @@ def run_sweep(
                 "name": setting.name,
                 "directory": setting.directory,
                 "params": setting.params,
-                "claims": [
-                    {"id": c.id, "holds": c.holds, "measure": c.measure, "threshold": c.threshold}
-                    for c in claims
-                ],
+                "claims": [c.record() for c in claims],
                 "claims_hold": f"{sum(c.holds for c in claims)} of {len(claims)}",
                 "experiments": {name: _entry_numbers(e) for name, e in entries.items()},
             }

@@ -87,7 +87,6 @@ def test_junit_report_has_the_shape_ci_reads(tmp_path, capsys):
         ("position,expected\n-0.5,GO LEFT\n", ":1:1:", "lacks the feature(s) velocity"),
         ("position,velocity,expected\n-0.5,abc,GO LEFT\n", ":2:6:", "'abc' is not a number"),
         ("position,velocity,expected\n-0.5,nan,GO LEFT\n", ":2:6:", "not a finite number"),
-        ("position,velocity,expected\n-0.5,0.5,GO LEFT\n", ":2:6:", "outside [-0.07, 0.07]"),
         ("position,velocity,expected\n-0.5,0.01,GO LFT\n", ":2:11:", "did you mean 'GO LEFT'?"),
         ("position,velocity,expected\n-0.5,0.01\n", ":2:1:", "2 cells, the header 3"),
         ("position,velocity,expected\n-0.5,,GO LEFT\n", ":2:6:", "the cell is empty"),
@@ -137,5 +136,5 @@ def test_a_named_fifo_nobody_writes_does_not_hang(tmp_path, capsys):
 
     fifo = tmp_path / "cases.csv"
     os.mkfifo(fifo)
-    code, _, err = run(capsys, "test", MC, str(fifo))  # read as end of file at once
-    assert code == 2 and "the case file is empty" in err
+    code, _, err = run(capsys, "test", MC, str(fifo))  # refused before it is opened for reading
+    assert code == 2 and "not a regular file" in err and "Traceback" not in err

@@ -1,7 +1,9 @@
 """The rule browser (``t``): every rule with what it does, to edit, delete, undo and redo.
 
 Each row: the line, the rule (indented by depth), its cornerstone, who added it, and its
-telemetry (fired, followed, mean return after following), refreshed as training goes.
+telemetry (fired, followed, and how the agent's own Q-values rate the advised action where
+the rule fired), refreshed as training goes; the line under the table says it in words for
+the rule under the cursor.
 """
 
 from __future__ import annotations
@@ -27,8 +29,10 @@ __all__ = ["RuleBrowserScreen"]
 class RuleBrowserScreen(Screen[None]):
     BINDINGS = [
         Binding("escape", "close", "Back", priority=True),
-        ("e", "edit", "Edit"),
-        ("d", "delete", "Delete leaf"),
+        # Priority: the dialog opens when the key arrives, not when it has bubbled up from
+        # the table, after the keys typed behind it (which went to the table and were lost).
+        Binding("e", "edit", "Edit", priority=True),
+        Binding("d", "delete", "Delete leaf", priority=True),
         ("u", "undo", "Undo"),
         ("y", "redo", "Redo"),
     ]
@@ -45,12 +49,13 @@ class RuleBrowserScreen(Screen[None]):
             id="title-bar",
         )
         yield DataTable(id="rules", cursor_type="row", zebra_stripes=True)
+        yield Static("", id="rule-figures")
         yield Static("", id="rule-detail")
         yield Footer()
 
     def on_mount(self) -> None:
         table = self.query_one(DataTable)
-        table.add_columns("line", "rule", "fired", "followed", "return after", "by", "cornerstone")
+        table.add_columns("line", "rule", "fired", "followed", "agent rates it", "by", "cornerstone")
         self._figures = self.teach.telemetry.figures()
         self.fill()
         table.focus()
@@ -64,7 +69,7 @@ class RuleBrowserScreen(Screen[None]):
         self._paths = []
         for path, node in self.teach.session.kb.nodes():
             f = self._figures.get(path, RuleFigures())
-            mean = f.mean_return
+            margin = f.margin
             prov = node.provenance
             corner = (
                 ", ".join(f"{k}={fmt_value(v)}" for k, v in node.cornerstone.items())
@@ -76,7 +81,7 @@ class RuleBrowserScreen(Screen[None]):
                 "  " * len(path) + f"IF {format_condition(node.condition)}: {node.conclusion}",
                 str(f.fired),
                 str(f.followed),
-                "" if mean is None else f"{mean:.1f}",
+                "" if margin is None else f"{margin:+.3g}",
                 prov.by if prov else "",
                 corner,
             )
@@ -84,12 +89,33 @@ class RuleBrowserScreen(Screen[None]):
         if self._paths:
             table.move_cursor(row=min(row, len(self._paths) - 1))
 
+    def on_data_table_row_highlighted(self) -> None:
+        self._explain()
+
+    def _explain(self) -> None:
+        """The rule under the cursor's figures, in words."""
+        from rdrkit.tui.telemetry import margin_words
+
+        path = self._path()
+        if path is None:
+            return
+        node = self.teach.session.kb.node_at(path)
+        f = self._figures.get(path, RuleFigures())
+        if path == "" or node.conclusion == self.teach.session.kb.no_advice:
+            words = "this rule gives no advice: the agent chooses for itself where it classifies"
+        elif not f.fired:
+            words = "this rule has not fired yet"
+        else:
+            words = f"fired {f.fired} times, followed {f.followed}; " + margin_words(f, node.conclusion)
+        self.query_one("#rule-figures", Static).update(Text(f"line {node.line}: {words}", "dim"))
+
     def show_figures(self, figures: dict[str, RuleFigures]) -> None:
         """New telemetry from training (only the figure cells change)."""
         if figures == self._figures:
             return
         self._figures = figures
         self.fill()
+        self._explain()
 
     def _path(self) -> str | None:
         row = self.query_one(DataTable).cursor_row
@@ -98,11 +124,20 @@ class RuleBrowserScreen(Screen[None]):
     def _say(self, text: str, style: str = "") -> None:
         self.query_one("#rule-detail", Static).update(Text(text, style))
 
-    def _after(self, outcome) -> None:
+    def _after(self, outcome, done: str) -> None:
+        """Show what became of an action: ``done`` when it was made, else why not. Each
+        action says its own, so no message of an earlier action is left standing."""
         self.teach._show(outcome)
         self.fill()
         if outcome.error:
-            self._say(outcome.error, "bold red")
+            self._say(f"not done: {outcome.error}", "bold red")
+        elif not outcome.saved:
+            self._say(
+                f"{done}, in the session only: not saved ({outcome.save_error or outcome.outside_edit})",
+                "bold red",
+            )
+        else:
+            self._say(done, "green")
 
     def action_edit(self) -> None:
         from rdrkit.tui.screens.edit_rule import Edit, EditRuleScreen
@@ -115,14 +150,14 @@ class RuleBrowserScreen(Screen[None]):
             return
 
         def edited(edit: Edit | None) -> None:
-            if edit is not None:
-                self.teach.telemetry.forget(path, exact=True)  # a new rule, new figures
-                self._after(
-                    self.teach.teacher.edit(
-                        path, edit.condition, edit.conclusion, accept=edit.accept_cornerstone_change
-                    )
-                )
-                self._say("edited and saved", "green")
+            if edit is None:
+                self._say("edit discarded: the rule is unchanged", "yellow")
+                return
+            self.teach.telemetry.forget(path, exact=True)  # a new rule, new figures
+            outcome = self.teach.teacher.edit(
+                path, edit.condition, edit.conclusion, accept=edit.accept_cornerstone_change
+            )
+            self._after(outcome, "edited and saved (u undoes it)")
 
         kb = self.teach.session.kb
         self.app.push_screen(
@@ -143,8 +178,9 @@ class RuleBrowserScreen(Screen[None]):
         def answered(key: str | None) -> None:
             if key == "d":
                 self.teach.telemetry.forget(path)
-                self._after(self.teach.teacher.delete(path))
-                self._say("deleted (u undoes it)", "yellow")
+                self._after(self.teach.teacher.delete(path), "deleted (u undoes it)")
+            else:
+                self._say("not deleted", "yellow")
 
         self.app.push_screen(
             ChoiceScreen(
@@ -159,13 +195,13 @@ class RuleBrowserScreen(Screen[None]):
         if not self.teach.session.can_undo:
             self._say("nothing to undo", "yellow")
             return
-        self._after(self.teach.teacher.undo())
+        self._after(self.teach.teacher.undo(), "undone (y redoes it)")
 
     def action_redo(self) -> None:
         if not self.teach.session.can_redo:
             self._say("nothing to redo", "yellow")
             return
-        self._after(self.teach.teacher.redo())
+        self._after(self.teach.teacher.redo(), "redone")
 
     def action_close(self) -> None:
         self.dismiss(None)

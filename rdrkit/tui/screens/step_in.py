@@ -23,8 +23,15 @@ from textual.widgets.option_list import Option
 from rdrkit.conditions import Condition
 from rdrkit.engine import Classification, affected_cornerstones, classify
 from rdrkit.kb import KnowledgeBase
+from rdrkit.tui.advisor import DemoCheck
 from rdrkit.tui.messages import DifferencesTicked
-from rdrkit.tui.rulecheck import Check, check_condition, stored_cornerstones, suggest_conditions
+from rdrkit.tui.rulecheck import (
+    Check,
+    check_condition,
+    example_condition,
+    stored_cornerstones,
+    suggest_conditions,
+)
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
 from rdrkit.tui.widgets.difference_list import DifferenceList
 from rdrkit.tui.widgets.footer import Footer
@@ -119,7 +126,7 @@ class StepInScreen(Screen[Decision]):
                 yield Label("1. the agent should (THEN):  ↑↓ enter", id="then-label", classes="title")
                 yield OptionList(*(Option(c, id=c) for c in self.conclusions), id="conclusions")
                 yield Label("2. when (IF): tick differences (space) or type; enter commits", classes="title")
-                yield ConditionEditor(id="editor")
+                yield ConditionEditor(id="editor", example=example_condition(self.case, self.feature_names))
                 yield Label(self._suggestion_title(), classes="title")
                 options = [
                     Option(self._suggestion_label(s), id=str(i)) for i, s in enumerate(self.suggestions)
@@ -136,7 +143,13 @@ class StepInScreen(Screen[Decision]):
         self._recheck()
         if self.demo is not None and not getattr(self, "_demo_started", False):
             self._demo_started = True
-            self.set_timer(0.8 * self._pace, self._demo_pick)
+            if isinstance(self.demo, DemoCheck):
+                # A look at the case beside the rule's cornerstone: the difference list has
+                # the cursor, long enough to read it, then the user agrees.
+                self.query_one(DifferenceList).focus()
+                self.set_timer(3.0 * self._pace, self.action_agree)
+            else:
+                self.set_timer(0.8 * self._pace, self._demo_pick)
 
     # -- the demonstration: the simulated user's turn, played through the same screen -----
     def _demo_pick(self) -> None:
