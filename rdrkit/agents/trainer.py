@@ -128,34 +128,10 @@ class Trainer:
         self.kb = (initial_kb(env_id) if kb is None else kb) if kind.rdr_model else kb
         # "trial" retention: every unit of kept advice and how following it has done (the
         # TUI reads ``trials.units``); None for every other retention
-        self.trials: RuleTrials | None = None
-        if (
-            self.knobs.retention == "trial"
-            and kind.uses_ppr
-            and (kind.keeps_advice or kind.retains_evaluation)
-        ):
-            self.trials = RuleTrials(TRIAL_GROWTH, TRIAL_STEP)
-            if kind.rdr_model and self.kb is not None:
-                for path, node in self.kb.nodes():
-                    if node.conclusion != self.kb.no_advice:
-                        self.trials.unit(path)  # the starting model's rules, in file order
-            elif not kind.rdr_model:  # a state-based advisor's kept advice: one unit
-                self.trials.unit(ACTIONS if kind.retains_action else EVALUATIONS)
-            self.trials.plan()
+        self.trials: RuleTrials | None = self._make_trials()
         streams = run_streams(seed, run)
         self._rng, self._env_seed = streams.agent, streams.env_seed
-        register_envs()
-        import gymnasium
-
-        from rdrkit.envs.modules import import_for
-
-        import_for(env_id)  # a module only when named on the command line (or imported already)
-        env_kwargs: dict[str, Any] = {}
-        if env_id == SELF_DRIVING_CAR and self.knobs.car_start_velocity == "random":
-            env_kwargs["start_velocity"] = None
-        self.env = gymnasium.make(
-            env_id, max_episode_steps=self.max_steps, render_mode=render_mode, **env_kwargs
-        )
+        self.env = self._make_env(render_mode)
         self._reset_options = None
         if env_id == MOUNTAIN_CAR:
             low, high = mc_start_bounds(self.knobs)
@@ -169,6 +145,41 @@ class Trainer:
         self._obs: np.ndarray | None = None
         self._episode_reward = 0.0
         self._episode_interactions = 0
+
+    def _make_trials(self) -> RuleTrials | None:
+        """ "trial" retention's units: the starting model's rules, or a state-based advisor's
+        kept advice as one unit; None for any other retention or an agent that keeps none."""
+        kind = self.kind
+        if not (
+            self.knobs.retention == "trial"
+            and kind.uses_ppr
+            and (kind.keeps_advice or kind.retains_evaluation)
+        ):
+            return None
+        trials = RuleTrials(TRIAL_GROWTH, TRIAL_STEP)
+        if kind.rdr_model and self.kb is not None:
+            for path, node in self.kb.nodes():
+                if node.conclusion != self.kb.no_advice:
+                    trials.unit(path)  # the starting model's rules, in file order
+        elif not kind.rdr_model:  # a state-based advisor's kept advice: one unit
+            trials.unit(ACTIONS if kind.retains_action else EVALUATIONS)
+        trials.plan()
+        return trials
+
+    def _make_env(self, render_mode: str | None) -> Any:
+        """The run's gymnasium env, capped at ``max_steps``."""
+        register_envs()
+        import gymnasium
+
+        from rdrkit.envs.modules import import_for
+
+        import_for(self.env_id)  # a module only when named on the command line (or imported already)
+        env_kwargs: dict[str, Any] = {}
+        if self.env_id == SELF_DRIVING_CAR and self.knobs.car_start_velocity == "random":
+            env_kwargs["start_velocity"] = None
+        return gymnasium.make(
+            self.env_id, max_episode_steps=self.max_steps, render_mode=render_mode, **env_kwargs
+        )
 
     def ppr_probability(self, state: int | None = None) -> float:
         """The probability of reusing kept advice now (in ``state``, for per-visit retention;
@@ -218,28 +229,9 @@ class Trainer:
                     self.episode_step,
                 )
             )
-        rule_path = None
-        supplementary = 0.0
-        if advice is not None:
-            self.interactions += 1
-            self._episode_interactions += 1
-            rule_path = self._take_rule(case, advice)
-            evaluative = self.kind.advice == "evaluative"
-            if advice.action is not None and not evaluative:
-                if advice.action != action:
-                    action, chosen_by = advice.action, "user"
-                if self.kind.retains_action:
-                    self.retained_action[s] = advice.action
-            if advice.evaluation is not None and evaluative:
-                supplementary = advice.evaluation
-                if self.kind.retains_evaluation:
-                    self.retained_evaluation[s, action] = advice.evaluation
-        elif self.kind.retains_evaluation:
-            stored = self.retained_evaluation[s, action]
-            if not math.isnan(stored) and self.trials is not None:
-                p = 1.0 if self.trials.follows(EVALUATIONS) else 0.0
-            if not math.isnan(stored) and u[3] < p:
-                supplementary = float(stored)
+        action, chosen_by, supplementary, rule_path = self._use_advice(
+            advice, case, s, action, chosen_by, float(u[3]), p
+        )
         obs2, reward, terminated, truncated, _ = self.env.step(action)
         if terminated and self.env_id == MOUNTAIN_CAR:
             reward = self.knobs.goal_reward  # the goal step's reward (gymnasium: -1)
@@ -284,6 +276,36 @@ class Trainer:
             assert classification.classification_path is not None  # advice comes from a rule
             return 1.0 if self.trials.follows(classification.classification_path) else 0.0
         return 1.0 if self.trials.follows(ACTIONS) else 0.0
+
+    def _use_advice(
+        self, advice: Advice | None, case: Case, s: int, action: int, chosen_by: str, u: float, p: float
+    ) -> tuple[int, str, float, str | None]:
+        """The user's answer used (``step``'s second part): (the action taken, who chose it, the
+        supplementary reward, the path of a rule taken into the model). A recommendation is
+        taken and kept, an evaluation given and kept, or a kept one replayed when ``u < p``."""
+        rule_path = None
+        supplementary = 0.0
+        if advice is not None:
+            self.interactions += 1
+            self._episode_interactions += 1
+            rule_path = self._take_rule(case, advice)
+            evaluative = self.kind.advice == "evaluative"
+            if advice.action is not None and not evaluative:
+                if advice.action != action:
+                    action, chosen_by = advice.action, "user"
+                if self.kind.retains_action:
+                    self.retained_action[s] = advice.action
+            if advice.evaluation is not None and evaluative:
+                supplementary = advice.evaluation
+                if self.kind.retains_evaluation:
+                    self.retained_evaluation[s, action] = advice.evaluation
+        elif self.kind.retains_evaluation:
+            stored = self.retained_evaluation[s, action]
+            if not math.isnan(stored) and self.trials is not None:
+                p = 1.0 if self.trials.follows(EVALUATIONS) else 0.0
+            if not math.isnan(stored) and u < p:
+                supplementary = float(stored)
+        return action, chosen_by, supplementary, rule_path
 
     def _retained_advice(self, case: Case, s: int) -> tuple[Classification | None, int | None]:
         if self.kind.rdr_model:
