@@ -1,5 +1,6 @@
 """docs/architecture.md's layout table is the package's layout: every package and top-level
-module of rdrkit/ is in it, and every path it names exists."""
+module of rdrkit/ is in it, and every path it names exists. And TEAM.md's rule that no function
+in rdrkit/agents/ runs over 80 lines."""
 
 from __future__ import annotations
 
@@ -44,3 +45,17 @@ def test_every_path_the_layout_table_names_exists() -> None:
     assert missing == [], f"docs/architecture.md names paths that do not exist: {missing}"
     for p in paths:  # a directory is written with its slash, a module without
         assert (ROOT / p).is_dir() == p.endswith("/"), p
+
+
+def test_no_function_in_agents_is_over_80_lines() -> None:
+    import ast
+
+    long = []
+    for path in sorted((ROOT / "rdrkit" / "agents").rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                first = min([d.lineno for d in node.decorator_list], default=node.lineno)
+                assert node.end_lineno is not None
+                if node.end_lineno - first + 1 > 80:
+                    long.append(f"{path.relative_to(ROOT)}:{node.lineno} {node.name}")
+    assert long == [], f"functions over 80 lines (TEAM.md): {long}"
