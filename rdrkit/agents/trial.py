@@ -125,6 +125,7 @@ class RuleTrials:
         credited = on_trial if on_trial else [r for r in self.units.values() if r.fired and not r.fresh]
         for record in credited:
             was = record.preferred()
+            informed = record.on_episodes > 0 and record.off_episodes > 0
             if record.follows:
                 record.on_episodes += 1
                 weight = max(1.0 / record.on_episodes, self.step)
@@ -138,7 +139,7 @@ class RuleTrials:
                 record.since_trial = 0
             else:
                 record.since_trial += 1
-            if record.preferred() != was:
+            if informed and record.preferred() != was:
                 record.trials = 0  # the evidence changed its mind: check again soon
         for record in self.units.values():
             record.fired = False

@@ -49,10 +49,15 @@ def test_a_unit_that_does_worse_than_the_agent_alone_is_dropped() -> None:
     trials = RuleTrials(growth=5.0, step=0.25)
     trials.unit("T")
     trials.plan()
-    episode(trials, {"all": -1000.0, "T": -400.0})
-    episode(trials, {"all": -1000.0, "T": -400.0})
-    assert not trials.units["T"].follows
-    assert trials.units["T"].trials == 0  # its preference changed: checked again soon
+    episode(trials, {"all": -500.0, "T": -400.0})
+    episode(trials, {"all": -500.0, "T": -400.0})
+    record = trials.units["T"]
+    assert not record.follows and record.trials == 1  # the first comparison is no change of mind
+    for _ in range(5):  # not followed, until its trial (followed) after 5 episodes
+        assert not episode(trials, {"all": -100.0, "T": -400.0})["T"]
+    assert episode(trials, {"all": -100.0, "T": -400.0})["T"]  # the trial does far better
+    assert record.follows and record.trials == 0  # the evidence changed its mind: checked again soon
+    assert record.on_return == -300.0
 
 
 def test_a_tie_goes_to_not_following() -> None:
