@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from rdrkit.errors import RdrSyntaxError, SourceLocation, did_you_mean
 from rdrkit.kb import Case, FeatureSpec, Value
 
-__all__ = ["LabelledCase", "read_cases", "parse_cases"]
+__all__ = ["LabelledCase", "read_cases", "parse_cases", "warn_outside_working_ranges"]
 
 _CONCLUSION = re.compile(r"[A-Z][A-Z0-9_-]*( [A-Z][A-Z0-9_-]*)*")
 _KEYWORDS = {"IF", "AND", "OR", "NOT", "TRUE", "FALSE"}
@@ -48,7 +48,32 @@ def read_cases(
     from rdrkit.fileio import decode_source
 
     data = read_input(path)
-    return parse_cases(decode_source(data, path), path, features, conclusions)
+    return parse_cases(decode_source(data, path, kind="a case file (CSV)"), path, features, conclusions)
+
+
+def warn_outside_working_ranges(cases: list[LabelledCase], features: tuple[FeatureSpec, ...]) -> int:
+    """Print a warning for the first case beyond a feature's working range (and how many are); returns how many."""
+    import sys
+
+    ranges = {f.name: f for f in features if f.type == "number"}
+    outside = []
+    for lc in cases:
+        for name, value in lc.case.items():
+            spec = ranges.get(name)
+            if spec is None or isinstance(value, bool):
+                continue
+            if (spec.low is not None and value < spec.low) or (spec.high is not None and value > spec.high):
+                outside.append((lc, name, value, spec))
+                break
+    if outside:
+        lc, name, value, spec = outside[0]
+        more = f" (and {len(outside) - 1} more case(s))" if len(outside) > 1 else ""
+        print(
+            f"{lc.where}: warning: {name}={value!r} is outside its working range "
+            f"[{spec.low:g}, {spec.high:g}]{more}; classified all the same (docs/language.md)",
+            file=sys.stderr,
+        )
+    return len(outside)
 
 
 def _error(
@@ -90,6 +115,17 @@ def parse_cases(
         ) from None
     header = [h.strip() for h in header]
     starts = _columns(lines[0])
+    for sep in (";", "\t"):
+        if "expected" not in header and "expected" in (h.strip() for h in lines[0].split(sep)):
+            name = "semicolons" if sep == ";" else "tabs"
+            raise _error(
+                source,
+                1,
+                lines[0].index(sep) + 1,
+                lines[0],
+                f"the columns are separated by {name}; a case file separates them by commas",
+                "save the file as comma-separated values (CSV)",
+            )
     if "expected" not in header:
         raise _error(
             source,
@@ -139,6 +175,15 @@ def parse_cases(
             continue
         raw = lines[first - 1] if first - 1 < len(lines) else ""
         starts = _columns(raw)
+        if rows.line_num > first and raw.count('"') % 2:  # a quote opened and never closed
+            raise _error(
+                source,
+                first,
+                raw.rindex('"') + 1,
+                raw,
+                "this quote is not closed: the cell runs on to the end of the file",
+                'close the quote (") or remove it',
+            )
         if len(cells) != len(header):
             raise _error(
                 source,
@@ -183,6 +228,8 @@ def _value(
         )
     what = column
     try:
+        if "_" in cell:  # Python reads 1_0 as 10; a case file's numbers are decimals
+            raise ValueError(cell)
         x = float(cell)
     except ValueError:
         raise _error(
@@ -197,23 +244,18 @@ def _value(
         raise _error(
             source, line, col, raw, f"{what}: {cell!r} is not a finite number", "write a decimal number"
         )
-    if spec is not None:
-        low = -math.inf if spec.low is None else spec.low
-        high = math.inf if spec.high is None else spec.high
-        if not low <= x <= high or (spec.values and x not in spec.values):
-            allowed = (
-                f"[{spec.low:g}, {spec.high:g}]"
-                if spec.low is not None and spec.high is not None
-                else "the declared values"
-            )
-            raise _error(
-                source,
-                line,
-                col,
-                raw,
-                f"{spec.name} = {cell} is outside {allowed}",
-                "the header declares the feature's range",
-            )
+    if spec is not None and spec.values and x not in spec.values:
+        # A value set is what the feature takes; a [low, high] range is only the working range
+        # the rules are written for (docs/language.md), so a case beyond it is still a case.
+        allowed = ", ".join(f"{v:g}" for v in spec.values)
+        raise _error(
+            source,
+            line,
+            col,
+            raw,
+            f"{spec.name} = {cell} is not one of its values {{{allowed}}}",
+            "the header declares the feature's values",
+        )
     return x
 
 

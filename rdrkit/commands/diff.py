@@ -72,7 +72,11 @@ class _Unreadable(Exception):
 
 
 def _shown(v: float | bool) -> str:
-    return ("true" if v else "false") if isinstance(v, bool) else f"{v:g}"
+    """A witness value as the shortest text that reads back as it (``0.1234568``, not ``0.123457``)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    text = repr(float(v))
+    return text[:-2] if text.endswith(".0") else text
 
 
 def changes_json(changes: list) -> dict:
@@ -101,7 +105,9 @@ def changes_text(old: KnowledgeBase, new: KnowledgeBase, changes: list) -> list[
         o = f"{old.source}:{c.old_line}" if c.old_line else "no rule held"
         w = f"{new.source}:{c.new_line}" if c.new_line else "no rule held"
         out.append(f"  where {c.region}")
-        out.append(f"    old {c.old} ({o}), new {c.new} ({w})")
+        was = c.old + (" = no advice" if c.old == old.no_advice else "")
+        now = c.new + (" = no advice" if c.new == new.no_advice else "")
+        out.append(f"    old {was} ({o}), new {now} ({w})")
         out.append(f"    e.g. {', '.join(f'{k}={_shown(v)}' for k, v in c.witness.items())}")
     return out
 
@@ -121,11 +127,12 @@ def _git(args: argparse.Namespace) -> int:
         )
         return 2
     path, old_file, _, _, new_file, _, _ = files
+    from rdrkit.authoring.inputs import read_input
+
     texts = []
     for f in (old_file, new_file):
-        try:
-            with open(f, "rb") as fh:
-                texts.append(fh.read().decode("utf-8", errors="replace"))
+        try:  # the one bounded, regular-file read (git gives temporary files and /dev/null)
+            texts.append("" if f == "/dev/null" else read_input(f).decode("utf-8", errors="replace"))
         except OSError:
             texts.append("")
     a = "/dev/null" if old_file == "/dev/null" else f"a/{path}"
@@ -145,8 +152,30 @@ def _git(args: argparse.Namespace) -> int:
         text = render_syntax_error(err) if isinstance(err, RdrSyntaxError) else str(err)
         sys.stdout.write(f"semantic diff: not computed: {text}\n")
         return 0
+    except Exception as exc:  # git stops at a driver that fails: say so and exit 0 all the same
+        sys.stdout.write(
+            f"semantic diff: not computed: internal error of rdrkit: {type(exc).__name__}: {exc}\n"
+        )
+        return 0
     sys.stdout.write("semantic diff: " + "\n".join(changes_text(old, new, changes)) + "\n")
     return 0
+
+
+def _same_environment(old: KnowledgeBase, new: KnowledgeBase, env: str | None) -> None:
+    """Refuse a comparison over no one environment: two files for different ones, or a file not for ``--env``."""
+    from rdrkit.errors import RdrValueError
+
+    for kb in (old, new):
+        if env and kb.header.env and kb.header.env != env:
+            raise RdrValueError(
+                f"{kb.source} is a knowledge base for {kb.header.env}, not {env}: "
+                "diff compares files over one environment's cases"
+            )
+    if not env and old.header.env and new.header.env and old.header.env != new.header.env:
+        raise RdrValueError(
+            f"{old.source} is for {old.header.env} and {new.source} for {new.header.env}: "
+            "diff compares two knowledge bases of one environment, whose cases they share"
+        )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -170,7 +199,8 @@ def run(args: argparse.Namespace) -> int:
         if args.env:
             from rdrkit.authoring.schema import schema_of
 
-            features = schema_of(None, args.env).features
+            features = schema_of(None, args.env).features  # an unknown id first, with did-you-mean
+        _same_environment(old, new, args.env)
         changes = semantic_diff(old, new, features)
     except _Unreadable as err:
         err.report()

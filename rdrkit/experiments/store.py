@@ -13,9 +13,7 @@ import dataclasses
 import hashlib
 import io
 import json
-import os
 import re
-import secrets
 import shutil
 from pathlib import Path
 from typing import Any
@@ -107,28 +105,20 @@ def inside(out: Path, *parts: str) -> Path:
 
 
 def write_atomic_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file, fsync and rename: never a half file."""
+    """Write ``data`` atomically through the one writer (``rdrkit.fileio``), making its directory.
+
+    Temporary files a killed run left beside it are removed by the next write, as for every
+    file rdrkit writes.
+    """
+    from rdrkit.fileio import write_atomic_bytes as write
+
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.parent / f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp"
-    # os.open with 0o666 (not mkstemp's 0o600): the file gets the user's usual permissions.
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write(path, data)
 
 
 def write_atomic_text(path: Path, text: str) -> None:
     """Write ``text`` (UTF-8, ``\\n`` line ends) atomically, making its directory if need be."""
-    from rdrkit.fileio import write_atomic
-
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomic(path, text)
+    write_atomic_bytes(path, text.encode("utf-8"))
 
 
 def engine_fingerprint(engine: str = "rdrkit.agents") -> str:
@@ -161,13 +151,20 @@ def engine_fingerprint(engine: str = "rdrkit.agents") -> str:
     return digest.hexdigest()[:16]
 
 
+def _read(path: Path, limit: int | None = None) -> bytes:
+    """A file of the results directory, through the bounded regular-file check (a FIFO is refused)."""
+    from rdrkit.fileio import read_bytes
+
+    return read_bytes(path, max_bytes=limit)
+
+
 def spec_hash(spec: Any, engine: str) -> str:
     """The identity of a spec's per-run results: all fields but ``runs``, and the engine."""
     fields = {k: v for k, v in dataclasses.asdict(spec).items() if k != "runs"}
     user = spec.user or ""
     kb = Path(user[len("rules:") :]) if user.startswith("rules:") and user.endswith(".rdr") else None
     # A user's own knowledge base decides the numbers too: an edited file makes new chunks.
-    kb_digest = hashlib.sha256(kb.read_bytes()).hexdigest() if kb is not None and kb.is_file() else None
+    kb_digest = hashlib.sha256(_read(kb)).hexdigest() if kb is not None and kb.is_file() else None
     text = json.dumps({"format": FORMAT, "engine": engine, "spec": fields, "kb": kb_digest}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -217,16 +214,28 @@ class ResultStore:
                     if stale.is_dir():
                         shutil.rmtree(stale)
         self.out.mkdir(parents=True, exist_ok=True)
+        self._clean_temporaries()
         write_atomic_text(
             inside(self.out, MANIFEST), json.dumps(self.manifest(), indent=2, sort_keys=True) + "\n"
         )
         return changes
 
+    def _clean_temporaries(self) -> None:
+        """Remove the half-written files a killed run left (under names a resume may not reuse)."""
+        from rdrkit.writer import clean_stale_folder
+
+        clean_stale_folder(self.out)
+        runs = inside(self.out, "runs")
+        for name in self.specs:
+            folder = inside(runs, name)
+            if folder.is_dir():
+                clean_stale_folder(folder)
+
     def _read_manifest(self) -> dict[str, Any] | None:
         """The manifest, checked: every name a plain name, every entry a table with a hash."""
         path = inside(self.out, MANIFEST)
         try:
-            text = path.read_bytes().decode("utf-8")
+            text = _read(path).decode("utf-8")
         except FileNotFoundError:
             return None
         except UnicodeDecodeError as exc:
@@ -282,7 +291,7 @@ class ResultStore:
             if path.is_symlink():
                 continue  # not ours: never read through a link
             try:
-                with np.load(path) as data:
+                with np.load(io.BytesIO(_read(path, self._chunk_limit(name)))) as data:
                     if str(data["hash"]) != self.hashes[name]:
                         continue
                     runs = [int(r) for r in data["runs"]]
@@ -291,6 +300,11 @@ class ResultStore:
             for row, run in enumerate(runs):
                 found.setdefault(run, (path, row))
         return found
+
+    def _chunk_limit(self, name: str) -> int:
+        """The largest chunk ``name`` can have: three int64 arrays of all its runs, and room to spare."""
+        spec = self.specs[name]
+        return 3 * 8 * max(1, int(spec.runs)) * max(1, int(getattr(spec, "episodes", 1))) + (1 << 20)
 
     def reusable(self, name: str) -> dict[int, tuple[Path, int]]:
         """The finished runs of ``name`` that a resume reuses: those among its 0..runs-1."""
@@ -334,7 +348,7 @@ class ResultStore:
         for run in wanted:
             path, row = where[run]
             if path not in cache:
-                with np.load(path) as data:
+                with np.load(io.BytesIO(_read(path, self._chunk_limit(name)))) as data:
                     cache[path] = {k: data[k] for k in columns}
             for key in columns:
                 columns[key].append(cache[path][key][row])
