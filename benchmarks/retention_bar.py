@@ -76,9 +76,12 @@ class Line:
     threshold: str
     holds: bool | None  # None: reported only
     clear: bool | None
+    by: str = ""  # how far a failing estimate lies past its threshold (reporting only)
 
     def row(self) -> str:
         verdict = "reported" if self.holds is None else ("holds" if self.holds else "**fails**")
+        if self.holds is False and self.by:
+            verdict += f" by {self.by}"
         if self.holds is not None:
             verdict += ", clear" if self.clear else ", noise"
         return (
@@ -122,12 +125,14 @@ def last_tenth(steps: np.ndarray) -> np.ndarray:
 
 def at_most(group: str, what: str, x: np.ndarray, cap: float) -> Line:
     m, lo, hi = mean_interval(x)
-    return Line(group, what, m, lo, hi, f"<= {cap:g}", m <= cap, hi <= cap if m <= cap else lo > cap)
+    by = f"{m - cap:.3g} steps"
+    return Line(group, what, m, lo, hi, f"<= {cap:g}", m <= cap, hi <= cap if m <= cap else lo > cap, by)
 
 
 def ratio_at_most(group: str, what: str, a: np.ndarray, b: np.ndarray, cap: float) -> Line:
     r, lo, hi = ratio_interval(a, b)
-    return Line(group, what, r, lo, hi, f"<= {cap:g}x", r <= cap, hi <= cap if r <= cap else lo > cap)
+    by = f"{r - cap:.2g}x ({100 * (r / cap - 1):.0f}% over)"
+    return Line(group, what, r, lo, hi, f"<= {cap:g}x", r <= cap, hi <= cap if r <= cap else lo > cap, by)
 
 
 def good_lines(name: str, steps: np.ndarray, noppr: np.ndarray) -> list[Line]:
@@ -246,6 +251,7 @@ def session_lines(taught: np.ndarray, none: np.ndarray) -> list[Line]:
                 "<= 0",
                 m <= 0,
                 hi <= 0 if m <= 0 else lo > 0,
+                f"{m:.3g} steps",
             )
         )
     for k in range(1, bt.shape[1]):
@@ -284,6 +290,7 @@ def bar(
             ">= 0",
             m >= 0,
             lo >= 0 if m >= 0 else hi < 0,
+            f"{-m:.3g} steps",
         )
     )
     if session[0].size:
