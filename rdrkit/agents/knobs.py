@@ -8,7 +8,8 @@ what the spec, the sweep, the CLI and the teaching session check against. The re
 ``Trainer`` and the kernel's batch layout read every schedule from the functions here, so
 both compute the same float64 numbers. The defaults are the engine as it was before the
 knobs existed. Pure Python: the CLI reads the tables without loading numpy.
-docs/agents.md ("Knobs") says what each does and why, and how to add a retention strategy.
+docs/agents.md says what each does and why ("Knobs"), and how to add a retention strategy
+("Adding a retention strategy").
 """
 
 from __future__ import annotations
