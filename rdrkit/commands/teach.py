@@ -61,7 +61,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="train in a thread of the UI's process instead of a process of its own (slower)",
     )
     p.add_argument(
-        "--baseline", action="store_true", help="also train the same seed without rules, for the curve"
+        "--baseline",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="train the same seed without rules in a process of its own, drawn on the learning curve "
+        "and compared episode by episode (default: on; --no-baseline turns it off)",
     )
     p.add_argument(
         "--serve", action="store_true", help="serve the session to a web browser (needs rdrkit[serve])"

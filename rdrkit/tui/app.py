@@ -144,6 +144,8 @@ class TeachApp(FileGuard, App[int]):
         self._draw_timer: Any = None
         self._ending = False
         self._map_size: tuple[int, int] | None = None
+        self.baseline: Any = None  # a BaselineRun: the same seed without rules, in its own process
+        self._behind_said = 0  # the length of the streak behind the baseline last told in the log
 
     # -- layout -------------------------------------------------------------------------
     def get_default_screen(self) -> MainScreen:
@@ -161,6 +163,13 @@ class TeachApp(FileGuard, App[int]):
             self._note(f"breakpoint: {b.describe()}", "yellow")
         self._refresh_stats()
         self.set_interval(1.0, self._watch_file)
+        if self._baseline:
+            from rdrkit.tui.baseline import BaselineRun
+
+            self.baseline = BaselineRun(
+                self.env_id, agent=self.agent, seed=self.seed, retention=self.retention, schema=self.schema
+            )
+            self.baseline.start()
         self._train()
 
     async def on_event(self, event: events.Event) -> None:
@@ -187,18 +196,6 @@ class TeachApp(FileGuard, App[int]):
                 kb=self.session.kb,
                 retention=self.retention,
             )
-            baseline = None
-            if self._baseline:
-                from rdrkit.tui.session import new_kb
-
-                baseline = self._factory(
-                    self.env_id,
-                    agent=self.agent,
-                    advisor=None,
-                    seed=self.seed,
-                    kb=new_kb(self.env_id),
-                    retention=self.retention,
-                )
             self.loop = TrainingLoop(
                 trainer,
                 self._deliver,
@@ -210,7 +207,6 @@ class TeachApp(FileGuard, App[int]):
                 offered=lambda: self.advisor.offered,
                 after_step=lambda record: self._after_step(trainer, record),
                 frame=lambda: frame_of(trainer, self.main.map_size) if self.env_id != MOUNTAIN_CAR else None,
-                baseline=baseline,
             )
             self.loop.run(cancelled=lambda: worker.is_cancelled)
         except SessionEnded:
@@ -221,9 +217,7 @@ class TeachApp(FileGuard, App[int]):
         self.post_message(TrainingStopped())
 
     def _process_config(self) -> dict[str, Any]:
-        """What the training process needs to build its trainer, advisor and baseline."""
-        from rdrkit.tui.session import new_kb
-
+        """What the training process needs to build its trainer and advisor."""
         return {
             "env_id": self.env_id,
             "agent": self.agent,
@@ -233,7 +227,6 @@ class TeachApp(FileGuard, App[int]):
             "breakpoints": self.advisor.breakpoints,
             "demo_user": self._demo_user,
             "replay": self._replay,
-            "baseline_kb": new_kb(self.env_id) if self._baseline else None,
             "schema": self.schema,  # a schema registered from a header lives in this process only
         }
 
@@ -509,6 +502,8 @@ class TeachApp(FileGuard, App[int]):
         if self.loop is not None:
             self.loop.stop()
         self.advisor.end()
+        if self.baseline is not None:
+            self.baseline.stop()
 
     # -- helpers ------------------------------------------------------------------------
     def telemetry_rows(self) -> list[dict[str, Any]]:
@@ -529,7 +524,8 @@ class TeachApp(FileGuard, App[int]):
 
     def _refresh_stats(self) -> None:
         if self.loop is not None and self.snapshot is not None:
-            self.main.show(replace(self.snapshot, running=self.loop.running, speed=self.loop.speed))
+            s = replace(self.snapshot, running=self.loop.running, speed=self.loop.speed)
+            self.main.show(self._with_baseline(s))
         file_state = "NOT SAVED" if self.session.dirty else "changed on disk" if self._conflict else "saved"
         auto = [f"review {', '.join(sorted(self.advisor.review))}"] if self.advisor.review else []
         auto += [b.text for b in self.advisor.breakpoints if b.enabled]
@@ -539,6 +535,49 @@ class TeachApp(FileGuard, App[int]):
             review="; ".join(auto),
             title=self._title_text(),
         )
+
+    def _with_baseline(self, s: Snapshot) -> Snapshot:
+        """The snapshot with the baseline's episodes beside the taught agent's (the same
+        episodes: the curve pairs them from the end), and what the comparison says."""
+        if self.baseline is None:
+            return s
+        self.baseline.want(s.episodes + 1)  # level with the episode the taught agent is in
+        steps, rewards = self.baseline.curve()
+        first = s.episodes - len(s.episode_steps)  # the episode number of the curve's first value
+        shown = range(first, min(s.episodes, len(steps)))
+        s = replace(
+            s,
+            baseline_steps=tuple(steps[i] for i in shown),
+            baseline_rewards=tuple(rewards[i] for i in shown),
+        )
+        self._tell_standing(s)
+        return s
+
+    def _tell_standing(self, s: Snapshot) -> None:
+        """Say in the status line (and once in the log) when the taught agent has fallen
+        behind the baseline for BEHIND episodes in a row, naming the rules it followed most."""
+        from rdrkit.tui.baseline import BEHIND, behind
+
+        mc = self.env_id == MOUNTAIN_CAR
+        taught = s.episode_steps if mc else s.episode_rewards
+        base = s.baseline_steps if mc else s.baseline_rewards
+        n = behind(taught[: len(base)], base, higher_better=not mc)
+        if n < BEHIND:
+            self._behind_said = 0
+            self.main.standing = ""
+            return
+        counts = {
+            path: sum(f.recent[-n:]) for path, f in self.telemetry.figures().items() if sum(f.recent[-n:])
+        }
+        top = sorted(counts, key=lambda p: -counts[p])[:3]
+        named = ", ".join(f"line {self.session.line_of(p)} ({counts[p]}×)" for p in top)
+        text = f"behind the no-rules agent for {n} episodes in a row" + (
+            f"; followed most then: {named}" if named else "; no rule was followed then"
+        )
+        self.main.standing = text
+        if not self._behind_said:
+            self._note(text + " (t shows what the agent rates each rule)", "bold yellow")
+        self._behind_said = n
 
     def _note(self, line: str, style: str = "") -> None:
         self.main.note(line, style)

@@ -40,7 +40,7 @@ def session_command(args: argparse.Namespace) -> list[str]:
         for f, on in (
             ("--new", args.new),
             ("--paused", args.paused),
-            ("--baseline", args.baseline),
+            ("--no-baseline", not args.baseline),
             ("--in-thread", args.in_thread),
         )
         if on

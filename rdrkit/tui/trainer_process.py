@@ -204,16 +204,6 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
         kb=config["kb"],
         retention=retention,
     )
-    baseline = None
-    if config.get("baseline_kb") is not None:
-        baseline = make_trainer(
-            env_id,
-            agent=config["agent"],
-            advisor=None,
-            seed=config["seed"],
-            kb=config["baseline_kb"],
-            retention=retention,
-        )
     telemetry = Telemetry()
     schema = schema_for(env_id)
     size = [(60, 20)]
@@ -242,7 +232,6 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
         offered=lambda: advisor.offered,
         after_step=after_step,
         frame=(lambda: frame_of(trainer, size[0])) if env_id != MOUNTAIN_CAR else None,
-        baseline=baseline,
         rest=0.0,  # nothing here competes with the UI for a GIL
         rest_interactive=2.0,  # but for a core, on a busy machine, while keys are pressed
     )

@@ -34,10 +34,11 @@ async def test_the_session_trainer_and_its_baseline_keep_advice_with_floor_by_de
     assert app.retention == "floor"
     async with app.run_test(size=(250, 32)) as pilot:  # wide enough for the title's long tmp path
         await steps(app, pilot, 1)
-        await until(pilot, lambda: len(made) == 2)
+        await until(pilot, lambda: len(made) == 1)
         assert "retention floor" in app._title_text().plain  # shown where there is room
+        assert app.baseline.config["retention"] == "floor"  # the baseline's own process, same retention
         await pilot.press("q")
-    assert [t.knobs.retention for t in made] == ["floor", "floor"]
+    assert [t.knobs.retention for t in made] == ["floor"]
     assert made[0].knobs.reuse_floor == 0.2
 
 
@@ -74,7 +75,7 @@ def test_the_training_process_builds_its_trainers_with_the_sessions_retention(
     from rdrkit.tui.trainer_process import _child_main
 
     kw = {} if retention is None else {"retention": retention}
-    app = make_app(new_kb_file(tmp_path), process=True, baseline=True, **kw)
+    app = make_app(new_kb_file(tmp_path), process=True, **kw)
     config = {**app._process_config(), "running": False, "speed": None}
     assert config["retention"] == (retention or "floor")
     made = []
@@ -89,13 +90,13 @@ def test_the_training_process_builds_its_trainers_with_the_sessions_retention(
     child = threading.Thread(target=_child_main, args=(conn, config), daemon=True)
     child.start()
     for _ in range(500):
-        if len(made) == 2:
+        if len(made) == 1:
             break
         threading.Event().wait(0.02)
     conn.controls.put(("stop", None))
     child.join(10)
     assert not child.is_alive()
-    assert [t.knobs.retention for t in made] == [retention or "floor"] * 2
+    assert [t.knobs.retention for t in made] == [retention or "floor"]
     assert not [m for m in conn.sent if m[0] == "error"]
 
 

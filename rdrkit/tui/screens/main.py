@@ -48,6 +48,7 @@ class MainScreen(Screen[None]):
             yield make_view(self.env_id)
             yield StatsPanel(id="stats")
         yield LearningCurve(id="learning")
+        yield Static("", id="standing")  # the taught agent against the baseline, when behind
         # min_width 1: RichLog's default (78) wraps at 78 columns and cuts what a narrower log hides.
         yield RichLog(id="events", max_lines=_LOG_LINES, markup=False, wrap=True, min_width=1)
         yield Footer()
@@ -55,7 +56,23 @@ class MainScreen(Screen[None]):
     def on_mount(self) -> None:
         self.query_one("#env").border_title = env_title(self.env_id)
         self.query_one("#learning").border_title = "learning curve (▲ rules added)"
+        self.query_one("#standing").display = False
         self.post_message(MainScreenReady())
+
+    @property
+    def standing(self) -> str:
+        return str(getattr(self, "_standing", ""))
+
+    @standing.setter
+    def standing(self, text: str) -> None:
+        """The status line under the curve: shown only while there is something to say."""
+        if text == self.standing:
+            return
+        self._standing = text
+        with contextlib.suppress(NoMatches):
+            line = self.query_one("#standing", Static)
+            line.update(Text(text, "bold yellow"))
+            line.display = bool(text)
 
     @property
     def map_size(self) -> tuple[int, int]:

@@ -1,0 +1,104 @@
+"""The no-rules baseline beside the taught agent: its own process, the curve, the status line."""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from textual.widgets import RichLog, Static
+
+from rdrkit.commands import teach
+from rdrkit.tui.baseline import BEHIND, BaselineRun, behind
+from rdrkit.tui.session import new_kb
+from rdrkit.tui.telemetry import RuleFigures
+from rdrkit.tui.trainer_factory import make_trainer
+from rdrkit.tui.training_loop import Snapshot
+
+from .helpers import MC, make_app, new_kb_file, sync, until
+
+
+def test_the_baseline_is_on_by_default_and_no_baseline_turns_it_off():
+    parser = argparse.ArgumentParser()
+    teach.add_arguments(parser)
+    assert parser.parse_args(["kb.rdr"]).baseline is True
+    assert parser.parse_args(["kb.rdr", "--no-baseline"]).baseline is False
+
+
+def test_behind_counts_the_last_episodes_in_a_row_the_taught_agent_did_worse():
+    assert behind([100, 900, 800, 700], [500, 500, 500, 500], higher_better=False) == 3
+    assert behind([900, 100], [500, 500], higher_better=False) == 0
+    assert behind([-5, -9], [-6, -6], higher_better=True) == 1  # the car: less return is worse
+    assert behind([900, 900, 900], [500], higher_better=False) == 1  # only paired episodes count
+
+
+def test_the_baseline_trains_in_its_own_process_level_with_the_episodes_asked_for():
+    run = BaselineRun(MC, agent="rdr", seed=3, retention="floor")
+    run.start()
+    try:
+        run.want(2)
+        end = time.monotonic() + 60
+        while len(run.curve()[0]) < 2 and time.monotonic() < end and run.error is None:
+            time.sleep(0.05)
+        time.sleep(0.3)  # it stops at two: no third episode arrives
+        steps, rewards = run.curve()
+        assert run.error is None and len(steps) == 2
+        assert run._process.pid is not None and run._process.is_alive()
+    finally:
+        run.stop()
+    same = make_trainer(MC, agent="rdr", advisor=None, seed=3, kb=new_kb(MC), retention="floor")
+    while len(same.episode_steps) < 2:
+        same.step()
+    assert steps == tuple(same.episode_steps) and rewards == tuple(same.episode_rewards)  # same seed
+
+
+class _Curve:
+    """A baseline whose curve is given (the status line's logic, without a second process)."""
+
+    def __init__(self, steps):
+        self.steps = tuple(steps)
+
+    def want(self, episodes):
+        pass
+
+    def curve(self):
+        return self.steps, tuple(-float(s) for s in self.steps)
+
+    def stop(self):
+        pass
+
+
+@sync
+async def test_the_status_line_says_when_the_taught_agent_falls_behind_and_names_the_rules(tmp_path):
+    from rdrkit.kb import Case
+    from rdrkit.syntax import parse_condition
+    from rdrkit.tui.session import TeachSession
+
+    path = new_kb_file(tmp_path)
+    TeachSession.open(path, user="tester").add_rule(
+        Case.of(position=-0.5, velocity=0.01), parse_condition("velocity > 0"), "GO RIGHT"
+    )
+    app = make_app(path)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await until(pilot, lambda: app.snapshot is not None)
+        app.baseline = _Curve([500] * 8)
+        taught = (200, 300, 400) + (900,) * BEHIND  # better at first, then behind five in a row
+        app.telemetry.set_figures({"T": RuleFigures(fired=50, followed=40, recent=(0, 0, 0, 8, 8, 8, 8, 8))})
+        snapshot = Snapshot(
+            episode=8, episode_step=0, total_steps=sum(taught), interactions=0, episode_steps=taught,
+            episode_rewards=tuple(-float(s) for s in taught), case=None, last_action=None,
+            chosen_by=None, running=False, speed=None, episodes=8,
+        )  # fmt: skip
+        shown = app._with_baseline(snapshot)
+        assert shown.baseline_steps == (500,) * 8
+        line = app.main.query_one("#standing", Static)
+        assert line.display
+        said = app.main.standing
+        assert f"followed most then: line {app.session.line_of('T')} (40×)" in said
+        await pilot.pause()
+        log = "\n".join(s.text for s in app.main.query_one("#events", RichLog).lines)
+        assert "behind the no-rules agent" in log
+        better = Snapshot(
+            **{**snapshot.__dict__, "episode_steps": (100,) * 8, "episode_rewards": (-100.0,) * 8}
+        )
+        app._with_baseline(better)
+        assert app.main.standing == "" and not line.display
