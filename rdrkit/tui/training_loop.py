@@ -41,7 +41,7 @@ class Snapshot:
     model: str | None = None  # what the advice model concluded on the case, and the rule's line
     episodes: int = 0  # finished episodes in all (the curve carries the last _HISTORY)
     reuse: float | None = None  # the probability of reusing the advice model this episode
-    baseline_steps: tuple[int, ...] = ()
+    baseline_steps: tuple[int, ...] = ()  # the no-rules baseline's (baseline.py), added by the app
     baseline_rewards: tuple[float, ...] = ()
     offered: int = 0  # steps on which the advice model gave advice
     followed: int = 0  # steps on which the agent took it
@@ -58,7 +58,6 @@ def snapshot_of(
     chosen_by: str | None,
     frame: Any = None,
     model: str | None = None,
-    baseline: Any = None,
     offered: int = 0,
     followed: int = 0,
 ) -> Snapshot:
@@ -80,8 +79,6 @@ def snapshot_of(
         model=model,
         episodes=len(getattr(trainer, "episode_steps", ())),
         reuse=float(reuse()) if callable(reuse) else None,
-        baseline_steps=_last(getattr(baseline, "episode_steps", ()), int),
-        baseline_rewards=_last(getattr(baseline, "episode_rewards", ()), float),
         offered=offered,
         followed=followed,
     )
@@ -103,8 +100,7 @@ class TrainingLoop(LoopControls):
     ``frame()`` an optional picture.
     ``set_kb`` hands the trainer a new advice model between two steps, never during one.
     ``before_step(n)`` runs before step ``n`` (counted from 0), ``after_step(record)`` after
-    each step with the trainer's ``StepRecord``, both in the training thread. ``baseline``
-    is a second trainer (same seed, no rules) stepped alongside, for the curve. ``offered()``
+    each step with the trainer's ``StepRecord``, both in the training thread. ``offered()``
     counts the steps on which the advice model gave advice (the advisor sees each).
     At full speed the loop rests ``rest`` times as long as each batch took, and
     ``rest_interactive`` times as long for a second after ``hold()`` (the app calls it on
@@ -123,7 +119,6 @@ class TrainingLoop(LoopControls):
         frame: Callable[[], Any] | None = None,
         before_step: Callable[[int], None] | None = None,
         after_step: Callable[[Any], None] | None = None,
-        baseline: Any = None,
         offered: Callable[[], int] = lambda: 0,
         rest: float = 0.1,
         rest_interactive: float = 2.0,
@@ -141,7 +136,6 @@ class TrainingLoop(LoopControls):
         self._frame = frame or (lambda: None)
         self._before_step = before_step
         self._after_step = after_step
-        self.baseline = baseline
         self._offered = offered
         self.followed = 0  # steps whose action the advice model chose
         self._wake = threading.Condition()
@@ -228,8 +222,6 @@ class TrainingLoop(LoopControls):
         record = self.trainer.step()
         self.total_steps += 1
         self.followed += getattr(record, "chosen_by", None) == "advice"
-        if self.baseline is not None:
-            self.baseline.step()
         if self._after_step is not None:
             self._after_step(record)
         if self._pending_kb is not None:
@@ -254,7 +246,6 @@ class TrainingLoop(LoopControls):
                 chosen_by=chosen_by,
                 frame=self._frame(),
                 model=model,
-                baseline=self.baseline,
                 offered=self._offered(),
                 followed=self.followed,
             )
