@@ -66,6 +66,9 @@ class TeachApp(FileGuard, App[int]):
 
     CSS_PATH = "teach.tcss"
     TITLE = "rdrkit teach"
+    # No command palette: every key of the session is bound, and the palette, opened by a
+    # stray ctrl+p, swallowed the keys typed after it (themes are all it would offer).
+    ENABLE_COMMAND_PALETTE = False
     # Help and Quit first: the footer drops what does not fit, from the end.
     BINDINGS = [
         Binding("question_mark,f1", "help", "Help", key_display="?"),

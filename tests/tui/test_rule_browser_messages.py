@@ -113,3 +113,30 @@ async def test_the_editors_hint_names_this_environments_features(tmp_path):
         await pilot.press("b")
         await until(pilot, lambda: isinstance(app.screen, BreakpointsScreen))
         assert app.screen.query_one("#break-input", Input).placeholder.startswith(f"{first} > 0")
+
+
+@sync
+async def test_a_stray_ctrl_p_opens_no_palette_that_swallows_keys(tmp_path):
+    from textual.command import CommandPalette
+
+    app = make_app(new_kb_file(tmp_path))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await until(pilot, lambda: app.loop is not None)
+        await pilot.press("ctrl+p")
+        await pilot.pause()
+        assert not isinstance(app.screen, CommandPalette)
+        await pilot.press("t")  # the next key does what it says
+        await until(pilot, lambda: isinstance(app.screen, RuleBrowserScreen))
+
+
+@sync
+async def test_the_step_in_footer_keeps_help_and_quit_at_60_columns(tmp_path):
+    from .helpers import step_in
+
+    app = make_app(new_kb_file(tmp_path))
+    async with app.run_test(size=(60, 20)) as pilot:
+        await steps(app, pilot, 1)
+        screen = await step_in(app, pilot)
+        shown = [b for b in screen.active_bindings.values() if b.binding.show]
+        names = list(dict.fromkeys(b.binding.description for b in shown))
+        assert names[:2] == ["Help", "Quit"]  # first, so the narrow footer keeps them

@@ -65,6 +65,10 @@ class StepInScreen(Screen[Decision]):
     """The paper's advice gathering, for one case, with a person answering."""
 
     BINDINGS = [
+        # Help and Quit first: a narrow footer drops keys from its end, and at 60 columns it
+        # dropped these two (the app's, listed after the screen's own).
+        Binding("question_mark", "app.help", "Help", key_display="?"),
+        Binding("q", "app.quit_session", "Quit"),
         Binding("escape", "agree", "Agree", priority=True),
         Binding("ctrl+s", "commit", "Commit", priority=True),
         Binding("ctrl+o", "stop_reviewing", "Stop reviewing", priority=True),
