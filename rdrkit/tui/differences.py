@@ -139,7 +139,10 @@ def nudge(row: DiffRow, steps: int) -> DiffRow:
     v = float(row.value)  # type: ignore[arg-type]  # a row with an op has a number value
     t = float(row.threshold)
     gap = abs(v - (float(row.other) if row.size is not None else t)) or abs(t) or 1.0  # type: ignore[arg-type]  # a row with an op has number values
-    digits = max(_decimals(row.threshold), -math.floor(math.log10(gap)))
+    # The step comes from the gap alone, not from the threshold's own decimals: after a move
+    # that had to go finer, the next one goes back to the coarse step (rounding snaps the
+    # threshold back onto its grid) instead of staying fine for good.
+    digits = -math.floor(math.log10(gap))
     for d in range(digits, digits + 6):
         moved = round(t + steps * 10.0**-d, d)
         if (row.op == ">" and v > moved) or (row.op == "<" and v < moved):

@@ -46,3 +46,38 @@ async def test_the_step_in_difference_list_is_drawn_whole(tmp_path, size):
         for row in diffs.rows:
             assert fmt_value(row.value) in drawn and fmt_value(row.other) in drawn
             assert row.test in drawn
+
+
+def test_after_a_finer_move_the_next_move_goes_back_to_the_coarse_step():
+    from rdrkit.tui.differences import nudge
+
+    row = next(r for r in rows_for(CASE, CORNER, MC_FEATURES) if r.feature == "position")
+    assert (row.op, row.threshold) == ("<", "-0.426")  # the case is -0.429769: steps of 0.001
+    down = row
+    for _ in range(4):
+        down = nudge(down, -1)
+    assert down.threshold == "-0.4291"  # -0.430 would not hold on the case: one digit finer
+    assert nudge(down, +1).threshold == "-0.428"  # back on the 0.001 step, not -0.4290
+
+
+@sync
+async def test_untick_restores_the_rows_own_test_and_typing_unticks_rows_the_text_dropped(tmp_path):
+    from textual.widgets import Input
+
+    app = make_app(new_kb_file(tmp_path))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await steps(app, pilot, 3)
+        await commit_rule(app, pilot, "GO RIGHT", "velocity > -1")
+        await steps(app, pilot, 4)
+        screen = await step_in(app, pilot)
+        diffs = screen.query_one(DifferenceList)
+        offered = diffs.rows[0].test
+        await pilot.press("enter")  # to the difference list
+        await pilot.press("right")  # nudge (and tick) the first row
+        assert diffs.rows[0].ticked and diffs.rows[0].test != offered
+        await pilot.press("space", "space")  # untick, tick again
+        assert diffs.rows[0].ticked and diffs.rows[0].test == offered
+        field = screen.query_one("#condition", Input)
+        field.value = "velocity > -0.5"  # typed by hand: the ticked position test is gone
+        await pilot.pause()
+        assert not diffs.rows[0].ticked

@@ -283,7 +283,8 @@ class StepInScreen(Screen[Decision]):
 
     # -- handlers ---------------------------------------------------------------------
     @on(Input.Changed, "#condition")
-    def _changed(self) -> None:
+    def _changed(self, event: Input.Changed) -> None:
+        self.query_one(DifferenceList).follow(event.value)
         self._recheck()
 
     @on(Input.Submitted, "#condition")

@@ -54,6 +54,7 @@ class DifferenceList(Widget, can_focus=True):
         super().__init__(id=id)
         self.has_cornerstone = cornerstone is not None
         self.rows: tuple[DiffRow, ...] = rows_for(case, cornerstone, features)
+        self._offered = self.rows  # each row's own test, which an untick goes back to
 
     @property
     def condition(self) -> str:
@@ -68,7 +69,9 @@ class DifferenceList(Widget, can_focus=True):
         if not row.offers:
             self.notify(f"{row.feature} is the same in both cases: it cannot tell them apart", timeout=4)
             return
-        self._set(replace(row, ticked=not row.ticked))
+        # Unticked, a row offers its own test again (a nudged or flipped threshold does not
+        # survive an untick and a tick).
+        self._set(self._offered[self.cursor] if row.ticked else replace(row, ticked=True))
 
     def action_nudge(self, steps: int) -> None:
         row = self.rows[self.cursor]
@@ -88,6 +91,18 @@ class DifferenceList(Widget, can_focus=True):
             if row.feature == feature and row.offers:
                 self.cursor = i
                 self._set(replace(row, ticked=on))
+
+    def follow(self, condition: str) -> None:
+        """The condition was edited by hand: a ticked row whose test it no longer holds is
+        unticked (it showed a test the rule would not have). No message: the editor is the
+        source here."""
+        conjuncts = {part.strip() for part in condition.split(" AND ")}
+        rows = tuple(
+            self._offered[i] if r.ticked and r.test not in conjuncts else r for i, r in enumerate(self.rows)
+        )
+        if rows != self.rows:
+            self.rows = rows
+            self.refresh()
 
     def _set(self, row: DiffRow) -> None:
         rows = list(self.rows)
