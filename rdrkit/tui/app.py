@@ -26,7 +26,13 @@ from rdrkit.tui.advisor import DemoAdvisor, HumanAdvisor, SessionEnded
 from rdrkit.tui.app_files import FileGuard
 from rdrkit.tui.breakpoints import Breakpoint
 from rdrkit.tui.env_views import MOUNTAIN_CAR, frame_of
-from rdrkit.tui.messages import AdviceRequested, RuleCommitted, TrainingStopped, TrainingUpdate
+from rdrkit.tui.messages import (
+    AdviceRequested,
+    BrowserAsks,
+    RuleCommitted,
+    TrainingStopped,
+    TrainingUpdate,
+)
 from rdrkit.tui.recording import Recorder, ReplayAdvisor, ReplayEvent
 from rdrkit.tui.screens.help import HelpScreen
 from rdrkit.tui.screens.main import MainScreen
@@ -320,7 +326,7 @@ class TeachApp(FileGuard, App[int]):
         from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
 
         if isinstance(self.screen, RuleBrowserScreen):
-            self.screen.show_figures(self.telemetry.figures())
+            self.screen.show_figures(self.telemetry.figures(), self.session.kb)
 
     def on_training_stopped(self, message: TrainingStopped) -> None:
         if message.error:
@@ -470,7 +476,38 @@ class TeachApp(FileGuard, App[int]):
     def action_rules(self) -> None:
         from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
 
-        self.push_screen(RuleBrowserScreen(self))
+        browser = RuleBrowserScreen(
+            self.session.kb, self.telemetry.figures(), self.conclusions, self.schema.feature_names
+        )
+        self.push_screen(browser)
+
+    def on_browser_asks(self, message: BrowserAsks) -> None:
+        """A change the rule browser asks for: made here, and the browser told what became of it."""
+        path, edit = message.path, message.edit
+        outcome: Outcome | None = None
+        if message.kind == "edit" and path is not None:
+            self.telemetry.forget(path, exact=True)  # a new rule, new figures
+            outcome = self.teacher.edit(
+                path, edit.condition, edit.conclusion, accept=edit.accept_cornerstone_change
+            )
+            done = "edited and saved (u undoes it)"
+        elif message.kind == "delete" and path is not None:
+            self.telemetry.forget(path)
+            outcome, done = self.teacher.delete(path), "deleted (u undoes it)"
+        elif message.kind == "undo":
+            can = self.session.can_undo
+            outcome, done = (
+                (self.teacher.undo(), "undone (y redoes it)") if can else (None, "nothing to undo")
+            )
+        else:
+            can = self.session.can_redo
+            outcome, done = (self.teacher.redo(), "redone") if can else (None, "nothing to redo")
+        if outcome is not None:
+            self._show(outcome)
+        from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
+
+        if isinstance(self.screen, RuleBrowserScreen):
+            self.screen.done(self.session.kb, outcome, done)
 
     def action_undo(self) -> None:
         if not self.session.can_undo:

@@ -13,6 +13,7 @@ from textual.message import Message
 from rdrkit.tui.training_loop import Snapshot
 
 __all__ = [
+    "BrowserAsks",
     "AdviceRequested",
     "DifferencesTicked",
     "MainScreenReady",
@@ -72,3 +73,15 @@ class DifferencesTicked(Message):
     def __init__(self, condition: str) -> None:
         super().__init__()
         self.condition = condition
+
+
+class BrowserAsks(Message):
+    """The rule browser asks the app for a change: ``kind`` is ``edit`` (with ``edit``, an
+    ``Edit``), ``delete``, ``undo`` or ``redo``; ``path`` the rule. The app makes it (the
+    browser only asks) and answers with ``RuleBrowserScreen.done``."""
+
+    def __init__(self, kind: str, path: str | None = None, edit: Any = None) -> None:
+        super().__init__()
+        self.kind = kind
+        self.path = path
+        self.edit = edit

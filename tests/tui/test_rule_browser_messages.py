@@ -140,3 +140,37 @@ async def test_the_step_in_footer_keeps_help_and_quit_at_60_columns(tmp_path):
         shown = [b for b in screen.active_bindings.values() if b.binding.show]
         names = list(dict.fromkeys(b.binding.description for b in shown))
         assert names[:2] == ["Help", "Quit"]  # first, so the narrow footer keeps them
+
+
+@sync
+async def test_the_browser_asks_whatever_app_holds_it_and_holds_no_session():
+    from textual.app import App
+
+    from rdrkit.tui.messages import BrowserAsks
+    from rdrkit.tui.session import new_kb
+    from rdrkit.tui.telemetry import RuleFigures
+
+    kb = new_kb("rdrkit/MountainCar-v0")
+    browser = RuleBrowserScreen(kb, {"": RuleFigures()}, ("GO LEFT", "GO RIGHT"), ("position", "velocity"))
+
+    class Host(App[None]):
+        """Not the teaching app: the browser needs nothing of it but to be asked."""
+
+        asked: list[str] = []
+
+        def on_mount(self) -> None:
+            self.push_screen(browser)
+
+        def on_browser_asks(self, message: BrowserAsks) -> None:
+            self.asked.append(message.kind)
+
+    host = Host()
+    async with host.run_test(size=(120, 40)) as pilot:
+        await until(pilot, lambda: host.screen is browser)
+        await pilot.press("u", "y")
+        await until(pilot, lambda: len(host.asked) == 2)
+        assert host.asked == ["undo", "redo"]
+        browser.done(kb, None, "nothing to undo")
+        await pilot.pause()
+        assert "nothing to undo" in str(browser.query_one("#rule-detail", Static).render())
+        assert not hasattr(browser, "teach")  # no way into an app's session, teacher or telemetry

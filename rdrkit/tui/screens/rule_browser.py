@@ -8,20 +8,17 @@ the rule under the cursor.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from rich.text import Text
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.screen import Screen
 from textual.widgets import DataTable, Static
 
+from rdrkit.kb import KnowledgeBase
+from rdrkit.tui.messages import BrowserAsks
 from rdrkit.tui.telemetry import RuleFigures
 from rdrkit.tui.widgets.difference_list import fmt_value
 from rdrkit.tui.widgets.footer import Footer
-
-if TYPE_CHECKING:
-    from rdrkit.tui.app import TeachApp
 
 __all__ = ["RuleBrowserScreen"]
 
@@ -37,11 +34,21 @@ class RuleBrowserScreen(Screen[None]):
         ("y", "redo", "Redo"),
     ]
 
-    def __init__(self, app: TeachApp) -> None:
+    def __init__(
+        self,
+        kb: KnowledgeBase,
+        figures: dict[str, RuleFigures],
+        conclusions: tuple[str, ...],
+        features: tuple[str, ...],
+    ) -> None:
+        # What it shows is given, and each change is asked of the app (BrowserAsks), which
+        # makes it and answers with done(): the screen holds no session, teacher or telemetry.
         super().__init__()
-        self.teach = app
+        self.kb = kb
+        self.conclusions = conclusions
+        self.features = features
         self._paths: list[str] = []
-        self._figures: dict[str, RuleFigures] = {}
+        self._figures: dict[str, RuleFigures] = dict(figures)
 
     def compose(self) -> ComposeResult:
         yield Static(
@@ -56,7 +63,6 @@ class RuleBrowserScreen(Screen[None]):
     def on_mount(self) -> None:
         table = self.query_one(DataTable)
         table.add_columns("line", "rule", "fired", "followed", "agent rates it", "by", "cornerstone")
-        self._figures = self.teach.telemetry.figures()
         self.fill()
         table.focus()
 
@@ -67,7 +73,7 @@ class RuleBrowserScreen(Screen[None]):
         row = table.cursor_row
         table.clear()
         self._paths = []
-        for path, node in self.teach.session.kb.nodes():
+        for path, node in self.kb.nodes():
             f = self._figures.get(path, RuleFigures())
             margin = f.margin
             prov = node.provenance
@@ -99,9 +105,9 @@ class RuleBrowserScreen(Screen[None]):
         path = self._path()
         if path is None:
             return
-        node = self.teach.session.kb.node_at(path)
+        node = self.kb.node_at(path)
         f = self._figures.get(path, RuleFigures())
-        if path == "" or node.conclusion == self.teach.session.kb.no_advice:
+        if path == "" or node.conclusion == self.kb.no_advice:
             words = "this rule gives no advice: the agent chooses for itself where it classifies"
         elif not f.fired:
             words = "this rule has not fired yet"
@@ -109,11 +115,13 @@ class RuleBrowserScreen(Screen[None]):
             words = f"fired {f.fired} times, followed {f.followed}; " + margin_words(f, node.conclusion)
         self.query_one("#rule-figures", Static).update(Text(f"line {node.line}: {words}", "dim"))
 
-    def show_figures(self, figures: dict[str, RuleFigures]) -> None:
-        """New telemetry from training (only the figure cells change)."""
-        if figures == self._figures:
+    def show_figures(self, figures: dict[str, RuleFigures], kb: KnowledgeBase | None = None) -> None:
+        """New telemetry from training, and the tree if it changed (a reload, say)."""
+        if figures == self._figures and (kb is None or kb is self.kb):
             return
-        self._figures = figures
+        self._figures = dict(figures)
+        if kb is not None:
+            self.kb = kb
         self.fill()
         self._explain()
 
@@ -124,18 +132,20 @@ class RuleBrowserScreen(Screen[None]):
     def _say(self, text: str, style: str = "") -> None:
         self.query_one("#rule-detail", Static).update(Text(text, style))
 
-    def _after(self, outcome, done: str) -> None:
-        """Show what became of an action: ``done`` when it was made, else why not. Each
-        action says its own, so no message of an earlier action is left standing."""
-        self.teach._show(outcome)
+    def done(self, kb: KnowledgeBase, outcome, done: str) -> None:
+        """The app's answer to what was asked: the tree as it is now, and what became of it
+        (``done`` when it was made, else why not). Each action says its own, so no message
+        of an earlier action is left standing."""
+        self.kb = kb
         self.fill()
-        if outcome.error:
+        self._explain()
+        if outcome is None:
+            self._say(done, "yellow")
+        elif outcome.error:
             self._say(f"not done: {outcome.error}", "bold red")
         elif not outcome.saved:
-            self._say(
-                f"{done}, in the session only: not saved ({outcome.save_error or outcome.outside_edit})",
-                "bold red",
-            )
+            why = outcome.save_error or outcome.outside_edit
+            self._say(f"{done}, in the session only: not saved ({why})", "bold red")
         else:
             self._say(done, "green")
 
@@ -152,17 +162,10 @@ class RuleBrowserScreen(Screen[None]):
         def edited(edit: Edit | None) -> None:
             if edit is None:
                 self._say("edit discarded: the rule is unchanged", "yellow")
-                return
-            self.teach.telemetry.forget(path, exact=True)  # a new rule, new figures
-            outcome = self.teach.teacher.edit(
-                path, edit.condition, edit.conclusion, accept=edit.accept_cornerstone_change
-            )
-            self._after(outcome, "edited and saved (u undoes it)")
+            else:
+                self.post_message(BrowserAsks("edit", path, edit))
 
-        kb = self.teach.session.kb
-        self.app.push_screen(
-            EditRuleScreen(kb, path, self.teach.conclusions, self.teach.schema.feature_names), edited
-        )
+        self.app.push_screen(EditRuleScreen(self.kb, path, self.conclusions, self.features), edited)
 
     def action_delete(self) -> None:
         from rdrkit.tui.screens.choice import ChoiceScreen
@@ -170,15 +173,14 @@ class RuleBrowserScreen(Screen[None]):
         path = self._path()
         if path is None:
             return
-        node = self.teach.session.kb.node_at(path)
+        node = self.kb.node_at(path)
         if path == "" or node.true is not None or node.false is not None:
             self._say("only a leaf (a rule with no exceptions below it) can be deleted", "yellow")
             return
 
         def answered(key: str | None) -> None:
             if key == "d":
-                self.teach.telemetry.forget(path)
-                self._after(self.teach.teacher.delete(path), "deleted (u undoes it)")
+                self.post_message(BrowserAsks("delete", path))
             else:
                 self._say("not deleted", "yellow")
 
@@ -192,16 +194,10 @@ class RuleBrowserScreen(Screen[None]):
         )
 
     def action_undo(self) -> None:
-        if not self.teach.session.can_undo:
-            self._say("nothing to undo", "yellow")
-            return
-        self._after(self.teach.teacher.undo(), "undone (y redoes it)")
+        self.post_message(BrowserAsks("undo"))
 
     def action_redo(self) -> None:
-        if not self.teach.session.can_redo:
-            self._say("nothing to redo", "yellow")
-            return
-        self._after(self.teach.teacher.redo(), "redone")
+        self.post_message(BrowserAsks("redo"))
 
     def action_close(self) -> None:
         self.dismiss(None)
