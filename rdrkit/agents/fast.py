@@ -18,6 +18,7 @@ from rdrkit.agents.batch_layout import Job, results_of, run_params
 from rdrkit.agents.kernel import FINISHED, NEED_AGENT_DRAWS, NEED_USER_DRAWS, RULE_GIVEN, advance
 from rdrkit.agents.kernel_records import Draws, Learnt, Progress
 from rdrkit.agents.kernel_setup import conditions_record, params_record, users_record, world_record
+from rdrkit.agents.kernel_trials import KernelTrials
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
@@ -100,6 +101,10 @@ class _KernelBatch:
             np.zeros((n, n_states), dtype=np.bool_),
             np.full((n, self.users.node.shape[1]), -1, dtype=np.int8),
         )
+        # "trial" runs: a unit per rule their user can hand over, or one for a state-based advisor
+        self.trials = KernelTrials(
+            par.trial, rdr, par.retains_action, self.users.node.shape[1], self.users.chain.shape[1]
+        )
         for i in self.kbs:
             self._set_table(i)
         longest = int(self.par.episodes.max())
@@ -136,7 +141,15 @@ class _KernelBatch:
         status = self.progress.status
         while todo.size:
             advance(
-                self.par, self.learnt, self.progress, self.draws, self.users, self.conds, self.world, todo
+                self.par,
+                self.learnt,
+                self.progress,
+                self.trials.record,
+                self.draws,
+                self.users,
+                self.conds,
+                self.world,
+                todo,
             )
             for i in todo[status[todo] == NEED_AGENT_DRAWS]:
                 self._refill(self.agent_gen, self.draws.agent, self.draws.agent_row, int(i))
@@ -144,6 +157,7 @@ class _KernelBatch:
                 self._refill(self.user_gen, self.draws.user, self.draws.user_row, int(i))
             for i in todo[status[todo] == RULE_GIVEN]:
                 self._insert_rule(int(i))
+            self.trials.end_episodes(todo, self.progress.episode, self.progress.reward_out)
             todo = todo[status[todo] != FINISHED]
         p = self.progress
         return results_of(self.jobs, p.steps_out, p.reward_out, p.inter_out)
@@ -161,8 +175,9 @@ class _KernelBatch:
         episode, step = (int(v) for v in self.progress.rule_when[i])
         prov = Provenance(by=f"sim:{name}", episode=episode, step=step)
         case = self.schema.case_from_observation(self.progress.rule_obs[i])
-        self.kbs[i], _ = insert_rule(self.kbs[i], case, condition, conclusion, prov)
+        self.kbs[i], path = insert_rule(self.kbs[i], case, condition, conclusion, prov)
         self._set_table(i)
+        self.trials.rule_added(i, self.kbs[i], path, self.table.conditions[int(self.users.rule_user[i])])
 
     def _set_table(self, i: int) -> None:
         """Run ``i``'s RDR model as its action per pattern of its user's conditions."""

@@ -16,7 +16,7 @@ import numpy as np
 from rdrkit.envs.car_physics import CarGeometry
 from rdrkit.envs.mountain_car_physics import MountainCarPhysics
 
-__all__ = ["Bins", "Conditions", "Draws", "Learnt", "Params", "Progress", "Users", "World"]
+__all__ = ["Bins", "Conditions", "Draws", "Learnt", "Params", "Progress", "Trials", "Users", "World"]
 
 
 class Params(NamedTuple):
@@ -38,6 +38,7 @@ class Params(NamedTuple):
     reuse_at: np.ndarray
     per_visit: np.ndarray
     q_init_from_advice: np.ndarray
+    trial: np.ndarray
     retention_bonus: np.ndarray
     goal_reward: np.ndarray
     epsilon: np.ndarray
@@ -55,6 +56,18 @@ class Learnt(NamedTuple):
     visits: np.ndarray
     q_initialised: np.ndarray
     table: np.ndarray
+
+
+class Trials(NamedTuple):
+    """ "trial" retention's per-step side (``rdrkit.agents.trial`` is the rest, in Python,
+    between episodes): each unit's arm in the current episode (``follow``, run x unit) and
+    whether it applied (``fired``); for an RDR model, the unit of the rule that classifies
+    each condition pattern (``unit``, -1: no advice). A state-based advisor's kept advice
+    is unit 0."""
+
+    follow: np.ndarray
+    fired: np.ndarray
+    unit: np.ndarray
 
 
 class Progress(NamedTuple):

@@ -41,6 +41,7 @@ def params_record(par: RunParams, schedules: Schedules, rdr_model: np.ndarray) -
         par.reuse_at.astype(np.int64),
         par.per_visit.astype(np.bool_),
         par.q_init_from_advice.astype(np.bool_),
+        par.trial.astype(np.bool_),
         par.retention_bonus.astype(np.float64),
         par.goal_reward.astype(np.float64),
         schedules.epsilon.astype(np.float64),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -19,6 +20,7 @@ __all__ = [
     "report_config_error",
     "run",
     "run_and_report",
+    "size_line",
 ]
 
 
@@ -106,9 +108,7 @@ def apply_overrides(specs: tuple[Any, ...], args: argparse.Namespace) -> tuple[A
 
 
 def report(outcome: Any) -> None:
-    """Print the claims checked, how many hold, and where the outputs are."""
-    from rdrkit.experiments.tables import claims_lines
-
+    """Print the claims checked, where the outputs are, then the closing lines (how many claims hold)."""
     if outcome.claims:
         print("The paper's claims in these results:")
         for claim in outcome.claims:
@@ -124,9 +124,8 @@ def report(outcome: Any) -> None:
         f"Done in {outcome.seconds:.1f} s ({outcome.computed_runs} runs computed, "
         f"{outcome.reused_runs} reused)."
     )
-    if outcome.claims:
-        for line in claims_lines(list(outcome.claims)):
-            print(line)
+    for line in outcome.closing:
+        print(line)
 
 
 def _select(specs: tuple[Any, ...], only: str | None) -> tuple[Any, ...]:
@@ -142,6 +141,15 @@ def _select(specs: tuple[Any, ...], only: str | None) -> tuple[Any, ...]:
                 f"--only: no experiment {name!r} in the config{suggestion(name, known, 'it has')}"
             )
     return tuple(s for s in specs if s.name in wanted)
+
+
+def size_line(source: object, specs: Sequence[Any], what: str = "") -> str:
+    """How big a run is, said before anything runs: ``SOURCE: [WHAT, ]N experiments, R runs, E
+    episodes at most`` (an experiment's episodes, every one of its runs to its last episode)."""
+    runs = sum(spec.runs for spec in specs)
+    episodes = sum(spec.runs * spec.episodes for spec in specs)
+    named = f"{len(specs):,} experiment{'s' if len(specs) != 1 else ''}"
+    return f"{source}: {what + ', ' if what else ''}{named}, {runs:,} runs, {episodes:,} episodes at most"
 
 
 def report_config_error(exc: Any) -> int:
@@ -163,7 +171,9 @@ def run(args: argparse.Namespace) -> int:
     if args.quick:
         quick = {k: v for k, v in (("runs", config.quick.runs), ("episodes", config.quick.episodes)) if v}
         specs = tuple(replace(s, **quick) for s in specs)
-    return run_and_report(apply_overrides(_select(specs, args.only), args), args)
+    specs = apply_overrides(_select(specs, args.only), args)
+    print(size_line(args.config, specs), file=sys.stderr)
+    return run_and_report(specs, args)
 
 
 def run_and_report(specs: tuple, args: argparse.Namespace) -> int:

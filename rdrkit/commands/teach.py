@@ -28,8 +28,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--retention",
         choices=RETENTIONS,
         default=None,
-        help=f"how the agent keeps advice (default: {SESSION_RETENTION}, reuse never below 0.2: it keeps "
-        "the early gain and ends better; ppr is the paper's; a replay uses the recording's)",
+        help=f"how the agent keeps advice (default: {SESSION_RETENTION}; ppr is the paper's, floor "
+        "never reuses below 0.2, trial follows each rule while following it pays off, always "
+        "never lets go; a replay uses the recording's)",
     )
     p.add_argument("--demo", metavar="USER", help="let a simulated user answer, e.g. rules:mc_full")
     p.add_argument("--record", metavar="FILE", help="record the session's answers to FILE (a new file)")
@@ -106,6 +107,7 @@ def _ask_create(path: Path, env: str) -> bool:
 
 def run(args: argparse.Namespace) -> int:
     from rdrkit.envs import register_envs
+    from rdrkit.envs.modules import import_for
     from rdrkit.envs.schemas import schema_for
     from rdrkit.errors import RdrkitError, RdrSyntaxError
     from rdrkit.syntax import parse
@@ -169,11 +171,13 @@ def run(args: argparse.Namespace) -> int:
                 return _fail(f"{path} names no environment in its header: give --env ID")
             if session.kb.header.env and session.kb.header.env != env:
                 return _fail(f"{path} is a knowledge base for {session.kb.header.env}, not {env}")
+            import_for(env)  # @env module:Id imports only a module named on the command line
             _register_header_schema(session.kb, env)
             schema_for(env)
         else:
             if env is None:
                 return _fail(f"{path} does not exist: give --env ID to start a new knowledge base")
+            import_for(env)
             schema_for(env)
             if not (args.new or _ask_create(path, env)):
                 return _fail(f"{path} does not exist (use --new to create it without asking)")

@@ -54,11 +54,11 @@ def test_the_spec_has_every_knob_with_its_default_and_collects_them() -> None:
     changed = {
         name: ("paper" if name == "mc_start" else 0.5) for name in ("ppr_decay", "reuse_floor", "mc_start")
     }
-    assert ExperimentSpec("X", MC, "q", **changed).knobs() == Knobs(**changed)  # type: ignore[arg-type]
+    assert ExperimentSpec("X", MC, "q", **changed).knobs() == Knobs(**changed)  # type: ignore[arg-type]  # a dict of mixed value types
     for name, options in KNOB_OPTIONS.items():
         assert getattr(Knobs(), name) == options[0]  # the default is listed first
         with pytest.raises(RdrValueError, match=f"{name} must be"):
-            ExperimentSpec("X", MC, "q", **{name: "no-such-option"})  # type: ignore[arg-type]
+            ExperimentSpec("X", MC, "q", **{name: "no-such-option"})  # type: ignore[arg-type]  # a wrong value on purpose
 
 
 def test_every_table_has_one_home() -> None:
@@ -73,3 +73,10 @@ def test_every_table_has_one_home() -> None:
     assert trainer_factory.DEFAULT_RETENTION == SESSION_RETENTION in RETENTIONS
     assert tuple(USER_KINDS.values()) == (user_table.EVALUATIVE, user_table.INFORMATIVE, user_table.RULES)
     assert {k.advice for k in KINDS.values()} - {None} == set(USER_KINDS)
+
+
+def test_the_new_retentions_are_options_of_the_spec() -> None:
+    ExperimentSpec("X", MC, "rdr", "rules:mc_reversed", retention="trial")
+    ExperimentSpec("X", MC, "rdr", "rules:mc_full", retention="always")
+    with pytest.raises(RdrValueError, match="did you mean 'trial'"):
+        ExperimentSpec("X", MC, "rdr", "rules:mc_full", retention="trail")
