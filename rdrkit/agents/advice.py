@@ -45,12 +45,16 @@ class Advice:
     Informative advice sets ``action``; evaluative advice sets ``evaluation`` (a reward for
     the intended action); rule-based advice sets ``condition`` and ``conclusion`` (the rule the
     agent inserts into its advice model) and ``action`` (the conclusion's action).
+    ``replaces``: whether a persistent agent keeps this advice in place of advice it already
+    holds for the state (state-action); False only from an ``+accumulate`` simulated user's
+    right advice (the "wrong advice accumulates" reading: only wrong advice replaces).
     """
 
     action: int | None = None
     evaluation: float | None = None
     condition: Condition | None = None
     conclusion: str | None = None
+    replaces: bool = True
 
 
 @runtime_checkable

@@ -28,9 +28,11 @@ def epsilon_table(epsilon: float, knobs: Knobs, episodes: int) -> np.ndarray:
 
 def reuse_table(kind: AgentKind, knobs: Knobs, length: int) -> np.ndarray:
     """``reuse_probability`` for counts ``0 .. length - 1`` of what the retention counts
-    (episodes, or visits with "per-visit"), as the kernel looks it up."""
+    (episodes, visits with "per-visit", steps with ``ppr_clock = "step"``), as the kernel looks it up."""
     if knobs.retention == "per-visit":
         values = [reuse_probability(kind, knobs, 0, v) for v in range(length)]
+    elif knobs.ppr_clock == "step":
+        values = [reuse_probability(kind, knobs, 0, 0, t) for t in range(length)]
     else:
         values = [reuse_probability(kind, knobs, e, 0) for e in range(length)]
     return np.array(values, dtype=np.float64)
@@ -73,6 +75,8 @@ class RunParams:
     epsilon_at: np.ndarray
     reuse_at: np.ndarray
     per_visit: np.ndarray  # reuse counts the state's visits, not episodes
+    per_step: np.ndarray  # reuse counts the episode's steps (ppr_clock "step")
+    explore_only: np.ndarray  # kept advice replaces only exploring choices (advice_branch "explore")
     q_init_from_advice: np.ndarray  # retention "q-init"
     trial: np.ndarray  # retention "trial": each unit of advice followed by its arm (rdrkit.agents.trial)
     retention_bonus: np.ndarray
@@ -105,8 +109,10 @@ def run_params(jobs: Sequence[Job]) -> tuple[RunParams, Schedules, list[tuple[fl
     for spec, runs in jobs:
         p, kind, knobs = spec.resolved(), agent_kind(spec.agent), spec.knobs()
         per_visit = knobs.retention == "per-visit" and kind.uses_ppr
+        per_step = knobs.ppr_clock == "step" and kind.uses_ppr and not per_visit
         # one more entry than episodes: a finished run still looks its next episode up
         length = spec.episodes * p.max_steps + 1 if per_visit else spec.episodes + 1
+        length = p.max_steps + 1 if per_step else length
         eps = offset(
             eps_tables,
             eps_parts,
@@ -127,6 +133,8 @@ def run_params(jobs: Sequence[Job]) -> tuple[RunParams, Schedules, list[tuple[fl
             "epsilon_at": eps,
             "reuse_at": reuse,
             "per_visit": per_visit,
+            "per_step": per_step,
+            "explore_only": knobs.advice_branch == "explore",
             "q_init_from_advice": knobs.retention == "q-init" and kind.keeps_advice,
             "trial": knobs.retention == "trial"
             and kind.uses_ppr

@@ -20,6 +20,7 @@ from rdrkit.agents.kernel_records import Draws, Learnt, Progress
 from rdrkit.agents.kernel_setup import conditions_record, params_record, users_record, world_record
 from rdrkit.agents.kernel_trials import KernelTrials
 from rdrkit.agents.kinds import agent_kind
+from rdrkit.agents.knobs import WORLD_KNOBS
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
 from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, run_streams
@@ -44,12 +45,17 @@ def run_batch(spec: ExperimentSpec, runs: Sequence[int]) -> RunResults:
 def run_batches(jobs: Sequence[Job]) -> list[RunResults]:
     """Several experiments' runs; each job's results, in job order, as ``run_batch`` gives them.
 
-    Runs whose env is built differently (another env, ``car_start_velocity``) are batched apart.
+    Runs whose env or users are built differently (another env, a ``WORLD_KNOBS`` knob) are
+    batched apart.
     """
     out: list[RunResults | None] = [None] * len(jobs)
-    groups = dict.fromkeys((spec.env, spec.car_start_velocity) for spec, _ in jobs)
+
+    def world(spec: ExperimentSpec) -> tuple:
+        return (spec.env, *(getattr(spec, k) for k in WORLD_KNOBS))
+
+    groups = dict.fromkeys(world(spec) for spec, _ in jobs)
     for key in groups:
-        picked = [i for i, (spec, _) in enumerate(jobs) if (spec.env, spec.car_start_velocity) == key]
+        picked = [i for i, (spec, _) in enumerate(jobs) if world(spec) == key]
         group = [jobs[i] for i in picked]
         results = _KernelBatch(group).run() if key[0] in KERNEL_ENVS else [_through_trainer(j) for j in group]
         for i, result in zip(picked, results, strict=True):
@@ -74,8 +80,9 @@ class _KernelBatch:
             spec.check_pairing()
             if len(set(runs)) != len(runs):
                 raise RdrValueError(f"{spec.name}: run indices must be distinct within an experiment")
-        env_id = self.jobs[0][0].env
-        self.env_id, self.schema, disc = env_id, schema_for(env_id), discretiser(env_id)
+        env_id, knobs = self.jobs[0][0].env, self.jobs[0][0].knobs()  # WORLD_KNOBS: the batch's
+        self.env_id, self.schema = env_id, schema_for(env_id)
+        disc = discretiser(env_id, offset=knobs.bins == "offset")
         streams = [run_streams(spec.seed, r) for spec, runs in self.jobs for r in runs]
         self.agent_gen = [s.agent for s in streams]
         self.user_gen = [s.user for s in streams]
@@ -84,7 +91,8 @@ class _KernelBatch:
         rdr = np.array([agent_kind(spec.agent).rdr_model for spec, runs in self.jobs for _ in runs])
         self.par = params_record(par, schedules, rdr)
         users = [spec.user for spec, runs in self.jobs for _ in runs]
-        self.table = user_table(users, env_id, persistent=par.persistent)
+        loses = np.array([spec.unavailable == "lost" for spec, runs in self.jobs for _ in runs])
+        self.table = user_table(users, env_id, persistent=par.persistent, knobs=knobs, loses=loses)
         self.users = users_record(self.table, UserMemory.fresh(self.table, n_states, n_actions))
         self.conds = conditions_record(self.table, self.schema.feature_names)
         self.kbs = {int(i): initial_kb(env_id) for i in np.flatnonzero(rdr)}
@@ -121,9 +129,7 @@ class _KernelBatch:
             np.zeros((n, 2), dtype=np.int64),
         )
         env_seeds = [s.env_seed for s in streams]
-        self.world = world_record(
-            env_id, self.jobs[0][0].car_start_velocity, env_seeds, mc_starts, self.par.episodes
-        )
+        self.world = world_record(env_id, knobs, env_seeds, mc_starts, self.par.episodes)
         self.draws = Draws(
             np.empty((n, _BLOCK, AGENT_DRAWS)),
             np.full(n, _BLOCK, dtype=np.int64),

@@ -95,6 +95,8 @@ def follow_unit(trials, i, unit):
 def select(par, learnt, progress, trials, i, s, u, pattern):
     """The intended action and the reuse probability ``p`` (``Trainer.step``'s first part)."""
     count = learnt.visits[i, s] if par.per_visit[i] else progress.episode[i]
+    if par.per_step[i]:
+        count = progress.ep_step[i]
     p = par.reuse[par.reuse_at[i] + count]
     learnt.visits[i, s] += 1
     kept = learnt.retained[i, s] if par.retains_action[i] else -1
@@ -107,8 +109,9 @@ def select(par, learnt, progress, trials, i, s, u, pattern):
         # the first visit of a state the advice model covers: its advice becomes greedy
         q_row[kept] = q_row.max() + par.retention_bonus[i]
         learnt.q_initialised[i, s] = True
-    action = greedy(q_row, u, par.epsilon[par.epsilon_at[i] + progress.episode[i]])
-    if kept >= 0 and u[3] < p:
+    epsilon = par.epsilon[par.epsilon_at[i] + progress.episode[i]]
+    action = greedy(q_row, u, epsilon)
+    if kept >= 0 and u[3] < p and (not par.explore_only[i] or u[0] < epsilon):
         action = kept
     return action, p
 
@@ -118,18 +121,20 @@ def advise(par, learnt, progress, trials, users, conds, draws, i, f, s, pattern,
     """The user's answer used: (the action taken, the supplementary reward, whether a rule
     was handed over). As ``Trainer.step``'s second part."""
     given, recommended, evaluation, rule_given = answer(users, conds, draws, i, f, s, pattern, action)
+    replaces = not users.accumulates[i] or users.erred[i]  # "+accumulate": only wrong advice replaces
     supplementary = 0.0
     if given:
         progress.ep_inter[i] += 1
         if recommended >= 0:
             action = recommended
-            if par.retains_action[i]:
+            if par.retains_action[i] and (replaces or learnt.retained[i, s] < 0):
                 learnt.retained[i, s] = recommended
         if users.kind[i] == EVALUATIVE:
             supplementary = evaluation
     if par.retains_evaluation[i]:
         if given:
-            learnt.retained_eval[i, s, action] = 1 if evaluation > 0 else (-1 if evaluation < 0 else 0)
+            if replaces or learnt.retained_eval[i, s, action] == 0:
+                learnt.retained_eval[i, s, action] = 1 if evaluation > 0 else (-1 if evaluation < 0 else 0)
         else:
             stored = learnt.retained_eval[i, s, action]
             if stored != 0 and par.trial[i]:  # the replayed evaluations are one unit

@@ -23,8 +23,9 @@ class Params(NamedTuple):
     """Each run's constants (``rdrkit.agents.batch_layout.RunParams``), and the schedules.
 
     Run ``i``'s epsilon in episode ``e`` is ``epsilon[epsilon_at[i] + e]``; its reuse
-    probability at count ``c`` (the episode, or the state's visits when ``per_visit``)
-    ``reuse[reuse_at[i] + c]``.
+    probability at count ``c`` (the episode, the state's visits when ``per_visit``, the
+    episode's step when ``per_step``) ``reuse[reuse_at[i] + c]``; ``explore_only``: kept
+    advice replaces only an exploring choice.
     """
 
     alpha: np.ndarray
@@ -37,6 +38,8 @@ class Params(NamedTuple):
     epsilon_at: np.ndarray
     reuse_at: np.ndarray
     per_visit: np.ndarray
+    per_step: np.ndarray
+    explore_only: np.ndarray
     q_init_from_advice: np.ndarray
     trial: np.ndarray
     retention_bonus: np.ndarray
@@ -100,12 +103,17 @@ class Draws(NamedTuple):
 class Users(NamedTuple):
     """``rdrkit.agents.user_table``'s ``UserTable`` (per run and per rule-based user) and
     ``UserMemory``, as the kernel reads them; ``limit_id`` is the run's knowledge limit as
-    a condition of ``Conditions`` (-1: it knows every case)."""
+    a condition of ``Conditions`` (-1: it knows every case); ``loses`` (the ``unavailable``
+    knob's "lost"), ``accumulates`` (an ``+accumulate`` user) and ``erred`` (whether the
+    run's last answer was wrong advice) are per run."""
 
     kind: np.ndarray
     accuracy: np.ndarray
     availability: np.ndarray
     remembers: np.ndarray
+    loses: np.ndarray
+    accumulates: np.ndarray
+    erred: np.ndarray
     limit_id: np.ndarray
     wrong: np.ndarray
     rule_user: np.ndarray

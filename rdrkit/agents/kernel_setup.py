@@ -15,6 +15,7 @@ import numpy as np
 from rdrkit.agents.batch_layout import RunParams, Schedules
 from rdrkit.agents.kernel import CAR, MC
 from rdrkit.agents.kernel_records import Bins, Conditions, Params, Users, World
+from rdrkit.agents.knobs import Knobs, goal_position_of
 from rdrkit.agents.spec import MOUNTAIN_CAR
 from rdrkit.agents.user_table import UserMemory, UserTable
 from rdrkit.classifier.programs import compile_programs
@@ -40,6 +41,8 @@ def params_record(par: RunParams, schedules: Schedules, rdr_model: np.ndarray) -
         par.epsilon_at.astype(np.int64),
         par.reuse_at.astype(np.int64),
         par.per_visit.astype(np.bool_),
+        par.per_step.astype(np.bool_),
+        par.explore_only.astype(np.bool_),
         par.q_init_from_advice.astype(np.bool_),
         par.trial.astype(np.bool_),
         par.retention_bonus.astype(np.float64),
@@ -76,6 +79,9 @@ def users_record(t: UserTable, memory: UserMemory) -> Users:
         t.accuracy.astype(np.float64),
         t.availability.astype(np.float64),
         t.remembers.astype(np.bool_),
+        t.loses.astype(np.bool_),
+        t.accumulates.astype(np.bool_),
+        np.zeros(len(t.kind), dtype=np.bool_),
         np.where(t.limit >= 0, first_limit + t.limit, -1).astype(np.int64),
         t.wrong.astype(np.int64),
         t.rule_user.astype(np.int64),
@@ -91,17 +97,19 @@ def users_record(t: UserTable, memory: UserMemory) -> Users:
 
 def world_record(
     env_id: str,
-    car_start_velocity: str,
+    knobs: Knobs,
     env_seeds: list[int],
     mc_starts: list[tuple[float, float]],
     episodes: np.ndarray,
 ) -> World:
-    """Each run's env: every episode's start, drawn ahead from the env's own generator."""
+    """Each run's env: every episode's start, drawn ahead from the env's own generator;
+    ``knobs``' ``WORLD_KNOBS`` (the car's start velocity, the goal, the bins) are the batch's."""
     from gymnasium.utils import seeding
 
+    car_start_velocity = knobs.car_start_velocity
     rngs = [seeding.np_random(int(s))[0] for s in env_seeds]
     n, longest = len(rngs), int(episodes.max())
-    disc = discretiser(env_id)
+    disc = discretiser(env_id, offset=knobs.bins == "offset")
     bins = Bins(*disc._arrays)
     none = CarGeometry(
         np.zeros(1), np.zeros(1), np.zeros((0, 4)), np.zeros((0, 3)), np.zeros(2), 0.0, 0.0, 0.0
@@ -111,7 +119,8 @@ def world_record(
         for i, (rng, (low, high)) in enumerate(zip(rngs, mc_starts, strict=True)):
             starts[i, : episodes[i], 0] = [rng.uniform(low=low, high=high) for _ in range(episodes[i])]
         lit = np.zeros((n, 1), dtype=np.bool_)
-        return World(MC, starts[:, 0, :].copy(), lit, starts, mountain_car_physics(), none, bins)
+        physics = mountain_car_physics(0.0, goal_position_of(knobs))
+        return World(MC, starts[:, 0, :].copy(), lit, starts, physics, none, bins)
     from rdrkit.envs.self_driving_car import SelfDrivingCarEnv
 
     env = SelfDrivingCarEnv(start_velocity=None) if car_start_velocity == "random" else SelfDrivingCarEnv()

@@ -52,14 +52,21 @@ def _state_user(users, conds, i, u, f, s, intended):
     target = optimal
     if u[1] >= users.accuracy[i]:
         target = users.wrong[max(optimal, 0), min(np.int64(u[2] * n_wrong), n_wrong - 1)]
+    users.erred[i] = target != optimal
+    # "lost": an unavailable user that remembers loses the key for good (marking it again is harmless)
+    lost = users.loses[i] and known and optimal >= 0 and not u[0] < users.availability[i]
     if users.kind[i] == EVALUATIVE:
         if ask and not (users.remembers[i] and users.advised_pair[i, s, intended]):
             users.advised_pair[i, s, intended] = True
             return True, -1, EVALUATION if intended == target else -EVALUATION
+        if lost:
+            users.advised_pair[i, s, intended] = True
         return False, -1, 0.0
     if ask and not (users.remembers[i] and users.advised_state[i, s]):
         users.advised_state[i, s] = True
         return True, target, 0.0
+    if lost:
+        users.advised_state[i, s] = True
     return False, -1, 0.0
 
 

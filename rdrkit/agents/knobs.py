@@ -28,7 +28,9 @@ __all__ = [
     "SESSION_RETENTION",
     "TRIAL_GROWTH",
     "TRIAL_STEP",
+    "WORLD_KNOBS",
     "epsilon_at",
+    "goal_position_of",
     "mc_start_bounds",
     "reuse_probability",
 ]
@@ -63,6 +65,13 @@ class Knobs:
     retention: str = RETENTIONS[0]
     reuse_floor: float = 0.2
     retention_bonus: float = 1.0
+    goal_position: str = "gymnasium"
+    zero_velocity: str = "left"
+    unavailable: str = "asked-again"
+    wrong_advice: str = "uniform"
+    bins: str = "equal"
+    ppr_clock: str = "episode"
+    advice_branch: str = "any"
 
 
 #: The knobs' names, in ``Knobs``' order.
@@ -76,7 +85,38 @@ KNOB_OPTIONS: dict[str, tuple[str, ...]] = {
     "mc_start": ("gymnasium", "paper"),
     "car_start_velocity": ("fixed", "random"),
     "retention": RETENTIONS,
+    # Mountain Car's goal: gymnasium's x >= 0.5, or the paper's "x = 0.6" (the track's end)
+    "goal_position": ("gymnasium", "paper"),
+    # what Mountain Car's state-based users advise at velocity exactly 0 (each episode's start)
+    "zero_velocity": ("left", "right"),
+    # a persistent agent's state-based user, unavailable at a state (state-action) it has not
+    # advised: asked again on the next visit, or the state is lost for good
+    "unavailable": ("asked-again", "lost"),
+    # wrong advice: uniform over the non-optimal actions (DO NOTHING included), or the
+    # opposite of the optimal action (the other push; the car's other turn)
+    "wrong_advice": ("uniform", "opposite"),
+    # Mountain Car's 20 x 20 bins: equal over each feature's range, or offset by half a bin
+    # (velocity 0 then lies inside a bin instead of on an edge)
+    "bins": ("equal", "offset"),
+    # what PPR's decay counts: episodes (the paper's "each episode"), or steps within the
+    # episode (Fernandez and Veloso's pi-reuse, restarting each episode)
+    "ppr_clock": ("episode", "step"),
+    # when kept advice may replace the agent's choice: on any step, or only on exploring ones
+    "advice_branch": ("any", "explore"),
 }
+#: The knobs that change how a batch's env or users are built (the discretiser, the goal, the
+#: users' optimal action and wrong advice): the kernel batches runs that differ in one apart.
+WORLD_KNOBS: tuple[str, ...] = (
+    "car_start_velocity",
+    "goal_position",
+    "zero_velocity",
+    "wrong_advice",
+    "bins",
+)
+#: The knobs of Mountain Car alone.
+MC_KNOBS: tuple[str, ...] = ("goal_reward", "mc_start", "goal_position", "zero_velocity", "bins")
+#: Mountain Car's goal position: gymnasium's, and the paper's "(x = 0.6)".
+GOAL_POSITIONS = {"gymnasium": 0.5, "paper": 0.6}
 #: The knobs that lie in [0, 1].
 UNIT_KNOBS: tuple[str, ...] = ("ppr_initial", "ppr_decay", "epsilon_decay", "reuse_floor")
 #: "trial"'s parameters (``rdrkit.agents.trial``): a unit's k-th trial comes ``TRIAL_GROWTH**k``
@@ -94,9 +134,9 @@ def epsilon_at(epsilon: float, knobs: Knobs, episode: int) -> float:
     return epsilon * (1.0 - knobs.epsilon_decay) ** episode
 
 
-def reuse_probability(kind: AgentKind, knobs: Knobs, episode: int, visits: int) -> float:
+def reuse_probability(kind: AgentKind, knobs: Knobs, episode: int, visits: int, step: int = 0) -> float:
     """The probability of reusing kept advice, in ``episode``, in a state visited ``visits``
-    times before this step.
+    times before this step, at ``step`` of the episode (0-based).
 
     The paper's PPR counts episodes; "per-visit" counts the state's visits instead, so a
     state the agent rarely sees keeps its advice longer; "floor" never lets it fall below
@@ -107,6 +147,8 @@ def reuse_probability(kind: AgentKind, knobs: Knobs, episode: int, visits: int) 
     if not kind.uses_ppr or knobs.retention in ("always", "trial"):
         return 1.0
     count = visits if knobs.retention == "per-visit" else episode
+    if knobs.ppr_clock == "step" and knobs.retention != "per-visit":
+        count = step
     p = ppr_probability(count, knobs.ppr_initial, knobs.ppr_decay, knobs.ppr_schedule)
     return max(p, knobs.reuse_floor) if knobs.retention == "floor" else p
 
@@ -114,3 +156,8 @@ def reuse_probability(kind: AgentKind, knobs: Knobs, episode: int, visits: int) 
 def mc_start_bounds(knobs: Knobs) -> tuple[float, float]:
     """Mountain Car's start-position range."""
     return PAPER_MC_START if knobs.mc_start == "paper" else GYMNASIUM_MC_START
+
+
+def goal_position_of(knobs: Knobs) -> float:
+    """Mountain Car's goal position."""
+    return GOAL_POSITIONS[knobs.goal_position]

@@ -22,6 +22,7 @@ def make_trainer(spec: ExperimentSpec, run: int) -> Trainer:
             spec.env,
             persistent=agent_kind(spec.agent).persistent,
             rng=run_streams(spec.seed, run).user,
+            knobs=spec.knobs(),
         )
     return Trainer(
         spec.env,

@@ -8,7 +8,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rdrkit.agents.kinds import AGENTS, agent_kind, user_kind
-from rdrkit.agents.knobs import KNOB_FIELDS, KNOB_OPTIONS, RETENTIONS, UNIT_KNOBS, Knobs
+from rdrkit.agents.knobs import KNOB_FIELDS, KNOB_OPTIONS, MC_KNOBS, RETENTIONS, UNIT_KNOBS, Knobs
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MOUNTAIN_CAR
 from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as SELF_DRIVING_CAR
 from rdrkit.envs.schemas import STEP_CAPS
@@ -89,7 +89,9 @@ class ExperimentSpec:
     ``car_start_velocity`` ("fixed": 1 m/s, "random": one of the nine), and ``retention``
     ("ppr", the paper's; "floor": PPR never below ``reuse_floor``; "q-init": Q-values raised
     from the advice model by ``retention_bonus``; "per-visit": PPR decays per visit of the
-    state instead of per episode).
+    state instead of per episode); and the readings of issue 22 (``rdrkit.agents.knobs``:
+    ``goal_position``, ``zero_velocity``, ``unavailable``, ``wrong_advice``, ``bins``,
+    ``ppr_clock``, ``advice_branch``).
     """
 
     name: str
@@ -115,6 +117,13 @@ class ExperimentSpec:
     retention: str = _DEFAULT.retention
     reuse_floor: float = _DEFAULT.reuse_floor
     retention_bonus: float = _DEFAULT.retention_bonus
+    goal_position: str = _DEFAULT.goal_position
+    zero_velocity: str = _DEFAULT.zero_velocity
+    unavailable: str = _DEFAULT.unavailable
+    wrong_advice: str = _DEFAULT.wrong_advice
+    bins: str = _DEFAULT.bins
+    ppr_clock: str = _DEFAULT.ppr_clock
+    advice_branch: str = _DEFAULT.advice_branch
 
     def __post_init__(self) -> None:
         paper_params(self.env)
@@ -131,10 +140,12 @@ class ExperimentSpec:
                     f"{self.name}: {field_name} must be {options}, not {value!r}"
                     + (f"; did you mean {hint!r}?" if hint else "")
                 )
-        if self.env != MOUNTAIN_CAR and (
-            self.goal_reward != _DEFAULT.goal_reward or self.mc_start != _DEFAULT.mc_start
-        ):
-            raise RdrValueError(f"{self.name}: goal_reward and mc_start are Mountain Car's knobs")
+        if self.env != MOUNTAIN_CAR and any(getattr(self, k) != getattr(_DEFAULT, k) for k in MC_KNOBS):
+            raise RdrValueError(f"{self.name}: {', '.join(MC_KNOBS)} are Mountain Car's knobs")
+        if self.retention == "per-visit" and self.ppr_clock != _DEFAULT.ppr_clock:
+            raise RdrValueError(
+                f"{self.name}: the per-visit retention counts visits; ppr_clock must be 'episode'"
+            )
         if self.env != SELF_DRIVING_CAR and self.car_start_velocity != _DEFAULT.car_start_velocity:
             raise RdrValueError(f"{self.name}: car_start_velocity is the self-driving car's knob")
         for field_name in UNIT_KNOBS:

@@ -32,6 +32,7 @@ from rdrkit.agents.knobs import (
     TRIAL_STEP,
     Knobs,
     epsilon_at,
+    goal_position_of,
     mc_start_bounds,
     reuse_probability,
 )
@@ -119,7 +120,7 @@ class Trainer:
         self.knobs = Knobs() if knobs is None else knobs
         self.on_conflict = on_conflict
         self.schema = schema_for(env_id)
-        self.discretiser = discretiser(env_id)
+        self.discretiser = discretiser(env_id, offset=self.knobs.bins == "offset")
         self.q = np.full((self.discretiser.n_states, self.discretiser.n_actions), self.knobs.q_init)
         self.visits = np.zeros(self.discretiser.n_states, dtype=np.int64)
         self._q_initialised = np.zeros(self.discretiser.n_states, dtype=bool)
@@ -144,18 +145,7 @@ class Trainer:
             self.trials.plan()
         streams = run_streams(seed, run)
         self._rng, self._env_seed = streams.agent, streams.env_seed
-        register_envs()
-        import gymnasium
-
-        from rdrkit.envs.modules import import_for
-
-        import_for(env_id)  # a module only when named on the command line (or imported already)
-        env_kwargs: dict[str, Any] = {}
-        if env_id == SELF_DRIVING_CAR and self.knobs.car_start_velocity == "random":
-            env_kwargs["start_velocity"] = None
-        self.env = gymnasium.make(
-            env_id, max_episode_steps=self.max_steps, render_mode=render_mode, **env_kwargs
-        )
+        self.env = self._make_env(render_mode)
         self._reset_options = None
         if env_id == MOUNTAIN_CAR:
             low, high = mc_start_bounds(self.knobs)
@@ -170,13 +160,30 @@ class Trainer:
         self._episode_reward = 0.0
         self._episode_interactions = 0
 
+    def _make_env(self, render_mode: str | None) -> Any:
+        """The run's gymnasium env, built as the knobs say."""
+        register_envs()
+        import gymnasium
+
+        from rdrkit.envs.modules import import_for
+
+        import_for(self.env_id)  # a module only when named on the command line (or imported already)
+        env_kwargs: dict[str, Any] = {}
+        if self.env_id == SELF_DRIVING_CAR and self.knobs.car_start_velocity == "random":
+            env_kwargs["start_velocity"] = None
+        if self.env_id == MOUNTAIN_CAR and self.knobs.goal_position != Knobs().goal_position:
+            env_kwargs["goal_position"] = goal_position_of(self.knobs)
+        return gymnasium.make(
+            self.env_id, max_episode_steps=self.max_steps, render_mode=render_mode, **env_kwargs
+        )
+
     def ppr_probability(self, state: int | None = None) -> float:
         """The probability of reusing kept advice now (in ``state``, for per-visit retention;
         with "trial", the share of units of advice followed in this episode)."""
         if self.trials is not None:
             return self.trials.share_followed()
         visits = 0 if state is None else int(self.visits[state])
-        return reuse_probability(self.kind, self.knobs, self.episode, visits)
+        return reuse_probability(self.kind, self.knobs, self.episode, visits, self.episode_step)
 
     def exploration_rate(self) -> float:
         """Epsilon in the current episode."""
@@ -198,7 +205,7 @@ class Trainer:
             # the first visit of a state the advice model covers: its advice becomes greedy
             self.q[s, retained] = self.q[s].max() + self.knobs.retention_bonus
             self._q_initialised[s] = True
-        if retained is not None and u[3] < p:
+        if retained is not None and u[3] < p and self._may_reuse(u):
             action, chosen_by = retained, "advice"
         else:
             action, chosen_by = epsilon_greedy(self.q[s], u, self.exploration_rate())
@@ -224,16 +231,9 @@ class Trainer:
             self.interactions += 1
             self._episode_interactions += 1
             rule_path = self._take_rule(case, advice)
-            evaluative = self.kind.advice == "evaluative"
-            if advice.action is not None and not evaluative:
-                if advice.action != action:
-                    action, chosen_by = advice.action, "user"
-                if self.kind.retains_action:
-                    self.retained_action[s] = advice.action
-            if advice.evaluation is not None and evaluative:
-                supplementary = advice.evaluation
-                if self.kind.retains_evaluation:
-                    self.retained_evaluation[s, action] = advice.evaluation
+            if advice.action is not None and self.kind.advice != "evaluative" and advice.action != action:
+                action, chosen_by = advice.action, "user"
+            supplementary = self._keep(s, action, advice)
         elif self.kind.retains_evaluation:
             stored = self.retained_evaluation[s, action]
             if not math.isnan(stored) and self.trials is not None:
@@ -275,6 +275,26 @@ class Trainer:
         while self.episode == start:
             self.step()
         return self.episode_steps[-1], self.episode_rewards[-1]
+
+    def _keep(self, s: int, action: int, advice: Advice) -> float:
+        """A persistent agent keeps the advice given in state ``s`` (where it replaces what
+        was kept, or nothing was); the step's supplementary reward."""
+        if self.kind.advice == "evaluative":
+            if advice.evaluation is None:
+                return 0.0
+            kept = self.retained_evaluation[s, action]
+            if self.kind.retains_evaluation and (advice.replaces or math.isnan(kept)):
+                self.retained_evaluation[s, action] = advice.evaluation
+            return advice.evaluation
+        replaces = advice.replaces or self.retained_action[s] < 0
+        if advice.action is not None and self.kind.retains_action and replaces:
+            self.retained_action[s] = advice.action
+        return 0.0
+
+    def _may_reuse(self, u: np.ndarray) -> bool:
+        """Whether kept advice may replace this step's choice: always, or with
+        ``advice_branch = "explore"`` only when the agent explores (``u[0] < epsilon``)."""
+        return self.knobs.advice_branch == "any" or bool(u[0] < self.exploration_rate())
 
     def _reuse(self, s: int, classification: Classification | None, retained: int | None) -> float:
         """This step's probability of reusing the kept advice for state ``s``."""

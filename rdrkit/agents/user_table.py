@@ -38,7 +38,8 @@ import numpy as np
 
 from rdrkit.agents.handoff import Handed, handed_rules, held_chain
 from rdrkit.agents.kinds import USER_KINDS
-from rdrkit.agents.optimal import OPTIMAL_RULES
+from rdrkit.agents.knobs import Knobs
+from rdrkit.agents.optimal import optimal_rules, wrong_actions
 from rdrkit.agents.users import handoff_of, load_user_kb, parse_user, rule_user_name, user_profile
 from rdrkit.agents.vectorised import ConditionSet, tree_table
 from rdrkit.conditions import Condition, Truth, evaluate, features_read
@@ -57,7 +58,8 @@ class UserTable:
     """Every run's simulated user (see the module docstring for how a step reads it).
 
     Per run (first axis): ``kind``, ``accuracy``, ``availability``, ``remembers`` (a
-    persistent agent's user that is not ``+repeat``), ``limit`` (index in ``limits``, -1:
+    persistent agent's user that is not ``+repeat``), ``loses`` (one that remembers and
+    loses a key it was unavailable for), ``accumulates`` (an ``+accumulate`` user), ``limit`` (index in ``limits``, -1:
     knows every case) and ``rule_user`` (index of its rule-based user; ``len(names)`` for
     none). Per rule-based user ``k`` (a last row serves runs without one): ``conditions[k]``
     the distinct conditions its tree tests and its handed rules hold (``TRUE`` first: the
@@ -72,6 +74,8 @@ class UserTable:
     accuracy: np.ndarray
     availability: np.ndarray
     remembers: np.ndarray
+    loses: np.ndarray
+    accumulates: np.ndarray
     limit: np.ndarray
     rule_user: np.ndarray
     conditions: tuple[ConditionSet, ...]
@@ -133,14 +137,13 @@ def _constant_root(kb: KnowledgeBase) -> KnowledgeBase:
     return kb
 
 
-def user_table(users: Sequence[str | None], env_id: str, *, persistent: np.ndarray) -> UserTable:
-    """The table of ``users`` (run ``i``'s ``ExperimentSpec.user``) for agents ``persistent``."""
+def _state_users(users: Sequence[str | None], env_id: str) -> tuple:
+    """The state-based users' columns: kind, accuracy, availability, repeats, accumulates,
+    limit (index in the limits), and the distinct limits."""
     n = len(users)
-    schema = schema_for(env_id)
-    n_actions = schema.n_actions
     kind = np.zeros(n, dtype=np.int64)
     accuracy, availability = np.zeros(n), np.zeros(n)
-    repeats = np.zeros(n, dtype=bool)
+    repeats, accumulates = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
     limits: list[Condition] = []
     limit = np.full(n, -1, dtype=np.int64)
     for i, name in enumerate(users):
@@ -149,10 +152,32 @@ def user_table(users: Sequence[str | None], env_id: str, *, persistent: np.ndarr
         profile = user_profile(name, env_id)
         kind[i] = USER_KINDS[profile.kind]
         accuracy[i], availability[i], repeats[i] = profile.accuracy, profile.availability, profile.repeats
+        accumulates[i] = profile.accumulates
         if profile.limit != Truth(True):
             if profile.limit not in limits:
                 limits.append(profile.limit)
             limit[i] = limits.index(profile.limit)
+    return kind, accuracy, availability, repeats, accumulates, limit, limits
+
+
+def user_table(
+    users: Sequence[str | None],
+    env_id: str,
+    *,
+    persistent: np.ndarray,
+    knobs: Knobs | None = None,
+    loses: np.ndarray | None = None,
+) -> UserTable:
+    """The table of ``users`` (run ``i``'s ``ExperimentSpec.user``) for agents ``persistent``.
+
+    ``knobs``' ``zero_velocity`` and ``wrong_advice`` are the batch's (``WORLD_KNOBS``);
+    ``loses`` is each run's ``unavailable == "lost"``.
+    """
+    knobs = Knobs() if knobs is None else knobs
+    n = len(users)
+    schema = schema_for(env_id)
+    n_actions = schema.n_actions
+    kind, accuracy, availability, repeats, accumulates, limit, limits = _state_users(users, env_id)
     # rule-based users: one tree per distinct user (options included), a pattern -> node
     # table for each, and what the user hands over for each node (rdrkit.agents.handoff)
     names = sorted({u for u in users if u is not None and u.startswith("rules:")})
@@ -193,12 +218,16 @@ def user_table(users: Sequence[str | None], env_id: str, *, persistent: np.ndarr
         accuracy=accuracy,
         availability=availability,
         remembers=np.asarray(persistent, dtype=bool) & ~repeats,
+        loses=np.asarray(persistent, dtype=bool)
+        & ~repeats
+        & (np.zeros(n, dtype=bool) if loses is None else np.asarray(loses, dtype=bool)),
+        accumulates=accumulates,
         limit=limit,
         rule_user=rule_user,
         conditions=tuple(sets),
-        optimal=tuple(OPTIMAL_RULES[env_id]),
+        optimal=tuple(optimal_rules(env_id, knobs.zero_velocity)),
         limits=tuple(limits),
-        wrong=np.array([[a for a in range(n_actions) if a != o] for o in range(n_actions)]),
+        wrong=np.array([wrong_actions(env_id, o, n_actions, knobs.wrong_advice) for o in range(n_actions)]),
         node=node_of,
         action=action_of,
         chain=chain,

@@ -7,7 +7,14 @@
   chosen uniformly. Advising a persistent agent, it never advises the same state
   (informative) or state-action (evaluative) twice, unless it is a ``+repeat`` user
   (``informative-realistic+repeat``): then it may advise a state again, and the agent
-  replaces what it retained with the new advice, so wrong retained actions can accumulate.
+  replaces what it retained with the new advice, so wrong retained actions can accumulate;
+  or an ``+accumulate`` user (the "wrong advice accumulates" reading): it advises again
+  as ``+repeat`` does, but only its wrong advice replaces what the agent kept (right
+  advice is taken on its step and kept only where nothing is), so wrong kept actions do
+  accumulate. The ``unavailable`` knob's "lost": an unavailable user loses the state
+  (state-action) for good instead of being asked again on the next visit; ``zero_velocity``
+  and ``wrong_advice`` choose the action at rest and how wrong advice is drawn
+  (``rdrkit.agents.optimal``).
 * ``RuleUser``: backed by an RDR tree (a ``.rdr`` file). It answers when its tree's
   classification for the case gives advice that differs from the agent's intended action
   and it still has a rule to hand over for the case; what it hands over is chosen by its
@@ -26,7 +33,8 @@ import numpy as np
 
 from rdrkit.agents.advice import Advice, Opportunity
 from rdrkit.agents.handoff import HANDOFFS, handed_rules, held_chain
-from rdrkit.agents.optimal import knowledge_limit, optimal_action
+from rdrkit.agents.knobs import Knobs
+from rdrkit.agents.optimal import knowledge_limit, optimal_action, wrong_actions
 from rdrkit.agents.streams import USER_DRAWS
 from rdrkit.conditions import Condition, Truth, evaluate
 from rdrkit.engine import classify
@@ -47,8 +55,9 @@ __all__ = [
     "user_profile",
 ]
 
-#: Options of a state-based user: ``repeat`` (advise a state again; the advice replaces).
-STATE_OPTIONS = ("repeat",)
+#: Options of a state-based user: ``repeat`` (advise a state again; the advice replaces),
+#: ``accumulate`` (advise again; only wrong advice replaces what was kept).
+STATE_OPTIONS = ("repeat", "accumulate")
 
 
 def parse_user(name: str) -> tuple[str, tuple[str, ...]]:
@@ -100,13 +109,17 @@ class UserProfile:
     availability: float
     limit: Condition = Truth(True)  # noqa: RUF009 (a frozen value, safe to share)
     repeats: bool = False  # may advise a state (state-action) it advised before
+    accumulates: bool = False  # repeats, and only its wrong advice replaces kept advice
 
 
 def user_profile(name: str, env_id: str) -> UserProfile:
     """The profile of a state-based user name: ``"informative-realistic"``, ``"state:MC-HALF"``."""
     base, options = parse_user(name)
     if options:
-        return replace(user_profile(base, env_id), repeats="repeat" in options)
+        accumulates = "accumulate" in options
+        return replace(
+            user_profile(base, env_id), repeats="repeat" in options or accumulates, accumulates=accumulates
+        )
     if name.startswith("state:"):
         limit_env, limit = knowledge_limit(name[len("state:") :])
         if limit_env != env_id:
@@ -126,7 +139,13 @@ class SimulatedUser:
     """A state-based simulated user (informative or evaluative); see the module docstring."""
 
     def __init__(
-        self, profile: UserProfile, env_id: str, *, persistent: bool, rng: np.random.Generator
+        self,
+        profile: UserProfile,
+        env_id: str,
+        *,
+        persistent: bool,
+        rng: np.random.Generator,
+        knobs: Knobs | None = None,
     ) -> None:
         self.profile = profile
         self.kind = profile.kind
@@ -136,10 +155,14 @@ class SimulatedUser:
         self.n_actions = schema_for(env_id).n_actions
         self._rng = rng
         self._advised: set[int | tuple[int, int]] = set()
+        knobs = Knobs() if knobs is None else knobs
+        self.zero_velocity, self.wrong_advice = knobs.zero_velocity, knobs.wrong_advice
+        # an unavailable user loses the key for good (a user that remembers what it advised)
+        self.loses = knobs.unavailable == "lost" and persistent and not profile.repeats
 
     def advise(self, opportunity: Opportunity) -> Advice | None:
         u = self._rng.random(USER_DRAWS)
-        optimal = optimal_action(self.env_id, opportunity.case)
+        optimal = optimal_action(self.env_id, opportunity.case, self.zero_velocity)
         if optimal is None or not evaluate(self.profile.limit, opportunity.case):
             return None
         key = (
@@ -150,17 +173,21 @@ class SimulatedUser:
         if self.persistent and key in self._advised and not self.profile.repeats:
             return None
         if not u[0] < self.profile.availability:
+            if self.loses:
+                self._advised.add(key)
             return None
         if u[1] < self.profile.accuracy:
             target = optimal
         else:
-            wrong = [a for a in range(self.n_actions) if a != optimal]
+            wrong = wrong_actions(self.env_id, optimal, self.n_actions, self.wrong_advice)
             target = wrong[min(int(u[2] * len(wrong)), len(wrong) - 1)]
         if self.persistent:
             self._advised.add(key)
+        replaces = not self.profile.accumulates or target != optimal
         if self.kind == "informative":
-            return Advice(action=target)
-        return Advice(evaluation=EVALUATION if opportunity.intended_action == target else -EVALUATION)
+            return Advice(action=target, replaces=replaces)
+        evaluation = EVALUATION if opportunity.intended_action == target else -EVALUATION
+        return Advice(evaluation=evaluation, replaces=replaces)
 
 
 class RuleUser:
@@ -210,11 +237,11 @@ def rule_user_name(kb_name: str) -> str:
 
 
 def make_user(
-    name: str, env_id: str, *, persistent: bool, rng: np.random.Generator
+    name: str, env_id: str, *, persistent: bool, rng: np.random.Generator, knobs: Knobs | None = None
 ) -> SimulatedUser | RuleUser:
     """A simulated user by its spec name (``ExperimentSpec.user``)."""
     if name.startswith("rules:"):
         base, _ = parse_user(name)
         kb_name = base[len("rules:") :]
         return RuleUser(load_user_kb(kb_name), env_id, rule_user_name(kb_name), handoff=handoff_of(name))
-    return SimulatedUser(user_profile(name, env_id), env_id, persistent=persistent, rng=rng)
+    return SimulatedUser(user_profile(name, env_id), env_id, persistent=persistent, rng=rng, knobs=knobs)

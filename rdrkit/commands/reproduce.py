@@ -7,12 +7,10 @@ import sys
 
 from rdrkit.commands.experiment import add_run_arguments, apply_overrides, run_and_report
 
-__all__ = ["add_arguments", "run"]
+# Named settings of the study (REPRODUCTION.md): the paper's literal environment details.
+from rdrkit.experiments.sweep_config import NAMED_SETTINGS as SETTINGS
 
-#: Named settings of the study (REPRODUCTION.md): the paper's literal environment details.
-SETTINGS = {
-    "paper-literal": "goal_reward=0,mc_start=paper,car_start_velocity=random",
-}
+__all__ = ["add_arguments", "run"]
 
 
 def _setting(text: str) -> str:

@@ -83,8 +83,12 @@ class Discretiser:
         return np.array([state_index(row, lows, widths, top, places) for row in arr.tolist()], dtype=np.int64)
 
 
-def discretiser(env_id: str, bins: int = 20) -> Discretiser:
+def discretiser(env_id: str, bins: int = 20, *, offset: bool = False) -> Discretiser:
     """The paper's discretisation of an environment (``bins`` per Mountain Car feature).
+
+    ``offset``: Mountain Car's bins start half a bin below each feature's low end (the
+    ``bins`` knob's "offset"), so velocity 0 lies inside a bin instead of on an edge; the
+    values beyond the high end fall into the last bin.
 
     Any other environment is cut as its schema's header says (``rdrkit.envs.tabular``).
     """
@@ -94,8 +98,9 @@ def discretiser(env_id: str, bins: int = 20) -> Discretiser:
 
         return schema_discretiser(schema)
     if env_id == MOUNTAIN_CAR_ID:
-        lows = tuple(float(f.low) for f in schema.features)  # type: ignore[arg-type]  # Mountain Car's features are ranged numbers
         widths = tuple((float(f.high) - float(f.low)) / bins for f in schema.features)  # type: ignore[arg-type]  # Mountain Car's features are ranged numbers
+        shift = 0.5 if offset else 0.0
+        lows = tuple(float(f.low) - shift * w for f, w in zip(schema.features, widths, strict=True))  # type: ignore[arg-type]  # Mountain Car's features are ranged numbers
         return Discretiser(env_id, (bins, bins), lows, widths, schema.n_actions)
     assert env_id == SELF_DRIVING_CAR_ID
     # a sensor bit is 0/1: bin floor((x + 0.5) / 1) ; a velocity v: floor((v - 0.75) / 0.5)

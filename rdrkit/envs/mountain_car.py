@@ -58,11 +58,12 @@ class MountainCarEnv(_GymMountainCarEnv):
     most likely a lost minus sign: x = 0.4 is high on the right hill, not "the bottom of the
     valley". ``reset(options={"low": ..., "high": ...})`` changes it, as in gymnasium.)
     The episode terminates when ``position >= 0.5`` (gymnasium's goal; the paper's "x = 0.6"
-    is the track's end) with ``velocity >= goal_velocity``, and is truncated after 1000 steps.
+    is the track's end; ``goal_position=0.6`` takes the paper at its word) with ``velocity >=
+    goal_velocity``, and is truncated after 1000 steps.
 
     ## Arguments
 
-    ``gymnasium.make("rdrkit/MountainCar-v0", render_mode=None, goal_velocity=0)``;
+    ``gymnasium.make("rdrkit/MountainCar-v0", render_mode=None, goal_velocity=0, goal_position=0.5)``;
     ``max_episode_steps`` as for any gymnasium env. ``render_mode="rgb_array"`` is
     gymnasium's (it needs pygame); ``"ansi"`` draws the valley as text without pygame.
 
@@ -77,9 +78,12 @@ class MountainCarEnv(_GymMountainCarEnv):
     }
     schema: EnvSchema = schema_for(MOUNTAIN_CAR_ID)
 
-    def __init__(self, render_mode: str | None = None, goal_velocity: float = 0) -> None:
+    def __init__(
+        self, render_mode: str | None = None, goal_velocity: float = 0, goal_position: float = 0.5
+    ) -> None:
         super().__init__(render_mode=render_mode, goal_velocity=goal_velocity)
-        self.physics = mountain_car_physics(float(goal_velocity))
+        self.goal_position = float(goal_position)
+        self.physics = mountain_car_physics(float(goal_velocity), self.goal_position)
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         assert self.action_space.contains(action), f"{action!r} ({type(action)}) invalid"

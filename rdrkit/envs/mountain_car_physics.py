@@ -33,11 +33,16 @@ class MountainCarPhysics(NamedTuple):
 
 
 @functools.cache
-def mountain_car_physics(goal_velocity: float = 0.0) -> MountainCarPhysics:
-    """The constants of gymnasium's ``MountainCarEnv(goal_velocity=...)``."""
+def mountain_car_physics(
+    goal_velocity: float = 0.0, goal_position: float | None = None
+) -> MountainCarPhysics:
+    """The constants of gymnasium's ``MountainCarEnv(goal_velocity=...)``; ``goal_position``
+    replaces gymnasium's 0.5 (the paper's "x = 0.6" is the track's end, ``max_position``)."""
     from gymnasium.envs.classic_control.mountain_car import MountainCarEnv
 
     env = MountainCarEnv(goal_velocity=goal_velocity)
+    if goal_position is not None:
+        env.goal_position = goal_position
     return MountainCarPhysics(
         float(env.force),
         float(env.gravity),

@@ -8,6 +8,7 @@
     episodes = 100
     seed = 0
     design = "product"          # or "one-at-a-time": the first value of every axis is the base
+    also = ["paper-literal"]    # named settings (NAMED_SETTINGS), each a change from the base
 
     [axes]
     episodes = [100, 300]
@@ -40,6 +41,7 @@ from .locate import Locator, decode_error_location
 __all__ = [
     "APPLIES_TO",
     "KNOBS",
+    "NAMED_SETTINGS",
     "parse_setting",
     "setting_specs",
     "Setting",
@@ -57,12 +59,27 @@ KNOBS: dict[str, tuple[Any, ...]] = {
     "handoff": ("path", "scoped", "leaf"),
     # whether a persistent agent's state-based user may advise a state again (and replace)
     "user_repeats": (False, True),
+    # "wrong advice accumulates": the user advises again and only wrong advice replaces what
+    # the agent kept (the +accumulate user, rdrkit.agents.users)
+    "wrong_accumulates": (False, True),
 }
-_SWEEP_KEYS = ("experiments", "runs", "episodes", "seed", "design")
+#: Named settings (``[sweep] also = [...]``, ``rdrkit reproduce --setting NAME``): the
+#: paper's literal environment details, each a change from the base.
+NAMED_SETTINGS: dict[str, str] = {
+    "paper-literal": "goal_reward=0,mc_start=paper,car_start_velocity=random,goal_position=paper",
+}
+_SWEEP_KEYS = ("experiments", "runs", "episodes", "seed", "design", "also")
 _DESIGNS = ("product", "one-at-a-time")
 _FIXED = ("name", "env", "agent", "user", "runs")  # what an experiment is, not a setting of it
 
 _RETAINING = ("pe", "pi", "state", "rdr")
+_PERSISTENT_STATE = ("pe", "pi", "pi-noppr", "state")  # persistent agents with a state-based user
+
+
+def _state_user(spec: Any) -> bool:
+    return spec.user is not None and not spec.user.startswith("rules:")
+
+
 # An axis changes only the experiments it can affect (docs/agents.md, "Knobs"); the others
 # keep their base value, so their runs are the base's and are computed once for the sweep.
 APPLIES_TO: dict[str, Any] = {
@@ -75,6 +92,13 @@ APPLIES_TO: dict[str, Any] = {
     "retention": lambda s: s.agent in _RETAINING,
     "reuse_floor": lambda s: s.agent in _RETAINING,
     "retention_bonus": lambda s: s.agent in _RETAINING,
+    "goal_position": lambda s: s.env == _MC,
+    "bins": lambda s: s.env == _MC,
+    "zero_velocity": lambda s: s.env == _MC and _state_user(s),
+    "wrong_advice": _state_user,
+    "unavailable": lambda s: s.agent in _PERSISTENT_STATE,
+    "ppr_clock": lambda s: s.agent in _RETAINING,
+    "advice_branch": lambda s: s.agent in (*_RETAINING, "pi-noppr"),
 }
 
 
@@ -141,7 +165,9 @@ def apply_knobs(spec: Any, knobs: dict[str, Any]) -> Any:
             base = "rules:typeset/" + base[len("rules:") :]
         handoff = knobs.get("handoff", option or "path")
         user = base if handoff == "path" else f"{base}+{handoff}"
-    elif knobs.get("user_repeats") and spec.agent in ("pe", "pi", "pi-noppr", "state"):
+    elif knobs.get("wrong_accumulates") and spec.agent in _PERSISTENT_STATE:
+        user = user if user.endswith("+accumulate") else f"{user.partition('+')[0]}+accumulate"
+    elif knobs.get("user_repeats") and spec.agent in _PERSISTENT_STATE:
         user = user if user.endswith("+repeat") else f"{user}+repeat"
     return replace(spec, user=user)
 
@@ -205,6 +231,10 @@ def parse_sweep(text: str, source: str = "<sweep>", *, max_settings: int | None 
                 ("sweep", "experiments"),
                 f"no paper experiment {name!r}{suggestion(name, tuple(paper), None)}",
             )
+    also = sweep.get("also", [])
+    if not isinstance(also, list) or not all(isinstance(a, str) and a in NAMED_SETTINGS for a in also):
+        problem(("sweep", "also"), f"'also' must be an array of named settings: {', '.join(NAMED_SETTINGS)}")
+        also = []
     design = sweep.get("design", "product")
     if design not in _DESIGNS:
         problem(
@@ -274,9 +304,13 @@ def parse_sweep(text: str, source: str = "<sweep>", *, max_settings: int | None 
             problem(("axes",), f"setting {label}: {exc}")
             continue
         settings.append(Setting(label, params, specs))
+    for name in also:  # a named setting: its changes from the base
+        params = {**first, **parse_setting(NAMED_SETTINGS[name])}
+        settings.append(Setting(name, params, setting_specs(experiments, params)))
     if problems:
         raise ConfigError(problems)
-    return SweepConfig(source, {"experiments": names, **base}, good_axes, design, tuple(settings))
+    document = {"experiments": names, **base, **({"also": also} if also else {})}
+    return SweepConfig(source, document, good_axes, design, tuple(settings))
 
 
 def setting_specs(specs: Sequence[Any], params: dict[str, Any]) -> tuple[Any, ...]:

@@ -55,6 +55,17 @@ CASES = [
     (MC, "rdr", "rules:mc_full", {"retention": "trial"}),
     (MC, "rdr", "rules:mc_middle", {"retention": "trial"}),
     (CAR, "rdr", "rules:sc_avoid", {"retention": "trial"}),
+    # issue 22's readings
+    (MC, "pi", "informative-realistic", {"goal_position": "paper", "bins": "offset"}),
+    (MC, "npi", "informative-realistic", {"zero_velocity": "right", "wrong_advice": "opposite"}),
+    (MC, "pe", "evaluative-realistic", {"unavailable": "lost"}),
+    (MC, "pi", "informative-pessimistic", {"unavailable": "lost", "wrong_advice": "opposite"}),
+    (MC, "pi", "informative-pessimistic+accumulate", {}),
+    (MC, "pe", "evaluative-realistic+accumulate", {}),
+    (MC, "pe", "evaluative-realistic", {"ppr_clock": "step"}),
+    (MC, "pi", "informative-realistic", {"ppr_clock": "step", "advice_branch": "explore"}),
+    (MC, "rdr", "rules:mc_half", {"advice_branch": "explore", "bins": "offset"}),
+    (MC, "state", "state:MC-FULL", {"zero_velocity": "right", "goal_position": "paper"}),
 ]
 
 
@@ -83,7 +94,12 @@ def test_the_cases_cover_every_table() -> None:
     assert {k.get("retention", Knobs().retention) for *_, k in CASES} == set(RETENTIONS)
     assert {name for *_, k in CASES for name in k} | {"reuse_floor"} >= {f.name for f in fields(Knobs)}
     assert {user_kind(u) for _, _, u, _ in CASES if u} == {"evaluative", "informative", "rules"}
-    assert {u.split("+")[-1] for _, _, u, _ in CASES if u and "+" in u} == {"repeat", "leaf", "scoped"}
+    assert {u.split("+")[-1] for _, _, u, _ in CASES if u and "+" in u} == {
+        "repeat",
+        "accumulate",
+        "leaf",
+        "scoped",
+    }
 
 
 def test_experiments_sharing_a_batch_equal_each_alone_and_refill_their_draws() -> None:

@@ -30,6 +30,10 @@ def test_schedules() -> None:
         ({"mc_start": "paper", "env": CAR}, "Mountain Car's knobs"),
         ({"car_start_velocity": "random"}, "the self-driving car's knob"),
         ({"reuse_floor": 1.5}, r"reuse_floor must lie in \[0, 1\]"),
+        ({"goal_position": "paper", "env": CAR}, "Mountain Car's knobs"),
+        ({"bins": "offset", "env": CAR}, "Mountain Car's knobs"),
+        ({"retention": "per-visit", "ppr_clock": "step"}, "ppr_clock must be 'episode'"),
+        ({"unavailable": "lose"}, "did you mean 'lost'"),
     ],
 )
 def test_bad_knobs_are_refused(changes: dict, message: str) -> None:
@@ -80,3 +84,72 @@ def test_the_new_retentions_are_options_of_the_spec() -> None:
     ExperimentSpec("X", MC, "rdr", "rules:mc_full", retention="always")
     with pytest.raises(RdrValueError, match="did you mean 'trial'"):
         ExperimentSpec("X", MC, "rdr", "rules:mc_full", retention="trail")
+
+
+def test_issue_22_readings_are_what_they_say() -> None:
+    """Each new reading's defining behaviour, on the smallest example that shows it."""
+    from rdrkit.agents.optimal import optimal_action, wrong_actions
+    from rdrkit.envs import discretiser
+
+    pi = KINDS["pi"]
+    assert reuse_probability(pi, Knobs(ppr_clock="step"), 50, 0, 2) == 0.8 * 0.95**2
+    assert reuse_probability(pi, Knobs(), 2, 0, 50) == 0.8 * 0.95**2
+    at_rest = {"position": -0.5, "velocity": 0.0}
+    assert optimal_action(MC, at_rest) == 0 and optimal_action(MC, at_rest, "right") == 2
+    assert optimal_action(MC, {"position": -0.5, "velocity": -0.01}, "right") == 0
+    assert wrong_actions(MC, 0, 3) == [1, 2] and wrong_actions(MC, 0, 3, "opposite") == [2, 2]
+    assert wrong_actions(CAR, 3, 5, "opposite") == [2, 2, 2, 2]
+    equal, offset = discretiser(MC), discretiser(MC, offset=True)
+    # velocity 0 is a bin edge of the equal bins and the middle of an offset bin
+    assert equal.index([-0.5, -0.001]) != equal.index([-0.5, 0.0])
+    assert offset.index([-0.5, -0.001]) == offset.index([-0.5, 0.0]) == offset.index([-0.5, 0.001])
+    assert offset.n_states == equal.n_states == 400
+
+
+def test_the_paper_goal_is_the_track_end() -> None:
+    import gymnasium
+
+    from rdrkit.envs import register_envs
+
+    register_envs()
+    for goal, done in ((0.5, True), (0.6, False)):
+        env = gymnasium.make(MC, goal_position=goal).unwrapped
+        env.reset(seed=0)
+        env.state = (0.51, 0.01)  # one step carries it past gymnasium's goal, short of the paper's
+        assert env.step(2)[2] is done and 0.5 < env.state[0] < 0.6
+
+
+def test_lost_states_cut_persistent_interactions_and_accumulate_keeps_wrong_advice() -> None:
+    from rdrkit.agents import run_batch
+    from rdrkit.agents.optimal import optimal_action
+    from rdrkit.agents.reference import make_trainer
+
+    spec = ExperimentSpec("X", MC, "pe", "evaluative-realistic", runs=2, episodes=4)
+    asked, lost = (
+        run_batch(spec.with_(unavailable=u), [0, 1]).interactions.sum() for u in ("asked-again", "lost")
+    )
+    assert lost < 0.6 * asked  # an unavailable user's pairs are gone: about availability x pairs
+    wrong = {}
+    for option in ("repeat", "accumulate"):
+        trainer = make_trainer(
+            ExperimentSpec(
+                "X", MC, "pi-noppr", f"informative-pessimistic+{option}", episodes=3, max_steps=400
+            ),
+            0,
+        )
+        for _ in range(3):
+            trainer.run_episode()
+        kept = [s for s in range(400) if trainer.retained_action[s] >= 0]
+        # a kept state's optimal action, read at the middle of its bin
+        d = trainer.discretiser
+        mids = {
+            s: {
+                "position": d.lows[0] + (s // 20 + 0.5) * d.widths[0],
+                "velocity": d.lows[1] + (s % 20 + 0.5) * d.widths[1],
+            }
+            for s in kept
+        }
+        wrong[option] = sum(trainer.retained_action[s] != optimal_action(MC, mids[s]) for s in kept) / len(
+            kept
+        )
+    assert wrong["accumulate"] > wrong["repeat"] + 0.1

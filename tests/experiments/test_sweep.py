@@ -52,6 +52,24 @@ def test_one_at_a_time_settings_change_one_axis_from_the_base():
     assert len({s.directory for s in product.settings}) == 8
 
 
+def test_named_settings_and_the_new_readings_change_only_what_they_can():
+    text = SMALL.replace('design = "one-at-a-time"', 'design = "one-at-a-time"\nalso = ["paper-literal"]')
+    text += 'wrong_accumulates = [false, true]\nunavailable = ["asked-again", "lost"]\nbins = ["equal", "offset"]\n'
+    config = parse_sweep(text)
+    by_name = {s.name: {spec.name: spec for spec in s.specs} for s in config.settings}
+    literal = by_name["paper-literal"]["PI-R"]
+    assert (literal.goal_reward, literal.mc_start, literal.goal_position) == (0.0, "paper", "paper")
+    assert config.settings[-1].params["ppr_decay"] == 0.05  # the rest is the base
+    accumulates = by_name["wrong_accumulates=true"]
+    assert accumulates["PI-R-NOPPR"].user == "informative-realistic+accumulate"
+    assert accumulates["UQL"].user is None and accumulates["MCRDR-HALF"].user == "rules:mc_half"
+    lost = by_name["unavailable=lost"]
+    assert lost["PI-R"].unavailable == "lost" and lost["UQL"].unavailable == "asked-again"
+    assert by_name["bins=offset"]["UQL"].bins == "offset"
+    with pytest.raises(ConfigError, match="'also' must be an array of named settings: paper-literal"):
+        parse_sweep(text.replace('"paper-literal"', '"paper-literl"'))
+
+
 @pytest.mark.parametrize(
     ("text", "where", "message"),
     [
