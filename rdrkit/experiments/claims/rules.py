@@ -7,6 +7,8 @@ interactions per run; "similar" and "no significant difference" are within +-10%
 
 from __future__ import annotations
 
+import itertools
+
 from .model import BETTER, COUNT, SIMILAR, Runs, claim
 from .stats import Test
 
@@ -144,3 +146,45 @@ def _few_car(r: Runs) -> list[Test]:
 )
 def _improve_car(r: Runs) -> list[Test]:
     return [r.greater("SC-RDR", "SC-STATE", "reward")]
+
+
+#: Tables 6 and 7 print every rule-study percentage as "<0.01%".
+TABLE_PCT = 0.01
+
+
+@claim(
+    "state-interactions-fall-with-knowledge",
+    *MC_STATE_BASED,
+    text="The less a state-based user knows, the fewer interactions it gives: FULL > HALF > QUARTER > MIDDLE",
+    where="section 6.3.1, Table 6",
+    kind=BETTER,
+    threshold="MCP-FULL > MCP-HALF > MCP-QUAR > MCP-MID in interactions per run, each step one-sided",
+)
+def _knowledge_order(r: Runs) -> list[Test]:
+    return [r.greater(f"MCP-{a}", f"MCP-{b}", "interactions") for a, b in itertools.pairwise(LIMITS)]
+
+
+@claim(
+    "rules-under-001pct",
+    *MC_RULE_BASED,
+    "SC-RDR",
+    text="Rule-based agents interact on less than 0.01% of their steps",
+    where="Tables 6, 7",
+    kind=BETTER,
+    threshold=f"each rule-based agent's interaction % < {TABLE_PCT:g}",
+)
+def _rules_pct(r: Runs) -> list[Test]:
+    return [r.below(n, "interaction_pct", TABLE_PCT) for n in (*MC_RULE_BASED, "SC-RDR")]
+
+
+@claim(
+    "state-rule-study-under-001pct",
+    *MC_STATE_BASED,
+    "SC-STATE",
+    text="The rule study's state-based agents interact on less than 0.01% of their steps",
+    where="Tables 6, 7",
+    kind=BETTER,
+    threshold=f"each of MCP-FULL/HALF/QUAR/MID and SC-STATE's interaction % < {TABLE_PCT:g}",
+)
+def _state_pct(r: Runs) -> list[Test]:
+    return [r.below(n, "interaction_pct", TABLE_PCT) for n in (*MC_STATE_BASED, "SC-STATE")]
