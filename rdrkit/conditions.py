@@ -16,14 +16,16 @@ from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from rdrkit.errors import MissingFeatureError
+from rdrkit.errors import CategoryOrderError, MissingFeatureError
 from rdrkit.span import Span
 
 __all__ = [
     "Span",
     "Feature",
     "Number",
+    "Symbol",
     "Compare",
+    "Member",
     "Truth",
     "FeatureTest",
     "Not",
@@ -32,6 +34,7 @@ __all__ = [
     "Group",
     "Condition",
     "Operand",
+    "Value",
     "COMPARISON_OPS",
     "FLIPPED_OP",
     "evaluate",
@@ -64,7 +67,17 @@ class Number:
             object.__setattr__(self, "text", _number_text(self.value))
 
 
-Operand = Feature | Number
+@dataclass(frozen=True, slots=True)
+class Symbol:
+    """A category value named in a condition (``rain`` in ``weather == rain``)."""
+
+    name: str
+    span: Span | None = _NO_SPAN
+
+
+Operand = Feature | Number | Symbol
+#: A feature's value in a case: a number, a Boolean, or a category value by name.
+Value = float | bool | str
 
 COMPARISON_OPS = ("<", "<=", ">", ">=", "==", "!=")
 # ``a OP b`` is the same test as ``b FLIPPED_OP[OP] a``.
@@ -73,7 +86,11 @@ FLIPPED_OP = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="
 
 @dataclass(frozen=True, slots=True)
 class Compare:
-    """``left op right`` between a feature and a number (either side), or two numbers (``1==1``)."""
+    """``left op right``: a feature and a number (either side), two numbers (``1==1``), two
+    features (``left-distance < right-distance``), or a category feature and one of its values
+    (``weather == rain``: ``right`` a ``Symbol``, or a ``Feature`` that names a value of the
+    category, which ``evaluate`` reads as one when the case gives the left feature a name).
+    """
 
     left: Operand
     op: str
@@ -88,6 +105,23 @@ class Compare:
             return self.right.name, FLIPPED_OP[self.op], self.left.value
         assert isinstance(self.left, Number) and isinstance(self.right, Number)
         return None, self.op, self.left.value
+
+
+@dataclass(frozen=True, slots=True)
+class Member:
+    """``feature in {a, b}`` (``negated``: ``feature not in {a, b}``): one of a set of values.
+
+    ``items`` are category values (``Symbol``) or numbers (``Number``), as written.
+    """
+
+    feature: Feature
+    items: tuple[Symbol | Number, ...]
+    negated: bool = False
+    span: Span | None = _NO_SPAN
+
+    def values(self) -> frozenset[str | float]:
+        """The set's values: the names of its symbols and the numbers' values."""
+        return frozenset(i.name if isinstance(i, Symbol) else i.value for i in self.items)
 
 
 @dataclass(frozen=True, slots=True)
@@ -138,7 +172,7 @@ class Group:
     span: Span | None = _NO_SPAN
 
 
-Condition = Compare | Truth | FeatureTest | Not | And | Or | Group
+Condition = Compare | Member | Truth | FeatureTest | Not | And | Or | Group
 
 
 def _number_text(value: float) -> str:
@@ -167,7 +201,7 @@ def _compare(a: float, op: str, b: float) -> bool:
     return result
 
 
-def evaluate(condition: Condition, case: Mapping[str, float | bool]) -> bool:
+def evaluate(condition: Condition, case: Mapping[str, Value]) -> bool:
     """Whether ``condition`` holds on ``case``. Reads only the features it needs.
 
     The commonest conditions (a comparison, a bare feature, ``AND``/``OR``) are read first and
@@ -187,18 +221,20 @@ def evaluate(condition: Condition, case: Mapping[str, float | bool]) -> bool:
         if isinstance(right, Number):
             b = right.value
         else:
-            try:
-                b = case[right.name]
-            except KeyError:
-                raise MissingFeatureError(right.name, tuple(case)) from None
+            b = _right_value(a, right, case, c.op)
         try:
             test = _OPS.get(c.op)
         except TypeError:  # an unhashable op (a Compare built by hand): unknown, as any other
             test = None
         if test is None:
             raise ValueError(f"unknown comparison operator {c.op!r}")
-        result: bool = test(a, b)
+        try:
+            result: bool = test(a, b)
+        except TypeError:  # a category value ordered against a number: weather < 3
+            raise CategoryOrderError(_name_of(left), c.op) from None
         return result
+    if c.__class__ is Member:
+        return _member(c, case)
     if c.__class__ is FeatureTest:
         try:
             value = case[c.name]
@@ -219,9 +255,17 @@ def evaluate(condition: Condition, case: Mapping[str, float | bool]) -> bool:
     while isinstance(c, Group):
         c = c.inner
     if isinstance(c, Compare):
-        left_value = c.left.value if isinstance(c.left, Number) else _value(case, c.left.name)
-        right_value = c.right.value if isinstance(c.right, Number) else _value(case, c.right.name)
-        return _compare(left_value, c.op, right_value)
+        left_value = _left_value(c.left, case)
+        if isinstance(c.right, Number):
+            right_value: float | bool | str = c.right.value
+        else:
+            right_value = _right_value(left_value, c.right, case, c.op)
+        try:
+            return _compare(left_value, c.op, right_value)
+        except TypeError:
+            raise CategoryOrderError(_name_of(c.left), c.op) from None
+    if isinstance(c, Member):
+        return _member(c, case)
     if isinstance(c, FeatureTest):
         return bool(_value(case, c.name))
     if isinstance(c, Truth):
@@ -241,6 +285,43 @@ def evaluate(condition: Condition, case: Mapping[str, float | bool]) -> bool:
     raise TypeError(f"not a condition: {c!r}")
 
 
+def _left_value(left: Operand, case: Mapping[str, Value]) -> Value:
+    if isinstance(left, Number):
+        return left.value
+    if isinstance(left, Symbol):
+        return left.name
+    return _value(case, left.name)
+
+
+def _right_value(a: Value, right: Feature | Symbol, case: Mapping[str, Value], op: str) -> Value:
+    """The value of a comparison's right-hand name, given the left-hand value ``a``.
+
+    A ``Symbol`` is a category value; so is a ``Feature`` when ``a`` is one (a category is
+    compared with one of its values, ``weather == rain``, where the parser did not know
+    ``weather`` as a category); otherwise it is the feature's value in the case.
+    """
+    if right.__class__ is Symbol or a.__class__ is str:
+        if op != "==" and op != "!=":
+            raise CategoryOrderError(None, op)
+        return right.name
+    b = _value(case, right.name)
+    if b.__class__ is str and op != "==" and op != "!=":
+        raise CategoryOrderError(right.name, op)
+    return b
+
+
+def _name_of(o: Operand) -> str | None:
+    return o.name if isinstance(o, Feature) else None
+
+
+def _member(c: Member, case: Mapping[str, Value]) -> bool:
+    v = _value(case, c.feature.name)
+    for item in c.items:
+        if v == (item.name if item.__class__ is Symbol else item.value):  # type: ignore[union-attr]
+            return not c.negated
+    return c.negated
+
+
 def _operator(op: str) -> Callable[[Any, Any], Any] | None:
     try:
         return _OPS.get(op)
@@ -248,7 +329,7 @@ def _operator(op: str) -> Callable[[Any, Any], Any] | None:
         return None
 
 
-def _value(case: Mapping[str, float | bool], name: str) -> float | bool:
+def _value(case: Mapping[str, Value], name: str) -> Value:
     try:
         return case[name]
     except KeyError:
@@ -289,4 +370,6 @@ def features_read(condition: Condition) -> tuple[str, ...]:
             for side in (c.left, c.right):
                 if isinstance(side, Feature):
                     seen.setdefault(side.name)
+        elif isinstance(c, Member):
+            seen.setdefault(c.feature.name)
     return tuple(seen)

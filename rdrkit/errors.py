@@ -14,6 +14,7 @@ __all__ = [
     "RdrSyntaxError",
     "RdrValueError",
     "MissingFeatureError",
+    "CategoryOrderError",
     "RuleDoesNotHoldError",
     "CornerstoneConflictError",
     "did_you_mean",
@@ -89,6 +90,22 @@ class MissingFeatureError(RdrkitError, KeyError):
         elif self.known:
             msg += f" (it has: {', '.join(self.known)})"
         return msg
+
+
+class CategoryOrderError(RdrkitError, ValueError):
+    """A category value compared with ``<``, ``<=``, ``>`` or ``>=``: categories have no order."""
+
+    def __init__(self, feature: str | None, op: str) -> None:
+        super().__init__(feature, op)
+        self.feature = feature
+        self.op = op
+
+    def __str__(self) -> str:
+        what = f"{self.feature} is a category" if self.feature else "a category value"
+        return (
+            f"{what}: {self.op} compares numbers, and categories have no order "
+            "(compare a category with ==, != or in {...})"
+        )
 
 
 class RuleDoesNotHoldError(RdrkitError, ValueError):

@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, replace
 
-from rdrkit.conditions import Condition, Span
+from rdrkit.conditions import Condition, Span, Value
 from rdrkit.errors import RdrValueError
 
 __all__ = [
@@ -29,11 +29,12 @@ __all__ = [
     "Node",
     "KnowledgeBase",
     "DEFAULT_NO_ADVICE",
+    "FEATURE_TYPES",
 ]
 
 DEFAULT_NO_ADVICE = "EXPLORE"
-
-Value = float | bool
+#: The types a feature may have (``@feature NAME TYPE``).
+FEATURE_TYPES = ("number", "bool", "category")
 
 
 @dataclass(frozen=True, slots=True)
@@ -88,11 +89,14 @@ class Provenance:
 
 @dataclass(frozen=True, slots=True)
 class FeatureSpec:
-    """A feature of the schema: its name, type (``"number"`` or ``"bool"``) and domain.
+    """A feature of the schema: its name, type (``"number"``, ``"bool"`` or ``"category"``) and domain.
 
     A number feature has an optional closed range ``[low, high]`` and optionally a finite set
     of allowed ``values`` (the self-driving car's velocity: 1, 1.5, ..., 5). ``bins`` is how
-    many equal-width bins the tabular agents cut its range into (None: their default).
+    many equal-width bins the tabular agents cut its range into (None: their default). A
+    category feature has its ``categories``, by name, in order: a value's position is its
+    integer code where features are numbers (an environment's Discrete observation, the
+    compiled engines' feature vector).
     """
 
     name: str
@@ -103,10 +107,28 @@ class FeatureSpec:
     description: str | None = None
     span: Span | None = field(default=None, compare=False, repr=False)
     bins: int | None = None
+    categories: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
-        if self.type not in ("number", "bool"):
-            raise RdrValueError(f"feature {self.name!r}: type must be 'number' or 'bool', not {self.type!r}")
+        if self.type not in FEATURE_TYPES:
+            raise RdrValueError(
+                f"feature {self.name!r}: type must be 'number', 'bool' or 'category', not {self.type!r}"
+            )
+        if (self.type == "category") != (self.categories is not None):
+            raise RdrValueError(
+                f"feature {self.name!r}: a category feature has categories, and only a category feature"
+            )
+
+    def code(self, value: Value) -> float:
+        """The number a value of this feature is in a feature vector (a category's position)."""
+        if self.categories is not None and isinstance(value, str):
+            try:
+                return float(self.categories.index(value))
+            except ValueError:
+                raise RdrValueError(
+                    f"{value!r} is not a category of {self.name} ({', '.join(self.categories)})"
+                ) from None
+        return float(value)  # type: ignore[arg-type]  # a str of a non-category: refused by float
 
 
 @dataclass(frozen=True, slots=True)

@@ -33,7 +33,7 @@ class Kind(StrEnum):
     CONSTANT = "constant"  # TRUE and FALSE; true and false in a cornerstone case
     NAME = "name"  # a feature name, a feature kind, a metadata key
     NUMBER = "number"
-    OPERATOR = "operator"  # < <= == != >= >
+    OPERATOR = "operator"  # < <= == != >= >, in and not in before a {set}
     CONCLUSION = "conclusion"  # GO LEFT, EXPLORE
     STRING = "string"  # "quoted", and the bare values of an @added line
     DIRECTIVE = "directive"  # @title ... @cornerstone, @added
@@ -68,6 +68,7 @@ KIND_OF: Mapping[str, Kind] = {
     "NAME": Kind.NAME,
     "NUMBER": Kind.NUMBER,
     "COMPARE_OP": Kind.OPERATOR,
+    "IN_OP": Kind.OPERATOR,
     "CONCLUSION": Kind.CONCLUSION,
     "STRING": Kind.STRING,
     "BARE": Kind.STRING,
@@ -121,10 +122,8 @@ def states() -> Mapping[str, tuple[Rule, ...]]:
             root.append(Rule(t.pattern.to_regexp(), _kind(t.name, literal)))
     pattern = {name: by_name[name].pattern.to_regexp() for name in ("NAME", "NUMBER", "STRING", "ENV_ID")}
     pattern["BARE"] = _bare(pattern["NAME"], pattern["STRING"])
-    if "|false|true)" not in by_name["CORNERSTONE_LINE"].pattern.to_regexp():
-        raise AssertionError(
-            "a cornerstone value is no longer a number, true or false (rdr.lark's CASE_PAIR)"
-        )
+    if f"|{pattern['NAME']})(?![A-Za-z0-9_.-])" not in by_name["CORNERSTONE_LINE"].pattern.to_regexp():
+        raise AssertionError("a cornerstone value is no longer a number or a name (rdr.lark's CASE_PAIR)")
     line_end = [_SPACES, _COMMENT]
     case = [
         Rule(pattern["NAME"] + r"(?=[ \t]*=)", Kind.NAME),
@@ -132,6 +131,7 @@ def states() -> Mapping[str, tuple[Rule, ...]]:
         Rule(",", Kind.PUNCTUATION),
         Rule(pattern["NUMBER"], Kind.NUMBER),
         Rule(r"(?:false|true)(?![A-Za-z0-9_.-])", Kind.CONSTANT),
+        Rule(pattern["NAME"], Kind.NAME),  # a category value, by name
     ]
     provenance = [
         Rule(pattern["NAME"] + "(?==)", Kind.NAME),

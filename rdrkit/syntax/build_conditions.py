@@ -20,10 +20,12 @@ from rdrkit.conditions import (
     Feature,
     FeatureTest,
     Group,
+    Member,
     Not,
     Number,
     Or,
     Span,
+    Symbol,
     Truth,
 )
 from rdrkit.syntax.terminals import lower_keywords
@@ -36,7 +38,7 @@ C = TypeVar("C")
 # evaluation of conditions recurse.
 MAX_CONDITION_DEPTH = 100
 # Feature names that a Python user may mean as numbers (float("nan") and float("inf") parse).
-_NOT_FINITE = frozenset({"nan", "inf", "infinity"})
+NOT_FINITE = _NOT_FINITE = frozenset({"nan", "inf", "infinity"})
 # The parts of a COMPARISON token, whose shape the grammar checked.
 _COMPARISON = re.compile(r"(\S+?)[ \t]*(<=|>=|==|!=|<|>)[ \t]*(\S+)")
 
@@ -52,6 +54,10 @@ def deep_error(error: Callable[..., Exception], span: Span) -> Exception:
         span,
         hint="split it into simpler rules; nothing needs that many parentheses",
     )
+
+
+def _item_text(item: Symbol | Number) -> str:
+    return item.name if isinstance(item, Symbol) else item.text
 
 
 def token_span(tok: Token) -> Span:
@@ -76,6 +82,7 @@ class ConditionBuilder:
     """
 
     _depth: dict[int, int]  # id(condition) -> nesting depth (>= 3), for the rule being read
+    _categories: dict[str, tuple[str, ...]]  # the header's category features, for the file being read
     _atoms: dict[str, str | tuple[str, float]]  # an operand's text -> the name, or (text, float)
 
     def _error(self, message: str, span: Span, hint: str | None = None) -> Exception:
@@ -155,14 +162,61 @@ class ConditionBuilder:
         if len(c) == 1:
             made = self._comparison(c[0])
             if isinstance(made.left, Feature) and isinstance(made.right, Feature):
-                raise self._two_features(made.left, made.op, made.right)
+                return self._two_names(made)
             return made
         left_tok, op, right_tok = c
         left = self.feature([left_tok]) if left_tok.type == "NAME" else self.number([left_tok])
         right = self.feature([right_tok]) if right_tok.type == "NAME" else self.number([right_tok])
+        made = Compare(left, op.value, right, join_spans(left.span, right.span))
         if isinstance(left, Feature) and isinstance(right, Feature):
-            raise self._two_features(left, op.value, right)
-        return Compare(left, op.value, right, join_spans(left.span, right.span))
+            return self._two_names(made)
+        return made
+
+    def _two_names(self, made: Compare) -> Compare:
+        """``a op b`` between two names: a category and its value, or two features."""
+        left, right = made.left, made.right
+        assert isinstance(left, Feature) and isinstance(right, Feature)
+        for side in (right, left):
+            if side.name in _NOT_FINITE:
+                raise self._two_features(left, made.op, right)
+        categories = self._categories.get(left.name)
+        if categories is None:
+            return made
+        if made.op not in ("==", "!="):
+            raise self._error(
+                f"{left.name} is a category; {made.op} compares numbers, and categories have no order",
+                made.span or Span(0, 0, 0, 0),
+                hint=f"write {left.name} == {right.name}, {left.name} != {right.name} "
+                f"or {left.name} in {{{right.name}, ...}}",
+            )
+        return Compare(left, made.op, Symbol(right.name, right.span), made.span)
+
+    def member(self, c: list[Any]) -> Member:
+        name, op, _lbrace, items, rbrace = c
+        feature = self.feature([name])
+        negated = op.value.startswith("not")
+        span = join_spans(feature.span, token_span(rbrace))
+        seen: set[str | float] = set()
+        for item in items:
+            key = item.name if isinstance(item, Symbol) else item.value
+            if key in seen:
+                raise self._error(
+                    f"{_item_text(item)} is in the set twice", item.span or span or Span(0, 0, 0, 0)
+                )
+            seen.add(key)
+        return Member(feature, tuple(items), negated, span)
+
+    def member_list(self, c: list[Any]) -> list[Symbol | Number]:
+        if len(c) == 1:
+            return [self._member_item(c[0])]
+        items: list[Symbol | Number] = c[0]
+        items.append(self._member_item(c[2]))
+        return items
+
+    def _member_item(self, tok: Token) -> Symbol | Number:
+        if tok.type == "NUMBER":
+            return self.number([tok])
+        return Symbol(self._name(tok), token_span(tok))
 
     def _comparison(self, tok: Token) -> Compare:
         """The ``Compare`` of one COMPARISON token (``velocity <= 0``, ``1==1``)."""

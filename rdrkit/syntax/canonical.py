@@ -7,7 +7,8 @@ one regular expression match a line and builds the model directly: no token, no 
 no LALR step.
 
 It must build exactly what the full parser builds (the same tree, spans and comments), so
-it takes only what it is certain of: a condition of comparisons, bare features and
+it takes only what it is certain of: a condition of comparisons (a category's, ``weather ==
+rain``, excepted), bare features and
 ``TRUE``/``FALSE`` joined by all ``AND`` or all ``OR``; indentation by spaces; lines under
 ``_MAX_LINE`` characters. On anything else, and on every error, it raises ``Bail``, and the
 caller parses the whole text with the full parser, which gives the tree or the located
@@ -27,7 +28,9 @@ from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Num
 from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance, Value
 from rdrkit.span import line_span
 from rdrkit.syntax import terminals
+from rdrkit.syntax.build_conditions import NOT_FINITE as _NOT_FINITE
 from rdrkit.syntax.canonical_lines import ATOMS, PAIRS, Bail, OpenRule, patterns
+from rdrkit.syntax.header import categories_of
 from rdrkit.syntax.postlex import SourceLines
 from rdrkit.syntax.transform import cornerstone_case, provenance_of
 
@@ -71,6 +74,7 @@ class _Reader:
         self.names: dict[str, str] = {}  # one string per feature name, as the full parser shares
         self.numbers: dict[str, float] = {}
         self.keywords = terminals.lower_keywords()
+        self.categories: dict[str, tuple[str, ...]] = {}  # the header's category features
 
     def read(
         self, source: str, read_header: Callable[[str], tuple[Header, int]]
@@ -81,6 +85,7 @@ class _Reader:
         if line:
             header, self.comments = read_header(text[:pos])
             self.previous_code = line
+            self.categories = categories_of(header)
         line += 1
         p = patterns()
         line_re, rule_re = p.line.match, p.rule.match
@@ -284,8 +289,12 @@ class _Reader:
 
     def _compare(self, left: str, op: str, right: str, line: int, col: int, rcol: int) -> Compare:
         lhs, rhs = self._operand(left, line, col), self._operand(right, line, rcol)
-        if lhs.__class__ is Feature and rhs.__class__ is Feature:
-            raise Bail  # two features: an error
+        if (
+            lhs.__class__ is Feature
+            and rhs.__class__ is Feature
+            and (left in self.categories or left in _NOT_FINITE or right in _NOT_FINITE)
+        ):
+            raise Bail  # a category and its value, or an error: the full parser's
         return Compare(lhs, op, rhs, line_span(line, col, rcol + len(right)))
 
     def _any_condition(self, line: int, line_start: int, start: int, stop: int) -> Condition:

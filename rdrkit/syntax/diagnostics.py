@@ -28,6 +28,7 @@ _DESCRIBED = {
     "NAME": "a feature name",
     "CONCLUSION": "a conclusion (upper-case words such as GO LEFT)",
     "COMPARISON": "a comparison such as velocity > 0",
+    "IN_OP": "in {...} or not in {...}",
     "NUMBER": "a number",
     "COMPARE_OP": "a comparison (<, <=, >, >=, ==, !=)",
     "STRING": 'a quoted string ("...")',
@@ -57,6 +58,12 @@ def words() -> dict[str, str]:
 def expected_words(names: set[str] | frozenset[str]) -> str:
     """``names`` (lark terminal names) as an English list, never lark's internal names."""
     names = set(names)
+    # A quoted conclusion is a conclusion, and "in {...}" a comparison, to the reader: the
+    # longer descriptions of CONCLUSION and COMPARE_OP name them.
+    if "CONCLUSION" in names:
+        names.discard("STRING")
+    if "COMPARE_OP" in names:
+        names.discard("IN_OP")
     listed: list[str] = []
     if _CONDITION_START - {"COMPARISON"} <= names:
         names -= _CONDITION_START

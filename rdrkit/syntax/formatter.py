@@ -13,9 +13,23 @@ from __future__ import annotations
 import json
 import math
 import re
+from functools import cache
 from typing import Any
 
-from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Not, Number, Or, Truth
+from rdrkit.conditions import (
+    And,
+    Compare,
+    Condition,
+    Feature,
+    FeatureTest,
+    Group,
+    Member,
+    Not,
+    Number,
+    Or,
+    Symbol,
+    Truth,
+)
 from rdrkit.errors import RdrkitError, RdrValueError
 from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance
 
@@ -24,6 +38,7 @@ __all__ = [
     "format_condition",
     "format_case",
     "format_provenance",
+    "format_conclusion",
     "format_checked",
     "count_comments",
     "FormatCheckError",
@@ -33,6 +48,14 @@ __all__ = [
 INDENT = "  "
 _NONE = Comments()
 _BARE = re.compile(r'[^\s"#=]+')
+
+
+@cache
+def _terminal(name: str) -> re.Pattern[str]:
+    """The grammar's terminal ``name`` (NAME, CONCLUSION), to tell what may be written bare."""
+    from rdrkit.syntax import terminals
+
+    return re.compile(terminals.regexp(name))
 
 
 class FormatCheckError(RdrkitError, RuntimeError):
@@ -58,11 +81,28 @@ def _bare_or_string(text: str) -> str:
     return text if _BARE.fullmatch(text) else _string(text)
 
 
+def _case_value(v: float | bool | str) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        if not _terminal("NAME").fullmatch(v) or v in ("true", "false"):
+            raise RdrValueError(f"cannot write {v!r} as a category value in a .rdr file (a lower-case name)")
+        return v
+    return _number(v)
+
+
 def format_case(case: Case) -> str:
-    """``position=-0.52, velocity=0.0031`` (Booleans ``true``/``false``); reads back exactly."""
-    return ", ".join(
-        f"{k}={('true' if v else 'false') if isinstance(v, bool) else _number(v)}" for k, v in case.items()
-    )
+    """``position=-0.52, velocity=0.0031`` (Booleans ``true``/``false``, categories by name);
+    reads back exactly."""
+    return ", ".join(f"{k}={_case_value(v)}" for k, v in case.items())
+
+
+def format_conclusion(label: str) -> str:
+    """A conclusion as the language writes it: bare upper-case words (``GO LEFT``) where the
+    label is such words, single-spaced; in quotes otherwise (``"Iris-setosa"``, ``"1"``)."""
+    if _terminal("CONCLUSION").fullmatch(label) and " ".join(label.split()) == label:
+        return label
+    return _string(label)  # "" too, which does not read back: format_checked refuses it
 
 
 def format_provenance(p: Provenance) -> str:
@@ -82,8 +122,8 @@ def format_provenance(p: Provenance) -> str:
 # ---- conditions -------------------------------------------------------------------------
 
 
-def _operand(o: Feature | Number) -> str:
-    return o.name if isinstance(o, Feature) else (o.text or _number(o.value))
+def _operand(o: Feature | Number | Symbol) -> str:
+    return o.text or _number(o.value) if isinstance(o, Number) else o.name
 
 
 def _sub(c: Condition, parent: type) -> str:
@@ -101,6 +141,9 @@ def format_condition(c: Condition) -> str:
         return f"{_operand(c.left)} {c.op} {_operand(c.right)}"
     if isinstance(c, FeatureTest):
         return c.name
+    if isinstance(c, Member):
+        items = ", ".join(_operand(i) for i in c.items)
+        return f"{c.feature.name} {'not in' if c.negated else 'in'} {{{items}}}"
     if isinstance(c, Truth):
         return "TRUE" if c.value else "FALSE"
     if isinstance(c, Group):
@@ -141,20 +184,22 @@ def _header_lines(h: Header) -> list[tuple[str, str]]:
             text += f" [{_number(f.low if f.low is not None else -math.inf)}, {_number(f.high if f.high is not None else math.inf)}]"
         if f.values is not None:
             text += " {" + ", ".join(_number(v) for v in f.values) + "}"
+        if f.categories is not None:
+            text += " {" + ", ".join(f.categories) + "}"
         if f.bins is not None:
             text += f" bins={f.bins}"
         if f.description is not None:
             text += f" {_string(f.description)}"
         lines.append((f"feature:{f.name}", text))
     for c in h.conclusions:
-        text = f"@conclusion {c.name}"
+        text = f"@conclusion {format_conclusion(c.name)}"
         if c.action is not None:
             text += f" -> {c.action}"
         if c.description is not None:
             text += f" {_string(c.description)}"
         lines.append((f"conclusion:{c.name}", text))
     if h.no_advice is not None:
-        lines.append(("no-advice", f"@no-advice {h.no_advice}"))
+        lines.append(("no-advice", f"@no-advice {format_conclusion(h.no_advice)}"))
     for key, value in h.meta:
         lines.append((f"meta:{key}", f"@meta {key} {_string(value)}"))
     return lines
@@ -190,7 +235,12 @@ def _format_nodes(root: Node, out: list[str]) -> None:
             _emit(out, indent, item[2], f"{indent}NO {item[1]} NODE")
             continue
         node = item[1]
-        _emit(out, indent, node.comments, f"{indent}IF {format_condition(node.condition)}: {node.conclusion}")
+        _emit(
+            out,
+            indent,
+            node.comments,
+            f"{indent}IF {format_condition(node.condition)}: {format_conclusion(node.conclusion)}",
+        )
         inner = indent + INDENT
         if node.cornerstone is not None:
             out.append(f"{inner}@cornerstone {format_case(node.cornerstone)}".rstrip())

@@ -16,10 +16,20 @@ from lark import Token
 
 from rdrkit.conditions import Span
 from rdrkit.errors import RdrSyntaxError, did_you_mean
-from rdrkit.kb import Comments, ConclusionSpec, FeatureSpec, Header, Provenance
+from rdrkit.kb import FEATURE_TYPES, Comments, ConclusionSpec, FeatureSpec, Header, Provenance
 from rdrkit.syntax.postlex import SourceLines
 
-__all__ = ["HeaderLine", "header_line", "build_header", "number", "provenance_from_items", "PROVENANCE_KEYS"]
+__all__ = [
+    "Categories",
+    "categories_of",
+    "quoted_conclusion",
+    "HeaderLine",
+    "header_line",
+    "build_header",
+    "number",
+    "provenance_from_items",
+    "PROVENANCE_KEYS",
+]
 
 PROVENANCE_KEYS = ("by", "at", "episode", "step", "note")
 _SINGLE = ("title", "description", "env", "source", "no-advice")
@@ -34,6 +44,32 @@ _ORDER = {
     "no-advice": 6,
     "meta": 7,
 }
+
+
+@dataclass(slots=True)
+class Categories:
+    """The ``{a, b, c}`` of a category feature's line, as its NAME tokens (and its ``{``)."""
+
+    names: list[Token]
+    brace: Token
+
+
+def categories_of(header: Header) -> dict[str, tuple[str, ...]]:
+    """The header's category features: name -> its categories."""
+    return {f.name: f.categories for f in header.features if f.categories is not None}
+
+
+def quoted_conclusion(tok: Token, lines: SourceLines) -> str:
+    """The label of a quoted conclusion (``"Iris-setosa"``); a located error for ``""``."""
+    text = decode_string(tok, lines)
+    if not text.strip():
+        raise _fail(
+            lines,
+            "a conclusion is not empty",
+            tok,
+            hint='write a label between the quotes, e.g. "Iris-setosa"',
+        )
+    return text
 
 
 @dataclass(slots=True)
@@ -109,14 +145,17 @@ def header_line(field: str, c: list[Any], lines: SourceLines) -> HeaderLine:
         )
     assert field == "feature"
     name, kind, rng, values, bins_item, text_tok = c[1:]
-    if kind.value not in ("number", "bool"):
-        guess = did_you_mean(kind.value, ("number", "bool"))
+    if kind.value not in FEATURE_TYPES:
+        guess = did_you_mean(kind.value, FEATURE_TYPES)
         raise _fail(
             lines,
-            f"a feature's type is number or bool, not {kind.value}",
+            f"a feature's type is category, number or bool, not {kind.value}",
             kind,
-            hint=f"did you mean {guess}?" if guess else "write number or bool",
+            hint=f"did you mean {guess}?" if guess else "write number, bool or category",
         )
+    categories = _categories(name.value, kind, rng, values, bins_item, lines)
+    if categories is not None:
+        values = None
     low = high = None
     if rng is not None:
         low, high = number(rng[0], lines), number(rng[1], lines)
@@ -143,8 +182,52 @@ def header_line(field: str, c: list[Any], lines: SourceLines) -> HeaderLine:
         description,
         Span((at.line or 0), (at.column or 0), (name.end_line or 0), (name.end_column or 0)),
         bins,
+        categories,
     )
     return HeaderLine(f"feature:{spec.name}", field, spec, (at.line or 0), (at.column or 0))
+
+
+def _categories(
+    feature: str, kind: Token, rng: Any, values: Any, bins_item: Any, lines: SourceLines
+) -> tuple[str, ...] | None:
+    """The categories of a feature line: ``{a, b}`` of names, for a category feature only."""
+    named = isinstance(values, Categories)
+    if kind.value != "category":
+        if named:
+            raise _fail(
+                lines,
+                f"{feature} is a {kind.value} feature; only a category feature has values by name",
+                values.brace,
+                hint=f"write @feature {feature} category {{...}}, or numbers between the braces",
+            )
+        return None
+    if not named:
+        where = values is None and rng is None
+        raise _fail(
+            lines,
+            f"a category feature lists its values by name: @feature {feature} category {{a, b, c}}"
+            if where
+            else f"{feature} is a category feature; its values are names, not numbers or a range",
+            kind,
+            hint=f"write @feature {feature} category {{low, middle, high}}",
+        )
+    if rng is not None:
+        raise _fail(lines, f"{feature} is a category feature; only number features have a range", rng[0])
+    if bins_item is not None:
+        raise _fail(lines, f"{feature} is a category feature; only number features have bins", bins_item[0])
+    seen: dict[str, Token] = {}
+    for tok in values.names:
+        if tok.value in ("true", "false"):
+            raise _fail(
+                lines,
+                f"{tok.value} is not a category name (true and false are Boolean values)",
+                tok,
+                hint=f"make {feature} a bool feature, or name the categories otherwise",
+            )
+        if tok.value in seen:
+            raise _fail(lines, f"{tok.value} is a category of {feature} twice", tok)
+        seen[tok.value] = tok
+    return tuple(seen)
 
 
 def _bins(item: tuple[Token, Token], feature: str, kind: str, lines: SourceLines) -> int:

@@ -126,7 +126,10 @@ def _indentation(s: Slip) -> Result | None:
 def _keyword_as_conclusion(s: Slip) -> Result | None:
     if s.kind in terminals.keywords() and (s.expected <= {"_NL"} or "CONCLUSION" in s.expected):
         words = ", ".join(terminals.keywords().values())
-        return None, f"a conclusion is upper-case words that are not keywords ({words})"
+        return (
+            None,
+            f'a conclusion is upper-case words that are not keywords ({words}), or a label in quotes ("IF")',
+        )
     return None
 
 
@@ -161,7 +164,10 @@ def _lower_case_word(s: Slip) -> Result | None:
     if s.value in terminals.lower_keywords():
         return None, f"keywords are upper case: write {terminals.lower_keywords()[s.value]}"
     if "CONCLUSION" in s.expected and "COMPARE_OP" not in s.expected:
-        return None, "conclusions are upper-case words (GO RIGHT, TURN LEFT)"
+        return (
+            None,
+            'conclusions are upper-case words (GO RIGHT, TURN LEFT), or any label in quotes ("Iris-setosa")',
+        )
     return None
 
 

@@ -137,6 +137,7 @@ def _with_parser_state(
     postlex.whole_file = whole_file
     transformer._depth.clear()
     transformer._atoms.clear()
+    transformer._categories = {}
     try:
         return parse(text, start)
     finally:

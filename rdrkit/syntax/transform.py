@@ -21,7 +21,16 @@ from rdrkit.conditions import Span
 from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance, Value
 from rdrkit.syntax import terminals
 from rdrkit.syntax.build_conditions import ConditionBuilder, token_span
-from rdrkit.syntax.header import HeaderLine, build_header, header_line, number, provenance_from_items
+from rdrkit.syntax.header import (
+    Categories,
+    HeaderLine,
+    build_header,
+    categories_of,
+    header_line,
+    number,
+    provenance_from_items,
+    quoted_conclusion,
+)
 from rdrkit.syntax.postlex import SourceLines
 
 __all__ = ["RdrTransformer", "cornerstone_case", "provenance_of"]
@@ -80,6 +89,7 @@ class RdrTransformer(ConditionBuilder):
         self.lines = SourceLines("<string>", "")
         self._depth: dict[int, int] = {}
         self._atoms: dict[str, str | tuple[str, float]] = {}
+        self._categories: dict[str, tuple[str, ...]] = {}
 
     # ---- helpers ----------------------------------------------------------------------
 
@@ -112,7 +122,9 @@ class RdrTransformer(ConditionBuilder):
 
     def header(self, children: list[HeaderLine]) -> Header:
         comments = [self._comments(item.line, item.line, item.line) for item in children]
-        return build_header(children, comments, self.lines)
+        header = build_header(children, comments, self.lines)
+        self._categories = categories_of(header)
+        return header
 
     def title(self, c: list[Any]) -> HeaderLine:
         return header_line("title", c, self.lines)
@@ -150,6 +162,16 @@ class RdrTransformer(ConditionBuilder):
         numbers: list[float] = c[0]
         numbers.append(number(c[2], self.lines))
         return numbers
+
+    def categories(self, c: list[Any]) -> Categories:
+        return Categories(c[1], c[0])
+
+    def name_list(self, c: list[Token]) -> list[Token]:
+        if len(c) == 1:
+            return [c[0]]
+        names: list[Token] = c[0]
+        names.append(c[2])
+        return names
 
     def bins(self, c: list[Token]) -> tuple[Token, Token]:
         return (c[0], c[2])
@@ -247,6 +269,8 @@ class RdrTransformer(ConditionBuilder):
     def conclusion(self, c: list[Token]) -> _Conclusion:
         self._depth.clear()  # the rule's condition is complete
         tok = c[0]
+        if tok.type == "STRING":
+            return _Conclusion(sys.intern(quoted_conclusion(tok, self.lines)), token_span(tok))
         text = tok.value if " " not in tok.value and "\t" not in tok.value else " ".join(tok.value.split())
         return _Conclusion(sys.intern(text), token_span(tok))  # one string per conclusion
 
@@ -280,11 +304,7 @@ class RdrTransformer(ConditionBuilder):
             return name.value, number, name
         if value.value in ("true", "false"):
             return name.value, value.value == "true", name
-        raise self._error(
-            f"{name.value}={value.value}: a case value is a number or true/false",
-            token_span(value),
-            hint=f"write {name.value}=true, {name.value}=false or a number",
-        )
+        return name.value, sys.intern(value.value), name  # a category value, by name
 
     def case_text(self, c: list[Case]) -> Case:
         return c[0]
@@ -297,6 +317,8 @@ def cornerstone_case(value: str, line: int, column: int, lines: SourceLines) -> 
         name, raw = m.group(1, 2)
         if raw == "true" or raw == "false":
             number: Value = raw == "true"
+        elif "a" <= raw[0] <= "z":
+            number = sys.intern(raw)  # a category value, by name
         else:
             number = float(raw)
             if not math.isfinite(number):

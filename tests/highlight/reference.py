@@ -30,6 +30,7 @@ _BY_TERMINAL = {
     "NAME": Kind.NAME,
     "NUMBER": Kind.NUMBER,
     "COMPARE_OP": Kind.OPERATOR,
+    "IN_OP": Kind.OPERATOR,
     "CONCLUSION": Kind.CONCLUSION,
     "STRING": Kind.STRING,
     "ENV_ID": Kind.ENV,
@@ -67,12 +68,14 @@ def parser_kinds(text: str) -> list[Kind]:
             mark(start + m.start(2), start + m.end(2), Kind.OPERATOR)
         elif terminal == "CORNERSTONE_LINE":
             mark(start, start + len("@cornerstone"), Kind.DIRECTIVE)
-            pair = f"({name})[ \t]*(=)[ \t]*({number}|true|false)"
+            pair = f"({name})[ \t]*(=)[ \t]*({number}|{name})"
             for m in re.finditer(pair, value):
                 mark(start + m.start(1), start + m.end(1), Kind.NAME)
                 mark(start + m.start(2), start + m.end(2), Kind.PUNCTUATION)
                 constant = m[3] in ("true", "false")
-                mark(start + m.start(3), start + m.end(3), Kind.CONSTANT if constant else Kind.NUMBER)
+                named = re.fullmatch(name, m[3]) is not None  # a category value
+                kind = Kind.CONSTANT if constant else Kind.NAME if named else Kind.NUMBER
+                mark(start + m.start(3), start + m.end(3), kind)
             for m in re.finditer(",", value):
                 mark(start + m.start(), start + m.end(), Kind.PUNCTUATION)
         elif terminal == "PROVENANCE_LINE":

@@ -122,8 +122,8 @@ def test_format_checked_refuses_to_lose_a_comment_or_change_the_tree():
     assert format_checked(kb, n) == CANONICAL
     with pytest.raises(FormatCheckError, match="lost"):
         format_checked(kb, n + 1)
-    # a tree the text cannot express (a conclusion that is not upper-case words)
-    bad = KnowledgeBase(Node(FeatureTest("a"), "go left"))
+    # a tree the text cannot express (an empty conclusion)
+    bad = KnowledgeBase(Node(FeatureTest("a"), ""))
     with pytest.raises(FormatCheckError):
         format_checked(bad)
 
