@@ -12,7 +12,7 @@ a number or a bool). Nothing here, and nothing anywhere in rdrkit, hands rule te
 from __future__ import annotations
 
 import operator
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Collection, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -39,6 +39,7 @@ __all__ = [
     "FLIPPED_OP",
     "evaluate",
     "features_read",
+    "resolve_categories",
     "walk",
 ]
 
@@ -97,13 +98,23 @@ class Compare:
     right: Operand
     span: Span | None = _NO_SPAN
 
+    @property
+    def numeric(self) -> bool:
+        """Whether this compares a feature with a number (either side), or two numbers: the
+        comparisons ``normalised`` describes (not two features, nor a category and its value)."""
+        return isinstance(self.left, Number) or isinstance(self.right, Number)
+
     def normalised(self) -> tuple[str | None, str, float]:
-        """(feature, op, number) with the feature on the left; feature None for ``1==1``."""
+        """(feature, op, number) with the feature on the left; feature None for ``1==1``.
+
+        Only for a ``numeric`` comparison.
+        """
         if isinstance(self.left, Feature) and isinstance(self.right, Number):
             return self.left.name, self.op, self.right.value
         if isinstance(self.right, Feature) and isinstance(self.left, Number):
             return self.right.name, FLIPPED_OP[self.op], self.left.value
-        assert isinstance(self.left, Number) and isinstance(self.right, Number)
+        if not (isinstance(self.left, Number) and isinstance(self.right, Number)):
+            raise ValueError(f"not a comparison with a number: {self!r}")
         return None, self.op, self.left.value
 
 
@@ -373,3 +384,32 @@ def features_read(condition: Condition) -> tuple[str, ...]:
         elif isinstance(c, Member):
             seen.setdefault(c.feature.name)
     return tuple(seen)
+
+
+def resolve_categories(condition: Condition, categories: Collection[str]) -> Condition:
+    """``condition`` with the right-hand name of each comparison whose left feature is one of
+    ``categories`` read as a category value (``Symbol``), as the parser reads it when the
+    file's header declares the category; ``condition`` itself when nothing changes.
+
+    For a schema known apart from the text (an environment's, a case's): ``weather == rain``
+    parsed without it compares two features.
+    """
+    if not categories:
+        return condition
+    c = condition
+    if isinstance(c, Compare):
+        if isinstance(c.left, Feature) and isinstance(c.right, Feature) and c.left.name in categories:
+            return Compare(c.left, c.op, Symbol(c.right.name, c.right.span), c.span)
+        return c
+    if isinstance(c, Not):
+        inner = resolve_categories(c.operand, categories)
+        return c if inner is c.operand else Not(inner, c.span)
+    if isinstance(c, Group):
+        inner = resolve_categories(c.inner, categories)
+        return c if inner is c.inner else Group(inner, c.span)
+    if isinstance(c, (And, Or)):
+        parts = tuple(resolve_categories(o, categories) for o in c.operands)
+        if all(a is b for a, b in zip(parts, c.operands, strict=True)):
+            return c
+        return type(c)(parts, c.span)
+    return c

@@ -331,6 +331,8 @@ def _fmt(value: Value | None) -> str:
         return "(absent)"
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, str):
+        return value  # a category value, by name
     return f"{value:g}"
 
 

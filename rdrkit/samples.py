@@ -57,7 +57,7 @@ def _constants(kbs: Iterable[KnowledgeBase]) -> dict[str, set[float]]:
     for kb in kbs:
         for _, node in kb.nodes():
             for c in walk(node.condition):
-                if isinstance(c, Compare):
+                if isinstance(c, Compare) and c.numeric:
                     name, _, k = c.normalised()
                     if name is not None and math.isfinite(k):
                         out.setdefault(name, set()).add(k)

@@ -62,7 +62,7 @@ def _unwrap(condition: Condition) -> Condition:
 def _excludes(own: Condition, other: Condition) -> bool:
     """Whether no case satisfies both single-feature comparisons ``own`` and ``other``."""
     a, b = _unwrap(own), _unwrap(other)
-    if not (isinstance(a, Compare) and isinstance(b, Compare)):
+    if not (isinstance(a, Compare) and isinstance(b, Compare) and a.numeric and b.numeric):
         return False
     fa, _, xa = a.normalised()
     fb, _, xb = b.normalised()

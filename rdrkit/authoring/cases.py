@@ -2,7 +2,8 @@
 
 ``rdrkit test`` and ``rdrkit fit`` read them. Every cell is typed by the schema (the knowledge
 base's header, or ``--env``): Booleans are ``true``/``false``/``1``/``0``, numbers are finite
-decimals. Anything else is an ``RdrSyntaxError`` located at ``FILE:LINE:COL``, so the CLI shows
+decimals, a category's values are its names (without a schema, a lower-case name is a
+category value); ``expected`` is any label. Anything else is an ``RdrSyntaxError`` located at ``FILE:LINE:COL``, so the CLI shows
 the row, a caret under the cell and a hint, like every other input error.
 """
 
@@ -12,6 +13,7 @@ import csv
 import io
 import math
 import re
+import sys
 from dataclasses import dataclass
 
 from rdrkit.errors import RdrSyntaxError, SourceLocation, did_you_mean
@@ -19,6 +21,7 @@ from rdrkit.kb import Case, FeatureSpec, Value
 
 __all__ = ["LabelledCase", "read_cases", "parse_cases", "warn_outside_working_ranges"]
 
+_NAME = re.compile(r"[a-z][a-z0-9_]*(?:-[a-z0-9_]+)*")  # rdr.lark's NAME: a category value
 _CONCLUSION = re.compile(r"[A-Z][A-Z0-9_-]*( [A-Z][A-Z0-9_-]*)*")
 _KEYWORDS = {"IF", "AND", "OR", "NOT", "TRUE", "FALSE"}
 _TRUE = {"true", "1"}
@@ -211,8 +214,25 @@ def parse_cases(
 def _value(
     cell: str, column: str, spec: FeatureSpec | None, source: str, line: int, col: int, raw: str
 ) -> Value:
+    what = column
     if spec is None and cell.lower() in ("true", "false"):
         return cell.lower() == "true"  # no schema: the spelling says it is a Boolean
+    if spec is not None and spec.categories is not None:
+        if cell in spec.categories:
+            return sys.intern(cell)
+        guess = did_you_mean(cell, spec.categories)
+        raise _error(
+            source,
+            line,
+            col,
+            raw,
+            f"{spec.name} is a category, and {cell!r} is not one of its values"
+            if cell
+            else f"{what}: the cell is empty",
+            f"did you mean {guess}?" if guess else f"its values are {', '.join(spec.categories)}",
+        )
+    if (spec is None or spec.type not in ("number", "bool")) and _NAME.fullmatch(cell):
+        return sys.intern(cell)  # no schema: a name is a category value
     if spec is not None and spec.type == "bool":
         if cell.lower() in _TRUE:
             return True
@@ -226,7 +246,6 @@ def _value(
             f"{spec.name} is a Boolean feature, not {cell!r}",
             "write true/false or 1/0",
         )
-    what = column
     try:
         if "_" in cell:  # Python reads 1_0 as 10; a case file's numbers are decimals
             raise ValueError(cell)
@@ -260,7 +279,10 @@ def _value(
 
 
 def _conclusion(cell: str, conclusions: tuple[str, ...], source: str, line: int, col: int, raw: str) -> str:
-    text = " ".join(cell.split())
+    # Any label is a conclusion ("Iris-setosa", "1"); upper-case words are read as the
+    # language reads them, single-spaced (GO  LEFT is GO LEFT).
+    words = " ".join(cell.split())
+    text = words if _CONCLUSION.fullmatch(words) and not set(words.split()) & _KEYWORDS else cell.strip()
     if not text:
         raise _error(
             source,
@@ -274,13 +296,4 @@ def _conclusion(cell: str, conclusions: tuple[str, ...], source: str, line: int,
         guess = did_you_mean(text, conclusions)
         hint = f"did you mean {guess!r}?" if guess else f"the conclusions are: {', '.join(conclusions)}"
         raise _error(source, line, col, raw, f"unknown conclusion {text!r}", hint)
-    if not _CONCLUSION.fullmatch(text) or set(text.split()) & _KEYWORDS:
-        raise _error(
-            source,
-            line,
-            col,
-            raw,
-            f"{text!r} is not a conclusion",
-            "a conclusion is upper-case words such as GO LEFT",
-        )
     return text

@@ -79,11 +79,11 @@ def best_cuts(query: Query) -> list[Condition]:
     out: list[Condition] = []
     weights = [(1 if e == query.expected else -1 if e == query.got else 0) for _, e in query.neighbours]
     for name, value in query.case.items():
-        if isinstance(value, bool):
-            continue
+        if isinstance(value, (bool, str)):
+            continue  # Booleans and categories: tested, not cut
         v = float(value)
         other = None if query.cornerstone is None else query.cornerstone.get(name)
-        if isinstance(other, bool) or other == v:
+        if isinstance(other, (bool, str)) or other == v:
             continue
         points = sorted(
             (float(c[name]), w)
@@ -128,13 +128,13 @@ def exact_cuts(query: Query) -> list[Condition]:
 
     out: list[Condition] = []
     for name, value in query.case.items():
-        if isinstance(value, bool):
-            continue
+        if isinstance(value, (bool, str)):
+            continue  # Booleans and categories: tested, not cut
         v = float(value)
         other = None if query.cornerstone is None else query.cornerstone.get(name)
         if other is None:
             out += [Compare(Feature(name), op, Number(v, number_text(v))) for op in (">=", "<=")]
-        elif not isinstance(other, bool) and float(other) != v:
+        elif not isinstance(other, (bool, str)) and float(other) != v:
             o = float(other)
             out.append(Compare(Feature(name), ">" if v > o else "<", Number(o, number_text(o))))
     return out

@@ -10,6 +10,7 @@ the domain.
 from __future__ import annotations
 
 from rdrkit.lint import regions as rg
+from rdrkit.lint.formulas import is_pair, pair_names
 from rdrkit.lint.reasoning import Domain
 
 __all__ = ["region_text", "formula_text", "number_text"]
@@ -37,6 +38,43 @@ def _interval_text(feature: str, iv: rg.Interval, dom: rg.Region) -> list[str]:
     return parts
 
 
+def _category_text(feature: str, region: rg.Region, names: tuple[str, ...]) -> str:
+    """A category in some of its values: ``w == a``, ``w in {a, b}`` or ``w != c``."""
+    held = [n for i, n in enumerate(names) if rg.contains(region, float(i))]
+    gone = [n for n in names if n not in held]
+    if len(held) == 1:
+        return f"{feature} == {held[0]}"
+    if len(gone) == 1:
+        return f"{feature} != {gone[0]}"
+    if len(gone) < len(held):
+        return f"{feature} not in {{{', '.join(gone)}}}"
+    return f"{feature} in {{{', '.join(held)}}}"
+
+
+def _pair_text(feature: str, region: rg.Region, nested: bool) -> str:
+    """The difference of two features in a region, as comparisons of the two (``a < b``)."""
+    a, b = pair_names(feature)
+    alternatives = []
+    for lo, lc, hi, hc in region:
+        if lo == hi == 0.0:
+            alternatives.append(f"{a} == {b}")
+            continue
+        parts = []
+        if lo == 0.0:
+            parts.append(f"{a} {'>=' if lc else '>'} {b}")
+        elif lo != -rg.INF:
+            parts.append(f"{a} - {b} {'>=' if lc else '>'} {number_text(lo)}")
+        if hi == 0.0:
+            parts.append(f"{a} {'<=' if hc else '<'} {b}")
+        elif hi != rg.INF:
+            parts.append(f"{a} - {b} {'<=' if hc else '<'} {number_text(hi)}")
+        alternatives.append(" AND ".join(parts) or "TRUE")
+    if len(alternatives) == 1:
+        return alternatives[0]
+    inner = " OR ".join(f"({x})" if " AND " in x else x for x in alternatives)
+    return f"({inner})" if nested else inner
+
+
 def _same_low(iv: rg.Interval, dom: rg.Region) -> bool:
     return bool(dom) and dom[0][0] == iv[0] and dom[0][1] == iv[1]
 
@@ -55,6 +93,10 @@ def region_text(feature: str, region: rg.Region, domain: Domain, nested: bool = 
         return "TRUE"
     if feature in domain.booleans:
         return feature if rg.contains(region, 1.0) else f"NOT {feature}"
+    if feature in domain.categories:
+        return _category_text(feature, region, domain.categories[feature])
+    if is_pair(feature):
+        return _pair_text(feature, region, nested)
     dom_points = all(lo == hi for lo, _, hi, _ in dom)
     if dom_points and len(region) > len(dom) / 2:
         # Fewer words to say which allowed values are excluded.

@@ -46,11 +46,18 @@ def domain_for(features: tuple[FeatureSpec, ...], *kbs: KnowledgeBase) -> Domain
     regions: dict[str, rg.Region] = {}
     types: dict[str, set[str]] = {}
     specs = list(features) or [f for kb in kbs for f in kb.header.features]
+    categories: dict[str, tuple[str, ...]] = {}
     for spec in specs:
-        r = region_of_spec(spec)
+        if spec.categories is not None:
+            # Two headers that name different values: every value either names is a case.
+            have = categories.get(spec.name, ())
+            categories[spec.name] = (*have, *(v for v in spec.categories if v not in have))
+        r = region_of_spec(spec) if spec.categories is None else rg.points(range(len(categories[spec.name])))
         # Two headers that declare a feature differently (a widened range): the cases either
         # file allows are all cases the diff must cover.
-        regions[spec.name] = rg.union(regions[spec.name], r) if spec.name in regions else r
+        regions[spec.name] = (
+            rg.union(regions[spec.name], r) if spec.name in regions and spec.categories is None else r
+        )
         types.setdefault(spec.name, set()).add(spec.type)
         if not regions[spec.name]:
             raise RdrValueError(
@@ -68,7 +75,7 @@ def domain_for(features: tuple[FeatureSpec, ...], *kbs: KnowledgeBase) -> Domain
                 else:
                     compared.update(n for n in features_read(c) if not isinstance(c, FeatureTest))
     booleans.update(n for n in bare - compared if n not in regions)
-    return Domain(regions, booleans)
+    return Domain(regions, booleans, categories)
 
 
 def _advice(kb: KnowledgeBase, node: Node | None) -> str | None:

@@ -68,6 +68,8 @@ def trace_lines(kb: KnowledgeBase, result: Classification) -> tuple[str, ...]:
 
 
 def _shown(v: float | bool) -> str:
+    if isinstance(v, str):
+        return v  # a category value, by name
     return ("true" if v else "false") if isinstance(v, bool) else f"{v:g}"
 
 

@@ -14,7 +14,7 @@ import sys
 
 from rdrkit.cli import add_color_option
 from rdrkit.commands.check import read_kb, report_error, use_color
-from rdrkit.errors import RdrkitError, RdrValueError, suggestion
+from rdrkit.errors import RdrkitError, RdrValueError, did_you_mean, suggestion
 from rdrkit.kb import Case, KnowledgeBase
 
 __all__ = ["add_arguments", "run", "case_for", "classification_json"]
@@ -27,7 +27,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         required=True,
         action="append",
         metavar="K=V,...",
-        help="the case: feature=value pairs (numbers; true/false or 1/0 for Booleans); "
+        help="the case: feature=value pairs (numbers; true/false or 1/0 for Booleans; a category's "
+        "value by name); "
         "may be given more than once, each feature once",
     )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -50,7 +51,19 @@ def case_for(kb: KnowledgeBase, text: str) -> Case:
             raise RdrValueError(
                 f"--case: {kb.source} has no feature {name!r}{suggestion(name, known, 'it has')}"
             )
-        if spec.type == "bool" and not isinstance(value, bool):
+        if spec.categories is not None:
+            if value not in spec.categories or not isinstance(value, str):
+                guess = did_you_mean(str(value), spec.categories)
+                raise RdrValueError(
+                    f"--case: {name} is a category: write one of {', '.join(spec.categories)}, not "
+                    f"{_shown(value)}" + (f" (did you mean {guess}?)" if guess else "")
+                )
+        elif isinstance(value, str):
+            raise RdrValueError(
+                f"--case: {name} is a {'Boolean' if spec.type == 'bool' else 'number'} feature, "
+                f"not the name {value}"
+            )
+        elif spec.type == "bool" and not isinstance(value, bool):
             if value not in (0, 1):
                 raise RdrValueError(
                     f"--case: {name} is a Boolean feature: write true/false or 1/0, not {value:g}"
@@ -115,7 +128,7 @@ def missing_feature_error(kb: KnowledgeBase, case: Case, err) -> RdrValueError:
 
 
 def _value(v):
-    return v if isinstance(v, bool) else float(v)
+    return v if isinstance(v, (bool, str)) else float(v)
 
 
 def classification_json(kb: KnowledgeBase, case: Case, result) -> dict:
@@ -179,6 +192,8 @@ def _text(kb: KnowledgeBase, result) -> list[str]:
 
 
 def _shown(v) -> str:
+    if isinstance(v, str):
+        return v  # a category value, by name
     return ("true" if v else "false") if isinstance(v, bool) else f"{v:g}"
 
 

@@ -71,10 +71,12 @@ class _Unreadable(Exception):
         return f"cannot read {self.name}: {self.exc.strerror or self.exc}"
 
 
-def _shown(v: float | bool) -> str:
+def _shown(v: float | bool | str) -> str:
     """A witness value as the shortest text that reads back as it (``0.1234568``, not ``0.123457``)."""
     if isinstance(v, bool):
         return "true" if v else "false"
+    if isinstance(v, str):
+        return v  # a category value, by name
     text = repr(float(v))
     return text[:-2] if text.endswith(".0") else text
 
@@ -85,7 +87,7 @@ def changes_json(changes: list) -> dict:
         "changes": [
             {
                 "region": c.region,
-                "witness": {k: v if isinstance(v, bool) else float(v) for k, v in c.witness.items()},
+                "witness": {k: v if isinstance(v, (bool, str)) else float(v) for k, v in c.witness.items()},
                 "old": c.old,
                 "new": c.new,
                 "old_line": c.old_line,

@@ -12,7 +12,20 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
-from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Not, Or, Span, walk
+from rdrkit.conditions import (
+    And,
+    Compare,
+    Condition,
+    Feature,
+    FeatureTest,
+    Group,
+    Member,
+    Not,
+    Or,
+    Span,
+    Symbol,
+    walk,
+)
 from rdrkit.errors import RdrSyntaxError
 from rdrkit.kb import ConclusionSpec, FeatureSpec, KnowledgeBase, Node
 from rdrkit.lint import regions as rg
@@ -106,12 +119,15 @@ class LintContext:
     def uses(self) -> list[tuple[Any, ...]]:
         """Every use of a feature, in file order: (node, syntax, named, name, kind).
 
-        ``kind`` is ``"bool"`` for a bare test (``syntax`` and ``named`` the ``FeatureTest``)
-        or ``"number"`` for a comparison (``syntax`` the ``Compare``, ``named`` its ``Feature``).
+        ``kind`` is ``"bool"`` for a bare test (``syntax`` and ``named`` the ``FeatureTest``),
+        ``"number"`` for a comparison with a number or between two features (``syntax`` the
+        ``Compare``, ``named`` its ``Feature``), or ``"category"`` for a test against category
+        values (``weather == rain``, ``weather in {rain, snow}``: the value is no use).
         Collected once: several rules read it.
         """
         out: list[tuple[Any, ...]] = []
         add = out.append
+        categories = {n for n, spec in (self.schema.features or {}).items() if spec.categories is not None}
         for _, node in self.nodes:
             # ``walk``'s order (parents first, operands left to right), written out: this runs
             # once per condition of the file, on every ``check``.
@@ -121,9 +137,17 @@ class LintContext:
                 if isinstance(c, Compare):
                     left, right = c.left, c.right
                     if isinstance(left, Feature):
+                        if isinstance(right, Symbol) or (
+                            isinstance(right, Feature) and left.name in categories
+                        ):
+                            add((node, c, left, left.name, "category"))  # right: one of its values
+                            continue
                         add((node, c, left, left.name, "number"))
                     if isinstance(right, Feature):
                         add((node, c, right, right.name, "number"))
+                elif isinstance(c, Member):
+                    named = any(isinstance(i, Symbol) for i in c.items)
+                    add((node, c, c.feature, c.feature.name, "category" if named else "number"))
                 elif isinstance(c, (And, Or)):
                     stack.extend(reversed(c.operands))
                 elif isinstance(c, FeatureTest):
@@ -158,13 +182,33 @@ class LintContext:
             for n, kinds in self.usage.items()
             if kinds == {"bool"} and n not in (self.schema.features or {})
         ]
-        return Domain.from_specs(declared, inferred)
+        return Domain.from_specs(declared, inferred, self._inferred_categories())
+
+    def _inferred_categories(self) -> dict[str, tuple[str, ...]]:
+        """An undeclared feature tested only against category values: the values the file
+        names, and one more that it does not (``other``), so that no test is taken to cover
+        every case."""
+        declared = self.schema.features or {}
+        named: dict[str, dict[str, None]] = {}
+        for _, c, _, name, kind in self.uses:
+            if kind != "category" or name in declared or self.usage.get(name) != {"category"}:
+                continue
+            values = named.setdefault(name, {})
+            if isinstance(c, Member):
+                values.update((i.name, None) for i in c.items if isinstance(i, Symbol))
+            elif isinstance(c.right, (Symbol, Feature)):
+                values[c.right.name] = None
+        out = {}
+        for name, values in named.items():
+            other = next(f"other{i or ''}" for i in range(len(values) + 1) if f"other{i or ''}" not in values)
+            out[name] = (*values, other)
+        return out
 
     @cached_property
     def type_domain(self) -> Domain:
         """The domain from types alone (Booleans), without declared ranges or value sets."""
         d = self.domain
-        return Domain({}, d.booleans)
+        return Domain({}, d.booleans, d.categories)
 
     @cached_property
     def analysis(self) -> Any:  # a TreeAnalysis, imported lazily
@@ -194,6 +238,8 @@ class LintContext:
 
     def _constant(self, c: Compare) -> bool | None:
         """True/False when ``c`` is always true/false over its feature's declared range; else None."""
+        if not c.numeric:
+            return None
         name, op, k = c.normalised()
         spec = (self.schema.features or {}).get(name) if name else None
         if (

@@ -9,15 +9,43 @@ single atom. ``simplify`` restricts a formula to a box (one region per feature).
 
 from __future__ import annotations
 
+import zlib
 from collections.abc import Iterable, Mapping
 from typing import Any
 
-from rdrkit.conditions import And, Compare, Condition, FeatureTest, Group, Not, Or, Truth, evaluate
+from rdrkit.conditions import (
+    FLIPPED_OP,
+    And,
+    Compare,
+    Condition,
+    Feature,
+    FeatureTest,
+    Group,
+    Member,
+    Not,
+    Number,
+    Or,
+    Symbol,
+    Truth,
+    evaluate,
+)
 from rdrkit.kb import Value
 from rdrkit.lint import regions as rg
 from rdrkit.lint.regions import EVERYTHING, Region
 
-__all__ = ["TRUE", "FALSE", "Formula", "Box", "compile_condition", "negate", "combine", "simplify", "holds"]
+__all__ = [
+    "TRUE",
+    "FALSE",
+    "Formula",
+    "Box",
+    "compile_condition",
+    "negate",
+    "combine",
+    "simplify",
+    "holds",
+    "is_pair",
+    "pair_names",
+]
 
 TRUE = ("t",)
 FALSE = ("f",)
@@ -37,39 +65,96 @@ def compile_condition(
     one would keep every tree alive until exit, and cost a second at shutdown on big files).
     """
     if cache is None:
-        return _compile(condition, True) if positive else negate(_compile(condition, True))
+        return _compile(condition, True, {}) if positive else negate(_compile(condition, True, {}))
+    categories = cache.get("categories") or {}
     key = (id(condition), positive)
     hit = cache.get(key)
     if hit is not None and hit[0] is condition:
         cached: Formula = hit[1]
         return cached
-    formula = _compile(condition, True) if positive else negate(compile_condition(condition, True, cache))
+    formula = (
+        _compile(condition, True, categories)
+        if positive
+        else negate(compile_condition(condition, True, cache))
+    )
     cache[key] = (condition, formula)
     return formula
 
 
-def _compile(condition: Condition, positive: bool) -> Formula:
+def _compile(condition: Condition, positive: bool, categories: Mapping[str, tuple[str, ...]]) -> Formula:
     c = condition
     while isinstance(c, Group):
         c = c.inner
     if isinstance(c, Not):
-        return compile_condition(c.operand, not positive)
+        return _compile(c.operand, not positive, categories)
     if isinstance(c, Truth):
         return TRUE if c.value == positive else FALSE
     if isinstance(c, Compare):
-        feature, op, k = c.normalised()
-        if feature is None:
-            return TRUE if evaluate(c, {}) == positive else FALSE
-        region = rg.compare_region(op, k)
+        if not c.numeric:
+            feature, region = _named_atom(c, categories)
+        else:
+            feature, op, k = c.normalised()
+            if feature is None:
+                return TRUE if evaluate(c, {}) == positive else FALSE
+            region = rg.compare_region(op, k)
         return ("a", feature, region if positive else rg.complement(region))
+    if isinstance(c, Member):
+        codes = [_code(c.feature.name, i, categories) for i in c.items]
+        region = rg.points(codes)
+        return ("a", c.feature.name, rg.complement(region) if positive == c.negated else region)
     if isinstance(c, FeatureTest):
         region = rg.compare_region("!=", 0.0)
         return ("a", c.name, region if positive else rg.complement(region))
     if isinstance(c, (And, Or)):
         conj = isinstance(c, And) == positive
-        parts = tuple(compile_condition(o, positive) for o in c.operands)
+        parts = tuple(_compile(o, positive, categories) for o in c.operands)
         return combine("&" if conj else "|", parts)
     raise TypeError(f"not a condition: {c!r}")
+
+
+# A comparison of two features, ``a < b``, is an atom on their difference ``a - b`` (a
+# feature of its own, named so that no feature can be: names hold no space): exact for the
+# comparisons of one pair, and an over-approximation where they meet bounds on ``a`` or ``b``
+# themselves, so an unsatisfiable result stays a proof, and a witness is checked (reasoning.py).
+_PAIR = " - "
+
+
+def is_pair(feature: str) -> bool:
+    """Whether a formula's feature is the difference of two features (``a - b``)."""
+    return _PAIR in feature
+
+
+def pair_names(feature: str) -> tuple[str, str]:
+    a, b = feature.split(_PAIR)
+    return a, b
+
+
+def _code(feature: str, item: Symbol | Number | Feature, categories: Mapping[str, tuple[str, ...]]) -> float:
+    """A category value's code (its position among the feature's categories); a number's value.
+
+    A value the feature does not have (or a feature of no known categories) has a code of its
+    own below 0, the same for the same name, so that tests against it are still exact.
+    """
+    if isinstance(item, Number):
+        return item.value
+    names = categories.get(feature, ())
+    if item.name in names:
+        return float(names.index(item.name))
+    return -1.0 - (zlib.crc32(item.name.encode()) % 1_000_003)
+
+
+def _named_atom(c: Compare, categories: Mapping[str, tuple[str, ...]]) -> tuple[str, Region]:
+    """The atom of a comparison that is not with a number: a category and its value, or two features."""
+    left, right, op = c.left, c.right, c.op
+    if isinstance(left, Feature) and (isinstance(right, Symbol) or left.name in categories):
+        return left.name, rg.compare_region(op, _code(left.name, right, categories))  # == or !=
+    if isinstance(right, Feature) and isinstance(left, Symbol):
+        return right.name, rg.compare_region(FLIPPED_OP[op], _code(right.name, left, categories))
+    assert isinstance(left, Feature) and isinstance(right, Feature)
+    a, b = left.name, right.name
+    if a > b:
+        a, b, op = b, a, FLIPPED_OP[op]
+    return a + _PAIR + b, rg.compare_region(op, 0.0)
 
 
 def negate(f: Formula) -> Formula:
@@ -149,6 +234,9 @@ def simplify(f: Formula, box: Box, domain: Any) -> Formula:
 def holds(f: Formula, case: Mapping[str, Value]) -> bool:
     kind = f[0]
     if kind == "a":
+        if _PAIR in f[1]:
+            a, b = pair_names(f[1])
+            return a in case and b in case and rg.contains(f[2], float(case[a]) - float(case[b]))
         return f[1] in case and rg.contains(f[2], float(case[f[1]]))
     if kind == "&":
         return all(holds(p, case) for p in f[1])

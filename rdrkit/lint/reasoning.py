@@ -22,7 +22,17 @@ from typing import Any
 from rdrkit.conditions import Condition, features_read
 from rdrkit.kb import Case, FeatureSpec, Value
 from rdrkit.lint import regions as rg
-from rdrkit.lint.formulas import FALSE, TRUE, Box, Formula, compile_condition, holds, simplify
+from rdrkit.lint.formulas import (
+    FALSE,
+    TRUE,
+    Box,
+    Formula,
+    compile_condition,
+    holds,
+    is_pair,
+    pair_names,
+    simplify,
+)
 from rdrkit.lint.regions import EVERYTHING, Region
 
 __all__ = ["Domain", "Context", "compile_condition", "is_satisfiable", "implies", "witness"]
@@ -35,23 +45,52 @@ class Domain:
     listed in ``booleans``).
     """
 
-    def __init__(self, regions: Mapping[str, Region] | None = None, booleans: Iterable[str] = ()) -> None:
+    def __init__(
+        self,
+        regions: Mapping[str, Region] | None = None,
+        booleans: Iterable[str] = (),
+        categories: Mapping[str, tuple[str, ...]] | None = None,
+    ) -> None:
         self.regions: dict[str, Region] = dict(regions or {})
         self.booleans = frozenset(booleans)
-        self.compiled: dict[Any, Any] = {}  # compile_condition's cache for the conditions reasoned about here
+        # A category feature's values are the codes 0, 1, ... of its categories, in order.
+        self.categories: dict[str, tuple[str, ...]] = dict(categories or {})
+        self.compiled: dict[Any, Any] = {"categories": self.categories}  # compile_condition's cache
         for name in sorted(self.booleans):  # sorted: a set's order changes with the hash seed
             self.regions.setdefault(name, rg.BOOLEAN)
+        for name, values in self.categories.items():
+            self.regions.setdefault(name, rg.points(range(len(values))))
 
     @classmethod
-    def from_specs(cls, specs: Iterable[FeatureSpec], booleans: Iterable[str] = ()) -> Domain:
-        """The domain a schema declares (ranges and value sets of numbers, Booleans)."""
+    def from_specs(
+        cls,
+        specs: Iterable[FeatureSpec],
+        booleans: Iterable[str] = (),
+        categories: Mapping[str, tuple[str, ...]] | None = None,
+    ) -> Domain:
+        """The domain a schema declares (ranges and value sets of numbers, Booleans, categories)."""
         regions: dict[str, Region] = {}
         bools = set(booleans)
+        named = dict(categories or {})
         for spec in specs:
             regions[spec.name] = region_of_spec(spec)
             if spec.type == "bool":
                 bools.add(spec.name)
-        return cls(regions, bools)
+            if spec.categories is not None:
+                named[spec.name] = spec.categories
+        return cls(regions, bools, named)
+
+    def encode(self, case: Mapping[str, Value]) -> Mapping[str, Value]:
+        """``case`` with its category values as their codes (-1 for a value not among them)."""
+        if not self.categories or not any(isinstance(v, str) for v in case.values()):
+            return case
+        out: dict[str, Value] = {}
+        for name, v in case.items():
+            if isinstance(v, str):
+                values = self.categories.get(name, ())
+                v = float(values.index(v)) if v in values else -1.0
+            out[name] = v
+        return out
 
     def region(self, feature: str) -> Region:
         return self.regions.get(feature, EVERYTHING)
@@ -62,9 +101,11 @@ class Domain:
 
 
 def region_of_spec(spec: FeatureSpec) -> Region:
-    """The region a feature declaration allows."""
+    """The region a feature declaration allows (a category's: the codes of its values)."""
     if spec.type == "bool":
         return rg.BOOLEAN
+    if spec.categories is not None:
+        return rg.points(range(len(spec.categories)))
     low = -rg.INF if spec.low is None else spec.low
     high = rg.INF if spec.high is None else spec.high
     bounds = rg.interval(low, high)
@@ -216,7 +257,12 @@ class Context:
         """
         if self.box is None:
             return False
+        case = self.domain.encode(case)
         for feature, region in self.box.items():
+            if is_pair(feature):
+                if not _pair_holds(feature, region, case):
+                    return False
+                continue
             if feature not in case or not rg.contains(region, float(case[feature])):
                 return False
         node = self.clauses
@@ -236,8 +282,11 @@ class Context:
         if self._solution is not False or self.box is None:
             return self._solution is not None and self._solution is not False
         point: Box = {}
+        case = self.domain.encode(case)
         # In a fixed order (not a set's): the witness built from this point is printed.
         for feature in dict.fromkeys([*self.domain.regions, *self.box, *case]):
+            if is_pair(feature):
+                return False  # a pair's difference is no feature of the case: search instead
             if feature not in case:
                 return False
             x = float(case[feature])
@@ -260,14 +309,28 @@ class Context:
         box = self.solution()
         if box is None:
             return None
-        names = dict.fromkeys([*self.domain.regions, *features, *box])
+        names = dict.fromkeys([*self.domain.regions, *features, *(n for n in box if not is_pair(n))])
         values: dict[str, Value] = {}
         for name in names:
             x = rg.nice_point(box.get(name) or self.domain.region(name))
             if x is None:
                 return None
             values[name] = bool(x) if name in self.domain.booleans else x
-        return Case.of(values)
+        if any(is_pair(n) for n in box):
+            # A comparison of two features is reasoned about as their difference, a feature
+            # of its own (docs/lint.md): the values above may not make it hold, so they are
+            # mended where they can be and the case is given only when it does hold.
+            values = _mend_pairs(box, values, self.domain)
+            if values is None or not self.holds_on(values):
+                return None
+        return Case.of(self._decoded(values))
+
+    def _decoded(self, values: dict[str, Value]) -> dict[str, Value]:
+        for name, names in self.domain.categories.items():
+            x = values.get(name)
+            if isinstance(x, float) and x.is_integer() and 0 <= x < len(names):
+                values[name] = names[int(x)]
+        return values
 
 
 def _context(context: Iterable[tuple[Condition, bool]], domain: Domain | None) -> Context:
@@ -301,3 +364,29 @@ def witness(
     steps = list(context)
     names = [n for c in (condition, *(c for c, _ in steps)) for n in features_read(c)]
     return _context(steps, domain).assume(condition).witness(names)
+
+
+def _pair_holds(feature: str, region: Region, case: Mapping[str, Value]) -> bool:
+    a, b = pair_names(feature)
+    if a not in case or b not in case:
+        return False
+    return rg.contains(region, float(case[a]) - float(case[b]))
+
+
+def _mend_pairs(box: Box, values: dict[str, Value], domain: Domain) -> dict[str, Value] | None:
+    """``values`` with each pair's first feature moved so that the pair's difference lies in its
+    region, where that keeps the feature in its own; the case as it was when it cannot."""
+    out = dict(values)
+    for name, region in box.items():
+        if not is_pair(name):
+            continue
+        a, b = pair_names(name)
+        if a not in out or b not in out or isinstance(out[a], (bool, str)) or isinstance(out[b], (bool, str)):
+            continue
+        if rg.contains(region, float(out[a]) - float(out[b])):
+            continue
+        d = rg.nice_point(region)
+        own = box.get(a) or domain.region(a)
+        if d is not None and rg.contains(own, float(out[b]) + d):
+            out[a] = float(out[b]) + d
+    return out

@@ -41,7 +41,7 @@ class DiffRow:
     @property
     def offers(self) -> bool:
         """Whether ticking the row adds a test (an equal number cannot separate anything)."""
-        if isinstance(self.value, bool):
+        if isinstance(self.value, (bool, str)):
             return self.differs
         return bool(self.op)
 
@@ -49,8 +49,8 @@ class DiffRow:
     def size(self) -> float | None:
         """The case's value minus the cornerstone's (numbers with a cornerstone only)."""
         if (
-            isinstance(self.value, bool)
-            or isinstance(self.other, bool)
+            isinstance(self.value, (bool, str))
+            or isinstance(self.other, (bool, str))
             or self.value is None
             or self.other is None
         ):
@@ -62,6 +62,8 @@ class DiffRow:
         """The condition the row adds when ticked."""
         if isinstance(self.value, bool):
             return self.feature if self.value else f"NOT {self.feature}"
+        if isinstance(self.value, str):
+            return f"{self.feature} == {self.value}"  # a category: the case's value
         return f"{self.feature} {self.op} {self.threshold}" if self.op else ""
 
     @property
@@ -71,6 +73,8 @@ class DiffRow:
             return ""
         if s.type == "bool":
             return "true/false"
+        if s.categories is not None:
+            return ", ".join(s.categories)
         if s.values:
             return ", ".join(_text(v) for v in s.values)
         if s.low is not None and s.high is not None:
@@ -87,7 +91,7 @@ def rows_for(
     for name, value in case.items():
         other = None if cornerstone is None else cornerstone.get(name)
         row = DiffRow(name, value, other, specs.get(name))
-        if not isinstance(value, bool):
+        if not isinstance(value, (bool, str)) and not isinstance(row.other, str):
             row = _offer(row, cornerstone is not None)
         rows.append(row)
     if cornerstone is not None:

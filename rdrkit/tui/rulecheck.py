@@ -17,9 +17,11 @@ from rdrkit.conditions import (
     FeatureTest,
     Not,
     Number,
+    Symbol,
     Truth,
     evaluate,
     features_read,
+    resolve_categories,
 )
 from rdrkit.engine import classify, difference
 from rdrkit.errors import MissingFeatureError, RdrkitError, RdrSyntaxError, did_you_mean
@@ -109,6 +111,8 @@ def check_condition(
     except RdrSyntaxError as err:
         msg = err.message + (f" (hint: {err.hint})" if err.hint else "")
         return Check(None, msg, err.location.column)
+    # weather == rain: rain is a value where the case names weather's value.
+    condition = resolve_categories(condition, [n for n, v in case.items() if isinstance(v, str)])
     known = tuple(feature_names) or tuple(case)
     for name in features_read(condition):
         if name not in case:
@@ -209,6 +213,15 @@ def suggest_conditions(
 def _candidates(name: str, value: Value, other: Value | None, spec: FeatureSpec | None) -> list[Condition]:
     if isinstance(value, bool):
         return [FeatureTest(name) if value else Not(FeatureTest(name))]
+    if isinstance(value, str):  # a category: its value, or (with a cornerstone) not the other's
+        if value == other:
+            return []
+        out = [Compare(Feature(name), "==", Symbol(value))]
+        if isinstance(other, str):
+            out.append(Compare(Feature(name), "!=", Symbol(other)))
+        return out
+    if isinstance(other, str):
+        return []
     v = float(value)
     if other is None or isinstance(other, bool):
         out: list[Condition] = []

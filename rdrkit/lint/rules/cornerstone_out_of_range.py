@@ -57,9 +57,16 @@ def _problems(ctx: LintContext, path: str, case: Case) -> Iterator[str]:
             hint = did_you_mean(name, tuple(declared))
             yield f"unknown feature '{name}'" + (f" (did you mean '{hint}'?)" if hint else "")
         elif spec.type == "bool" and not isinstance(value, bool):
-            yield f"'{name}' is Boolean, but the cornerstone gives it the number {show_value(value)}"
-        elif spec.type == "number" and isinstance(value, bool):
+            what = "the name" if isinstance(value, str) else "the number"
+            yield f"'{name}' is Boolean, but the cornerstone gives it {what} {show_value(value)}"
+        elif spec.type == "number" and isinstance(value, (bool, str)):
             yield f"'{name}' is a number, but the cornerstone gives it {show_value(value)}"
+        elif spec.categories is not None and value not in spec.categories:
+            hint = did_you_mean(str(value), spec.categories) if isinstance(value, str) else None
+            yield (
+                f"{name}={show_value(value)} is not a category of '{name}' ({', '.join(spec.categories)})"
+                + (f" (did you mean {hint}?)" if hint else "")
+            )
         elif spec.type == "number" and spec.values and float(value) not in spec.values:
             yield f"{name}={show_value(value)} is not one of the values of {ctx.schema.origin}"
     missing = [n for n in declared if n not in case]
@@ -79,10 +86,12 @@ def _fits(case: Case, declared: dict[str, FeatureSpec], regions: dict[str, rg.Re
             if not isinstance(value, bool):
                 return False
         elif spec.type == "number":
-            if isinstance(value, bool):
+            if isinstance(value, (bool, str)):
                 return False
             if spec.values and float(value) not in spec.values:  # a range is no limit: only the set
                 return False
+        elif spec.categories is not None and value not in spec.categories:
+            return False
         names.add(name)
     return all(n in names for n in declared)
 

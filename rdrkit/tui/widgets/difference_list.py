@@ -21,6 +21,8 @@ def fmt_value(value: Value | None) -> str:
         return "-"
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, str):
+        return value  # a category value, by name
     return f"{value:.6g}"
 
 

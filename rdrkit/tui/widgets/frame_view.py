@@ -85,7 +85,10 @@ def draw_features(case: Case | None) -> Text:
     width = max((len(name) for name in case), default=0)
     text = Text()
     for i, (name, value) in enumerate(case.items()):
-        shown = ("true" if value else "false") if isinstance(value, bool) else f"{value:.4g}"
+        if isinstance(value, str):
+            shown = value  # a category value, by name
+        else:
+            shown = ("true" if value else "false") if isinstance(value, bool) else f"{value:.4g}"
         text.append(f"{name:<{width}}  ", "bold")
         text.append(shown)
         if i + 1 < len(case):
