@@ -91,7 +91,9 @@ class RulePolicy:
             arr = np.array([self.schema.observation_values(int(v)) for v in arr], dtype=np.float64)
             arr = arr.reshape(len(obs), len(self.schema.features))
         if self._batch is None:
-            classifier = BatchClassifier(self.kb, self.schema.feature_names)
+            classifier = BatchClassifier(
+                self.kb, self.schema.feature_names, categories=self.schema.categories
+            )
             table = [
                 NO_ADVICE if c == self.schema.no_advice else self.schema.action_of(c)
                 for c in classifier.conclusions

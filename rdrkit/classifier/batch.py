@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rdrkit.classifier.conditions import Test, always, compile_condition, never
-from rdrkit.conditions import features_read
+from rdrkit.classifier.conditions import Categories, Test, always, compile_condition, never
+from rdrkit.conditions import features_read, resolve_categories
 from rdrkit.errors import MissingFeatureError, RdrValueError
 from rdrkit.kb import FeatureSpec, KnowledgeBase
 
@@ -118,7 +118,8 @@ def feature_columns(features: Sequence[FeatureSpec], values: np.ndarray) -> dict
     """Each feature of ``values`` (rows of cases, one column per feature) as the rules see it.
 
     Numbers as float64 (so comparisons with a rule's numbers are exactly the one-case ones),
-    Booleans as ``value >= 0.5``, which is how ``EnvSchema.case_from_observation`` reads them.
+    Booleans as ``value >= 0.5``, which is how ``EnvSchema.case_from_observation`` reads them,
+    and a category as its values' codes (compile the rules with its categories).
     """
     values = np.asarray(values, dtype=np.float64)
     return {f.name: values[:, i] >= 0.5 if f.type == "bool" else values[:, i] for i, f in enumerate(features)}
@@ -134,10 +135,27 @@ class BatchClassifier:
     is refused here (``MissingFeatureError``).
     """
 
-    def __init__(self, kb: KnowledgeBase, features: Sequence[str] | None = None, block: int = BLOCK) -> None:
+    def __init__(
+        self,
+        kb: KnowledgeBase,
+        features: Sequence[str] | None = None,
+        block: int = BLOCK,
+        categories: Categories | None = None,
+    ) -> None:
         nodes = list(kb.nodes())
+        # A category feature's column holds its values' codes (their positions): the header's
+        # categories unless the caller's schema gives them.
+        if categories is None:
+            categories = {f.name: f.categories for f in kb.header.features if f.categories is not None}
+        self.categories = categories
         if features is None:
-            features = tuple(dict.fromkeys(f for _, node in nodes for f in features_read(node.condition)))
+            features = tuple(
+                dict.fromkeys(
+                    f
+                    for _, node in nodes
+                    for f in features_read(resolve_categories(node.condition, categories))
+                )
+            )
         self.features = tuple(features)
         if len(set(self.features)) != len(self.features):
             raise RdrValueError(f"features must be distinct: {self.features}")
@@ -147,8 +165,8 @@ class BatchClassifier:
         where = {p: i for i, p in enumerate(self.paths)}
         self.steps = tuple(
             Step(
-                compile_condition(node.condition, self.features),
-                features_read(node.condition),
+                compile_condition(node.condition, self.features, categories),
+                features_read(resolve_categories(node.condition, categories)),
                 where.get(path + "T", -1),
                 where.get(path + "F", -1),
             )

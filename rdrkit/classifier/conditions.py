@@ -27,28 +27,33 @@ not ``x >= 3`` when ``x`` is NaN). This module does not import NumPy.
 from __future__ import annotations
 
 import operator
-from collections.abc import Callable, Collection, Mapping
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from rdrkit.conditions import (
     COMPARISON_OPS,
+    FLIPPED_OP,
     And,
     Compare,
     Condition,
     Feature,
     FeatureTest,
     Group,
+    Member,
     Not,
     Number,
     Or,
+    Symbol,
     Truth,
+    resolve_categories,
 )
 from rdrkit.conditions import features_read as _features_read
-from rdrkit.errors import MissingFeatureError
+from rdrkit.errors import MissingFeatureError, RdrValueError
 
 __all__ = [
     "OPS",
+    "Categories",
     "Columns",
     "Const",
     "Join",
@@ -59,6 +64,7 @@ __all__ = [
     "Test",
     "always",
     "check_features",
+    "category_code",
     "compile_condition",
     "literal",
     "lower",
@@ -89,11 +95,16 @@ class Const:
 
 @dataclass(frozen=True, slots=True)
 class Lit:
-    """``feature op number``: a comparison with its feature on the left, or a bare feature."""
+    """``feature op number``: a comparison with its feature on the left, or a bare feature.
+
+    A category test (``weather == rain``) is a ``Lit`` too: its ``number`` is the value's code
+    when ``lower`` was given the categories (a backend over feature vectors), else its name
+    (a backend over cases, whose values are names).
+    """
 
     feature: str
     op: str
-    number: float
+    number: float | str
 
 
 @dataclass(frozen=True, slots=True)
@@ -130,45 +141,85 @@ def strip(c: Condition) -> Condition:
     return c
 
 
-def lower(condition: Condition) -> Lowered:
-    """``condition`` in the one form the backends read (see the module docstring)."""
+Categories = Mapping[str, Sequence[str]]
+
+
+def category_code(feature: str, value: str, categories: Categories | None) -> float | str:
+    """A category value as a backend reads it: its code (position) where ``categories`` are
+    given, its name otherwise; a value the feature does not have is refused."""
+    if categories is None:
+        return value
+    names = categories.get(feature)
+    if names is None:
+        raise RdrValueError(f"{feature} is compared with {value}, but it is not a category feature")
+    if value not in names:
+        raise RdrValueError(f"{value} is not a category of {feature} ({', '.join(names)})")
+    return float(list(names).index(value))
+
+
+def lower(condition: Condition, categories: Categories | None = None) -> Lowered:
+    """``condition`` in the one form the backends read (see the module docstring).
+
+    ``categories`` (feature -> its values, in code order) are given by a backend that reads
+    category features as codes; a name compared with a category feature is then its value.
+    """
     c = strip(condition)
     if isinstance(c, Compare):
         left, right = c.left, c.right
         if isinstance(left, Number) and isinstance(right, Number):
             return Const(bool(OPS[c.op](left.value, right.value)))
+        if isinstance(left, Feature) and (
+            isinstance(right, Symbol)
+            or (isinstance(right, Feature) and categories is not None and left.name in categories)
+        ):
+            return Lit(left.name, c.op, category_code(left.name, right.name, categories))
         if isinstance(left, Feature) and isinstance(right, Feature):
             return Pair(left.name, c.op, right.name)
+        if isinstance(left, Symbol) and isinstance(right, Feature):
+            return Lit(right.name, FLIPPED_OP[c.op], category_code(right.name, left.name, categories))
         name, op, number = c.normalised()
         assert name is not None
         return Lit(name, op, float(number))
+    if isinstance(c, Member):
+        name = c.feature.name
+        parts = tuple(
+            Lit(name, "==", category_code(name, i.name, categories) if isinstance(i, Symbol) else i.value)
+            for i in c.items
+        )
+        inner: Lowered = parts[0] if len(parts) == 1 else Join(False, parts)
+        return Neg(inner) if c.negated else inner
     if isinstance(c, FeatureTest):
         return Lit(c.name, "!=", 0.0)
     if isinstance(c, Truth):
         return Const(bool(c.value))
     if isinstance(c, Not):
-        inner = lower(c.operand)
-        return Const(not inner.value) if isinstance(inner, Const) else Neg(inner)
+        negated = lower(c.operand, categories)
+        return Const(not negated.value) if isinstance(negated, Const) else Neg(negated)
     if isinstance(c, (And, Or)):
         conjunction = isinstance(c, And)
-        parts = tuple(lower(o) for o in c.operands)
-        if Const(not conjunction) in parts:  # FALSE in an AND, TRUE in an OR
+        lowered = tuple(lower(o, categories) for o in c.operands)
+        if Const(not conjunction) in lowered:  # FALSE in an AND, TRUE in an OR
             return Const(not conjunction)
-        parts = tuple(p for p in parts if not isinstance(p, Const))
+        parts = tuple(p for p in lowered if not isinstance(p, Const))
         if not parts:
             return Const(conjunction)
         return parts[0] if len(parts) == 1 else Join(conjunction, parts)
     raise TypeError(f"not a condition: {c!r}")
 
 
-def literal(c: Condition) -> tuple[str, Callable[[Any, Any], Any], float] | None:
+def literal(c: Condition) -> tuple[str, Callable[[Any, Any], Any], float | str] | None:
     """(feature, operator, number) when ``c`` lowers to a ``Lit``, else None."""
     lowered = lower(c)
     return (lowered.feature, OPS[lowered.op], lowered.number) if isinstance(lowered, Lit) else None
 
 
-def check_features(condition: Condition, features: Collection[str]) -> None:
-    """Refuse now (``MissingFeatureError``) a condition reading a feature not in ``features``."""
+def check_features(
+    condition: Condition, features: Collection[str], categories: Categories | None = None
+) -> None:
+    """Refuse now (``MissingFeatureError``) a condition reading a feature not in ``features``
+    (a name compared with one of ``categories`` is its value, not a feature)."""
+    if categories:
+        condition = resolve_categories(condition, categories)
     for name in _features_read(condition):
         if name not in features:
             raise MissingFeatureError(name, tuple(features))
@@ -184,15 +235,18 @@ def never(cols: Columns) -> bool:
     return False
 
 
-def compile_condition(condition: Condition, features: Collection[str] | None = None) -> Test:
+def compile_condition(
+    condition: Condition, features: Collection[str] | None = None, categories: Categories | None = None
+) -> Test:
     """A function of the columns that is true exactly where ``condition`` holds.
 
     With ``features``, a condition reading a feature not among them is refused now
-    (``MissingFeatureError``) rather than failing with a KeyError mid-run.
+    (``MissingFeatureError``) rather than failing with a KeyError mid-run. With
+    ``categories``, category features are read as codes (see ``lower``).
     """
     if features is not None:
-        check_features(condition, features)
-    return _closure(lower(condition))
+        check_features(condition, features, categories)
+    return _closure(lower(condition, categories))
 
 
 def _closure(c: Lowered) -> Test:

@@ -7,7 +7,8 @@ over these arrays instead. Each condition is lowered by ``rdrkit.classifier.cond
 ``Lowered`` form written out in postfix: instructions ``(opcode, a, b, c)`` with a float
 constant each. A comparison's operator is its code in ``OPS`` (``b``); features are read
 from a float64 vector ordered as ``features`` and valued as ``feature_columns`` values
-them (a Boolean feature is 1.0 or 0.0), so every comparison is the one-case comparison.
+them (a Boolean feature is 1.0 or 0.0, a category its value's code), so every comparison is
+the one-case comparison; a comparison of two features is ``PUSH_PAIR``.
 """
 
 from __future__ import annotations
@@ -17,7 +18,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rdrkit.classifier.conditions import OPS, Const, Lit, Lowered, Neg, Pair, check_features, lower
+from rdrkit.classifier.conditions import (
+    OPS,
+    Categories,
+    Const,
+    Lit,
+    Lowered,
+    Neg,
+    Pair,
+    check_features,
+    lower,
+)
 from rdrkit.conditions import Condition
 
 __all__ = ["AND", "NOT", "OR", "PUSH_CONST", "PUSH_LIT", "PUSH_PAIR", "Programs", "compile_programs"]
@@ -42,11 +53,16 @@ class Programs:
     depth: int
 
 
-def compile_programs(conditions: Sequence[Condition], features: Sequence[str]) -> Programs:
+def compile_programs(
+    conditions: Sequence[Condition], features: Sequence[str], categories: Categories | None = None
+) -> Programs:
     """The programs of ``conditions`` over the feature vector ordered as ``features``.
 
     A condition reading a feature not in ``features`` is refused (``MissingFeatureError``).
+    A category feature is its value's code in the vector (its position in ``categories``):
+    ``weather == rain`` is ``f[weather] == 1.0`` for ``{sunny, rain, snow}``.
     """
+    codes: Categories = categories or {}
     code: list[tuple[int, int, int, int]] = []
     consts: list[float] = []
     start = [0]
@@ -62,6 +78,7 @@ def compile_programs(conditions: Sequence[Condition], features: Sequence[str]) -
         nonlocal depth
         depth = max(depth, height + 1)
         if isinstance(low, Lit):
+            assert not isinstance(low.number, str)  # lowered with the categories: codes
             emit(PUSH_LIT, index[low.feature], _CODE[low.op], value=low.number)
         elif isinstance(low, Pair):
             emit(PUSH_PAIR, index[low.left], _CODE[low.op], index[low.right])
@@ -76,8 +93,8 @@ def compile_programs(conditions: Sequence[Condition], features: Sequence[str]) -
             emit(AND if low.conjunction else OR, len(low.parts))
 
     for condition in conditions:
-        check_features(condition, index)
-        write(lower(condition), 0)
+        check_features(condition, index, codes)
+        write(lower(condition, codes), 0)
         start.append(len(code))
     return Programs(
         np.array(code, dtype=np.int64).reshape(-1, 4),

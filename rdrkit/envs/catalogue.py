@@ -50,6 +50,11 @@ def _grid(name: str, size: int, text: str) -> FeatureSpec:
     return FeatureSpec(name, "number", 0.0, float(size - 1), tuple(float(i) for i in range(size)), text)
 
 
+def _category(name: str, values: tuple[str, ...], text: str) -> FeatureSpec:
+    """A Discrete component whose values are named: value ``i`` of the space is ``values[i]``."""
+    return FeatureSpec(name, "category", description=text, categories=values)
+
+
 def _actions(*pairs: tuple[str, str]) -> tuple[ConclusionSpec, ...]:
     return tuple(ConclusionSpec(name, i, text) for i, (name, text) in enumerate(pairs))
 
@@ -123,8 +128,16 @@ def _taxi(env_id: str) -> GymEntry:
         (
             _grid("taxi-row", 5, "the taxi's row (0: top)"),
             _grid("taxi-col", 5, "the taxi's column (0: left)"),
-            _grid("passenger", 5, "where the passenger is: 0 R, 1 G, 2 Y, 3 B, 4 in the taxi"),
-            _grid("destination", 4, "where the passenger goes: 0 R (0,0), 1 G (0,4), 2 Y (4,0), 3 B (4,3)"),
+            _category(
+                "passenger",
+                ("red", "green", "yellow", "blue", "in-taxi"),
+                "where the passenger is: at a stand (red (0,0), green (0,4), yellow (4,0), blue (4,3)) or in the taxi",
+            ),
+            _category(
+                "destination",
+                ("red", "green", "yellow", "blue"),
+                "where the passenger goes: red (0,0), green (0,4), yellow (4,0), blue (4,3)",
+            ),
         ),
         _actions(
             ("SOUTH", "move south (down)"),
@@ -148,6 +161,17 @@ _CLIFF = GymEntry(
     description="gymnasium's CliffWalking: walk from (3, 0) to (3, 11) without falling",
 )
 
+_BLACKJACK = GymEntry(
+    "Blackjack-v1",
+    (
+        _grid("player-sum", 32, "the sum of the player's cards"),
+        _grid("dealer-card", 11, "the dealer's showing card (1: ace)"),
+        FeatureSpec("usable-ace", "bool", description="the player holds an ace that counts 11"),
+    ),
+    _actions(("STICK", "take no more cards"), ("HIT", "take another card")),
+    description="gymnasium's Blackjack: beat the dealer without going over 21",
+)
+
 #: Taxi-v3 is Taxi-v4 with the same defaults (v4 fixed only the rainy and fickle options);
 #: gymnasium 1.3 and later refuse to make v3, so rdrkit registers it as this (see ``register_envs``).
 TAXI_ALIASES = {"Taxi-v3": "Taxi-v4"}
@@ -161,6 +185,7 @@ _SCHEMAS = (
     _taxi("Taxi-v3"),
     _taxi("Taxi-v4"),
     _CLIFF,
+    _BLACKJACK,
 )
 
 #: The built-in schema of each gymnasium id the table covers.
@@ -176,6 +201,7 @@ _PARAMS = {
     "Taxi-v3": GymParams(alpha=0.1, gamma=0.99, epsilon=0.1, max_steps=200),
     "Taxi-v4": GymParams(alpha=0.1, gamma=0.99, epsilon=0.1, max_steps=200),
     "CliffWalking-v1": GymParams(alpha=0.1, gamma=0.99, epsilon=0.1, max_steps=500),
+    "Blackjack-v1": GymParams(alpha=0.1, gamma=1.0, epsilon=0.1, max_steps=100),
 }
 
 

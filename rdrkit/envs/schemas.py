@@ -82,6 +82,11 @@ class EnvSchema:
         return tuple(c.name for c in self.conclusions) + (self.no_advice,)
 
     @property
+    def categories(self) -> dict[str, tuple[str, ...]]:
+        """The category features and their values: value ``i`` is code ``i`` in an observation."""
+        return {f.name: f.categories for f in self.features if f.categories is not None}
+
+    @property
     def n_actions(self) -> int:
         return len(self.conclusions)
 
@@ -112,17 +117,22 @@ class EnvSchema:
             return [float(index)]
         digits: list[float] = []
         for spec in reversed(self.features):
+            if spec.categories is not None:  # a category's digit is its value's code
+                index, rank = divmod(index, len(spec.categories))
+                digits.append(float(rank))
+                continue
             if not spec.values:
                 raise RdrValueError(
                     f"{self.env_id}: an integer observation is decoded only when every feature "
-                    f"has a {{...}} set of values; {spec.name!r} has none"
+                    f"has a {{...}} set of values or categories; {spec.name!r} has none"
                 )
             index, rank = divmod(index, len(spec.values))
             digits.append(spec.values[rank])
         return digits[::-1]
 
     def case_from_observation(self, obs: Iterable[float] | int) -> Case:
-        """The case rules see for one observation: Booleans for sensors, floats for numbers."""
+        """The case rules see for one observation: Booleans for sensors, floats for numbers, a
+        category's value by name (its code in the observation is the value's position)."""
         values = self.observation_values(obs)
         if len(values) != len(self.features):
             raise RdrValueError(
@@ -131,7 +141,10 @@ class EnvSchema:
             )
         items: list[tuple[str, Value]] = []
         for spec, value in zip(self.features, values, strict=False):
-            items.append((spec.name, bool(value >= 0.5) if spec.type == "bool" else float(value)))
+            if spec.categories is not None:
+                items.append((spec.name, _category_value(self.env_id, spec, value)))
+            else:
+                items.append((spec.name, bool(value >= 0.5) if spec.type == "bool" else float(value)))
         return Case(tuple(items))
 
     def action_of(self, conclusion: str) -> int | None:
@@ -153,6 +166,16 @@ class EnvSchema:
             if spec.action == action:
                 return spec.name
         raise RdrValueError(f"{self.env_id}: action {action!r} is not one of 0..{len(self.conclusions) - 1}")
+
+
+def _category_value(env_id: str, spec: FeatureSpec, code: float) -> str:
+    names = spec.categories or ()
+    k = int(code)
+    if k != code or not 0 <= k < len(names):
+        raise RdrValueError(
+            f"{env_id}: {spec.name} = {code!r} is not a code 0..{len(names) - 1} of its categories"
+        )
+    return names[k]
 
 
 _MOUNTAIN_CAR = EnvSchema(
@@ -219,7 +242,7 @@ def schema_from_header(header: Header, env_id: str | None = None) -> EnvSchema:
         )
     ordered = tuple(sorted(conclusions, key=lambda c: c.action))  # type: ignore[arg-type, return-value]  # only conclusions with an action are kept above
     plain = tuple(
-        FeatureSpec(f.name, f.type, f.low, f.high, f.values, f.description, None, f.bins)
+        FeatureSpec(f.name, f.type, f.low, f.high, f.values, f.description, None, f.bins, f.categories)
         for f in header.features
     )
     plain_conclusions = tuple(ConclusionSpec(c.name, c.action, c.description) for c in ordered)

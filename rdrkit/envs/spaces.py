@@ -19,6 +19,13 @@ A names file is TOML::
     [sizes]                         # a Discrete observation decoded into several features
     [descriptions]
     x = "the cart's position"
+    [categories]                    # a Discrete component's values by name (value i is the i-th)
+    colour = ["red", "green", "blue"]
+
+A ``Tuple`` of ``Discrete`` spaces, or a ``MultiDiscrete`` one, gives one feature per
+component (Blackjack's player sum, dealer card and usable ace). A component whose values the
+catalogue or the names file names is a category feature; a two-valued one the catalogue calls
+Boolean is a bool.
 """
 
 from __future__ import annotations
@@ -58,6 +65,7 @@ class Names:
     bins: dict[str, int] = field(default_factory=dict)
     sizes: dict[str, int] = field(default_factory=dict)
     descriptions: dict[str, str] = field(default_factory=dict)
+    categories: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
 
 def load_names(path: str | Path) -> Names:
@@ -69,11 +77,11 @@ def load_names(path: str | Path) -> Names:
         raise RdrValueError(f"{where}: not UTF-8 text (save the names file as UTF-8)") from None
     except tomllib.TOMLDecodeError as exc:
         raise RdrValueError(f"{where}: not valid TOML: {exc}") from None
-    unknown = set(data) - {"features", "actions", "ranges", "bins", "sizes", "descriptions"}
+    unknown = set(data) - {"features", "actions", "ranges", "bins", "sizes", "descriptions", "categories"}
     if unknown:
         raise RdrValueError(
             f"{where}: unknown key {sorted(unknown)[0]!r} "
-            "(known: features, actions, ranges, bins, sizes, descriptions)"
+            "(known: features, actions, ranges, bins, sizes, descriptions, categories)"
         )
 
     def names(key: str, pattern: re.Pattern[str], what: str) -> tuple[str, ...] | None:
@@ -109,6 +117,23 @@ def load_names(path: str | Path) -> Names:
         table("bins", lambda v: _whole(v), "a whole number >= 1"),
         table("sizes", lambda v: _whole(v), "a whole number >= 1"),
         table("descriptions", lambda v: isinstance(v, str), "a string"),
+        {
+            k: tuple(v)
+            for k, v in table(
+                "categories",
+                _category_names,
+                "a list of distinct category names (lower case, not true/false)",
+            ).items()
+        },
+    )
+
+
+def _category_names(v: Any) -> bool:
+    return (
+        isinstance(v, list)
+        and len(v) >= 1
+        and all(isinstance(x, str) and _FEATURE.match(x) and x not in ("true", "false") for x in v)
+        and len(set(v)) == len(v)
     )
 
 
@@ -195,9 +220,12 @@ def schema_from_spaces(
         features = _box_features(env_id, obs_space, names, entry)
     elif isinstance(obs_space, spaces.Discrete):
         features = _discrete_features(env_id, obs_space, names, entry)
+    elif _components(obs_space) is not None:
+        features = _component_features(env_id, _components(obs_space) or [], names, entry)
     else:
         raise RdrValueError(
-            f"{env_id}: the observation space is {obs_space}; rdrkit reads a flat Box or a Discrete one"
+            f"{env_id}: the observation space is {obs_space}; rdrkit reads a flat Box, a Discrete "
+            "one, a MultiDiscrete one or a Tuple of Discrete ones"
         )
     n = int(action_space.n)
     # ACTION-0, not ACTION 0: a conclusion's words start with a letter (docs/language.md)
@@ -222,7 +250,7 @@ def _named(
         raise RdrValueError(
             f"{env_id}: the observation has {count} components, but {len(chosen)} feature names were given"
         )
-    for table in (names.ranges, names.bins, names.sizes, names.descriptions):
+    for table in (names.ranges, names.bins, names.sizes, names.descriptions, names.categories):
         for key in table:
             if key not in chosen:
                 raise RdrValueError(f"{env_id}: the names file sets {key!r}, which is not a feature")
@@ -259,6 +287,8 @@ def _discrete_features(env_id: str, space: Any, names: Names, entry: Any) -> tup
     chosen, known = _named(env_id, count, names, entry)
     if count == 1:
         name = chosen[0]
+        if name in names.categories or (name in known and known[name].categories is not None):
+            return (_integer_feature(env_id, name, n, start, names, known.get(name)),)
         text = names.descriptions.get(name, known[name].description if name in known else None)
         if n <= _MAX_VALUE_SET:
             values = tuple(float(start + i) for i in range(n))
@@ -266,7 +296,11 @@ def _discrete_features(env_id: str, space: Any, names: Names, entry: Any) -> tup
         return (FeatureSpec(name, "number", float(start), float(start + n - 1), None, text, None, n),)
     sizes = []
     for name in chosen:
-        size = names.sizes.get(name) or (len(known[name].values or ()) if name in known else 0)
+        base = known.get(name)
+        named = names.categories.get(name) or (base.categories if base is not None else None)
+        size = (
+            names.sizes.get(name) or len(named or ()) or (len(base.values or ()) if base is not None else 0)
+        )
         if not size:
             raise RdrValueError(f"{env_id}: give [sizes] {name} = N to decode the integer observation")
         sizes.append(size)
@@ -276,7 +310,9 @@ def _discrete_features(env_id: str, space: Any, names: Names, entry: Any) -> tup
             f"Discrete({n}{f', start={start}' if start else ''})"
         )
     return tuple(
-        FeatureSpec(
+        _integer_feature(env_id, name, size, 0, names, known.get(name))
+        if name in names.categories or (name in known and known[name].categories is not None)
+        else FeatureSpec(
             name,
             "number",
             0.0,
@@ -286,6 +322,49 @@ def _discrete_features(env_id: str, space: Any, names: Names, entry: Any) -> tup
         )
         for name, size in zip(chosen, sizes, strict=True)
     )
+
+
+def _components(space: Any) -> list[tuple[int, int]] | None:
+    """(n, start) of each component of a MultiDiscrete or a Tuple of Discrete spaces, else None."""
+    from gymnasium import spaces
+
+    if isinstance(space, spaces.MultiDiscrete) and len(space.nvec.shape) == 1:
+        starts = getattr(space, "start", None)
+        return [(int(n), int(starts[i]) if starts is not None else 0) for i, n in enumerate(space.nvec)]
+    if isinstance(space, spaces.Tuple) and all(isinstance(s, spaces.Discrete) for s in space.spaces):
+        return [(int(s.n), int(s.start)) for s in space.spaces]
+    return None
+
+
+def _component_features(
+    env_id: str, parts: list[tuple[int, int]], names: Names, entry: Any
+) -> tuple[FeatureSpec, ...]:
+    chosen, known = _named(env_id, len(parts), names, entry)
+    out = []
+    for name, (n, start) in zip(chosen, parts, strict=True):
+        out.append(_integer_feature(env_id, name, n, start, names, known.get(name)))
+    return tuple(out)
+
+
+def _integer_feature(env_id: str, name: str, n: int, start: int, names: Names, base: Any) -> FeatureSpec:
+    """One integer component of ``n`` values from ``start``: a category where its values are
+    named, a bool where the catalogue says so, else a number with its values (or a range)."""
+    text = names.descriptions.get(name, base.description if base is not None else None)
+    categories = names.categories.get(name) or (base.categories if base is not None else None)
+    if categories is not None:
+        if len(categories) != n or start != 0:
+            raise RdrValueError(
+                f"{env_id}: {name} takes {n} values from {start}, but {len(categories)} category names were given"
+            )
+        return FeatureSpec(name, "category", description=text, categories=tuple(categories))
+    if base is not None and base.type == "bool" and n == 2 and start == 0:
+        return FeatureSpec(name, "bool", description=text)
+    if n <= _MAX_VALUE_SET:
+        values = tuple(float(start + i) for i in range(n))
+        return FeatureSpec(name, "number", float(start), float(start + n - 1), values, text)
+    values = tuple(float(start + i) for i in range(n)) if base is not None and base.values else None
+    bins = None if values else n
+    return FeatureSpec(name, "number", float(start), float(start + n - 1), values, text, None, bins)
 
 
 def learning_params(env_id: str) -> Any:

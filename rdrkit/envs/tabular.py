@@ -3,7 +3,8 @@
 Each feature is cut into bins and the index is mixed-radix, the first feature most
 significant (``rdrkit.envs.Discretiser``): a number feature with ``bins=N`` gets ``N``
 equal-width bins over its range; one with a ``{...}`` set of evenly spaced values and no
-``bins`` one bin per value; any other number feature ``DEFAULT_BINS``; a Boolean two. A
+``bins`` one bin per value; any other number feature ``DEFAULT_BINS``; a Boolean two; a
+category one per value (its code). A
 single integer observation (a ``Discrete`` space) is decoded into the features first, so
 Taxi's 500 states keep their own numbering.
 """
@@ -44,6 +45,8 @@ def _cut(env_id: str, f: FeatureSpec) -> tuple[int, float, float]:
     """(radix, low, width) of one feature."""
     if f.type == "bool":
         return 2, -0.5, 1.0
+    if f.categories is not None:  # the codes 0, 1, ... of its values, one bin each
+        return len(f.categories), -0.5, 1.0
     if f.bins is None and f.values:
         values = sorted(f.values)
         if len(values) == 1:

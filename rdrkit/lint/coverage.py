@@ -215,7 +215,7 @@ def _by_batch(kb: KnowledgeBase, schema: EnvSchema, obs: np.ndarray) -> _Counts:
 
     from rdrkit.classifier import BatchClassifier, feature_columns
 
-    batch = BatchClassifier(kb, schema.feature_names)
+    batch = BatchClassifier(kb, schema.feature_names, categories=schema.categories)
     routing = batch.route(feature_columns(schema.features, obs))
     counts = _Counts()
     answered = routing.answered

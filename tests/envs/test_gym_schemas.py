@@ -40,7 +40,7 @@ def test_taxi_decodes_as_gymnasium_encodes():
     for state in (0, 1, 77, 328, 499):
         assert tuple(s.observation_values(state)) == tuple(float(v) for v in env.decode(state))
     assert [discretiser("Taxi-v3").index(i) for i in (0, 328, 499)] == [0, 328, 499]
-    assert s.case_from_observation(np.int64(328))["passenger"] == 2.0
+    assert s.case_from_observation(np.int64(328))["passenger"] == "yellow"  # code 2, by name
 
 
 def test_frozen_lake_is_row_and_column():
@@ -89,7 +89,7 @@ def test_a_bad_names_file_is_a_clear_error(tmp_path, text, message):
 
 @pytest.mark.parametrize(
     ("env_id", "message"),
-    [("Pendulum-v1", "needs? a Discrete|rules need a Discrete"), ("Blackjack-v1", "flat Box")],
+    [("Pendulum-v1", "needs? a Discrete|rules need a Discrete")],
 )
 def test_unsupported_spaces_say_why(env_id, message):
     with pytest.raises(RdrValueError, match=message):

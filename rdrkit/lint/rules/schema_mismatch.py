@@ -90,6 +90,17 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             problem = f"{env_id} has no feature '{spec.name}'" + (f"; did you mean '{hint}'?" if hint else "")
         elif live.type != spec.type:
             problem = f"'{spec.name}' is a {live.type} in {env_id}, not a {spec.type}"
+            if live.categories is not None:
+                codes = ", ".join(f"{i} is {v}" for i, v in enumerate(live.categories))
+                problem += (
+                    f" (its values by name: {', '.join(live.categories)}); a rule names them, "
+                    f"`{spec.name} == {live.categories[0]}`, where the codes were written before ({codes})"
+                )
+        elif live.categories != spec.categories:
+            problem = (
+                f"'{spec.name}' has the categories {', '.join(live.categories or ())} in {env_id}, "
+                f"but the header declares {', '.join(spec.categories or ())}"
+            )
         elif region_of_spec(live) != region_of_spec(spec):
             problem = (
                 f"'{spec.name}' ranges over {rg.describe(region_of_spec(live))} in {env_id}, "
