@@ -374,8 +374,8 @@ def _pair_holds(feature: str, region: Region, case: Mapping[str, Value]) -> bool
 
 
 def _mend_pairs(box: Box, values: dict[str, Value], domain: Domain) -> dict[str, Value] | None:
-    """``values`` with each pair's first feature moved so that the pair's difference lies in its
-    region, where that keeps the feature in its own; the case as it was when it cannot."""
+    """``values`` with each pair's first feature (else its second) moved so that the pair's
+    difference lies in its region, where that keeps the feature in its own region."""
     out = dict(values)
     for name, region in box.items():
         if not is_pair(name):
@@ -386,7 +386,10 @@ def _mend_pairs(box: Box, values: dict[str, Value], domain: Domain) -> dict[str,
         if rg.contains(region, float(out[a]) - float(out[b])):
             continue
         d = rg.nice_point(region)
-        own = box.get(a) or domain.region(a)
-        if d is not None and rg.contains(own, float(out[b]) + d):
+        if d is None:
+            continue
+        if rg.contains(box.get(a) or domain.region(a), float(out[b]) + d):
             out[a] = float(out[b]) + d
+        elif rg.contains(box.get(b) or domain.region(b), float(out[a]) - d):
+            out[b] = float(out[a]) - d
     return out

@@ -153,6 +153,8 @@ RULE = Rule(
         Sample("@feature front bool\nIF 1==1 : EXPLORE\n", (1,), env="rdrkit/MountainCar-v0"),
         Sample("@feature front bool\nIF 1==1 : EXPLORE\n", (), note="no environment to compare with"),
         Sample("@env CartPole-v1\n@feature pole-angle number [-1, 1]\nIF 1==1 : EXPLORE\n", (2,)),
+        Sample("@env Taxi-v3\n@feature passenger number [0, 4] {0, 1, 2, 3, 4}\nIF 1==1 : EXPLORE\n", (2,)),
+        Sample("@env Taxi-v3\n@feature destination category {red, green, yellow, blue}\nIF 1==1 : EXPLORE\n"),
         Sample(
             "@env mypkg:Corridor-v0\n@feature cell number [0, 9]\nIF 1==1 : EXPLORE\n",
             (),
