@@ -36,13 +36,52 @@ def hover(analysis: Analysis, line: int, column: int) -> str | None:
     features = analysis.schema.features or {}
     if word in features and not text.lstrip().startswith(("@cornerstone", "@added")):
         return _feature_hover(features[word], analysis.schema.origin)
+    owner = _category_of_value(text, column, word, features)
+    if owner is not None:
+        values = ", ".join(owner.categories or ())
+        return f"**{word}**: a value of the category **{owner.name}** ({values})\n\n_declared by {analysis.schema.origin}_"
     found = analysis.rule_at(line)
     return None if found is None else _rule_hover(analysis, *found)
+
+
+def _category_of_value(
+    text: str, column: int, word: str | None, features: dict[str, FeatureSpec]
+) -> FeatureSpec | None:
+    """The category feature whose value ``word`` is at ``column`` (``rain`` in ``weather ==
+    rain``, ``weather in {snow, rain}`` or ``@cornerstone weather=rain``), or None."""
+    if word is None:
+        return None
+    owner = _value_context(text[: column - 1] + "\uffff", features)
+    if owner is None:
+        owner = _value_context(text[: max(0, text.find(word, max(0, column - 1 - len(word))))], features)
+    return owner if owner is not None and word in (owner.categories or ()) else None
+
+
+# Where a category's value is typed: after `weather ==` / `!=`, inside `weather in {...}` or
+# `not in {...}`, and after `weather=` on a cornerstone line.
+_VALUE_AFTER = (
+    re.compile(r"([a-z][a-z0-9_-]*)\s*(?:==|!=)\s*[a-z0-9_-]*\uffff?$"),
+    re.compile(r"([a-z][a-z0-9_-]*)\s+(?:not\s+)?in\s*\{[^}]*\uffff?$"),
+    re.compile(r"@cornerstone\b.*?([a-z][a-z0-9_-]*)\s*=\s*[a-z0-9_-]*\uffff?$"),
+)
+
+
+def _value_context(before: str, features: dict[str, FeatureSpec]) -> FeatureSpec | None:
+    """The category feature whose value the text ``before`` the cursor is about to name."""
+    for pattern in _VALUE_AFTER:
+        m = pattern.search(before)
+        if m is not None:
+            spec = features.get(m.group(1))
+            if spec is not None and spec.categories is not None:
+                return spec
+    return None
 
 
 def _feature_hover(spec: FeatureSpec, origin: str) -> str:
     if spec.type == "bool":
         kind = "Boolean (true or false)"
+    elif spec.categories is not None:
+        kind = "category, values " + ", ".join(spec.categories)
     else:
         kind = "number"
         if spec.low is not None or spec.high is not None:
@@ -59,10 +98,13 @@ def _feature_hover(spec: FeatureSpec, origin: str) -> str:
 
 
 def _rule_hover(analysis: Analysis, path: str, node: Node) -> str:
-    from rdrkit.syntax import format_case, format_condition
+    from rdrkit.syntax import format_case, format_conclusion, format_condition
 
     where = "the root" if not path else f"path {path} ({_role(path)})"
-    out = [f"**IF {format_condition(node.condition)} : {node.conclusion}**", f"Rule at {where}."]
+    out = [
+        f"**IF {format_condition(node.condition)} : {format_conclusion(node.conclusion)}**",
+        f"Rule at {where}.",
+    ]
     if node.cornerstone is not None:
         out.append(f"Cornerstone: `{format_case(node.cornerstone)}`")
     else:
@@ -85,7 +127,7 @@ def _role(path: str) -> str:
 
 @dataclass(frozen=True)
 class Completion:
-    """A completion item: the text, what it is (feature, conclusion, keyword), a detail line."""
+    """A completion item: the text, what it is (feature, conclusion, keyword, value), a detail line."""
 
     label: str
     kind: str
@@ -93,15 +135,29 @@ class Completion:
 
 
 def completions(analysis: Analysis, line: int, column: int) -> list[Completion]:
-    """What may be typed at the cursor: features inside a condition, conclusions after ``:``."""
+    """What may be typed at the cursor: features inside a condition, conclusions after ``:``,
+    a category's values after ``weather ==``, inside ``weather in {`` and after ``weather=``."""
     text = analysis.lines[line - 1][: column - 1] if 1 <= line <= len(analysis.lines) else ""
+    from rdrkit.syntax import format_conclusion
+
     schema = analysis.schema
+    owner = _value_context(text, schema.features or {})
+    if owner is not None:  # weather == |, weather in {rain, |, @cornerstone weather=|
+        return [Completion(v, "value", f"a value of {owner.name}") for v in owner.categories or ()]
+    # A label that is not upper-case words is typed in quotes, as the language writes it.
     conclusions = [
-        Completion(name, "conclusion", "no advice" if name == schema.no_advice else _action(spec.action))
+        Completion(
+            format_conclusion(name),
+            "conclusion",
+            "no advice" if name == schema.no_advice else _action(spec.action),
+        )
         for name, spec in (schema.conclusions or {}).items()
-    ] or [Completion(c, "conclusion", "used in this tree") for c in _used_conclusions(analysis.kb)]
-    if all(c.label != schema.no_advice for c in conclusions):
-        conclusions.append(Completion(schema.no_advice, "conclusion", "no advice"))
+    ] or [
+        Completion(format_conclusion(c), "conclusion", "used in this tree")
+        for c in _used_conclusions(analysis.kb)
+    ]
+    if all(c.label != format_conclusion(schema.no_advice) for c in conclusions):
+        conclusions.append(Completion(format_conclusion(schema.no_advice), "conclusion", "no advice"))
     stripped = text.lstrip()
     if stripped.startswith("@"):
         return conclusions if stripped.startswith("@no-advice") else []

@@ -36,6 +36,7 @@ _KIND = {
     "feature": types.CompletionItemKind.Field,
     "conclusion": types.CompletionItemKind.EnumMember,
     "keyword": types.CompletionItemKind.Keyword,
+    "value": types.CompletionItemKind.Value,
 }
 _SYMBOL = {
     "rule": types.SymbolKind.Class,
