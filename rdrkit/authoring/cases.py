@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from rdrkit.errors import RdrSyntaxError, SourceLocation, did_you_mean
 from rdrkit.kb import Case, FeatureSpec, Value
 
-__all__ = ["LabelledCase", "read_cases", "parse_cases", "warn_outside_working_ranges"]
+__all__ = ["LabelledCase", "read_cases", "parse_cases", "warn_outside_working_ranges", "declared_features"]
 
 _NAME = re.compile(r"[a-z][a-z0-9_]*(?:-[a-z0-9_]+)*")  # rdr.lark's NAME: a category value
 _CONCLUSION = re.compile(r"[A-Z][A-Z0-9_-]*( [A-Z][A-Z0-9_-]*)*")
@@ -77,6 +77,24 @@ def warn_outside_working_ranges(cases: list[LabelledCase], features: tuple[Featu
             file=sys.stderr,
         )
     return len(outside)
+
+
+def declared_features(cases: list[LabelledCase]) -> tuple[FeatureSpec, ...]:
+    """The features a schema-less case file's cells type: a column of names is a category (its
+    values in order of first appearance), of true/false a Boolean, otherwise a number."""
+    kinds: dict[str, list[Value]] = {}
+    for lc in cases:
+        for name, value in lc.case.items():
+            kinds.setdefault(name, []).append(value)
+    out = []
+    for name, values in kinds.items():
+        if all(isinstance(v, str) for v in values):
+            out.append(FeatureSpec(name, "category", categories=tuple(dict.fromkeys(values))))  # type: ignore[arg-type]  # all str
+        elif all(isinstance(v, bool) for v in values):
+            out.append(FeatureSpec(name, "bool"))
+        else:
+            out.append(FeatureSpec(name, "number"))
+    return tuple(out)
 
 
 def _error(
@@ -226,7 +244,7 @@ def _value(
             line,
             col,
             raw,
-            f"{spec.name} is a category, and {cell!r} is not one of its values"
+            f"{spec.name} is a category ({', '.join(spec.categories)}), and {cell!r} is not one of its values"
             if cell
             else f"{what}: the cell is empty",
             f"did you mean {guess}?" if guess else f"its values are {', '.join(spec.categories)}",

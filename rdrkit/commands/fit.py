@@ -114,8 +114,15 @@ def run(args: argparse.Namespace) -> int:
     if not cases:
         print(f"{args.cases}: error: the case file has a header but no cases", file=sys.stderr)
         return 2
-    from rdrkit.authoring.cases import warn_outside_working_ranges
+    from rdrkit.authoring.cases import declared_features, warn_outside_working_ranges
 
+    if not schema.features and any(isinstance(v, str) for lc in cases for v in lc.case.values()):
+        # Named values make a category, which only a header can say: `outlook == rain` written
+        # without one reads back as two features. Declare every column as the cases type it.
+        from dataclasses import replace
+
+        kb = replace(kb, header=replace(kb.header, features=declared_features(cases)))
+        schema = schema_of(kb, args.env)
     warn_outside_working_ranges(cases, schema.features)
     report = fit(kb, cases, expert, features=schema.features, max_passes=args.max_passes)
     print(
