@@ -204,7 +204,7 @@ _OPS: dict[str, Callable[[Any, Any], Any]] = {
 }
 
 
-def _compare(a: float, op: str, b: float) -> bool:
+def _compare(a: Value, op: str, b: Value) -> bool:
     test = _operator(op)
     if test is None:
         raise ValueError(f"unknown comparison operator {op!r}")
@@ -222,6 +222,8 @@ def evaluate(condition: Condition, case: Mapping[str, Value]) -> bool:
     c = condition
     if c.__class__ is Compare:
         left, right = c.left, c.right
+        a: Value
+        b: Value
         if isinstance(left, Number):
             a = left.value
         else:

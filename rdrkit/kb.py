@@ -128,7 +128,7 @@ class FeatureSpec:
                 raise RdrValueError(
                     f"{value!r} is not a category of {self.name} ({', '.join(self.categories)})"
                 ) from None
-        return float(value)  # type: ignore[arg-type]  # a str of a non-category: refused by float
+        return float(value)  # a str of a non-category: refused by float
 
 
 @dataclass(frozen=True, slots=True)

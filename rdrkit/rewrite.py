@@ -244,7 +244,7 @@ def sampled_difference(
     return None
 
 
-def conclusion_of(kb: KnowledgeBase, case: Mapping[str, float | bool]) -> str | None:
+def conclusion_of(kb: KnowledgeBase, case: Mapping[str, float | bool | str]) -> str | None:
     """``classify(kb, case).conclusion`` without the trace (the sampled check runs it often)."""
     from rdrkit.conditions import evaluate
 

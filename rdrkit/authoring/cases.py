@@ -63,7 +63,7 @@ def warn_outside_working_ranges(cases: list[LabelledCase], features: tuple[Featu
     for lc in cases:
         for name, value in lc.case.items():
             spec = ranges.get(name)
-            if spec is None or isinstance(value, bool):
+            if spec is None or isinstance(value, (bool, str)):
                 continue
             if (spec.low is not None and value < spec.low) or (spec.high is not None and value > spec.high):
                 outside.append((lc, name, value, spec))

@@ -52,7 +52,11 @@ def domain_for(features: tuple[FeatureSpec, ...], *kbs: KnowledgeBase) -> Domain
             # Two headers that name different values: every value either names is a case.
             have = categories.get(spec.name, ())
             categories[spec.name] = (*have, *(v for v in spec.categories if v not in have))
-        r = region_of_spec(spec) if spec.categories is None else rg.points(range(len(categories[spec.name])))
+        r = (
+            region_of_spec(spec)
+            if spec.categories is None
+            else rg.points([float(i) for i in range(len(categories[spec.name]))])
+        )
         # Two headers that declare a feature differently (a widened range): the cases either
         # file allows are all cases the diff must cover.
         regions[spec.name] = (

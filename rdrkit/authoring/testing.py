@@ -67,7 +67,7 @@ def trace_lines(kb: KnowledgeBase, result: Classification) -> tuple[str, ...]:
     return tuple(out)
 
 
-def _shown(v: float | bool) -> str:
+def _shown(v: float | bool | str) -> str:
     if isinstance(v, str):
         return v  # a category value, by name
     return ("true" if v else "false") if isinstance(v, bool) else f"{v:g}"

@@ -182,11 +182,11 @@ def lower(condition: Condition, categories: Categories | None = None) -> Lowered
         return Lit(name, op, float(number))
     if isinstance(c, Member):
         name = c.feature.name
-        parts = tuple(
+        tests: tuple[Lowered, ...] = tuple(
             Lit(name, "==", category_code(name, i.name, categories) if isinstance(i, Symbol) else i.value)
             for i in c.items
         )
-        inner: Lowered = parts[0] if len(parts) == 1 else Join(False, parts)
+        inner: Lowered = tests[0] if len(tests) == 1 else Join(False, tests)
         return Neg(inner) if c.negated else inner
     if isinstance(c, FeatureTest):
         return Lit(c.name, "!=", 0.0)
@@ -197,7 +197,7 @@ def lower(condition: Condition, categories: Categories | None = None) -> Lowered
         return Const(not negated.value) if isinstance(negated, Const) else Neg(negated)
     if isinstance(c, (And, Or)):
         conjunction = isinstance(c, And)
-        lowered = tuple(lower(o, categories) for o in c.operands)
+        lowered: tuple[Lowered, ...] = tuple(lower(o, categories) for o in c.operands)
         if Const(not conjunction) in lowered:  # FALSE in an AND, TRUE in an OR
             return Const(not conjunction)
         parts = tuple(p for p in lowered if not isinstance(p, Const))

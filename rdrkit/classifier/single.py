@@ -46,7 +46,7 @@ def _keep(case: Case, current: str | None = None) -> str | None:
 # One closure per comparison operator and per shape of the children (none, TRUE only, FALSE
 # only, both), so that a rule on the path costs one call with its test inlined: that is what
 # keeps a compiled tree near a hand-written if/else. ``current`` is the conclusion so far.
-def _compare_node(name: str, op: str, v: float, c: str, t: Run, f: Run, d: str | None) -> Run:
+def _compare_node(name: str, op: str, v: float | str, c: str, t: Run, f: Run, d: str | None) -> Run:
     shape = (t is not _keep) * 2 + (f is not _keep)
     if op == "<":
         return (

@@ -332,7 +332,7 @@ def _components(space: Any) -> list[tuple[int, int]] | None:
         starts = getattr(space, "start", None)
         return [(int(n), int(starts[i]) if starts is not None else 0) for i, n in enumerate(space.nvec)]
     if isinstance(space, spaces.Tuple) and all(isinstance(s, spaces.Discrete) for s in space.spaces):
-        return [(int(s.n), int(s.start)) for s in space.spaces]
+        return [(int(s.n), int(s.start)) for s in space.spaces]  # type: ignore[attr-defined]  # each a Discrete
     return None
 
 
@@ -362,9 +362,10 @@ def _integer_feature(env_id: str, name: str, n: int, start: int, names: Names, b
     if n <= _MAX_VALUE_SET:
         values = tuple(float(start + i) for i in range(n))
         return FeatureSpec(name, "number", float(start), float(start + n - 1), values, text)
-    values = tuple(float(start + i) for i in range(n)) if base is not None and base.values else None
-    bins = None if values else n
-    return FeatureSpec(name, "number", float(start), float(start + n - 1), values, text, None, bins)
+    listed = tuple(float(start + i) for i in range(n)) if base is not None and base.values else None
+    return FeatureSpec(
+        name, "number", float(start), float(start + n - 1), listed, text, None, None if listed else n
+    )
 
 
 def learning_params(env_id: str) -> Any:

@@ -93,10 +93,10 @@ def _compile(condition: Condition, positive: bool, categories: Mapping[str, tupl
         if not c.numeric:
             feature, region = _named_atom(c, categories)
         else:
-            feature, op, k = c.normalised()
-            if feature is None:
+            name, op, k = c.normalised()
+            if name is None:
                 return TRUE if evaluate(c, {}) == positive else FALSE
-            region = rg.compare_region(op, k)
+            feature, region = name, rg.compare_region(op, k)
         return ("a", feature, region if positive else rg.complement(region))
     if isinstance(c, Member):
         codes = [_code(c.feature.name, i, categories) for i in c.items]

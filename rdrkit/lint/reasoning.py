@@ -59,7 +59,7 @@ class Domain:
         for name in sorted(self.booleans):  # sorted: a set's order changes with the hash seed
             self.regions.setdefault(name, rg.BOOLEAN)
         for name, values in self.categories.items():
-            self.regions.setdefault(name, rg.points(range(len(values))))
+            self.regions.setdefault(name, rg.points([float(i) for i in range(len(values))]))
 
     @classmethod
     def from_specs(
@@ -105,7 +105,7 @@ def region_of_spec(spec: FeatureSpec) -> Region:
     if spec.type == "bool":
         return rg.BOOLEAN
     if spec.categories is not None:
-        return rg.points(range(len(spec.categories)))
+        return rg.points([float(i) for i in range(len(spec.categories))])
     low = -rg.INF if spec.low is None else spec.low
     high = rg.INF if spec.high is None else spec.high
     bounds = rg.interval(low, high)
@@ -321,7 +321,7 @@ class Context:
             # of its own (docs/lint.md): the values above may not make it hold, so they are
             # mended where they can be and the case is given only when it does hold.
             values = _mend_pairs(box, values, self.domain)
-            if values is None or not self.holds_on(values):
+            if not self.holds_on(values):
                 return None
         return Case.of(self._decoded(values))
 
@@ -373,7 +373,7 @@ def _pair_holds(feature: str, region: Region, case: Mapping[str, Value]) -> bool
     return rg.contains(region, float(case[a]) - float(case[b]))
 
 
-def _mend_pairs(box: Box, values: dict[str, Value], domain: Domain) -> dict[str, Value] | None:
+def _mend_pairs(box: Box, values: dict[str, Value], domain: Domain) -> dict[str, Value]:
     """``values`` with each pair's first feature (else its second) moved so that the pair's
     difference lies in its region, where that keeps the feature in its own region."""
     out = dict(values)

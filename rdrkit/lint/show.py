@@ -8,7 +8,19 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Group, Not, Number, Or, Truth
+from rdrkit.conditions import (
+    And,
+    Compare,
+    Condition,
+    Feature,
+    FeatureTest,
+    Group,
+    Not,
+    Number,
+    Or,
+    Symbol,
+    Truth,
+)
 
 __all__ = ["show_condition", "show_case", "show_value"]
 
@@ -39,8 +51,8 @@ def _show(c: Condition) -> str:
     return repr(c)
 
 
-def _operand(o: Feature | Number) -> str:
-    return o.name if isinstance(o, Feature) else o.text
+def _operand(o: Feature | Number | Symbol) -> str:
+    return o.text if isinstance(o, Number) else o.name
 
 
 def show_value(v: object) -> str:

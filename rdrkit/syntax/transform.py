@@ -166,7 +166,7 @@ class RdrTransformer(ConditionBuilder):
     def categories(self, c: list[Any]) -> Categories:
         return Categories(c[1], c[0])
 
-    def name_list(self, c: list[Token]) -> list[Token]:
+    def name_list(self, c: list[Any]) -> list[Token]:
         if len(c) == 1:
             return [c[0]]
         names: list[Token] = c[0]

@@ -216,10 +216,10 @@ def _candidates(name: str, value: Value, other: Value | None, spec: FeatureSpec 
     if isinstance(value, str):  # a category: its value, or (with a cornerstone) not the other's
         if value == other:
             return []
-        out = [Compare(Feature(name), "==", Symbol(value))]
+        named: list[Condition] = [Compare(Feature(name), "==", Symbol(value))]
         if isinstance(other, str):
-            out.append(Compare(Feature(name), "!=", Symbol(other)))
-        return out
+            named.append(Compare(Feature(name), "!=", Symbol(other)))
+        return named
     if isinstance(other, str):
         return []
     v = float(value)

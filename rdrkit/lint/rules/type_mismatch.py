@@ -132,7 +132,7 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         if kind == "number" and not syntax.numeric:  # type: ignore[union-attr]  # a Compare
             yield _mismatch(ctx, syntax, name, kind, expected, where)
             continue
-        if kind == "number":
+        if kind == "number" and isinstance(syntax, Compare):
             better = _boolean_form(syntax, name)
             fix = Fix.replacing(syntax.span, better, f"write it as `{better}`", booleans=(name,))
             yield Finding.at(
