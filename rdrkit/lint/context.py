@@ -238,8 +238,8 @@ class LintContext:
 
     def _constant(self, c: Compare) -> bool | None:
         """True/False when ``c`` is always true/false over its feature's declared range; else None."""
-        if not c.numeric:
-            return None
+        if not isinstance(c, Compare) or not c.numeric:
+            return None  # a set's values, two features, a category: not a bound on a range
         name, op, k = c.normalised()
         spec = (self.schema.features or {}).get(name) if name else None
         if (

@@ -294,3 +294,27 @@ def test_lint_flags_what_the_new_forms_make_impossible(tmp_path):
     found = {(f.code, f.line) for f in lint_text(text, "f.rdr")}
     assert ("RDR101", 7) in found  # the two values at once
     assert any(code in ("RDR101", "RDR102") and line == 6 for code, line in found)  # b < a under a < b
+
+
+@settings(max_examples=examples(0.5), deadline=None)
+@given(categorical_kbs())
+def test_lint_and_diff_take_every_new_form(kb):
+    from rdrkit.authoring.semdiff import semantic_diff
+    from rdrkit.lint import lint_text
+
+    text = format_kb(kb)
+    findings = lint_text(text, "g.rdr")
+    assert all(f.code != "RDR001" for f in findings)  # RDR001: a syntax error
+    assert semantic_diff(kb, kb, kb.header.features) == []  # a tree against itself
+    if kb.root is not None:  # every region diff reports is one a case confirms
+        from dataclasses import replace
+
+        from rdrkit.engine import classify
+
+        other = replace(kb, root=replace(kb.root, conclusion="ZZ CHANGED"))
+        for change in semantic_diff(kb, other, kb.header.features):
+            case = change.witness
+            assert classify(kb, case).conclusion != classify(other, case).conclusion
+    for f in findings:  # a witness names the category values by name
+        if f.witness is not None and "w" in f.witness:
+            assert f.witness["w"] in kb.header.feature("w").categories
