@@ -24,12 +24,12 @@ import re
 import sys
 from collections.abc import Callable
 
-from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Number, Or, Truth
+from rdrkit.conditions import And, Compare, Condition, Feature, FeatureTest, Member, Number, Or, Symbol, Truth
 from rdrkit.kb import Case, Comments, Header, KnowledgeBase, Node, Provenance, Value
 from rdrkit.span import line_span
 from rdrkit.syntax import terminals
 from rdrkit.syntax.build_conditions import NOT_FINITE as _NOT_FINITE
-from rdrkit.syntax.canonical_lines import ATOMS, PAIRS, Bail, OpenRule, patterns
+from rdrkit.syntax.canonical_lines import ATOM_GROUPS, ATOMS, PAIRS, Bail, OpenRule, patterns
 from rdrkit.syntax.header import categories_of
 from rdrkit.syntax.postlex import SourceLines
 from rdrkit.syntax.transform import cornerstone_case, provenance_of
@@ -44,7 +44,8 @@ _NO_HEADER = Header()
 _G = patterns().group
 _CONCLUSION, _COMMENT, _CORNERSTONE, _ADDED = _G["conclusion"], _G["comment"], _G["cornerstone"], _G["added"]
 _NO_TRUE, _NO_FALSE, _PAIR, _BY = _G["no_true"], _G["no_false"], _G["name1"], _G["by"]
-_ATOM = _G["left1"]  # the first atom's groups; each next one 6 further on, after its connective
+_ATOM = _G["left1"]  # the first atom's groups; each next one ATOM_GROUPS further on, after its connective
+_STRIDE = ATOM_GROUPS + 1
 
 
 def read_canonical(
@@ -261,13 +262,13 @@ class _Reader:
         """The condition of a rule line of at most ``ATOMS`` atoms, from its groups."""
         b = _ATOM
         parts = [self._atom(m, g, b, line, pos)]
-        joiner = g[b + 5]
+        joiner = g[b + ATOM_GROUPS]
         for _ in range(ATOMS - 1):
-            if g[b + 5] is None:
+            if g[b + ATOM_GROUPS] is None:
                 break
-            if g[b + 5] != joiner:
+            if g[b + ATOM_GROUPS] != joiner:
                 raise Bail  # AND and OR mixed: the full parser builds the precedence
-            b += 6
+            b += _STRIDE
             parts.append(self._atom(m, g, b, line, pos))
         return self._join(parts, joiner, line)
 
@@ -279,23 +280,59 @@ class _Reader:
             right = g[b + 2] or ""
             rcol = m.start(b + 3) - pos + 1
             return self._compare(left, g[b + 1] or "", right, line, col, rcol)
-        bare = g[b + 3]
+        member = g[b + 3]
+        if member is not None:
+            return self._member(member, line, m.start(b + 4) - pos + 1)
+        bare = g[b + 4]
         if bare is not None:
-            col = m.start(b + 4) - pos + 1
+            col = m.start(b + 5) - pos + 1
             return FeatureTest(self._name(bare), line_span(line, col, col + len(bare)))
-        truth = g[b + 4] or ""
-        col = m.start(b + 5) - pos + 1
+        truth = g[b + 5] or ""
+        col = m.start(b + 6) - pos + 1
         return Truth(truth == "TRUE", line_span(line, col, col + len(truth)))
 
     def _compare(self, left: str, op: str, right: str, line: int, col: int, rcol: int) -> Compare:
         lhs, rhs = self._operand(left, line, col), self._operand(right, line, rcol)
-        if (
-            lhs.__class__ is Feature
-            and rhs.__class__ is Feature
-            and (left in self.categories or left in _NOT_FINITE or right in _NOT_FINITE)
-        ):
-            raise Bail  # a category and its value, or an error: the full parser's
+        if lhs.__class__ is Feature and rhs.__class__ is Feature:
+            if left in _NOT_FINITE or right in _NOT_FINITE:
+                raise Bail  # an error: the full parser's
+            if left in self.categories:  # weather == rain: a value of the category
+                if op != "==" and op != "!=":
+                    raise Bail  # an ordered category: an error the full parser locates
+                rhs = Symbol(rhs.name, rhs.span)  # type: ignore[union-attr]  # a Feature
         return Compare(lhs, op, rhs, line_span(line, col, rcol + len(right)))
+
+    def _member(self, text: str, line: int, col: int) -> Member:
+        """``name in {a, 1}`` (or ``not in``) at column ``col``, as the transformer builds it."""
+        p = patterns()
+        m = p.member.match(text)
+        if m is None:
+            raise Bail  # pragma: no cover - the line pattern matched a member here
+        feature = Feature(self._name(m.group(1)), line_span(line, col, col + len(m.group(1))))
+        items: list[Symbol | Number] = []
+        seen: set[str | float] = set()
+        at = m.end()
+        while True:
+            it = p.item.match(text, at)
+            if it is None:
+                raise Bail  # pragma: no cover - the line pattern matched these items
+            word = it.group(1)
+            start = col + at
+            if "a" <= word[0] <= "z":
+                item: Symbol | Number = Symbol(self._name(word), line_span(line, start, start + len(word)))
+                key: str | float = word
+            else:
+                item = self._operand(word, line, start)  # type: ignore[assignment]  # a number
+                key = item.value  # type: ignore[union-attr]
+            if key in seen:
+                raise Bail  # a value twice: an error the full parser locates
+            seen.add(key)
+            items.append(item)
+            at = it.end()
+            if it.group(2) == "}":
+                break
+        end = col + text.rindex("}") + 1
+        return Member(feature, tuple(items), m.group(2) is not None, line_span(line, col, end))
 
     def _any_condition(self, line: int, line_start: int, start: int, stop: int) -> Condition:
         """The condition of a rule line of any length, atom by atom (rarer than ``_condition``)."""

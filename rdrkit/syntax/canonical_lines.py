@@ -13,8 +13,10 @@ from rdrkit.span import Span
 from rdrkit.syntax import terminals
 from rdrkit.syntax.lexer import possessive
 
-__all__ = ["Bail", "Patterns", "patterns", "OpenRule", "ATOMS", "PAIRS"]
+__all__ = ["Bail", "Patterns", "patterns", "OpenRule", "ATOMS", "ATOM_GROUPS", "PAIRS"]
 
+# Groups per atom in the line pattern: left, op, right, member, bare, truth (then its connective).
+ATOM_GROUPS = 6
 # How many atoms a condition, and pairs a cornerstone, may have to be read from the line
 # pattern's own groups; longer ones are read by ``Patterns.rule`` and the transformer's reader.
 ATOMS = 3
@@ -39,6 +41,9 @@ class Patterns:
         t = terminals.regexp
         name, number, op = possessive(t("NAME")), t("NUMBER"), t("COMPARE_OP")
         operand = f"(?:{number}|{name})"
+        # weather in {rain, snow}: MEMBER's parts (the whole set is one group; canonical.py
+        # reads its items with ``Patterns.member``).
+        member = rf"{name}[ \t]+{t('IN_OP')}[ \t]*\{{[ \t]*{operand}(?:[ \t]*,[ \t]*{operand})*+[ \t]*\}}"
 
         def atom(k: str) -> str:  # k: the atom's number, or "" for no groups
             def g(part: str) -> str:
@@ -46,6 +51,7 @@ class Patterns:
 
             return (
                 rf"(?:{g('left')}{operand})[ \t]*{g('op')}{op})[ \t]*{g('right')}{operand})(?![A-Za-z0-9_.-])"
+                rf"|{g('member')}{member})"
                 rf"|{g('bare')}{name})(?![A-Za-z0-9_.-])|{g('truth')}TRUE|FALSE)(?![A-Za-z0-9_-]))"
             )
 
@@ -81,6 +87,8 @@ class Patterns:
         any_atoms = rf"(?:{atom('')}[ \t]+(?:AND|OR)[ \t]+)*+{atom('')}"
         self.rule = re.compile(rf"( *)IF[ \t]+({any_atoms}){colon}({conclusion}){rest}")
         self.atom = re.compile(atom("1"))
+        self.member = re.compile(rf"({name})[ \t]+(not[ \t]+)?in[ \t]*\{{[ \t]*")
+        self.item = re.compile(rf"({number}|{name})[ \t]*([,}}])[ \t]*")
         self.joint = re.compile(r"[ \t]+(AND|OR)[ \t]+")
         self.rest = re.compile(rest)
 

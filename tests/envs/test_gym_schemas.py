@@ -165,3 +165,34 @@ def test_a_names_file_that_is_not_utf8_or_not_a_file_is_a_clear_error(tmp_path):
         load_names(names)
     with pytest.raises(RdrkitError, match="not a regular file"):
         load_names("/dev/zero")  # bounded: never reads a device to the end
+
+
+def test_a_names_file_names_the_categories_of_a_discrete_component(tmp_path):
+    names = tmp_path / "names.toml"
+    names.write_text(
+        'features = ["cell"]\n[categories]\ncell = '
+        + str([f"c{i}" for i in range(16)]).replace("'", '"')
+        + "\n"
+    )
+    s = schema_from_env("FrozenLake-v1", load_names(names))
+    (cell,) = s.features
+    assert cell.type == "category" and cell.categories[5] == "c5"
+    assert s.case_from_observation(5)["cell"] == "c5"
+    wrong = tmp_path / "wrong.toml"
+    wrong.write_text('features = ["cell"]\n[categories]\ncell = ["a", "b"]\n')
+    with pytest.raises(RdrValueError, match="16 values from 0, but 2 category names"):
+        schema_from_env("FrozenLake-v1", load_names(wrong))
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[categories]\ncell = ["A"]\n')
+    with pytest.raises(RdrValueError, match="category names"):
+        load_names(bad)
+
+
+def test_blackjack_is_one_feature_per_component():
+    s = schema_for("Blackjack-v1")
+    assert s.feature_names == ("player-sum", "dealer-card", "usable-ace")
+    assert s.case_from_observation((14, 10, 1)).as_dict() == {
+        "player-sum": 14.0,
+        "dealer-card": 10.0,
+        "usable-ace": True,
+    }

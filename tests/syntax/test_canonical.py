@@ -198,7 +198,8 @@ def test_the_fast_path_takes_a_large_generated_file():
         "IF a: X\nIF b: Y\n",  # a second root
         "  IF a: X\n",
         "IF and: X\n",
-        "@feature w category {a, b}\nIF w == a: X\n",  # a category and its value
+        "@feature w category {a, b}\nIF w < a: X\n",  # an ordered category: an error
+        "IF w in {a, 1, a}: X\n",  # a value twice
         "IF x < inf: X\n",
         "IF x < 1e999: X\n",
         "IF a: X\n  NO TRUE NODE\n    IF b: Y\n",
@@ -229,6 +230,7 @@ def test_the_fast_path_hands_over_what_it_is_not_certain_of(text):
         '@title "t"\n\n# c\n\nIF a: X\n  @cornerstone a=true # on\n  # between\n  @added by=me\n\n  NO TRUE NODE # p\n  IF b: Y\n# end\n',
         "IF a OR b OR TRUE OR -1 != x OR 2 < 3: GO  LEFT\n",
         "IF x < y AND left-distance >= right-distance: X\n",  # two features
+        "@feature w category {a, b}\nIF w == a AND w not in {b} AND x in {1, -2.5}: X\n  @cornerstone w=a, x=1\n",
         "IF a: X\n    IF b: Y\n        IF c: Z\n    IF d: W\n",
         "IF a: X\n  @cornerstone a=1, b=true, c=false, d=-.5, e=2e3\n  @added at=now by=me\n",
         '@title "t"\nIF a: X\n  @cornerstone\n  @added by=me note="a \\"note\\"" step=3\n',
