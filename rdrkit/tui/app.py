@@ -26,7 +26,13 @@ from rdrkit.tui.advisor import DemoAdvisor, HumanAdvisor, SessionEnded
 from rdrkit.tui.app_files import FileGuard
 from rdrkit.tui.breakpoints import Breakpoint
 from rdrkit.tui.env_views import MOUNTAIN_CAR, frame_of
-from rdrkit.tui.messages import AdviceRequested, RuleCommitted, TrainingStopped, TrainingUpdate
+from rdrkit.tui.messages import (
+    AdviceRequested,
+    BrowserAsks,
+    RuleCommitted,
+    TrainingStopped,
+    TrainingUpdate,
+)
 from rdrkit.tui.recording import Recorder, ReplayAdvisor, ReplayEvent
 from rdrkit.tui.screens.help import HelpScreen
 from rdrkit.tui.screens.main import MainScreen
@@ -66,6 +72,9 @@ class TeachApp(FileGuard, App[int]):
 
     CSS_PATH = "teach.tcss"
     TITLE = "rdrkit teach"
+    # No command palette: every key of the session is bound, and the palette, opened by a
+    # stray ctrl+p, swallowed the keys typed after it (themes are all it would offer).
+    ENABLE_COMMAND_PALETTE = False
     # Help and Quit first: the footer drops what does not fit, from the end.
     BINDINGS = [
         Binding("question_mark,f1", "help", "Help", key_display="?"),
@@ -144,6 +153,8 @@ class TeachApp(FileGuard, App[int]):
         self._draw_timer: Any = None
         self._ending = False
         self._map_size: tuple[int, int] | None = None
+        self.baseline: Any = None  # a BaselineRun: the same seed without rules, in its own process
+        self._behind_said = 0  # the length of the streak behind the baseline last told in the log
 
     # -- layout -------------------------------------------------------------------------
     def get_default_screen(self) -> MainScreen:
@@ -161,6 +172,13 @@ class TeachApp(FileGuard, App[int]):
             self._note(f"breakpoint: {b.describe()}", "yellow")
         self._refresh_stats()
         self.set_interval(1.0, self._watch_file)
+        if self._baseline:
+            from rdrkit.tui.baseline import BaselineRun
+
+            self.baseline = BaselineRun(
+                self.env_id, agent=self.agent, seed=self.seed, retention=self.retention, schema=self.schema
+            )
+            self.baseline.start()
         self._train()
 
     async def on_event(self, event: events.Event) -> None:
@@ -187,18 +205,6 @@ class TeachApp(FileGuard, App[int]):
                 kb=self.session.kb,
                 retention=self.retention,
             )
-            baseline = None
-            if self._baseline:
-                from rdrkit.tui.session import new_kb
-
-                baseline = self._factory(
-                    self.env_id,
-                    agent=self.agent,
-                    advisor=None,
-                    seed=self.seed,
-                    kb=new_kb(self.env_id),
-                    retention=self.retention,
-                )
             self.loop = TrainingLoop(
                 trainer,
                 self._deliver,
@@ -210,7 +216,6 @@ class TeachApp(FileGuard, App[int]):
                 offered=lambda: self.advisor.offered,
                 after_step=lambda record: self._after_step(trainer, record),
                 frame=lambda: frame_of(trainer, self.main.map_size) if self.env_id != MOUNTAIN_CAR else None,
-                baseline=baseline,
             )
             self.loop.run(cancelled=lambda: worker.is_cancelled)
         except SessionEnded:
@@ -221,9 +226,7 @@ class TeachApp(FileGuard, App[int]):
         self.post_message(TrainingStopped())
 
     def _process_config(self) -> dict[str, Any]:
-        """What the training process needs to build its trainer, advisor and baseline."""
-        from rdrkit.tui.session import new_kb
-
+        """What the training process needs to build its trainer and advisor."""
         return {
             "env_id": self.env_id,
             "agent": self.agent,
@@ -233,7 +236,6 @@ class TeachApp(FileGuard, App[int]):
             "breakpoints": self.advisor.breakpoints,
             "demo_user": self._demo_user,
             "replay": self._replay,
-            "baseline_kb": new_kb(self.env_id) if self._baseline else None,
             "schema": self.schema,  # a schema registered from a header lives in this process only
         }
 
@@ -324,7 +326,7 @@ class TeachApp(FileGuard, App[int]):
         from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
 
         if isinstance(self.screen, RuleBrowserScreen):
-            self.screen.show_figures(self.telemetry.figures())
+            self.screen.show_figures(self.telemetry.figures(), self.session.kb)
 
     def on_training_stopped(self, message: TrainingStopped) -> None:
         if message.error:
@@ -474,7 +476,38 @@ class TeachApp(FileGuard, App[int]):
     def action_rules(self) -> None:
         from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
 
-        self.push_screen(RuleBrowserScreen(self))
+        browser = RuleBrowserScreen(
+            self.session.kb, self.telemetry.figures(), self.conclusions, self.schema.feature_names
+        )
+        self.push_screen(browser)
+
+    def on_browser_asks(self, message: BrowserAsks) -> None:
+        """A change the rule browser asks for: made here, and the browser told what became of it."""
+        path, edit = message.path, message.edit
+        outcome: Outcome | None = None
+        if message.kind == "edit" and path is not None:
+            self.telemetry.forget(path, exact=True)  # a new rule, new figures
+            outcome = self.teacher.edit(
+                path, edit.condition, edit.conclusion, accept=edit.accept_cornerstone_change
+            )
+            done = "edited and saved (u undoes it)"
+        elif message.kind == "delete" and path is not None:
+            self.telemetry.forget(path)
+            outcome, done = self.teacher.delete(path), "deleted (u undoes it)"
+        elif message.kind == "undo":
+            can = self.session.can_undo
+            outcome, done = (
+                (self.teacher.undo(), "undone (y redoes it)") if can else (None, "nothing to undo")
+            )
+        else:
+            can = self.session.can_redo
+            outcome, done = (self.teacher.redo(), "redone") if can else (None, "nothing to redo")
+        if outcome is not None:
+            self._show(outcome)
+        from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
+
+        if isinstance(self.screen, RuleBrowserScreen):
+            self.screen.done(self.session.kb, outcome, done)
 
     def action_undo(self) -> None:
         if not self.session.can_undo:
@@ -509,6 +542,8 @@ class TeachApp(FileGuard, App[int]):
         if self.loop is not None:
             self.loop.stop()
         self.advisor.end()
+        if self.baseline is not None:
+            self.baseline.stop()
 
     # -- helpers ------------------------------------------------------------------------
     def telemetry_rows(self) -> list[dict[str, Any]]:
@@ -529,7 +564,8 @@ class TeachApp(FileGuard, App[int]):
 
     def _refresh_stats(self) -> None:
         if self.loop is not None and self.snapshot is not None:
-            self.main.show(replace(self.snapshot, running=self.loop.running, speed=self.loop.speed))
+            s = replace(self.snapshot, running=self.loop.running, speed=self.loop.speed)
+            self.main.show(self._with_baseline(s))
         file_state = "NOT SAVED" if self.session.dirty else "changed on disk" if self._conflict else "saved"
         auto = [f"review {', '.join(sorted(self.advisor.review))}"] if self.advisor.review else []
         auto += [b.text for b in self.advisor.breakpoints if b.enabled]
@@ -539,6 +575,49 @@ class TeachApp(FileGuard, App[int]):
             review="; ".join(auto),
             title=self._title_text(),
         )
+
+    def _with_baseline(self, s: Snapshot) -> Snapshot:
+        """The snapshot with the baseline's episodes beside the taught agent's (the same
+        episodes: the curve pairs them from the end), and what the comparison says."""
+        if self.baseline is None:
+            return s
+        self.baseline.want(s.episodes + 1)  # level with the episode the taught agent is in
+        steps, rewards = self.baseline.curve()
+        first = s.episodes - len(s.episode_steps)  # the episode number of the curve's first value
+        shown = range(first, min(s.episodes, len(steps)))
+        s = replace(
+            s,
+            baseline_steps=tuple(steps[i] for i in shown),
+            baseline_rewards=tuple(rewards[i] for i in shown),
+        )
+        self._tell_standing(s)
+        return s
+
+    def _tell_standing(self, s: Snapshot) -> None:
+        """Say in the status line (and once in the log) when the taught agent has fallen
+        behind the baseline for BEHIND episodes in a row, naming the rules it followed most."""
+        from rdrkit.tui.baseline import BEHIND, behind
+
+        mc = self.env_id == MOUNTAIN_CAR
+        taught = s.episode_steps if mc else s.episode_rewards
+        base = s.baseline_steps if mc else s.baseline_rewards
+        n = behind(taught[: len(base)], base, higher_better=not mc)
+        if n < BEHIND:
+            self._behind_said = 0
+            self.main.standing = ""
+            return
+        counts = {
+            path: sum(f.recent[-n:]) for path, f in self.telemetry.figures().items() if sum(f.recent[-n:])
+        }
+        top = sorted(counts, key=lambda p: -counts[p])[:3]
+        named = ", ".join(f"line {self.session.line_of(p)} ({counts[p]}×)" for p in top)
+        text = f"behind the no-rules agent for {n} episodes in a row" + (
+            f"; followed most then: {named}" if named else "; no rule was followed then"
+        )
+        self.main.standing = text
+        if not self._behind_said:
+            self._note(text + " (t shows what the agent rates each rule)", "bold yellow")
+        self._behind_said = n
 
     def _note(self, line: str, style: str = "") -> None:
         self.main.note(line, style)
