@@ -90,6 +90,17 @@ def check(ctx: LintContext) -> Iterator[Finding]:
             problem = f"{env_id} has no feature '{spec.name}'" + (f"; did you mean '{hint}'?" if hint else "")
         elif live.type != spec.type:
             problem = f"'{spec.name}' is a {live.type} in {env_id}, not a {spec.type}"
+            if live.categories is not None:
+                codes = ", ".join(f"{i} is {v}" for i, v in enumerate(live.categories))
+                problem += (
+                    f" (its values by name: {', '.join(live.categories)}); a rule names them, "
+                    f"`{spec.name} == {live.categories[0]}`, where the codes were written before ({codes})"
+                )
+        elif live.categories != spec.categories:
+            problem = (
+                f"'{spec.name}' has the categories {', '.join(live.categories or ())} in {env_id}, "
+                f"but the header declares {', '.join(spec.categories or ())}"
+            )
         elif region_of_spec(live) != region_of_spec(spec):
             problem = (
                 f"'{spec.name}' ranges over {rg.describe(region_of_spec(live))} in {env_id}, "
@@ -142,6 +153,8 @@ RULE = Rule(
         Sample("@feature front bool\nIF 1==1 : EXPLORE\n", (1,), env="rdrkit/MountainCar-v0"),
         Sample("@feature front bool\nIF 1==1 : EXPLORE\n", (), note="no environment to compare with"),
         Sample("@env CartPole-v1\n@feature pole-angle number [-1, 1]\nIF 1==1 : EXPLORE\n", (2,)),
+        Sample("@env Taxi-v3\n@feature passenger number [0, 4] {0, 1, 2, 3, 4}\nIF 1==1 : EXPLORE\n", (2,)),
+        Sample("@env Taxi-v3\n@feature destination category {red, green, yellow, blue}\nIF 1==1 : EXPLORE\n"),
         Sample(
             "@env mypkg:Corridor-v0\n@feature cell number [0, 9]\nIF 1==1 : EXPLORE\n",
             (),
