@@ -139,7 +139,8 @@ class Comments:
 class Header:
     """The optional file header: schema, environment and description of the knowledge base.
 
-    Every field is optional; the paper's tables have no header at all. ``no_advice`` is the
+    Every field is optional; the paper's tables have no header at all. ``kind`` is the
+    ``@kind`` line (docs/language.md, "Multiple classification"). ``no_advice`` is the
     conclusion that means "no advice" (``EXPLORE`` unless the header names another).
     ``meta`` keeps any other ``key value`` pairs the header carries, in order.
     ``comments`` are the comment lines above the header (the file's opening comments).
@@ -158,6 +159,13 @@ class Header:
     # ("title", "feature:velocity", "conclusion:GO LEFT", "meta:author", ...): the formatter
     # writes header lines in a canonical order, and their comments move with them.
     line_comments: tuple[tuple[str, Comments], ...] = ()
+    # ``@kind``: "single" (binary SCRDR), "multiple" (MCRDR), None when not written (single).
+    kind: str | None = None
+
+    @property
+    def multiple(self) -> bool:
+        """Whether the tree is a multiple-classification one (``@kind multiple``)."""
+        return self.kind == "multiple"
 
     @property
     def no_advice_conclusion(self) -> str:

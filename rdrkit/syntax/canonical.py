@@ -80,6 +80,8 @@ class _Reader:
         header = _NO_HEADER
         if line:
             header, self.comments = read_header(text[:pos])
+            if header.kind == "multiple":
+                raise Bail  # MCRDR children (any number, no placeholder): the full parser's
             self.previous_code = line
         line += 1
         p = patterns()

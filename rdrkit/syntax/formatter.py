@@ -135,6 +135,8 @@ def _header_lines(h: Header) -> list[tuple[str, str]]:
         lines.append(("source", f"@source {_string(h.source)}"))
     if h.env is not None:
         lines.append(("env", f"@env {h.env}"))
+    if h.kind is not None:
+        lines.append(("kind", f"@kind {h.kind}"))
     for f in h.features:
         text = f"@feature {f.name} {f.type}"
         if f.low is not None or f.high is not None:
@@ -172,7 +174,7 @@ def format_kb(kb: KnowledgeBase) -> str:
     out: list[str] = []
     _format_header(kb.header, out)
     if kb.root is not None:
-        _format_nodes(kb.root, out)
+        _format_nodes(kb.root, out, kb.header.multiple)
     if kb.trailing_comments:
         if out:
             out.append("")
@@ -180,8 +182,9 @@ def format_kb(kb: KnowledgeBase) -> str:
     return "\n".join(out) + "\n" if out else ""
 
 
-def _format_nodes(root: Node, out: list[str]) -> None:
+def _format_nodes(root: Node, out: list[str], multiple: bool = False) -> None:
     # Work items: (depth, node) for a rule, or (depth, slot word, comments) for a placeholder.
+    # Under @kind multiple a FALSE slot holds the next sibling: written at the node's own depth.
     stack: list[tuple[Any, ...]] = [(0, root)]
     while stack:
         item = stack.pop()
@@ -197,6 +200,12 @@ def _format_nodes(root: Node, out: list[str]) -> None:
         if node.provenance is not None:
             out.append(f"{inner}@added {format_provenance(node.provenance)}")
         depth = item[0] + 1
+        if multiple:
+            if node.false is not None:
+                stack.append((item[0], node.false))
+            if node.true is not None:
+                stack.append((depth, node.true))
+            continue
         write_false = node.false is not None or node.false_comments != _NONE
         write_true = node.true is not None or node.true_comments != _NONE or write_false
         if write_false:

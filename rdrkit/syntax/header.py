@@ -19,20 +19,32 @@ from rdrkit.errors import RdrSyntaxError, did_you_mean
 from rdrkit.kb import Comments, ConclusionSpec, FeatureSpec, Header, Provenance
 from rdrkit.syntax.postlex import SourceLines
 
-__all__ = ["HeaderLine", "header_line", "build_header", "number", "provenance_from_items", "PROVENANCE_KEYS"]
+__all__ = [
+    "KINDS",
+    "STOP",
+    "HeaderLine",
+    "header_line",
+    "build_header",
+    "number",
+    "provenance_from_items",
+    "PROVENANCE_KEYS",
+]
 
 PROVENANCE_KEYS = ("by", "at", "episode", "step", "note")
-_SINGLE = ("title", "description", "env", "source", "no-advice")
+_SINGLE = ("title", "description", "env", "source", "kind", "no-advice")
+KINDS = ("single", "multiple")
+STOP = "STOP"  # under @kind multiple, the conclusion of a stopping rule
 # The canonical order of header lines (the formatter writes them so).
 _ORDER = {
     "title": 0,
     "description": 1,
     "source": 2,
     "env": 3,
-    "feature": 4,
-    "conclusion": 5,
-    "no-advice": 6,
-    "meta": 7,
+    "kind": 4,
+    "feature": 5,
+    "conclusion": 6,
+    "no-advice": 7,
+    "meta": 8,
 }
 
 
@@ -82,6 +94,19 @@ def header_line(field: str, c: list[Any], lines: SourceLines) -> HeaderLine:
         return HeaderLine(field, field, decode_string(c[1], lines), (at.line or 0), (at.column or 0))
     if field == "env":
         return HeaderLine(field, field, c[1].value, (at.line or 0), (at.column or 0))
+    if field == "kind":
+        word: Token = c[1]
+        if word.value not in KINDS:
+            guess = did_you_mean(word.value, KINDS)
+            raise _fail(
+                lines,
+                f"@kind is single or multiple, not {word.value}",
+                word,
+                hint=f"did you mean {guess}?"
+                if guess
+                else "write @kind multiple for multiple classification (MCRDR)",
+            )
+        return HeaderLine(field, field, word.value, (at.line or 0), (at.column or 0))
     if field == "no-advice":
         return HeaderLine(field, field, c[1].text, (at.line or 0), (at.column or 0))
     if field == "meta":
@@ -193,6 +218,23 @@ def build_header(items: list[HeaderLine], comments: list[Comments], lines: Sourc
             conclusions.append(item.value)
         else:
             meta.append(item.value)
+    if fields.get("kind") == "multiple":
+        for item in items:
+            named = (
+                item.value.name
+                if item.field == "conclusion"
+                else item.value
+                if item.field == "no-advice"
+                else None
+            )
+            if named == STOP:
+                raise lines.error(
+                    "under @kind multiple, STOP is the stopping rule's conclusion (it gives none), "
+                    "so it is not declared",
+                    item.line,
+                    item.column,
+                    hint="delete this line; a rule concluding STOP needs no @conclusion",
+                )
     # The line that comes first in canonical order is written right under the top comments,
     # so its own leading comments read back as top comments: keep them there from the start.
     first = min(range(len(items)), key=lambda i: (_ORDER[items[i].field], i)) if items else 0

@@ -135,6 +135,7 @@ def _with_parser_state(
     lines = SourceLines(source, text)
     postlex.lines = transformer.lines = lines
     postlex.whole_file = whole_file
+    transformer.tree_kind = None
     transformer._depth.clear()
     transformer._atoms.clear()
     try:

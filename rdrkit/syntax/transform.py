@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import re
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
 from typing import Any
 
@@ -80,6 +80,9 @@ class RdrTransformer(ConditionBuilder):
         self.lines = SourceLines("<string>", "")
         self._depth: dict[int, int] = {}
         self._atoms: dict[str, str | tuple[str, float]] = {}
+        # The header's @kind, known before the first rule is reduced (the header is reduced
+        # when the parser meets the root's IF); reset for every parse.
+        self.tree_kind: str | None = None
 
     # ---- helpers ----------------------------------------------------------------------
 
@@ -112,7 +115,9 @@ class RdrTransformer(ConditionBuilder):
 
     def header(self, children: list[HeaderLine]) -> Header:
         comments = [self._comments(item.line, item.line, item.line) for item in children]
-        return build_header(children, comments, self.lines)
+        header = build_header(children, comments, self.lines)
+        self.tree_kind = header.kind
+        return header
 
     def title(self, c: list[Any]) -> HeaderLine:
         return header_line("title", c, self.lines)
@@ -125,6 +130,9 @@ class RdrTransformer(ConditionBuilder):
 
     def source(self, c: list[Any]) -> HeaderLine:
         return header_line("source", c, self.lines)
+
+    def kind(self, c: list[Any]) -> HeaderLine:
+        return header_line("kind", c, self.lines)
 
     def feature_spec(self, c: list[Any]) -> HeaderLine:
         return header_line("feature", c, self.lines)
@@ -192,6 +200,8 @@ class RdrTransformer(ConditionBuilder):
                 metas[item.kind] = item
             else:
                 children.append(item)
+        if self.tree_kind == "multiple":
+            return self._exceptions(metas, children)
         if len(children) > 2:
             third = children[2]
             if isinstance(third, Node):
@@ -232,6 +242,35 @@ class RdrTransformer(ConditionBuilder):
             slot_comments[0],
             slot_comments[1],
             last_meta,
+        )
+
+    def _exceptions(self, metas: dict[str, _Meta], children: list[Node | _Placeholder]) -> _Body:
+        """The body of a rule under ``@kind multiple``: any number of children, all exceptions.
+
+        They are held as a chain (docs/language.md, "Multiple classification"): the first
+        child in the TRUE slot, each next one in the FALSE slot of the one before it.
+        """
+        chain: Node | None = None
+        for child in reversed(children):
+            if isinstance(child, _Placeholder):
+                word = "TRUE" if child.slot == "true" else "FALSE"
+                raise self.lines.error(
+                    f"NO {word} NODE has no place under @kind multiple: a rule's children are all exceptions",
+                    child.line,
+                    child.column,
+                    hint="delete this line; under @kind multiple children are written one after another",
+                )
+            chain = child if chain is None else replace(child, false=chain)
+        cornerstone = metas["cornerstone"].value if "cornerstone" in metas else None
+        provenance = metas["provenance"].value if "provenance" in metas else None
+        return _Body(
+            cornerstone if isinstance(cornerstone, Case) else None,
+            provenance if isinstance(provenance, Provenance) else None,
+            chain,
+            None,
+            _NO_COMMENTS,
+            _NO_COMMENTS,
+            max((m.line for m in metas.values()), default=0),
         )
 
     def placeholder(self, c: list[Token]) -> _Placeholder:
