@@ -29,6 +29,7 @@ __all__ = [
     # engine
     "classify",
     "add_rule",
+    "classify_all",
     "difference",
     "Classification",
     # syntax
@@ -65,6 +66,7 @@ _LAZY = {
     "KnowledgeBase": "rdrkit.kb",
     "classify": "rdrkit.engine",
     "add_rule": "rdrkit.engine",
+    "classify_all": "rdrkit.multiple",
     "difference": "rdrkit.engine",
     "Classification": "rdrkit.engine",
     "parse": "rdrkit.syntax",

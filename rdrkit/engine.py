@@ -188,8 +188,13 @@ class Insertion:
 
 
 def classify(kb: KnowledgeBase, case: Mapping[str, Value]) -> Classification:
-    """Classify ``case`` by the paper's RDR algorithm (docs/language.md, "How a case is classified")."""
+    """Classify ``case`` by the paper's RDR algorithm (docs/language.md, "How a case is classified").
+
+    A ``@kind multiple`` tree gives a set of conclusions: ``rdrkit.multiple.classify_all``.
+    """
     node = kb.root
+    if kb.header.kind == "multiple":
+        raise _multiple(kb, "rdrkit.engine.classify", "rdrkit.multiple.classify_all")
     if node is None:
         return Classification(None, None, None, None, None, (), kb)
     path = ""
@@ -248,6 +253,8 @@ def add_rule(
     hold on the case, and one that also holds on the classification node's cornerstone
     (unless ``accept_cornerstone_change``), listing the features where they differ.
     """
+    if kb.header.kind == "multiple":
+        raise _multiple(kb, "rdrkit.engine.add_rule", "rdrkit.multiple.add_rule")
     if not conclusion or not isinstance(conclusion, str):
         raise RdrValueError(f"a rule needs a conclusion such as 'GO LEFT', got {conclusion!r}")
     if not evaluate(condition, case):
@@ -316,6 +323,13 @@ def affected_cornerstones(
         if before != after:
             out.append((path, node.cornerstone, after))
     return tuple(out)
+
+
+def _multiple(kb: KnowledgeBase, what: str, instead: str) -> RdrValueError:
+    return RdrValueError(
+        f"{kb.source} is a multiple-classification knowledge base (@kind multiple), which {what} "
+        f"does not read (it is single classification); use {instead}"
+    )
 
 
 def _holds_on(condition: Condition, case: Mapping[str, Value]) -> bool:
