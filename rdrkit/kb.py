@@ -296,7 +296,13 @@ class KnowledgeBase:
         return kb_html(self)
 
     def depth(self) -> int:
-        return max((len(p) + 1 for p, _ in self.nodes()), default=0)
+        """How many levels the tree has (its rules' deepest indentation, plus one)."""
+        return max((self.level(p) + 1 for p, _ in self.nodes()), default=0)
+
+    def level(self, path: str) -> int:
+        """How deep the node at ``path`` is written: one level per step, but under ``@kind
+        multiple`` only a TRUE step (to a first child) goes deeper; a FALSE one is to a sibling."""
+        return path.count("T") if self.header.multiple else len(path)
 
     def conclusions(self) -> tuple[str, ...]:
         seen: dict[str, None] = {}

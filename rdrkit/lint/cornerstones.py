@@ -67,6 +67,9 @@ def _divergence(analysis: TreeAnalysis, f: NodeFacts, case: Mapping[str, Value])
     node: Node | None = analysis.facts[0].node
     for i, step in enumerate(f.path):
         assert node is not None  # f.path leads to f.node
+        if analysis.multiple and step == "F":  # to the next sibling, whatever this one did
+            node = node.false
+            continue
         held = evaluate(node.condition, case)
         if held != (step == "T"):
             return CornerstoneRoute("diverges", at=analysis.by_path[f.path[:i]], held=held)

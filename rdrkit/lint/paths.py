@@ -1,7 +1,9 @@
 """What is known at each node of a tree: the exact constraints of reaching it and firing it.
 
 Reaching a node means every rule on the way held (TRUE steps) or failed (FALSE steps); its
-rule *fires* when it is reached and its condition holds. The walk is iterative (trees can be
+rule *fires* when it is reached and its condition holds. Under ``@kind multiple`` a FALSE step
+is to the next sibling, which is tried whatever the one before did: reaching a node there means
+every rule above it (its parent, the parent's parent, ...) held. The walk is iterative (trees can be
 thousands deep) and shares each parent's reasoning context with both children.
 """
 
@@ -22,9 +24,11 @@ class NodeFacts:
     """One node with its path constraints.
 
     ``entry`` holds when the node is evaluated; ``fires`` when its rule holds there;
-    ``falls`` when it is evaluated and its rule fails (what its FALSE child sees).
-    ``refines`` is the node whose conclusion stands when this one is evaluated (the last
-    ancestor whose rule held); None when no rule has held yet.
+    ``falls`` when it is evaluated and its rule fails (what its FALSE child sees, under
+    ``@kind single``). ``refines`` is the node whose conclusion stands when this one is
+    evaluated (the last ancestor whose rule held: under ``@kind multiple``, its parent); None
+    when no rule has held yet. ``parent`` is the node before it on its path (under ``@kind
+    multiple`` a FALSE step's is the previous sibling).
     """
 
     path: str
@@ -70,6 +74,7 @@ class TreeAnalysis:
 
     def __init__(self, kb: KnowledgeBase | None, domain: Domain) -> None:
         self.domain = domain
+        self.multiple = kb is not None and kb.header.multiple
         self.facts: list[NodeFacts] = []
         self.by_path: dict[str, NodeFacts] = {}
         if kb is None or kb.root is None:
@@ -85,7 +90,8 @@ class TreeAnalysis:
             self.facts.append(f)
             self.by_path[path] = f
             if node.false is not None:
-                stack.append((path + "F", node.false, f, f.falls, refines))
+                # the next sibling under @kind multiple: tried where this one was, held or not
+                stack.append((path + "F", node.false, f, f.entry if self.multiple else f.falls, refines))
             if node.true is not None:
                 stack.append((path + "T", node.true, f, f.fires, f))
 
@@ -100,6 +106,8 @@ class TreeAnalysis:
             return None
         for anc in facts.ancestors():
             held = facts.path[len(anc.path)] == "T"
+            if self.multiple and not held:
+                continue  # a sibling: its rule holding or not says nothing about the next one
             ctx = ctx.assume(anc.node.condition, held)
             if not ctx.satisfiable:
                 return anc, held

@@ -4,7 +4,9 @@
 When a rule is added, it must not hold on the cornerstone of the rule whose conclusion it
 overrides (the RDR distinguishing requirement), unless its author accepted changing that
 case's conclusion. For each recorded cornerstone that reaches its rule, finds the first
-exception of that rule that holds on it, and reports that exception.
+exception of that rule that holds on it, and reports that exception. Under `@kind multiple`
+the exceptions are all the rule's children, a stopping rule (`STOP`) among them: any of them
+that holds withdraws the rule's conclusion from its own case.
 
 ## Why is this bad?
 The cornerstone is a case someone confirmed the rule for. An exception that captures it
@@ -83,6 +85,12 @@ RULE = Rule(
             "    IF position > 0 : GO LEFT\n      NO TRUE NODE\n      IF position < 0 : DO NOTHING\n",
             (6,),
             note="the second exception in the chain takes it",
+        ),
+        Sample(
+            "@kind multiple\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"
+            "    @cornerstone position=0, velocity=0.01\n    IF position > 0.5 : STOP\n    IF position > -1 : STOP\n",
+            (6,),
+            note="@kind multiple: any child that holds on the cornerstone withdraws its conclusion",
         ),
     ),
 )

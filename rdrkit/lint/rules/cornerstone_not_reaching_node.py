@@ -4,7 +4,9 @@
 Classifies each recorded cornerstone (`@cornerstone ...`, the case a rule was added for)
 along the path to its rule: every rule on the way must hold or fail as the path says, and
 the rule itself must hold on it. Reports the first rule on the way that sends the case
-elsewhere, or that the rule fails on its own cornerstone.
+elsewhere, or that the rule fails on its own cornerstone. Under `@kind multiple` the rules on
+the way are the rule's parent, its parent's parent and so on, each of which must hold (its
+siblings are tried whatever they do).
 
 ## Why is this bad?
 The cornerstone is the evidence for a rule: it is what a reviewer replays, and what the
@@ -43,6 +45,11 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         node = ctx.analysis.by_path[path].node
         if r.status == "fails":
             message = "this rule does not hold on its own cornerstone"
+        elif r.status == "diverges" and ctx.analysis.multiple:
+            message = (
+                f"the cornerstone does not reach this rule: the rule at line {r.at.line}, above it, "
+                "fails on it, so its children are not tried"
+            )
         elif r.status == "diverges":
             did = "holds" if r.held else "fails"
             message = (
@@ -81,6 +88,17 @@ RULE = Rule(
             "      @cornerstone position=0.1, velocity=-0.01\n",
             (4,),
             note="the parent's rule fails on it",
+        ),
+        Sample(
+            "@kind multiple\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n  IF velocity < 0 : GO LEFT\n"
+            "    @cornerstone position=0, velocity=-0.01\n",
+            note="@kind multiple: a sibling that fails before it does not matter",
+        ),
+        Sample(
+            "@kind multiple\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n  IF position < 0 : GO LEFT\n"
+            "    IF velocity < 0 : STOP\n      @cornerstone position=0.1, velocity=-0.01\n",
+            (6,),
+            note="@kind multiple: its parent does not hold on it",
         ),
     ),
 )

@@ -11,6 +11,10 @@ cover every case only means the knowledge base always gives advice there, which 
 paper's MC-FULL root (`IF 1==1 : EXPLORE` refined by `velocity > 0` or else `velocity <= 0`)
 intends.
 
+Under `@kind multiple` every child of the rule is tried, so the conclusion is dead when some
+child holds wherever the rule does (the children together, not the first that holds); a
+stopping rule (`STOP`) gives no conclusion and is not reported.
+
 ## Why is this bad?
 The conclusion reads as advice the agent will get, but it never is; usually an exception is
 wider than meant (an always-true exception), or the rule should be split.
@@ -38,6 +42,7 @@ from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Finding
 from rdrkit.lint.paths import exception_chain
 from rdrkit.lint.rule import Rule, Sample
+from rdrkit.multiple import STOP
 
 __all__ = ["RULE"]
 
@@ -51,8 +56,16 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         chain = exception_chain(node)
         if node.conclusion == ctx.schema.no_advice:
             chain = chain[:1]  # only an always-true first exception (see the docstring)
-        last = analysis.by_path[f.path + "T" + "F" * (len(chain) - 1)]
-        if last.falls.satisfiable:
+        if analysis.multiple:
+            if node.conclusion == STOP:
+                continue  # a stopping rule gives no conclusion to lose
+            # every child is tried: the conclusion stands where none of them holds
+            rest = f.fires
+            for child in chain:
+                rest = rest.assume(child.condition, False)
+            if rest.satisfiable:
+                continue
+        elif analysis.by_path[f.path + "T" + "F" * (len(chain) - 1)].falls.satisfiable:
             continue
         lines = ", ".join(str(n.line) for n in chain if n.line)
         which = (
@@ -94,6 +107,23 @@ RULE = Rule(
             "IF 1==1 : EXPLORE\n  IF velocity > -1 OR velocity <= -1 : GO LEFT\n",
             (1,),
             note="a no-advice rule whose first exception always fires",
+        ),
+        Sample(
+            "@kind multiple\nIF 1==1 : EXPLORE\n  IF position < -0.5 : GO RIGHT\n"
+            "    IF velocity > 0 : STOP\n    IF velocity <= 0 : GO LEFT\n",
+            (3,),
+            note="@kind multiple: two children that together cover the rule",
+        ),
+        Sample(
+            "@kind multiple\nIF 1==1 : EXPLORE\n  IF position < -0.5 : GO RIGHT\n"
+            "    IF velocity > 0 : STOP\n    IF velocity > 0.01 : GO LEFT\n",
+            note="@kind multiple: GO RIGHT stands where velocity <= 0",
+        ),
+        Sample(
+            "@kind multiple\nIF 1==1 : EXPLORE\n  IF position < -0.5 : GO RIGHT\n"
+            "    IF position < 0 : STOP\n      IF position < 1 : GO LEFT\n",
+            (3,),
+            note="@kind multiple: a stopping rule is not reported, though its own child always fires",
         ),
     ),
 )

@@ -49,9 +49,10 @@ def _width(text: str) -> int | None:
 
 def check(ctx: LintContext) -> Iterator[Finding]:
     rows: list[tuple[int, int, int]] = []  # (line, width, depth)
+    level = ctx.kb.level if ctx.kb is not None else len
     for path, node in ctx.nodes:
         if node.span is not None and (w := _width(ctx.line(node.span.line))) is not None:
-            rows.append((node.span.line, w, len(path)))
+            rows.append((node.span.line, w, level(path)))
     rows.sort()
     step = next((w // d for _, w, d in rows if d == 1 and w > 0), None)
     if not step:
@@ -100,6 +101,11 @@ RULE = Rule(
         Sample(
             "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n     NO TRUE NODE\n     IF position > 0 : GO LEFT\n",
             (3, 4),
+        ),
+        Sample(
+            "@kind multiple\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n  IF velocity < 0 : GO LEFT\n"
+            "  IF position < -1 : GO RIGHT\n",
+            note="@kind multiple: siblings stand at one depth",
         ),
     ),
 )

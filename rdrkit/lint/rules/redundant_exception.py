@@ -12,6 +12,11 @@ none. Often it marks a misplaced rule: the paper's MC-HALF, MC-QUARTER and MC-MI
 read literally, refine `GO RIGHT` with `IF velocity >= 0: GO RIGHT`, and the sibling meant
 as the other exception (`IF velocity < 0: GO LEFT`) is the FALSE alternative instead.
 
+Under `@kind multiple` every child of a rule is an exception and every one is tried: a child
+that concludes what its parent does is redundant when it has no children of its own and can
+never hold together with one of its siblings (where a sibling also holds, it is what keeps the
+parent's conclusion in the set). Its fix deletes it only when it is its parent's last child.
+
 ## Example
 ```rdr
 IF 1==1 : EXPLORE
@@ -34,14 +39,25 @@ from rdrkit.conditions import Or
 from rdrkit.kb import Node
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Edit, Finding, Fix
-from rdrkit.lint.paths import NodeFacts
+from rdrkit.lint.paths import NodeFacts, exception_chain
 from rdrkit.lint.rule import Rule, Sample
 
 __all__ = ["RULE"]
 
 
-def _shields(f: NodeFacts) -> bool:
-    """Whether some case this rule takes would otherwise reach one of its FALSE alternatives' rules."""
+def _shields(f: NodeFacts, multiple: bool) -> bool:
+    """Whether some case this rule takes would otherwise reach one of its FALSE alternatives' rules.
+
+    Under ``@kind multiple`` every sibling is tried, so nothing is shielded; but where a
+    sibling holds too, this rule is what keeps its parent's conclusion in the set: it matters
+    when it can hold together with any sibling.
+    """
+    if multiple:
+        siblings = [n for n in _siblings(f) if n is not f.node]
+        if not siblings:
+            return False
+        either = siblings[0].condition if len(siblings) == 1 else Or(tuple(n.condition for n in siblings))
+        return f.fires.assume(either).satisfiable
     alternatives = [f.node.false] + _false_chain(f.node.false) if f.node.false else []
     if not alternatives:
         return False
@@ -49,6 +65,11 @@ def _shields(f: NodeFacts) -> bool:
         alternatives[0].condition if len(alternatives) == 1 else Or(tuple(n.condition for n in alternatives))
     )
     return f.fires.assume(cond).satisfiable
+
+
+def _siblings(f: NodeFacts) -> list[Node]:
+    """Under ``@kind multiple``: every child of this rule's parent, this rule included."""
+    return [] if f.refines is None else exception_chain(f.refines.node)
 
 
 def _false_chain(node: Node) -> list[Node]:
@@ -91,7 +112,12 @@ def _fix(ctx: LintContext, f: NodeFacts) -> Fix | None:
     while last > first and not _significant(ctx.line(last)):
         last -= 1
     follower = ctx.line(n) if n <= len(ctx.lines) else ""
-    keeps_slot = f.path.endswith("T") and _significant(follower) and _indent(follower) == own
+    keeps_slot = (
+        not ctx.analysis.multiple
+        and f.path.endswith("T")
+        and _significant(follower)
+        and _indent(follower) == own
+    )
     indent = ctx.line(first)[:own]
     from rdrkit.lint.suppress import comment_of  # here: suppress imports the rule registry
 
@@ -109,10 +135,12 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         node, refined = f.node, f.refines
         if refined is None or node.true is not None or node.conclusion != refined.node.conclusion:
             continue
-        if not f.fires.satisfiable or _shields(f):
+        if not f.fires.satisfiable or _shields(f, ctx.analysis.multiple):
             continue
         notes: tuple[str, ...] = ()
         sibling = f.parent.node.false if f.parent is not None and f.path.endswith("T") else None
+        if ctx.analysis.multiple:
+            sibling = None  # every child is an exception there: no layout to explain
         if (
             sibling is not None
             and sibling.conclusion != node.conclusion
@@ -173,6 +201,22 @@ RULE = Rule(
         Sample(
             "IF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n    NO TRUE NODE\n    IF velocity <= 0 : GO LEFT\n",
             note="a FALSE alternative refines the root, not the rule it follows",
+        ),
+        Sample(
+            "@kind multiple\nIF 1==1 : EXPLORE\n  IF position < -0.53 : GO RIGHT\n    IF velocity >= 0 : GO RIGHT\n"
+            "    IF velocity < -0.01 : GO LEFT\n",
+            (4,),
+            note="@kind multiple: its sibling never holds with it",
+        ),
+        Sample(
+            "@kind multiple\nIF 1==1 : EXPLORE\n  IF position < -0.53 : GO RIGHT\n    IF velocity >= 0 : GO RIGHT\n"
+            "    IF position < -1 : GO LEFT\n",
+            note="@kind multiple: where both children hold, it keeps GO RIGHT beside GO LEFT",
+        ),
+        Sample(
+            "@kind multiple\nIF 1==1 : EXPLORE\n  IF position < -0.53 : STOP\n    IF velocity >= 0 : STOP\n",
+            (4,),
+            note="@kind multiple: a stop under a stop",
         ),
     ),
 )

@@ -3,7 +3,8 @@
 ## What it does
 Checks each rule's conclusion against the conclusions the header declares
 (`@conclusion`), the environment the header names, or the live environment
-(`rdrkit validate --env ID`). The no-advice conclusion is always allowed.
+(`rdrkit validate --env ID`). The no-advice conclusion is always allowed, and so is `STOP`
+under `@kind multiple` (a stopping rule gives no conclusion).
 
 ## Why is this bad?
 A conclusion that names no action cannot be turned into advice: the agent either crashes or
@@ -31,6 +32,7 @@ from collections.abc import Iterator
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Edit, Finding, Fix
 from rdrkit.lint.rule import Rule, Sample, close_name
+from rdrkit.multiple import STOP
 
 __all__ = ["RULE"]
 
@@ -50,8 +52,9 @@ def check(ctx: LintContext) -> Iterator[Finding]:
     if declared is None:
         return
     names = tuple(dict.fromkeys([*declared, ctx.schema.no_advice]))
+    stop = STOP if ctx.kb is not None and ctx.kb.header.multiple else None
     for _, node in ctx.nodes:
-        if node.conclusion in names:
+        if node.conclusion in names or node.conclusion == stop:
             continue
         hint = close_name(node.conclusion, names)
         span = node.conclusion_span or node.span
@@ -82,5 +85,11 @@ RULE = Rule(
             (5,),
             note="the header renamed the no-advice conclusion",
         ),
+        Sample(
+            "@env rdrkit/MountainCar-v0\n@kind multiple\nIF 1==1 : EXPLORE\n  IF velocity > 0 : GO RIGHT\n"
+            "    IF position > 0.5 : STOP\n",
+            note="@kind multiple: STOP is the stopping rule's, never declared",
+        ),
+        Sample("@env rdrkit/MountainCar-v0\nIF 1==1 : EXPLORE\n  IF velocity > 0 : STOP\n", (3,)),
     ),
 )
