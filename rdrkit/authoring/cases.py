@@ -199,7 +199,7 @@ def parse_cases(
             cell = cell.strip()
             col = starts[i] if i < len(starts) else 1
             if column == "expected":
-                expected = _conclusion(cell, conclusions, source, first, col, raw)
+                expected = _expected(cell, conclusions, source, first, col, raw)
             elif column == "name":
                 case_name = cell or None
             else:
@@ -257,6 +257,17 @@ def _value(
             "the header declares the feature's values",
         )
     return x
+
+
+def _expected(cell: str, conclusions: tuple[str, ...], source: str, line: int, col: int, raw: str) -> str:
+    """An ``expected`` cell: one conclusion, or several separated by ``|`` (``GO LEFT|DO NOTHING``,
+    for a ``@kind multiple`` knowledge base), each checked; returned joined by ``|``."""
+    if "|" not in cell:
+        return _conclusion(cell, conclusions, source, line, col, raw)
+    parts = [_conclusion(part, conclusions, source, line, col, raw) for part in cell.split("|")]
+    if len(set(parts)) < len(parts):
+        raise _error(source, line, col, raw, "the 'expected' cell names a conclusion twice", "name each once")
+    return "|".join(parts)
 
 
 def _conclusion(cell: str, conclusions: tuple[str, ...], source: str, line: int, col: int, raw: str) -> str:

@@ -4,6 +4,10 @@ In dot, each rule is a box with its line, condition and conclusion; edges to chi
 labelled TRUE (the exception, tried when the rule held) and FALSE (the alternative). With a
 case, the rules evaluated are coloured (green held, red failed), the edges taken are bold,
 and the rule that concluded has a double border.
+
+Under ``@kind multiple`` every child is an exception: each edge goes from a rule to one of its
+children, labelled "except"; with a case, every rule that gave a conclusion has a double
+border and a stopping rule that held a dotted one. The JSON gives each rule its ``children``.
 """
 
 from __future__ import annotations
@@ -12,6 +16,7 @@ import json
 
 from rdrkit.engine import Classification
 from rdrkit.kb import Case, KnowledgeBase
+from rdrkit.multiple import MultiClassification
 
 __all__ = ["to_dot", "to_json"]
 
@@ -24,10 +29,16 @@ def _id(path: str) -> str:
     return "n_" + (path or "root")
 
 
-def to_dot(kb: KnowledgeBase, result: Classification | None = None, case: Case | None = None) -> str:
+def to_dot(
+    kb: KnowledgeBase, result: Classification | MultiClassification | None = None, case: Case | None = None
+) -> str:
     """The dot text of ``kb``; with ``result`` (the classification of ``case``), its path coloured."""
     from rdrkit.syntax import format_case, format_condition
 
+    if isinstance(result, MultiClassification):
+        return _multiple_dot(kb, result, case)
+    if kb.header.multiple:
+        return _multiple_dot(kb, None, case)
     held = {s.path: s.held for s in result.trace} if result else {}
     title = kb.header.title or kb.source
     out = [
@@ -59,6 +70,40 @@ def to_dot(kb: KnowledgeBase, result: Classification | None = None, case: Case |
     return "\n".join(out) + "\n"
 
 
+def _multiple_dot(kb: KnowledgeBase, result: MultiClassification | None, case: Case | None) -> str:
+    from rdrkit.multiple import child_paths
+    from rdrkit.syntax import format_case, format_condition
+
+    title = kb.header.title or kb.source
+    held = set(result.satisfied) if result else set()
+    tried = {""} | {p for q in held for p, _ in child_paths(q, kb.node_at(q))} if result else set()
+    out = [
+        "digraph rdr {",
+        f"  label={_quote(title + (f'  (case {format_case(case)})' if case is not None else ''))};",
+        '  labelloc="t";',
+        '  node [shape=box, style="rounded,filled", fillcolor="white", fontname="Helvetica"];',
+        '  edge [fontname="Helvetica", fontsize=10];',
+    ]
+    for path, node in kb.nodes():
+        where = f"line {node.line}: " if node.line else ""
+        label = f"{where}IF {format_condition(node.condition)}\n{node.conclusion}"
+        attrs = [f"label={_quote(label)}"]
+        if path in tried:
+            attrs.append(f'fillcolor="{"palegreen" if path in held else "mistyrose"}"')
+        if result is not None and path in result.paths:
+            attrs.append("peripheries=2")
+        if result is not None and path in result.stopped:
+            attrs.append('style="rounded,filled,dotted"')
+        out.append(f"  {_id(path)} [{', '.join(attrs)}];")
+        for child_path, _child in child_paths(path, node):
+            attrs = ['label="except"', 'color="darkgreen"']
+            if path in held and child_path in held:
+                attrs.append("penwidth=3")
+            out.append(f"  {_id(path)} -> {_id(child_path)} [{', '.join(attrs)}];")
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
 def to_json(kb: KnowledgeBase) -> str:
     """The tree as nested JSON: each rule with its path, line, condition, conclusion, children."""
     from rdrkit.syntax import format_case, format_condition, format_provenance
@@ -77,9 +122,16 @@ def to_json(kb: KnowledgeBase) -> str:
 
     # Built top-down without recursion (trees can be thousands deep); emitted by json.
     objects: dict[str, dict] = {}
+    multiple = kb.header.multiple
     for path, node in kb.nodes():
         objects[path] = one(path, node)
-        if path:
+        if multiple:
+            del objects[path]["true"], objects[path]["false"]
+            objects[path]["children"] = []
+            if path:
+                parent = path.rstrip("F")[:-1]  # rdrkit.multiple.parent_path
+                objects[parent]["children"].append(objects[path])
+        elif path:
             objects[path[:-1]]["true" if path[-1] == "T" else "false"] = objects[path]
     h = kb.header
     doc = {
@@ -90,6 +142,8 @@ def to_json(kb: KnowledgeBase) -> str:
         "depth": kb.depth(),
         "root": objects.get(""),
     }
+    if multiple:
+        doc = {**doc, "kind": "multiple"}
     return _dumps_deep(doc)
 
 

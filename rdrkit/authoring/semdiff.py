@@ -9,7 +9,8 @@ solution box. Identical subtrees under the same conclusions are skipped whole (i
 structural signatures), so a reformatted or commented file costs one comparison per rule.
 
 Two conclusions that both mean "no advice" (no rule held, or the no-advice conclusion of
-each file) are alike: the agent gets no advice either way.
+each file) are alike: the agent gets no advice either way. When either tree is ``@kind
+multiple``, the sets of conclusions are compared instead (``rdrkit.authoring.semdiff_multiple``).
 """
 
 from __future__ import annotations
@@ -119,6 +120,15 @@ def semantic_diff(
     conditions joined with OR); the witness is the first region's.
     """
     domain = domain_for(features, old, new)
+    if old.header.multiple or new.header.multiple:
+        from rdrkit.authoring.semdiff_multiple import multiple_diff
+
+        names = list(
+            dict.fromkeys(
+                n for kb in (old, new) for _, node in kb.nodes() for n in features_read(node.condition)
+            )
+        )
+        return multiple_diff(old, new, domain, names)
     sigs = _Signatures(domain)
     sigs.add(old)
     sigs.add(new)

@@ -4,6 +4,11 @@ Every rule's cornerstone is a test (classified by the whole tree, it must still 
 rule and get the rule's conclusion: a later rule that captured it broke the rule's reason to
 be), and every row of a case file is one (it must get its ``expected`` conclusion; a case no
 rule holds for gets the no-advice conclusion). ``run_tests`` is pure; the command prints.
+
+Under ``@kind multiple`` a case gets a set of conclusions: its ``expected`` cell lists them
+all, separated by ``|`` (``GO LEFT|DO NOTHING``, in any order), and the test passes when the
+set is exactly that (no conclusion at all is the no-advice conclusion). A cornerstone passes
+when its own rule still gives its conclusion for it (a stopping rule: still stops it).
 """
 
 from __future__ import annotations
@@ -14,9 +19,9 @@ from dataclasses import dataclass
 from rdrkit.authoring.cases import LabelledCase
 from rdrkit.engine import Classification, classify
 from rdrkit.errors import MissingFeatureError
-from rdrkit.kb import KnowledgeBase
+from rdrkit.kb import Case, KnowledgeBase
 
-__all__ = ["TestOutcome", "run_tests", "conclusion_of", "trace_lines"]
+__all__ = ["TestOutcome", "run_tests", "conclusion_of", "trace_lines", "expected_set"]
 
 
 @dataclass(frozen=True)
@@ -76,8 +81,58 @@ def _line(kb: KnowledgeBase, result: Classification) -> int | None:
     return None if node is None else node.line
 
 
+def expected_set(expected: str) -> frozenset[str]:
+    """The conclusions an ``expected`` cell names (``GO LEFT|DO NOTHING``: two)."""
+    return frozenset(part.strip() for part in expected.split("|"))
+
+
+def _multiple_tests(kb: KnowledgeBase, cases: Iterable[LabelledCase]) -> list[TestOutcome]:
+    from rdrkit.multiple import STOP, classify_all
+
+    out: list[TestOutcome] = []
+    tests: list[tuple[str, str, str, str, Case, str | None]] = [
+        (
+            "cornerstone",
+            f"{kb.source}:{n.line or '?'}",
+            f"cornerstone of line {n.line or '?'}",
+            n.conclusion,
+            n.cornerstone,
+            p,
+        )
+        for p, n in kb.nodes()
+        if n.cornerstone is not None
+    ]
+    tests += [("case", lc.where, lc.name or lc.where, lc.expected, lc.case, None) for lc in cases]
+    for kind, where, name, expected, case, path in tests:
+        try:
+            result = classify_all(kb, case)
+        except MissingFeatureError as err:
+            out.append(TestOutcome(kind, where, name, expected, None, None, False, str(err), (), kb.source))
+            continue
+        got = "|".join(result.conclusions) or kb.no_advice
+        line = kb.node_at(result.paths[0]).line if result.paths else None
+        detail = ""
+        if path is None:
+            passed = expected_set(got) == expected_set(expected)
+        elif expected == STOP:
+            passed = path in result.stopped
+            detail = "" if passed else "its stopping rule no longer stops it"
+        else:
+            passed = path in result.paths
+            if not passed:
+                detail = (
+                    "an exception of its rule holds on it"
+                    if path in result.satisfied
+                    else "it no longer reaches its own rule"
+                )
+        out.append(TestOutcome(kind, where, name, expected, got, line, passed, detail, (), kb.source))
+    return out
+
+
 def run_tests(kb: KnowledgeBase, cases: Iterable[LabelledCase] = ()) -> list[TestOutcome]:
     """Every cornerstone test (file order), then every case test (in the order given)."""
+    if kb.header.multiple:
+        return _multiple_tests(kb, cases)
     out: list[TestOutcome] = []
     for path, node in kb.nodes():
         if node.cornerstone is None:

@@ -3,7 +3,10 @@
 The text output gives the conclusion, every rule evaluated (held or not, and the case values
 it read) and where a new rule for this case would go. ``--json`` prints one object with
 ``conclusion``, ``advice``, ``classification_line``, ``insertion_line``, ``slot`` and
-``trace`` (and the paths of those nodes). Exit 0, 1 for an invalid file, 2 for a bad case.
+``trace`` (and the paths of those nodes). A ``@kind multiple`` file gives a set of
+conclusions: the text lists each with the rules that gave it and the stopping rules that
+held; ``--json`` has ``kind``, ``conclusions``, ``advice``, ``rules`` (each rule that gave a
+conclusion), ``stopped`` and ``satisfied``. Exit 0, 1 for an invalid file, 2 for a bad case.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from rdrkit.commands.check import read_kb, report_error, use_color
 from rdrkit.errors import RdrkitError, RdrValueError, suggestion
 from rdrkit.kb import Case, KnowledgeBase
 
-__all__ = ["add_arguments", "run", "case_for", "classification_json"]
+__all__ = ["add_arguments", "run", "case_for", "classification_json", "multiple_json"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -100,6 +103,16 @@ def missing_feature_error(kb: KnowledgeBase, case: Case, err) -> RdrValueError:
     from rdrkit.conditions import evaluate
     from rdrkit.errors import MissingFeatureError
 
+    if kb.header.multiple:  # every sibling is tried: the first rule in the file that reads it
+        from rdrkit.conditions import features_read
+
+        for _, rule in kb.nodes():
+            if err.feature in features_read(rule.condition):
+                where = f"{kb.source}:{rule.span.line}:{rule.span.column}: " if rule.span else ""
+                return RdrValueError(
+                    f"{where}error: this rule reads {err.feature!r}, which the case does not give; "
+                    f"add {err.feature}=... to --case"
+                )
     node = kb.root
     while node is not None:
         rule = node
@@ -150,6 +163,54 @@ def classification_json(kb: KnowledgeBase, case: Case, result) -> dict:
     }
 
 
+def multiple_json(kb: KnowledgeBase, case: Case, result) -> dict:
+    """The ``--json`` object for ``result = classify_all(kb, case)`` of a ``@kind multiple`` file."""
+
+    def rule(path: str) -> dict:
+        node = kb.node_at(path)
+        return {"path": path, "line": node.line, "conclusion": node.conclusion}
+
+    return {
+        "file": kb.source,
+        "case": {k: _value(v) for k, v in case.items()},
+        "kind": "multiple",
+        "conclusions": list(result.conclusions),
+        "advice": list(result.advice),
+        "rules": [rule(p) for p in result.paths],
+        "stopped": [rule(p) for p in result.stopped],
+        "satisfied": [rule(p) for p in result.satisfied],
+    }
+
+
+def _multiple_text(kb: KnowledgeBase, result) -> list[str]:
+    if kb.root is None:
+        return [
+            "the knowledge base has no rules: no conclusion",
+            "a new rule for this case would be the root",
+        ]
+    if not result.conclusions:
+        why = "a stopping rule withdrew every conclusion" if result.stopped else "no rule held"
+        out = [f"conclusions: none ({why})"]
+    else:
+        advice = ", ".join(result.advice) if result.advice else "none"
+        out = [f"conclusions: {', '.join(result.conclusions)}  (advice: {advice})"]
+    for conclusion, paths in result.by_conclusion().items():
+        lines = ", ".join(str(kb.node_at(p).line or "?") for p in paths)
+        out.append(
+            f"  {conclusion}  from the rule{'s' if len(paths) > 1 else ''} on line{'s' if len(paths) > 1 else ''} {lines}"
+        )
+    for path in result.stopped:
+        parent = kb.node_at(path.rstrip("F")[:-1])
+        out.append(
+            f"  stopped: the rule on line {kb.node_at(path).line} withdrew {parent.conclusion} (line {parent.line})"
+        )
+    held = ", ".join(str(kb.node_at(p).line or "?") for p in result.satisfied)
+    out.append(
+        f"rules that held: line{'s' if len(result.satisfied) > 1 else ''} {held}" if held else "no rule held"
+    )
+    return out
+
+
 def _text(kb: KnowledgeBase, result) -> list[str]:
     from rdrkit.syntax import format_condition
 
@@ -184,6 +245,7 @@ def _shown(v) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from rdrkit.engine import classify
+    from rdrkit.multiple import classify_all
 
     kb, code = read_kb(args.file, use_color(args, sys.stderr))
     if kb is None:
@@ -193,13 +255,17 @@ def run(args: argparse.Namespace) -> int:
     try:
         case = case_for(kb, joined_case(args.case))
         try:
-            result = classify(kb, case)
+            result = classify_all(kb, case) if kb.header.multiple else classify(kb, case)
         except MissingFeatureError as missing:
             print(missing_feature_error(kb, case, missing), file=sys.stderr)
             return 2
     except RdrkitError as err:
         report_error(err, use_color(args, sys.stderr))
         return 2
+    if kb.header.multiple:
+        doc, lines = multiple_json(kb, case, result), _multiple_text(kb, result)
+        print(json.dumps(doc, indent=2) if args.json else "\n".join(lines))
+        return 0
     if args.json:
         print(json.dumps(classification_json(kb, case, result), indent=2))
     else:

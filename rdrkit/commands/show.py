@@ -5,7 +5,8 @@ path that case takes); ``--format json`` the tree as nested data.
 
 Each rule shows which slot of its parent it fills (TRUE: the exception, tried when the parent
 held; FALSE: the alternative), its condition, its conclusion, and its cornerstone case when
-it has one. Drawn with box characters, or ASCII where the terminal cannot show them. On a
+it has one. Under ``@kind multiple`` a rule's children are all its exceptions, drawn under it
+without a slot. Drawn with box characters, or ASCII where the terminal cannot show them. On a
 terminal the conditions and cases are highlighted as ``.rdr`` (``NO_COLOR`` or ``--color
 never`` turns it off; piped output is plain).
 """
@@ -57,7 +58,8 @@ def tree_pieces(kb: KnowledgeBase, ascii_only: bool = False) -> list[list[Piece]
 
     tee, elbow, pipe, space, arrow = _ASCII if ascii_only else _BOX
     h = kb.header
-    about = [x for x in (h.env, f"{len(kb)} rules", f"depth {kb.depth()}") if x]
+    kind = "multiple classification" if h.multiple else None
+    about = [x for x in (h.env, kind, f"{len(kb)} rules", f"depth {kb.depth()}") if x]
     out: list[list[Piece]] = [[(h.title or kb.source, "title"), (f"  ({', '.join(about)})", "line")]]
     if kb.root is None:
         out.append([("(no rules)", "line")])
@@ -77,7 +79,12 @@ def tree_pieces(kb: KnowledgeBase, ascii_only: bool = False) -> list[list[Piece]
                 (where, "line"),
             ]
         )
-        children = [(s, c) for s, c in (("TRUE  ", node.true), ("FALSE ", node.false)) if c is not None]
+        if h.multiple:
+            from rdrkit.multiple import children as exceptions
+
+            children = [("", c) for c in exceptions(node)]
+        else:
+            children = [(s, c) for s, c in (("TRUE  ", node.true), ("FALSE ", node.false)) if c is not None]
         if node.cornerstone is not None:
             bar = pipe if children else space
             out.append(
@@ -150,10 +157,11 @@ def _picture(kb: KnowledgeBase, fmt: str, case_text: str | None, color: bool) ->
         from rdrkit.commands.classify import case_for
         from rdrkit.engine import classify
         from rdrkit.errors import RdrkitError
+        from rdrkit.multiple import classify_all
 
         try:
             case = case_for(kb, case_text)
-            result = classify(kb, case)
+            result = classify_all(kb, case) if kb.header.multiple else classify(kb, case)
         except RdrkitError as err:
             report_error(err, color)
             return 2

@@ -1,0 +1,149 @@
+"""The commands on a @kind multiple knowledge base: check, fmt, show, classify, diff, test, fit."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from rdrkit.authoring.semdiff import semantic_diff
+from rdrkit.cli import main
+from rdrkit.multiple import classify_all
+from rdrkit.syntax import format_kb, parse
+from tests.random_trees import cases, mcrdr_kb
+
+MC = """\
+@title "MC-MULTI"
+@env rdrkit/MountainCar-v0
+@kind multiple
+@no-advice EXPLORE
+
+IF TRUE: EXPLORE
+  IF velocity > 0: GO RIGHT
+    @cornerstone position=-0.5, velocity=0.01
+    IF position > 0.5: STOP
+      @cornerstone position=0.55, velocity=0.01
+  IF velocity < 0: GO LEFT
+    @cornerstone position=-0.5, velocity=-0.01
+  IF position < -1.1: GO RIGHT
+    @cornerstone position=-1.15, velocity=-0.01
+"""
+
+
+@pytest.fixture
+def kb_file(tmp_path):
+    path = tmp_path / "mc.rdr"
+    path.write_text(MC)
+    return path
+
+
+def run(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_check_fmt_and_lint_accept_it(kb_file, capsys):
+    assert run(capsys, "check", kb_file)[:2] == (0, f"{kb_file}: ok (5 rules, depth 3)\n")
+    code, out, _ = run(capsys, "fmt", "--check", kb_file)
+    assert code == 0
+    code, out, _ = run(capsys, "lint", kb_file)
+    assert (code, out.strip()) == (0, "All checks passed!")
+
+
+def test_classify_gives_a_set_in_text_and_json(kb_file, capsys):
+    code, out, _ = run(capsys, "classify", kb_file, "--case", "position=-1.15,velocity=-0.01")
+    assert code == 0
+    assert out.splitlines()[:3] == [
+        "conclusions: GO LEFT, GO RIGHT  (advice: GO LEFT, GO RIGHT)",
+        "  GO LEFT  from the rule on line 11",
+        "  GO RIGHT  from the rule on line 13",
+    ]
+    code, out, _ = run(capsys, "classify", kb_file, "--case", "position=0.6,velocity=0.01", "--json")
+    doc = json.loads(out)
+    assert doc["kind"] == "multiple" and doc["conclusions"] == [] and doc["advice"] == []
+    assert [r["line"] for r in doc["stopped"]] == [9]
+    assert [r["line"] for r in doc["satisfied"]] == [6, 7, 9]
+    code, out, _ = run(capsys, "classify", kb_file, "--case", "position=0.6,velocity=0.01")
+    assert out.splitlines()[:2] == [
+        "conclusions: none (a stopping rule withdrew every conclusion)",
+        "  stopped: the rule on line 9 withdrew GO RIGHT (line 7)",
+    ]
+
+
+def test_show_draws_children_as_exceptions(kb_file, capsys):
+    code, out, _ = run(capsys, "show", kb_file, "--ascii")
+    assert code == 0
+    assert out.splitlines()[1:4] == [
+        "IF TRUE -> EXPLORE  [line 6]",
+        "|- IF velocity > 0 -> GO RIGHT  [line 7]",
+        "|  |    cornerstone: position=-0.5, velocity=0.01",
+    ]
+    assert "multiple classification" in out.splitlines()[0]
+    code, out, _ = run(capsys, "show", kb_file, "--format", "json")
+    doc = json.loads(out)
+    assert doc["kind"] == "multiple"
+    assert [c["line"] for c in doc["root"]["children"]] == [7, 11, 13]
+    assert doc["root"]["children"][0]["children"][0]["conclusion"] == "STOP"
+    code, out, _ = run(capsys, "show", kb_file, "--format", "dot", "--case", "position=0.6,velocity=0.01")
+    assert 'n_root -> n_TF [label="except"' in out
+    assert (
+        'n_TT [label="line 9: IF position > 0.5\\nSTOP", fillcolor="palegreen", style="rounded,filled,dotted"]'
+        in out
+    )
+
+
+def test_diff_compares_conclusion_sets(kb_file, tmp_path, capsys):
+    new = tmp_path / "new.rdr"
+    new.write_text(MC.replace("position > 0.5: STOP", "position > 0.4: STOP"))
+    code, out, _ = run(capsys, "diff", kb_file, new)
+    assert code == 1
+    assert "where position > 0.4 AND position <= 0.5 AND velocity > 0" in out
+    assert f"old GO RIGHT ({kb_file}:7), new EXPLORE = no advice ({new}:9)" in out
+    assert run(capsys, "diff", kb_file, kb_file)[0] == 0
+
+
+def test_the_diff_of_random_mcrdr_trees_is_confirmed_by_classification():
+    # Exact regions: each witness classifies as the change says; equivalent trees agree on cases.
+    for seed in range(8):
+        old, new = mcrdr_kb(seed), mcrdr_kb(seed + 100)
+        changes = semantic_diff(old, new)
+        for change in changes:
+            o = classify_all(old, change.witness).advice or (old.no_advice,)
+            n = classify_all(new, change.witness).advice or (new.no_advice,)
+            assert ", ".join(sorted(o)) == change.old and ", ".join(sorted(n)) == change.new
+        if not changes:
+            for case in cases(seed, 100):
+                assert set(classify_all(old, case).advice) == set(classify_all(new, case).advice)
+        assert semantic_diff(old, parse(format_kb(old))) == []
+
+
+def test_test_reads_several_expected_conclusions(kb_file, tmp_path, capsys):
+    csv = tmp_path / "cases.csv"
+    csv.write_text(
+        "position,velocity,expected\n"
+        "-1.15,-0.01,GO LEFT|GO RIGHT\n"
+        "-1.15,-0.01,GO RIGHT|GO LEFT\n"
+        "0.6,0.01,EXPLORE\n"
+        "-0.5,0.01,GO LEFT\n"
+    )
+    code, out, _ = run(capsys, "test", kb_file, csv)
+    assert code == 1
+    assert out.splitlines() == [
+        f"{csv}:5: expected GO LEFT, got GO RIGHT (rule at {kb_file}:7)",
+        "1 of 8 tests failed (4 cornerstones, 4 cases)",
+    ]
+    csv.write_text("position,velocity,expected\n0,0,GO LEFT|go left\n")
+    code, _, err = run(capsys, "test", kb_file, csv)
+    assert code == 2 and "'go left' is not a conclusion" in err
+    csv.write_text("position,velocity,expected\n0,0,GO LEFT|GO LEFT\n")
+    code, _, err = run(capsys, "test", kb_file, csv)
+    assert code == 2 and "names a conclusion twice" in err
+
+
+def test_a_broken_cornerstone_fails_its_test(tmp_path, capsys):
+    path = tmp_path / "broken.rdr"
+    path.write_text(MC.replace("IF position > 0.5: STOP", "IF position > -1: STOP"))
+    code, out, _ = run(capsys, "test", path)
+    assert code == 1
+    assert "an exception of its rule holds on it" in out
