@@ -147,3 +147,65 @@ def test_a_broken_cornerstone_fails_its_test(tmp_path, capsys):
     code, out, _ = run(capsys, "test", path)
     assert code == 1
     assert "an exception of its rule holds on it" in out
+
+
+def test_correct_lists_the_plan_and_refuses_a_change_to_a_cornerstone(kb_file, capsys):
+    before = kb_file.read_text()
+    code, out, _ = run(
+        capsys, "correct", kb_file, "--case", "position=-1.15,velocity=-0.01", "--want", "GO LEFT"
+    )
+    assert code == 0
+    assert "  stop GO RIGHT: a STOP rule under line 13" in out.splitlines()
+    code, out, err = run(
+        capsys, "correct", kb_file, "--case", "position=-1.15,velocity=-0.01",
+        "--if", "velocity < 0", "--then", "STOP", "--under", "13",
+    )  # fmt: skip
+    assert code == 1 and "not added: 1 cornerstone(s) would change" in err
+    assert (
+        "review: the cornerstone of line 13 (position=-1.15, velocity=-0.01) would get GO LEFT "
+        "instead of GO LEFT, GO RIGHT"
+    ) in out
+    assert kb_file.read_text() == before
+
+
+def test_correct_adds_a_rule_that_changes_no_cornerstone(kb_file, capsys):
+    code, out, _ = run(
+        capsys, "correct", kb_file, "--case", "position=-1.15,velocity=-0.03",
+        "--if", "velocity < -0.02", "--then", "STOP", "--under", "13",
+    )  # fmt: skip
+    assert code == 0 and "now: conclusions: GO LEFT  (advice: GO LEFT)" in out
+    kb = parse(kb_file.read_text())
+    assert kb.node_at("TFFT").conclusion == "STOP"
+    assert classify_all(kb, kb.node_at("TFFT").cornerstone).conclusions == ("GO LEFT",)
+    assert run(capsys, "lint", kb_file)[0] == 0
+
+
+def test_correct_refuses_what_it_cannot_do(kb_file, tmp_path, capsys):
+    single = tmp_path / "single.rdr"
+    single.write_text("IF TRUE: EXPLORE\n")
+    assert run(capsys, "correct", single, "--case", "x=1")[0] == 2
+    code, _, err = run(capsys, "correct", kb_file, "--case", "position=0,velocity=0", "--if", "TRUE")
+    assert code == 2 and "--if COND and --then CONCLUSION together" in err
+    code, _, err = run(
+        capsys,
+        "correct",
+        kb_file,
+        "--case",
+        "position=0,velocity=0",
+        "--if",
+        "TRUE",
+        "--then",
+        "GO LEFT",
+        "--under",
+        "8",
+    )
+    assert code == 2 and "no rule of" in err and "starts on line 8" in err
+
+
+def test_fit_and_teach_refuse_mcrdr_with_a_clear_message(kb_file, tmp_path, capsys):
+    csv = tmp_path / "cases.csv"
+    csv.write_text("position,velocity,expected\n0,0,EXPLORE\n")
+    code, _, err = run(capsys, "fit", kb_file, "--cases", csv)
+    assert code == 2 and "@kind multiple" in err and "supports single classification only" in err
+    code, _, err = run(capsys, "teach", kb_file)
+    assert code == 2 and "rdrkit correct" in err

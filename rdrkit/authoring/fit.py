@@ -60,6 +60,9 @@ def fit(
     ``features`` default to ``kb``'s schema (its header, or its ``@env``), as ``rdrkit fit``
     gives them, so the API and the command build the same tree from the same cases.
     """
+    from rdrkit.multiple import require_single
+
+    require_single(kb, "fit")
     if not features:
         from rdrkit.authoring.schema import schema_of
 

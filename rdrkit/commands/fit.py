@@ -100,6 +100,9 @@ def run(args: argparse.Namespace) -> int:
         else:
             header = schema_of(None, args.env).header if args.env else None
             kb = KnowledgeBase(header=header, source=args.file) if header else KnowledgeBase(source=args.file)
+        from rdrkit.multiple import require_single
+
+        require_single(kb, "rdrkit fit (use rdrkit correct to add MCRDR rules case by case)")
         schema = schema_of(kb, args.env)
         cases = read_cases(args.cases, schema.features, schema.conclusions)
         expert = expert_for(args.expert, schema.env or kb.header.env, args.seed)

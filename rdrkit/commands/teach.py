@@ -151,6 +151,14 @@ def run(args: argparse.Namespace) -> int:
                 parse(recording.kb_text, source=str(path))  # refuse a damaged recording before writing
                 write_atomic(path, recording.kb_text)
         if path.exists():
+            from rdrkit.syntax import parse_file
+
+            if parse_file(path).header.multiple:
+                return _fail(
+                    f"{path} is @kind multiple: the teaching session teaches single classification; "
+                    "correct an MCRDR knowledge base case by case with rdrkit correct "
+                    "(it lists every cornerstone a new rule would change)"
+                )
             session = TeachSession.open(path, user=user)
             from rdrkit.commands.check import report_finding, schema_errors
             from rdrkit.fileio import read_source

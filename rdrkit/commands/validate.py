@@ -120,6 +120,9 @@ def _coverage(args: argparse.Namespace, sources: dict, findings) -> dict:
         if file in broken:
             continue
         kb = parse("\n".join(lines) + "\n", source=file)
+        if kb.header.multiple:  # the coverage report counts single-classification routes
+            print(f"{file}: note: no coverage report for a @kind multiple knowledge base", file=sys.stderr)
+            continue
         out[file] = coverage(kb, args.env, args.states, args.seed)
     return out
 
