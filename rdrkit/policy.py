@@ -5,6 +5,12 @@ the advised action for one observation (None where the tree gives the no-advice 
 no rule holds), ``policy.batch(obs_array)`` the actions for many at once (-1 for no advice),
 on the NumPy batch classifier. The schema that turns observations into cases comes from the
 knowledge base's header (its ``@feature`` and ``@conclusion`` lines), or is given.
+
+A ``@kind multiple`` knowledge base advises a set of acceptable actions: ``policy.actions(obs)``
+gives them (in the file order of the rules that concluded them), and ``policy(obs, q)``
+chooses among them by the agent's Q-values for that observation (the highest; ties: the first),
+or, without ``q``, takes the first. ``batch`` then classifies row by row (the batch classifier
+is single classification's).
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ from rdrkit.engine import classify
 from rdrkit.envs.schemas import PAPER_ENV_IDS, EnvSchema, schema_for, schema_from_header
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import KnowledgeBase
+from rdrkit.multiple import STOP, classify_all
 
 __all__ = ["NO_ADVICE", "RulePolicy", "load_kb", "schema_of_kb"]
 
@@ -56,7 +63,8 @@ class RulePolicy:
     def __init__(self, kb: KnowledgeBase | str | Path, schema: EnvSchema | None = None) -> None:
         self.kb = load_kb(kb)
         self.schema = schema or schema_of_kb(self.kb)
-        unknown = [c for c in self.kb.conclusions() if c not in self.schema.conclusion_names]
+        stop = STOP if self.kb.header.multiple else None
+        unknown = [c for c in self.kb.conclusions() if c not in self.schema.conclusion_names and c != stop]
         if unknown:
             raise RdrValueError(
                 f"{self.kb.source}: conclusion {unknown[0]!r} is not one of {self.schema.env_id}'s "
@@ -64,18 +72,41 @@ class RulePolicy:
             )
         self._batch: Any = None
 
-    def __call__(self, obs: Any) -> int | None:
-        """The advised action for one observation; None for no advice."""
-        return self.advise(obs)[0]
+    def __call__(self, obs: Any, q: Any = None) -> int | None:
+        """The advised action for one observation; None for no advice.
 
-    def advise(self, obs: Any) -> tuple[int | None, int | None]:
+        ``q`` (the Q-values of the observation's state, one per action) chooses among a
+        ``@kind multiple`` knowledge base's acceptable actions; a single one has one at most.
+        """
+        return self.advise(obs, q)[0]
+
+    def actions(self, obs: Any) -> tuple[int, ...]:
+        """Every acceptable action for one observation (one at most for single classification)."""
+        if not self.kb.header.multiple:
+            action = self.advise(obs)[0]
+            return () if action is None else (action,)
+        result = classify_all(self.kb, self.schema.case_from_observation(obs))
+        return tuple(dict.fromkeys(a for c in result.advice if (a := self.schema.action_of(c)) is not None))
+
+    def advise(self, obs: Any, q: Any = None) -> tuple[int | None, int | None]:
         """(advised action or None, the line of the rule that concluded, or None)."""
+        if self.kb.header.multiple:
+            return self._advise_multiple(obs, q)
         result = classify(self.kb, self.schema.case_from_observation(obs))
         node = result.classification_node
         line = node.line if node is not None else None
         if result.advice is None:
             return None, line
         return self.schema.action_of(result.advice), line
+
+    def _advise_multiple(self, obs: Any, q: Any) -> tuple[int | None, int | None]:
+        result = classify_all(self.kb, self.schema.case_from_observation(obs))
+        acceptable = [(c, a) for c in result.advice if (a := self.schema.action_of(c)) is not None]
+        if not acceptable:
+            return None, None
+        best = 0 if q is None else max(range(len(acceptable)), key=lambda i: (float(q[acceptable[i][1]]), -i))
+        conclusion, action = acceptable[best]
+        return action, self.kb.node_at(result.by_conclusion()[conclusion][0]).line
 
     def batch(self, obs: Any) -> Any:
         """The advised actions for a batch of observations (``NO_ADVICE`` where there is none).
@@ -87,6 +118,9 @@ class RulePolicy:
         from rdrkit.classifier import BatchClassifier
 
         arr = np.asarray(obs)
+        if self.kb.header.multiple:  # the first acceptable action of each row, classified one by one
+            advised = [self(row) for row in arr]
+            return np.array([NO_ADVICE if a is None else a for a in advised], dtype=np.int64)
         if arr.ndim == 1:  # integers of a Discrete space: decode each one
             arr = np.array([self.schema.observation_values(int(v)) for v in arr], dtype=np.float64)
             arr = arr.reshape(len(obs), len(self.schema.features))

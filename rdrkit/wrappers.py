@@ -3,7 +3,9 @@
 Every ``reset`` and ``step`` adds ``info["advice"]`` (the action the tree advises for the
 observation just returned, or None for no advice) and ``info["rule"]`` (the line of the rule
 that gave the conclusion, or None). Observations, rewards and actions pass through
-unchanged, so any agent can read the advice, follow it, or ignore it.
+unchanged, so any agent can read the advice, follow it, or ignore it. A ``@kind multiple``
+knowledge base also adds ``info["actions"]``, every acceptable action (``info["advice"]`` is the
+first of them): the agent chooses among them, by its Q-values for instance.
 """
 
 from __future__ import annotations
@@ -49,6 +51,8 @@ class RuleAdvice(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
 
     def _advise(self, obs: Any, info: dict) -> dict:
         advice, line = self.policy.advise(obs)
+        if self.policy.kb.header.multiple:  # every acceptable action, for the agent to choose by Q
+            return {**info, "advice": advice, "rule": line, "actions": self.policy.actions(obs)}
         return {**info, "advice": advice, "rule": line}
 
 

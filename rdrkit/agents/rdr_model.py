@@ -9,6 +9,10 @@ A simulated user cannot be asked to refine its rule, so when the rule would also
 the cornerstone of the node it refines, the change is accepted (``on_conflict="accept"``)
 and the node's provenance notes it; the rule is never silently dropped, because the user
 gives each rule once. The TUI asks its person instead and passes ``on_conflict="raise"``.
+
+A ``@kind multiple`` model takes the rule under its root (``rdrkit.multiple.add_rule``): the
+user's conclusion becomes one more acceptable action for the cases the rule covers, the
+conclusions it had stay, and the agent chooses among them by its Q-values.
 """
 
 from __future__ import annotations
@@ -42,6 +46,8 @@ def insert_rule(
     """(new tree, the new node's path) after adding the user's rule for ``case``."""
     if on_conflict not in ("accept", "raise"):
         raise RdrValueError(f"on_conflict must be 'accept' or 'raise', not {on_conflict!r}")
+    if kb.header.multiple:
+        return _insert_multiple(kb, case, condition, conclusion, provenance, on_conflict)
     try:
         insertion = add_rule(kb, case, condition, conclusion, provenance=provenance)
     except CornerstoneConflictError:
@@ -52,3 +58,23 @@ def insert_rule(
             kb, case, condition, conclusion, provenance=noted, accept_cornerstone_change=True
         )
     return insertion.kb, insertion.path
+
+
+def _insert_multiple(
+    kb: KnowledgeBase,
+    case: Case,
+    condition: Condition,
+    conclusion: str,
+    provenance: Provenance,
+    on_conflict: str,
+) -> tuple[KnowledgeBase, str]:
+    from rdrkit.multiple import add_rule as add_multiple
+
+    try:
+        done = add_multiple(kb, case, condition, conclusion, provenance=provenance)
+    except CornerstoneConflictError:
+        if on_conflict == "raise":
+            raise
+        noted = Provenance(provenance.by, provenance.at, provenance.episode, provenance.step, CONFLICT_NOTE)
+        done = add_multiple(kb, case, condition, conclusion, provenance=noted, accept_cornerstone_change=True)
+    return done.kb, done.path

@@ -15,6 +15,11 @@ One step (the paper's Algorithm 1 and section 3):
    rule). An evaluation is added to this step's reward; a persistent agent retains it and
    replays it, with the PPR probability, when it takes that action in that state again.
 3. The environment steps; Q-learning updates (reward plus any supplementary reward).
+
+A ``@kind multiple`` starting model (``kb``) advises a *set* of acceptable actions: the agent
+takes, of those, the one its Q-values rate highest in the state (ties: the first conclusion in
+file order), and a rule from the advisor is added under the root (a missing conclusion, as
+MCRDR adds one; ``rdrkit.agents.rdr_model``). ``Opportunity.classification`` is None then.
 """
 
 from __future__ import annotations
@@ -44,6 +49,7 @@ from rdrkit.engine import Classification, classify
 from rdrkit.envs import discretiser, register_envs, schema_for
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Case, KnowledgeBase, Provenance
+from rdrkit.multiple import STOP, classify_all
 
 __all__ = ["StepRecord", "Trainer"]
 
@@ -126,6 +132,7 @@ class Trainer:
         self.retained_action = np.full(self.discretiser.n_states, -1, dtype=np.int64)
         self.retained_evaluation = np.full(self.q.shape, np.nan)
         self.kb = (initial_kb(env_id) if kb is None else kb) if kind.rdr_model else kb
+        self._advice_path: str | None = None  # the MCRDR rule whose action _retained_advice chose
         # "trial" retention: every unit of kept advice and how following it has done (the
         # TUI reads ``trials.units``); None for every other retention
         self.trials: RuleTrials | None = None
@@ -137,7 +144,9 @@ class Trainer:
             self.trials = RuleTrials(TRIAL_GROWTH, TRIAL_STEP)
             if kind.rdr_model and self.kb is not None:
                 for path, node in self.kb.nodes():
-                    if node.conclusion != self.kb.no_advice:
+                    if node.conclusion != self.kb.no_advice and not (
+                        self.kb.header.multiple and node.conclusion == STOP
+                    ):
                         self.trials.unit(path)  # the starting model's rules, in file order
             elif not kind.rdr_model:  # a state-based advisor's kept advice: one unit
                 self.trials.unit(ACTIONS if kind.retains_action else EVALUATIONS)
@@ -283,16 +292,34 @@ class Trainer:
         if classification is not None:
             assert classification.classification_path is not None  # advice comes from a rule
             return 1.0 if self.trials.follows(classification.classification_path) else 0.0
+        if self._advice_path is not None:  # an MCRDR model's: the rule that gave the action chosen
+            return 1.0 if self.trials.follows(self._advice_path) else 0.0
         return 1.0 if self.trials.follows(ACTIONS) else 0.0
 
     def _retained_advice(self, case: Case, s: int) -> tuple[Classification | None, int | None]:
+        self._advice_path = None
         if self.kind.rdr_model:
             assert self.kb is not None
+            if self.kb.header.multiple:
+                return None, self._multiple_advice(case, s)
             result = classify(self.kb, case)
             return result, None if result.advice is None else self.schema.action_of(result.advice)
         if self.kind.retains_action and self.retained_action[s] >= 0:
             return None, int(self.retained_action[s])
         return None, None
+
+    def _multiple_advice(self, case: Case, s: int) -> int | None:
+        """An MCRDR model's advice: of the acceptable actions its conclusions name, the one with
+        the highest Q-value in state ``s`` (ties: the first conclusion in file order)."""
+        assert self.kb is not None
+        result = classify_all(self.kb, case)
+        acceptable = [(c, a) for c in result.advice if (a := self.schema.action_of(c)) is not None]
+        if not acceptable:
+            return None
+        best = max(range(len(acceptable)), key=lambda i: (self.q[s, acceptable[i][1]], -i))
+        conclusion, action = acceptable[best]
+        self._advice_path = result.by_conclusion()[conclusion][0]
+        return action
 
     def _take_rule(self, case: Case, advice: Advice) -> str | None:
         if not self.kind.rdr_model or advice.condition is None:

@@ -196,9 +196,12 @@ class RuleUser:
 
 def load_user_kb(name: str) -> KnowledgeBase:
     """The knowledge base of ``"rules:NAME"``: a bundled one (``mc_full``) or a ``.rdr`` path."""
+    from rdrkit.multiple import require_single
     from rdrkit.syntax import bundled_kb, parse_file
 
-    return parse_file(name) if name.endswith(".rdr") else bundled_kb(name)
+    kb = parse_file(name) if name.endswith(".rdr") else bundled_kb(name)
+    require_single(kb, "a rule-based simulated user (rules:NAME)")
+    return kb
 
 
 def rule_user_name(kb_name: str) -> str:

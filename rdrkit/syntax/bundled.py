@@ -13,7 +13,7 @@ from pathlib import Path
 from rdrkit.errors import RdrValueError, did_you_mean
 from rdrkit.kb import KnowledgeBase
 
-__all__ = ["BUNDLED", "STUDY", "TYPESET", "bundled_path", "bundled_text", "bundled_kb"]
+__all__ = ["BUNDLED", "MULTIPLE", "STUDY", "TYPESET", "bundled_path", "bundled_text", "bundled_kb"]
 
 # The paper's table "Rule-based simulated user knowledge bases", in its order.
 BUNDLED = ("mc_full", "mc_half", "mc_quarter", "mc_middle", "sc_avoid")
@@ -23,7 +23,9 @@ TYPESET = ("typeset/mc_half", "typeset/mc_quarter", "typeset/mc_middle")
 # Users of rdrkit's retention study, beyond the paper: one with every rule reversed, one with
 # a right rule and a wrong one (docs/agents.md, "Trial retention").
 STUDY = ("mc_reversed", "mc_mixed")
-_KNOWN = BUNDLED + TYPESET + STUDY
+# The worked example of multiple classification (docs/language.md, "Multiple classification").
+MULTIPLE = ("multiple/mc_multi",)
+_KNOWN = BUNDLED + TYPESET + STUDY + MULTIPLE
 
 
 def _name(name: str) -> str:
