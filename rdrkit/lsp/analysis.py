@@ -52,10 +52,16 @@ class Analysis:
         out: Counter[str] = Counter()
         if self.kb is None:
             return out
+        multiple = self.kb.header.multiple
         for _, node in self.nodes:
             if node.cornerstone is None:
                 continue
             try:
+                if multiple:  # every rule that gives it a conclusion classifies it
+                    from rdrkit.multiple import classify_all
+
+                    out.update(classify_all(self.kb, node.cornerstone).paths)
+                    continue
                 path = classify(self.kb, node.cornerstone).classification_path
             except KeyError:
                 continue

@@ -61,7 +61,8 @@ def _feature_hover(spec: FeatureSpec, origin: str) -> str:
 def _rule_hover(analysis: Analysis, path: str, node: Node) -> str:
     from rdrkit.syntax import format_case, format_condition
 
-    where = "the root" if not path else f"path {path} ({_role(path)})"
+    multiple = analysis.kb is not None and analysis.kb.header.multiple
+    where = "the root" if not path else f"path {path} ({_role(path, multiple)})"
     out = [f"**IF {format_condition(node.condition)} : {node.conclusion}**", f"Rule at {where}."]
     if node.cornerstone is not None:
         out.append(f"Cornerstone: `{format_case(node.cornerstone)}`")
@@ -75,11 +76,18 @@ def _rule_hover(analysis: Analysis, path: str, node: Node) -> str:
         out.append("Added " + ", ".join(parts) + (f" ({p.note})" if p.note else ""))
     total = analysis.cornerstones
     n = analysis.cornerstone_counts[path]
-    out.append(f"Classifies {n} of the knowledge base's {total} cornerstone case{'s' if total != 1 else ''}.")
+    if multiple and node.conclusion == "STOP":
+        out.append("A stopping rule: where it holds, its parent's conclusion is withdrawn and none given.")
+    else:
+        out.append(
+            f"Classifies {n} of the knowledge base's {total} cornerstone case{'s' if total != 1 else ''}."
+        )
     return "\n\n".join(out)
 
 
-def _role(path: str) -> str:
+def _role(path: str, multiple: bool = False) -> str:
+    if multiple:
+        return "an exception of its parent; every sibling is tried too"
     return "the exception of its parent" if path.endswith("T") else "the alternative to its parent"
 
 
@@ -102,6 +110,10 @@ def completions(analysis: Analysis, line: int, column: int) -> list[Completion]:
     ] or [Completion(c, "conclusion", "used in this tree") for c in _used_conclusions(analysis.kb)]
     if all(c.label != schema.no_advice for c in conclusions):
         conclusions.append(Completion(schema.no_advice, "conclusion", "no advice"))
+    if analysis.kb is not None and analysis.kb.header.multiple:
+        conclusions.append(
+            Completion("STOP", "conclusion", "a stopping rule: withdraws its parent's conclusion")
+        )
     stripped = text.lstrip()
     if stripped.startswith("@"):
         return conclusions if stripped.startswith("@no-advice") else []
@@ -155,17 +167,33 @@ def symbols(analysis: Analysis) -> list[Symbol]:
         first, last = header[0], max(header, key=lambda s: s.end_line)
         out.append(Symbol("header", "", "header", first.line, 1, last.end_line, last.end_column, header))
     made: dict[str, Symbol] = {}
+    multiple = kb.header.multiple
     for path, node in analysis.nodes:  # parents come first
         if node.span is None:
             continue
         detail = "root" if not path else ("TRUE child" if path.endswith("T") else "FALSE child")
+        if multiple and path:
+            detail = "exception"
         sym = Symbol(
             f"IF {format_condition(node.condition)} : {node.conclusion}", detail, "rule", *_span(node.span)
         )
         made[path] = sym
-        parent = made.get(path[: min(len(path) - 1, MAX_NESTING - 1)]) if path else None
+        if multiple:
+            parent = made.get(_outline_parent(kb, path)) if path else None
+        else:
+            parent = made.get(path[: min(len(path) - 1, MAX_NESTING - 1)]) if path else None
         (out if parent is None else parent.children).append(sym)
     return out
+
+
+def _outline_parent(kb: KnowledgeBase, path: str) -> str:
+    """Under ``@kind multiple``: the rule a rule is an exception of, at most ``MAX_NESTING`` deep."""
+    from rdrkit.multiple import parent_path
+
+    parent = parent_path(path) or ""
+    while kb.level(parent) > MAX_NESTING - 1:
+        parent = parent_path(parent) or ""
+    return parent
 
 
 def _span(span) -> tuple[int, int, int, int]:
