@@ -133,9 +133,9 @@ def test_test_reads_several_expected_conclusions(kb_file, tmp_path, capsys):
         f"{csv}:5: expected GO LEFT, got GO RIGHT (rule at {kb_file}:7)",
         "1 of 8 tests failed (4 cornerstones, 4 cases)",
     ]
-    csv.write_text("position,velocity,expected\n0,0,GO LEFT|go left\n")
+    csv.write_text("position,velocity,expected\n0,0,GO LEFT|\n")
     code, _, err = run(capsys, "test", kb_file, csv)
-    assert code == 2 and "'go left' is not a conclusion" in err
+    assert code == 2 and "the 'expected' cell is empty" in err
     csv.write_text("position,velocity,expected\n0,0,GO LEFT|GO LEFT\n")
     code, _, err = run(capsys, "test", kb_file, csv)
     assert code == 2 and "names a conclusion twice" in err

@@ -138,6 +138,7 @@ def _with_parser_state(
     transformer.tree_kind = None
     transformer._depth.clear()
     transformer._atoms.clear()
+    transformer._categories = {}
     try:
         return parse(text, start)
     finally:
