@@ -12,7 +12,8 @@ rain``, excepted), bare features and
 ``TRUE``/``FALSE`` joined by all ``AND`` or all ``OR``; indentation by spaces; lines under
 ``_MAX_LINE`` characters. On anything else, and on every error, it raises ``Bail``, and the
 caller parses the whole text with the full parser, which gives the tree or the located
-error. The header (a dozen lines) is read by the full parser too (``read_header``). The
+error. Under ``@kind multiple`` a rule's children (any number) are chained as the full
+parser chains them; a placeholder there is an error, handed over too. The header (a dozen lines) is read by the full parser too (``read_header``). The
 patterns are made from the grammar's terminals (``rdrkit.syntax.canonical_lines``);
 tests/syntax/test_canonical.py checks that both paths agree on generated, bundled and
 documentation files.
@@ -74,6 +75,7 @@ class _Reader:
         self.names: dict[str, str] = {}  # one string per feature name, as the full parser shares
         self.numbers: dict[str, float] = {}
         self.keywords = terminals.lower_keywords()
+        self.multiple = False  # @kind multiple: a rule's children are any number of exceptions
         self.categories: dict[str, tuple[str, ...]] = {}  # the header's category features
 
     def read(
@@ -84,8 +86,7 @@ class _Reader:
         header = _NO_HEADER
         if line:
             header, self.comments = read_header(text[:pos])
-            if header.kind == "multiple":
-                raise Bail  # MCRDR children (any number, no placeholder): the full parser's
+            self.multiple = header.kind == "multiple"
             self.previous_code = line
             self.categories = categories_of(header)
         line += 1
@@ -184,6 +185,8 @@ class _Reader:
         rule = OpenRule(
             width, cond, sys.intern(word), line_span(line, width + 1, cend), line_span(line, ccol, cend)
         )
+        if self.multiple:
+            rule.kids = []
         rule.leading, rule.trailing, rule.blank = self._take_comments(comment)
         self.previous_code = line
         self.open.append(rule)

@@ -5,6 +5,7 @@ made from the grammar's terminals, and the record of a rule whose body is still 
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 from functools import cache
 
 from rdrkit.conditions import Condition
@@ -101,6 +102,7 @@ class OpenRule:
         "conclusion_span",
         "condition",
         "cornerstone",
+        "kids",
         "leading",
         "metas_done",
         "provenance",
@@ -127,6 +129,7 @@ class OpenRule:
         self.slots: list[Node | None] = [None, None]
         self.slot_comments = [_NO_COMMENTS, _NO_COMMENTS]
         self.children = 0
+        self.kids: list[Node] | None = None  # under @kind multiple: every child, in order
 
     def node(self) -> Node:
         comments = (
@@ -134,6 +137,11 @@ class OpenRule:
             if self.leading or self.trailing is not None or self.blank
             else _NO_COMMENTS
         )
+        if self.kids:  # @kind multiple: the children as the parser chains them (first TRUE, then FALSE)
+            chain: Node | None = None
+            for kid in reversed(self.kids):
+                chain = kid if chain is None else replace(kid, false=chain)
+            self.slots[0] = chain
         return Node(
             self.condition,
             self.conclusion,
@@ -151,6 +159,12 @@ class OpenRule:
     def child(self, node: Node | None, placeholder_true: bool | None, comments: Comments) -> None:
         """Fill the next child slot: a rule (``node``), or a placeholder (``placeholder_true``:
         whether it is NO TRUE NODE) with its comments."""
+        if self.kids is not None:  # @kind multiple: any number of children, no placeholder
+            if node is None:
+                raise Bail  # a placeholder there: an error the full parser locates
+            self.kids.append(node)
+            self.metas_done = True
+            return
         i = self.children
         if i >= 2:
             raise Bail  # a third child: an error the full parser locates

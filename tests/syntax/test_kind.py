@@ -32,11 +32,34 @@ def test_children_under_kind_multiple_are_a_chain_of_exceptions():
     assert kb.node_at("T").cornerstone == Case.of(x=2.0)
 
 
-def test_an_mcrdr_file_formats_to_itself_and_the_fast_path_hands_it_over():
+def test_an_mcrdr_file_formats_to_itself_and_both_paths_read_it_alike():
     kb = parse(MCRDR)
     assert format_checked(kb) == MCRDR
-    assert fast(MCRDR) is None
-    assert not agree(MCRDR)
+    assert fast(MCRDR) is not None
+    assert agree(MCRDR)  # the same tree, spans and comments from the fast path and the full parser
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "@kind multiple\nIF a: X\n  NO TRUE NODE\n  IF b: Y\n",
+        "@kind multiple\nIF a: X\n  IF b: Y\n  NO FALSE NODE\n",
+        "@kind multiple\nIF a: X\nIF b: Y\n",
+        "@kind multiple\nIF a: X\n  IF b: Y\n  @cornerstone a=1\n",
+        "@kind multiple\n@conclusion STOP\nIF a: STOP\n",
+    ],
+)
+def test_the_fast_path_hands_over_mcrdr_errors(text):
+    assert not agree(text)
+
+
+def test_both_paths_agree_on_wide_mcrdr_trees_with_comments():
+    text = "@kind multiple\n# top\nIF TRUE: EXPLORE\n" + "".join(
+        f"  # rule {i}\n  IF x > {i}: GO LEFT  # t{i}\n    @cornerstone x={i + 1}\n\n    IF y < {i}: STOP\n"
+        for i in range(40)
+    )
+    assert agree(text)
+    assert agree(format_kb(parse(text)))
 
 
 def test_the_same_layout_without_kind_multiple_is_a_third_child_error():
