@@ -209,3 +209,33 @@ def test_fit_and_teach_refuse_mcrdr_with_a_clear_message(kb_file, tmp_path, caps
     assert code == 2 and "@kind multiple" in err and "supports single classification only" in err
     code, _, err = run(capsys, "teach", kb_file)
     assert code == 2 and "rdrkit correct" in err
+
+
+def test_the_classify_example_in_docs_language_md_is_what_classify_prints(capsys, monkeypatch):
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    monkeypatch.chdir(root)
+    doc = (root / "docs" / "language.md").read_text()
+    block = re.search(r"```console\n\$ rdrkit (classify [^\n]+)\n(.*?)```", doc, re.S)
+    assert block is not None
+    main(block.group(1).split())
+    assert capsys.readouterr().out == block.group(2)
+
+
+def test_the_worked_example_in_docs_language_md_classifies_as_its_table_says():
+    import re
+    from pathlib import Path
+
+    from rdrkit.syntax import parse_case
+
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "language.md").read_text()
+    section = doc[doc.index("## Multiple classification") :]
+    example = section.split("```\n")[3]  # the syntax block, its end, then the worked example
+    kb = parse(example)
+    rows = re.findall(r"^\| `(position=[^`]+)` \| ([^|]+) \|", section, re.M)
+    assert len(rows) == 6
+    for case, want in rows:
+        got = classify_all(kb, parse_case(case)).advice
+        assert ", ".join(got) == ("" if want.startswith("none") else want.strip()), case
