@@ -208,6 +208,8 @@ def answer_difference(
     """
     spent = [0]
     features = sorted(set(_features(old)) | set(_features(new)))
+    if old.header.multiple or new.header.multiple:
+        return _multiple_difference(old, new, domain, features, samples)
     try:
         for ctx, c1 in _terminals(old, domain.top(), spent, budget):
             for ctx2, c2 in _terminals(new, ctx, spent, budget):
@@ -240,6 +242,36 @@ def sampled_difference(
     first, second = compile_kb(old).conclusion, compile_kb(new).conclusion
     for values in cases(plan, samples):
         if first(values) != second(values):
+            return Case.of(values)
+    return None
+
+
+def _conclusions(kb: KnowledgeBase, case: Mapping[str, float | bool | str]) -> frozenset[str]:
+    from rdrkit.multiple import classify_all
+
+    return frozenset(classify_all(kb, case).conclusions)
+
+
+def _multiple_difference(
+    old: KnowledgeBase, new: KnowledgeBase, domain: Domain, features: list[str], samples: int
+) -> Case | None:
+    """``answer_difference`` when either tree is ``@kind multiple``: where the sets of
+    conclusions differ, exactly (``rdrkit.authoring.semdiff_multiple``) while that stays within
+    its bound, each witness confirmed by classification; seeded sampled cases as well."""
+    from rdrkit.authoring.semdiff_multiple import multiple_diff
+    from rdrkit.errors import RdrValueError
+    from rdrkit.samples import cases, plan_of
+
+    try:
+        for change in multiple_diff(old, new, domain, features):
+            if _conclusions(old, change.witness) != _conclusions(new, change.witness):
+                return change.witness
+        samples = min(samples, 256)
+    except RdrValueError:  # too many regions to decide exactly: the sampled cases decide
+        pass
+    names = sorted(set(features) | set(domain.regions))
+    for values in cases(plan_of((old, new), domain, names), samples):
+        if _conclusions(old, values) != _conclusions(new, values):
             return Case.of(values)
     return None
 
@@ -300,7 +332,13 @@ def verify(
             from rdrkit.engine import classify
             from rdrkit.syntax import format_case
 
-            before, after = classify(old, case).conclusion, classify(kb, case).conclusion
+            if old.header.multiple or kb.header.multiple:
+                from rdrkit.multiple import classify_all
+
+                before = ", ".join(classify_all(old, case).conclusions) or None
+                after = ", ".join(classify_all(kb, case).conclusions) or None
+            else:
+                before, after = classify(old, case).conclusion, classify(kb, case).conclusion
             raise RewriteRefused(
                 _located(
                     f"the change would alter an answer: the case {format_case(case)} "

@@ -239,3 +239,23 @@ def test_the_worked_example_in_docs_language_md_classifies_as_its_table_says():
     for case, want in rows:
         got = classify_all(kb, parse_case(case)).advice
         assert ", ".join(got) == ("" if want.startswith("none") else want.strip()), case
+
+
+def test_a_verified_rewrite_compares_mcrdr_conclusion_sets():
+    # lint --fix writes only what keeps every answer; under @kind multiple an answer is a set.
+    from rdrkit.rewrite import RewriteRefused, verify
+
+    both = "@kind multiple\nIF 1==1 : EXPLORE\n  IF position < -0.53 : GO RIGHT\n"
+    old = parse(both + "    IF velocity >= 0 : GO RIGHT\n    IF position < -1 : GO LEFT\n")
+    with pytest.raises(RewriteRefused, match="would get GO LEFT instead of GO RIGHT, GO LEFT"):
+        verify(both + "    IF position < -1 : GO LEFT\n", "x.rdr", same_answers_as=old)
+    alone = parse(both + "    IF velocity >= 0 : GO RIGHT\n")
+    assert verify(both, "y.rdr", same_answers_as=alone) == parse(both, "y.rdr")
+
+
+def test_lint_fix_on_an_mcrdr_file_keeps_its_answers(tmp_path, capsys):
+    path = tmp_path / "fix.rdr"
+    text = "@kind multiple\nIF 1==1 : EXPLORE\n  IF position < -0.53 : STOP\n    IF velocity >= 0 : STOP\n  IF velocity > 0 : GO RIGHT\n"
+    path.write_text(text)
+    assert run(capsys, "lint", path, "--fix")[0] == 0
+    assert path.read_text() == text.replace("    IF velocity >= 0 : STOP\n", "")
