@@ -201,3 +201,13 @@ def test_random_insertions_keep_every_cornerstone_and_read_back():
         added += 1
     assert added > 20
     assert parse(format_checked(kb)) == kb
+
+
+def test_the_single_classification_engines_refuse_an_mcrdr_tree_by_name():
+    # Each reads the tree as TRUE/FALSE children: given an MCRDR one it would answer wrongly.
+    from rdrkit.classifier import BatchClassifier, compile_kb
+    from rdrkit.lint.coverage import coverage
+
+    for make in (compile_kb, BatchClassifier, lambda kb: coverage(kb, "rdrkit/MountainCar-v0", 10)):
+        with pytest.raises(RdrValueError, match="@kind multiple"):
+            make(KB)

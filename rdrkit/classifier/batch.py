@@ -142,6 +142,9 @@ class BatchClassifier:
         block: int = BLOCK,
         categories: Categories | None = None,
     ) -> None:
+        from rdrkit.multiple import require_single
+
+        require_single(kb, "the batch classifier")
         nodes = list(kb.nodes())
         # A category feature's column holds its values' codes (their positions): the header's
         # categories unless the caller's schema gives them.

@@ -248,5 +248,8 @@ class CompiledKB:
 
 
 def compile_kb(kb: KnowledgeBase) -> CompiledKB:
-    """``kb`` compiled for fast single-case classification."""
+    """``kb`` compiled for fast single-case classification (single classification only)."""
+    from rdrkit.multiple import require_single
+
+    require_single(kb, "the compiled classifier")
     return CompiledKB(kb)

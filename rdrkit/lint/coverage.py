@@ -176,6 +176,9 @@ class _Counts:
 def coverage(kb: KnowledgeBase, env_id: str, states: int = 2000, seed: int = 0) -> Coverage:
     """The coverage report of ``kb`` on ``states`` sampled states of ``env_id``."""
     from rdrkit.envs.schemas import schema_for
+    from rdrkit.multiple import require_single
+
+    require_single(kb, "the coverage report")
 
     schema = schema_for(env_id)
     obs = sample_observations(env_id, states, seed)
