@@ -134,3 +134,13 @@ def test_a_deep_and_wide_mcrdr_tree_reads_back():
     kb = parse(text)
     assert len(kb) == 1 + 300 + 299
     assert format_checked(kb) == text
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_random_mcrdr_trees_format_read_back_and_both_paths_agree(seed):
+    from tests.random_trees import mcrdr_kb
+
+    kb = mcrdr_kb(seed)
+    text = format_checked(kb)  # checks parse(text) == kb, and that a second run changes nothing
+    assert parse(text) == kb
+    assert agree(text)
