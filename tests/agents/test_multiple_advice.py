@@ -122,3 +122,14 @@ def test_a_simulated_rule_user_refuses_an_mcrdr_knowledge_base():
     # classification: an MCRDR user is refused by name rather than read with the wrong meaning.
     with pytest.raises(RdrValueError, match=r"@kind multiple.*simulated user"):
         load_user_kb(str(bundled_path("multiple/mc_multi")))
+
+
+def test_trial_retention_makes_a_unit_of_every_advising_rule_of_an_mcrdr_model(kb):
+    from rdrkit.agents.knobs import Knobs
+
+    t = Trainer(MC, "rdr", None, seed=0, kb=kb, knobs=Knobs(retention="trial"))
+    assert t.trials is not None
+    # the root (EXPLORE: no advice) and the stopping rule (no conclusion) are no units
+    assert list(t.trials.units) == ["T", "TF", "TFF", "TFFF", "TFFFT"]
+    for _ in range(200):
+        t.step()  # follows and scores units by the rule that gave the chosen action
