@@ -161,7 +161,8 @@ class Comments:
 class Header:
     """The optional file header: schema, environment and description of the knowledge base.
 
-    Every field is optional; the paper's tables have no header at all. ``no_advice`` is the
+    Every field is optional; the paper's tables have no header at all. ``kind`` is the
+    ``@kind`` line (docs/language.md, "Multiple classification"). ``no_advice`` is the
     conclusion that means "no advice" (``EXPLORE`` unless the header names another).
     ``meta`` keeps any other ``key value`` pairs the header carries, in order.
     ``comments`` are the comment lines above the header (the file's opening comments).
@@ -180,6 +181,13 @@ class Header:
     # ("title", "feature:velocity", "conclusion:GO LEFT", "meta:author", ...): the formatter
     # writes header lines in a canonical order, and their comments move with them.
     line_comments: tuple[tuple[str, Comments], ...] = ()
+    # ``@kind``: "single" (binary SCRDR), "multiple" (MCRDR), None when not written (single).
+    kind: str | None = None
+
+    @property
+    def multiple(self) -> bool:
+        """Whether the tree is a multiple-classification one (``@kind multiple``)."""
+        return self.kind == "multiple"
 
     @property
     def no_advice_conclusion(self) -> str:
@@ -310,7 +318,13 @@ class KnowledgeBase:
         return kb_html(self)
 
     def depth(self) -> int:
-        return max((len(p) + 1 for p, _ in self.nodes()), default=0)
+        """How many levels the tree has (its rules' deepest indentation, plus one)."""
+        return max((self.level(p) + 1 for p, _ in self.nodes()), default=0)
+
+    def level(self, path: str) -> int:
+        """How deep the node at ``path`` is written: one level per step, but under ``@kind
+        multiple`` only a TRUE step (to a first child) goes deeper; a FALSE one is to a sibling."""
+        return path.count("T") if self.header.multiple else len(path)
 
     def conclusions(self) -> tuple[str, ...]:
         seen: dict[str, None] = {}
