@@ -297,14 +297,15 @@ class _Reader:
         return Truth(truth == "TRUE", line_span(line, col, col + len(truth)))
 
     def _compare(self, left: str, op: str, right: str, line: int, col: int, rcol: int) -> Compare:
-        lhs, rhs = self._operand(left, line, col), self._operand(right, line, rcol)
-        if lhs.__class__ is Feature and rhs.__class__ is Feature:
+        lhs = self._operand(left, line, col)
+        rhs: Feature | Number | Symbol = self._operand(right, line, rcol)
+        if lhs.__class__ is Feature and rhs.__class__ is Feature and isinstance(rhs, Feature):
             if left in _NOT_FINITE or right in _NOT_FINITE:
                 raise Bail  # an error: the full parser's
             if left in self.categories:  # weather == rain: a value of the category
                 if op != "==" and op != "!=":
                     raise Bail  # an ordered category: an error the full parser locates
-                rhs = Symbol(rhs.name, rhs.span)  # type: ignore[union-attr]  # a Feature
+                rhs = Symbol(rhs.name, rhs.span)
         return Compare(lhs, op, rhs, line_span(line, col, rcol + len(right)))
 
     def _member(self, text: str, line: int, col: int) -> Member:
