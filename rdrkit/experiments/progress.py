@@ -15,16 +15,17 @@ class Progress(Protocol):
     A task (``rdrkit.experiments.runner.Task``) has ``runs``, ``names``, ``cost``, ``label()``.
     """
 
-    def begin(self, tasks: list[Any], reused_runs: int, jobs: int) -> None: ...
+    def begin(self, tasks: list[Any], reused_runs: int, jobs: int | str) -> None: ...
     def started(self, task: Any) -> None: ...
     def finished(self, task: Any, seconds: float) -> None: ...
     def close(self) -> None: ...
 
 
-def _plan_line(tasks: list[Any], reused_runs: int, jobs: int) -> str:
+def _plan_line(tasks: list[Any], reused_runs: int, jobs: int | str) -> str:
+    """What is computed and where: ``jobs`` local processes, or a place named (a Dask scheduler)."""
     runs = sum(t.runs for t in tasks)
     names = len({n for t in tasks for n in t.names})
-    where = "1 process" if jobs == 1 else f"{jobs} processes"
+    where = jobs if isinstance(jobs, str) else "1 process" if jobs == 1 else f"{jobs} processes"
     batches = "1 batch" if len(tasks) == 1 else f"{len(tasks)} batches"
     line = f"computing {runs} runs of {names} experiments in {batches} on {where}"
     return line + (f"; {reused_runs} finished runs reused" if reused_runs else "")
@@ -39,7 +40,7 @@ class PlainProgress:
         self.done = 0
         self.began = time.perf_counter()
 
-    def begin(self, tasks: list[Any], reused_runs: int, jobs: int) -> None:
+    def begin(self, tasks: list[Any], reused_runs: int, jobs: int | str) -> None:
         self.total = len(tasks)
         self.began = time.perf_counter()
         if tasks:
@@ -94,7 +95,7 @@ class RichProgress:
         self.runs_total = 0
         self.runs_done = 0
 
-    def begin(self, tasks: list[Any], reused_runs: int, jobs: int) -> None:
+    def begin(self, tasks: list[Any], reused_runs: int, jobs: int | str) -> None:
         if not tasks:
             return
         self.bar.console.print(_plan_line(tasks, reused_runs, jobs))

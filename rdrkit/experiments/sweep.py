@@ -175,7 +175,7 @@ def run_sweep(
     for family in dict.fromkeys(_family(c.spec) for c in chunks):  # rule users of one reading per batch
         tasks += group_tasks([c for c in chunks if _family(c.spec) == family], jobs, batch_runs)
     tasks.sort(key=lambda task: -task.cost)  # largest first: the workers end together
-    progress.begin(tasks, reused, jobs)
+    progress.begin(tasks, reused, f"the Dask scheduler at {scheduler}" if scheduler else jobs)
     payloads = [(engine, [(c.spec, list(c.runs)) for c in task.chunks]) for task in tasks]
     runner = run_on_dask(payloads, scheduler) if scheduler else run_local(payloads, jobs)
     timings: list[dict[str, Any]] = []

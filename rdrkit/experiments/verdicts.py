@@ -41,7 +41,8 @@ def scope_notes(entries: dict[str, Any]) -> list[str]:
         notes.append(
             f"These results cover {shown} episodes per run, not the paper's {PAPER_EPISODES}: their "
             "interaction counts are not comparable to the paper's tables, and their verdicts are not the "
-            f"full run's (rdrkit reproduce without --quick; {GUIDE} gives the full run's)."
+            "full run's: the full run (rdrkit reproduce without --quick) holds a different set of claims, some "
+            f"that fail here and not all that hold here ({GUIDE}, 'Quick mode', lists which)."
         )
     noisy = sorted(n for n, e in entries.items() if int(e["runs"]) < NOISY_RUNS)
     if noisy:

@@ -200,3 +200,9 @@ def test_plain_progress_prints_one_line_per_task():
     assert lines[1].startswith("[1/2") and lines[1].endswith("UQL runs 0-1 (0.5 s)")
     assert lines[2].endswith("UQL, PI-R, MCRDR-FULL (7 runs) (0.5 s)")
     assert "\x1b" not in stream.getvalue()
+    dask = io.StringIO()  # on a Dask scheduler the line names it, not a number of local processes
+    PlainProgress(dask).begin(tasks, reused_runs=0, jobs="the Dask scheduler at tcp://127.0.0.1:8786")
+    assert (
+        dask.getvalue()
+        == "computing 9 runs of 3 experiments in 2 batches on the Dask scheduler at tcp://127.0.0.1:8786\n"
+    )

@@ -50,6 +50,7 @@ def test_reproduce_quick_writes_every_output_and_says_where(tmp_path, capsys):
     tables = (out / "tables.md").read_text()
     for text in (stdout, tables):
         assert "1 episodes per run, not the paper's 100" in text and "not comparable" in text
+        assert "holds a different set of claims" in text  # quick mode's verdicts are not the full run's
     assert "Matched by construction, not counted: rule-counts-match-paper" in stdout
     guide = stdout.strip().splitlines()[-1].split(": ", 1)[1]
     assert guide.endswith("REPRODUCTION.md") and Path(guide).is_file()  # the pointer leads to the file
