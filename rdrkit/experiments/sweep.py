@@ -5,7 +5,8 @@ sweep resumes where it stopped, like ``reproduce``) holding every distinct exper
 sweep once (settings that leave an experiment unchanged share its runs);
 ``DIR/settings/<dir>/summary.json`` is each setting's summary; ``DIR/sweep.json`` holds each setting's params, claims and experiments'
 summary numbers and depends only on the config and seeds (times, hosts and the scheduler go
-to ``DIR/timings.json``); ``DIR/figures/`` has the claims x settings heatmap and the
+to ``DIR/timings.json``); ``DIR/tables.md`` shows each setting's claims from it
+(``rdrkit.experiments.sweep_tables``); ``DIR/figures/`` has the claims x settings heatmap and the
 learning curves of each setting. ``DIR/sweep-manifest.json`` names the settings' directories;
 everything read back from it is checked before it becomes a path.
 """
@@ -232,6 +233,9 @@ def run_sweep(
     write_atomic_text(path, json.dumps(document, indent=1, allow_nan=False) + "\n")
     outputs.append(path)
     from .sweep_figures import write_sweep_figures
+    from .sweep_tables import write_sweep_tables
+
+    outputs.append(write_sweep_tables(out, document))
 
     if figures:
         outputs += write_sweep_figures(out, document)

@@ -115,6 +115,16 @@ def test_sweep_json_is_deterministic_resumes_and_holds_no_times(tmp_path, engine
     assert (tmp_path / "b" / "sweep.json").read_bytes() == first
     timings = json.loads((tmp_path / "a" / "timings.json").read_text())
     assert timings["reused_runs"] == a.computed_runs and "wall_seconds" in timings
+    # tables.md: the claims x settings matrix, then each setting's tests, from sweep.json alone
+    tables = (tmp_path / "a" / "tables.md").read_text()
+    assert tables == (tmp_path / "b" / "tables.md").read_text()
+    first_claim = document["settings"][0]["claims"][0]
+    assert f"| `{first_claim['id']}` | {'yes' if first_claim['holds'] else '**no**'} |" in tables
+    assert tables.count("### `") == len(document["settings"]) and "p (Holm)" in tables
+    (tmp_path / "a" / "tables.md").unlink()
+    from rdrkit.experiments.sweep_tables import main as tables_main
+
+    assert tables_main([str(tmp_path / "a")]) == 0 and (tmp_path / "a" / "tables.md").read_text() == tables
 
 
 @pytest.mark.slow
