@@ -43,8 +43,10 @@ GYMNASIUM_MC_START = (-0.6, -0.4)
 #: then those kept beside it. "always" reuses kept advice on every visit (No-PPR, for any
 #: agent); "trial" follows each rule while following it has paid off (``rdrkit.agents.trial``).
 RETENTIONS: tuple[str, ...] = ("ppr", "floor", "q-init", "per-visit", "always", "trial")
-#: The teaching session's retention (``rdrkit teach``): "floor" keeps the early gain of the
-#: advice and ends better than the paper's "ppr" (docs/teaching.md, "Keeping what was taught").
+#: The teaching session's retention (``rdrkit teach``; its one home). It was to become "trial"
+#: only if trial met every line of issue 21's bar; it met 42 of 44 (PE-P and PI-P do not shed
+#: their bad advice to within 1.1x UQL's), so it stays "floor", the session's default before
+#: (docs/agents.md, "The bar, measured"; docs/teaching.md, "Keeping what was taught").
 SESSION_RETENTION = "floor"
 
 
