@@ -31,6 +31,7 @@ def test_trial_is_a_value_of_the_sweeps_retention_axis_for_the_agents_that_keep_
     assert trial == {"UQL": "ppr", "PI-R": "trial", "MCRDR-FULL": "trial"}  # UQL keeps no advice
     from rdrkit.experiments import paper_specs
 
+    assert {s.retention for s in paper_specs()} == {"ppr"}  # rdrkit reproduce: the paper's PPR
     specs = {s.name: s for s in setting_specs(paper_specs(), parse_setting("retention=trial"))}
     assert specs["PE-P"].retention == specs["SC-RDR"].retention == "trial"
     assert specs["SC-UQL"].retention == "ppr"
