@@ -200,6 +200,10 @@ def test_correct_refuses_what_it_cannot_do(kb_file, tmp_path, capsys):
         "8",
     )
     assert code == 2 and "no rule of" in err and "starts on line 8" in err
+    code, _, err = run(
+        capsys, "correct", kb_file, "--case", "position=0,velocity=0", "--if", "TRUE", "--then", "GO LEFTT"
+    )
+    assert code == 2 and "--then 'GO LEFTT'" in err and "did you mean 'GO LEFT'?" in err
 
 
 def test_fit_and_teach_refuse_mcrdr_with_a_clear_message(kb_file, tmp_path, capsys):

@@ -56,6 +56,21 @@ def _parent(kb: KnowledgeBase, line: int | None) -> str:
     raise RdrValueError(f"--under {line}: no rule of {kb.source} starts on line {line}")
 
 
+def _conclusion(kb: KnowledgeBase, text: str) -> str:
+    """``--then``'s conclusion, checked against the schema's (STOP is always one)."""
+    from rdrkit.authoring.schema import schema_of
+    from rdrkit.errors import suggestion
+    from rdrkit.multiple import STOP
+
+    conclusion = " ".join(text.split())
+    known = schema_of(kb, None).conclusions
+    if known and conclusion != STOP and conclusion not in known:
+        raise RdrValueError(
+            f"--then {conclusion!r}: {kb.source} has no such conclusion{suggestion(conclusion, known, 'it has')}"
+        )
+    return conclusion
+
+
 def _plan(kb: KnowledgeBase, case, want: str) -> list[str]:
     from rdrkit.multiple import corrections
 
@@ -106,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
             kb,
             case,
             condition,
-            " ".join(args.conclusion.split()),
+            _conclusion(kb, args.conclusion),
             parent=parent,
             accept_cornerstone_change=True,
         )
