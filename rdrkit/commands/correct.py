@@ -58,12 +58,15 @@ def _parent(kb: KnowledgeBase, line: int | None) -> str:
 
 def _conclusion(kb: KnowledgeBase, text: str) -> str:
     """``--then``'s conclusion, checked against the schema's (STOP is always one)."""
-    from rdrkit.authoring.schema import schema_of
     from rdrkit.errors import suggestion
+    from rdrkit.lint.context import schema_of
     from rdrkit.multiple import STOP
 
     conclusion = " ".join(text.split())
-    known = schema_of(kb, None).conclusions
+    schema = schema_of(kb)  # the header's, else its @env's: what check accepts
+    known = (
+        () if schema.conclusions is None else tuple(dict.fromkeys([*schema.conclusions, schema.no_advice]))
+    )
     if known and conclusion != STOP and conclusion not in known:
         raise RdrValueError(
             f"--then {conclusion!r}: {kb.source} has no such conclusion{suggestion(conclusion, known, 'it has')}"
