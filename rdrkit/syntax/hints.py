@@ -171,6 +171,20 @@ def _lower_case_word(s: Slip) -> Result | None:
     return None
 
 
+def _unquoted_label(s: Slip) -> Result | None:
+    """``IF x: Iris-setosa``: the capital I reads as a conclusion, the rest as a name."""
+    if s.kind != "NAME" or s.column < 2 or not s.line_text[s.column - 2].isalnum():
+        return None
+    start = s.column - 1
+    while start > 0 and not s.line_text[start - 1].isspace() and s.line_text[start - 1] != ":":
+        start -= 1
+    word = s.line_text[start:].split()[0] if s.line_text[start:].split() else s.value
+    return (
+        f"{word!r} is not a conclusion as it stands",
+        f'a conclusion that is not upper-case words is written in quotes: "{word}"',
+    )
+
+
 def _unmatched_paren(s: Slip) -> Result | None:
     return ("this ')' has no matching '('", None) if s.kind == "RPAR" else None
 
@@ -208,6 +222,7 @@ HINT_RULES: tuple[Callable[[Slip], Result | None], ...] = (
     _python,
     _unclosed_paren,
     _no_conclusion,
+    _unquoted_label,
     _lower_case_word,
     _unmatched_paren,
     _rule_without_if,

@@ -159,7 +159,7 @@ def test_in_and_not_stay_names_outside_a_set():
         ("IF w in {}: X\n", 1, 10, "unexpected"),
         ("IF w in {a, 1, a}: X\n", 1, 16, "a is in the set twice"),
         ('IF w: ""\n', 1, 7, "a conclusion is not empty"),
-        ("IF w: Iris-setosa\n", 1, 8, "unexpected 'ris-setosa'"),
+        ("IF w: Iris-setosa\n", 1, 8, "'Iris-setosa' is not a conclusion as it stands"),
     ],
 )
 def test_mistakes_in_the_new_forms_are_located(text, line, column, message):
