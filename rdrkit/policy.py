@@ -9,8 +9,8 @@ knowledge base's header (its ``@feature`` and ``@conclusion`` lines), or is give
 A ``@kind multiple`` knowledge base advises a set of acceptable actions: ``policy.actions(obs)``
 gives them (in the file order of the rules that concluded them), and ``policy(obs, q)``
 chooses among them by the agent's Q-values for that observation (the highest; ties: the first),
-or, without ``q``, takes the first. ``batch`` then classifies row by row (the batch classifier
-is single classification's).
+or, without ``q``, takes the first. ``batch`` gives each row that first action, on the
+MCRDR batch classifier (``rdrkit.classifier.MultiBatchClassifier``).
 """
 
 from __future__ import annotations
@@ -118,12 +118,11 @@ class RulePolicy:
         from rdrkit.classifier import BatchClassifier
 
         arr = np.asarray(obs)
-        if self.kb.header.multiple:  # the first acceptable action of each row, classified one by one
-            advised = [self(row) for row in arr]
-            return np.array([NO_ADVICE if a is None else a for a in advised], dtype=np.int64)
         if arr.ndim == 1:  # integers of a Discrete space: decode each one
             arr = np.array([self.schema.observation_values(int(v)) for v in arr], dtype=np.float64)
             arr = arr.reshape(len(obs), len(self.schema.features))
+        if self.kb.header.multiple:
+            return self._batch_multiple(arr)
         if self._batch is None:
             classifier = BatchClassifier(
                 self.kb, self.schema.feature_names, categories=self.schema.categories
@@ -135,3 +134,23 @@ class RulePolicy:
             self._batch = (classifier, np.array(table + [NO_ADVICE], dtype=np.int64))
         classifier, actions = self._batch
         return actions[classifier.classify(arr.astype(np.float64))]
+
+    def _batch_multiple(self, arr: Any) -> Any:
+        """Each row's first acceptable action (as ``policy(obs)`` without Q-values): that of the
+        first rule, in file order, that gives the row a conclusion meaning an action."""
+        import numpy as np
+
+        from rdrkit.classifier import MultiBatchClassifier
+
+        if self._batch is None:
+            classifier = MultiBatchClassifier(
+                self.kb, self.schema.feature_names, categories=self.schema.categories
+            )
+            table = [
+                NO_ADVICE if c in (STOP, self.schema.no_advice) else self.schema.action_of(c)
+                for c in classifier.conclusions
+            ]
+            actions = np.array([NO_ADVICE if a is None else a for a in table] + [NO_ADVICE], dtype=np.int64)
+            self._batch = (classifier, actions)
+        classifier, actions = self._batch
+        return actions[classifier.first(arr.astype(np.float64), actions[:-1] >= 0)]

@@ -5,7 +5,8 @@ what it gives, built from the tree as data once, with no generated source:
 
 - ``compile_condition`` (``conditions``): a condition as a function of feature columns;
 - ``compile_kb`` / ``CompiledKB`` (``single``): one case at near hand-written speed;
-- ``BatchClassifier`` / ``route`` (``batch``, NumPy): many cases, with per-rule counts.
+- ``BatchClassifier`` / ``route`` (``batch``, NumPy): many cases, with per-rule counts;
+- ``MultiBatchClassifier`` (``multiple``, NumPy): many cases of a ``@kind multiple`` tree.
 
 Importing this package loads nothing; NumPy loads with the batch classifier only, so the
 check and lint paths may use the rest.
@@ -20,6 +21,7 @@ __all__ = [
     "CompiledKB",
     "compile_kb",
     "BatchClassifier",
+    "MultiBatchClassifier",
     "Routing",
     "route",
     "feature_columns",
@@ -30,6 +32,7 @@ _LAZY = {
     "CompiledKB": "rdrkit.classifier.single",
     "compile_kb": "rdrkit.classifier.single",
     "BatchClassifier": "rdrkit.classifier.batch",
+    "MultiBatchClassifier": "rdrkit.classifier.multiple",
     "Routing": "rdrkit.classifier.batch",
     "route": "rdrkit.classifier.batch",
     "feature_columns": "rdrkit.classifier.batch",

@@ -133,3 +133,10 @@ def test_trial_retention_makes_a_unit_of_every_advising_rule_of_an_mcrdr_model(k
     assert list(t.trials.units) == ["T", "TF", "TFF", "TFFF", "TFFFT"]
     for _ in range(200):
         t.step()  # follows and scores units by the rule that gave the chosen action
+
+
+def test_the_batch_equals_one_at_a_time_on_an_mcrdr_tree(kb):
+    policy = RulePolicy(kb)
+    rng = np.random.default_rng(0)
+    rows = np.column_stack([rng.uniform(-1.2, 0.6, 500), rng.choice([-0.02, -0.01, 0.0, 0.01, 0.02], 500)])
+    assert policy.batch(rows).tolist() == [NO_ADVICE if (a := policy(r)) is None else a for r in rows]
