@@ -246,8 +246,6 @@ def evaluate(condition: Condition, case: Mapping[str, Value]) -> bool:
         except TypeError:  # a category value ordered against a number: weather < 3
             raise CategoryOrderError(_name_of(left), c.op) from None
         return result
-    if c.__class__ is Member:
-        return _member(c, case)
     if c.__class__ is FeatureTest:
         try:
             value = case[c.name]
@@ -264,21 +262,25 @@ def evaluate(condition: Condition, case: Mapping[str, Value]) -> bool:
             if evaluate(o, case):
                 return True
         return False
+    if c.__class__ is Member:
+        return _member(c, case)
     # Groups, negations, constants, and any subclass of the classes above.
     while isinstance(c, Group):
         c = c.inner
     if isinstance(c, Compare):
-        left_value = _left_value(c.left, case)
+        left = c.left
+        if isinstance(left, Feature):
+            left_value: Value = _value(case, left.name)
+        else:
+            left_value = left.value if isinstance(left, Number) else left.name
         if isinstance(c.right, Number):
-            right_value: float | bool | str = c.right.value
+            right_value: Value = c.right.value
         else:
             right_value = _right_value(left_value, c.right, case, c.op)
         try:
             return _compare(left_value, c.op, right_value)
         except TypeError:
-            raise CategoryOrderError(_name_of(c.left), c.op) from None
-    if isinstance(c, Member):
-        return _member(c, case)
+            raise CategoryOrderError(_name_of(left), c.op) from None
     if isinstance(c, FeatureTest):
         return bool(_value(case, c.name))
     if isinstance(c, Truth):
@@ -295,15 +297,9 @@ def evaluate(condition: Condition, case: Mapping[str, Value]) -> bool:
             if evaluate(o, case):
                 return True
         return False
+    if isinstance(c, Member):
+        return _member(c, case)
     raise TypeError(f"not a condition: {c!r}")
-
-
-def _left_value(left: Operand, case: Mapping[str, Value]) -> Value:
-    if isinstance(left, Number):
-        return left.value
-    if isinstance(left, Symbol):
-        return left.name
-    return _value(case, left.name)
 
 
 def _right_value(a: Value, right: Feature | Symbol, case: Mapping[str, Value], op: str) -> Value:
