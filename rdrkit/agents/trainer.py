@@ -15,6 +15,11 @@ One step (the paper's Algorithm 1 and section 3):
    rule). An evaluation is added to this step's reward; a persistent agent retains it and
    replays it, with the PPR probability, when it takes that action in that state again.
 3. The environment steps; Q-learning updates (reward plus any supplementary reward).
+
+A ``@kind multiple`` starting model (``kb``) advises a *set* of acceptable actions: the agent
+takes, of those, the one its Q-values rate highest in the state (ties: the first conclusion in
+file order), and a rule from the advisor is added under the root (a missing conclusion, as
+MCRDR adds one; ``rdrkit.agents.rdr_model``). ``Opportunity.classification`` is None then.
 """
 
 from __future__ import annotations
@@ -32,6 +37,7 @@ from rdrkit.agents.knobs import (
     TRIAL_STEP,
     Knobs,
     epsilon_at,
+    goal_position_of,
     mc_start_bounds,
     reuse_probability,
 )
@@ -44,6 +50,7 @@ from rdrkit.engine import Classification, classify
 from rdrkit.envs import discretiser, register_envs, schema_for
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Case, KnowledgeBase, Provenance
+from rdrkit.multiple import STOP, classify_all
 
 __all__ = ["StepRecord", "Trainer"]
 
@@ -119,13 +126,14 @@ class Trainer:
         self.knobs = Knobs() if knobs is None else knobs
         self.on_conflict = on_conflict
         self.schema = schema_for(env_id)
-        self.discretiser = discretiser(env_id)
+        self.discretiser = discretiser(env_id, offset=self.knobs.bins == "offset")
         self.q = np.full((self.discretiser.n_states, self.discretiser.n_actions), self.knobs.q_init)
         self.visits = np.zeros(self.discretiser.n_states, dtype=np.int64)
         self._q_initialised = np.zeros(self.discretiser.n_states, dtype=bool)
         self.retained_action = np.full(self.discretiser.n_states, -1, dtype=np.int64)
         self.retained_evaluation = np.full(self.q.shape, np.nan)
         self.kb = (initial_kb(env_id) if kb is None else kb) if kind.rdr_model else kb
+        self._advice_path: str | None = None  # the MCRDR rule whose action _retained_advice chose
         # "trial" retention: every unit of kept advice and how following it has done (the
         # TUI reads ``trials.units``); None for every other retention
         self.trials: RuleTrials | None = self._make_trials()
@@ -158,8 +166,9 @@ class Trainer:
             return None
         trials = RuleTrials(TRIAL_GROWTH, TRIAL_STEP)
         if kind.rdr_model and self.kb is not None:
+            stop = STOP if self.kb.header.multiple else None  # a stopping rule gives no advice
             for path, node in self.kb.nodes():
-                if node.conclusion != self.kb.no_advice:
+                if node.conclusion != self.kb.no_advice and node.conclusion != stop:
                     trials.unit(path)  # the starting model's rules, in file order
         elif not kind.rdr_model:  # a state-based advisor's kept advice: one unit
             trials.unit(ACTIONS if kind.retains_action else EVALUATIONS)
@@ -167,7 +176,7 @@ class Trainer:
         return trials
 
     def _make_env(self, render_mode: str | None) -> Any:
-        """The run's gymnasium env, capped at ``max_steps``."""
+        """The run's gymnasium env, capped at ``max_steps`` and built as the knobs say."""
         register_envs()
         import gymnasium
 
@@ -177,6 +186,8 @@ class Trainer:
         env_kwargs: dict[str, Any] = {}
         if self.env_id == SELF_DRIVING_CAR and self.knobs.car_start_velocity == "random":
             env_kwargs["start_velocity"] = None
+        if self.env_id == MOUNTAIN_CAR and self.knobs.goal_position != Knobs().goal_position:
+            env_kwargs["goal_position"] = goal_position_of(self.knobs)
         return gymnasium.make(
             self.env_id, max_episode_steps=self.max_steps, render_mode=render_mode, **env_kwargs
         )
@@ -187,7 +198,7 @@ class Trainer:
         if self.trials is not None:
             return self.trials.share_followed()
         visits = 0 if state is None else int(self.visits[state])
-        return reuse_probability(self.kind, self.knobs, self.episode, visits)
+        return reuse_probability(self.kind, self.knobs, self.episode, visits, self.episode_step)
 
     def exploration_rate(self) -> float:
         """Epsilon in the current episode."""
@@ -209,7 +220,7 @@ class Trainer:
             # the first visit of a state the advice model covers: its advice becomes greedy
             self.q[s, retained] = self.q[s].max() + self.knobs.retention_bonus
             self._q_initialised[s] = True
-        if retained is not None and u[3] < p:
+        if retained is not None and u[3] < p and self._may_reuse(u):
             action, chosen_by = retained, "advice"
         else:
             action, chosen_by = epsilon_greedy(self.q[s], u, self.exploration_rate())
@@ -268,6 +279,26 @@ class Trainer:
             self.step()
         return self.episode_steps[-1], self.episode_rewards[-1]
 
+    def _keep(self, s: int, action: int, advice: Advice) -> float:
+        """A persistent agent keeps the advice given in state ``s`` (where it replaces what
+        was kept, or nothing was); the step's supplementary reward."""
+        if self.kind.advice == "evaluative":
+            if advice.evaluation is None:
+                return 0.0
+            kept = self.retained_evaluation[s, action]
+            if self.kind.retains_evaluation and (advice.replaces or math.isnan(kept)):
+                self.retained_evaluation[s, action] = advice.evaluation
+            return advice.evaluation
+        replaces = advice.replaces or self.retained_action[s] < 0
+        if advice.action is not None and self.kind.retains_action and replaces:
+            self.retained_action[s] = advice.action
+        return 0.0
+
+    def _may_reuse(self, u: np.ndarray) -> bool:
+        """Whether kept advice may replace this step's choice: always, or with
+        ``advice_branch = "explore"`` only when the agent explores (``u[0] < epsilon``)."""
+        return self.knobs.advice_branch == "any" or bool(u[0] < self.exploration_rate())
+
     def _reuse(self, s: int, classification: Classification | None, retained: int | None) -> float:
         """This step's probability of reusing the kept advice for state ``s``."""
         if self.trials is None or retained is None:
@@ -275,6 +306,8 @@ class Trainer:
         if classification is not None:
             assert classification.classification_path is not None  # advice comes from a rule
             return 1.0 if self.trials.follows(classification.classification_path) else 0.0
+        if self._advice_path is not None:  # an MCRDR model's: the rule that gave the action chosen
+            return 1.0 if self.trials.follows(self._advice_path) else 0.0
         return 1.0 if self.trials.follows(ACTIONS) else 0.0
 
     def _use_advice(
@@ -289,16 +322,9 @@ class Trainer:
             self.interactions += 1
             self._episode_interactions += 1
             rule_path = self._take_rule(case, advice)
-            evaluative = self.kind.advice == "evaluative"
-            if advice.action is not None and not evaluative:
-                if advice.action != action:
-                    action, chosen_by = advice.action, "user"
-                if self.kind.retains_action:
-                    self.retained_action[s] = advice.action
-            if advice.evaluation is not None and evaluative:
-                supplementary = advice.evaluation
-                if self.kind.retains_evaluation:
-                    self.retained_evaluation[s, action] = advice.evaluation
+            if advice.action is not None and self.kind.advice != "evaluative" and advice.action != action:
+                action, chosen_by = advice.action, "user"
+            supplementary = self._keep(s, action, advice)
         elif self.kind.retains_evaluation:
             stored = self.retained_evaluation[s, action]
             if not math.isnan(stored) and self.trials is not None:
@@ -308,13 +334,29 @@ class Trainer:
         return action, chosen_by, supplementary, rule_path
 
     def _retained_advice(self, case: Case, s: int) -> tuple[Classification | None, int | None]:
+        self._advice_path = None
         if self.kind.rdr_model:
             assert self.kb is not None
+            if self.kb.header.multiple:
+                return None, self._multiple_advice(case, s)
             result = classify(self.kb, case)
             return result, None if result.advice is None else self.schema.action_of(result.advice)
         if self.kind.retains_action and self.retained_action[s] >= 0:
             return None, int(self.retained_action[s])
         return None, None
+
+    def _multiple_advice(self, case: Case, s: int) -> int | None:
+        """An MCRDR model's advice: of the acceptable actions its conclusions name, the one with
+        the highest Q-value in state ``s`` (ties: the first conclusion in file order)."""
+        assert self.kb is not None
+        result = classify_all(self.kb, case)
+        acceptable = [(c, a) for c in result.advice if (a := self.schema.action_of(c)) is not None]
+        if not acceptable:
+            return None
+        best = max(range(len(acceptable)), key=lambda i: (self.q[s, acceptable[i][1]], -i))
+        conclusion, action = acceptable[best]
+        self._advice_path = result.by_conclusion()[conclusion][0]
+        return action
 
     def _take_rule(self, case: Case, advice: Advice) -> str | None:
         if not self.kind.rdr_model or advice.condition is None:

@@ -12,7 +12,8 @@ rain``, excepted), bare features and
 ``TRUE``/``FALSE`` joined by all ``AND`` or all ``OR``; indentation by spaces; lines under
 ``_MAX_LINE`` characters. On anything else, and on every error, it raises ``Bail``, and the
 caller parses the whole text with the full parser, which gives the tree or the located
-error. The header (a dozen lines) is read by the full parser too (``read_header``). The
+error. Under ``@kind multiple`` a rule's children (any number) are chained as the full
+parser chains them; a placeholder there is an error, handed over too. The header (a dozen lines) is read by the full parser too (``read_header``). The
 patterns are made from the grammar's terminals (``rdrkit.syntax.canonical_lines``);
 tests/syntax/test_canonical.py checks that both paths agree on generated, bundled and
 documentation files.
@@ -75,6 +76,7 @@ class _Reader:
         self.names: dict[str, str] = {}  # one string per feature name, as the full parser shares
         self.numbers: dict[str, float] = {}
         self.keywords = terminals.lower_keywords()
+        self.multiple = False  # @kind multiple: a rule's children are any number of exceptions
         self.categories: dict[str, tuple[str, ...]] = {}  # the header's category features
 
     def read(
@@ -85,6 +87,7 @@ class _Reader:
         header = _NO_HEADER
         if line:
             header, self.comments = read_header(text[:pos])
+            self.multiple = header.kind == "multiple"
             self.previous_code = line
             self.categories = categories_of(header)
         line += 1
@@ -183,6 +186,8 @@ class _Reader:
         rule = OpenRule(
             width, cond, sys.intern(word), line_span(line, width + 1, cend), line_span(line, ccol, cend)
         )
+        if self.multiple:
+            rule.kids = []
         rule.leading, rule.trailing, rule.blank = self._take_comments(comment)
         self.previous_code = line
         self.open.append(rule)
@@ -292,14 +297,15 @@ class _Reader:
         return Truth(truth == "TRUE", line_span(line, col, col + len(truth)))
 
     def _compare(self, left: str, op: str, right: str, line: int, col: int, rcol: int) -> Compare:
-        lhs, rhs = self._operand(left, line, col), self._operand(right, line, rcol)
-        if lhs.__class__ is Feature and rhs.__class__ is Feature:
+        lhs = self._operand(left, line, col)
+        rhs: Feature | Number | Symbol = self._operand(right, line, rcol)
+        if lhs.__class__ is Feature and rhs.__class__ is Feature and isinstance(rhs, Feature):
             if left in _NOT_FINITE or right in _NOT_FINITE:
                 raise Bail  # an error: the full parser's
             if left in self.categories:  # weather == rain: a value of the category
                 if op != "==" and op != "!=":
                     raise Bail  # an ordered category: an error the full parser locates
-                rhs = Symbol(rhs.name, rhs.span)  # type: ignore[union-attr]  # a Feature
+                rhs = Symbol(rhs.name, rhs.span)
         return Compare(lhs, op, rhs, line_span(line, col, rcol + len(right)))
 
     def _member(self, text: str, line: int, col: int) -> Member:
