@@ -130,7 +130,7 @@ def run(args: argparse.Namespace) -> int:
     user = args.user or _login()
     recording = read_recording(Path(args.replay)) if args.replay else None
     env = args.env or (recording.env if recording else None)
-    retention = args.retention or "floor"
+    retention = args.retention or SESSION_RETENTION
     if recording is not None:
         if args.retention is not None and args.retention != recording.retention:
             return _fail(

@@ -21,6 +21,7 @@ from textual.binding import Binding
 from textual.widgets import Input
 from textual.worker import get_current_worker
 
+from rdrkit.agents.knobs import SESSION_RETENTION
 from rdrkit.envs.schemas import schema_for
 from rdrkit.tui.advisor import DemoAdvisor, HumanAdvisor, SessionEnded
 from rdrkit.tui.app_files import FileGuard
@@ -110,7 +111,7 @@ class TeachApp(FileGuard, App[int]):
         breakpoints: tuple[Breakpoint, ...] = (),
         baseline: bool = False,
         process: bool = False,
-        retention: str = "floor",
+        retention: str = SESSION_RETENTION,
     ) -> None:
         super().__init__()
         self.session = session

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from rdrkit.agents.knobs import SESSION_RETENTION
 from rdrkit.errors import RdrValueError
 from rdrkit.fileio import read_bytes
 from rdrkit.tui.advisor import HumanAdvisor
@@ -65,7 +66,7 @@ class Recorder:
     """Appends events to a recording file as the session goes."""
 
     def __init__(
-        self, path: Path, *, env: str, agent: str, seed: int, kb_text: str, retention: str = "floor"
+        self, path: Path, *, env: str, agent: str, seed: int, kb_text: str, retention: str = SESSION_RETENTION
     ) -> None:
         self.path = Path(path)
         # Open for the whole session (closed by close()); "x": never overwrite a recording.

@@ -14,11 +14,13 @@ from textual.binding import Binding
 from textual.screen import Screen
 from textual.widgets import DataTable, Static
 
+from rdrkit.highlight.terminal import highlighted
 from rdrkit.kb import KnowledgeBase
 from rdrkit.tui.messages import BrowserAsks
 from rdrkit.tui.telemetry import RuleFigures
 from rdrkit.tui.widgets.difference_list import fmt_value
 from rdrkit.tui.widgets.footer import Footer
+from rdrkit.tui.widgets.rule_tree import rule_text
 
 __all__ = ["RuleBrowserScreen"]
 
@@ -82,14 +84,15 @@ class RuleBrowserScreen(Screen[None]):
                 if node.cornerstone
                 else ""
             )
+            rule = rule_text(f"IF {format_condition(node.condition)}: {node.conclusion}")
             table.add_row(
                 str(node.line or ""),
-                "  " * len(path) + f"IF {format_condition(node.condition)}: {node.conclusion}",
+                Text("  " * len(path)) + rule,
                 str(f.fired),
                 str(f.followed),
                 "" if margin is None else f"{margin:+.3g}",
                 prov.by if prov else "",
-                corner,
+                highlighted(corner, "case"),
             )
             self._paths.append(path)
         if self._paths:

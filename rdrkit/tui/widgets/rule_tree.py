@@ -8,12 +8,26 @@ from rich.text import Text
 from textual.widgets import Static
 
 from rdrkit.engine import Classification
+from rdrkit.highlight.terminal import highlighted
 from rdrkit.kb import KnowledgeBase
 
-__all__ = ["RuleTree", "tree_text"]
+__all__ = ["RuleTree", "rule_text", "tree_text"]
 
 _MAX_LINES = 400  # a teaching view, not a dump: huge trees are cut with a note
 _MAX_INDENT = 24  # deep trees stay readable: the depth is shown as a number past this
+# The rule the case stops at: a bar behind the rule's own colours (reversing them would turn
+# each token into a block of its colour).
+_CLASSIFIED = "bold green on #24452a"
+
+
+def rule_text(source: str, style: str = "") -> Text:
+    """A rule as ``.rdr`` in colour (the language's one highlighting table, as ``rdrkit show``
+    draws it), with ``style`` beneath: where the case went (green, red) colours what the
+    syntax leaves plain, and dim, bold or reverse apply to the whole rule."""
+    text = highlighted(source)
+    if style:
+        text.stylize_before(style)
+    return text
 
 
 def tree_text(
@@ -42,11 +56,11 @@ def tree_text(
         if path in held:
             mark, style = ("✓ ", "green") if held[path] else ("✗ ", "red")
         if path == cls_path:
-            style = "bold reverse green"
+            style = _CLASSIFIED
         text.append(f"{node.line or '':>4} ", "dim")  # a gutter, as in an editor
         text.append(indent + slot, "dim")
         text.append(mark, style if path in held else "dim")
-        text.append(f"IF {format_condition(node.condition)}: {node.conclusion}", style)
+        text.append(rule_text(f"IF {format_condition(node.condition)}: {node.conclusion}", style))
         f = (figures or {}).get(path)
         if f is not None and f.fired:
             # The agent's own estimate where it fired, not the return after (which depends
