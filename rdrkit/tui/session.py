@@ -14,8 +14,9 @@ the session then counts as unsaved, and the app offers to save it elsewhere.
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Collection
 from dataclasses import dataclass, replace
-from datetime import UTC, datetime
+from datetime import UTC, datetime, timedelta
 from pathlib import Path
 
 from rdrkit.conditions import Condition, Truth
@@ -80,8 +81,14 @@ def _with_lines(kb: KnowledgeBase, text: str, path: Path) -> KnowledgeBase:
     return again if again == kb else kb
 
 
-def now_stamp() -> str:
-    return datetime.now(UTC).replace(microsecond=0).isoformat().replace("+00:00", "Z")
+def now_stamp(taken: Collection[str] = ()) -> str:
+    """The time now, to the millisecond (``2026-12-22T08:10:01.123Z``), moved on a millisecond
+    at a time past any stamp in ``taken``: a rule's stamp is its anchor in the event log, and
+    two rules added within one second (at 1-second resolution) could not be told apart."""
+    at = datetime.now(UTC)
+    while (text := at.isoformat(timespec="milliseconds").replace("+00:00", "Z")) in taken:
+        at += timedelta(milliseconds=1)
+    return text
 
 
 class TeachSession:
@@ -96,6 +103,7 @@ class TeachSession:
         self.digest = digest_of(self.path) if saved else None
         self.dirty = not saved
         self._mine: set[tuple[object, ...]] = set()  # _stamp of each rule this session added
+        self._stamped: set[str] = set()  # each `at` this session gave, kept or undone: never reused
         self.save_error: str | None = None
 
     @classmethod
@@ -127,7 +135,10 @@ class TeachSession:
         accept_cornerstone_change: bool = False,
     ) -> Insertion:
         """Add the rule and save (the engine's errors raised unchanged, before any change)."""
-        prov = Provenance(by=by or f"user:{self.user}", at=now_stamp(), episode=episode, step=step)
+        taken = self._stamped | {
+            n.provenance.at for _, n in self.kb.nodes() if n.provenance and n.provenance.at
+        }
+        prov = Provenance(by=by or f"user:{self.user}", at=now_stamp(taken), episode=episode, step=step)
         ins = add_rule(
             self.kb,
             case,
@@ -141,6 +152,7 @@ class TeachSession:
             kb = kb.replace_node(ins.path, _accepted(kb.node_at(ins.path)))
         self._apply(Change(self.kb, kb, "add", ins.path))
         self._mine.add(_stamp(prov))
+        self._stamped.add(prov.at or "")
         self.save()
         return Insertion(self.kb, ins.path, ins.classification)
 

@@ -174,3 +174,26 @@ def test_no_freeze_after_a_step_in_of_any_length():
         assert loop.rest_after(600.0, 1, None) == loop.rest_after(0.04, 500, None) <= 0.1
     loop.set_speed(10)
     assert loop.rest_after(600.0, 1, 10) < 0  # at a set speed: no rest and no catching up
+
+
+@sync
+async def test_the_then_title_names_the_conclusion_a_commit_gives_even_after_a_late_event(tmp_path):
+    from textual.widgets import Label, OptionList
+
+    app = make_app(new_kb_file(tmp_path))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await steps(app, pilot, 1)
+        screen = await step_in(app, pilot)
+        picker = screen.query_one("#conclusions", OptionList)
+        picker.highlighted = screen.conclusions.index("DO NOTHING")
+        await pilot.pause()
+        # An OptionHighlighted for GO LEFT handled after the move (as once after enter from the
+        # editor): the title must still name what is highlighted, which is what is committed.
+        late = picker.get_option_at_index(screen.conclusions.index("GO LEFT"))
+        picker.post_message(OptionList.OptionHighlighted(picker, late, screen.conclusions.index("GO LEFT")))
+        await pilot.pause()
+        title = str(screen.query_one("#then-label", Label).render())
+        assert title.endswith("DO NOTHING") and screen._conclusion() == "DO NOTHING"
+        await write_rule(app, pilot, "DO NOTHING", "velocity > -1")
+        await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
+        assert {n.conclusion for _, n in app.session.kb.nodes()} >= {"DO NOTHING"}

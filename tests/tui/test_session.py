@@ -57,3 +57,37 @@ def test_a_touch_without_change_is_not_an_outside_edit(tmp_path):
     st = path.stat()
     os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns + 5_000_000_000))
     assert not session.changed_on_disk()
+
+
+def test_two_rules_added_in_the_same_instant_keep_their_own_anchors(tmp_path, monkeypatch):
+    from datetime import UTC, datetime
+
+    import rdrkit.tui.session as session_module
+
+    class Stopped(datetime):
+        """A clock that never moves: every rule is added at the same instant."""
+
+        @classmethod
+        def now(cls, tz=None):
+            return datetime(2026, 12, 22, 8, 0, 0, 500000, tzinfo=UTC)
+
+    monkeypatch.setattr(session_module, "datetime", Stopped)
+    path = tmp_path / "kb.rdr"
+    session = TeachSession.create(path, MC, user="ann")
+    first = session.add_rule(CASE, parse_condition("velocity > 0"), "GO RIGHT", episode=2, step=40)
+    anchor = session.anchor_of(first.path)
+    session.undo()  # gone, and its stamp is not given again: the log still says it is gone
+    second = session.add_rule(CASE, parse_condition("position < 0"), "GO LEFT", episode=2, step=40)
+    third = session.add_rule(
+        Case.of(position=-0.5, velocity=0.02),
+        parse_condition("velocity > 0.015"),
+        "DO NOTHING",
+        episode=2,
+        step=40,
+    )
+    anchors = {anchor, session.anchor_of(second.path), session.anchor_of(third.path)}
+    assert len(anchors) == 3 and session.line_of_rule(anchor) is None
+    assert session.line_of_rule(session.anchor_of(third.path)) == session.line_of(third.path)
+    assert session.line_of_rule(session.anchor_of(second.path)) == session.line_of(second.path)
+    stamps = [n.provenance.at for _, n in parse_file(path).nodes() if n.provenance.by == "user:ann"]
+    assert sorted(stamps) == ["2026-12-22T08:00:00.502Z", "2026-12-22T08:00:00.503Z"]  # so does the file

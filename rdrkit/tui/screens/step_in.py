@@ -142,6 +142,7 @@ class StepInScreen(Screen[Decision]):
         self.query_one(RuleTree).show(self.kb, self.result, self.figures)
         picker = self.query_one("#conclusions", OptionList)
         picker.highlighted = self._start_conclusion()
+        self._show_then()
         picker.focus()
         self._show_detail()
         self._recheck()
@@ -161,6 +162,7 @@ class StepInScreen(Screen[Decision]):
         conclusion = self.demo.conclusion or self.conclusions[self.demo.action]
         if conclusion in self.conclusions:
             picker.highlighted = self.conclusions.index(conclusion)
+            self._show_then()
         self.query_one("#condition", Input).focus()
         from rdrkit.syntax import format_condition
 
@@ -232,6 +234,7 @@ class StepInScreen(Screen[Decision]):
     def action_commit(self) -> None:
         check = self._recheck()
         conclusion = self._conclusion()
+        self._show_then()  # what is committed is what the title says
         if conclusion is None:
             self._say("pick a conclusion first (the THEN list)")
             return
@@ -298,8 +301,16 @@ class StepInScreen(Screen[Decision]):
         self._recheck()
 
     @on(OptionList.OptionHighlighted, "#conclusions")
-    def _highlighted(self, event: OptionList.OptionHighlighted) -> None:
-        self.query_one("#then-label", Label).update(f"1. the agent should (THEN): {event.option.id}")
+    def _highlighted(self) -> None:
+        self._show_then()
+
+    def _show_then(self) -> None:
+        """The THEN title names what a commit would conclude: the picker's highlight as it is
+        now, not the option an event carried (an event handled after a later move, or a move
+        that sends none, left the title naming another conclusion than the one committed)."""
+        conclusion = self._conclusion()
+        words = "  ↑↓ enter" if conclusion is None else f" {conclusion}"
+        self.query_one("#then-label", Label).update(f"1. the agent should (THEN):{words}")
 
     @on(OptionList.OptionSelected, "#conclusions")
     def _picked(self) -> None:
