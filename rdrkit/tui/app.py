@@ -78,7 +78,9 @@ class TeachApp(FileGuard, App[int]):
     ENABLE_COMMAND_PALETTE = False
     # Help and Quit first: the footer drops what does not fit, from the end.
     BINDINGS = [
-        Binding("question_mark,f1", "help", "Help", key_display="?"),
+        Binding("question_mark", "help", "Help", key_display="?"),
+        # f1 works everywhere but is not listed: beside a screen's own ? Help it was a second one.
+        Binding("f1", "help", "Help", show=False),
         ("q", "quit_session", "Quit"),
         ("space", "toggle_run", "Run/pause"),
         ("i", "step_in", "Step in"),

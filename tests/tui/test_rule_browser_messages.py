@@ -138,8 +138,9 @@ async def test_the_step_in_footer_keeps_help_and_quit_at_60_columns(tmp_path):
         await steps(app, pilot, 1)
         screen = await step_in(app, pilot)
         shown = [b for b in screen.active_bindings.values() if b.binding.show]
-        names = list(dict.fromkeys(b.binding.description for b in shown))
+        names = [b.binding.description for b in shown]
         assert names[:2] == ["Help", "Quit"]  # first, so the narrow footer keeps them
+        assert names.count("Help") == 1  # the app's f1 was listed as a second "? Help"
 
 
 @sync
