@@ -1,4 +1,5 @@
-"""The session's advice retention: "floor" by default, chosen by --retention, kept by a recording."""
+"""The session's advice retention: knobs.py's SESSION_RETENTION by default, chosen by --retention,
+kept by a recording."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import threading
 
 import pytest
 
+from rdrkit.agents.knobs import SESSION_RETENTION as DEFAULT
 from rdrkit.agents.spec import RETENTIONS
 from rdrkit.cli import main
 from rdrkit.commands import teach
@@ -23,7 +25,7 @@ def test_the_cli_offers_every_retention_of_the_engine():
 
 
 @sync
-async def test_the_session_trainer_and_its_baseline_keep_advice_with_floor_by_default(tmp_path):
+async def test_the_session_trainer_and_its_baseline_keep_advice_with_the_session_default(tmp_path):
     made = []
 
     def factory(*a, **kw):
@@ -31,23 +33,22 @@ async def test_the_session_trainer_and_its_baseline_keep_advice_with_floor_by_de
         return made[-1]
 
     app = make_app(new_kb_file(tmp_path), trainer_factory=factory, baseline=True)
-    assert app.retention == "floor"
+    assert app.retention == DEFAULT
     async with app.run_test(size=(250, 32)) as pilot:  # wide enough for the title's long tmp path
         await steps(app, pilot, 1)
         await until(pilot, lambda: len(made) == 1)
-        assert "retention floor" in app._title_text().plain  # shown where there is room
-        assert app.baseline.config["retention"] == "floor"  # the baseline's own process, same retention
+        assert f"retention {DEFAULT}" in app._title_text().plain  # shown where there is room
+        assert app.baseline.config["retention"] == DEFAULT  # the baseline's own process, same retention
         await pilot.press("q")
-    assert [t.knobs.retention for t in made] == ["floor"]
-    assert made[0].knobs.reuse_floor == 0.2
+    assert [t.knobs.retention for t in made] == [DEFAULT]
 
 
-def test_make_trainer_defaults_to_floor_and_takes_ppr(tmp_path):
+def test_make_trainer_defaults_to_the_session_retention_and_takes_ppr(tmp_path):
     from rdrkit.tui.session import new_kb
 
     assert trainer_factory.make_trainer(
         MC, agent="rdr", advisor=None, seed=0, kb=new_kb(MC)
-    ).knobs.retention == ("floor")
+    ).knobs.retention == (DEFAULT)
     t = trainer_factory.make_trainer(MC, agent="rdr", advisor=None, seed=0, kb=new_kb(MC), retention="ppr")
     assert t.knobs.retention == "ppr"
     with pytest.raises(RdrValueError, match="unknown retention"):
@@ -77,7 +78,7 @@ def test_the_training_process_builds_its_trainers_with_the_sessions_retention(
     kw = {} if retention is None else {"retention": retention}
     app = make_app(new_kb_file(tmp_path), process=True, **kw)
     config = {**app._process_config(), "running": False, "speed": None}
-    assert config["retention"] == (retention or "floor")
+    assert config["retention"] == (retention or DEFAULT)
     made = []
     real = trainer_factory.make_trainer
 
@@ -96,7 +97,7 @@ def test_the_training_process_builds_its_trainers_with_the_sessions_retention(
     conn.controls.put(("stop", None))
     child.join(10)
     assert not child.is_alive()
-    assert [t.knobs.retention for t in made] == [retention or "floor"]
+    assert [t.knobs.retention for t in made] == [retention or DEFAULT]
     assert not [m for m in conn.sent if m[0] == "error"]
 
 
@@ -118,7 +119,7 @@ def _fake_app(monkeypatch):
     return seen
 
 
-@pytest.mark.parametrize(("flag", "expected"), [([], "floor"), (["--retention", "ppr"], "ppr")])
+@pytest.mark.parametrize(("flag", "expected"), [([], DEFAULT), (["--retention", "ppr"], "ppr")])
 def test_the_retention_flag_reaches_the_app(tmp_path, monkeypatch, flag, expected):
     seen = _fake_app(monkeypatch)
     path = new_kb_file(tmp_path)
@@ -135,15 +136,16 @@ def test_a_recording_stores_its_retention_and_a_replay_uses_it(tmp_path, monkeyp
     seen = _fake_app(monkeypatch)
     path = new_kb_file(tmp_path)
     record = tmp_path / "rec.jsonl"
-    assert main(["teach", str(path), "--retention", "q-init", "--record", str(record)]) == 0
-    assert json.loads(record.read_text().splitlines()[0])["retention"] == "q-init"
-    assert seen["retention"] == "q-init"
-    assert read_recording(record).retention == "q-init"
+    other = next(r for r in ("q-init", "per-visit") if r != DEFAULT)  # not what a replay defaults to
+    assert main(["teach", str(path), "--retention", other, "--record", str(record)]) == 0
+    assert json.loads(record.read_text().splitlines()[0])["retention"] == other
+    assert seen["retention"] == other
+    assert read_recording(record).retention == other
 
     seen.clear()
     replayed = tmp_path / "replay.rdr"
     assert main(["teach", str(replayed), "--replay", str(record)]) == 0
-    assert seen["retention"] == "q-init"  # not the default floor
+    assert seen["retention"] == other  # not the default
     assert main(["teach", str(replayed), "--replay", str(record), "--retention", "ppr"]) == 2
 
 
