@@ -613,13 +613,29 @@ class TeachApp(FileGuard, App[int]):
             path: sum(f.recent[-n:]) for path, f in self.telemetry.figures().items() if sum(f.recent[-n:])
         }
         top = sorted(counts, key=lambda p: -counts[p])[:3]
+        head = f"behind the no-rules agent for {n} episodes in a row"
         named = ", ".join(f"line {self.session.line_of(p)} ({counts[p]}×)" for p in top)
-        text = f"behind the no-rules agent for {n} episodes in a row" + (
+        self.main.standing = head + (
             f"; followed most then: {named}" if named else "; no rule was followed then"
         )
-        self.main.standing = text
         if not self._behind_said:
-            self._note(text + " (t shows what the agent rates each rule)", "bold yellow")
+            # In the log each rule is named by its anchor, so the line given stays the rule's
+            # line after later edits (a rule with no provenance has none: its line as now).
+            anchors: list[tuple[object, ...]] = []
+            parts = []
+            for p in top:
+                anchor = self.session.anchor_of(p)
+                if anchor is None:
+                    parts.append(f"line {self.session.line_of(p)} ({counts[p]}×)")
+                else:
+                    parts.append(f"{{line{len(anchors)}}} ({counts[p]}×)")
+                    anchors.append(anchor)
+            said = head + (
+                f"; followed most then: {', '.join(parts)}" if parts else "; no rule was followed then"
+            )
+            self.main.note(
+                said + " (t shows what the agent rates each rule)", "bold yellow", rules=tuple(anchors)
+            )
         self._behind_said = n
 
     def _note(self, line: str, style: str = "") -> None:

@@ -97,6 +97,12 @@ async def test_the_status_line_says_when_the_taught_agent_falls_behind_and_names
         await pilot.pause()
         log = "\n".join(s.text for s in app.main.query_one("#events", RichLog).lines)
         assert "behind the no-rules agent" in log
+        assert f"followed most then: line {app.session.line_of('T')} (40×)" in " ".join(log.split())
+        # The log names the rule by its anchor: once the rule is gone, its line is not quoted.
+        app._show(app.teacher.delete("T"))
+        await pilot.pause()
+        log = " ".join(" ".join(s.text for s in app.main.query_one("#events", RichLog).lines).split())
+        assert "followed most then: no longer in the tree (40×)" in log
         better = Snapshot(
             **{**snapshot.__dict__, "episode_steps": (100,) * 8, "episode_rewards": (-100.0,) * 8}
         )

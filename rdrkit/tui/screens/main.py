@@ -35,12 +35,12 @@ class MainScreen(Screen[None]):
         self.env_id = env_id
         self.title_text = title
         self.marks: tuple[int, ...] = ()
-        # The log's lines as (text, style, rule anchor): a line that names a rule is written
-        # with "{line}" and drawn with that rule's line *now* (line_of its anchor, a stable id),
+        # The log's lines as (text, style, rule anchors): a line that names a rule is written
+        # with "{line}" ("{line0}", "{line1}" ... for several) and drawn with that rule's line *now* (line_of its anchor, a stable id),
         # so later edits never leave a stale number; the log is redrawn when the tree changes
         # and when it is resized.
         self.line_of = line_of
-        self._entries: list[tuple[str, str, Any]] = []
+        self._entries: list[tuple[str, str, tuple[Any, ...]]] = []
 
     def compose(self) -> ComposeResult:
         yield Static(self.title_text, id="title-bar")
@@ -119,17 +119,18 @@ class MainScreen(Screen[None]):
             self.title_text = title
             bar.update(title, layout=False)
 
-    def note(self, line: str, style: str = "", *, rule: Any = None) -> None:
+    def note(self, line: str, style: str = "", *, rule: Any = None, rules: tuple[Any, ...] = ()) -> None:
         """Add a line to the event log; with ``rule`` (an anchor ``line_of`` knows), ``{line}``
-        in it is that rule's current line."""
-        self._entries.append((line, style, rule))
+        in it is that rule's current line; with ``rules``, ``{line0}``, ``{line1}`` ... are."""
+        anchors = (rule,) if rule is not None else tuple(rules)
+        self._entries.append((line, style, anchors))
         del self._entries[:-_LOG_LINES]
         with contextlib.suppress(NoMatches):
-            self.query_one("#events", RichLog).write(self._entry_text(line, style, rule))
+            self.query_one("#events", RichLog).write(self._entry_text(line, style, anchors))
 
     def relabel(self) -> None:
         """Redraw the log with the rules' current lines (the tree changed)."""
-        if not any(r is not None for _, _, r in self._entries):
+        if not any(anchors for _, _, anchors in self._entries):
             return
         self._rewrite()
 
@@ -145,8 +146,11 @@ class MainScreen(Screen[None]):
     def on_resize(self) -> None:
         self.call_after_refresh(self._rewrite)  # lines wrap anew at the new width
 
-    def _entry_text(self, line: str, style: str, rule: Any) -> Text:
-        if rule is None:
-            return Text(line, style)
-        n = self.line_of(rule)
-        return Text(line.replace("{line}", f"line {n}" if n is not None else "no longer in the tree"), style)
+    def _entry_text(self, line: str, style: str, anchors: tuple[Any, ...]) -> Text:
+        for i, anchor in enumerate(anchors):
+            n = self.line_of(anchor)
+            now = f"line {n}" if n is not None else "no longer in the tree"
+            line = line.replace(f"{{line{i}}}", now)
+            if i == 0:
+                line = line.replace("{line}", now)
+        return Text(line, style)
