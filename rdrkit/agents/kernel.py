@@ -38,11 +38,11 @@ FINISHED, RULE_GIVEN, EPISODE_ENDED = 0, 1, 2
 
 
 @compiled
-def observe(world, i, f):
+def observe(world, kind, i, f):
     """Run ``i``'s observation into ``f`` (float64 of the float32 observation, as the
     Trainer's case holds it) and its tabular state."""
     state = world.state
-    if world.kind == MC:
+    if kind == MC:
         f[0] = np.float64(np.float32(state[i, 0]))
         f[1] = np.float64(np.float32(state[i, 1]))
     else:
@@ -94,18 +94,27 @@ def follow_unit(trials, i, unit):
 @compiled
 def select(par, learnt, progress, trials, i, s, u, pattern):
     """The intended action and the reuse probability ``p`` (``Trainer.step``'s first part)."""
-    count = learnt.visits[i, s] if par.per_visit[i] else progress.episode[i]
-    if par.per_step[i]:
-        count = progress.ep_step[i]
-    p = par.reuse[par.reuse_at[i] + count]
-    learnt.visits[i, s] += 1
-    kept = learnt.retained[i, s] if par.retains_action[i] else -1
+    kept = -1  # the kept advice for this state (-1: none)
     if par.rdr_model[i]:
         kept = learnt.table[i, pattern]
-    if par.trial[i]:  # the arm of the rule that applies (a state-based advisor's: unit 0)
-        p = 0.0 if kept < 0 else follow_unit(trials, i, trials.unit[i, pattern] if par.rdr_model[i] else 0)
+    elif par.retains_action[i]:
+        kept = learnt.retained[i, s]
+    p = 0.0  # read only to follow kept advice or replay a kept evaluation
+    if kept >= 0 or par.retains_evaluation[i]:
+        count = learnt.visits[i, s] if par.per_visit[i] else progress.episode[i]
+        if par.per_step[i]:
+            count = progress.ep_step[i]
+        p = par.reuse[par.reuse_at[i] + count]
+        if par.trial[i]:  # the arm of the rule that applies (a state-based advisor's: unit 0)
+            p = (
+                0.0
+                if kept < 0
+                else follow_unit(trials, i, trials.unit[i, pattern] if par.rdr_model[i] else 0)
+            )
+    if par.per_visit[i]:  # the visits count only for "per-visit"
+        learnt.visits[i, s] += 1
     q_row = learnt.q[i, s]
-    if par.q_init_from_advice[i] and kept >= 0 and not learnt.q_initialised[i, s]:
+    if kept >= 0 and par.q_init_from_advice[i] and not learnt.q_initialised[i, s]:
         # the first visit of a state the advice model covers: its advice becomes greedy
         q_row[kept] = best(q_row) + par.retention_bonus[i]
         learnt.q_initialised[i, s] = True
@@ -149,10 +158,10 @@ def advise(par, learnt, progress, trials, users, conds, draws, i, f, s, pattern,
 
 
 @compiled
-def env_step(world, par, i, action):
+def env_step(world, kind, par, i, action):
     """Run ``i``'s env after ``action``: (reward, terminated); its state is updated."""
     st = world.state
-    if world.kind == MC:
+    if kind == MC:
         st[i, 0], st[i, 1], terminated = mountain_car_move_c(world.mc, st[i, 0], st[i, 1], action)
         return (par.goal_reward[i] if terminated else -1.0), terminated
     g = world.car
@@ -175,7 +184,7 @@ def learn(par, learnt, progress, i, s, action, reward, supplementary, s2, termin
 
 
 @compiled
-def end_episode(par, progress, world, i):
+def end_episode(par, progress, world, kind, i):
     """The episode's figures are written; the next episode starts where it was drawn to."""
     e = progress.episode[i]
     progress.steps_out[i, e] = progress.ep_step[i]
@@ -186,7 +195,7 @@ def end_episode(par, progress, world, i):
     if e + 1 < par.episodes[i]:
         for k in range(world.state.shape[1]):
             world.state[i, k] = world.starts[i, e + 1, k]
-        if world.kind == CAR:
+        if kind == CAR:
             st = world.state
             car_sense_c(st[i, 0], st[i, 1], int(st[i, 2]), world.car, world.lit[i])
 
@@ -195,7 +204,19 @@ def end_episode(par, progress, world, i):
 def run(par, learnt, progress, trials, draws, users, conds, world, i, scratch):
     """Run ``i``, step after step, until it stops (``FINISHED``, ``RULE_GIVEN`` or, for a
     "trial" run, ``EPISODE_ENDED``); ``scratch`` is two rows of one observation's features
-    (compiled code here allocates nothing)."""
+    (compiled code here allocates nothing).
+
+    The steps are compiled once per env, each copy with its env's code alone: ``run_env``
+    inlined with ``kind`` a constant (a test of ``world.kind`` on every step, with the other
+    env's code beside it, cost ~5 ns of Mountain Car's ~90 ns step)."""
+    if world.kind == MC:
+        return run_env(par, learnt, progress, trials, draws, users, conds, world, MC, i, scratch)
+    return run_env(par, learnt, progress, trials, draws, users, conds, world, CAR, i, scratch)
+
+
+@compiled
+def run_env(par, learnt, progress, trials, draws, users, conds, world, kind, i, scratch):
+    """``run`` for the env ``kind`` (``MC`` or ``CAR``, ``world.kind``)."""
     f, f2 = scratch[0], scratch[1]
     fresh = False  # whether f and s hold the run's current observation and state
     s = 0
@@ -205,7 +226,7 @@ def run(par, learnt, progress, trials, draws, users, conds, world, i, scratch):
     u = draws.agent_row
     while progress.episode[i] < par.episodes[i]:
         if not fresh:
-            s = observe(world, i, f)
+            s = observe(world, kind, i, f)
         for k in range(u.shape[0]):  # the Trainer's AGENT_DRAWS uniforms, from the same stream
             u[k] = draws.agent.random()
         pattern = pattern_of(users, conds, i, f) if rules else 0
@@ -215,14 +236,14 @@ def run(par, learnt, progress, trials, draws, users, conds, world, i, scratch):
             action, supplementary, rule_given = advise(
                 par, learnt, progress, trials, users, conds, draws, i, f, s, pattern, action, u, p
             )
-        reward, terminated = env_step(world, par, i, action)  # learn: the env steps, Q updates
-        s2 = observe(world, i, f2)
+        reward, terminated = env_step(world, kind, par, i, action)  # learn: the env steps, Q updates
+        s2 = observe(world, kind, i, f2)
         learn(par, learnt, progress, i, s, action, reward, supplementary, s2, terminated)
         s = s2
         f, f2 = f2, f  # the next step's observation is this one's outcome
         fresh = True
         if terminated or progress.ep_step[i] >= par.max_steps[i]:
-            end_episode(par, progress, world, i)
+            end_episode(par, progress, world, kind, i)
             fresh = False
             if par.trial[i]:  # Python judges the units (after inserting a rule just given)
                 return RULE_GIVEN if rule_given else EPISODE_ENDED

@@ -141,12 +141,14 @@ class Conditions(NamedTuple):
 
 
 class Bins(NamedTuple):
-    """The discretiser's arrays (``Discretiser._arrays``), for ``state_index``."""
+    """The discretiser's lows, widths, top bins and place values (``Discretiser._lists``), for
+    ``state_index``, as tuples: compiled code holds a tuple in registers and unrolls the loop
+    over it, where an array's items are loaded again on every step (~5 ns a step)."""
 
-    lows: np.ndarray
-    widths: np.ndarray
-    top: np.ndarray
-    places: np.ndarray
+    lows: tuple[float, ...]
+    widths: tuple[float, ...]
+    top: tuple[int, ...]
+    places: tuple[int, ...]
 
 
 class World(NamedTuple):
