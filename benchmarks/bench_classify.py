@@ -8,7 +8,9 @@ Targets (issue 2): single-case classification within 2x of a hand-written ``if``
 function for the same tree; batch classification >= 5M cases/s for a depth-15 tree. Issue 20:
 the public ``rdrkit.engine.classify`` on a paper-sized tree <= 4 us a case (12.8 us in 0.2,
 on a quiet machine); it is timed interleaved with 0.2's code (``classify_before.py``), and
-the trace, which it now builds when read, is timed apart (``classify(...).trace``).
+the trace, which it now builds when read, is timed apart (``classify(...).trace``). Issue 20's
+target ends as one ``RESULT`` line a tree (``benchmarks/targets.py``: figure, target, met or
+not, load); exit status 1 when one is not met.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import classify_before  # noqa: E402
 import numpy as np  # noqa: E402
+import targets  # noqa: E402
 from make_big_kb import build  # noqa: E402
 
 from rdrkit.classifier import BatchClassifier, compile_kb  # noqa: E402
@@ -126,6 +129,7 @@ def main(argv: list[str] | None = None) -> int:
         )
         engine_rows.append((name, kb, cases[:5000]))
     print("public rdrkit.engine.classify (best of interleaved runs; us per case):")
+    results: list[tuple[str, float]] = []
     for name, kb, cases in engine_rows:
         for c in cases[:500]:
             now = classify(kb, c)
@@ -140,7 +144,8 @@ def main(argv: list[str] | None = None) -> int:
             cases,
             repeat,
         )
-        goal = "ok" if t_now <= 4e-6 else "MISSED"
+        goal = "met" if t_now <= 4e-6 else "NOT MET"
+        results.append((f"public classify, {name} (best of {repeat}; issue 20)", t_now * 1e6))
         print(
             f"  {name:10s} classify {t_now * 1e6:5.2f}  0.2's {t_before * 1e6:5.2f}  "
             f"({t_before / t_now:.1f}x faster; target <= 4 us: {goal})  with its trace read {t_traced * 1e6:5.2f}"
@@ -172,7 +177,9 @@ def main(argv: list[str] | None = None) -> int:
             f"  {label:34s} {rate / 1e6:6.2f}M cases/s (target >= 5M)  "
             f"{rate * t_single:5.1f}x the compiled single-case loop"
         )
-    return 0
+    print(targets.load())
+    met = [targets.result("bench_classify", what, us, " us", 4.0, at_least=False) for what, us in results]
+    return 0 if all(met) else 1
 
 
 def _sparse_depth15(rng) -> object:

@@ -16,7 +16,9 @@ kernel):
 Every measurement is CPU time in this process; the rounds interleave them (naive, limit,
 engine, ...) so a change of load hits all alike, and each ratio is the median over the
 rounds of that round's ratio. The compiled code is loaded (or compiled) before the first
-round. ``uptime``'s load is printed before and after: the machine may be shared.
+round. ``uptime``'s load is printed before and after: the machine may be shared. Each
+target ends as a ``RESULT`` line (``benchmarks/targets.py``): figure, target, met or not, load;
+the exit status is 1 when one is not met.
 
     python benchmarks/bench_learning.py [--runs N] [--episodes E] [--rounds K] [--quick]
 """
@@ -33,6 +35,9 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # run from a checkout, no install needed
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+import targets  # noqa: E402
 
 MC = "rdrkit/MountainCar-v0"
 CAR = "rdrkit/SelfDrivingCar-v0"
@@ -169,7 +174,17 @@ def load() -> str:
     return subprocess.run(["uptime"], capture_output=True, text=True, check=False).stdout.strip()
 
 
-def main() -> None:
+BENCH = "bench_learning"
+# issue 20's targets: (ratio, what it is, at least); the paper's 22 Mountain Car experiments
+# against the naive loop are printed above, without a target
+TARGETS = (
+    ("uql", "Mountain Car UQL / limit loop", 0.8),
+    ("rdr", "Mountain Car MCRDR-FULL (rule user) / limit loop with its rules", 0.6),
+    ("car", "car, 3 experiments / naive gymnasium loop", 60.0),
+)
+
+
+def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
         "--runs", type=int, default=50, help="runs per experiment (default 50: one core's half)"
@@ -186,8 +201,7 @@ def main() -> None:
     if args.quick:
         args.runs, args.episodes, args.single_runs, args.single_episodes = 5, 2, 4, 10
         args.naive_steps, args.rounds = 3000, 2
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    print("load before:", load(), flush=True)
+    print("load before:", load(), "|", targets.load(), flush=True)
     single = {k: single_jobs(k, args.single_runs, args.single_episodes) for k in ("uql", "rdr")}
     paper = {"mc": paper_mc_jobs(args.runs, args.episodes), "car": paper_car_jobs(args.runs, args.episodes)}
     engine(paper_mc_jobs(1, 1) + single["rdr"][:0])  # load or compile the kernel, and the limit loop
@@ -216,19 +230,23 @@ def main() -> None:
             rates.setdefault(f"rdrkit-{env}", []).append(steps / seconds)
     for what, values in rates.items():
         print(f"{what:>12}: median {np.median(values):>12,.0f} steps/s over {len(values)} rounds")
-    aims = {"uql": ("limit", 0.8), "rdr": ("limit", 0.6), "mc": ("naive", 100.0), "car": ("naive", 60.0)}
-    for what, (against, aim) in aims.items():
+    for what, against in (("uql", "limit"), ("rdr", "limit"), ("mc", "naive"), ("car", "naive")):
         values = ratios[what]
         print(
             f"ratio rdrkit-{what} / {against}-{what}: median {np.median(values):6.2f}x "
-            f"(rounds: {', '.join(f'{v:.2f}' for v in values)}; aim >= {aim}x)"
+            f"(rounds: {', '.join(f'{v:.2f}' for v in values)})"
         )
     print(
         f"single: {args.single_runs} runs x {args.single_episodes} episodes; paper batches: "
         f"22 MC / 3 car experiments x {args.runs} runs x {args.episodes} episodes"
     )
-    print("load after:", load(), flush=True)
+    print("load after:", load(), "|", targets.load(), flush=True)
+    met = [
+        targets.result(BENCH, what, float(np.median(ratios[key])), "x", aim, at_least=True)
+        for key, what, aim in TARGETS
+    ]
+    return 0 if all(met) else 1
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -12,7 +12,9 @@ each is also given as a ratio to a baseline taken in the same run: ``python -c p
 the in-process parse, and the full parser (lexer, postlexer, LALR loop) on the same text for
 the fast path (rdrkit.syntax.canonical), the two runs interleaved. ``--against DIR`` also
 runs each command from the checkout ``DIR`` (say, a ``git worktree`` of the commit before),
-alternating with this one, and prints the two side by side.
+alternating with this one, and prints the two side by side. Each target ends as a ``RESULT``
+line (``benchmarks/targets.py``: figure, target, met or not, load); exit status 1 when one is
+not met.
 """
 
 from __future__ import annotations
@@ -28,6 +30,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
+
+import targets  # noqa: E402
 
 
 def _run_once(cmd: list[str], root: Path) -> tuple[float, float]:
@@ -122,6 +126,7 @@ def main(argv: list[str] | None = None) -> int:
             (f"rdrkit check  {args.nodes}-node file", py + ["-m", "rdrkit", "check", "-q", str(big)], 1.5),
             ("rdrkit check  2000-deep chain", py + ["-m", "rdrkit", "check", "-q", str(deep)], None),
         ]
+        results: list[tuple[str, float, float]] = []
         for label, cmd, target in rows:
             if "fmt" in label:  # fmt --check exits 1 on the (not canonical) paper file: use a canonical copy
                 canon = Path(tmp) / "canon.rdr"
@@ -129,8 +134,11 @@ def main(argv: list[str] | None = None) -> int:
                 cmd = cmd[:-1] + [str(canon)]
             runs = _best_wall(cmd, repeat, roots)
             wall, cpu = runs[0]
-            goal = f"  target <= {target} s: {'ok' if wall <= target else 'MISSED'}" if target else ""
+            goal = f"  target <= {target} s: {'met' if wall <= target else 'NOT MET'}" if target else ""
             print(f"{label:41s} {wall:7.3f} s wall  {cpu:6.3f} s cpu  {wall / base:5.1f}x python start{goal}")
+            if target:
+                issue = "issue 20" if "node" in label else "issue 2"
+                results.append((f"{' '.join(label.split())}, best wall of {repeat} ({issue})", wall, target))
             if len(runs) > 1:
                 (o_wall, o_cpu) = runs[1]
                 print(
@@ -161,7 +169,12 @@ def main(argv: list[str] | None = None) -> int:
         )
         heavy = _heavy_modules(paper)
         print(f"heavy modules imported by check: {', '.join(heavy) or 'none'}")
-    return 0
+    print(targets.load())
+    met = [
+        targets.result("bench_parse", what, wall, " s", target, at_least=False)
+        for what, wall, target in results
+    ]
+    return 0 if all(met) else 1
 
 
 if __name__ == "__main__":

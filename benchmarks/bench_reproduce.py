@@ -11,7 +11,9 @@ cores are free, while the CPU times stay comparable.
 
     python benchmarks/bench_reproduce.py [--rounds K] [--keep DIR]
 
-Exit status 1 when an output differs.
+Its ``RESULT`` lines (``benchmarks/targets.py``): the ratio of the best round against its target,
+and whether every output is byte-identical; exit status 1 when an output differs or the ratio
+misses its target.
 """
 
 from __future__ import annotations
@@ -27,6 +29,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMITTED = ROOT / "experiments" / "full-run"
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+import targets  # noqa: E402
+
 NOT_COMPARED = {"timings.json"}
 
 
@@ -80,7 +86,7 @@ def main() -> int:
         walls = {}
         for jobs in (2, 1):
             out = base / f"round{k}-jobs{jobs}"
-            print(f"  before: {load()}")
+            print(f"  before: {load()}", flush=True)
             wall, cpu = reproduce(out, jobs)
             walls[jobs] = wall
             bad = differences(out, first)
@@ -91,7 +97,23 @@ def main() -> int:
             print(f"  after:  {load()}")
         ratios.append(walls[1] / walls[2])
         print(f"round {k}: --jobs 2 is {ratios[-1]:.2f}x --jobs 1 in wall time (target: >= 1.8x)")
-    return 1 if failed else 0
+    print(targets.load())
+    fast = targets.result(
+        "bench_reproduce",
+        f"reproduce --jobs 2 / --jobs 1, wall (best of {args.rounds})",
+        max(ratios),
+        "x",
+        1.8,
+        True,
+    )
+    same = targets.line(
+        "bench_reproduce",
+        "outputs against experiments/full-run",
+        "differ" if failed else "byte-identical",
+        "byte-identical",
+        not failed,
+    )
+    return 0 if same and fast else 1
 
 
 if __name__ == "__main__":
