@@ -14,6 +14,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from rdrkit._jit import entry_point
 from rdrkit.agents.batch_layout import Job, results_of, run_params
 from rdrkit.agents.kernel import FINISHED, RULE_GIVEN, run
 from rdrkit.agents.kernel_records import Draws, Learnt, Progress
@@ -132,11 +133,14 @@ class _KernelBatch:
     def run(self) -> list[RunResults]:
         scratch = np.zeros((2, len(self.schema.features)))
         rows = np.zeros(AGENT_DRAWS), np.zeros(USER_DRAWS)
+        kernel = None  # run's compiled code for this batch's records (rdrkit._jit.entry_point)
         for i, (agent, user) in enumerate(zip(self.agent_gen, self.user_gen, strict=True)):
             draws = Draws(agent, user, *rows)
             args = (self.par, self.learnt, self.progress, self.trials.record, draws, self.users)
+            if kernel is None:
+                kernel = entry_point(run, (*args, self.conds, self.world, i, scratch))
             while True:
-                status = run(*args, self.conds, self.world, i, scratch)
+                status = kernel(*args, self.conds, self.world, i, scratch)
                 if status == RULE_GIVEN:
                     self._insert_rule(i)  # into the run's RDR model; then the run goes on
                 self.trials.end_episodes(np.array([i]), self.progress.episode, self.progress.reward_out)
