@@ -33,7 +33,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the paper's 25 experiments (each once) into ``--out``; with ``--strict``, 1 if a claim does not hold."""
+    """Run the paper's 25 experiments and PI-O-NOPPR (each once) into ``--out``.
+
+    With ``--strict``, 1 if a claim does not hold.
+    """
     from rdrkit.experiments import paper_specs
 
     specs = apply_overrides(paper_specs(quick=args.quick), args)

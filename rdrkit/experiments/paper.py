@@ -90,6 +90,10 @@ GROUPS: tuple[Group, ...] = (
             "UQL": {"agent": "q"},
             "PI-R": _STATE_BASED["PI-R"],
             "PI-R-NOPPR": {"agent": "pi-noppr", "user": "informative-realistic"},
+            # Not run in the paper: section 6.1's "PPR may lower the agent's performance when
+            # advice is accurate" needs always-following with the 100%-accurate user
+            # (the claim ppr-hurts-accurate-advice).
+            "PI-O-NOPPR": {"agent": "pi-noppr", "user": "informative-optimistic"},
         },
         quick_runs=30,
         quick_episodes=20,

@@ -3,7 +3,7 @@
 ::
 
     [sweep]
-    experiments = ["UQL", "PI-R", "PI-R-NOPPR"]   # the paper's short names; omitted = all 25
+    experiments = ["UQL", "PI-R", "PI-R-NOPPR"]   # the short names; omitted = all 26
     runs = 100
     episodes = 100
     seed = 0
@@ -188,7 +188,7 @@ def parse_sweep(text: str, source: str = "<sweep>", *, max_settings: int | None 
     def problem(path: tuple[str, ...], message: str) -> None:
         problems.append((locator.find(source, *path), message))
 
-    if not data:  # an empty file would silently mean "all 25 experiments, defaults, no axes"
+    if not data:  # an empty file would silently mean "all 26 experiments, defaults, no axes"
         problem(
             (),
             "the sweep config is empty: give a [sweep] table (experiments, runs, ...) and/or [axes] "

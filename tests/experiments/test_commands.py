@@ -75,7 +75,7 @@ def test_reproduce_quick_writes_every_output_and_says_where(tmp_path, capsys):
     rdr = summary["experiments"]["MCRDR-FULL"]
     assert 1 <= rdr["mean_interactions"] <= 2  # the MC-FULL user has two rules to give
     assert summary["experiments"]["UQL"]["mean_interactions"] == 0
-    assert len((out / "episodes.csv").read_text().splitlines()) == 1 + 25 * 2
+    assert len((out / "episodes.csv").read_text().splitlines()) == 1 + 26 * 2  # 26 experiments x 2 runs
 
 
 def test_experiment_results_do_not_depend_on_jobs_or_chunks(tmp_path, capsys):

@@ -46,7 +46,7 @@ def test_shipped_configs_cover_reproduce_exactly():
     assert shipped == {g.key for g in GROUPS}
     in_configs = {s.name for g in GROUPS for s in load_config(ROOT / "experiments" / f"{g.key}.toml").specs}
     assert in_configs == {s.name for s in paper_specs()}
-    assert len(paper_specs()) == 25
+    assert len(paper_specs()) == 26  # the paper's 25 and PI-O-NOPPR (a claim of section 6.1 needs it)
 
 
 def test_good_config_parses_with_defaults_and_numbers_widened():
