@@ -326,7 +326,7 @@ def _name_of(o: Operand) -> str | None:
 def _member(c: Member, case: Mapping[str, Value]) -> bool:
     v = _value(case, c.feature.name)
     for item in c.items:
-        if v == (item.name if item.__class__ is Symbol else item.value):  # type: ignore[union-attr]
+        if v == (item.name if item.__class__ is Symbol else item.value):  # type: ignore[union-attr]  # a Number when not a Symbol
             return not c.negated
     return c.negated
 

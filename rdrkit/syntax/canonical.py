@@ -329,7 +329,7 @@ class _Reader:
                 key: str | float = word
             else:
                 item = self._operand(word, line, start)  # type: ignore[assignment]  # a number
-                key = item.value  # type: ignore[union-attr]
+                key = item.value  # type: ignore[union-attr]  # a Number: _operand of a non-word
             if key in seen:
                 raise Bail  # a value twice: an error the full parser locates
             seen.add(key)

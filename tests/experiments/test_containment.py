@@ -56,8 +56,10 @@ def test_a_malformed_manifest_is_a_located_error_on_the_command_line(tmp_path, c
     config = tmp_path / "c.toml"
     config.write_text('[experiments.UQL]\nenv = "rdrkit/MountainCar-v0"\nagent = "q"\n')
     code = main(["experiment", str(config), "--runs", "1", "--episodes", "1", "--out", str(out), "--force"])
-    err = capsys.readouterr().err
-    assert code == 2 and err.startswith(f"{path}:") and ": error: " in err and "internal error" not in err
+    err = capsys.readouterr().err.splitlines()
+    assert code == 2 and "internal error" not in "\n".join(err)
+    assert err[0].startswith(f"{config}: 1 experiment")  # the size line, then the located error
+    assert err[1:] == [next(line for line in err if line.startswith(f"{path}:"))] and ": error: " in err[1]
     assert sorted(p.name for p in out.iterdir()) == ["manifest.json"]  # nothing written
 
 

@@ -65,7 +65,7 @@ def _category_findings(ctx: LintContext, c: Compare | Member, spec: FeatureSpec)
     """A category test that orders, or names a value the category does not have."""
     name, values = spec.name, spec.categories or ()
     if isinstance(c, Compare) and c.op not in ("==", "!="):
-        other = _values(c)[0].name if _values(c) else values[0]  # type: ignore[union-attr]
+        other = _values(c)[0].name if _values(c) else values[0]  # type: ignore[union-attr]  # a category's values are Symbols
         yield Finding.at(
             RULE,
             ctx.file,
