@@ -35,6 +35,8 @@ def cell(x: np.ndarray) -> str:
 
 def load(directory: Path) -> tuple[list[str], dict[str, dict], int]:
     """The retentions (``ppr`` first), each one's experiments (name -> summary), and the run count."""
+    if not (directory / "sweep.json").is_file():
+        raise SystemExit(f"{directory}: not a sweep's output directory (no sweep.json)")
     sweep = json.loads((directory / "sweep.json").read_text())
     by_name = {s["name"]: s["directory"] for s in sweep["settings"]}
     if "base" not in by_name:
