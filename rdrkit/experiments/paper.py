@@ -223,8 +223,9 @@ def _levels(prefix: str) -> tuple[str, ...]:
 FIGURES: tuple[FigureSpec, ...] = (
     FigureSpec(
         "ppr_compare",
-        "Figure 4: PPR against direct use of retained informative advice (realistic user)",
-        (("", "steps", ("UQL", "PI-R", "PI-R-NOPPR")),),
+        "Figure 4: PPR against direct use of retained informative advice (realistic user;\n"
+        "PI-O-NOPPR, the 100%-accurate user followed always, is not in the paper)",
+        (("", "steps", ("UQL", "PI-R", "PI-R-NOPPR", "PI-O-NOPPR")),),
     ),
     FigureSpec(
         "state_based",

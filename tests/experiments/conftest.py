@@ -29,9 +29,17 @@ def tiny_specs(runs: int = 4, episodes: int = 5, names=("UQL", "PI-R", "MCRDR-FU
         "PI-R": "informative-realistic",
         "MCRDR-FULL": "rules:mc_full",
         "NPI-R": "informative-realistic",
+        "PI-R-NOPPR": "informative-realistic",
         "SC-UQL": None,
     }
-    agents = {"UQL": "q", "PI-R": "pi", "MCRDR-FULL": "rdr", "NPI-R": "npi", "SC-UQL": "q"}
+    agents = {
+        "UQL": "q",
+        "PI-R": "pi",
+        "MCRDR-FULL": "rdr",
+        "NPI-R": "npi",
+        "PI-R-NOPPR": "pi-noppr",
+        "SC-UQL": "q",
+    }
     env = {"SC-UQL": "rdrkit/SelfDrivingCar-v0"}
     return tuple(
         ExperimentSpec(

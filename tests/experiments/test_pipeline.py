@@ -155,7 +155,7 @@ def test_figures_are_pngs_of_the_paper_figures_present(tmp_path):
 
 
 def test_a_custom_config_gets_only_its_figures(tmp_path):
-    specs = tiny_specs(runs=2, episodes=3, names=("UQL", "PI-R"))
+    specs = tiny_specs(runs=2, episodes=3, names=("UQL", "PI-R", "PI-R-NOPPR"))  # 2 of Figure 4's 3 assisted
     _run(specs, tmp_path / "paper")
     assert sorted(p.name for p in (tmp_path / "paper" / "figures").iterdir()) == ["ppr_compare.png"]
     mine = tuple(replace(s, name=f"my-{s.name}") for s in specs)
