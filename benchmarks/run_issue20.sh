@@ -5,9 +5,11 @@
 #     benchmarks/run_issue20.sh [LOG_DIR]
 #
 # Run it in a quiet window (nothing else running: a figure taken under load is not a figure),
-# from a checkout with its Python environment active (numba installed). It takes about 6-8
-# minutes on a quiet 2-core machine; each benchmark's full output is kept in LOG_DIR (default:
-# a new temporary folder). Exit status 1 when a target is not met or a benchmark fails.
+# from a checkout with its Python environment active (numba installed). It takes about 4
+# minutes on a 2-core machine (188 s measured at load ~2 with two rounds of bench_reproduce:
+# bench_learning 23 s, bench_parse 32 s, bench_classify 10 s, bench_reproduce ~60 s a round);
+# each benchmark's full output is kept in LOG_DIR (default: a new temporary folder). Exit
+# status 1 when a target is not met or a benchmark fails.
 # QUICK=1 runs the first three with --quick (a smoke test of the script, not figures).
 #
 #   bench_learning   Mountain Car UQL and MCRDR-FULL against the limit loop (>= 0.8x, >= 0.6x),
@@ -29,7 +31,7 @@ for bench in bench_learning bench_parse bench_classify bench_reproduce; do
     t0=$(date +%s)
     echo "== $bench  ($(date -u +%H:%M:%S) UTC; load $(cut -d' ' -f1-3 /proc/loadavg))"
     case "$bench" in
-        bench_reproduce) args=(--rounds 2) ;;  # best of two rounds: the wall-time ratio is noisy
+        bench_reproduce) args=(--rounds 3) ;;  # best of three rounds: the wall-time ratio is noisy
         *) args=(${QUICK:+--quick}) ;;
     esac
     python "benchmarks/$bench.py" "${args[@]}" >"$LOG/$bench.log" 2>&1
