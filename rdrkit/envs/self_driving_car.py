@@ -207,9 +207,11 @@ class SelfDrivingCarEnv(gym.Env):
 
     def draw_position(self, rng: np.random.Generator) -> tuple[float, float]:
         """A uniformly random point at least ``safe_distance`` from every obstacle."""
-        width, height = self.size
+        width, height = float(self.size[0]), float(self.size[1])
         for _ in range(10_000):
-            x, y = float(rng.uniform(0.0, width)), float(rng.uniform(0.0, height))
+            # rng.uniform(0.0, w) is 0.0 + w * rng.random(), the same double from the same draw
+            # (NumPy's random_uniform), at a quarter of the cost: the batches draw every start ahead
+            x, y = width * rng.random(), height * rng.random()
             if self.track.clearance(x, y, self.safe_distance) >= self.safe_distance:
                 return x, y
         raise RdrValueError(f"no point {self.safe_distance} m from every obstacle found")
