@@ -136,6 +136,24 @@ def test_reset_is_safe_and_faces_the_longest_free_ray():
         assert free[env.heading] == pytest.approx(max(free))
 
 
+def test_start_positions_are_the_uniform_rejection_draws_of_the_env_generator():
+    """draw_position scales rng.random() where it once called rng.uniform(0, size): the same
+    points from the same draws, and the generator left where uniform would leave it."""
+    env = SelfDrivingCarEnv()
+    width, height = env.size
+
+    def by_uniform(rng: np.random.Generator) -> tuple[float, float]:
+        while True:
+            x, y = float(rng.uniform(0.0, width)), float(rng.uniform(0.0, height))
+            if env.track.clearance(x, y, env.safe_distance) >= env.safe_distance:
+                return x, y
+
+    for seed in range(40):
+        ours, theirs = np.random.default_rng(seed), np.random.default_rng(seed)
+        assert [env.draw_position(ours) for _ in range(10)] == [by_uniform(theirs) for _ in range(10)]
+        assert ours.random() == theirs.random()
+
+
 def test_compiled_start_headings_equal_the_envs_on_starts_a_grid_and_the_walls():
     from rdrkit.envs.compiled import start_headings
 
