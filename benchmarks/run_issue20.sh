@@ -8,8 +8,9 @@
 # from a checkout with its Python environment active (numba installed). It takes about 4
 # minutes on a 2-core machine (188 s measured at load ~2 with two rounds of bench_reproduce:
 # bench_learning 23 s, bench_parse 32 s, bench_classify 10 s, bench_reproduce ~60 s a round);
-# each benchmark's full output is kept in LOG_DIR (default: a new temporary folder). Exit
-# status 1 when a target is not met or a benchmark fails.
+# the first run after a change to the kernel adds a minute or two (numba compiles it once and
+# caches it beside the code). Each benchmark's full output is kept in LOG_DIR (default: a new
+# temporary folder). Exit status 1 when a target is not met or a benchmark fails.
 # QUICK=1 runs the first three with --quick (a smoke test of the script, not figures).
 #
 #   bench_learning   Mountain Car UQL and MCRDR-FULL against the limit loop (>= 0.8x, >= 0.6x),
@@ -32,6 +33,7 @@ for bench in bench_learning bench_parse bench_classify bench_reproduce; do
     echo "== $bench  ($(date -u +%H:%M:%S) UTC; load $(cut -d' ' -f1-3 /proc/loadavg))"
     case "$bench" in
         bench_reproduce) args=(--rounds 3) ;;  # best of three rounds: the wall-time ratio is noisy
+        bench_learning) args=(--rounds 7 ${QUICK:+--quick}) ;;  # the median of seven rounds
         *) args=(${QUICK:+--quick}) ;;
     esac
     python "benchmarks/$bench.py" "${args[@]}" >"$LOG/$bench.log" 2>&1
