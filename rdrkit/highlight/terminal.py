@@ -1,6 +1,6 @@
 """``.rdr`` in colour on a terminal: rich styles for the highlighting kinds.
 
-``rdrkit show`` and the teaching session's condition editor colour with these, so a rule
+``rdrkit show`` and the teaching session's rule views (rdrkit/tui/highlight.py) colour with these, so a rule
 looks the same in both and in the docs (the Pygments lexer gives the same kinds).
 """
 

@@ -14,7 +14,7 @@ from textual.widgets import Input, Label, OptionList, Static
 from textual.widgets.option_list import Option
 
 from rdrkit.tui.breakpoints import Breakpoint, parse_breakpoint
-from rdrkit.tui.highlight import RdrHighlighter
+from rdrkit.tui.highlight import RdrHighlighter, rdr_text
 from rdrkit.tui.widgets.footer import Footer
 from rdrkit.tui.widgets.text_input import TextInput
 
@@ -102,7 +102,7 @@ class BreakpointsScreen(ModalScreen[tuple[Breakpoint, ...]]):
         options.clear_options()
         for p in self.points:
             label = Text("● " if p.enabled else "○ ", "bold red" if p.enabled else "dim")
-            label.append(p.text, "bold" if p.enabled else "dim")
+            label.append_text(rdr_text(p.text, "bold" if p.enabled else "dim"))
             label.append(f"   pauses {p.describe()}" + ("" if p.enabled else " (off)"), "dim")
             options.add_option(Option(label))
         if not self.points:

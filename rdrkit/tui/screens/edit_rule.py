@@ -15,10 +15,11 @@ from textual.widgets.option_list import Option
 
 from rdrkit.conditions import Condition
 from rdrkit.kb import KnowledgeBase
+from rdrkit.tui.highlight import case_text, rule_line
 from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import changed_cornerstones, check_condition, example_condition
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
-from rdrkit.tui.widgets.difference_list import DifferenceList, fmt_value
+from rdrkit.tui.widgets.difference_list import DifferenceList
 from rdrkit.tui.widgets.footer import Footer
 
 __all__ = ["Edit", "EditRuleScreen"]
@@ -73,12 +74,11 @@ class EditRuleScreen(ModalScreen[Edit | None]):
         n = self.node
         with Vertical(id="review-box"):
             yield Label(f"Edit the rule at line {n.line or '?'}", classes="title")
-            corner = (
-                ", ".join(f"{k}={fmt_value(v)}" for k, v in n.cornerstone.items())
-                if n.cornerstone
-                else "none"
-            )
-            yield Static(Text(f"its cornerstone: {corner}", "dim"))
+            # The rule as it is, and its cornerstone, coloured as the file is.
+            yield Static(rule_line(n.condition, n.conclusion), id="edit-rule")
+            corner = Text("its cornerstone: ", "dim")
+            corner.append_text(case_text(n.cornerstone) if n.cornerstone else Text("none", "dim"))
+            yield Static(corner, id="edit-cornerstone")
             if n.cornerstone is not None:
                 # The step-in screen's list: the rule's cornerstone against the one of the rule
                 # it is an exception to; ticks write the condition into the editor.

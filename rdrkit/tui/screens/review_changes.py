@@ -13,7 +13,7 @@ from textual.widgets.selection_list import Selection
 
 from rdrkit.engine import classify
 from rdrkit.kb import Case, KnowledgeBase
-from rdrkit.tui.widgets.difference_list import fmt_value
+from rdrkit.tui.highlight import case_text
 from rdrkit.tui.widgets.footer import Footer
 
 __all__ = ["ReviewChangesScreen"]
@@ -72,7 +72,8 @@ class ReviewChangesScreen(ModalScreen[bool]):
         # ("GO RIGHT → GO…") in a 100-column terminal; a long case may still be cut at its end.
         text = Text(f"{where}: ")
         text.append(f"{before} → {after}", "yellow")
-        text.append("   " + ", ".join(f"{k}={fmt_value(v)}" for k, v in case.items()), "bold")
+        text.append("   ")
+        text.append_text(case_text(case, "bold"))
         return text
 
     def action_toggle_change(self) -> None:

@@ -14,13 +14,11 @@ from textual.binding import Binding
 from textual.screen import Screen
 from textual.widgets import DataTable, Static
 
-from rdrkit.highlight.terminal import highlighted
 from rdrkit.kb import KnowledgeBase
+from rdrkit.tui.highlight import case_text, rule_line
 from rdrkit.tui.messages import BrowserAsks
 from rdrkit.tui.telemetry import RuleFigures
-from rdrkit.tui.widgets.difference_list import fmt_value
 from rdrkit.tui.widgets.footer import Footer
-from rdrkit.tui.widgets.rule_tree import rule_text
 
 __all__ = ["RuleBrowserScreen"]
 
@@ -69,8 +67,6 @@ class RuleBrowserScreen(Screen[None]):
         table.focus()
 
     def fill(self) -> None:
-        from rdrkit.syntax import format_condition
-
         table = self.query_one(DataTable)
         row = table.cursor_row
         table.clear()
@@ -79,12 +75,7 @@ class RuleBrowserScreen(Screen[None]):
             f = self._figures.get(path, RuleFigures())
             margin = f.margin
             prov = node.provenance
-            corner = (
-                ", ".join(f"{k}={fmt_value(v)}" for k, v in node.cornerstone.items())
-                if node.cornerstone
-                else ""
-            )
-            rule = rule_text(f"IF {format_condition(node.condition)}: {node.conclusion}")
+            rule = rule_line(node.condition, node.conclusion)
             table.add_row(
                 str(node.line or ""),
                 Text("  " * len(path)) + rule,
@@ -92,7 +83,7 @@ class RuleBrowserScreen(Screen[None]):
                 str(f.followed),
                 "" if margin is None else f"{margin:+.3g}",
                 prov.by if prov else "",
-                highlighted(corner, "case"),
+                case_text(node.cornerstone) if node.cornerstone else "",
             )
             self._paths.append(path)
         if self._paths:

@@ -7,6 +7,7 @@ accepted. With a history it can rewind over the last steps and teach on any of t
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -16,6 +17,7 @@ from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.css.query import NoMatches
 from textual.screen import Screen
 from textual.widgets import Input, Label, OptionList, Static
 from textual.widgets.option_list import Option
@@ -24,6 +26,7 @@ from rdrkit.conditions import Condition
 from rdrkit.engine import Classification, affected_cornerstones, classify
 from rdrkit.kb import KnowledgeBase
 from rdrkit.tui.advisor import DemoCheck
+from rdrkit.tui.highlight import rdr_text
 from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import (
     Check,
@@ -137,6 +140,10 @@ class StepInScreen(Screen[Decision]):
                 ]
                 yield OptionList(*options, id="suggestions")
         yield Footer()
+
+    def on_resize(self) -> None:
+        with contextlib.suppress(NoMatches):
+            self.query_one(RuleTree).refit()  # figures under a rule where they no longer fit
 
     def on_mount(self) -> None:
         self.query_one(RuleTree).show(self.kb, self.result, self.figures)
@@ -393,7 +400,7 @@ class StepInScreen(Screen[Decision]):
 
     @staticmethod
     def _suggestion_label(s: Any) -> Text:
-        text = Text(s.text, "green")
+        text = rdr_text(s.text)
         if s.excludes:
             text.append(f"   excludes {s.excludes}", "dim")
         return text

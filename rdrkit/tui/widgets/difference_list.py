@@ -9,21 +9,12 @@ from textual.binding import Binding
 from textual.reactive import reactive
 from textual.widget import Widget
 
-from rdrkit.kb import Case, FeatureSpec, Value
+from rdrkit.kb import Case, FeatureSpec
 from rdrkit.tui.differences import DiffRow, condition_text, flip, nudge, rows_for
+from rdrkit.tui.highlight import fmt_value, rdr_text
 from rdrkit.tui.messages import DifferencesTicked
 
 __all__ = ["DifferenceList", "fmt_value"]
-
-
-def fmt_value(value: Value | None) -> str:
-    if value is None:
-        return "-"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return value  # a category value, by name
-    return f"{value:.6g}"
 
 
 class DifferenceList(Widget, can_focus=True):
@@ -125,7 +116,8 @@ class DifferenceList(Widget, can_focus=True):
         row = self.rows[self.cursor]
         text = Text(f"{row.feature}", "bold")
         if row.test:
-            text.append(f"  adds {row.test}", "green")
+            text.append("  adds ")
+            text.append_text(rdr_text(row.test))
         if row.range_text:
             text.append(f"  range {row.range_text}")
         if row.spec is not None and row.spec.description:
@@ -157,7 +149,7 @@ def _cells(row: DiffRow, has_cornerstone: bool) -> dict[str, Text]:
         cells["corner"] = Text(fmt_value(row.other), style)
         cells["Δ"] = _delta(row)
     cells["range"] = Text(row.range_text, "dim")
-    cells["tick adds"] = Text(row.test, "green" if row.ticked else "dim")
+    cells["tick adds"] = rdr_text(row.test, "" if row.ticked else "dim")  # .rdr, dim until ticked
     return cells
 
 

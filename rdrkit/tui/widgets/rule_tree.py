@@ -8,8 +8,8 @@ from rich.text import Text
 from textual.widgets import Static
 
 from rdrkit.engine import Classification
-from rdrkit.highlight.terminal import highlighted
 from rdrkit.kb import KnowledgeBase
+from rdrkit.tui.highlight import rdr_text, rule_line
 
 __all__ = ["RuleTree", "rule_text", "tree_text"]
 
@@ -23,23 +23,22 @@ _CLASSIFIED = "bold green on #24452a"
 def rule_text(source: str, style: str = "") -> Text:
     """A rule as ``.rdr`` in colour (the language's one highlighting table, as ``rdrkit show``
     draws it), with ``style`` beneath: where the case went (green, red) colours what the
-    syntax leaves plain, and dim, bold or reverse apply to the whole rule."""
-    text = highlighted(source)
-    if style:
-        text.stylize_before(style)
-    return text
+    syntax leaves plain, and dim, bold or a background apply to the whole rule."""
+    return rdr_text(source, style)
 
 
 def tree_text(
-    kb: KnowledgeBase, result: Classification | None, figures: dict[str, Any] | None = None
+    kb: KnowledgeBase,
+    result: Classification | None,
+    figures: dict[str, Any] | None = None,
+    width: int | None = None,
 ) -> Text:
     """The tree, one rule a line; rules on the path marked held (✓) or not (✗).
 
-    The classification node is bold and reversed; the slot where a new rule would go is shown
-    as a line of its own.
+    The classification node has a bar behind it; the slot where a new rule would go is shown
+    as a line of its own. A rule's figures go on a line under it where the rule and its
+    figures would not fit in ``width`` together (the pane cut them off).
     """
-    from rdrkit.syntax import format_condition
-
     held = {} if result is None else {t.path: t.held for t in result.trace}
     cls_path = None if result is None else result.classification_path
     new_path = None if result is None or result.insertion_path is None else result.new_node_path
@@ -60,14 +59,21 @@ def tree_text(
         text.append(f"{node.line or '':>4} ", "dim")  # a gutter, as in an editor
         text.append(indent + slot, "dim")
         text.append(mark, style if path in held else "dim")
-        text.append(rule_text(f"IF {format_condition(node.condition)}: {node.conclusion}", style))
+        rule = rule_line(node.condition, node.conclusion, style)
+        text.append(rule)
         f = (figures or {}).get(path)
         if f is not None and f.fired:
             # The agent's own estimate where it fired, not the return after (which depends
             # on when in an episode the rule fires): telemetry.py says why.
             m = f.margin
             view = "" if m is None else f", agent rates it {m:+.3g}"
-            text.append(f"   fired {f.fired}, followed {f.followed}{view}", "dim")
+            said = f"fired {f.fired}, followed {f.followed}{view}"
+            lead = 5 + len(indent) + len(slot) + len(mark)  # the gutter, indent, slot and mark
+            if width and lead + len(rule) + 3 + len(said) > width:
+                for part in _fitted(said, max(width - lead - 2, 1)):  # under the rule's text
+                    text.append("\n" + " " * (lead + 2) + part, "dim")
+            else:
+                text.append("   " + said, "dim")
         text.append("\n")
         if new_path is not None and not new_shown and path == new_path[:-1]:
             new_shown = True
@@ -79,10 +85,38 @@ def tree_text(
     return text
 
 
+def _fitted(said: str, width: int) -> list[str]:
+    """``said`` in lines of at most ``width``, broken after its commas (a part is never cut)."""
+    lines: list[str] = []
+    for part in said.split(", "):
+        if lines and len(lines[-1]) + 2 + len(part) + 1 <= width:  # room for a comma after it
+            lines[-1] += ", " + part
+        else:
+            if lines:
+                lines[-1] += ","
+            lines.append(part)
+    return lines
+
+
 class RuleTree(Static):
-    """A scrollable view of ``tree_text`` (updated by ``show``)."""
+    """A scrollable view of ``tree_text`` (updated by ``show``), fitted to the pane it is in:
+    drawn again once laid out and when ``refit`` is called (the screen was resized)."""
+
+    _shown: tuple[KnowledgeBase, Classification | None, dict[str, Any] | None] | None = None
 
     def show(
         self, kb: KnowledgeBase, result: Classification | None, figures: dict[str, Any] | None = None
     ) -> None:
-        self.update(tree_text(kb, result, figures))
+        self._shown = (kb, result, figures)
+        self._draw()
+        self.call_after_refresh(self._draw)  # the pane's width is known once laid out
+
+    def refit(self) -> None:
+        self.call_after_refresh(self._draw)
+
+    def _draw(self) -> None:
+        if self._shown is None:
+            return
+        pane = self.parent
+        width = getattr(pane, "scrollable_content_region", None)
+        self.update(tree_text(*self._shown, width=width.width if width is not None and width.width else None))
