@@ -104,6 +104,9 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
     """Train the no-rules agent episode by episode, as far as the parent asks."""
     from rdrkit.tui.session import new_kb
     from rdrkit.tui.trainer_factory import make_trainer
+    from rdrkit.tui.trainer_process import off_the_terminal
+
+    off_the_terminal()
 
     try:
         env_id = config["env_id"]

@@ -23,7 +23,26 @@ from rdrkit.tui.advisor import HumanAdvisor, SessionEnded
 from rdrkit.tui.breakpoints import Breakpoint
 from rdrkit.tui.loop_controls import CONTROLS, LoopControls
 
-__all__ = ["ProcessLoop", "RemoteAdvisor"]
+__all__ = ["ProcessLoop", "RemoteAdvisor", "off_the_terminal"]
+
+
+def off_the_terminal() -> None:
+    """A training process's own output away from the terminal the session draws on.
+
+    A child inherits the terminal as its stdout and stderr, and what it wrote there (gymnasium's
+    "Taxi-v3 is out of date" warning, SDL's "XDG_RUNTIME_DIR is invalid" from a frame's render)
+    was drawn over the session's top line. Both go to the null device, at the descriptors, so
+    C libraries are silenced too; what the session must know comes over the pipe (an error is
+    sent as one, and a child that dies is noticed by its parent).
+    """
+    import os
+
+    null = os.open(os.devnull, os.O_WRONLY)
+    try:
+        for fd in (1, 2):
+            os.dup2(null, fd)
+    finally:
+        os.close(null)
 
 
 class RemoteAdvisor(HumanAdvisor):
@@ -165,6 +184,7 @@ class ProcessLoop(LoopControls):
 
 def _child_main(conn: Any, config: dict[str, Any]) -> None:
     """The child: trainer, loop and advisor; controls read by a thread of its own."""
+    off_the_terminal()
     from rdrkit.envs.schemas import schema_for
     from rdrkit.tui.advisor import DemoAdvisor
     from rdrkit.tui.env_views import MOUNTAIN_CAR, frame_of

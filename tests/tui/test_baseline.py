@@ -108,3 +108,46 @@ async def test_the_status_line_says_when_the_taught_agent_falls_behind_and_names
         )
         app._with_baseline(better)
         assert app.main.standing == "" and not line.display
+
+
+def test_the_training_processes_write_nothing_on_the_terminal_the_session_draws_on(capfd):
+    """Textual draws on the terminal: a child's own output (gymnasium's "Taxi-v3 is out of
+    date" warning, SDL's "XDG_RUNTIME_DIR is invalid") was written over the session's top line."""
+    import threading
+    from pathlib import Path
+
+    from rdrkit.syntax import parse_file
+    from rdrkit.tui.trainer_process import ProcessLoop, RemoteAdvisor
+
+    taxi = "Taxi-v3"
+    kb = parse_file(Path(__file__).parents[2] / "knowledge_bases" / "gym" / "taxi.rdr")
+    config = {
+        "env_id": taxi,
+        "agent": "rdr",
+        "seed": 0,
+        "retention": "floor",
+        "kb": kb,
+        "breakpoints": (),
+        "demo_user": None,
+        "replay": None,
+        "schema": None,
+    }
+    snapshots: list[object] = []
+    stop = threading.Event()
+    loop = ProcessLoop(config, RemoteAdvisor(lambda *a: None), snapshots.append, running=True, speed=None)
+    trainer = threading.Thread(target=loop.run, kwargs={"cancelled": stop.is_set}, daemon=True)
+    baseline = BaselineRun(taxi, agent="rdr", seed=0, retention="floor")
+    baseline.start()
+    trainer.start()
+    try:
+        baseline.want(1)
+        end = time.monotonic() + 60
+        while (not baseline.curve()[0] or len(snapshots) < 3) and time.monotonic() < end:
+            time.sleep(0.05)
+        assert baseline.error is None and baseline.curve()[0] and len(snapshots) >= 3
+    finally:
+        stop.set()
+        trainer.join(10)
+        baseline.stop()
+    out, err = capfd.readouterr()
+    assert (out, err) == ("", "")
