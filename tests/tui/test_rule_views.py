@@ -107,6 +107,10 @@ async def test_the_step_in_tree_shows_a_rules_figures_whole_at_120x40(tmp_path):
         f = app.telemetry.figures()["T"]
         assert f.fired and any(f"fired {f.fired}, followed {f.followed}" in line for line in drawn)
         assert max(len(line) for line in drawn) <= pane  # nothing past the pane's edge
+        from textual.widgets import Label
+
+        for label in screen.query(Label):  # and every instruction whole (one was cut at its end)
+            assert len(str(label.content)) <= label.parent.content_region.width, label.content
 
 
 def _colour(text, word: str, after: str = ""):
@@ -180,3 +184,19 @@ async def test_every_rule_view_of_a_session_colours_rdr_through_the_one_highligh
         assert isinstance(corner, Text) and corner.plain.startswith("its cornerstone: position=")
         assert _colour(corner, "position") == name
         assert _colour(corner, "-", "position=") == number or _colour(corner, "0", "position=") == number
+
+
+def test_a_rule_too_long_for_the_pane_goes_on_under_itself_in_its_colours():
+    from pathlib import Path
+
+    kb = parse_file(Path(__file__).parents[2] / "knowledge_bases" / "gym" / "taxi.rdr")
+    wide, narrow = tree_text(kb, None, width=200), tree_text(kb, None, width=56)
+    rule = "IF passenger == in-taxi AND destination == red AND taxi-row == 0 AND taxi-col == 0: DROPOFF"
+    assert any(line.strip().endswith(rule) for line in wide.plain.split("\n"))  # whole where it fits
+    lines = narrow.plain.split("\n")
+    assert max(len(line) for line in lines) <= 56
+    at = next(i for i, line in enumerate(lines) if line.strip().endswith("IF passenger == in-taxi"))
+    assert " ".join(" ".join(lines[at : at + 4]).split()).endswith(rule)  # every word, in order
+    assert lines[at + 1].strip().startswith("AND")  # broken before a conjunction
+    name = Style.parse(STYLE_OF[Kind.NAME]).color
+    assert _style_at(narrow, "destination == red").color == name  # coloured on its next line too

@@ -132,7 +132,8 @@ class StepInScreen(Screen[Decision]):
             with Vertical(id="step-right"):
                 yield Label("1. the agent should (THEN):  ↑↓ enter", id="then-label", classes="title")
                 yield OptionList(*(Option(c, id=c) for c in self.conclusions), id="conclusions")
-                yield Label("2. when (IF): tick differences (space) or type; enter commits", classes="title")
+                # Short enough for the column at 120 columns (the difference list says "space ticks").
+                yield Label("2. when (IF): tick differences or type; enter commits", classes="title")
                 yield ConditionEditor(id="editor", example=example_condition(self.case, self.feature_names))
                 yield Label(self._suggestion_title(), classes="title")
                 options = [

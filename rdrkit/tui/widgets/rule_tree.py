@@ -60,7 +60,12 @@ def tree_text(
         text.append(indent + slot, "dim")
         text.append(mark, style if path in held else "dim")
         rule = rule_line(node.condition, node.conclusion, style)
-        text.append(rule)
+        lead = 5 + len(indent) + len(slot) + len(mark)  # the gutter, indent, slot and mark
+        lines = [rule] if not width else _wrapped(rule, width - lead, width - lead - 2)
+        for i, line in enumerate(lines):  # a rule too long for the pane goes on under itself
+            text.append_text(line if not i else Text(" " * (lead + 2)) + line)
+            if i < len(lines) - 1:
+                text.append("\n")
         f = (figures or {}).get(path)
         if f is not None and f.fired:
             # The agent's own estimate where it fired, not the return after (which depends
@@ -68,8 +73,7 @@ def tree_text(
             m = f.margin
             view = "" if m is None else f", agent rates it {m:+.3g}"
             said = f"fired {f.fired}, followed {f.followed}{view}"
-            lead = 5 + len(indent) + len(slot) + len(mark)  # the gutter, indent, slot and mark
-            if width and lead + len(rule) + 3 + len(said) > width:
+            if width and (len(lines) > 1 or lead + len(rule) + 3 + len(said) > width):
                 for part in _fitted(said, max(width - lead - 2, 1)):  # under the rule's text
                     text.append("\n" + " " * (lead + 2) + part, "dim")
             else:
@@ -83,6 +87,35 @@ def tree_text(
     if kb.root is None:
         text.append("(empty tree)", "dim")
     return text
+
+
+def _wrapped(rule: Text, first: int, rest: int) -> list[Text]:
+    """``rule`` in lines of at most ``first`` cells, then ``rest``, its colours kept: broken
+    before an AND or an OR where one is far enough along, else at a space, never inside the
+    conclusion (what does not fit still is left whole: the pane scrolls sideways)."""
+    plain = rule.plain
+    first, rest = max(first, 12), max(rest, 12)  # a pane too narrow for a word a line
+    colon = plain.rfind(": ")
+    spaces = [i for i, ch in enumerate(plain) if ch == " " and (colon < 0 or i <= colon + 1)]
+    joints = {i for i in spaces if plain.startswith(("AND ", "OR "), i + 1)}
+    cuts: list[int] = []
+    start, room = 0, first
+    while len(plain) - start > room:
+        fits = [i for i in spaces if start < i <= start + room]
+        if not fits:
+            fits = [i for i in spaces if i > start][:1]  # a word longer than the line
+            if not fits:
+                break
+        cut = fits[-1]
+        before = [i for i in fits if i in joints and i > start + room // 3]
+        if before:
+            cut = before[-1]
+        cuts.append(cut + 1)
+        start, room = cut + 1, rest
+    lines = list(rule.divide(cuts))
+    for line in lines:
+        line.rstrip()
+    return lines
 
 
 def _fitted(said: str, width: int) -> list[str]:
