@@ -200,3 +200,31 @@ def test_a_rule_too_long_for_the_pane_goes_on_under_itself_in_its_colours():
     assert lines[at + 1].strip().startswith("AND")  # broken before a conjunction
     name = Style.parse(STYLE_OF[Kind.NAME]).color
     assert _style_at(narrow, "destination == red").color == name  # coloured on its next line too
+
+
+@sync
+async def test_a_tall_trees_rules_are_not_cut_by_its_scrollbar(tmp_path):
+    """Taxi's tree is taller than the pane at 120x40: the scrollbar that appears once it is
+    drawn took two columns the rules had been fitted to ("taxi-row ==" lost its 4)."""
+    import shutil
+    from pathlib import Path
+
+    from rdrkit.tui.app import TeachApp
+    from rdrkit.tui.session import TeachSession
+
+    from .helpers import step_in, steps
+
+    path = tmp_path / "taxi.rdr"
+    shutil.copy(Path(__file__).parents[2] / "knowledge_bases" / "gym" / "taxi.rdr", path)
+    app = TeachApp(TeachSession.open(path, user="tester"), "Taxi-v3", running=False)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await steps(app, pilot, 1)
+        screen = await step_in(app, pilot)
+        await pilot.pause()
+        pane = screen.query_one("#tree-scroll")
+        tree = screen.query_one("#rule-tree")
+        assert pane.show_vertical_scrollbar  # the tree is taller than its pane
+        drawn = [tree.render_line(y).text.rstrip() for y in range(tree.size.height)]
+        words = " ".join(" ".join(drawn).split())  # the rule's words, whichever lines they are on
+        assert "IF passenger == yellow AND taxi-row == 4 AND taxi-col == 0: PICKUP" in words
+        assert max(len(line) for line in drawn) <= pane.scrollable_content_region.width

@@ -83,7 +83,10 @@ def tree_text(
             new_shown = True
             child = "     " + "  " * min(depth + 1, _MAX_INDENT)
             where = "TRUE" if new_path[-1] == "T" else "FALSE"
-            text.append(f"{child}{new_path[-1]} + a new rule goes here ({where} child)\n", "bold yellow")
+            said = f"{child}{new_path[-1]} + a new rule goes here ({where} child)"
+            if width and len(said) > width:  # shorter where the pane is narrow
+                said = f"{child}{new_path[-1]} + new rule ({where})"
+            text.append(said + "\n", "bold yellow")
     if kb.root is None:
         text.append("(empty tree)", "dim")
     return text
@@ -151,5 +154,9 @@ class RuleTree(Static):
         if self._shown is None:
             return
         pane = self.parent
-        width = getattr(pane, "scrollable_content_region", None)
-        self.update(tree_text(*self._shown, width=width.width if width is not None and width.width else None))
+        region = getattr(pane, "content_region", None)
+        # The vertical scrollbar's columns are kept free: a tree taller than the pane gets one
+        # once drawn, and it covered the ends of lines fitted to the width without it.
+        bar = pane.styles.scrollbar_size_vertical if pane is not None else 0
+        width = region.width - bar if region is not None and region.width > bar else None
+        self.update(tree_text(*self._shown, width=width))
