@@ -175,3 +175,35 @@ async def test_the_browser_asks_whatever_app_holds_it_and_holds_no_session():
         await pilot.pause()
         assert "nothing to undo" in str(browser.query_one("#rule-detail", Static).render())
         assert not hasattr(browser, "teach")  # no way into an app's session, teacher or telemetry
+
+
+@sync
+async def test_what_the_browser_said_of_one_rule_goes_when_the_cursor_moves_to_another(tmp_path):
+    app = make_app(new_kb_file(tmp_path))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _browser_on_first_rule(app, pilot)
+        await pilot.press("up", "e")  # the root: it cannot be edited
+        await until(pilot, lambda: "root rule is the default" in _said(app))
+        await pilot.press("down")  # "the root rule ..." stood beside line 12's figures
+        await until(pilot, lambda: "line 12" in str(app.screen.query_one("#rule-figures", Static).render()))
+        await pilot.pause()
+        assert _said(app) == ""
+        await pilot.press("e", "escape")  # said of the rule under the cursor: it stays
+        await until(pilot, lambda: "edit discarded" in _said(app))
+        await pilot.pause()
+        assert "edit discarded" in _said(app)
+
+
+@sync
+async def test_the_edit_dialogs_titles_wrap_rather_than_lose_their_ends(tmp_path):
+    from textual.widgets import Label
+
+    app = make_app(new_kb_file(tmp_path))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _browser_on_first_rule(app, pilot)
+        await pilot.press("e")
+        await until(pilot, lambda: isinstance(app.screen, EditRuleScreen))
+        await pilot.pause()
+        title = next(label for label in app.screen.query(Label) if "tick rows (space)" in str(label.content))
+        assert title.region.right <= title.parent.content_region.right  # "(space)" was cut off
+        assert title.size.height == 2

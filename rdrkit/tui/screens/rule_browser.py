@@ -48,6 +48,7 @@ class RuleBrowserScreen(Screen[None]):
         self.conclusions = conclusions
         self.features = features
         self._paths: list[str] = []
+        self._said_of: str | None = None  # the rule under the cursor when the line under it spoke
         self._figures: dict[str, RuleFigures] = dict(figures)
 
     def compose(self) -> ComposeResult:
@@ -91,6 +92,9 @@ class RuleBrowserScreen(Screen[None]):
 
     def on_data_table_row_highlighted(self) -> None:
         self._explain()
+        if self._path() != self._said_of:  # what was said of another rule does not stand here
+            self._said_of = None
+            self.query_one("#rule-detail", Static).update("")
 
     def _explain(self) -> None:
         """The rule under the cursor's figures, in words."""
@@ -124,6 +128,7 @@ class RuleBrowserScreen(Screen[None]):
         return self._paths[row] if 0 <= row < len(self._paths) else None
 
     def _say(self, text: str, style: str = "") -> None:
+        self._said_of = self._path()
         self.query_one("#rule-detail", Static).update(Text(text, style))
 
     def done(self, kb: KnowledgeBase, outcome, done: str) -> None:
