@@ -6,6 +6,7 @@ concrete class, so tests and other learners can stand in for it.
 
 from __future__ import annotations
 
+import os
 from typing import Any, Protocol
 
 from rdrkit.agents.knobs import SESSION_RETENTION as DEFAULT_RETENTION  # the session's retention
@@ -67,6 +68,12 @@ def make_trainer(
         raise RdrValueError(f"unknown retention {retention!r}: one of {', '.join(RETENTIONS)}")
     register_header_schema(kb.header, env_id)  # a generic env's own names (in the training process too)
 
+    mode = render_mode_for(env_id)
+    if mode == "rgb_array":
+        # The session draws the frames in the terminal and opens no window: SDL, set up for
+        # one, wrote "XDG_RUNTIME_DIR is invalid" on the terminal the session draws on. A
+        # driver the user chose is kept.
+        os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
     return Trainer(
         env_id,
         agent=agent,
@@ -74,7 +81,7 @@ def make_trainer(
         seed=seed,
         kb=kb,
         knobs=Knobs(retention=retention),
-        render_mode=render_mode_for(env_id),
+        render_mode=mode,
     )
 
 

@@ -151,3 +151,32 @@ def test_the_training_processes_write_nothing_on_the_terminal_the_session_draws_
         baseline.stop()
     out, err = capfd.readouterr()
     assert (out, err) == ("", "")
+
+
+def test_a_frame_drawn_in_the_sessions_own_process_writes_nothing_on_its_terminal(tmp_path):
+    """With --in-thread the trainer renders in the session's process, whose stderr is the
+    terminal: SDL, set up for a window the session never opens, wrote "XDG_RUNTIME_DIR is
+    invalid" over the top line. A process of its own: pygame sets SDL up once a process."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = (
+        "import warnings\n"
+        "from rdrkit.syntax import parse_file\n"
+        "from rdrkit.tui.env_views import frame_of\n"
+        "from rdrkit.tui.trainer_factory import make_trainer\n"
+        f"kb = parse_file({str(Path(__file__).parents[2] / 'knowledge_bases' / 'gym' / 'taxi.rdr')!r})\n"
+        "with warnings.catch_warnings():\n"
+        "    warnings.simplefilter('ignore')  # gymnasium's 'Taxi-v3 is out of date': Textual captures those\n"
+        "    trainer = make_trainer('Taxi-v3', agent='rdr', advisor=None, seed=0, kb=kb)\n"
+        "trainer.step()\n"
+        "assert frame_of(trainer) is not None\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("XDG_RUNTIME_DIR", "SDL_VIDEODRIVER")}
+    done = subprocess.run(
+        [sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    assert "XDG_RUNTIME_DIR" not in done.stderr and "error" not in done.stderr.lower(), done.stderr
