@@ -51,7 +51,7 @@ async def test_the_browser_shows_the_agents_estimate_in_words(tmp_path):
         await pilot.pause()
         table = app.screen.query_one(DataTable)
         assert "agent rates it" in [str(c.label) for c in table.columns.values()]
-        assert table.get_row_at(1)[4] == f"{figures.margin:+.3g}"
+        assert table.get_row_at(1)[3] == f"{figures.margin:+.3g}"
         words = str(app.screen.query_one("#rule-figures", Static).render())
         assert "the agent's own estimate rates GO RIGHT" in words
         assert ("above its best other action" in words) == (figures.margin > 0)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from rich.style import Style
 from rich.text import Text
 from textual.app import App
@@ -69,7 +71,7 @@ async def test_the_browser_colours_rules_and_cornerstones(tmp_path):
     async with host.run_test(size=(120, 30)) as pilot:
         await until(pilot, lambda: host.screen is browser and browser.query_one(DataTable).row_count == 2)
         table = browser.query_one(DataTable)
-        rule, corner = table.get_cell_at((1, 1)), table.get_cell_at((1, 6))
+        rule, corner = table.get_cell_at((1, 4)), table.get_cell_at((1, 6))
         assert isinstance(rule, Text) and isinstance(corner, Text)
         assert rule.plain.strip() == "IF velocity > 0: GO RIGHT"
         assert _style_at(rule, "velocity").color == Style.parse(STYLE_OF[Kind.NAME]).color
@@ -228,3 +230,27 @@ async def test_a_tall_trees_rules_are_not_cut_by_its_scrollbar(tmp_path):
         words = " ".join(" ".join(drawn).split())  # the rule's words, whichever lines they are on
         assert "IF passenger == yellow AND taxi-row == 4 AND taxi-col == 0: PICKUP" in words
         assert max(len(line) for line in drawn) <= pane.scrollable_content_region.width
+
+
+@sync
+async def test_the_browser_shows_each_rules_figures_at_120_columns_however_long_its_rules(tmp_path):
+    """Taxi's rules are wider than the screen: after them, the figures (what the agent rates
+    each rule) were off its right edge at 120 columns."""
+    kb = parse_file(Path(__file__).parents[2] / "knowledge_bases" / "gym" / "taxi.rdr")
+    browser = RuleBrowserScreen(kb, {}, ("PICKUP", "DROPOFF"), ("taxi-row", "taxi-col"))
+
+    class Host(App[None]):
+        def on_mount(self) -> None:
+            self.push_screen(browser)
+
+    host = Host()
+    async with host.run_test(size=(120, 30)) as pilot:
+        await until(
+            pilot, lambda: host.screen is browser and browser.query_one(DataTable).row_count == len(kb)
+        )
+        await pilot.pause()
+        table = browser.query_one(DataTable)
+        header = table.render_line(0).text
+        for column in ("line", "fired", "followed", "agent rates it", "rule"):
+            assert column in header, header
+        assert table.get_row_at(1)[4].plain.strip().startswith("IF passenger == red")

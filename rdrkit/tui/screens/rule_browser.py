@@ -1,9 +1,9 @@
 """The rule browser (``t``): every rule with what it does, to edit, delete, undo and redo.
 
-Each row: the line, the rule (indented by depth), its cornerstone, who added it, and its
-telemetry (fired, followed, and how the agent's own Q-values rate the advised action where
-the rule fired), refreshed as training goes; the line under the table says it in words for
-the rule under the cursor.
+Each row: the line, the rule's telemetry (fired, followed, and how the agent's own Q-values
+rate the advised action where the rule fired), refreshed as training goes, the rule
+(indented by depth), who added it and its cornerstone; the line under the table says it in
+words for the rule under the cursor.
 """
 
 from __future__ import annotations
@@ -63,7 +63,9 @@ class RuleBrowserScreen(Screen[None]):
 
     def on_mount(self) -> None:
         table = self.query_one(DataTable)
-        table.add_columns("line", "rule", "fired", "followed", "agent rates it", "by", "cornerstone")
+        # The figures before the rule: a rule can be wider than the screen (Taxi's are), and
+        # what the agent makes of it stays in sight.
+        table.add_columns("line", "fired", "followed", "agent rates it", "rule", "by", "cornerstone")
         self.fill()
         table.focus()
 
@@ -79,10 +81,10 @@ class RuleBrowserScreen(Screen[None]):
             rule = rule_line(node.condition, node.conclusion)
             table.add_row(
                 str(node.line or ""),
-                Text("  " * len(path)) + rule,
                 str(f.fired),
                 str(f.followed),
                 "" if margin is None else f"{margin:+.3g}",
+                Text("  " * len(path)) + rule,
                 prov.by if prov else "",
                 case_text(node.cornerstone) if node.cornerstone else "",
             )
