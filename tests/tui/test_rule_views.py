@@ -254,3 +254,28 @@ async def test_the_browser_shows_each_rules_figures_at_120_columns_however_long_
         for column in ("line", "fired", "followed", "agent rates it", "rule"):
             assert column in header, header
         assert table.get_row_at(1)[4].plain.strip().startswith("IF passenger == red")
+
+
+@sync
+async def test_the_breakpoints_colour_a_condition_as_rdr_and_leave_the_other_kinds_plain():
+    from textual.widgets import OptionList
+
+    from rdrkit.tui.breakpoints import parse_breakpoint
+    from rdrkit.tui.screens.breakpoints import BreakpointsScreen
+
+    features = ("position", "velocity")
+    points = tuple(parse_breakpoint(t, features) for t in ("velocity > 0", "crash", "line 12"))
+    screen = BreakpointsScreen(points, features)
+
+    class Host(App[None]):
+        def on_mount(self) -> None:
+            self.push_screen(screen)
+
+    host = Host()
+    async with host.run_test(size=(100, 30)) as pilot:
+        await until(pilot, lambda: host.screen is screen and screen.query_one(OptionList).option_count == 3)
+        options = screen.query_one(OptionList)
+        condition, crash, line = (options.get_option_at_index(i).prompt for i in range(3))
+        name = Style.parse(STYLE_OF[Kind.NAME]).color.get_truecolor()
+        assert _colour(condition, "velocity") == name
+        assert _colour(crash, "crash") != name and _colour(line, "line") != name

@@ -102,7 +102,9 @@ class BreakpointsScreen(ModalScreen[tuple[Breakpoint, ...]]):
         options.clear_options()
         for p in self.points:
             label = Text("● " if p.enabled else "○ ", "bold red" if p.enabled else "dim")
-            label.append_text(rdr_text(p.text, "bold" if p.enabled else "dim"))
+            style = "bold" if p.enabled else "dim"
+            # A condition is .rdr, in its colours; "line 12", "crash" and "steps 500" are not.
+            label.append_text(rdr_text(p.text, style) if p.kind == "condition" else Text(p.text, style))
             label.append(f"   pauses {p.describe()}" + ("" if p.enabled else " (off)"), "dim")
             options.add_option(Option(label))
         if not self.points:
