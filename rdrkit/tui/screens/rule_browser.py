@@ -1,9 +1,9 @@
 """The rule browser (``t``): every rule with what it does, to edit, delete, undo and redo.
 
-Each row: the line, the rule (indented by depth), its cornerstone, who added it, and its
-telemetry (fired, followed, and how the agent's own Q-values rate the advised action where
-the rule fired), refreshed as training goes; the line under the table says it in words for
-the rule under the cursor.
+Each row: the line, the rule's telemetry (fired, followed, and how the agent's own Q-values
+rate the advised action where the rule fired), refreshed as training goes, the rule
+(indented by depth), who added it and its cornerstone; the line under the table says it in
+words for the rule under the cursor.
 """
 
 from __future__ import annotations
@@ -14,13 +14,11 @@ from textual.binding import Binding
 from textual.screen import Screen
 from textual.widgets import DataTable, Static
 
-from rdrkit.highlight.terminal import highlighted
 from rdrkit.kb import KnowledgeBase
+from rdrkit.tui.highlight import case_text, rule_line
 from rdrkit.tui.messages import BrowserAsks
 from rdrkit.tui.telemetry import RuleFigures
-from rdrkit.tui.widgets.difference_list import fmt_value
 from rdrkit.tui.widgets.footer import Footer
-from rdrkit.tui.widgets.rule_tree import rule_text
 
 __all__ = ["RuleBrowserScreen"]
 
@@ -50,6 +48,7 @@ class RuleBrowserScreen(Screen[None]):
         self.conclusions = conclusions
         self.features = features
         self._paths: list[str] = []
+        self._said_of: str | None = None  # the rule under the cursor when the line under it spoke
         self._figures: dict[str, RuleFigures] = dict(figures)
 
     def compose(self) -> ComposeResult:
@@ -64,13 +63,13 @@ class RuleBrowserScreen(Screen[None]):
 
     def on_mount(self) -> None:
         table = self.query_one(DataTable)
-        table.add_columns("line", "rule", "fired", "followed", "agent rates it", "by", "cornerstone")
+        # The figures before the rule: a rule can be wider than the screen (Taxi's are), and
+        # what the agent makes of it stays in sight.
+        table.add_columns("line", "fired", "followed", "agent rates it", "rule", "by", "cornerstone")
         self.fill()
         table.focus()
 
     def fill(self) -> None:
-        from rdrkit.syntax import format_condition
-
         table = self.query_one(DataTable)
         row = table.cursor_row
         table.clear()
@@ -79,20 +78,15 @@ class RuleBrowserScreen(Screen[None]):
             f = self._figures.get(path, RuleFigures())
             margin = f.margin
             prov = node.provenance
-            corner = (
-                ", ".join(f"{k}={fmt_value(v)}" for k, v in node.cornerstone.items())
-                if node.cornerstone
-                else ""
-            )
-            rule = rule_text(f"IF {format_condition(node.condition)}: {node.conclusion}")
+            rule = rule_line(node.condition, node.conclusion)
             table.add_row(
                 str(node.line or ""),
-                Text("  " * len(path)) + rule,
                 str(f.fired),
                 str(f.followed),
                 "" if margin is None else f"{margin:+.3g}",
+                Text("  " * len(path)) + rule,
                 prov.by if prov else "",
-                highlighted(corner, "case"),
+                case_text(node.cornerstone) if node.cornerstone else "",
             )
             self._paths.append(path)
         if self._paths:
@@ -100,6 +94,9 @@ class RuleBrowserScreen(Screen[None]):
 
     def on_data_table_row_highlighted(self) -> None:
         self._explain()
+        if self._path() != self._said_of:  # what was said of another rule does not stand here
+            self._said_of = None
+            self.query_one("#rule-detail", Static).update("")
 
     def _explain(self) -> None:
         """The rule under the cursor's figures, in words."""
@@ -133,6 +130,7 @@ class RuleBrowserScreen(Screen[None]):
         return self._paths[row] if 0 <= row < len(self._paths) else None
 
     def _say(self, text: str, style: str = "") -> None:
+        self._said_of = self._path()
         self.query_one("#rule-detail", Static).update(Text(text, style))
 
     def done(self, kb: KnowledgeBase, outcome, done: str) -> None:
