@@ -55,3 +55,42 @@ def test_diff_finds_the_region_a_category_changes(tmp_path, capsys):
     assert main(["diff", str(a), str(b)]) == 1
     out = capsys.readouterr().out
     assert "where w == snow" in out and "w=snow" in out
+
+
+# A file that names Taxi only by its @env (no @feature lines) is typed by the environment's
+# schema: its cases give categories by name and a name Taxi lacks is an error, as with a header.
+ENV_ONLY = (
+    "@env Taxi-v3\nIF TRUE: EXPLORE\n  IF passenger == red AND taxi-row == 0 AND taxi-col == 0: PICKUP\n"
+)
+
+
+def test_classify_checks_a_case_against_the_environment_of_an_env_only_file(tmp_path, capsys):
+    kb = tmp_path / "taxi.rdr"
+    kb.write_text(ENV_ONLY)
+    good = "taxi-row=0,taxi-col=0,passenger=red,destination=blue"
+    assert main(["classify", str(kb), "--case", good]) == 0
+    assert "PICKUP" in capsys.readouterr().out
+    for bad, said in [
+        ("taxi-row=0,taxi-col=0,passenger=purple,destination=blue", "passenger is a category"),
+        ("taxi-row=0,taxi-col=0,passenger=2,destination=blue", "passenger is a category"),
+        ("taxi-row=0,taxi-col=0,pasenger=red,destination=blue", "no feature 'pasenger'"),
+    ]:
+        assert main(["classify", str(kb), "--case", bad]) == 2, bad
+        err = capsys.readouterr().err
+        assert said in err and "Traceback" not in err, err
+
+
+def test_a_case_file_is_typed_by_the_environment_of_an_env_only_file(tmp_path, capsys):
+    kb, cases = tmp_path / "taxi.rdr", tmp_path / "cases.csv"
+    kb.write_text(ENV_ONLY)
+    head = "taxi-row,taxi-col,passenger,destination,expected\n"
+    cases.write_text(head + "0,0,red,blue,PICKUP\n0,1,red,blue,EXPLORE\n")
+    assert main(["test", str(kb), str(cases)]) == 0
+    capsys.readouterr()
+    cases.write_text(head + "0,0,red,blue,PICKUP\n0,0,purple,blue,PICKUP\n")
+    assert main(["test", str(kb), str(cases)]) == 2
+    err = capsys.readouterr().err
+    assert f"{cases}:3:5" in err and "'purple' is not one of its values" in err
+    cases.write_text(head + "0,0,red,blue,PICK UP\n")
+    assert main(["test", str(kb), str(cases)]) == 2
+    assert "PICK UP" in capsys.readouterr().err

@@ -39,17 +39,22 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def case_for(kb: KnowledgeBase, text: str) -> Case:
-    """The case ``text`` as the knowledge base's header types it (1/0 for Booleans)."""
+    """The case ``text`` as the knowledge base's schema types it (1/0 for Booleans).
+
+    The schema is the header's features, or those of the environment its ``@env`` names.
+    """
+    from rdrkit.authoring.schema import schema_of
     from rdrkit.syntax import parse_case
 
     case = parse_case(text, "--case")
-    features = kb.header.features
+    features = schema_of(kb).features
     if not features:
         return case
     known = tuple(f.name for f in features)
+    specs = {f.name: f for f in features}
     values = []
     for name, value in case.items():
-        spec = kb.header.feature(name)
+        spec = specs.get(name)
         if spec is None:
             raise RdrValueError(
                 f"--case: {kb.source} has no feature {name!r}{suggestion(name, known, 'it has')}"
