@@ -94,3 +94,36 @@ def test_a_case_file_is_typed_by_the_environment_of_an_env_only_file(tmp_path, c
     cases.write_text(head + "0,0,red,blue,PICK UP\n")
     assert main(["test", str(kb), str(cases)]) == 2
     assert "PICK UP" in capsys.readouterr().err
+
+
+def test_schema_names_lets_a_names_file_name_the_codes_check_accepts(tmp_path, capsys):
+    # Blackjack's dealer card and usable ace are codes rdrkit does not name; --names names them,
+    # and the header it prints is one check accepts and the rules read by name.
+    names = tmp_path / "names.toml"
+    cards = ["none", "ace", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten"]
+    names.write_text(f"[categories]\ndealer-card = {cards!r}\nusable-ace = ['no', 'yes']\n".replace("'", '"'))
+    assert main(["schema", "--env", "Blackjack-v1", "--names", str(names)]) == 0
+    header = capsys.readouterr().out
+    assert "@feature dealer-card category {none, ace, two," in header
+    assert "@feature usable-ace category {no, yes}" in header
+    kb = tmp_path / "bj.rdr"
+    kb.write_text(
+        header + "IF TRUE: EXPLORE\n  IF dealer-card == ace AND usable-ace == no AND player-sum < 17: HIT\n"
+    )
+    assert main(["check", str(kb)]) == 0, capsys.readouterr().err
+    assert main(["lint", str(kb)]) == 0
+    from rdrkit.policy import RulePolicy
+
+    policy = RulePolicy(str(kb))
+    assert policy((12, 1, 0)) == 1 and policy((12, 1, 1)) is None and policy((12, 2, 0)) is None
+    # the wrong number of names, or names over Taxi's own categories, are still refused
+    wrong = header.replace("{no, yes}", "{no, yes, maybe}")
+    kb.write_text(wrong + "IF TRUE: EXPLORE\n")
+    assert main(["check", str(kb)]) == 1
+    assert "unless the header names each of its 2 codes (3 names are given)" in capsys.readouterr().err
+    kb.write_text("@env Taxi-v3\n@feature passenger category {r, g, y, b, t}\nIF TRUE: EXPLORE\n")
+    assert main(["check", str(kb)]) == 1
+    assert "has the categories red, green, yellow, blue, in-taxi in Taxi-v3" in capsys.readouterr().err
+    # a paper environment's built-in schema is what its rules read: no names over its Booleans
+    kb.write_text("@env rdrkit/SelfDrivingCar-v0\n@feature front category {no, yes}\nIF TRUE: EXPLORE\n")
+    assert main(["check", str(kb)]) == 1

@@ -5,7 +5,10 @@ When the header names an environment (`@env ID`) or the file is checked with
 `rdrkit validate --env ID`, compares the header's `@env`, `@feature`, `@conclusion` and
 `@no-advice` lines with that environment's live schema: an unknown environment id, a
 different id than the one validated against, a feature the environment lacks, a different
-type, range or value set, a conclusion it lacks or that means another action.
+type, range or value set, a conclusion it lacks or that means another action. A header may
+name the codes of a Discrete component (a Boolean, or a number of the values 0..n-1) by a
+category of exactly n values, as `rdrkit schema --names` writes it: code i is the i-th name
+(not for the paper's two environments, whose built-in schemas are what their rules read).
 
 ## Why is this bad?
 The header is the contract the other checks (ranges, names, types) rely on. A header that
@@ -49,6 +52,23 @@ def _header_line(ctx: LintContext, key: str) -> Span | None:
     return None
 
 
+def _codes(live, env_id: str) -> int:
+    """How many codes a Boolean or a Discrete number feature takes (0..n-1), else 0.
+
+    Not for the paper's two environments: their built-in schemas are what their rules read.
+    """
+    from rdrkit.envs.schemas import PAPER_ENV_IDS
+
+    if env_id in PAPER_ENV_IDS:
+        return 0
+    if live.type == "bool":
+        return 2
+    values = tuple(live.values or ())
+    if live.type == "number" and values and values == tuple(float(i) for i in range(len(values))):
+        return len(values)
+    return 0
+
+
 def check(ctx: LintContext) -> Iterator[Finding]:
     from rdrkit.envs.schemas import KNOWN_ENV_IDS as ENV_IDS  # the paper's and gymnasium's small envs
     from rdrkit.envs.schemas import schema_for
@@ -88,8 +108,19 @@ def check(ctx: LintContext) -> Iterator[Finding]:
         if live is None:
             hint = did_you_mean(spec.name, tuple(features))
             problem = f"{env_id} has no feature '{spec.name}'" + (f"; did you mean '{hint}'?" if hint else "")
+        elif (
+            spec.categories is not None
+            and live.categories is None
+            and _codes(live, env_id) == len(spec.categories)
+        ):
+            pass  # the header names the codes 0..n-1 of a Discrete component (rdrkit schema --names)
         elif live.type != spec.type:
             problem = f"'{spec.name}' is a {live.type} in {env_id}, not a {spec.type}"
+            if spec.categories is not None and _codes(live, env_id):
+                problem += (
+                    f", unless the header names each of its {_codes(live, env_id)} codes "
+                    f"({len(spec.categories)} names are given)"
+                )
             if live.categories is not None:
                 codes = ", ".join(f"{i} is {v}" for i, v in enumerate(live.categories))
                 problem += (
