@@ -36,6 +36,7 @@ from collections.abc import Iterator
 
 from rdrkit.conditions import Span
 from rdrkit.errors import RdrValueError, did_you_mean
+from rdrkit.kb import FeatureSpec
 from rdrkit.lint import regions as rg
 from rdrkit.lint.context import LintContext
 from rdrkit.lint.finding import Finding
@@ -52,7 +53,7 @@ def _header_line(ctx: LintContext, key: str) -> Span | None:
     return None
 
 
-def _codes(live, env_id: str) -> int:
+def _codes(live: FeatureSpec, env_id: str) -> int:
     """How many codes a Boolean or a Discrete number feature takes (0..n-1), else 0.
 
     Not for the paper's two environments: their built-in schemas are what their rules read.
