@@ -69,5 +69,25 @@ def _check_fits(schema: EnvSchema, env: gymnasium.Env) -> None:
             raise RdrValueError(
                 f"{schema.env_id}: the schema has {len(schema.features)} features, the env observes {obs}"
             )
+    elif _components(obs):  # a Tuple of Discrete spaces or a MultiDiscrete: one feature per component
+        if _components(obs) != len(schema.features):
+            n = len(schema.features)
+            raise RdrValueError(
+                f"{schema.env_id}: the schema has {n} feature{'' if n == 1 else 's'}, the env observes {obs}"
+            )
     elif not isinstance(obs, spaces.Discrete):
-        raise RdrValueError(f"{schema.env_id}: rules read a flat Box or a Discrete observation, not {obs}")
+        raise RdrValueError(
+            f"{schema.env_id}: rules read a flat Box, a Discrete, a MultiDiscrete or a Tuple of "
+            f"Discrete observations, not {obs}"
+        )
+
+
+def _components(space: gymnasium.Space) -> int:
+    """How many components a Tuple of Discrete spaces or a one-dimensional MultiDiscrete has, else 0."""
+    from gymnasium import spaces
+
+    if isinstance(space, spaces.Tuple) and all(isinstance(p, spaces.Discrete) for p in space.spaces):
+        return len(space.spaces)
+    if isinstance(space, spaces.MultiDiscrete) and len(space.nvec.shape) == 1:
+        return int(space.nvec.shape[0])
+    return 0

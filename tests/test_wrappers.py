@@ -99,3 +99,21 @@ def test_a_tree_for_another_env_is_refused():
 
 def test_rulepolicy_is_public():
     assert rdrkit.RulePolicy is RulePolicy
+
+
+def test_rule_advice_reads_a_tuple_of_discrete_observations():
+    # Blackjack observes (player-sum, dealer-card, usable-ace): one feature per component.
+    kb = parse("@env Blackjack-v1\nIF TRUE: EXPLORE\n  IF player-sum < 17 AND NOT usable-ace: HIT\n")
+    env = RuleAdvice(gymnasium.make("Blackjack-v1"), kb)
+    seen = set()
+    for seed in range(30):
+        obs, info = env.reset(seed=seed)
+        want = 1 if obs[0] < 17 and not obs[2] else None
+        assert info["advice"] == want, (obs, info)
+        seen.add(want)
+    assert seen == {1, None}
+    three = parse(
+        "@env Mine-v0\n@feature x number [0, 1]\n@conclusion A -> 0\n@conclusion B -> 1\nIF TRUE : EXPLORE\n"
+    )
+    with pytest.raises(RdrValueError, match="1 feature"):
+        RuleAdvice(gymnasium.make("Blackjack-v1"), three)
