@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 
-from rdrkit.conditions import Condition, evaluate, features_read
+from rdrkit.conditions import Condition, evaluate, features_read, resolve_categories
 from rdrkit.errors import CornerstoneConflictError, RdrValueError, RuleDoesNotHoldError
 from rdrkit.kb import Case, KnowledgeBase, Node, Provenance, Value
 
@@ -257,6 +257,10 @@ def add_rule(
         raise _multiple(kb, "rdrkit.engine.add_rule", "rdrkit.multiple.add_rule")
     if not conclusion or not isinstance(conclusion, str):
         raise RdrValueError(f"a rule needs a conclusion such as 'GO LEFT', got {conclusion!r}")
+    # as the file reads it: a header category's value is a value (`parse_condition` cannot know)
+    condition = resolve_categories(
+        condition, [f.name for f in kb.header.features if f.categories is not None]
+    )
     if not evaluate(condition, case):
         raise RuleDoesNotHoldError(
             f"the new rule does not hold on the case it is for ({_show_case(case)}); "

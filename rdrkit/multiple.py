@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, replace
 
-from rdrkit.conditions import Condition, evaluate
+from rdrkit.conditions import Condition, evaluate, resolve_categories
 from rdrkit.errors import CornerstoneConflictError, RdrValueError, RuleDoesNotHoldError
 from rdrkit.kb import Case, KnowledgeBase, Node, Provenance, Value
 
@@ -272,6 +272,10 @@ def add_rule(
         raise RdrValueError(f"{kb.source} is not @kind multiple; rdrkit.engine.add_rule adds to it")
     if not conclusion or not isinstance(conclusion, str):
         raise RdrValueError(f"a rule needs a conclusion such as 'GO LEFT' or STOP, got {conclusion!r}")
+    # as the file reads it: a header category's value is a value (`parse_condition` cannot know)
+    condition = resolve_categories(
+        condition, [f.name for f in kb.header.features if f.categories is not None]
+    )
     if not evaluate(condition, case):
         raise RuleDoesNotHoldError(
             "the new rule does not hold on the case it is for; a rule added for a case must be true on that case"

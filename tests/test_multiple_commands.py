@@ -263,3 +263,63 @@ def test_lint_fix_on_an_mcrdr_file_keeps_its_answers(tmp_path, capsys):
     path.write_text(text)
     assert run(capsys, "lint", path, "--fix")[0] == 0
     assert path.read_text() == text.replace("    IF velocity >= 0 : STOP\n", "")
+
+
+WEATHER = """\
+@kind multiple
+@feature weather category {sunny, rain, snow}
+@feature temperature number [-30, 45]
+@conclusion "take umbrella"
+@conclusion STAY IN
+IF TRUE: EXPLORE
+  IF weather == rain: "take umbrella"
+    @cornerstone weather=rain, temperature=12
+"""
+
+
+def test_correct_adds_a_rule_on_a_header_category_and_a_quoted_conclusion(tmp_path, capsys):
+    # The header declares the category, so the file reads `weather == snow` as a value: the rule
+    # --if adds must be the same (it was read as two features, and the write was refused after
+    # "added:" had been printed).
+    path = tmp_path / "w.rdr"
+    path.write_text(WEATHER)
+    case = "weather=snow,temperature=-5"
+    code, out, err = run(
+        capsys,
+        "correct",
+        path,
+        "--case",
+        case,
+        "--if",
+        "weather == snow AND temperature < 0",
+        "--then",
+        "STAY IN",
+    )
+    assert code == 0, err
+    assert "IF weather == snow AND temperature < 0: STAY IN" in path.read_text()
+    code, out, err = run(
+        capsys, "correct", path, "--case", "weather=snow,temperature=5", "--if", "weather in {rain, snow} AND "
+        "temperature > 0", "--then", '"take umbrella"', "--want", '"take umbrella"',
+    )  # fmt: skip
+    assert code == 0, err  # the label as the language writes it, quotes and all
+    assert "replace EXPLORE by take umbrella" in out
+    kb = parse(path.read_text())
+    assert classify_all(kb, {"weather": "snow", "temperature": 5}).conclusions == ("take umbrella",)
+    assert classify_all(kb, {"weather": "snow", "temperature": -5}).conclusions == ("STAY IN",)
+    assert run(capsys, "lint", path)[0] == 0
+
+
+def test_a_rule_added_from_python_reads_a_header_category_as_the_file_does():
+    from rdrkit import engine, multiple
+    from rdrkit.syntax import format_checked, parse_condition
+
+    kb = parse(WEATHER)
+    done = multiple.add_rule(
+        kb, {"weather": "snow", "temperature": -5}, parse_condition("weather == snow"), "STAY IN"
+    )
+    assert parse(format_checked(done.kb)) == done.kb
+    single = parse(WEATHER.replace("@kind multiple\n", ""))
+    added = engine.add_rule(
+        single, {"weather": "snow", "temperature": 1}, parse_condition("weather != rain"), "STAY IN"
+    )
+    assert parse(format_checked(added.kb)) == added.kb

@@ -56,13 +56,30 @@ def _parent(kb: KnowledgeBase, line: int | None) -> str:
     raise RdrValueError(f"--under {line}: no rule of {kb.source} starts on line {line}")
 
 
+def _label(text: str, option: str) -> str:
+    """A conclusion as given on the command line: bare words, or a label in quotes as a rule
+    writes it (``"Iris-setosa"``, JSON escapes)."""
+    import json
+
+    text = text.strip()
+    if len(text) >= 2 and text[0] == text[-1] == '"':
+        try:
+            label = json.loads(text)
+        except ValueError:
+            raise RdrValueError(f'{option} {text}: not a label in quotes (JSON escapes: \\" \\\\)') from None
+        if not isinstance(label, str) or not label.strip():
+            raise RdrValueError(f"{option} {text}: a conclusion is not empty")
+        return label
+    return " ".join(text.split())
+
+
 def _conclusion(kb: KnowledgeBase, text: str) -> str:
     """``--then``'s conclusion, checked against the schema's (STOP is always one)."""
     from rdrkit.errors import suggestion
     from rdrkit.lint.context import schema_of
     from rdrkit.multiple import STOP
 
-    conclusion = " ".join(text.split())
+    conclusion = _label(text, "--then")
     schema = schema_of(kb)  # the header's, else its @env's: what check accepts
     known = (
         () if schema.conclusions is None else tuple(dict.fromkeys([*schema.conclusions, schema.no_advice]))
@@ -77,7 +94,7 @@ def _conclusion(kb: KnowledgeBase, text: str) -> str:
 def _plan(kb: KnowledgeBase, case, want: str) -> list[str]:
     from rdrkit.multiple import corrections
 
-    wanted = [w.strip() for w in want.split("|") if w.strip()]
+    wanted = [_label(w, "--want") for w in want.split("|") if w.strip()]
     plan = corrections(kb, case, wanted)
     if not plan:
         return ["nothing to correct: the case gets exactly those conclusions"]
@@ -145,11 +162,14 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 1
-    print(f"added: IF {args.condition}: {done.node.conclusion} under line {_line_of(kb, parent)}")
+    if not args.dry_run:
+        code = _write(args, kb, done.kb, color)
+        if code:
+            return code  # (its error says why; nothing is said to be added)
+    added = "would add" if args.dry_run else "added"
+    print(f"{added}: IF {args.condition}: {done.node.conclusion} under line {_line_of(kb, parent)}")
     print("now: " + "; ".join(_multiple_text(done.kb, classify_all(done.kb, case))[:1]))
-    if args.dry_run:
-        return 0
-    return _write(args, kb, done.kb, color)
+    return 0
 
 
 def _write(args: argparse.Namespace, old: KnowledgeBase, new: KnowledgeBase, color: bool) -> int:
