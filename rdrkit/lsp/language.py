@@ -66,6 +66,23 @@ _VALUE_AFTER = (
 )
 
 
+# The header's words: `@kind single|multiple`, `@feature NAME number|bool|category`.
+_HEADER_KIND = re.compile(r"@kind\s+[a-z]*$")
+_HEADER_TYPE = re.compile(r"@feature\s+[a-z][a-z0-9_-]*\s+[a-z]*$")
+_KINDS = {
+    "single": "single classification: a binary tree (the default)",
+    "multiple": "multiple classification (MCRDR): every child is an exception",
+}
+_TYPES = {
+    "number": "a number feature: [low, high], {values}, bins=N",
+    "bool": "a Boolean feature",
+    "category": "a category feature: {value, value, ...} by name",
+}
+# Right after a feature's name in a condition (`IF weather |`): a category's four tests.
+_AFTER_FEATURE = re.compile(r"(?:(?:^IF|\bAND|\bOR|\bNOT)\s+|\(\s*)([a-z][a-z0-9_-]*)\s+$")
+_CATEGORY_TESTS = ("==", "!=", "in {", "not in {")
+
+
 def _value_context(before: str, features: dict[str, FeatureSpec]) -> FeatureSpec | None:
     """The category feature whose value the text ``before`` the cursor is about to name."""
     for pattern in _VALUE_AFTER:
@@ -171,8 +188,17 @@ def completions(analysis: Analysis, line: int, column: int) -> list[Completion]:
             Completion("STOP", "conclusion", "a stopping rule: withdraws its parent's conclusion")
         )
     stripped = text.lstrip()
+    if _HEADER_KIND.match(stripped):
+        return [Completion(k, "keyword", _KINDS[k]) for k in _KINDS]
+    if _HEADER_TYPE.match(stripped):
+        return [Completion(t, "keyword", d) for t, d in _TYPES.items()]
     if stripped.startswith("@"):
         return conclusions if stripped.startswith("@no-advice") else []
+    m = _AFTER_FEATURE.search(stripped)
+    if m is not None and ":" not in stripped:
+        spec = (schema.features or {}).get(m.group(1))
+        if spec is not None and spec.categories is not None:  # no order: only these four tests
+            return [Completion(t, "keyword", f"{spec.name} {t} ...") for t in _CATEGORY_TESTS]
     if ":" in stripped:
         return conclusions
     features = [

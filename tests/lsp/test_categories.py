@@ -44,3 +44,20 @@ def test_hover_names_a_category_and_its_values():
     corner = a.lines[6]
     on_corner = hover(a, 7, corner.index("rain") + 2)
     assert on_corner is not None and "**weather**" in on_corner
+
+
+def test_the_header_s_new_words_are_completed():
+    # @kind takes single or multiple; @feature NAME takes a type, category among them.
+    assert _labels("@kind ", 1, 7) == ["single", "multiple"]
+    assert _labels("@kind mu", 1, 9) == ["single", "multiple"]  # the client filters by prefix
+    assert _labels("@feature weather ", 1, 18) == ["number", "bool", "category"]
+    assert _labels("@title ", 1, 8) == []  # free text: nothing to offer
+
+
+def test_a_category_feature_is_followed_by_its_tests():
+    after = _labels(TEXT + "  IF weather ", 8, 14)
+    assert after[:4] == ["==", "!=", "in {", "not in {"]
+    assert "<" not in after  # a category has no order
+    assert _labels(TEXT + "  IF temperature < 0 AND (weather ", 8, 37)[:1] == ["=="]
+    # a number feature is not offered the set tests first (its comparisons are typed as usual)
+    assert _labels(TEXT + "  IF temperature ", 8, 18)[:1] != ["=="]
