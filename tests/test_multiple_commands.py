@@ -206,13 +206,69 @@ def test_correct_refuses_what_it_cannot_do(kb_file, tmp_path, capsys):
     assert code == 2 and "--then 'GO LEFTT'" in err and "did you mean 'GO LEFT'?" in err
 
 
-def test_fit_and_teach_refuse_mcrdr_with_a_clear_message(kb_file, tmp_path, capsys):
+def test_teach_refuses_mcrdr_and_fit_refuses_a_simulated_user_for_it(kb_file, tmp_path, capsys):
     csv = tmp_path / "cases.csv"
     csv.write_text("position,velocity,expected\n0,0,EXPLORE\n")
-    code, _, err = run(capsys, "fit", kb_file, "--cases", csv)
-    assert code == 2 and "@kind multiple" in err and "supports single classification only" in err
+    code, _, err = run(capsys, "fit", kb_file, "--cases", csv, "--expert", "rules:mc_full")
+    assert code == 2 and "@kind multiple" in err and "--expert auto" in err
+    code, _, err = run(capsys, "fit", kb_file, "--cases", csv, "--kind", "single")
+    assert code == 2 and "--kind is for a new file" in err
     code, _, err = run(capsys, "teach", kb_file)
     assert code == 2 and "rdrkit correct" in err
+
+
+def _weather_cases(n: int) -> str:
+    import random
+
+    rnd = random.Random(1)
+    rows = ["weather,temperature,wind,expected"]
+    for _ in range(n):
+        w, t, wind = (
+            rnd.choice(["sunny", "rain", "snow"]),
+            round(rnd.uniform(-20, 35), 1),
+            round(rnd.uniform(0, 30), 1),
+        )
+        out = (["take umbrella"] if w != "sunny" else []) + (["STAY IN"] if t < 0 else [])
+        out += ["FLY KITE"] if wind > 20 and w != "snow" else []
+        rows.append(f"{w},{t},{wind},{'|'.join(out) or 'EXPLORE'}")
+    return "\n".join(rows) + "\n"
+
+
+def test_fit_builds_an_mcrdr_tree_whose_cases_get_their_conclusion_sets(tmp_path, capsys):
+    csv = tmp_path / "cases.csv"
+    csv.write_text(_weather_cases(200))
+    one, two = tmp_path / "one.rdr", tmp_path / "two.rdr"
+    code, out, err = run(capsys, "fit", one, "--kind", "multiple", "--cases", csv)
+    assert code == 0, err
+    assert "accuracy 200/200" in out
+    text = one.read_text()
+    assert text.startswith("@kind multiple\n") and ': "take umbrella"' in text
+    kb = parse(text)
+    assert kb.header.multiple and len(kb) >= 4
+    assert classify_all(kb, {"weather": "snow", "temperature": -5.0, "wind": 25.0}).conclusions in (
+        ("take umbrella", "STAY IN"),
+        ("STAY IN", "take umbrella"),
+    )
+    assert run(capsys, "test", one, csv)[0] == 0  # every case and every cornerstone
+    assert run(capsys, "lint", one)[0] == 0
+    assert run(capsys, "fit", two, "--kind", "multiple", "--cases", csv)[0] == 0
+    assert two.read_text() == text  # same cases, same tree
+
+
+def test_fit_extends_an_mcrdr_file_and_keeps_its_cornerstones(kb_file, tmp_path, capsys):
+    csv = tmp_path / "cases.csv"
+    # stop GO RIGHT where the car is far left and slow; add DO NOTHING where it stands still
+    csv.write_text(
+        "position,velocity,expected\n-1.15,-0.01,GO LEFT\n-0.5,0,DO NOTHING\n-0.5,0.01,GO RIGHT\n"
+        "0.55,0.01,EXPLORE\n-1.15,0.02,GO RIGHT\n"
+    )
+    before = len(parse(kb_file.read_text()))
+    code, out, _ = run(capsys, "fit", kb_file, "--cases", csv)
+    kb = parse(kb_file.read_text())
+    assert code == 1, out  # -1.15,-0.01 is the cornerstone of GO RIGHT's rule: it stays wrong, said so
+    assert "cornerstone of line" in out and len(kb) > before
+    assert classify_all(kb, {"position": -0.5, "velocity": 0.0}).conclusions == ("DO NOTHING",)
+    assert all(o.passed for o in __import__("rdrkit.authoring.testing", fromlist=["x"]).run_tests(kb))
 
 
 def test_the_classify_example_in_docs_language_md_is_what_classify_prints(capsys, monkeypatch):
@@ -323,3 +379,24 @@ def test_a_rule_added_from_python_reads_a_header_category_as_the_file_does():
         single, {"weather": "snow", "temperature": 1}, parse_condition("weather != rain"), "STAY IN"
     )
     assert parse(format_checked(added.kb)) == added.kb
+
+
+def test_fit_writes_mcrdr_rules_into_the_file_s_own_layout(tmp_path, capsys):
+    kb_file, csv = tmp_path / "mine.rdr", tmp_path / "cases.csv"
+    own = (
+        "@env rdrkit/MountainCar-v0\n@kind multiple\n# a hand-written file: comments and four spaces\n"
+        "IF TRUE: EXPLORE\n    IF velocity > 0: GO RIGHT   # right when moving right\n"
+        "        @cornerstone position=-0.5, velocity=0.01\n        IF position > 0.5: STOP\n"
+        "            @cornerstone position=0.55, velocity=0.01\n    IF velocity < 0: GO LEFT\n"
+        "        @cornerstone position=-0.5, velocity=-0.01\n# the end\n"
+    )
+    kb_file.write_text(own)
+    csv.write_text("position,velocity,expected\n-0.5,0,DO NOTHING\n-1.0,0.0,GO RIGHT\n0.55,0.02,DO NOTHING\n")
+    code, out, err = run(capsys, "fit", kb_file, "--cases", csv)
+    assert code == 0 and "could not be placed" not in err, (out, err)
+    text = kb_file.read_text()
+    kept = [ln for ln in text.splitlines() if "@added" not in ln]
+    assert own.splitlines()[:10] == kept[:10] and text.endswith("# the end\n")  # every old line as it was
+    new = [ln for ln in text.splitlines() if ln not in own.splitlines()]
+    assert new and all(ln.startswith("    ") for ln in new)  # at the file's own four spaces
+    assert run(capsys, "test", kb_file, csv)[0] == 0

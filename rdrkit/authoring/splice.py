@@ -1,7 +1,9 @@
 """Writing the rules ``fit`` added into the file's own text, leaving every other line alone.
 
 Adding rules only fills empty slots, so each new subtree goes in at one place: under a leaf,
-after its parent's TRUE subtree, or over a ``NO TRUE NODE``/``NO FALSE NODE`` placeholder.
+after its parent's TRUE subtree, or over a ``NO TRUE NODE``/``NO FALSE NODE`` placeholder
+(under ``@kind multiple``: a rule's first child under it, a next sibling after the subtree of
+the last one, at its indentation).
 It is written in the canonical layout at the indentation the file uses. The result must
 read back as exactly the new tree, or ``splice_rules`` returns None and the caller writes
 the canonical layout of the whole file instead (``format_checked``).
@@ -48,13 +50,17 @@ def _subtree_end(lines: list[str], root: Node) -> int:
     return end
 
 
-def _render(node: Node, indent: str, unit: str) -> list[str]:
+def _render(node: Node, indent: str, unit: str, multiple: bool = False) -> list[str]:
+    from rdrkit.kb import Header
     from rdrkit.syntax import format_kb, source_lines
     from rdrkit.syntax.formatter import INDENT
 
-    text = format_kb(KnowledgeBase(root=replace(node, comments=node.comments)))
+    header = Header(kind="multiple") if multiple else Header()  # MCRDR: siblings at one depth
+    text = format_kb(KnowledgeBase(root=replace(node, comments=node.comments), header=header))
     out = []
     for ln in source_lines(text):
+        if multiple and ln.startswith("@kind"):
+            continue
         body = ln.lstrip(" ")
         depth = (len(ln) - len(body)) // len(INDENT)
         out.append(indent + unit * depth + body)
@@ -78,7 +84,12 @@ def splice_rules(text: str, old: KnowledgeBase, new: KnowledgeBase) -> str | Non
         if parent.span is None:
             return None
         indent = lines[parent.span.line - 1][: parent.span.column - 1] + unit
-        body = _render(new.node_at(path), indent, unit)
+        if new.header.multiple and path[-1] == "F":  # the next sibling: after the last one's subtree
+            indent = indent[: len(indent) - len(unit)]
+            start = _subtree_end(lines, parent)
+            edits.setdefault(start, []).append((True, start, _render(new.node_at(path), indent, unit, True)))
+            continue
+        body = _render(new.node_at(path), indent, unit, new.header.multiple)
         start = _block_end(lines, parent)
         if path[-1] == "F":
             if parent.true is not None:

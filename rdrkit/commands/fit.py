@@ -6,7 +6,9 @@ default; ``rules:mc_full`` or a simulated user's name), whose rule is added the 
 rules are written into the file's own text (every other line unchanged) through the verified
 writer (``rdrkit.rewrite.write_verified``: it must read back as the new tree, keeps line ends
 and byte-order mark, refuses when the file changed meanwhile); a new file gets the ``--env``
-schema as its header. Exit 0 when every case is right, 1 when some are still
+schema as its header. A ``@kind multiple`` file (or a new one with ``--kind multiple``) is fitted
+by MCRDR practice with the built-in expert (``rdrkit.authoring.fit_multiple``): an ``expected``
+cell lists a case's conclusions, ``A|B``. Exit 0 when every case is right, 1 when some are still
 wrong, 2 on usage or input errors.
 """
 
@@ -17,7 +19,7 @@ import os
 import sys
 
 from rdrkit.commands.check import report_error, use_color
-from rdrkit.errors import RdrkitError
+from rdrkit.errors import RdrkitError, RdrValueError
 
 __all__ = ["add_arguments", "run"]
 
@@ -50,6 +52,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--output", "-o", metavar="FILE", help="write the result to FILE and leave KB unchanged"
+    )
+    parser.add_argument(
+        "--kind",
+        choices=("single", "multiple"),
+        help="for a new KB: single (default) or multiple classification (MCRDR, expected cells A|B)",
     )
     parser.add_argument("--dry-run", action="store_true", help="report, write nothing")
     add_color_option(parser)
@@ -100,9 +107,20 @@ def run(args: argparse.Namespace) -> int:
         else:
             header = schema_of(None, args.env).header if args.env else None
             kb = KnowledgeBase(header=header, source=args.file) if header else KnowledgeBase(source=args.file)
-        from rdrkit.multiple import require_single
+            if args.kind == "multiple":
+                from dataclasses import replace
 
-        require_single(kb, "rdrkit fit (use rdrkit correct to add MCRDR rules case by case)")
+                kb = replace(kb, header=replace(kb.header, kind="multiple"))
+        if args.kind is not None and original is not None and (args.kind == "multiple") != kb.header.multiple:
+            raise RdrValueError(
+                f"--kind {args.kind}: {args.file} exists and is @kind {'multiple' if kb.header.multiple else 'single'}; "
+                "--kind is for a new file"
+            )
+        if kb.header.multiple and args.expert != "auto":
+            raise RdrValueError(
+                f"--expert {args.expert}: the simulated users answer single classification; "
+                f"{args.file} is @kind multiple, which fit builds with the built-in expert (--expert auto)"
+            )
         schema = schema_of(kb, args.env)
         cases = read_cases(args.cases, schema.features, schema.conclusions)
         expert = expert_for(args.expert, schema.env or kb.header.env, args.seed)
@@ -127,7 +145,12 @@ def run(args: argparse.Namespace) -> int:
         kb = replace(kb, header=replace(kb.header, features=declared_features(cases)))
         schema = schema_of(kb, args.env)
     warn_outside_working_ranges(cases, schema.features)
-    report = fit(kb, cases, expert, features=schema.features, max_passes=args.max_passes)
+    if kb.header.multiple:
+        from rdrkit.authoring.fit_multiple import fit_multiple
+
+        report = fit_multiple(kb, cases, features=schema.features, max_passes=args.max_passes)
+    else:
+        report = fit(kb, cases, expert, features=schema.features, max_passes=args.max_passes)
     print(
         f"{args.file}: added {report.added} rule{'s' if report.added != 1 else ''} "
         f"({report.passes} pass{'es' if report.passes != 1 else ''}, expert {expert.name}); "

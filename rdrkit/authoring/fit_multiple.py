@@ -1,0 +1,208 @@
+"""``rdrkit fit`` on a ``@kind multiple`` knowledge base: MCRDR rules from labelled cases.
+
+Each case whose set of conclusions is not its ``expected`` cell's (``A|B``; the no-advice
+conclusion for none) is corrected by MCRDR practice (``rdrkit.multiple.corrections``): a wrong
+conclusion is stopped or replaced by an exception under the rule that gave it, a missing one
+is added under the root. The built-in expert writes each rule's condition:
+
+1. the candidates are the teaching session's suggestions for how the case differs from the
+   cornerstone of the rule the new one goes under (from the ends of each range at the root),
+   then the data-driven cut per number feature (``rdrkit.authoring.expert.best_cuts``), then an
+   exact cut;
+2. each is tried on the cases that reach its place (those whose path holds the parent): the
+   one that leaves the most of them right wins, the suggestion order breaking ties;
+3. while the rule would change some rule's cornerstone's conclusions (MCRDR's review), it is
+   narrowed by a condition that holds on the case and not on that cornerstone (up to eight
+   times); a case no condition can tell from a cornerstone is left wrong, with the reason.
+
+Passes repeat until every case is right, no rule could be added, or ``max_passes``. An empty
+tree first gets the root ``IF 1 == 1 : <no-advice>``. Same cases, same tree: nothing is random.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from rdrkit.authoring.cases import LabelledCase
+from rdrkit.authoring.fit import FitReport
+from rdrkit.authoring.testing import expected_set
+from rdrkit.conditions import And, Compare, Condition, Number, evaluate
+from rdrkit.errors import CornerstoneConflictError, MissingFeatureError, RdrValueError, RuleDoesNotHoldError
+from rdrkit.kb import Case, FeatureSpec, KnowledgeBase, Node, Provenance
+
+__all__ = ["fit_multiple"]
+
+_NARROWINGS = 8
+
+
+def _got(kb: KnowledgeBase, case: Case) -> str:
+    from rdrkit.multiple import classify_all
+
+    return "|".join(classify_all(kb, case).conclusions) or kb.no_advice
+
+
+def _right(kb: KnowledgeBase, lc: LabelledCase) -> bool:
+    return expected_set(_got(kb, lc.case)) == expected_set(lc.expected)
+
+
+def _holds(condition: Condition, case: Case) -> bool:
+    try:
+        return evaluate(condition, case)
+    except (KeyError, MissingFeatureError, RdrValueError):
+        return False
+
+
+def _candidates(
+    kb: KnowledgeBase,
+    lc: LabelledCase,
+    parent: str,
+    conclusion: str,
+    neighbours: list[LabelledCase],
+    features: tuple[FeatureSpec, ...],
+) -> list[Condition]:
+    from rdrkit.authoring.expert import Query, best_cuts, exact_cuts
+    from rdrkit.engine import classify
+    from rdrkit.multiple import STOP
+    from rdrkit.tui.rulecheck import suggest_conditions
+
+    cornerstone = kb.node_at(parent).cornerstone if parent else None
+    blank = KnowledgeBase(source=kb.source)  # the suggestions' ranking reads a binary tree: none here
+    found = [s.condition for s in suggest_conditions(blank, lc.case, cornerstone, features, limit=64)]
+    wrong = kb.node_at(parent).conclusion if parent else None
+    # For best_cuts: a neighbour the rule would fix is "+", one it would break "-".
+    signs = []
+    for n in neighbours:
+        want = expected_set(n.expected)
+        fixes = (wrong is not None and wrong not in want) if conclusion == STOP else conclusion in want
+        signs.append((n.case, "+" if fixes else "-"))
+    query = Query(blank, lc.case, "+", "-", cornerstone, classify(blank, lc.case), features, tuple(signs))
+    found += best_cuts(query) if signs else []
+    found += exact_cuts(query)
+    out, seen = [], set()
+    for c in found:
+        if (
+            _holds(c, lc.case)
+            and not (cornerstone is not None and _holds(c, cornerstone))
+            and repr(c) not in seen
+        ):
+            seen.add(repr(c))
+            out.append(c)
+    return out
+
+
+def _narrowed(
+    kb: KnowledgeBase,
+    lc: LabelledCase,
+    condition: Condition,
+    conclusion: str,
+    parent: str,
+    features: tuple[FeatureSpec, ...],
+    provenance: Provenance,
+) -> tuple[KnowledgeBase | None, str]:
+    """The tree with the rule added, narrowed until no cornerstone changes; else (None, why)."""
+    from rdrkit.multiple import add_rule
+    from rdrkit.tui.rulecheck import suggest_conditions
+
+    blank = KnowledgeBase(source=kb.source)
+    for _ in range(_NARROWINGS + 1):
+        try:
+            done = add_rule(kb, lc.case, condition, conclusion, parent=parent, accept_cornerstone_change=True)
+        except (RuleDoesNotHoldError, CornerstoneConflictError, RdrValueError) as err:
+            return None, f"the rule was refused: {err}"
+        if not done.changes:
+            return add_rule(kb, lc.case, condition, conclusion, parent=parent, provenance=provenance).kb, ""
+        other = done.changes[0].cornerstone
+        more = [
+            s.condition
+            for s in suggest_conditions(blank, lc.case, other, features, limit=8)
+            if not _holds(s.condition, other)
+        ]
+        if not more:
+            line = kb.node_at(done.changes[0].path).line or "?"
+            return None, f"no condition tells it from the cornerstone of line {line}, which it would change"
+        parts = condition.operands if isinstance(condition, And) else (condition,)
+        condition = And((*parts, more[0]))
+    return None, f"the rule still changed cornerstones after {_NARROWINGS} narrowings"
+
+
+def _score(kb: KnowledgeBase, neighbours: list[LabelledCase]) -> int:
+    return sum(_right(kb, n) for n in neighbours)
+
+
+def fit_multiple(
+    kb: KnowledgeBase,
+    cases: Sequence[LabelledCase],
+    *,
+    features: tuple[FeatureSpec, ...] = (),
+    max_passes: int = 20,
+) -> FitReport:
+    """Add MCRDR rules to ``kb`` (``@kind multiple``) until ``cases`` get their conclusion sets."""
+    from rdrkit.multiple import classify_all, corrections
+
+    if not kb.header.multiple:
+        raise RdrValueError(
+            f"{kb.source} is not @kind multiple; rdrkit.authoring.fit.fit builds a single tree"
+        )
+    if not features:
+        from rdrkit.authoring.schema import schema_of
+
+        features = schema_of(kb, None).features
+    added = 0
+    if kb.root is None:
+        one = Number(1.0, "1")
+        root = Node(
+            Compare(one, "==", one), kb.no_advice, provenance=Provenance(by="fit:auto", note="default rule")
+        )
+        kb = kb.replace_node("", root)
+        added = 1
+    declined: dict[int, str] = {}
+    passes = 0
+    while passes < max_passes:
+        passes += 1
+        progress = False
+        for i, lc in enumerate(cases):
+            if i in declined or _right(kb, lc):
+                continue
+            wanted = [w.strip() for w in lc.expected.split("|") if w.strip()]
+            for _ in range(2 * len(wanted) + 2 * len(classify_all(kb, lc.case).paths) + 2):
+                steps = corrections(kb, lc.case, wanted)
+                if not steps or _right(kb, lc):
+                    break
+                step = steps[0]
+                neighbours = [
+                    n
+                    for j, n in enumerate(cases)
+                    if j != i and step.parent in classify_all(kb, n.case).satisfied
+                ]
+                best: tuple[int, int, KnowledgeBase] | None = None
+                under = kb.node_at(step.parent)
+                why = (
+                    f"no condition holds on the case and not on the cornerstone of line {under.line or '?'}"
+                    if step.parent and under.cornerstone is not None
+                    else "no condition holds on the case"
+                )
+                provenance = Provenance(by="fit:auto", note=lc.where)
+                for rank, cond in enumerate(
+                    _candidates(kb, lc, step.parent, step.conclusion, neighbours, features)
+                ):
+                    new, reason = _narrowed(kb, lc, cond, step.conclusion, step.parent, features, provenance)
+                    if new is None:
+                        why = reason
+                        continue
+                    key = (_score(new, neighbours), -rank)
+                    if best is None or key > best[:2]:
+                        best = (key[0], key[1], new)
+                if best is None:
+                    declined[i] = why
+                    break
+                kb = best[2]
+                added += 1
+                progress = True
+        if not progress:
+            break
+    wrong = tuple(
+        (lc, declined.get(i, f"still {_got(kb, lc.case)} after {passes} passes"))
+        for i, lc in enumerate(cases)
+        if not _right(kb, lc)
+    )
+    return FitReport(kb, added, passes, len(cases) - len(wrong), len(cases), wrong)
