@@ -127,3 +127,19 @@ def test_schema_names_lets_a_names_file_name_the_codes_check_accepts(tmp_path, c
     # a paper environment's built-in schema is what its rules read: no names over its Booleans
     kb.write_text("@env rdrkit/SelfDrivingCar-v0\n@feature front category {no, yes}\nIF TRUE: EXPLORE\n")
     assert main(["check", str(kb)]) == 1
+
+
+def test_diff_of_an_env_only_file_reads_category_values_as_values(tmp_path, capsys):
+    kb = tmp_path / "taxi.rdr"
+    kb.write_text(ENV_ONLY)
+    assert main(["diff", str(kb), str(TAXI)]) == 1
+    out = capsys.readouterr().out
+    witnesses = [ln.strip()[len("e.g. ") :] for ln in out.splitlines() if ln.strip().startswith("e.g. ")]
+    assert witnesses
+    for w in witnesses:  # every witness is a Taxi case: its four features, no feature 'red'
+        assert [pair.split("=")[0] for pair in w.split(", ")] == [
+            "taxi-row",
+            "taxi-col",
+            "passenger",
+            "destination",
+        ], w

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rdrkit.conditions import FeatureTest, features_read, walk
+from rdrkit.conditions import FeatureTest, features_read, resolve_categories, walk
 from rdrkit.errors import RdrValueError
 from rdrkit.kb import Case, FeatureSpec, KnowledgeBase, Node
 from rdrkit.lint import regions as rg
@@ -39,6 +39,29 @@ class Change:
     new_line: int | None
 
 
+def _declared(kb: KnowledgeBase) -> tuple[FeatureSpec, ...]:
+    """A header's features, or those of the environment its ``@env`` names (as check reads it)."""
+    if kb.header.features:
+        return kb.header.features
+    from rdrkit.authoring.schema import named_env_schema
+
+    named = named_env_schema(kb.header.env)
+    return () if named is None else tuple(named.features)
+
+
+def _names(domain: Domain, *kbs: KnowledgeBase) -> list[str]:
+    """The features the trees read, in order; a category's value is not one (``passenger == red``
+    of a file that names its categories only through ``@env``)."""
+    return list(
+        dict.fromkeys(
+            n
+            for kb in kbs
+            for _, node in kb.nodes()
+            for n in features_read(resolve_categories(node.condition, domain.categories))
+        )
+    )
+
+
 def domain_for(features: tuple[FeatureSpec, ...], *kbs: KnowledgeBase) -> Domain:
     """The feature space: ``features`` (or the headers' declarations, intersected), Booleans inferred.
 
@@ -46,7 +69,7 @@ def domain_for(features: tuple[FeatureSpec, ...], *kbs: KnowledgeBase) -> Domain
     """
     regions: dict[str, rg.Region] = {}
     types: dict[str, set[str]] = {}
-    specs = list(features) or [f for kb in kbs for f in kb.header.features]
+    specs = list(features) or [f for kb in kbs for f in _declared(kb)]
     categories: dict[str, tuple[str, ...]] = {}
     for spec in specs:
         if spec.categories is not None:
@@ -134,18 +157,11 @@ def semantic_diff(
     if old.header.multiple or new.header.multiple:
         from rdrkit.authoring.semdiff_multiple import multiple_diff
 
-        names = list(
-            dict.fromkeys(
-                n for kb in (old, new) for _, node in kb.nodes() for n in features_read(node.condition)
-            )
-        )
-        return multiple_diff(old, new, domain, names)
+        return multiple_diff(old, new, domain, _names(domain, old, new))
     sigs = _Signatures(domain)
     sigs.add(old)
     sigs.add(new)
-    names = list(
-        dict.fromkeys(n for kb in (old, new) for _, node in kb.nodes() for n in features_read(node.condition))
-    )
+    names = _names(domain, old, new)
     found: dict[tuple, list] = {}
     # (context, old node, old last-held, new node, new last-held)
     stack: list[tuple[Context, Node | None, Node | None, Node | None, Node | None]] = [
