@@ -109,16 +109,28 @@ def _narrowed(
             done = add_rule(kb, lc.case, condition, conclusion, parent=parent, accept_cornerstone_change=True)
         except (RuleDoesNotHoldError, CornerstoneConflictError, RdrValueError) as err:
             return None, f"the rule was refused: {err}"
-        if not done.changes:
-            return add_rule(kb, lc.case, condition, conclusion, parent=parent, provenance=provenance).kb, ""
-        other = done.changes[0].cornerstone
+        # A cornerstone that is the case itself (a rule added for it in an earlier step) is meant
+        # to change: the case is being corrected.
+        changes = [c for c in done.changes if c.cornerstone != lc.case]
+        if not changes:
+            new = add_rule(
+                kb,
+                lc.case,
+                condition,
+                conclusion,
+                parent=parent,
+                provenance=provenance,
+                accept_cornerstone_change=True,
+            )
+            return new.kb, ""
+        other = changes[0].cornerstone
         more = [
             s.condition
             for s in suggest_conditions(blank, lc.case, other, features, limit=8)
             if not _holds(s.condition, other)
         ]
         if not more:
-            line = kb.node_at(done.changes[0].path).line or "?"
+            line = kb.node_at(changes[0].path).line or "?"
             return None, f"no condition tells it from the cornerstone of line {line}, which it would change"
         parts = condition.operands if isinstance(condition, And) else (condition,)
         condition = And((*parts, more[0]))
