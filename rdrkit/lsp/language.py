@@ -40,6 +40,10 @@ def hover(analysis: Analysis, line: int, column: int) -> str | None:
     if owner is not None:
         values = ", ".join(owner.categories or ())
         return f"**{word}**: a value of the category **{owner.name}** ({values})\n\n_declared by {analysis.schema.origin}_"
+    kind = _HEADER_KIND.match(text.strip())
+    if kind is not None and text.strip().split()[-1] in _KINDS:
+        name = text.strip().split()[-1]
+        return f'**@kind {name}**: {_KINDS[name]}\n\n(docs/language.md, "Multiple classification")'
     found = analysis.rule_at(line)
     return None if found is None else _rule_hover(analysis, *found)
 

@@ -52,3 +52,11 @@ def test_the_outline_of_a_deep_mcrdr_tree_is_bounded() -> None:
     while node.children:
         level, node = level + 1, node.children[-1]
     assert level == MAX_NESTING
+
+
+def test_hover_on_the_kind_line_says_what_it_means() -> None:
+    a = analyse("@kind multiple\nIF TRUE: EXPLORE\n", "m.rdr")
+    said = hover(a, 1, 8)
+    assert said is not None and "every child is an exception" in said
+    single = hover(analyse("@kind single\nIF TRUE: EXPLORE\n", "s.rdr"), 1, 8)
+    assert single is not None and "binary tree" in single
