@@ -103,16 +103,25 @@ def comments_of(kb: KnowledgeBase) -> Counter[str]:
 
 
 def _rename_condition(c: Condition, names: dict[str, str]) -> Condition:
-    from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Not, Or
+    """``c`` with its features renamed, and its category values (a value fix: ``gren`` -> ``green``)."""
+    from rdrkit.conditions import And, Compare, Feature, FeatureTest, Group, Member, Not, Or, Symbol
 
     if isinstance(c, FeatureTest):
         return replace(c, name=names.get(c.name, c.name))
     if isinstance(c, Compare):
         sides = [
-            replace(s, name=names.get(s.name, s.name)) if isinstance(s, Feature) else s
+            replace(s, name=names.get(s.name, s.name)) if isinstance(s, (Feature, Symbol)) else s
             for s in (c.left, c.right)
         ]
         return replace(c, left=sides[0], right=sides[1])
+    if isinstance(c, Member):
+        items = tuple(
+            replace(i, name=names.get(i.name, i.name)) if isinstance(i, (Feature, Symbol)) else i
+            for i in c.items
+        )
+        return replace(
+            c, feature=replace(c.feature, name=names.get(c.feature.name, c.feature.name)), items=items
+        )
     if isinstance(c, Not):
         return replace(c, operand=_rename_condition(c.operand, names))
     if isinstance(c, Group):

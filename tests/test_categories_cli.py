@@ -143,3 +143,27 @@ def test_diff_of_an_env_only_file_reads_category_values_as_values(tmp_path, caps
             "passenger",
             "destination",
         ], w
+
+
+def test_a_misspelt_category_value_has_an_unsafe_fix_that_lint_applies_checked(tmp_path, capsys):
+    kb = tmp_path / "taxi.rdr"
+    kb.write_text(
+        "@env Taxi-v3\n@kind multiple\nIF TRUE: EXPLORE\n  IF passenger == gren: PICKUP\n"
+        "  IF passenger in {red, yelow} AND destination != yelow: NORTH\n    IF passenger != gren: STOP\n"
+    )
+    assert main(["lint", "--fix", str(kb)]) == 1  # a guess: not applied without --unsafe-fixes
+    assert "hidden fixes can be enabled with the --unsafe-fixes option" in capsys.readouterr().out
+    main(["lint", "--fix", "--unsafe-fixes", str(kb)])
+    text = kb.read_text()
+    # every misspelling of the category's value, each by its own category's values
+    assert "passenger == green" in text and "passenger != green" in text
+    assert "passenger in {red, yellow}" in text and "destination != yellow" in text
+    capsys.readouterr()
+    assert main(["check", str(kb)]) == 0
+    # a header category: the value is a value there too
+    own = tmp_path / "w.rdr"
+    own.write_text(
+        "@kind multiple\n@feature w category {dry, wet}\n@conclusion GO LEFT\nIF TRUE: EXPLORE\n  IF w == wett OR w in {wett}: GO LEFT\n"
+    )
+    main(["lint", "--fix", "--unsafe-fixes", str(own)])
+    assert "IF w == wet OR w in {wet}: GO LEFT" in own.read_text()

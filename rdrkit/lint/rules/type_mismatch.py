@@ -38,7 +38,7 @@ from rdrkit.errors import did_you_mean
 from rdrkit.kb import FeatureSpec
 from rdrkit.lint import regions as rg
 from rdrkit.lint.context import LintContext
-from rdrkit.lint.finding import Finding, Fix
+from rdrkit.lint.finding import Edit, Finding, Fix
 from rdrkit.lint.rule import Rule, Sample
 
 __all__ = ["RULE"]
@@ -89,8 +89,27 @@ def _category_findings(ctx: LintContext, c: Compare | Member, spec: FeatureSpec)
                 ctx.file,
                 v.span or c.span,
                 f"{v.name} is not a category of '{name}' in {ctx.schema.origin} ({', '.join(values)})",
+                fix=_value_fix(ctx, name, v.name, guess) if guess else None,
                 help=f"did you mean {guess}?" if guess else f"its categories are {', '.join(values)}",
             )
+
+
+def _value_fix(ctx: LintContext, feature: str, bad: str, guess: str) -> Fix | None:
+    """Replace every ``bad`` value of ``feature`` with ``guess`` (a guess: unsafe), not only this one."""
+    spans = [
+        v.span
+        for _, syntax, _, name, kind in ctx.uses
+        if kind == "category" and name == feature
+        for v in _values(syntax)
+        if not isinstance(v, Number) and v.name == bad
+    ]
+    known = [s for s in spans if s is not None]
+    if not known or len(known) != len(spans):
+        return None
+    edits = tuple(Edit(s.line, s.column, s.end_line, s.end_column, guess) for s in known)
+    return Fix(
+        f"replace every '{bad}' of {feature} with '{guess}'", edits, safe=False, renames=((bad, guess),)
+    )
 
 
 def _mismatch(ctx: LintContext, syntax: object, name: str, kind: str, expected: str, where: str) -> Finding:
