@@ -167,3 +167,12 @@ def test_a_misspelt_category_value_has_an_unsafe_fix_that_lint_applies_checked(t
     )
     main(["lint", "--fix", "--unsafe-fixes", str(own)])
     assert "IF w == wet OR w in {wet}: GO LEFT" in own.read_text()
+
+
+def test_a_misspelt_feature_read_by_a_set_test_is_renamed_by_its_fix(tmp_path, capsys):
+    kb = tmp_path / "g.rdr"
+    kb.write_text(
+        "@feature gear number [1, 3] {1, 2, 3}\n@conclusion X\nIF TRUE : EXPLORE\n  IF geer in {1, 2} : X\n"
+    )
+    main(["lint", "--fix", "--unsafe-fixes", str(kb)])
+    assert "IF gear in {1, 2} : X" in kb.read_text(), capsys.readouterr()  # the verified write refused it
