@@ -400,3 +400,35 @@ def test_fit_writes_mcrdr_rules_into_the_file_s_own_layout(tmp_path, capsys):
     new = [ln for ln in text.splitlines() if ln not in own.splitlines()]
     assert new and all(ln.startswith("    ") for ln in new)  # at the file's own four spaces
     assert run(capsys, "test", kb_file, csv)[0] == 0
+
+
+def _taxi_moves(n: int) -> str:
+    """Taxi states labelled with every move towards the passenger (or the destination)."""
+    import random
+
+    from rdrkit.envs.schemas import schema_for
+
+    schema, rnd = schema_for("Taxi-v3"), random.Random(0)
+    stands = {"red": (0, 0), "green": (0, 4), "yellow": (4, 0), "blue": (4, 3)}
+    rows = ["taxi-row,taxi-col,passenger,destination,expected"]
+    for _ in range(n):
+        c = schema.case_from_observation(rnd.randrange(500))
+        r, col, p, d = int(c["taxi-row"]), int(c["taxi-col"]), c["passenger"], c["destination"]
+        tr, tc = stands[d] if p == "in-taxi" else stands[p]
+        acts = [
+            a
+            for a, go in (("SOUTH", r < tr), ("NORTH", r > tr), ("EAST", col < tc), ("WEST", col > tc))
+            if go
+        ]
+        rows.append(f"{r},{col},{p},{d},{'|'.join(acts) or ('DROPOFF' if p == 'in-taxi' else 'PICKUP')}")
+    return "\n".join(rows) + "\n"
+
+
+def test_fit_of_taxi_s_acceptable_moves_is_lint_clean(tmp_path, capsys):
+    # A cut beyond a feature's values (`taxi-row < 4.5` of 0..4) is always true: no rule is made of it.
+    csv, kb = tmp_path / "moves.csv", tmp_path / "taxi.rdr"
+    csv.write_text(_taxi_moves(80))
+    code, out, err = run(capsys, "fit", kb, "--env", "Taxi-v3", "--kind", "multiple", "--cases", csv)
+    assert code == 0 and "accuracy 80/80" in out, (out, err)
+    assert run(capsys, "lint", kb)[0] == 0
+    assert run(capsys, "test", kb, csv)[0] == 0

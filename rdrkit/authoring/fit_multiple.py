@@ -8,7 +8,8 @@ is added under the root. The built-in expert writes each rule's condition:
 1. the candidates are the teaching session's suggestions for how the case differs from the
    cornerstone of the rule the new one goes under (from the ends of each range at the root),
    then the data-driven cut per number feature (``rdrkit.authoring.expert.best_cuts``), then an
-   exact cut;
+   exact cut; a cut that is the same over a feature's values or range (``taxi-row < 4.5`` of
+   0..4, lint's RDR204) is not one;
 2. each is tried on the cases that reach its place (those whose path holds the parent): the
    one that leaves the most of them right wins, the suggestion order breaking ties;
 3. while the rule would change some rule's cornerstone's conclusions (MCRDR's review), it is
@@ -26,7 +27,7 @@ from collections.abc import Sequence
 from rdrkit.authoring.cases import LabelledCase
 from rdrkit.authoring.fit import FitReport
 from rdrkit.authoring.testing import expected_set
-from rdrkit.conditions import And, Compare, Condition, Number, evaluate
+from rdrkit.conditions import And, Compare, Condition, Feature, Number, evaluate
 from rdrkit.errors import CornerstoneConflictError, MissingFeatureError, RdrValueError, RuleDoesNotHoldError
 from rdrkit.kb import Case, FeatureSpec, KnowledgeBase, Node, Provenance
 
@@ -79,7 +80,10 @@ def _candidates(
     found += best_cuts(query) if signs else []
     found += exact_cuts(query)
     out, seen = [], set()
+    specs = {f.name: f for f in features}
     for c in found:
+        if _constant(c, specs):
+            continue  # a cut beyond the values (`taxi-row < 4.5` of 0..4): lint's RDR204, no rule
         if (
             _holds(c, lc.case)
             and not (cornerstone is not None and _holds(c, cornerstone))
@@ -88,6 +92,37 @@ def _candidates(
             seen.add(repr(c))
             out.append(c)
     return out
+
+
+def _constant(condition: Condition, specs: dict[str, FeatureSpec]) -> bool:
+    """Whether some comparison of a number feature with a number in ``condition`` (itself or one
+    of its AND's parts) is the same over all the feature's values: lint's RDR204."""
+    import operator
+
+    ops = {
+        "<": operator.lt,
+        "<=": operator.le,
+        ">": operator.gt,
+        ">=": operator.ge,
+        "==": operator.eq,
+        "!=": operator.ne,
+    }
+    parts = condition.operands if isinstance(condition, And) else (condition,)
+    for c in parts:
+        if not (isinstance(c, Compare) and isinstance(c.left, Feature) and isinstance(c.right, Number)):
+            continue
+        spec = specs.get(c.left.name)
+        if spec is None or spec.type != "number" or c.op not in ops:
+            continue
+        k, op = c.right.value, ops[c.op]
+        if spec.values:
+            if len({op(float(v), k) for v in spec.values}) == 1:
+                return True
+        elif spec.low is not None and spec.high is not None:
+            inside = spec.low < k < spec.high if c.op not in ("==", "!=") else spec.low <= k <= spec.high
+            if not inside and op(spec.low, k) == op(spec.high, k):
+                return True
+    return False
 
 
 def _narrowed(
