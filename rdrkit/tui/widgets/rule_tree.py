@@ -33,11 +33,12 @@ def tree_text(
     figures: dict[str, Any] | None = None,
     width: int | None = None,
 ) -> Text:
-    """The tree, one rule a line; rules on the path marked held (✓) or not (✗).
+    """The tree, a rule a line; rules on the path marked held (✓) or not (✗).
 
     The classification node has a bar behind it; the slot where a new rule would go is shown
-    as a line of its own. A rule's figures go on a line under it where the rule and its
-    figures would not fit in ``width`` together (the pane cut them off).
+    as a line of its own. Fitted to ``width`` (the pane cut off what went past it): a rule
+    longer than that goes on under itself, and its figures go under it where the two would
+    not fit side by side.
     """
     held = {} if result is None else {t.path: t.held for t in result.trace}
     cls_path = None if result is None else result.classification_path
