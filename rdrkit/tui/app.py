@@ -271,7 +271,13 @@ class TeachApp(FileGuard, App[int]):
             followed = getattr(record, "chosen_by", None) == "advice"
             margin = advice_margin(trainer, o, self.schema)
             self.telemetry.on_step(
-                o, followed, float(getattr(record, "reward", 0.0)), over, self.session.kb.no_advice, margin
+                o,
+                followed,
+                float(getattr(record, "reward", 0.0)),
+                over,
+                self.session.kb.no_advice,
+                margin,
+                getattr(trainer, "trials", None),
             )
         if self.advisor.breakpoints:  # only a crash breakpoint looks (gymnasium's unwrapped is a walk)
             env = getattr(trainer, "env", None)

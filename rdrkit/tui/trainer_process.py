@@ -235,7 +235,13 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
         if advisor.last is not None:
             margin = advice_margin(trainer, advisor.last, schema)
             telemetry.on_step(
-                advisor.last, record.chosen_by == "advice", float(record.reward), over, no_advice, margin
+                advisor.last,
+                record.chosen_by == "advice",
+                float(record.reward),
+                over,
+                no_advice,
+                margin,
+                getattr(trainer, "trials", None),
             )
         if advisor.breakpoints:  # only a crash breakpoint looks (gymnasium's unwrapped is a walk)
             env = getattr(trainer, "env", None)

@@ -1,7 +1,8 @@
 """The rule browser (``t``): every rule with what it does, to edit, delete, undo and redo.
 
-Each row: the line, the rule's telemetry (fired, followed, and how the agent's own Q-values
-rate the advised action where the rule fired), refreshed as training goes, the rule
+Each row: the line, the rule's telemetry (fired, followed, the follow gain: the mean return
+after following it minus after passing it by where it fired, or its trial's comparison; and
+the Q-margin of the advised action), refreshed as training goes, the rule
 (indented by depth), who added it and its cornerstone; the line under the table says it in
 words for the rule under the cursor.
 """
@@ -17,7 +18,7 @@ from textual.widgets import DataTable, Static
 from rdrkit.kb import KnowledgeBase
 from rdrkit.tui.highlight import case_text, rule_line
 from rdrkit.tui.messages import BrowserAsks
-from rdrkit.tui.telemetry import RuleFigures
+from rdrkit.tui.telemetry import RuleFigures, gain_cell
 from rdrkit.tui.widgets.footer import Footer
 
 __all__ = ["RuleBrowserScreen"]
@@ -65,7 +66,7 @@ class RuleBrowserScreen(Screen[None]):
         table = self.query_one(DataTable)
         # The figures before the rule: a rule can be wider than the screen (Taxi's are), and
         # what the agent makes of it stays in sight.
-        table.add_columns("line", "fired", "followed", "agent rates it", "rule", "by", "cornerstone")
+        table.add_columns("line", "fired", "followed", "follow gain", "Q margin", "rule", "by", "cornerstone")
         self.fill()
         table.focus()
 
@@ -83,6 +84,7 @@ class RuleBrowserScreen(Screen[None]):
                 str(node.line or ""),
                 str(f.fired),
                 str(f.followed),
+                gain_cell(f),
                 "" if margin is None else f"{margin:+.3g}",
                 Text("  " * len(path)) + rule,
                 prov.by if prov else "",

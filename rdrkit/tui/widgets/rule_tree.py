@@ -10,6 +10,7 @@ from textual.widgets import Static
 from rdrkit.engine import Classification
 from rdrkit.kb import KnowledgeBase
 from rdrkit.tui.highlight import rdr_text, rule_line
+from rdrkit.tui.telemetry import gain_cell
 
 __all__ = ["RuleTree", "rule_text", "tree_text"]
 
@@ -69,10 +70,10 @@ def tree_text(
                 text.append("\n")
         f = (figures or {}).get(path)
         if f is not None and f.fired:
-            # The agent's own estimate where it fired, not the return after (which depends
-            # on when in an episode the rule fires): telemetry.py says why.
-            m = f.margin
-            view = "" if m is None else f", agent rates it {m:+.3g}"
+            # What following it did against passing it by where it fired (or its trial's
+            # comparison), not the raw return after it: telemetry.py says why.
+            gain = gain_cell(f)
+            view = f", follow gain {gain}" if gain else ""
             said = f"fired {f.fired}, followed {f.followed}{view}"
             if width and (len(lines) > 1 or lead + len(rule) + 3 + len(said) > width):
                 for part in _fitted(said, max(width - lead - 2, 1)):  # under the rule's text
