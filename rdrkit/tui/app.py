@@ -640,7 +640,7 @@ class TeachApp(FileGuard, App[int]):
                 f"; followed most then: {', '.join(parts)}" if parts else "; no rule was followed then"
             )
             self.main.note(
-                said + " (t shows what the agent rates each rule)", "bold yellow", rules=tuple(anchors)
+                said + " (t shows what following each rule has done)", "bold yellow", rules=tuple(anchors)
             )
         self._behind_said = n
 

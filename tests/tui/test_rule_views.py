@@ -71,7 +71,7 @@ async def test_the_browser_colours_rules_and_cornerstones(tmp_path):
     async with host.run_test(size=(120, 30)) as pilot:
         await until(pilot, lambda: host.screen is browser and browser.query_one(DataTable).row_count == 2)
         table = browser.query_one(DataTable)
-        rule, corner = table.get_cell_at((1, 4)), table.get_cell_at((1, 6))
+        rule, corner = table.get_cell_at((1, 5)), table.get_cell_at((1, 7))
         assert isinstance(rule, Text) and isinstance(corner, Text)
         assert rule.plain.strip() == "IF velocity > 0: GO RIGHT"
         assert _style_at(rule, "velocity").color == Style.parse(STYLE_OF[Kind.NAME]).color
@@ -82,10 +82,23 @@ def test_a_rules_figures_go_under_it_where_they_would_not_fit_beside_it(tmp_path
     from rdrkit.tui.telemetry import RuleFigures
 
     kb = _kb(tmp_path)
-    figures = {"T": RuleFigures(fired=70, followed=61, margins=12.5, measured=10)}
+    figures = {
+        "T": RuleFigures(
+            fired=70,
+            followed=61,
+            returns=-610.0,
+            finished=61,
+            off_returns=-180.0,
+            off_finished=9,
+            on_episodes=3,
+            off_episodes=3,
+            margins=12.5,
+            measured=10,
+        )
+    }
     wide = tree_text(kb, None, figures, width=100).plain.split("\n")
     narrow = tree_text(kb, None, figures, width=45).plain.split("\n")
-    said = "fired 70, followed 61, agent rates it +1.25"
+    said = "fired 70, followed 61, follow gain +10"  # -10 after following, -20 after passing by
     assert any("GO RIGHT" in line and line.endswith(said) for line in wide)
     rule = next(i for i, line in enumerate(narrow) if "GO RIGHT" in line)
     assert "fired" not in narrow[rule] and " ".join(narrow[rule + 1 :]).split() == said.split()
@@ -234,7 +247,7 @@ async def test_a_tall_trees_rules_are_not_cut_by_its_scrollbar(tmp_path):
 
 @sync
 async def test_the_browser_shows_each_rules_figures_at_120_columns_however_long_its_rules(tmp_path):
-    """Taxi's rules are wider than the screen: after them, the figures (what the agent rates
+    """Taxi's rules are wider than the screen: after them, the figures (what following
     each rule) were off its right edge at 120 columns."""
     kb = parse_file(Path(__file__).parents[2] / "knowledge_bases" / "gym" / "taxi.rdr")
     browser = RuleBrowserScreen(kb, {}, ("PICKUP", "DROPOFF"), ("taxi-row", "taxi-col"))
@@ -251,9 +264,9 @@ async def test_the_browser_shows_each_rules_figures_at_120_columns_however_long_
         await pilot.pause()
         table = browser.query_one(DataTable)
         header = table.render_line(0).text
-        for column in ("line", "fired", "followed", "agent rates it", "rule"):
+        for column in ("line", "fired", "followed", "follow gain", "Q margin", "rule"):
             assert column in header, header
-        assert table.get_row_at(1)[4].plain.strip().startswith("IF passenger == red")
+        assert table.get_row_at(1)[5].plain.strip().startswith("IF passenger == red")
 
 
 @sync
