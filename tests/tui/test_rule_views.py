@@ -248,7 +248,7 @@ async def test_a_tall_trees_rules_are_not_cut_by_its_scrollbar(tmp_path):
 @sync
 async def test_the_browser_shows_each_rules_figures_at_120_columns_however_long_its_rules(tmp_path):
     """Taxi's rules are wider than the screen: after them, the figures (what following
-    each rule) were off its right edge at 120 columns."""
+    each rule has done) were off its right edge at 120 columns."""
     kb = parse_file(Path(__file__).parents[2] / "knowledge_bases" / "gym" / "taxi.rdr")
     browser = RuleBrowserScreen(kb, {}, ("PICKUP", "DROPOFF"), ("taxi-row", "taxi-col"))
 
