@@ -11,6 +11,9 @@ by. Both halves come from the rule's own region of states, so the bias of the ra
 after following (it depends on when in an episode a rule fires: two correct Mountain Car
 rules read -363.7 and -77.3) largely cancels. It is shown only once each half has data from
 ``MIN_EPISODES`` finished episodes; until then the words say there is not enough to compare.
+A gain under ``SMALL`` of the returns compared is said to be too small to tell: where
+episodes end at the step cap, the return after a step is set by the cap, not by the rule
+(two reversed Mountain Car rules, in episodes all cut off at 1000 steps, read +6.2 and +1.8).
 Under ``--retention trial`` the rule's own trial comparison (``rdrkit.agents.trial``: the
 running mean episode return of the episodes it was followed in, minus of those it was not)
 is the headline when both arms have data, since that is exactly what the agent decides by.
@@ -36,6 +39,7 @@ from typing import Any
 __all__ = [
     "MIN_EPISODES",
     "RECENT",
+    "SMALL",
     "RuleFigures",
     "Telemetry",
     "advice_margin",
@@ -46,6 +50,9 @@ __all__ = [
 
 RECENT = 20  # episodes of per-rule follow counts kept
 MIN_EPISODES = 3  # finished episodes each half of the follow gain needs before it is shown
+# A gain under this share of the returns compared is called too small to tell: in episodes
+# cut off at the step cap the return after a step is set by the cap, whatever the rule did.
+SMALL = 0.05
 
 
 @dataclass(frozen=True)
@@ -144,7 +151,12 @@ def margin_words(f: RuleFigures, action: str) -> str:
             f"average ({f.trial_on_episodes} episodes), episodes where it did not {f.trial_off:.4g} "
             f"({f.trial_off_episodes}): "
         )
-        said += _verdict(t, "so far following it has done better", "so far following it has done worse")
+        said += _verdict(
+            t,
+            max(abs(f.trial_on), abs(f.trial_off)),
+            "so far following it has done better",
+            "so far following it has done worse",
+        )
     elif g is None:
         which = "unfollowed" if f.off_episodes < MIN_EPISODES else "followed"
         said = (
@@ -160,6 +172,7 @@ def margin_words(f: RuleFigures, action: str) -> str:
         )
         said += _verdict(
             g,
+            max(abs(f.mean_return), abs(f.mean_return_off)),
             "where it fired, following it has done better than the agent's own choice so far",
             "where it fired, following it has done worse than the agent's own choice so far "
             "(the rule may be wrong, or the firings compared differ in other ways)",
@@ -170,9 +183,16 @@ def margin_words(f: RuleFigures, action: str) -> str:
     return said
 
 
-def _verdict(gain: float, better: str, worse: str) -> str:
+def _verdict(gain: float, scale: float, better: str, worse: str) -> str:
+    """``better`` or ``worse`` by the sign of ``gain``; a gain under ``SMALL`` of ``scale``
+    (the larger of the two returns compared) is said to be too small to tell."""
     if abs(gain) < 1e-9:
         return "so far no difference"
+    if abs(gain) < SMALL * scale:
+        return (
+            f"the difference is small (under {SMALL:.0%} of the returns compared): "
+            "not enough to say whether following it helps"
+        )
     return better if gain > 0 else worse
 
 

@@ -118,6 +118,9 @@ def test_the_words_say_only_what_the_figures_show():
     worse = margin_words(_figures(-80.0, -50.0), "GO LEFT")
     assert "following it has done worse than the agent's own choice so far" in worse
     assert "no difference" in margin_words(_figures(-50.0, -50.0), "GO LEFT")
+    small = margin_words(_figures(-496.0, -500.0), "GO LEFT")  # +4 on -500: under 5%
+    assert "the difference is small (under 5% of the returns compared)" in small
+    assert "better" not in small and "worse" not in small
     few_off = margin_words(_figures(-50.0, -80.0, off_eps=MIN_EPISODES - 1), "GO LEFT")
     assert "not enough unfollowed firings to compare yet" in few_off and "better" not in few_off
     few_on = margin_words(_figures(-50.0, -80.0, on_eps=1), "GO LEFT")
