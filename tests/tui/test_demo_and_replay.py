@@ -56,7 +56,9 @@ async def test_a_recorded_session_replays_to_the_same_rules(tmp_path):
     import json
 
     last = json.loads(record.read_text().splitlines()[-1])  # the per-rule telemetry, at the end
-    assert last["kind"] == "telemetry" and {"path", "fired", "followed"} <= set(last["rules"][0])
+    assert last["kind"] == "telemetry"
+    keys = {"path", "fired", "followed", "follow_gain", "mean_return_after", "mean_return_after_unfollowed"}
+    assert keys | {"unfollowed_finished", "trial_gain", "q_margin"} <= set(last["rules"][0])
 
     second_dir = tmp_path / "replay"
     second_dir.mkdir()

@@ -162,3 +162,38 @@ def test_the_recorder_writes_the_retention_it_is_given(tmp_path):
     r = Recorder(tmp_path / "r.jsonl", env=MC, agent="rdr", seed=0, kb_text="", retention="ppr")
     r.close()
     assert read_recording(tmp_path / "r.jsonl").retention == "ppr"
+
+
+def test_the_training_process_relays_each_rules_trial_comparison(tmp_path):
+    """Under "trial" retention the child's snapshots carry each rule's trial arms (read from
+    its trainer as episodes end), as the UI's telemetry receives them (set_figures)."""
+    from pathlib import Path
+
+    from rdrkit.syntax import parse_file
+    from rdrkit.tui.trainer_process import _child_main
+
+    app = make_app(new_kb_file(tmp_path), process=True, retention="trial")
+    kb = parse_file(Path(__file__).parents[2] / "knowledge_bases" / "mc_full.rdr")
+    config = {**app._process_config(), "running": True, "speed": None, "kb": kb}
+    conn = _Conn()
+    child = threading.Thread(target=_child_main, args=(conn, config), daemon=True)
+    child.start()
+
+    def trial_figures():
+        for kind, value in reversed(list(conn.sent)):
+            if kind == "snapshot":
+                return {p: f for p, f in value[1].items() if f.trial_on_episodes}
+        return {}
+
+    for _ in range(1500):
+        if trial_figures():
+            break
+        threading.Event().wait(0.02)
+    conn.controls.put(("stop", None))
+    child.join(10)
+    assert not child.is_alive()
+    assert not [m for m in conn.sent if m[0] == "error"]
+    figures = trial_figures()
+    assert figures, "no rule's trial arm reached the snapshots"
+    for f in figures.values():
+        assert f.trial_on is not None and f.trial_on <= 0.0  # a mean of Mountain Car returns
