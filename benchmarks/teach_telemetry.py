@@ -44,13 +44,14 @@ def main() -> None:
     ap.add_argument("--retention", default="floor")
     ap.add_argument("--at", default="10,60")
     ap.add_argument("--user", default="rules:mc_full")
+    ap.add_argument("--words", action="store_true", help="also the rule browser's words for each rule")
     args = ap.parse_args()
     at = sorted(int(x) for x in args.at.split(","))
 
     from rdrkit.agents.rdr_model import initial_kb
     from rdrkit.envs.schemas import schema_for
     from rdrkit.tui.highlight import rule_line
-    from rdrkit.tui.telemetry import Telemetry, advice_margin, gain_cell
+    from rdrkit.tui.telemetry import Telemetry, advice_margin, gain_cell, margin_words
     from rdrkit.tui.trainer_factory import make_demo_user, make_trainer
 
     advisor = _Seen(make_demo_user(args.user, MC, args.seed))
@@ -91,6 +92,8 @@ def main() -> None:
                     f" ({f.trial_off_episodes})"
                     f" | Q margin {_r(f.margin, 3)}"
                 )
+                if args.words:
+                    print(f"      {margin_words(f, node.conclusion)}")
 
 
 def _r(x: float | None, n: int = 1) -> str:

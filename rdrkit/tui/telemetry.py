@@ -147,9 +147,9 @@ def margin_words(f: RuleFigures, action: str) -> str:
     if t is not None:
         assert f.trial_on is not None and f.trial_off is not None
         said = (
-            f"in its trials, episodes where the agent followed it returned {f.trial_on:.4g} on "
-            f"average ({f.trial_on_episodes} episodes), episodes where it did not {f.trial_off:.4g} "
-            f"({f.trial_off_episodes}): "
+            f"in its trials, episodes where the agent followed it returned {f.trial_on:.4g} "
+            f"(a running mean of {f.trial_on_episodes} episodes, recent ones weighted more), "
+            f"episodes where it did not {f.trial_off:.4g} ({f.trial_off_episodes}): "
         )
         said += _verdict(
             t,
@@ -166,8 +166,8 @@ def margin_words(f: RuleFigures, action: str) -> str:
     else:
         assert g is not None and f.mean_return is not None and f.mean_return_off is not None
         said = (
-            f"after following it the episode returned {f.mean_return:.4g} on average "
-            f"({f.finished} firings, {f.on_episodes} episodes), after passing it by "
+            f"from where it was followed, the rest of the episode returned {f.mean_return:.4g} on "
+            f"average ({f.finished} firings, {f.on_episodes} episodes); from where it was passed by, "
             f"{f.mean_return_off:.4g} ({f.off_finished} firings, {f.off_episodes} episodes): "
         )
         said += _verdict(

@@ -112,8 +112,8 @@ def _figures(on: float, off: float, on_eps: int = 3, off_eps: int = 3, margin: f
 
 def test_the_words_say_only_what_the_figures_show():
     better = margin_words(_figures(-50.0, -80.0), "GO LEFT")
-    assert "after following it the episode returned -50 on average (10 firings, 3 episodes)" in better
-    assert "after passing it by -80 (10 firings, 3 episodes)" in better
+    assert "followed, the rest of the episode returned -50 on average (10 firings, 3 episodes)" in better
+    assert "from where it was passed by, -80 (10 firings, 3 episodes)" in better
     assert "following it has done better than the agent's own choice so far" in better
     worse = margin_words(_figures(-80.0, -50.0), "GO LEFT")
     assert "following it has done worse than the agent's own choice so far" in worse
@@ -133,7 +133,10 @@ def test_the_words_say_only_what_the_figures_show():
     assert "in its trials" not in margin_words(trial, "GO LEFT")  # no unfollowed trial episode yet
     trial = replace(trial, trial_off_episodes=1)
     said = margin_words(trial, "GO LEFT")
-    assert "in its trials, episodes where the agent followed it returned -120 on average (4 episodes)" in said
+    assert (
+        "in its trials, episodes where the agent followed it returned -120 (a running mean of 4 episodes"
+        in said
+    )
     assert "where it did not -1000 (1)" in said and "following it has done better" in said
 
 
