@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import os
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -74,7 +75,12 @@ def differences(out: Path, first: Path | None) -> list[str]:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=1)
-    ap.add_argument("--keep", type=Path, help="write the outputs here (default: a temporary folder)")
+    ap.add_argument(
+        "--keep",
+        type=Path,
+        help="write the outputs here and keep them (default: a temporary folder, removed "
+        "unless an output differs)",
+    )
     args = ap.parse_args()
     base = args.keep or Path(tempfile.mkdtemp(prefix="bench-reproduce-"))
     base.mkdir(parents=True, exist_ok=True)
@@ -113,6 +119,9 @@ def main() -> int:
         "byte-identical",
         not failed,
     )
+    if args.keep is None and same:  # ~30 MB a command; outputs that differ are kept to be read
+        shutil.rmtree(base)
+        print(f"(outputs under {base} removed: every one byte-identical)")
     return 0 if same and fast else 1
 
 
