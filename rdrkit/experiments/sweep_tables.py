@@ -14,45 +14,37 @@ from pathlib import Path
 from typing import Any
 
 from .store import inside, write_atomic_text
+from .verdicts import number_text, p_text, table_row
 
 __all__ = ["sweep_markdown", "write_sweep_tables"]
-
-
-def _p(value: float | None) -> str:
-    if value is None:
-        return "-"
-    return "<0.0001" if value < 1e-4 else f"{value:.4f}"
-
-
-def _number(value: float) -> str:
-    return f"{value:.3g}" if abs(value) < 10 else f"{value:.1f}"
-
-
-def _row(cells: list[str]) -> str:
-    return "| " + " | ".join(cell.replace("|", "/") for cell in cells) + " |"
 
 
 def _matrix(document: dict[str, Any]) -> list[str]:
     """Claims x settings: "yes", "**no**", or "-" where the claim is not decided there."""
     settings = document["settings"]
-    lines = [_row(["claim", *(f"`{s['name']}`" for s in settings)]), _row(["---"] * (len(settings) + 1))]
+    lines = [
+        table_row(["claim", *(f"`{s['name']}`" for s in settings)]),
+        table_row(["---"] * (len(settings) + 1)),
+    ]
     verdicts = [{c["id"]: c["holds"] for c in s["claims"]} for s in settings]
     for claim_id in document["claim_ids"]:
         cells = ["-" if claim_id not in v else ("yes" if v[claim_id] else "**no**") for v in verdicts]
-        lines.append(_row([f"`{claim_id}`", *cells]))
-    lines.append(_row(["holding", *(s["claims_hold"] for s in settings)]))
+        lines.append(table_row([f"`{claim_id}`", *cells]))
+    lines.append(table_row(["holding", *(s["claims_hold"] for s in settings)]))
     return lines
 
 
 def _setting(setting: dict[str, Any]) -> list[str]:
     """One setting's claims: verdict, estimate with its 95% interval, p and Holm's p."""
     lines = [f"### `{setting['name']}`: {setting['claims_hold']} claims hold", ""]
-    lines += [_row(["claim", "verdict", "estimate [95% CI]", "p", "p (Holm)"]), _row(["---"] * 5)]
+    lines += [table_row(["claim", "verdict", "estimate [95% CI]", "p", "p (Holm)"]), table_row(["---"] * 5)]
     for c in setting["claims"]:
         low, high = c["ci95"]
-        interval = f"{_number(c['estimate'])} [{_number(low)}, {_number(high)}]"
+        interval = f"{number_text(c['estimate'])} [{number_text(low)}, {number_text(high)}]"
         verdict = "holds" if c["holds"] else "**does not hold**"
-        lines.append(_row([f"`{c['id']}`", verdict, interval, _p(c["p_value"]), _p(c["p_holm"])]))
+        lines.append(
+            table_row([f"`{c['id']}`", verdict, interval, p_text(c["p_value"]), p_text(c["p_holm"])])
+        )
     return [*lines, ""]
 
 

@@ -12,7 +12,16 @@ from typing import Any
 
 from .claims import ALPHA, NOT_DECIDED, construction_claims, missing_claims
 
-__all__ = ["GUIDE", "claims_lines", "claims_markdown", "guide_path", "scope_notes"]
+__all__ = [
+    "GUIDE",
+    "claims_lines",
+    "claims_markdown",
+    "guide_path",
+    "number_text",
+    "p_text",
+    "scope_notes",
+    "table_row",
+]
 
 GUIDE = "REPRODUCTION.md"
 PAPER_RUNS = 100
@@ -77,17 +86,20 @@ def claims_lines(claims: list[Any], entries: dict[str, Any] | None = None) -> li
     return lines
 
 
-def _p(value: float | None) -> str:
+def p_text(value: float | None) -> str:
+    """A p-value as the tables print it ("-" when there is none)."""
     if value is None:
         return "-"
     return "<0.0001" if value < 1e-4 else f"{value:.4f}"
 
 
-def _number(value: float) -> str:
+def number_text(value: float) -> str:
+    """An estimate or a bound as the tables print it: three significant digits under 10."""
     return f"{value:.3g}" if abs(value) < 10 else f"{value:.1f}"
 
 
-def _row(cells: list[str]) -> str:
+def table_row(cells: list[str]) -> str:
+    """One Markdown table row (a "|" inside a cell written as "/")."""
     return "| " + " | ".join(cell.replace("|", "/") for cell in cells) + " |"
 
 
@@ -99,14 +111,18 @@ def claims_markdown(claims: list[Any], entries: dict[str, Any]) -> list[str]:
         "The estimate is the deciding comparison's difference (or count), in its measure's units, "
         "with its 95% interval.",
         "",
-        _row(["claim", "where", "verdict", "deciding comparison", "estimate [95% CI]", "p", "p (Holm)"]),
-        _row(["---"] * 7),
+        table_row(["claim", "where", "verdict", "deciding comparison", "estimate [95% CI]", "p", "p (Holm)"]),
+        table_row(["---"] * 7),
     ]
     for c in claims:
         deciding = c.deciding().label
-        interval = f"{_number(c.estimate)} [{_number(c.ci95[0])}, {_number(c.ci95[1])}]"
+        interval = f"{number_text(c.estimate)} [{number_text(c.ci95[0])}, {number_text(c.ci95[1])}]"
         verdict = "holds" if c.holds else "**does not hold**"
-        lines.append(_row([f"`{c.id}`", c.where, verdict, deciding, interval, _p(c.p_value), _p(c.p_holm)]))
+        lines.append(
+            table_row(
+                [f"`{c.id}`", c.where, verdict, deciding, interval, p_text(c.p_value), p_text(c.p_holm)]
+            )
+        )
     lines += ["", "Each claim's words and threshold:", ""]
     lines += [f"- `{c.id}`: {c.text}. Holds when {c.threshold}." for c in claims]
     built = construction_claims(entries)
