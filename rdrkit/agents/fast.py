@@ -138,7 +138,7 @@ class _KernelBatch:
             draws = Draws(agent, user, *rows)
             args = (self.par, self.learnt, self.progress, self.trials.record, draws, self.users)
             if kernel is None:
-                kernel = entry_point(run(self.world), (*args, self.conds, self.world, i, scratch))
+                kernel = entry_point(run, (*args, self.conds, self.world, i, scratch))
             while True:
                 status = kernel(*args, self.conds, self.world, i, scratch)
                 if status == RULE_GIVEN:

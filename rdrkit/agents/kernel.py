@@ -201,29 +201,17 @@ def end_episode(par, progress, world, kind, i):
 
 
 @compiled
-def run_mc(par, learnt, progress, trials, draws, users, conds, world, i, scratch):
-    """Run ``i`` of a Mountain Car batch, step after step, until it stops (``FINISHED``,
-    ``RULE_GIVEN`` or, for a "trial" run, ``EPISODE_ENDED``); ``scratch`` is two rows of one
-    observation's features (compiled code here allocates nothing).
+def run(par, learnt, progress, trials, draws, users, conds, world, i, scratch):
+    """Run ``i``, step after step, until it stops (``FINISHED``, ``RULE_GIVEN`` or, for a
+    "trial" run, ``EPISODE_ENDED``); ``scratch`` is two rows of one observation's features
+    (compiled code here allocates nothing).
 
-    Each env has an entry point of its own, chosen by the caller from ``world.kind`` (``run``),
-    so each is compiled with its env's code alone and only for the batches that use it:
-    ``run_env`` inlined with ``kind`` a constant. A test of ``world.kind`` on every step, with
-    the other env's code beside it, cost ~5 ns of Mountain Car's ~90 ns step; one entry point
-    testing ``world.kind`` once and holding both copies compiled each copy for both envs'
-    records, four copies where two run (138 s to compile the first time, against 29 s)."""
-    return run_env(par, learnt, progress, trials, draws, users, conds, world, MC, i, scratch)
-
-
-@compiled
-def run_car(par, learnt, progress, trials, draws, users, conds, world, i, scratch):
-    """``run_mc`` for a self-driving car batch."""
-    return run_env(par, learnt, progress, trials, draws, users, conds, world, CAR, i, scratch)
-
-
-def run(world):
-    """The compiled entry point for ``world``'s env: ``run_mc`` or ``run_car``."""
-    return run_mc if world.kind == MC else run_car
+    One copy of the steps serves both envs (``run_env`` with ``world.kind``), compiled once
+    per env's records. A copy per env with ``kind`` a constant saved a test of ``world.kind``
+    a step (~3% of Mountain Car's step against the limit loop: 0.681x against 0.661x), but a
+    fresh install compiled for 54 s against 34 s (and for 138 s with both copies behind one
+    entry point): a new user's first ``reproduce --quick`` is mostly compiling."""
+    return run_env(par, learnt, progress, trials, draws, users, conds, world, world.kind, i, scratch)
 
 
 @compiled

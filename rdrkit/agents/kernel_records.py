@@ -141,14 +141,15 @@ class Conditions(NamedTuple):
 
 
 class Bins(NamedTuple):
-    """The discretiser's lows, widths, top bins and place values (``Discretiser._lists``), for
-    ``state_index``, as tuples: compiled code holds a tuple in registers and unrolls the loop
-    over it, where an array's items are loaded again on every step (~5 ns a step)."""
+    """The discretiser's arrays (``Discretiser._arrays``), for ``state_index``. As tuples,
+    compiled code held them in registers and unrolled the loop (~5 ns of a step), but with one
+    copy of the steps for both envs the kernel compiled for 58 s against 34 s on a fresh
+    install."""
 
-    lows: tuple[float, ...]
-    widths: tuple[float, ...]
-    top: tuple[int, ...]
-    places: tuple[int, ...]
+    lows: np.ndarray
+    widths: np.ndarray
+    top: np.ndarray
+    places: np.ndarray
 
 
 class World(NamedTuple):

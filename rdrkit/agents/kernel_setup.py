@@ -111,7 +111,7 @@ def world_record(
     rngs = [seeding.np_random(int(s))[0] for s in env_seeds]
     n, longest = len(rngs), int(episodes.max())
     disc = discretiser(env_id, offset=knobs.bins == "offset")
-    bins = Bins(*(tuple(values) for values in disc._lists))
+    bins = Bins(*disc._arrays)
     none = CarGeometry(
         np.zeros(1), np.zeros(1), np.zeros((0, 4)), np.zeros((0, 3)), np.zeros(2), 0.0, 0.0, 0.0
     )

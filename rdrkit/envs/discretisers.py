@@ -28,7 +28,7 @@ def state_index(values: Any, lows: Any, widths: Any, top: Any, places: Any) -> i
     kernel calls it compiled (``rdrkit.envs.compiled``).
     """
     s = 0
-    for k in range(len(lows)):  # a tuple's length is known when compiled: the loop unrolls
+    for k in range(len(lows)):
         b = math.floor((values[k] - lows[k]) / widths[k])
         s += min(max(b, 0), top[k]) * places[k]
     return s
