@@ -15,7 +15,7 @@ from __future__ import annotations
 import json
 
 from rdrkit.engine import Classification
-from rdrkit.kb import Case, KnowledgeBase
+from rdrkit.kb import Case, KnowledgeBase, Node
 from rdrkit.multiple import MultiClassification
 
 __all__ = ["to_dot", "to_json"]
@@ -33,7 +33,6 @@ def to_dot(
     kb: KnowledgeBase, result: Classification | MultiClassification | None = None, case: Case | None = None
 ) -> str:
     """The dot text of ``kb``; with ``result`` (the classification of ``case``), its path coloured."""
-    from rdrkit.syntax import format_case, format_condition
 
     if isinstance(result, MultiClassification):
         return _multiple_dot(kb, result, case)
@@ -41,17 +40,9 @@ def to_dot(
         return _multiple_dot(kb, None, case)
     held = {s.path: s.held for s in result.trace} if result else {}
     title = kb.header.title or kb.source
-    out = [
-        "digraph rdr {",
-        f"  label={_quote(title + (f'  (case {format_case(case)})' if case is not None else ''))};",
-        '  labelloc="t";',
-        '  node [shape=box, style="rounded,filled", fillcolor="white", fontname="Helvetica"];',
-        '  edge [fontname="Helvetica", fontsize=10];',
-    ]
+    out = _graph_head(title, case)
     for path, node in kb.nodes():
-        where = f"line {node.line}: " if node.line else ""
-        label = f"{where}IF {format_condition(node.condition)}\n{node.conclusion}"
-        attrs = [f"label={_quote(label)}"]
+        attrs = [f"label={_quote(_node_label(node))}"]
         if path in held:
             attrs.append(f'fillcolor="{"palegreen" if held[path] else "mistyrose"}"')
         if result is not None and path == result.classification_path:
@@ -72,22 +63,13 @@ def to_dot(
 
 def _multiple_dot(kb: KnowledgeBase, result: MultiClassification | None, case: Case | None) -> str:
     from rdrkit.multiple import child_paths
-    from rdrkit.syntax import format_case, format_condition
 
     title = kb.header.title or kb.source
     held = set(result.satisfied) if result else set()
     tried = {""} | {p for q in held for p, _ in child_paths(q, kb.node_at(q))} if result else set()
-    out = [
-        "digraph rdr {",
-        f"  label={_quote(title + (f'  (case {format_case(case)})' if case is not None else ''))};",
-        '  labelloc="t";',
-        '  node [shape=box, style="rounded,filled", fillcolor="white", fontname="Helvetica"];',
-        '  edge [fontname="Helvetica", fontsize=10];',
-    ]
+    out = _graph_head(title, case)
     for path, node in kb.nodes():
-        where = f"line {node.line}: " if node.line else ""
-        label = f"{where}IF {format_condition(node.condition)}\n{node.conclusion}"
-        attrs = [f"label={_quote(label)}"]
+        attrs = [f"label={_quote(_node_label(node))}"]
         if path in tried:
             attrs.append(f'fillcolor="{"palegreen" if path in held else "mistyrose"}"')
         if result is not None and path in result.paths:
@@ -156,3 +138,24 @@ def _dumps_deep(doc: dict) -> str:
         return json.dumps(doc, indent=2) + "\n"
     finally:
         sys.setrecursionlimit(limit)
+
+
+def _graph_head(title: str, case: Case | None) -> list[str]:
+    """The dot graph's opening lines, both kinds of tree: its title (and the case) and styles."""
+    from rdrkit.syntax import format_case
+
+    return [
+        "digraph rdr {",
+        f"  label={_quote(title + (f'  (case {format_case(case)})' if case is not None else ''))};",
+        '  labelloc="t";',
+        '  node [shape=box, style="rounded,filled", fillcolor="white", fontname="Helvetica"];',
+        '  edge [fontname="Helvetica", fontsize=10];',
+    ]
+
+
+def _node_label(node: Node) -> str:
+    """A rule's box: its line, its condition and its conclusion."""
+    from rdrkit.syntax import format_condition
+
+    where = f"line {node.line}: " if node.line else ""
+    return f"{where}IF {format_condition(node.condition)}\n{node.conclusion}"
