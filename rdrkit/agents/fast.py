@@ -16,7 +16,7 @@ import numpy as np
 
 from rdrkit._jit import entry_point
 from rdrkit.agents.batch_layout import Job, results_of, run_params
-from rdrkit.agents.kernel import FINISHED, RULE_GIVEN, run
+from rdrkit.agents.kernel import FINISHED, RULE_GIVEN, STARTS_USED, run
 from rdrkit.agents.kernel_records import Draws, Learnt, Progress
 from rdrkit.agents.kernel_setup import conditions_record, params_record, users_record, world_record
 from rdrkit.agents.kernel_trials import KernelTrials
@@ -128,7 +128,10 @@ class _KernelBatch:
             np.zeros((n, 2), dtype=np.int64),
         )
         env_seeds = [s.env_seed for s in streams]
-        self.world = world_record(env_id, knobs, env_seeds, mc_starts, self.par.episodes)
+        resets = np.array([spec.car_collision == "resets" for spec, runs in self.jobs for _ in runs])
+        self.world, self.car_starts = world_record(
+            env_id, knobs, env_seeds, mc_starts, self.par.episodes, resets
+        )
 
     def run(self) -> list[RunResults]:
         scratch = np.zeros((2, len(self.schema.features)))
@@ -143,6 +146,8 @@ class _KernelBatch:
                 status = kernel(*args, self.conds, self.world, i, scratch)
                 if status == RULE_GIVEN:
                     self._insert_rule(i)  # into the run's RDR model; then the run goes on
+                elif status == STARTS_USED and self.car_starts is not None:
+                    self.car_starts.refill(i, self.world.taken)  # the car's pool; it goes on
                 self.trials.end_episodes(np.array([i]), self.progress.episode, self.progress.reward_out)
                 if status == FINISHED:
                     break

@@ -11,10 +11,14 @@ operations in the same order:
 - ``advise``: the user answers (``rdrkit.agents.kernel_users``); a recommendation is
   taken and kept, an evaluation given or replayed;
 - ``learn``: the env steps (``env_step``: the envs' one definitions, compiled,
-  ``rdrkit.envs.compiled``) and Q-learning updates;
+  ``rdrkit.envs.compiled``; a car that restarts after a collision takes its next start) and
+  Q-learning updates;
 - ``end_episode``: the episode's figures are written and the next start is taken; a
   "trial" run stops (``EPISODE_ENDED``) so that Python judges its units of advice between
   episodes with the Trainer's own code (``rdrkit.agents.trial``).
+
+A run whose car restarts after collisions stops (``STARTS_USED``) when its pool of starts
+runs low, for Python to draw more from the env's generator (``rdrkit.agents.kernel_starts``).
 
 Each phase reads a few records (``rdrkit.agents.kernel_records``). Tests hold the result
 equal to the reference ``Trainer``, bit for bit, for every agent kind, user and knob.
@@ -30,11 +34,11 @@ from rdrkit.agents.user_table import EVALUATIVE, NONE, RULES
 from rdrkit.agents.users import EVALUATION
 from rdrkit.envs.compiled import car_move_c, car_sense_c, mountain_car_move_c, state_index_c
 
-__all__ = ["CAR", "EPISODE_ENDED", "FINISHED", "MC", "RULE_GIVEN", "run"]
+__all__ = ["CAR", "EPISODE_ENDED", "FINISHED", "MC", "RULE_GIVEN", "STARTS_USED", "run"]
 
 MC, CAR = 0, 1
 # why a run stopped
-FINISHED, RULE_GIVEN, EPISODE_ENDED = 0, 1, 2
+FINISHED, RULE_GIVEN, EPISODE_ENDED, STARTS_USED = 0, 1, 2, 3
 
 
 @compiled
@@ -158,8 +162,21 @@ def advise(par, learnt, progress, trials, users, conds, draws, i, f, s, pattern,
 
 
 @compiled
+def take_start(world, kind, i):
+    """Run ``i``'s env at its next start (the car's sensors read there)."""
+    st, k = world.state, world.taken[i] % world.starts.shape[1]
+    for q in range(st.shape[1]):
+        st[i, q] = world.starts[i, k, q]
+    world.taken[i] += 1
+    if kind == CAR:
+        car_sense_c(st[i, 0], st[i, 1], int(st[i, 2]), world.car, world.lit[i])
+
+
+@compiled
 def env_step(world, kind, par, i, action):
-    """Run ``i``'s env after ``action``: (reward, terminated); its state is updated."""
+    """Run ``i``'s env after ``action``: (reward, terminated); its state is updated. A car
+    that collides ends the episode, or (``world.resets``) restarts at its next start while
+    the episode goes on, as the env with ``terminate_on_collision=False``."""
     st = world.state
     if kind == MC:
         st[i, 0], st[i, 1], terminated = mountain_car_move_c(world.mc, st[i, 0], st[i, 1], action)
@@ -167,8 +184,11 @@ def env_step(world, kind, par, i, action):
     g = world.car
     x, y, h, v = car_move_c(st[i, 0], st[i, 1], int(st[i, 2]), st[i, 3], action, g.dt, g.cos, g.sin)
     st[i, 0], st[i, 1], st[i, 2], st[i, 3] = x, y, h, v
-    terminated = car_sense_c(x, y, h, g, world.lit[i])
-    return (g.collision_reward if terminated else v), terminated
+    crashed = car_sense_c(x, y, h, g, world.lit[i])
+    if crashed and world.resets[i]:
+        take_start(world, kind, i)
+        return g.collision_reward, False
+    return (g.collision_reward if crashed else v), crashed
 
 
 @compiled
@@ -193,17 +213,13 @@ def end_episode(par, progress, world, kind, i):
     progress.episode[i] = e + 1
     progress.ep_step[i], progress.ep_reward[i], progress.ep_inter[i] = 0, 0.0, 0
     if e + 1 < par.episodes[i]:
-        for k in range(world.state.shape[1]):
-            world.state[i, k] = world.starts[i, e + 1, k]
-        if kind == CAR:
-            st = world.state
-            car_sense_c(st[i, 0], st[i, 1], int(st[i, 2]), world.car, world.lit[i])
+        take_start(world, kind, i)
 
 
 @compiled
 def run(par, learnt, progress, trials, draws, users, conds, world, i, scratch):
-    """Run ``i``, step after step, until it stops (``FINISHED``, ``RULE_GIVEN`` or, for a
-    "trial" run, ``EPISODE_ENDED``); ``scratch`` is two rows of one observation's features
+    """Run ``i``, step after step, until it stops (``FINISHED``, ``RULE_GIVEN``, for a
+    "trial" run ``EPISODE_ENDED``, for a car that restarts ``STARTS_USED``); ``scratch`` is two rows of one observation's features
     (compiled code here allocates nothing).
 
     One copy of the steps serves both envs (``run_env`` with ``world.kind``), compiled once
@@ -224,7 +240,10 @@ def run_env(par, learnt, progress, trials, draws, users, conds, world, kind, i, 
     rules = par.rdr_model[i] or users.kind[i] == RULES
     advised = users.kind[i] != NONE or par.retains_evaluation[i]
     u = draws.agent_row
+    resets = kind == CAR and world.resets[i]
     while progress.episode[i] < par.episodes[i]:
+        if resets and world.drawn[i] - world.taken[i] < 2:  # a step takes at most two starts
+            return STARTS_USED  # Python draws more; the next call observes the env afresh
         if not fresh:
             s = observe(world, kind, i, f)
         for k in range(u.shape[0]):  # the Trainer's AGENT_DRAWS uniforms, from the same stream

@@ -155,13 +155,18 @@ class Bins(NamedTuple):
 class World(NamedTuple):
     """The env every run steps: ``kind`` (``MC`` or ``CAR``), each run's ``state``
     (Mountain Car: position, velocity; the car: x, y, heading, velocity), the car's sensor
-    readings ``lit``, every episode's start drawn ahead (``starts``, run x episode x state),
-    the physics of both envs and the discretiser."""
+    readings ``lit``, its starts (``starts``, run x slot x state: run ``i``'s k-th start is
+    ``starts[i, k % slots]``; ``taken`` and ``drawn`` count them; Mountain Car's are one per
+    episode, drawn ahead: ``rdrkit.agents.kernel_starts``), whether its car restarts after a
+    collision (``resets``), the physics of both envs and the discretiser."""
 
     kind: int
     state: np.ndarray
     lit: np.ndarray
     starts: np.ndarray
+    taken: np.ndarray
+    drawn: np.ndarray
+    resets: np.ndarray
     mc: MountainCarPhysics
     car: CarGeometry
     bins: Bins

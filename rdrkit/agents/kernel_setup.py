@@ -1,14 +1,15 @@
 """The kernel's records built from a batch's jobs: parameters, users, conditions, the env.
 
 Everything a run draws is drawn as the reference ``Trainer`` draws it: the env's starts are
-drawn ahead here, one per episode, from the env's own generator and in the env's order
-(position, then velocity; the car's start heading by the env's own rule), so the kernel
-never needs the env's generator.
+drawn here, from the env's own generator and in the env's order (position, then velocity;
+the car's start heading by the env's own rule), so the kernel never needs the env's
+generator: Mountain Car's one per episode, ahead; the car's into a pool per run that Python
+refills when a run whose car restarts after collisions has used it
+(``rdrkit.agents.kernel_starts``).
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -16,15 +17,15 @@ import numpy as np
 from rdrkit.agents.batch_layout import RunParams, Schedules
 from rdrkit.agents.kernel import CAR, MC
 from rdrkit.agents.kernel_records import Bins, Conditions, Params, Users, World
+from rdrkit.agents.kernel_starts import CarStarts
 from rdrkit.agents.knobs import Knobs, goal_position_of
 from rdrkit.agents.spec import MOUNTAIN_CAR
 from rdrkit.agents.user_table import UserMemory, UserTable
 from rdrkit.classifier.programs import compile_programs
 from rdrkit.envs import discretiser
 from rdrkit.envs.car_physics import CarGeometry, car_geometry
-from rdrkit.envs.compiled import car_sense_all, start_headings
+from rdrkit.envs.compiled import car_sense_all
 from rdrkit.envs.mountain_car_physics import mountain_car_physics
-from rdrkit.errors import RdrValueError
 
 __all__ = ["conditions_record", "params_record", "users_record", "world_record"]
 
@@ -102,52 +103,46 @@ def world_record(
     env_seeds: list[int],
     mc_starts: list[tuple[float, float]],
     episodes: np.ndarray,
-) -> World:
-    """Each run's env: every episode's start, drawn ahead from the env's own generator;
-    ``knobs``' ``WORLD_KNOBS`` (the car's start velocity, the goal, the bins) are the batch's."""
-    from gymnasium.utils import seeding
-
-    car_start_velocity = knobs.car_start_velocity
-    rngs = [seeding.np_random(int(s))[0] for s in env_seeds]
-    n, longest = len(rngs), int(episodes.max())
+    resets: np.ndarray,
+) -> tuple[World, CarStarts | None]:
+    """Each run's env, and for the car its pool of starts (``rdrkit.agents.kernel_starts``):
+    Mountain Car's every episode's start, drawn ahead from the env's own generator; the car's
+    first starts, from its own; ``resets``: which runs' cars restart after a collision
+    (``car_collision``). ``knobs``' ``WORLD_KNOBS`` (the car's start velocity, the goal, the
+    bins) are the batch's."""
+    n = len(env_seeds)
     disc = discretiser(env_id, offset=knobs.bins == "offset")
     bins = Bins(*disc._arrays)
-    none = CarGeometry(
-        np.zeros(1), np.zeros(1), np.zeros((0, 4)), np.zeros((0, 3)), np.zeros(2), 0.0, 0.0, 0.0
-    )
+    taken = np.ones(n, dtype=np.int64)  # every run stands on its first start
     if env_id == MOUNTAIN_CAR:
-        starts = np.zeros((n, longest, 2))
+        from gymnasium.utils import seeding
+
+        rngs = [seeding.np_random(int(s))[0] for s in env_seeds]
+        starts = np.zeros((n, int(episodes.max()), 2))
         for i, (rng, (low, high)) in enumerate(zip(rngs, mc_starts, strict=True)):
             starts[i, : episodes[i], 0] = [rng.uniform(low=low, high=high) for _ in range(episodes[i])]
         lit = np.zeros((n, 1), dtype=np.bool_)
         physics = mountain_car_physics(0.0, goal_position_of(knobs))
-        return World(MC, starts[:, 0, :].copy(), lit, starts, physics, none, bins)
+        drawn, no_resets = episodes.astype(np.int64), np.zeros(n, dtype=np.bool_)
+        state = starts[:, 0, :].copy()
+        return World(MC, state, lit, starts, taken, drawn, no_resets, physics, _NO_CAR, bins), None
     from rdrkit.envs.self_driving_car import SelfDrivingCarEnv
 
-    env = SelfDrivingCarEnv(start_velocity=None) if car_start_velocity == "random" else SelfDrivingCarEnv()
-    if not env.terminate_on_collision:  # pragma: no cover - the registered env terminates
-        raise RdrValueError("the compiled engine needs terminate_on_collision=True")
-    starts = np.zeros((n, longest, 4))
-    for i, rng in enumerate(rngs):
-        for e in range(episodes[i]):  # the order the env draws in: position, then velocity
-            starts[i, e, 0], starts[i, e, 1] = env.draw_position(rng)
-            starts[i, e, 3] = env.draw_velocity(rng)
-    flat = starts.reshape(-1, 4)
-    bounds, limit = env.track._bounds, math.hypot(*env.size)  # the env's start rule, compiled
-    flat[:, 2] = start_headings(
-        flat[:, 0].copy(), flat[:, 1].copy(), env._cos_array, env._sin_array, bounds, limit
-    )
+    random = knobs.car_start_velocity == "random"
+    env = SelfDrivingCarEnv(start_velocity=None) if random else SelfDrivingCarEnv()
+    pool = CarStarts(env, env_seeds, episodes, resets)
     g = car_geometry(env)
-    state = starts[:, 0, :].copy()
+    state = pool.starts[:, 0, :].copy()
     lit = np.zeros((n, len(env.track.sensors)), dtype=np.bool_)
     crashed = np.zeros(n, dtype=np.bool_)
-    car_sense_all(
-        g,
-        state[:, 0].copy(),
-        state[:, 1].copy(),
-        state[:, 2].astype(np.int64),
-        np.ones(n, np.bool_),
-        crashed,
-        lit,
-    )
-    return World(CAR, state, lit, starts, mountain_car_physics(), g, bins)
+    xs, ys, headings = state[:, 0].copy(), state[:, 1].copy(), state[:, 2].astype(np.int64)
+    car_sense_all(g, xs, ys, headings, np.ones(n, np.bool_), crashed, lit)
+    resets = np.asarray(resets, dtype=np.bool_)
+    world = World(CAR, state, lit, pool.starts, taken, pool.drawn, resets, mountain_car_physics(), g, bins)
+    return world, pool
+
+
+#: The car's geometry in a Mountain Car batch (never read).
+_NO_CAR = CarGeometry(
+    np.zeros(1), np.zeros(1), np.zeros((0, 4)), np.zeros((0, 3)), np.zeros(2), 0.0, 0.0, 0.0
+)

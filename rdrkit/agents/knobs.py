@@ -20,6 +20,7 @@ from rdrkit.agents.kinds import AgentKind
 from rdrkit.agents.ppr import ppr_probability
 
 __all__ = [
+    "CAR_KNOBS",
     "DEFAULT_RETENTION",
     "KNOB_FIELDS",
     "KNOB_OPTIONS",
@@ -75,6 +76,7 @@ class Knobs:
     bins: str = "equal"
     ppr_clock: str = "episode"
     advice_branch: str = "any"
+    car_collision: str = "ends"
 
 
 #: The knobs' names, in ``Knobs``' order.
@@ -106,6 +108,9 @@ KNOB_OPTIONS: dict[str, tuple[str, ...]] = {
     "ppr_clock": ("episode", "step"),
     # when kept advice may replace the agent's choice: on any step, or only on exploring ones
     "advice_branch": ("any", "explore"),
+    # a collision of the self-driving car: it ends the episode, or the car restarts at a new
+    # safe start and the episode goes on to its step cap (the paper's section 4.2)
+    "car_collision": ("ends", "resets"),
 }
 #: The knobs that change how a batch's env or users are built (the discretiser, the goal, the
 #: users' optimal action and wrong advice): the kernel batches runs that differ in one apart.
@@ -116,6 +121,8 @@ WORLD_KNOBS: tuple[str, ...] = (
     "wrong_advice",
     "bins",
 )
+#: The knobs of the self-driving car alone.
+CAR_KNOBS: tuple[str, ...] = ("car_start_velocity", "car_collision")
 #: The knobs of Mountain Car alone.
 MC_KNOBS: tuple[str, ...] = ("goal_reward", "mc_start", "goal_position", "zero_velocity", "bins")
 #: Mountain Car's goal position: gymnasium's, and the paper's "(x = 0.6)".

@@ -8,7 +8,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rdrkit.agents.kinds import AGENTS, agent_kind, user_kind
-from rdrkit.agents.knobs import KNOB_FIELDS, KNOB_OPTIONS, MC_KNOBS, RETENTIONS, UNIT_KNOBS, Knobs
+from rdrkit.agents.knobs import CAR_KNOBS, KNOB_FIELDS, KNOB_OPTIONS, MC_KNOBS, RETENTIONS, UNIT_KNOBS, Knobs
 from rdrkit.envs.schemas import MOUNTAIN_CAR_ID as MOUNTAIN_CAR
 from rdrkit.envs.schemas import SELF_DRIVING_CAR_ID as SELF_DRIVING_CAR
 from rdrkit.envs.schemas import STEP_CAPS
@@ -91,7 +91,7 @@ class ExperimentSpec:
     from the advice model by ``retention_bonus``; "per-visit": PPR decays per visit of the
     state instead of per episode); and the readings of issue 22 (``rdrkit.agents.knobs``:
     ``goal_position``, ``zero_velocity``, ``unavailable``, ``wrong_advice``, ``bins``,
-    ``ppr_clock``, ``advice_branch``).
+    ``ppr_clock``, ``advice_branch``, ``car_collision``).
     """
 
     name: str
@@ -124,6 +124,7 @@ class ExperimentSpec:
     bins: str = _DEFAULT.bins
     ppr_clock: str = _DEFAULT.ppr_clock
     advice_branch: str = _DEFAULT.advice_branch
+    car_collision: str = _DEFAULT.car_collision
 
     def __post_init__(self) -> None:
         paper_params(self.env)
@@ -146,8 +147,9 @@ class ExperimentSpec:
             raise RdrValueError(
                 f"{self.name}: the per-visit retention counts visits; ppr_clock must be 'episode'"
             )
-        if self.env != SELF_DRIVING_CAR and self.car_start_velocity != _DEFAULT.car_start_velocity:
-            raise RdrValueError(f"{self.name}: car_start_velocity is the self-driving car's knob")
+        for field_name in CAR_KNOBS:
+            if self.env != SELF_DRIVING_CAR and getattr(self, field_name) != getattr(_DEFAULT, field_name):
+                raise RdrValueError(f"{self.name}: {field_name} is the self-driving car's knob")
         for field_name in UNIT_KNOBS:
             if not 0.0 <= getattr(self, field_name) <= 1.0:
                 raise RdrValueError(f"{self.name}: {field_name} must lie in [0, 1]")

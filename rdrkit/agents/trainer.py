@@ -186,6 +186,8 @@ class Trainer:
         env_kwargs: dict[str, Any] = {}
         if self.env_id == SELF_DRIVING_CAR and self.knobs.car_start_velocity == "random":
             env_kwargs["start_velocity"] = None
+        if self.env_id == SELF_DRIVING_CAR and self.knobs.car_collision == "resets":
+            env_kwargs["terminate_on_collision"] = False  # the car restarts; the episode goes on
         if self.env_id == MOUNTAIN_CAR and self.knobs.goal_position != Knobs().goal_position:
             env_kwargs["goal_position"] = goal_position_of(self.knobs)
         return gymnasium.make(

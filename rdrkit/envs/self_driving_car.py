@@ -79,10 +79,11 @@ class SelfDrivingCarEnv(gym.Env):
 
     ## Episode end
 
-    A collision terminates the episode (``terminate_on_collision=True``, as rdrkit's
-    experiments use it). With ``False`` the car instead restarts at a new safe start and
-    the episode goes on, as the paper describes its environment. The registration
-    truncates at 3000 steps.
+    A collision terminates the episode (``terminate_on_collision=True``, rdrkit's
+    experiments' default). With ``False`` the car instead restarts at a new safe start and
+    the episode goes on, as the paper describes its environment (section 4.2; the
+    experiments' knob ``car_collision = "resets"``). The registration truncates at 3000
+    steps.
 
     ## Arguments
 

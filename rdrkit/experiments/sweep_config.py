@@ -86,6 +86,7 @@ APPLIES_TO: dict[str, Any] = {
     "mc_start": lambda s: s.env == _MC,
     "goal_reward": lambda s: s.env == _MC,
     "car_start_velocity": lambda s: s.env == _CAR,
+    "car_collision": lambda s: s.env == _CAR,
     "ppr_initial": lambda s: s.agent in _RETAINING,
     "ppr_decay": lambda s: s.agent in _RETAINING,
     "ppr_schedule": lambda s: s.agent in _RETAINING,

@@ -66,6 +66,10 @@ CASES = [
     (MC, "pi", "informative-realistic", {"ppr_clock": "step", "advice_branch": "explore"}),
     (MC, "rdr", "rules:mc_half", {"advice_branch": "explore", "bins": "offset"}),
     (MC, "state", "state:MC-FULL", {"zero_velocity": "right", "goal_position": "paper"}),
+    # the car restarts after a collision and the episode goes on (its starts from a pool)
+    (CAR, "q", None, {"car_collision": "resets"}),
+    (CAR, "state", "state:SC-AVOID", {"car_collision": "resets", "car_start_velocity": "random"}),
+    (CAR, "rdr", "rules:sc_avoid", {"car_collision": "resets", "retention": "trial"}),
 ]
 
 
@@ -175,6 +179,68 @@ def test_goal_reward_counts_in_the_episode_reward() -> None:
     today = run_batch(spec, [0])
     assert np.array_equal(paper.steps, today.steps)
     assert np.array_equal(paper.reward, today.reward + (today.steps < 1000))
+
+
+@pytest.mark.parametrize("user_agent", [("q", None), ("state", "state:SC-AVOID")])
+@pytest.mark.parametrize("ahead", [0, 3])
+def test_a_car_that_restarts_refills_its_pool_of_starts_and_stays_equal(
+    monkeypatch, ahead: int, user_agent: tuple
+) -> None:
+    """The kernel returns to Python for more starts when a run's pool runs low (here after
+    every few collisions); the numbers are the Trainer's and those of the default pool."""
+    from rdrkit.agents import fast, kernel_starts
+
+    spec = _spec(CAR, user_agent[0], user_agent[1], {"car_collision": "resets"}, runs=2, max_steps=1000)
+    spec = spec.with_(episodes=4)
+    whole = run_batch(spec, [0, 1])
+    built: list[kernel_starts.CarStarts] = []
+    real = fast.world_record
+
+    def spy(*args: object) -> object:
+        world, pool = real(*args)  # type: ignore[arg-type]  # world_record's own arguments
+        built.append(pool)
+        return world, pool
+
+    monkeypatch.setattr(kernel_starts, "RESTARTS_AHEAD", ahead)
+    monkeypatch.setattr(fast, "world_record", spy)
+    got = run_batch(spec, [0, 1])
+    assert built[0].size == spec.episodes + max(ahead, 2) and built[0].refills >= 4
+    assert got.same_as(whole) and got.same_as(_reference(spec, [0, 1]))
+
+
+def test_a_car_that_resets_keeps_its_episode_going_after_a_collision() -> None:
+    """With "resets" a collision costs -100 and puts the car at a new start (1 m/s), and the
+    episode runs on to its step cap; "ends" stops the episode there."""
+    from rdrkit.agents.reference import make_trainer
+
+    spec = _spec(CAR, "q", None, {"car_collision": "resets"}, runs=1, episodes=2, max_steps=500)
+    trainer = make_trainer(spec, 0)
+    records = [trainer.step() for _ in range(500)]
+    crashes = [k for k, r in enumerate(records) if r.reward == -100.0]
+    assert len(crashes) >= 2 and trainer.episode_steps == [500]
+    assert all(not records[k].terminated and records[k].episode == 0 for k in crashes)
+    assert all(records[k + 1].case["velocity"] == 1.0 for k in crashes if k + 1 < 500)
+    got = run_batch(spec, [0])
+    ends = run_batch(spec.with_(car_collision="ends"), [0])
+    assert got.steps.tolist() == [[500, 500]] and ends.steps[0, 0] == crashes[0] + 1
+    assert got.reward[0, 0] == sum(r.reward for r in records)
+
+
+@pytest.mark.slow
+def test_a_car_that_resets_for_long_uses_its_default_pool_up_and_stays_equal(monkeypatch) -> None:
+    """A run long enough to crash more often than its first pool holds (the default size:
+    this one crashes ~1,040 times in 40 episodes of 3000 steps)."""
+    from rdrkit.agents import fast, kernel_starts
+
+    pools: list = []
+    real = fast.world_record
+    monkeypatch.setattr(fast, "world_record", lambda *a: pools.append(real(*a)) or pools[-1])
+    spec = _spec(CAR, "q", None, {"car_collision": "resets"}, runs=1, episodes=40, seed=9, max_steps=None)
+    got = run_batch(spec, [0])
+    world, pool = pools[0]
+    assert pool.size == 40 + kernel_starts.RESTARTS_AHEAD and pool.refills >= 1
+    assert world.taken[0] > pool.size and got.steps.min() == 3000
+    assert got.same_as(_reference(spec, [0]))
 
 
 @pytest.mark.slow

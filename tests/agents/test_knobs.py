@@ -29,6 +29,8 @@ def test_schedules() -> None:
         ({"epsilon_schedule": "decay"}, "did you mean 'decaying'"),
         ({"mc_start": "paper", "env": CAR}, "Mountain Car's knobs"),
         ({"car_start_velocity": "random"}, "the self-driving car's knob"),
+        ({"car_collision": "resets"}, "car_collision is the self-driving car's knob"),
+        ({"car_collision": "restarts", "env": CAR}, "car_collision must be 'ends' or 'resets'"),
         ({"reuse_floor": 1.5}, r"reuse_floor must lie in \[0, 1\]"),
         ({"goal_position": "paper", "env": CAR}, "Mountain Car's knobs"),
         ({"bins": "offset", "env": CAR}, "Mountain Car's knobs"),
