@@ -11,20 +11,30 @@ tab takes the session over from the first, as a second ``tmux attach`` would.
 The page also gives the terminal the keyboard focus as soon as the session has drawn: the
 stock page waited for a first click, and until then keys went nowhere and the footer
 (which Textual hides while the app has no focus) was missing.
+
+The terminal size a client asks for (in the socket's URL, or in a ``resize`` message) is
+held to ``MAX_WIDTH`` x ``MAX_HEIGHT`` cells, and a message that is not one the page sends is
+ignored: a client asking for 100000 x 100000 made the session lay out ten billion cells, at
+100% of a core and 6 GB and growing, without ever drawing a first screen.
 """
 
 from __future__ import annotations
 
 import asyncio
+import json
 import tempfile
 from pathlib import Path
 from typing import Any
 
-from aiohttp import web
+from aiohttp import WSMsgType, web
 from textual_serve.app_service import AppService
-from textual_serve.server import Server, to_int
+from textual_serve.server import Server
 
-__all__ = ["AttachingServer", "FOCUS_SCRIPT"]
+__all__ = ["AttachingServer", "FOCUS_SCRIPT", "MAX_HEIGHT", "MAX_WIDTH", "terminal_size"]
+
+#: The largest terminal a page may ask for, in cells. A 4K screen at a small font is about
+#: 480 x 135; at 500 x 200 the session draws at ~18% of a core, at 1000 x 500 at ~47%.
+MAX_WIDTH, MAX_HEIGHT = 500, 200
 
 # What the session's driver wrote when it started (alternate screen, mouse reporting, no
 # cursor, bracketed paste): a new page's terminal starts without them.
@@ -44,6 +54,34 @@ FOCUS_SCRIPT = """<script>
   })();
 </script>
 """
+
+
+def _cells(value: object, default: int, most: int) -> int:
+    """One side of the terminal: a whole number held to 1..most, ``default`` when not one."""
+    if isinstance(value, str):
+        try:
+            value = int(value)
+        except ValueError:
+            return default
+    if not isinstance(value, int) or isinstance(value, bool):
+        return default
+    return min(max(value, 1), most)
+
+
+def terminal_size(width: object, height: object) -> tuple[int, int]:
+    """The size a client asked for, as the session may take it (80 x 24 when it gave none)."""
+    return _cells(width, 80, MAX_WIDTH), _cells(height, 24, MAX_HEIGHT)
+
+
+def _envelope(text: str) -> tuple[str, Any] | None:
+    """A page's message ``[kind, data]``, or None for anything else (then it is ignored)."""
+    try:
+        envelope = json.loads(text)
+    except ValueError:
+        return None
+    if not isinstance(envelope, list) or not envelope or not isinstance(envelope[0], str):
+        return None
+    return envelope[0], envelope[1] if len(envelope) > 1 else None
 
 
 async def _dropped(*_: Any) -> None:
@@ -96,8 +134,7 @@ class AttachingServer(Server):
 
     async def handle_websocket(self, request: web.Request) -> web.WebSocketResponse:
         socket = web.WebSocketResponse(heartbeat=15)
-        width = to_int(request.query.get("width", "80"), 80)
-        height = to_int(request.query.get("height", "24"), 24)
+        width, height = terminal_size(request.query.get("width"), request.query.get("height"))
         await socket.prepare(request)
         service = self._running()
         if service is None:
@@ -119,7 +156,7 @@ class AttachingServer(Server):
                 await previous.close()  # the other tab lets go of the session
             await socket.send_bytes(_MODES)
             # A size it already has draws nothing: a row more, then the page's own size.
-            await service.set_terminal_size(width, height + 1)
+            await service.set_terminal_size(width, height + 1 if height < MAX_HEIGHT else height - 1)
             await asyncio.sleep(0.1)
             await service.set_terminal_size(width, height)
         try:
@@ -130,6 +167,24 @@ class AttachingServer(Server):
             if self._socket is socket:
                 self._attach(service, None)  # detached: the session goes on training
         return socket
+
+    async def _process_messages(self, websocket: web.WebSocketResponse, app_service: AppService) -> None:
+        """The page's keys, resizes, pings and focus changes, passed on to the session."""
+        async for message in websocket:
+            envelope = _envelope(message.data) if message.type == WSMsgType.TEXT else None
+            if envelope is None:
+                continue
+            kind, data = envelope
+            if kind == "stdin" and isinstance(data, str):
+                await app_service.send_bytes(data.encode("utf-8"))
+            elif kind == "resize" and isinstance(data, dict):
+                await app_service.set_terminal_size(*terminal_size(data.get("width"), data.get("height")))
+            elif kind == "ping":
+                await websocket.send_json(["pong", data])
+            elif kind == "blur":
+                await app_service.blur()
+            elif kind == "focus":
+                await app_service.focus()
 
     async def on_shutdown(self, app: web.Application) -> None:
         service = self._running()
