@@ -22,7 +22,17 @@ import sys
 from collections.abc import Callable
 from typing import NoReturn
 
-__all__ = ["main", "COMMANDS", "SUMMARIES", "version", "count", "bounded", "rate", "add_color_option"]
+__all__ = [
+    "main",
+    "parse",
+    "COMMANDS",
+    "SUMMARIES",
+    "version",
+    "count",
+    "bounded",
+    "rate",
+    "add_color_option",
+]
 
 # command name -> module under rdrkit.commands (module names avoid Python keywords).
 COMMANDS: dict[str, str] = {
@@ -149,6 +159,31 @@ class _Parser(argparse.ArgumentParser):
             guess = did_you_mean(name, known)
             self.error(f"unrecognized option {name}" + (f"; did you mean {guess}?" if guess else ""))
 
+    def parse_intermixed_with_dashes(self, words: list[str]) -> tuple[argparse.Namespace, list[str]]:
+        """Intermixed parsing, where a word after ``--`` is a positional even if it starts with ``-``.
+
+        argparse's intermixed parsing (Python 3.11, 3.12) drops the ``--`` between its two
+        passes, so ``rdrkit check -- -odd.rdr`` said "the following arguments are required:
+        FILE". Each such word stands in as a placeholder without a dash through both passes.
+        """
+        if "--" not in words:
+            return self.parse_known_intermixed_args(words)
+        at = words.index("--")
+        stand_ins = {f"\0{n}": word for n, word in enumerate(words[at + 1 :]) if word.startswith("-")}
+        back = {word: held for held, word in stand_ins.items()}
+        args, extra = self.parse_known_intermixed_args(words[:at] + [back.get(w, w) for w in words[at + 1 :]])
+
+        def restore(value: object) -> object:
+            if isinstance(value, list):
+                return [restore(v) for v in value]
+            word = stand_ins.get(str(value))
+            return value if word is None else type(value)(word)
+
+        for action in self._get_positional_actions():
+            if hasattr(args, action.dest):
+                setattr(args, action.dest, restore(getattr(args, action.dest)))
+        return args, [str(restore(w)) for w in extra]
+
 
 def _build_parser(command: str | None) -> tuple[argparse.ArgumentParser, argparse.ArgumentParser | None]:
     parser = _Parser(
@@ -213,6 +248,29 @@ def _help(argv: list[str]) -> int:
     return 0
 
 
+def parse(argv: list[str], command: str | None) -> argparse.Namespace:
+    """The arguments of ``rdrkit [COMMAND] ...``; usage errors exit 2 with the command's usage.
+
+    Every command takes its options anywhere among its positionals (``rdrkit test KB --output
+    F CASES``, ``rdrkit check a.rdr --quiet b.rdr``): argparse's intermixed parsing, which
+    refuses a parser with ``nargs=REMAINDER`` or subcommands, so no command may use them
+    (tests/test_cli_intermixed.py holds every command to it).
+    """
+    parser, chosen = _build_parser(command)
+    if chosen is None:  # no command: rdrkit, rdrkit --version, rdrkit -h
+        args, extra = parser.parse_known_args(argv)
+    else:
+        at = argv.index(str(command))
+        parser.parse_args(argv[:at])  # the options before the command: --version, -h
+        assert isinstance(chosen, _Parser)
+        chosen.check_options(argv[at + 1 :])
+        args, extra = chosen.parse_intermixed_with_dashes(argv[at + 1 :])
+        args.command = command
+    if extra:
+        (chosen or parser).error(f"unrecognized arguments: {' '.join(extra)}")
+    return args
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code (the console script exits with it)."""
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -221,24 +279,12 @@ def main(argv: list[str] | None = None) -> int:
         return _help(argv)
     if command is not None and command not in COMMANDS:
         return _unknown_command(command)
-    parser, chosen = _build_parser(command)
     try:
-        if chosen is None:  # no command: rdrkit, rdrkit --version, rdrkit -h
-            args, extra = parser.parse_known_args(argv)
-        else:
-            at = argv.index(str(command))
-            parser.parse_args(argv[:at])  # the options before the command: --version, -h
-            assert isinstance(chosen, _Parser)
-            chosen.check_options(argv[at + 1 :])
-            # intermixed: options may stand between positionals (rdrkit test KB --output F CASES)
-            args, extra = chosen.parse_known_intermixed_args(argv[at + 1 :])
-            args.command = command
-        if extra:
-            (chosen or parser).error(f"unrecognized arguments: {' '.join(extra)}")
+        args = parse(argv, command)
     except SystemExit as exc:
         return int(exc.code or 0)
     if args.command is None:
-        parser.print_help()
+        _build_parser(None)[0].print_help()
         return 2
     from rdrkit.envs.modules import name_on_command_line
     from rdrkit.errors import RdrkitError
