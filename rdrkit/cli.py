@@ -173,16 +173,17 @@ class _Parser(argparse.ArgumentParser):
         back = {word: held for held, word in stand_ins.items()}
         args, extra = self.parse_known_intermixed_args(words[:at] + [back.get(w, w) for w in words[at + 1 :]])
 
-        def restore(value: object) -> object:
+        def restore(value: object, convert: Callable[[str], object] | None) -> object:
             if isinstance(value, list):
-                return [restore(v) for v in value]
-            word = stand_ins.get(str(value))
-            return value if word is None else type(value)(word)
+                return [restore(v, convert) for v in value]
+            word = stand_ins.get(str(value))  # a stand-in went through the action's type
+            return value if word is None else word if convert is None else convert(word)
 
         for action in self._get_positional_actions():
             if hasattr(args, action.dest):
-                setattr(args, action.dest, restore(getattr(args, action.dest)))
-        return args, [str(restore(w)) for w in extra]
+                convert = action.type if callable(action.type) else None
+                setattr(args, action.dest, restore(getattr(args, action.dest), convert))
+        return args, [stand_ins.get(w, w) for w in extra]
 
 
 def _build_parser(command: str | None) -> tuple[argparse.ArgumentParser, argparse.ArgumentParser | None]:
