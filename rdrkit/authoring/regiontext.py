@@ -5,15 +5,27 @@ and paste into a rule: bounds that the feature's domain already imposes are left
 Boolean region is ``left`` or ``NOT left``, a set of allowed values is ``v == 1 OR v == 1.5``.
 Every text parses with ``rdrkit.syntax.parse_condition`` and means exactly the region within
 the domain.
+
+A context (``context_text``) is said without what it repeats: an OR that the bounds already
+decide is narrowed or left out, a condition the others imply is dropped, and inside an OR a
+bound the context's bounds already impose is not written again. Walking down a tree gives
+contexts like ``x >= 6 AND y <= 7 AND (x <= 5 OR y >= 2)``, which reads ``x >= 6 AND y >= 2
+AND y <= 7``.
 """
 
 from __future__ import annotations
 
-from rdrkit.lint import regions as rg
-from rdrkit.lint.formulas import is_pair, pair_names
-from rdrkit.lint.reasoning import Domain
+from typing import Any
 
-__all__ = ["region_text", "formula_text", "number_text"]
+from rdrkit.lint import regions as rg
+from rdrkit.lint.formulas import FALSE, TRUE, Box, Formula, is_pair, negate, pair_names, simplify
+from rdrkit.lint.reasoning import Context, Domain
+
+__all__ = ["region_text", "formula_text", "number_text", "context_text"]
+
+# Dropping implied ORs takes one exact solve per OR; past this many ORs a context is written
+# with only the cheap simplifications (still exact, maybe longer).
+_MOST_ORS_TO_PRUNE = 24
 
 
 def number_text(x: float) -> str:
@@ -125,3 +137,93 @@ def formula_text(f: tuple, domain: Domain, nested: bool = False) -> str:
     parts = [formula_text(p, domain, nested=True) for p in f[1]]
     joined = (" AND " if kind == "&" else " OR ").join(parts)
     return f"({joined})" if nested else joined
+
+
+def _propagated(box: Box, clauses: list[Formula], domain: Domain) -> tuple[Box, list[Formula]] | None:
+    """The ORs restricted to the bounds, and the bounds they fix, to a fixpoint (None: empty)."""
+    box = dict(box)
+    while True:
+        kept: list[Formula] = []
+        narrowed = False
+        work = list(clauses)
+        while work:
+            s = simplify(work.pop(0), box, domain)
+            if s == FALSE:
+                return None
+            if s == TRUE:
+                continue
+            if s[0] == "a":
+                box[s[1]] = rg.intersect(box.get(s[1]) or domain.region(s[1]), s[2])
+                narrowed = True
+            elif s[0] == "&":
+                work[:0] = s[1]
+            else:
+                kept.append(s)
+        if not narrowed:
+            return box, kept
+        clauses = kept
+
+
+def _implied(box: Box, clauses: list[Formula], f: Formula, domain: Domain) -> bool:
+    """Whether the bounds and ORs imply ``f`` (exact: no case satisfies them and not ``f``)."""
+    cons: tuple[Any, ...] | None = None
+    for c in reversed(clauses):
+        cons = (c, cons)
+    return not Context(domain, dict(box), cons).conjoin(negate(f)).satisfiable
+
+
+def _simplest(ctx: Context) -> tuple[Box, list[Formula]]:
+    """The context's bounds and ORs, with nothing the rest implies (same cases, same order)."""
+    domain = ctx.domain
+    clauses: list[Formula] = []
+    node = ctx.clauses
+    while node is not None:
+        clauses.append(node[0])
+        node = node[1]
+    box: Box = dict(ctx.box or {})
+    propagated = _propagated(box, clauses, domain)
+    if propagated is None:
+        return box, clauses
+    box, clauses = propagated
+    if len(clauses) > _MOST_ORS_TO_PRUNE:
+        return box, clauses
+    for i in range(len(clauses) - 1, -1, -1):
+        if _implied(box, clauses[:i] + clauses[i + 1 :], clauses[i], domain):
+            del clauses[i]
+    if clauses:  # a bound the ORs imply (a bound alone is never implied by the other bounds)
+        for feature in sorted(box):
+            if box[feature] != domain.region(feature):
+                rest = {f: r for f, r in box.items() if f != feature}
+                if _implied(rest, clauses, ("a", feature, box[feature]), domain):
+                    box = rest
+    return box, clauses
+
+
+def context_text(ctx: Context) -> str:
+    """A context as a condition in the ``.rdr`` language (``TRUE`` when it constrains nothing)."""
+    domain = ctx.domain
+    box, clauses = _simplest(ctx)
+    parts = [
+        region_text(feature, box[feature], domain, nested=True)
+        for feature in sorted(box)
+        if box[feature] != domain.region(feature)
+    ]
+    # Inside an OR, a bound of the box goes without saying: the box's regions are its domain.
+    within = Domain({**domain.regions, **box}, domain.booleans, domain.categories) if box else domain
+    parts += [formula_text(c, within, nested=True) for c in clauses]
+    parts = [p for p in parts if p != "TRUE"]
+    if not parts:
+        return "TRUE"
+    return " AND ".join(parts) if len(parts) > 1 else _unwrap(parts[0])
+
+
+def _unwrap(text: str) -> str:
+    if text.startswith("(") and text.endswith(")"):
+        depth = 0
+        for i, ch in enumerate(text):
+            depth += ch == "("
+            depth -= ch == ")"
+            if depth == 0 and i < len(text) - 1:
+                return text
+        return text[1:-1]
+    return text

@@ -219,33 +219,6 @@ def semantic_diff(
 
 def describe_context(ctx: Context) -> str:
     """A context as a condition in the ``.rdr`` language (``TRUE`` when it constrains nothing)."""
-    from rdrkit.authoring.regiontext import formula_text, region_text
+    from rdrkit.authoring.regiontext import context_text
 
-    parts = []
-    domain = ctx.domain
-    box = ctx.box or {}
-    for feature in sorted(box):
-        region = box[feature]
-        if region == domain.region(feature):
-            continue
-        parts.append(region_text(feature, region, domain, nested=True))
-    node = ctx.clauses
-    while node is not None:
-        parts.append(formula_text(node[0], domain, nested=True))
-        node = node[1]
-    parts = [p for p in parts if p != "TRUE"]
-    if not parts:
-        return "TRUE"
-    return " AND ".join(parts) if len(parts) > 1 else _unwrap(parts[0])
-
-
-def _unwrap(text: str) -> str:
-    if text.startswith("(") and text.endswith(")"):
-        depth = 0
-        for i, ch in enumerate(text):
-            depth += ch == "("
-            depth -= ch == ")"
-            if depth == 0 and i < len(text) - 1:
-                return text
-        return text[1:-1]
-    return text
+    return context_text(ctx)
