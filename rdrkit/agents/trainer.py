@@ -178,9 +178,8 @@ class Trainer:
     def _make_env(self, render_mode: str | None) -> Any:
         """The run's gymnasium env, capped at ``max_steps`` and built as the knobs say."""
         register_envs()
-        import gymnasium
-
         from rdrkit.envs.modules import import_for
+        from rdrkit.gym_make import make
 
         import_for(self.env_id)  # a module only when named on the command line (or imported already)
         env_kwargs: dict[str, Any] = {}
@@ -188,9 +187,7 @@ class Trainer:
             env_kwargs["start_velocity"] = None
         if self.env_id == MOUNTAIN_CAR and self.knobs.goal_position != Knobs().goal_position:
             env_kwargs["goal_position"] = goal_position_of(self.knobs)
-        return gymnasium.make(
-            self.env_id, max_episode_steps=self.max_steps, render_mode=render_mode, **env_kwargs
-        )
+        return make(self.env_id, max_episode_steps=self.max_steps, render_mode=render_mode, **env_kwargs)
 
     def ppr_probability(self, state: int | None = None) -> float:
         """The probability of reusing kept advice now (in ``state``, for per-visit retention;

@@ -155,14 +155,13 @@ def _bound(value: float, dtype: Any) -> float:
 
 
 def _make(env_id: str) -> Any:
-    import gymnasium
-
     from rdrkit.envs import register_envs
     from rdrkit.envs.modules import import_for
+    from rdrkit.gym_make import make
 
     register_envs()
     import_for(env_id)  # refuses a module nobody named on the command line
-    return gymnasium.make(env_id)
+    return make(env_id)
 
 
 def registered_spec(env_id: str) -> Any:

@@ -87,15 +87,14 @@ class Coverage:
 
 
 def _make(env_id: str) -> Any:
-    import gymnasium
-
     import rdrkit  # noqa: F401  (registers rdrkit's environments when gymnasium loads)
     from rdrkit.envs import register_envs
     from rdrkit.envs.modules import import_for
+    from rdrkit.gym_make import make
 
     register_envs()
     import_for(env_id)  # refuses a module nobody named on the command line
-    return gymnasium.make(env_id)
+    return make(env_id)
 
 
 def sample_observations(env_id: str, n: int, seed: int = 0) -> np.ndarray:
