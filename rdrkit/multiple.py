@@ -208,14 +208,31 @@ def _with_child(kb: KnowledgeBase, parent: str, node: Node) -> tuple[KnowledgeBa
     return kb.replace_node(last, replace(tail, false=node)), last + "F"
 
 
-def _changes(old: KnowledgeBase, new: KnowledgeBase) -> tuple[CornerstoneChange, ...]:
+def _changes(
+    old: KnowledgeBase, new: KnowledgeBase, added: Node, parent: str | None
+) -> tuple[CornerstoneChange, ...]:
+    """The cornerstones whose conclusions differ between ``old`` and ``new`` (``old`` and ``added``).
+
+    ``added`` is a leaf under the rule at ``parent`` (None: it is the root of ``new``), so a
+    cornerstone on which its condition does not hold, or that does not reach ``parent``, is
+    classified alike by both trees and is not classified again (``rdrkit fit`` adds
+    thousands of candidate rules to trees of hundreds of cornerstones). A condition that
+    cannot be evaluated on a cornerstone sends it through both trees, as every one went before.
+    """
     out = []
     for path, node in old.nodes():
         if node.cornerstone is None:
             continue
         try:
-            before = classify_all(old, node.cornerstone).conclusions
-            after = classify_all(new, node.cornerstone).conclusions
+            if not evaluate(added.condition, node.cornerstone):
+                continue
+        except Exception:  # the classifications below raise or not, as they did
+            pass
+        try:
+            was = classify_all(old, node.cornerstone)
+            if parent is not None and parent not in was.satisfied:
+                continue
+            before, after = was.conclusions, classify_all(new, node.cornerstone).conclusions
         except KeyError:  # a cornerstone recorded before a feature existed: no answer to change
             continue
         if set(before) != set(after):
@@ -291,7 +308,7 @@ def add_rule(
     else:
         _check_parent(kb, case, parent)
         new, path = _with_child(kb, parent, node)
-    changes = _changes(kb, new)
+    changes = _changes(kb, new, node, None if kb.root is None else parent)
     if changes and not accept_cornerstone_change:
         listed = "; ".join(f"path {c.path!r}: {_set(c.before)} -> {_set(c.after)}" for c in changes)
         raise CornerstoneConflictError(

@@ -30,6 +30,7 @@ from rdrkit.authoring.testing import expected_set
 from rdrkit.conditions import And, Compare, Condition, Feature, Number, evaluate
 from rdrkit.errors import CornerstoneConflictError, MissingFeatureError, RdrValueError, RuleDoesNotHoldError
 from rdrkit.kb import Case, FeatureSpec, KnowledgeBase, Node, Provenance
+from rdrkit.multiple import MultiInsertion, classify_all
 
 __all__ = ["fit_multiple"]
 
@@ -37,8 +38,6 @@ _NARROWINGS = 8
 
 
 def _got(kb: KnowledgeBase, case: Case) -> str:
-    from rdrkit.multiple import classify_all
-
     return "|".join(classify_all(kb, case).conclusions) or kb.no_advice
 
 
@@ -133,22 +132,15 @@ def _narrowed(
     parent: str,
     features: tuple[FeatureSpec, ...],
     provenance: Provenance,
-) -> tuple[KnowledgeBase | None, str]:
-    """The tree with the rule added, narrowed until no cornerstone changes; else (None, why)."""
+) -> tuple[MultiInsertion | None, str]:
+    """The rule added, narrowed until no cornerstone changes; else (None, why)."""
     from rdrkit.multiple import add_rule
     from rdrkit.tui.rulecheck import suggest_conditions
 
     blank = KnowledgeBase(source=kb.source)
     for _ in range(_NARROWINGS + 1):
         try:
-            done = add_rule(kb, lc.case, condition, conclusion, parent=parent, accept_cornerstone_change=True)
-        except (RuleDoesNotHoldError, CornerstoneConflictError, RdrValueError) as err:
-            return None, f"the rule was refused: {err}"
-        # A cornerstone that is the case itself (a rule added for it in an earlier step) is meant
-        # to change: the case is being corrected.
-        changes = [c for c in done.changes if c.cornerstone != lc.case]
-        if not changes:
-            new = add_rule(
+            done = add_rule(
                 kb,
                 lc.case,
                 condition,
@@ -157,7 +149,13 @@ def _narrowed(
                 provenance=provenance,
                 accept_cornerstone_change=True,
             )
-            return new.kb, ""
+        except (RuleDoesNotHoldError, CornerstoneConflictError, RdrValueError) as err:
+            return None, f"the rule was refused: {err}"
+        # A cornerstone that is the case itself (a rule added for it in an earlier step) is meant
+        # to change: the case is being corrected.
+        changes = [c for c in done.changes if c.cornerstone != lc.case]
+        if not changes:
+            return done, ""
         other = changes[0].cornerstone
         more = [
             s.condition
@@ -172,8 +170,50 @@ def _narrowed(
     return None, f"the rule still changed cornerstones after {_NARROWINGS} narrowings"
 
 
-def _score(kb: KnowledgeBase, neighbours: list[LabelledCase]) -> int:
-    return sum(_right(kb, n) for n in neighbours)
+class _Answers:
+    """Each case's classification by the tree being fitted, kept as rules are added.
+
+    A rule is added as a leaf, so only the cases its condition holds on can change (those on
+    which it cannot be evaluated are classified again too): the rest keep their answers.
+    """
+
+    def __init__(self, kb: KnowledgeBase, cases: Sequence[LabelledCase]) -> None:
+        self.kb = kb
+        self.cases = cases
+        self.of = [classify_all(kb, lc.case) for lc in cases]
+        self.right = [self._is_right(i) for i in range(len(cases))]
+
+    def _is_right(self, i: int) -> bool:
+        return expected_set("|".join(self.of[i].conclusions) or self.kb.no_advice) == expected_set(
+            self.cases[i].expected
+        )
+
+    def add(self, done: MultiInsertion) -> None:
+        """The tree is now ``done.kb``, one rule more."""
+        self.kb = done.kb
+        for i in _touched(done.node.condition, [lc.case for lc in self.cases]):
+            self.of[i] = classify_all(done.kb, self.cases[i].case)
+            self.right[i] = self._is_right(i)
+
+    def score(self, done: MultiInsertion, among: list[int]) -> int:
+        """How many of the cases ``among`` the tree with the rule added gets right."""
+        touched = set(_touched(done.node.condition, [self.cases[i].case for i in among]))
+        return sum(
+            _right(done.kb, self.cases[i]) if k in touched else self.right[i] for k, i in enumerate(among)
+        )
+
+
+def _touched(condition: Condition, cases: list[Case]) -> list[int]:
+    """The indices of the cases a new leaf with ``condition`` may classify differently."""
+    out = []
+    for k, case in enumerate(cases):
+        try:
+            if not evaluate(condition, case):
+                continue
+        except Exception:  # classified again: it raises or not as a full classification does
+            pass
+        out.append(k)
+    return out
 
 
 def fit_multiple(
@@ -184,7 +224,7 @@ def fit_multiple(
     max_passes: int = 20,
 ) -> FitReport:
     """Add MCRDR rules to ``kb`` (``@kind multiple``) until ``cases`` get their conclusion sets."""
-    from rdrkit.multiple import classify_all, corrections
+    from rdrkit.multiple import corrections
 
     if not kb.header.multiple:
         raise RdrValueError(
@@ -204,24 +244,22 @@ def fit_multiple(
         added = 1
     declined: dict[int, str] = {}
     passes = 0
+    answers = _Answers(kb, cases)
     while passes < max_passes:
         passes += 1
         progress = False
         for i, lc in enumerate(cases):
-            if i in declined or _right(kb, lc):
+            if i in declined or answers.right[i]:
                 continue
             wanted = [w.strip() for w in lc.expected.split("|") if w.strip()]
-            for _ in range(2 * len(wanted) + 2 * len(classify_all(kb, lc.case).paths) + 2):
+            for _ in range(2 * len(wanted) + 2 * len(answers.of[i].paths) + 2):
                 steps = corrections(kb, lc.case, wanted)
-                if not steps or _right(kb, lc):
+                if not steps or answers.right[i]:
                     break
                 step = steps[0]
-                neighbours = [
-                    n
-                    for j, n in enumerate(cases)
-                    if j != i and step.parent in classify_all(kb, n.case).satisfied
-                ]
-                best: tuple[int, int, KnowledgeBase] | None = None
+                among = [j for j in range(len(cases)) if j != i and step.parent in answers.of[j].satisfied]
+                neighbours = [cases[j] for j in among]
+                best: tuple[int, int, MultiInsertion] | None = None
                 under = kb.node_at(step.parent)
                 why = (
                     f"no condition holds on the case and not on the cornerstone of line {under.line or '?'}"
@@ -236,13 +274,14 @@ def fit_multiple(
                     if new is None:
                         why = reason
                         continue
-                    key = (_score(new, neighbours), -rank)
+                    key = (answers.score(new, among), -rank)
                     if best is None or key > best[:2]:
                         best = (key[0], key[1], new)
                 if best is None:
                     declined[i] = why
                     break
-                kb = best[2]
+                kb = best[2].kb
+                answers.add(best[2])
                 added += 1
                 progress = True
         if not progress:
