@@ -13,7 +13,7 @@ that slot are classified again, and an expert's neighbours are that bucket.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from rdrkit.authoring.cases import LabelledCase
@@ -24,7 +24,7 @@ from rdrkit.engine import add_rule, classify
 from rdrkit.errors import CornerstoneConflictError, RuleDoesNotHoldError
 from rdrkit.kb import FeatureSpec, KnowledgeBase, Node, Provenance
 
-__all__ = ["FitReport", "fit"]
+__all__ = ["FitReport", "fit", "twin_reason"]
 
 
 @dataclass(frozen=True)
@@ -96,7 +96,7 @@ def fit(
             query = Query(kb, lc.case, lc.expected, got, result.cornerstone, result, features, neighbours)
             answer = expert.rule_for(query)
             if answer is None:
-                declined[i] = f"{expert.name} gave no rule"
+                declined[i] = twin_reason(cases, i, str.__eq__) or f"{expert.name} gave no rule"
                 continue
             if answer.conclusion != lc.expected:
                 declined[i] = f"{expert.name} concludes {answer.conclusion}, the case expects {lc.expected}"
@@ -111,7 +111,7 @@ def fit(
                     provenance=Provenance(by=f"fit:{expert.name}", note=note),
                 )
             except (CornerstoneConflictError, RuleDoesNotHoldError) as err:
-                declined[i] = f"{expert.name}'s rule was refused: {err}"
+                declined[i] = twin_reason(cases, i, str.__eq__) or f"{expert.name}'s rule was refused: {err}"
                 continue
             kb = insertion.kb
             added += 1
@@ -131,3 +131,16 @@ def fit(
         if g != lc.expected
     )
     return FitReport(kb, added, passes, correct, len(cases), wrong)
+
+
+def twin_reason(cases: Sequence[LabelledCase], i: int, same: Callable[[str, str], bool]) -> str | None:
+    """Why case ``i`` gets no rule when another row holds the same case with another answer.
+
+    Two rows with one case and two answers (``same`` compares answers) cannot both be right,
+    and "gave no rule" does not say why; None when there is no such row.
+    """
+    mine = cases[i].case.as_dict()
+    for j, other in enumerate(cases):
+        if j != i and not same(other.expected, cases[i].expected) and other.case.as_dict() == mine:
+            return f"the same case as {other.where}, which expects {other.expected}: no rule can tell the two apart"
+    return None

@@ -25,7 +25,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from rdrkit.authoring.cases import LabelledCase
-from rdrkit.authoring.fit import FitReport
+from rdrkit.authoring.fit import FitReport, twin_reason
 from rdrkit.authoring.testing import expected_set
 from rdrkit.conditions import And, Compare, Condition, Feature, Number, evaluate
 from rdrkit.errors import CornerstoneConflictError, MissingFeatureError, RdrValueError, RuleDoesNotHoldError
@@ -43,6 +43,18 @@ def _got(kb: KnowledgeBase, case: Case) -> str:
 
 def _right(kb: KnowledgeBase, lc: LabelledCase) -> bool:
     return expected_set(_got(kb, lc.case)) == expected_set(lc.expected)
+
+
+def _same_set(a: str, b: str) -> bool:
+    return expected_set(a) == expected_set(b)
+
+
+def _named(node: Node) -> str:
+    """A rule as a message names it: by its line, or (added by this fit) by its case's row."""
+    if node.line:
+        return f"line {node.line}"
+    note = node.provenance.note if node.provenance is not None else None
+    return f"the rule added for {note}" if note else "a rule added by this fit"
 
 
 def _holds(condition: Condition, case: Case) -> bool:
@@ -163,8 +175,8 @@ def _narrowed(
             if not _holds(s.condition, other)
         ]
         if not more:
-            line = kb.node_at(changes[0].path).line or "?"
-            return None, f"no condition tells it from the cornerstone of line {line}, which it would change"
+            named = _named(kb.node_at(changes[0].path))
+            return None, f"no condition tells it from the cornerstone of {named}, which it would change"
         parts = condition.operands if isinstance(condition, And) else (condition,)
         condition = And((*parts, more[0]))
     return None, f"the rule still changed cornerstones after {_NARROWINGS} narrowings"
@@ -262,7 +274,7 @@ def fit_multiple(
                 best: tuple[int, int, MultiInsertion] | None = None
                 under = kb.node_at(step.parent)
                 why = (
-                    f"no condition holds on the case and not on the cornerstone of line {under.line or '?'}"
+                    f"no condition holds on the case and not on the cornerstone of {_named(under)}"
                     if step.parent and under.cornerstone is not None
                     else "no condition holds on the case"
                 )
@@ -278,7 +290,7 @@ def fit_multiple(
                     if best is None or key > best[:2]:
                         best = (key[0], key[1], new)
                 if best is None:
-                    declined[i] = why
+                    declined[i] = twin_reason(cases, i, _same_set) or why
                     break
                 kb = best[2].kb
                 answers.add(best[2])
