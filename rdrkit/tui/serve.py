@@ -48,6 +48,25 @@ def session_command(args: argparse.Namespace) -> list[str]:
     return argv
 
 
+def _refused(args: argparse.Namespace, path: Path) -> int | None:
+    """The exit code when the session would refuse to start (after saying why), else None.
+
+    The session runs in a process of the server's, where its errors reach no one: a page
+    opened on a file that does not parse stayed blank. So what the session checks first is
+    checked here, before anything is served.
+    """
+    if path.exists():
+        from rdrkit.commands.check import read_kb
+
+        kb, code = read_kb(str(path), schema=False)
+        if kb is None:
+            return code
+    if args.record and Path(args.record).exists():
+        print(f"rdrkit: error: {args.record} exists; give a new file name for the recording", file=sys.stderr)
+        return 2
+    return None
+
+
 def serve(args: argparse.Namespace) -> int:
     try:
         from rdrkit.tui.serve_attach import AttachingServer
@@ -58,6 +77,9 @@ def serve(args: argparse.Namespace) -> int:
         )
         return 2
     path = Path(args.kb)
+    refused = _refused(args, path)
+    if refused is not None:
+        return refused
     if not path.exists() and not (args.new and args.env):
         print(
             f"rdrkit: error: {path} does not exist\n  hint: give --new and --env ID to create it "
