@@ -37,6 +37,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--replay", metavar="FILE", help="replay a recorded session")
     p.add_argument("--user", default=None, help="your name in the rules' provenance (default: login name)")
     p.add_argument("--new", action="store_true", help="create a missing KB without asking")
+    p.add_argument(
+        "--kind",
+        choices=("single", "multiple"),
+        default=None,
+        help="a new KB's kind: single (default) or multiple (MCRDR: every rule that holds gives its "
+        "conclusion, and the agent chooses among them by its Q-values); an existing KB's header says",
+    )
     p.add_argument("--paused", action="store_true", help="start with training paused")
     p.add_argument(
         "--speed", type=rate(zero_ok=True), default=100, help="steps per second (0: as fast as possible)"
@@ -155,15 +162,14 @@ def run(args: argparse.Namespace) -> int:
                 parse(recording.kb_text, source=str(path))  # refuse a damaged recording before writing
                 write_atomic(path, recording.kb_text)
         if path.exists():
-            from rdrkit.syntax import parse_file
-
-            if parse_file(path).header.multiple:
-                return _fail(
-                    f"{path} is @kind multiple: the teaching session teaches single classification; "
-                    "correct an MCRDR knowledge base case by case with rdrkit correct "
-                    "(it lists every cornerstone a new rule would change)"
-                )
+            if args.kind is not None:
+                return _fail(f"--kind is for a new file: {path} exists and its header gives its kind")
             session = TeachSession.open(path, user=user)
+            if session.kb.header.multiple and args.demo:
+                return _fail(
+                    f"--demo: {path} is @kind multiple, and the simulated users teach single "
+                    "classification; teach it yourself (the step-in stops, replaces or adds a conclusion)"
+                )
             from rdrkit.commands.check import report_finding, schema_errors
             from rdrkit.fileio import read_source
             from rdrkit.syntax import source_lines
@@ -189,13 +195,17 @@ def run(args: argparse.Namespace) -> int:
             schema_for(env)
             if not (args.new or _ask_create(path, env)):
                 return _fail(f"{path} does not exist (use --new to create it without asking)")
+            if args.demo and args.kind == "multiple":
+                return _fail(
+                    "--demo: the simulated users teach single classification, not a @kind multiple KB"
+                )
             if args.demo:  # a misspelt user name must not leave a new file behind
                 from rdrkit.tui.trainer_factory import make_demo_user
 
                 make_demo_user(args.demo, env, args.seed)
             if no_terminal := _no_terminal():
                 return _fail(no_terminal)
-            session = TeachSession.create(path, env, user=user)
+            session = TeachSession.create(path, env, user=user, multiple=args.kind == "multiple")
             print(f"created {path}: IF TRUE: {session.kb.no_advice}", file=sys.stderr)
     except RdrSyntaxError as err:
         from rdrkit.commands.check import report_error

@@ -52,6 +52,9 @@ class HumanAdvisor:
         self.waiting = False
         # Set by the owner of the training thread: whether that thread was cancelled.
         self.cancelled: Callable[[], bool] = lambda: False
+        # The advice model as it stands (set by the owner of the trainer): a ``@kind multiple``
+        # one gives no Classification on the opportunity, so its conclusions are read here.
+        self.model: Callable[[], Any] = lambda: None
 
     # -- controls (any thread) ------------------------------------------------------------
     def step_in(self, reason: str = "you pressed i") -> None:
@@ -71,10 +74,23 @@ class HumanAdvisor:
         )
 
     def agreed(self, opportunity: Any) -> None:
-        """The person agreed on a reviewed step: that rule is not reviewed again this episode."""
+        """The person agreed on a reviewed step: that rule is not reviewed again this episode
+        (in an MCRDR tree, each rule that gave the case a conclusion)."""
+        for _, path in self.given(opportunity):
+            self._agreed.add((opportunity.episode, path))
+
+    def given(self, opportunity: Any) -> list[tuple[str, str]]:
+        """(conclusion, the rule's path) for each conclusion the model gives on the step."""
         c = getattr(opportunity, "classification", None)
         if c is not None:
-            self._agreed.add((opportunity.episode, c.classification_path))
+            conclusion = getattr(c, "conclusion", None)
+            return [] if conclusion is None else [(conclusion, c.classification_path)]
+        kb = self.model()
+        if kb is None or not kb.header.multiple:
+            return []
+        from rdrkit.multiple import classify_all
+
+        return [(kb.node_at(p).conclusion, p) for p in classify_all(kb, opportunity.case).paths]
 
     def after_step(self, crashed: bool) -> None:
         """Told by the loop after each step (training thread). A crash is shown at once, on
@@ -102,15 +118,11 @@ class HumanAdvisor:
                     return f"breakpoint: {b.describe()}"
             elif b.hits(opportunity):
                 return f"breakpoint: {b.describe()}"
-        c = getattr(opportunity, "classification", None)
-        conclusion = getattr(c, "conclusion", None) if c is not None else None
-        if (
-            c is not None
-            and conclusion is not None
-            and conclusion in self.review
-            and (opportunity.episode, c.classification_path) not in self._agreed
-        ):
-            return f"review: the model concludes {conclusion}"
+        if not self.review:
+            return None
+        for conclusion, path in self.given(opportunity):
+            if conclusion in self.review and (opportunity.episode, path) not in self._agreed:
+                return f"review: the model concludes {conclusion}"
         return None
 
     def wants(self, opportunity: Any) -> bool:
@@ -132,8 +144,12 @@ class HumanAdvisor:
         self.last = opportunity
         self.history.append(opportunity)
         c = getattr(opportunity, "classification", None)
-        if c is not None and getattr(c, "advice", None) is not None:
-            self.offered += 1
+        if c is not None:
+            self.offered += getattr(c, "advice", None) is not None
+        elif (kb := self.model()) is not None and kb.header.multiple:
+            from rdrkit.multiple import classify_all
+
+            self.offered += bool(classify_all(kb, opportunity.case).advice)
 
     def _ask(self, opportunity: Any, *extra: Any) -> Any:
         """Hand ``opportunity`` to the UI and wait for its answer, or for the session to end."""

@@ -39,9 +39,10 @@ from rdrkit.tui.screens.help import HelpScreen
 from rdrkit.tui.screens.main import MainScreen
 from rdrkit.tui.screens.review_marks import ReviewMarksScreen
 from rdrkit.tui.screens.step_in import Decision, StepInScreen
+from rdrkit.tui.screens.step_in_multiple import MultipleStepInScreen
 from rdrkit.tui.session import TeachSession
 from rdrkit.tui.teacher import Outcome, Teacher
-from rdrkit.tui.telemetry import Telemetry, advice_margin
+from rdrkit.tui.telemetry import Telemetry, rule_fired
 from rdrkit.tui.trainer_factory import TrainerFactory, describe, make_advice, make_trainer
 from rdrkit.tui.training_loop import Snapshot, TrainingLoop
 
@@ -148,6 +149,7 @@ class TeachApp(FileGuard, App[int]):
         else:
             self.advisor = HumanAdvisor(request)
         self.advisor.breakpoints = tuple(breakpoints)
+        self.advisor.model = lambda: self.session.kb  # what the trainer is handed (an immutable value)
         self.loop: TrainingLoop | None = None  # or a ProcessLoop, which has the same controls
         self.snapshot: Snapshot | None = None
         self._latest: Snapshot | None = None  # arrived, not yet taken by the UI
@@ -269,7 +271,7 @@ class TeachApp(FileGuard, App[int]):
         o = self.advisor.last
         if o is not None:
             followed = getattr(record, "chosen_by", None) == "advice"
-            margin = advice_margin(trainer, o, self.schema)
+            fired, margin = rule_fired(trainer, o, self.schema)
             self.telemetry.on_step(
                 o,
                 followed,
@@ -278,6 +280,7 @@ class TeachApp(FileGuard, App[int]):
                 self.session.kb.no_advice,
                 margin,
                 getattr(trainer, "trials", None),
+                fired=fired,
             )
         if self.advisor.breakpoints:  # only a crash breakpoint looks (gymnasium's unwrapped is a walk)
             env = getattr(trainer, "env", None)
@@ -349,17 +352,29 @@ class TeachApp(FileGuard, App[int]):
             self._show(outcome)
             self.advisor.answer(None if outcome is None else outcome.advice)
             return
-        screen = StepInScreen(
-            o,
-            self.session.kb,
-            self.conclusions,
-            self.schema.feature_names,
-            history=tuple(self.advisor.history),
-            reason=self.advisor.reason,
-            demo=proposal,
-            demo_speed=self.demo_speed,
-            figures=self.telemetry.figures(),
-        )
+        screen: StepInScreen | MultipleStepInScreen
+        if self.session.kb.header.multiple:
+            # MCRDR: the case's conclusions, and a rule to stop, replace or add one
+            screen = MultipleStepInScreen(
+                o,
+                self.session.kb,
+                self.conclusions,
+                self.schema.feature_names,
+                reason=self.advisor.reason,
+                figures=self.telemetry.figures(),
+            )
+        else:
+            screen = StepInScreen(
+                o,
+                self.session.kb,
+                self.conclusions,
+                self.schema.feature_names,
+                history=tuple(self.advisor.history),
+                reason=self.advisor.reason,
+                demo=proposal,
+                demo_speed=self.demo_speed,
+                figures=self.telemetry.figures(),
+            )
         self.push_screen(screen, lambda d: self._decided(o, d, demo=proposal is not None))
 
     def on_rule_committed(self, message: RuleCommitted) -> None:
@@ -386,6 +401,7 @@ class TeachApp(FileGuard, App[int]):
             decision.conclusion,
             by=self._demo_tag() if demo else None,
             accept=decision.accept_cornerstone_change,
+            parent=decision.parent,
         )
         self._show(outcome)
         if outcome.error is None:
@@ -398,10 +414,10 @@ class TeachApp(FileGuard, App[int]):
         self.advisor.answer(advice)
 
     def _now_says(self, o: Any) -> str | None:
-        from rdrkit.engine import classify
+        from rdrkit.multiple import classify_all
 
-        conclusion = classify(self.session.kb, o.case).conclusion
-        return None if conclusion == self.session.kb.no_advice else conclusion
+        advice = classify_all(self.session.kb, o.case).advice  # the first, for an MCRDR tree
+        return advice[0] if advice else None
 
     def _show(self, outcome: Outcome | None, *, quiet: bool = False) -> None:
         """Tell the person what became of an answer, and hand the agent the new model."""

@@ -48,6 +48,7 @@ class ReplayEvent:
     by: str | None = None
     text: str | None = None  # the file's text after a reload
     path: str | None = None  # the rule an edit or a delete changed
+    parent: str = ""  # a rule's place in a @kind multiple tree: the rule it went under
 
 
 @dataclass(frozen=True)
@@ -129,6 +130,7 @@ def read_recording(path: Path) -> Recording:
                         by=obj.get("by"),
                         text=obj.get("text"),
                         path=obj.get("path"),
+                        parent=str(obj.get("parent", "")),
                     )
                 )
             except (KeyError, TypeError, ValueError) as err:

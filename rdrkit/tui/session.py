@@ -23,6 +23,8 @@ from rdrkit.conditions import Condition, Truth
 from rdrkit.engine import Insertion, add_rule, remove_leaf
 from rdrkit.errors import RdrkitError
 from rdrkit.kb import Case, Comments, KnowledgeBase, Node, Provenance
+from rdrkit.multiple import MultiInsertion
+from rdrkit.multiple import add_rule as add_multiple
 
 __all__ = ["ACCEPTED_NOTE", "Change", "OutsideEditError", "SaveError", "TeachSession", "new_kb", "digest_of"]
 
@@ -57,11 +59,14 @@ def digest_of(path: Path) -> str | None:
         return None
 
 
-def new_kb(env_id: str) -> KnowledgeBase:
-    """A new knowledge base for ``env_id``: the schema's header and ``IF TRUE: <no advice>``."""
+def new_kb(env_id: str, *, multiple: bool = False) -> KnowledgeBase:
+    """A new knowledge base for ``env_id``: the schema's header and ``IF TRUE: <no advice>``
+    (``multiple``: a ``@kind multiple`` one, whose rules all give their conclusions)."""
     from rdrkit.envs.schemas import schema_for
 
     header = schema_for(env_id).header()
+    if multiple:
+        header = replace(header, kind="multiple")
     root = Node(
         Truth(True),
         header.no_advice_conclusion,
@@ -113,9 +118,11 @@ class TeachSession:
         return cls(path, parse_file(path), user=user)
 
     @classmethod
-    def create(cls, path: Path, env_id: str, *, user: str = "teacher") -> TeachSession:
+    def create(
+        cls, path: Path, env_id: str, *, user: str = "teacher", multiple: bool = False
+    ) -> TeachSession:
         """A new KB for ``env_id`` at ``path`` (which must not exist), written at once."""
-        session = cls(path, new_kb(env_id), user=user, saved=False)
+        session = cls(path, new_kb(env_id, multiple=multiple), user=user, saved=False)
         try:
             session.save(new_file=True)
         except SaveError:
@@ -133,20 +140,38 @@ class TeachSession:
         step: int | None = None,
         by: str | None = None,
         accept_cornerstone_change: bool = False,
-    ) -> Insertion:
-        """Add the rule and save (the engine's errors raised unchanged, before any change)."""
+        parent: str = "",
+    ) -> Insertion | MultiInsertion:
+        """Add the rule and save (the engine's errors raised unchanged, before any change).
+
+        In a ``@kind multiple`` tree the rule goes in as the last child of the rule at
+        ``parent`` (``rdrkit.multiple.add_rule``: the rule that gave a wrong conclusion, to
+        stop or replace it, or the root or a satisfied rule, to add a missing one); in a
+        single-classification tree the engine places it and ``parent`` is not used."""
         taken = self._stamped | {
             n.provenance.at for _, n in self.kb.nodes() if n.provenance and n.provenance.at
         }
         prov = Provenance(by=by or f"user:{self.user}", at=now_stamp(taken), episode=episode, step=step)
-        ins = add_rule(
-            self.kb,
-            case,
-            condition,
-            conclusion,
-            provenance=prov,
-            accept_cornerstone_change=accept_cornerstone_change,
-        )
+        ins: Insertion | MultiInsertion
+        if self.kb.header.multiple:
+            ins = add_multiple(
+                self.kb,
+                case,
+                condition,
+                conclusion,
+                parent=parent,
+                provenance=prov,
+                accept_cornerstone_change=accept_cornerstone_change,
+            )
+        else:
+            ins = add_rule(
+                self.kb,
+                case,
+                condition,
+                conclusion,
+                provenance=prov,
+                accept_cornerstone_change=accept_cornerstone_change,
+            )
         kb = ins.kb
         if accept_cornerstone_change:
             kb = kb.replace_node(ins.path, _accepted(kb.node_at(ins.path)))
@@ -154,6 +179,8 @@ class TeachSession:
         self._mine.add(_stamp(prov))
         self._stamped.add(prov.at or "")
         self.save()
+        if isinstance(ins, MultiInsertion):
+            return MultiInsertion(self.kb, ins.path, ins.changes)
         return Insertion(self.kb, ins.path, ins.classification)
 
     def edit_rule(

@@ -55,13 +55,29 @@ class Teacher:
         self._total = total_steps
 
     def commit(
-        self, o: Any, condition: Condition, conclusion: str, *, by: str | None = None, accept: bool = False
+        self,
+        o: Any,
+        condition: Condition,
+        conclusion: str,
+        *,
+        by: str | None = None,
+        accept: bool = False,
+        parent: str = "",
     ) -> Outcome:
-        """Add ``IF condition: conclusion`` for the opportunity's case, save it, record it."""
+        """Add ``IF condition: conclusion`` for the opportunity's case, save it, record it.
+
+        ``parent``: in a ``@kind multiple`` tree, the rule the new one goes under (the root,
+        ``""``, by default)."""
+        from rdrkit.multiple import STOP
         from rdrkit.syntax import format_condition
 
-        action = self.schema.action_of(conclusion)
+        multiple = self.session.kb.header.multiple
+        # a stopping rule names no action (it withdraws its parent's conclusion)
+        action = None if multiple and conclusion == STOP else self.schema.action_of(conclusion)
         text = f"IF {format_condition(condition)}: {conclusion}"
+        if multiple:
+            under = self.session.line_of(parent) if parent else None
+            text += f"  (under line {under})" if under else "  (under the root)"
         advice = make_advice(action, condition, conclusion)
         path = None
         try:
@@ -73,19 +89,54 @@ class Teacher:
                 step=o.step,
                 by=by,
                 accept_cornerstone_change=accept,
+                parent=parent,
             )
             path = ins.path
+            if multiple:
+                advice = self.multiple_advice(o, conclusion)
             outcome = Outcome(advice, text, True, self.session.line_of(path), path=path)
         except OutsideEditError as err:
-            outcome = Outcome(advice, text, outside_edit=str(err))
+            outcome = Outcome(
+                self.multiple_advice(o, conclusion) if multiple else advice, text, outside_edit=str(err)
+            )
         except SaveError as err:
-            outcome = Outcome(advice, text, save_error=str(err))
+            outcome = Outcome(
+                self.multiple_advice(o, conclusion) if multiple else advice, text, save_error=str(err)
+            )
         except RdrkitError as err:
             return Outcome(make_advice(action) if action is not None else None, text, error=str(err))
+        fields: dict[str, Any] = {"parent": parent} if multiple else {}
         self._record(
-            "rule", condition=format_condition(condition), conclusion=conclusion, accept=accept, by=by
+            "rule",
+            condition=format_condition(condition),
+            conclusion=conclusion,
+            accept=accept,
+            by=by,
+            **fields,
         )
         return outcome
+
+    def multiple_advice(self, o: Any, conclusion: str) -> Any:
+        """The answer for the agent after an MCRDR rule went in (the tree is the session's now).
+
+        The rule is in the session's tree already, and the agent gets that tree between two
+        steps; so the advice carries no rule (the agent's own insertion, always under the
+        root, would put it elsewhere). On this step the agent takes the new rule's action
+        (a conclusion added or put in place of a wrong one); after a STOP, the first action
+        the case still gets when the one it meant to take is no longer acceptable, else its
+        own choice.
+        """
+        from rdrkit.multiple import STOP, classify_all
+
+        now = classify_all(self.session.kb, o.case).advice
+        if conclusion != STOP:
+            action = self.schema.action_of(conclusion)
+        elif getattr(o, "intended_conclusion", None) in now:
+            action = None
+        else:
+            actions = [a for c in now if (a := self.schema.action_of(c)) is not None]
+            action = actions[0] if actions else None
+        return make_advice(action)
 
     def agree(self) -> None:
         self._record("agree")
@@ -153,7 +204,12 @@ class Teacher:
             self._record("reload", text=event.text)
         elif event.kind == "rule" and event.condition and event.conclusion:
             return self.commit(
-                o, parse_condition(event.condition), event.conclusion, by=event.by, accept=event.accept
+                o,
+                parse_condition(event.condition),
+                event.conclusion,
+                by=event.by,
+                accept=event.accept,
+                parent=event.parent,
             )
         elif event.kind == "agree":
             self.agree()

@@ -46,6 +46,7 @@ __all__ = [
     "gain_cell",
     "margin_words",
     "q_margin",
+    "rule_fired",
 ]
 
 RECENT = 20  # episodes of per-rule follow counts kept
@@ -218,13 +219,21 @@ class Telemetry:
         no_advice: str,
         margin: float | None = None,
         trials: Any = None,
+        *,
+        fired: str | None = None,
     ) -> None:
         """One step: ``margin`` is Q(advised) - max Q(other) in the step's state, if known;
-        ``trials`` the trainer's ``RuleTrials`` under "trial" retention (read as an episode ends)."""
+        ``trials`` the trainer's ``RuleTrials`` under "trial" retention (read as an episode ends);
+        ``fired`` the rule that gave the advice where the opportunity carries no classification
+        (a ``@kind multiple`` model: the rule whose conclusion the agent chose of the set)."""
         c = getattr(opportunity, "classification", None)
+        path: str | None = None
+        if c is not None and c.conclusion is not None and c.conclusion != no_advice:
+            path = c.classification_path
+        elif c is None:
+            path = fired
         with self._lock:
-            if c is not None and c.conclusion is not None and c.conclusion != no_advice:
-                path = c.classification_path
+            if path is not None:
                 f = self._figures.get(path, RuleFigures())
                 self._figures[path] = replace(
                     f,
@@ -313,6 +322,24 @@ def q_margin(q_row: Any, action: int | None) -> float | None:
         return None
     others = [float(v) for i, v in enumerate(q_row) if i != action]
     return float(q_row[action]) - max(others)
+
+
+def rule_fired(trainer: Any, opportunity: Any, schema: Any) -> tuple[str | None, float | None]:
+    """The rule that advised on ``opportunity``'s step where its classification does not say
+    (a ``@kind multiple`` model: the rule whose conclusion, of the case's set, the agent's
+    Q-values rated highest: what "trial" retention credits too), and its advice's Q-margin."""
+    if getattr(opportunity, "classification", None) is not None:
+        return None, advice_margin(trainer, opportunity, schema)
+    kb = getattr(trainer, "kb", None)
+    path = getattr(trainer, "_advice_path", None)
+    if kb is None or path is None or not kb.header.multiple:
+        return None, None
+    try:
+        conclusion = kb.node_at(path).conclusion
+    except KeyError:
+        return None, None
+    q = getattr(trainer, "q", None)
+    return path, None if q is None else q_margin(q[opportunity.state], schema.action_of(conclusion))
 
 
 def advice_margin(trainer: Any, opportunity: Any, schema: Any) -> float | None:

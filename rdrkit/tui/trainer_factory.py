@@ -107,7 +107,18 @@ def describe(advisor: Any) -> tuple[Case | None, str | None, str | None, str | N
         return None, None, None, None
     c = o.classification
     model = None
-    if c is not None and c.conclusion is not None:
+    kb = getattr(advisor, "model", lambda: None)()
+    if c is None and kb is not None and kb.header.multiple:
+        from rdrkit.multiple import classify_all
+
+        result = classify_all(kb, o.case)  # a set of conclusions, each with its rules' lines
+        by = result.by_conclusion()
+        parts = [
+            f"{conclusion} (line {', '.join(str(kb.node_at(p).line or '?') for p in paths)})"
+            for conclusion, paths in by.items()
+        ]
+        model = "; ".join(parts) or "none (stopped)"
+    elif c is not None and c.conclusion is not None:
         node = c.classification_node
         model = c.conclusion + (f" (line {node.line})" if node is not None and node.line else " (new rule)")
     return o.case, o.intended_conclusion, o.chosen_by, model

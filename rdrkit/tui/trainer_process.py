@@ -76,9 +76,8 @@ class RemoteAdvisor(HumanAdvisor):
         self._send("step_in", reason)
 
     def agreed(self, opportunity: Any) -> None:
-        c = getattr(opportunity, "classification", None)
-        if c is not None:
-            self._send("agreed", (opportunity.episode, c.classification_path))
+        for _, path in self.given(opportunity):
+            self._send("agreed", (opportunity.episode, path))
 
     def answer(self, advice: Any) -> None:
         self._send("answer", advice)
@@ -189,7 +188,7 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
     from rdrkit.tui.advisor import DemoAdvisor
     from rdrkit.tui.env_views import MOUNTAIN_CAR, frame_of
     from rdrkit.tui.recording import ReplayAdvisor
-    from rdrkit.tui.telemetry import Telemetry, advice_margin
+    from rdrkit.tui.telemetry import Telemetry, rule_fired
     from rdrkit.tui.trainer_factory import DEFAULT_RETENTION, describe, make_trainer
     from rdrkit.tui.training_loop import TrainingLoop
 
@@ -214,6 +213,7 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
     else:
         advisor = HumanAdvisor(request)
     advisor.breakpoints = tuple(config.get("breakpoints", ()))
+    advisor.model = lambda: trainer.kb
     env_id = config["env_id"]
     retention = config.get("retention", DEFAULT_RETENTION)
     trainer = make_trainer(
@@ -233,7 +233,7 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
     def after_step(record: Any) -> None:
         over = trainer.episode != record.episode
         if advisor.last is not None:
-            margin = advice_margin(trainer, advisor.last, schema)
+            fired, margin = rule_fired(trainer, advisor.last, schema)
             telemetry.on_step(
                 advisor.last,
                 record.chosen_by == "advice",
@@ -242,6 +242,7 @@ def _child_main(conn: Any, config: dict[str, Any]) -> None:
                 no_advice,
                 margin,
                 getattr(trainer, "trials", None),
+                fired=fired,
             )
         if advisor.breakpoints:  # only a crash breakpoint looks (gymnasium's unwrapped is a walk)
             env = getattr(trainer, "env", None)

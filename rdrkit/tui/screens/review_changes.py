@@ -13,6 +13,7 @@ from textual.widgets.selection_list import Selection
 
 from rdrkit.engine import classify
 from rdrkit.kb import Case, KnowledgeBase
+from rdrkit.multiple import CornerstoneChange
 from rdrkit.tui.highlight import case_text
 from rdrkit.tui.widgets.footer import Footer
 
@@ -30,7 +31,7 @@ class ReviewChangesScreen(ModalScreen[bool]):
 
     def __init__(
         self,
-        changed: tuple[tuple[str, Case, str | None], ...],
+        changed: tuple[tuple[str, Case, str | None], ...] | tuple[CornerstoneChange, ...],
         kb: KnowledgeBase,
         conclusion: str,
         *,
@@ -38,8 +39,9 @@ class ReviewChangesScreen(ModalScreen[bool]):
     ) -> None:
         super().__init__()
         self.accept_after = accept_after  # the demonstration accepts by itself after a while
-        self.changed = changed
         self.kb = kb
+        # (owner's path, cornerstone, before, after): a set of conclusions each in an MCRDR tree
+        self.changed = tuple(self._row(c) for c in changed)
         self.conclusion = conclusion
 
     def compose(self) -> ComposeResult:
@@ -50,7 +52,7 @@ class ReviewChangesScreen(ModalScreen[bool]):
             )
             yield Label("Tick (space) each change you accept; refine the rule for any you do not.")
             yield SelectionList[int](
-                *(Selection(self._label(p, c, after), i) for i, (p, c, after) in enumerate(self.changed)),
+                *(Selection(self._label(*row), i) for i, row in enumerate(self.changed)),
                 id="changes",
             )
             yield Label("", id="review-note")
@@ -64,8 +66,13 @@ class ReviewChangesScreen(ModalScreen[bool]):
         if self.accept_after is not None:
             self.set_timer(self.accept_after, self.action_accept)
 
-    def _label(self, path: str, case: Case, after: str | None) -> Text:
-        before = classify(self.kb, case).conclusion
+    def _row(self, change: tuple[str, Case, str | None] | CornerstoneChange) -> tuple[str, Case, str, str]:
+        if isinstance(change, CornerstoneChange):
+            return change.path, change.cornerstone, _set(change.before), _set(change.after)
+        path, case, after = change
+        return path, case, str(classify(self.kb, case).conclusion), str(after)
+
+    def _label(self, path: str, case: Case, before: str, after: str) -> Text:
         node = self.kb.node_at(path)
         where = f"line {node.line}" if node.line else f"node {path or 'root'}"
         # The change first: after the case, the list cut the conclusion after the change
@@ -104,3 +111,7 @@ class ReviewChangesScreen(ModalScreen[bool]):
     @on(Button.Pressed, "#refine")
     def _refine(self) -> None:
         self.dismiss(False)
+
+
+def _set(conclusions: tuple[str, ...]) -> str:
+    return "{" + ", ".join(conclusions) + "}" if conclusions else "{no conclusion}"

@@ -54,7 +54,8 @@ class Decision:
     """The person's answer: ``condition`` None means "agree, let the agent go on".
 
     ``opportunity`` is the step the rule was written for (an earlier one after a rewind);
-    ``stop_reviewing`` asks the session to stop stepping in by itself.
+    ``stop_reviewing`` asks the session to stop stepping in by itself; ``parent``, in a
+    ``@kind multiple`` tree, is the rule the new one goes under (the root: ``""``).
     """
 
     condition: Condition | None = None
@@ -62,6 +63,7 @@ class Decision:
     accept_cornerstone_change: bool = False
     opportunity: Any = None
     stop_reviewing: bool = False
+    parent: str = ""
 
 
 class StepInScreen(Screen[Decision]):

@@ -9,10 +9,11 @@ from textual.widgets import Static
 
 from rdrkit.engine import Classification
 from rdrkit.kb import KnowledgeBase
+from rdrkit.multiple import MultiClassification
 from rdrkit.tui.highlight import rdr_text, rule_line
 from rdrkit.tui.telemetry import gain_cell
 
-__all__ = ["RuleTree", "rule_text", "tree_text"]
+__all__ = ["RuleTree", "multiple_tree_text", "rule_text", "tree_text"]
 
 _MAX_LINES = 400  # a teaching view, not a dump: huge trees are cut with a note
 _MAX_INDENT = 24  # deep trees stay readable: the depth is shown as a number past this
@@ -94,6 +95,86 @@ def tree_text(
     return text
 
 
+def multiple_tree_text(
+    kb: KnowledgeBase,
+    result: MultiClassification | None,
+    figures: dict[str, Any] | None = None,
+    width: int | None = None,
+    under: str | None = None,
+) -> Text:
+    """A ``@kind multiple`` tree, a rule a line, each indented under the rule it is a child of.
+
+    ✓ a rule that held, ✗ one that was tried (its parent held) and did not; the rules that
+    give the case its conclusions have the bar behind them, a stopping rule that withdrew one
+    is marked "stopped"; ``under`` (a rule's path) marks where the rule being written goes, as
+    its last child.
+    """
+    from rdrkit.multiple import parent_path
+
+    satisfied = set() if result is None else set(result.satisfied)
+    giving = set() if result is None else set(result.paths)
+    stopped = set() if result is None else set(result.stopped)
+    text = Text(no_wrap=True, overflow="ellipsis")
+    for count, (path, node) in enumerate(kb.nodes(), start=1):
+        if count > _MAX_LINES:
+            text.append(f"… {len(kb) - _MAX_LINES} more rules\n", "dim")
+            break
+        depth = kb.level(path)
+        indent = "  " * min(depth, _MAX_INDENT) + (f"[{depth}] " if depth > _MAX_INDENT else "")
+        parent = parent_path(path)
+        mark, style = "  ", "dim"
+        if path in satisfied:
+            mark, style = "✓ ", "green"
+        elif parent is None or parent in satisfied:
+            mark, style = "✗ ", "red"
+        if path in giving:
+            style = _CLASSIFIED
+        text.append(f"{node.line or '':>4} ", "dim")
+        text.append(indent, "dim")
+        text.append(mark, "dim" if mark == "  " else style)
+        rule = rule_line(node.condition, node.conclusion, style)
+        lead = 5 + len(indent) + len(mark)
+        lines = [rule] if not width else _wrapped(rule, width - lead, width - lead - 2)
+        for i, line in enumerate(lines):
+            text.append_text(line if not i else Text(" " * (lead + 2)) + line)
+            if i < len(lines) - 1:
+                text.append("\n")
+        said = []
+        if path in stopped:
+            said.append("stopped its parent's conclusion")
+        f = (figures or {}).get(path)
+        if f is not None and f.fired:
+            gain = gain_cell(f)
+            said.append(f"fired {f.fired}, followed {f.followed}" + (f", follow gain {gain}" if gain else ""))
+        if said:
+            text.append("   " + "; ".join(said), "dim")
+        text.append("\n")
+        owner = _new_rule_after(kb, path, under)
+        if owner is not None:
+            child = "     " + "  " * min(kb.level(owner) + 1, _MAX_INDENT)
+            where = "the root" if owner == "" else f"line {kb.node_at(owner).line}"
+            text.append(f"{child}+ the new rule (under {where})\n", "bold yellow")
+    if kb.root is None:
+        text.append("(empty tree)", "dim")
+    return text
+
+
+def _new_rule_after(kb: KnowledgeBase, path: str, under: str | None) -> str | None:
+    """``under`` when the rule at ``path`` is the last line of its subtree (where the new rule,
+    its last child, is written), else None."""
+    if under is None or kb.root is None:
+        return None
+    from rdrkit.multiple import child_paths
+
+    last = under
+    while True:
+        kids = [p for p, _ in child_paths(last, kb.node_at(last))]
+        if not kids:
+            break
+        last = kids[-1]
+    return under if path == last else None
+
+
 def _wrapped(rule: Text, first: int, rest: int) -> list[Text]:
     """``rule`` in lines of at most ``first`` cells, then ``rest``, its colours kept: broken
     before an AND or an OR where one is far enough along, else at a space, never inside the
@@ -140,12 +221,21 @@ class RuleTree(Static):
     """A scrollable view of ``tree_text`` (updated by ``show``), fitted to the pane it is in:
     drawn again once laid out and when ``refit`` is called (the screen was resized)."""
 
-    _shown: tuple[KnowledgeBase, Classification | None, dict[str, Any] | None] | None = None
+    _shown: (
+        tuple[KnowledgeBase, Classification | MultiClassification | None, dict[str, Any] | None, str | None]
+        | None
+    ) = None
 
     def show(
-        self, kb: KnowledgeBase, result: Classification | None, figures: dict[str, Any] | None = None
+        self,
+        kb: KnowledgeBase,
+        result: Classification | MultiClassification | None,
+        figures: dict[str, Any] | None = None,
+        under: str | None = None,
     ) -> None:
-        self._shown = (kb, result, figures)
+        """Draw ``kb`` with ``result`` marked; ``under``: in a ``@kind multiple`` tree, the rule
+        the rule being written goes under."""
+        self._shown = (kb, result, figures, under)
         self._draw()
         self.call_after_refresh(self._draw)  # the pane's width is known once laid out
 
@@ -161,4 +251,10 @@ class RuleTree(Static):
         # once drawn, and it covered the ends of lines fitted to the width without it.
         bar = pane.styles.scrollbar_size_vertical if pane is not None else 0
         width = region.width - bar if region is not None and region.width > bar else None
-        self.update(tree_text(*self._shown, width=width))
+        kb, result, figures, under = self._shown
+        if kb.header.multiple:
+            multi = result if isinstance(result, MultiClassification) else None
+            self.update(multiple_tree_text(kb, multi, figures, width, under))
+        else:
+            single = result if isinstance(result, Classification) else None
+            self.update(tree_text(kb, single, figures, width=width))
