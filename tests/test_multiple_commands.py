@@ -206,15 +206,15 @@ def test_correct_refuses_what_it_cannot_do(kb_file, tmp_path, capsys):
     assert code == 2 and "--then 'GO LEFTT'" in err and "did you mean 'GO LEFT'?" in err
 
 
-def test_teach_refuses_mcrdr_and_fit_refuses_a_simulated_user_for_it(kb_file, tmp_path, capsys):
+def test_teach_takes_mcrdr_and_fit_refuses_a_simulated_user_for_it(kb_file, tmp_path, capsys):
     csv = tmp_path / "cases.csv"
     csv.write_text("position,velocity,expected\n0,0,EXPLORE\n")
     code, _, err = run(capsys, "fit", kb_file, "--cases", csv, "--expert", "rules:mc_full")
     assert code == 2 and "@kind multiple" in err and "--expert auto" in err
     code, _, err = run(capsys, "fit", kb_file, "--cases", csv, "--kind", "single")
     assert code == 2 and "--kind is for a new file" in err
-    code, _, err = run(capsys, "teach", kb_file)
-    assert code == 2 and "rdrkit correct" in err
+    code, _, err = run(capsys, "teach", kb_file)  # the session opens it (tests/tui/test_multiple_teach.py)
+    assert code == 2 and "needs a terminal" in err and "rdrkit correct" not in err
 
 
 def _weather_cases(n: int) -> str:

@@ -86,7 +86,7 @@ class RuleBrowserScreen(Screen[None]):
                 str(f.followed),
                 gain_cell(f),
                 "" if margin is None else f"{margin:+.3g}",
-                Text("  " * len(path)) + rule,
+                Text("  " * self.kb.level(path)) + rule,
                 prov.by if prov else "",
                 case_text(node.cornerstone) if node.cornerstone else "",
             )
@@ -109,12 +109,18 @@ class RuleBrowserScreen(Screen[None]):
             return
         node = self.kb.node_at(path)
         f = self._figures.get(path, RuleFigures())
-        if path == "" or node.conclusion == self.kb.no_advice:
+        multiple = self.kb.header.multiple
+        if multiple and node.conclusion == "STOP":
+            words = "a stopping rule: where it holds, its parent's conclusion is withdrawn (no advice)"
+        elif path == "" or node.conclusion == self.kb.no_advice:
             words = "this rule gives no advice: the agent chooses for itself where it classifies"
         elif not f.fired:
             words = "this rule has not fired yet"
         else:
             words = f"fired {f.fired} times, followed {f.followed}; " + margin_words(f, node.conclusion)
+        if multiple and node.conclusion not in ("STOP", self.kb.no_advice):
+            # of a case's set, the agent takes the action its Q-values rate highest
+            words += " (it fires when the agent's Q-values pick its conclusion of the case's set)"
         self.query_one("#rule-figures", Static).update(Text(f"line {node.line}: {words}", "dim"))
 
     def show_figures(self, figures: dict[str, RuleFigures], kb: KnowledgeBase | None = None) -> None:
@@ -161,6 +167,15 @@ class RuleBrowserScreen(Screen[None]):
         if path == "":
             self._say("the root rule is the default: add exceptions to it instead", "yellow")
             return
+        if self.kb.header.multiple:
+            # An edit would change every cornerstone below and beside the rule at once; MCRDR
+            # corrects by exception, and the step-in does (u undoes a rule added in this session).
+            self._say(
+                "a @kind multiple rule is not edited here: step in on a case (i) to stop or "
+                "replace its conclusion with an exception; d deletes a last child, u undoes",
+                "yellow",
+            )
+            return
 
         def edited(edit: Edit | None) -> None:
             if edit is None:
@@ -178,7 +193,12 @@ class RuleBrowserScreen(Screen[None]):
             return
         node = self.kb.node_at(path)
         if path == "" or node.true is not None or node.false is not None:
-            self._say("only a leaf (a rule with no exceptions below it) can be deleted", "yellow")
+            said = (
+                "only a rule with no exceptions and no rule after it under its parent can be deleted"
+                if self.kb.header.multiple
+                else "only a leaf (a rule with no exceptions below it) can be deleted"
+            )
+            self._say(said, "yellow")
             return
 
         def answered(key: str | None) -> None:

@@ -293,6 +293,8 @@ class MultipleStepInScreen(Screen[Decision]):
             return Text(f"replace {fix.wrong} ({self._line(fix.parent)}) by another conclusion")
         if fix.parent == "":
             return Text("add a conclusion (a rule under the root)")
+        if self.kb.node_at(fix.parent).conclusion == STOP:
+            return Text(f"add a conclusion under {self._line(fix.parent)} (an exception to its STOP)")
         return Text(f"add a conclusion under {self._line(fix.parent)} (refines its context)")
 
     def _fix_words(self) -> str:
