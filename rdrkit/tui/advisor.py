@@ -79,6 +79,10 @@ class HumanAdvisor:
         for _, path in self.given(opportunity):
             self._agreed.add((opportunity.episode, path))
 
+    def _lines_given(self, opportunity: Any) -> set[int | None]:
+        kb = self.model()
+        return set() if kb is None else {kb.node_at(p).line for _, p in self.given(opportunity)}
+
     def given(self, opportunity: Any) -> list[tuple[str, str]]:
         """(conclusion, the rule's path) for each conclusion the model gives on the step."""
         c = getattr(opportunity, "classification", None)
@@ -116,7 +120,7 @@ class HumanAdvisor:
                 if key not in self._steps_hit:
                     self._steps_hit.add(key)
                     return f"breakpoint: {b.describe()}"
-            elif b.hits(opportunity):
+            elif b.hits(opportunity, lambda: self._lines_given(opportunity)):
                 return f"breakpoint: {b.describe()}"
         if not self.review:
             return None

@@ -379,8 +379,22 @@ class TeachApp(FileGuard, App[int]):
 
     def on_rule_committed(self, message: RuleCommitted) -> None:
         style = "green" if message.saved else "bold red"
-        line = f"rule {message.text}" + (f"  ({message.note})" if message.note else "")
-        self.main.note(line, style, rule=self.session.anchor_of(message.path) if message.path else None)
+        anchor = self.session.anchor_of(message.path) if message.path else None
+        note = (message.note or "").replace("{line}", "{line0}")
+        anchors: tuple[object, ...] = (anchor,) if anchor is not None else ()
+        if anchor is None:
+            note = note.replace("{line0}", f"line {self.session.line_of(message.path)}")
+        if message.parent is not None:  # MCRDR: where it went, by the parent's anchor too
+            parent = self.session.anchor_of(message.parent)
+            if message.parent == "":
+                where = "under the root"
+            elif parent is None:
+                where = f"under line {self.session.line_of(message.parent)}"
+            else:
+                where, anchors = f"under {{line{len(anchors)}}}", (*anchors, parent)
+            note = f"{where}; {note}" if note else where
+        line = f"rule {message.text}" + (f"  ({note})" if note else "")
+        self.main.note(line, style, rules=anchors, rdr=message.text)
 
     # -- answers ------------------------------------------------------------------------
     def _decided(self, current: Any, decision: Decision | None, *, demo: bool = False) -> None:
@@ -436,7 +450,9 @@ class TeachApp(FileGuard, App[int]):
                 if outcome.saved
                 else "kept in the session, not saved"
             )
-            self.post_message(RuleCommitted(outcome.path or "", outcome.text, outcome.saved, note))
+            self.post_message(
+                RuleCommitted(outcome.path or "", outcome.text, outcome.saved, note, outcome.parent)
+            )
         self._push_kb()
 
     # -- actions ------------------------------------------------------------------------

@@ -14,6 +14,7 @@ Parsing is pure and never raises on bad input: it returns the error to show.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
 from typing import Any
 
@@ -33,8 +34,11 @@ class Breakpoint:
     number: int = 0
     enabled: bool = True
 
-    def hits(self, opportunity: Any) -> bool:
-        """Whether training pauses at this step (``crash`` is told by the loop, after a step)."""
+    def hits(self, opportunity: Any, lines: Callable[[], Collection[int | None]] | None = None) -> bool:
+        """Whether training pauses at this step (``crash`` is told by the loop, after a step).
+
+        ``lines``: the lines of the rules that give the case its conclusions, where the
+        opportunity carries no classification (a ``@kind multiple`` model: any of them hits)."""
         if not self.enabled:
             return False
         if self.kind == "condition" and self.condition is not None:
@@ -44,6 +48,8 @@ class Breakpoint:
                 return False
         if self.kind == "line":
             c = opportunity.classification
+            if c is None and lines is not None:
+                return self.number in lines()
             node = None if c is None else c.classification_node
             return node is not None and node.line == self.number
         if self.kind == "steps":

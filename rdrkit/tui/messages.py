@@ -53,14 +53,20 @@ class TrainingStopped(Message):
 
 
 class RuleCommitted(Message):
-    """The step-in screen committed a rule (already saved, or the save was refused)."""
+    """The step-in screen committed a rule (already saved, or the save was refused).
 
-    def __init__(self, path: str, text: str, saved: bool, note: str | None = None) -> None:
+    ``text`` is the rule as ``.rdr``; ``parent``, in a ``@kind multiple`` tree, the rule it
+    went under (``""``: the root)."""
+
+    def __init__(
+        self, path: str, text: str, saved: bool, note: str | None = None, parent: str | None = None
+    ) -> None:
         super().__init__()
         self.path = path
         self.text = text
         self.saved = saved
         self.note = note
+        self.parent = parent
 
 
 class MainScreenReady(Message):

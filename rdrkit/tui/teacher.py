@@ -37,6 +37,7 @@ class Outcome:
     outside_edit: str | None = None
     save_error: str | None = None
     path: str | None = None  # the rule added, by its tree path (a stable anchor; lines move)
+    parent: str | None = None  # in a @kind multiple tree, the rule it went under ("": the root)
 
 
 class Teacher:
@@ -75,9 +76,6 @@ class Teacher:
         # a stopping rule names no action (it withdraws its parent's conclusion)
         action = None if multiple and conclusion == STOP else self.schema.action_of(conclusion)
         text = f"IF {format_condition(condition)}: {conclusion}"
-        if multiple:
-            under = self.session.line_of(parent) if parent else None
-            text += f"  (under line {under})" if under else "  (under the root)"
         advice = make_advice(action, condition, conclusion)
         path = None
         try:
@@ -94,7 +92,9 @@ class Teacher:
             path = ins.path
             if multiple:
                 advice = self.multiple_advice(o, conclusion)
-            outcome = Outcome(advice, text, True, self.session.line_of(path), path=path)
+            outcome = Outcome(
+                advice, text, True, self.session.line_of(path), path=path, parent=parent if multiple else None
+            )
         except OutsideEditError as err:
             outcome = Outcome(
                 self.multiple_advice(o, conclusion) if multiple else advice, text, outside_edit=str(err)

@@ -197,3 +197,45 @@ async def test_the_then_title_names_the_conclusion_a_commit_gives_even_after_a_l
         await write_rule(app, pilot, "DO NOTHING", "velocity > -1")
         await until(pilot, lambda: not isinstance(app.screen, StepInScreen))
         assert {n.conclusion for _, n in app.session.kb.nodes()} >= {"DO NOTHING"}
+
+
+@sync
+async def test_the_logs_rule_lines_are_coloured_as_rdr(tmp_path):
+    from rdrkit.highlight.terminal import highlighted
+
+    app = make_app(new_kb_file(tmp_path))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await steps(app, pilot, 3)
+        await commit_rule(app, pilot, "GO RIGHT", "velocity > -1")
+        await until(pilot, lambda: "rule IF" in _log_text(app))
+        entry = next(e for e in reversed(app.main._entries) if e[0].startswith("rule IF"))
+        text = app.main._entry_text(*entry)
+    rule = entry[3]
+    assert rule == "IF velocity > -1: GO RIGHT"
+    at = text.plain.index(rule)
+    spans = {(s.start - at, s.end - at, str(s.style)) for s in text.spans if s.start >= at}
+    wanted = {(s.start, s.end, str(s.style)) for s in highlighted(rule).spans}
+    assert wanted and wanted <= spans  # the keyword, the feature, the number, the conclusion
+    assert text.plain.startswith("rule IF velocity > -1: GO RIGHT  (saved, line ")
+
+
+@sync
+async def test_a_test_typed_in_another_spacing_keeps_its_row_ticked(tmp_path):
+    app = make_app(new_kb_file(tmp_path))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await steps(app, pilot, 3)
+        await commit_rule(app, pilot, "GO RIGHT", "velocity > -1")
+        await steps(app, pilot, 4)
+        screen = await step_in(app, pilot)
+        diffs = screen.query_one(DifferenceList)
+        await pilot.press("enter")  # to the difference list
+        await pilot.press("space")
+        test = diffs.rows[0].test
+        assert diffs.rows[0].ticked
+        field = screen.query_one("#condition", Input)
+        field.value = test.replace(" ", "")  # the same test, typed without spaces
+        await pilot.pause()
+        assert diffs.rows[0].ticked and diffs.rows[0].test == test
+        field.value = test.replace(" ", "") + "1"  # another threshold: the row no longer shows it
+        await pilot.pause()
+        assert not diffs.rows[0].ticked

@@ -339,3 +339,44 @@ def test_teach_on_mcrdr_files_refuses_what_does_not_apply_and_locates_errors(mc_
     assert "--kind is for a new file" in capsys.readouterr().err
     assert main(["teach", str(mc_file)]) == 2  # past the kind: only the missing terminal stops it
     assert "needs a terminal" in capsys.readouterr().err
+
+
+def test_a_line_breakpoint_hits_on_any_rule_that_gives_the_case_a_conclusion():
+    from rdrkit.tui.advisor import HumanAdvisor
+    from rdrkit.tui.breakpoints import parse_breakpoint
+
+    kb = bundled_kb("multiple/mc_multi")
+    advisor = HumanAdvisor(lambda *a: None)
+    advisor.model = lambda: kb
+    advisor.breakpoints = (parse_breakpoint("line 25", ("position", "velocity")),)
+    assert advisor.why(_opportunity(FAR_LEFT_FALLING)) == "breakpoint: " + advisor.breakpoints[0].describe()
+    assert advisor.why(_opportunity(Case.of(position=-0.5, velocity=-0.01))) is None  # line 22 only
+    advisor.breakpoints = ()
+    advisor.review = {"GO RIGHT"}
+    o = _opportunity(FAR_LEFT_FALLING)
+    assert advisor.why(o) == "review: the model concludes GO RIGHT"
+    advisor.agreed(o)  # agreed: not reviewed again in the episode
+    assert advisor.why(o) is None
+
+
+def test_a_recorded_mcrdr_rule_replays_under_the_rule_it_went_under(mc_file, tmp_path):
+    from rdrkit.tui.recording import Recorder, read_recording
+    from rdrkit.tui.teacher import Teacher
+
+    recording = tmp_path / "session.jsonl"
+    recorder = Recorder(recording, env=MC, agent="rdr", seed=0, kb_text=mc_file.read_text())
+    from rdrkit.envs.schemas import schema_for
+
+    session = TeachSession.open(mc_file, user="tester")
+    teacher = Teacher(session, schema_for(MC), recorder)
+    o = _opportunity(NEAR_GOAL, "GO RIGHT")
+    outcome = teacher.commit(o, parse_condition("position > 0.53"), "DO NOTHING", parent="T")
+    assert outcome.error is None and outcome.path == "TTF" and outcome.parent == "T"
+    recorder.close()
+    event = read_recording(recording).events[-1]
+    assert (event.kind, event.parent) == ("rule", "T")
+    copy = tmp_path / "copy.rdr"
+    shutil.copy(bundled_path("multiple/mc_multi"), copy)
+    again = Teacher(TeachSession.open(copy, user="tester"), schema_for(MC))
+    assert again.replay(o, event).path == "TTF"
+    assert parse_file(copy).node_at("TTF").conclusion == "DO NOTHING"

@@ -40,7 +40,8 @@ class MainScreen(Screen[None]):
         # so later edits never leave a stale number; the log is redrawn when the tree changes
         # and when it is resized.
         self.line_of = line_of
-        self._entries: list[tuple[str, str, tuple[Any, ...]]] = []
+        # The .rdr a line quotes (a rule) is coloured as the file colours it.
+        self._entries: list[tuple[str, str, tuple[Any, ...], str]] = []
 
     def compose(self) -> ComposeResult:
         yield Static(self.title_text, id="title-bar")
@@ -119,18 +120,21 @@ class MainScreen(Screen[None]):
             self.title_text = title
             bar.update(title, layout=False)
 
-    def note(self, line: str, style: str = "", *, rule: Any = None, rules: tuple[Any, ...] = ()) -> None:
+    def note(
+        self, line: str, style: str = "", *, rule: Any = None, rules: tuple[Any, ...] = (), rdr: str = ""
+    ) -> None:
         """Add a line to the event log; with ``rule`` (an anchor ``line_of`` knows), ``{line}``
-        in it is that rule's current line; with ``rules``, ``{line0}``, ``{line1}`` ... are."""
+        in it is that rule's current line; with ``rules``, ``{line0}``, ``{line1}`` ... are;
+        ``rdr``, a part of the line that is ``.rdr`` (a rule), is drawn in the language's colours."""
         anchors = (rule,) if rule is not None else tuple(rules)
-        self._entries.append((line, style, anchors))
+        self._entries.append((line, style, anchors, rdr))
         del self._entries[:-_LOG_LINES]
         with contextlib.suppress(NoMatches):
-            self.query_one("#events", RichLog).write(self._entry_text(line, style, anchors))
+            self.query_one("#events", RichLog).write(self._entry_text(line, style, anchors, rdr))
 
     def relabel(self) -> None:
         """Redraw the log with the rules' current lines (the tree changed)."""
-        if not any(anchors for _, _, anchors in self._entries):
+        if not any(anchors for _, _, anchors, _ in self._entries):
             return
         self._rewrite()
 
@@ -146,11 +150,20 @@ class MainScreen(Screen[None]):
     def on_resize(self) -> None:
         self.call_after_refresh(self._rewrite)  # lines wrap anew at the new width
 
-    def _entry_text(self, line: str, style: str, anchors: tuple[Any, ...]) -> Text:
+    def _entry_text(self, line: str, style: str, anchors: tuple[Any, ...], rdr: str = "") -> Text:
         for i, anchor in enumerate(anchors):
             n = self.line_of(anchor)
             now = f"line {n}" if n is not None else "no longer in the tree"
             line = line.replace(f"{{line{i}}}", now)
             if i == 0:
                 line = line.replace("{line}", now)
-        return Text(line, style)
+        at = line.find(rdr) if rdr else -1
+        if at < 0:
+            return Text(line, style)
+        from rdrkit.tui.highlight import rdr_text
+
+        # the line's style beneath (a refused save stays red), the syntax's colours on top
+        text = Text(line[:at], style)
+        text.append_text(rdr_text(rdr, style))
+        text.append(line[at + len(rdr) :], style)
+        return text

@@ -89,9 +89,10 @@ class DifferenceList(Widget, can_focus=True):
         """The condition was edited by hand: a ticked row whose test it no longer holds is
         unticked (it showed a test the rule would not have). No message: the editor is the
         source here."""
-        conjuncts = {part.strip() for part in condition.split(" AND ")}
+        conjuncts = {_canonical(part) for part in condition.split(" AND ")}
         rows = tuple(
-            self._offered[i] if r.ticked and r.test not in conjuncts else r for i, r in enumerate(self.rows)
+            self._offered[i] if r.ticked and _canonical(r.test) not in conjuncts else r
+            for i, r in enumerate(self.rows)
         )
         if rows != self.rows:
             self.rows = rows
@@ -123,6 +124,18 @@ class DifferenceList(Widget, can_focus=True):
         if row.spec is not None and row.spec.description:
             text.append(f"  {row.spec.description}", "dim")
         return text
+
+
+def _canonical(test: str) -> str:
+    """A test as the formatter writes it (``position>-0.46`` is ``position > -0.46``): a test
+    typed by hand in another spacing is still the ticked row's; text that does not parse as is."""
+    from rdrkit.errors import RdrkitError
+    from rdrkit.syntax import format_condition, parse_condition
+
+    try:
+        return format_condition(parse_condition(test))
+    except RdrkitError:
+        return test.strip()
 
 
 _GAP = 2  # spaces between two columns
