@@ -239,3 +239,26 @@ async def test_a_test_typed_in_another_spacing_keeps_its_row_ticked(tmp_path):
         field.value = test.replace(" ", "") + "1"  # another threshold: the row no longer shows it
         await pilot.pause()
         assert not diffs.rows[0].ticked
+
+
+@sync
+async def test_typing_and_after_a_tick_keeps_the_row_ticked_and_ticks_a_typed_rows_test(tmp_path):
+    from .helpers import type_text
+
+    app = make_app(new_kb_file(tmp_path))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await steps(app, pilot, 3)
+        await commit_rule(app, pilot, "GO RIGHT", "velocity > -1")
+        await steps(app, pilot, 4)
+        screen = await step_in(app, pilot)
+        diffs = screen.query_one(DifferenceList)
+        await pilot.press("enter")  # to the difference list
+        await pilot.press("space")  # tick the first row
+        first, second = diffs.rows[0], diffs.rows[1]
+        assert first.ticked and not second.ticked and second.offers
+        screen.query_one("#condition", Input).focus()
+        await pilot.press("end")
+        await type_text(pilot, " AND " + second.test)  # key by key, through text that drops the tick
+        await pilot.pause()
+        assert screen.query_one("#condition", Input).value == f"{first.test} AND {second.test}"
+        assert diffs.rows[0].ticked and diffs.rows[1].ticked

@@ -47,7 +47,8 @@ class ReviewChangesScreen(ModalScreen[bool]):
     def compose(self) -> ComposeResult:
         with Vertical(id="review-box"):
             yield Label(
-                f"This rule would change the conclusion of {len(self.changed)} stored cornerstone(s).",
+                f"This rule would change the {'conclusions' if self.kb.header.multiple else 'conclusion'} "
+                f"of {len(self.changed)} stored cornerstone(s).",
                 classes="title",
             )
             yield Label("Tick (space) each change you accept; refine the rule for any you do not.")

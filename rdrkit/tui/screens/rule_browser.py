@@ -53,10 +53,12 @@ class RuleBrowserScreen(Screen[None]):
         self._figures: dict[str, RuleFigures] = dict(figures)
 
     def compose(self) -> ComposeResult:
-        yield Static(
-            Text(" rules ", "bold reverse") + Text("  e edits, d deletes a leaf, u/y undo/redo"),
-            id="title-bar",
+        keys = (
+            "  d deletes a last child, u/y undo/redo; i in step-in stops or replaces a rule's conclusion"
+            if self.kb.header.multiple
+            else "  e edits, d deletes a leaf, u/y undo/redo"
         )
+        yield Static(Text(" rules ", "bold reverse") + Text(keys), id="title-bar")
         yield DataTable(id="rules", cursor_type="row", zebra_stripes=True)
         yield Static("", id="rule-figures")
         yield Static("", id="rule-detail")

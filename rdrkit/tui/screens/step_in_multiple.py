@@ -284,7 +284,9 @@ class MultipleStepInScreen(Screen[Decision]):
 
     def _line(self, path: str) -> str:
         line = self.kb.node_at(path).line
-        return f"line {line}" if line else ("the root" if path == "" else f"rule {path}")
+        if path == "":
+            return f"the root (line {line})" if line else "the root"
+        return f"line {line}" if line else f"rule {path}"
 
     def _fix_label(self, fix: Fix) -> Text:
         if fix.action == "stop":
@@ -303,6 +305,8 @@ class MultipleStepInScreen(Screen[Decision]):
             return f"a STOP rule under {where}: where it holds, {self.fix.wrong} is withdrawn"
         if self.fix.action == "replace":
             return f"an exception under {where}: where it holds, its conclusion replaces {self.fix.wrong}"
+        if not self.result.advice:
+            return f"a new rule under {where}: where it holds, the case gets its conclusion as advice"
         return f"a new rule under {where}: where it holds, its conclusion joins the case's others"
 
     def _summary(self) -> Text:

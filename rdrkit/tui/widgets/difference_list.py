@@ -86,14 +86,21 @@ class DifferenceList(Widget, can_focus=True):
                 self._set(replace(row, ticked=on))
 
     def follow(self, condition: str) -> None:
-        """The condition was edited by hand: a ticked row whose test it no longer holds is
-        unticked (it showed a test the rule would not have). No message: the editor is the
-        source here."""
+        """The condition was edited by hand: a row is ticked exactly when its test is one of
+        the condition's conjuncts. A ticked row whose test the text dropped goes back to its
+        own test, unticked (it showed a test the rule would not have); an unticked row whose
+        test was typed is ticked (typing ``AND ...`` after ticks passes through text that
+        drops them for a moment, and they come back). No message: the editor is the source."""
         conjuncts = {_canonical(part) for part in condition.split(" AND ")}
-        rows = tuple(
-            self._offered[i] if r.ticked and _canonical(r.test) not in conjuncts else r
-            for i, r in enumerate(self.rows)
-        )
+
+        def now(i: int, r: DiffRow) -> DiffRow:
+            if r.ticked and _canonical(r.test) not in conjuncts:
+                r = self._offered[i]
+            if not r.ticked and r.offers and _canonical(r.test) in conjuncts:
+                r = replace(r, ticked=True)
+            return r
+
+        rows = tuple(now(i, r) for i, r in enumerate(self.rows))
         if rows != self.rows:
             self.rows = rows
             self.refresh()
