@@ -380,3 +380,25 @@ def test_a_recorded_mcrdr_rule_replays_under_the_rule_it_went_under(mc_file, tmp
     again = Teacher(TeachSession.open(copy, user="tester"), schema_for(MC))
     assert again.replay(o, event).path == "TTF"
     assert parse_file(copy).node_at("TTF").conclusion == "DO NOTHING"
+
+
+@sync
+async def test_a_suggestion_that_changes_no_cornerstone_comes_first_and_commits_without_review(mc_file):
+    app = make_app(mc_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        screen = await _open_on(app, pilot, FAR_LEFT_FALLING)
+        await _pick_fix(pilot, screen, "stop:TF")
+        first = screen.suggestions[0]
+        assert first.changes == 0 and [s.changes for s in screen.suggestions] == sorted(
+            s.changes for s in screen.suggestions
+        )
+        assert any(s.changes for s in screen.suggestions)  # position < -1 changes line 25's
+        for s in screen.suggestions:
+            assert s.changes == len(
+                cornerstone_changes(app.session.kb, FAR_LEFT_FALLING, s.condition, STOP, "TF")
+            )
+        await pilot.press("ctrl+g")
+        assert screen.query_one("#condition", Input).value == first.text
+        await pilot.press("ctrl+s")  # no review: it changes none
+        await until(pilot, lambda: app.session.committed == 1)
+    assert parse_file(mc_file).node_at("TFT").condition == first.condition

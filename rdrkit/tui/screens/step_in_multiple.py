@@ -79,6 +79,7 @@ class MultipleStepInScreen(Screen[Decision]):
         Binding("escape", "agree", "Agree", priority=True),
         Binding("ctrl+s", "commit", "Commit", priority=True),
         Binding("ctrl+o", "stop_reviewing", "Stop reviewing", priority=True),
+        Binding("ctrl+g", "suggest", "Suggestion", priority=True),
     ]
 
     def __init__(
@@ -103,6 +104,7 @@ class MultipleStepInScreen(Screen[Decision]):
         self.fixes = fixes_for(kb, self.result)
         self.fix = self.fixes[0]
         self.conclusions: tuple[str, ...] = self._then_for(self.fix)
+        self.suggestions: tuple[Any, ...] = ()
 
     # -- what the chosen correction implies ------------------------------------------------
     def _then_for(self, fix: Fix) -> tuple[str, ...]:
@@ -141,6 +143,8 @@ class MultipleStepInScreen(Screen[Decision]):
                 yield Label("3. when (IF): tick differences or type; enter commits", classes="title")
                 yield ConditionEditor(id="editor", example=example_condition(self.case, self.feature_names))
                 yield Static("", id="fix-note")
+                yield Label("suggestions (ctrl+g), fewest cornerstones changed first", classes="title")
+                yield OptionList(id="suggestions")
         yield Footer()
 
     def _difference_list(self) -> DifferenceList:
@@ -224,6 +228,45 @@ class MultipleStepInScreen(Screen[Decision]):
     @on(OptionList.OptionHighlighted, "#conclusions")
     def _then_highlighted(self) -> None:
         self._show_then()
+        self._suggest()
+
+    @on(OptionList.OptionSelected, "#suggestions")
+    def _suggestion_picked(self, event: OptionList.OptionSelected) -> None:
+        self._use_suggestion(int(event.option.id or 0))
+
+    def action_suggest(self) -> None:
+        suggestions = self.query_one("#suggestions", OptionList)
+        index = suggestions.highlighted if suggestions.highlighted is not None else 0
+        if index < len(self.suggestions):
+            self._use_suggestion(index)
+
+    def _use_suggestion(self, index: int) -> None:
+        self.query_one(ConditionEditor).value = self.suggestions[index].text
+        self.query_one("#condition", Input).focus()
+        self._recheck()
+
+    def _suggest(self) -> None:
+        """The suggestions for the correction and conclusion picked now."""
+        from rdrkit.tui.highlight import rdr_text
+        from rdrkit.tui.suggest_multiple import suggest_multiple
+
+        conclusion = self._conclusion()
+        self.suggestions = (
+            ()
+            if conclusion is None
+            else suggest_multiple(
+                self.kb, self.case, self.cornerstone, conclusion, self.fix.parent, self.kb.header.features
+            )
+        )
+        picker = self.query_one("#suggestions", OptionList)
+        picker.clear_options()
+        for i, s in enumerate(self.suggestions):
+            label = rdr_text(s.text)
+            label.append(
+                "   changes no cornerstone" if not s.changes else f"   changes {s.changes} cornerstone(s)",
+                "dim",
+            )
+            picker.add_option(Option(label, id=str(i)))
 
     @on(Input.Changed, "#condition")
     def _changed(self, event: Input.Changed) -> None:
@@ -247,6 +290,7 @@ class MultipleStepInScreen(Screen[Decision]):
     def _show_fix(self) -> None:
         self.query_one(RuleTree).show(self.kb, self.result, self.figures, under=self.fix.parent)
         self._show_then()
+        self._suggest()
         self._show_detail()
         self.query_one("#fix-note", Static).update(Text(self._fix_words(), "dim"))
 
