@@ -360,6 +360,7 @@ class TeachApp(FileGuard, App[int]):
                 self.session.kb,
                 self.conclusions,
                 self.schema.feature_names,
+                history=tuple(self.advisor.history),
                 reason=self.advisor.reason,
                 figures=self.telemetry.figures(),
             )

@@ -402,3 +402,35 @@ async def test_a_suggestion_that_changes_no_cornerstone_comes_first_and_commits_
         await pilot.press("ctrl+s")  # no review: it changes none
         await until(pilot, lambda: app.session.committed == 1)
     assert parse_file(mc_file).node_at("TFT").condition == first.condition
+
+
+@sync
+async def test_a_rule_written_on_an_earlier_step_is_for_that_steps_case(mc_file):
+    app = make_app(mc_file)
+    answers = []
+    async with app.run_test(size=(120, 40)) as pilot:
+        await steps(app, pilot, 4)
+        app.advisor.answer = answers.append
+        await pilot.press("i")
+        await until(pilot, lambda: isinstance(app.screen, MultipleStepInScreen))
+        await pilot.pause()
+        screen = app.screen
+        current = screen.opportunity
+        await pilot.press("pageup")
+        await until(pilot, lambda: screen.opportunity is not current)
+        earlier = screen.opportunity
+        assert earlier is screen.history[-2] and "1 step back" in str(
+            screen.query_one("#step-summary", Static).render()
+        )
+        await _pick_fix(pilot, screen, "add:")
+        await _pick_then(pilot, screen, screen.conclusions[0])
+        wanted = screen.conclusions[0]
+        await _type_condition(pilot, screen, f"position == {earlier.case['position']!r}")
+        await pilot.press("ctrl+s")
+        await until(pilot, lambda: app.session.committed == 1)
+    kb = parse_file(mc_file)
+    added = kb.node_at("TFFFF")
+    assert added.cornerstone == earlier.case and added.conclusion == wanted
+    # the step waiting gets what the new tree says for its own case (the rule does not hold on it)
+    now = classify_all(kb, current.case).advice
+    assert answers[-1].action == (None if not now else {"GO LEFT": 0, "DO NOTHING": 1, "GO RIGHT": 2}[now[0]])

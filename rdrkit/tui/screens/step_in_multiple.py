@@ -13,6 +13,7 @@ single-classification step-in, its ``parent`` naming where the rule goes.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -80,6 +81,10 @@ class MultipleStepInScreen(Screen[Decision]):
         Binding("ctrl+s", "commit", "Commit", priority=True),
         Binding("ctrl+o", "stop_reviewing", "Stop reviewing", priority=True),
         Binding("ctrl+g", "suggest", "Suggestion", priority=True),
+        Binding("ctrl+up", "rewind(-1)", "Rewind", key_display="^↑/↓", priority=True),
+        Binding("ctrl+down", "rewind(1)", "Later step", priority=True, show=False),
+        Binding("pageup", "rewind(-1)", "Earlier step", priority=True, show=False),
+        Binding("pagedown", "rewind(1)", "Later step", priority=True, show=False),
     ]
 
     def __init__(
@@ -89,22 +94,30 @@ class MultipleStepInScreen(Screen[Decision]):
         conclusions: tuple[str, ...],
         feature_names: tuple[str, ...] = (),
         *,
+        history: Sequence[Any] = (),
         reason: str = "",
         figures: dict[str, Any] | None = None,
     ) -> None:
         super().__init__()
-        self.opportunity = opportunity
-        self.case: Case = opportunity.case
         self.kb = kb
         self.all_conclusions = conclusions
         self.feature_names = feature_names
         self.reason = reason
         self.figures = figures or {}
-        self.result = classify_all(kb, self.case)
-        self.fixes = fixes_for(kb, self.result)
+        # The last steps, to rewind over and teach on (as the single-classification step-in)
+        self.history: tuple[Any, ...] = (*(o for o in history if o is not opportunity), opportunity)
+        self.index = len(self.history) - 1
+        self.suggestions: tuple[Any, ...] = ()
+        self._look(opportunity)
+
+    def _look(self, opportunity: Any) -> None:
+        """Take ``opportunity`` as the step being taught on."""
+        self.opportunity = opportunity
+        self.case: Case = opportunity.case
+        self.result = classify_all(self.kb, self.case)
+        self.fixes = fixes_for(self.kb, self.result)
         self.fix = self.fixes[0]
         self.conclusions: tuple[str, ...] = self._then_for(self.fix)
-        self.suggestions: tuple[Any, ...] = ()
 
     # -- what the chosen correction implies ------------------------------------------------
     def _then_for(self, fix: Fix) -> tuple[str, ...]:
@@ -161,6 +174,16 @@ class MultipleStepInScreen(Screen[Decision]):
 
     def action_stop_reviewing(self) -> None:
         self.dismiss(Decision(opportunity=self.opportunity, stop_reviewing=True))
+
+    async def action_rewind(self, delta: int) -> None:
+        index = min(max(self.index + delta, 0), len(self.history) - 1)
+        if index == self.index:
+            self.notify("no earlier step kept" if delta < 0 else "this is the current step", timeout=3)
+            return
+        self.index = index
+        self._look(self.history[index])
+        await self.recompose()
+        self.on_mount()
 
     def action_commit(self) -> None:
         check = self._recheck()
@@ -357,6 +380,9 @@ class MultipleStepInScreen(Screen[Decision]):
         o = self.opportunity
         text = Text()
         text.append(f"episode {o.episode + 1}, step {o.step}  ", "bold")
+        back = len(self.history) - 1 - self.index
+        if back:
+            text.append(f"({back} step{'s' if back > 1 else ''} back, PgDn returns)  ", "bold magenta")
         text.append("the agent would ")
         text.append(str(o.intended_conclusion), "bold cyan")
         text.append(f" ({_HOW.get(o.chosen_by, o.chosen_by)})")
