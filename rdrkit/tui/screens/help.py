@@ -55,6 +55,17 @@ The editor checks as you type or tick: the syntax, that the rule **holds on this
 that it does **not hold on the cornerstone**. Each difference row shows the two values, the
 direction and size of the difference, the feature's range, and the test a tick adds.
 
+## A `@kind multiple` (MCRDR) knowledge base
+
+Every rule that holds gives its conclusion, so the case gets a **set** of acceptable actions
+and the agent takes the one its Q-values rate highest. Stepping in, first pick what to
+correct (`↑` `↓` `enter`): **stop** a wrong conclusion (a `STOP` exception under the rule
+that gave it), **replace** it (an exception there with another conclusion), or **add** a
+missing one (under the root, or under a rule that held and whose context it refines). The
+difference list is against the cornerstone of the rule the new one goes under; every stored
+cornerstone whose conclusions would change is listed before the commit. The rule browser
+does not edit MCRDR rules: correct them by an exception in step-in.
+
 ## Keys where you are
 
 Each screen's footer shows what its keys mean there: `escape` is Agree in step-in, Refine

@@ -350,10 +350,13 @@ class MultipleStepInScreen(Screen[Decision]):
         self.query_one("#check", Static).update(Text(f"✗ {message}", "bold red"))
 
     def _line(self, path: str) -> str:
+        """The rule by its line (``the root`` where it has none)."""
         line = self.kb.node_at(path).line
-        if path == "":
-            return f"the root (line {line})" if line else "the root"
-        return f"line {line}" if line else f"rule {path}"
+        return f"line {line}" if line else ("the root" if path == "" else f"rule {path}")
+
+    def _where(self, path: str) -> str:
+        """Where a new rule goes: ``the root``, or the rule by its line."""
+        return "the root" if path == "" else self._line(path)
 
     def _fix_label(self, fix: Fix) -> Text:
         if fix.action == "stop":
@@ -367,7 +370,7 @@ class MultipleStepInScreen(Screen[Decision]):
         return Text(f"add a conclusion under {self._line(fix.parent)} (refines its context)")
 
     def _fix_words(self) -> str:
-        where = self._line(self.fix.parent)
+        where = self._where(self.fix.parent)
         if self.fix.action == "stop":
             return f"a STOP rule under {where}: where it holds, {self.fix.wrong} is withdrawn"
         if self.fix.action == "replace":
@@ -400,7 +403,7 @@ class MultipleStepInScreen(Screen[Decision]):
         return text
 
     def _cornerstone_title(self) -> str:
-        where = self._line(self.fix.parent)
+        where = self._where(self.fix.parent)
         if self.cornerstone is None:
             return f"this case ({where} has no cornerstone: the review lists any the rule would change)"
         if dict(self.cornerstone) == dict(self.case):
