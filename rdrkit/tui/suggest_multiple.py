@@ -2,9 +2,9 @@
 
 In MCRDR every stored cornerstone (of every rule) whose conclusions a new rule would change
 is to be reviewed, so the best condition is the one that holds on the case and changes none.
-The candidates are the single-classification step-in's (``rulecheck``: each difference
-between the case and the cornerstone of the rule the new one goes under); one that would
-change a cornerstone is also offered narrowed by a difference from the first it would change.
+The candidates are what ticking each row of the difference list adds (the case against the
+cornerstone of the rule the new one goes under); one that would change a cornerstone is
+also offered narrowed by a difference from the first it would change.
 Pure, like ``rulecheck``: no Textual here.
 """
 
@@ -32,18 +32,23 @@ class MultiSuggestion:
 
 
 def _differences(case: Case, other: Case | None, features: tuple[FeatureSpec, ...]) -> list[Condition]:
-    """Conditions that hold on ``case`` and not on ``other`` (any value of the case's, without one)."""
-    from rdrkit.tui.rulecheck import _candidates
+    """What ticking each row of the difference list against ``other`` adds, as conditions
+    (the differences first; without ``other``, every feature's test towards its range)."""
+    from rdrkit.conditions import resolve_categories
+    from rdrkit.syntax import parse_condition
+    from rdrkit.tui.differences import rows_for
 
+    categories = [name for name, value in case.items() if isinstance(value, str)]
     out: list[Condition] = []
-    for name, value in case.items():
-        theirs = None if other is None else other.get(name)
-        if other is not None and theirs == value:
+    for row in rows_for(case, other, features):
+        if not row.offers or not row.test:
             continue
-        spec = next((f for f in features if f.name == name), None)
-        for cond in _candidates(name, value, theirs, spec):
-            if _holds(cond, case) and (other is None or not _holds(cond, other)):
-                out.append(cond)
+        try:
+            cond = resolve_categories(parse_condition(row.test), categories)
+        except RdrkitError:
+            continue
+        if _holds(cond, case) and (other is None or not _holds(cond, other)):
+            out.append(cond)
     return out
 
 

@@ -434,3 +434,32 @@ async def test_a_rule_written_on_an_earlier_step_is_for_that_steps_case(mc_file)
     # the step waiting gets what the new tree says for its own case (the rule does not hold on it)
     now = classify_all(kb, current.case).advice
     assert answers[-1].action == (None if not now else {"GO LEFT": 0, "DO NOTHING": 1, "GO RIGHT": 2}[now[0]])
+
+
+@sync
+async def test_the_browser_deletes_a_last_child_only_and_undo_brings_it_back(mc_file):
+    from textual.widgets import DataTable
+
+    from rdrkit.tui.screens.choice import ChoiceScreen
+
+    app = make_app(mc_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await until(pilot, lambda: app.loop is not None)
+        await pilot.press("t")
+        await until(pilot, lambda: isinstance(app.screen, RuleBrowserScreen))
+        browser = app.screen
+        table = browser.query_one(DataTable)
+        await pilot.press("down")  # line 17: it has an exception and rules after it
+        await pilot.press("d")
+        await pilot.pause()
+        assert "no rule after it" in str(browser.query_one("#rule-detail", Static).render())
+        table.move_cursor(row=browser._paths.index("TFFFT"))  # line 29, the last rule
+        await pilot.pause()
+        await pilot.press("d")
+        await until(pilot, lambda: isinstance(app.screen, ChoiceScreen))
+        await pilot.press("d")
+        await until(pilot, lambda: len(parse_file(mc_file)) == 6)
+        assert "IF position < -0.9" not in mc_file.read_text()
+        await pilot.press("u")
+        await until(pilot, lambda: len(parse_file(mc_file)) == 7)
+    assert parse_file(mc_file) == bundled_kb("multiple/mc_multi")
