@@ -156,7 +156,7 @@ class MultipleStepInScreen(Screen[Decision]):
                 yield Label("3. when (IF): tick differences or type; enter commits", classes="title")
                 yield ConditionEditor(id="editor", example=example_condition(self.case, self.feature_names))
                 yield Static("", id="fix-note")
-                yield Label("suggestions (ctrl+g), fewest cornerstones changed first", classes="title")
+                yield Label("suggestions (ctrl+g), fewest changes first", classes="title")
                 yield OptionList(id="suggestions")
         yield Footer()
 
