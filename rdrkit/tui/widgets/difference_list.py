@@ -86,13 +86,21 @@ class DifferenceList(Widget, can_focus=True):
                 self._set(replace(row, ticked=on))
 
     def follow(self, condition: str) -> None:
-        """The condition was edited by hand: a ticked row whose test it no longer holds is
-        unticked (it showed a test the rule would not have). No message: the editor is the
-        source here."""
-        conjuncts = {part.strip() for part in condition.split(" AND ")}
-        rows = tuple(
-            self._offered[i] if r.ticked and r.test not in conjuncts else r for i, r in enumerate(self.rows)
-        )
+        """The condition was edited by hand: a row is ticked exactly when its test is one of
+        the condition's conjuncts. A ticked row whose test the text dropped goes back to its
+        own test, unticked (it showed a test the rule would not have); an unticked row whose
+        test was typed is ticked (typing ``AND ...`` after ticks passes through text that
+        drops them for a moment, and they come back). No message: the editor is the source."""
+        conjuncts = {_canonical(part) for part in condition.split(" AND ")}
+
+        def now(i: int, r: DiffRow) -> DiffRow:
+            if r.ticked and _canonical(r.test) not in conjuncts:
+                r = self._offered[i]
+            if not r.ticked and r.offers and _canonical(r.test) in conjuncts:
+                r = replace(r, ticked=True)
+            return r
+
+        rows = tuple(now(i, r) for i, r in enumerate(self.rows))
         if rows != self.rows:
             self.rows = rows
             self.refresh()
@@ -123,6 +131,18 @@ class DifferenceList(Widget, can_focus=True):
         if row.spec is not None and row.spec.description:
             text.append(f"  {row.spec.description}", "dim")
         return text
+
+
+def _canonical(test: str) -> str:
+    """A test as the formatter writes it (``position>-0.46`` is ``position > -0.46``): a test
+    typed by hand in another spacing is still the ticked row's; text that does not parse as is."""
+    from rdrkit.errors import RdrkitError
+    from rdrkit.syntax import format_condition, parse_condition
+
+    try:
+        return format_condition(parse_condition(test))
+    except RdrkitError:
+        return test.strip()
 
 
 _GAP = 2  # spaces between two columns
