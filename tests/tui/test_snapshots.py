@@ -64,3 +64,22 @@ def test_help_screen(snap_compare, app):
         await pilot.pause()
 
     assert snap_compare(app, terminal_size=(100, 32), run_before=run_before)
+
+
+def test_step_in_screen_of_an_mcrdr_kb(snap_compare, tmp_path, monkeypatch):
+    import shutil
+
+    from rdrkit.syntax import bundled_path
+    from rdrkit.tui.screens.step_in_multiple import MultipleStepInScreen
+
+    monkeypatch.chdir(tmp_path)
+    shutil.copy(bundled_path("multiple/mc_multi"), "multi.rdr")
+    app = make_app(Path("multi.rdr"))
+
+    async def run_before(pilot):
+        await steps(app, pilot, 3)
+        await pilot.press("i")
+        await until(pilot, lambda: isinstance(app.screen, MultipleStepInScreen))
+        await pilot.pause()
+
+    assert snap_compare(app, terminal_size=(120, 40), run_before=run_before)
