@@ -335,6 +335,11 @@ def test_teach_on_mcrdr_files_refuses_what_does_not_apply_and_locates_errors(mc_
     assert "unknown.rdr:5" in err and "speed" in err and "Traceback" not in err
     assert main(["teach", str(mc_file), "--demo", "rules:mc_full"]) == 2
     assert "--demo" in capsys.readouterr().err
+    new = tmp_path / "new.rdr"
+    assert (
+        main(["teach", str(new), "--env", MC, "--new", "--kind", "multiple", "--demo", "rules:mc_full"]) == 2
+    )
+    assert "simulated users" in capsys.readouterr().err and not new.exists()  # nothing left behind
     assert main(["teach", str(mc_file), "--kind", "single"]) == 2
     assert "--kind is for a new file" in capsys.readouterr().err
     assert main(["teach", str(mc_file)]) == 2  # past the kind: only the missing terminal stops it
