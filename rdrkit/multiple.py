@@ -220,11 +220,17 @@ def _changes(
     cannot be evaluated on a cornerstone sends it through both trees, as every one went before.
     """
     out = []
+    # The rules a case must satisfy to reach the new leaf: its parent and the parent's context.
+    chain = (
+        () if parent is None else tuple(old.node_at(p).condition for p in (*context_paths(parent), parent))
+    )
     for path, node in old.nodes():
         if node.cornerstone is None:
             continue
         try:
             if not evaluate(added.condition, node.cornerstone):
+                continue
+            if not all(evaluate(c, node.cornerstone) for c in chain):
                 continue
         except Exception:  # the classifications below raise or not, as they did
             pass
