@@ -95,8 +95,9 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.fileio import refuse_overwriting_inputs
 
     expert_file = args.expert[len("rules:") :] if args.expert.startswith("rules:") else None
-    # KB itself may be the output (that is fit's own in-place write); no other input may.
-    refuse_overwriting_inputs(args.output, [args.cases, expert_file])
+    # Without --output fit rewrites KB in place. --output promises to leave KB unchanged, so it
+    # may not name KB itself (or a link to it), nor any other input.
+    refuse_overwriting_inputs(args.output, [args.file, args.cases, expert_file])
     original: bytes | None = None
     source: str | None = None
     try:
