@@ -432,3 +432,16 @@ def test_fit_of_taxi_s_acceptable_moves_is_lint_clean(tmp_path, capsys):
     assert code == 0 and "accuracy 80/80" in out, (out, err)
     assert run(capsys, "lint", kb)[0] == 0
     assert run(capsys, "test", kb, csv)[0] == 0
+
+
+def test_correct_refuses_an_output_that_is_kb_itself_and_leaves_it_unchanged(kb_file, tmp_path, capsys):
+    link = tmp_path / "out.rdr"
+    link.symlink_to(kb_file)
+    before = kb_file.read_bytes()
+    for out in (kb_file, link):
+        code, _, err = run(
+            capsys, "correct", kb_file, "--case", "position=-1.15,velocity=-0.03",
+            "--if", "velocity < -0.02", "--then", "STOP", "--under", "13", "--output", out,
+        )  # fmt: skip
+        assert code == 2 and "one of this command's inputs" in err
+        assert kb_file.read_bytes() == before

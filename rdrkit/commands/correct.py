@@ -115,8 +115,10 @@ def run(args: argparse.Namespace) -> int:
     from rdrkit.commands.classify import _multiple_text, case_for
     from rdrkit.multiple import add_rule, classify_all
     from rdrkit.syntax import format_case, parse_condition
+    from rdrkit.writer import refuse_overwriting_inputs
 
     color = use_color(args, sys.stderr)
+    refuse_overwriting_inputs(args.output, [args.file])  # --output leaves KB unchanged: not KB itself
     kb, code = read_kb(args.file, color)
     if kb is None:
         return code
