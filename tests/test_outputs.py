@@ -65,15 +65,20 @@ def test_fit_refuses_an_output_that_is_its_cases_or_its_expert(tmp_path, capsys,
             out.unlink()
 
 
-def test_fit_output_onto_its_own_kb_through_a_link_is_the_in_place_write(tmp_path, capsys):
+@pytest.mark.parametrize("how", ["same", "symlink", "hardlink"])
+def test_fit_refuses_an_output_that_is_its_own_kb(tmp_path, capsys, how):
+    # --output promises to leave KB unchanged; fitting KB in place is fit without --output.
     kb = tmp_path / "kb.rdr"
     kb.write_text("@env rdrkit/MountainCar-v0\nIF TRUE: GO RIGHT\n")
     cases = tmp_path / "c.csv"
     cases.write_text(CASES)
-    link = tmp_path / "link.rdr"
-    link.symlink_to(kb)
-    assert main(["fit", str(kb), "--cases", str(cases), "-o", str(link)]) == 0
-    assert "GO LEFT" in kb.read_text() and link.is_symlink()
+    before = kb.read_bytes()
+    out = _links(tmp_path, kb, how)
+    assert main(["fit", str(kb), "--cases", str(cases), "-o", str(out)]) == 2
+    assert "one of this command's inputs" in capsys.readouterr().err
+    assert kb.read_bytes() == before
+    assert main(["fit", str(kb), "--cases", str(cases)]) == 0  # the in-place write
+    assert "GO LEFT" in kb.read_text()
 
 
 def test_a_read_only_file_is_a_refused_write(tmp_path):

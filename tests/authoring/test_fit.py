@@ -240,19 +240,3 @@ def test_the_api_without_features_builds_the_tree_the_cli_builds(tmp_path, capsy
     from_cli = parse_file(path)
     strip = lambda k: [(p, str(n.condition), n.conclusion) for p, n in k.nodes()]  # noqa: E731
     assert strip(from_api.kb) == strip(from_cli)
-
-
-@pytest.mark.parametrize("how", ["same path", "link"])
-def test_fit_output_that_is_kb_itself_is_refused_and_kb_is_unchanged(tmp_path, capsys, how):
-    kb = tmp_path / "half.rdr"
-    kb.write_bytes((KBS / "mc_half.rdr").read_bytes())
-    before = kb.read_bytes()
-    out = kb
-    if how == "link":
-        out = tmp_path / "out.rdr"
-        out.symlink_to(kb)
-    cases = write_csv(tmp_path / "c.csv", mc_cases(200, 1))
-    assert main(["fit", str(kb), "--cases", cases, "--output", str(out)]) == 2
-    err = capsys.readouterr().err
-    assert "--output" in err and "one of this command's inputs" in err
-    assert kb.read_bytes() == before
