@@ -13,7 +13,7 @@ from functools import partial
 import numpy as np
 
 from rdrkit.agents.kinds import AgentKind, agent_kind
-from rdrkit.agents.knobs import Knobs, epsilon_at, mc_start_bounds, reuse_probability
+from rdrkit.agents.knobs import TRIAL_MARGINS, Knobs, epsilon_at, mc_start_bounds, reuse_probability
 from rdrkit.agents.spec import ExperimentSpec, RunResults
 
 __all__ = ["Job", "RunParams", "Schedules", "epsilon_table", "results_of", "reuse_table", "run_params"]
@@ -78,7 +78,9 @@ class RunParams:
     per_step: np.ndarray  # reuse counts the episode's steps (ppr_clock "step")
     explore_only: np.ndarray  # kept advice replaces only exploring choices (advice_branch "explore")
     q_init_from_advice: np.ndarray  # retention "q-init"
-    trial: np.ndarray  # retention "trial": each unit of advice followed by its arm (rdrkit.agents.trial)
+    trial: (
+        np.ndarray
+    )  # retention "trial" or "trial-recheck": each unit of advice followed by its arm (rdrkit.agents.trial)
     retention_bonus: np.ndarray
     goal_reward: np.ndarray
 
@@ -136,7 +138,7 @@ def run_params(jobs: Sequence[Job]) -> tuple[RunParams, Schedules, list[tuple[fl
             "per_step": per_step,
             "explore_only": knobs.advice_branch == "explore",
             "q_init_from_advice": knobs.retention == "q-init" and kind.keeps_advice,
-            "trial": knobs.retention == "trial"
+            "trial": knobs.retention in TRIAL_MARGINS
             and kind.uses_ppr
             and (kind.keeps_advice or kind.retains_evaluation),
             "retention_bonus": knobs.retention_bonus,

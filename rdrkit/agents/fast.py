@@ -21,7 +21,7 @@ from rdrkit.agents.kernel_records import Draws, Learnt, Progress
 from rdrkit.agents.kernel_setup import conditions_record, params_record, users_record, world_record
 from rdrkit.agents.kernel_trials import KernelTrials
 from rdrkit.agents.kinds import agent_kind
-from rdrkit.agents.knobs import WORLD_KNOBS
+from rdrkit.agents.knobs import TRIAL_MARGINS, WORLD_KNOBS
 from rdrkit.agents.rdr_model import initial_kb, insert_rule
 from rdrkit.agents.spec import MOUNTAIN_CAR, SELF_DRIVING_CAR, ExperimentSpec, RunResults
 from rdrkit.agents.streams import AGENT_DRAWS, USER_DRAWS, run_streams
@@ -110,8 +110,9 @@ class _KernelBatch:
             np.full((n, self.users.node.shape[1]), -1, dtype=np.int8),
         )
         # "trial" runs: a unit per rule their user can hand over, or one for a state-based advisor
+        margin = np.array([TRIAL_MARGINS.get(spec.retention, 0.0) for spec, runs in self.jobs for _ in runs])
         self.trials = KernelTrials(
-            par.trial, rdr, par.retains_action, self.users.node.shape[1], self.users.chain.shape[1]
+            par.trial, margin, rdr, par.retains_action, self.users.node.shape[1], self.users.chain.shape[1]
         )
         for i in self.kbs:
             self._set_table(i)

@@ -26,10 +26,17 @@ __all__ = ["KernelTrials"]
 
 
 class KernelTrials:
-    """The "trial" runs of a batch: their ``RuleTrials`` and the kernel's ``Trials`` record."""
+    """The "trial" (and "trial-recheck") runs of a batch: their ``RuleTrials`` (with each run's
+    margin, ``TRIAL_MARGINS``) and the kernel's ``Trials`` record."""
 
     def __init__(
-        self, trial: np.ndarray, rdr: np.ndarray, retains_action: np.ndarray, patterns: int, units: int
+        self,
+        trial: np.ndarray,
+        margin: np.ndarray,
+        rdr: np.ndarray,
+        retains_action: np.ndarray,
+        patterns: int,
+        units: int,
     ) -> None:
         n = len(trial)
         self.capacity = max(1, units)
@@ -41,7 +48,7 @@ class KernelTrials:
         self.runs: dict[int, RuleTrials] = {}
         self.seen = np.zeros(n, dtype=np.int64)  # episodes judged so far
         for i in np.flatnonzero(trial):
-            self.runs[int(i)] = t = RuleTrials(TRIAL_GROWTH, TRIAL_STEP)
+            self.runs[int(i)] = t = RuleTrials(TRIAL_GROWTH, TRIAL_STEP, float(margin[i]))
             if not rdr[i]:
                 t.unit(ACTIONS if retains_action[i] else EVALUATIONS)
             t.plan()

@@ -29,6 +29,8 @@ __all__ = [
     "RETENTIONS",
     "SESSION_RETENTION",
     "TRIAL_GROWTH",
+    "TRIAL_MARGIN",
+    "TRIAL_MARGINS",
     "TRIAL_STEP",
     "WORLD_KNOBS",
     "epsilon_at",
@@ -44,8 +46,9 @@ GYMNASIUM_MC_START = (-0.6, -0.4)
 
 #: Advice-retention strategies (docs/agents.md, "Knobs"): the paper's PPR first (the default),
 #: then those kept beside it. "always" reuses kept advice on every visit (No-PPR, for any
-#: agent); "trial" follows each rule while following it has paid off (``rdrkit.agents.trial``).
-RETENTIONS: tuple[str, ...] = ("ppr", "floor", "q-init", "per-visit", "always", "trial")
+#: agent); "trial" follows each rule while following it has paid off (``rdrkit.agents.trial``);
+#: "trial-recheck" is trial re-trying a rule whose lead is small (``TRIAL_MARGIN``).
+RETENTIONS: tuple[str, ...] = ("ppr", "floor", "q-init", "per-visit", "always", "trial", "trial-recheck")
 #: The teaching session's retention (``rdrkit teach``; its one home). It was to become "trial"
 #: only if trial met every line of issue 21's bar; it met 42 of 44 (PE-P and PI-P do not shed
 #: their bad advice to within 1.1x UQL's), so it stays "floor", the session's default before
@@ -135,6 +138,13 @@ UNIT_KNOBS: tuple[str, ...] = ("ppr_initial", "ppr_decay", "epsilon_decay", "reu
 #: identity (and the summary) of every stored result, "trial" or not.
 TRIAL_GROWTH = 5.0
 TRIAL_STEP = 0.25
+#: "trial-recheck"'s margin: a followed unit whose lead over not following is under this share
+#: of the unfollowed arm's return (in Mountain Car: saves under half its steps) is re-tried after
+#: every episode it applies in, not on the growing schedule (docs/agents.md, "Trial-recheck").
+TRIAL_MARGIN = 0.25
+#: The retentions that judge units of advice by trials (``rdrkit.agents.trial``), and their
+#: margin ("trial" has none: its figures stay those published).
+TRIAL_MARGINS: dict[str, float] = {"trial": 0.0, "trial-recheck": TRIAL_MARGIN}
 
 
 def epsilon_at(epsilon: float, knobs: Knobs, episode: int) -> float:
@@ -151,10 +161,10 @@ def reuse_probability(kind: AgentKind, knobs: Knobs, episode: int, visits: int, 
     The paper's PPR counts episodes; "per-visit" counts the state's visits instead, so a
     state the agent rarely sees keeps its advice longer; "floor" never lets it fall below
     ``reuse_floor``. An agent without PPR (PI-R No-PPR), or with "always", always reuses.
-    "trial" decides per unit of advice and per episode (``rdrkit.agents.trial``), not here:
+    "trial" (and "trial-recheck") decides per unit of advice and per episode (``rdrkit.agents.trial``), not here:
     its table is all ones, and the engines read the unit's arm instead.
     """
-    if not kind.uses_ppr or knobs.retention in ("always", "trial"):
+    if not kind.uses_ppr or knobs.retention == "always" or knobs.retention in TRIAL_MARGINS:
         return 1.0
     count = visits if knobs.retention == "per-visit" else episode
     if knobs.ppr_clock == "step" and knobs.retention != "per-visit":

@@ -34,6 +34,7 @@ from rdrkit.agents.advice import Advice, Advisor, Opportunity
 from rdrkit.agents.kinds import agent_kind
 from rdrkit.agents.knobs import (
     TRIAL_GROWTH,
+    TRIAL_MARGINS,
     TRIAL_STEP,
     Knobs,
     epsilon_at,
@@ -155,16 +156,16 @@ class Trainer:
         self._episode_interactions = 0
 
     def _make_trials(self) -> RuleTrials | None:
-        """ "trial" retention's units: the starting model's rules, or a state-based advisor's
+        """ "trial" (or "trial-recheck") retention's units: the starting model's rules, or a state-based advisor's
         kept advice as one unit; None for any other retention or an agent that keeps none."""
         kind = self.kind
         if not (
-            self.knobs.retention == "trial"
+            self.knobs.retention in TRIAL_MARGINS
             and kind.uses_ppr
             and (kind.keeps_advice or kind.retains_evaluation)
         ):
             return None
-        trials = RuleTrials(TRIAL_GROWTH, TRIAL_STEP)
+        trials = RuleTrials(TRIAL_GROWTH, TRIAL_STEP, TRIAL_MARGINS[self.knobs.retention])
         if kind.rdr_model and self.kb is not None:
             stop = STOP if self.kb.header.multiple else None  # a stopping rule gives no advice
             for path, node in self.kb.nodes():

@@ -16,6 +16,11 @@ two arms are compared with every other unit on its own preferred arm. The runnin
 the first few episodes, then an exponential recency weighting, because the agent's own
 policy (the unfollowed arm) improves as it learns.
 
+"trial-recheck" (``margin > 0``) is the same but for one thing: a unit followed for a lead
+smaller than ``margin`` times the unfollowed arm's size (its return's absolute value) keeps
+its trial schedule at its start, so it is put on trial again after the next episode it
+applies in, until the lead grows or the unfollowed arm (the improving agent) overtakes it.
+
 Both engines run this code between episodes (the reference ``Trainer`` and the compiled
 engine's episode hook), so its floats are the same in both. docs/agents.md ("Trial
 retention") says why it is built this way and where it fails.
@@ -72,6 +77,12 @@ class UnitRecord:
             return True
         return self.on_return > self.off_return
 
+    def close(self, margin: float) -> bool:
+        """Whether following leads, but by less than ``margin`` times the unfollowed arm's
+        size: a lead the agent's own learning may soon erase ("trial-recheck"; never with 0)."""
+        lead = self.advantage()
+        return lead is not None and 0.0 < lead < margin * abs(self.on_return)
+
     def advantage(self) -> float | None:
         """Running mean return followed minus not followed; None until both arms have data."""
         if self.on_episodes == 0 or self.off_episodes == 0:
@@ -80,11 +91,13 @@ class UnitRecord:
 
 
 class RuleTrials:
-    """One run's units of advice and their trials (``Knobs.trial_growth``, ``trial_step``)."""
+    """One run's units of advice and their trials (``TRIAL_GROWTH``, ``TRIAL_STEP``, and the
+    retention's margin: ``TRIAL_MARGINS``)."""
 
-    def __init__(self, growth: float, step: float) -> None:
+    def __init__(self, growth: float, step: float, margin: float = 0.0) -> None:
         self.growth = growth
         self.step = step
+        self.margin = margin
         self.units: dict[str, UnitRecord] = {}  # in the order they were made
 
     def unit(self, key: str) -> UnitRecord:
@@ -139,8 +152,9 @@ class RuleTrials:
                 record.since_trial = 0
             else:
                 record.since_trial += 1
-            if informed and record.preferred() != was:
-                record.trials = 0  # the evidence changed its mind: check again soon
+            if record.close(self.margin) or (informed and record.preferred() != was):
+                # the evidence changed its mind, or its lead is too small to last: check again soon
+                record.trials = 0
         for record in self.units.values():
             record.fired = False
         self.plan()

@@ -55,6 +55,10 @@ CASES = [
     (MC, "rdr", "rules:mc_full", {"retention": "trial"}),
     (MC, "rdr", "rules:mc_middle", {"retention": "trial"}),
     (CAR, "rdr", "rules:sc_avoid", {"retention": "trial"}),
+    (MC, "pi", "informative-pessimistic", {"retention": "trial-recheck"}),
+    (MC, "state", "state:MC-HALF", {"retention": "trial-recheck"}),
+    (MC, "rdr", "rules:mc_full", {"retention": "trial-recheck"}),
+    (CAR, "rdr", "rules:sc_avoid", {"retention": "trial-recheck"}),
     # issue 22's readings
     (MC, "pi", "informative-realistic", {"goal_position": "paper", "bins": "offset"}),
     (MC, "npi", "informative-realistic", {"zero_velocity": "right", "wrong_advice": "opposite"}),
@@ -116,12 +120,13 @@ def test_experiments_sharing_a_batch_equal_each_alone_and_refill_their_draws() -
         assert got.same_as(_reference(spec, list(runs)))
 
 
+@pytest.mark.parametrize("retention", ["trial", "trial-recheck"])
 @pytest.mark.parametrize("user", ["rules:mc_mixed", "rules:mc_reversed"])
-def test_kernel_equals_trainer_where_trial_drops_rules(user: str) -> None:
+def test_kernel_equals_trainer_where_trial_drops_rules(user: str, retention: str) -> None:
     """Over enough episodes for trials, drops and re-trials (a wrong rule is dropped)."""
     from rdrkit.agents.reference import make_trainer
 
-    spec = _spec(MC, "rdr", user, {"retention": "trial"}, episodes=12, max_steps=300)
+    spec = _spec(MC, "rdr", user, {"retention": retention}, episodes=12, max_steps=300)
     assert run_batch(spec, [0, 1]).same_as(_reference(spec, [0, 1]))
     trainer = make_trainer(spec, 0)
     for _ in range(12):
@@ -130,6 +135,18 @@ def test_kernel_equals_trainer_where_trial_drops_rules(user: str) -> None:
     units = trainer.trials.units.values()
     assert len(units) == 2 and any(not r.follows for r in units)
     assert all(r.on_episodes and r.off_episodes for r in units)  # both arms of both rules tried
+
+
+@pytest.mark.parametrize("user", ["rules:mc_full", "state:MC-HALF"])
+def test_kernel_equals_trainer_where_trial_recheck_re_tries(user: str) -> None:
+    """Where "trial-recheck" re-tries a unit "trial" would leave settled, the runs differ
+    from "trial"'s, and the two engines still agree bit for bit."""
+    agent = "rdr" if user.startswith("rules:") else "state"
+    recheck = _spec(MC, agent, user, {"retention": "trial-recheck"}, episodes=12, max_steps=300, seed=9)
+    plain = _spec(MC, agent, user, {"retention": "trial"}, episodes=12, max_steps=300, seed=9)
+    got = run_batch(recheck, [0, 1, 2])
+    assert not got.same_as(run_batch(plain, [0, 1, 2]))
+    assert got.same_as(_reference(recheck, [0, 1, 2]))
 
 
 PAIRS = [(a, u) for env, a, u, _ in CASES if env == MC]

@@ -154,3 +154,56 @@ def test_trial_retention_is_deterministic() -> None:
         return trainer.episode_steps
 
     assert steps() == steps()
+
+
+def arms_over(trials: RuleTrials, returns: dict[str, float], n: int) -> list[bool]:
+    """Unit T's arm in each of ``n`` episodes (T the only unit)."""
+    return [episode(trials, returns)["T"] for _ in range(n)]
+
+
+def test_trial_recheck_re_tries_a_unit_whose_lead_is_small_after_every_episode() -> None:
+    """Advice only a little better than the untrained agent (870 steps against the cap's
+    1000): "trial" settles on it and tries it again after 5, then 25 episodes; with a margin,
+    its lead (130 < 0.25 x 870) keeps it on trial every other episode."""
+    small_lead = {"all": -870.0, "T": -1000.0}
+    plain, recheck = RuleTrials(growth=5.0, step=0.25), RuleTrials(growth=5.0, step=0.25, margin=0.25)
+    for trials in (plain, recheck):
+        trials.unit("T")
+        trials.plan()
+    assert arms_over(plain, small_lead, 10) == [True, False] + [True] * 5 + [False] + [True] * 2
+    assert arms_over(recheck, small_lead, 10) == [True, False] * 5
+    assert recheck.units["T"].close(0.25) and not recheck.units["T"].close(0.0)
+
+
+def test_trial_recheck_drops_the_unit_once_the_agent_alone_overtakes_it() -> None:
+    trials = RuleTrials(growth=5.0, step=0.25, margin=0.25)
+    trials.unit("T")
+    trials.plan()
+    arms_over(trials, {"all": -870.0, "T": -1000.0}, 4)
+    # the agent learns: its own episodes now take 500 steps; the next recheck sees it, the
+    # unit is dropped, and (a change of mind) tried once more, followed, after one episode
+    arms = arms_over(trials, {"all": -870.0, "T": -500.0}, 8)
+    assert arms == [True, False, False, True] + [False] * 4
+    assert not trials.units["T"].preferred() and not trials.units["T"].close(0.25)
+
+
+def test_trial_recheck_keeps_good_advice_on_the_growing_schedule() -> None:
+    """A large lead (120 steps against 1000) is never close: the arms are "trial"'s."""
+    good = {"all": -120.0, "T": -1000.0}
+    plain, recheck = RuleTrials(growth=5.0, step=0.25), RuleTrials(growth=5.0, step=0.25, margin=0.25)
+    for trials in (plain, recheck):
+        trials.unit("T")
+        trials.plan()
+    assert arms_over(recheck, good, 40) == arms_over(plain, good, 40)
+    assert recheck.units["T"].trials == 3
+
+
+def test_trial_recheck_is_a_retention_the_engines_judge_by_trials() -> None:
+    from rdrkit.agents.knobs import TRIAL_MARGIN, TRIAL_MARGINS
+
+    assert TRIAL_MARGINS == {"trial": 0.0, "trial-recheck": TRIAL_MARGIN} and TRIAL_MARGIN > 0
+    assert reuse_probability(KINDS["pi"], Knobs(retention="trial-recheck"), 90, 0) == 1.0
+    knobs = Knobs(retention="trial-recheck")
+    trainer = Trainer(MC, "rdr", None, seed=3, kb=taught(), knobs=knobs, max_steps=300)
+    assert trainer.trials is not None and trainer.trials.margin == TRIAL_MARGIN
+    assert Trainer(MC, "rdr", None, seed=3, kb=taught(), knobs=Knobs(retention="trial")).trials.margin == 0.0  # type: ignore[union-attr]
