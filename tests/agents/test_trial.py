@@ -206,4 +206,5 @@ def test_trial_recheck_is_a_retention_the_engines_judge_by_trials() -> None:
     knobs = Knobs(retention="trial-recheck")
     trainer = Trainer(MC, "rdr", None, seed=3, kb=taught(), knobs=knobs, max_steps=300)
     assert trainer.trials is not None and trainer.trials.margin == TRIAL_MARGIN
-    assert Trainer(MC, "rdr", None, seed=3, kb=taught(), knobs=Knobs(retention="trial")).trials.margin == 0.0  # type: ignore[union-attr]
+    plain = Trainer(MC, "rdr", None, seed=3, kb=taught(), knobs=Knobs(retention="trial")).trials
+    assert plain is not None and plain.margin == 0.0
