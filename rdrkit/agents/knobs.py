@@ -49,11 +49,11 @@ GYMNASIUM_MC_START = (-0.6, -0.4)
 #: agent); "trial" follows each rule while following it has paid off (``rdrkit.agents.trial``);
 #: "trial-recheck" is trial re-trying a rule whose lead is small (``TRIAL_MARGIN``).
 RETENTIONS: tuple[str, ...] = ("ppr", "floor", "q-init", "per-visit", "always", "trial", "trial-recheck")
-#: The teaching session's retention (``rdrkit teach``; its one home). It was to become "trial"
-#: only if trial met every line of issue 21's bar; it met 42 of 44 (PE-P and PI-P do not shed
-#: their bad advice to within 1.1x UQL's), so it stays "floor", the session's default before
+#: The teaching session's retention (``rdrkit teach``; its one home). By the rule fixed with
+#: issue 21's bar, it was to leave "floor" for a strategy meeting every line of the bar: "trial"
+#: met 42 of 44 (seed 2); "trial-recheck", frozen before its run, met all 44 on seed 3
 #: (docs/agents.md, "The bar, measured"; docs/teaching.md, "Keeping what was taught").
-SESSION_RETENTION = "floor"
+SESSION_RETENTION = "trial-recheck"
 
 
 @dataclass(frozen=True)

@@ -81,6 +81,20 @@ def test_every_table_has_one_home() -> None:
     assert {k.advice for k in KINDS.values()} - {None} == set(USER_KINDS)
 
 
+def test_the_session_defaults_to_the_retention_that_met_the_whole_bar() -> None:
+    """Issue 21's rule: the session leaves "floor" only for a retention meeting all 44 lines;
+    "trial-recheck" did on seed 3 (docs/agents.md, "The bar, measured"), "trial" did not."""
+    from rdrkit.agents.knobs import SESSION_RETENTION, TRIAL_MARGINS
+    from rdrkit.tui.trainer_factory import make_trainer
+
+    assert SESSION_RETENTION == "trial-recheck" and TRIAL_MARGINS[SESSION_RETENTION] > 0
+    from rdrkit.agents.rdr_model import initial_kb
+
+    trainer = make_trainer(MC, agent="rdr", advisor=None, seed=0, kb=initial_kb(MC))
+    assert trainer.knobs.retention == "trial-recheck"
+    assert trainer.trials is not None and trainer.trials.margin == TRIAL_MARGINS["trial-recheck"]
+
+
 def test_the_new_retentions_are_options_of_the_spec() -> None:
     ExperimentSpec("X", MC, "rdr", "rules:mc_reversed", retention="trial")
     ExperimentSpec("X", MC, "rdr", "rules:mc_full", retention="always")
