@@ -29,8 +29,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         choices=RETENTIONS,
         default=None,
         help=f"how the agent keeps advice (default: {SESSION_RETENTION}; ppr is the paper's, floor "
-        "never reuses below 0.2, trial follows each rule while following it pays off, always "
-        "never lets go; a replay uses the recording's)",
+        "never reuses below 0.2, trial follows each rule while following it pays off, "
+        "trial-recheck is trial that keeps re-trying a rule whose lead is small, always never "
+        "lets go; a replay uses the recording's)",
     )
     p.add_argument("--demo", metavar="USER", help="let a simulated user answer, e.g. rules:mc_full")
     p.add_argument("--record", metavar="FILE", help="record the session's answers to FILE (a new file)")
