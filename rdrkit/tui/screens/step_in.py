@@ -18,7 +18,6 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.css.query import NoMatches
-from textual.screen import Screen
 from textual.widgets import Input, Label, OptionList, Static
 from textual.widgets.option_list import Option
 
@@ -35,6 +34,7 @@ from rdrkit.tui.rulecheck import (
     stored_cornerstones,
     suggest_conditions,
 )
+from rdrkit.tui.screens.answer_keys import AnswerScreen
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
 from rdrkit.tui.widgets.difference_list import DifferenceList
 from rdrkit.tui.widgets.footer import Footer
@@ -66,9 +66,10 @@ class Decision:
     parent: str = ""
 
 
-class StepInScreen(Screen[Decision]):
+class StepInScreen(AnswerScreen[Decision]):
     """The paper's advice gathering, for one case, with a person answering."""
 
+    ANSWER_ORDER = ("conclusions", "condition", "differences", "suggestions")
     BINDINGS = [
         # Help and Quit first: a narrow footer drops keys from its end, and at 60 columns it
         # dropped these two (the app's, listed after the screen's own).
@@ -343,7 +344,7 @@ class StepInScreen(Screen[Decision]):
         diffs = self.query_one(DifferenceList)
         detail = diffs.detail() if diffs.rows else Text("")
         if diffs.has_focus:
-            detail.append("   space ticks, ← → threshold", "dim")
+            detail.append("   space ticks, ← → threshold; typing goes to the IF field", "dim")
         self.query_one("#diff-detail", Static).update(detail)
 
     def _use_suggestion(self, index: int) -> None:

@@ -22,7 +22,6 @@ from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
-from textual.screen import Screen
 from textual.widgets import Input, Label, OptionList, Static
 from textual.widgets.option_list import Option
 
@@ -32,6 +31,7 @@ from rdrkit.kb import Case, KnowledgeBase
 from rdrkit.multiple import STOP, MultiClassification, classify_all, cornerstone_changes
 from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import Check, check_condition, example_condition
+from rdrkit.tui.screens.answer_keys import AnswerScreen
 from rdrkit.tui.screens.step_in import _HOW, Decision
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
 from rdrkit.tui.widgets.difference_list import DifferenceList
@@ -71,9 +71,10 @@ def fixes_for(kb: KnowledgeBase, result: MultiClassification) -> tuple[Fix, ...]
     return tuple(out)
 
 
-class MultipleStepInScreen(Screen[Decision]):
+class MultipleStepInScreen(AnswerScreen[Decision]):
     """MCRDR's knowledge acquisition for one case, with a person answering."""
 
+    ANSWER_ORDER = ("corrections", "conclusions", "condition", "differences", "suggestions")
     BINDINGS = [
         Binding("question_mark", "app.help", "Help", key_display="?"),
         Binding("q", "app.quit_session", "Quit"),
@@ -331,7 +332,7 @@ class MultipleStepInScreen(Screen[Decision]):
         diffs = self.query_one(DifferenceList)
         detail = diffs.detail() if diffs.rows else Text("")
         if diffs.has_focus:
-            detail.append("   space ticks, ← → threshold", "dim")
+            detail.append("   space ticks, ← → threshold; typing goes to the IF field", "dim")
         self.query_one("#diff-detail", Static).update(detail)
 
     def _conclusion(self) -> str | None:
