@@ -18,6 +18,7 @@ from rich.text import Text
 from textual import events, work
 from textual.app import App
 from textual.binding import Binding
+from textual.notifications import Notify
 from textual.widgets import Input
 from textual.worker import get_current_worker
 
@@ -339,6 +340,19 @@ class TeachApp(FileGuard, App[int]):
 
         if isinstance(self.screen, RuleBrowserScreen):
             self.screen.show_figures(self.telemetry.figures(), self.session.kb)
+
+    def on_notify(self, message: Notify) -> None:
+        """A toast said again replaces the one still shown (its time starts again): the
+        difference list's "the side is set by the cornerstone", once a key press, stacked
+        eight deep down the screen."""
+        new = message.notification
+        for shown in list(self._notifications):
+            if shown is not new and (shown.message, shown.title, shown.severity) == (
+                new.message,
+                new.title,
+                new.severity,
+            ):
+                self._unnotify(shown)
 
     def on_training_stopped(self, message: TrainingStopped) -> None:
         if message.error:

@@ -134,3 +134,20 @@ async def test_single_tab_goes_in_the_order_one_answers(tmp_path):
         for expected in order[1:]:
             await pilot.press("tab")
             assert _focused(app) == expected
+
+
+@sync
+async def test_a_toast_said_again_replaces_the_one_shown(mc_file):
+    app = make_app(mc_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _open_on(app, pilot, FAR_LEFT_FALLING)
+        await pilot.press("enter", "enter")
+        assert isinstance(app.focused, DifferenceList)
+        for _ in range(8):
+            await pilot.press("o")  # the side is the cornerstone's: refused, with a toast each
+        await pilot.pause()
+        said = [n.message for n in app._notifications]  # what the toast rack draws
+        assert said == ["the side is set by the cornerstone: the test must exclude it"]
+        app.notify("something else")
+        await pilot.pause()
+        assert len(list(app._notifications)) == 2  # another message is a toast of its own
