@@ -128,6 +128,37 @@ async def test_the_step_in_tree_shows_a_rules_figures_whole_at_120x40(tmp_path):
             assert len(str(label.content)) <= label.parent.content_region.width, label.content
 
 
+@sync
+async def test_the_mcrdr_step_in_tree_fits_its_pane_with_its_figures_at_120x40(tmp_path):
+    """Figures beside a rule ran past the pane's edge: it scrolled sideways, and the end of
+    its horizontal scrollbar was a stray mark above the bottom border."""
+    import shutil
+
+    from rdrkit.syntax import bundled_path
+    from rdrkit.tui.screens.step_in_multiple import MultipleStepInScreen
+
+    from .helpers import make_app, steps, until
+
+    path = tmp_path / "multi.rdr"
+    shutil.copy(bundled_path("multiple/mc_multi"), path)
+    app = make_app(path)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await steps(app, pilot, 40)
+        await pilot.press("i")
+        await until(pilot, lambda: isinstance(app.screen, MultipleStepInScreen))
+        await pilot.pause()
+        screen = app.screen
+        tree = screen.query_one("#rule-tree")
+        pane = screen.query_one("#tree-scroll")
+        drawn = [tree.render_line(y).text.rstrip() for y in range(tree.size.height)]
+        fired = {p: f for p, f in app.telemetry.figures().items() if f.fired}
+        assert fired  # 40 steps fire rules: there are figures to fit
+        for f in fired.values():
+            assert any(f"fired {f.fired}, followed {f.followed}" in line for line in drawn)
+        assert max(len(line) for line in drawn) <= pane.scrollable_content_region.width
+        assert pane.max_scroll_x == 0 and not pane.show_horizontal_scrollbar
+
+
 def _colour(text, word: str, after: str = ""):
     """The colour at ``word``, as a triplet (the same whether named "green" or "color(2)")."""
     colour = _style_at(text, word, after).color

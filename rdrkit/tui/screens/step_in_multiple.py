@@ -13,6 +13,7 @@ single-classification step-in, its ``parent`` naming where the rule goes.
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -22,6 +23,7 @@ from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.css.query import NoMatches
 from textual.widgets import Input, Label, OptionList, Static
 from textual.widgets.option_list import Option
 
@@ -163,6 +165,10 @@ class MultipleStepInScreen(AnswerScreen[Decision]):
 
     def _difference_list(self) -> DifferenceList:
         return DifferenceList(self.case, self.cornerstone, self.kb.header.features, id="differences")
+
+    def on_resize(self) -> None:
+        with contextlib.suppress(NoMatches):
+            self.query_one(RuleTree).refit()  # figures under a rule where they no longer fit
 
     def on_mount(self) -> None:
         self._show_fix()

@@ -146,8 +146,14 @@ def multiple_tree_text(
         if f is not None and f.fired:
             gain = gain_cell(f)
             said.append(f"fired {f.fired}, followed {f.followed}" + (f", follow gain {gain}" if gain else ""))
-        if said:
-            text.append("   " + "; ".join(said), "dim")
+        words = "; ".join(said)
+        if words and width and (len(lines) > 1 or lead + len(rule) + 3 + len(words) > width):
+            # Under the rule, as in the single-classification tree: past the pane's edge they
+            # made it scroll sideways, and its scrollbar's end was a stray mark in the border.
+            for part in _fitted(words, max(width - lead - 2, 1)):
+                text.append("\n" + " " * (lead + 2) + part, "dim")
+        elif words:
+            text.append("   " + words, "dim")
         text.append("\n")
         owner = _new_rule_after(kb, path, under)
         if owner is not None:
