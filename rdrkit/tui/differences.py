@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 
 from rdrkit.kb import Case, FeatureSpec, Value
 
-__all__ = ["DiffRow", "condition_text", "nudge", "flip", "rows_for"]
+__all__ = ["DiffRow", "condition_text", "feature_specs", "flip", "nudge", "rows_for"]
 
 
 @dataclass(frozen=True)
@@ -80,6 +80,14 @@ class DiffRow:
         if s.low is not None and s.high is not None:
             return f"[{_text(s.low)}, {_text(s.high)}]"
         return ""
+
+
+def feature_specs(own: tuple[FeatureSpec, ...], env: tuple[FeatureSpec, ...]) -> tuple[FeatureSpec, ...]:
+    """The file's ``@feature`` specs, then the environment's for each feature it does not
+    declare: a file without ``@feature`` lines (mc_multi.rdr) still gets the ranges its
+    environment knows, for the thresholds offered at the root and the range column."""
+    declared = {f.name for f in own}
+    return own + tuple(f for f in env if f.name not in declared)
 
 
 def rows_for(

@@ -23,8 +23,9 @@ from textual.widgets.option_list import Option
 
 from rdrkit.conditions import Condition
 from rdrkit.engine import Classification, affected_cornerstones, classify
-from rdrkit.kb import KnowledgeBase
+from rdrkit.kb import FeatureSpec, KnowledgeBase
 from rdrkit.tui.advisor import DemoCheck
+from rdrkit.tui.differences import feature_specs
 from rdrkit.tui.highlight import rdr_text
 from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import (
@@ -92,6 +93,7 @@ class StepInScreen(AnswerScreen[Decision]):
         conclusions: tuple[str, ...],
         feature_names: tuple[str, ...] = (),
         *,
+        features: tuple[FeatureSpec, ...] = (),
         history: Sequence[Any] = (),
         reason: str = "",
         demo: Any = None,
@@ -103,6 +105,8 @@ class StepInScreen(AnswerScreen[Decision]):
         self.demo = demo  # the simulated user's Advice, played here at a watchable pace
         self._pace = 1.0 / max(demo_speed, 0.01)
         self.kb = kb
+        # the file's @feature specs, the environment's (``features``) for those it lacks
+        self.features = feature_specs(kb.header.features, features)
         self.conclusions = conclusions
         self.feature_names = feature_names
         self.reason = reason
@@ -119,14 +123,14 @@ class StepInScreen(AnswerScreen[Decision]):
         self.case = opportunity.case
         self.result: Classification = classify(self.kb, self.case)
         self.cornerstone = self.result.cornerstone
-        self.suggestions = suggest_conditions(self.kb, self.case, self.cornerstone, self.kb.header.features)
+        self.suggestions = suggest_conditions(self.kb, self.case, self.cornerstone, self.features)
 
     def compose(self) -> ComposeResult:
         yield Static(self._summary(), id="step-summary")
         with Horizontal(id="step-body"):
             with Vertical(id="step-left"):
                 yield Label(self._cornerstone_title(), id="diff-title", classes="title")
-                yield DifferenceList(self.case, self.cornerstone, self.kb.header.features, id="differences")
+                yield DifferenceList(self.case, self.cornerstone, self.features, id="differences")
                 yield Static("", id="diff-detail")
                 yield Label("rule tree (✓ held, ✗ did not)", classes="title")
                 # Not focusable: tab moves between the things one answers with.

@@ -29,8 +29,9 @@ from textual.widgets.option_list import Option
 
 from rdrkit.conditions import Condition
 from rdrkit.errors import RdrkitError
-from rdrkit.kb import Case, KnowledgeBase
+from rdrkit.kb import Case, FeatureSpec, KnowledgeBase
 from rdrkit.multiple import STOP, MultiClassification, classify_all, cornerstone_changes
+from rdrkit.tui.differences import feature_specs
 from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import Check, check_condition, example_condition
 from rdrkit.tui.screens.answer_keys import AnswerScreen
@@ -97,12 +98,15 @@ class MultipleStepInScreen(AnswerScreen[Decision]):
         conclusions: tuple[str, ...],
         feature_names: tuple[str, ...] = (),
         *,
+        features: tuple[FeatureSpec, ...] = (),
         history: Sequence[Any] = (),
         reason: str = "",
         figures: dict[str, Any] | None = None,
     ) -> None:
         super().__init__()
         self.kb = kb
+        # the file's @feature specs, the environment's (``features``) for those it lacks
+        self.features = feature_specs(kb.header.features, features)
         self.all_conclusions = conclusions
         self.feature_names = feature_names
         self.reason = reason
@@ -164,7 +168,7 @@ class MultipleStepInScreen(AnswerScreen[Decision]):
         yield Footer()
 
     def _difference_list(self) -> DifferenceList:
-        return DifferenceList(self.case, self.cornerstone, self.kb.header.features, id="differences")
+        return DifferenceList(self.case, self.cornerstone, self.features, id="differences")
 
     def on_resize(self) -> None:
         with contextlib.suppress(NoMatches):
@@ -285,7 +289,7 @@ class MultipleStepInScreen(AnswerScreen[Decision]):
             ()
             if conclusion is None
             else suggest_multiple(
-                self.kb, self.case, self.cornerstone, conclusion, self.fix.parent, self.kb.header.features
+                self.kb, self.case, self.cornerstone, conclusion, self.fix.parent, self.features
             )
         )
         picker = self.query_one("#suggestions", OptionList)
