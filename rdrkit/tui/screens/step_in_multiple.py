@@ -43,6 +43,8 @@ from rdrkit.tui.widgets.rule_tree import RuleTree
 
 __all__ = ["Fix", "MultipleStepInScreen", "fixes_for"]
 
+SHORT = 30  # rows: a screen shorter than this shows the rule tree as a line
+
 
 @dataclass(frozen=True)
 class Fix:
@@ -154,7 +156,12 @@ class MultipleStepInScreen(AnswerScreen[Decision]):
                 yield Label(self._cornerstone_title(), id="diff-title", classes="title")
                 yield self._difference_list()
                 yield Static("", id="diff-detail")
-                yield Label("rule tree (✓ held, ✗ did not; the bar gives a conclusion)", classes="title")
+                yield Label(
+                    "rule tree (✓ held, ✗ did not; the bar gives a conclusion)",
+                    id="tree-title",
+                    classes="title",
+                )
+                yield Static("", id="tree-line")  # the tree in a line, where the screen is short
                 with VerticalScroll(id="tree-scroll", can_focus=False):
                     yield RuleTree(id="rule-tree")
             with Vertical(id="step-right"):
@@ -171,6 +178,9 @@ class MultipleStepInScreen(AnswerScreen[Decision]):
         return DifferenceList(self.case, self.cornerstone, self.features, id="differences")
 
     def on_resize(self) -> None:
+        # Below SHORT rows the left column (corrections, differences, the tree) left the tree
+        # a box with no line in it (80x24): it collapses to a line that says what it holds.
+        self.set_class(self.size.height < SHORT, "-short")
         with contextlib.suppress(NoMatches):
             self.query_one(RuleTree).refit()  # figures under a rule where they no longer fit
 
@@ -323,10 +333,19 @@ class MultipleStepInScreen(AnswerScreen[Decision]):
     # -- helpers ----------------------------------------------------------------------------
     def _show_fix(self) -> None:
         self.query_one(RuleTree).show(self.kb, self.result, self.figures, under=self.fix.parent)
+        self.query_one("#tree-line", Static).update(self._tree_line())
         self._show_then()
         self._suggest()
         self._show_detail()
         self.query_one("#fix-note", Static).update(Text(self._fix_words(), "dim"))
+
+    def _tree_line(self) -> Text:
+        """The rule tree in a line: how many rules, and how many held (where the new rule goes
+        is in the note under the editor)."""
+        text = Text("rule tree: ", "bold")
+        text.append(f"{len(self.kb)} rules, {len(self.result.satisfied)} held")
+        text.append(f"  (shown from {SHORT} rows)", "dim")
+        return text
 
     def _show_then(self) -> None:
         conclusion = self._conclusion()
