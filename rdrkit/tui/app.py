@@ -36,6 +36,7 @@ from rdrkit.tui.messages import (
     TrainingUpdate,
 )
 from rdrkit.tui.recording import Recorder, ReplayAdvisor, ReplayEvent
+from rdrkit.tui.screens.answer_keys import AnswerScreen
 from rdrkit.tui.screens.help import HelpScreen
 from rdrkit.tui.screens.main import MainScreen
 from rdrkit.tui.screens.review_marks import ReviewMarksScreen
@@ -192,6 +193,8 @@ class TeachApp(FileGuard, App[int]):
         keys = (events.Key, events.MouseDown, events.MouseScrollUp, events.MouseScrollDown)
         if isinstance(event, keys) and self.loop is not None:
             self.loop.hold()
+        if isinstance(event, events.Key) and not event.is_forwarded and isinstance(self.screen, AnswerScreen):
+            self.screen.take_typing(event)  # a condition typed on a list goes to the IF field
         await super().on_event(event)
 
     # -- the training thread --------------------------------------------------------------

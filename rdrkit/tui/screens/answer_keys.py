@@ -5,14 +5,15 @@ field, wherever the cursor is: on the difference list (whose keys are space, the
 ``o``), a picker or the suggestions. Typed there, the characters acted as those widgets'
 keys (``o`` popped "the side is set by the cornerstone" once a letter) and the field stayed
 empty. So a printable key that nothing on the screen binds moves the cursor to the field and
-is typed there; keys that are bound (``space`` ticks, ``o``, ``q``, ``?``) keep their meaning.
+is typed there; keys that are bound (``space`` ticks, ``o``, ``q``, ``?``) keep their meaning
+until the cursor is in the field.
 """
 
 from __future__ import annotations
 
 from typing import ClassVar, TypeVar
 
-from textual import events, on
+from textual import events
 from textual.screen import Screen
 from textual.widget import Widget
 from textual.widgets import Input
@@ -34,29 +35,19 @@ class AnswerScreen(Screen[ResultT]):
         rank = {name: i for i, name in enumerate(self.ANSWER_ORDER)}
         return sorted(super().focus_chain, key=lambda w: rank.get(w.id or "", len(rank)))
 
-    # Set by the first key sent on to the field, until the cursor goes elsewhere: keys typed
-    # fast (or pasted) were already on their way to the list when the field took the cursor,
-    # and the list took its own space and ``o`` out of the condition.
-    _typing = False
+    def take_typing(self, event: events.Key) -> None:
+        """Before ``event`` goes to the focused widget: a printable key that nothing focused
+        binds moves the cursor to the condition field, at its end, so the field gets it.
 
-    def on_key(self, event: events.Key) -> None:
-        if isinstance(self.focused, Input) and not self._typing:
-            return
-        if not event.is_printable or event.character is None:
-            self._typing = False  # an arrow, tab, enter: the person does something else
+        The app asks this before it forwards the key (``TeachApp.on_event``): moving the
+        cursor from a key handler came too late for a burst (fast typing, a paste) that had
+        been forwarded to the list already, which took its own ``o`` and space out of it and
+        let a key in a handler's queue arrive after the ones that followed it."""
+        if isinstance(self.focused, Input) or not event.is_printable or event.character in (None, " "):
             return
         binding = self.active_bindings.get(event.key)
-        if not self._typing and (event.character == " " or (binding is not None and binding.enabled)):
+        if binding is not None and binding.enabled:
             return
-        self._typing = True
         field = self.query_one("#condition", Input)
-        field.focus()
         field.cursor_position = len(field.value)
-        field.insert_text_at_cursor(event.character)
-        event.stop()
-        event.prevent_default()
-
-    @on(events.DescendantFocus)
-    def _cursor_moved(self, event: events.DescendantFocus) -> None:
-        if not isinstance(event.widget, Input):
-            self._typing = False
+        self.set_focus(field)  # at once, not after a refresh: this key and the next go to it
