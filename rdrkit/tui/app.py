@@ -195,6 +195,12 @@ class TeachApp(FileGuard, App[int]):
             self.loop.hold()
         if isinstance(event, events.Key) and not event.is_forwarded and isinstance(self.screen, AnswerScreen):
             self.screen.take_typing(event)  # a condition typed on a list goes to the IF field
+        if (
+            isinstance(event, events.Paste)
+            and not event.is_forwarded
+            and isinstance(self.screen, AnswerScreen)
+        ):
+            self.screen.take_paste()
         await super().on_event(event)
 
     # -- the training thread --------------------------------------------------------------

@@ -78,6 +78,20 @@ async def test_a_condition_typed_fast_onto_the_list_arrives_whole(mc_file):
 
 
 @sync
+async def test_a_condition_pasted_onto_the_list_goes_to_the_field(mc_file):
+    from textual import events
+
+    app = make_app(mc_file)
+    async with app.run_test(size=(120, 40)) as pilot:
+        screen = await _open_on(app, pilot, FAR_LEFT_FALLING)
+        await pilot.press("enter", "enter")
+        assert isinstance(app.focused, DifferenceList)
+        app.post_message(events.Paste(STOP_LEFT))
+        await until(pilot, lambda: screen.query_one("#condition", Input).value == STOP_LEFT)
+        assert _focused(app) == "condition"
+
+
+@sync
 async def test_mcrdr_tab_goes_in_the_order_one_answers(mc_file):
     app = make_app(mc_file)
     async with app.run_test(size=(120, 40)) as pilot:

@@ -35,6 +35,11 @@ class AnswerScreen(Screen[ResultT]):
         rank = {name: i for i, name in enumerate(self.ANSWER_ORDER)}
         return sorted(super().focus_chain, key=lambda w: rank.get(w.id or "", len(rank)))
 
+    def take_paste(self) -> None:
+        """Before a paste goes to the focused widget: text pasted on a list is a condition."""
+        if not isinstance(self.focused, Input):
+            self._to_field()
+
     def take_typing(self, event: events.Key) -> None:
         """Before ``event`` goes to the focused widget: a printable key that nothing focused
         binds moves the cursor to the condition field, at its end, so the field gets it.
@@ -48,6 +53,9 @@ class AnswerScreen(Screen[ResultT]):
         binding = self.active_bindings.get(event.key)
         if binding is not None and binding.enabled:
             return
+        self._to_field()
+
+    def _to_field(self) -> None:
         field = self.query_one("#condition", Input)
         field.cursor_position = len(field.value)
         self.set_focus(field)  # at once, not after a refresh: this key and the next go to it
