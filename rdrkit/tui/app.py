@@ -544,7 +544,11 @@ class TeachApp(FileGuard, App[int]):
         from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
 
         browser = RuleBrowserScreen(
-            self.session.kb, self.telemetry.figures(), self.conclusions, self.schema.feature_names
+            self.session.kb,
+            self.telemetry.figures(),
+            self.conclusions,
+            self.schema.feature_names,
+            specs=self.schema.features,
         )
         self.push_screen(browser)
 

@@ -53,3 +53,24 @@ async def test_single_step_in_offers_the_envs_ranges_to_a_file_without_features(
         screen = await step_in(app, pilot)
         rows = screen.query_one(DifferenceList).rows
         assert {r.feature: (r.spec.low, r.spec.high) for r in rows if r.spec} == RANGES
+
+
+@sync
+async def test_the_edit_dialog_offers_the_envs_ranges_to_a_file_without_features(tmp_path):
+    from rdrkit.tui.screens.edit_rule import EditRuleScreen
+    from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
+
+    from .helpers import commit_rule, until
+
+    path = new_kb_file(tmp_path)
+    path.write_text(re.sub(r"(?m)^@feature .*\n", "", path.read_text()))
+    app = make_app(path)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await steps(app, pilot, 1)
+        await commit_rule(app, pilot, "GO RIGHT", "velocity > -1")  # under the root: no cornerstone
+        await pilot.press("t")
+        await until(pilot, lambda: isinstance(app.screen, RuleBrowserScreen))
+        await pilot.press("down", "e")
+        await until(pilot, lambda: isinstance(app.screen, EditRuleScreen))
+        rows = app.screen.query_one(DifferenceList).rows
+        assert {r.feature: (r.spec.low, r.spec.high) for r in rows if r.spec} == RANGES

@@ -14,7 +14,8 @@ from textual.widgets import Input, Label, OptionList, Static
 from textual.widgets.option_list import Option
 
 from rdrkit.conditions import Condition
-from rdrkit.kb import KnowledgeBase
+from rdrkit.kb import FeatureSpec, KnowledgeBase
+from rdrkit.tui.differences import feature_specs
 from rdrkit.tui.highlight import case_text, rule_line
 from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import changed_cornerstones, check_condition, example_condition
@@ -44,7 +45,13 @@ class EditRuleScreen(ModalScreen[Edit | None]):
     AUTO_FOCUS = "#condition"
 
     def __init__(
-        self, kb: KnowledgeBase, path: str, conclusions: tuple[str, ...], features: tuple[str, ...]
+        self,
+        kb: KnowledgeBase,
+        path: str,
+        conclusions: tuple[str, ...],
+        features: tuple[str, ...],
+        *,
+        specs: tuple[FeatureSpec, ...] = (),
     ) -> None:
         super().__init__()
         from rdrkit.syntax import format_condition
@@ -54,6 +61,7 @@ class EditRuleScreen(ModalScreen[Edit | None]):
         self.node = kb.node_at(path)
         self.conclusions = conclusions
         self.features = features
+        self.specs = feature_specs(kb.header.features, specs)  # the environment's where the file has none
         self.original = format_condition(self.node.condition)
         self.parent_path = _exception_of(path)
         parent = kb.node_at(self.parent_path) if self.parent_path is not None else None
@@ -83,9 +91,7 @@ class EditRuleScreen(ModalScreen[Edit | None]):
                 # The step-in screen's list: the rule's cornerstone against the one of the rule
                 # it is an exception to; ticks write the condition into the editor.
                 yield Label(self._differences_title(), classes="title")
-                yield DifferenceList(
-                    n.cornerstone, self.parent_cornerstone, self.kb.header.features, id="differences"
-                )
+                yield DifferenceList(n.cornerstone, self.parent_cornerstone, self.specs, id="differences")
             yield Label("IF (enter saves)")
             example = example_condition(self.node.cornerstone, self.features)
             yield ConditionEditor(self.original, example=example, id="editor")

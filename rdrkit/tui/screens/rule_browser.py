@@ -15,7 +15,7 @@ from textual.binding import Binding
 from textual.screen import Screen
 from textual.widgets import DataTable, Static
 
-from rdrkit.kb import KnowledgeBase
+from rdrkit.kb import FeatureSpec, KnowledgeBase
 from rdrkit.tui.highlight import case_text, rule_line
 from rdrkit.tui.messages import BrowserAsks
 from rdrkit.tui.telemetry import RuleFigures, gain_cell
@@ -41,6 +41,7 @@ class RuleBrowserScreen(Screen[None]):
         figures: dict[str, RuleFigures],
         conclusions: tuple[str, ...],
         features: tuple[str, ...],
+        specs: tuple[FeatureSpec, ...] = (),
     ) -> None:
         # What it shows is given, and each change is asked of the app (BrowserAsks), which
         # makes it and answers with done(): the screen holds no session, teacher or telemetry.
@@ -48,6 +49,7 @@ class RuleBrowserScreen(Screen[None]):
         self.kb = kb
         self.conclusions = conclusions
         self.features = features
+        self.specs = specs  # the environment's feature specs, for the edit dialog's ranges
         self._paths: list[str] = []
         self._said_of: str | None = None  # the rule under the cursor when the line under it spoke
         self._figures: dict[str, RuleFigures] = dict(figures)
@@ -185,7 +187,9 @@ class RuleBrowserScreen(Screen[None]):
             else:
                 self.post_message(BrowserAsks("edit", path, edit))
 
-        self.app.push_screen(EditRuleScreen(self.kb, path, self.conclusions, self.features), edited)
+        self.app.push_screen(
+            EditRuleScreen(self.kb, path, self.conclusions, self.features, specs=self.specs), edited
+        )
 
     def action_delete(self) -> None:
         from rdrkit.tui.screens.choice import ChoiceScreen
