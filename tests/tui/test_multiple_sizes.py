@@ -41,3 +41,25 @@ async def test_at_80x24_the_tree_is_a_line_and_at_120x40_a_tree(tmp_path):
         await pilot.pause()
         assert _shown(screen, "#tree-scroll") and not _shown(screen, "#tree-line")
         assert screen.query_one("#tree-scroll").region.height > 10
+
+
+@sync
+async def test_every_title_of_the_mcrdr_step_in_is_whole_at_120x40_and_80x24(tmp_path):
+    """A title naming what is withdrawn ("STOP (withdraws GO LEFT)") lost its end at 120
+    columns: the titles wrap in their column."""
+    from textual.widgets import Label
+
+    path = tmp_path / "multi.rdr"
+    shutil.copy(bundled_path("multiple/mc_multi"), path)
+    app = make_app(path)
+    async with app.run_test(size=(120, 40)) as pilot:
+        screen = await _open_on(app, pilot, FAR_LEFT_FALLING)
+        for size in ((120, 40), (80, 24)):
+            await pilot.resize_terminal(*size)
+            await pilot.pause()
+            for label in screen.query(Label):
+                if not label.display or not label.region.height:
+                    continue
+                assert label.region.width <= label.parent.content_region.width, str(label.render())
+                drawn = " ".join(label.render_line(y).text for y in range(label.size.height))
+                assert drawn.split() == str(label.render()).split(), (size, str(label.render()))

@@ -149,28 +149,28 @@ class MultipleStepInScreen(AnswerScreen[Decision]):
         yield Static(self._summary(), id="step-summary")
         with Horizontal(id="step-body"):
             with Vertical(id="step-left"):
-                yield Label("1. correct:  ↑↓ enter", classes="title")
+                yield Label("1. correct:  ↑↓ enter", classes="title wraps")
                 yield OptionList(
                     *(Option(self._fix_label(f), id=f.key) for f in self.fixes), id="corrections"
                 )
-                yield Label(self._cornerstone_title(), id="diff-title", classes="title")
+                yield Label(self._cornerstone_title(), id="diff-title", classes="title wraps")
                 yield self._difference_list()
                 yield Static("", id="diff-detail")
                 yield Label(
                     "rule tree (✓ held, ✗ did not; the bar gives a conclusion)",
                     id="tree-title",
-                    classes="title",
+                    classes="title wraps",
                 )
                 yield Static("", id="tree-line")  # the tree in a line, where the screen is short
                 with VerticalScroll(id="tree-scroll", can_focus=False):
                     yield RuleTree(id="rule-tree")
             with Vertical(id="step-right"):
-                yield Label("", id="then-label", classes="title")
+                yield Label("", id="then-label", classes="title wraps")
                 yield OptionList(*(Option(c) for c in self.conclusions), id="conclusions")
-                yield Label("3. when (IF): tick differences or type; enter commits", classes="title")
+                yield Label("3. when (IF): tick differences or type; enter commits", classes="title wraps")
                 yield ConditionEditor(id="editor", example=example_condition(self.case, self.feature_names))
                 yield Static("", id="fix-note")
-                yield Label("suggestions (ctrl+g), fewest changes first", classes="title")
+                yield Label("suggestions (ctrl+g), fewest changes first", classes="title wraps")
                 yield OptionList(id="suggestions")
         yield Footer()
 
