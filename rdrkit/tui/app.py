@@ -18,6 +18,7 @@ from rich.text import Text
 from textual import events, work
 from textual.app import App
 from textual.binding import Binding
+from textual.notifications import Notify
 from textual.widgets import Input
 from textual.worker import get_current_worker
 
@@ -35,6 +36,7 @@ from rdrkit.tui.messages import (
     TrainingUpdate,
 )
 from rdrkit.tui.recording import Recorder, ReplayAdvisor, ReplayEvent
+from rdrkit.tui.screens.answer_keys import AnswerScreen
 from rdrkit.tui.screens.help import HelpScreen
 from rdrkit.tui.screens.main import MainScreen
 from rdrkit.tui.screens.review_marks import ReviewMarksScreen
@@ -191,6 +193,14 @@ class TeachApp(FileGuard, App[int]):
         keys = (events.Key, events.MouseDown, events.MouseScrollUp, events.MouseScrollDown)
         if isinstance(event, keys) and self.loop is not None:
             self.loop.hold()
+        if isinstance(event, events.Key) and not event.is_forwarded and isinstance(self.screen, AnswerScreen):
+            self.screen.take_typing(event)  # a condition typed on a list goes to the IF field
+        if (
+            isinstance(event, events.Paste)
+            and not event.is_forwarded
+            and isinstance(self.screen, AnswerScreen)
+        ):
+            self.screen.take_paste()
         await super().on_event(event)
 
     # -- the training thread --------------------------------------------------------------
@@ -340,6 +350,19 @@ class TeachApp(FileGuard, App[int]):
         if isinstance(self.screen, RuleBrowserScreen):
             self.screen.show_figures(self.telemetry.figures(), self.session.kb)
 
+    def on_notify(self, message: Notify) -> None:
+        """A toast said again replaces the one still shown (its time starts again): the
+        difference list's "the side is set by the cornerstone", once a key press, stacked
+        eight deep down the screen."""
+        new = message.notification
+        for shown in list(self._notifications):
+            if shown is not new and (shown.message, shown.title, shown.severity) == (
+                new.message,
+                new.title,
+                new.severity,
+            ):
+                self._unnotify(shown)
+
     def on_training_stopped(self, message: TrainingStopped) -> None:
         if message.error:
             self._note(f"training stopped: {message.error}", "bold red")
@@ -360,6 +383,7 @@ class TeachApp(FileGuard, App[int]):
                 self.session.kb,
                 self.conclusions,
                 self.schema.feature_names,
+                features=self.schema.features,
                 history=tuple(self.advisor.history),
                 reason=self.advisor.reason,
                 figures=self.telemetry.figures(),
@@ -370,6 +394,7 @@ class TeachApp(FileGuard, App[int]):
                 self.session.kb,
                 self.conclusions,
                 self.schema.feature_names,
+                features=self.schema.features,
                 history=tuple(self.advisor.history),
                 reason=self.advisor.reason,
                 demo=proposal,
@@ -519,7 +544,11 @@ class TeachApp(FileGuard, App[int]):
         from rdrkit.tui.screens.rule_browser import RuleBrowserScreen
 
         browser = RuleBrowserScreen(
-            self.session.kb, self.telemetry.figures(), self.conclusions, self.schema.feature_names
+            self.session.kb,
+            self.telemetry.figures(),
+            self.conclusions,
+            self.schema.feature_names,
+            specs=self.schema.features,
         )
         self.push_screen(browser)
 

@@ -18,14 +18,14 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.css.query import NoMatches
-from textual.screen import Screen
 from textual.widgets import Input, Label, OptionList, Static
 from textual.widgets.option_list import Option
 
 from rdrkit.conditions import Condition
 from rdrkit.engine import Classification, affected_cornerstones, classify
-from rdrkit.kb import KnowledgeBase
+from rdrkit.kb import FeatureSpec, KnowledgeBase
 from rdrkit.tui.advisor import DemoCheck
+from rdrkit.tui.differences import feature_specs
 from rdrkit.tui.highlight import rdr_text
 from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import (
@@ -35,6 +35,7 @@ from rdrkit.tui.rulecheck import (
     stored_cornerstones,
     suggest_conditions,
 )
+from rdrkit.tui.screens.answer_keys import AnswerScreen
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
 from rdrkit.tui.widgets.difference_list import DifferenceList
 from rdrkit.tui.widgets.footer import Footer
@@ -66,9 +67,10 @@ class Decision:
     parent: str = ""
 
 
-class StepInScreen(Screen[Decision]):
+class StepInScreen(AnswerScreen[Decision]):
     """The paper's advice gathering, for one case, with a person answering."""
 
+    ANSWER_ORDER = ("conclusions", "condition", "differences", "suggestions")
     BINDINGS = [
         # Help and Quit first: a narrow footer drops keys from its end, and at 60 columns it
         # dropped these two (the app's, listed after the screen's own).
@@ -91,6 +93,7 @@ class StepInScreen(Screen[Decision]):
         conclusions: tuple[str, ...],
         feature_names: tuple[str, ...] = (),
         *,
+        features: tuple[FeatureSpec, ...] = (),
         history: Sequence[Any] = (),
         reason: str = "",
         demo: Any = None,
@@ -102,6 +105,8 @@ class StepInScreen(Screen[Decision]):
         self.demo = demo  # the simulated user's Advice, played here at a watchable pace
         self._pace = 1.0 / max(demo_speed, 0.01)
         self.kb = kb
+        # the file's @feature specs, the environment's (``features``) for those it lacks
+        self.features = feature_specs(kb.header.features, features)
         self.conclusions = conclusions
         self.feature_names = feature_names
         self.reason = reason
@@ -118,14 +123,14 @@ class StepInScreen(Screen[Decision]):
         self.case = opportunity.case
         self.result: Classification = classify(self.kb, self.case)
         self.cornerstone = self.result.cornerstone
-        self.suggestions = suggest_conditions(self.kb, self.case, self.cornerstone, self.kb.header.features)
+        self.suggestions = suggest_conditions(self.kb, self.case, self.cornerstone, self.features)
 
     def compose(self) -> ComposeResult:
         yield Static(self._summary(), id="step-summary")
         with Horizontal(id="step-body"):
             with Vertical(id="step-left"):
                 yield Label(self._cornerstone_title(), id="diff-title", classes="title")
-                yield DifferenceList(self.case, self.cornerstone, self.kb.header.features, id="differences")
+                yield DifferenceList(self.case, self.cornerstone, self.features, id="differences")
                 yield Static("", id="diff-detail")
                 yield Label("rule tree (✓ held, ✗ did not)", classes="title")
                 # Not focusable: tab moves between the things one answers with.
@@ -343,7 +348,7 @@ class StepInScreen(Screen[Decision]):
         diffs = self.query_one(DifferenceList)
         detail = diffs.detail() if diffs.rows else Text("")
         if diffs.has_focus:
-            detail.append("   space ticks, ← → threshold", "dim")
+            detail.append("   space ticks, ← → threshold; typing goes to the IF field", "dim")
         self.query_one("#diff-detail", Static).update(detail)
 
     def _use_suggestion(self, index: int) -> None:

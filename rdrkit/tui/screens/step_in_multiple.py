@@ -13,6 +13,7 @@ single-classification step-in, its ``parent`` naming where the rule goes.
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -22,16 +23,18 @@ from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
-from textual.screen import Screen
+from textual.css.query import NoMatches
 from textual.widgets import Input, Label, OptionList, Static
 from textual.widgets.option_list import Option
 
 from rdrkit.conditions import Condition
 from rdrkit.errors import RdrkitError
-from rdrkit.kb import Case, KnowledgeBase
+from rdrkit.kb import Case, FeatureSpec, KnowledgeBase
 from rdrkit.multiple import STOP, MultiClassification, classify_all, cornerstone_changes
+from rdrkit.tui.differences import feature_specs
 from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import Check, check_condition, example_condition
+from rdrkit.tui.screens.answer_keys import AnswerScreen
 from rdrkit.tui.screens.step_in import _HOW, Decision
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
 from rdrkit.tui.widgets.difference_list import DifferenceList
@@ -39,6 +42,8 @@ from rdrkit.tui.widgets.footer import Footer
 from rdrkit.tui.widgets.rule_tree import RuleTree
 
 __all__ = ["Fix", "MultipleStepInScreen", "fixes_for"]
+
+SHORT = 30  # rows: a screen shorter than this shows the rule tree as a line
 
 
 @dataclass(frozen=True)
@@ -71,9 +76,10 @@ def fixes_for(kb: KnowledgeBase, result: MultiClassification) -> tuple[Fix, ...]
     return tuple(out)
 
 
-class MultipleStepInScreen(Screen[Decision]):
+class MultipleStepInScreen(AnswerScreen[Decision]):
     """MCRDR's knowledge acquisition for one case, with a person answering."""
 
+    ANSWER_ORDER = ("corrections", "conclusions", "condition", "differences", "suggestions")
     BINDINGS = [
         Binding("question_mark", "app.help", "Help", key_display="?"),
         Binding("q", "app.quit_session", "Quit"),
@@ -94,12 +100,15 @@ class MultipleStepInScreen(Screen[Decision]):
         conclusions: tuple[str, ...],
         feature_names: tuple[str, ...] = (),
         *,
+        features: tuple[FeatureSpec, ...] = (),
         history: Sequence[Any] = (),
         reason: str = "",
         figures: dict[str, Any] | None = None,
     ) -> None:
         super().__init__()
         self.kb = kb
+        # the file's @feature specs, the environment's (``features``) for those it lacks
+        self.features = feature_specs(kb.header.features, features)
         self.all_conclusions = conclusions
         self.feature_names = feature_names
         self.reason = reason
@@ -140,28 +149,40 @@ class MultipleStepInScreen(Screen[Decision]):
         yield Static(self._summary(), id="step-summary")
         with Horizontal(id="step-body"):
             with Vertical(id="step-left"):
-                yield Label("1. correct:  ↑↓ enter", classes="title")
+                yield Label("1. correct:  ↑↓ enter", classes="title wraps")
                 yield OptionList(
                     *(Option(self._fix_label(f), id=f.key) for f in self.fixes), id="corrections"
                 )
-                yield Label(self._cornerstone_title(), id="diff-title", classes="title")
+                yield Label(self._cornerstone_title(), id="diff-title", classes="title wraps")
                 yield self._difference_list()
                 yield Static("", id="diff-detail")
-                yield Label("rule tree (✓ held, ✗ did not; the bar gives a conclusion)", classes="title")
+                yield Label(
+                    "rule tree (✓ held, ✗ did not; the bar gives a conclusion)",
+                    id="tree-title",
+                    classes="title wraps",
+                )
+                yield Static("", id="tree-line")  # the tree in a line, where the screen is short
                 with VerticalScroll(id="tree-scroll", can_focus=False):
                     yield RuleTree(id="rule-tree")
             with Vertical(id="step-right"):
-                yield Label("", id="then-label", classes="title")
+                yield Label("", id="then-label", classes="title wraps")
                 yield OptionList(*(Option(c) for c in self.conclusions), id="conclusions")
-                yield Label("3. when (IF): tick differences or type; enter commits", classes="title")
+                yield Label("3. when (IF): tick differences or type; enter commits", classes="title wraps")
                 yield ConditionEditor(id="editor", example=example_condition(self.case, self.feature_names))
                 yield Static("", id="fix-note")
-                yield Label("suggestions (ctrl+g), fewest changes first", classes="title")
+                yield Label("suggestions (ctrl+g), fewest changes first", classes="title wraps")
                 yield OptionList(id="suggestions")
         yield Footer()
 
     def _difference_list(self) -> DifferenceList:
-        return DifferenceList(self.case, self.cornerstone, self.kb.header.features, id="differences")
+        return DifferenceList(self.case, self.cornerstone, self.features, id="differences")
+
+    def on_resize(self) -> None:
+        # Below SHORT rows the left column (corrections, differences, the tree) left the tree
+        # a box with no line in it (80x24): it collapses to a line that says what it holds.
+        self.set_class(self.size.height < SHORT, "-short")
+        with contextlib.suppress(NoMatches):
+            self.query_one(RuleTree).refit()  # figures under a rule where they no longer fit
 
     def on_mount(self) -> None:
         self._show_fix()
@@ -278,7 +299,7 @@ class MultipleStepInScreen(Screen[Decision]):
             ()
             if conclusion is None
             else suggest_multiple(
-                self.kb, self.case, self.cornerstone, conclusion, self.fix.parent, self.kb.header.features
+                self.kb, self.case, self.cornerstone, conclusion, self.fix.parent, self.features
             )
         )
         picker = self.query_one("#suggestions", OptionList)
@@ -312,10 +333,19 @@ class MultipleStepInScreen(Screen[Decision]):
     # -- helpers ----------------------------------------------------------------------------
     def _show_fix(self) -> None:
         self.query_one(RuleTree).show(self.kb, self.result, self.figures, under=self.fix.parent)
+        self.query_one("#tree-line", Static).update(self._tree_line())
         self._show_then()
         self._suggest()
         self._show_detail()
         self.query_one("#fix-note", Static).update(Text(self._fix_words(), "dim"))
+
+    def _tree_line(self) -> Text:
+        """The rule tree in a line: how many rules, and how many held (where the new rule goes
+        is in the note under the editor)."""
+        text = Text("rule tree: ", "bold")
+        text.append(f"{len(self.kb)} rules, {len(self.result.satisfied)} held")
+        text.append(f"  (shown from {SHORT} rows)", "dim")
+        return text
 
     def _show_then(self) -> None:
         conclusion = self._conclusion()
@@ -331,7 +361,7 @@ class MultipleStepInScreen(Screen[Decision]):
         diffs = self.query_one(DifferenceList)
         detail = diffs.detail() if diffs.rows else Text("")
         if diffs.has_focus:
-            detail.append("   space ticks, ← → threshold", "dim")
+            detail.append("   space ticks, ← → threshold; typing goes to the IF field", "dim")
         self.query_one("#diff-detail", Static).update(detail)
 
     def _conclusion(self) -> str | None:
