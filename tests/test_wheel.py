@@ -3,6 +3,7 @@ editable) in a fresh virtual environment, it parses a bundled knowledge base fro
 checkout. Builds with ``pip wheel`` (hatchling comes from the package index when it is not
 installed); skipped, with the reason, when the wheel cannot be built here."""
 
+import os
 import subprocess
 import sys
 import sysconfig
@@ -73,7 +74,12 @@ def test_wheel_installs_and_parses_outside_the_checkout(tmp_path):
     assert install.returncode == 0, install.stderr
     outside = tmp_path / "elsewhere"
     outside.mkdir()
-    run = subprocess.run([str(python), "-c", CHECK], capture_output=True, text=True, cwd=outside, timeout=120)
+    # Without PYTHONPATH: one that names the checkout (as a shell set up for the checkout has)
+    # would put the checkout's rdrkit before the installed copy.
+    clean = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    run = subprocess.run(
+        [str(python), "-c", CHECK], capture_output=True, text=True, cwd=outside, timeout=120, env=clean
+    )
     assert run.returncode == 0, run.stderr
     assert run.stdout.strip() == "[3, 4, 4, 4, 3] 2"
     cli = subprocess.run(
@@ -82,5 +88,6 @@ def test_wheel_installs_and_parses_outside_the_checkout(tmp_path):
         text=True,
         cwd=outside,
         timeout=120,
+        env=clean,
     )
     assert cli.returncode == 0 and ": ok (4 rules" in cli.stdout, cli.stderr
