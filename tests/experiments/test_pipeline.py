@@ -8,6 +8,7 @@ import json
 from dataclasses import replace
 
 import jsonschema
+import pytest
 
 from rdrkit.experiments import paper_specs, run_experiments
 from rdrkit.experiments.paper import PAPER_INTERACTIONS
@@ -88,9 +89,19 @@ def _run(specs, out, **kw):
     return run_experiments(specs, out, engine=FAKE_ENGINE, progress=PlainProgress(io.StringIO()), **kw)
 
 
-def test_summary_of_every_paper_experiment_follows_the_schema(tmp_path):
+@pytest.fixture(scope="module")
+def paper_run(tmp_path_factory):
+    """Every paper experiment (quick, 2 runs of 3 episodes): the outcome and its directory.
+
+    One run for the tests that read its summary, tables and figures (they only read them).
+    """
+    out = tmp_path_factory.mktemp("paper")
     specs = tuple(replace(s, runs=2, episodes=3) for s in paper_specs(quick=True))
-    _run(specs, tmp_path)
+    return specs, _run(specs, out), out
+
+
+def test_summary_of_every_paper_experiment_follows_the_schema(paper_run):
+    specs, _, tmp_path = paper_run
     summary = json.loads((tmp_path / "summary.json").read_text())
     jsonschema.validate(summary, summary_schema(runs=2, episodes=3))
     assert list(summary["experiments"]) == [s.name for s in specs]
@@ -130,9 +141,8 @@ def test_episodes_csv_is_tidy_one_row_per_episode(tmp_path):
     assert all(int(r["steps"]) >= int(r["interactions"]) >= 0 for r in rows)
 
 
-def test_tables_put_our_numbers_beside_the_papers(tmp_path):
-    specs = tuple(replace(s, runs=2, episodes=3) for s in paper_specs(quick=True))
-    _run(specs, tmp_path)
+def test_tables_put_our_numbers_beside_the_papers(paper_run):
+    _, _, tmp_path = paper_run
     tables = (tmp_path / "tables.md").read_text()
     summary = json.loads((tmp_path / "summary.json").read_text())["experiments"]
     assert "## Table 5" in tables and "## Table 6" in tables and "## Table 7" in tables
@@ -145,9 +155,8 @@ def test_tables_put_our_numbers_beside_the_papers(tmp_path):
         assert f"{count:,}" in tables, name
 
 
-def test_figures_are_pngs_of_the_paper_figures_present(tmp_path):
-    specs = tuple(replace(s, runs=2, episodes=3) for s in paper_specs(quick=True))
-    outcome = _run(specs, tmp_path)
+def test_figures_are_pngs_of_the_paper_figures_present(paper_run):
+    _, outcome, tmp_path = paper_run
     figures = sorted(p.name for p in (tmp_path / "figures").iterdir())
     assert figures == ["mc_rules.png", "ppr_compare.png", "sc_rules.png", "state_based.png"]
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in (tmp_path / "figures").iterdir())
