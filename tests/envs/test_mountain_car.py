@@ -40,7 +40,9 @@ def test_batch_equals_gymnasium_step_for_step(max_steps):
     mostly push with the motion (they reach it: terminated), with random actions mixed in
     so that every action is exercised everywhere.
     """
-    n, steps = 64, 2100
+    # At the 1000-step cap, 2100 steps truncate the random half twice (and step on after the
+    # second reset); at 120, 900 steps are seven episodes a car and 82 goals, against 50 needed.
+    n, steps = 64, (2100 if max_steps == 1000 else 900)
     ours = gym.make_vec(ID, num_envs=n, max_episode_steps=max_steps)
     assert isinstance(ours, MountainCarVectorEnv)
     theirs = _gym_batch(n, max_steps)
