@@ -113,10 +113,11 @@ def test_the_cases_cover_every_table() -> None:
 def test_experiments_sharing_a_batch_equal_each_alone_and_refill_their_draws() -> None:
     specs = [_spec(env, a, u, k, episodes=3, max_steps=None) for env, a, u, k in CASES if env == MC]
     jobs = [(s, [4, 1]) for s in specs]  # > 1024 steps per run: the random blocks are refilled
-    for (spec, runs), got in zip(jobs, run_batches(jobs), strict=True):
+    shared = list(zip(jobs, run_batches(jobs), strict=True))
+    for (spec, runs), got in shared:
         assert got.same_as(run_batch(spec, runs))
     # and against the reference, for a few of them (the reference is slow)
-    for (spec, runs), got in list(zip(jobs, run_batches(jobs), strict=True))[::5]:
+    for (spec, runs), got in shared[::5]:
         assert got.same_as(_reference(spec, list(runs)))
 
 
