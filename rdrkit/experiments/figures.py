@@ -17,7 +17,15 @@ from rdrkit.envs.schemas import STEP_CAPS as _CAPS
 from .paper import FIGURES, FigureSpec
 from .store import inside, write_atomic_bytes
 
-__all__ = ["write_figures", "color_of"]
+__all__ = ["write_figures", "color_of", "preload"]
+
+
+def preload() -> None:
+    """Import matplotlib's parts the figures use, ahead of the first figure
+    (``rdrkit.experiments.pipeline`` does it beside the workers)."""
+    import matplotlib.backends.backend_agg
+    import matplotlib.figure
+    import matplotlib.ticker  # noqa: F401
 
 
 _FIXED = {

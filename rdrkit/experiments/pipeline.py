@@ -16,7 +16,9 @@ from typing import Any
 from rdrkit.errors import RdrValueError
 
 from .claims import Claim, check_claims
+from .claims.stats import preload as preload_stats
 from .config import MAX_JOBS, check_sizes
+from .figures import preload as preload_figures
 from .figures import write_figures
 from .progress import Progress, make_progress
 from .runner import (
@@ -87,6 +89,7 @@ def run_experiments(
     tasks = group_tasks(chunks, jobs, batch_runs)
     progress.begin(tasks, reused, jobs)
     batches: list[dict[str, Any]] = []
+    warming = _preload_beside(tasks, jobs)
     previous = _interrupt_on_sigterm()
     try:
         # closing: an interruption between two tasks stops the workers before the count below
@@ -114,6 +117,8 @@ def run_experiments(
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
     progress.close()
+    if warming is not None:
+        warming.join()
     computed = sum(len(c.runs) for c in chunks)
     outputs = write_outputs(store, specs)
     seconds = time.perf_counter() - began
@@ -130,6 +135,25 @@ def run_experiments(
     claims = tuple(check_claims(entries))
     last_lines = tuple(claims_lines(list(claims), entries) if claims else scope_notes(entries))
     return Outcome(store.out, outputs, claims, computed, reused, seconds, last_lines)
+
+
+def _preload_beside(tasks: list[Any], jobs: int) -> threading.Thread | None:
+    """Import the outputs' libraries (SciPy, statsmodels, matplotlib: ~2 s, a third of the
+    serial part) on a thread while worker processes compute, so that part runs beside the
+    computing. Not with ``--jobs 1``: the computing holds this process (and its one core)."""
+    if jobs < 2 or len(tasks) < 2:
+        return None
+
+    def preload() -> None:
+        try:
+            preload_stats()
+            preload_figures()
+        except ImportError:  # the outputs' own import says what is missing, with its advice
+            pass
+
+    thread = threading.Thread(target=preload, name="rdrkit-preload", daemon=True)
+    thread.start()
+    return thread
 
 
 def _interrupt_on_sigterm() -> Any:

@@ -37,11 +37,23 @@ __all__ = [
     "max_below",
     "near",
     "paired_less",
+    "preload",
     "similar",
 ]
 
+
 ALPHA = 0.05  # every test's level, after Holm's correction across the claims of one setting
 MARGIN = 0.10  # "similar", "the same", "no significant difference": within 10% of the reference
+
+
+def preload() -> None:
+    """Import the libraries the tests use (SciPy's import alone is over a second), ahead of
+    the first test: ``rdrkit.experiments.pipeline`` does it beside the workers."""
+    import numpy  # noqa: F401
+    import scipy.stats  # noqa: F401
+    import statsmodels.stats.multitest
+    import statsmodels.stats.proportion
+    import statsmodels.stats.weightstats  # noqa: F401
 
 
 @dataclass(frozen=True)
