@@ -8,7 +8,8 @@ import signal
 import sys
 import threading
 import time
-from contextlib import closing
+from concurrent.futures import BrokenExecutor, Executor, Future, ProcessPoolExecutor
+from contextlib import closing, suppress
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -90,6 +91,7 @@ def run_experiments(
     progress.begin(tasks, reused, jobs)
     batches: list[dict[str, Any]] = []
     warming = _preload_beside(tasks, jobs)
+    drawer = _figure_drawer(tasks, jobs)
     previous = _interrupt_on_sigterm()
     try:
         # closing: an interruption between two tasks stops the workers before the count below
@@ -106,6 +108,8 @@ def run_experiments(
                 )
     except KeyboardInterrupt:
         progress.close()
+        if drawer is not None:
+            drawer.shutdown(wait=False, cancel_futures=True)
         saved = store.reusable_runs()  # what the resume will reuse, counted the same way
         print(
             f"interrupted: {saved} finished runs are saved in {store.out / 'runs'}; "
@@ -120,7 +124,11 @@ def run_experiments(
     if warming is not None:
         warming.join()
     computed = sum(len(c.runs) for c in chunks)
-    outputs = write_outputs(store, specs)
+    try:
+        outputs = write_outputs(store, specs, drawer=drawer)
+    finally:
+        if drawer is not None:
+            drawer.shutdown(wait=False, cancel_futures=True)
     seconds = time.perf_counter() - began
     timings = {
         "jobs": jobs,
@@ -138,22 +146,32 @@ def run_experiments(
 
 
 def _preload_beside(tasks: list[Any], jobs: int) -> threading.Thread | None:
-    """Import the outputs' libraries (SciPy, statsmodels, matplotlib: ~2 s, a third of the
-    serial part) on a thread while worker processes compute, so that part runs beside the
-    computing. Not with ``--jobs 1``: the computing holds this process (and its one core)."""
+    """Import the claims' libraries (SciPy, statsmodels: ~1.7 s of the serial part) on a
+    thread while worker processes compute, so that part runs beside the computing (matplotlib
+    is imported by ``_figure_drawer``'s process). Not with ``--jobs 1``: the computing holds this process (and its one core)."""
     if jobs < 2 or len(tasks) < 2:
         return None
 
     def preload() -> None:
-        try:
+        with suppress(ImportError):  # the outputs' own import says what is missing, with its advice
             preload_stats()
-            preload_figures()
-        except ImportError:  # the outputs' own import says what is missing, with its advice
-            pass
 
     thread = threading.Thread(target=preload, name="rdrkit-preload", daemon=True)
     thread.start()
     return thread
+
+
+def _figure_drawer(tasks: list[Any], jobs: int) -> ProcessPoolExecutor | None:
+    """With ``--jobs`` 2 or more, a process that imports matplotlib while the workers compute
+    and then draws the figures (~2 s, the serial part's largest) while this one checks the
+    claims and writes the tables. The same drawing code, so the same bytes."""
+    if jobs < 2 or len(tasks) < 2:
+        return None
+    import multiprocessing
+
+    drawer = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+    drawer.submit(preload_figures)
+    return drawer
 
 
 def _interrupt_on_sigterm() -> Any:
@@ -167,10 +185,14 @@ def _interrupt_on_sigterm() -> Any:
     return signal.signal(signal.SIGTERM, interrupt)
 
 
-def write_outputs(store: ResultStore, specs: tuple[Any, ...]) -> tuple[Path, ...]:
-    """summary.json, episodes.csv, tables.md and the figures, from the stored runs."""
+def write_outputs(
+    store: ResultStore, specs: tuple[Any, ...], *, drawer: Executor | None = None
+) -> tuple[Path, ...]:
+    """summary.json, episodes.csv, tables.md and the figures, from the stored runs; the
+    figures on ``drawer`` (a process: ``_figure_drawer``) when one is given."""
     results = {spec.name: store.load(spec.name) for spec in specs}
     entries = {spec.name: summarise(spec, results[spec.name]) for spec in specs}
+    figures = drawer.submit(write_figures, store.out, entries) if drawer is not None else None
     claims = check_claims(entries)
     out = store.out
     paths = [
@@ -178,4 +200,14 @@ def write_outputs(store: ResultStore, specs: tuple[Any, ...]) -> tuple[Path, ...
         write_episodes_csv(out, results),
         write_tables(out, entries, claims),
     ]
-    return tuple(paths + write_figures(out, entries))
+    return tuple(paths + _drawn(figures, out, entries))
+
+
+def _drawn(figures: Future | None, out: Path, entries: dict[str, Any]) -> list[Path]:
+    """The figures drawn by the drawer's process, or here (when there is none, or it stopped)."""
+    if figures is not None:
+        try:
+            return figures.result()
+        except BrokenExecutor:  # the drawer was killed (out of memory): the figures are drawn here
+            pass
+    return write_figures(out, entries)
