@@ -73,20 +73,18 @@ def _state_user(users, conds, i, u, f, s, intended):
 @compiled
 def _rule_user(users, i, pattern, intended):
     """A rule-based user's answer: (given, recommended); ``last[i]`` becomes the node whose
-    rule it hands over (or would have)."""
+    rule it hands over (read only then: ``rdrkit.agents.fast``)."""
     ru = users.rule_user[i]
-    node = users.node[ru, pattern]
     act = users.action[ru, pattern]
-    first = users.chain[ru, node, 0]  # the first rule of the node's chain not handed over yet
-    pending = False
-    for d in range(users.chain.shape[2]):
-        if not users.handed[i, users.chain[ru, node, d]]:
-            first, pending = users.chain[ru, node, d], True
-            break
-    users.last[i] = first
-    if act >= 0 and act != intended and pending:
-        users.handed[i, first] = True
-        return True, act
+    if act < 0 or act == intended:  # no answer, whatever remains to hand over: the chain is not read
+        return False, -1
+    node = users.node[ru, pattern]
+    for d in range(users.chain.shape[2]):  # the first rule of the node's chain not handed over yet
+        first = users.chain[ru, node, d]
+        if not users.handed[i, first]:
+            users.last[i] = first
+            users.handed[i, first] = True
+            return True, act
     return False, -1
 
 
