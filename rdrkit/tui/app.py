@@ -375,32 +375,19 @@ class TeachApp(FileGuard, App[int]):
             self._show(outcome)
             self.advisor.answer(None if outcome is None else outcome.advice)
             return
+        args = (o, self.session.kb, self.conclusions, self.schema.feature_names)
+        shared: dict[str, Any] = {
+            "features": self.schema.features,
+            "history": tuple(self.advisor.history),
+            "reason": self.advisor.reason,
+            "figures": self.telemetry.figures(),
+        }
         screen: StepInScreen | MultipleStepInScreen
         if self.session.kb.header.multiple:
             # MCRDR: the case's conclusions, and a rule to stop, replace or add one
-            screen = MultipleStepInScreen(
-                o,
-                self.session.kb,
-                self.conclusions,
-                self.schema.feature_names,
-                features=self.schema.features,
-                history=tuple(self.advisor.history),
-                reason=self.advisor.reason,
-                figures=self.telemetry.figures(),
-            )
+            screen = MultipleStepInScreen(*args, **shared)
         else:
-            screen = StepInScreen(
-                o,
-                self.session.kb,
-                self.conclusions,
-                self.schema.feature_names,
-                features=self.schema.features,
-                history=tuple(self.advisor.history),
-                reason=self.advisor.reason,
-                demo=proposal,
-                demo_speed=self.demo_speed,
-                figures=self.telemetry.figures(),
-            )
+            screen = StepInScreen(*args, demo=proposal, demo_speed=self.demo_speed, **shared)
         self.push_screen(screen, lambda d: self._decided(o, d, demo=proposal is not None))
 
     def on_rule_committed(self, message: RuleCommitted) -> None:

@@ -14,6 +14,7 @@ from __future__ import annotations
 from typing import ClassVar, TypeVar
 
 from textual import events
+from textual.binding import Binding, BindingType
 from textual.screen import Screen
 from textual.widget import Widget
 from textual.widgets import Input
@@ -27,6 +28,20 @@ class AnswerScreen(Screen[ResultT]):
     """A screen answered in the order of ``ANSWER_ORDER`` (widget ids), into ``#condition``."""
 
     ANSWER_ORDER: ClassVar[tuple[str, ...]] = ()
+    # Both step-ins' keys. Help and Quit first: a narrow footer drops keys from its end, and at
+    # 60 columns it dropped these two (the app's, listed after the screen's own).
+    BINDINGS: ClassVar[list[BindingType]] = [
+        Binding("question_mark", "app.help", "Help", key_display="?"),
+        Binding("q", "app.quit_session", "Quit"),
+        Binding("escape", "agree", "Agree", priority=True),
+        Binding("ctrl+s", "commit", "Commit", priority=True),
+        Binding("ctrl+o", "stop_reviewing", "Stop reviewing", priority=True),
+        Binding("ctrl+g", "suggest", "Suggestion", priority=True),
+        Binding("ctrl+up", "rewind(-1)", "Rewind", key_display="^↑/↓", priority=True),
+        Binding("ctrl+down", "rewind(1)", "Later step", priority=True, show=False),
+        Binding("pageup", "rewind(-1)", "Earlier step", priority=True, show=False),
+        Binding("pagedown", "rewind(1)", "Later step", priority=True, show=False),
+    ]
 
     @property
     def focus_chain(self) -> list[Widget]:

@@ -21,7 +21,6 @@ from typing import Any
 from rich.text import Text
 from textual import on
 from textual.app import ComposeResult
-from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.css.query import NoMatches
 from textual.widgets import Input, Label, OptionList, Static
@@ -80,18 +79,6 @@ class MultipleStepInScreen(AnswerScreen[Decision]):
     """MCRDR's knowledge acquisition for one case, with a person answering."""
 
     ANSWER_ORDER = ("corrections", "conclusions", "condition", "differences", "suggestions")
-    BINDINGS = [
-        Binding("question_mark", "app.help", "Help", key_display="?"),
-        Binding("q", "app.quit_session", "Quit"),
-        Binding("escape", "agree", "Agree", priority=True),
-        Binding("ctrl+s", "commit", "Commit", priority=True),
-        Binding("ctrl+o", "stop_reviewing", "Stop reviewing", priority=True),
-        Binding("ctrl+g", "suggest", "Suggestion", priority=True),
-        Binding("ctrl+up", "rewind(-1)", "Rewind", key_display="^↑/↓", priority=True),
-        Binding("ctrl+down", "rewind(1)", "Later step", priority=True, show=False),
-        Binding("pageup", "rewind(-1)", "Earlier step", priority=True, show=False),
-        Binding("pagedown", "rewind(1)", "Later step", priority=True, show=False),
-    ]
 
     def __init__(
         self,
