@@ -8,7 +8,7 @@ accepted. With a history it can rewind over the last steps and teach on any of t
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -40,7 +40,7 @@ from rdrkit.tui.widgets.difference_list import DifferenceList
 from rdrkit.tui.widgets.footer import Footer
 from rdrkit.tui.widgets.rule_tree import RuleTree
 
-__all__ = ["Decision", "StepInScreen"]
+__all__ = ["Decision", "StepIn", "StepInScreen"]
 
 _HOW = {
     "advice": "following its advice model",
@@ -66,7 +66,38 @@ class Decision:
     parent: str = ""
 
 
-class StepInScreen(AnswerScreen[Decision]):
+class StepIn(AnswerScreen[Decision]):
+    """What both step-ins (this one and MCRDR's) answer alike: agree, stop reviewing, and
+    rewind over the steps kept (``history``, the one shown at ``index``)."""
+
+    opportunity: Any
+    history: tuple[Any, ...]
+    index: int
+    # each screen's own mount (declared, not defined: Textual calls every on_mount up the MRO)
+    on_mount: Callable[[], None]
+
+    def _look(self, opportunity: Any) -> None:
+        """Take ``opportunity`` (a step of ``history``) as the case shown."""
+        raise NotImplementedError
+
+    def action_agree(self) -> None:
+        self.dismiss(Decision(opportunity=self.opportunity))
+
+    def action_stop_reviewing(self) -> None:
+        self.dismiss(Decision(opportunity=self.opportunity, stop_reviewing=True))
+
+    async def action_rewind(self, delta: int) -> None:
+        index = min(max(self.index + delta, 0), len(self.history) - 1)
+        if index == self.index:
+            self.notify("no earlier step kept" if delta < 0 else "this is the current step", timeout=3)
+            return
+        self.index = index
+        self._look(self.history[index])
+        await self.recompose()
+        self.on_mount()
+
+
+class StepInScreen(StepIn):
     """The paper's advice gathering, for one case, with a person answering."""
 
     ANSWER_ORDER = ("conclusions", "condition", "differences", "suggestions")
@@ -209,21 +240,6 @@ class StepInScreen(AnswerScreen[Decision]):
         return bool(self.query_one(ConditionEditor).value.strip())
 
     # -- actions ----------------------------------------------------------------------
-    def action_agree(self) -> None:
-        self.dismiss(Decision(opportunity=self.opportunity))
-
-    def action_stop_reviewing(self) -> None:
-        self.dismiss(Decision(opportunity=self.opportunity, stop_reviewing=True))
-
-    async def action_rewind(self, delta: int) -> None:
-        index = min(max(self.index + delta, 0), len(self.history) - 1)
-        if index == self.index:
-            self.notify("no earlier step kept" if delta < 0 else "this is the current step", timeout=3)
-            return
-        self.index = index
-        self._look(self.history[index])
-        await self.recompose()
-        self.on_mount()
 
     def action_suggest(self) -> None:
         suggestions = self.query_one("#suggestions", OptionList)

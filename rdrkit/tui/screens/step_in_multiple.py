@@ -33,8 +33,7 @@ from rdrkit.multiple import STOP, MultiClassification, classify_all, cornerstone
 from rdrkit.tui.differences import feature_specs
 from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import Check, check_condition, example_condition
-from rdrkit.tui.screens.answer_keys import AnswerScreen
-from rdrkit.tui.screens.step_in import _HOW, Decision
+from rdrkit.tui.screens.step_in import _HOW, Decision, StepIn
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
 from rdrkit.tui.widgets.difference_list import DifferenceList
 from rdrkit.tui.widgets.footer import Footer
@@ -75,7 +74,7 @@ def fixes_for(kb: KnowledgeBase, result: MultiClassification) -> tuple[Fix, ...]
     return tuple(out)
 
 
-class MultipleStepInScreen(AnswerScreen[Decision]):
+class MultipleStepInScreen(StepIn):
     """MCRDR's knowledge acquisition for one case, with a person answering."""
 
     ANSWER_ORDER = ("corrections", "conclusions", "condition", "differences", "suggestions")
@@ -177,21 +176,6 @@ class MultipleStepInScreen(AnswerScreen[Decision]):
         self._recheck()
 
     # -- actions --------------------------------------------------------------------------
-    def action_agree(self) -> None:
-        self.dismiss(Decision(opportunity=self.opportunity))
-
-    def action_stop_reviewing(self) -> None:
-        self.dismiss(Decision(opportunity=self.opportunity, stop_reviewing=True))
-
-    async def action_rewind(self, delta: int) -> None:
-        index = min(max(self.index + delta, 0), len(self.history) - 1)
-        if index == self.index:
-            self.notify("no earlier step kept" if delta < 0 else "this is the current step", timeout=3)
-            return
-        self.index = index
-        self._look(self.history[index])
-        await self.recompose()
-        self.on_mount()
 
     def action_commit(self) -> None:
         check = self._recheck()
