@@ -80,6 +80,33 @@ class StepIn(AnswerScreen[Decision]):
         """Take ``opportunity`` (a step of ``history``) as the case shown."""
         raise NotImplementedError
 
+    def _recheck(self) -> Any:
+        """Check the condition being written against the case and the cornerstones; show it."""
+        raise NotImplementedError
+
+    def _show_detail(self) -> None:
+        """Explain the widget under the cursor."""
+        raise NotImplementedError
+
+    def action_commit(self) -> None:
+        raise NotImplementedError
+
+    # -- handlers both step-ins share ----------------------------------------------------
+    @on(Input.Changed, "#condition")
+    def _changed(self, event: Input.Changed) -> None:
+        self.query_one(DifferenceList).follow(event.value)
+        self._recheck()
+
+    @on(Input.Submitted, "#condition")
+    def _submitted(self) -> None:
+        self.action_commit()
+
+    @on(DifferencesTicked)
+    def _ticked(self, message: DifferencesTicked) -> None:
+        self.query_one(ConditionEditor).value = message.condition
+        self._show_detail()
+        self._recheck()
+
     def action_agree(self) -> None:
         self.dismiss(Decision(opportunity=self.opportunity))
 
@@ -301,21 +328,6 @@ class StepInScreen(StepIn):
         self.app.push_screen(ReviewChangesScreen(changed, self.kb, conclusion, accept_after=auto), reviewed)
 
     # -- handlers ---------------------------------------------------------------------
-    @on(Input.Changed, "#condition")
-    def _changed(self, event: Input.Changed) -> None:
-        self.query_one(DifferenceList).follow(event.value)
-        self._recheck()
-
-    @on(Input.Submitted, "#condition")
-    def _submitted(self) -> None:
-        self.action_commit()
-
-    @on(DifferencesTicked)
-    def _ticked(self, message: DifferencesTicked) -> None:
-        self.query_one(ConditionEditor).value = message.condition
-        self._show_detail()
-        self._recheck()
-
     @on(OptionList.OptionHighlighted, "#conclusions")
     def _highlighted(self) -> None:
         self._show_then()

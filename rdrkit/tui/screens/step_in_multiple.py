@@ -31,7 +31,6 @@ from rdrkit.errors import RdrkitError
 from rdrkit.kb import Case, FeatureSpec, KnowledgeBase
 from rdrkit.multiple import STOP, MultiClassification, classify_all, cornerstone_changes
 from rdrkit.tui.differences import feature_specs
-from rdrkit.tui.messages import DifferencesTicked
 from rdrkit.tui.rulecheck import Check, check_condition, example_condition
 from rdrkit.tui.screens.step_in import _HOW, Decision, StepIn
 from rdrkit.tui.widgets.condition_editor import ConditionEditor
@@ -282,21 +281,6 @@ class MultipleStepInScreen(StepIn):
                 "dim",
             )
             picker.add_option(Option(label, id=str(i)))
-
-    @on(Input.Changed, "#condition")
-    def _changed(self, event: Input.Changed) -> None:
-        self.query_one(DifferenceList).follow(event.value)
-        self._recheck()
-
-    @on(Input.Submitted, "#condition")
-    def _submitted(self) -> None:
-        self.action_commit()
-
-    @on(DifferencesTicked)
-    def _ticked(self, message: DifferencesTicked) -> None:
-        self.query_one(ConditionEditor).value = message.condition
-        self._show_detail()
-        self._recheck()
 
     def on_descendant_focus(self, _event: object) -> None:
         self._show_detail()
